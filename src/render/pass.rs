@@ -1,0 +1,61 @@
+//! `record_pass`: every pass is recorded inside one debug label and one GPU timestamp span, so
+//! timings are keyed by name and a capture tool shows the frame as the list of passes.
+
+use crate::vk::query::TimestampQueries;
+use crate::vk::{Device, VkResult};
+use ash::vk;
+use std::ffi::CString;
+
+/// What a pass records into: the command buffer, the device, and the frame's timestamps.
+pub struct PassContext<'a> {
+    pub cmd: vk::CommandBuffer,
+    pub device: &'a Device,
+    timestamps: Option<&'a mut TimestampQueries>,
+}
+
+impl<'a> PassContext<'a> {
+    pub fn new(device: &'a Device, cmd: vk::CommandBuffer, timestamps: Option<&'a mut TimestampQueries>) -> Self {
+        PassContext { cmd, device, timestamps }
+    }
+
+    /// Records `body` as the pass `name`, nested inside any pass that is recording it.
+    pub fn record_pass<T>(
+        &mut self,
+        name: &str,
+        body: impl FnOnce(&mut PassContext<'a>) -> VkResult<T>,
+    ) -> VkResult<T> {
+        let label = CString::new(name).unwrap_or_default();
+        self.device.begin_label(self.cmd, &label);
+        if let Some(t) = self.timestamps.as_deref_mut() {
+            t.begin(self.cmd, name);
+        }
+        let result = body(self);
+        if let Some(t) = self.timestamps.as_deref_mut() {
+            t.end(self.cmd);
+        }
+        self.device.end_label(self.cmd);
+        result
+    }
+}
+
+/// The viewport piazza uses everywhere: negative height, so NDC +Y is up and row 0 is the top.
+pub fn viewport(extent: vk::Extent2D) -> vk::Viewport {
+    vk::Viewport {
+        x: 0.0,
+        y: extent.height as f32,
+        width: extent.width as f32,
+        height: -(extent.height as f32),
+        min_depth: 0.0,
+        max_depth: 1.0,
+    }
+}
+
+/// Sets the viewport and scissor to the whole of `extent`.
+pub fn set_viewport(device: &Device, cmd: vk::CommandBuffer, extent: vk::Extent2D) {
+    let scissor = vk::Rect2D { offset: vk::Offset2D::default(), extent };
+    // SAFETY: `cmd` is recording with a pipeline that has dynamic viewport and scissor.
+    unsafe {
+        device.raw.cmd_set_viewport(cmd, 0, &[viewport(extent)]);
+        device.raw.cmd_set_scissor(cmd, 0, &[scissor]);
+    }
+}

@@ -1,0 +1,180 @@
+//! Reading targets back to the CPU, and turning their texels into linear floats.
+
+use super::targets::Target;
+use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess, ImageAccess};
+use crate::vk::command::submit_and_wait;
+use crate::vk::{Buffer, BufferDesc, Device, VkError, VkResult};
+use ash::vk;
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+/// A target's pixels: the raw bytes as stored, plus their format.
+#[derive(Clone, Debug)]
+pub struct Pixels {
+    pub width: u32,
+    pub height: u32,
+    pub format: vk::Format,
+    /// Row-major from the top-left, tightly packed.
+    pub bytes: Vec<u8>,
+}
+
+pub fn bytes_per_texel(format: vk::Format) -> Option<usize> {
+    match format {
+        vk::Format::R8G8B8A8_SRGB
+        | vk::Format::R8G8B8A8_UNORM
+        | vk::Format::B8G8R8A8_SRGB
+        | vk::Format::B8G8R8A8_UNORM => Some(4),
+        vk::Format::D32_SFLOAT | vk::Format::R32_SFLOAT => Some(4),
+        vk::Format::R16G16B16A16_SFLOAT => Some(8),
+        vk::Format::R32G32B32A32_SFLOAT => Some(16),
+        _ => None,
+    }
+}
+
+/// Copies `target` into host memory (one-shot submit, waits), leaving it as it was.
+pub fn read_target(device: &Arc<Device>, target: &mut Target) -> VkResult<Pixels> {
+    let image = &target.image;
+    let texel = bytes_per_texel(image.format)
+        .ok_or_else(|| VkError::Other(format!("{}: cannot read back format {:?}", image.name, image.format)))?;
+    let (width, height) = (image.extent.width, image.extent.height);
+    let size = width as u64 * height as u64 * texel as u64;
+    let mut buffer = Buffer::new(
+        device,
+        &BufferDesc {
+            name: &format!("{} readback", image.name),
+            size,
+            usage: vk::BufferUsageFlags::TRANSFER_DST,
+            location: MemoryLocation::GpuToCpu,
+        },
+    )?;
+    if target.access == ImageAccess::Undefined {
+        return Err(VkError::Other(format!("{}: nothing has been rendered into it yet", image.name)));
+    }
+    let restore = target.access;
+    submit_and_wait(device, "readback", |cmd| {
+        cmd_barriers(&device.raw, cmd, &[target.transition(ImageAccess::TransferSrc)], &[]);
+        let region = vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers::default().aspect_mask(target.image.aspect).layer_count(1))
+            .image_extent(vk::Extent3D { width, height, depth: 1 });
+        // SAFETY: the buffer holds the whole level; `cmd` is recording.
+        unsafe {
+            device.raw.cmd_copy_image_to_buffer(
+                cmd,
+                target.image.raw,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                buffer.raw,
+                &[region],
+            )
+        };
+        cmd_barriers(
+            &device.raw,
+            cmd,
+            &[target.transition(restore)],
+            &[buffer_barrier(buffer.raw, BufferAccess::TransferDst, BufferAccess::HostRead)],
+        );
+        Ok(())
+    })?;
+    let bytes = buffer.mapped_mut()?.to_vec();
+    Ok(Pixels { width, height, format: target.image.format, bytes })
+}
+
+impl Pixels {
+    /// Every texel as linear RGBA floats (sRGB decoded; depth in `r`, with a = 1).
+    pub fn to_linear(&self) -> Vec<[f32; 4]> {
+        match self.format {
+            vk::Format::R8G8B8A8_SRGB => self
+                .bytes
+                .chunks_exact(4)
+                .map(|c| [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), f32::from(c[3]) / 255.0])
+                .collect(),
+            vk::Format::R8G8B8A8_UNORM => {
+                self.bytes.chunks_exact(4).map(|c| [0, 1, 2, 3].map(|i| f32::from(c[i]) / 255.0)).collect()
+            }
+            vk::Format::D32_SFLOAT | vk::Format::R32_SFLOAT => self
+                .bytes
+                .chunks_exact(4)
+                .map(|c| [f32::from_le_bytes([c[0], c[1], c[2], c[3]]), 0.0, 0.0, 1.0])
+                .collect(),
+            vk::Format::R16G16B16A16_SFLOAT => self
+                .bytes
+                .chunks_exact(8)
+                .map(|c| [0, 1, 2, 3].map(|i| f16_to_f32(u16::from_le_bytes([c[2 * i], c[2 * i + 1]]))))
+                .collect(),
+            vk::Format::R32G32B32A32_SFLOAT => self
+                .bytes
+                .chunks_exact(16)
+                .map(|c| [0, 1, 2, 3].map(|i| f32::from_le_bytes([c[4 * i], c[4 * i + 1], c[4 * i + 2], c[4 * i + 3]])))
+                .collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The image as 8-bit sRGB RGBA, ready for a PNG: stored bytes where the target is sRGB,
+    /// otherwise linear values clamped and encoded.
+    pub fn to_srgb8(&self) -> Vec<u8> {
+        if self.format == vk::Format::R8G8B8A8_SRGB {
+            return self.bytes.clone();
+        }
+        self.to_linear()
+            .iter()
+            .flat_map(|p| {
+                [
+                    linear_to_srgb(p[0]),
+                    linear_to_srgb(p[1]),
+                    linear_to_srgb(p[2]),
+                    (p[3].clamp(0.0, 1.0) * 255.0).round() as u8,
+                ]
+            })
+            .collect()
+    }
+}
+
+pub fn srgb_to_linear(c: u8) -> f32 {
+    let c = f32::from(c) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+pub fn linear_to_srgb(c: f32) -> u8 {
+    let c = c.clamp(0.0, 1.0);
+    let s = if c <= 0.0031308 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
+    (s * 255.0).round() as u8
+}
+
+/// IEEE 754 half to single precision (no dependency for one conversion).
+pub fn f16_to_f32(h: u16) -> f32 {
+    let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
+    let exponent = i32::from((h >> 10) & 0x1f);
+    let mantissa = f32::from(h & 0x3ff);
+    match exponent {
+        0 => sign * mantissa * 2f32.powi(-24),
+        31 if mantissa == 0.0 => sign * f32::INFINITY,
+        31 => f32::NAN,
+        e => sign * (1.0 + mantissa / 1024.0) * 2f32.powi(e - 15),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn half_floats_decode() {
+        assert_eq!(f16_to_f32(0x3c00), 1.0);
+        assert_eq!(f16_to_f32(0xc000), -2.0);
+        assert_eq!(f16_to_f32(0x3555), 0.333_251_95);
+        assert_eq!(f16_to_f32(0x0001), 2f32.powi(-24));
+        assert!(f16_to_f32(0x7c00).is_infinite());
+        assert!(f16_to_f32(0x7e00).is_nan());
+    }
+
+    #[test]
+    fn srgb_round_trips_every_byte() {
+        for b in 0..=255u8 {
+            assert_eq!(linear_to_srgb(srgb_to_linear(b)), b);
+        }
+    }
+}

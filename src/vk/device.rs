@@ -1,0 +1,222 @@
+//! The logical device: one graphics queue, the memory allocator, debug names and the queue of
+//! retired handles.
+//!
+//! Teardown order (in `Drop`): wait idle, destroy every retired handle, drop the allocator, destroy
+//! the device; the `Arc<Instance>` field is dropped after, so the instance outlives the device.
+
+use super::deferred::{self, RetireQueue, Retired};
+use super::error::{Context, VkError, VkResult};
+use super::instance::Instance;
+use super::physical::DeviceInfo;
+use ash::vk;
+use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
+use std::ffi::CStr;
+use std::mem::ManuallyDrop;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// Optional features piazza turns on where the device has them; each `false` has a fallback.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Features {
+    /// Wireframe through polygon mode LINE; without it the debug view draws line lists.
+    pub fill_mode_non_solid: bool,
+    /// Shadow casters behind a cascade's near plane still cast; without it cascades are padded.
+    pub depth_clamp: bool,
+    /// Point-light shadows in one cube-map array; without it fewer point lights cast shadows.
+    pub image_cube_array: bool,
+    /// Anisotropic texture filtering; without it trilinear.
+    pub sampler_anisotropy: bool,
+    /// Debug lines wider than one pixel; without it one pixel.
+    pub wide_lines: bool,
+}
+
+/// How to create a [`Device`].
+#[derive(Clone, Debug, Default)]
+pub struct DeviceDesc {
+    /// Enable VK_KHR_swapchain (the viewer); headless rendering needs none.
+    pub swapchain: bool,
+}
+
+pub struct Device {
+    pub raw: ash::Device,
+    pub info: DeviceInfo,
+    pub queue: vk::Queue,
+    pub queue_family: u32,
+    pub features: Features,
+    pub limits: vk::PhysicalDeviceLimits,
+    pub debug_utils: Option<ash::ext::debug_utils::Device>,
+    allocator: ManuallyDrop<Mutex<Allocator>>,
+    retired: Mutex<RetireQueue>,
+    /// The frame being recorded; frames count from 1, so 0 means "before any frame".
+    frame: AtomicU64,
+    pub instance: Arc<Instance>,
+}
+
+impl Device {
+    pub fn new(instance: Arc<Instance>, info: DeviceInfo, desc: &DeviceDesc) -> VkResult<Arc<Device>> {
+        let pd = info.raw;
+        let queue_family = info
+            .graphics_queue_family
+            .ok_or_else(|| VkError::NoDevice(format!(" ({} has no graphics queue)", info.name)))?;
+
+        let mut have13 = vk::PhysicalDeviceVulkan13Features::default();
+        let mut have = vk::PhysicalDeviceFeatures2::default().push_next(&mut have13);
+        // SAFETY: `pd` belongs to `instance`; the chain borrows locals.
+        unsafe { instance.raw.get_physical_device_features2(pd, &mut have) };
+        let have = have.features;
+        if have13.dynamic_rendering == vk::FALSE || have13.synchronization2 == vk::FALSE {
+            return Err(VkError::NoDevice(format!(" ({} lacks dynamic rendering or synchronization2)", info.name)));
+        }
+        let features = Features {
+            fill_mode_non_solid: have.fill_mode_non_solid == vk::TRUE,
+            depth_clamp: have.depth_clamp == vk::TRUE,
+            image_cube_array: have.image_cube_array == vk::TRUE,
+            sampler_anisotropy: have.sampler_anisotropy == vk::TRUE,
+            wide_lines: have.wide_lines == vk::TRUE,
+        };
+        let core = vk::PhysicalDeviceFeatures::default()
+            .fill_mode_non_solid(features.fill_mode_non_solid)
+            .depth_clamp(features.depth_clamp)
+            .image_cube_array(features.image_cube_array)
+            .sampler_anisotropy(features.sampler_anisotropy)
+            .wide_lines(features.wide_lines);
+        let mut want13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
+        let mut extensions: Vec<*const std::ffi::c_char> = Vec::new();
+        if desc.swapchain {
+            extensions.push(ash::khr::swapchain::NAME.as_ptr());
+        }
+        let priorities = [1.0];
+        let queue_info =
+            vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities);
+        let create = vk::DeviceCreateInfo::default()
+            .queue_create_infos(std::slice::from_ref(&queue_info))
+            .enabled_extension_names(&extensions)
+            .enabled_features(&core)
+            .push_next(&mut want13);
+        // SAFETY: the create-info borrows locals that outlive the call.
+        let raw = unsafe { instance.raw.create_device(pd, &create, None) }.call("vkCreateDevice")?;
+        let queue = unsafe { raw.get_device_queue(queue_family, 0) };
+        let limits = unsafe { instance.raw.get_physical_device_properties(pd) }.limits;
+        let debug_utils =
+            instance.debug_utils.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance.raw, &raw));
+
+        let allocator = Allocator::new(&AllocatorCreateDesc {
+            instance: instance.raw.clone(),
+            device: raw.clone(),
+            physical_device: pd,
+            debug_settings: Default::default(),
+            buffer_device_address: false,
+            allocation_sizes: Default::default(),
+        });
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                unsafe { raw.destroy_device(None) };
+                return Err(VkError::Other(format!("creating the memory allocator: {e}")));
+            }
+        };
+        log::info!("device: {} ({}), features: {features:?}", info.name, info.driver_info);
+        let device = Device {
+            raw,
+            info,
+            queue,
+            queue_family,
+            features,
+            limits,
+            debug_utils,
+            allocator: ManuallyDrop::new(Mutex::new(allocator)),
+            retired: Mutex::new(RetireQueue::default()),
+            frame: AtomicU64::new(0),
+            instance,
+        };
+        device.set_name(device.queue, "graphics queue");
+        Ok(Arc::new(device))
+    }
+
+    /// The allocator, locked. Never held across a call that could lock it again.
+    pub fn allocator(&self) -> MutexGuard<'_, Allocator> {
+        // A panic while holding the lock leaves the allocator's state intact; keep going.
+        self.allocator.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Gives `object` a name that validation messages, RenderDoc and Nsight show.
+    pub fn set_name<H: vk::Handle>(&self, object: H, name: &str) {
+        let Some(du) = &self.debug_utils else { return };
+        let Ok(name) = std::ffi::CString::new(name) else {
+            return;
+        };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(object).object_name(&name);
+        // SAFETY: `object` is a live handle of this device; a failed name is harmless.
+        let _ = unsafe { du.set_debug_utils_object_name(&info) };
+    }
+
+    /// Opens a debug label region in `cmd` (closed by [`Device::end_label`]).
+    pub fn begin_label(&self, cmd: vk::CommandBuffer, name: &CStr) {
+        if let Some(du) = &self.debug_utils {
+            let label = vk::DebugUtilsLabelEXT::default().label_name(name);
+            // SAFETY: `cmd` is recording.
+            unsafe { du.cmd_begin_debug_utils_label(cmd, &label) };
+        }
+    }
+
+    pub fn end_label(&self, cmd: vk::CommandBuffer) {
+        if let Some(du) = &self.debug_utils {
+            // SAFETY: matched with `begin_label` on the same recording `cmd`.
+            unsafe { du.cmd_end_debug_utils_label(cmd) };
+        }
+    }
+
+    /// Starts recording frame `n + 1` and returns its number: handles retired from now on wait
+    /// for this frame's fence.
+    pub fn begin_frame(&self) -> u64 {
+        self.frame.fetch_add(1, Ordering::SeqCst) + 1
+    }
+
+    pub fn current_frame(&self) -> u64 {
+        self.frame.load(Ordering::SeqCst)
+    }
+
+    /// Hands a handle to the retire queue; it is destroyed after the current frame completes.
+    pub fn retire(&self, handle: Retired) {
+        let frame = self.current_frame();
+        self.retired.lock().unwrap_or_else(|e| e.into_inner()).push(frame, handle);
+    }
+
+    /// Destroys the handles whose last frame is `completed` or older. Call after that frame's
+    /// fence has signalled.
+    pub fn collect_garbage(&self, completed: u64) {
+        let done = self.retired.lock().unwrap_or_else(|e| e.into_inner()).take_completed(completed);
+        let mut allocator = self.allocator();
+        for handle in done {
+            // SAFETY: frame `completed` and every earlier frame have finished on the GPU.
+            unsafe { deferred::destroy(&self.raw, &mut allocator, handle) };
+        }
+    }
+
+    /// Waits until the GPU is idle (resize, reload, shutdown only) and frees everything retired.
+    pub fn wait_idle(&self) -> VkResult<()> {
+        // SAFETY: the queue is externally synchronised by the single-threaded renderer.
+        unsafe { self.raw.device_wait_idle() }.call("vkDeviceWaitIdle")?;
+        self.collect_garbage(u64::MAX);
+        Ok(())
+    }
+}
+
+impl Drop for Device {
+    fn drop(&mut self) {
+        // SAFETY: every owner of a device handle holds an Arc<Device>, so only retired handles
+        // remain; after the wait none is in use.
+        unsafe {
+            let _ = self.raw.device_wait_idle();
+            let all = self.retired.lock().unwrap_or_else(|e| e.into_inner()).take_all();
+            let mut allocator = self.allocator.lock().unwrap_or_else(|e| e.into_inner());
+            for handle in all {
+                deferred::destroy(&self.raw, &mut allocator, handle);
+            }
+            drop(allocator);
+            // gpu-allocator frees its memory blocks here, which needs the device alive.
+            ManuallyDrop::drop(&mut self.allocator);
+            self.raw.destroy_device(None);
+        }
+    }
+}

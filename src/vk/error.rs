@@ -1,0 +1,45 @@
+//! The errors of the Vulkan layer: every one names the call or object it is about.
+
+use ash::vk;
+
+#[derive(Debug, thiserror::Error)]
+pub enum VkError {
+    #[error(
+        "could not load the Vulkan loader (libvulkan.so.1): {0}\n\
+         install it: Debian/Ubuntu `apt-get install libvulkan1 mesa-vulkan-drivers` \
+         (or run scripts/setup.sh)"
+    )]
+    Loader(#[from] ash::LoadingError),
+    #[error(
+        "the Khronos validation layer (VK_LAYER_KHRONOS_validation) is not installed\n\
+         install it: Debian/Ubuntu `apt-get install vulkan-validationlayers` (or run scripts/setup.sh)"
+    )]
+    ValidationLayerMissing,
+    #[error(
+        "no Vulkan 1.3 device with a graphics queue was found{0}\n\
+         on a machine without a GPU install Mesa's CPU driver: Debian/Ubuntu \
+         `apt-get install mesa-vulkan-drivers` (or run scripts/setup.sh)"
+    )]
+    NoDevice(String),
+    #[error("no Vulkan device matches --gpu {wanted:?}; devices: {available}")]
+    NoSuchDevice { wanted: String, available: String },
+    #[error("{call} failed: {result}")]
+    Call { call: &'static str, result: vk::Result },
+    #[error("allocating memory for {name}: {source}")]
+    Alloc { name: String, source: gpu_allocator::AllocationError },
+    #[error("{0}")]
+    Other(String),
+}
+
+pub type VkResult<T> = Result<T, VkError>;
+
+/// Attaches the name of the failing call to a raw `vk::Result`.
+pub trait Context<T> {
+    fn call(self, call: &'static str) -> VkResult<T>;
+}
+
+impl<T> Context<T> for Result<T, vk::Result> {
+    fn call(self, call: &'static str) -> VkResult<T> {
+        self.map_err(|result| VkError::Call { call, result })
+    }
+}

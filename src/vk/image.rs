@@ -1,0 +1,176 @@
+//! Images with their default view: one owner for both, destroyed through the retire queue.
+
+use super::deferred::Retired;
+use super::device::Device;
+use super::error::{Context, VkError, VkResult};
+use ash::vk;
+use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+/// How to create an [`Image`]: 2D, 2D array or cube (array).
+#[derive(Clone, Debug)]
+pub struct ImageDesc<'a> {
+    pub name: &'a str,
+    pub extent: vk::Extent2D,
+    pub format: vk::Format,
+    pub usage: vk::ImageUsageFlags,
+    pub mip_levels: u32,
+    /// Array layers; a multiple of 6 for a cube map.
+    pub layers: u32,
+    pub cube: bool,
+}
+
+impl<'a> ImageDesc<'a> {
+    /// A single-mip, single-layer 2D image.
+    pub fn new_2d(name: &'a str, extent: vk::Extent2D, format: vk::Format, usage: vk::ImageUsageFlags) -> Self {
+        ImageDesc { name, extent, format, usage, mip_levels: 1, layers: 1, cube: false }
+    }
+}
+
+pub struct Image {
+    pub raw: vk::Image,
+    /// A view of every mip and layer.
+    pub view: vk::ImageView,
+    pub format: vk::Format,
+    pub extent: vk::Extent2D,
+    pub mip_levels: u32,
+    pub layers: u32,
+    pub aspect: vk::ImageAspectFlags,
+    pub name: String,
+    allocation: Option<Allocation>,
+    device: Arc<Device>,
+}
+
+pub fn is_depth_format(format: vk::Format) -> bool {
+    matches!(
+        format,
+        vk::Format::D16_UNORM | vk::Format::D32_SFLOAT | vk::Format::D24_UNORM_S8_UINT | vk::Format::D32_SFLOAT_S8_UINT
+    )
+}
+
+impl Image {
+    pub fn new(device: &Arc<Device>, desc: &ImageDesc) -> VkResult<Image> {
+        let aspect =
+            if is_depth_format(desc.format) { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR };
+        let flags = if desc.cube { vk::ImageCreateFlags::CUBE_COMPATIBLE } else { vk::ImageCreateFlags::empty() };
+        let info = vk::ImageCreateInfo::default()
+            .flags(flags)
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D { width: desc.extent.width, height: desc.extent.height, depth: 1 })
+            .mip_levels(desc.mip_levels)
+            .array_layers(desc.layers)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: plain creation on a live device.
+        let raw = unsafe { device.raw.create_image(&info, None) }.call("vkCreateImage")?;
+        let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
+        let allocation = device.allocator().allocate(&AllocationCreateDesc {
+            name: desc.name,
+            requirements,
+            location: MemoryLocation::GpuOnly,
+            linear: false,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        });
+        let allocation = match allocation {
+            Ok(a) => a,
+            Err(source) => {
+                unsafe { device.raw.destroy_image(raw, None) };
+                return Err(VkError::Alloc { name: desc.name.to_string(), source });
+            }
+        };
+        let mut image = Image {
+            raw,
+            view: vk::ImageView::null(),
+            format: desc.format,
+            extent: desc.extent,
+            mip_levels: desc.mip_levels,
+            layers: desc.layers,
+            aspect,
+            name: desc.name.to_string(),
+            allocation: None,
+            device: device.clone(),
+        };
+        // SAFETY: fresh memory, large enough for `requirements`.
+        let bound = unsafe { device.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) };
+        image.allocation = Some(allocation);
+        bound.call("vkBindImageMemory")?;
+
+        let view_type = match (desc.cube, desc.layers) {
+            (true, 6) => vk::ImageViewType::CUBE,
+            (true, _) => vk::ImageViewType::CUBE_ARRAY,
+            (false, 1) => vk::ImageViewType::TYPE_2D,
+            (false, _) => vk::ImageViewType::TYPE_2D_ARRAY,
+        };
+        let view_info = vk::ImageViewCreateInfo::default()
+            .image(raw)
+            .view_type(view_type)
+            .format(desc.format)
+            .subresource_range(image.full_range());
+        image.view = unsafe { device.raw.create_image_view(&view_info, None) }.call("vkCreateImageView")?;
+        device.set_name(raw, desc.name);
+        device.set_name(image.view, &format!("{} view", desc.name));
+        Ok(image)
+    }
+
+    /// Every mip and layer of the image.
+    pub fn full_range(&self) -> vk::ImageSubresourceRange {
+        vk::ImageSubresourceRange::default()
+            .aspect_mask(self.aspect)
+            .base_mip_level(0)
+            .level_count(self.mip_levels)
+            .base_array_layer(0)
+            .layer_count(self.layers)
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        if self.view != vk::ImageView::null() {
+            self.device.retire(Retired::ImageView(self.view));
+        }
+        if let Some(allocation) = self.allocation.take() {
+            self.device.retire(Retired::Image(self.raw, allocation));
+        } else {
+            // SAFETY: never bound, so never used by the GPU.
+            unsafe { self.device.raw.destroy_image(self.raw, None) };
+        }
+    }
+}
+
+/// A sampler; one owner, destroyed through the retire queue.
+pub struct Sampler {
+    pub raw: vk::Sampler,
+    device: Arc<Device>,
+}
+
+impl Sampler {
+    pub fn new(device: &Arc<Device>, name: &str, info: &vk::SamplerCreateInfo) -> VkResult<Sampler> {
+        // SAFETY: plain creation on a live device.
+        let raw = unsafe { device.raw.create_sampler(info, None) }.call("vkCreateSampler")?;
+        device.set_name(raw, name);
+        Ok(Sampler { raw, device: device.clone() })
+    }
+
+    /// Bilinear, clamped to the edge: for full-screen passes reading screen-sized targets.
+    pub fn linear_clamp(device: &Arc<Device>, name: &str) -> VkResult<Sampler> {
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(0.0);
+        Sampler::new(device, name, &info)
+    }
+}
+
+impl Drop for Sampler {
+    fn drop(&mut self) {
+        self.device.retire(Retired::Sampler(self.raw));
+    }
+}

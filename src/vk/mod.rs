@@ -1,0 +1,30 @@
+//! Thin RAII over ash: one owner per Vulkan handle, errors as values. Knows nothing of scenes or
+//! passes.
+//!
+//! Owners hold an `Arc<Device>`; their `Drop` hands the handle to the device's retire queue, so it
+//! is destroyed after the last frame that may use it.
+
+pub mod barrier;
+pub mod buffer;
+pub mod command;
+pub mod context;
+pub mod debug;
+pub mod deferred;
+pub mod descriptor;
+pub mod device;
+pub mod error;
+pub mod image;
+pub mod instance;
+pub mod physical;
+pub mod pipeline;
+pub mod query;
+pub mod shader;
+pub mod upload;
+
+pub use buffer::{Buffer, BufferDesc};
+pub use context::{Context, ContextDesc};
+pub use device::{Device, DeviceDesc, Features};
+pub use error::{VkError, VkResult};
+pub use image::{Image, ImageDesc, Sampler};
+pub use instance::{Instance, InstanceDesc};
+pub use shader::Spirv;

@@ -1,0 +1,203 @@
+//! Pipeline layouts and graphics pipelines for dynamic rendering.
+
+use super::deferred::Retired;
+use super::device::Device;
+use super::error::{Context, VkResult};
+use super::shader::{ShaderModule, Spirv};
+use ash::vk;
+use std::sync::Arc;
+
+/// A pipeline layout; one owner.
+pub struct PipelineLayout {
+    pub raw: vk::PipelineLayout,
+    device: Arc<Device>,
+}
+
+impl PipelineLayout {
+    /// `push_constant_bytes` are visible to the vertex and fragment stages (lavapipe allows 128).
+    pub fn new(
+        device: &Arc<Device>,
+        name: &str,
+        set_layouts: &[vk::DescriptorSetLayout],
+        push_constant_bytes: u32,
+    ) -> VkResult<PipelineLayout> {
+        let range = vk::PushConstantRange::default()
+            .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | vk::ShaderStageFlags::COMPUTE)
+            .offset(0)
+            .size(push_constant_bytes);
+        let ranges = if push_constant_bytes > 0 { std::slice::from_ref(&range) } else { &[] };
+        let info = vk::PipelineLayoutCreateInfo::default().set_layouts(set_layouts).push_constant_ranges(ranges);
+        // SAFETY: plain creation on a live device.
+        let raw = unsafe { device.raw.create_pipeline_layout(&info, None) }.call("vkCreatePipelineLayout")?;
+        device.set_name(raw, name);
+        Ok(PipelineLayout { raw, device: device.clone() })
+    }
+}
+
+impl Drop for PipelineLayout {
+    fn drop(&mut self) {
+        self.device.retire(Retired::PipelineLayout(self.raw));
+    }
+}
+
+/// The vertex input of a pipeline: one interleaved binding.
+#[derive(Clone, Debug, Default)]
+pub struct VertexLayout {
+    pub stride: u32,
+    /// (location, format, offset).
+    pub attributes: Vec<(u32, vk::Format, u32)>,
+}
+
+/// How to build a graphics pipeline. Viewport and scissor are dynamic state.
+#[derive(Clone, Debug)]
+pub struct GraphicsPipelineDesc<'a> {
+    pub name: &'a str,
+    pub vertex: Spirv,
+    pub fragment: Spirv,
+    /// `None` for full-screen passes that generate vertices from `gl_VertexIndex`.
+    pub vertex_layout: Option<VertexLayout>,
+    pub topology: vk::PrimitiveTopology,
+    pub polygon_mode: vk::PolygonMode,
+    pub cull_mode: vk::CullModeFlags,
+    pub front_face: vk::FrontFace,
+    pub color_formats: Vec<vk::Format>,
+    pub depth_format: Option<vk::Format>,
+    pub depth_test: bool,
+    pub depth_write: bool,
+    /// Reverse-Z: nearer is greater.
+    pub depth_compare: vk::CompareOp,
+    pub depth_clamp: bool,
+    pub alpha_blend: bool,
+    /// Front face as dynamic state (core in 1.3), so a mirroring transform can flip it per draw.
+    pub dynamic_front_face: bool,
+}
+
+impl<'a> GraphicsPipelineDesc<'a> {
+    /// Opaque triangles, back faces culled, counter-clockwise front faces, reverse-Z depth.
+    pub fn new(name: &'a str, vertex: Spirv, fragment: Spirv) -> Self {
+        GraphicsPipelineDesc {
+            name,
+            vertex,
+            fragment,
+            vertex_layout: None,
+            topology: vk::PrimitiveTopology::TRIANGLE_LIST,
+            polygon_mode: vk::PolygonMode::FILL,
+            cull_mode: vk::CullModeFlags::BACK,
+            front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+            color_formats: Vec::new(),
+            depth_format: None,
+            depth_test: false,
+            depth_write: false,
+            depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
+            depth_clamp: false,
+            alpha_blend: false,
+            dynamic_front_face: false,
+        }
+    }
+}
+
+/// A pipeline; one owner.
+pub struct Pipeline {
+    pub raw: vk::Pipeline,
+    device: Arc<Device>,
+}
+
+impl Pipeline {
+    pub fn graphics(device: &Arc<Device>, layout: &PipelineLayout, desc: &GraphicsPipelineDesc) -> VkResult<Pipeline> {
+        let vs = ShaderModule::new(device, &desc.vertex)?;
+        let fs = ShaderModule::new(device, &desc.fragment)?;
+        let stages = [
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::VERTEX)
+                .module(vs.raw)
+                .name(c"main"),
+            vk::PipelineShaderStageCreateInfo::default()
+                .stage(vk::ShaderStageFlags::FRAGMENT)
+                .module(fs.raw)
+                .name(c"main"),
+        ];
+        let (bindings, attributes) = match &desc.vertex_layout {
+            Some(l) => (
+                vec![vk::VertexInputBindingDescription::default()
+                    .binding(0)
+                    .stride(l.stride)
+                    .input_rate(vk::VertexInputRate::VERTEX)],
+                l.attributes
+                    .iter()
+                    .map(|&(location, format, offset)| {
+                        vk::VertexInputAttributeDescription::default()
+                            .location(location)
+                            .binding(0)
+                            .format(format)
+                            .offset(offset)
+                    })
+                    .collect(),
+            ),
+            None => (Vec::new(), Vec::new()),
+        };
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&bindings)
+            .vertex_attribute_descriptions(&attributes);
+        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology);
+        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+        let raster = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(desc.polygon_mode)
+            .cull_mode(desc.cull_mode)
+            .front_face(desc.front_face)
+            .depth_clamp_enable(desc.depth_clamp)
+            .line_width(1.0);
+        let multisample =
+            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+            .depth_test_enable(desc.depth_test)
+            .depth_write_enable(desc.depth_write)
+            .depth_compare_op(desc.depth_compare);
+        let blend_attachment = if desc.alpha_blend {
+            vk::PipelineColorBlendAttachmentState::default()
+                .blend_enable(true)
+                .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+                .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .color_blend_op(vk::BlendOp::ADD)
+                .src_alpha_blend_factor(vk::BlendFactor::ONE)
+                .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+                .alpha_blend_op(vk::BlendOp::ADD)
+                .color_write_mask(vk::ColorComponentFlags::RGBA)
+        } else {
+            vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)
+        };
+        let blend_attachments = vec![blend_attachment; desc.color_formats.len()];
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+        let mut dynamic_states = vec![vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        if desc.dynamic_front_face {
+            dynamic_states.push(vk::DynamicState::FRONT_FACE);
+        }
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let mut rendering = vk::PipelineRenderingCreateInfo::default()
+            .color_attachment_formats(&desc.color_formats)
+            .depth_attachment_format(desc.depth_format.unwrap_or(vk::Format::UNDEFINED));
+        let info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&input_assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&raster)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(layout.raw)
+            .push_next(&mut rendering);
+        // SAFETY: every pointer in `info` borrows locals alive for the call.
+        let raw = unsafe { device.raw.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+            .map_err(|(_, result)| result)
+            .call("vkCreateGraphicsPipelines")?[0];
+        device.set_name(raw, desc.name);
+        Ok(Pipeline { raw, device: device.clone() })
+    }
+}
+
+impl Drop for Pipeline {
+    fn drop(&mut self) {
+        self.device.retire(Retired::Pipeline(self.raw));
+    }
+}
