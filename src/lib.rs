@@ -3,7 +3,9 @@
 //! The dependency arrows point one way: `vk` knows nothing of scenes; `scene` and the CPU half of
 //! `assets` name no Vulkan type; `render` builds on both; nothing depends on `app`.
 
+pub mod app;
 pub mod assets;
+pub mod profile;
 pub mod render;
 pub mod scene;
 pub mod shaders;

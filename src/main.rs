@@ -1,1 +1,197 @@
-fn main() {}
+//! piazza's command line. Everything it runs lives in the library; this file only parses and
+//! reports.
+
+use anyhow::Context as _;
+use clap::{Args, Parser, Subcommand};
+use piazza::app::headless::{render_headless, HeadlessDesc, HeadlessRender};
+use piazza::app::output::{free_output_path, parse_size, scene_stem, write_png};
+use piazza::profile::table::pass_table;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+const DEFAULT_SCENE: &str = "scenes/piazza.jsonc";
+
+#[derive(Parser)]
+#[command(name = "piazza", version, about = "A real-time deferred renderer and scene viewer on raw Vulkan")]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    /// Scene for the default `view` command.
+    scene: Option<PathBuf>,
+    #[command(flatten)]
+    global: Global,
+}
+
+#[derive(Args, Clone)]
+struct Global {
+    /// Device to render with: an index or part of a name (see `piazza devices`).
+    #[arg(long, global = true, value_name = "NAME|INDEX")]
+    gpu: Option<String>,
+    /// Run with the Khronos validation layer (synchronization validation on); prints the counts
+    /// at exit and fails on any error.
+    #[arg(long, global = true)]
+    validation: bool,
+    /// More logging (-v info, -vv debug).
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    verbose: u8,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Open the viewer (on a machine without a display: render to a PNG instead).
+    View { scene: Option<PathBuf> },
+    /// Render one frame headless to a PNG and print per-pass GPU times.
+    Render(RenderArgs),
+    /// Render many frames headless and print per-pass timing statistics.
+    Profile(ProfileArgs),
+    /// Load a scene and every file it names without a GPU; report problems.
+    Check { scene: Option<PathBuf> },
+    /// List the Vulkan devices.
+    Devices,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    scene: Option<PathBuf>,
+    /// Output PNG (written even if it exists). Default: `<scene>.png` here, never overwriting.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Scene time in seconds (advanced in fixed 1/60 s steps, so it is reproducible).
+    #[arg(long, default_value_t = 0.0)]
+    time: f32,
+    /// Camera to render through (default: the scene's first).
+    #[arg(long)]
+    camera: Option<String>,
+}
+
+#[derive(Args)]
+struct ProfileArgs {
+    scene: Option<PathBuf>,
+    #[arg(long, default_value_t = 120)]
+    frames: usize,
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Chrome trace output (not built yet).
+    #[arg(long)]
+    trace: Option<PathBuf>,
+    /// One JSON object on stdout (not built yet).
+    #[arg(long)]
+    json: bool,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let level = match cli.global.verbose {
+        0 => "warn",
+        1 => "info",
+        _ => "debug",
+    };
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or(level)).format_timestamp(None).init();
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("piazza: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    let global = cli.global.clone();
+    match cli.command {
+        None => view(cli.scene, &global),
+        Some(Command::View { scene }) => view(scene.or(cli.scene), &global),
+        Some(Command::Render(args)) => render(args, &global),
+        Some(Command::Profile(args)) => profile(args, &global),
+        Some(Command::Check { scene }) => {
+            let scene = scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
+            eprintln!("piazza check {}: scene files are not parsed yet (the scenes work adds this); nothing was checked", scene.display());
+            Ok(ExitCode::from(2))
+        }
+        Some(Command::Devices) => devices(&global),
+    }
+}
+
+fn has_display() -> bool {
+    ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
+}
+
+fn view(scene: Option<PathBuf>, global: &Global) -> anyhow::Result<ExitCode> {
+    if has_display() {
+        eprintln!("piazza: the viewer window is not built yet (the viewer work adds it); rendering to a PNG instead");
+    } else {
+        eprintln!("piazza: no display (DISPLAY/WAYLAND_DISPLAY unset): rendering to a PNG instead of opening the viewer");
+    }
+    let args = RenderArgs { scene, output: None, size: (1280, 720), time: 0.0, camera: None };
+    render(args, global)
+}
+
+fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
+    let scene_path = args.scene.clone().unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
+    let output = match &args.output {
+        Some(path) => path.clone(),
+        None => free_output_path(Path::new("."), &scene_stem(&scene_path)),
+    };
+    let result = render_headless(&HeadlessDesc {
+        scene: args.scene.clone(),
+        size: args.size,
+        time: args.time,
+        camera: args.camera.clone(),
+        validation: global.validation,
+        gpu: global.gpu.clone(),
+        // The timed frame follows one that compiles the shaders, so its numbers are steady ones.
+        warmup_frames: 1,
+        frames: 1,
+    })?;
+    write_png(&output, result.image.width, result.image.height, &result.image.to_srgb8())?;
+    println!("wrote {} ({}x{}) on {}", output.display(), result.image.width, result.image.height, result.device_name);
+    print!("{}", pass_table(&result.reports));
+    Ok(validation_exit(&result))
+}
+
+fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
+    if args.trace.is_some() || args.json {
+        anyhow::bail!("--trace and --json are not built yet (the profiling work adds them); run without them for the table");
+    }
+    let frames = args.frames.max(1);
+    let result = render_headless(&HeadlessDesc {
+        scene: args.scene,
+        size: args.size,
+        time: 0.0,
+        camera: None,
+        validation: global.validation,
+        gpu: global.gpu.clone(),
+        warmup_frames: 3,
+        frames,
+    })
+    .context("profiling")?;
+    println!("{} at {}x{}, {frames} frames after 3 warm-up frames", result.device_name, args.size.0, args.size.1);
+    print!("{}", pass_table(&result.reports));
+    Ok(validation_exit(&result))
+}
+
+/// Prints the validation summary when the layer was on; non-zero exit on any error.
+fn validation_exit(result: &HeadlessRender) -> ExitCode {
+    let Some(counts) = &result.validation else { return ExitCode::SUCCESS };
+    println!("validation: {} errors, {} warnings", counts.errors(), counts.warnings());
+    if counts.errors() > 0 {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+fn devices(global: &Global) -> anyhow::Result<ExitCode> {
+    let instance = piazza::vk::Instance::new(&piazza::vk::InstanceDesc { validation: global.validation, surface_extensions: vec![] })?;
+    let devices = piazza::vk::physical::list_devices(&instance)?;
+    if devices.is_empty() {
+        println!("no Vulkan devices (install mesa-vulkan-drivers for lavapipe, or a GPU driver)");
+    }
+    let chosen = piazza::vk::physical::choose_device(&devices, global.gpu.as_deref()).ok().map(|d| d.index);
+    for d in &devices {
+        println!("{}{}", d.summary(), if Some(d.index) == chosen { "  <- chosen" } else { "" });
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -22,15 +22,19 @@ pub struct ForwardPass {
     layout: PipelineLayout,
 }
 
-pub fn mesh_vertex_layout() -> VertexLayout {
+/// The mesh vertex layout with the attributes at `locations` (0 position, 1 normal, 2 uv,
+/// 3 tangent): a pipeline declares only what its vertex shader reads, since the validation
+/// layer warns about attributes no shader consumes.
+pub fn mesh_vertex_layout(locations: &[u32]) -> VertexLayout {
+    let all = [
+        (0, vk::Format::R32G32B32_SFLOAT, offset_of!(Vertex, position) as u32),
+        (1, vk::Format::R32G32B32_SFLOAT, offset_of!(Vertex, normal) as u32),
+        (2, vk::Format::R32G32_SFLOAT, offset_of!(Vertex, uv) as u32),
+        (3, vk::Format::R32G32B32A32_SFLOAT, offset_of!(Vertex, tangent) as u32),
+    ];
     VertexLayout {
         stride: std::mem::size_of::<Vertex>() as u32,
-        attributes: vec![
-            (0, vk::Format::R32G32B32_SFLOAT, offset_of!(Vertex, position) as u32),
-            (1, vk::Format::R32G32B32_SFLOAT, offset_of!(Vertex, normal) as u32),
-            (2, vk::Format::R32G32_SFLOAT, offset_of!(Vertex, uv) as u32),
-            (3, vk::Format::R32G32B32A32_SFLOAT, offset_of!(Vertex, tangent) as u32),
-        ],
+        attributes: all.into_iter().filter(|(l, _, _)| locations.contains(l)).collect(),
     }
 }
 
@@ -39,7 +43,7 @@ impl ForwardPass {
         let layout =
             PipelineLayout::new(device, "forward layout", &[frame_layout.raw], std::mem::size_of::<DrawPush>() as u32)?;
         let mut desc = GraphicsPipelineDesc::new("forward", shaders::FORWARD_VERT, shaders::FORWARD_FRAG);
-        desc.vertex_layout = Some(mesh_vertex_layout());
+        desc.vertex_layout = Some(mesh_vertex_layout(&[0, 1]));
         desc.color_formats = vec![HDR_FORMAT];
         desc.depth_format = Some(DEPTH_FORMAT);
         desc.depth_test = true;

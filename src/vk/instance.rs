@@ -107,6 +107,12 @@ impl Instance {
         &self.counts
     }
 
+    /// The counts, shared: they stay readable after the instance is destroyed, so messages
+    /// about its own destruction are counted too.
+    pub fn validation_counts(&self) -> Arc<ValidationCounts> {
+        self.counts.clone()
+    }
+
     pub fn validation_enabled(&self) -> bool {
         self.validation
     }

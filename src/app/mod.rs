@@ -1,0 +1,4 @@
+//! The program around the renderer: headless rendering to files (and, later, the viewer).
+
+pub mod headless;
+pub mod output;
