@@ -107,7 +107,10 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Profile(args)) => profile(args, &global),
         Some(Command::Check { scene }) => {
             let scene = scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
-            eprintln!("piazza check {}: scene files are not parsed yet (the scenes work adds this); nothing was checked", scene.display());
+            eprintln!(
+                "piazza check {}: scene files are not parsed yet (the scenes work adds this); nothing was checked",
+                scene.display()
+            );
             Ok(ExitCode::from(2))
         }
         Some(Command::Devices) => devices(&global),
@@ -122,7 +125,9 @@ fn view(scene: Option<PathBuf>, global: &Global) -> anyhow::Result<ExitCode> {
     if has_display() {
         eprintln!("piazza: the viewer window is not built yet (the viewer work adds it); rendering to a PNG instead");
     } else {
-        eprintln!("piazza: no display (DISPLAY/WAYLAND_DISPLAY unset): rendering to a PNG instead of opening the viewer");
+        eprintln!(
+            "piazza: no display (DISPLAY/WAYLAND_DISPLAY unset): rendering to a PNG instead of opening the viewer"
+        );
     }
     let args = RenderArgs { scene, output: None, size: (1280, 720), time: 0.0, camera: None };
     render(args, global)
@@ -153,7 +158,9 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
 
 fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
     if args.trace.is_some() || args.json {
-        anyhow::bail!("--trace and --json are not built yet (the profiling work adds them); run without them for the table");
+        anyhow::bail!(
+            "--trace and --json are not built yet (the profiling work adds them); run without them for the table"
+        );
     }
     let frames = args.frames.max(1);
     let result = render_headless(&HeadlessDesc {
@@ -184,7 +191,10 @@ fn validation_exit(result: &HeadlessRender) -> ExitCode {
 }
 
 fn devices(global: &Global) -> anyhow::Result<ExitCode> {
-    let instance = piazza::vk::Instance::new(&piazza::vk::InstanceDesc { validation: global.validation, surface_extensions: vec![] })?;
+    let instance = piazza::vk::Instance::new(&piazza::vk::InstanceDesc {
+        validation: global.validation,
+        surface_extensions: vec![],
+    })?;
     let devices = piazza::vk::physical::list_devices(&instance)?;
     if devices.is_empty() {
         println!("no Vulkan devices (install mesa-vulkan-drivers for lavapipe, or a GPU driver)");

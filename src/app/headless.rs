@@ -45,7 +45,8 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     if let Some(camera) = &desc.camera {
         log::warn!("--camera {camera}: the built-in demo scene has one camera; ignored");
     }
-    let ctx = Context::new(&ContextDesc { validation: desc.validation, gpu: desc.gpu.clone(), surface_extensions: vec![] })?;
+    let ctx =
+        Context::new(&ContextDesc { validation: desc.validation, gpu: desc.gpu.clone(), surface_extensions: vec![] })?;
     let validation = desc.validation.then(|| ctx.instance.validation_counts());
     let device_name = ctx.device.info.name.clone();
     let (image, reports) = {
@@ -55,7 +56,8 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         for _ in 0..desc.warmup_frames {
             renderer.render_and_wait(&scene)?;
         }
-        let reports = (0..desc.frames.max(1)).map(|_| renderer.render_and_wait(&scene)).collect::<Result<Vec<_>, _>>()?;
+        let reports =
+            (0..desc.frames.max(1)).map(|_| renderer.render_and_wait(&scene)).collect::<Result<Vec<_>, _>>()?;
         (renderer.read_target("output")?, reports)
     };
     drop(ctx);

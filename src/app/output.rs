@@ -14,7 +14,11 @@ pub fn free_output_path(dir: &Path, stem: &str) -> PathBuf {
 
 /// The file stem a scene's renders are named after (`scenes/piazza.jsonc` -> `piazza`).
 pub fn scene_stem(scene: &Path) -> String {
-    scene.file_stem().map(|s| s.to_string_lossy().into_owned()).filter(|s| !s.is_empty()).unwrap_or_else(|| "piazza".into())
+    scene
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| "piazza".into())
 }
 
 /// Writes `rgba` (8-bit sRGB) as a PNG through a temporary file and a rename, so a failed or

@@ -30,7 +30,11 @@ pub fn demo_scene(renderer: &mut Renderer, time: f32) -> VkResult<RenderScene> {
             },
             DrawObject {
                 mesh: sphere,
-                world: Mat4::from_scale_rotation_translation(Vec3::splat(1.6), Quat::IDENTITY, Vec3::new(-0.9, 0.8, 0.0)),
+                world: Mat4::from_scale_rotation_translation(
+                    Vec3::splat(1.6),
+                    Quat::IDENTITY,
+                    Vec3::new(-0.9, 0.8, 0.0),
+                ),
                 albedo: Vec3::new(0.8, 0.12, 0.1),
                 roughness: 0.35,
                 metallic: 0.0,
@@ -44,7 +48,11 @@ pub fn demo_scene(renderer: &mut Renderer, time: f32) -> VkResult<RenderScene> {
             },
         ],
         // A low sun from the right and behind the camera: lit faces right, shading to the left.
-        sun: Sun { direction: Vec3::new(-0.6, -0.55, -0.55).normalize(), color: Vec3::new(1.0, 0.92, 0.8), intensity: 3.0 },
+        sun: Sun {
+            direction: Vec3::new(-0.6, -0.55, -0.55).normalize(),
+            color: Vec3::new(1.0, 0.92, 0.8),
+            intensity: 3.0,
+        },
         ambient: Vec3::new(0.08, 0.09, 0.12),
         sky_color: Vec3::new(0.25, 0.35, 0.55),
         exposure: 1.0,

@@ -82,7 +82,14 @@ impl Instance {
             create = create.push_next(&mut features).push_next(&mut messenger_ci);
         }
         // SAFETY: every pointer in `create` borrows locals that outlive the call.
-        let raw = unsafe { entry.create_instance(&create, None) }.call("vkCreateInstance")?;
+        let raw = match unsafe { entry.create_instance(&create, None) } {
+            Ok(raw) => raw,
+            // The loader's answer when it finds no driver (ICD) at all.
+            Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => {
+                return Err(VkError::NoDevice(" (the Vulkan loader found no driver)".into()))
+            }
+            Err(result) => return Err(VkError::Call { call: "vkCreateInstance", result }),
+        };
 
         let debug_utils =
             (has_debug_utils || desc.validation).then(|| ash::ext::debug_utils::Instance::new(&entry, &raw));

@@ -1,0 +1,124 @@
+//! `GpuTest`: one Vulkan instance with validation per test, GPU tests one at a time, and a
+//! failure on any validation error that the test did not expect.
+
+use super::pixels::LinearImage;
+use crate::render::{FrameReport, Pixels, RenderScene, Renderer, RendererDesc};
+use crate::vk::debug::ValidationCounts;
+use crate::vk::{Context, ContextDesc, VkResult};
+use ash::vk;
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// Serialises GPU tests inside one test binary (cargo runs test binaries one after another).
+static GPU: Mutex<()> = Mutex::new(());
+
+pub struct GpuTest {
+    /// Dropped before the lock is released (fields drop in order).
+    pub ctx: Context,
+    counts: Arc<ValidationCounts>,
+    expected_errors: u32,
+    _lock: MutexGuard<'static, ()>,
+}
+
+impl GpuTest {
+    /// A validated instance and device, or a failed test saying what to install.
+    pub fn new() -> GpuTest {
+        match GpuTest::try_new() {
+            Ok(t) => t,
+            Err(e) => panic!("GPU tests need a Vulkan 1.3 device and the Khronos validation layer:\n{e}"),
+        }
+    }
+
+    pub fn try_new() -> VkResult<GpuTest> {
+        let lock = GPU.lock().unwrap_or_else(|e| e.into_inner());
+        let ctx = Context::new(&ContextDesc {
+            validation: true,
+            gpu: std::env::var("PIAZZA_GPU").ok(),
+            surface_extensions: vec![],
+        })?;
+        let counts = ctx.instance.validation_counts();
+        Ok(GpuTest { ctx, counts, expected_errors: 0, _lock: lock })
+    }
+
+    pub fn validation(&self) -> &ValidationCounts {
+        &self.counts
+    }
+
+    /// Renders the scene `build` makes at `width` x `height`: one warm-up frame, then the
+    /// measured one.
+    pub fn render(
+        &self,
+        width: u32,
+        height: u32,
+        build: impl FnOnce(&mut Renderer) -> VkResult<RenderScene>,
+    ) -> Rendered {
+        let attempt = || -> VkResult<Rendered> {
+            let extent = vk::Extent2D { width, height };
+            let mut renderer = Renderer::new(&self.ctx.device, &RendererDesc { extent, frames_in_flight: 1 })?;
+            let scene = build(&mut renderer)?;
+            renderer.render_and_wait(&scene)?;
+            let report = renderer.render_and_wait(&scene)?;
+            Ok(Rendered { renderer, scene, report })
+        };
+        let rendered = attempt().unwrap_or_else(|e| panic!("rendering failed: {e}"));
+        self.assert_no_validation_errors();
+        rendered
+    }
+
+    /// Fails the test if the validation layer has reported an error it did not expect.
+    pub fn assert_no_validation_errors(&self) {
+        let errors = self.counts.errors();
+        assert!(
+            errors <= self.expected_errors,
+            "{} unexpected validation error(s):\n{}",
+            errors - self.expected_errors,
+            self.counts.error_report()
+        );
+    }
+
+    /// Asserts that the layer has reported an error whose id contains `id` since the last
+    /// expected one, and accepts every error so far as expected.
+    pub fn expect_validation_error(&mut self, id: &str) {
+        let messages = self.counts.messages();
+        let seen = messages
+            .iter()
+            .filter(|m| m.severity.contains(ash::vk::DebugUtilsMessageSeverityFlagsEXT::ERROR))
+            .skip(self.expected_errors as usize)
+            .any(|m| m.id.contains(id) || m.text.contains(id));
+        assert!(seen, "expected a validation error {id:?}; the layer reported:\n{}", self.counts.error_report());
+        self.expected_errors = self.counts.errors();
+    }
+}
+
+impl Drop for GpuTest {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            self.assert_no_validation_errors();
+        }
+    }
+}
+
+/// A rendered frame: the renderer (to read any target), the scene and the frame's timings.
+pub struct Rendered {
+    pub renderer: Renderer,
+    pub scene: RenderScene,
+    pub report: FrameReport,
+}
+
+impl Rendered {
+    pub fn pixels(&mut self, target: &str) -> Pixels {
+        self.renderer.read_target(target).unwrap_or_else(|e| panic!("reading back {target}: {e}"))
+    }
+
+    /// A target in linear light (sRGB decoded).
+    pub fn linear(&mut self, target: &str) -> LinearImage {
+        LinearImage::from(&self.pixels(target))
+    }
+
+    /// Where the world point `p` lands on screen, in pixels from the top-left.
+    pub fn project(&self, p: glam::Vec3) -> (f32, f32) {
+        let e = self.renderer.extent();
+        let clip = self.scene.camera.view_projection(e.width as f32 / e.height as f32) * p.extend(1.0);
+        let ndc = clip.truncate() / clip.w;
+        ((ndc.x * 0.5 + 0.5) * e.width as f32, (0.5 - ndc.y * 0.5) * e.height as f32)
+    }
+}

@@ -1,0 +1,92 @@
+//! The command line, run as a user runs it: the binary in a scratch folder.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn piazza() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_piazza"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("piazza-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    image::image_dimensions(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn render_writes_the_png_it_was_asked_for_with_no_validation_errors() {
+    let dir = scratch("render");
+    let out = dir.join("out.png");
+    let run = piazza().args(["render", "-o"]).arg(&out).args(["--size", "320x180", "--validation"]).output().unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "stdout:\n{stdout}\nstderr:\n{}", String::from_utf8_lossy(&run.stderr));
+    assert_eq!(png_size(&out), (320, 180));
+    assert!(stdout.contains("validation: 0 errors"), "{stdout}");
+    for pass in ["forward", "tonemap", "frame"] {
+        assert!(stdout.lines().any(|l| l.trim_start().starts_with(pass)), "no {pass} timing in:\n{stdout}");
+    }
+}
+
+#[test]
+fn render_never_overwrites_a_file_it_was_not_told_to() {
+    let dir = scratch("nooverwrite");
+    std::fs::write(dir.join("piazza.png"), b"the user's own file").unwrap();
+    let run = piazza().current_dir(&dir).args(["render", "--size", "64x36"]).output().unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert_eq!(std::fs::read(dir.join("piazza.png")).unwrap(), b"the user's own file");
+    assert_eq!(png_size(&dir.join("piazza-1.png")), (64, 36));
+    assert!(String::from_utf8_lossy(&run.stdout).contains("piazza-1.png"));
+}
+
+#[test]
+fn devices_lists_at_least_one_device_with_its_api_and_driver() {
+    let run = piazza().arg("devices").output().unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success());
+    assert!(stdout.contains("Vulkan 1.3") && stdout.contains("driver") && stdout.contains("<- chosen"), "{stdout}");
+}
+
+#[test]
+fn a_missing_validation_layer_fails_and_names_the_package() {
+    // VK_LAYER_PATH replaces the loader's layer search path: point it at an empty folder.
+    let dir = scratch("nolayer");
+    let run = piazza()
+        .env("VK_LAYER_PATH", &dir)
+        .env_remove("VK_ADD_LAYER_PATH")
+        .args(["render", "--size", "32x18", "--validation", "-o"])
+        .arg(dir.join("x.png"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success(), "rendered without the layer it was asked for");
+    assert!(stderr.contains("vulkan-validationlayers"), "{stderr}");
+    assert!(!dir.join("x.png").exists());
+}
+
+#[test]
+fn no_vulkan_driver_fails_and_names_the_package() {
+    let dir = scratch("nodriver");
+    let missing = dir.join("no-such-icd.json");
+    let run = piazza()
+        .env("VK_ICD_FILENAMES", &missing)
+        .env("VK_DRIVER_FILES", &missing)
+        .args(["render", "--size", "32x18", "-o"])
+        .arg(dir.join("x.png"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success());
+    assert!(stderr.contains("mesa-vulkan-drivers"), "{stderr}");
+}
+
+#[test]
+fn a_bad_size_is_a_clear_usage_error() {
+    let run = piazza().args(["render", "--size", "wide"]).output().unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("WIDTHxHEIGHT"));
+}
