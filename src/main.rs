@@ -5,6 +5,7 @@ use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
 use piazza::app::headless::{render_headless, HeadlessDesc, HeadlessRender};
 use piazza::app::output::{free_output_path, parse_size, scene_stem, write_png};
+use piazza::app::viewer::{run_viewer, ViewerDesc};
 use piazza::profile::table::pass_table;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -39,7 +40,15 @@ struct Global {
 #[derive(Subcommand)]
 enum Command {
     /// Open the viewer (on a machine without a display: render to a PNG instead).
-    View { scene: Option<PathBuf> },
+    View {
+        scene: Option<PathBuf>,
+        /// Wait for vertical sync (FIFO); `off` prefers MAILBOX, then IMMEDIATE.
+        #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+        vsync: String,
+        /// Close after N frames (for smoke tests under Xvfb).
+        #[arg(long, hide = true)]
+        max_frames: Option<u64>,
+    },
     /// Render one frame headless to a PNG and print per-pass GPU times.
     Render(RenderArgs),
     /// Render many frames headless and print per-pass timing statistics.
@@ -101,8 +110,10 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     let global = cli.global.clone();
     match cli.command {
-        None => view(cli.scene, &global),
-        Some(Command::View { scene }) => view(scene.or(cli.scene), &global),
+        None => view(cli.scene, true, None, &global),
+        Some(Command::View { scene, vsync, max_frames }) => {
+            view(scene.or(cli.scene), vsync == "on", max_frames, &global)
+        }
         Some(Command::Render(args)) => render(args, &global),
         Some(Command::Profile(args)) => profile(args, &global),
         Some(Command::Check { scene }) => {
@@ -121,16 +132,30 @@ fn has_display() -> bool {
     ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
 }
 
-fn view(scene: Option<PathBuf>, global: &Global) -> anyhow::Result<ExitCode> {
-    if has_display() {
-        eprintln!("piazza: the viewer window is not built yet (the viewer work adds it); rendering to a PNG instead");
-    } else {
+fn view(scene: Option<PathBuf>, vsync: bool, max_frames: Option<u64>, global: &Global) -> anyhow::Result<ExitCode> {
+    if !has_display() {
         eprintln!(
             "piazza: no display (DISPLAY/WAYLAND_DISPLAY unset): rendering to a PNG instead of opening the viewer"
         );
+        let args = RenderArgs { scene, output: None, size: (1280, 720), time: 0.0, camera: None };
+        return render(args, global);
     }
-    let args = RenderArgs { scene, output: None, size: (1280, 720), time: 0.0, camera: None };
-    render(args, global)
+    if let Some(scene) = &scene {
+        log::warn!("{}: scene files are not read yet; the viewer shows the built-in demo scene", scene.display());
+    }
+    let desc = ViewerDesc { validation: global.validation, gpu: global.gpu.clone(), vsync, max_frames };
+    let counts = run_viewer(desc)?;
+    Ok(match counts {
+        Some(counts) => {
+            println!("validation: {} errors, {} warnings", counts.errors(), counts.warnings());
+            if counts.errors() > 0 {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+        None => ExitCode::SUCCESS,
+    })
 }
 
 fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {

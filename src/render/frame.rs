@@ -1,7 +1,7 @@
 //! What one frame in flight owns: its command buffer, fence, uniforms and timestamp queries.
 
 use super::gpu_types::FrameUniforms;
-use crate::vk::command::{CommandPool, Fence};
+use crate::vk::command::{CommandPool, Fence, Semaphore};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::query::TimestampQueries;
 use crate::vk::{Buffer, BufferDesc, Device, VkResult};
@@ -17,6 +17,8 @@ pub struct FrameResources {
     pub pool: CommandPool,
     /// Signalled when this slot's last submission has finished.
     pub fence: Fence,
+    /// Signalled by the swapchain when the image this frame presents to may be written.
+    pub image_available: Semaphore,
     pub uniforms: Buffer,
     pub set: vk::DescriptorSet,
     pub timestamps: Option<TimestampQueries>,
@@ -48,6 +50,7 @@ impl FrameResources {
             cmd,
             pool,
             fence: Fence::new(device, &format!("frame {index}"), true)?,
+            image_available: Semaphore::new(device, &format!("frame {index} image available"))?,
             uniforms,
             set,
             timestamps: TimestampQueries::new(device, &format!("frame {index} timestamps"), SPANS_PER_FRAME)?,

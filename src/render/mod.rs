@@ -5,6 +5,7 @@ pub mod forward;
 pub mod frame;
 pub mod gpu_types;
 pub mod pass;
+pub mod present;
 pub mod readback;
 pub mod renderer;
 pub mod scene_input;

@@ -5,6 +5,7 @@ use super::forward::ForwardPass;
 use super::frame::FrameResources;
 use super::gpu_types::FrameUniforms;
 use super::pass::PassContext;
+use super::present::{record_present_blit, PresentTarget};
 use super::readback::{read_target, Pixels};
 use super::scene_input::{MeshId, RenderScene};
 use super::targets::Targets;
@@ -53,6 +54,10 @@ pub struct Renderer {
     pub targets: Targets,
     _frame_descriptors: DescriptorPool,
     frame_layout: DescriptorSetLayout,
+    /// The slot `begin_frame` reserved for the next submit.
+    reserved: Option<usize>,
+    /// Timings of the most recently completed frame.
+    last_report: FrameReport,
     last_cpu_ms: f64,
     device: Arc<Device>,
 }
@@ -80,6 +85,8 @@ impl Renderer {
             targets,
             _frame_descriptors: frame_descriptors,
             frame_layout,
+            reserved: None,
+            last_report: FrameReport::default(),
             last_cpu_ms: 0.0,
             device: device.clone(),
         })
@@ -116,16 +123,43 @@ impl Renderer {
 
     /// Renders one frame and waits for it: the headless path (PNG output, tests, profiling).
     pub fn render_and_wait(&mut self, scene: &RenderScene) -> VkResult<FrameReport> {
-        let slot = self.submit(scene)?;
-        self.finish(slot)
+        let slot = self.submit(scene, None)?;
+        self.finish(slot)?;
+        Ok(self.last_report.clone())
     }
 
-    /// Records and submits a frame; returns its slot for [`Renderer::finish`].
-    fn submit(&mut self, scene: &RenderScene) -> VkResult<usize> {
+    /// Waits until the next frame slot is free, frees what it retired and keeps its timings.
+    /// Returns the semaphore to acquire the swapchain image for this frame with.
+    pub fn begin_frame(&mut self) -> VkResult<vk::Semaphore> {
+        let slot = match self.reserved {
+            Some(slot) => slot,
+            None => {
+                let slot = self.next_frame;
+                self.next_frame = (self.next_frame + 1) % self.frames.len();
+                self.finish(slot)?;
+                self.reserved = Some(slot);
+                slot
+            }
+        };
+        Ok(self.frames[slot].image_available.raw)
+    }
+
+    /// Renders a frame into `present` (acquired with [`Renderer::begin_frame`]'s semaphore)
+    /// without waiting for it; the timings arrive with a later frame ([`Renderer::last_report`]).
+    pub fn render_and_present(&mut self, scene: &RenderScene, present: PresentTarget) -> VkResult<()> {
+        self.submit(scene, Some(present)).map(|_| ())
+    }
+
+    /// Timings of the most recently completed frame.
+    pub fn last_report(&self) -> &FrameReport {
+        &self.last_report
+    }
+
+    /// Records and submits a frame; returns its slot.
+    fn submit(&mut self, scene: &RenderScene, present: Option<PresentTarget>) -> VkResult<usize> {
         let started = Instant::now();
-        let slot = self.next_frame;
-        self.next_frame = (self.next_frame + 1) % self.frames.len();
-        self.frames[slot].fence.wait()?;
+        self.begin_frame()?;
+        let slot = self.reserved.take().expect("begin_frame reserves a slot");
         let number = self.device.begin_frame();
         let device = self.device.clone();
         let frame = &mut self.frames[slot];
@@ -147,11 +181,30 @@ impl Renderer {
         // The frame, pass by pass (DESIGN.md's order; later passes slot in between).
         ctx.record_pass("forward", |ctx| forward.record(ctx, targets, set, scene, meshes))?;
         ctx.record_pass("post", |ctx| ctx.record_pass("tonemap", |ctx| tonemap.record(ctx, targets, set)))?;
+        if let Some(present) = &present {
+            ctx.record_pass("present", |ctx| {
+                record_present_blit(ctx, targets, present);
+                Ok(())
+            })?;
+        }
         drop(ctx);
 
         unsafe { device.raw.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
         let cmd_info = vk::CommandBufferSubmitInfo::default().command_buffer(cmd);
-        let submit = vk::SubmitInfo2::default().command_buffer_infos(std::slice::from_ref(&cmd_info));
+        let waits = present.map(|_| {
+            vk::SemaphoreSubmitInfo::default()
+                .semaphore(frame.image_available.raw)
+                .stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
+        });
+        let signals = present.map(|p| {
+            vk::SemaphoreSubmitInfo::default()
+                .semaphore(p.render_finished)
+                .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
+        });
+        let submit = vk::SubmitInfo2::default()
+            .command_buffer_infos(std::slice::from_ref(&cmd_info))
+            .wait_semaphore_infos(waits.as_slice())
+            .signal_semaphore_infos(signals.as_slice());
         // SAFETY: the queue is only used from the renderer's thread.
         unsafe { device.raw.queue_submit2(device.queue, &[submit], frame.fence.raw) }.call("vkQueueSubmit2")?;
         frame.submitted = number;
@@ -159,16 +212,21 @@ impl Renderer {
         Ok(slot)
     }
 
-    /// Waits for the frame in `slot`, frees what it retired and reads its timings.
-    fn finish(&mut self, slot: usize) -> VkResult<FrameReport> {
+    /// Waits for the last submission from `slot` (if any), frees what it retired and reads its
+    /// timings into `last_report`.
+    fn finish(&mut self, slot: usize) -> VkResult<()> {
         let frame = &self.frames[slot];
         frame.fence.wait()?;
+        if frame.submitted == 0 {
+            return Ok(());
+        }
         self.device.collect_garbage(frame.submitted);
         let passes = match &frame.timestamps {
             Some(t) => t.read()?,
             None => Vec::new(),
         };
-        Ok(FrameReport { passes, cpu_record_ms: self.last_cpu_ms })
+        self.last_report = FrameReport { passes, cpu_record_ms: self.last_cpu_ms };
+        Ok(())
     }
 
     /// Reads back a target by name (see [`super::targets::TARGET_NAMES`]).

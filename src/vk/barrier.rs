@@ -20,6 +20,9 @@ pub enum ImageAccess {
     ComputeStorage,
     TransferSrc,
     TransferDst,
+    /// A swapchain image just acquired: its contents are discarded, and the transition waits
+    /// for the acquire semaphore, which the frame's submit waits on at ALL_TRANSFER.
+    SwapchainAcquired,
     Present,
 }
 
@@ -32,7 +35,7 @@ impl ImageAccess {
             Self::DepthAttachmentWrite => S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
             Self::FragmentSampled => S::FRAGMENT_SHADER,
             Self::ComputeSampled | Self::ComputeStorage => S::COMPUTE_SHADER,
-            Self::TransferSrc | Self::TransferDst => S::ALL_TRANSFER,
+            Self::TransferSrc | Self::TransferDst | Self::SwapchainAcquired => S::ALL_TRANSFER,
             // The semaphore wait before present covers it; nothing runs after.
             Self::Present => S::NONE,
         }
@@ -41,7 +44,7 @@ impl ImageAccess {
     pub fn access(self) -> vk::AccessFlags2 {
         use vk::AccessFlags2 as A;
         match self {
-            Self::Undefined | Self::Present => A::NONE,
+            Self::Undefined | Self::Present | Self::SwapchainAcquired => A::NONE,
             // Read too: blending and load-op LOAD read the attachment.
             Self::ColorAttachmentWrite => A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE,
             Self::DepthAttachmentWrite => A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
@@ -55,7 +58,7 @@ impl ImageAccess {
     pub fn layout(self) -> vk::ImageLayout {
         use vk::ImageLayout as L;
         match self {
-            Self::Undefined => L::UNDEFINED,
+            Self::Undefined | Self::SwapchainAcquired => L::UNDEFINED,
             Self::ColorAttachmentWrite => L::COLOR_ATTACHMENT_OPTIMAL,
             Self::DepthAttachmentWrite => L::DEPTH_ATTACHMENT_OPTIMAL,
             Self::FragmentSampled | Self::ComputeSampled => L::SHADER_READ_ONLY_OPTIMAL,
@@ -157,7 +160,7 @@ mod tests {
     use vk::AccessFlags2 as A;
     use vk::PipelineStageFlags2 as S;
 
-    const ALL: [ImageAccess; 9] = [
+    const ALL: [ImageAccess; 10] = [
         ImageAccess::Undefined,
         ImageAccess::ColorAttachmentWrite,
         ImageAccess::DepthAttachmentWrite,
@@ -166,6 +169,7 @@ mod tests {
         ImageAccess::ComputeStorage,
         ImageAccess::TransferSrc,
         ImageAccess::TransferDst,
+        ImageAccess::SwapchainAcquired,
         ImageAccess::Present,
     ];
 
@@ -209,8 +213,20 @@ mod tests {
     #[test]
     fn every_access_has_a_stage_consistent_with_its_access_mask() {
         for a in ALL {
+            if a == ImageAccess::SwapchainAcquired {
+                continue; // an execution dependency on the acquire semaphore, with no memory access
+            }
             assert_eq!(a.stages() == S::NONE, a.access() == A::NONE, "{a:?}");
         }
+    }
+
+    #[test]
+    fn an_acquired_swapchain_image_is_transitioned_after_the_acquire_semaphore_wait() {
+        let b = image_barrier(vk::Image::null(), range(), ImageAccess::SwapchainAcquired, ImageAccess::TransferDst);
+        // The submit waits on the acquire semaphore at ALL_TRANSFER; the barrier's source scope
+        // must include that stage, or the layout transition could run before the image is ours.
+        assert_eq!(b.src_stage_mask, S::ALL_TRANSFER);
+        assert_eq!(b.old_layout, vk::ImageLayout::UNDEFINED);
     }
 
     #[test]

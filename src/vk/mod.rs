@@ -19,6 +19,7 @@ pub mod physical;
 pub mod pipeline;
 pub mod query;
 pub mod shader;
+pub mod swapchain;
 pub mod upload;
 
 pub use buffer::{Buffer, BufferDesc};
