@@ -1,8 +1,22 @@
-//! Assets: meshes, textures, materials. Only `upload.rs` (later) touches Vulkan.
+//! Assets: meshes, textures, materials. Only `upload.rs` touches Vulkan; the rest is CPU data
+//! that loads, checks and benchmarks anywhere.
 
 pub mod builtin;
+pub mod handle;
+pub mod manager;
+pub mod material;
 pub mod mesh;
+pub mod mips;
+pub mod mtl;
+pub mod obj;
+pub mod tangents;
+pub mod texture;
 
 pub use builtin::{builtin_mesh, BUILTIN_NAMES};
+pub use handle::Handle;
+pub use manager::{AssetError, Assets, MaterialHandle, MeshHandle};
+pub use material::{Cull, Material, MaterialDesc, Shader, TextureHandle};
 pub use mesh::{Aabb, MeshData, Submesh, Vertex};
+pub use obj::{load_obj, parse_obj, ObjError, ObjMesh};
+pub use texture::{TextureData, TextureUsage};
 pub mod upload;

@@ -1,0 +1,172 @@
+//! Textures in CPU memory: decoded (PNG, JPEG, TGA) and expanded to RGBA8, with a full mip chain,
+//! tagged sRGB or linear by what they are for. No Vulkan: `upload` turns these into images.
+
+use super::mips::mip_chain;
+use std::path::Path;
+
+/// What a texture is sampled for, which decides its colour space and how mips are filtered.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TextureUsage {
+    /// Albedo, emissive, skybox: sRGB-encoded, filtered in linear light.
+    Color,
+    /// Tangent-space normals (+Y green up): linear, mips renormalised.
+    Normal,
+    /// Roughness, metallic, occlusion: linear (separate maps read the red channel).
+    Data,
+}
+
+impl TextureUsage {
+    /// Whether the GPU should sample it through an sRGB format.
+    pub fn is_srgb(self) -> bool {
+        self == TextureUsage::Color
+    }
+}
+
+/// One level of a mip chain: `layers` RGBA8 images of `width` x `height`, one after another.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MipLevel {
+    pub width: u32,
+    pub height: u32,
+    pub data: Vec<u8>,
+}
+
+/// A 2D texture (one layer) or a cube map (six layers: +X, -X, +Y, -Y, +Z, -Z) in RGBA8.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextureData {
+    /// The file (or `fallback:...` name) it came from, for messages and debug names.
+    pub name: String,
+    pub width: u32,
+    pub height: u32,
+    /// 1 for a 2D texture, 6 for a cube map.
+    pub layers: u32,
+    pub srgb: bool,
+    /// Level 0 first, down to 1x1.
+    pub mips: Vec<MipLevel>,
+}
+
+impl TextureData {
+    /// A texture from `layers` RGBA8 images of `width` x `height` in `pixels`, mips built.
+    pub fn from_rgba8(
+        name: impl Into<String>,
+        width: u32,
+        height: u32,
+        layers: u32,
+        pixels: Vec<u8>,
+        usage: TextureUsage,
+    ) -> TextureData {
+        let mips = mip_chain(width, height, layers, pixels, usage);
+        TextureData { name: name.into(), width, height, layers, srgb: usage.is_srgb(), mips }
+    }
+
+    pub fn is_cube(&self) -> bool {
+        self.layers == 6
+    }
+
+    /// Bytes of every level, as the upload will need.
+    pub fn byte_size(&self) -> usize {
+        self.mips.iter().map(|m| m.data.len()).sum()
+    }
+}
+
+/// Why a texture could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum TextureError {
+    #[error("cannot read: {0}")]
+    Io(#[from] std::io::Error),
+    #[error("cannot decode: {0}")]
+    Decode(#[from] image::ImageError),
+    #[error("is empty (0 x 0)")]
+    Empty,
+}
+
+/// Largest accepted side: bigger files are refused rather than risking a huge allocation.
+pub const MAX_TEXTURE_SIZE: u32 = 16384;
+
+/// Decodes an image file's bytes (format from its content) into RGBA8 pixels.
+pub fn decode_rgba8(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>, bool), TextureError> {
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format()?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_TEXTURE_SIZE);
+    limits.max_image_height = Some(MAX_TEXTURE_SIZE);
+    reader.limits(limits);
+    let img = reader.decode()?;
+    let grey = !img.color().has_color();
+    let rgba = img.into_rgba8();
+    let (w, h) = rgba.dimensions();
+    if w == 0 || h == 0 {
+        return Err(TextureError::Empty);
+    }
+    Ok((w, h, rgba.into_raw(), grey))
+}
+
+/// Loads a 2D texture from a file. Also says whether the image is greyscale (one channel, or all
+/// channels equal), which is how an MTL height map passed off as a normal map is spotted.
+pub fn load_texture(path: &Path, usage: TextureUsage) -> Result<(TextureData, bool), TextureError> {
+    let bytes = std::fs::read(path)?;
+    let (w, h, pixels, grey_format) = decode_rgba8(&bytes)?;
+    let grey = grey_format || pixels.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]);
+    Ok((TextureData::from_rgba8(path.display().to_string(), w, h, 1, pixels, usage), grey))
+}
+
+/// The stand-in for a texture that could not be loaded: loud for colour (a magenta and black
+/// checker nobody mistakes for content), neutral for data (a flat normal; roughness, metallic,
+/// occlusion as 1.0 so the material's factors apply unchanged).
+pub fn fallback_texture(usage: TextureUsage) -> TextureData {
+    const SIZE: u32 = 64;
+    const CELL: u32 = 8;
+    let texel = |x: u32, y: u32| -> [u8; 4] {
+        match usage {
+            TextureUsage::Color if ((x / CELL) + (y / CELL)) % 2 == 0 => [255, 0, 255, 255],
+            TextureUsage::Color => [0, 0, 0, 255],
+            TextureUsage::Normal => [128, 128, 255, 255],
+            TextureUsage::Data => [255, 255, 255, 255],
+        }
+    };
+    let pixels = (0..SIZE * SIZE).flat_map(|i| texel(i % SIZE, i / SIZE)).collect();
+    let name = match usage {
+        TextureUsage::Color => "fallback:checker",
+        TextureUsage::Normal => "fallback:flat-normal",
+        TextureUsage::Data => "fallback:white",
+    };
+    TextureData::from_rgba8(name, SIZE, SIZE, 1, pixels, usage)
+}
+
+/// Cube-map face file stems in layer order (+X, -X, +Y, -Y, +Z, -Z, Vulkan's order).
+pub const CUBE_FACES: [&str; 6] = ["px", "nx", "py", "ny", "pz", "nz"];
+
+/// Extensions tried for each cube face, in order.
+const FACE_EXTENSIONS: [&str; 5] = ["png", "jpg", "jpeg", "tga", "PNG"];
+
+/// Loads a cube map from a folder holding `px`, `nx`, `py`, `ny`, `pz`, `nz` images (PNG, JPEG
+/// or TGA), all square and the same size. Faces are stored as their files are, unflipped.
+pub fn load_cube_map(folder: &Path) -> Result<TextureData, String> {
+    let mut size = None;
+    let mut pixels = Vec::new();
+    for face in CUBE_FACES {
+        let path = FACE_EXTENSIONS
+            .iter()
+            .map(|ext| folder.join(format!("{face}.{ext}")))
+            .find(|p| p.is_file())
+            .ok_or_else(|| format!("no {face}.png, {face}.jpg or {face}.tga in {}", folder.display()))?;
+        let bytes = std::fs::read(&path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+        let (w, h, face_pixels, _) = decode_rgba8(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        if w != h || size.is_some_and(|s| s != w) {
+            return Err(format!("{}: faces must be square and the same size, found {w} x {h}", path.display()));
+        }
+        size = Some(w);
+        pixels.extend(face_pixels);
+    }
+    let s = size.unwrap_or(1);
+    Ok(TextureData::from_rgba8(folder.display().to_string(), s, s, 6, pixels, TextureUsage::Color))
+}
+
+/// A one-colour cube map (the sky when a skybox is missing), linear RGB converted to sRGB.
+pub fn solid_cube_map(name: &str, linear_rgb: [f32; 3]) -> TextureData {
+    let px = [srgb_byte(linear_rgb[0]), srgb_byte(linear_rgb[1]), srgb_byte(linear_rgb[2]), 255];
+    let pixels = px.iter().copied().cycle().take(4 * 6).collect();
+    TextureData::from_rgba8(name, 1, 1, 6, pixels, TextureUsage::Color)
+}
+
+fn srgb_byte(linear: f32) -> u8 {
+    (super::mips::linear_to_srgb(linear.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8
+}
