@@ -1,12 +1,28 @@
-//! Scenes: the transform hierarchy, objects, cameras, lights and the scene file format. No Vulkan.
+//! Scenes: the transform hierarchy, objects, cameras, lights, behaviours, scripts and the scene
+//! file format. No Vulkan.
 
+pub mod behaviour;
+pub mod camera;
+pub mod clock;
+pub mod environment;
+pub mod file;
 pub mod hierarchy;
 pub mod hierarchy_space;
+pub mod light;
+pub mod object;
+#[allow(clippy::module_inception)]
+pub mod scene;
+pub mod script;
 pub mod transform;
 
+pub use behaviour::Behaviour;
+pub use camera::{Camera, Projection};
+pub use environment::{Environment, Fog, FogMode, PostEffect, Settings, Ssao, Tonemap, TonemapOperator};
+pub use file::{parse_material_str, SceneError};
 pub use hierarchy::{Hierarchy, HierarchyError, NodeId};
 pub use hierarchy_space::Space;
+pub use light::{Light, LightKind, LightType};
+pub use object::{MeshObject, Object, ObjectKind};
+pub use scene::{CameraInstance, Draw, LightInstance, Scene};
+pub use script::{SceneScript, ScriptRegistry};
 pub use transform::{euler_degrees_from_quat, look_rotation, quat_from_euler_degrees, Transform};
-
-pub mod file;
-pub use file::SceneError;

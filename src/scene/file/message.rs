@@ -10,6 +10,11 @@ pub fn humanize(msg: &str) -> String {
     }
     if let Some(rest) = msg.strip_prefix("invalid length ") {
         if let Some((n, expected)) = rest.split_once(", expected ") {
+            // serde lets a struct be written as an array; saying "found 0 elements" to someone
+            // who wrote `[]` where an object belongs would only confuse.
+            if expected.contains("object") {
+                return format!("expected {}, found an array", expected_words(expected));
+            }
             return format!("expected {}, found {n} elements", expected_words(expected));
         }
     }
@@ -29,7 +34,7 @@ pub fn humanize(msg: &str) -> String {
     if let Some(rest) = msg.strip_prefix("duplicate field ") {
         return format!("duplicate field \"{}\"", unquote(rest));
     }
-    msg.to_string()
+    msg.replace("EOF", "end of file")
 }
 
 /// serde lists choices as "expected one of `a`, `b`", "expected `a`" or "there are no fields".
@@ -110,6 +115,8 @@ mod tests {
             ("duplicate field `name`", "duplicate field \"name\""),
             ("invalid length 2, expected an array of 3", "expected an array of 3, found 2 elements"),
             ("trailing comma", "trailing comma"),
+            ("invalid length 0, expected a light (an object)", "expected a light (an object), found an array"),
+            ("EOF while parsing a value", "end of file while parsing a value"),
         ];
         for (from, to) in cases {
             assert_eq!(humanize(from), to, "from {from:?}");

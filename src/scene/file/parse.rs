@@ -89,11 +89,16 @@ fn describe(source: &Source, path: &[Seg], e: &serde_json::Error) -> SceneError 
     let raw = e.to_string();
     let suffix = format!(" at line {} column {}", e.line(), e.column());
     let message = humanize(raw.strip_suffix(&suffix).unwrap_or(&raw));
-    let json_position = (e.line() > 0).then(|| (e.line(), e.column()));
+    let json_position = (e.line() > 0).then(|| (e.line(), e.column().max(1)));
     let mut field = path.to_vec();
     let position = if e.is_data() {
         let key_position = unknown_field_name(&raw).and_then(|name| {
-            // serde reports an unknown field with the path of its object: point at the key.
+            // Point at the unknown key itself. Depending on the type, serde's path ends at the
+            // object holding it or at the key already.
+            if path.last() == Some(&Seg::Key(name.to_string())) {
+                let found = locate(&source.text, path)?;
+                return found.key.map(|k| line_col(&source.text, k));
+            }
             let object = locate(&source.text, path)?;
             let (key, _) = find_key(source.text.as_bytes(), object.value, name)?;
             field.push(Seg::Key(name.to_string()));

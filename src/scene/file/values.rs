@@ -9,7 +9,11 @@ use std::fmt;
 
 /// Formats a number the way it was probably written: `2`, `-0.5`, `1e39`.
 fn show(v: f64) -> String {
-    format!("{v}")
+    if v != 0.0 && !(1e-4..1e7).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// A number with a constraint, read from any JSON number.

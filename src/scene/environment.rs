@@ -1,0 +1,144 @@
+//! The scene-wide sections: environment (sky, ambient, fog), tonemapping, the post chain and
+//! renderer settings, as typed values with their defaults.
+
+use glam::Vec3;
+use serde::Deserialize;
+use std::path::PathBuf;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Environment {
+    /// Folder with `px nx py ny pz nz` images, resolved against the scene file.
+    pub skybox: Option<PathBuf>,
+    /// What shows where nothing is drawn when there is no skybox (linear RGB).
+    pub sky_color: Vec3,
+    /// Ambient light colour x intensity is what the shader adds.
+    pub ambient_color: Vec3,
+    pub ambient_intensity: f32,
+    pub fog: Option<Fog>,
+}
+
+impl Default for Environment {
+    fn default() -> Self {
+        Environment {
+            skybox: None,
+            sky_color: Vec3::new(0.05, 0.06, 0.08),
+            ambient_color: Vec3::ONE,
+            ambient_intensity: 0.1,
+            fog: None,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FogModeName {
+    Linear,
+    Exponential,
+    ExponentialSquared,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FogMode {
+    /// None before `start`, full at `end` (view distance).
+    Linear { start: f32, end: f32 },
+    /// `1 - exp(-density * d)`.
+    Exponential { density: f32 },
+    /// `1 - exp(-(density * d)^2)`.
+    ExponentialSquared { density: f32 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fog {
+    pub mode: FogMode,
+    /// Linear RGB.
+    pub color: Vec3,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TonemapOperator {
+    /// Clamp to [0, 1].
+    None,
+    Reinhard,
+    #[default]
+    Aces,
+    Agx,
+    Uncharted2,
+    KhronosNeutral,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tonemap {
+    pub operator: TonemapOperator,
+    /// Linear multiplier before the operator.
+    pub exposure: f32,
+}
+
+impl Default for Tonemap {
+    fn default() -> Self {
+        Tonemap { operator: TonemapOperator::Aces, exposure: 1.0 }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PostEffectName {
+    Sharpen,
+    Edges,
+    Ascii,
+    Fxaa,
+}
+
+/// One step of the LDR post chain, applied in file order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PostEffect {
+    /// Contrast-adaptive sharpening, `strength` 0..1.
+    Sharpen {
+        strength: f32,
+    },
+    /// Outlines from the normal and depth buffers.
+    Edges {
+        threshold: f32,
+        color: Vec3,
+    },
+    /// Text-mode art on `cell` x `cell` pixel cells.
+    Ascii {
+        cell: u32,
+        color: bool,
+    },
+    Fxaa,
+}
+
+pub const DEFAULT_SHARPEN: f32 = 0.5;
+pub const DEFAULT_EDGE_THRESHOLD: f32 = 0.1;
+pub const DEFAULT_ASCII_CELL: u32 = 8;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ssao {
+    pub enabled: bool,
+    pub samples: u32,
+    /// World-space hemisphere radius.
+    pub radius: f32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// Texels per side of each shadow map (a power of two, 256..8192).
+    pub shadow_map_size: u32,
+    /// Directional-light cascades, 1..4.
+    pub cascades: u32,
+    pub ssao: Ssao,
+    /// Upper limit for anisotropic filtering (1 disables it; the device may allow less).
+    pub max_anisotropy: u32,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            shadow_map_size: 2048,
+            cascades: 4,
+            ssao: Ssao { enabled: true, samples: 16, radius: 0.5 },
+            max_anisotropy: 16,
+        }
+    }
+}

@@ -1,0 +1,165 @@
+//! Checks and converts the scene-wide sections: environment, tonemap, post chain, settings.
+
+use super::error::{SceneError, Seg};
+use super::parse::Source;
+use super::raw_env::{RawEnvironment, RawFog, RawPost, RawPostColor, RawSettings, RawTonemap};
+use crate::scene::environment::*;
+
+fn key(k: &str) -> Seg {
+    Seg::Key(k.to_string())
+}
+
+/// `base` followed by `more`.
+fn at(base: &[Seg], more: &[&str]) -> Vec<Seg> {
+    base.iter().cloned().chain(more.iter().map(|k| key(k))).collect()
+}
+
+pub fn environment(src: &Source, raw: Option<&RawEnvironment>) -> Result<Environment, SceneError> {
+    let mut env = Environment::default();
+    let Some(raw) = raw else { return Ok(env) };
+    env.skybox = raw.skybox.as_ref().map(|s| {
+        let dir = src.file.parent().unwrap_or(std::path::Path::new(""));
+        dir.join(s.replace('\\', "/"))
+    });
+    if let Some(c) = raw.sky_color {
+        env.sky_color = c.0;
+    }
+    if let Some(a) = &raw.ambient {
+        env.ambient_color = a.color.map_or(env.ambient_color, |c| c.0);
+        env.ambient_intensity = a.intensity.map_or(env.ambient_intensity, |i| i.0);
+    }
+    env.fog = raw.fog.as_ref().map(|f| fog(src, f)).transpose()?;
+    Ok(env)
+}
+
+fn fog(src: &Source, f: &RawFog) -> Result<Fog, SceneError> {
+    let base = [key("environment"), key("fog")];
+    let refuse = |field: &str, mode: &str| src.error_at_key(&at(&base, &[field]), format!("{mode} fog has no {field}"));
+    let color = f.color.map_or(glam::Vec3::splat(0.5), |c| c.0);
+    let mode = match f.mode {
+        FogModeName::Linear => {
+            if f.density.is_some() {
+                return Err(refuse("density", "linear"));
+            }
+            let start = f.start.map_or(0.0, |v| v.0);
+            let end = f.end.map_or(100.0, |v| v.0);
+            if end <= start {
+                return Err(
+                    src.error_at(&at(&base, &["end"]), format!("expected a number > start ({start}), found {end}"))
+                );
+            }
+            FogMode::Linear { start, end }
+        }
+        FogModeName::Exponential | FogModeName::ExponentialSquared => {
+            let name = if f.mode == FogModeName::Exponential { "exponential" } else { "exponential_squared" };
+            for (field, set) in [("start", f.start.is_some()), ("end", f.end.is_some())] {
+                if set {
+                    return Err(refuse(field, name));
+                }
+            }
+            let density = f.density.map_or(0.02, |v| v.0);
+            if f.mode == FogModeName::Exponential {
+                FogMode::Exponential { density }
+            } else {
+                FogMode::ExponentialSquared { density }
+            }
+        }
+    };
+    Ok(Fog { mode, color })
+}
+
+pub fn tonemap(raw: Option<&RawTonemap>) -> Tonemap {
+    let mut t = Tonemap::default();
+    if let Some(r) = raw {
+        t.operator = r.operator.unwrap_or(t.operator);
+        t.exposure = r.exposure.map_or(t.exposure, |e| e.0);
+    }
+    t
+}
+
+pub fn post(src: &Source, raw: &[RawPost]) -> Result<Vec<PostEffect>, SceneError> {
+    raw.iter().enumerate().map(|(i, p)| post_effect(src, i, p)).collect()
+}
+
+fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneError> {
+    let base = [key("post"), Seg::Index(i)];
+    let (name, allowed): (&str, &[&str]) = match p.effect {
+        PostEffectName::Sharpen => ("sharpen", &["strength"]),
+        PostEffectName::Edges => ("edges", &["threshold", "color"]),
+        PostEffectName::Ascii => ("ascii", &["cell", "color"]),
+        PostEffectName::Fxaa => ("fxaa", &[]),
+    };
+    let present = [
+        ("strength", p.strength.is_some()),
+        ("threshold", p.threshold.is_some()),
+        ("color", p.color.is_some()),
+        ("cell", p.cell.is_some()),
+    ];
+    if let Some((field, _)) = present.iter().find(|(f, set)| *set && !allowed.contains(f)) {
+        let expected = if allowed.is_empty() { "no fields but effect".to_string() } else { allowed.join(", ") };
+        return Err(
+            src.error_at_key(&at(&base, &[field]), format!("the {name} effect takes {expected}, found {field}"))
+        );
+    }
+    Ok(match p.effect {
+        PostEffectName::Sharpen => PostEffect::Sharpen { strength: p.strength.map_or(DEFAULT_SHARPEN, |s| s.0) },
+        PostEffectName::Edges => {
+            let color = match &p.color {
+                None => glam::Vec3::ZERO,
+                Some(RawPostColor::Rgb(c)) => c.0,
+                Some(RawPostColor::Switch(b)) => {
+                    return Err(src.error_at(&at(&base, &["color"]), format!("expected an RGB colour, found {b}")))
+                }
+            };
+            PostEffect::Edges { threshold: p.threshold.map_or(DEFAULT_EDGE_THRESHOLD, |t| t.0), color }
+        }
+        PostEffectName::Ascii => {
+            let cell = p.cell.unwrap_or(DEFAULT_ASCII_CELL);
+            if !(4..=64).contains(&cell) {
+                return Err(
+                    src.error_at(&at(&base, &["cell"]), format!("expected a cell size from 4 to 64, found {cell}"))
+                );
+            }
+            let color = match &p.color {
+                None => true,
+                Some(RawPostColor::Switch(b)) => *b,
+                Some(RawPostColor::Rgb(_)) => {
+                    return Err(src.error_at(&at(&base, &["color"]), "expected true or false, found an array"))
+                }
+            };
+            PostEffect::Ascii { cell, color }
+        }
+        PostEffectName::Fxaa => PostEffect::Fxaa,
+    })
+}
+
+pub fn settings(src: &Source, raw: Option<&RawSettings>) -> Result<Settings, SceneError> {
+    let mut s = Settings::default();
+    let Some(r) = raw else { return Ok(s) };
+    let base = [key("settings")];
+    let check = |field: &[&str], v: u32, ok: bool, expected: &str| {
+        if ok {
+            Ok(v)
+        } else {
+            Err(src.error_at(&at(&base, field), format!("expected {expected}, found {v}")))
+        }
+    };
+    if let Some(v) = r.shadow_map_size {
+        let ok = v.is_power_of_two() && (256..=8192).contains(&v);
+        s.shadow_map_size = check(&["shadow_map_size"], v, ok, "a power of two from 256 to 8192")?;
+    }
+    if let Some(v) = r.cascades {
+        s.cascades = check(&["cascades"], v, (1..=4).contains(&v), "1 to 4 cascades")?;
+    }
+    if let Some(v) = r.max_anisotropy {
+        s.max_anisotropy = check(&["max_anisotropy"], v, (1..=16).contains(&v), "1 to 16")?;
+    }
+    if let Some(ssao) = &r.ssao {
+        s.ssao.enabled = ssao.enabled.unwrap_or(s.ssao.enabled);
+        if let Some(v) = ssao.samples {
+            s.ssao.samples = check(&["ssao", "samples"], v, (1..=64).contains(&v), "1 to 64 samples")?;
+        }
+        s.ssao.radius = ssao.radius.map_or(s.ssao.radius, |r| r.0);
+    }
+    Ok(s)
+}

@@ -1,0 +1,92 @@
+//! The scene-wide sections as serde reads them: environment, tonemap, post, settings.
+
+use super::values::{NonNegative, Positive, Rgb, Unit};
+use crate::scene::environment::{FogModeName, PostEffectName, TonemapOperator};
+use serde::Deserialize;
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields, expecting = "an environment (an object)")]
+pub struct RawEnvironment {
+    pub skybox: Option<String>,
+    pub sky_color: Option<Rgb>,
+    pub ambient: Option<RawAmbient>,
+    pub fog: Option<RawFog>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "an ambient light (an object)")]
+pub struct RawAmbient {
+    pub color: Option<Rgb>,
+    pub intensity: Option<NonNegative>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a fog (an object with a mode)")]
+pub struct RawFog {
+    pub mode: FogModeName,
+    pub color: Option<Rgb>,
+    pub density: Option<NonNegative>,
+    pub start: Option<NonNegative>,
+    pub end: Option<Positive>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a tonemap (an object)")]
+pub struct RawTonemap {
+    pub operator: Option<TonemapOperator>,
+    pub exposure: Option<Positive>,
+}
+
+/// One post effect: all fields of all effects, checked against `effect` after reading (so a
+/// misplaced field is reported at its own key).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a post effect (an object with an effect)")]
+pub struct RawPost {
+    pub effect: PostEffectName,
+    pub strength: Option<Unit>,
+    pub threshold: Option<NonNegative>,
+    pub color: Option<RawPostColor>,
+    pub cell: Option<u32>,
+}
+
+/// `color` means an RGB colour for `edges` and a switch for `ascii`.
+pub enum RawPostColor {
+    Switch(bool),
+    Rgb(Rgb),
+}
+
+impl<'de> Deserialize<'de> for RawPostColor {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = RawPostColor;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an RGB colour (edges) or true/false (ascii)")
+            }
+            fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<RawPostColor, E> {
+                Ok(RawPostColor::Switch(v))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<RawPostColor, A::Error> {
+                Rgb::deserialize(serde::de::value::SeqAccessDeserializer::new(seq)).map(RawPostColor::Rgb)
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "settings (an object)")]
+pub struct RawSettings {
+    pub shadow_map_size: Option<u32>,
+    pub cascades: Option<u32>,
+    pub ssao: Option<RawSsao>,
+    pub max_anisotropy: Option<u32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "ssao settings (an object)")]
+pub struct RawSsao {
+    pub enabled: Option<bool>,
+    pub samples: Option<u32>,
+    pub radius: Option<Positive>,
+}

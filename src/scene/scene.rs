@@ -1,0 +1,253 @@
+//! A loaded scene: the hierarchy, its objects and the scene-wide sections, with the views the
+//! renderer needs (draws, lights, cameras with world matrices) and fixed-step time.
+
+use super::behaviour::apply_behaviours;
+use super::camera::{Camera, Projection};
+use super::clock::{time_at, STEP};
+use super::environment::{Environment, PostEffect, Settings, Tonemap};
+use super::hierarchy::{Hierarchy, NodeId};
+use super::light::Light;
+use super::object::{Object, ObjectKind};
+use super::script::SceneScript;
+use crate::assets::{Aabb, Assets, MaterialHandle, MeshHandle, TextureHandle};
+use glam::{Mat4, Vec3};
+use std::collections::{BTreeMap, HashMap};
+use std::path::PathBuf;
+
+/// One submesh to draw: where, with which mesh range and material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Draw {
+    pub node: NodeId,
+    /// World from object.
+    pub world: Mat4,
+    pub mesh: MeshHandle,
+    pub submesh: usize,
+    pub first_index: u32,
+    pub index_count: u32,
+    /// Resolved: the object's material, else the submesh's MTL material, else the default.
+    pub material: MaterialHandle,
+    /// The world matrix mirrors (negative determinant): front faces wind clockwise.
+    pub flips_winding: bool,
+    pub cast_shadows: bool,
+}
+
+/// A light with where it is and where it points (its local -Z) in world space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightInstance {
+    pub node: NodeId,
+    pub light: Light,
+    pub position: Vec3,
+    pub direction: Vec3,
+}
+
+/// A camera with its world matrix (world from camera; the view matrix is its inverse).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraInstance {
+    pub node: Option<NodeId>,
+    pub camera: Camera,
+    pub world: Mat4,
+}
+
+impl CameraInstance {
+    pub fn view(&self) -> Mat4 {
+        self.world.inverse()
+    }
+
+    pub fn view_projection(&self, aspect: f32) -> Mat4 {
+        self.camera.projection_matrix(aspect) * self.view()
+    }
+}
+
+pub struct Scene {
+    pub name: String,
+    /// The scene file, as it was given to `load`.
+    pub file: PathBuf,
+    pub(crate) hierarchy: Hierarchy,
+    /// Indexed by node: objects and nodes are created together.
+    pub(crate) objects: Vec<Object>,
+    pub(crate) by_name: HashMap<String, NodeId>,
+    pub environment: Environment,
+    /// The loaded skybox cube map (or its fallback), when the environment names one.
+    pub skybox: Option<TextureHandle>,
+    pub tonemap: Tonemap,
+    pub post: Vec<PostEffect>,
+    pub settings: Settings,
+    /// The scene's named materials.
+    pub materials: BTreeMap<String, MaterialHandle>,
+    pub script_name: Option<String>,
+    pub(crate) script: Option<Box<dyn SceneScript>>,
+    pub(crate) active_camera: Option<NodeId>,
+    pub(crate) steps: u64,
+    pub(crate) started: bool,
+    /// Things worth telling the user that did not stop the load.
+    pub warnings: Vec<String>,
+}
+
+impl Scene {
+    pub fn hierarchy(&self) -> &Hierarchy {
+        &self.hierarchy
+    }
+
+    pub fn hierarchy_mut(&mut self) -> &mut Hierarchy {
+        &mut self.hierarchy
+    }
+
+    /// Every object in file order (parents before children).
+    pub fn objects(&self) -> impl Iterator<Item = &Object> {
+        self.objects.iter()
+    }
+
+    pub fn object(&self, node: NodeId) -> &Object {
+        &self.objects[node.index()]
+    }
+
+    pub fn find(&self, name: &str) -> Option<NodeId> {
+        self.by_name.get(name).copied()
+    }
+
+    pub fn world_matrix(&self, node: NodeId) -> Mat4 {
+        self.hierarchy.world_matrix(node)
+    }
+
+    /// Every submesh of every mesh object, with resolved materials.
+    pub fn draws(&self, assets: &Assets) -> Vec<Draw> {
+        let mut out = Vec::new();
+        for o in &self.objects {
+            let ObjectKind::Mesh(m) = &o.kind else { continue };
+            let world = self.hierarchy.world_matrix(o.node);
+            let flips = world.determinant() < 0.0;
+            for (i, s) in assets.mesh(m.mesh).submeshes.iter().enumerate() {
+                let material =
+                    m.material.or_else(|| assets.submesh_material(m.mesh, i)).unwrap_or(assets.default_material());
+                out.push(Draw {
+                    node: o.node,
+                    world,
+                    mesh: m.mesh,
+                    submesh: i,
+                    first_index: s.first_index,
+                    index_count: s.index_count,
+                    material,
+                    flips_winding: flips,
+                    cast_shadows: m.cast_shadows,
+                });
+            }
+        }
+        out
+    }
+
+    pub fn lights(&self) -> impl Iterator<Item = LightInstance> + '_ {
+        self.objects.iter().filter_map(|o| match o.kind {
+            ObjectKind::Light(light) => Some(LightInstance {
+                node: o.node,
+                light,
+                position: self.hierarchy.position(o.node),
+                direction: self.hierarchy.forward(o.node),
+            }),
+            _ => None,
+        })
+    }
+
+    pub fn cameras(&self) -> impl Iterator<Item = CameraInstance> + '_ {
+        self.objects.iter().filter_map(|o| match o.kind {
+            ObjectKind::Camera(camera) => {
+                Some(CameraInstance { node: Some(o.node), camera, world: self.hierarchy.world_matrix(o.node) })
+            }
+            _ => None,
+        })
+    }
+
+    /// The camera node in use: the first in the file unless [`Scene::set_active_camera`] chose.
+    pub fn active_camera_node(&self) -> Option<NodeId> {
+        self.active_camera
+    }
+
+    /// Picks the camera object called `name` (`--camera NAME`).
+    pub fn set_active_camera(&mut self, name: &str) -> Result<(), String> {
+        let cameras: Vec<&str> =
+            self.objects.iter().filter(|o| matches!(o.kind, ObjectKind::Camera(_))).map(|o| o.name.as_str()).collect();
+        match self.find(name) {
+            Some(n) if matches!(self.objects[n.index()].kind, ObjectKind::Camera(_)) => {
+                self.active_camera = Some(n);
+                Ok(())
+            }
+            _ => Err(format!("{}: no camera named \"{name}\" (cameras: {})", self.file.display(), cameras.join(", "))),
+        }
+    }
+
+    /// The active camera, or, in a scene without one, a camera that frames every mesh.
+    pub fn camera(&self, assets: &Assets) -> CameraInstance {
+        match self.active_camera {
+            Some(n) => match self.objects[n.index()].kind {
+                ObjectKind::Camera(camera) => CameraInstance { node: Some(n), camera, world: self.world_matrix(n) },
+                _ => self.framing_camera(assets),
+            },
+            None => self.framing_camera(assets),
+        }
+    }
+
+    /// World bounds of every mesh object.
+    pub fn bounds(&self, assets: &Assets) -> Aabb {
+        self.objects.iter().fold(Aabb::EMPTY, |b, o| match &o.kind {
+            ObjectKind::Mesh(m) => b.union(&assets.mesh(m.mesh).aabb.transformed(&self.world_matrix(o.node))),
+            _ => b,
+        })
+    }
+
+    /// A 60-degree camera in front of and above the scene's bounds, looking at their centre,
+    /// far enough back that the bounding sphere fits the vertical field of view.
+    pub fn framing_camera(&self, assets: &Assets) -> CameraInstance {
+        let b = self.bounds(assets);
+        let (center, radius) =
+            if b.is_empty() { (Vec3::ZERO, 1.0) } else { (b.center(), b.half_extent().length().max(0.01)) };
+        let fov_y = 60f32.to_radians();
+        let distance = radius / (fov_y * 0.5).sin();
+        let eye = center + Vec3::new(0.0, 0.35, 1.0).normalize() * distance;
+        let world = Mat4::look_at_rh(eye, center, Vec3::Y).inverse();
+        let near = (distance - radius).max(radius * 0.01).max(0.01) * 0.5;
+        let projection = Projection::Perspective { fov_y, near, far: distance + radius * 2.0 };
+        CameraInstance { node: None, camera: Camera { projection }, world }
+    }
+
+    /// Seconds since the scene started (fixed steps from 0).
+    pub fn time(&self) -> f64 {
+        time_at(self.steps)
+    }
+
+    /// Advances one fixed step: the script's update, then behaviours at the new time.
+    pub fn step(&mut self) {
+        if !self.started {
+            self.started = true;
+            if let Some(mut s) = self.script.take() {
+                s.start(self);
+                self.script = Some(s);
+            }
+        }
+        self.steps += 1;
+        if let Some(mut s) = self.script.take() {
+            s.update(self, STEP);
+            self.script = Some(s);
+        }
+        self.apply_behaviours();
+    }
+
+    /// Steps until `seconds` (to the nearest step); never goes back.
+    pub fn advance_to(&mut self, seconds: f64) {
+        let target = super::clock::steps_for(seconds);
+        while self.steps < target {
+            self.step();
+        }
+    }
+
+    pub(crate) fn apply_behaviours(&mut self) {
+        let driven: Vec<_> = self
+            .objects
+            .iter()
+            .filter(|o| !o.behaviours.is_empty())
+            .map(|o| (o.node, o.rest, o.behaviours.clone()))
+            .collect();
+        if !driven.is_empty() {
+            let t = self.time();
+            apply_behaviours(&mut self.hierarchy, &driven, t);
+        }
+    }
+}
