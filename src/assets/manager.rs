@@ -87,7 +87,7 @@ impl Assets {
     pub fn load_mesh(&mut self, source: &str, base_dir: &Path) -> Result<MeshHandle, AssetError> {
         match source.strip_prefix("builtin:") {
             Some(name) => self.builtin(name),
-            None => self.load_obj(&base_dir.join(source.replace('\\', "/"))),
+            None => self.load_obj(&super::paths::resolve(base_dir, source)),
         }
     }
 

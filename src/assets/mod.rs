@@ -9,6 +9,7 @@ pub mod mesh;
 pub mod mips;
 pub mod mtl;
 pub mod obj;
+pub mod paths;
 pub mod tangents;
 pub mod texture;
 

@@ -95,7 +95,7 @@ pub fn material_from_mtl(m: &tobj::Material, mtl_file: &Path, dir: &Path, warnin
     let mut tex = |statement: Option<&str>, key: &str| -> Option<(PathBuf, TextureSpec)> {
         let s = statement?;
         match parse_texture_spec(s) {
-            Some(spec) => Some((dir.join(&spec.file), spec)),
+            Some(spec) => Some((super::paths::resolve(dir, &spec.file), spec)),
             None => {
                 warnings.push(format!("{}: material \"{}\": {key} has no file name", mtl_file.display(), m.name));
                 None

@@ -45,6 +45,7 @@ pub type FileReader<'a> = dyn Fn(&Path) -> Result<Vec<u8>, String> + 'a;
 pub fn load_obj(path: &Path) -> Result<ObjMesh, ObjError> {
     let bytes = std::fs::read(path).map_err(|e| ObjError::Io(e.to_string()))?;
     let dir = path.parent().unwrap_or(Path::new(""));
+    let path = &super::paths::normalize(path);
     parse_obj(&path.display().to_string(), &bytes, dir, &|p| std::fs::read(p).map_err(|e| e.to_string()))
 }
 
@@ -91,11 +92,11 @@ fn load_libraries(
     libraries: &RefCell<Vec<(PathBuf, usize)>>,
 ) -> tobj::MTLLoadResult {
     let written = lib.to_string_lossy().replace('\\', "/");
-    let whole = dir.join(&written);
+    let whole = super::paths::resolve(dir, &written);
     let candidates: Vec<PathBuf> = if read(&whole).is_ok() || !written.contains(' ') {
         vec![whole]
     } else {
-        written.split_whitespace().map(|w| dir.join(w)).collect()
+        written.split_whitespace().map(|w| super::paths::resolve(dir, w)).collect()
     };
     let mut all = Vec::new();
     let mut names = HashMap::new();

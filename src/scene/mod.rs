@@ -3,6 +3,7 @@
 
 pub mod behaviour;
 pub mod camera;
+pub mod check;
 pub mod clock;
 pub mod environment;
 pub mod file;
@@ -17,6 +18,7 @@ pub mod transform;
 
 pub use behaviour::Behaviour;
 pub use camera::{Camera, Projection};
+pub use check::{check_scene, CheckReport};
 pub use environment::{Environment, Fog, FogMode, PostEffect, Settings, Ssao, Tonemap, TonemapOperator};
 pub use file::{parse_material_str, SceneError};
 pub use hierarchy::{Hierarchy, HierarchyError, NodeId};

@@ -251,3 +251,15 @@ impl Scene {
         }
     }
 }
+
+impl std::fmt::Debug for Scene {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Scene")
+            .field("name", &self.name)
+            .field("file", &self.file)
+            .field("objects", &self.objects.len())
+            .field("script", &self.script_name)
+            .field("time", &self.time())
+            .finish_non_exhaustive()
+    }
+}

@@ -104,7 +104,7 @@ fn materials(
         let handle = match m {
             RawMaterialRef::Inline(m) => assets.add_material(&m.to_desc(name, &src.file, dir)),
             RawMaterialRef::File(rel) => {
-                let file = dir.join(rel.replace('\\', "/"));
+                let file = crate::assets::paths::resolve(dir, rel);
                 let canon = canonical(&file);
                 match assets.material_file(&canon) {
                     Some(h) => h,

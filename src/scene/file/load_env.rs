@@ -19,7 +19,7 @@ pub fn environment(src: &Source, raw: Option<&RawEnvironment>) -> Result<Environ
     let Some(raw) = raw else { return Ok(env) };
     env.skybox = raw.skybox.as_ref().map(|s| {
         let dir = src.file.parent().unwrap_or(std::path::Path::new(""));
-        dir.join(s.replace('\\', "/"))
+        crate::assets::paths::resolve(dir, s)
     });
     if let Some(c) = raw.sky_color {
         env.sky_color = c.0;

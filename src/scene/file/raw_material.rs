@@ -35,7 +35,7 @@ impl RawMaterial {
     /// to `dir` (the folder of `source`, the file this material was written in).
     pub fn to_desc(&self, name: &str, source: &Path, dir: &Path) -> MaterialDesc {
         let mut d = MaterialDesc::new(name, source);
-        let path = |p: &Option<String>| p.as_ref().map(|p| dir.join(p.replace('\\', "/")));
+        let path = |p: &Option<String>| p.as_ref().map(|p| crate::assets::paths::resolve(dir, p));
         d.shader = self.shader.unwrap_or_default();
         if let Some(a) = self.albedo {
             d.albedo = a.0;

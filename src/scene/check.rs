@@ -1,0 +1,88 @@
+//! `piazza check`: load a scene and every file it names without a GPU, and report.
+
+use super::object::ObjectKind;
+use super::Scene;
+use crate::assets::Assets;
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write;
+use std::path::Path;
+
+/// What `piazza check` prints: a summary, warnings and errors (each with file:line:col when known).
+#[derive(Clone, Debug, Default)]
+pub struct CheckReport {
+    pub summary: String,
+    pub warnings: Vec<String>,
+    pub errors: Vec<String>,
+}
+
+impl CheckReport {
+    /// No errors (warnings are allowed): `piazza check` exits 0.
+    pub fn is_ok(&self) -> bool {
+        self.errors.is_empty()
+    }
+}
+
+/// Loads `path` with the built-in scripts and summarises it.
+pub fn check_scene(path: &Path) -> CheckReport {
+    let mut assets = Assets::new();
+    let scene = match Scene::load(path, &mut assets) {
+        Ok(s) => s,
+        Err(e) => {
+            return CheckReport {
+                summary: format!("{}: not loaded", path.display()),
+                warnings: assets.warnings().to_vec(),
+                errors: vec![e.to_string()],
+            }
+        }
+    };
+    CheckReport { summary: summarise(&scene, &assets), warnings: assets.warnings().to_vec(), errors: Vec::new() }
+}
+
+/// The human summary of a loaded scene.
+pub fn summarise(scene: &Scene, assets: &Assets) -> String {
+    let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut lights: BTreeMap<String, usize> = BTreeMap::new();
+    let mut meshes = BTreeSet::new();
+    let mut triangles = 0usize;
+    for o in scene.objects() {
+        *kinds.entry(o.kind_name()).or_default() += 1;
+        match &o.kind {
+            ObjectKind::Mesh(m) => {
+                meshes.insert(m.mesh);
+                triangles += assets.mesh(m.mesh).triangle_count();
+            }
+            ObjectKind::Light(l) => *lights.entry(format!("{:?}", l.light_type()).to_lowercase()).or_default() += 1,
+            _ => {}
+        }
+    }
+    let unique_triangles: usize = meshes.iter().map(|&m| assets.mesh(m).triangle_count()).sum();
+    let list = |m: &BTreeMap<_, usize>| {
+        let parts: Vec<String> = m.iter().map(|(k, v)| format!("{v} {k}")).collect();
+        if parts.is_empty() {
+            "none".to_string()
+        } else {
+            parts.join(", ")
+        }
+    };
+    let textures = assets.textures().filter(|(_, t)| !t.name.starts_with("fallback:")).count();
+    let mut s = String::new();
+    let _ = writeln!(s, "scene \"{}\" ({})", scene.name, scene.file.display());
+    let _ = writeln!(s, "  objects:   {} ({})", scene.objects().count(), list(&kinds));
+    let _ =
+        writeln!(s, "  meshes:    {} unique, {unique_triangles} triangles; {triangles} triangles drawn", meshes.len());
+    let _ = writeln!(s, "  textures:  {textures}");
+    let _ =
+        writeln!(s, "  materials: {} named in the scene, {} in all", scene.materials.len(), assets.materials().count());
+    let _ = writeln!(s, "  lights:    {}", list(&lights.iter().map(|(k, v)| (k.as_str(), *v)).collect()));
+    let camera = match scene.active_camera_node() {
+        Some(n) => format!("\"{}\"", scene.object(n).name),
+        None => "none (one framing the scene is made)".to_string(),
+    };
+    let _ = writeln!(s, "  camera:    {camera}");
+    let _ = write!(
+        s,
+        "  post:      {}",
+        if scene.post.is_empty() { "none".to_string() } else { format!("{:?}", scene.post) }
+    );
+    s
+}
