@@ -82,9 +82,15 @@ pub enum TextureError {
 /// Largest accepted side: bigger files are refused rather than risking a huge allocation.
 pub const MAX_TEXTURE_SIZE: u32 = 16384;
 
-/// Decodes an image file's bytes (format from its content) into RGBA8 pixels.
-pub fn decode_rgba8(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>, bool), TextureError> {
+/// Decodes an image file's bytes into RGBA8 pixels (and whether it is a greyscale format). The
+/// format comes from the content, or from `path`'s extension for TGA, which has no signature.
+pub fn decode_rgba8(bytes: &[u8], path: &Path) -> Result<(u32, u32, Vec<u8>, bool), TextureError> {
     let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format()?;
+    if reader.format().is_none() {
+        if let Ok(format) = image::ImageFormat::from_path(path) {
+            reader.set_format(format);
+        }
+    }
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_TEXTURE_SIZE);
     limits.max_image_height = Some(MAX_TEXTURE_SIZE);
@@ -103,7 +109,7 @@ pub fn decode_rgba8(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>, bool), TextureEr
 /// channels equal), which is how an MTL height map passed off as a normal map is spotted.
 pub fn load_texture(path: &Path, usage: TextureUsage) -> Result<(TextureData, bool), TextureError> {
     let bytes = std::fs::read(path)?;
-    let (w, h, pixels, grey_format) = decode_rgba8(&bytes)?;
+    let (w, h, pixels, grey_format) = decode_rgba8(&bytes, path)?;
     let grey = grey_format || pixels.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]);
     Ok((TextureData::from_rgba8(path.display().to_string(), w, h, 1, pixels, usage), grey))
 }
@@ -149,7 +155,7 @@ pub fn load_cube_map(folder: &Path) -> Result<TextureData, String> {
             .find(|p| p.is_file())
             .ok_or_else(|| format!("no {face}.png, {face}.jpg or {face}.tga in {}", folder.display()))?;
         let bytes = std::fs::read(&path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-        let (w, h, face_pixels, _) = decode_rgba8(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+        let (w, h, face_pixels, _) = decode_rgba8(&bytes, &path).map_err(|e| format!("{}: {e}", path.display()))?;
         if w != h || size.is_some_and(|s| s != w) {
             return Err(format!("{}: faces must be square and the same size, found {w} x {h}", path.display()));
         }
