@@ -47,13 +47,17 @@ fn a_corrupt_file_is_an_error_and_a_manager_falls_back_with_a_warning() {
     assert_eq!(assets.texture(h).name, "fallback:white");
     assert_eq!(assets.load_texture(&broken, TextureUsage::Data, &desc), h, "a failed file is tried once");
     assert_eq!(assets.warnings().len(), 1);
-    assert!(assets.warnings()[0].starts_with(&format!("x.json: material \"m\": cannot load texture {}: cannot decode: ", broken.display())));
+    assert!(assets.warnings()[0]
+        .starts_with(&format!("x.json: material \"m\": cannot load texture {}: cannot decode: ", broken.display())));
 }
 
 #[test]
 fn fallbacks_are_visible_for_colour_and_neutral_for_data() {
     let c = fallback_texture(TextureUsage::Color);
-    assert_eq!((&c.mips[0].data[..4], &c.mips[0].data[8 * 4..8 * 4 + 4]), (&[255, 0, 255, 255][..], &[0, 0, 0, 255][..]));
+    assert_eq!(
+        (&c.mips[0].data[..4], &c.mips[0].data[8 * 4..8 * 4 + 4]),
+        (&[255, 0, 255, 255][..], &[0, 0, 0, 255][..])
+    );
     assert_eq!(&fallback_texture(TextureUsage::Normal).mips[0].data[..4], &[128, 128, 255, 255]);
     assert_eq!(&fallback_texture(TextureUsage::Data).mips[0].data[..4], &[255, 255, 255, 255]);
 }

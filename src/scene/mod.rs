@@ -7,6 +7,7 @@ pub mod check;
 pub mod clock;
 pub mod environment;
 pub mod file;
+pub mod fuzzing;
 pub mod hierarchy;
 pub mod hierarchy_space;
 pub mod light;
