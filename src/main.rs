@@ -69,7 +69,7 @@ struct RenderArgs {
     size: (u32, u32),
     /// Scene time in seconds (advanced in fixed 1/60 s steps, so it is reproducible).
     #[arg(long, default_value_t = 0.0)]
-    time: f32,
+    time: f64,
     /// Camera to render through (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
@@ -116,14 +116,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         }
         Some(Command::Render(args)) => render(args, &global),
         Some(Command::Profile(args)) => profile(args, &global),
-        Some(Command::Check { scene }) => {
-            let scene = scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
-            eprintln!(
-                "piazza check {}: scene files are not parsed yet (the scenes work adds this); nothing was checked",
-                scene.display()
-            );
-            Ok(ExitCode::from(2))
-        }
+        Some(Command::Check { scene }) => check(&scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE))),
         Some(Command::Devices) => devices(&global),
     }
 }
@@ -140,10 +133,8 @@ fn view(scene: Option<PathBuf>, vsync: bool, max_frames: Option<u64>, global: &G
         let args = RenderArgs { scene, output: None, size: (1280, 720), time: 0.0, camera: None };
         return render(args, global);
     }
-    if let Some(scene) = &scene {
-        log::warn!("{}: scene files are not read yet; the viewer shows the built-in demo scene", scene.display());
-    }
-    let desc = ViewerDesc { validation: global.validation, gpu: global.gpu.clone(), vsync, max_frames };
+    let scene = scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
+    let desc = ViewerDesc { scene, validation: global.validation, gpu: global.gpu.clone(), vsync, max_frames };
     let counts = run_viewer(desc)?;
     Ok(match counts {
         Some(counts) => {
@@ -165,7 +156,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         None => free_output_path(Path::new("."), &scene_stem(&scene_path)),
     };
     let result = render_headless(&HeadlessDesc {
-        scene: args.scene.clone(),
+        scene: scene_path.clone(),
         size: args.size,
         time: args.time,
         camera: args.camera.clone(),
@@ -189,7 +180,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
     }
     let frames = args.frames.max(1);
     let result = render_headless(&HeadlessDesc {
-        scene: args.scene,
+        scene: args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)),
         size: args.size,
         time: 0.0,
         camera: None,
@@ -213,6 +204,18 @@ fn validation_exit(result: &HeadlessRender) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+fn check(scene: &Path) -> anyhow::Result<ExitCode> {
+    let report = piazza::scene::check_scene(scene);
+    println!("{}", report.summary.trim_end());
+    for w in &report.warnings {
+        eprintln!("warning: {w}");
+    }
+    for e in &report.errors {
+        eprintln!("error: {e}");
+    }
+    Ok(if report.is_ok() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
 }
 
 fn devices(global: &Global) -> anyhow::Result<ExitCode> {

@@ -27,7 +27,7 @@ fn render_writes_the_png_it_was_asked_for_with_no_validation_errors() {
     assert!(run.status.success(), "stdout:\n{stdout}\nstderr:\n{}", String::from_utf8_lossy(&run.stderr));
     assert_eq!(png_size(&out), (320, 180));
     assert!(stdout.contains("validation: 0 errors"), "{stdout}");
-    for pass in ["forward", "tonemap", "frame"] {
+    for pass in ["gbuffer", "lighting", "tonemap", "frame"] {
         assert!(stdout.lines().any(|l| l.trim_start().starts_with(pass)), "no {pass} timing in:\n{stdout}");
     }
 }
@@ -36,7 +36,8 @@ fn render_writes_the_png_it_was_asked_for_with_no_validation_errors() {
 fn render_never_overwrites_a_file_it_was_not_told_to() {
     let dir = scratch("nooverwrite");
     std::fs::write(dir.join("piazza.png"), b"the user's own file").unwrap();
-    let run = piazza().current_dir(&dir).args(["render", "--size", "64x36"]).output().unwrap();
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/piazza.jsonc");
+    let run = piazza().current_dir(&dir).args(["render", scene, "--size", "64x36"]).output().unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     assert_eq!(std::fs::read(dir.join("piazza.png")).unwrap(), b"the user's own file");
     assert_eq!(png_size(&dir.join("piazza-1.png")), (64, 36));
@@ -89,4 +90,27 @@ fn a_bad_size_is_a_clear_usage_error() {
     let run = piazza().args(["render", "--size", "wide"]).output().unwrap();
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("WIDTHxHEIGHT"));
+}
+
+#[test]
+fn check_passes_on_the_default_scene_and_fails_on_a_malformed_one_with_its_position() {
+    let ok = piazza().args(["check", "scenes/piazza.jsonc"]).output().unwrap();
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stderr));
+    let dir = scratch("check");
+    let bad = dir.join("bad.jsonc");
+    std::fs::write(&bad, "{\n  // a comment\n  \"objects\": [ { \"name\": 3 } ]\n}\n").unwrap();
+    let run = piazza().arg("check").arg(&bad).output().unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("bad.jsonc:3:"), "{stderr}");
+}
+
+#[test]
+fn render_of_a_missing_scene_names_the_file_and_writes_nothing() {
+    let dir = scratch("missing");
+    let run = piazza().current_dir(&dir).args(["render", "no-such-scene.jsonc"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success());
+    assert!(stderr.contains("no-such-scene.jsonc"), "{stderr}");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "wrote something for a scene that does not exist");
 }

@@ -4,7 +4,7 @@
 use glam::{Mat4, Vec3};
 use piazza::assets::builtin_mesh;
 use piazza::render::demo::demo_scene;
-use piazza::render::{CameraView, DrawObject, RenderScene, Sun};
+use piazza::render::{CameraView, DrawObject, Light, Material, RenderScene};
 use piazza::testing::pixels::luminance;
 use piazza::testing::{assert_golden, GoldenTolerance, GpuTest};
 
@@ -14,16 +14,16 @@ const SPHERE_AT: Vec3 = Vec3::new(0.8, 0.3, 0.0);
 /// One sphere of radius 0.75 lit from +X, seen from +Z.
 fn sphere_scene(renderer: &mut piazza::render::Renderer) -> piazza::vk::VkResult<RenderScene> {
     let sphere = renderer.add_mesh(&builtin_mesh("sphere").unwrap())?;
+    let grey = renderer.add_material("grey", &Material::plain(Vec3::splat(0.8), 0.8, 0.0))?;
     Ok(RenderScene {
         camera: CameraView::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 40.0),
         objects: vec![DrawObject {
             mesh: sphere,
             world: Mat4::from_translation(SPHERE_AT) * Mat4::from_scale(Vec3::splat(1.5)),
-            albedo: Vec3::splat(0.8),
-            roughness: 0.8,
-            metallic: 0.0,
+            material: grey,
+            index_range: None,
         }],
-        sun: Sun { direction: Vec3::new(-1.0, 0.0, 0.0), color: Vec3::ONE, intensity: 3.0 },
+        lights: vec![Light::directional(Vec3::new(-1.0, 0.0, 0.0), Vec3::ONE, 3.0)],
         ambient: Vec3::splat(0.02),
         sky_color: SKY,
         exposure: 1.0,
@@ -75,7 +75,7 @@ fn lit_side_is_brighter_than_the_far_side() {
 fn every_pass_is_timed_by_name() {
     let gpu = GpuTest::new();
     let frame = gpu.render(64, 36, sphere_scene);
-    for pass in ["forward", "post", "post/tonemap"] {
+    for pass in ["gbuffer", "lighting", "post", "post/tonemap"] {
         let ms = frame.report.gpu_ms(pass).unwrap_or_else(|| panic!("no timing for {pass}: {:?}", frame.report.passes));
         assert!(ms > 0.0 && ms < 1000.0, "{pass}: {ms} ms");
     }

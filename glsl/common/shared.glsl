@@ -1,28 +1,65 @@
 // Layouts shared with Rust (src/render/gpu_types.rs mirrors every struct here, with size and
-// offset asserts). Binding numbers are named once, here and in the pass files.
+// offset asserts). Binding numbers are named once, here.
 #ifndef PIAZZA_SHARED_GLSL
 #define PIAZZA_SHARED_GLSL
 
-// Set 0: per frame.
+// Set 0: per frame (one copy per frame in flight).
 #define SET_FRAME 0
 #define BINDING_FRAME_UNIFORMS 0
+#define BINDING_LIGHTS 1
+#define BINDING_OBJECTS 2
+
+// Set 1 of mesh passes: the material.
+#define SET_MATERIAL 1
+#define BINDING_MATERIAL 0
+#define BINDING_ALBEDO_MAP 1
+#define BINDING_NORMAL_MAP 2
+#define BINDING_ROUGHNESS_MAP 3
+#define BINDING_METALLIC_MAP 4
+#define BINDING_AO_MAP 5
+#define BINDING_EMISSIVE_MAP 6
 
 struct FrameUniforms {
     mat4 view_proj;
+    mat4 inverse_view_proj;
     mat4 view;
     vec4 camera_position;   // xyz world position, w unused
-    vec4 sun_direction;     // xyz unit vector towards the light, w unused
-    vec4 sun_radiance;      // rgb colour x intensity, w unused
     vec4 ambient;           // rgb colour x intensity, w unused
     vec4 sky_color;         // rgb, w unused
     vec4 exposure;          // x exposure multiplier, yzw unused
+    uvec4 counts;           // x lights, y objects, zw unused
+    vec4 viewport;          // xy size in pixels, zw 1 / size
 };
 
-// Push constants of mesh draws (96 of the 128 bytes lavapipe allows).
-struct DrawPush {
+#define LIGHT_DIRECTIONAL 0u
+#define LIGHT_POINT 1u
+#define LIGHT_SPOT 2u
+
+struct GpuLight {
+    vec4 position_range;    // xyz world position, w range (point, spot)
+    vec4 direction_kind;    // xyz unit direction the light shines along, w kind (as float)
+    vec4 radiance;          // rgb colour x intensity, w unused
+    vec4 cone;              // x cos(inner), y cos(outer) (spot), z shadow slot (-1: none), w unused
+};
+
+struct ObjectData {
     mat4 model;
-    vec4 albedo_roughness;  // rgb linear albedo, a perceptual roughness
-    vec4 metallic;          // x metallic, yzw unused
+    mat4 normal_matrix;     // inverse transpose of the model's upper 3x3, in a mat4 for layout
+};
+
+struct MaterialUniforms {
+    vec4 albedo;            // linear rgb, a alpha
+    vec4 emissive;          // rgb linear, a unused
+    vec4 params;            // x roughness, y metallic, z normal scale, w alpha cutoff (0: opaque)
+    vec4 uv_transform;      // xy scale, zw offset
+};
+
+// Push constants of mesh draws.
+struct DrawPush {
+    uint object;
+    uint pad0;
+    uint pad1;
+    uint pad2;
 };
 
 #endif

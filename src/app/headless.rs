@@ -1,21 +1,22 @@
-//! Headless rendering: a scene at a size and time, to pixels, with per-pass GPU timings. What
-//! `piazza render`, `piazza profile` and `view` on a machine without a display run.
+//! Headless rendering: a scene file at a size and time, to pixels, with per-pass GPU timings.
+//! What `piazza render`, `piazza profile` and `view` on a machine without a display run.
 
-use crate::render::demo::demo_scene;
+use crate::assets::Assets;
+use crate::render::scene_upload::SceneGpu;
 use crate::render::{FrameReport, Pixels, Renderer, RendererDesc};
+use crate::scene::Scene;
 use crate::vk::debug::ValidationCounts;
 use crate::vk::{Context, ContextDesc};
 use anyhow::Context as _;
-use ash::vk;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 #[derive(Clone, Debug)]
 pub struct HeadlessDesc {
-    pub scene: Option<PathBuf>,
+    pub scene: PathBuf,
     pub size: (u32, u32),
-    /// Scene time in seconds.
-    pub time: f32,
+    /// Scene time in seconds (advanced in fixed 1/60 s steps).
+    pub time: f64,
     pub camera: Option<String>,
     pub validation: bool,
     pub gpu: Option<String>,
@@ -35,29 +36,39 @@ pub struct HeadlessRender {
     pub validation: Option<Arc<ValidationCounts>>,
 }
 
+/// Loads `path` with every file it names (CPU only), printing the scene's warnings, with the
+/// camera chosen and the time advanced.
+pub fn load_scene(path: &Path, camera: Option<&str>, time: f64) -> anyhow::Result<(Scene, Assets)> {
+    let mut assets = Assets::new();
+    let mut scene = Scene::load(path, &mut assets).map_err(|e| anyhow::anyhow!("{e}"))?;
+    for warning in &scene.warnings {
+        log::warn!("{warning}");
+    }
+    if let Some(name) = camera {
+        scene.set_active_camera(name).map_err(|e| anyhow::anyhow!("--camera {name}: {e}"))?;
+    }
+    scene.advance_to(time);
+    Ok((scene, assets))
+}
+
 pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
-    if let Some(scene) = &desc.scene {
-        log::warn!(
-            "{}: scene files are not read yet (the scene format lands with the scenes work); rendering the built-in demo scene",
-            scene.display()
-        );
-    }
-    if let Some(camera) = &desc.camera {
-        log::warn!("--camera {camera}: the built-in demo scene has one camera; ignored");
-    }
+    // The scene is read before any Vulkan work, so a bad file fails fast and names itself.
+    let (scene, assets) = load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?;
     let ctx =
         Context::new(&ContextDesc { validation: desc.validation, gpu: desc.gpu.clone(), surface_extensions: vec![] })?;
     let validation = desc.validation.then(|| ctx.instance.validation_counts());
     let device_name = ctx.device.info.name.clone();
     let (image, reports) = {
-        let extent = vk::Extent2D { width: desc.size.0, height: desc.size.1 };
-        let mut renderer = Renderer::new(&ctx.device, &RendererDesc { extent, frames_in_flight: 1 })?;
-        let scene = demo_scene(&mut renderer, desc.time).context("building the demo scene")?;
+        let mut renderer_desc = RendererDesc::headless(desc.size.0, desc.size.1);
+        renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
+        let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
+        let gpu = SceneGpu::upload(&mut renderer, &assets).context("uploading the scene")?;
+        let frame = gpu.frame(&scene, &assets);
         for _ in 0..desc.warmup_frames {
-            renderer.render_and_wait(&scene)?;
+            renderer.render_and_wait(&frame)?;
         }
         let reports =
-            (0..desc.frames.max(1)).map(|_| renderer.render_and_wait(&scene)).collect::<Result<Vec<_>, _>>()?;
+            (0..desc.frames.max(1)).map(|_| renderer.render_and_wait(&frame)).collect::<Result<Vec<_>, _>>()?;
         (renderer.read_target("output")?, reports)
     };
     drop(ctx);

@@ -2,9 +2,12 @@
 //! This is the first cut (open, resize, minimise, close, timings in the title); camera controls,
 //! hotkeys and the HUD come with the viewer work.
 
-use crate::render::demo::{demo_scene_at, upload_demo_meshes, DemoMeshes};
+use super::headless::load_scene;
+use crate::assets::Assets;
 use crate::render::present::PresentTarget;
+use crate::render::scene_upload::SceneGpu;
 use crate::render::{Renderer, RendererDesc};
+use crate::scene::Scene;
 use crate::vk::debug::ValidationCounts;
 use crate::vk::swapchain::{Surface, Swapchain};
 use crate::vk::{Context, ContextDesc, VkResult};
@@ -21,6 +24,7 @@ use winit::window::{Window, WindowId};
 
 #[derive(Clone, Debug)]
 pub struct ViewerDesc {
+    pub scene: std::path::PathBuf,
     pub validation: bool,
     pub gpu: Option<String>,
     pub vsync: bool,
@@ -55,7 +59,9 @@ struct ViewerState {
     surface: Arc<Surface>,
     ctx: Context,
     window: Arc<Window>,
-    meshes: DemoMeshes,
+    scene: Scene,
+    assets: Assets,
+    gpu_scene: SceneGpu,
     started: Instant,
     frames: u64,
     last_title: Instant,
@@ -131,6 +137,7 @@ impl ApplicationHandler for ViewerApp {
 
 impl ViewerState {
     fn new(event_loop: &ActiveEventLoop, desc: &ViewerDesc) -> anyhow::Result<ViewerState> {
+        let (scene, assets) = load_scene(&desc.scene, None, 0.0)?;
         let attributes = Window::default_attributes()
             .with_title("piazza")
             .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0));
@@ -149,8 +156,13 @@ impl ViewerState {
         let size = window.inner_size();
         let extent = vk::Extent2D { width: size.width.max(1), height: size.height.max(1) };
         let swapchain = Swapchain::new(&ctx.device, &surface, extent, desc.vsync, None)?;
-        let mut renderer = Renderer::new(&ctx.device, &RendererDesc { extent: swapchain.extent, frames_in_flight: 2 })?;
-        let meshes = upload_demo_meshes(&mut renderer)?;
+        let renderer_desc = RendererDesc {
+            extent: swapchain.extent,
+            frames_in_flight: 2,
+            pipeline_cache: crate::vk::pipeline_cache::default_cache_path(),
+        };
+        let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
+        let gpu_scene = SceneGpu::upload(&mut renderer, &assets)?;
         let now = Instant::now();
         Ok(ViewerState {
             renderer,
@@ -158,7 +170,9 @@ impl ViewerState {
             surface,
             ctx,
             window,
-            meshes,
+            scene,
+            assets,
+            gpu_scene,
             started: now,
             frames: 0,
             last_title: now,
@@ -189,8 +203,8 @@ impl ViewerState {
         if self.needs_resize || self.swapchain.is_none() {
             self.recreate()?;
         }
-        let time = self.started.elapsed().as_secs_f32();
-        let scene = demo_scene_at(&self.meshes, time);
+        self.scene.advance_to(self.started.elapsed().as_secs_f64());
+        let scene = self.gpu_scene.frame(&self.scene, &self.assets);
         let acquire = self.renderer.begin_frame()?;
         let Some(swapchain) = self.swapchain.as_ref() else { return Ok(()) };
         let Some(index) = swapchain.acquire(acquire)? else {

@@ -37,6 +37,7 @@ mod tests {
         FrameReport {
             passes: vec![span("forward", 0, forward), span("post", 0, tonemap), span("post/tonemap", 1, tonemap)],
             cpu_record_ms: 0.1,
+            ..Default::default()
         }
     }
 

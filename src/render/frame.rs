@@ -1,6 +1,7 @@
-//! What one frame in flight owns: its command buffer, fence, uniforms and timestamp queries.
+//! What one frame in flight owns: its command buffer, fence, and a ring slot of mapped buffers
+//! (uniforms, lights, per-object data) with the descriptor set that points at them.
 
-use super::gpu_types::FrameUniforms;
+use super::gpu_types::{FrameUniforms, GpuLight, ObjectData};
 use crate::vk::command::{CommandPool, Fence, Semaphore};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::query::TimestampQueries;
@@ -11,8 +12,31 @@ use std::sync::Arc;
 
 /// Timestamp spans per frame: passes and their children, with room to spare.
 const SPANS_PER_FRAME: u32 = 128;
+/// Initial capacities; buffers grow (to the next power of two) when a scene needs more.
+const INITIAL_LIGHTS: usize = 64;
+const INITIAL_OBJECTS: usize = 256;
+
+/// Frame set bindings (`BINDING_*` in shared.glsl).
+pub const BINDING_FRAME_UNIFORMS: u32 = 0;
+pub const BINDING_LIGHTS: u32 = 1;
+pub const BINDING_OBJECTS: u32 = 2;
+
+/// The frame set's layout: uniforms, lights and objects.
+pub fn frame_set_layout(device: &Arc<Device>) -> VkResult<DescriptorSetLayout> {
+    use vk::ShaderStageFlags as S;
+    DescriptorSetLayout::new(
+        device,
+        "frame",
+        &[
+            (BINDING_FRAME_UNIFORMS, vk::DescriptorType::UNIFORM_BUFFER, S::VERTEX | S::FRAGMENT | S::COMPUTE),
+            (BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER, S::FRAGMENT | S::COMPUTE),
+            (BINDING_OBJECTS, vk::DescriptorType::STORAGE_BUFFER, S::VERTEX),
+        ],
+    )
+}
 
 pub struct FrameResources {
+    pub index: usize,
     pub cmd: vk::CommandBuffer,
     pub pool: CommandPool,
     /// Signalled when this slot's last submission has finished.
@@ -20,10 +44,16 @@ pub struct FrameResources {
     /// Signalled by the swapchain when the image this frame presents to may be written.
     pub image_available: Semaphore,
     pub uniforms: Buffer,
+    pub lights: Buffer,
+    pub objects: Buffer,
     pub set: vk::DescriptorSet,
     pub timestamps: Option<TimestampQueries>,
     /// The device frame number last submitted from this slot (0: never).
     pub submitted: u64,
+}
+
+fn mapped(device: &Arc<Device>, name: &str, size: usize, usage: vk::BufferUsageFlags) -> VkResult<Buffer> {
+    Buffer::new(device, &BufferDesc { name, size: size as u64, usage, location: MemoryLocation::CpuToGpu })
 }
 
 impl FrameResources {
@@ -35,26 +65,79 @@ impl FrameResources {
     ) -> VkResult<Self> {
         let pool = CommandPool::new(device, &format!("frame {index}"), vk::CommandPoolCreateFlags::TRANSIENT)?;
         let cmd = pool.allocate(&format!("frame {index}"))?;
-        let uniforms = Buffer::new(
-            device,
-            &BufferDesc {
-                name: &format!("frame {index} uniforms"),
-                size: std::mem::size_of::<FrameUniforms>() as u64,
-                usage: vk::BufferUsageFlags::UNIFORM_BUFFER,
-                location: MemoryLocation::CpuToGpu,
-            },
-        )?;
-        let set = descriptors.allocate(layout, &format!("frame {index}"))?;
-        update_set(device, set, &[Write::UniformBuffer { binding: 0, buffer: uniforms.raw, range: uniforms.size }]);
-        Ok(FrameResources {
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let frame = FrameResources {
+            index,
             cmd,
             pool,
             fence: Fence::new(device, &format!("frame {index}"), true)?,
             image_available: Semaphore::new(device, &format!("frame {index} image available"))?,
-            uniforms,
-            set,
+            uniforms: mapped(
+                device,
+                &format!("frame {index} uniforms"),
+                size_of::<FrameUniforms>(),
+                vk::BufferUsageFlags::UNIFORM_BUFFER,
+            )?,
+            lights: mapped(device, &format!("frame {index} lights"), INITIAL_LIGHTS * size_of::<GpuLight>(), storage)?,
+            objects: mapped(
+                device,
+                &format!("frame {index} objects"),
+                INITIAL_OBJECTS * size_of::<ObjectData>(),
+                storage,
+            )?,
+            set: descriptors.allocate(layout, &format!("frame {index}"))?,
             timestamps: TimestampQueries::new(device, &format!("frame {index} timestamps"), SPANS_PER_FRAME)?,
             submitted: 0,
-        })
+        };
+        frame.write_set(device);
+        Ok(frame)
+    }
+
+    fn write_set(&self, device: &Device) {
+        update_set(
+            device,
+            self.set,
+            &[
+                Write::UniformBuffer {
+                    binding: BINDING_FRAME_UNIFORMS,
+                    buffer: self.uniforms.raw,
+                    range: self.uniforms.size,
+                },
+                Write::StorageBuffer { binding: BINDING_LIGHTS, buffer: self.lights.raw, range: self.lights.size },
+                Write::StorageBuffer { binding: BINDING_OBJECTS, buffer: self.objects.raw, range: self.objects.size },
+            ],
+        );
+    }
+
+    /// Writes this frame's uniforms, lights and objects, growing the buffers if the scene needs
+    /// more room. Only called once the slot's fence has signalled, so the set is not in use.
+    pub fn upload(
+        &mut self,
+        device: &Arc<Device>,
+        uniforms: &FrameUniforms,
+        lights: &[GpuLight],
+        objects: &[ObjectData],
+    ) -> VkResult<()> {
+        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let mut grown = false;
+        let light_bytes = std::mem::size_of_val(lights).max(size_of::<GpuLight>());
+        if light_bytes as u64 > self.lights.size {
+            let size = light_bytes.next_power_of_two();
+            self.lights = mapped(device, &format!("frame {} lights", self.index), size, storage)?;
+            grown = true;
+        }
+        let object_bytes = std::mem::size_of_val(objects).max(size_of::<ObjectData>());
+        if object_bytes as u64 > self.objects.size {
+            let size = object_bytes.next_power_of_two();
+            self.objects = mapped(device, &format!("frame {} objects", self.index), size, storage)?;
+            grown = true;
+        }
+        if grown {
+            self.write_set(device);
+        }
+        self.uniforms.write(0, bytemuck::bytes_of(uniforms))?;
+        self.lights.write(0, bytemuck::cast_slice(lights))?;
+        self.objects.write(0, bytemuck::cast_slice(objects))?;
+        Ok(())
     }
 }

@@ -2,7 +2,7 @@
 //! at compile time so the two cannot drift apart silently.
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Vec4};
+use glam::{Mat4, UVec4, Vec4};
 use std::mem::{offset_of, size_of};
 
 /// Per-frame uniforms (`FrameUniforms`, set 0 binding 0).
@@ -10,34 +10,88 @@ use std::mem::{offset_of, size_of};
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct FrameUniforms {
     pub view_proj: Mat4,
+    pub inverse_view_proj: Mat4,
     pub view: Mat4,
     pub camera_position: Vec4,
-    /// Unit vector towards the light.
-    pub sun_direction: Vec4,
-    /// Colour x intensity.
-    pub sun_radiance: Vec4,
     pub ambient: Vec4,
     pub sky_color: Vec4,
     /// `x`: exposure multiplier.
     pub exposure: Vec4,
+    /// `x`: lights, `y`: objects.
+    pub counts: UVec4,
+    /// `xy`: size in pixels, `zw`: their reciprocals.
+    pub viewport: Vec4,
 }
 
-const _: () = assert!(size_of::<FrameUniforms>() == 224);
-const _: () = assert!(offset_of!(FrameUniforms, view) == 64);
-const _: () = assert!(offset_of!(FrameUniforms, camera_position) == 128);
-const _: () = assert!(offset_of!(FrameUniforms, exposure) == 208);
+const _: () = assert!(size_of::<FrameUniforms>() == 288);
+const _: () = assert!(offset_of!(FrameUniforms, camera_position) == 192);
+const _: () = assert!(offset_of!(FrameUniforms, counts) == 256);
+
+/// Light kinds as the shader numbers them (`LIGHT_*`).
+pub const LIGHT_DIRECTIONAL: f32 = 0.0;
+pub const LIGHT_POINT: f32 = 1.0;
+pub const LIGHT_SPOT: f32 = 2.0;
+
+/// One light in the lights storage buffer (`GpuLight`, std430).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct GpuLight {
+    /// xyz world position, w range.
+    pub position_range: Vec4,
+    /// xyz unit direction the light shines along, w kind.
+    pub direction_kind: Vec4,
+    /// rgb colour x intensity.
+    pub radiance: Vec4,
+    /// x cos(inner), y cos(outer), z shadow slot (-1: none).
+    pub cone: Vec4,
+}
+
+const _: () = assert!(size_of::<GpuLight>() == 64);
+
+/// Per-object data in the objects storage buffer (`ObjectData`, std430).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct ObjectData {
+    pub model: Mat4,
+    /// Inverse transpose of the upper 3x3; `[3][3]` holds the sign of the determinant, which
+    /// flips tangent handedness under mirroring.
+    pub normal_matrix: Mat4,
+}
+
+const _: () = assert!(size_of::<ObjectData>() == 128);
+
+impl ObjectData {
+    pub fn new(model: Mat4) -> ObjectData {
+        let m3 = glam::Mat3::from_mat4(model);
+        let sign = if m3.determinant() < 0.0 { -1.0 } else { 1.0 };
+        let inv_t = m3.inverse().transpose();
+        let mut normal_matrix = Mat4::from_mat3(inv_t);
+        normal_matrix.w_axis.w = sign;
+        ObjectData { model, normal_matrix }
+    }
+}
+
+/// Material parameters (`MaterialUniforms`, set 1 binding 0).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct MaterialUniforms {
+    /// Linear rgb, a alpha.
+    pub albedo: Vec4,
+    pub emissive: Vec4,
+    /// x roughness, y metallic, z normal scale, w alpha cutoff (0: opaque).
+    pub params: Vec4,
+    /// xy scale, zw offset.
+    pub uv_transform: Vec4,
+}
+
+const _: () = assert!(size_of::<MaterialUniforms>() == 64);
 
 /// Push constants of a mesh draw (`DrawPush`).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct DrawPush {
-    pub model: Mat4,
-    /// rgb linear albedo, a perceptual roughness.
-    pub albedo_roughness: Vec4,
-    /// `x`: metallic.
-    pub metallic: Vec4,
+    pub object: u32,
+    pub pad: [u32; 3],
 }
 
-const _: () = assert!(size_of::<DrawPush>() == 96);
-const _: () = assert!(size_of::<DrawPush>() <= 128, "lavapipe allows 128 bytes of push constants");
-const _: () = assert!(offset_of!(DrawPush, albedo_roughness) == 64);
+const _: () = assert!(size_of::<DrawPush>() == 16);

@@ -1,17 +1,24 @@
 //! The frame: targets, passes, GPU structs and readback. Depends on `vk` and on plain scene data.
 
 pub mod demo;
-pub mod forward;
 pub mod frame;
+pub mod gbuffer;
 pub mod gpu_types;
+pub mod lighting;
+pub mod materials;
 pub mod pass;
+pub mod pipelines;
 pub mod present;
 pub mod readback;
 pub mod renderer;
 pub mod scene_input;
+pub mod scene_upload;
 pub mod targets;
 pub mod tonemap;
+pub mod vertex_layout;
 
 pub use readback::Pixels;
 pub use renderer::{FrameReport, Renderer, RendererDesc};
-pub use scene_input::{CameraView, DrawObject, MeshId, RenderScene, Sun};
+pub use scene_input::{
+    CameraView, Cull, DrawObject, Light, LightKind, Material, MaterialId, MeshId, RenderScene, TextureId,
+};

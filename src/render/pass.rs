@@ -59,3 +59,37 @@ pub fn set_viewport(device: &Device, cmd: vk::CommandBuffer, extent: vk::Extent2
         device.raw.cmd_set_scissor(cmd, 0, &[scissor]);
     }
 }
+
+/// Draws one full-screen triangle with `pipeline` into `target` (every pixel is written, so its
+/// old contents are not loaded), with `sets` bound from set 0.
+pub fn record_fullscreen(
+    ctx: &PassContext,
+    target: vk::ImageView,
+    extent: vk::Extent2D,
+    pipeline: vk::Pipeline,
+    layout: vk::PipelineLayout,
+    sets: &[vk::DescriptorSet],
+) {
+    let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+    let color = vk::RenderingAttachmentInfo::default()
+        .image_view(target)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::DONT_CARE)
+        .store_op(vk::AttachmentStoreOp::STORE);
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+        .layer_count(1)
+        .color_attachments(std::slice::from_ref(&color));
+    // SAFETY: `cmd` is recording; the caller transitioned `target` to a colour attachment and
+    // every image the sets name to a readable layout.
+    unsafe {
+        d.cmd_begin_rendering(cmd, &rendering);
+        d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+        d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, sets, &[]);
+    }
+    set_viewport(ctx.device, cmd, extent);
+    unsafe {
+        d.cmd_draw(cmd, 3, 1, 0, 0);
+        d.cmd_end_rendering(cmd);
+    }
+}

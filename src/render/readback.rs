@@ -25,6 +25,7 @@ pub fn bytes_per_texel(format: vk::Format) -> Option<usize> {
         | vk::Format::B8G8R8A8_SRGB
         | vk::Format::B8G8R8A8_UNORM => Some(4),
         vk::Format::D32_SFLOAT | vk::Format::R32_SFLOAT => Some(4),
+        vk::Format::R8_UNORM => Some(1),
         vk::Format::R16G16B16A16_SFLOAT => Some(8),
         vk::Format::R32G32B32A32_SFLOAT => Some(16),
         _ => None,
@@ -90,6 +91,7 @@ impl Pixels {
             vk::Format::R8G8B8A8_UNORM => {
                 self.bytes.chunks_exact(4).map(|c| [0, 1, 2, 3].map(|i| f32::from(c[i]) / 255.0)).collect()
             }
+            vk::Format::R8_UNORM => self.bytes.iter().map(|&b| [f32::from(b) / 255.0, 0.0, 0.0, 1.0]).collect(),
             vk::Format::D32_SFLOAT | vk::Format::R32_SFLOAT => self
                 .bytes
                 .chunks_exact(4)

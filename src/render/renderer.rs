@@ -1,39 +1,56 @@
 //! The renderer: owns the targets, the passes and the frames in flight, and records a frame as
 //! the list of passes in DESIGN.md's order (those built so far).
 
-use super::forward::ForwardPass;
-use super::frame::FrameResources;
-use super::gpu_types::FrameUniforms;
+use super::frame::{frame_set_layout, FrameResources};
+use super::gbuffer::{GBufferPass, MeshDraw, PassCounters};
+use super::gpu_types::{FrameUniforms, GpuLight, ObjectData, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use super::lighting::LightingPass;
+use super::materials::{Materials, TextureUpload};
 use super::pass::PassContext;
+use super::pipelines::{MeshPass, MeshPipelines, PipelineKey};
 use super::present::{record_present_blit, PresentTarget};
 use super::readback::{read_target, Pixels};
-use super::scene_input::{MeshId, RenderScene};
+use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, TextureId};
 use super::targets::Targets;
 use super::tonemap::TonemapPass;
 use crate::assets::upload::GpuMesh;
 use crate::assets::MeshData;
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
 use crate::vk::error::Context as _;
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::query::SpanTiming;
 use crate::vk::{Device, VkError, VkResult};
 use ash::vk;
+use glam::{UVec4, Vec4};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct RendererDesc {
     pub extent: vk::Extent2D,
     /// 2 for the viewer; headless rendering waits for each frame, so 1 is enough there.
     pub frames_in_flight: usize,
+    /// Where the `VkPipelineCache` is kept between runs; `None` keeps it in memory.
+    pub pipeline_cache: Option<PathBuf>,
 }
 
-/// What one finished frame cost.
+impl RendererDesc {
+    pub fn headless(width: u32, height: u32) -> RendererDesc {
+        RendererDesc { extent: vk::Extent2D { width, height }, frames_in_flight: 1, pipeline_cache: None }
+    }
+}
+
+/// What one finished frame cost and did.
 #[derive(Clone, Debug, Default)]
 pub struct FrameReport {
     /// GPU time per pass, in the order recorded (children follow their parent).
     pub passes: Vec<SpanTiming>,
-    /// CPU time spent recording and submitting, milliseconds.
+    /// CPU time spent preparing, recording and submitting, milliseconds.
     pub cpu_record_ms: f64,
+    pub gbuffer: PassCounters,
+    /// Pipelines created so far (a static scene stops creating them after its first frame).
+    pub pipelines_created: u64,
 }
 
 impl FrameReport {
@@ -48,14 +65,22 @@ impl FrameReport {
 pub struct Renderer {
     frames: Vec<FrameResources>,
     next_frame: usize,
-    forward: ForwardPass,
+    gbuffer: GBufferPass,
+    lighting: LightingPass,
     tonemap: TonemapPass,
+    pipelines: MeshPipelines,
+    materials: Materials,
     meshes: Vec<GpuMesh>,
     pub targets: Targets,
     _frame_descriptors: DescriptorPool,
-    frame_layout: DescriptorSetLayout,
+    _frame_layout: DescriptorSetLayout,
     /// The slot `begin_frame` reserved for the next submit.
     reserved: Option<usize>,
+    /// Scratch lists reused every frame (no per-frame allocation once warm).
+    draws: Vec<MeshDraw>,
+    lights: Vec<GpuLight>,
+    objects: Vec<ObjectData>,
+    counters: PassCounters,
     /// Timings of the most recently completed frame.
     last_report: FrameReport,
     last_cpu_ms: f64,
@@ -64,28 +89,37 @@ pub struct Renderer {
 
 impl Renderer {
     pub fn new(device: &Arc<Device>, desc: &RendererDesc) -> VkResult<Renderer> {
-        let frame_layout = DescriptorSetLayout::new(
-            device,
-            "frame uniforms",
-            &[(0, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT)],
-        )?;
+        let frame_layout = frame_set_layout(device)?;
         let n = desc.frames_in_flight.max(1);
-        let frame_descriptors =
-            DescriptorPool::new(device, "frame uniforms", n as u32, &[(vk::DescriptorType::UNIFORM_BUFFER, n as u32)])?;
+        let frame_descriptors = DescriptorPool::new(
+            device,
+            "frames",
+            n as u32,
+            &[(vk::DescriptorType::UNIFORM_BUFFER, n as u32), (vk::DescriptorType::STORAGE_BUFFER, 2 * n as u32)],
+        )?;
         let frames = (0..n)
             .map(|i| FrameResources::new(device, i, &frame_layout, &frame_descriptors))
             .collect::<VkResult<Vec<_>>>()?;
         let targets = Targets::new(device, desc.extent)?;
+        let materials = Materials::new(device)?;
+        let cache = PipelineCache::new(device, desc.pipeline_cache.as_deref())?;
         Ok(Renderer {
             frames,
             next_frame: 0,
-            forward: ForwardPass::new(device, &frame_layout)?,
+            gbuffer: GBufferPass::new(device, &frame_layout, &materials.set_layout)?,
+            lighting: LightingPass::new(device, &frame_layout, &targets)?,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
+            pipelines: MeshPipelines::new(device, cache),
+            materials,
             meshes: Vec::new(),
             targets,
             _frame_descriptors: frame_descriptors,
-            frame_layout,
+            _frame_layout: frame_layout,
             reserved: None,
+            draws: Vec::new(),
+            lights: Vec::new(),
+            objects: Vec::new(),
+            counters: PassCounters::default(),
             last_report: FrameReport::default(),
             last_cpu_ms: 0.0,
             device: device.clone(),
@@ -110,6 +144,15 @@ impl Renderer {
         self.meshes.get(id.0)
     }
 
+    pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
+        self.materials.add_texture(texture)
+    }
+
+    /// Makes a material's descriptor set (once, at load: a steady frame writes none).
+    pub fn add_material(&mut self, name: &str, material: &Material) -> VkResult<MaterialId> {
+        self.materials.add_material(name, material)
+    }
+
     /// Recreates every screen-sized target at `extent`, together, and repoints the passes.
     pub fn resize(&mut self, extent: vk::Extent2D) -> VkResult<()> {
         if extent == self.targets.extent {
@@ -117,6 +160,7 @@ impl Renderer {
         }
         self.device.wait_idle()?;
         self.targets = Targets::new(&self.device, extent)?;
+        self.lighting.resize(&self.device, &self.targets);
         self.tonemap.resize(&self.device, &self.targets);
         Ok(())
     }
@@ -155,19 +199,50 @@ impl Renderer {
         &self.last_report
     }
 
+    /// Fills the scratch lists for `scene`: GPU lights, per-object data and the sorted draws.
+    fn prepare(&mut self, scene: &RenderScene) -> VkResult<()> {
+        self.lights.clear();
+        self.lights.extend(scene.lights.iter().map(gpu_light));
+        self.objects.clear();
+        self.objects.extend(scene.objects.iter().map(|o| ObjectData::new(o.world)));
+        self.draws.clear();
+        for (index, object) in scene.objects.iter().enumerate() {
+            let (material, _) = self.materials.get(object.material).ok_or_else(|| {
+                VkError::Other(format!("object {index} names material {} that was never added", object.material.0))
+            })?;
+            let pipeline = PipelineKey { pass: MeshPass::GBuffer, cull: material.cull, wireframe: material.wireframe };
+            let mirrored = object.world.determinant() < 0.0;
+            let (first_index, index_count) = object.index_range.unwrap_or((0, 0));
+            self.draws.push(MeshDraw {
+                object: index as u32,
+                mesh: object.mesh,
+                material: object.material,
+                pipeline,
+                mirrored,
+                first_index,
+                index_count,
+            });
+        }
+        // Pipeline, then material, then mesh: each state changes as rarely as it can.
+        self.draws.sort_unstable_by_key(|d| (d.pipeline.ordinal(), d.material.0, d.mesh.0, d.mirrored));
+        Ok(())
+    }
+
     /// Records and submits a frame; returns its slot.
     fn submit(&mut self, scene: &RenderScene, present: Option<PresentTarget>) -> VkResult<usize> {
         let started = Instant::now();
         self.begin_frame()?;
-        let slot = self.reserved.take().expect("begin_frame reserves a slot");
+        let slot = self.reserved.take().ok_or_else(|| VkError::Other("no frame slot reserved".into()))?;
+        self.prepare(scene)?;
         let number = self.device.begin_frame();
         let device = self.device.clone();
+        let uniforms = frame_uniforms(scene, self.targets.extent, self.lights.len(), self.objects.len());
         let frame = &mut self.frames[slot];
         frame.fence.reset()?;
         // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
         unsafe { device.raw.reset_command_pool(frame.pool.raw, vk::CommandPoolResetFlags::empty()) }
             .call("vkResetCommandPool")?;
-        frame.uniforms.write(0, bytemuck::bytes_of(&frame_uniforms(scene, self.targets.extent)))?;
+        frame.upload(&device, &uniforms, &self.lights, &self.objects)?;
 
         let cmd = frame.cmd;
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
@@ -176,10 +251,15 @@ impl Renderer {
             t.reset(cmd);
         }
         let set = frame.set;
-        let (targets, forward, tonemap, meshes) = (&mut self.targets, &self.forward, &self.tonemap, &self.meshes);
+        let Renderer { targets, gbuffer, lighting, tonemap, meshes, materials, pipelines, draws, .. } = self;
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
-        // The frame, pass by pass (DESIGN.md's order; later passes slot in between).
-        ctx.record_pass("forward", |ctx| forward.record(ctx, targets, set, scene, meshes))?;
+        // The frame, pass by pass, in DESIGN.md's order (shadow and ssao slot in later).
+        let counters =
+            ctx.record_pass("gbuffer", |ctx| gbuffer.record(ctx, targets, set, draws, meshes, materials, pipelines))?;
+        ctx.record_pass("lighting", |ctx| {
+            lighting.record_neutral_ao(ctx, targets);
+            lighting.record(ctx, targets, set)
+        })?;
         ctx.record_pass("post", |ctx| ctx.record_pass("tonemap", |ctx| tonemap.record(ctx, targets, set)))?;
         if let Some(present) = &present {
             ctx.record_pass("present", |ctx| {
@@ -188,6 +268,7 @@ impl Renderer {
             })?;
         }
         drop(ctx);
+        self.counters = counters;
 
         unsafe { device.raw.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
         let cmd_info = vk::CommandBufferSubmitInfo::default().command_buffer(cmd);
@@ -225,7 +306,12 @@ impl Renderer {
             Some(t) => t.read()?,
             None => Vec::new(),
         };
-        self.last_report = FrameReport { passes, cpu_record_ms: self.last_cpu_ms };
+        self.last_report = FrameReport {
+            passes,
+            cpu_record_ms: self.last_cpu_ms,
+            gbuffer: self.counters,
+            pipelines_created: self.pipelines.created,
+        };
         Ok(())
     }
 
@@ -236,23 +322,35 @@ impl Renderer {
             self.targets.get_mut(name).ok_or_else(|| VkError::Other(format!("no render target named {name:?}")))?;
         read_target(&device, target)
     }
-
-    pub fn frame_layout(&self) -> &DescriptorSetLayout {
-        &self.frame_layout
-    }
 }
 
-fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D) -> FrameUniforms {
-    let aspect = extent.width as f32 / extent.height.max(1) as f32;
-    let sun = &scene.sun;
+fn gpu_light(light: &super::scene_input::Light) -> GpuLight {
+    let radiance = (light.color * light.intensity).extend(0.0);
+    let direction = light.direction.normalize_or(-glam::Vec3::Z);
+    let (kind, range, cone) = match light.kind {
+        LightKind::Directional => (LIGHT_DIRECTIONAL, 0.0, Vec4::new(1.0, 1.0, -1.0, 0.0)),
+        LightKind::Point { range } => (LIGHT_POINT, range, Vec4::new(1.0, 1.0, -1.0, 0.0)),
+        LightKind::Spot { range, inner_angle, outer_angle } => {
+            let outer = outer_angle.clamp(0.0, std::f32::consts::FRAC_PI_2);
+            let inner = inner_angle.clamp(0.0, outer);
+            (LIGHT_SPOT, range, Vec4::new(inner.cos(), outer.cos(), -1.0, 0.0))
+        }
+    };
+    GpuLight { position_range: light.position.extend(range), direction_kind: direction.extend(kind), radiance, cone }
+}
+
+fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, objects: usize) -> FrameUniforms {
+    let (w, h) = (extent.width as f32, extent.height.max(1) as f32);
+    let view_proj = scene.camera.view_projection(w / h);
     FrameUniforms {
-        view_proj: scene.camera.view_projection(aspect),
+        view_proj,
+        inverse_view_proj: view_proj.inverse(),
         view: scene.camera.view(),
         camera_position: scene.camera.position().extend(1.0),
-        sun_direction: (-sun.direction.normalize_or_zero()).extend(0.0),
-        sun_radiance: (sun.color * sun.intensity).extend(0.0),
         ambient: scene.ambient.extend(0.0),
         sky_color: scene.sky_color.extend(1.0),
-        exposure: glam::Vec4::new(scene.exposure, 0.0, 0.0, 0.0),
+        exposure: Vec4::new(scene.exposure, 0.0, 0.0, 0.0),
+        counts: UVec4::new(lights as u32, objects as u32, 0, 0),
+        viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
     }
 }

@@ -1,31 +1,27 @@
 //! What a frame draws, as plain data: the scene module (or a test) fills it, the renderer reads
 //! it. No handles but mesh ids from [`Renderer::add_mesh`](super::Renderer::add_mesh).
 
+use crate::scene::camera::{Camera, Projection};
 use glam::{Mat4, Vec3};
 
 /// A mesh the renderer has uploaded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct MeshId(pub usize);
 
-/// The camera: a right-handed view looking down its local -Z, and a vertical field of view.
+/// The camera: a right-handed view looking down its local -Z, and its projection (reverse-Z).
 #[derive(Clone, Copy, Debug)]
 pub struct CameraView {
     /// World from camera (the camera object's world matrix; its inverse is the view matrix).
     pub world: Mat4,
-    /// Full vertical angle, radians.
-    pub fov_y: f32,
-    pub near: f32,
-    pub far: f32,
+    pub projection: Projection,
 }
 
 impl CameraView {
-    /// A camera at `eye` looking at `target`, +Y up.
+    /// A perspective camera at `eye` looking at `target`, +Y up, near 0.1, far 500.
     pub fn look_at(eye: Vec3, target: Vec3, fov_y_degrees: f32) -> CameraView {
         CameraView {
             world: Mat4::look_at_rh(eye, target, Vec3::Y).inverse(),
-            fov_y: fov_y_degrees.to_radians(),
-            near: 0.1,
-            far: 500.0,
+            projection: Projection::Perspective { fov_y: fov_y_degrees.to_radians(), near: 0.1, far: 500.0 },
         }
     }
 
@@ -33,10 +29,10 @@ impl CameraView {
         self.world.inverse()
     }
 
-    /// Reverse-Z perspective for Vulkan's 0..1 depth: depth 1 at `near`, 0 at `far`. The
-    /// negative-height viewport makes NDC +Y up, so no Y flip here.
+    /// Reverse-Z for Vulkan's 0..1 depth: depth 1 at `near`, 0 at `far`. The negative-height
+    /// viewport makes NDC +Y up, so there is no Y flip here.
     pub fn projection(&self, aspect: f32) -> Mat4 {
-        Mat4::perspective_rh(self.fov_y, aspect, self.far, self.near)
+        Camera { projection: self.projection }.projection_matrix(aspect)
     }
 
     pub fn view_projection(&self, aspect: f32) -> Mat4 {
@@ -48,31 +44,125 @@ impl CameraView {
     }
 }
 
-/// One mesh instance with a plain material.
+/// A material the renderer has made a descriptor set for ([`Renderer::add_material`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct MaterialId(pub usize);
+
+/// A texture the renderer has uploaded ([`Renderer::add_texture`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct TextureId(pub usize);
+
+/// Which faces a material draws (`None`: two-sided, back faces lit with the normal flipped).
+pub use crate::assets::material::Cull;
+
+/// Texture maps of a material; a missing map reads as neutral (white, flat normal, black
+/// emissive), so factors alone describe a plain material.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MaterialMaps {
+    /// sRGB colour (alpha in a).
+    pub albedo: Option<TextureId>,
+    /// Linear, tangent space, green up.
+    pub normal: Option<TextureId>,
+    /// Linear, red channel.
+    pub roughness: Option<TextureId>,
+    /// Linear, red channel.
+    pub metallic: Option<TextureId>,
+    /// Linear, red channel.
+    pub ao: Option<TextureId>,
+    /// sRGB colour.
+    pub emissive: Option<TextureId>,
+}
+
+/// A physically based material: factors multiply their maps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// Linear RGB, alpha in w.
+    pub albedo: glam::Vec4,
+    pub emissive: Vec3,
+    pub roughness: f32,
+    pub metallic: f32,
+    pub normal_scale: f32,
+    /// Fragments with alpha below this are discarded; `None` is opaque.
+    pub alpha_cutoff: Option<f32>,
+    pub uv_scale: glam::Vec2,
+    pub maps: MaterialMaps,
+    pub cull: Cull,
+    pub wireframe: bool,
+}
+
+impl Material {
+    /// A material of plain factors and no maps.
+    pub fn plain(albedo: Vec3, roughness: f32, metallic: f32) -> Material {
+        Material {
+            albedo: albedo.extend(1.0),
+            emissive: Vec3::ZERO,
+            roughness,
+            metallic,
+            normal_scale: 1.0,
+            alpha_cutoff: None,
+            uv_scale: glam::Vec2::ONE,
+            maps: MaterialMaps::default(),
+            cull: Cull::Back,
+            wireframe: false,
+        }
+    }
+}
+
+/// One mesh instance (or one submesh of it).
 #[derive(Clone, Copy, Debug)]
 pub struct DrawObject {
     pub mesh: MeshId,
     pub world: Mat4,
-    /// Linear RGB.
-    pub albedo: Vec3,
-    pub roughness: f32,
-    pub metallic: f32,
+    pub material: MaterialId,
+    /// `(first_index, index_count)` of a submesh; `None` draws the whole mesh.
+    pub index_range: Option<(u32, u32)>,
 }
 
-/// A directional light: it shines along `direction` (the light's local -Z in world space).
+/// What kind of light, with the parameters only that kind has.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// Parallel rays along the light's direction.
+    Directional,
+    /// Inverse-square falloff windowed to zero at `range`.
+    Point { range: f32 },
+    /// A point light limited to a cone; angles are half-angles from the axis, in radians.
+    Spot { range: f32, inner_angle: f32, outer_angle: f32 },
+}
+
+/// A light in world space: it shines along `direction` (its local -Z).
 #[derive(Clone, Copy, Debug)]
-pub struct Sun {
+pub struct Light {
+    pub kind: LightKind,
+    pub position: Vec3,
     pub direction: Vec3,
     /// Linear RGB.
     pub color: Vec3,
     pub intensity: f32,
+    pub shadows: bool,
+}
+
+impl Light {
+    pub fn directional(direction: Vec3, color: Vec3, intensity: f32) -> Light {
+        Light {
+            kind: LightKind::Directional,
+            position: Vec3::ZERO,
+            direction: direction.normalize(),
+            color,
+            intensity,
+            shadows: false,
+        }
+    }
+
+    pub fn point(position: Vec3, range: f32, color: Vec3, intensity: f32) -> Light {
+        Light { kind: LightKind::Point { range }, position, direction: -Vec3::Z, color, intensity, shadows: false }
+    }
 }
 
 #[derive(Clone, Debug)]
 pub struct RenderScene {
     pub camera: CameraView,
     pub objects: Vec<DrawObject>,
-    pub sun: Sun,
+    pub lights: Vec<Light>,
     /// Ambient light, linear RGB x intensity.
     pub ambient: Vec3,
     /// What shows where nothing is drawn, linear RGB.

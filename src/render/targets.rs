@@ -6,6 +6,14 @@ use crate::vk::{Device, Image, ImageDesc, VkResult};
 use ash::vk;
 use std::sync::Arc;
 
+/// Albedo (sRGB-encoded for precision where the eye needs it) and metallic in alpha (linear).
+pub const ALBEDO_METALLIC_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+/// World-space normal (xyz) and perceptual roughness (a).
+pub const NORMAL_ROUGHNESS_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// Emissive radiance (rgb, HDR) and material AO (a).
+pub const EMISSIVE_AO_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// Screen-space ambient occlusion, 1 = unoccluded.
+pub const AO_FORMAT: vk::Format = vk::Format::R8_UNORM;
 /// Linear HDR radiance (the lighting output, before tonemapping).
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Reverse-Z depth: 1 at the near plane, cleared to 0.
@@ -14,7 +22,8 @@ pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 
 /// The names tests and debug views use to ask for a target.
-pub const TARGET_NAMES: [&str; 3] = ["hdr", "depth", "output"];
+pub const TARGET_NAMES: [&str; 7] =
+    ["albedo_metallic", "normal_roughness", "emissive_ao", "depth", "ao", "hdr", "output"];
 
 pub struct Target {
     pub image: Image,
@@ -44,44 +53,47 @@ impl Target {
 
     /// Like [`Target::transition`], but the old contents are discarded (cleared next).
     pub fn discard_to(&mut self, to: ImageAccess) -> vk::ImageMemoryBarrier2<'static> {
-        let barrier = self.transition(to);
-        barrier.old_layout(vk::ImageLayout::UNDEFINED)
+        self.transition(to).old_layout(vk::ImageLayout::UNDEFINED)
     }
 }
 
 pub struct Targets {
     pub extent: vk::Extent2D,
-    pub hdr: Target,
+    pub albedo_metallic: Target,
+    pub normal_roughness: Target,
+    pub emissive_ao: Target,
     pub depth: Target,
+    pub ao: Target,
+    pub hdr: Target,
     pub output: Target,
 }
 
 impl Targets {
     pub fn new(device: &Arc<Device>, extent: vk::Extent2D) -> VkResult<Targets> {
         use vk::ImageUsageFlags as U;
+        let color = U::COLOR_ATTACHMENT | U::SAMPLED;
         Ok(Targets {
             extent,
-            hdr: Target::new(device, "hdr", extent, HDR_FORMAT, U::COLOR_ATTACHMENT | U::SAMPLED)?,
+            albedo_metallic: Target::new(device, "albedo_metallic", extent, ALBEDO_METALLIC_FORMAT, color)?,
+            normal_roughness: Target::new(device, "normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color)?,
+            emissive_ao: Target::new(device, "emissive_ao", extent, EMISSIVE_AO_FORMAT, color)?,
             depth: Target::new(device, "depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED)?,
+            ao: Target::new(device, "ao", extent, AO_FORMAT, color | U::TRANSFER_DST)?,
+            hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color)?,
             output: Target::new(device, "output", extent, OUTPUT_FORMAT, U::COLOR_ATTACHMENT)?,
         })
     }
 
-    pub fn get(&self, name: &str) -> Option<&Target> {
-        match name {
-            "hdr" => Some(&self.hdr),
-            "depth" => Some(&self.depth),
-            "output" => Some(&self.output),
-            _ => None,
-        }
-    }
-
     pub fn get_mut(&mut self, name: &str) -> Option<&mut Target> {
-        match name {
-            "hdr" => Some(&mut self.hdr),
-            "depth" => Some(&mut self.depth),
-            "output" => Some(&mut self.output),
-            _ => None,
-        }
+        Some(match name {
+            "albedo_metallic" => &mut self.albedo_metallic,
+            "normal_roughness" => &mut self.normal_roughness,
+            "emissive_ao" => &mut self.emissive_ao,
+            "depth" => &mut self.depth,
+            "ao" => &mut self.ao,
+            "hdr" => &mut self.hdr,
+            "output" => &mut self.output,
+            _ => return None,
+        })
     }
 }

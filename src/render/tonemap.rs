@@ -1,6 +1,6 @@
 //! Tonemapping: the HDR target to the sRGB output through one full-screen triangle.
 
-use super::pass::{set_viewport, PassContext};
+use super::pass::{record_fullscreen, PassContext};
 use super::targets::{Targets, OUTPUT_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
@@ -59,33 +59,14 @@ impl TonemapPass {
             targets.output.discard_to(ImageAccess::ColorAttachmentWrite),
         ];
         cmd_barriers(d, cmd, &barriers, &[]);
-        let color = vk::RenderingAttachmentInfo::default()
-            .image_view(targets.output.image.view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::DONT_CARE)
-            .store_op(vk::AttachmentStoreOp::STORE);
-        let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
-            .layer_count(1)
-            .color_attachments(std::slice::from_ref(&color));
-        // SAFETY: `cmd` is recording; the set's image was transitioned above.
-        unsafe {
-            d.cmd_begin_rendering(cmd, &rendering);
-            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);
-            d.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                self.layout.raw,
-                0,
-                &[frame_set, self.set],
-                &[],
-            );
-        }
-        set_viewport(ctx.device, cmd, targets.extent);
-        unsafe {
-            d.cmd_draw(cmd, 3, 1, 0, 0);
-            d.cmd_end_rendering(cmd);
-        }
+        record_fullscreen(
+            ctx,
+            targets.output.image.view,
+            targets.extent,
+            self.pipeline.raw,
+            self.layout.raw,
+            &[frame_set, self.set],
+        );
         Ok(())
     }
 }

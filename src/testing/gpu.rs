@@ -5,7 +5,6 @@ use super::pixels::LinearImage;
 use crate::render::{FrameReport, Pixels, RenderScene, Renderer, RendererDesc};
 use crate::vk::debug::ValidationCounts;
 use crate::vk::{Context, ContextDesc, VkResult};
-use ash::vk;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 /// Serialises GPU tests inside one test binary (cargo runs test binaries one after another).
@@ -52,8 +51,7 @@ impl GpuTest {
         build: impl FnOnce(&mut Renderer) -> VkResult<RenderScene>,
     ) -> Rendered {
         let attempt = || -> VkResult<Rendered> {
-            let extent = vk::Extent2D { width, height };
-            let mut renderer = Renderer::new(&self.ctx.device, &RendererDesc { extent, frames_in_flight: 1 })?;
+            let mut renderer = Renderer::new(&self.ctx.device, &RendererDesc::headless(width, height))?;
             let scene = build(&mut renderer)?;
             renderer.render_and_wait(&scene)?;
             let report = renderer.render_and_wait(&scene)?;

@@ -64,8 +64,15 @@ impl Device {
         // SAFETY: `pd` belongs to `instance`; the chain borrows locals.
         unsafe { instance.raw.get_physical_device_features2(pd, &mut have) };
         let have = have.features;
-        if have13.dynamic_rendering == vk::FALSE || have13.synchronization2 == vk::FALSE {
-            return Err(VkError::NoDevice(format!(" ({} lacks dynamic rendering or synchronization2)", info.name)));
+        // `discard` compiles to OpDemoteToHelperInvocation for SPIR-V 1.6 (Vulkan 1.3 shaders).
+        if have13.dynamic_rendering == vk::FALSE
+            || have13.synchronization2 == vk::FALSE
+            || have13.shader_demote_to_helper_invocation == vk::FALSE
+        {
+            return Err(VkError::NoDevice(format!(
+                " ({} lacks dynamic rendering, synchronization2 or shaderDemoteToHelperInvocation)",
+                info.name
+            )));
         }
         let features = Features {
             fill_mode_non_solid: have.fill_mode_non_solid == vk::TRUE,
@@ -80,7 +87,10 @@ impl Device {
             .image_cube_array(features.image_cube_array)
             .sampler_anisotropy(features.sampler_anisotropy)
             .wide_lines(features.wide_lines);
-        let mut want13 = vk::PhysicalDeviceVulkan13Features::default().dynamic_rendering(true).synchronization2(true);
+        let mut want13 = vk::PhysicalDeviceVulkan13Features::default()
+            .dynamic_rendering(true)
+            .synchronization2(true)
+            .shader_demote_to_helper_invocation(true);
         let mut extensions: Vec<*const std::ffi::c_char> = Vec::new();
         if desc.swapchain {
             extensions.push(ash::khr::swapchain::NAME.as_ptr());

@@ -17,6 +17,7 @@ pub mod image;
 pub mod instance;
 pub mod physical;
 pub mod pipeline;
+pub mod pipeline_cache;
 pub mod query;
 pub mod shader;
 pub mod swapchain;

@@ -21,6 +21,10 @@ pub struct DeviceInfo {
     pub timestamp_period_ns: f32,
     /// Valid bits of timestamps on the graphics queue (0: no timestamps there).
     pub timestamp_valid_bits: u32,
+    pub vendor_id: u32,
+    pub device_id: u32,
+    /// Identifies pipeline-cache data this device (and driver version) accepts.
+    pub pipeline_cache_uuid: [u8; 16],
 }
 
 impl DeviceInfo {
@@ -87,6 +91,9 @@ fn describe(instance: &Instance, index: usize, raw: vk::PhysicalDevice) -> Devic
         graphics_queue_family,
         timestamp_period_ns: props.limits.timestamp_period,
         timestamp_valid_bits,
+        vendor_id: props.vendor_id,
+        device_id: props.device_id,
+        pipeline_cache_uuid: props.pipeline_cache_uuid,
     }
 }
 
@@ -147,6 +154,9 @@ mod tests {
             graphics_queue_family: Some(0),
             timestamp_period_ns: 1.0,
             timestamp_valid_bits: 64,
+            vendor_id: 0,
+            device_id: 0,
+            pipeline_cache_uuid: [0; 16],
         }
     }
 

@@ -7,6 +7,13 @@ use super::shader::{ShaderModule, Spirv};
 use ash::vk;
 use std::sync::Arc;
 
+/// The stages every push-constant range covers (one range per layout).
+pub const PUSH_STAGES: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
+    vk::ShaderStageFlags::VERTEX.as_raw()
+        | vk::ShaderStageFlags::FRAGMENT.as_raw()
+        | vk::ShaderStageFlags::COMPUTE.as_raw(),
+);
+
 /// A pipeline layout; one owner.
 pub struct PipelineLayout {
     pub raw: vk::PipelineLayout,
@@ -21,10 +28,7 @@ impl PipelineLayout {
         set_layouts: &[vk::DescriptorSetLayout],
         push_constant_bytes: u32,
     ) -> VkResult<PipelineLayout> {
-        let range = vk::PushConstantRange::default()
-            .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT | vk::ShaderStageFlags::COMPUTE)
-            .offset(0)
-            .size(push_constant_bytes);
+        let range = vk::PushConstantRange::default().stage_flags(PUSH_STAGES).offset(0).size(push_constant_bytes);
         let ranges = if push_constant_bytes > 0 { std::slice::from_ref(&range) } else { &[] };
         let info = vk::PipelineLayoutCreateInfo::default().set_layouts(set_layouts).push_constant_ranges(ranges);
         // SAFETY: plain creation on a live device.
@@ -104,6 +108,16 @@ pub struct Pipeline {
 
 impl Pipeline {
     pub fn graphics(device: &Arc<Device>, layout: &PipelineLayout, desc: &GraphicsPipelineDesc) -> VkResult<Pipeline> {
+        Pipeline::graphics_cached(device, layout, desc, vk::PipelineCache::null())
+    }
+
+    /// Like [`Pipeline::graphics`], through a `VkPipelineCache`.
+    pub fn graphics_cached(
+        device: &Arc<Device>,
+        layout: &PipelineLayout,
+        desc: &GraphicsPipelineDesc,
+        cache: vk::PipelineCache,
+    ) -> VkResult<Pipeline> {
         let vs = ShaderModule::new(device, &desc.vertex)?;
         let fs = ShaderModule::new(device, &desc.fragment)?;
         let stages = [
@@ -188,7 +202,7 @@ impl Pipeline {
             .layout(layout.raw)
             .push_next(&mut rendering);
         // SAFETY: every pointer in `info` borrows locals alive for the call.
-        let raw = unsafe { device.raw.create_graphics_pipelines(vk::PipelineCache::null(), &[info], None) }
+        let raw = unsafe { device.raw.create_graphics_pipelines(cache, &[info], None) }
             .map_err(|(_, result)| result)
             .call("vkCreateGraphicsPipelines")?[0];
         device.set_name(raw, desc.name);

@@ -1,0 +1,40 @@
+// Punctual lights: inverse-square falloff windowed to zero at the range, spot cones between the
+// inner and outer half-angles (../shared/REFERENCES.md, Filament's forms).
+#ifndef PIAZZA_LIGHTS_GLSL
+#define PIAZZA_LIGHTS_GLSL
+
+#include "common/shared.glsl"
+
+// saturate(1 - (d/r)^4)^2 / max(d^2, 1e-4): physically 1/d^2, reaching exactly zero at r.
+float distance_attenuation(float distance_squared, float range) {
+    float ratio = distance_squared / (range * range);
+    float window = clamp(1.0 - ratio * ratio, 0.0, 1.0);
+    return window * window / max(distance_squared, 1e-4);
+}
+
+float spot_attenuation(vec3 to_surface, vec3 axis, float cos_inner, float cos_outer) {
+    float cos_angle = dot(to_surface, axis);
+    float t = clamp((cos_angle - cos_outer) / max(cos_inner - cos_outer, 1e-4), 0.0, 1.0);
+    return t * t;
+}
+
+// Direction towards the light (L) and the radiance arriving at `world_position`.
+void light_incidence(GpuLight light, vec3 world_position, out vec3 L, out vec3 radiance) {
+    uint kind = uint(light.direction_kind.w);
+    vec3 axis = light.direction_kind.xyz;
+    if (kind == LIGHT_DIRECTIONAL) {
+        L = -axis;
+        radiance = light.radiance.rgb;
+        return;
+    }
+    vec3 to_light = light.position_range.xyz - world_position;
+    float d2 = dot(to_light, to_light);
+    L = to_light * inversesqrt(max(d2, 1e-8));
+    float attenuation = distance_attenuation(d2, light.position_range.w);
+    if (kind == LIGHT_SPOT) {
+        attenuation *= spot_attenuation(-L, axis, light.cone.x, light.cone.y);
+    }
+    radiance = light.radiance.rgb * attenuation;
+}
+
+#endif

@@ -1,0 +1,28 @@
+#version 460
+// G-buffer geometry: world-space normal and tangent frame, UVs through the material's transform.
+#include "common/shared.glsl"
+
+layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
+layout(set = SET_FRAME, binding = BINDING_OBJECTS, std430) readonly buffer Objects { ObjectData objects[]; };
+layout(set = SET_MATERIAL, binding = BINDING_MATERIAL) uniform Material { MaterialUniforms material; };
+layout(push_constant) uniform Push { DrawPush draw; };
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+layout(location = 3) in vec4 in_tangent;
+
+layout(location = 0) out vec3 out_normal;
+layout(location = 1) out vec4 out_tangent;
+layout(location = 2) out vec2 out_uv;
+
+void main() {
+    ObjectData object = objects[draw.object];
+    mat3 normal_matrix = mat3(object.normal_matrix);
+    out_normal = normal_matrix * in_normal;
+    // Tangents transform with the model matrix (they lie in the surface); w keeps handedness,
+    // flipped again by a mirroring transform (normal_matrix[3][3] carries the determinant's sign).
+    out_tangent = vec4(mat3(object.model) * in_tangent.xyz, in_tangent.w * object.normal_matrix[3][3]);
+    out_uv = in_uv * material.uv_transform.xy + material.uv_transform.zw;
+    gl_Position = frame.view_proj * (object.model * vec4(in_position, 1.0));
+}

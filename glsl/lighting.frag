@@ -1,0 +1,63 @@
+#version 460
+// Deferred PBR resolve: every light in the storage buffer against the G-buffer, ambient scaled by
+// screen-space and material AO (ambient only, never direct light), plus emissive, into HDR.
+#include "common/shared.glsl"
+#include "common/pbr.glsl"
+#include "common/lights.glsl"
+
+layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
+layout(set = SET_FRAME, binding = BINDING_LIGHTS, std430) readonly buffer Lights { GpuLight lights[]; };
+
+layout(set = 1, binding = 0) uniform sampler2D gbuffer_albedo_metallic;
+layout(set = 1, binding = 1) uniform sampler2D gbuffer_normal_roughness;
+layout(set = 1, binding = 2) uniform sampler2D gbuffer_emissive_ao;
+layout(set = 1, binding = 3) uniform sampler2D gbuffer_depth;
+layout(set = 1, binding = 4) uniform sampler2D screen_ao;
+
+layout(location = 0) in vec2 in_uv;
+layout(location = 0) out vec4 out_radiance;
+
+// Shadow visibility of light `index` at a point: the shadow work fills this in.
+float light_visibility(uint index, vec3 world_position, vec3 normal) {
+    return 1.0;
+}
+
+void main() {
+    ivec2 pixel = ivec2(gl_FragCoord.xy);
+    float depth = texelFetch(gbuffer_depth, pixel, 0).r;
+    if (depth <= 0.0) {
+        // Reverse-Z: nothing was drawn here (cleared to the far plane).
+        out_radiance = vec4(frame.sky_color.rgb, 1.0);
+        return;
+    }
+    vec4 albedo_metallic = texelFetch(gbuffer_albedo_metallic, pixel, 0);
+    vec4 normal_roughness = texelFetch(gbuffer_normal_roughness, pixel, 0);
+    vec4 emissive_ao = texelFetch(gbuffer_emissive_ao, pixel, 0);
+    float ssao = texelFetch(screen_ao, pixel, 0).r;
+
+    // World position from depth: NDC y is up (negative-height viewport), uv's origin is top-left.
+    vec2 ndc = vec2(in_uv.x * 2.0 - 1.0, 1.0 - in_uv.y * 2.0);
+    vec4 world = frame.inverse_view_proj * vec4(ndc, depth, 1.0);
+    vec3 P = world.xyz / world.w;
+    vec3 N = normalize(normal_roughness.xyz);
+    vec3 V = normalize(frame.camera_position.xyz - P);
+    vec3 albedo = albedo_metallic.rgb;
+    float metallic = albedo_metallic.a;
+    float roughness = normal_roughness.a;
+
+    vec3 radiance = vec3(0.0);
+    for (uint i = 0u; i < frame.counts.x; ++i) {
+        vec3 L;
+        vec3 incoming;
+        light_incidence(lights[i], P, L, incoming);
+        if (dot(incoming, incoming) <= 0.0) {
+            continue;
+        }
+        radiance += brdf_lit(N, V, L, albedo, roughness, metallic, incoming) * light_visibility(i, P, N);
+    }
+    // No environment map yet: ambient is diffuse plus a specular floor of f0, so metals keep
+    // their tint in shadow instead of turning black.
+    vec3 f0 = mix(vec3(0.04), albedo, metallic);
+    vec3 ambient = frame.ambient.rgb * ((1.0 - metallic) * albedo + f0) * emissive_ao.a * ssao;
+    out_radiance = vec4(radiance + ambient + emissive_ao.rgb, 1.0);
+}

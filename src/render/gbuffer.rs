@@ -1,0 +1,182 @@
+//! The G-buffer pass: opaque geometry, sorted by pipeline, material and mesh, into albedo +
+//! metallic, normal + roughness, emissive + AO and reverse-Z depth.
+
+use super::gpu_types::DrawPush;
+use super::materials::Materials;
+use super::pass::{set_viewport, PassContext};
+use super::pipelines::{MeshPipelines, PipelineKey};
+use super::scene_input::{MaterialId, MeshId};
+use super::targets::{Targets, ALBEDO_METALLIC_FORMAT, DEPTH_FORMAT, EMISSIVE_AO_FORMAT, NORMAL_ROUGHNESS_FORMAT};
+use super::vertex_layout::mesh_vertex_layout;
+use crate::assets::upload::GpuMesh;
+use crate::shaders;
+use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::descriptor::DescriptorSetLayout;
+use crate::vk::pipeline::{GraphicsPipelineDesc, PipelineLayout};
+use crate::vk::{Device, VkResult};
+use ash::vk;
+use std::sync::Arc;
+
+/// One draw of the pass, after culling and sorting.
+#[derive(Clone, Copy, Debug)]
+pub struct MeshDraw {
+    /// Index into the frame's object buffer (the scene's object index).
+    pub object: u32,
+    pub mesh: MeshId,
+    pub material: MaterialId,
+    pub pipeline: PipelineKey,
+    pub mirrored: bool,
+    pub first_index: u32,
+    /// 0 draws the whole mesh.
+    pub index_count: u32,
+}
+
+/// What a mesh pass did, for the profiler, the HUD and tests.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PassCounters {
+    pub draws: u32,
+    pub culled: u32,
+    pub triangles: u64,
+    pub pipeline_binds: u32,
+    pub descriptor_binds: u32,
+    pub vertex_buffer_binds: u32,
+}
+
+pub struct GBufferPass {
+    pub layout: PipelineLayout,
+}
+
+impl GBufferPass {
+    pub fn new(
+        device: &Arc<Device>,
+        frame_layout: &DescriptorSetLayout,
+        material_layout: &DescriptorSetLayout,
+    ) -> VkResult<Self> {
+        let layout = PipelineLayout::new(
+            device,
+            "gbuffer layout",
+            &[frame_layout.raw, material_layout.raw],
+            std::mem::size_of::<DrawPush>() as u32,
+        )?;
+        Ok(GBufferPass { layout })
+    }
+
+    fn describe(_key: &PipelineKey) -> GraphicsPipelineDesc<'static> {
+        let mut desc = GraphicsPipelineDesc::new("gbuffer", shaders::GBUFFER_VERT, shaders::GBUFFER_FRAG);
+        desc.vertex_layout = Some(mesh_vertex_layout(&[0, 1, 2, 3]));
+        desc.color_formats = vec![ALBEDO_METALLIC_FORMAT, NORMAL_ROUGHNESS_FORMAT, EMISSIVE_AO_FORMAT];
+        desc.depth_format = Some(DEPTH_FORMAT);
+        desc.depth_test = true;
+        desc.depth_write = true;
+        desc.dynamic_front_face = true;
+        desc
+    }
+
+    /// Records `draws` (already culled and sorted); returns what it bound.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &self,
+        ctx: &PassContext,
+        targets: &mut Targets,
+        frame_set: vk::DescriptorSet,
+        draws: &[MeshDraw],
+        meshes: &[GpuMesh],
+        materials: &Materials,
+        pipelines: &mut MeshPipelines,
+    ) -> VkResult<PassCounters> {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let barriers = [
+            targets.albedo_metallic.discard_to(ImageAccess::ColorAttachmentWrite),
+            targets.normal_roughness.discard_to(ImageAccess::ColorAttachmentWrite),
+            targets.emissive_ao.discard_to(ImageAccess::ColorAttachmentWrite),
+            targets.depth.discard_to(ImageAccess::DepthAttachmentWrite),
+        ];
+        cmd_barriers(d, cmd, &barriers, &[]);
+        let clear = |view| {
+            vk::RenderingAttachmentInfo::default()
+                .image_view(view)
+                .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .store_op(vk::AttachmentStoreOp::STORE)
+                .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: [0.0, 0.0, 0.0, 1.0] } })
+        };
+        let colors = [
+            clear(targets.albedo_metallic.image.view),
+            clear(targets.normal_roughness.image.view),
+            clear(targets.emissive_ao.image.view),
+        ];
+        let depth = vk::RenderingAttachmentInfo::default()
+            .image_view(targets.depth.image.view)
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            // Reverse-Z: 0 is the far plane.
+            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
+            .layer_count(1)
+            .color_attachments(&colors)
+            .depth_attachment(&depth);
+        // SAFETY: `cmd` is recording; attachments were transitioned above; every bound buffer
+        // and set outlives the frame (owners retire through the device).
+        unsafe {
+            d.cmd_begin_rendering(cmd, &rendering);
+            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[frame_set], &[]);
+        }
+        set_viewport(ctx.device, cmd, targets.extent);
+        let mut counters = PassCounters::default();
+        let (mut bound_pipeline, mut bound_material, mut bound_mesh, mut bound_front) = (None, None, None, None);
+        for draw in draws {
+            let (Some(mesh), Some((_, material_set))) = (meshes.get(draw.mesh.0), materials.get(draw.material)) else {
+                continue;
+            };
+            let pipeline = pipelines.get(draw.pipeline, &self.layout, Self::describe)?;
+            unsafe {
+                if bound_pipeline != Some(pipeline) {
+                    d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+                    bound_pipeline = Some(pipeline);
+                    counters.pipeline_binds += 1;
+                }
+                // A mirroring transform flips the winding, so the front face flips with it.
+                let front = if draw.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
+                if bound_front != Some(front) {
+                    d.cmd_set_front_face(cmd, front);
+                    bound_front = Some(front);
+                }
+                if bound_material != Some(draw.material) {
+                    d.cmd_bind_descriptor_sets(
+                        cmd,
+                        vk::PipelineBindPoint::GRAPHICS,
+                        self.layout.raw,
+                        1,
+                        &[material_set],
+                        &[],
+                    );
+                    bound_material = Some(draw.material);
+                    counters.descriptor_binds += 1;
+                }
+                if bound_mesh != Some(draw.mesh) {
+                    d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
+                    d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+                    bound_mesh = Some(draw.mesh);
+                    counters.vertex_buffer_binds += 1;
+                }
+                let push = DrawPush { object: draw.object, pad: [0; 3] };
+                d.cmd_push_constants(
+                    cmd,
+                    self.layout.raw,
+                    crate::vk::pipeline::PUSH_STAGES,
+                    0,
+                    bytemuck::bytes_of(&push),
+                );
+                let count = if draw.index_count == 0 { mesh.index_count } else { draw.index_count };
+                d.cmd_draw_indexed(cmd, count, 1, draw.first_index, 0, 0);
+            }
+            counters.draws += 1;
+            counters.triangles +=
+                u64::from(if draw.index_count == 0 { mesh.index_count } else { draw.index_count } / 3);
+        }
+        unsafe { d.cmd_end_rendering(cmd) };
+        Ok(counters)
+    }
+}

@@ -1,0 +1,103 @@
+//! The deferred lighting resolve: one full-screen triangle reads the G-buffer and every light
+//! from the frame's storage buffer and writes HDR radiance.
+
+use super::pass::{record_fullscreen, PassContext};
+use super::targets::{Targets, HDR_FORMAT};
+use crate::shaders;
+use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
+use crate::vk::{Device, Sampler, VkResult};
+use ash::vk;
+use std::sync::Arc;
+
+/// Set 1 bindings: albedo+metallic, normal+roughness, emissive+AO, depth, screen-space AO.
+const INPUTS: u32 = 5;
+
+pub struct LightingPass {
+    pipeline: Pipeline,
+    layout: PipelineLayout,
+    set: vk::DescriptorSet,
+    _pool: DescriptorPool,
+    _set_layout: DescriptorSetLayout,
+    /// Nearest: inputs are read with texelFetch, and depth formats cannot be filtered linearly
+    /// on lavapipe anyway.
+    sampler: Sampler,
+}
+
+impl LightingPass {
+    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, targets: &Targets) -> VkResult<LightingPass> {
+        let bindings: Vec<_> = (0..INPUTS)
+            .map(|b| (b, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT))
+            .collect();
+        let set_layout = DescriptorSetLayout::new(device, "lighting inputs", &bindings)?;
+        let pool = DescriptorPool::new(device, "lighting", 1, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, INPUTS)])?;
+        let set = pool.allocate(&set_layout, "lighting inputs")?;
+        let layout = PipelineLayout::new(device, "lighting layout", &[frame_layout.raw, set_layout.raw], 0)?;
+        let mut desc = GraphicsPipelineDesc::new("lighting", shaders::FULLSCREEN_VERT, shaders::LIGHTING_FRAG);
+        desc.cull_mode = vk::CullModeFlags::NONE;
+        desc.color_formats = vec![HDR_FORMAT];
+        let pipeline = Pipeline::graphics(device, &layout, &desc)?;
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::NEAREST)
+            .min_filter(vk::Filter::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(0.0);
+        let sampler = Sampler::new(device, "gbuffer nearest", &info)?;
+        let pass = LightingPass { pipeline, layout, set, _pool: pool, _set_layout: set_layout, sampler };
+        pass.resize(device, targets);
+        Ok(pass)
+    }
+
+    /// Points the pass at the (new) targets. The device must be idle.
+    pub fn resize(&self, device: &Device, t: &Targets) {
+        let views = [
+            t.albedo_metallic.image.view,
+            t.normal_roughness.image.view,
+            t.emissive_ao.image.view,
+            t.depth.image.view,
+            t.ao.image.view,
+        ];
+        let writes: Vec<Write> = views
+            .iter()
+            .enumerate()
+            .map(|(i, &view)| Write::SampledImage { binding: i as u32, view, sampler: self.sampler.raw })
+            .collect();
+        update_set(device, self.set, &writes);
+    }
+
+    /// Until the SSAO pass exists, the AO input is cleared to 1 (unoccluded).
+    pub fn record_neutral_ao(&self, ctx: &PassContext, targets: &mut Targets) {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        cmd_barriers(d, cmd, &[targets.ao.discard_to(ImageAccess::TransferDst)], &[]);
+        let one = vk::ClearColorValue { float32: [1.0; 4] };
+        let range = targets.ao.image.full_range();
+        // SAFETY: the image is in TRANSFER_DST_OPTIMAL (barrier above); `cmd` is recording.
+        unsafe {
+            d.cmd_clear_color_image(cmd, targets.ao.image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &one, &[range])
+        };
+    }
+
+    pub fn record(&self, ctx: &PassContext, targets: &mut Targets, frame_set: vk::DescriptorSet) -> VkResult<()> {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let barriers = [
+            targets.albedo_metallic.transition(ImageAccess::FragmentSampled),
+            targets.normal_roughness.transition(ImageAccess::FragmentSampled),
+            targets.emissive_ao.transition(ImageAccess::FragmentSampled),
+            targets.depth.transition(ImageAccess::FragmentSampled),
+            targets.ao.transition(ImageAccess::FragmentSampled),
+            targets.hdr.discard_to(ImageAccess::ColorAttachmentWrite),
+        ];
+        cmd_barriers(d, cmd, &barriers, &[]);
+        record_fullscreen(
+            ctx,
+            targets.hdr.image.view,
+            targets.extent,
+            self.pipeline.raw,
+            self.layout.raw,
+            &[frame_set, self.set],
+        );
+        Ok(())
+    }
+}

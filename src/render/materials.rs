@@ -1,0 +1,184 @@
+//! Materials and their textures on the GPU: one descriptor set per material, written once at
+//! load, so a steady frame writes no descriptors. Missing maps bind neutral 1x1 textures.
+
+use super::gpu_types::MaterialUniforms;
+use super::scene_input::{Material, MaterialId, TextureId};
+use crate::vk::barrier::BufferAccess;
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::upload::{upload_buffer, upload_image};
+use crate::vk::{Buffer, Device, Image, ImageDesc, Sampler, VkError, VkResult};
+use ash::vk;
+use glam::Vec4;
+use std::sync::Arc;
+
+/// Bindings of the material set (`BINDING_*` in shared.glsl).
+const BINDING_MATERIAL: u32 = 0;
+const MAP_BINDINGS: [u32; 6] = [1, 2, 3, 4, 5, 6];
+/// Sets per descriptor pool; another pool is made when one fills.
+const SETS_PER_POOL: u32 = 64;
+
+/// A decoded texture ready to upload: RGBA8 texels of every mip level, largest first.
+pub struct TextureUpload<'a> {
+    pub name: &'a str,
+    pub width: u32,
+    pub height: u32,
+    /// Colour data (albedo, emissive) is sRGB; data maps (normal, roughness, ...) are linear.
+    pub srgb: bool,
+    pub levels: Vec<&'a [u8]>,
+}
+
+struct MaterialEntry {
+    set: vk::DescriptorSet,
+    material: Material,
+    _uniforms: Buffer,
+}
+
+pub struct Materials {
+    entries: Vec<MaterialEntry>,
+    textures: Vec<Image>,
+    /// White (albedo, roughness, metallic, AO, emissive under its factor) and a flat normal.
+    white: Image,
+    flat_normal: Image,
+    sampler: Sampler,
+    pools: Vec<DescriptorPool>,
+    sets_in_last_pool: u32,
+    pub set_layout: DescriptorSetLayout,
+    device: Arc<Device>,
+}
+
+fn texel_image(device: &Arc<Device>, name: &str, rgba: [u8; 4]) -> VkResult<Image> {
+    let desc = ImageDesc::new_2d(
+        name,
+        vk::Extent2D { width: 1, height: 1 },
+        vk::Format::R8G8B8A8_UNORM,
+        vk::ImageUsageFlags::SAMPLED,
+    );
+    upload_image(device, &desc, &[vec![&rgba[..]]])
+}
+
+impl Materials {
+    pub fn new(device: &Arc<Device>) -> VkResult<Materials> {
+        let fragment = vk::ShaderStageFlags::FRAGMENT;
+        let mut bindings =
+            vec![(BINDING_MATERIAL, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::VERTEX | fragment)];
+        bindings.extend(MAP_BINDINGS.iter().map(|&b| (b, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment)));
+        let set_layout = DescriptorSetLayout::new(device, "material", &bindings)?;
+        let anisotropy = device.features.sampler_anisotropy;
+        let sampler_info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
+            .address_mode_u(vk::SamplerAddressMode::REPEAT)
+            .address_mode_v(vk::SamplerAddressMode::REPEAT)
+            .address_mode_w(vk::SamplerAddressMode::REPEAT)
+            .anisotropy_enable(anisotropy)
+            .max_anisotropy(if anisotropy { device.limits.max_sampler_anisotropy.min(8.0) } else { 1.0 })
+            .max_lod(vk::LOD_CLAMP_NONE);
+        Ok(Materials {
+            entries: Vec::new(),
+            textures: Vec::new(),
+            white: texel_image(device, "white texel", [255; 4])?,
+            flat_normal: texel_image(device, "flat normal texel", [128, 128, 255, 255])?,
+            sampler: Sampler::new(device, "material maps", &sampler_info)?,
+            pools: Vec::new(),
+            sets_in_last_pool: 0,
+            set_layout,
+            device: device.clone(),
+        })
+    }
+
+    pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
+        let format = if texture.srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
+        let mut desc = ImageDesc::new_2d(
+            texture.name,
+            vk::Extent2D { width: texture.width, height: texture.height },
+            format,
+            vk::ImageUsageFlags::SAMPLED,
+        );
+        desc.mip_levels = texture.levels.len() as u32;
+        for (i, level) in texture.levels.iter().enumerate() {
+            let (w, h) = ((texture.width >> i).max(1), (texture.height >> i).max(1));
+            if level.len() != (w * h * 4) as usize {
+                return Err(VkError::Other(format!(
+                    "{}: mip {i} has {} bytes, expected {w}x{h} RGBA8",
+                    texture.name,
+                    level.len()
+                )));
+            }
+        }
+        let levels: Vec<Vec<&[u8]>> = texture.levels.iter().map(|l| vec![*l]).collect();
+        self.textures.push(upload_image(&self.device, &desc, &levels)?);
+        Ok(TextureId(self.textures.len() - 1))
+    }
+
+    /// Makes the material's uniform buffer and descriptor set, once.
+    pub fn add_material(&mut self, name: &str, m: &Material) -> VkResult<MaterialId> {
+        let uniforms = MaterialUniforms {
+            albedo: m.albedo,
+            emissive: m.emissive.extend(0.0),
+            params: Vec4::new(m.roughness, m.metallic, m.normal_scale, m.alpha_cutoff.unwrap_or(0.0)),
+            uv_transform: Vec4::new(m.uv_scale.x, m.uv_scale.y, 0.0, 0.0),
+        };
+        let buffer = upload_buffer(
+            &self.device,
+            &format!("material {name}"),
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            bytemuck::bytes_of(&uniforms),
+            BufferAccess::ShaderRead,
+        )?;
+        let set = self.allocate_set(name)?;
+        let map = |id: Option<TextureId>, fallback: &Image| -> VkResult<vk::ImageView> {
+            match id {
+                None => Ok(fallback.view),
+                Some(TextureId(i)) => self
+                    .textures
+                    .get(i)
+                    .map(|t| t.view)
+                    .ok_or_else(|| VkError::Other(format!("material {name}: no texture {i}"))),
+            }
+        };
+        let views = [
+            map(m.maps.albedo, &self.white)?,
+            map(m.maps.normal, &self.flat_normal)?,
+            map(m.maps.roughness, &self.white)?,
+            map(m.maps.metallic, &self.white)?,
+            map(m.maps.ao, &self.white)?,
+            // The emissive factor multiplies the map, so no map means white.
+            map(m.maps.emissive, &self.white)?,
+        ];
+        let mut writes =
+            vec![Write::UniformBuffer { binding: BINDING_MATERIAL, buffer: buffer.raw, range: buffer.size }];
+        writes.extend(MAP_BINDINGS.iter().zip(views).map(|(&binding, view)| Write::SampledImage {
+            binding,
+            view,
+            sampler: self.sampler.raw,
+        }));
+        update_set(&self.device, set, &writes);
+        self.entries.push(MaterialEntry { set, material: *m, _uniforms: buffer });
+        Ok(MaterialId(self.entries.len() - 1))
+    }
+
+    fn allocate_set(&mut self, name: &str) -> VkResult<vk::DescriptorSet> {
+        if self.pools.is_empty() || self.sets_in_last_pool == SETS_PER_POOL {
+            let n = SETS_PER_POOL;
+            let pool = DescriptorPool::new(
+                &self.device,
+                &format!("materials {}", self.pools.len()),
+                n,
+                &[
+                    (vk::DescriptorType::UNIFORM_BUFFER, n),
+                    (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, n * MAP_BINDINGS.len() as u32),
+                ],
+            )?;
+            self.pools.push(pool);
+            self.sets_in_last_pool = 0;
+        }
+        self.sets_in_last_pool += 1;
+        let pool = self.pools.last().ok_or_else(|| VkError::Other("no descriptor pool".into()))?;
+        pool.allocate(&self.set_layout, &format!("material {name}"))
+    }
+
+    pub fn get(&self, id: MaterialId) -> Option<(&Material, vk::DescriptorSet)> {
+        self.entries.get(id.0).map(|e| (&e.material, e.set))
+    }
+}

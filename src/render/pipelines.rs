@@ -1,0 +1,77 @@
+//! Mesh pipelines, one per (material shader, pass, render state), created on first use and
+//! cached for the renderer's life; a static scene creates none after its first frame.
+
+use super::scene_input::Cull;
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
+use crate::vk::pipeline_cache::PipelineCache;
+use crate::vk::{Device, VkResult};
+use ash::vk;
+use std::collections::HashMap;
+use std::sync::Arc;
+
+/// Which pass a mesh pipeline draws in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MeshPass {
+    GBuffer,
+}
+
+/// Everything that makes two mesh pipelines differ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct PipelineKey {
+    pub pass: MeshPass,
+    pub cull: Cull,
+    pub wireframe: bool,
+}
+
+impl PipelineKey {
+    /// A small dense number for sort keys: pipelines with equal keys sort together.
+    pub fn ordinal(&self) -> u32 {
+        let cull = match self.cull {
+            Cull::Back => 0,
+            Cull::Front => 1,
+            Cull::None => 2,
+        };
+        (self.pass as u32) * 6 + cull * 2 + self.wireframe as u32
+    }
+}
+
+pub struct MeshPipelines {
+    pipelines: HashMap<PipelineKey, Pipeline>,
+    /// Pipelines created so far, so tests and the profiler can see a steady frame creates none.
+    pub created: u64,
+    pub cache: PipelineCache,
+    device: Arc<Device>,
+}
+
+impl MeshPipelines {
+    pub fn new(device: &Arc<Device>, cache: PipelineCache) -> MeshPipelines {
+        MeshPipelines { pipelines: HashMap::new(), created: 0, cache, device: device.clone() }
+    }
+
+    /// The pipeline for `key`, built with `describe` the first time it is asked for.
+    pub fn get(
+        &mut self,
+        key: PipelineKey,
+        layout: &PipelineLayout,
+        describe: impl FnOnce(&PipelineKey) -> GraphicsPipelineDesc<'static>,
+    ) -> VkResult<vk::Pipeline> {
+        if let Some(p) = self.pipelines.get(&key) {
+            return Ok(p.raw);
+        }
+        let mut desc = describe(&key);
+        desc.cull_mode = match key.cull {
+            Cull::Back => vk::CullModeFlags::BACK,
+            Cull::Front => vk::CullModeFlags::FRONT,
+            Cull::None => vk::CullModeFlags::NONE,
+        };
+        if key.wireframe && self.device.features.fill_mode_non_solid {
+            desc.polygon_mode = vk::PolygonMode::LINE;
+        }
+        let pipeline = Pipeline::graphics_cached(&self.device, layout, &desc, self.cache.raw)?;
+        log::debug!("created pipeline {key:?}");
+        self.created += 1;
+        let raw = pipeline.raw;
+        self.pipelines.insert(key, pipeline);
+        Ok(raw)
+    }
+}

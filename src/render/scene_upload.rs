@@ -1,0 +1,108 @@
+//! A loaded scene on the GPU: every mesh, texture and material of the asset manager uploaded
+//! once, and each frame's [`RenderScene`] built from the scene graph at its current time.
+
+use super::materials::TextureUpload;
+use super::scene_input::{
+    CameraView, DrawObject, Light, LightKind, Material, MaterialId, MaterialMaps, MeshId, RenderScene, TextureId,
+};
+use super::Renderer;
+use crate::assets::{Assets, TextureHandle};
+use crate::scene::light::LightKind as SceneLightKind;
+use crate::scene::Scene;
+use crate::vk::VkResult;
+
+/// GPU ids of the asset manager's meshes, textures and materials, indexed by handle.
+pub struct SceneGpu {
+    meshes: Vec<MeshId>,
+    materials: Vec<MaterialId>,
+}
+
+impl SceneGpu {
+    /// Uploads everything `assets` holds. Cube maps wait for the skybox pass.
+    pub fn upload(renderer: &mut Renderer, assets: &Assets) -> VkResult<SceneGpu> {
+        let mut textures: Vec<Option<TextureId>> = Vec::new();
+        for (handle, t) in assets.textures() {
+            let id = if t.layers == 1 {
+                let upload = TextureUpload {
+                    name: &t.name,
+                    width: t.width,
+                    height: t.height,
+                    srgb: t.srgb,
+                    levels: t.mips.iter().map(|m| m.data.as_slice()).collect(),
+                };
+                Some(renderer.add_texture(&upload)?)
+            } else {
+                None
+            };
+            debug_assert_eq!(handle.index(), textures.len());
+            textures.push(id);
+        }
+        let meshes = assets.meshes().map(|(_, m)| renderer.add_mesh(m)).collect::<VkResult<Vec<_>>>()?;
+        let texture = |h: Option<TextureHandle>| h.and_then(|h| textures.get(h.index()).copied().flatten());
+        let mut materials = Vec::new();
+        for (_, m) in assets.materials() {
+            let gpu = Material {
+                albedo: m.albedo,
+                emissive: m.emissive,
+                roughness: m.roughness,
+                metallic: m.metallic,
+                normal_scale: m.normal_scale,
+                alpha_cutoff: m.alpha_cutoff,
+                uv_scale: m.uv_scale,
+                maps: MaterialMaps {
+                    albedo: texture(m.albedo_map),
+                    normal: texture(m.normal_map),
+                    roughness: texture(m.roughness_map),
+                    metallic: texture(m.metallic_map),
+                    ao: texture(m.ao_map),
+                    emissive: texture(m.emissive_map),
+                },
+                cull: m.cull,
+                wireframe: m.wireframe,
+            };
+            materials.push(renderer.add_material(&m.name, &gpu)?);
+        }
+        Ok(SceneGpu { meshes, materials })
+    }
+
+    /// The frame to draw for `scene` as it stands now (advance its time first).
+    pub fn frame(&self, scene: &Scene, assets: &Assets) -> RenderScene {
+        let camera = scene.camera(assets);
+        let objects = scene
+            .draws(assets)
+            .iter()
+            .map(|d| DrawObject {
+                mesh: self.meshes[d.mesh.index()],
+                world: d.world,
+                material: self.materials[d.material.index()],
+                index_range: Some((d.first_index, d.index_count)),
+            })
+            .collect();
+        let lights = scene
+            .lights()
+            .map(|l| Light {
+                kind: match l.light.kind {
+                    SceneLightKind::Directional => LightKind::Directional,
+                    SceneLightKind::Point { range } => LightKind::Point { range },
+                    SceneLightKind::Spot { range, inner_angle, outer_angle } => {
+                        LightKind::Spot { range, inner_angle, outer_angle }
+                    }
+                },
+                position: l.position,
+                direction: l.direction,
+                color: l.light.color,
+                intensity: l.light.intensity,
+                shadows: l.light.shadows,
+            })
+            .collect();
+        let env = &scene.environment;
+        RenderScene {
+            camera: CameraView { world: camera.world, projection: camera.camera.projection },
+            objects,
+            lights,
+            ambient: env.ambient_color * env.ambient_intensity,
+            sky_color: env.sky_color,
+            exposure: scene.tonemap.exposure,
+        }
+    }
+}
