@@ -2,6 +2,7 @@
 
 pub mod cull;
 pub mod demo;
+pub mod draw_list;
 pub mod forward;
 pub mod frame;
 pub mod gpu_types;
