@@ -145,7 +145,8 @@ pub struct DrawEntry {
 }
 
 /// A pass's draws in submission order. Keep one per pass alive across frames and call
-/// [`DrawList::rebuild`]: last frame's order is nearly this frame's, and the sort detects that.
+/// [`DrawList::rebuild`]: last frame's order is nearly this frame's, and the sort exploits that
+/// (re-sorting after a camera step costs about a third of sorting from random order).
 #[derive(Clone, Debug, Default)]
 pub struct DrawList {
     entries: Vec<DrawEntry>,
@@ -179,16 +180,24 @@ impl DrawList {
         self.entries.push(DrawEntry { key, draw });
     }
 
-    /// Sorts by key. `sort_unstable` (ipnsort) finds the one long run of an already sorted list
-    /// in a linear scan, as the stable driftsort does, and was as fast or faster on every input
-    /// measured in `benches/sort.rs` (docs/performance.md), so it is the one used.
+    /// Sorts a list pushed from scratch (an order unrelated to the keys). Measured in
+    /// `benches/sort.rs` (docs/performance.md): on random order `sort_unstable` (ipnsort) takes
+    /// about half the time of the stable driftsort.
     pub fn sort(&mut self) {
         self.entries.sort_unstable();
     }
 
+    /// Sorts a list still in last frame's order with this frame's keys: nearly sorted. Both std
+    /// sorts detect an existing run, but for a few scattered inversions (a camera step) the
+    /// stable driftsort merges short runs and measured ~2x faster than `sort_unstable`, which
+    /// falls back to quicksort once the one-run scan fails. The order is total, so both agree.
+    pub fn resort(&mut self) {
+        self.entries.sort();
+    }
+
     /// This frame's list from `keys[draw]` (`None`: not drawn, e.g. culled), reusing last
     /// frame's order: kept draws take their new keys in their old places, newly visible draws go
-    /// at the end, then one sort. Draw indices beyond `u32::MAX` are not representable.
+    /// at the end, then [`DrawList::resort`]. Draw indices beyond `u32::MAX` are not representable.
     pub fn rebuild(&mut self, keys: &[Option<SortKey>]) {
         self.seen.clear();
         self.seen.resize(keys.len(), false);
@@ -206,7 +215,7 @@ impl DrawList {
                 self.entries.push(DrawEntry { key: *key, draw });
             }
         }
-        self.sort();
+        self.resort();
     }
 
     /// The binds a walk of the list in its current order costs, with state read from the keys
