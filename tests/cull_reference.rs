@@ -266,7 +266,8 @@ fn random_boxes_and_cameras_have_no_false_negatives() {
     let culled_exactly = tally.boxes - tally.visible;
     let rate = tally.false_positives as f64 / culled_exactly as f64;
     println!(
-        "random: {} boxes, {} visible, {} false positives ({:.2}% of invisible boxes, {:.2}% of all); seed's corner test misses {} ({:.2}% of visible)",
+        "random: {} boxes, {} visible, {} false positives ({:.2}% of invisible boxes, {:.2}% of all); \
+         seed's corner test misses {} ({:.2}% of visible)",
         tally.boxes,
         tally.visible,
         tally.false_positives,

@@ -20,12 +20,13 @@
 //! plane is the *far* one and `row3 - row2` is the near one. A matrix with ordinary depth gives
 //! the same six planes with the names of the last two swapped, so culling is right either way.
 //! An infinite far plane (`perspective_infinite_reverse_rh`) makes `row2 = (0, 0, 0, near)`: a
-//! "plane" with no normal. It is replaced by one every point passes ([`Plane::ALWAYS_INSIDE`]).
+//! "plane" with no normal. It is replaced by one every point passes ([`ALWAYS_INSIDE`]).
 //! Orthographic matrices have `row3 = (0, 0, 0, 1)` and the same extraction gives their box.
 
 use glam::{Mat4, Vec3, Vec4, Vec4Swizzles};
 
 use crate::assets::mesh::Aabb;
+use crate::render::scene_input::CameraView;
 
 /// A plane `n . p + d = 0` stored as `(n.x, n.y, n.z, d)` with unit `n` pointing into the
 /// frustum, so `n . p + d` is the signed distance of `p` from the plane, positive inside.
@@ -64,6 +65,11 @@ impl Frustum {
         Frustum { planes: raw.map(normalise_plane) }
     }
 
+    /// The frustum of `camera` drawn at `aspect` (width / height).
+    pub fn from_camera(camera: &CameraView, aspect: f32) -> Frustum {
+        Frustum::from_view_projection(&camera.view_projection(aspect))
+    }
+
     /// Whether the far plane is real (false for an infinite far plane, which is skipped).
     pub fn has_far_plane(&self) -> bool {
         self.planes[FAR] != ALWAYS_INSIDE
@@ -93,6 +99,7 @@ impl Frustum {
 
     /// Writes into `visible` (cleared first) the index of every box in `boxes` that may be
     /// visible; the same answers as [`Frustum::intersects`], computed without branches per box.
+    /// Indices are `u32` (draw indices), so `boxes` holds at most `u32::MAX` boxes.
     pub fn visible_indices(&self, boxes: &AabbSoa, visible: &mut Vec<u32>) {
         visible.clear();
         let n = boxes.len();
@@ -277,7 +284,6 @@ impl SphereSoa {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::scene_input::CameraView;
 
     fn boxed(min: [f32; 3], max: [f32; 3]) -> Aabb {
         Aabb { min: Vec3::from(min), max: Vec3::from(max) }
@@ -371,7 +377,7 @@ mod tests {
     #[test]
     fn camera_transform_moves_the_frustum() {
         let cam = CameraView::look_at(Vec3::new(10.0, 0.0, 0.0), Vec3::new(10.0, 0.0, -1.0), 60.0);
-        let f = Frustum::from_view_projection(&cam.view_projection(16.0 / 9.0));
+        let f = Frustum::from_camera(&cam, 16.0 / 9.0);
         assert!(f.intersects(&boxed([9.0, -1.0, -21.0], [11.0, 1.0, -19.0])));
         // At z = -20 this camera sees |x - 10| <= 20 tan(30 deg) 16/9 = 20.5; one at the origin
         // looking the same way sees |x| <= 20.5: the box at x = -15 is only in the second.

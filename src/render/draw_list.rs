@@ -3,14 +3,10 @@
 //!
 //! Key layout, most significant bit first (sorting the `u64` sorts the draws):
 //!
-//! | bits   | opaque (front to back)  | translucent (back to front) |
-//! |--------|-------------------------|-----------------------------|
-//! | 63..60 | pass (4)                | pass (4)                    |
-//! | 59     | translucent = 0         | translucent = 1             |
-//! | 58..48 | pipeline (11)           | depth, inverted (16): 58..43 |
-//! | 47..32 | material (16)           | pipeline (11): 42..32       |
-//! | 31..16 | mesh (16)               | material (16)               |
-//! | 15..0  | depth (16)              | mesh (16)                   |
+//! - opaque: pass (4 bits, 63..60) | 0 (59) | pipeline (11, 58..48) | material (16, 47..32) |
+//!   mesh (16, 31..16) | depth (16, 15..0)
+//! - translucent: pass (4, 63..60) | 1 (59) | inverted depth (16, 58..43) | pipeline (11, 42..32) |
+//!   material (16, 31..16) | mesh (16, 15..0)
 //!
 //! Opaque draws group by state (pipeline, then material, then mesh) so each bind happens once,
 //! and use depth only to order draws within a group front to back, which helps early-Z. Blending
@@ -47,7 +43,10 @@ pub struct KeyIds {
 
 /// An id too large for its field of the sort key.
 #[derive(Clone, Copy, Debug, Error, PartialEq, Eq)]
-#[error("{field} id {value} does not fit the draw sort key's {bits}-bit field (at most {max})", max = (1u64 << bits) - 1)]
+#[error(
+    "{field} id {value} does not fit the draw sort key's {bits}-bit field (at most {max})",
+    max = (1u64 << bits) - 1
+)]
 pub struct KeyOverflow {
     pub field: &'static str,
     pub value: u32,
