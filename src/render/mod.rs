@@ -1,6 +1,8 @@
 //! The frame: targets, passes, GPU structs and readback. Depends on `vk` and on plain scene data.
 
+pub mod cull;
 pub mod demo;
+pub mod draw_list;
 pub mod frame;
 pub mod gbuffer;
 pub mod gpu_types;
