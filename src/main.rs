@@ -73,6 +73,9 @@ struct RenderArgs {
     /// Camera to render through (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
+    /// Draw every object, visible or not (to compare against frustum culling).
+    #[arg(long)]
+    no_culling: bool,
 }
 
 #[derive(Args)]
@@ -88,6 +91,9 @@ struct ProfileArgs {
     /// One JSON object on stdout (not built yet).
     #[arg(long)]
     json: bool,
+    /// Draw every object, visible or not (to compare against frustum culling).
+    #[arg(long)]
+    no_culling: bool,
 }
 
 fn main() -> ExitCode {
@@ -130,7 +136,7 @@ fn view(scene: Option<PathBuf>, vsync: bool, max_frames: Option<u64>, global: &G
         eprintln!(
             "piazza: no display (DISPLAY/WAYLAND_DISPLAY unset): rendering to a PNG instead of opening the viewer"
         );
-        let args = RenderArgs { scene, output: None, size: (1280, 720), time: 0.0, camera: None };
+        let args = RenderArgs { scene, output: None, size: (1280, 720), time: 0.0, camera: None, no_culling: false };
         return render(args, global);
     }
     let scene = scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
@@ -165,6 +171,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         // The timed frame follows one that compiles the shaders, so its numbers are steady ones.
         warmup_frames: 1,
         frames: 1,
+        culling: !args.no_culling,
     })?;
     write_png(&output, result.image.width, result.image.height, &result.image.to_srgb8())?;
     println!("wrote {} ({}x{}) on {}", output.display(), result.image.width, result.image.height, result.device_name);
@@ -188,6 +195,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         gpu: global.gpu.clone(),
         warmup_frames: 3,
         frames,
+        culling: !args.no_culling,
     })
     .context("profiling")?;
     println!("{} at {}x{}, {frames} frames after 3 warm-up frames", result.device_name, args.size.0, args.size.1);

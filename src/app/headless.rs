@@ -25,6 +25,8 @@ pub struct HeadlessDesc {
     pub warmup_frames: usize,
     /// Frames whose timings are kept (at least 1); the image is the last one.
     pub frames: usize,
+    /// Frustum culling (off only to compare against).
+    pub culling: bool,
 }
 
 pub struct HeadlessRender {
@@ -62,6 +64,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         let mut renderer_desc = RendererDesc::headless(desc.size.0, desc.size.1);
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
+        renderer.set_culling(desc.culling);
         let gpu = SceneGpu::upload(&mut renderer, &assets).context("uploading the scene")?;
         let frame = gpu.frame(&scene, &assets);
         for _ in 0..desc.warmup_frames {

@@ -24,6 +24,14 @@ pub fn pass_table(frames: &[FrameReport]) -> String {
     if let Some(s) = summarize(&totals) {
         let _ = writeln!(out, "{:<28} {:>9.3} {:>9.3} {:>9.3} {:>6.1}%", "frame", s.median, s.p95, s.max, 100.0);
     }
+    if let Some(last) = frames.last() {
+        let g = &last.gbuffer;
+        let _ = writeln!(
+            out,
+            "gbuffer: {} draws, {} culled, {} triangles; binds: {} pipeline, {} descriptor, {} vertex buffer",
+            g.draws, g.culled, g.triangles, g.pipeline_binds, g.descriptor_binds, g.vertex_buffer_binds
+        );
+    }
     out
 }
 

@@ -1,6 +1,8 @@
 //! The renderer: owns the targets, the passes and the frames in flight, and records a frame as
 //! the list of passes in DESIGN.md's order (those built so far).
 
+use super::cull::{AabbSoa, Frustum};
+use super::draw_list::{DrawList, KeyIds, SortKey};
 use super::frame::{frame_set_layout, FrameResources};
 use super::gbuffer::{GBufferPass, MeshDraw, PassCounters};
 use super::gpu_types::{FrameUniforms, GpuLight, ObjectData, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
@@ -14,7 +16,7 @@ use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, T
 use super::targets::Targets;
 use super::tonemap::TonemapPass;
 use crate::assets::upload::GpuMesh;
-use crate::assets::MeshData;
+use crate::assets::{Aabb, MeshData};
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
 use crate::vk::error::Context as _;
 use crate::vk::pipeline_cache::PipelineCache;
@@ -48,6 +50,8 @@ pub struct FrameReport {
     pub passes: Vec<SpanTiming>,
     /// CPU time spent preparing, recording and submitting, milliseconds.
     pub cpu_record_ms: f64,
+    /// CPU time of the part of that spent culling and sorting, milliseconds.
+    pub cpu_prepare_ms: f64,
     pub gbuffer: PassCounters,
     /// Pipelines created so far (a static scene stops creating them after its first frame).
     pub pipelines_created: u64,
@@ -77,7 +81,15 @@ pub struct Renderer {
     /// The slot `begin_frame` reserved for the next submit.
     reserved: Option<usize>,
     /// Scratch lists reused every frame (no per-frame allocation once warm).
+    boxes: AabbSoa,
+    visible: Vec<u32>,
+    keys: Vec<Option<SortKey>>,
+    candidates: Vec<MeshDraw>,
+    draw_list: DrawList,
     draws: Vec<MeshDraw>,
+    culling: bool,
+    culled: u32,
+    cpu_prepare_ms: f64,
     lights: Vec<GpuLight>,
     objects: Vec<ObjectData>,
     counters: PassCounters,
@@ -116,7 +128,15 @@ impl Renderer {
             _frame_descriptors: frame_descriptors,
             _frame_layout: frame_layout,
             reserved: None,
+            boxes: AabbSoa::default(),
+            visible: Vec::new(),
+            keys: Vec::new(),
+            candidates: Vec::new(),
+            draw_list: DrawList::new(),
             draws: Vec::new(),
+            culling: true,
+            culled: 0,
+            cpu_prepare_ms: 0.0,
             lights: Vec::new(),
             objects: Vec::new(),
             counters: PassCounters::default(),
@@ -199,33 +219,73 @@ impl Renderer {
         &self.last_report
     }
 
-    /// Fills the scratch lists for `scene`: GPU lights, per-object data and the sorted draws.
+    /// Fills the scratch lists for `scene`: GPU lights, per-object data, and the draws that
+    /// survive frustum culling, sorted (reusing last frame's order, which is nearly right).
     fn prepare(&mut self, scene: &RenderScene) -> VkResult<()> {
+        let started = Instant::now();
         self.lights.clear();
         self.lights.extend(scene.lights.iter().map(gpu_light));
         self.objects.clear();
         self.objects.extend(scene.objects.iter().map(|o| ObjectData::new(o.world)));
-        self.draws.clear();
+
+        self.boxes.clear();
+        for object in &scene.objects {
+            let bounds = self.meshes.get(object.mesh.0).map_or(Aabb::EMPTY, |m| m.aabb);
+            self.boxes.push(&bounds.transformed(&object.world));
+        }
+        self.visible.clear();
+        if self.culling {
+            let aspect = self.targets.extent.width as f32 / self.targets.extent.height.max(1) as f32;
+            Frustum::from_camera(&scene.camera, aspect).visible_indices(&self.boxes, &mut self.visible);
+        } else {
+            self.visible.extend(0..scene.objects.len() as u32);
+        }
+
+        let view = scene.camera.view();
+        self.keys.clear();
+        self.keys.resize(scene.objects.len(), None);
+        self.candidates.clear();
         for (index, object) in scene.objects.iter().enumerate() {
             let (material, _) = self.materials.get(object.material).ok_or_else(|| {
                 VkError::Other(format!("object {index} names material {} that was never added", object.material.0))
             })?;
             let pipeline = PipelineKey { pass: MeshPass::GBuffer, cull: material.cull, wireframe: material.wireframe };
-            let mirrored = object.world.determinant() < 0.0;
             let (first_index, index_count) = object.index_range.unwrap_or((0, 0));
-            self.draws.push(MeshDraw {
+            self.candidates.push(MeshDraw {
                 object: index as u32,
                 mesh: object.mesh,
                 material: object.material,
                 pipeline,
-                mirrored,
+                mirrored: object.world.determinant() < 0.0,
                 first_index,
                 index_count,
             });
         }
-        // Pipeline, then material, then mesh: each state changes as rarely as it can.
-        self.draws.sort_unstable_by_key(|d| (d.pipeline.ordinal(), d.material.0, d.mesh.0, d.mirrored));
+        for &i in &self.visible {
+            let draw = &self.candidates[i as usize];
+            let ids = KeyIds {
+                pass: MeshPass::GBuffer as u32,
+                pipeline: draw.pipeline.ordinal(),
+                material: draw.material.0 as u32,
+                mesh: draw.mesh.0 as u32,
+            };
+            let depth = -view.transform_point3(scene.objects[i as usize].world.w_axis.truncate()).z;
+            let key = SortKey::opaque(ids, depth).map_err(|e| VkError::Other(format!("sorting draws: {e}")))?;
+            self.keys[i as usize] = Some(key);
+        }
+        // Pipeline, then material, then mesh, then front to back: each state changes as rarely
+        // as it can, and the list is re-sorted from last frame's order.
+        self.draw_list.rebuild(&self.keys);
+        self.draws.clear();
+        self.draws.extend(self.draw_list.entries().iter().map(|e| self.candidates[e.draw as usize]));
+        self.culled = (scene.objects.len() - self.visible.len()) as u32;
+        self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(())
+    }
+
+    /// Frustum culling on (the default) or off, for comparison (`--no-culling`).
+    pub fn set_culling(&mut self, on: bool) {
+        self.culling = on;
     }
 
     /// Records and submits a frame; returns its slot.
@@ -268,7 +328,7 @@ impl Renderer {
             })?;
         }
         drop(ctx);
-        self.counters = counters;
+        self.counters = PassCounters { culled: self.culled, ..counters };
 
         unsafe { device.raw.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
         let cmd_info = vk::CommandBufferSubmitInfo::default().command_buffer(cmd);
@@ -309,6 +369,7 @@ impl Renderer {
         self.last_report = FrameReport {
             passes,
             cpu_record_ms: self.last_cpu_ms,
+            cpu_prepare_ms: self.cpu_prepare_ms,
             gbuffer: self.counters,
             pipelines_created: self.pipelines.created,
         };
