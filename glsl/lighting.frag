@@ -34,6 +34,11 @@ void main() {
     vec4 normal_roughness = texelFetch(gbuffer_normal_roughness, pixel, 0);
     vec4 emissive_ao = texelFetch(gbuffer_emissive_ao, pixel, 0);
     float ssao = texelFetch(screen_ao, pixel, 0).r;
+    if (dot(normal_roughness.xyz, normal_roughness.xyz) < 0.25) {
+        // Unlit material (zero normal): its colour is in the emissive target.
+        out_radiance = vec4(emissive_ao.rgb, 1.0);
+        return;
+    }
 
     // World position from depth: NDC y is up (negative-height viewport), uv's origin is top-left.
     vec2 ndc = vec2(in_uv.x * 2.0 - 1.0, 1.0 - in_uv.y * 2.0);

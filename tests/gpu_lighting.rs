@@ -179,3 +179,16 @@ fn two_hundred_fifty_six_lights_render_and_each_adds_light() {
     assert!(brightness[0] > 0.0);
     assert!(brightness[0] < brightness[1] && brightness[1] < brightness[2], "{brightness:?}");
 }
+
+#[test]
+fn unlit_materials_show_their_albedo_whatever_the_lights() {
+    let gpu = GpuTest::new();
+    let albedo = Vec3::new(0.2, 0.6, 0.3);
+    let mut m = Material::plain(albedo, 0.5, 0.0);
+    m.shader = piazza::render::scene_input::Shader::Unlit;
+    let img = sphere_hdr(&gpu, m);
+    let centre = img.at(W / 2, H / 2).truncate();
+    let edge = img.at(W / 2 + 20, H / 2 + 20).truncate();
+    assert!((centre - albedo).abs().max_element() < 2e-3, "centre {centre} under a bright light");
+    assert!((edge - albedo).abs().max_element() < 2e-3, "edge {edge}: no shading at grazing angles");
+}

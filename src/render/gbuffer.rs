@@ -5,7 +5,7 @@ use super::gpu_types::DrawPush;
 use super::materials::Materials;
 use super::pass::{set_viewport, PassContext};
 use super::pipelines::{MeshPipelines, PipelineKey};
-use super::scene_input::{MaterialId, MeshId};
+use super::scene_input::{MaterialId, MeshId, Shader};
 use super::targets::{Targets, ALBEDO_METALLIC_FORMAT, DEPTH_FORMAT, EMISSIVE_AO_FORMAT, NORMAL_ROUGHNESS_FORMAT};
 use super::vertex_layout::mesh_vertex_layout;
 use crate::assets::upload::GpuMesh;
@@ -61,8 +61,12 @@ impl GBufferPass {
         Ok(GBufferPass { layout })
     }
 
-    fn describe(_key: &PipelineKey) -> GraphicsPipelineDesc<'static> {
-        let mut desc = GraphicsPipelineDesc::new("gbuffer", shaders::GBUFFER_VERT, shaders::GBUFFER_FRAG);
+    fn describe(key: &PipelineKey) -> GraphicsPipelineDesc<'static> {
+        let (name, fragment) = match key.shader {
+            Shader::Pbr => ("gbuffer", shaders::GBUFFER_FRAG),
+            Shader::Unlit => ("gbuffer unlit", shaders::GBUFFER_UNLIT_FRAG),
+        };
+        let mut desc = GraphicsPipelineDesc::new(name, shaders::GBUFFER_VERT, fragment);
         desc.vertex_layout = Some(mesh_vertex_layout(&[0, 1, 2, 3]));
         desc.color_formats = vec![ALBEDO_METALLIC_FORMAT, NORMAL_ROUGHNESS_FORMAT, EMISSIVE_AO_FORMAT];
         desc.depth_format = Some(DEPTH_FORMAT);

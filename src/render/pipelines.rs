@@ -1,7 +1,7 @@
 //! Mesh pipelines, one per (material shader, pass, render state), created on first use and
 //! cached for the renderer's life; a static scene creates none after its first frame.
 
-use super::scene_input::Cull;
+use super::scene_input::{Cull, Shader};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, VkResult};
@@ -19,6 +19,7 @@ pub enum MeshPass {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct PipelineKey {
     pub pass: MeshPass,
+    pub shader: Shader,
     pub cull: Cull,
     pub wireframe: bool,
 }
@@ -31,7 +32,11 @@ impl PipelineKey {
             Cull::Front => 1,
             Cull::None => 2,
         };
-        (self.pass as u32) * 6 + cull * 2 + self.wireframe as u32
+        let shader = match self.shader {
+            Shader::Pbr => 0,
+            Shader::Unlit => 1,
+        };
+        ((self.pass as u32 * 2 + shader) * 3 + cull) * 2 + self.wireframe as u32
     }
 }
 

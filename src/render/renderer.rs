@@ -249,7 +249,12 @@ impl Renderer {
             let (material, _) = self.materials.get(object.material).ok_or_else(|| {
                 VkError::Other(format!("object {index} names material {} that was never added", object.material.0))
             })?;
-            let pipeline = PipelineKey { pass: MeshPass::GBuffer, cull: material.cull, wireframe: material.wireframe };
+            let pipeline = PipelineKey {
+                pass: MeshPass::GBuffer,
+                shader: material.shader,
+                cull: material.cull,
+                wireframe: material.wireframe,
+            };
             let (first_index, index_count) = object.index_range.unwrap_or((0, 0));
             self.candidates.push(MeshDraw {
                 object: index as u32,

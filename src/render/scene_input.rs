@@ -55,6 +55,9 @@ pub struct TextureId(pub usize);
 /// Which faces a material draws (`None`: two-sided, back faces lit with the normal flipped).
 pub use crate::assets::material::Cull;
 
+/// How a material is shaded: PBR, or unlit (albedo and emissive are the final colour).
+pub use crate::assets::material::Shader;
+
 /// Texture maps of a material; a missing map reads as neutral (white, flat normal, black
 /// emissive), so factors alone describe a plain material.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -88,6 +91,7 @@ pub struct Material {
     pub maps: MaterialMaps,
     pub cull: Cull,
     pub wireframe: bool,
+    pub shader: Shader,
 }
 
 impl Material {
@@ -104,6 +108,7 @@ impl Material {
             maps: MaterialMaps::default(),
             cull: Cull::Back,
             wireframe: false,
+            shader: Shader::Pbr,
         }
     }
 }

@@ -59,6 +59,7 @@ impl SceneGpu {
                 },
                 cull: m.cull,
                 wireframe: m.wireframe,
+                shader: m.shader,
             };
             materials.push(renderer.add_material(&m.name, &gpu)?);
         }
