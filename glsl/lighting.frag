@@ -26,8 +26,8 @@ void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     float depth = texelFetch(gbuffer_depth, pixel, 0).r;
     if (depth <= 0.0) {
-        // Reverse-Z: nothing was drawn here (cleared to the far plane).
-        out_radiance = vec4(frame.sky_color.rgb, 1.0);
+        // Reverse-Z: nothing was drawn here (cleared to the far plane); the composite draws sky.
+        out_radiance = vec4(0.0, 0.0, 0.0, 1.0);
         return;
     }
     vec4 albedo_metallic = texelFetch(gbuffer_albedo_metallic, pixel, 0);

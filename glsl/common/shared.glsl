@@ -29,7 +29,24 @@ struct FrameUniforms {
     vec4 exposure;          // x exposure multiplier, yzw unused
     uvec4 counts;           // x lights, y objects, zw unused
     vec4 viewport;          // xy size in pixels, zw 1 / size
+    mat4 projection;
+    mat4 inverse_projection;
+    vec4 fog_color;         // rgb linear, w mode (FOG_*)
+    vec4 fog_params;        // x start, y end (linear), z density (exponential), w unused
+    uvec4 post;             // x tonemap operator (TONEMAP_*), y skybox bound (0/1), zw unused
 };
+
+#define FOG_NONE 0u
+#define FOG_LINEAR 1u
+#define FOG_EXPONENTIAL 2u
+#define FOG_EXPONENTIAL_SQUARED 3u
+
+#define TONEMAP_NONE 0u
+#define TONEMAP_REINHARD 1u
+#define TONEMAP_ACES 2u
+#define TONEMAP_AGX 3u
+#define TONEMAP_UNCHARTED2 4u
+#define TONEMAP_KHRONOS_NEUTRAL 5u
 
 #define LIGHT_DIRECTIONAL 0u
 #define LIGHT_POINT 1u

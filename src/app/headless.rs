@@ -65,7 +65,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
         renderer.set_culling(desc.culling);
-        let gpu = SceneGpu::upload(&mut renderer, &assets).context("uploading the scene")?;
+        let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
         let frame = gpu.frame(&scene, &assets);
         for _ in 0..desc.warmup_frames {
             renderer.render_and_wait(&frame)?;

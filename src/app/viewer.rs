@@ -162,7 +162,7 @@ impl ViewerState {
             pipeline_cache: crate::vk::pipeline_cache::default_cache_path(),
         };
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
-        let gpu_scene = SceneGpu::upload(&mut renderer, &assets)?;
+        let gpu_scene = SceneGpu::upload(&mut renderer, &assets, &scene)?;
         let now = Instant::now();
         Ok(ViewerState {
             renderer,

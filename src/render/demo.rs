@@ -78,6 +78,6 @@ pub fn demo_scene_at(m: &DemoMeshes, time: f32) -> RenderScene {
         ],
         ambient: Vec3::new(0.08, 0.09, 0.12),
         sky_color: Vec3::new(0.25, 0.35, 0.55),
-        exposure: 1.0,
+        ..RenderScene::default()
     }
 }

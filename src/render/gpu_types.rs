@@ -21,9 +21,24 @@ pub struct FrameUniforms {
     pub counts: UVec4,
     /// `xy`: size in pixels, `zw`: their reciprocals.
     pub viewport: Vec4,
+    pub projection: Mat4,
+    pub inverse_projection: Mat4,
+    /// rgb linear, w the fog mode (`FOG_*`).
+    pub fog_color: Vec4,
+    /// x start, y end (linear fog), z density (exponential fogs).
+    pub fog_params: Vec4,
+    /// x tonemap operator (`TONEMAP_*`), y 1 when a skybox is bound.
+    pub post: UVec4,
 }
 
-const _: () = assert!(size_of::<FrameUniforms>() == 288);
+pub const FOG_NONE: f32 = 0.0;
+pub const FOG_LINEAR: f32 = 1.0;
+pub const FOG_EXPONENTIAL: f32 = 2.0;
+pub const FOG_EXPONENTIAL_SQUARED: f32 = 3.0;
+
+const _: () = assert!(size_of::<FrameUniforms>() == 288 + 128 + 48);
+const _: () = assert!(offset_of!(FrameUniforms, projection) == 288);
+const _: () = assert!(offset_of!(FrameUniforms, post) == 448);
 const _: () = assert!(offset_of!(FrameUniforms, camera_position) == 192);
 const _: () = assert!(offset_of!(FrameUniforms, counts) == 256);
 

@@ -5,7 +5,10 @@ use super::cull::{AabbSoa, Frustum};
 use super::draw_list::{DrawList, KeyIds, SortKey};
 use super::frame::{frame_set_layout, FrameResources};
 use super::gbuffer::{GBufferPass, MeshDraw, PassCounters};
-use super::gpu_types::{FrameUniforms, GpuLight, ObjectData, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use super::gpu_types::{
+    FrameUniforms, GpuLight, ObjectData, FOG_EXPONENTIAL, FOG_EXPONENTIAL_SQUARED, FOG_LINEAR, FOG_NONE, LIGHT_DIRECTIONAL,
+    LIGHT_POINT, LIGHT_SPOT,
+};
 use super::lighting::LightingPass;
 use super::materials::{Materials, TextureUpload};
 use super::pass::PassContext;
@@ -14,7 +17,13 @@ use super::present::{record_present_blit, PresentTarget};
 use super::readback::{read_target, Pixels};
 use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, TextureId};
 use super::targets::Targets;
+use super::post_chain::{PostChain, Source};
+use super::scene_input::CubeMapId;
+use super::ssao::SsaoPass;
 use super::tonemap::TonemapPass;
+use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
+use crate::vk::upload::upload_image;
+use crate::vk::{Image, ImageDesc};
 use crate::assets::upload::GpuMesh;
 use crate::assets::{Aabb, MeshData};
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
@@ -70,9 +79,16 @@ pub struct Renderer {
     frames: Vec<FrameResources>,
     next_frame: usize,
     gbuffer: GBufferPass,
+    ssao: SsaoPass,
     lighting: LightingPass,
     tonemap: TonemapPass,
+    post_chain: PostChain,
     pipelines: MeshPipelines,
+    cube_maps: Vec<Image>,
+    /// The cube map the composite pass's set points at.
+    bound_skybox: Option<CubeMapId>,
+    /// Whether the targets hold a half-resolution raw AO image.
+    ao_half_res: bool,
     materials: Materials,
     meshes: Vec<GpuMesh>,
     pub targets: Targets,
@@ -112,16 +128,21 @@ impl Renderer {
         let frames = (0..n)
             .map(|i| FrameResources::new(device, i, &frame_layout, &frame_descriptors))
             .collect::<VkResult<Vec<_>>>()?;
-        let targets = Targets::new(device, desc.extent)?;
+        let targets = Targets::new(device, desc.extent, false)?;
         let materials = Materials::new(device)?;
         let cache = PipelineCache::new(device, desc.pipeline_cache.as_deref())?;
         Ok(Renderer {
             frames,
             next_frame: 0,
             gbuffer: GBufferPass::new(device, &frame_layout, &materials.set_layout)?,
+            ssao: SsaoPass::new(device, &frame_layout, &targets)?,
             lighting: LightingPass::new(device, &frame_layout, &targets)?,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
+            post_chain: PostChain::new(device, &frame_layout, &targets)?,
             pipelines: MeshPipelines::new(device, cache),
+            cube_maps: Vec::new(),
+            bound_skybox: None,
+            ao_half_res: false,
             materials,
             meshes: Vec::new(),
             targets,
@@ -168,6 +189,27 @@ impl Renderer {
         self.materials.add_texture(texture)
     }
 
+    /// Uploads a six-face cube map (each level holds the faces +X, -X, +Y, -Y, +Z, -Z back to
+    /// back) for use as a skybox.
+    pub fn add_cube_map(&mut self, texture: &TextureUpload) -> VkResult<CubeMapId> {
+        let format = if texture.srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
+        let extent = vk::Extent2D { width: texture.width, height: texture.height };
+        let mut desc = ImageDesc::new_2d(texture.name, extent, format, vk::ImageUsageFlags::SAMPLED);
+        desc.mip_levels = texture.levels.len() as u32;
+        desc.layers = 6;
+        desc.cube = true;
+        let mut levels = Vec::new();
+        for (i, level) in texture.levels.iter().enumerate() {
+            let face = ((texture.width >> i).max(1) * (texture.height >> i).max(1) * 4) as usize;
+            if level.len() != face * 6 {
+                return Err(VkError::Other(format!("{}: mip {i} holds {} bytes, not six faces of {face}", texture.name, level.len())));
+            }
+            levels.push(level.chunks_exact(face).collect::<Vec<_>>());
+        }
+        self.cube_maps.push(upload_image(&self.device, &desc, &levels)?);
+        Ok(CubeMapId(self.cube_maps.len() - 1))
+    }
+
     /// Makes a material's descriptor set (once, at load: a steady frame writes none).
     pub fn add_material(&mut self, name: &str, material: &Material) -> VkResult<MaterialId> {
         self.materials.add_material(name, material)
@@ -178,10 +220,17 @@ impl Renderer {
         if extent == self.targets.extent {
             return Ok(());
         }
+        self.recreate_targets(extent, self.ao_half_res)
+    }
+
+    fn recreate_targets(&mut self, extent: vk::Extent2D, ao_half_res: bool) -> VkResult<()> {
         self.device.wait_idle()?;
-        self.targets = Targets::new(&self.device, extent)?;
+        self.targets = Targets::new(&self.device, extent, ao_half_res)?;
+        self.ao_half_res = ao_half_res;
+        self.ssao.resize(&self.device, &self.targets);
         self.lighting.resize(&self.device, &self.targets);
         self.tonemap.resize(&self.device, &self.targets);
+        self.post_chain.resize(&self.device, &self.targets);
         Ok(())
     }
 
@@ -299,9 +348,24 @@ impl Renderer {
         self.begin_frame()?;
         let slot = self.reserved.take().ok_or_else(|| VkError::Other("no frame slot reserved".into()))?;
         self.prepare(scene)?;
+        let half_res = scene.ssao.is_some_and(|s| s.half_res);
+        if half_res != self.ao_half_res {
+            self.recreate_targets(self.targets.extent, half_res)?;
+        }
+        if scene.skybox != self.bound_skybox {
+            // Rare (a scene change): the composite set is rewritten while nothing uses it.
+            self.device.wait_idle()?;
+            let view = match scene.skybox {
+                Some(CubeMapId(i)) => Some(self.cube_maps.get(i).ok_or_else(|| VkError::Other(format!("no cube map {i}")))?.view),
+                None => None,
+            };
+            self.tonemap.set_skybox(&self.device, view);
+            self.bound_skybox = scene.skybox;
+        }
         let number = self.device.begin_frame();
         let device = self.device.clone();
-        let uniforms = frame_uniforms(scene, self.targets.extent, self.lights.len(), self.objects.len());
+        let mut uniforms = frame_uniforms(scene, self.targets.extent, self.lights.len(), self.objects.len());
+        uniforms.post.y = u32::from(self.bound_skybox.is_some());
         let frame = &mut self.frames[slot];
         frame.fence.reset()?;
         // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
@@ -316,16 +380,34 @@ impl Renderer {
             t.reset(cmd);
         }
         let set = frame.set;
-        let Renderer { targets, gbuffer, lighting, tonemap, meshes, materials, pipelines, draws, .. } = self;
+        let Renderer { targets, gbuffer, ssao, lighting, tonemap, post_chain, meshes, materials, pipelines, draws, .. } = self;
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
         // The frame, pass by pass, in DESIGN.md's order (shadow and ssao slot in later).
         let counters =
             ctx.record_pass("gbuffer", |ctx| gbuffer.record(ctx, targets, set, draws, meshes, materials, pipelines))?;
-        ctx.record_pass("lighting", |ctx| {
-            lighting.record_neutral_ao(ctx, targets);
-            lighting.record(ctx, targets, set)
+        match &scene.ssao {
+            Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
+            None => lighting.record_neutral_ao(&ctx, targets),
+        }
+        ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set))?;
+        let effects: Vec<&PostEffect> = scene.post.iter().filter(|e| PostChain::supports(e)).collect();
+        ctx.record_pass("post", |ctx| {
+            let extent = targets.extent;
+            ctx.record_pass("tonemap", |ctx| {
+                let Targets { hdr, depth, ldr_a, output, .. } = &mut *targets;
+                let into = if effects.is_empty() { output } else { ldr_a };
+                tonemap.record(ctx, hdr, depth, into, set, extent);
+                Ok(())
+            })?;
+            for (i, effect) in effects.iter().enumerate() {
+                let source = if i % 2 == 0 { Source::A } else { Source::B };
+                ctx.record_pass(PostChain::effect_name(effect), |ctx| {
+                    post_chain.record(ctx, targets, set, effect, source, i + 1 == effects.len());
+                    Ok(())
+                })?;
+            }
+            Ok(())
         })?;
-        ctx.record_pass("post", |ctx| ctx.record_pass("tonemap", |ctx| tonemap.record(ctx, targets, set)))?;
         if let Some(present) = &present {
             ctx.record_pass("present", |ctx| {
                 record_present_blit(ctx, targets, present);
@@ -405,9 +487,34 @@ fn gpu_light(light: &super::scene_input::Light) -> GpuLight {
     GpuLight { position_range: light.position.extend(range), direction_kind: direction.extend(kind), radiance, cone }
 }
 
+fn tonemap_operator(op: TonemapOperator) -> u32 {
+    match op {
+        TonemapOperator::None => 0,
+        TonemapOperator::Reinhard => 1,
+        TonemapOperator::Aces => 2,
+        TonemapOperator::Agx => 3,
+        TonemapOperator::Uncharted2 => 4,
+        TonemapOperator::KhronosNeutral => 5,
+    }
+}
+
+/// (colour with the mode in w, parameters) of the fog, as the composite shader reads them.
+fn fog_uniforms(fog: Option<&Fog>) -> (Vec4, Vec4) {
+    let Some(fog) = fog else { return (Vec4::new(0.0, 0.0, 0.0, FOG_NONE), Vec4::ZERO) };
+    match fog.mode {
+        FogMode::Linear { start, end } => (fog.color.extend(FOG_LINEAR), Vec4::new(start, end, 0.0, 0.0)),
+        FogMode::Exponential { density } => (fog.color.extend(FOG_EXPONENTIAL), Vec4::new(0.0, 0.0, density, 0.0)),
+        FogMode::ExponentialSquared { density } => {
+            (fog.color.extend(FOG_EXPONENTIAL_SQUARED), Vec4::new(0.0, 0.0, density, 0.0))
+        }
+    }
+}
+
 fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, objects: usize) -> FrameUniforms {
     let (w, h) = (extent.width as f32, extent.height.max(1) as f32);
     let view_proj = scene.camera.view_projection(w / h);
+    let projection = scene.camera.projection(w / h);
+    let (fog_color, fog_params) = fog_uniforms(scene.fog.as_ref());
     FrameUniforms {
         view_proj,
         inverse_view_proj: view_proj.inverse(),
@@ -418,5 +525,10 @@ fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, obje
         exposure: Vec4::new(scene.exposure, 0.0, 0.0, 0.0),
         counts: UVec4::new(lights as u32, objects as u32, 0, 0),
         viewport: Vec4::new(w, h, 1.0 / w, 1.0 / h),
+        projection,
+        inverse_projection: projection.inverse(),
+        fog_color,
+        fog_params,
+        post: UVec4::new(tonemap_operator(scene.tonemap), 0, 0, 0),
     }
 }

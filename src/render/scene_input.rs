@@ -2,6 +2,7 @@
 //! it. No handles but mesh ids from [`Renderer::add_mesh`](super::Renderer::add_mesh).
 
 use crate::scene::camera::{Camera, Projection};
+use crate::scene::{Fog, PostEffect, TonemapOperator};
 use glam::{Mat4, Vec3};
 
 /// A mesh the renderer has uploaded.
@@ -163,6 +164,27 @@ impl Light {
     }
 }
 
+/// Screen-space ambient occlusion parameters (`settings.ssao`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SsaoSettings {
+    /// Hemisphere samples per pixel (1..=64).
+    pub samples: u32,
+    /// World-space radius of the hemisphere.
+    pub radius: f32,
+    /// Sample at half resolution (then blurred and read at full resolution).
+    pub half_res: bool,
+}
+
+impl Default for SsaoSettings {
+    fn default() -> Self {
+        SsaoSettings { samples: 16, radius: 0.5, half_res: false }
+    }
+}
+
+/// A cube map the renderer has uploaded ([`Renderer::add_cube_map`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct CubeMapId(pub usize);
+
 #[derive(Clone, Debug)]
 pub struct RenderScene {
     pub camera: CameraView,
@@ -170,7 +192,42 @@ pub struct RenderScene {
     pub lights: Vec<Light>,
     /// Ambient light, linear RGB x intensity.
     pub ambient: Vec3,
-    /// What shows where nothing is drawn, linear RGB.
+    /// What shows where nothing is drawn when there is no skybox: the zenith colour of a
+    /// vertical gradient, linear RGB.
     pub sky_color: Vec3,
+    /// A six-face sky, drawn where nothing else is.
+    pub skybox: Option<CubeMapId>,
+    pub fog: Option<Fog>,
     pub exposure: f32,
+    pub tonemap: TonemapOperator,
+    /// The LDR post chain, in order.
+    pub post: Vec<PostEffect>,
+    /// `None`: SSAO off (ambient is not occluded).
+    pub ssao: Option<SsaoSettings>,
+}
+
+impl Default for CameraView {
+    /// At the origin looking down -Z, 60 degrees vertical field of view.
+    fn default() -> Self {
+        CameraView { world: Mat4::IDENTITY, projection: Projection::Perspective { fov_y: 60f32.to_radians(), near: 0.1, far: 500.0 } }
+    }
+}
+
+impl Default for RenderScene {
+    /// Nothing to draw, no light, ACES at exposure 1, no fog, no post effects, SSAO off.
+    fn default() -> Self {
+        RenderScene {
+            camera: CameraView::default(),
+            objects: Vec::new(),
+            lights: Vec::new(),
+            ambient: Vec3::ZERO,
+            sky_color: Vec3::ZERO,
+            skybox: None,
+            fog: None,
+            exposure: 1.0,
+            tonemap: TonemapOperator::Aces,
+            post: Vec::new(),
+            ssao: None,
+        }
+    }
 }

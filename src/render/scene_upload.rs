@@ -5,6 +5,7 @@ use super::materials::TextureUpload;
 use super::scene_input::{
     CameraView, DrawObject, Light, LightKind, Material, MaterialId, MaterialMaps, MeshId, RenderScene, TextureId,
 };
+use super::scene_input::{CubeMapId, SsaoSettings};
 use super::Renderer;
 use crate::assets::{Assets, TextureHandle};
 use crate::scene::light::LightKind as SceneLightKind;
@@ -15,11 +16,12 @@ use crate::vk::VkResult;
 pub struct SceneGpu {
     meshes: Vec<MeshId>,
     materials: Vec<MaterialId>,
+    skybox: Option<CubeMapId>,
 }
 
 impl SceneGpu {
-    /// Uploads everything `assets` holds. Cube maps wait for the skybox pass.
-    pub fn upload(renderer: &mut Renderer, assets: &Assets) -> VkResult<SceneGpu> {
+    /// Uploads everything `assets` holds, and the scene's skybox.
+    pub fn upload(renderer: &mut Renderer, assets: &Assets, scene: &Scene) -> VkResult<SceneGpu> {
         let mut textures: Vec<Option<TextureId>> = Vec::new();
         for (handle, t) in assets.textures() {
             let id = if t.layers == 1 {
@@ -63,7 +65,21 @@ impl SceneGpu {
             };
             materials.push(renderer.add_material(&m.name, &gpu)?);
         }
-        Ok(SceneGpu { meshes, materials })
+        let skybox = match scene.skybox {
+            Some(h) => {
+                let t = assets.texture(h);
+                let upload = TextureUpload {
+                    name: &t.name,
+                    width: t.width,
+                    height: t.height,
+                    srgb: t.srgb,
+                    levels: t.mips.iter().map(|m| m.data.as_slice()).collect(),
+                };
+                Some(renderer.add_cube_map(&upload)?)
+            }
+            None => None,
+        };
+        Ok(SceneGpu { meshes, materials, skybox })
     }
 
     /// The frame to draw for `scene` as it stands now (advance its time first).
@@ -97,13 +113,19 @@ impl SceneGpu {
             })
             .collect();
         let env = &scene.environment;
+        let ssao = scene.settings.ssao;
         RenderScene {
             camera: CameraView { world: camera.world, projection: camera.camera.projection },
             objects,
             lights,
             ambient: env.ambient_color * env.ambient_intensity,
             sky_color: env.sky_color,
+            skybox: self.skybox,
+            fog: env.fog,
             exposure: scene.tonemap.exposure,
+            tonemap: scene.tonemap.operator,
+            post: scene.post.clone(),
+            ssao: ssao.enabled.then_some(SsaoSettings { samples: ssao.samples, radius: ssao.radius, half_res: false }),
         }
     }
 }

@@ -20,6 +20,8 @@ pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
 /// The final image; sRGB so the hardware encodes on write and readback gives display bytes.
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+/// The LDR post chain ping-pongs between two images like the output.
+pub const LDR_FORMAT: vk::Format = OUTPUT_FORMAT;
 
 /// The names tests and debug views use to ask for a target.
 pub const TARGET_NAMES: [&str; 7] =
@@ -63,24 +65,40 @@ pub struct Targets {
     pub normal_roughness: Target,
     pub emissive_ao: Target,
     pub depth: Target,
+    /// SSAO before its blur (full or half resolution).
+    pub ao_raw: Target,
     pub ao: Target,
     pub hdr: Target,
+    pub ldr_a: Target,
+    pub ldr_b: Target,
     pub output: Target,
+    /// The size SSAO samples at (half of `extent` with `half_res`).
+    pub ao_extent: vk::Extent2D,
 }
 
 impl Targets {
-    pub fn new(device: &Arc<Device>, extent: vk::Extent2D) -> VkResult<Targets> {
+    /// `ao_half_res`: SSAO samples at half the resolution (its blur brings it back to full).
+    pub fn new(device: &Arc<Device>, extent: vk::Extent2D, ao_half_res: bool) -> VkResult<Targets> {
         use vk::ImageUsageFlags as U;
         let color = U::COLOR_ATTACHMENT | U::SAMPLED;
+        let ao_extent = if ao_half_res {
+            vk::Extent2D { width: extent.width.div_ceil(2), height: extent.height.div_ceil(2) }
+        } else {
+            extent
+        };
         Ok(Targets {
             extent,
             albedo_metallic: Target::new(device, "albedo_metallic", extent, ALBEDO_METALLIC_FORMAT, color)?,
             normal_roughness: Target::new(device, "normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color)?,
             emissive_ao: Target::new(device, "emissive_ao", extent, EMISSIVE_AO_FORMAT, color)?,
             depth: Target::new(device, "depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED)?,
+            ao_raw: Target::new(device, "ao_raw", ao_extent, AO_FORMAT, color)?,
             ao: Target::new(device, "ao", extent, AO_FORMAT, color | U::TRANSFER_DST)?,
             hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color)?,
+            ldr_a: Target::new(device, "ldr_a", extent, LDR_FORMAT, color)?,
+            ldr_b: Target::new(device, "ldr_b", extent, LDR_FORMAT, color)?,
             output: Target::new(device, "output", extent, OUTPUT_FORMAT, U::COLOR_ATTACHMENT)?,
+            ao_extent,
         })
     }
 
@@ -90,8 +108,11 @@ impl Targets {
             "normal_roughness" => &mut self.normal_roughness,
             "emissive_ao" => &mut self.emissive_ao,
             "depth" => &mut self.depth,
+            "ao_raw" => &mut self.ao_raw,
             "ao" => &mut self.ao,
             "hdr" => &mut self.hdr,
+            "ldr_a" => &mut self.ldr_a,
+            "ldr_b" => &mut self.ldr_b,
             "output" => &mut self.output,
             _ => return None,
         })

@@ -1,72 +1,115 @@
-//! Tonemapping: the HDR target to the sRGB output through one full-screen triangle.
+//! Composite and tonemap: sky where nothing was drawn, fog from depth, then exposure and the
+//! operator, from the HDR target into the first LDR image (or the output when the post chain is
+//! empty), through one full-screen triangle.
 
 use super::pass::{record_fullscreen, PassContext};
-use super::targets::{Targets, OUTPUT_FORMAT};
+use super::targets::{Target, Targets, OUTPUT_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
-use crate::vk::{Device, Sampler, VkResult};
+use crate::vk::upload::upload_image;
+use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
 use ash::vk;
 use std::sync::Arc;
 
-/// Set 1 of the tonemap pipeline.
+/// Set 1 bindings.
 const BINDING_HDR: u32 = 0;
+const BINDING_DEPTH: u32 = 1;
+const BINDING_SKYBOX: u32 = 2;
 
 pub struct TonemapPass {
     pipeline: Pipeline,
     layout: PipelineLayout,
-    /// Written on creation and on every resize (after the device is idle).
+    /// Written on creation, on resize and when the skybox changes (the device idle each time).
     set: vk::DescriptorSet,
     _pool: DescriptorPool,
     _set_layout: DescriptorSetLayout,
-    sampler: Sampler,
+    linear: Sampler,
+    nearest: Sampler,
+    /// Bound while the scene has no skybox (the shader draws a gradient then).
+    placeholder_sky: Image,
+    skybox_view: vk::ImageView,
 }
 
 impl TonemapPass {
     pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, targets: &Targets) -> VkResult<TonemapPass> {
+        let fragment = vk::ShaderStageFlags::FRAGMENT;
+        let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
         let set_layout = DescriptorSetLayout::new(
             device,
             "tonemap inputs",
-            &[(BINDING_HDR, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT)],
+            &[(BINDING_HDR, sampled, fragment), (BINDING_DEPTH, sampled, fragment), (BINDING_SKYBOX, sampled, fragment)],
         )?;
-        let pool = DescriptorPool::new(device, "tonemap", 1, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 1)])?;
+        let pool = DescriptorPool::new(device, "tonemap", 1, &[(sampled, 3)])?;
         let set = pool.allocate(&set_layout, "tonemap inputs")?;
         let layout = PipelineLayout::new(device, "tonemap layout", &[frame_layout.raw, set_layout.raw], 0)?;
         let mut desc = GraphicsPipelineDesc::new("tonemap", shaders::FULLSCREEN_VERT, shaders::POST_TONEMAP_FRAG);
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![OUTPUT_FORMAT];
         let pipeline = Pipeline::graphics(device, &layout, &desc)?;
-        let sampler = Sampler::linear_clamp(device, "tonemap hdr")?;
-        let pass = TonemapPass { pipeline, layout, set, _pool: pool, _set_layout: set_layout, sampler };
+        let mut sky = ImageDesc::new_2d("no skybox", vk::Extent2D { width: 1, height: 1 }, vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::SAMPLED);
+        sky.layers = 6;
+        sky.cube = true;
+        let black = [0u8, 0, 0, 255];
+        let placeholder_sky = upload_image(device, &sky, &[vec![&black[..]; 6]])?;
+        let nearest_info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::NEAREST)
+            .min_filter(vk::Filter::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(0.0);
+        let linear_info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(vk::LOD_CLAMP_NONE);
+        let skybox_view = placeholder_sky.view;
+        let pass = TonemapPass {
+            pipeline,
+            layout,
+            set,
+            _pool: pool,
+            _set_layout: set_layout,
+            linear: Sampler::new(device, "tonemap linear", &linear_info)?,
+            nearest: Sampler::new(device, "tonemap nearest", &nearest_info)?,
+            placeholder_sky,
+            skybox_view,
+        };
         pass.resize(device, targets);
         Ok(pass)
     }
 
-    /// Points the pass at the (new) HDR target. The device must be idle.
+    /// Points the pass at the (new) targets. The device must be idle.
     pub fn resize(&self, device: &Device, targets: &Targets) {
         update_set(
             device,
             self.set,
-            &[Write::SampledImage { binding: BINDING_HDR, view: targets.hdr.image.view, sampler: self.sampler.raw }],
+            &[
+                Write::SampledImage { binding: BINDING_HDR, view: targets.hdr.image.view, sampler: self.nearest.raw },
+                Write::SampledImage { binding: BINDING_DEPTH, view: targets.depth.image.view, sampler: self.nearest.raw },
+                Write::SampledImage { binding: BINDING_SKYBOX, view: self.skybox_view, sampler: self.linear.raw },
+            ],
         );
     }
 
-    pub fn record(&self, ctx: &PassContext, targets: &mut Targets, frame_set: vk::DescriptorSet) -> VkResult<()> {
-        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+    /// Binds `skybox` (a cube view), or the placeholder for `None`. The device must be idle.
+    pub fn set_skybox(&mut self, device: &Device, skybox: Option<vk::ImageView>) {
+        self.skybox_view = skybox.unwrap_or(self.placeholder_sky.view);
+        update_set(device, self.set, &[Write::SampledImage { binding: BINDING_SKYBOX, view: self.skybox_view, sampler: self.linear.raw }]);
+    }
+
+    /// Composites and tonemaps into `into` (the first LDR image or the output).
+    pub fn record(&self, ctx: &PassContext, hdr: &mut Target, depth: &mut Target, into: &mut Target, frame_set: vk::DescriptorSet, extent: vk::Extent2D) {
         let barriers = [
-            targets.hdr.transition(ImageAccess::FragmentSampled),
-            targets.output.discard_to(ImageAccess::ColorAttachmentWrite),
+            hdr.transition(ImageAccess::FragmentSampled),
+            depth.transition(ImageAccess::FragmentSampled),
+            into.discard_to(ImageAccess::ColorAttachmentWrite),
         ];
-        cmd_barriers(d, cmd, &barriers, &[]);
-        record_fullscreen(
-            ctx,
-            targets.output.image.view,
-            targets.extent,
-            self.pipeline.raw,
-            self.layout.raw,
-            &[frame_set, self.set],
-        );
-        Ok(())
+        cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
+        record_fullscreen(ctx, into.image.view, extent, self.pipeline.raw, self.layout.raw, &[frame_set, self.set]);
     }
 }

@@ -90,7 +90,10 @@ impl Device {
         let mut want13 = vk::PhysicalDeviceVulkan13Features::default()
             .dynamic_rendering(true)
             .synchronization2(true)
-            .shader_demote_to_helper_invocation(true);
+            .shader_demote_to_helper_invocation(true)
+            // Relaxed interface matching: full-screen passes share one vertex shader whose uv
+            // output not every fragment shader reads.
+            .maintenance4(have13.maintenance4 == vk::TRUE);
         let mut extensions: Vec<*const std::ffi::c_char> = Vec::new();
         if desc.swapchain {
             extensions.push(ash::khr::swapchain::NAME.as_ptr());

@@ -1,0 +1,66 @@
+#version 460
+// Screen-space ambient occlusion: hemisphere samples around the G-buffer normal in view space,
+// rotated per pixel by a 4x4 ordered-dither (Bayer) pattern, with a range check so distant
+// geometry does not occlude. Runs at full or half resolution; ssao_blur.frag denoises it.
+#include "common/shared.glsl"
+
+layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
+layout(set = 1, binding = 0) uniform sampler2D depth_buffer;
+layout(set = 1, binding = 1) uniform sampler2D normal_roughness;
+layout(set = 1, binding = 2) uniform Kernel { vec4 samples[64]; } kernel;
+
+layout(push_constant) uniform SsaoPush {
+    uint sample_count;
+    float radius;
+    float bias;
+    uint scale;       // full-resolution pixels per AO pixel (1 or 2)
+} params;
+
+layout(location = 0) out float out_ao;
+
+const float BAYER4[16] = float[](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5);
+
+vec3 view_position(ivec2 pixel, float depth) {
+    vec2 uv = (vec2(pixel) + 0.5) * frame.viewport.zw;
+    vec4 v = frame.inverse_projection * vec4(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth, 1.0);
+    return v.xyz / v.w;
+}
+
+void main() {
+    ivec2 ao_pixel = ivec2(gl_FragCoord.xy);
+    ivec2 pixel = ao_pixel * int(params.scale);
+    float depth = texelFetch(depth_buffer, pixel, 0).r;
+    vec3 world_normal = texelFetch(normal_roughness, pixel, 0).xyz;
+    if (depth <= 0.0 || dot(world_normal, world_normal) < 0.25) {
+        out_ao = 1.0; // sky, or an unlit material
+        return;
+    }
+    vec3 P = view_position(pixel, depth);
+    vec3 N = normalize(mat3(frame.view) * world_normal);
+    // The dither picks the kernel's rotation about the normal: 16 angles over a 4x4 tile.
+    float angle = BAYER4[(ao_pixel.y & 3) * 4 + (ao_pixel.x & 3)] / 16.0 * 6.28318530718;
+    vec3 r = vec3(cos(angle), sin(angle), 0.0);
+    vec3 T = normalize(abs(dot(r, N)) > 0.99 ? cross(N, vec3(0.0, 0.0, 1.0)) : r - N * dot(r, N));
+    mat3 tbn = mat3(T, cross(N, T), N);
+    ivec2 size = ivec2(frame.viewport.xy);
+    float occlusion = 0.0;
+    uint n = min(params.sample_count, 64u);
+    for (uint i = 0u; i < n; ++i) {
+        vec3 s = P + tbn * kernel.samples[i].xyz * params.radius;
+        vec4 clip = frame.projection * vec4(s, 1.0);
+        vec2 ndc = clip.xy / clip.w;
+        ivec2 q = ivec2(vec2(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5) * frame.viewport.xy);
+        if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, size))) {
+            continue;
+        }
+        float scene_depth = texelFetch(depth_buffer, q, 0).r;
+        if (scene_depth <= 0.0) {
+            continue; // sky never occludes
+        }
+        float scene_z = view_position(q, scene_depth).z;
+        // View space looks down -Z: a surface in front of the sample has the larger z.
+        float range = smoothstep(0.0, 1.0, params.radius / abs(P.z - scene_z));
+        occlusion += (scene_z >= s.z + params.bias ? 1.0 : 0.0) * range;
+    }
+    out_ao = 1.0 - occlusion / float(max(n, 1u));
+}

@@ -1,0 +1,162 @@
+//! The LDR post chain: the scene's `post` list in its order, each effect one full-screen
+//! triangle that reads the previous image (ping-ponging between `ldr_a` and `ldr_b`) and the
+//! G-buffer, the last one writing the output.
+
+use super::pass::{record_fullscreen, PassContext};
+use super::targets::{Targets, LDR_FORMAT};
+use crate::scene::PostEffect;
+use crate::shaders;
+use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::{Device, Sampler, VkResult};
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::Vec4;
+use std::sync::Arc;
+
+/// Set 1 bindings (`common/post.glsl`).
+const BINDING_SOURCE: u32 = 0;
+const BINDING_DEPTH: u32 = 1;
+const BINDING_NORMAL: u32 = 2;
+
+/// Push constants of every effect: two vec4s of parameters.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+struct PostPush {
+    params0: Vec4,
+    params1: Vec4,
+}
+
+/// Which image an effect reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    A,
+    B,
+}
+
+pub struct PostChain {
+    sharpen: Pipeline,
+    edges: Pipeline,
+    fxaa: Pipeline,
+    layout: PipelineLayout,
+    /// One set reading `ldr_a`, one reading `ldr_b`; written at creation and on resize.
+    sets: [vk::DescriptorSet; 2],
+    _pool: DescriptorPool,
+    _set_layout: DescriptorSetLayout,
+    linear: Sampler,
+    nearest: Sampler,
+}
+
+impl PostChain {
+    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, targets: &Targets) -> VkResult<PostChain> {
+        let (fragment, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
+        let set_layout = DescriptorSetLayout::new(
+            device,
+            "post inputs",
+            &[(BINDING_SOURCE, sampled, fragment), (BINDING_DEPTH, sampled, fragment), (BINDING_NORMAL, sampled, fragment)],
+        )?;
+        let pool = DescriptorPool::new(device, "post", 2, &[(sampled, 6)])?;
+        let sets = [pool.allocate(&set_layout, "post reads ldr_a")?, pool.allocate(&set_layout, "post reads ldr_b")?];
+        let layout = PipelineLayout::new(
+            device,
+            "post layout",
+            &[frame_layout.raw, set_layout.raw],
+            std::mem::size_of::<PostPush>() as u32,
+        )?;
+        let pipeline = |name: &'static str, fragment| {
+            let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
+            desc.cull_mode = vk::CullModeFlags::NONE;
+            desc.color_formats = vec![LDR_FORMAT];
+            Pipeline::graphics(device, &layout, &desc)
+        };
+        let linear = Sampler::linear_clamp(device, "post linear")?;
+        let nearest_info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::NEAREST)
+            .min_filter(vk::Filter::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(0.0);
+        let chain = PostChain {
+            sharpen: pipeline("sharpen", shaders::POST_SHARPEN_FRAG)?,
+            edges: pipeline("edges", shaders::POST_EDGES_FRAG)?,
+            fxaa: pipeline("fxaa", shaders::POST_FXAA_FRAG)?,
+            layout,
+            sets,
+            _pool: pool,
+            _set_layout: set_layout,
+            linear,
+            nearest: Sampler::new(device, "post nearest", &nearest_info)?,
+        };
+        chain.resize(device, targets);
+        Ok(chain)
+    }
+
+    /// Points the sets at the (new) targets. The device must be idle.
+    pub fn resize(&self, device: &Device, t: &Targets) {
+        for (set, source) in self.sets.iter().zip([t.ldr_a.image.view, t.ldr_b.image.view]) {
+            update_set(
+                device,
+                *set,
+                &[
+                    Write::SampledImage { binding: BINDING_SOURCE, view: source, sampler: self.linear.raw },
+                    Write::SampledImage { binding: BINDING_DEPTH, view: t.depth.image.view, sampler: self.nearest.raw },
+                    Write::SampledImage { binding: BINDING_NORMAL, view: t.normal_roughness.image.view, sampler: self.nearest.raw },
+                ],
+            );
+        }
+    }
+
+    /// The span name of an effect (`post/<name>`).
+    pub fn effect_name(effect: &PostEffect) -> &'static str {
+        match effect {
+            PostEffect::Sharpen { .. } => "sharpen",
+            PostEffect::Edges { .. } => "edges",
+            PostEffect::Fxaa => "fxaa",
+            PostEffect::Ascii { .. } => "ascii",
+        }
+    }
+
+    /// Whether this build draws `effect` (the ASCII effect arrives with its own work).
+    pub fn supports(effect: &PostEffect) -> bool {
+        !matches!(effect, PostEffect::Ascii { .. })
+    }
+
+    /// Records `effect` reading `source` and writing `ldr_a`/`ldr_b` (the other one) or, when
+    /// `last`, the output.
+    pub fn record(
+        &self,
+        ctx: &PassContext,
+        targets: &mut Targets,
+        frame_set: vk::DescriptorSet,
+        effect: &PostEffect,
+        source: Source,
+        last: bool,
+    ) {
+        let (pipeline, push) = match *effect {
+            PostEffect::Sharpen { strength } => (&self.sharpen, PostPush { params0: Vec4::new(strength, 0.0, 0.0, 0.0), params1: Vec4::ZERO }),
+            PostEffect::Edges { threshold, color } => {
+                (&self.edges, PostPush { params0: Vec4::new(threshold, 0.0, 0.0, 0.0), params1: color.extend(1.0) })
+            }
+            PostEffect::Fxaa | PostEffect::Ascii { .. } => (&self.fxaa, PostPush { params0: Vec4::ZERO, params1: Vec4::ZERO }),
+        };
+        let extent = targets.extent;
+        let Targets { ldr_a, ldr_b, output, depth, normal_roughness, .. } = targets;
+        let (src, dst, set) = match (source, last) {
+            (Source::A, false) => (ldr_a, ldr_b, self.sets[0]),
+            (Source::B, false) => (ldr_b, ldr_a, self.sets[1]),
+            (Source::A, true) => (ldr_a, output, self.sets[0]),
+            (Source::B, true) => (ldr_b, output, self.sets[1]),
+        };
+        let barriers = [
+            src.transition(ImageAccess::FragmentSampled),
+            depth.transition(ImageAccess::FragmentSampled),
+            normal_roughness.transition(ImageAccess::FragmentSampled),
+            dst.discard_to(ImageAccess::ColorAttachmentWrite),
+        ];
+        cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
+        // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
+        unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+        record_fullscreen(ctx, dst.image.view, extent, pipeline.raw, self.layout.raw, &[frame_set, set]);
+    }
+}

@@ -1,0 +1,190 @@
+//! Screen-space ambient occlusion: a hemisphere-sampling pass into `ao_raw` (full or half
+//! resolution) and a bilateral blur into `ao`, which the lighting pass multiplies into ambient
+//! light only.
+
+use super::pass::{record_fullscreen, PassContext};
+use super::scene_input::SsaoSettings;
+use super::targets::{Targets, AO_FORMAT};
+use crate::shaders;
+use crate::vk::barrier::{cmd_barriers, BufferAccess, ImageAccess};
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::upload::upload_buffer;
+use crate::vk::{Buffer, Device, Sampler, VkResult};
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::{Vec3, Vec4};
+use std::sync::Arc;
+
+/// The kernel's size in the shader's uniform block.
+pub const MAX_SAMPLES: usize = 64;
+/// Depth bias (view-space units) against self-occlusion on flat surfaces.
+const BIAS: f32 = 0.025;
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct SamplePush {
+    sample_count: u32,
+    radius: f32,
+    bias: f32,
+    scale: u32,
+}
+
+/// Hemisphere sample offsets (z up, unit radius), more of them near the centre: scale
+/// `lerp(0.1, 1, (i/N)^2)` as in the reference implementations. Deterministic (a fixed
+/// low-discrepancy sequence, no RNG), so renders are reproducible.
+pub fn hemisphere_kernel(n: usize) -> Vec<Vec4> {
+    (0..n)
+        .map(|i| {
+            let t = (i as f32 + 0.5) / n as f32;
+            // Golden-angle spiral over the hemisphere; cos(theta) uniform in (0, 1].
+            let cos_theta = 1.0 - t * 0.95;
+            let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
+            let phi = i as f32 * 2.399_963;
+            let dir = Vec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta);
+            let scale = 0.1 + 0.9 * (i as f32 / n as f32).powi(2);
+            // Radial jitter from a second (base-3 van der Corput) sequence.
+            let mut v = 0.0;
+            let (mut f, mut k) = (1.0 / 3.0, i + 1);
+            while k > 0 {
+                v += f * (k % 3) as f32;
+                k /= 3;
+                f /= 3.0;
+            }
+            (dir * scale * (0.5 + 0.5 * v)).extend(0.0)
+        })
+        .collect()
+}
+
+pub struct SsaoPass {
+    sample_pipeline: Pipeline,
+    blur_pipeline: Pipeline,
+    sample_layout: PipelineLayout,
+    blur_layout: PipelineLayout,
+    sample_set: vk::DescriptorSet,
+    blur_set: vk::DescriptorSet,
+    _pool: DescriptorPool,
+    _sample_set_layout: DescriptorSetLayout,
+    _blur_set_layout: DescriptorSetLayout,
+    kernel: Buffer,
+    nearest: Sampler,
+}
+
+impl SsaoPass {
+    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, targets: &Targets) -> VkResult<SsaoPass> {
+        let (f, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
+        let sample_set_layout =
+            DescriptorSetLayout::new(device, "ssao inputs", &[(0, sampled, f), (1, sampled, f), (2, vk::DescriptorType::UNIFORM_BUFFER, f)])?;
+        let blur_set_layout = DescriptorSetLayout::new(device, "ssao blur inputs", &[(0, sampled, f), (1, sampled, f), (2, sampled, f)])?;
+        let pool = DescriptorPool::new(device, "ssao", 2, &[(sampled, 5), (vk::DescriptorType::UNIFORM_BUFFER, 1)])?;
+        let sample_set = pool.allocate(&sample_set_layout, "ssao inputs")?;
+        let blur_set = pool.allocate(&blur_set_layout, "ssao blur inputs")?;
+        let push = std::mem::size_of::<SamplePush>() as u32;
+        let sample_layout = PipelineLayout::new(device, "ssao layout", &[frame_layout.raw, sample_set_layout.raw], push)?;
+        let blur_layout = PipelineLayout::new(device, "ssao blur layout", &[frame_layout.raw, blur_set_layout.raw], push)?;
+        let pipeline = |name, fragment, layout: &PipelineLayout| {
+            let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
+            desc.cull_mode = vk::CullModeFlags::NONE;
+            desc.color_formats = vec![AO_FORMAT];
+            Pipeline::graphics(device, layout, &desc)
+        };
+        let kernel = upload_buffer(
+            device,
+            "ssao kernel",
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            bytemuck::cast_slice(&hemisphere_kernel(MAX_SAMPLES)),
+            BufferAccess::ShaderRead,
+        )?;
+        let nearest_info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::NEAREST)
+            .min_filter(vk::Filter::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(0.0);
+        let pass = SsaoPass {
+            sample_pipeline: pipeline("ssao", shaders::SSAO_FRAG, &sample_layout)?,
+            blur_pipeline: pipeline("ssao blur", shaders::SSAO_BLUR_FRAG, &blur_layout)?,
+            sample_layout,
+            blur_layout,
+            sample_set,
+            blur_set,
+            _pool: pool,
+            _sample_set_layout: sample_set_layout,
+            _blur_set_layout: blur_set_layout,
+            kernel,
+            nearest: Sampler::new(device, "ssao nearest", &nearest_info)?,
+        };
+        pass.resize(device, targets);
+        Ok(pass)
+    }
+
+    /// Points the sets at the (new) targets. The device must be idle.
+    pub fn resize(&self, device: &Device, t: &Targets) {
+        let s = self.nearest.raw;
+        update_set(
+            device,
+            self.sample_set,
+            &[
+                Write::SampledImage { binding: 0, view: t.depth.image.view, sampler: s },
+                Write::SampledImage { binding: 1, view: t.normal_roughness.image.view, sampler: s },
+                Write::UniformBuffer { binding: 2, buffer: self.kernel.raw, range: self.kernel.size },
+            ],
+        );
+        update_set(
+            device,
+            self.blur_set,
+            &[
+                Write::SampledImage { binding: 0, view: t.ao_raw.image.view, sampler: s },
+                Write::SampledImage { binding: 1, view: t.depth.image.view, sampler: s },
+                Write::SampledImage { binding: 2, view: t.normal_roughness.image.view, sampler: s },
+            ],
+        );
+    }
+
+    /// Records `ssao/sample` and `ssao/blur`.
+    pub fn record(&self, ctx: &mut PassContext, t: &mut Targets, frame_set: vk::DescriptorSet, settings: &SsaoSettings) -> VkResult<()> {
+        let scale = t.extent.width.div_ceil(t.ao_extent.width).max(1);
+        let push = SamplePush {
+            sample_count: settings.samples.clamp(1, MAX_SAMPLES as u32),
+            radius: settings.radius.max(1e-3),
+            bias: BIAS,
+            scale,
+        };
+        ctx.record_pass("sample", |ctx| {
+            let barriers = [
+                t.depth.transition(ImageAccess::FragmentSampled),
+                t.normal_roughness.transition(ImageAccess::FragmentSampled),
+                t.ao_raw.discard_to(ImageAccess::ColorAttachmentWrite),
+            ];
+            cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
+            // SAFETY: `cmd` is recording; the push range covers the fragment stage.
+            unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, self.sample_layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+            record_fullscreen(ctx, t.ao_raw.image.view, t.ao_extent, self.sample_pipeline.raw, self.sample_layout.raw, &[frame_set, self.sample_set]);
+            Ok(())
+        })?;
+        ctx.record_pass("blur", |ctx| {
+            let barriers = [t.ao_raw.transition(ImageAccess::FragmentSampled), t.ao.discard_to(ImageAccess::ColorAttachmentWrite)];
+            cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
+            unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, self.blur_layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+            record_fullscreen(ctx, t.ao.image.view, t.extent, self.blur_pipeline.raw, self.blur_layout.raw, &[frame_set, self.blur_set]);
+            Ok(())
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernel_lies_in_the_unit_hemisphere_and_clusters_near_the_centre() {
+        let k = hemisphere_kernel(MAX_SAMPLES);
+        assert_eq!(k.len(), MAX_SAMPLES);
+        for s in &k {
+            assert!(s.z > 0.0 && s.truncate().length() <= 1.0, "{s}");
+        }
+        let near = k.iter().filter(|s| s.truncate().length() < 0.5).count();
+        assert!(near > MAX_SAMPLES / 2, "only {near} of {MAX_SAMPLES} samples within half the radius");
+        assert_eq!(hemisphere_kernel(16), hemisphere_kernel(16), "deterministic");
+    }
+}
