@@ -2,6 +2,7 @@
 //! that loads, checks and benchmarks anywhere.
 
 pub mod builtin;
+pub mod font;
 pub mod handle;
 pub mod manager;
 pub mod material;
