@@ -26,7 +26,7 @@ pub use table::{
 };
 pub use text::{advance, draw_glyph, draw_text, line_height, render_text, text_size};
 
-/// Glyph indices of the edge glyphs, for the effect's direction bins.
+/// `|`: a vertical edge. The four `EDGE_*` indices are the effect's direction glyphs.
 pub const EDGE_VERTICAL: usize = '|' as usize - ASCII_FIRST as usize;
 /// `-`: a horizontal edge.
 pub const EDGE_HORIZONTAL: usize = '-' as usize - ASCII_FIRST as usize;
