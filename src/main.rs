@@ -5,8 +5,10 @@ use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
 use piazza::app::headless::{render_headless, HeadlessDesc, HeadlessRender};
 use piazza::app::output::{free_output_path, parse_size, scene_stem, write_png};
+use piazza::app::overrides::{parse_post_arg, parse_tonemap, Overrides, PostList};
 use piazza::app::viewer::{run_viewer, ViewerDesc};
 use piazza::profile::table::pass_table;
+use piazza::scene::TonemapOperator;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -59,6 +61,26 @@ enum Command {
     Devices,
 }
 
+/// Overrides of the scene's look, shared by `render` and `profile`.
+#[derive(Args, Clone, Default)]
+struct LookArgs {
+    /// Replace the scene's post list: comma-separated sharpen, edges, fxaa (or none).
+    #[arg(long, value_name = "LIST", value_parser = parse_post_arg)]
+    post: Option<PostList>,
+    /// Tonemapping operator: none, reinhard, aces, agx, uncharted2, khronos_neutral.
+    #[arg(long, value_name = "OP", value_parser = parse_tonemap)]
+    tonemap: Option<TonemapOperator>,
+    /// Turn screen-space ambient occlusion off (for comparison).
+    #[arg(long)]
+    no_ssao: bool,
+}
+
+impl LookArgs {
+    fn overrides(&self) -> Overrides {
+        Overrides { post: self.post.clone().map(|p| p.0), tonemap: self.tonemap, no_ssao: self.no_ssao }
+    }
+}
+
 #[derive(Args)]
 struct RenderArgs {
     scene: Option<PathBuf>,
@@ -76,6 +98,8 @@ struct RenderArgs {
     /// Draw every object, visible or not (to compare against frustum culling).
     #[arg(long)]
     no_culling: bool,
+    #[command(flatten)]
+    looks: LookArgs,
 }
 
 #[derive(Args)]
@@ -94,6 +118,8 @@ struct ProfileArgs {
     /// Draw every object, visible or not (to compare against frustum culling).
     #[arg(long)]
     no_culling: bool,
+    #[command(flatten)]
+    looks: LookArgs,
 }
 
 fn main() -> ExitCode {
@@ -136,7 +162,15 @@ fn view(scene: Option<PathBuf>, vsync: bool, max_frames: Option<u64>, global: &G
         eprintln!(
             "piazza: no display (DISPLAY/WAYLAND_DISPLAY unset): rendering to a PNG instead of opening the viewer"
         );
-        let args = RenderArgs { scene, output: None, size: (1280, 720), time: 0.0, camera: None, no_culling: false };
+        let args = RenderArgs {
+            scene,
+            output: None,
+            size: (1280, 720),
+            time: 0.0,
+            camera: None,
+            no_culling: false,
+            looks: LookArgs::default(),
+        };
         return render(args, global);
     }
     let scene = scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
@@ -172,6 +206,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         warmup_frames: 1,
         frames: 1,
         culling: !args.no_culling,
+        overrides: args.looks.overrides(),
     })?;
     write_png(&output, result.image.width, result.image.height, &result.image.to_srgb8())?;
     println!("wrote {} ({}x{}) on {}", output.display(), result.image.width, result.image.height, result.device_name);
@@ -196,6 +231,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         warmup_frames: 3,
         frames,
         culling: !args.no_culling,
+        overrides: args.looks.overrides(),
     })
     .context("profiling")?;
     println!("{} at {}x{}, {frames} frames after 3 warm-up frames", result.device_name, args.size.0, args.size.1);

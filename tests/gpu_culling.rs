@@ -44,7 +44,7 @@ fn crowd(renderer: &mut Renderer) -> VkResult<RenderScene> {
         lights: vec![Light::directional(Vec3::new(-0.4, -1.0, -0.3), Vec3::ONE, 3.0)],
         ambient: Vec3::splat(0.1),
         sky_color: Vec3::new(0.3, 0.4, 0.6),
-        exposure: 1.0,
+        ..RenderScene::default()
     })
 }
 

@@ -26,7 +26,7 @@ fn sphere_scene(renderer: &mut piazza::render::Renderer) -> piazza::vk::VkResult
         lights: vec![Light::directional(Vec3::new(-1.0, 0.0, 0.0), Vec3::ONE, 3.0)],
         ambient: Vec3::splat(0.02),
         sky_color: SKY,
-        exposure: 1.0,
+        ..RenderScene::default()
     })
 }
 
@@ -34,18 +34,21 @@ fn sphere_scene(renderer: &mut piazza::render::Renderer) -> piazza::vk::VkResult
 fn mesh_is_drawn_where_the_camera_projects_it_and_sky_elsewhere() {
     let gpu = GpuTest::new();
     let mut frame = gpu.render(160, 90, sphere_scene);
-    let hdr = frame.linear("hdr");
-    let is_sky = |c: glam::Vec4| (c.truncate() - SKY).abs().max_element() < 1e-3;
+    let depth = frame.linear("depth");
+    let out = frame.linear("output");
+    let drawn = |c: glam::Vec4| c.x > 0.0; // reverse-Z: cleared to 0 where nothing was drawn
 
-    // Every corner is untouched background, exactly the clear colour.
+    // Every corner is untouched background: far depth, and the sky (blue above all) in the image.
     for (x, y) in [(0, 0), (159, 0), (0, 89), (159, 89)] {
-        assert!(is_sky(hdr.at(x, y)), "corner ({x}, {y}) is {:?}", hdr.at(x, y));
+        assert!(!drawn(depth.at(x, y)), "corner ({x}, {y}) has depth {:?}", depth.at(x, y));
+        let sky = out.at(x, y);
+        assert!(sky.z > sky.x && sky.z > 0.05, "corner ({x}, {y}) is {sky:?}, not sky");
     }
     // The drawn pixels' bounding box matches the sphere's projected extent.
     let (cx, cy) = frame.project(SPHERE_AT);
     let (rx, _) = frame.project(SPHERE_AT + Vec3::new(0.75, 0.0, 0.0));
     let radius = rx - cx;
-    let (x0, y0, x1, y1) = hdr.bounds_where(|c| !is_sky(c)).expect("nothing was drawn");
+    let (x0, y0, x1, y1) = depth.bounds_where(drawn).expect("nothing was drawn");
     let centre = ((x0 + x1) as f32 / 2.0, (y0 + y1) as f32 / 2.0);
     assert!(
         (centre.0 - cx).abs() < 1.5 && (centre.1 - cy).abs() < 1.5,

@@ -18,7 +18,7 @@ fn object(renderer: &mut Renderer, mesh: &str, world: Mat4, material: &Material)
 }
 
 fn scene(camera: CameraView, objects: Vec<DrawObject>, lights: Vec<Light>) -> RenderScene {
-    RenderScene { camera, objects, lights, ambient: Vec3::ZERO, sky_color: Vec3::ZERO, exposure: 1.0 }
+    RenderScene { camera, objects, lights, ..RenderScene::default() }
 }
 
 /// A unit-radius sphere at the origin seen from +Z, lit from the camera's side so the specular

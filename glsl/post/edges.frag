@@ -21,7 +21,12 @@ float view_distance(float d) {
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy);
     vec3 color = source_at(p);
-    float d = view_distance(depth_at(p));
+    float raw_depth = depth_at(p);
+    if (raw_depth <= 0.0) {
+        out_color = vec4(color, 1.0); // sky: silhouettes are drawn on the geometry's side
+        return;
+    }
+    float d = view_distance(raw_depth);
     vec3 n = normal_at(p);
     float edge = 0.0;
     const ivec2 offsets[4] = ivec2[](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
@@ -31,7 +36,8 @@ void main() {
         vec3 nq = normal_at(q);
         // Only the nearer side of a depth step draws, so silhouettes are one pixel wide.
         float depth_step = (dq - d) / min(d, dq);
-        float normal_turn = 1.0 - dot(n, nq);
+        // Unlit materials and the sky have no normal: only depth outlines them.
+        float normal_turn = dot(nq, nq) > 0.25 && dot(n, n) > 0.25 ? 1.0 - dot(n, nq) : 0.0;
         edge = max(edge, max(depth_step, normal_turn * step(d, dq + 1e-4)));
     }
     float line = step(effect.params0.x, edge);

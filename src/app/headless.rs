@@ -1,6 +1,7 @@
 //! Headless rendering: a scene file at a size and time, to pixels, with per-pass GPU timings.
 //! What `piazza render`, `piazza profile` and `view` on a machine without a display run.
 
+use super::overrides::Overrides;
 use crate::assets::Assets;
 use crate::render::scene_upload::SceneGpu;
 use crate::render::{FrameReport, Pixels, Renderer, RendererDesc};
@@ -27,6 +28,7 @@ pub struct HeadlessDesc {
     pub frames: usize,
     /// Frustum culling (off only to compare against).
     pub culling: bool,
+    pub overrides: Overrides,
 }
 
 pub struct HeadlessRender {
@@ -66,7 +68,8 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
         renderer.set_culling(desc.culling);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
-        let frame = gpu.frame(&scene, &assets);
+        let mut frame = gpu.frame(&scene, &assets);
+        desc.overrides.apply(&mut frame);
         for _ in 0..desc.warmup_frames {
             renderer.render_and_wait(&frame)?;
         }

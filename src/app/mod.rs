@@ -2,4 +2,5 @@
 
 pub mod headless;
 pub mod output;
+pub mod overrides;
 pub mod viewer;

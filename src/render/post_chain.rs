@@ -54,7 +54,11 @@ impl PostChain {
         let set_layout = DescriptorSetLayout::new(
             device,
             "post inputs",
-            &[(BINDING_SOURCE, sampled, fragment), (BINDING_DEPTH, sampled, fragment), (BINDING_NORMAL, sampled, fragment)],
+            &[
+                (BINDING_SOURCE, sampled, fragment),
+                (BINDING_DEPTH, sampled, fragment),
+                (BINDING_NORMAL, sampled, fragment),
+            ],
         )?;
         let pool = DescriptorPool::new(device, "post", 2, &[(sampled, 6)])?;
         let sets = [pool.allocate(&set_layout, "post reads ldr_a")?, pool.allocate(&set_layout, "post reads ldr_b")?];
@@ -101,7 +105,11 @@ impl PostChain {
                 &[
                     Write::SampledImage { binding: BINDING_SOURCE, view: source, sampler: self.linear.raw },
                     Write::SampledImage { binding: BINDING_DEPTH, view: t.depth.image.view, sampler: self.nearest.raw },
-                    Write::SampledImage { binding: BINDING_NORMAL, view: t.normal_roughness.image.view, sampler: self.nearest.raw },
+                    Write::SampledImage {
+                        binding: BINDING_NORMAL,
+                        view: t.normal_roughness.image.view,
+                        sampler: self.nearest.raw,
+                    },
                 ],
             );
         }
@@ -134,11 +142,15 @@ impl PostChain {
         last: bool,
     ) {
         let (pipeline, push) = match *effect {
-            PostEffect::Sharpen { strength } => (&self.sharpen, PostPush { params0: Vec4::new(strength, 0.0, 0.0, 0.0), params1: Vec4::ZERO }),
+            PostEffect::Sharpen { strength } => {
+                (&self.sharpen, PostPush { params0: Vec4::new(strength, 0.0, 0.0, 0.0), params1: Vec4::ZERO })
+            }
             PostEffect::Edges { threshold, color } => {
                 (&self.edges, PostPush { params0: Vec4::new(threshold, 0.0, 0.0, 0.0), params1: color.extend(1.0) })
             }
-            PostEffect::Fxaa | PostEffect::Ascii { .. } => (&self.fxaa, PostPush { params0: Vec4::ZERO, params1: Vec4::ZERO }),
+            PostEffect::Fxaa | PostEffect::Ascii { .. } => {
+                (&self.fxaa, PostPush { params0: Vec4::ZERO, params1: Vec4::ZERO })
+            }
         };
         let extent = targets.extent;
         let Targets { ldr_a, ldr_b, output, depth, normal_roughness, .. } = targets;
@@ -156,7 +168,9 @@ impl PostChain {
         ];
         cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
         // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
-        unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+        unsafe {
+            ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
+        };
         record_fullscreen(ctx, dst.image.view, extent, pipeline.raw, self.layout.raw, &[frame_set, set]);
     }
 }

@@ -6,31 +6,31 @@ use super::draw_list::{DrawList, KeyIds, SortKey};
 use super::frame::{frame_set_layout, FrameResources};
 use super::gbuffer::{GBufferPass, MeshDraw, PassCounters};
 use super::gpu_types::{
-    FrameUniforms, GpuLight, ObjectData, FOG_EXPONENTIAL, FOG_EXPONENTIAL_SQUARED, FOG_LINEAR, FOG_NONE, LIGHT_DIRECTIONAL,
-    LIGHT_POINT, LIGHT_SPOT,
+    FrameUniforms, GpuLight, ObjectData, FOG_EXPONENTIAL, FOG_EXPONENTIAL_SQUARED, FOG_LINEAR, FOG_NONE,
+    LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
 };
 use super::lighting::LightingPass;
 use super::materials::{Materials, TextureUpload};
 use super::pass::PassContext;
 use super::pipelines::{MeshPass, MeshPipelines, PipelineKey};
+use super::post_chain::{PostChain, Source};
 use super::present::{record_present_blit, PresentTarget};
 use super::readback::{read_target, Pixels};
-use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, TextureId};
-use super::targets::Targets;
-use super::post_chain::{PostChain, Source};
 use super::scene_input::CubeMapId;
+use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, TextureId};
 use super::ssao::SsaoPass;
+use super::targets::Targets;
 use super::tonemap::TonemapPass;
-use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
-use crate::vk::upload::upload_image;
-use crate::vk::{Image, ImageDesc};
 use crate::assets::upload::GpuMesh;
 use crate::assets::{Aabb, MeshData};
+use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
 use crate::vk::error::Context as _;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::query::SpanTiming;
+use crate::vk::upload::upload_image;
 use crate::vk::{Device, VkError, VkResult};
+use crate::vk::{Image, ImageDesc};
 use ash::vk;
 use glam::{UVec4, Vec4};
 use std::path::PathBuf;
@@ -202,7 +202,11 @@ impl Renderer {
         for (i, level) in texture.levels.iter().enumerate() {
             let face = ((texture.width >> i).max(1) * (texture.height >> i).max(1) * 4) as usize;
             if level.len() != face * 6 {
-                return Err(VkError::Other(format!("{}: mip {i} holds {} bytes, not six faces of {face}", texture.name, level.len())));
+                return Err(VkError::Other(format!(
+                    "{}: mip {i} holds {} bytes, not six faces of {face}",
+                    texture.name,
+                    level.len()
+                )));
             }
             levels.push(level.chunks_exact(face).collect::<Vec<_>>());
         }
@@ -356,7 +360,9 @@ impl Renderer {
             // Rare (a scene change): the composite set is rewritten while nothing uses it.
             self.device.wait_idle()?;
             let view = match scene.skybox {
-                Some(CubeMapId(i)) => Some(self.cube_maps.get(i).ok_or_else(|| VkError::Other(format!("no cube map {i}")))?.view),
+                Some(CubeMapId(i)) => {
+                    Some(self.cube_maps.get(i).ok_or_else(|| VkError::Other(format!("no cube map {i}")))?.view)
+                }
                 None => None,
             };
             self.tonemap.set_skybox(&self.device, view);
@@ -380,7 +386,9 @@ impl Renderer {
             t.reset(cmd);
         }
         let set = frame.set;
-        let Renderer { targets, gbuffer, ssao, lighting, tonemap, post_chain, meshes, materials, pipelines, draws, .. } = self;
+        let Renderer {
+            targets, gbuffer, ssao, lighting, tonemap, post_chain, meshes, materials, pipelines, draws, ..
+        } = self;
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
         // The frame, pass by pass, in DESIGN.md's order (shadow and ssao slot in later).
         let counters =

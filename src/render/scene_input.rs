@@ -209,7 +209,10 @@ pub struct RenderScene {
 impl Default for CameraView {
     /// At the origin looking down -Z, 60 degrees vertical field of view.
     fn default() -> Self {
-        CameraView { world: Mat4::IDENTITY, projection: Projection::Perspective { fov_y: 60f32.to_radians(), near: 0.1, far: 500.0 } }
+        CameraView {
+            world: Mat4::IDENTITY,
+            projection: Projection::Perspective { fov_y: 60f32.to_radians(), near: 0.1, far: 500.0 },
+        }
     }
 }
 

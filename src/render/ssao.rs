@@ -30,28 +30,39 @@ struct SamplePush {
     scale: u32,
 }
 
-/// Hemisphere sample offsets (z up, unit radius), more of them near the centre: scale
-/// `lerp(0.1, 1, (i/N)^2)` as in the reference implementations. Deterministic (a fixed
-/// low-discrepancy sequence, no RNG), so renders are reproducible.
+/// Push constants of the blur (`BlurPush`): its own layout, not a prefix of the sampler's.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct BlurPush {
+    scale: u32,
+    pad: [u32; 3],
+}
+
+/// The radical inverse of `i` in `base` (van der Corput): a low-discrepancy sequence in [0, 1).
+fn radical_inverse(mut i: usize, base: usize) -> f32 {
+    let (mut value, mut scale) = (0.0, 1.0 / base as f32);
+    while i > 0 {
+        value += (i % base) as f32 * scale;
+        i /= base;
+        scale /= base as f32;
+    }
+    value
+}
+
+/// Hemisphere sample offsets (z up, unit radius), more of them near the centre: length
+/// `lerp(0.1, 1, u^2)` as in the reference implementations. Heights (cos theta, uniform over the
+/// hemisphere) and lengths come from two low-discrepancy sequences and azimuths from the golden
+/// angle, so every prefix of the kernel (the shader uses the first `samples`) covers the whole
+/// hemisphere. Deterministic (no RNG), so renders are reproducible.
 pub fn hemisphere_kernel(n: usize) -> Vec<Vec4> {
     (0..n)
         .map(|i| {
-            let t = (i as f32 + 0.5) / n as f32;
-            // Golden-angle spiral over the hemisphere; cos(theta) uniform in (0, 1].
-            let cos_theta = 1.0 - t * 0.95;
+            let cos_theta = 1.0 - 0.95 * radical_inverse(i + 1, 2);
             let sin_theta = (1.0 - cos_theta * cos_theta).sqrt();
             let phi = i as f32 * 2.399_963;
             let dir = Vec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta);
-            let scale = 0.1 + 0.9 * (i as f32 / n as f32).powi(2);
-            // Radial jitter from a second (base-3 van der Corput) sequence.
-            let mut v = 0.0;
-            let (mut f, mut k) = (1.0 / 3.0, i + 1);
-            while k > 0 {
-                v += f * (k % 3) as f32;
-                k /= 3;
-                f /= 3.0;
-            }
-            (dir * scale * (0.5 + 0.5 * v)).extend(0.0)
+            let scale = 0.1 + 0.9 * radical_inverse(i + 1, 3).powi(2);
+            (dir * scale).extend(0.0)
         })
         .collect()
 }
@@ -73,15 +84,21 @@ pub struct SsaoPass {
 impl SsaoPass {
     pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, targets: &Targets) -> VkResult<SsaoPass> {
         let (f, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
-        let sample_set_layout =
-            DescriptorSetLayout::new(device, "ssao inputs", &[(0, sampled, f), (1, sampled, f), (2, vk::DescriptorType::UNIFORM_BUFFER, f)])?;
-        let blur_set_layout = DescriptorSetLayout::new(device, "ssao blur inputs", &[(0, sampled, f), (1, sampled, f), (2, sampled, f)])?;
+        let sample_set_layout = DescriptorSetLayout::new(
+            device,
+            "ssao inputs",
+            &[(0, sampled, f), (1, sampled, f), (2, vk::DescriptorType::UNIFORM_BUFFER, f)],
+        )?;
+        let blur_set_layout =
+            DescriptorSetLayout::new(device, "ssao blur inputs", &[(0, sampled, f), (1, sampled, f), (2, sampled, f)])?;
         let pool = DescriptorPool::new(device, "ssao", 2, &[(sampled, 5), (vk::DescriptorType::UNIFORM_BUFFER, 1)])?;
         let sample_set = pool.allocate(&sample_set_layout, "ssao inputs")?;
         let blur_set = pool.allocate(&blur_set_layout, "ssao blur inputs")?;
         let push = std::mem::size_of::<SamplePush>() as u32;
-        let sample_layout = PipelineLayout::new(device, "ssao layout", &[frame_layout.raw, sample_set_layout.raw], push)?;
-        let blur_layout = PipelineLayout::new(device, "ssao blur layout", &[frame_layout.raw, blur_set_layout.raw], push)?;
+        let sample_layout =
+            PipelineLayout::new(device, "ssao layout", &[frame_layout.raw, sample_set_layout.raw], push)?;
+        let blur_layout =
+            PipelineLayout::new(device, "ssao blur layout", &[frame_layout.raw, blur_set_layout.raw], push)?;
         let pipeline = |name, fragment, layout: &PipelineLayout| {
             let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
             desc.cull_mode = vk::CullModeFlags::NONE;
@@ -142,7 +159,13 @@ impl SsaoPass {
     }
 
     /// Records `ssao/sample` and `ssao/blur`.
-    pub fn record(&self, ctx: &mut PassContext, t: &mut Targets, frame_set: vk::DescriptorSet, settings: &SsaoSettings) -> VkResult<()> {
+    pub fn record(
+        &self,
+        ctx: &mut PassContext,
+        t: &mut Targets,
+        frame_set: vk::DescriptorSet,
+        settings: &SsaoSettings,
+    ) -> VkResult<()> {
         let scale = t.extent.width.div_ceil(t.ao_extent.width).max(1);
         let push = SamplePush {
             sample_count: settings.samples.clamp(1, MAX_SAMPLES as u32),
@@ -158,15 +181,47 @@ impl SsaoPass {
             ];
             cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
             // SAFETY: `cmd` is recording; the push range covers the fragment stage.
-            unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, self.sample_layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
-            record_fullscreen(ctx, t.ao_raw.image.view, t.ao_extent, self.sample_pipeline.raw, self.sample_layout.raw, &[frame_set, self.sample_set]);
+            unsafe {
+                ctx.device.raw.cmd_push_constants(
+                    ctx.cmd,
+                    self.sample_layout.raw,
+                    PUSH_STAGES,
+                    0,
+                    bytemuck::bytes_of(&push),
+                )
+            };
+            record_fullscreen(
+                ctx,
+                t.ao_raw.image.view,
+                t.ao_extent,
+                self.sample_pipeline.raw,
+                self.sample_layout.raw,
+                &[frame_set, self.sample_set],
+            );
             Ok(())
         })?;
         ctx.record_pass("blur", |ctx| {
-            let barriers = [t.ao_raw.transition(ImageAccess::FragmentSampled), t.ao.discard_to(ImageAccess::ColorAttachmentWrite)];
+            let barriers =
+                [t.ao_raw.transition(ImageAccess::FragmentSampled), t.ao.discard_to(ImageAccess::ColorAttachmentWrite)];
             cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-            unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, self.blur_layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
-            record_fullscreen(ctx, t.ao.image.view, t.extent, self.blur_pipeline.raw, self.blur_layout.raw, &[frame_set, self.blur_set]);
+            let blur = BlurPush { scale, pad: [0; 3] };
+            unsafe {
+                ctx.device.raw.cmd_push_constants(
+                    ctx.cmd,
+                    self.blur_layout.raw,
+                    PUSH_STAGES,
+                    0,
+                    bytemuck::bytes_of(&blur),
+                )
+            };
+            record_fullscreen(
+                ctx,
+                t.ao.image.view,
+                t.extent,
+                self.blur_pipeline.raw,
+                self.blur_layout.raw,
+                &[frame_set, self.blur_set],
+            );
             Ok(())
         })
     }
@@ -185,6 +240,11 @@ mod tests {
         }
         let near = k.iter().filter(|s| s.truncate().length() < 0.5).count();
         assert!(near > MAX_SAMPLES / 2, "only {near} of {MAX_SAMPLES} samples within half the radius");
+        // Any prefix reaches both the pole and the rim of the hemisphere.
+        for n in [8, 16, 32] {
+            let zs: Vec<f32> = k[..n].iter().map(|s| s.z / s.truncate().length()).collect();
+            assert!(zs.iter().any(|&z| z > 0.8) && zs.iter().any(|&z| z < 0.3), "prefix {n}: {zs:?}");
+        }
         assert_eq!(hemisphere_kernel(16), hemisphere_kernel(16), "deterministic");
     }
 }

@@ -39,7 +39,11 @@ impl TonemapPass {
         let set_layout = DescriptorSetLayout::new(
             device,
             "tonemap inputs",
-            &[(BINDING_HDR, sampled, fragment), (BINDING_DEPTH, sampled, fragment), (BINDING_SKYBOX, sampled, fragment)],
+            &[
+                (BINDING_HDR, sampled, fragment),
+                (BINDING_DEPTH, sampled, fragment),
+                (BINDING_SKYBOX, sampled, fragment),
+            ],
         )?;
         let pool = DescriptorPool::new(device, "tonemap", 1, &[(sampled, 3)])?;
         let set = pool.allocate(&set_layout, "tonemap inputs")?;
@@ -48,7 +52,12 @@ impl TonemapPass {
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![OUTPUT_FORMAT];
         let pipeline = Pipeline::graphics(device, &layout, &desc)?;
-        let mut sky = ImageDesc::new_2d("no skybox", vk::Extent2D { width: 1, height: 1 }, vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::SAMPLED);
+        let mut sky = ImageDesc::new_2d(
+            "no skybox",
+            vk::Extent2D { width: 1, height: 1 },
+            vk::Format::R8G8B8A8_UNORM,
+            vk::ImageUsageFlags::SAMPLED,
+        );
         sky.layers = 6;
         sky.cube = true;
         let black = [0u8, 0, 0, 255];
@@ -90,7 +99,11 @@ impl TonemapPass {
             self.set,
             &[
                 Write::SampledImage { binding: BINDING_HDR, view: targets.hdr.image.view, sampler: self.nearest.raw },
-                Write::SampledImage { binding: BINDING_DEPTH, view: targets.depth.image.view, sampler: self.nearest.raw },
+                Write::SampledImage {
+                    binding: BINDING_DEPTH,
+                    view: targets.depth.image.view,
+                    sampler: self.nearest.raw,
+                },
                 Write::SampledImage { binding: BINDING_SKYBOX, view: self.skybox_view, sampler: self.linear.raw },
             ],
         );
@@ -99,11 +112,23 @@ impl TonemapPass {
     /// Binds `skybox` (a cube view), or the placeholder for `None`. The device must be idle.
     pub fn set_skybox(&mut self, device: &Device, skybox: Option<vk::ImageView>) {
         self.skybox_view = skybox.unwrap_or(self.placeholder_sky.view);
-        update_set(device, self.set, &[Write::SampledImage { binding: BINDING_SKYBOX, view: self.skybox_view, sampler: self.linear.raw }]);
+        update_set(
+            device,
+            self.set,
+            &[Write::SampledImage { binding: BINDING_SKYBOX, view: self.skybox_view, sampler: self.linear.raw }],
+        );
     }
 
     /// Composites and tonemaps into `into` (the first LDR image or the output).
-    pub fn record(&self, ctx: &PassContext, hdr: &mut Target, depth: &mut Target, into: &mut Target, frame_set: vk::DescriptorSet, extent: vk::Extent2D) {
+    pub fn record(
+        &self,
+        ctx: &PassContext,
+        hdr: &mut Target,
+        depth: &mut Target,
+        into: &mut Target,
+        frame_set: vk::DescriptorSet,
+        extent: vk::Extent2D,
+    ) {
         let barriers = [
             hdr.transition(ImageAccess::FragmentSampled),
             depth.transition(ImageAccess::FragmentSampled),

@@ -1,0 +1,103 @@
+//! Command-line overrides of what a scene file says: `--post`, `--tonemap`, `--no-ssao`.
+
+use crate::render::RenderScene;
+use crate::scene::environment::{DEFAULT_ASCII_CELL, DEFAULT_EDGE_THRESHOLD, DEFAULT_SHARPEN};
+use crate::scene::{PostEffect, TonemapOperator};
+use glam::Vec3;
+
+/// What the command line changes about every frame of a scene.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overrides {
+    /// Replaces the scene's post list (`--post none` is the empty list).
+    pub post: Option<Vec<PostEffect>>,
+    pub tonemap: Option<TonemapOperator>,
+    /// `--no-ssao`.
+    pub no_ssao: bool,
+}
+
+impl Overrides {
+    pub fn apply(&self, frame: &mut RenderScene) {
+        if let Some(post) = &self.post {
+            frame.post = post.clone();
+        }
+        if let Some(op) = self.tonemap {
+            frame.tonemap = op;
+        }
+        if self.no_ssao {
+            frame.ssao = None;
+        }
+    }
+}
+
+/// A post list as one command-line value (so clap does not read it as repeated values).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PostList(pub Vec<PostEffect>);
+
+/// `--post LIST` for clap.
+pub fn parse_post_arg(s: &str) -> Result<PostList, String> {
+    parse_post_list(s).map(PostList)
+}
+
+/// `sharpen,edges,fxaa` (each effect with its defaults), or `none`.
+pub fn parse_post_list(s: &str) -> Result<Vec<PostEffect>, String> {
+    if s.trim() == "none" {
+        return Ok(Vec::new());
+    }
+    s.split(',')
+        .map(|name| match name.trim() {
+            "sharpen" => Ok(PostEffect::Sharpen { strength: DEFAULT_SHARPEN }),
+            "edges" => Ok(PostEffect::Edges { threshold: DEFAULT_EDGE_THRESHOLD, color: Vec3::ZERO }),
+            "fxaa" => Ok(PostEffect::Fxaa),
+            "ascii" => Ok(PostEffect::Ascii { cell: DEFAULT_ASCII_CELL, color: true }),
+            other => Err(format!(
+                "expected a comma-separated list of sharpen, edges, fxaa, ascii (or none), found {other:?}"
+            )),
+        })
+        .collect()
+}
+
+pub fn parse_tonemap(s: &str) -> Result<TonemapOperator, String> {
+    Ok(match s {
+        "none" => TonemapOperator::None,
+        "reinhard" => TonemapOperator::Reinhard,
+        "aces" => TonemapOperator::Aces,
+        "agx" => TonemapOperator::Agx,
+        "uncharted2" => TonemapOperator::Uncharted2,
+        "khronos_neutral" => TonemapOperator::KhronosNeutral,
+        other => {
+            return Err(format!(
+                "expected one of none, reinhard, aces, agx, uncharted2, khronos_neutral, found {other:?}"
+            ))
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn post_lists_parse_in_order_and_reject_unknown_effects() {
+        assert_eq!(parse_post_list("none"), Ok(vec![]));
+        let list = parse_post_list("fxaa, sharpen").unwrap();
+        assert_eq!(list[0], PostEffect::Fxaa);
+        assert!(matches!(list[1], PostEffect::Sharpen { .. }));
+        assert!(parse_post_list("fxaa,bloom").unwrap_err().contains("\"bloom\""));
+    }
+
+    #[test]
+    fn tonemap_names_parse() {
+        assert_eq!(parse_tonemap("agx"), Ok(TonemapOperator::Agx));
+        assert!(parse_tonemap("filmic").is_err());
+    }
+
+    #[test]
+    fn overrides_replace_only_what_they_name() {
+        let mut frame = RenderScene { post: vec![PostEffect::Fxaa], ..RenderScene::default() };
+        frame.ssao = Some(Default::default());
+        Overrides { post: None, tonemap: Some(TonemapOperator::Agx), no_ssao: true }.apply(&mut frame);
+        assert_eq!(frame.post, vec![PostEffect::Fxaa]);
+        assert_eq!(frame.tonemap, TonemapOperator::Agx);
+        assert!(frame.ssao.is_none());
+    }
+}
