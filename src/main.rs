@@ -40,15 +40,7 @@ struct Global {
 #[derive(Subcommand)]
 enum Command {
     /// Open the viewer (on a machine without a display: render to a PNG instead).
-    View {
-        scene: Option<PathBuf>,
-        /// Wait for vertical sync (FIFO); `off` prefers MAILBOX, then IMMEDIATE.
-        #[arg(long, default_value = "on", value_parser = ["on", "off"])]
-        vsync: String,
-        /// Close after N frames (for smoke tests under Xvfb).
-        #[arg(long, hide = true)]
-        max_frames: Option<u64>,
-    },
+    View(ViewArgs),
     /// Render one frame headless to a PNG and print per-pass GPU times.
     Render(RenderArgs),
     /// Render many frames headless and print per-pass timing statistics.
@@ -57,6 +49,57 @@ enum Command {
     Check { scene: Option<PathBuf> },
     /// List the Vulkan devices.
     Devices,
+}
+
+#[derive(Args)]
+struct ViewArgs {
+    scene: Option<PathBuf>,
+    /// Wait for vertical sync (FIFO); `off` prefers MAILBOX, then IMMEDIATE.
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    vsync: String,
+    /// Window size in pixels.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    size: (u32, u32),
+    /// Camera to start from (default: the scene's first).
+    #[arg(long)]
+    camera: Option<String>,
+    /// Scene time to start at, in seconds.
+    #[arg(long, default_value_t = 0.0)]
+    time: f64,
+    /// Start with scene time paused (P resumes).
+    #[arg(long)]
+    paused: bool,
+    /// Close after N frames (tests under Xvfb).
+    #[arg(long, hide = true, alias = "max-frames", value_name = "N")]
+    exit_after_frames: Option<u64>,
+    /// Timed key, mouse, resize and screenshot events, one per line (`-`: stdin, as they
+    /// arrive); the format is in src/app/script.rs.
+    #[arg(long, hide = true, value_name = "FILE")]
+    input_script: Option<PathBuf>,
+    /// Write a screenshot after frame N.
+    #[arg(long, hide = true, value_name = "N")]
+    screenshot_at: Option<u64>,
+    /// Where --screenshot-at writes (default: piazza-YYYYMMDD-HHMMSS.png here).
+    #[arg(long, hide = true, requires = "screenshot_at", value_name = "FILE")]
+    screenshot_path: Option<PathBuf>,
+}
+
+impl ViewArgs {
+    /// `piazza [SCENE]` with no subcommand.
+    fn defaults(scene: Option<PathBuf>) -> ViewArgs {
+        ViewArgs {
+            scene,
+            vsync: "on".into(),
+            size: (1280, 720),
+            camera: None,
+            time: 0.0,
+            paused: false,
+            exit_after_frames: None,
+            input_script: None,
+            screenshot_at: None,
+            screenshot_path: None,
+        }
+    }
 }
 
 #[derive(Args)]
@@ -110,9 +153,10 @@ fn main() -> ExitCode {
 fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     let global = cli.global.clone();
     match cli.command {
-        None => view(cli.scene, true, None, &global),
-        Some(Command::View { scene, vsync, max_frames }) => {
-            view(scene.or(cli.scene), vsync == "on", max_frames, &global)
+        None => view(ViewArgs::defaults(cli.scene), &global),
+        Some(Command::View(mut args)) => {
+            args.scene = args.scene.or(cli.scene);
+            view(args, &global)
         }
         Some(Command::Render(args)) => render(args, &global),
         Some(Command::Profile(args)) => profile(args, &global),
@@ -125,16 +169,29 @@ fn has_display() -> bool {
     ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
 }
 
-fn view(scene: Option<PathBuf>, vsync: bool, max_frames: Option<u64>, global: &Global) -> anyhow::Result<ExitCode> {
+fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
     if !has_display() {
         eprintln!(
             "piazza: no display (DISPLAY/WAYLAND_DISPLAY unset): rendering to a PNG instead of opening the viewer"
         );
-        let args = RenderArgs { scene, output: None, size: (1280, 720), time: 0.0, camera: None };
-        return render(args, global);
+        let render_args =
+            RenderArgs { scene: args.scene, output: None, size: args.size, time: args.time, camera: args.camera };
+        return render(render_args, global);
     }
-    let scene = scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
-    let desc = ViewerDesc { scene, validation: global.validation, gpu: global.gpu.clone(), vsync, max_frames };
+    let desc = ViewerDesc {
+        validation: global.validation,
+        gpu: global.gpu.clone(),
+        vsync: args.vsync == "on",
+        size: args.size,
+        camera: args.camera,
+        time: args.time,
+        paused: args.paused,
+        max_frames: args.exit_after_frames,
+        input_script: args.input_script,
+        screenshot_at: args.screenshot_at,
+        screenshot_path: args.screenshot_path,
+        ..ViewerDesc::new(args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)))
+    };
     let counts = run_viewer(desc)?;
     Ok(match counts {
         Some(counts) => {

@@ -1,5 +1,16 @@
-//! The program around the renderer: headless rendering to files (and, later, the viewer).
+//! The program around the renderer: headless rendering to files and the viewer (window loop,
+//! camera controllers, the key map, screenshots, scene hot reload, input scripts for tests).
 
+pub mod clock;
+pub mod fly;
 pub mod headless;
+pub mod input;
+pub mod keymap;
+pub mod orbit;
 pub mod output;
+pub mod rig;
+pub mod screenshot;
+pub mod script;
+pub mod session;
 pub mod viewer;
+pub mod watch;

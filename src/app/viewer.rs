@@ -1,122 +1,240 @@
-//! The viewer window: winit 0.30 event loop, a swapchain, and the renderer presenting into it.
-//! This is the first cut (open, resize, minimise, close, timings in the title); camera controls,
-//! hotkeys and the HUD come with the viewer work.
+//! The viewer window: the winit 0.30 event loop. Window events (and input-script events, which
+//! take the same paths) become input, actions and frames of the [`Session`]; a minimised window
+//! sleeps in the event loop instead of spinning.
 
-use super::headless::load_scene;
-use crate::assets::Assets;
-use crate::render::present::PresentTarget;
-use crate::render::scene_upload::SceneGpu;
-use crate::render::{Renderer, RendererDesc};
-use crate::scene::Scene;
+use super::keymap::{Button, Key};
+use super::screenshot::ShotTarget;
+use super::script::{parse_line, parse_script, ScriptEvent, ScriptLine, ScriptPlayer};
+use super::session::Session;
 use crate::vk::debug::ValidationCounts;
-use crate::vk::swapchain::{Surface, Swapchain};
-use crate::vk::{Context, ContextDesc, VkResult};
 use anyhow::Context as _;
-use ash::vk;
-use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 use winit::application::ApplicationHandler;
-use winit::event::{ElementState, KeyEvent, WindowEvent};
-use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
-use winit::keyboard::{Key, NamedKey};
-use winit::window::{Window, WindowId};
+use winit::event::{ElementState, MouseButton, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
+use winit::keyboard::{Key as WinitKey, NamedKey};
+use winit::window::WindowId;
+
+/// Pixels of a touchpad's scroll that count as one wheel step.
+const PIXELS_PER_WHEEL_STEP: f32 = 40.0;
 
 #[derive(Clone, Debug)]
 pub struct ViewerDesc {
-    pub scene: std::path::PathBuf,
+    pub scene: PathBuf,
     pub validation: bool,
     pub gpu: Option<String>,
     pub vsync: bool,
-    /// Close after this many frames (smoke tests under Xvfb); `None` runs until closed.
+    /// Initial window size in pixels.
+    pub size: (u32, u32),
+    /// Camera to start from (default: the scene's first).
+    pub camera: Option<String>,
+    /// Scene time to start at, seconds.
+    pub time: f64,
+    /// Start with scene time paused.
+    pub paused: bool,
+    /// Close after this many frames (tests under Xvfb); `None` runs until closed.
     pub max_frames: Option<u64>,
+    /// Timed input events (see `script.rs`); `-` reads them from stdin as they arrive.
+    pub input_script: Option<PathBuf>,
+    /// Write a screenshot after this many frames...
+    pub screenshot_at: Option<u64>,
+    /// ...to this path (default: a timestamped name in the current folder).
+    pub screenshot_path: Option<PathBuf>,
 }
+
+impl ViewerDesc {
+    /// The viewer on `scene` with every option at its default.
+    pub fn new(scene: PathBuf) -> ViewerDesc {
+        ViewerDesc {
+            scene,
+            validation: false,
+            gpu: None,
+            vsync: true,
+            size: (1280, 720),
+            camera: None,
+            time: 0.0,
+            paused: false,
+            max_frames: None,
+            input_script: None,
+            screenshot_at: None,
+            screenshot_path: None,
+        }
+    }
+}
+
+/// Wakes the event loop when a script line arrives on stdin.
+#[derive(Debug)]
+struct ScriptArrived(ScriptLine);
 
 /// Runs the viewer until the window closes (one winit event loop per process). Returns the
 /// validation counts when the layer was on, read after the instance is destroyed.
 pub fn run_viewer(desc: ViewerDesc) -> anyhow::Result<Option<Arc<ValidationCounts>>> {
-    let event_loop = EventLoop::new().context("opening a window (is there a display?)")?;
-    let mut app = ViewerApp { desc, state: None, error: None, counts: None };
+    let event_loop =
+        EventLoop::<ScriptArrived>::with_user_event().build().context("opening a window (is there a display?)")?;
+    let script = match &desc.input_script {
+        Some(path) if path.as_os_str() == "-" => {
+            read_script_from_stdin(event_loop.create_proxy());
+            ScriptPlayer::default()
+        }
+        Some(path) => {
+            let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+            ScriptPlayer::new(parse_script(&text, &path.display().to_string()).map_err(anyhow::Error::msg)?)
+        }
+        None => ScriptPlayer::default(),
+    };
+    let mut app = ViewerApp { desc, session: None, error: None, counts: None, script, cursor: None };
     event_loop.run_app(&mut app).context("running the event loop")?;
-    drop(app.state.take());
+    drop(app.session.take());
     match app.error {
         Some(e) => Err(e),
         None => Ok(app.counts),
     }
 }
 
-struct ViewerApp {
-    desc: ViewerDesc,
-    state: Option<ViewerState>,
-    error: Option<anyhow::Error>,
-    counts: Option<Arc<ValidationCounts>>,
+/// Parses stdin line by line on a thread and hands each event to the event loop.
+fn read_script_from_stdin(proxy: EventLoopProxy<ScriptArrived>) {
+    std::thread::spawn(move || {
+        for (i, line) in std::io::stdin().lines().map_while(Result::ok).enumerate() {
+            match parse_line(&line) {
+                Ok(Some(parsed)) => {
+                    if proxy.send_event(ScriptArrived(parsed)).is_err() {
+                        return; // the event loop has ended
+                    }
+                }
+                Ok(None) => {}
+                Err(e) => eprintln!("stdin:{}: {e}", i + 1),
+            }
+        }
+    });
 }
 
-/// Teardown order: renderer, swapchain, surface, context, then the window the surface used.
-struct ViewerState {
-    renderer: Renderer,
-    swapchain: Option<Swapchain>,
-    surface: Arc<Surface>,
-    ctx: Context,
-    window: Arc<Window>,
-    scene: Scene,
-    assets: Assets,
-    gpu_scene: SceneGpu,
-    started: Instant,
-    frames: u64,
-    last_title: Instant,
-    needs_resize: bool,
-    minimised: bool,
+struct ViewerApp {
+    desc: ViewerDesc,
+    session: Option<Session>,
+    error: Option<anyhow::Error>,
+    counts: Option<Arc<ValidationCounts>>,
+    script: ScriptPlayer,
+    /// Last cursor position, to turn positions into motion.
+    cursor: Option<(f64, f64)>,
 }
 
 impl ViewerApp {
     fn fail(&mut self, event_loop: &ActiveEventLoop, e: anyhow::Error) {
         self.error = Some(e);
-        self.state = None;
+        self.quit(event_loop);
+    }
+
+    fn quit(&mut self, event_loop: &ActiveEventLoop) {
+        self.session = None;
         event_loop.exit();
+    }
+
+    fn key(&mut self, event_loop: &ActiveEventLoop, key: Key, pressed: bool, repeat: bool) {
+        let Some(session) = self.session.as_mut() else { return };
+        if let Some(action) = session.input.key(key, pressed, repeat) {
+            if !session.act(action) {
+                self.quit(event_loop);
+            }
+        }
+    }
+
+    /// Fires every script event that is due, through the same paths as real input.
+    fn run_script(&mut self, event_loop: &ActiveEventLoop) {
+        loop {
+            let Some(frames) = self.session.as_ref().map(|s| s.frames) else { return };
+            let Some(event) = self.script.next_due(frames, Instant::now()) else { return };
+            let Some(session) = self.session.as_mut() else { return };
+            match event {
+                ScriptEvent::Key { key, pressed: Some(p) } => self.key(event_loop, key, p, false),
+                ScriptEvent::Key { key, pressed: None } => {
+                    self.key(event_loop, key, true, false);
+                    self.key(event_loop, key, false, false);
+                }
+                ScriptEvent::Button { button, pressed } => session.input.button(button, pressed),
+                ScriptEvent::MouseMove(dx, dy) => session.input.motion(glam::Vec2::new(dx, dy)),
+                ScriptEvent::Wheel(steps) => session.input.wheel(steps),
+                ScriptEvent::Resize(0, _) | ScriptEvent::Resize(_, 0) => {
+                    // Xvfb has no window manager to minimise with: deliver what a minimise
+                    // delivers on other systems, a 0x0 size.
+                    session.resized(0, 0);
+                    println!("script: minimised (simulated 0x0) at frame {}", session.frames);
+                }
+                ScriptEvent::Resize(w, h) => {
+                    if session.minimised {
+                        // Restore first (the real window never changed size), then resize.
+                        let size = session.window.inner_size();
+                        session.resized(size.width, size.height);
+                    }
+                    let _ = session.window.request_inner_size(winit::dpi::PhysicalSize::new(w, h));
+                }
+                ScriptEvent::Screenshot(path) => session.request_screenshot(ShotTarget::Path(path)),
+                ScriptEvent::Quit => self.quit(event_loop),
+            }
+        }
     }
 }
 
-impl ApplicationHandler for ViewerApp {
+impl ApplicationHandler<ScriptArrived> for ViewerApp {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
-        if self.state.is_some() {
+        if self.session.is_some() {
             return;
         }
-        match ViewerState::new(event_loop, &self.desc) {
-            Ok(state) => {
-                self.counts = self.desc.validation.then(|| state.ctx.instance.validation_counts());
-                self.state = Some(state);
+        match Session::new(event_loop, &self.desc) {
+            Ok(session) => {
+                self.counts = self.desc.validation.then(|| session.ctx.instance.validation_counts());
+                self.session = Some(session);
             }
             Err(e) => self.fail(event_loop, e),
         }
     }
 
+    fn user_event(&mut self, event_loop: &ActiveEventLoop, event: ScriptArrived) {
+        self.script.push(event.0);
+        self.run_script(event_loop);
+    }
+
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
-        let Some(state) = self.state.as_mut() else { return };
+        let Some(session) = self.session.as_mut() else { return };
         match event {
-            WindowEvent::CloseRequested
-            | WindowEvent::KeyboardInput {
-                event: KeyEvent { logical_key: Key::Named(NamedKey::Escape), state: ElementState::Pressed, .. },
-                ..
-            } => {
-                self.state = None;
-                event_loop.exit();
+            WindowEvent::CloseRequested => self.quit(event_loop),
+            WindowEvent::KeyboardInput { event, .. } => {
+                if let Some(key) = key_of(&event.logical_key) {
+                    self.key(event_loop, key, event.state == ElementState::Pressed, event.repeat);
+                }
             }
-            WindowEvent::Resized(size) => {
-                state.minimised = size.width == 0 || size.height == 0;
-                state.needs_resize = true;
+            WindowEvent::ModifiersChanged(m) => session.input.set_shift(m.state().shift_key()),
+            WindowEvent::Focused(false) => session.input.release_all(),
+            WindowEvent::MouseInput { state, button, .. } => {
+                let button = match button {
+                    MouseButton::Left => Button::Left,
+                    MouseButton::Middle => Button::Middle,
+                    MouseButton::Right => Button::Right,
+                    _ => return,
+                };
+                session.input.button(button, state == ElementState::Pressed);
             }
+            WindowEvent::CursorMoved { position, .. } => {
+                if let Some((x, y)) = self.cursor.replace((position.x, position.y)) {
+                    session.input.motion(glam::Vec2::new((position.x - x) as f32, (position.y - y) as f32));
+                }
+            }
+            WindowEvent::CursorLeft { .. } => self.cursor = None,
+            WindowEvent::MouseWheel { delta, .. } => session.input.wheel(match delta {
+                MouseScrollDelta::LineDelta(_, y) => y,
+                MouseScrollDelta::PixelDelta(p) => p.y as f32 / PIXELS_PER_WHEEL_STEP,
+            }),
+            WindowEvent::Resized(size) => session.resized(size.width, size.height),
             WindowEvent::RedrawRequested => {
-                if state.minimised {
+                if session.minimised {
                     return; // nothing to draw into; no redraw is requested until it returns
                 }
-                match state.draw() {
-                    Ok(()) => {}
-                    Err(e) => return self.fail(event_loop, e.into()),
+                if let Err(e) = session.draw() {
+                    return self.fail(event_loop, e);
                 }
-                if self.desc.max_frames.is_some_and(|n| state.frames >= n) {
-                    self.state = None;
-                    event_loop.exit();
+                if self.desc.max_frames.is_some_and(|n| session.frames >= n) {
+                    self.quit(event_loop);
                 }
             }
             _ => {}
@@ -124,108 +242,44 @@ impl ApplicationHandler for ViewerApp {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        match &self.state {
-            Some(state) if !state.minimised => {
+        self.run_script(event_loop);
+        let now = Instant::now();
+        match self.session.as_mut() {
+            Some(session) if !session.minimised => {
+                session.poll_files(now);
                 event_loop.set_control_flow(ControlFlow::Poll);
-                state.window.request_redraw();
+                session.window.request_redraw();
             }
-            // Minimised: sleep until the next event instead of spinning.
-            _ => event_loop.set_control_flow(ControlFlow::Wait),
+            // Minimised: sleep until the next event (or the script's next timed event) instead
+            // of spinning.
+            _ => event_loop.set_control_flow(match self.script.deadline() {
+                Some(deadline) => ControlFlow::WaitUntil(deadline),
+                None => ControlFlow::Wait,
+            }),
         }
     }
 }
 
-impl ViewerState {
-    fn new(event_loop: &ActiveEventLoop, desc: &ViewerDesc) -> anyhow::Result<ViewerState> {
-        let (scene, assets) = load_scene(&desc.scene, None, 0.0)?;
-        let attributes = Window::default_attributes()
-            .with_title("piazza")
-            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 720.0));
-        let window = Arc::new(event_loop.create_window(attributes).context("creating the window")?);
-        let display = event_loop.display_handle().context("display handle")?.as_raw();
-        let surface_extensions = ash_window::enumerate_required_extensions(display)
-            .context("surface extensions")?
-            .iter()
-            // SAFETY: ash-window returns pointers to static extension-name strings.
-            .map(|&p| unsafe { std::ffi::CStr::from_ptr(p) })
-            .collect();
-        let ctx =
-            Context::new(&ContextDesc { validation: desc.validation, gpu: desc.gpu.clone(), surface_extensions })?;
-        let handle = window.window_handle().context("window handle")?.as_raw();
-        let surface = Surface::new(&ctx.instance, display, handle)?;
-        let size = window.inner_size();
-        let extent = vk::Extent2D { width: size.width.max(1), height: size.height.max(1) };
-        let swapchain = Swapchain::new(&ctx.device, &surface, extent, desc.vsync, None)?;
-        let renderer_desc = RendererDesc {
-            extent: swapchain.extent,
-            frames_in_flight: 2,
-            pipeline_cache: crate::vk::pipeline_cache::default_cache_path(),
-        };
-        let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
-        let gpu_scene = SceneGpu::upload(&mut renderer, &assets)?;
-        let now = Instant::now();
-        Ok(ViewerState {
-            renderer,
-            swapchain: Some(swapchain),
-            surface,
-            ctx,
-            window,
-            scene,
-            assets,
-            gpu_scene,
-            started: now,
-            frames: 0,
-            last_title: now,
-            needs_resize: false,
-            minimised: false,
-        })
-    }
-
-    /// Recreates the swapchain and, with it, every screen-sized target.
-    fn recreate(&mut self) -> VkResult<()> {
-        let size = self.window.inner_size();
-        let extent = vk::Extent2D { width: size.width.max(1), height: size.height.max(1) };
-        let old = self.swapchain.take();
-        let swapchain = Swapchain::new(
-            &self.ctx.device,
-            &self.surface,
-            extent,
-            old.as_ref().is_some_and(|s| s.present_mode == vk::PresentModeKHR::FIFO),
-            old,
-        )?;
-        self.renderer.resize(swapchain.extent)?;
-        self.swapchain = Some(swapchain);
-        self.needs_resize = false;
-        Ok(())
-    }
-
-    fn draw(&mut self) -> VkResult<()> {
-        if self.needs_resize || self.swapchain.is_none() {
-            self.recreate()?;
+/// The viewer's name for a winit key (letters by the character they type, lower case).
+fn key_of(key: &WinitKey) -> Option<Key> {
+    match key {
+        WinitKey::Character(s) => {
+            let mut chars = s.chars().flat_map(char::to_lowercase);
+            match (chars.next(), chars.next()) {
+                (Some(c), None) => Some(Key::Char(c)),
+                _ => None,
+            }
         }
-        self.scene.advance_to(self.started.elapsed().as_secs_f64());
-        let scene = self.gpu_scene.frame(&self.scene, &self.assets);
-        let acquire = self.renderer.begin_frame()?;
-        let Some(swapchain) = self.swapchain.as_ref() else { return Ok(()) };
-        let Some(index) = swapchain.acquire(acquire)? else {
-            self.needs_resize = true;
-            return Ok(());
-        };
-        let target = PresentTarget {
-            image: swapchain.images[index as usize],
-            extent: swapchain.extent,
-            render_finished: swapchain.render_finished[index as usize].raw,
-        };
-        self.renderer.render_and_present(&scene, target)?;
-        if !swapchain.present(index)? {
-            self.needs_resize = true;
-        }
-        self.frames += 1;
-        if self.last_title.elapsed() > Duration::from_millis(500) {
-            self.last_title = Instant::now();
-            let gpu: f64 = self.renderer.last_report().passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum();
-            self.window.set_title(&format!("piazza - GPU {gpu:.2} ms - {}", self.ctx.device.info.name));
-        }
-        Ok(())
+        WinitKey::Named(named) => match named {
+            NamedKey::Tab => Some(Key::Tab),
+            NamedKey::Space => Some(Key::Space),
+            NamedKey::Escape => Some(Key::Escape),
+            NamedKey::Shift => Some(Key::Shift),
+            NamedKey::F1 => Some(Key::F(1)),
+            NamedKey::F5 => Some(Key::F(5)),
+            NamedKey::F12 => Some(Key::F(12)),
+            _ => None,
+        },
+        _ => None,
     }
 }

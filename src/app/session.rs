@@ -1,0 +1,303 @@
+//! The viewer's state once the window exists: the Vulkan objects, the scene, the camera and the
+//! frame loop; what each action does. `viewer.rs` turns window events into calls here.
+
+use super::clock::SceneClock;
+use super::headless::load_scene;
+use super::input::InputState;
+use super::keymap::{help_text, Action};
+use super::rig::{CameraRig, ControllerKind, SceneSphere};
+use super::screenshot::{default_dir, take_screenshot, ShotTarget};
+use super::viewer::ViewerDesc;
+use super::watch::Watcher;
+use crate::assets::Assets;
+use crate::render::present::PresentTarget;
+use crate::render::scene_upload::SceneGpu;
+use crate::render::{Renderer, RendererDesc};
+use crate::scene::Scene;
+use crate::vk::swapchain::{Surface, Swapchain};
+use crate::vk::{Context, ContextDesc, VkResult};
+use anyhow::Context as _;
+use ash::vk;
+use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+use winit::event_loop::ActiveEventLoop;
+use winit::window::Window;
+
+/// A frame longer than this (a stall, a breakpoint) moves the camera as if it were this long.
+const MAX_FRAME_SECONDS: f32 = 0.1;
+const TITLE_INTERVAL: Duration = Duration::from_millis(500);
+
+/// Teardown order: renderer, swapchain, surface, context, then the window the surface used.
+pub struct Session {
+    renderer: Renderer,
+    swapchain: Option<Swapchain>,
+    surface: Arc<Surface>,
+    pub ctx: Context,
+    pub window: Arc<Window>,
+    desc: ViewerDesc,
+    scene: Scene,
+    assets: Assets,
+    gpu_scene: SceneGpu,
+    rig: CameraRig,
+    clock: SceneClock,
+    pub input: InputState,
+    watcher: Watcher,
+    /// Frames presented so far.
+    pub frames: u64,
+    last_frame: Instant,
+    last_title: Instant,
+    needs_resize: bool,
+    pub minimised: bool,
+    /// Screenshots to write after the next presented frame.
+    shots: Vec<ShotTarget>,
+}
+
+fn sphere(scene: &Scene, assets: &Assets) -> SceneSphere {
+    let b = scene.bounds(assets);
+    if b.is_empty() {
+        SceneSphere { center: glam::Vec3::ZERO, radius: 1.0 }
+    } else {
+        SceneSphere { center: b.center(), radius: b.half_extent().length().max(0.01) }
+    }
+}
+
+impl Session {
+    pub fn new(event_loop: &ActiveEventLoop, desc: &ViewerDesc) -> anyhow::Result<Session> {
+        let (scene, assets) = load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?;
+        let attributes = Window::default_attributes()
+            .with_title(format!("{} - piazza", scene.name))
+            .with_inner_size(winit::dpi::PhysicalSize::new(desc.size.0, desc.size.1));
+        let window = Arc::new(event_loop.create_window(attributes).context("creating the window")?);
+        let display = event_loop.display_handle().context("display handle")?.as_raw();
+        let surface_extensions = ash_window::enumerate_required_extensions(display)
+            .context("surface extensions")?
+            .iter()
+            // SAFETY: ash-window returns pointers to static extension-name strings.
+            .map(|&p| unsafe { std::ffi::CStr::from_ptr(p) })
+            .collect();
+        let ctx =
+            Context::new(&ContextDesc { validation: desc.validation, gpu: desc.gpu.clone(), surface_extensions })?;
+        let handle = window.window_handle().context("window handle")?.as_raw();
+        let surface = Surface::new(&ctx.instance, display, handle)?;
+        let size = window.inner_size();
+        let extent = vk::Extent2D { width: size.width.max(1), height: size.height.max(1) };
+        let swapchain = Swapchain::new(&ctx.device, &surface, extent, desc.vsync, None)?;
+        let (renderer, gpu_scene) = new_renderer(&ctx, swapchain.extent, &assets)?;
+        let camera = scene.camera(&assets);
+        let rig =
+            CameraRig::new(ControllerKind::Orbit, &camera.world, camera.camera.projection, sphere(&scene, &assets));
+        let now = Instant::now();
+        let watcher = Watcher::new(&desc.scene, now);
+        println!(
+            "viewer: {} ({} scene files watched under {}); H for help",
+            scene.name,
+            watcher.len(),
+            watcher.root().display()
+        );
+        Ok(Session {
+            renderer,
+            swapchain: Some(swapchain),
+            surface,
+            ctx,
+            window,
+            desc: desc.clone(),
+            scene,
+            assets,
+            gpu_scene,
+            rig,
+            clock: SceneClock::new(desc.time, desc.paused, now),
+            input: InputState::default(),
+            watcher,
+            frames: 0,
+            last_frame: now,
+            last_title: now - TITLE_INTERVAL,
+            needs_resize: false,
+            minimised: false,
+            shots: Vec::new(),
+        })
+    }
+
+    /// The window's size changed; 0 in either dimension means minimised (nothing to draw into).
+    pub fn resized(&mut self, width: u32, height: u32) {
+        self.minimised = width == 0 || height == 0;
+        self.needs_resize = true;
+    }
+
+    pub fn request_screenshot(&mut self, target: ShotTarget) {
+        self.shots.push(target);
+    }
+
+    /// Does a one-shot action; returns false for Quit, which the event loop carries out.
+    pub fn act(&mut self, action: Action) -> bool {
+        match action {
+            Action::SwitchController => {
+                self.rig.switch();
+                println!("camera: {} controller", self.rig.kind.name());
+            }
+            Action::CycleCamera => self.cycle_camera(),
+            Action::FrameScene => self.rig.frame_scene(),
+            Action::PauseTime => {
+                self.clock.toggle(Instant::now());
+                println!("scene time {}", if self.clock.paused() { "paused" } else { "running" });
+            }
+            Action::Reload => self.reload(),
+            Action::Screenshot => self.shots.push(ShotTarget::Timestamped(default_dir())),
+            Action::Help => print!("{}", help_text()),
+            Action::Quit => return false,
+            // Held keys and drags reach the camera through `InputState`, not here.
+            _ => {}
+        }
+        true
+    }
+
+    /// Jumps to the scene's next camera (in file order, wrapping around).
+    fn cycle_camera(&mut self) {
+        let nodes: Vec<_> = self.scene.cameras().filter_map(|c| c.node).collect();
+        if nodes.is_empty() {
+            println!("camera: {} has no cameras", self.scene.name);
+            return;
+        }
+        let current = self.scene.active_camera_node().and_then(|n| nodes.iter().position(|&m| m == n));
+        let next = nodes[current.map_or(0, |i| (i + 1) % nodes.len())];
+        let name = self.scene.object(next).name.clone();
+        if let Err(e) = self.scene.set_active_camera(&name) {
+            eprintln!("camera: {e}");
+            return;
+        }
+        let camera = self.scene.camera(&self.assets);
+        self.rig.reset_to(&camera.world, camera.camera.projection);
+        println!("camera: {name}");
+    }
+
+    /// Loads the scene file again with every file it names. A broken file keeps the scene on
+    /// screen and prints the loader's error (file:line:col and what was expected).
+    pub fn reload(&mut self) {
+        let started = Instant::now();
+        let (mut scene, assets) = match load_scene(&self.desc.scene, None, 0.0) {
+            Ok(loaded) => loaded,
+            Err(e) => {
+                eprintln!("reload failed, keeping the previous scene: {e:#}");
+                return;
+            }
+        };
+        // The same camera, if the new scene still has it; the controller keeps its pose anyway.
+        if let Some(name) = self.scene.active_camera_node().map(|n| self.scene.object(n).name.clone()) {
+            let _ = scene.set_active_camera(&name);
+        }
+        // A fresh renderer rather than uploading into the old one: the old scene's meshes and
+        // materials go with it instead of piling up over many reloads.
+        let extent = self.renderer.extent();
+        let result = self
+            .ctx
+            .device
+            .wait_idle()
+            .map_err(anyhow::Error::from)
+            .and_then(|()| new_renderer(&self.ctx, extent, &assets));
+        match result {
+            Ok((renderer, gpu_scene)) => {
+                self.renderer = renderer;
+                self.gpu_scene = gpu_scene;
+                self.rig.set_sphere(sphere(&scene, &assets));
+                self.scene = scene;
+                self.assets = assets;
+                println!(
+                    "reloaded {} in {:.0} ms (frame {})",
+                    self.desc.scene.display(),
+                    started.elapsed().as_secs_f64() * 1e3,
+                    self.frames
+                );
+            }
+            Err(e) => eprintln!("reload failed, keeping the previous scene: {e:#}"),
+        }
+    }
+
+    /// Reloads when a watched file changed (called between frames).
+    pub fn poll_files(&mut self, now: Instant) {
+        if self.watcher.poll(now) {
+            self.reload();
+        }
+    }
+
+    /// Recreates the swapchain and, with it, every screen-sized target.
+    fn recreate(&mut self) -> VkResult<()> {
+        let size = self.window.inner_size();
+        let extent = vk::Extent2D { width: size.width.max(1), height: size.height.max(1) };
+        let old = self.swapchain.take();
+        let swapchain = Swapchain::new(&self.ctx.device, &self.surface, extent, self.desc.vsync, old)?;
+        self.renderer.resize(swapchain.extent)?;
+        self.swapchain = Some(swapchain);
+        self.needs_resize = false;
+        Ok(())
+    }
+
+    /// One frame: camera input, scene time, render, present; then any screenshots of it.
+    pub fn draw(&mut self) -> anyhow::Result<()> {
+        if self.needs_resize || self.swapchain.is_none() {
+            self.recreate()?;
+        }
+        let now = Instant::now();
+        let dt = now.duration_since(self.last_frame).as_secs_f32().min(MAX_FRAME_SECONDS);
+        self.last_frame = now;
+        let extent = self.renderer.extent();
+        self.rig.update(&self.input.take_frame(dt, extent.height as f32));
+        self.scene.advance_to(self.clock.seconds(now));
+        let mut frame = self.gpu_scene.frame(&self.scene, &self.assets);
+        frame.camera = self.rig.view();
+
+        let acquire = self.renderer.begin_frame()?;
+        let Some(swapchain) = self.swapchain.as_ref() else { return Ok(()) };
+        let Some(index) = swapchain.acquire(acquire)? else {
+            self.needs_resize = true;
+            return Ok(());
+        };
+        let target = PresentTarget {
+            image: swapchain.images[index as usize],
+            extent: swapchain.extent,
+            render_finished: swapchain.render_finished[index as usize].raw,
+        };
+        self.renderer.render_and_present(&frame, target)?;
+        if !swapchain.present(index)? {
+            self.needs_resize = true;
+        }
+        self.frames += 1;
+        if self.desc.screenshot_at == Some(self.frames) {
+            let target =
+                self.desc.screenshot_path.clone().map_or(ShotTarget::Timestamped(default_dir()), ShotTarget::Path);
+            self.shots.push(target);
+        }
+        for shot in std::mem::take(&mut self.shots) {
+            // A failed screenshot (a full disk, a bad path) is reported; the viewer goes on.
+            match take_screenshot(&mut self.renderer, &shot) {
+                Ok((path, w, h)) => println!("screenshot: wrote {} ({w}x{h}, frame {})", path.display(), self.frames),
+                Err(e) => eprintln!("screenshot failed: {e:#}"),
+            }
+        }
+        if self.last_title.elapsed() >= TITLE_INTERVAL {
+            self.last_title = Instant::now();
+            self.window.set_title(&self.title());
+        }
+        Ok(())
+    }
+
+    /// The scene's name, the last finished frame's GPU time, the controller and a help hint.
+    fn title(&self) -> String {
+        let gpu: f64 = self.renderer.last_report().passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum();
+        let paused = if self.clock.paused() { " - paused" } else { "" };
+        format!(
+            "{} - piazza - GPU {gpu:.2} ms - {}{paused} - {} - H: help",
+            self.scene.name,
+            self.rig.kind.name(),
+            self.ctx.device.info.name
+        )
+    }
+}
+
+/// A renderer for the swapchain's extent with `assets` uploaded.
+fn new_renderer(ctx: &Context, extent: vk::Extent2D, assets: &Assets) -> anyhow::Result<(Renderer, SceneGpu)> {
+    let desc =
+        RendererDesc { extent, frames_in_flight: 2, pipeline_cache: crate::vk::pipeline_cache::default_cache_path() };
+    let mut renderer = Renderer::new(&ctx.device, &desc)?;
+    let gpu_scene = SceneGpu::upload(&mut renderer, assets).context("uploading the scene")?;
+    Ok((renderer, gpu_scene))
+}
