@@ -1,51 +1,205 @@
-//! The viewer opens a window under Xvfb, presents frames with no validation errors and closes.
-//! One winit event loop per process, so the test launches the binary.
+//! The viewer under Xvfb, launched as a process (winit allows one event loop per process), with
+//! validation on: screenshots against headless renders and the window's own pixels, resizes down
+//! to 16x9 and a simulated minimise (with its CPU time), scene and material hot reload, and the
+//! README's controls table against the code's key map.
 
-use std::process::{Child, Command, Stdio};
+#[path = "viewer/harness.rs"]
+mod harness;
+
+use harness::{cpu_seconds, difference, headless_render, mean_rgb, open_rgb, temp_dir, Viewer, Xvfb};
 use std::time::{Duration, Instant};
 
-struct Xvfb {
-    child: Child,
-    display: String,
-}
+const SCENE: &str = "scenes/piazza.jsonc";
+const LONG: Duration = Duration::from_secs(120);
 
-impl Xvfb {
-    fn start() -> Xvfb {
-        let display = format!(":{}", 200 + std::process::id() % 500);
-        let child = Command::new("Xvfb")
-            .args([display.as_str(), "-screen", "0", "800x600x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap_or_else(|e| panic!("the viewer test needs Xvfb (apt-get install xvfb, or scripts/setup.sh): {e}"));
-        // Xvfb creates its socket when it is ready to accept clients.
-        let socket = format!("/tmp/.X11-unix/X{}", &display[1..]);
-        let deadline = Instant::now() + Duration::from_secs(10);
-        while !std::path::Path::new(&socket).exists() {
-            assert!(Instant::now() < deadline, "Xvfb did not start on {display}");
-            std::thread::sleep(Duration::from_millis(50));
-        }
-        Xvfb { child, display }
-    }
-}
-
-impl Drop for Xvfb {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
+fn assert_clean_exit(viewer: Viewer) {
+    let (ok, log) = viewer.finish(LONG);
+    assert!(ok, "the viewer failed:\n{log}");
+    assert!(log.contains("validation: 0 errors"), "validation errors or no summary:\n{log}");
 }
 
 #[test]
 fn viewer_presents_frames_and_closes_cleanly_under_validation() {
     let x = Xvfb::start();
-    let run = Command::new(env!("CARGO_BIN_EXE_piazza"))
-        .env("DISPLAY", &x.display)
-        .env_remove("WAYLAND_DISPLAY")
-        .args(["view", "--validation", "--max-frames", "20"])
-        .output()
-        .unwrap();
-    let (stdout, stderr) = (String::from_utf8_lossy(&run.stdout), String::from_utf8_lossy(&run.stderr));
-    assert!(run.status.success(), "stdout:\n{stdout}\nstderr:\n{stderr}");
-    assert!(stdout.contains("validation: 0 errors"), "stdout:\n{stdout}\nstderr:\n{stderr}");
+    let viewer = Viewer::start(&x, &["--validation", "--size", "160x90", "--max-frames", "20"]);
+    assert_clean_exit(viewer);
+}
+
+#[test]
+fn screenshot_with_time_paused_matches_a_headless_render_and_the_window() {
+    let x = Xvfb::start();
+    let dir = temp_dir("match");
+    let shot = dir.join("viewer.png");
+    let shot_arg = shot.to_str().unwrap();
+    let mut viewer = Viewer::start(
+        &x,
+        &[
+            SCENE,
+            "--validation",
+            "--size",
+            "320x180",
+            "--paused",
+            "--screenshot-at",
+            "5",
+            "--screenshot-path",
+            shot_arg,
+        ]
+        .into_iter()
+        .chain(["--input-script", "-"])
+        .collect::<Vec<_>>(),
+    );
+    viewer.wait_for("screenshot: wrote", LONG);
+    // Time is paused and nothing moves, so the window shows the screenshot's frame: capture the
+    // swapchain's BGRA pixels as X holds them to check the present path's channel order too.
+    std::thread::sleep(Duration::from_millis(300));
+    let screen = x.capture(&dir.join("screen.png"));
+    viewer.send("+0 quit");
+    assert_clean_exit(viewer);
+
+    let viewer_img = open_rgb(&shot);
+    assert_eq!(viewer_img.dimensions(), (320, 180), "the screenshot has the window's size");
+    let headless = headless_render(SCENE, (320, 180), &dir.join("headless.png"));
+    let (mean, share) = difference(&viewer_img, &headless, 8);
+    println!("viewer vs headless: mean {mean:.4}, {:.3}% of pixels off by > 8", share * 100.0);
+    assert!(mean < 0.5 && share < 0.002, "viewer vs headless: mean {mean:.3}, {:.3}% of pixels off", share * 100.0);
+
+    // Without a window manager the window sits at the screen's top-left corner.
+    let window = image::imageops::crop_imm(&screen, 0, 0, 320, 180).to_image();
+    let (mean, share) = difference(&viewer_img, &window, 8);
+    println!("screenshot vs window: mean {mean:.4}, {:.3}% of pixels off by > 8", share * 100.0);
+    assert!(mean < 0.5 && share < 0.002, "screenshot vs window: mean {mean:.3}, {:.3}% off", share * 100.0);
+    let sky = mean_rgb(&window, 0, 0, 320, 10);
+    assert!(sky[2] > sky[0] + 20.0, "the sky is blue in the window (red and blue not swapped): {sky:?}");
+}
+
+#[test]
+fn resizes_down_to_tiny_and_a_minimise_keep_showing_the_scene_without_busy_waiting() {
+    let x = Xvfb::start();
+    let dir = temp_dir("resize");
+    let sizes = [(240u32, 135u32), (16, 9), (300, 170)];
+    let shot = |i: usize| dir.join(format!("shot{i}.png"));
+    let script = format!(
+        "@3 resize {} {}\n@8 screenshot {}\n@9 resize {} {}\n@14 screenshot {}\n\
+         @15 resize 0 0\n+2500 resize {} {}\n@20 screenshot {}\n@21 quit\n",
+        sizes[0].0,
+        sizes[0].1,
+        shot(0).display(),
+        sizes[1].0,
+        sizes[1].1,
+        shot(1).display(),
+        sizes[2].0,
+        sizes[2].1,
+        shot(2).display()
+    );
+    let script_path = dir.join("script.txt");
+    std::fs::write(&script_path, script).unwrap();
+    let mut viewer = Viewer::start(
+        &x,
+        &[SCENE, "--validation", "--size", "320x180", "--paused", "--input-script", script_path.to_str().unwrap()],
+    );
+    viewer.wait_for("script: minimised", LONG);
+    // The script restores the window 2.5 s after minimising; measure 1.5 s inside that.
+    std::thread::sleep(Duration::from_millis(200));
+    let (cpu0, t0) = (cpu_seconds(viewer.pid()), Instant::now());
+    std::thread::sleep(Duration::from_millis(1500));
+    let (cpu, wall) = (cpu_seconds(viewer.pid()) - cpu0, t0.elapsed().as_secs_f64());
+    assert_clean_exit(viewer);
+    println!("minimised: {cpu:.3} s CPU in {wall:.2} s");
+    assert!(cpu < 0.1 * wall, "minimised, the viewer used {cpu:.2} s of CPU in {wall:.2} s (a busy loop?)");
+
+    for (i, &size) in sizes.iter().enumerate() {
+        let img = open_rgb(&shot(i));
+        assert_eq!(img.dimensions(), size, "screenshot {i} has the new window size");
+        let headless = headless_render(SCENE, size, &dir.join(format!("headless{i}.png")));
+        let (mean, share) = difference(&img, &headless, 8);
+        println!("{size:?}: mean {mean:.4}, {:.3}% of pixels off by > 8", share * 100.0);
+        // A stale or wrongly sized target after a resize shows as a large difference.
+        assert!(mean < 1.0 && share < 0.01, "{size:?}: mean {mean:.3}, {:.2}% of pixels off", share * 100.0);
+    }
+}
+
+/// Replaces `path` the way editors save: a temporary file renamed over it.
+fn save(path: &std::path::Path, text: &str) {
+    let tmp = path.with_extension("saving");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
+/// The frame number in a viewer line ending `(... frame N)`.
+fn frame_of(line: &str) -> u64 {
+    let tail = &line[line.rfind("frame ").unwrap_or_else(|| panic!("no frame in {line:?}")) + 6..];
+    tail.trim_end_matches(')').parse().unwrap()
+}
+
+#[test]
+fn editing_the_scene_or_a_material_reloads_it_and_a_broken_edit_keeps_the_old_image() {
+    let x = Xvfb::start();
+    let dir = temp_dir("reload");
+    std::fs::create_dir_all(dir.join("materials")).unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let original = std::fs::read_to_string(root.join("piazza.jsonc")).unwrap();
+    let stone = std::fs::read_to_string(root.join("materials/stone.json")).unwrap();
+    let scene = dir.join("piazza.jsonc");
+    std::fs::write(&scene, &original).unwrap();
+    std::fs::write(dir.join("materials/stone.json"), &stone).unwrap();
+    let shot = |name: &str| dir.join(format!("{name}.png"));
+    let mut viewer = Viewer::start(
+        &x,
+        &[scene.to_str().unwrap(), "--validation", "--size", "160x90", "--paused", "--input-script", "-"],
+    );
+    let screenshot = |viewer: &mut Viewer, name: &str| {
+        viewer.send(&format!("+0 screenshot {}", shot(name).display()));
+        let line = viewer.wait_for(&format!("{name}.png"), LONG);
+        (open_rgb(&shot(name)), frame_of(&line))
+    };
+    let (before, _) = screenshot(&mut viewer, "before");
+
+    // A red sky: the reload is seen within a second or so, and the frames after it show it.
+    let red_sky = original.replace("\"sky_color\": [0.35, 0.45, 0.65]", "\"sky_color\": [0.9, 0.1, 0.1]");
+    assert_ne!(red_sky, original);
+    let edited = Instant::now();
+    save(&scene, &red_sky);
+    let reloaded = frame_of(&viewer.wait_for("reloaded", Duration::from_secs(10)));
+    let noticed = edited.elapsed();
+    let (red, frame) = screenshot(&mut viewer, "red");
+    println!("reload seen {noticed:?} after the edit at frame {reloaded}; first screenshot after: frame {frame}");
+    assert!(noticed < Duration::from_secs(3), "the edit took {noticed:?} to reload");
+    // Polling runs on wall time, so the bound is in time (a poll and a settle, ~0.5 s); the
+    // frame count until then depends on the frame rate. From the reload on, every frame is new.
+    assert!(frame > reloaded, "the screenshot of frame {frame} predates the reload at frame {reloaded}");
+    let (sky_before, sky_red) = (mean_rgb(&before, 0, 0, 160, 6), mean_rgb(&red, 0, 0, 160, 6));
+    assert!(sky_red[0] > sky_red[2] + 40.0 && sky_before[2] > sky_before[0], "sky {sky_before:?} -> {sky_red:?}");
+
+    // A syntax error: the error names file:line:col and the red-sky image stays.
+    save(&scene, &red_sky.replacen("\"name\": \"Piazza\",", "\"name\": \"Piazza\"", 1));
+    let error = viewer.wait_for("reload failed", Duration::from_secs(10));
+    assert!(error.contains("piazza.jsonc:"), "the error names the file and position: {error}");
+    let (kept, _) = screenshot(&mut viewer, "kept");
+    let (mean, _) = difference(&red, &kept, 8);
+    assert!(mean < 0.01, "a broken edit changed the image (mean difference {mean:.3})");
+
+    // Fixing the scene and turning the stone green in one save reloads both.
+    save(&dir.join("materials/stone.json"), &stone.replace("[0.62, 0.52, 0.40]", "[0.05, 0.9, 0.05]"));
+    save(&scene, &red_sky);
+    viewer.wait_for("reloaded", Duration::from_secs(10));
+    let (green, _) = screenshot(&mut viewer, "green");
+    let greenish = |img: &image::RgbImage| img.pixels().filter(|p| p[1] > p[0].saturating_add(40)).count();
+    assert!(greenish(&green) > 50 + greenish(&red), "stone turned green: {} -> {}", greenish(&red), greenish(&green));
+    viewer.send("+0 quit");
+    assert_clean_exit(viewer);
+}
+
+#[test]
+fn the_readme_controls_table_is_the_code_key_map() {
+    let readme = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let (begin, end) = ("<!-- controls:begin -->\n", "<!-- controls:end -->");
+    let start = readme.find(begin).expect("README has a controls:begin marker") + begin.len();
+    let stop = readme[start..].find(end).expect("README has a controls:end marker") + start;
+    let expected = piazza::app::keymap::markdown_table();
+    if std::env::var_os("PIAZZA_BLESS").is_some() && readme[start..stop] != expected {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md");
+        std::fs::write(path, format!("{}{expected}{}", &readme[..start], &readme[stop..])).unwrap();
+        return;
+    }
+    assert_eq!(&readme[start..stop], expected, "README controls table is stale; it should read:\n{expected}");
 }
