@@ -58,7 +58,7 @@ fn screenshot_with_time_paused_matches_a_headless_render_and_the_window() {
 
     let viewer_img = open_rgb(&shot);
     assert_eq!(viewer_img.dimensions(), (320, 180), "the screenshot has the window's size");
-    let headless = headless_render(SCENE, (320, 180), &dir.join("headless.png"));
+    let headless = headless_render(SCENE, (320, 180), &[], &dir.join("headless.png"));
     let (mean, share) = difference(&viewer_img, &headless, 8);
     println!("viewer vs headless: mean {mean:.4}, {:.3}% of pixels off by > 8", share * 100.0);
     assert!(mean < 0.5 && share < 0.002, "viewer vs headless: mean {mean:.3}, {:.3}% of pixels off", share * 100.0);
@@ -110,7 +110,7 @@ fn resizes_down_to_tiny_and_a_minimise_keep_showing_the_scene_without_busy_waiti
     for (i, &size) in sizes.iter().enumerate() {
         let img = open_rgb(&shot(i));
         assert_eq!(img.dimensions(), size, "screenshot {i} has the new window size");
-        let headless = headless_render(SCENE, size, &dir.join(format!("headless{i}.png")));
+        let headless = headless_render(SCENE, size, &[], &dir.join(format!("headless{i}.png")));
         let (mean, share) = difference(&img, &headless, 8);
         println!("{size:?}: mean {mean:.4}, {:.3}% of pixels off by > 8", share * 100.0);
         // A stale or wrongly sized target after a resize shows as a large difference.
@@ -131,10 +131,9 @@ fn frame_of(line: &str) -> u64 {
     tail.trim_end_matches(')').parse().unwrap()
 }
 
-#[test]
-fn editing_the_scene_or_a_material_reloads_it_and_a_broken_edit_keeps_the_old_image() {
-    let x = Xvfb::start();
-    let dir = temp_dir("reload");
+/// Copies the default scene and its material file into `dir`; returns the scene's path and the
+/// texts of both files.
+fn copy_scene(dir: &std::path::Path) -> (std::path::PathBuf, String, String) {
     std::fs::create_dir_all(dir.join("materials")).unwrap();
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
     let original = std::fs::read_to_string(root.join("piazza.jsonc")).unwrap();
@@ -142,6 +141,45 @@ fn editing_the_scene_or_a_material_reloads_it_and_a_broken_edit_keeps_the_old_im
     let scene = dir.join("piazza.jsonc");
     std::fs::write(&scene, &original).unwrap();
     std::fs::write(dir.join("materials/stone.json"), &stone).unwrap();
+    (scene, original, stone)
+}
+
+#[test]
+fn c_cycles_through_the_scene_cameras_and_wraps_around() {
+    let x = Xvfb::start();
+    let dir = temp_dir("cameras");
+    let (scene, original, _) = copy_scene(&dir);
+    let anchor = "    { \"name\": \"ground\"";
+    let high =
+        "    { \"name\": \"high\", \"position\": [9, 11, 9], \"look_at\": [0, 0, 0], \"camera\": { \"fov\": 45 } },\n";
+    assert!(original.contains(anchor));
+    std::fs::write(&scene, original.replacen(anchor, &format!("{high}{anchor}"), 1)).unwrap();
+    let scene = scene.to_str().unwrap();
+    let shot = |name: &str| dir.join(format!("{name}.png"));
+    let script = format!(
+        "@3 key c\n@5 screenshot {}\n@6 key c\n@8 screenshot {}\n@9 quit\n",
+        shot("high").display(),
+        shot("back").display()
+    );
+    std::fs::write(dir.join("script.txt"), script).unwrap();
+    let script_path = dir.join("script.txt");
+    let args = [scene, "--validation", "--size", "160x90", "--paused", "--input-script", script_path.to_str().unwrap()];
+    assert_clean_exit(Viewer::start(&x, &args));
+    for (name, extra) in [("high", &["--camera", "high"][..]), ("back", &[][..])] {
+        let headless = headless_render(scene, (160, 90), extra, &dir.join(format!("{name}.headless.png")));
+        let (mean, share) = difference(&open_rgb(&shot(name)), &headless, 8);
+        println!("camera {name}: mean {mean:.4}, {:.3}% of pixels off by > 8", share * 100.0);
+        assert!(mean < 0.5 && share < 0.005, "{name}: the viewer does not show that camera (mean {mean:.3})");
+    }
+    let (mean, _) = difference(&open_rgb(&shot("high")), &open_rgb(&shot("back")), 8);
+    assert!(mean > 5.0, "the two cameras see the same picture (mean difference {mean:.2})");
+}
+
+#[test]
+fn editing_the_scene_or_a_material_reloads_it_and_a_broken_edit_keeps_the_old_image() {
+    let x = Xvfb::start();
+    let dir = temp_dir("reload");
+    let (scene, original, stone) = copy_scene(&dir);
     let shot = |name: &str| dir.join(format!("{name}.png"));
     let mut viewer = Viewer::start(
         &x,
