@@ -70,6 +70,7 @@ fn screenshot_with_time_paused_matches_a_headless_render_and_the_window() {
     assert!(mean < 0.5 && share < 0.002, "screenshot vs window: mean {mean:.3}, {:.3}% off", share * 100.0);
     let sky = mean_rgb(&window, 0, 0, 320, 10);
     assert!(sky[2] > sky[0] + 20.0, "the sky is blue in the window (red and blue not swapped): {sky:?}");
+    let _ = std::fs::remove_dir_all(&dir); // kept when a test fails, for a look
 }
 
 #[test]
@@ -116,6 +117,7 @@ fn resizes_down_to_tiny_and_a_minimise_keep_showing_the_scene_without_busy_waiti
         // A stale or wrongly sized target after a resize shows as a large difference.
         assert!(mean < 1.0 && share < 0.01, "{size:?}: mean {mean:.3}, {:.2}% of pixels off", share * 100.0);
     }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Replaces `path` the way editors save: a temporary file renamed over it.
@@ -173,6 +175,7 @@ fn c_cycles_through_the_scene_cameras_and_wraps_around() {
     }
     let (mean, _) = difference(&open_rgb(&shot("high")), &open_rgb(&shot("back")), 8);
     assert!(mean > 5.0, "the two cameras see the same picture (mean difference {mean:.2})");
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -225,6 +228,7 @@ fn editing_the_scene_or_a_material_reloads_it_and_a_broken_edit_keeps_the_old_im
     assert!(greenish(&green) > 50 + greenish(&red), "stone turned green: {} -> {}", greenish(&red), greenish(&green));
     viewer.send("+0 quit");
     assert_clean_exit(viewer);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
