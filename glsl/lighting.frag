@@ -4,6 +4,7 @@
 #include "common/shared.glsl"
 #include "common/pbr.glsl"
 #include "common/lights.glsl"
+#include "common/shadow.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
 layout(set = SET_FRAME, binding = BINDING_LIGHTS, std430) readonly buffer Lights { GpuLight lights[]; };
@@ -17,9 +18,20 @@ layout(set = 1, binding = 4) uniform sampler2D screen_ao;
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_radiance;
 
-// Shadow visibility of light `index` at a point: the shadow work fills this in.
-float light_visibility(uint index, vec3 world_position, vec3 normal) {
-    return 1.0;
+// How much of `light` reaches P (1 lit, 0 in shadow), from its shadow map if it has one.
+float light_visibility(GpuLight light, vec3 P, vec3 N, vec3 L, float view_distance) {
+    if (light.cone.z < 0.0) {
+        return 1.0;
+    }
+    int radius = int(light.shadow.z);
+    uint kind = uint(light.direction_kind.w);
+    if (kind == LIGHT_DIRECTIONAL) {
+        return directional_visibility(light, P, N, L, view_distance, radius);
+    }
+    if (kind == LIGHT_SPOT) {
+        return spot_visibility(light, P, N, L, radius);
+    }
+    return point_visibility(light, P, N, L, radius);
 }
 
 void main() {
@@ -50,15 +62,17 @@ void main() {
     float metallic = albedo_metallic.a;
     float roughness = normal_roughness.a;
 
+    float view_distance = -(frame.view * vec4(P, 1.0)).z;
     vec3 radiance = vec3(0.0);
     for (uint i = 0u; i < frame.counts.x; ++i) {
         vec3 L;
         vec3 incoming;
         light_incidence(lights[i], P, L, incoming);
-        if (dot(incoming, incoming) <= 0.0) {
+        if (dot(incoming, incoming) <= 0.0 || dot(N, L) <= 0.0) {
             continue;
         }
-        radiance += brdf_lit(N, V, L, albedo, roughness, metallic, incoming) * light_visibility(i, P, N);
+        float visibility = light_visibility(lights[i], P, N, L, view_distance);
+        radiance += brdf_lit(N, V, L, albedo, roughness, metallic, incoming) * visibility;
     }
     // No environment map yet: ambient is diffuse plus a specular floor of f0, so metals keep
     // their tint in shadow instead of turning black.

@@ -124,6 +124,8 @@ fn a_spot_light_adds_nothing_outside_its_outer_cone() {
         color: Vec3::ONE,
         intensity: 40.0,
         shadows: false,
+        shadow_bias: 0.02,
+        shadow_normal_bias: 1.8,
     };
     let without = floor(&gpu, vec![fill]);
     let with = floor(&gpu, vec![fill, spot]);

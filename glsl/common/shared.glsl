@@ -8,6 +8,7 @@
 #define BINDING_FRAME_UNIFORMS 0
 #define BINDING_LIGHTS 1
 #define BINDING_OBJECTS 2
+#define BINDING_SHADOW_VIEWS 3
 
 // Set 1 of mesh passes: the material.
 #define SET_MATERIAL 1
@@ -56,7 +57,15 @@ struct GpuLight {
     vec4 position_range;    // xyz world position, w range (point, spot)
     vec4 direction_kind;    // xyz unit direction the light shines along, w kind (as float)
     vec4 radiance;          // rgb colour x intensity, w unused
-    vec4 cone;              // x cos(inner), y cos(outer) (spot), z shadow slot (-1: none), w unused
+    vec4 cone;              // x cos(inner), y cos(outer) (spot), z shadow index (-1: none), w shadow views
+    vec4 shadow;            // x depth bias (world units), y normal bias (texels), z PCF radius (texels)
+};
+
+// One view a shadow map was rendered from. Directional lights own `cone.w` consecutive views
+// (their cascades) starting at `cone.z`; spot lights one; point lights index a cube slot instead.
+struct ShadowView {
+    mat4 view_proj;
+    vec4 params;            // x world size of a texel, y cascade's far split (camera distance), z layer
 };
 
 struct ObjectData {

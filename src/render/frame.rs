@@ -1,7 +1,7 @@
 //! What one frame in flight owns: its command buffer, fence, and a ring slot of mapped buffers
 //! (uniforms, lights, per-object data) with the descriptor set that points at them.
 
-use super::gpu_types::{FrameUniforms, GpuLight, ObjectData};
+use super::gpu_types::{FrameUniforms, GpuLight, ObjectData, ShadowView};
 use crate::vk::command::{CommandPool, Fence, Semaphore};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::query::TimestampQueries;
@@ -20,6 +20,7 @@ const INITIAL_OBJECTS: usize = 256;
 pub const BINDING_FRAME_UNIFORMS: u32 = 0;
 pub const BINDING_LIGHTS: u32 = 1;
 pub const BINDING_OBJECTS: u32 = 2;
+pub const BINDING_SHADOW_VIEWS: u32 = 3;
 
 /// The frame set's layout: uniforms, lights and objects.
 pub fn frame_set_layout(device: &Arc<Device>) -> VkResult<DescriptorSetLayout> {
@@ -31,6 +32,7 @@ pub fn frame_set_layout(device: &Arc<Device>) -> VkResult<DescriptorSetLayout> {
             (BINDING_FRAME_UNIFORMS, vk::DescriptorType::UNIFORM_BUFFER, S::VERTEX | S::FRAGMENT | S::COMPUTE),
             (BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER, S::FRAGMENT | S::COMPUTE),
             (BINDING_OBJECTS, vk::DescriptorType::STORAGE_BUFFER, S::VERTEX),
+            (BINDING_SHADOW_VIEWS, vk::DescriptorType::STORAGE_BUFFER, S::VERTEX | S::FRAGMENT),
         ],
     )
 }
@@ -46,6 +48,7 @@ pub struct FrameResources {
     pub uniforms: Buffer,
     pub lights: Buffer,
     pub objects: Buffer,
+    pub shadow_views: Buffer,
     pub set: vk::DescriptorSet,
     pub timestamps: Option<TimestampQueries>,
     /// The device frame number last submitted from this slot (0: never).
@@ -85,6 +88,12 @@ impl FrameResources {
                 INITIAL_OBJECTS * size_of::<ObjectData>(),
                 storage,
             )?,
+            shadow_views: mapped(
+                device,
+                &format!("frame {index} shadow views"),
+                64 * size_of::<ShadowView>(),
+                storage,
+            )?,
             set: descriptors.allocate(layout, &format!("frame {index}"))?,
             timestamps: TimestampQueries::new(device, &format!("frame {index} timestamps"), SPANS_PER_FRAME)?,
             submitted: 0,
@@ -105,6 +114,11 @@ impl FrameResources {
                 },
                 Write::StorageBuffer { binding: BINDING_LIGHTS, buffer: self.lights.raw, range: self.lights.size },
                 Write::StorageBuffer { binding: BINDING_OBJECTS, buffer: self.objects.raw, range: self.objects.size },
+                Write::StorageBuffer {
+                    binding: BINDING_SHADOW_VIEWS,
+                    buffer: self.shadow_views.raw,
+                    range: self.shadow_views.size,
+                },
             ],
         );
     }
@@ -117,6 +131,7 @@ impl FrameResources {
         uniforms: &FrameUniforms,
         lights: &[GpuLight],
         objects: &[ObjectData],
+        shadow_views: &[ShadowView],
     ) -> VkResult<()> {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let mut grown = false;
@@ -132,9 +147,16 @@ impl FrameResources {
             self.objects = mapped(device, &format!("frame {} objects", self.index), size, storage)?;
             grown = true;
         }
+        let view_bytes = std::mem::size_of_val(shadow_views).max(size_of::<ShadowView>());
+        if view_bytes as u64 > self.shadow_views.size {
+            let size = view_bytes.next_power_of_two();
+            self.shadow_views = mapped(device, &format!("frame {} shadow views", self.index), size, storage)?;
+            grown = true;
+        }
         if grown {
             self.write_set(device);
         }
+        self.shadow_views.write(0, bytemuck::cast_slice(shadow_views))?;
         self.uniforms.write(0, bytemuck::bytes_of(uniforms))?;
         self.lights.write(0, bytemuck::cast_slice(lights))?;
         self.objects.write(0, bytemuck::cast_slice(objects))?;

@@ -57,11 +57,24 @@ pub struct GpuLight {
     pub direction_kind: Vec4,
     /// rgb colour x intensity.
     pub radiance: Vec4,
-    /// x cos(inner), y cos(outer), z shadow slot (-1: none).
+    /// x cos(inner), y cos(outer), z shadow index (-1: none), w number of shadow views.
     pub cone: Vec4,
+    /// x depth bias (world units, scaled by slope), y normal bias (texels), z PCF radius (texels).
+    pub shadow: Vec4,
 }
 
-const _: () = assert!(size_of::<GpuLight>() == 64);
+const _: () = assert!(size_of::<GpuLight>() == 80);
+
+/// One view a shadow map was rendered from (`ShadowView`, std430).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct ShadowView {
+    pub view_proj: Mat4,
+    /// x world size of a texel, y cascade far split (camera distance), z layer.
+    pub params: Vec4,
+}
+
+const _: () = assert!(size_of::<ShadowView>() == 80);
 
 /// Per-object data in the objects storage buffer (`ObjectData`, std430).
 #[repr(C)]

@@ -2,6 +2,7 @@
 //! from the frame's storage buffer and writes HDR radiance.
 
 use super::pass::{record_fullscreen, PassContext};
+use super::shadow::maps::ShadowMaps;
 use super::targets::{Targets, HDR_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
@@ -11,8 +12,11 @@ use crate::vk::{Device, Sampler, VkResult};
 use ash::vk;
 use std::sync::Arc;
 
-/// Set 1 bindings: albedo+metallic, normal+roughness, emissive+AO, depth, screen-space AO.
-const INPUTS: u32 = 5;
+/// Set 1 bindings: albedo+metallic, normal+roughness, emissive+AO, depth, screen-space AO,
+/// then the shadow-map array and the shadow cube-map array.
+const INPUTS: u32 = 7;
+const BINDING_SHADOW_MAPS: u32 = 5;
+const BINDING_SHADOW_CUBES: u32 = 6;
 
 pub struct LightingPass {
     pipeline: Pipeline,
@@ -23,10 +27,16 @@ pub struct LightingPass {
     /// Nearest: inputs are read with texelFetch, and depth formats cannot be filtered linearly
     /// on lavapipe anyway.
     sampler: Sampler,
+    shadow_views: (vk::ImageView, vk::ImageView),
 }
 
 impl LightingPass {
-    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, targets: &Targets) -> VkResult<LightingPass> {
+    pub fn new(
+        device: &Arc<Device>,
+        frame_layout: &DescriptorSetLayout,
+        targets: &Targets,
+        shadows: &ShadowMaps,
+    ) -> VkResult<LightingPass> {
         let bindings: Vec<_> = (0..INPUTS)
             .map(|b| (b, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, vk::ShaderStageFlags::FRAGMENT))
             .collect();
@@ -45,7 +55,8 @@ impl LightingPass {
             .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
             .max_lod(0.0);
         let sampler = Sampler::new(device, "gbuffer nearest", &info)?;
-        let pass = LightingPass { pipeline, layout, set, _pool: pool, _set_layout: set_layout, sampler };
+        let shadow_views = (shadows.maps_2d.view, shadows.cube_maps.view);
+        let pass = LightingPass { pipeline, layout, set, _pool: pool, _set_layout: set_layout, sampler, shadow_views };
         pass.resize(device, targets);
         Ok(pass)
     }
@@ -67,7 +78,21 @@ impl LightingPass {
         update_set(device, self.set, &writes);
     }
 
-    /// Until the SSAO pass exists, the AO input is cleared to 1 (unoccluded).
+    /// Points the pass at (new) shadow maps. The device must be idle.
+    pub fn set_shadow_maps(&mut self, device: &Device, shadows: &ShadowMaps) {
+        self.shadow_views = (shadows.maps_2d.view, shadows.cube_maps.view);
+        let s = self.sampler.raw;
+        update_set(
+            device,
+            self.set,
+            &[
+                Write::SampledImage { binding: BINDING_SHADOW_MAPS, view: self.shadow_views.0, sampler: s },
+                Write::SampledImage { binding: BINDING_SHADOW_CUBES, view: self.shadow_views.1, sampler: s },
+            ],
+        );
+    }
+
+    /// With SSAO off, the AO input is cleared to 1 (unoccluded).
     pub fn record_neutral_ao(&self, ctx: &PassContext, targets: &mut Targets) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         cmd_barriers(d, cmd, &[targets.ao.discard_to(ImageAccess::TransferDst)], &[]);

@@ -16,6 +16,7 @@ pub mod readback;
 pub mod renderer;
 pub mod scene_input;
 pub mod scene_upload;
+pub mod shadow;
 pub mod ssao;
 pub mod targets;
 pub mod tonemap;

@@ -1,9 +1,9 @@
 //! Reading targets back to the CPU, and turning their texels into linear floats.
 
 use super::targets::Target;
-use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess, ImageAccess};
+use crate::vk::barrier::{buffer_barrier, cmd_barriers, image_barrier, BufferAccess, ImageAccess};
 use crate::vk::command::submit_and_wait;
-use crate::vk::{Buffer, BufferDesc, Device, VkError, VkResult};
+use crate::vk::{Buffer, BufferDesc, Device, Image, VkError, VkResult};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
@@ -34,9 +34,20 @@ pub fn bytes_per_texel(format: vk::Format) -> Option<usize> {
 
 /// Copies `target` into host memory (one-shot submit, waits), leaving it as it was.
 pub fn read_target(device: &Arc<Device>, target: &mut Target) -> VkResult<Pixels> {
-    let image = &target.image;
+    read_image_layer(device, &target.image, &mut target.access, 0)
+}
+
+/// Copies mip 0 of `layer` of `image`, last used as `access`, into host memory and puts the image
+/// back as it was.
+pub fn read_image_layer(device: &Arc<Device>, image: &Image, access: &mut ImageAccess, layer: u32) -> VkResult<Pixels> {
     let texel = bytes_per_texel(image.format)
         .ok_or_else(|| VkError::Other(format!("{}: cannot read back format {:?}", image.name, image.format)))?;
+    if *access == ImageAccess::Undefined {
+        return Err(VkError::Other(format!("{}: nothing has been rendered into it yet", image.name)));
+    }
+    if layer >= image.layers {
+        return Err(VkError::Other(format!("{}: no layer {layer} (it has {})", image.name, image.layers)));
+    }
     let (width, height) = (image.extent.width, image.extent.height);
     let size = width as u64 * height as u64 * texel as u64;
     let mut buffer = Buffer::new(
@@ -48,20 +59,20 @@ pub fn read_target(device: &Arc<Device>, target: &mut Target) -> VkResult<Pixels
             location: MemoryLocation::GpuToCpu,
         },
     )?;
-    if target.access == ImageAccess::Undefined {
-        return Err(VkError::Other(format!("{}: nothing has been rendered into it yet", image.name)));
-    }
-    let restore = target.access;
+    let restore = *access;
+    let range = image.full_range();
     submit_and_wait(device, "readback", |cmd| {
-        cmd_barriers(&device.raw, cmd, &[target.transition(ImageAccess::TransferSrc)], &[]);
+        cmd_barriers(&device.raw, cmd, &[image_barrier(image.raw, range, restore, ImageAccess::TransferSrc)], &[]);
         let region = vk::BufferImageCopy::default()
-            .image_subresource(vk::ImageSubresourceLayers::default().aspect_mask(target.image.aspect).layer_count(1))
+            .image_subresource(
+                vk::ImageSubresourceLayers::default().aspect_mask(image.aspect).base_array_layer(layer).layer_count(1),
+            )
             .image_extent(vk::Extent3D { width, height, depth: 1 });
         // SAFETY: the buffer holds the whole level; `cmd` is recording.
         unsafe {
             device.raw.cmd_copy_image_to_buffer(
                 cmd,
-                target.image.raw,
+                image.raw,
                 vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
                 buffer.raw,
                 &[region],
@@ -70,13 +81,13 @@ pub fn read_target(device: &Arc<Device>, target: &mut Target) -> VkResult<Pixels
         cmd_barriers(
             &device.raw,
             cmd,
-            &[target.transition(restore)],
+            &[image_barrier(image.raw, range, ImageAccess::TransferSrc, restore)],
             &[buffer_barrier(buffer.raw, BufferAccess::TransferDst, BufferAccess::HostRead)],
         );
         Ok(())
     })?;
     let bytes = buffer.mapped_mut()?.to_vec();
-    Ok(Pixels { width, height, format: target.image.format, bytes })
+    Ok(Pixels { width, height, format: image.format, bytes })
 }
 
 impl Pixels {

@@ -18,6 +18,9 @@ use super::present::{record_present_blit, PresentTarget};
 use super::readback::{read_target, Pixels};
 use super::scene_input::CubeMapId;
 use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, TextureId};
+use super::shadow::maps::ShadowMaps;
+use super::shadow::plan::{plan_shadows, ShadowPlan, MAX_2D_LAYERS, MAX_POINT_SHADOWS};
+use super::shadow::ShadowPass;
 use super::ssao::SsaoPass;
 use super::targets::Targets;
 use super::tonemap::TonemapPass;
@@ -64,6 +67,8 @@ pub struct FrameReport {
     pub gbuffer: PassCounters,
     /// Pipelines created so far (a static scene stops creating them after its first frame).
     pub pipelines_created: u64,
+    /// Shadow caster draws, over every shadow view.
+    pub shadow_draws: u32,
 }
 
 impl FrameReport {
@@ -78,6 +83,7 @@ impl FrameReport {
 pub struct Renderer {
     frames: Vec<FrameResources>,
     next_frame: usize,
+    shadow: ShadowPass,
     gbuffer: GBufferPass,
     ssao: SsaoPass,
     lighting: LightingPass,
@@ -92,6 +98,9 @@ pub struct Renderer {
     materials: Materials,
     meshes: Vec<GpuMesh>,
     pub targets: Targets,
+    shadow_maps: ShadowMaps,
+    shadow_plan: ShadowPlan,
+    shadows_dropped_reported: bool,
     _frame_descriptors: DescriptorPool,
     _frame_layout: DescriptorSetLayout,
     /// The slot `begin_frame` reserved for the next submit.
@@ -105,6 +114,7 @@ pub struct Renderer {
     draws: Vec<MeshDraw>,
     culling: bool,
     culled: u32,
+    shadow_draws: u32,
     cpu_prepare_ms: f64,
     lights: Vec<GpuLight>,
     objects: Vec<ObjectData>,
@@ -123,20 +133,28 @@ impl Renderer {
             device,
             "frames",
             n as u32,
-            &[(vk::DescriptorType::UNIFORM_BUFFER, n as u32), (vk::DescriptorType::STORAGE_BUFFER, 2 * n as u32)],
+            &[(vk::DescriptorType::UNIFORM_BUFFER, n as u32), (vk::DescriptorType::STORAGE_BUFFER, 3 * n as u32)],
         )?;
         let frames = (0..n)
             .map(|i| FrameResources::new(device, i, &frame_layout, &frame_descriptors))
             .collect::<VkResult<Vec<_>>>()?;
         let targets = Targets::new(device, desc.extent, false)?;
+        if !device.features.image_cube_array {
+            return Err(VkError::Other(format!(
+                "{} lacks imageCubeArray, which point-light shadows need",
+                device.info.name
+            )));
+        }
+        let shadow_maps = ShadowMaps::new(device, 16, 1, 1)?;
         let materials = Materials::new(device)?;
         let cache = PipelineCache::new(device, desc.pipeline_cache.as_deref())?;
         Ok(Renderer {
             frames,
             next_frame: 0,
+            shadow: ShadowPass::new(device, &frame_layout)?,
             gbuffer: GBufferPass::new(device, &frame_layout, &materials.set_layout)?,
             ssao: SsaoPass::new(device, &frame_layout, &targets)?,
-            lighting: LightingPass::new(device, &frame_layout, &targets)?,
+            lighting: LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
             pipelines: MeshPipelines::new(device, cache),
@@ -146,6 +164,9 @@ impl Renderer {
             materials,
             meshes: Vec::new(),
             targets,
+            shadow_maps,
+            shadow_plan: ShadowPlan::default(),
+            shadows_dropped_reported: false,
             _frame_descriptors: frame_descriptors,
             _frame_layout: frame_layout,
             reserved: None,
@@ -157,6 +178,7 @@ impl Renderer {
             draws: Vec::new(),
             culling: true,
             culled: 0,
+            shadow_draws: 0,
             cpu_prepare_ms: 0.0,
             lights: Vec::new(),
             objects: Vec::new(),
@@ -276,8 +298,6 @@ impl Renderer {
     /// survive frustum culling, sorted (reusing last frame's order, which is nearly right).
     fn prepare(&mut self, scene: &RenderScene) -> VkResult<()> {
         let started = Instant::now();
-        self.lights.clear();
-        self.lights.extend(scene.lights.iter().map(gpu_light));
         self.objects.clear();
         self.objects.extend(scene.objects.iter().map(|o| ObjectData::new(o.world)));
 
@@ -293,6 +313,24 @@ impl Renderer {
         } else {
             self.visible.extend(0..scene.objects.len() as u32);
         }
+
+        let aspect = self.targets.extent.width as f32 / self.targets.extent.height.max(1) as f32;
+        let bounds = (0..self.boxes.len()).filter_map(|i| self.boxes.get(i)).fold(Aabb::EMPTY, |b, a| b.union(&a));
+        self.shadow_plan = plan_shadows(scene, aspect, &bounds);
+        if self.shadow_plan.dropped > 0 && !self.shadows_dropped_reported {
+            log::warn!(
+                "{} shadowed light(s) beyond the limits ({} shadow-map layers, {} point-light cubes) are lit without shadows",
+                self.shadow_plan.dropped,
+                MAX_2D_LAYERS,
+                MAX_POINT_SHADOWS
+            );
+            self.shadows_dropped_reported = true;
+        }
+        let filter = scene.shadows.filter.min(4) as f32;
+        self.lights.clear();
+        self.lights.extend(
+            scene.lights.iter().zip(&self.shadow_plan.light_slots).map(|(l, &slot)| gpu_light(l, slot, filter)),
+        );
 
         let view = scene.camera.view();
         self.keys.clear();
@@ -352,6 +390,19 @@ impl Renderer {
         self.begin_frame()?;
         let slot = self.reserved.take().ok_or_else(|| VkError::Other("no frame slot reserved".into()))?;
         self.prepare(scene)?;
+        let (size, layers, cubes) =
+            (scene.shadows.map_size.max(16), self.shadow_plan.layers_2d, self.shadow_plan.cubes);
+        if !self.shadow_maps.fits(size, layers, cubes) {
+            // Rare (a scene change): new maps, and the lighting set rewritten while idle.
+            self.device.wait_idle()?;
+            self.shadow_maps = ShadowMaps::new(
+                &self.device,
+                size,
+                layers.max(self.shadow_maps.layers_2d),
+                cubes.max(self.shadow_maps.cubes),
+            )?;
+            self.lighting.set_shadow_maps(&self.device, &self.shadow_maps);
+        }
         let half_res = scene.ssao.is_some_and(|s| s.half_res);
         if half_res != self.ao_half_res {
             self.recreate_targets(self.targets.extent, half_res)?;
@@ -377,7 +428,7 @@ impl Renderer {
         // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
         unsafe { device.raw.reset_command_pool(frame.pool.raw, vk::CommandPoolResetFlags::empty()) }
             .call("vkResetCommandPool")?;
-        frame.upload(&device, &uniforms, &self.lights, &self.objects)?;
+        frame.upload(&device, &uniforms, &self.lights, &self.objects, &self.shadow_plan.views)?;
 
         let cmd = frame.cmd;
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
@@ -387,10 +438,26 @@ impl Renderer {
         }
         let set = frame.set;
         let Renderer {
-            targets, gbuffer, ssao, lighting, tonemap, post_chain, meshes, materials, pipelines, draws, ..
+            targets,
+            shadow,
+            shadow_maps,
+            shadow_plan,
+            boxes,
+            gbuffer,
+            ssao,
+            lighting,
+            tonemap,
+            post_chain,
+            meshes,
+            materials,
+            pipelines,
+            draws,
+            ..
         } = self;
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
-        // The frame, pass by pass, in DESIGN.md's order (shadow and ssao slot in later).
+        // The frame, pass by pass, in DESIGN.md's order.
+        let shadow_draws =
+            ctx.record_pass("shadow", |ctx| shadow.record(ctx, shadow_plan, shadow_maps, set, scene, boxes, meshes))?;
         let counters =
             ctx.record_pass("gbuffer", |ctx| gbuffer.record(ctx, targets, set, draws, meshes, materials, pipelines))?;
         match &scene.ssao {
@@ -424,6 +491,7 @@ impl Renderer {
         }
         drop(ctx);
         self.counters = PassCounters { culled: self.culled, ..counters };
+        self.shadow_draws = shadow_draws;
 
         unsafe { device.raw.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
         let cmd_info = vk::CommandBufferSubmitInfo::default().command_buffer(cmd);
@@ -467,8 +535,21 @@ impl Renderer {
             cpu_prepare_ms: self.cpu_prepare_ms,
             gbuffer: self.counters,
             pipelines_created: self.pipelines.created,
+            shadow_draws: self.shadow_draws,
         };
         Ok(())
+    }
+
+    /// The shadow views of the last frame (cascades, spot lights, cube faces).
+    pub fn shadow_plan(&self) -> &ShadowPlan {
+        &self.shadow_plan
+    }
+
+    /// Reads back one layer of the 2D shadow-map array (cascades and spot lights).
+    pub fn read_shadow_layer(&mut self, layer: u32) -> VkResult<Pixels> {
+        let device = self.device.clone();
+        let maps = &mut self.shadow_maps;
+        super::readback::read_image_layer(&device, &maps.maps_2d, &mut maps.access_2d, layer)
     }
 
     /// Reads back a target by name (see [`super::targets::TARGET_NAMES`]).
@@ -480,19 +561,26 @@ impl Renderer {
     }
 }
 
-fn gpu_light(light: &super::scene_input::Light) -> GpuLight {
+fn gpu_light(light: &super::scene_input::Light, (shadow_index, shadow_views): (f32, f32), filter: f32) -> GpuLight {
     let radiance = (light.color * light.intensity).extend(0.0);
     let direction = light.direction.normalize_or(-glam::Vec3::Z);
     let (kind, range, cone) = match light.kind {
-        LightKind::Directional => (LIGHT_DIRECTIONAL, 0.0, Vec4::new(1.0, 1.0, -1.0, 0.0)),
-        LightKind::Point { range } => (LIGHT_POINT, range, Vec4::new(1.0, 1.0, -1.0, 0.0)),
+        LightKind::Directional => (LIGHT_DIRECTIONAL, 0.0, Vec4::new(1.0, 1.0, shadow_index, shadow_views)),
+        LightKind::Point { range } => (LIGHT_POINT, range, Vec4::new(1.0, 1.0, shadow_index, shadow_views)),
         LightKind::Spot { range, inner_angle, outer_angle } => {
             let outer = outer_angle.clamp(0.0, std::f32::consts::FRAC_PI_2);
             let inner = inner_angle.clamp(0.0, outer);
-            (LIGHT_SPOT, range, Vec4::new(inner.cos(), outer.cos(), -1.0, 0.0))
+            (LIGHT_SPOT, range, Vec4::new(inner.cos(), outer.cos(), shadow_index, shadow_views))
         }
     };
-    GpuLight { position_range: light.position.extend(range), direction_kind: direction.extend(kind), radiance, cone }
+    let shadow = Vec4::new(light.shadow_bias, light.shadow_normal_bias, filter, 0.0);
+    GpuLight {
+        position_range: light.position.extend(range),
+        direction_kind: direction.extend(kind),
+        radiance,
+        cone,
+        shadow,
+    }
 }
 
 fn tonemap_operator(op: TonemapOperator) -> u32 {

@@ -145,7 +145,15 @@ pub struct Light {
     pub color: Vec3,
     pub intensity: f32,
     pub shadows: bool,
+    /// Receiver offset towards the light, world units, scaled up at grazing angles.
+    pub shadow_bias: f32,
+    /// Receiver offset along its normal, in shadow-map texels.
+    pub shadow_normal_bias: f32,
 }
+
+/// Defaults with neither acne nor peter-panning on the test scenes (after Bevy's 0.02 / 1.8).
+pub const DEFAULT_SHADOW_BIAS: f32 = 0.02;
+pub const DEFAULT_SHADOW_NORMAL_BIAS: f32 = 1.8;
 
 impl Light {
     pub fn directional(direction: Vec3, color: Vec3, intensity: f32) -> Light {
@@ -156,11 +164,22 @@ impl Light {
             color,
             intensity,
             shadows: false,
+            shadow_bias: DEFAULT_SHADOW_BIAS,
+            shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
         }
     }
 
     pub fn point(position: Vec3, range: f32, color: Vec3, intensity: f32) -> Light {
-        Light { kind: LightKind::Point { range }, position, direction: -Vec3::Z, color, intensity, shadows: false }
+        Light {
+            kind: LightKind::Point { range },
+            position,
+            direction: -Vec3::Z,
+            color,
+            intensity,
+            shadows: false,
+            shadow_bias: DEFAULT_SHADOW_BIAS,
+            shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
+        }
     }
 }
 
@@ -204,6 +223,26 @@ pub struct RenderScene {
     pub post: Vec<PostEffect>,
     /// `None`: SSAO off (ambient is not occluded).
     pub ssao: Option<SsaoSettings>,
+    pub shadows: ShadowSettings,
+}
+
+/// Shadow-map parameters (`settings` in the scene file).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowSettings {
+    /// Texels per side of every shadow map (cube faces too).
+    pub map_size: u32,
+    /// Cascades per directional light, 1..=4.
+    pub cascades: u32,
+    /// PCF kernel radius in texels: 0 is hard, 1 a 3x3 kernel, 2 a 5x5 (the default).
+    pub filter: u32,
+    /// Camera distance the cascades cover.
+    pub distance: f32,
+}
+
+impl Default for ShadowSettings {
+    fn default() -> Self {
+        ShadowSettings { map_size: 2048, cascades: 4, filter: 2, distance: 100.0 }
+    }
 }
 
 impl Default for CameraView {
@@ -231,6 +270,7 @@ impl Default for RenderScene {
             tonemap: TonemapOperator::Aces,
             post: Vec::new(),
             ssao: None,
+            shadows: ShadowSettings::default(),
         }
     }
 }

@@ -5,7 +5,7 @@ use super::materials::TextureUpload;
 use super::scene_input::{
     CameraView, DrawObject, Light, LightKind, Material, MaterialId, MaterialMaps, MeshId, RenderScene, TextureId,
 };
-use super::scene_input::{CubeMapId, SsaoSettings};
+use super::scene_input::{CubeMapId, ShadowSettings, SsaoSettings, DEFAULT_SHADOW_BIAS, DEFAULT_SHADOW_NORMAL_BIAS};
 use super::Renderer;
 use crate::assets::{Assets, TextureHandle};
 use crate::scene::light::LightKind as SceneLightKind;
@@ -110,6 +110,8 @@ impl SceneGpu {
                 color: l.light.color,
                 intensity: l.light.intensity,
                 shadows: l.light.shadows,
+                shadow_bias: DEFAULT_SHADOW_BIAS,
+                shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
             })
             .collect();
         let env = &scene.environment;
@@ -126,6 +128,11 @@ impl SceneGpu {
             tonemap: scene.tonemap.operator,
             post: scene.post.clone(),
             ssao: ssao.enabled.then_some(SsaoSettings { samples: ssao.samples, radius: ssao.radius, half_res: false }),
+            shadows: ShadowSettings {
+                map_size: scene.settings.shadow_map_size,
+                cascades: scene.settings.cascades,
+                ..ShadowSettings::default()
+            },
         }
     }
 }

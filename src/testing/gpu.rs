@@ -107,6 +107,22 @@ impl Rendered {
         self.renderer.read_target(target).unwrap_or_else(|e| panic!("reading back {target}: {e}"))
     }
 
+    /// Writes a target as a PNG (for looking at what a test saw).
+    pub fn save_png(&mut self, target: &str, path: &std::path::Path) {
+        let p = self.pixels(target);
+        let rgba = p.to_srgb8();
+        if let Err(e) = image::save_buffer_with_format(
+            path,
+            &rgba,
+            p.width,
+            p.height,
+            image::ExtendedColorType::Rgba8,
+            image::ImageFormat::Png,
+        ) {
+            eprintln!("{}: {e}", path.display());
+        }
+    }
+
     /// A target in linear light (sRGB decoded).
     pub fn linear(&mut self, target: &str) -> LinearImage {
         LinearImage::from(&self.pixels(target))

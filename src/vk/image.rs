@@ -19,12 +19,15 @@ pub struct ImageDesc<'a> {
     /// Array layers; a multiple of 6 for a cube map.
     pub layers: u32,
     pub cube: bool,
+    /// View it as an array (2D array / cube array) even with one layer (or one cube), so
+    /// shaders can declare `sampler2DArray` / `samplerCubeArray` whatever the count.
+    pub array: bool,
 }
 
 impl<'a> ImageDesc<'a> {
     /// A single-mip, single-layer 2D image.
     pub fn new_2d(name: &'a str, extent: vk::Extent2D, format: vk::Format, usage: vk::ImageUsageFlags) -> Self {
-        ImageDesc { name, extent, format, usage, mip_levels: 1, layers: 1, cube: false }
+        ImageDesc { name, extent, format, usage, mip_levels: 1, layers: 1, cube: false, array: false }
     }
 }
 
@@ -99,11 +102,11 @@ impl Image {
         image.allocation = Some(allocation);
         bound.call("vkBindImageMemory")?;
 
-        let view_type = match (desc.cube, desc.layers) {
-            (true, 6) => vk::ImageViewType::CUBE,
-            (true, _) => vk::ImageViewType::CUBE_ARRAY,
-            (false, 1) => vk::ImageViewType::TYPE_2D,
-            (false, _) => vk::ImageViewType::TYPE_2D_ARRAY,
+        let view_type = match (desc.cube, desc.layers, desc.array) {
+            (true, 6, false) => vk::ImageViewType::CUBE,
+            (true, _, _) => vk::ImageViewType::CUBE_ARRAY,
+            (false, 1, false) => vk::ImageViewType::TYPE_2D,
+            (false, _, _) => vk::ImageViewType::TYPE_2D_ARRAY,
         };
         let view_info = vk::ImageViewCreateInfo::default()
             .image(raw)
@@ -138,6 +141,38 @@ impl Drop for Image {
             // SAFETY: never bound, so never used by the GPU.
             unsafe { self.device.raw.destroy_image(self.raw, None) };
         }
+    }
+}
+
+/// An extra view of one layer of an image (a shadow-map layer or cube face to render into);
+/// one owner, destroyed through the retire queue. Must not outlive its image.
+pub struct LayerView {
+    pub raw: vk::ImageView,
+    device: Arc<Device>,
+}
+
+impl LayerView {
+    pub fn new(device: &Arc<Device>, image: &Image, layer: u32) -> VkResult<LayerView> {
+        let range = vk::ImageSubresourceRange::default()
+            .aspect_mask(image.aspect)
+            .level_count(1)
+            .base_array_layer(layer)
+            .layer_count(1);
+        let info = vk::ImageViewCreateInfo::default()
+            .image(image.raw)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(image.format)
+            .subresource_range(range);
+        // SAFETY: `layer` is within the image (the caller's loop bound is `image.layers`).
+        let raw = unsafe { device.raw.create_image_view(&info, None) }.call("vkCreateImageView")?;
+        device.set_name(raw, &format!("{} layer {layer}", image.name));
+        Ok(LayerView { raw, device: device.clone() })
+    }
+}
+
+impl Drop for LayerView {
+    fn drop(&mut self) {
+        self.device.retire(Retired::ImageView(self.raw));
     }
 }
 

@@ -1,0 +1,63 @@
+//! The shadow-map images: one 2D array (cascades and spot lights) and one cube-map array (point
+//! lights), D32 with reverse-Z, plus a view of every layer to render into. Recreated when a scene
+//! needs more layers or another size.
+
+use crate::vk::barrier::ImageAccess;
+use crate::vk::image::LayerView;
+use crate::vk::{Device, Image, ImageDesc, VkResult};
+use ash::vk;
+use std::sync::Arc;
+
+pub const SHADOW_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+
+pub struct ShadowMaps {
+    pub size: u32,
+    pub layers_2d: u32,
+    pub cubes: u32,
+    /// Layer views drop before their images (fields drop in order).
+    pub layer_views: Vec<LayerView>,
+    pub face_views: Vec<LayerView>,
+    pub maps_2d: Image,
+    pub cube_maps: Image,
+    pub access_2d: ImageAccess,
+    pub access_cubes: ImageAccess,
+}
+
+impl ShadowMaps {
+    /// At least one layer and one cube, so the lighting pass always has arrays to bind.
+    pub fn new(device: &Arc<Device>, size: u32, layers_2d: u32, cubes: u32) -> VkResult<ShadowMaps> {
+        let (layers_2d, cubes) = (layers_2d.max(1), cubes.max(1));
+        // Transfer source too: tests and the debug view read maps back.
+        let usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT
+            | vk::ImageUsageFlags::SAMPLED
+            | vk::ImageUsageFlags::TRANSFER_SRC;
+        let extent = vk::Extent2D { width: size, height: size };
+        let mut desc = ImageDesc::new_2d("shadow maps", extent, SHADOW_FORMAT, usage);
+        desc.layers = layers_2d;
+        desc.array = true;
+        let maps_2d = Image::new(device, &desc)?;
+        let mut cube_desc = ImageDesc::new_2d("shadow cubes", extent, SHADOW_FORMAT, usage);
+        cube_desc.layers = cubes * 6;
+        cube_desc.cube = true;
+        cube_desc.array = true;
+        let cube_maps = Image::new(device, &cube_desc)?;
+        let layer_views = (0..layers_2d).map(|l| LayerView::new(device, &maps_2d, l)).collect::<VkResult<_>>()?;
+        let face_views = (0..cubes * 6).map(|l| LayerView::new(device, &cube_maps, l)).collect::<VkResult<_>>()?;
+        Ok(ShadowMaps {
+            size,
+            layers_2d,
+            cubes,
+            layer_views,
+            face_views,
+            maps_2d,
+            cube_maps,
+            access_2d: ImageAccess::Undefined,
+            access_cubes: ImageAccess::Undefined,
+        })
+    }
+
+    /// Whether these maps can hold a plan needing `layers_2d` layers and `cubes` cubes at `size`.
+    pub fn fits(&self, size: u32, layers_2d: u32, cubes: u32) -> bool {
+        self.size == size && self.layers_2d >= layers_2d && self.cubes >= cubes
+    }
+}

@@ -1,0 +1,163 @@
+//! Shadows: cascaded directional maps, spot-light maps and point-light cube maps, rendered
+//! depth-only before the G-buffer, each view drawing only the casters inside its own frustum
+//! (not the camera's: an object outside the view still casts into it).
+
+pub mod maps;
+pub mod plan;
+pub mod views;
+
+use super::cull::{AabbSoa, Frustum};
+use super::pass::PassContext;
+use super::scene_input::RenderScene;
+use super::vertex_layout::mesh_vertex_layout;
+use crate::assets::upload::GpuMesh;
+use crate::shaders;
+use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::descriptor::DescriptorSetLayout;
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::{Device, VkResult};
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use maps::{ShadowMaps, SHADOW_FORMAT};
+use plan::{ShadowPlan, ShadowTarget};
+use std::sync::Arc;
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct ShadowPush {
+    object: u32,
+    view: u32,
+}
+
+pub struct ShadowPass {
+    pipeline: Pipeline,
+    layout: PipelineLayout,
+    /// Scratch list of casters visible to one view.
+    visible: Vec<u32>,
+}
+
+impl ShadowPass {
+    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout) -> VkResult<ShadowPass> {
+        let layout = PipelineLayout::new(
+            device,
+            "shadow layout",
+            &[frame_layout.raw],
+            std::mem::size_of::<ShadowPush>() as u32,
+        )?;
+        let mut desc = GraphicsPipelineDesc::new("shadow", shaders::SHADOW_VERT, shaders::SHADOW_FRAG);
+        desc.vertex_layout = Some(mesh_vertex_layout(&[0]));
+        desc.depth_format = Some(SHADOW_FORMAT);
+        desc.depth_test = true;
+        desc.depth_write = true;
+        // Both faces: cube faces are rendered mirrored, and thin casters close their own gaps.
+        desc.cull_mode = vk::CullModeFlags::NONE;
+        let pipeline = Pipeline::graphics(device, &layout, &desc)?;
+        Ok(ShadowPass { pipeline, layout, visible: Vec::new() })
+    }
+
+    /// Renders every view of `plan` into `maps`, leaving them ready to sample; returns the
+    /// caster draws recorded.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &mut self,
+        ctx: &mut PassContext,
+        plan: &ShadowPlan,
+        maps: &mut ShadowMaps,
+        frame_set: vk::DescriptorSet,
+        scene: &RenderScene,
+        boxes: &AabbSoa,
+        meshes: &[GpuMesh],
+    ) -> VkResult<u32> {
+        let device = ctx.device;
+        let (range_2d, range_cubes) = (maps.maps_2d.full_range(), maps.cube_maps.full_range());
+        let to_write = [
+            image_barrier(maps.maps_2d.raw, range_2d, maps.access_2d, ImageAccess::DepthAttachmentWrite)
+                .old_layout(vk::ImageLayout::UNDEFINED),
+            image_barrier(maps.cube_maps.raw, range_cubes, maps.access_cubes, ImageAccess::DepthAttachmentWrite)
+                .old_layout(vk::ImageLayout::UNDEFINED),
+        ];
+        cmd_barriers(&device.raw, ctx.cmd, &to_write, &[]);
+        let mut draws = 0;
+        let extent = vk::Extent2D { width: maps.size, height: maps.size };
+        for render in &plan.renders {
+            let view = match render.target {
+                ShadowTarget::Layer(l) => maps.layer_views[l as usize].raw,
+                ShadowTarget::CubeFace { cube, face } => maps.face_views[(cube * 6 + face) as usize].raw,
+            };
+            let view_proj = plan.views[render.view as usize].view_proj;
+            Frustum::from_view_projection(&view_proj).visible_indices(boxes, &mut self.visible);
+            let visible = &self.visible;
+            draws += ctx.record_pass(&render.name, |ctx| {
+                self.record_view(ctx, view, extent, frame_set, render.view, visible, scene, meshes);
+                Ok(visible.len() as u32)
+            })?;
+        }
+        let to_read = [
+            image_barrier(maps.maps_2d.raw, range_2d, ImageAccess::DepthAttachmentWrite, ImageAccess::FragmentSampled),
+            image_barrier(
+                maps.cube_maps.raw,
+                range_cubes,
+                ImageAccess::DepthAttachmentWrite,
+                ImageAccess::FragmentSampled,
+            ),
+        ];
+        cmd_barriers(&device.raw, ctx.cmd, &to_read, &[]);
+        maps.access_2d = ImageAccess::FragmentSampled;
+        maps.access_cubes = ImageAccess::FragmentSampled;
+        Ok(draws)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn record_view(
+        &self,
+        ctx: &PassContext,
+        target: vk::ImageView,
+        extent: vk::Extent2D,
+        frame_set: vk::DescriptorSet,
+        view: u32,
+        visible: &[u32],
+        scene: &RenderScene,
+        meshes: &[GpuMesh],
+    ) {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let depth = vk::RenderingAttachmentInfo::default()
+            .image_view(target)
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            // Reverse-Z: 0 is as far from the light as the map reaches.
+            .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+            .layer_count(1)
+            .depth_attachment(&depth);
+        // SAFETY: `cmd` is recording; the maps were moved to depth-attachment layout above; the
+        // meshes and sets outlive the frame.
+        unsafe {
+            d.cmd_begin_rendering(cmd, &rendering);
+            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);
+            d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[frame_set], &[]);
+        }
+        super::pass::set_viewport(ctx.device, cmd, extent);
+        let mut bound = None;
+        for &i in visible {
+            let object = &scene.objects[i as usize];
+            let Some(mesh) = meshes.get(object.mesh.0) else { continue };
+            let (first, count) = match object.index_range {
+                Some((first, count)) => (first, count),
+                None => (0, mesh.index_count),
+            };
+            let push = ShadowPush { object: i, view };
+            unsafe {
+                if bound != Some(object.mesh) {
+                    d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
+                    d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+                    bound = Some(object.mesh);
+                }
+                d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
+                d.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
+            }
+        }
+        unsafe { d.cmd_end_rendering(cmd) };
+    }
+}

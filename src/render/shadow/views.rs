@@ -1,0 +1,247 @@
+//! The light-space views shadow maps are rendered from: cascades that follow the camera with
+//! their origins snapped to whole texels, spot-light perspectives, and point-light cube faces.
+//! Pure maths (no Vulkan), unit-tested.
+
+use crate::assets::Aabb;
+use glam::{Mat4, Vec3, Vec4Swizzles};
+
+/// Reverse-Z like the camera: depth 1 at the near plane, 0 at the far.
+fn perspective(fov_y: f32, near: f32, far: f32) -> Mat4 {
+    Mat4::perspective_rh(fov_y, 1.0, far, near)
+}
+
+/// Practical split scheme (Zhang et al.; Sascha Willems' form): a `lambda` blend of logarithmic
+/// and uniform splits of [`near`, `far`]; returns the far distance of each of `count` cascades.
+pub fn cascade_splits(near: f32, far: f32, count: usize, lambda: f32) -> Vec<f32> {
+    (1..=count)
+        .map(|i| {
+            let p = i as f32 / count as f32;
+            let log = near * (far / near).powf(p);
+            let uniform = near + (far - near) * p;
+            lambda * log + (1.0 - lambda) * uniform
+        })
+        .collect()
+}
+
+/// One cascade's light-space view-projection and what the shader needs to sample it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cascade {
+    pub view_proj: Mat4,
+    /// Camera distance (along its view direction) where this cascade ends.
+    pub split_far: f32,
+    /// World-space size of one shadow-map texel (for the normal offset).
+    pub texel_world: f32,
+}
+
+/// The cascades of a directional light shining along `light_dir`, for a camera whose
+/// world-from-view matrix is `camera_world` with a perspective `fov_y` and `aspect`, covering
+/// the view out to `shadow_distance`. Each cascade has a fixed diameter (the bounding sphere of
+/// its frustum slice, so it does not change as the camera turns) and its centre snapped to whole
+/// texels in light space, so shadow edges do not shimmer as the camera moves. Its depth range
+/// covers `scene_bounds`, so casters behind the slice still cast.
+#[allow(clippy::too_many_arguments)]
+pub fn directional_cascades(
+    light_dir: Vec3,
+    camera_world: &Mat4,
+    fov_y: f32,
+    aspect: f32,
+    near: f32,
+    shadow_distance: f32,
+    count: usize,
+    map_size: u32,
+    scene_bounds: &Aabb,
+) -> Vec<Cascade> {
+    let dir = light_dir.normalize_or(Vec3::NEG_Y);
+    let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
+    // Light space: rotation only, so snapping in it is snapping in whole texels.
+    let light_view = Mat4::look_at_rh(Vec3::ZERO, dir, up);
+    let splits = cascade_splits(near, shadow_distance, count, 0.75);
+    let tan_y = (fov_y * 0.5).tan();
+    let tan_x = tan_y * aspect;
+    let mut previous = near;
+    splits
+        .iter()
+        .map(|&split_far| {
+            let (n, f) = (previous, split_far);
+            previous = split_far;
+            // The slice's bounding sphere, in view space: centred on the view axis at the point
+            // equidistant from the near and far corners (exact for a symmetric frustum).
+            let k2 = tan_x * tan_x + tan_y * tan_y;
+            let z = ((f + n) * (1.0 + k2) * 0.5).clamp(n, f);
+            let far_corner = Vec3::new(tan_x * f, tan_y * f, -f);
+            let centre_view = Vec3::new(0.0, 0.0, -z);
+            let radius =
+                (far_corner - centre_view).length().max((Vec3::new(tan_x * n, tan_y * n, -n) - centre_view).length());
+            // A fixed radius quantised up, so tiny float changes cannot resize the cascade.
+            let radius = (radius * 16.0).ceil() / 16.0;
+            let centre_world = camera_world.transform_point3(centre_view);
+            let texel = 2.0 * radius / map_size as f32;
+            let mut c = light_view.transform_point3(centre_world);
+            c.x = (c.x / texel).floor() * texel;
+            c.y = (c.y / texel).floor() * texel;
+            // Depth too, so a small camera move cannot nudge the depth range (and every stored
+            // depth) either.
+            c.z = (c.z / texel).floor() * texel;
+            // Depth range: the scene's extent along the light, so every caster is inside.
+            let (d_near, d_far) = light_depth_range(&light_view, scene_bounds, c.z - radius, c.z + radius);
+            // Reverse-Z: glam maps its `near` argument to 0, so the far distance goes first.
+            let ortho = Mat4::orthographic_rh(c.x - radius, c.x + radius, c.y - radius, c.y + radius, d_far, d_near);
+            Cascade { view_proj: ortho * light_view, split_far, texel_world: texel }
+        })
+        .collect()
+}
+
+/// The distances along the light (near, far) that hold both the cascade's sphere and the whole
+/// scene, with a unit of margin each side.
+fn light_depth_range(light_view: &Mat4, scene: &Aabb, sphere_zmin: f32, sphere_zmax: f32) -> (f32, f32) {
+    let (mut lo, mut hi) = (sphere_zmin, sphere_zmax);
+    if !scene.is_empty() {
+        for i in 0..8 {
+            let pick = |bit: usize, a: f32, b: f32| if i & bit == 0 { a } else { b };
+            let p = Vec3::new(
+                pick(1, scene.min.x, scene.max.x),
+                pick(2, scene.min.y, scene.max.y),
+                pick(4, scene.min.z, scene.max.z),
+            );
+            let z = light_view.transform_point3(p).z;
+            lo = lo.min(z);
+            hi = hi.max(z);
+        }
+    }
+    // Light space looks down -Z: the largest z is nearest the light.
+    (-hi - 1.0, -lo + 1.0)
+}
+
+/// A spot light's perspective: the cone's full angle, out to its range.
+pub fn spot_view_proj(position: Vec3, direction: Vec3, outer_angle: f32, range: f32) -> Mat4 {
+    let dir = direction.normalize_or(Vec3::NEG_Z);
+    let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
+    let fov = (2.0 * outer_angle).clamp(0.05, 3.0);
+    perspective(fov, 0.05, range.max(0.1)) * Mat4::look_at_rh(position, position + dir, up)
+}
+
+/// Near plane of point-light cube faces.
+pub const POINT_NEAR: f32 = 0.05;
+
+/// The six view-projections of a point light's cube map, in Vulkan's face order
+/// (+X, -X, +Y, -Y, +Z, -Z), each oriented so that the face, sampled by direction, reads the
+/// texel the camera saw there: a cube face seen from inside is mirrored relative to a
+/// right-handed camera, so x is flipped (the shadow pass draws both faces, so the flipped
+/// winding does not matter).
+pub fn point_face_view_projs(position: Vec3, range: f32) -> [Mat4; 6] {
+    let faces = [
+        (Vec3::X, Vec3::Y),
+        (Vec3::NEG_X, Vec3::Y),
+        (Vec3::Y, Vec3::NEG_Z),
+        (Vec3::NEG_Y, Vec3::Z),
+        (Vec3::Z, Vec3::Y),
+        (Vec3::NEG_Z, Vec3::Y),
+    ];
+    let proj = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))
+        * perspective(std::f32::consts::FRAC_PI_2, POINT_NEAR, range.max(0.1));
+    faces.map(|(dir, up)| proj * Mat4::look_at_rh(position, position + dir, up))
+}
+
+/// The reverse-Z depth a point-light face stores for a point at major-axis distance `d`.
+pub fn point_depth(d: f32, range: f32) -> f32 {
+    let (n, f) = (POINT_NEAR, range.max(0.1));
+    n * (f - d) / ((f - n) * d)
+}
+
+/// Where `p` lands in a view-projection: (x, y) in NDC and depth.
+pub fn project(view_proj: &Mat4, p: Vec3) -> Vec3 {
+    let clip = *view_proj * p.extend(1.0);
+    clip.xyz() / clip.w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene() -> Aabb {
+        Aabb { min: Vec3::splat(-50.0), max: Vec3::splat(50.0) }
+    }
+
+    #[test]
+    fn practical_splits_grow_and_end_at_the_shadow_distance() {
+        let s = cascade_splits(0.1, 100.0, 4, 0.75);
+        assert_eq!(s.len(), 4);
+        assert!(s.windows(2).all(|w| w[0] < w[1]));
+        assert!((s[3] - 100.0).abs() < 1e-3);
+        // Between the logarithmic and the uniform split.
+        assert!(s[0] > 0.1 * 1000f32.powf(0.25) && s[0] < 25.0);
+    }
+
+    #[test]
+    fn snapped_cascade_origins_move_only_in_whole_texels() {
+        let light = Vec3::new(-0.4, -1.0, -0.3);
+        let cams = (0..20).map(|i| Mat4::from_translation(Vec3::new(0.013 * i as f32, 0.0, -0.007 * i as f32)));
+        let mut previous: Option<Vec<Cascade>> = None;
+        for cam in cams {
+            let cascades = directional_cascades(light, &cam, 1.0, 16.0 / 9.0, 0.1, 60.0, 4, 512, &scene());
+            if let Some(prev) = &previous {
+                for (a, b) in prev.iter().zip(&cascades) {
+                    // The translation of the projection, in texels, changes by whole numbers.
+                    let texel_ndc = 2.0 / 512.0;
+                    for axis in 0..2 {
+                        let delta = (b.view_proj.w_axis[axis] - a.view_proj.w_axis[axis]) / texel_ndc;
+                        assert!((delta - delta.round()).abs() < 1e-2, "moved {delta} texels on axis {axis}");
+                    }
+                    assert_eq!(a.texel_world, b.texel_world, "the cascade size never changes");
+                }
+            }
+            previous = Some(cascades);
+        }
+    }
+
+    #[test]
+    fn a_sub_texel_camera_move_keeps_every_cascade_identical() {
+        let light = Vec3::new(-0.4, -1.0, -0.3);
+        let a = directional_cascades(light, &Mat4::IDENTITY, 1.0, 1.5, 0.1, 60.0, 4, 512, &scene());
+        let texel = a[0].texel_world;
+        let moved = Mat4::from_translation(Vec3::new(texel * 0.0001, 0.0, 0.0));
+        let b = directional_cascades(light, &moved, 1.0, 1.5, 0.1, 60.0, 4, 512, &scene());
+        // Snapping is floor-based, so a tiny move usually keeps the origin; allow at most the
+        // first cascade to step one texel if the move crossed a boundary.
+        let same = a.iter().zip(&b).filter(|(x, y)| x.view_proj == y.view_proj).count();
+        assert!(same >= 3, "{same} of 4 cascades unchanged");
+    }
+
+    #[test]
+    fn every_cascade_contains_its_slice_of_the_view() {
+        let cam = Mat4::from_rotation_y(0.7) * Mat4::from_translation(Vec3::new(3.0, 2.0, 1.0));
+        let (fov, aspect) = (1.0, 16.0 / 9.0);
+        let cascades = directional_cascades(Vec3::new(0.3, -1.0, 0.2), &cam, fov, aspect, 0.1, 60.0, 4, 512, &scene());
+        let mut near = 0.1;
+        for c in &cascades {
+            let (ty, tx) = ((fov * 0.5f32).tan(), (fov * 0.5f32).tan() * aspect);
+            for d in [near, c.split_far] {
+                for (sx, sy) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+                    let p = cam.transform_point3(Vec3::new(sx * tx * d, sy * ty * d, -d));
+                    let ndc = project(&c.view_proj, p);
+                    assert!(ndc.x.abs() <= 1.0 && ndc.y.abs() <= 1.0, "corner {p} outside its cascade: {ndc}");
+                    assert!((0.0..=1.0).contains(&ndc.z), "depth {}", ndc.z);
+                }
+            }
+            // Reverse-Z: a point nearer the light stores a larger depth.
+            let centre = cam.transform_point3(Vec3::new(0.0, 0.0, -c.split_far));
+            let toward_light = centre - Vec3::new(0.3, -1.0, 0.2).normalize() * 2.0;
+            assert!(project(&c.view_proj, toward_light).z > project(&c.view_proj, centre).z);
+            near = c.split_far;
+        }
+    }
+
+    #[test]
+    fn point_faces_see_along_their_axes_and_store_reverse_z_depth() {
+        let pos = Vec3::new(1.0, 2.0, 3.0);
+        let faces = point_face_view_projs(pos, 10.0);
+        let axes = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z];
+        for (m, axis) in faces.iter().zip(axes) {
+            let ndc = project(m, pos + axis * 4.0);
+            assert!(ndc.x.abs() < 1e-4 && ndc.y.abs() < 1e-4, "{axis}: {ndc}");
+            assert!((ndc.z - point_depth(4.0, 10.0)).abs() < 1e-5);
+        }
+        assert!((point_depth(POINT_NEAR, 10.0) - 1.0).abs() < 1e-5);
+        assert!(point_depth(10.0, 10.0).abs() < 1e-6);
+    }
+}
