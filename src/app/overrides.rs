@@ -1,7 +1,7 @@
 //! Command-line overrides of what a scene file says: `--post`, `--tonemap`, `--no-ssao`.
 
 use crate::render::RenderScene;
-use crate::scene::environment::{DEFAULT_ASCII_CELL, DEFAULT_EDGE_THRESHOLD, DEFAULT_SHARPEN};
+use crate::scene::environment::{AsciiSettings, DEFAULT_EDGE_THRESHOLD, DEFAULT_SHARPEN};
 use crate::scene::{PostEffect, TonemapOperator};
 use glam::Vec3;
 
@@ -48,7 +48,7 @@ pub fn parse_post_list(s: &str) -> Result<Vec<PostEffect>, String> {
             "sharpen" => Ok(PostEffect::Sharpen { strength: DEFAULT_SHARPEN }),
             "edges" => Ok(PostEffect::Edges { threshold: DEFAULT_EDGE_THRESHOLD, color: Vec3::ZERO }),
             "fxaa" => Ok(PostEffect::Fxaa),
-            "ascii" => Ok(PostEffect::Ascii { cell: DEFAULT_ASCII_CELL, color: true }),
+            "ascii" => Ok(PostEffect::Ascii(AsciiSettings::default())),
             other => Err(format!(
                 "expected a comma-separated list of sharpen, edges, fxaa, ascii (or none), found {other:?}"
             )),

@@ -2,6 +2,7 @@
 //! triangle that reads the previous image (ping-ponging between `ldr_a` and `ldr_b`) and the
 //! G-buffer, the last one writing the output.
 
+use super::ascii::{AsciiPass, AsciiTargets};
 use super::pass::{record_fullscreen, PassContext};
 use super::targets::{Targets, LDR_FORMAT};
 use crate::scene::PostEffect;
@@ -39,6 +40,7 @@ pub struct PostChain {
     sharpen: Pipeline,
     edges: Pipeline,
     fxaa: Pipeline,
+    ascii: AsciiPass,
     layout: PipelineLayout,
     /// One set reading `ldr_a`, one reading `ldr_b`; written at creation and on resize.
     sets: [vk::DescriptorSet; 2],
@@ -81,10 +83,12 @@ impl PostChain {
             .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
             .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
             .max_lod(0.0);
+        let ascii = AsciiPass::new(device, frame_layout, targets.extent, ascii_views(targets))?;
         let chain = PostChain {
             sharpen: pipeline("sharpen", shaders::POST_SHARPEN_FRAG)?,
             edges: pipeline("edges", shaders::POST_EDGES_FRAG)?,
             fxaa: pipeline("fxaa", shaders::POST_FXAA_FRAG)?,
+            ascii,
             layout,
             sets,
             _pool: pool,
@@ -92,12 +96,19 @@ impl PostChain {
             linear,
             nearest: Sampler::new(device, "post nearest", &nearest_info)?,
         };
-        chain.resize(device, targets);
+        chain.write_sets(device, targets);
         Ok(chain)
     }
 
-    /// Points the sets at the (new) targets. The device must be idle.
-    pub fn resize(&self, device: &Device, t: &Targets) {
+    /// Points the sets at the (new) targets and resizes the ASCII effect's own images. The
+    /// device must be idle.
+    pub fn resize(&mut self, device: &Device, t: &Targets) -> VkResult<()> {
+        self.ascii.resize(t.extent, ascii_views(t))?;
+        self.write_sets(device, t);
+        Ok(())
+    }
+
+    fn write_sets(&self, device: &Device, t: &Targets) {
         for (set, source) in self.sets.iter().zip([t.ldr_a.image.view, t.ldr_b.image.view]) {
             update_set(
                 device,
@@ -121,26 +132,34 @@ impl PostChain {
             PostEffect::Sharpen { .. } => "sharpen",
             PostEffect::Edges { .. } => "edges",
             PostEffect::Fxaa => "fxaa",
-            PostEffect::Ascii { .. } => "ascii",
+            PostEffect::Ascii(_) => "ascii",
         }
     }
 
-    /// Whether this build draws `effect` (the ASCII effect arrives with its own work).
-    pub fn supports(effect: &PostEffect) -> bool {
-        !matches!(effect, PostEffect::Ascii { .. })
+    /// Whether this build draws `effect` (every effect of the scene format, now).
+    pub fn supports(_effect: &PostEffect) -> bool {
+        true
     }
 
     /// Records `effect` reading `source` and writing `ldr_a`/`ldr_b` (the other one) or, when
     /// `last`, the output.
     pub fn record(
-        &self,
-        ctx: &PassContext,
+        &mut self,
+        ctx: &mut PassContext,
         targets: &mut Targets,
         frame_set: vk::DescriptorSet,
         effect: &PostEffect,
         source: Source,
         last: bool,
-    ) {
+    ) -> VkResult<()> {
+        let extent = targets.extent;
+        let Targets { ldr_a, ldr_b, output, depth, normal_roughness, .. } = targets;
+        let (src, dst, index) = match (source, last) {
+            (Source::A, false) => (ldr_a, ldr_b, 0),
+            (Source::B, false) => (ldr_b, ldr_a, 1),
+            (Source::A, true) => (ldr_a, output, 0),
+            (Source::B, true) => (ldr_b, output, 1),
+        };
         let (pipeline, push) = match *effect {
             PostEffect::Sharpen { strength } => {
                 (&self.sharpen, PostPush { params0: Vec4::new(strength, 0.0, 0.0, 0.0), params1: Vec4::ZERO })
@@ -148,18 +167,13 @@ impl PostChain {
             PostEffect::Edges { threshold, color } => {
                 (&self.edges, PostPush { params0: Vec4::new(threshold, 0.0, 0.0, 0.0), params1: color.extend(1.0) })
             }
-            PostEffect::Fxaa | PostEffect::Ascii { .. } => {
-                (&self.fxaa, PostPush { params0: Vec4::ZERO, params1: Vec4::ZERO })
+            PostEffect::Fxaa => (&self.fxaa, PostPush { params0: Vec4::ZERO, params1: Vec4::ZERO }),
+            PostEffect::Ascii(settings) => {
+                let t = AsciiTargets { source: src, depth, normal_roughness, output: dst, source_set: index };
+                return self.ascii.record(ctx, frame_set, &settings, t, extent);
             }
         };
-        let extent = targets.extent;
-        let Targets { ldr_a, ldr_b, output, depth, normal_roughness, .. } = targets;
-        let (src, dst, set) = match (source, last) {
-            (Source::A, false) => (ldr_a, ldr_b, self.sets[0]),
-            (Source::B, false) => (ldr_b, ldr_a, self.sets[1]),
-            (Source::A, true) => (ldr_a, output, self.sets[0]),
-            (Source::B, true) => (ldr_b, output, self.sets[1]),
-        };
+        let set = self.sets[index];
         let barriers = [
             src.transition(ImageAccess::FragmentSampled),
             depth.transition(ImageAccess::FragmentSampled),
@@ -172,5 +186,11 @@ impl PostChain {
             ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
         };
         record_fullscreen(ctx, dst.image.view, extent, pipeline.raw, self.layout.raw, &[frame_set, set]);
+        Ok(())
     }
+}
+
+/// What the ASCII effect's sets read: `ldr_a`, `ldr_b`, depth, normals.
+fn ascii_views(t: &Targets) -> [vk::ImageView; 4] {
+    [t.ldr_a.image.view, t.ldr_b.image.view, t.depth.image.view, t.normal_roughness.image.view]
 }

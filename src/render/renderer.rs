@@ -234,7 +234,7 @@ impl Renderer {
         self.ssao.resize(&self.device, &self.targets);
         self.lighting.resize(&self.device, &self.targets);
         self.tonemap.resize(&self.device, &self.targets);
-        self.post_chain.resize(&self.device, &self.targets);
+        self.post_chain.resize(&self.device, &self.targets)?;
         Ok(())
     }
 
@@ -410,8 +410,7 @@ impl Renderer {
             for (i, effect) in effects.iter().enumerate() {
                 let source = if i % 2 == 0 { Source::A } else { Source::B };
                 ctx.record_pass(PostChain::effect_name(effect), |ctx| {
-                    post_chain.record(ctx, targets, set, effect, source, i + 1 == effects.len());
-                    Ok(())
+                    post_chain.record(ctx, targets, set, effect, source, i + 1 == effects.len())
                 })?;
             }
             Ok(())

@@ -102,11 +102,57 @@ pub enum PostEffect {
         color: Vec3,
     },
     /// Text-mode art on `cell` x `cell` pixel cells.
-    Ascii {
-        cell: u32,
-        color: bool,
-    },
+    Ascii(AsciiSettings),
     Fxaa,
+}
+
+/// How the ASCII effect colours a cell.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AsciiMode {
+    /// Foreground glyphs on the background colour (both reduced to the palette).
+    Classic,
+    /// Each cell's own colour: the glyph is the mask between the two palette colours nearest it.
+    #[default]
+    Color,
+}
+
+/// The ASCII-art effect's parameters (`docs/scene-format.md`, "ascii").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AsciiSettings {
+    /// Cell size in pixels (4..=64).
+    pub cell: u32,
+    /// Palette levels per channel (2..=16).
+    pub levels: u32,
+    /// Multiplier on each cell's mean luminance before the power curve.
+    pub exposure: f32,
+    /// Power curve on that luminance (`(exposure * l)^gamma`): above 1 darkens the midtones.
+    pub gamma: f32,
+    /// The share of a cell's pixels (0..1) that must agree on one direction for an edge glyph.
+    pub edge_threshold: f32,
+    pub mode: AsciiMode,
+    /// Glyph colour in classic mode (linear RGB).
+    pub foreground: Vec3,
+    /// Paper colour in classic mode and the colour depth fades toward (linear RGB).
+    pub background: Vec3,
+    /// View distances (start, end) over which cells fade to the background; `None`: no fade.
+    pub depth_fade: Option<(f32, f32)>,
+}
+
+impl Default for AsciiSettings {
+    fn default() -> Self {
+        AsciiSettings {
+            cell: DEFAULT_ASCII_CELL,
+            levels: 4,
+            exposure: 1.0,
+            gamma: 1.0,
+            edge_threshold: 0.125,
+            mode: AsciiMode::Color,
+            foreground: Vec3::ONE,
+            background: Vec3::ZERO,
+            depth_fade: None,
+        }
+    }
 }
 
 pub const DEFAULT_SHARPEN: f32 = 0.5;

@@ -86,7 +86,7 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
     let (name, allowed): (&str, &[&str]) = match p.effect {
         PostEffectName::Sharpen => ("sharpen", &["strength"]),
         PostEffectName::Edges => ("edges", &["threshold", "color"]),
-        PostEffectName::Ascii => ("ascii", &["cell", "color"]),
+        PostEffectName::Ascii => ("ascii", &ASCII_FIELDS),
         PostEffectName::Fxaa => ("fxaa", &[]),
     };
     let present = [
@@ -94,6 +94,14 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
         ("threshold", p.threshold.is_some()),
         ("color", p.color.is_some()),
         ("cell", p.cell.is_some()),
+        ("levels", p.levels.is_some()),
+        ("exposure", p.exposure.is_some()),
+        ("gamma", p.gamma.is_some()),
+        ("edge_threshold", p.edge_threshold.is_some()),
+        ("mode", p.mode.is_some()),
+        ("foreground", p.foreground.is_some()),
+        ("background", p.background.is_some()),
+        ("depth_fade", p.depth_fade.is_some()),
     ];
     if let Some((field, _)) = present.iter().find(|(f, set)| *set && !allowed.contains(f)) {
         let expected = if allowed.is_empty() { "no fields but effect".to_string() } else { allowed.join(", ") };
@@ -113,24 +121,46 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
             };
             PostEffect::Edges { threshold: p.threshold.map_or(DEFAULT_EDGE_THRESHOLD, |t| t.0), color }
         }
-        PostEffectName::Ascii => {
-            let cell = p.cell.unwrap_or(DEFAULT_ASCII_CELL);
-            if !(4..=64).contains(&cell) {
-                return Err(
-                    src.error_at(&at(&base, &["cell"]), format!("expected a cell size from 4 to 64, found {cell}"))
-                );
-            }
-            let color = match &p.color {
-                None => true,
-                Some(RawPostColor::Switch(b)) => *b,
-                Some(RawPostColor::Rgb(_)) => {
-                    return Err(src.error_at(&at(&base, &["color"]), "expected true or false, found an array"))
-                }
-            };
-            PostEffect::Ascii { cell, color }
-        }
+        PostEffectName::Ascii => PostEffect::Ascii(ascii(src, &base, p)?),
         PostEffectName::Fxaa => PostEffect::Fxaa,
     })
+}
+
+/// The fields the ascii effect takes.
+const ASCII_FIELDS: [&str; 9] =
+    ["cell", "levels", "exposure", "gamma", "edge_threshold", "mode", "foreground", "background", "depth_fade"];
+
+fn ascii(src: &Source, base: &[Seg], p: &RawPost) -> Result<AsciiSettings, SceneError> {
+    let mut a = AsciiSettings::default();
+    if let Some(cell) = p.cell {
+        if !(4..=64).contains(&cell) {
+            return Err(src.error_at(&at(base, &["cell"]), format!("expected a cell size from 4 to 64, found {cell}")));
+        }
+        a.cell = cell;
+    }
+    if let Some(levels) = p.levels {
+        if !(2..=16).contains(&levels) {
+            return Err(src.error_at(&at(base, &["levels"]), format!("expected 2 to 16 levels, found {levels}")));
+        }
+        a.levels = levels;
+    }
+    a.exposure = p.exposure.map_or(a.exposure, |e| e.0);
+    a.gamma = p.gamma.map_or(a.gamma, |g| g.0);
+    a.edge_threshold = p.edge_threshold.map_or(a.edge_threshold, |t| t.0);
+    a.mode = p.mode.unwrap_or(a.mode);
+    a.foreground = p.foreground.map_or(a.foreground, |c| c.0);
+    a.background = p.background.map_or(a.background, |c| c.0);
+    if let Some(fade) = p.depth_fade {
+        let (start, end) = (fade.0.x, fade.0.y);
+        if start < 0.0 || end <= start {
+            return Err(src.error_at(
+                &at(base, &["depth_fade"]),
+                format!("expected [start, end] with 0 <= start < end, found [{start}, {end}]"),
+            ));
+        }
+        a.depth_fade = Some((start, end));
+    }
+    Ok(a)
 }
 
 pub fn settings(src: &Source, raw: Option<&RawSettings>) -> Result<Settings, SceneError> {

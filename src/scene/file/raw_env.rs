@@ -1,7 +1,7 @@
 //! The scene-wide sections as serde reads them: environment, tonemap, post, settings.
 
-use super::values::{NonNegative, Positive, Rgb, Unit};
-use crate::scene::environment::{FogModeName, PostEffectName, TonemapOperator};
+use super::values::{NonNegative, Positive, Rgb, Unit, V2};
+use crate::scene::environment::{AsciiMode, FogModeName, PostEffectName, TonemapOperator};
 use serde::Deserialize;
 
 #[derive(Deserialize, Default)]
@@ -47,6 +47,14 @@ pub struct RawPost {
     pub threshold: Option<NonNegative>,
     pub color: Option<RawPostColor>,
     pub cell: Option<u32>,
+    pub levels: Option<u32>,
+    pub exposure: Option<Positive>,
+    pub gamma: Option<Positive>,
+    pub edge_threshold: Option<Unit>,
+    pub mode: Option<AsciiMode>,
+    pub foreground: Option<Rgb>,
+    pub background: Option<Rgb>,
+    pub depth_fade: Option<V2>,
 }
 
 /// `color` means an RGB colour for `edges` and a switch for `ascii`.

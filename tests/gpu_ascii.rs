@@ -1,0 +1,272 @@
+//! The ASCII-art post effect, measured on the output's pixels: every cell is read back as a
+//! glyph of piazza's font (by comparing its pixel pattern with each glyph), never as a golden
+//! image.
+
+use glam::{Mat4, Vec3};
+use piazza::assets::builtin_mesh;
+use piazza::assets::font::{self, Cell, FILL_RAMP, FILL_RAMP_INK, GLYPH_COUNT};
+use piazza::render::scene_input::Shader;
+use piazza::render::{CameraView, DrawObject, Light, Material, Pixels, RenderScene, Renderer};
+use piazza::scene::camera::Projection;
+use piazza::scene::environment::{AsciiMode, AsciiSettings};
+use piazza::scene::{PostEffect, TonemapOperator};
+use piazza::testing::GpuTest;
+use piazza::vk::VkResult;
+
+fn object(r: &mut Renderer, mesh: &str, world: Mat4, m: &Material) -> VkResult<DrawObject> {
+    let mesh = r.add_mesh(&builtin_mesh(mesh).unwrap())?;
+    let material = r.add_material("test", m)?;
+    Ok(DrawObject { mesh, world, material, index_range: None })
+}
+
+fn unlit(color: Vec3) -> Material {
+    let mut m = Material::plain(color, 1.0, 0.0);
+    m.shader = Shader::Unlit;
+    m
+}
+
+/// White glyphs on black with a two-level palette: a pixel is ink exactly when it is white.
+fn classic(cell: u32) -> AsciiSettings {
+    AsciiSettings {
+        cell,
+        levels: 2,
+        mode: AsciiMode::Classic,
+        foreground: Vec3::ONE,
+        background: Vec3::ZERO,
+        ..AsciiSettings::default()
+    }
+}
+
+fn rgb(p: &Pixels, x: u32, y: u32) -> [u8; 3] {
+    let i = ((y * p.width + x) * 4) as usize;
+    [p.bytes[i], p.bytes[i + 1], p.bytes[i + 2]]
+}
+
+/// The glyphs whose pattern, scaled to `cell` with nearest sampling and clipped to the `w` x `h`
+/// visible part of the cell at (`x0`, `y0`), matches `is_ink` there.
+fn matching_glyphs(cell: u32, w: u32, h: u32, is_ink: impl Fn(u32, u32) -> bool) -> Vec<usize> {
+    let (font_cell, atlas) = if cell >= 16 { (Cell::Px16, 16) } else { (Cell::Px8, 8) };
+    (0..GLYPH_COUNT)
+        .filter(|&g| {
+            (0..h).all(|y| (0..w).all(|x| font::ink(g, font_cell, x * atlas / cell, y * atlas / cell) == is_ink(x, y)))
+        })
+        .collect()
+}
+
+/// The glyph of every cell of a classic white-on-black render (`None` where no glyph matches),
+/// row by row; partial cells are matched on their visible part.
+fn read_glyphs(p: &Pixels, cell: u32) -> Vec<Vec<Option<usize>>> {
+    (0..p.height.div_ceil(cell))
+        .map(|cy| {
+            (0..p.width.div_ceil(cell))
+                .map(|cx| {
+                    let (x0, y0) = (cx * cell, cy * cell);
+                    let (w, h) = (cell.min(p.width - x0), cell.min(p.height - y0));
+                    let glyphs = matching_glyphs(cell, w, h, |x, y| rgb(p, x0 + x, y0 + y) == [255; 3]);
+                    // Several glyphs can share a clipped pattern; prefer the fill ramp's, then the lowest.
+                    glyphs.iter().copied().find(|g| FILL_RAMP.contains(g)).or(glyphs.first().copied())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn ascii_scene(scene: RenderScene, settings: AsciiSettings) -> RenderScene {
+    RenderScene { post: vec![PostEffect::Ascii(settings)], tonemap: TonemapOperator::None, ..scene }
+}
+
+/// A unit cube on a wide floor under a low sun, with sky behind: edges, shading and sky.
+fn box_on_floor(r: &mut Renderer) -> VkResult<RenderScene> {
+    let grey = Material::plain(Vec3::new(0.8, 0.6, 0.4), 0.9, 0.0);
+    let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(20.0)), &grey)?;
+    let cube = object(r, "cube", Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)), &grey)?;
+    Ok(RenderScene {
+        camera: CameraView::look_at(Vec3::new(1.2, 1.6, 3.0), Vec3::new(0.0, 0.3, 0.0), 50.0),
+        objects: vec![floor, cube],
+        lights: vec![Light::directional(Vec3::new(-0.4, -1.0, -0.6), Vec3::ONE, 3.0)],
+        ambient: Vec3::splat(0.2),
+        sky_color: Vec3::new(0.3, 0.4, 0.7),
+        ..RenderScene::default()
+    })
+}
+
+#[test]
+fn every_full_cell_is_one_glyph_in_two_palette_colours() {
+    let gpu = GpuTest::new();
+    let levels = 4;
+    let settings = AsciiSettings { levels, mode: AsciiMode::Color, ..AsciiSettings::default() };
+    let mut frame = gpu.render(160, 120, |r| Ok(ascii_scene(box_on_floor(r)?, settings)));
+    let p = frame.pixels("output");
+    let palette: Vec<i32> = (0..levels).map(|k| (255.0 * k as f32 / (levels - 1) as f32).round() as i32).collect();
+    let in_palette = |c: [u8; 3]| c.iter().all(|&v| palette.iter().any(|&q| (q - v as i32).abs() <= 1));
+    let (mut two_colour, mut glyphs_seen) = (0, std::collections::BTreeSet::new());
+    for cy in 0..120 / 8 {
+        for cx in 0..160 / 8 {
+            let (x0, y0) = (cx * 8, cy * 8);
+            let mut colours: Vec<[u8; 3]> = Vec::new();
+            for y in 0..8 {
+                for x in 0..8 {
+                    let c = rgb(&p, x0 + x, y0 + y);
+                    if !colours.contains(&c) {
+                        colours.push(c);
+                    }
+                }
+            }
+            assert!(colours.len() <= 2, "cell ({cx}, {cy}) holds {} colours: {colours:?}", colours.len());
+            for c in &colours {
+                assert!(in_palette(*c), "cell ({cx}, {cy}): {c:?} is not in the {levels}-level palette {palette:?}");
+            }
+            // Ink is the upper palette colour of the pair: brighter in every channel.
+            let ink = *colours.iter().max_by_key(|c| c.iter().map(|&v| v as u32).sum::<u32>()).unwrap();
+            let glyphs = if colours.len() == 2 {
+                two_colour += 1;
+                matching_glyphs(8, 8, 8, |x, y| rgb(&p, x0 + x, y0 + y) == ink)
+            } else {
+                vec![0, font::BLOCK] // one colour: a space (all paper) or a block (all ink)
+            };
+            assert!(!glyphs.is_empty(), "cell ({cx}, {cy}) is not a glyph of the font");
+            glyphs_seen.insert(glyphs[0]);
+        }
+    }
+    assert!(two_colour > 50, "only {two_colour} cells show a glyph in two colours");
+    assert!(glyphs_seen.len() >= 4, "a lit box on a floor uses several glyphs, found {glyphs_seen:?}");
+}
+
+#[test]
+fn silhouettes_give_oriented_edge_glyphs_and_a_flat_wall_only_fill_glyphs() {
+    let gpu = GpuTest::new();
+    // A tall box in front of a far, flat wall, seen straight on: its sides are vertical lines.
+    let mut frame = gpu.render(192, 128, |r| {
+        let wall = object(
+            r,
+            "plane",
+            Mat4::from_translation(Vec3::new(0.0, 0.0, -4.0))
+                * Mat4::from_rotation_x(90f32.to_radians())
+                * Mat4::from_scale(Vec3::splat(40.0)),
+            &unlit(Vec3::splat(0.1)),
+        )?;
+        let pillar = object(r, "cube", Mat4::from_scale(Vec3::new(1.0, 8.0, 1.0)), &unlit(Vec3::splat(0.5)))?;
+        let scene = RenderScene {
+            camera: CameraView::look_at(Vec3::new(0.0, 0.0, 6.0), Vec3::ZERO, 50.0),
+            objects: vec![wall, pillar],
+            ..RenderScene::default()
+        };
+        Ok(ascii_scene(scene, classic(8)))
+    });
+    let p = frame.pixels("output");
+    let glyphs = read_glyphs(&p, 8);
+    let (left, _) = frame.project(Vec3::new(-0.5, 0.0, 0.5));
+    let (right, _) = frame.project(Vec3::new(0.5, 0.0, 0.5));
+    let edge_cells = |x: f32| -> (usize, usize) {
+        let cx = (x / 8.0) as usize;
+        let rows = 2..glyphs.len() - 2;
+        let n = rows.clone().count();
+        let vertical = rows
+            .filter(|&cy| (cx.saturating_sub(1)..=cx + 1).any(|c| glyphs[cy][c] == Some(font::EDGE_VERTICAL)))
+            .count();
+        (vertical, n)
+    };
+    for (side, x) in [("left", left), ("right", right)] {
+        let (vertical, rows) = edge_cells(x);
+        assert!(vertical == rows, "the pillar's {side} side (x {x}) shows | in {vertical} of {rows} rows: {glyphs:?}");
+    }
+    // The wall well away from the pillar: fill glyphs only (a wall of luma ~0.35 is not empty).
+    for row in &glyphs {
+        for (cx, g) in row.iter().enumerate() {
+            let centre = cx as f32 * 8.0 + 4.0;
+            if centre < left - 24.0 || centre > right + 24.0 {
+                let g = g.expect("every cell is a glyph");
+                assert!(FILL_RAMP.contains(&g) && g != 0, "wall cell {cx} holds glyph {g}, not a fill glyph");
+            }
+        }
+    }
+
+    // A level camera over an endless floor: the horizon is a row of `-`.
+    let mut frame = gpu.render(192, 128, |r| {
+        let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(400.0)), &unlit(Vec3::splat(0.3)))?;
+        let scene = RenderScene {
+            camera: CameraView::look_at(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 1.0, -10.0), 50.0),
+            objects: vec![floor],
+            sky_color: Vec3::new(0.05, 0.05, 0.08),
+            ..RenderScene::default()
+        };
+        Ok(ascii_scene(scene, classic(8)))
+    });
+    let p = frame.pixels("output");
+    let glyphs = read_glyphs(&p, 8);
+    let (_, horizon) = frame.project(Vec3::new(0.0, 0.0, -390.0));
+    let cy = (horizon / 8.0) as usize;
+    let dashes = (0..glyphs[0].len())
+        .filter(|&cx| (cy - 1..=cy + 1).any(|r| glyphs[r][cx] == Some(font::EDGE_HORIZONTAL)))
+        .count();
+    assert!(dashes == glyphs[0].len(), "the horizon (y {horizon}) shows - in {dashes} of {} columns", glyphs[0].len());
+    let verticals = glyphs.iter().flatten().filter(|g| **g == Some(font::EDGE_VERTICAL)).count();
+    assert_eq!(verticals, 0, "a horizon has no vertical edges");
+}
+
+#[test]
+fn a_luminance_ramp_maps_to_glyphs_of_increasing_ink() {
+    let gpu = GpuTest::new();
+    // Seven unlit strips, each four cells wide, filling an orthographic view; perceptual luma
+    // rises 0 to 0.9 (linear value = luma^2 for a grey).
+    let lumas = [0.0f32, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9];
+    let (width, strip) = (7 * 32, 32.0);
+    let mut frame = gpu.render(width, 64, |r| {
+        let mut objects = Vec::new();
+        for (i, l) in lumas.iter().enumerate() {
+            let x = -3.0 + i as f32;
+            let world = Mat4::from_translation(Vec3::new(x, 0.0, 0.0))
+                * Mat4::from_rotation_x(90f32.to_radians())
+                * Mat4::from_scale(Vec3::new(1.0, 1.0, 4.0));
+            objects.push(object(r, "plane", world, &unlit(Vec3::splat(l * l)))?);
+        }
+        let mut camera = CameraView::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 50.0);
+        camera.projection = Projection::Orthographic { height: 2.0, near: 0.1, far: 20.0 };
+        Ok(ascii_scene(RenderScene { camera, objects, ..RenderScene::default() }, classic(8)))
+    });
+    let p = frame.pixels("output");
+    let glyphs = read_glyphs(&p, 8);
+    let mut inks = Vec::new();
+    for (i, l) in lumas.iter().enumerate() {
+        let cx = ((i as f32 + 0.5) * strip / 8.0) as usize;
+        let g = glyphs[4][cx].unwrap_or_else(|| panic!("strip {i}: no glyph"));
+        let step = FILL_RAMP.iter().position(|&r| r == g).unwrap_or_else(|| panic!("strip {i} (luma {l}): glyph {g}"));
+        inks.push(FILL_RAMP_INK[step]);
+    }
+    for w in inks.windows(2) {
+        assert!(w[1] > w[0], "ink rises strictly with luminance: {inks:?} for {lumas:?}");
+    }
+}
+
+#[test]
+fn cells_of_16_work_and_partial_cells_are_clipped_without_artefacts() {
+    let gpu = GpuTest::new();
+    let (w, h) = (321, 181);
+    let mut frame = gpu.render(w, h, |r| Ok(ascii_scene(box_on_floor(r)?, classic(16))));
+    let p = frame.pixels("output");
+    for y in 0..h {
+        for x in 0..w {
+            let c = rgb(&p, x, y);
+            assert!(c == [0; 3] || c == [255; 3], "pixel ({x}, {y}) is {c:?}, neither ink nor paper");
+        }
+    }
+    let glyphs = read_glyphs(&p, 16);
+    assert_eq!(
+        (glyphs[0].len(), glyphs.len()),
+        (21, 12),
+        "20 full columns and a 1 px one, 11 full rows and a 5 px one"
+    );
+    let mut inked_partials = 0;
+    for (cy, row) in glyphs.iter().enumerate() {
+        for (cx, g) in row.iter().enumerate() {
+            let g = g.unwrap_or_else(|| panic!("cell ({cx}, {cy}) is not a (clipped) 16 px glyph"));
+            if cy == 11 && g != 0 {
+                inked_partials += 1;
+            }
+        }
+    }
+    // The bottom row shows the top 5 rows of its glyphs, so some must carry ink (the floor is lit).
+    assert!(inked_partials > 5, "only {inked_partials} partial bottom cells show ink");
+    let distinct: std::collections::BTreeSet<_> = glyphs.iter().flatten().flatten().collect();
+    assert!(distinct.len() >= 4, "16 px cells use several glyphs: {distinct:?}");
+}
