@@ -37,13 +37,14 @@ pub fn humanize(msg: &str) -> String {
     msg.replace("EOF", "end of file")
 }
 
-/// serde lists choices as "expected one of `a`, `b`", "expected `a`" or "there are no fields".
+/// serde lists choices as "expected one of `a`, `b`", "expected `a` or `b`", "expected `a`" or
+/// "there are no fields".
 fn choices(s: &str) -> String {
     if let Some(list) = s.strip_prefix("expected one of ") {
         let names: Vec<&str> = list.split(", ").map(unquote).collect();
         format!("one of {}", names.join(", "))
     } else if let Some(one) = s.strip_prefix("expected ") {
-        unquote(one).to_string()
+        one.split(" or ").map(unquote).collect::<Vec<_>>().join(" or ")
     } else if s.starts_with("there are no") {
         "no fields here".to_string()
     } else {
@@ -106,6 +107,7 @@ mod tests {
                 "expected one of point, spot, directional, found \"sun\"",
             ),
             ("unknown variant `x`, expected `fxaa`", "expected fxaa, found \"x\""),
+            ("unknown variant `x`, expected `classic` or `color`", "expected classic or color, found \"x\""),
             (
                 "unknown field `colour`, expected one of `a`, `b`",
                 "expected one of a, b, found unknown field \"colour\"",
