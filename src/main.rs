@@ -7,7 +7,9 @@ use piazza::app::headless::{render_headless, HeadlessDesc, HeadlessRender};
 use piazza::app::output::{free_output_path, parse_size, scene_stem, write_png};
 use piazza::app::overrides::{parse_post_arg, parse_tonemap, Overrides, PostList};
 use piazza::app::viewer::{run_viewer, ViewerDesc};
-use piazza::profile::table::pass_table;
+use piazza::profile::report::{ProfileReport, RunInfo, ValidationSummary};
+use piazza::profile::table::{pass_table, profile_table};
+use piazza::profile::trace::chrome_trace;
 use piazza::scene::TonemapOperator;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -148,14 +150,18 @@ struct RenderArgs {
 #[derive(Args)]
 struct ProfileArgs {
     scene: Option<PathBuf>,
+    /// Frames measured after the warm-up frames.
     #[arg(long, default_value_t = 120)]
     frames: usize,
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
     size: (u32, u32),
-    /// Chrome trace output (not built yet).
-    #[arg(long)]
+    /// Frames rendered and discarded first (the first includes shader compilation).
+    #[arg(long, default_value_t = 3, value_name = "N")]
+    warmup: usize,
+    /// Write the measured frames as Chrome trace-event JSON (Perfetto, chrome://tracing).
+    #[arg(long, value_name = "OUT.json")]
     trace: Option<PathBuf>,
-    /// One JSON object on stdout (not built yet).
+    /// Print one JSON object on stdout instead of the table (schema: docs/performance.md).
     #[arg(long)]
     json: bool,
     /// Draw every object, visible or not (to compare against frustum culling).
@@ -271,27 +277,43 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
 }
 
 fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
-    if args.trace.is_some() || args.json {
-        anyhow::bail!(
-            "--trace and --json are not built yet (the profiling work adds them); run without them for the table"
-        );
-    }
-    let frames = args.frames.max(1);
+    let scene = args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
     let result = render_headless(&HeadlessDesc {
-        scene: args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)),
+        scene: scene.clone(),
         size: args.size,
         time: 0.0,
         camera: None,
         validation: global.validation,
         gpu: global.gpu.clone(),
-        warmup_frames: 3,
-        frames,
+        warmup_frames: args.warmup,
+        frames: args.frames.max(1),
         culling: !args.no_culling,
         overrides: args.looks.overrides(),
     })
     .context("profiling")?;
-    println!("{} at {}x{}, {frames} frames after 3 warm-up frames", result.device_name, args.size.0, args.size.1);
-    print!("{}", pass_table(&result.reports));
+    let run = RunInfo {
+        device: result.device_name.clone(),
+        scene: scene.display().to_string(),
+        size: [args.size.0, args.size.1],
+        warmup_frames: args.warmup,
+        culling: !args.no_culling,
+        setup_ms: result.setup_ms,
+    };
+    let mut report = ProfileReport::new(&run, &result.reports, &result.warmup_reports);
+    report.validation =
+        result.validation.as_ref().map(|c| ValidationSummary { errors: c.errors(), warnings: c.warnings() });
+    if let Some(path) = &args.trace {
+        let trace = chrome_trace(&result.device_name, &result.reports);
+        std::fs::write(path, serde_json::to_vec(&trace)?).with_context(|| format!("writing {}", path.display()))?;
+        eprintln!("piazza: wrote {} ({} frames, GPU spans aligned at submit)", path.display(), result.reports.len());
+    }
+    if args.json {
+        // stdout holds the JSON object alone; the validation counts are inside it.
+        println!("{}", serde_json::to_string_pretty(&report)?);
+        let errors = report.validation.as_ref().map_or(0, |v| v.errors);
+        return Ok(if errors > 0 { ExitCode::FAILURE } else { ExitCode::SUCCESS });
+    }
+    print!("{}", profile_table(&report));
     Ok(validation_exit(&result))
 }
 

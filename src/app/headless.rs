@@ -33,7 +33,12 @@ pub struct HeadlessDesc {
 
 pub struct HeadlessRender {
     pub image: Pixels,
+    /// The kept frames, in order.
     pub reports: Vec<FrameReport>,
+    /// The warm-up frames, in order (the first includes shader compilation).
+    pub warmup_reports: Vec<FrameReport>,
+    /// Milliseconds from before the Vulkan context was created until the scene was on the GPU.
+    pub setup_ms: f64,
     pub device_name: String,
     /// The instance's validation counts, alive after the instance is gone (its destruction
     /// messages are counted too).
@@ -58,11 +63,13 @@ pub fn load_scene(path: &Path, camera: Option<&str>, time: f64) -> anyhow::Resul
 pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     // The scene is read before any Vulkan work, so a bad file fails fast and names itself.
     let (scene, assets) = load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?;
+    let setup = std::time::Instant::now();
     let ctx =
         Context::new(&ContextDesc { validation: desc.validation, gpu: desc.gpu.clone(), surface_extensions: vec![] })?;
     let validation = desc.validation.then(|| ctx.instance.validation_counts());
     let device_name = ctx.device.info.name.clone();
-    let (image, reports) = {
+    let setup_ms;
+    let (image, warmup_reports, reports) = {
         let mut renderer_desc = RendererDesc::headless(desc.size.0, desc.size.1);
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
@@ -70,13 +77,13 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
         let mut frame = gpu.frame(&scene, &assets);
         desc.overrides.apply(&mut frame);
-        for _ in 0..desc.warmup_frames {
-            renderer.render_and_wait(&frame)?;
-        }
+        setup_ms = setup.elapsed().as_secs_f64() * 1e3;
+        let warmup =
+            (0..desc.warmup_frames).map(|_| renderer.render_and_wait(&frame)).collect::<Result<Vec<_>, _>>()?;
         let reports =
             (0..desc.frames.max(1)).map(|_| renderer.render_and_wait(&frame)).collect::<Result<Vec<_>, _>>()?;
-        (renderer.read_target("output")?, reports)
+        (renderer.read_target("output")?, warmup, reports)
     };
     drop(ctx);
-    Ok(HeadlessRender { image, reports, device_name, validation })
+    Ok(HeadlessRender { image, reports, warmup_reports, setup_ms, device_name, validation })
 }

@@ -1,5 +1,6 @@
 //! The per-pass timing table.
 
+use super::report::{PassStats, ProfileReport};
 use super::stats::summarize;
 use crate::render::FrameReport;
 use std::fmt::Write as _;
@@ -35,13 +36,85 @@ pub fn pass_table(frames: &[FrameReport]) -> String {
     out
 }
 
+/// `piazza profile`'s table: device and resolution, then GPU passes (median, p95, max, share of
+/// the frame), CPU steps, counters and the warm-up cost.
+pub fn profile_table(report: &ProfileReport) -> String {
+    let mut out = String::new();
+    let [w, h] = report.size;
+    let _ = writeln!(
+        out,
+        "{} at {w}x{h}: {} frames after {} warm-up frames, culling {}",
+        report.device,
+        report.frames,
+        report.warmup_frames,
+        if report.culling { "on" } else { "off" }
+    );
+    let row = |out: &mut String, label: &str, s: &super::report::Stat, share: Option<f64>| {
+        let share = share.map_or(String::new(), |x| format!("{:>6.1}%", 100.0 * x));
+        let _ = writeln!(out, "{label:<28} {:>9.3} {:>9.3} {:>9.3} {share:>7}", s.median_ms, s.p95_ms, s.max_ms);
+    };
+    let _ = writeln!(out, "{:<28} {:>9} {:>9} {:>9} {:>7}", "pass (GPU)", "median ms", "p95 ms", "max ms", "share");
+    fn walk(
+        out: &mut String,
+        passes: &[PassStats],
+        depth: usize,
+        row: &dyn Fn(&mut String, &str, &super::report::Stat, Option<f64>),
+    ) {
+        for p in passes {
+            let leaf = p.name.rsplit('/').next().unwrap_or(&p.name);
+            row(out, &format!("{}{leaf}", "  ".repeat(depth)), &p.stat, Some(p.share));
+            walk(out, &p.children, depth + 1, row);
+        }
+    }
+    walk(&mut out, &report.passes, 0, &row);
+    let frame = super::report::Stat {
+        median_ms: report.frame_median_ms,
+        p95_ms: report.frame_p95_ms,
+        max_ms: report.frame_max_ms,
+    };
+    row(&mut out, "frame", &frame, Some(1.0));
+    let _ = writeln!(out, "{:<28} {:>9} {:>9} {:>9}", "step (CPU)", "median ms", "p95 ms", "max ms");
+    for (name, stat) in &report.cpu.0 {
+        row(&mut out, name, stat, None);
+    }
+    let c = &report.counters;
+    let _ = writeln!(
+        out,
+        "gbuffer: {} draws, {} culled, {} triangles; binds: {} pipeline, {} descriptor, {} vertex buffer; {} pipelines created",
+        c.draws, c.culled, c.triangles, c.pipeline_binds, c.descriptor_binds, c.vertex_buffer_binds, c.pipelines_created
+    );
+    let wu = &report.warmup;
+    if wu.frames > 0 {
+        let _ = writeln!(
+            out,
+            "first warm-up frame: {:.1} ms wall ({:.0}x the steady median), {:.1} ms GPU ({:.1}x); setup {:.0} ms",
+            wu.first_frame_wall_ms, wu.wall_ratio, wu.first_frame_gpu_ms, wu.gpu_ratio, report.setup_ms
+        );
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::vk::query::SpanTiming;
 
+    #[test]
+    fn profile_table_heads_with_the_device_and_indents_children() {
+        let span = |name: &str, depth, ms| SpanTiming { name: name.into(), depth, ms, start_ms: 0.0 };
+        let frames =
+            [FrameReport { passes: vec![span("post", 0, 2.0), span("post/fxaa", 1, 1.0)], ..Default::default() }];
+        let run = super::super::report::RunInfo { device: "llvmpipe".into(), size: [320, 180], ..Default::default() };
+        let table = profile_table(&ProfileReport::new(&run, &frames, &[]));
+        let lines: Vec<&str> = table.lines().collect();
+        assert!(lines[0].starts_with("llvmpipe at 320x180: 1 frames"), "{table}");
+        assert!(lines[2].starts_with("post ") && lines[2].contains("100.0%"), "{table}");
+        assert!(lines[3].starts_with("  fxaa") && lines[3].contains("50.0%"), "{table}");
+        assert!(lines[4].starts_with("frame"), "{table}");
+    }
+
     fn frame(forward: f64, tonemap: f64) -> FrameReport {
-        let span = |name: &str, depth, ms| SpanTiming { name: name.into(), depth, ms };
+        let span = |name: &str, depth, ms| SpanTiming { name: name.into(), depth, ms, start_ms: 0.0 };
         FrameReport {
             passes: vec![span("forward", 0, forward), span("post", 0, tonemap), span("post/tonemap", 1, tonemap)],
             cpu_record_ms: 0.1,

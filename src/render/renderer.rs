@@ -23,6 +23,7 @@ use super::targets::Targets;
 use super::tonemap::TonemapPass;
 use crate::assets::upload::GpuMesh;
 use crate::assets::{Aabb, MeshData};
+use crate::profile::cpu::CpuTimeline;
 use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
 use crate::vk::error::Context as _;
@@ -64,6 +65,9 @@ pub struct FrameReport {
     pub gbuffer: PassCounters,
     /// Pipelines created so far (a static scene stops creating them after its first frame).
     pub pipelines_created: u64,
+    /// This frame's CPU steps, from the start of `submit` to reading its timings (`None` when
+    /// the frame was already reported once).
+    pub cpu: Option<CpuTimeline>,
 }
 
 impl FrameReport {
@@ -112,6 +116,8 @@ pub struct Renderer {
     /// Timings of the most recently completed frame.
     last_report: FrameReport,
     last_cpu_ms: f64,
+    /// The CPU steps of the frame in flight in each slot, until `finish` reports them.
+    cpu_timelines: Vec<Option<CpuTimeline>>,
     device: Arc<Device>,
 }
 
@@ -163,6 +169,7 @@ impl Renderer {
             counters: PassCounters::default(),
             last_report: FrameReport::default(),
             last_cpu_ms: 0.0,
+            cpu_timelines: vec![None; n],
             device: device.clone(),
         })
     }
@@ -349,9 +356,12 @@ impl Renderer {
     /// Records and submits a frame; returns its slot.
     fn submit(&mut self, scene: &RenderScene, present: Option<PresentTarget>) -> VkResult<usize> {
         let started = Instant::now();
+        let mut cpu = CpuTimeline::start();
         self.begin_frame()?;
+        cpu.lap("begin");
         let slot = self.reserved.take().ok_or_else(|| VkError::Other("no frame slot reserved".into()))?;
         self.prepare(scene)?;
+        cpu.lap("prepare");
         let half_res = scene.ssao.is_some_and(|s| s.half_res);
         if half_res != self.ao_half_res {
             self.recreate_targets(self.targets.extent, half_res)?;
@@ -378,6 +388,7 @@ impl Renderer {
         unsafe { device.raw.reset_command_pool(frame.pool.raw, vk::CommandPoolResetFlags::empty()) }
             .call("vkResetCommandPool")?;
         frame.upload(&device, &uniforms, &self.lights, &self.objects)?;
+        cpu.lap("upload");
 
         let cmd = frame.cmd;
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
@@ -426,6 +437,7 @@ impl Renderer {
         self.counters = PassCounters { culled: self.culled, ..counters };
 
         unsafe { device.raw.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
+        cpu.lap("record");
         let cmd_info = vk::CommandBufferSubmitInfo::default().command_buffer(cmd);
         let waits = present.map(|_| {
             vk::SemaphoreSubmitInfo::default()
@@ -444,6 +456,8 @@ impl Renderer {
         // SAFETY: the queue is only used from the renderer's thread.
         unsafe { device.raw.queue_submit2(device.queue, &[submit], frame.fence.raw) }.call("vkQueueSubmit2")?;
         frame.submitted = number;
+        cpu.lap("submit");
+        self.cpu_timelines[slot] = Some(cpu);
         self.last_cpu_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(slot)
     }
@@ -451,22 +465,31 @@ impl Renderer {
     /// Waits for the last submission from `slot` (if any), frees what it retired and reads its
     /// timings into `last_report`.
     fn finish(&mut self, slot: usize) -> VkResult<()> {
+        let waited = Instant::now();
         let frame = &self.frames[slot];
         frame.fence.wait()?;
         if frame.submitted == 0 {
             return Ok(());
+        }
+        let mut cpu = self.cpu_timelines[slot].take();
+        if let Some(cpu) = cpu.as_mut() {
+            cpu.span_since("wait", waited);
         }
         self.device.collect_garbage(frame.submitted);
         let passes = match &frame.timestamps {
             Some(t) => t.read()?,
             None => Vec::new(),
         };
+        if let Some(cpu) = cpu.as_mut() {
+            cpu.lap("timings");
+        }
         self.last_report = FrameReport {
             passes,
             cpu_record_ms: self.last_cpu_ms,
             cpu_prepare_ms: self.cpu_prepare_ms,
             gbuffer: self.counters,
             pipelines_created: self.pipelines.created,
+            cpu,
         };
         Ok(())
     }

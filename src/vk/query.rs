@@ -19,6 +19,9 @@ pub struct SpanTiming {
     /// 0 for top-level passes.
     pub depth: usize,
     pub ms: f64,
+    /// Milliseconds from the frame's first timestamp to this span's start: where it lies on the
+    /// frame's GPU timeline (the profile's trace places it on the CPU clock from there).
+    pub start_ms: f64,
 }
 
 struct Span {
@@ -122,13 +125,17 @@ impl TimestampQueries {
         // SAFETY: the frame has completed, so every written query is available.
         unsafe { self.device.raw.get_query_pool_results(self.pool, 0, &mut raw, vk::QueryResultFlags::TYPE_64) }
             .call("vkGetQueryPoolResults")?;
+        let to_ms = |ticks: u64| ticks as f64 * self.period_ns / 1e6;
+        // Query 0 is the first span's begin: the origin of the frame's GPU timeline.
+        let origin = raw[0];
         Ok(self
             .spans
             .iter()
             .filter_map(|s| {
                 let end = s.end?;
                 let ticks = ticks_between(raw[s.begin as usize], raw[end as usize], self.valid_mask);
-                Some(SpanTiming { name: s.name.clone(), depth: s.depth, ms: ticks as f64 * self.period_ns / 1e6 })
+                let start = ticks_between(origin, raw[s.begin as usize], self.valid_mask);
+                Some(SpanTiming { name: s.name.clone(), depth: s.depth, ms: to_ms(ticks), start_ms: to_ms(start) })
             })
             .collect())
     }

@@ -1,0 +1,126 @@
+//! Chrome trace-event JSON (opens in Perfetto and chrome://tracing): one CPU track with each
+//! frame's steps and one GPU track with its passes, both on the CPU's monotonic clock.
+//!
+//! GPU timestamps count on the device's own clock. Without VK_EXT_calibrated_timestamps (not
+//! enabled on piazza's device yet) the two clocks are tied at submit: each frame's first GPU
+//! timestamp is placed at the instant `vkQueueSubmit2` was called. The GPU cannot start before
+//! that, so the placed spans lie at or before where they ran, and never past the fence.
+
+use crate::render::FrameReport;
+use serde_json::{json, Value};
+
+/// How GPU spans were placed on the CPU clock (the trace's `otherData.gpu_alignment`).
+pub const ALIGNMENT_SUBMIT: &str = "submit";
+const ALIGNMENT_NOTE: &str = "each frame's first GPU timestamp is placed at the CPU instant vkQueueSubmit2 was called \
+     (VK_EXT_calibrated_timestamps not used); GPU durations are exact, GPU start times are lower bounds";
+
+const PID: u32 = 1;
+/// Track (thread) ids.
+pub const CPU_TID: u32 = 1;
+pub const GPU_TID: u32 = 2;
+
+/// Builds the trace of `frames` (the measured ones, in order), times in microseconds from the
+/// first frame's start.
+pub fn chrome_trace(device: &str, frames: &[FrameReport]) -> Value {
+    let mut events = vec![
+        meta("process_name", 0, json!({ "name": "piazza profile" })),
+        meta("thread_name", CPU_TID, json!({ "name": "CPU" })),
+        meta("thread_name", GPU_TID, json!({ "name": format!("GPU: {device}") })),
+        meta("thread_sort_index", CPU_TID, json!({ "sort_index": 0 })),
+        meta("thread_sort_index", GPU_TID, json!({ "sort_index": 1 })),
+    ];
+    let epoch = frames.iter().find_map(|f| f.cpu.as_ref()).map(|c| c.start);
+    for (index, frame) in frames.iter().enumerate() {
+        let (Some(epoch), Some(cpu)) = (epoch, frame.cpu.as_ref()) else { continue };
+        let origin = cpu.start.saturating_duration_since(epoch).as_nanos() as i64;
+        let at = |ms: f64| origin + (ms * 1e6).round() as i64;
+        let name = format!("frame {index}");
+        events.push(complete(&name, "cpu", CPU_TID, origin, at(cpu.end_ms()), json!({ "frame": index })));
+        for span in &cpu.spans {
+            let args = json!({ "frame": index });
+            events.push(complete(span.name, "cpu", CPU_TID, at(span.start_ms), at(span.start_ms + span.ms), args));
+        }
+
+        let Some(submit) = cpu.span("submit") else { continue };
+        let gpu_origin = at(submit.start_ms);
+        let gpu_at = |ms: f64| gpu_origin + (ms * 1e6).round() as i64;
+        let gpu_end = frame.passes.iter().filter(|p| p.depth == 0).map(|p| gpu_at(p.start_ms + p.ms)).max();
+        let args = json!({ "frame": index, "alignment": ALIGNMENT_SUBMIT });
+        events.push(complete(&name, "gpu", GPU_TID, gpu_origin, gpu_end.unwrap_or(gpu_origin), args));
+        for pass in &frame.passes {
+            let args = json!({ "frame": index, "depth": pass.depth, "alignment": ALIGNMENT_SUBMIT });
+            events.push(complete(
+                &pass.name,
+                "gpu",
+                GPU_TID,
+                gpu_at(pass.start_ms),
+                gpu_at(pass.start_ms + pass.ms),
+                args,
+            ));
+        }
+    }
+    json!({
+        "traceEvents": events,
+        "displayTimeUnit": "ms",
+        "otherData": {
+            "device": device,
+            "frames": frames.len(),
+            "gpu_alignment": ALIGNMENT_SUBMIT,
+            "gpu_alignment_note": ALIGNMENT_NOTE,
+            "clock": "CPU: std::time::Instant (monotonic); GPU: timestamp queries x timestampPeriod, masked to timestampValidBits",
+        },
+    })
+}
+
+fn meta(name: &str, tid: u32, args: Value) -> Value {
+    json!({ "ph": "M", "name": name, "pid": PID, "tid": tid, "args": args })
+}
+
+/// A complete ("X") event from `start_ns` to `end_ns`; times are rounded to the nanosecond
+/// first, so spans nested in exact arithmetic stay nested.
+fn complete(name: &str, category: &str, tid: u32, start_ns: i64, end_ns: i64, args: Value) -> Value {
+    json!({
+        "ph": "X",
+        "name": name,
+        "cat": category,
+        "pid": PID,
+        "tid": tid,
+        "ts": start_ns as f64 / 1e3,
+        "dur": (end_ns - start_ns).max(0) as f64 / 1e3,
+        "args": args,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::profile::cpu::CpuTimeline;
+    use crate::vk::query::SpanTiming;
+
+    #[test]
+    fn gpu_spans_start_at_submit_and_keep_their_nesting() {
+        let mut cpu = CpuTimeline::start();
+        cpu.lap("record");
+        cpu.lap("submit");
+        cpu.lap("wait");
+        let submit_us = cpu.span("submit").unwrap().start_ms * 1e3;
+        let span = |name: &str, depth, start_ms, ms| SpanTiming { name: name.into(), depth, ms, start_ms };
+        let frame = FrameReport {
+            passes: vec![span("gbuffer", 0, 0.0, 1.0), span("post", 0, 1.25, 0.5), span("post/fxaa", 1, 1.5, 0.25)],
+            cpu: Some(cpu),
+            ..Default::default()
+        };
+        let trace = chrome_trace("test", &[frame]);
+        let events = trace["traceEvents"].as_array().unwrap();
+        let gpu: Vec<&Value> = events.iter().filter(|e| e["ph"] == "X" && e["tid"] == GPU_TID).collect();
+        let names: Vec<&str> = gpu.iter().map(|e| e["name"].as_str().unwrap()).collect();
+        assert_eq!(names, ["frame 0", "gbuffer", "post", "post/fxaa"]);
+        let ts = |i: usize| gpu[i]["ts"].as_f64().unwrap();
+        let dur = |i: usize| gpu[i]["dur"].as_f64().unwrap();
+        assert!((ts(0) - submit_us).abs() < 1e-3, "{} vs {submit_us}", ts(0));
+        assert!((dur(0) - 1750.0).abs() < 1e-6);
+        assert!((ts(3) - ts(0) - 1500.0).abs() < 1e-6 && (dur(3) - 250.0).abs() < 1e-6);
+        assert_eq!(trace["otherData"]["gpu_alignment"], "submit");
+        assert!(events.iter().any(|e| e["ph"] == "M" && e["args"]["name"] == "CPU"));
+    }
+}
