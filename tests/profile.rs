@@ -1,0 +1,160 @@
+//! `piazza profile`, run as a user runs it: the JSON report and the Chrome trace it writes.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/piazza.jsonc");
+/// The top-level passes the demo scene must be timed in (it has SSAO; `shadow` joins when built).
+const TOP_LEVEL: [&str; 4] = ["gbuffer", "ssao", "lighting", "post"];
+
+fn profile(args: &[&str]) -> Output {
+    let run = Command::new(env!("CARGO_BIN_EXE_piazza"))
+        .args(["profile", SCENE, "--size", "160x90"])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "stdout:\n{}\nstderr:\n{}",
+        String::from_utf8_lossy(&run.stdout),
+        String::from_utf8_lossy(&run.stderr)
+    );
+    run
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("piazza-profile-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn f(v: &Value, key: &str) -> f64 {
+    v[key].as_f64().unwrap_or_else(|| panic!("no number {key} in {v}"))
+}
+
+/// Checks a pass's numbers and its children's, recursively; returns how many passes it saw.
+fn check_pass(pass: &Value) -> usize {
+    let name = pass["name"].as_str().unwrap();
+    let (median, p95, max) = (f(pass, "median_ms"), f(pass, "p95_ms"), f(pass, "max_ms"));
+    assert!(median > 0.0 && median <= p95 && p95 <= max && max < 10_000.0, "{name}: {median} {p95} {max}");
+    let share = f(pass, "share");
+    assert!(share > 0.0 && share <= 1.0, "{name}: share {share}");
+    let mut seen = 1;
+    for child in pass["children"].as_array().unwrap() {
+        let child_name = child["name"].as_str().unwrap();
+        assert!(child_name.starts_with(&format!("{name}/")), "{child_name} listed under {name}");
+        // Each frame's child span lies inside its parent's, so every order statistic does too.
+        for key in ["median_ms", "p95_ms", "max_ms"] {
+            assert!(f(child, key) <= f(pass, key) + 1e-9, "{child_name} {key} exceeds {name}'s");
+        }
+        seen += check_pass(child);
+    }
+    seen
+}
+
+#[test]
+fn json_report_holds_every_top_level_pass_with_nested_children_and_sane_numbers() {
+    let run = profile(&["--json", "--frames", "7", "--validation"]);
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    // The whole of stdout is one JSON object: logs and the validation summary go elsewhere.
+    let report: Value = serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}:\n{stdout}"));
+    assert_eq!(report["frames"], 7, "--frames not honoured");
+    assert_eq!(report["size"], serde_json::json!([160, 90]));
+    assert!(report["device"].as_str().is_some_and(|d| !d.is_empty()));
+    assert_eq!(report["validation"]["errors"], 0, "{}", report["validation"]);
+
+    let passes = report["passes"].as_array().unwrap();
+    let names: Vec<&str> = passes.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    for pass in TOP_LEVEL {
+        assert!(names.contains(&pass), "no top-level {pass} in {names:?}");
+    }
+    let post = &passes[names.iter().position(|n| *n == "post").unwrap()];
+    let post_children: Vec<&str> =
+        post["children"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect();
+    assert!(post_children.contains(&"post/tonemap"), "{post_children:?}");
+    let total: usize = passes.iter().map(check_pass).sum();
+    assert!(total > passes.len(), "no pass has children");
+
+    // Top-level passes follow each other, so they sum to about the frame (medians of sums
+    // and sums of medians differ a little).
+    let frame = f(&report, "frame_median_ms");
+    let sum: f64 = passes.iter().map(|p| f(p, "median_ms")).sum();
+    assert!((sum - frame).abs() <= 0.25 * frame, "passes sum to {sum} ms, frame {frame} ms");
+
+    let cpu = &report["cpu"];
+    for step in ["prepare", "upload", "record", "submit", "wait", "frame"] {
+        let median = f(&cpu[step], "median_ms");
+        assert!(median >= 0.0 && median <= f(&cpu[step], "max_ms"), "cpu {step}: {}", cpu[step]);
+    }
+    // The CPU waits for the GPU's frame at the fence, so the wall time covers the GPU time.
+    assert!(f(&cpu["frame"], "median_ms") >= 0.9 * frame, "{cpu} vs {frame}");
+    assert!(report["counters"]["draws"].as_u64().unwrap() > 0, "{}", report["counters"]);
+    assert_eq!(report["warmup"]["frames"], 3);
+    assert!(f(&report["warmup"], "first_frame_wall_ms") > 0.0);
+}
+
+#[test]
+fn trace_has_a_cpu_and_a_gpu_track_with_every_gpu_span_inside_its_frame() {
+    let dir = scratch("trace");
+    let path = dir.join("trace.json");
+    let run = profile(&["--frames", "4", "--trace", path.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&run.stdout).contains("gbuffer"), "no table on stdout");
+    let trace: Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
+    assert_eq!(trace["otherData"]["gpu_alignment"], "submit");
+    let events = trace["traceEvents"].as_array().unwrap();
+    let track = |label: &str| {
+        events
+            .iter()
+            .find(|e| {
+                e["ph"] == "M" && e["name"] == "thread_name" && e["args"]["name"].as_str().unwrap().starts_with(label)
+            })
+            .unwrap_or_else(|| panic!("no {label} track"))["tid"]
+            .clone()
+    };
+    let (cpu, gpu) = (track("CPU"), track("GPU"));
+    assert_ne!(cpu, gpu);
+    for e in events.iter().filter(|e| e["ph"] == "X") {
+        for key in ["name", "ts", "dur", "pid", "tid"] {
+            assert!(!e[key].is_null(), "{key} missing from {e}");
+        }
+    }
+    let spans = |tid: &Value, frame: usize| -> Vec<(String, f64, f64)> {
+        events
+            .iter()
+            .filter(|e| e["ph"] == "X" && e["tid"] == *tid && e["args"]["frame"] == frame)
+            .map(|e| (e["name"].as_str().unwrap().to_string(), f(e, "ts"), f(e, "ts") + f(e, "dur")))
+            .collect()
+    };
+    let cpu_frames = events
+        .iter()
+        .filter(|e| e["tid"] == cpu && e["name"].as_str().is_some_and(|n| n.starts_with("frame ")))
+        .count();
+    assert_eq!(cpu_frames, 4, "--frames not honoured");
+
+    const EPS: f64 = 1e-6;
+    let mut previous_end = f64::MIN;
+    for frame in 0..4 {
+        let cpu_spans = spans(&cpu, frame);
+        let gpu_spans = spans(&gpu, frame);
+        let (_, start, end) = cpu_spans.iter().find(|s| s.0 == format!("frame {frame}")).unwrap().clone();
+        assert!(start >= previous_end - EPS, "frame {frame} starts before the last one ended");
+        previous_end = end;
+        assert!(gpu_spans.len() >= 1 + TOP_LEVEL.len(), "frame {frame}: {gpu_spans:?}");
+        for (name, s, e) in cpu_spans.iter().chain(&gpu_spans) {
+            assert!(*s >= start - EPS && *e <= end + EPS, "frame {frame}: {name} [{s}, {e}] outside [{start}, {end}]");
+        }
+        // Top-level GPU passes are in order and do not overlap; children lie inside parents.
+        let top: Vec<_> = gpu_spans.iter().filter(|s| !s.0.contains('/') && !s.0.starts_with("frame")).collect();
+        for pair in top.windows(2) {
+            assert!(pair[0].2 <= pair[1].1 + EPS, "frame {frame}: {} overlaps {}", pair[0].0, pair[1].0);
+        }
+        for (name, s, e) in gpu_spans.iter().filter(|s| s.0.contains('/')) {
+            let parent_name = &name[..name.rfind('/').unwrap()];
+            let parent = gpu_spans.iter().find(|p| p.0 == parent_name).unwrap();
+            assert!(*s >= parent.1 - EPS && *e <= parent.2 + EPS, "frame {frame}: {name} outside {parent_name}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
