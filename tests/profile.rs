@@ -141,7 +141,8 @@ fn trace_has_a_cpu_and_a_gpu_track_with_every_gpu_span_inside_its_frame() {
         let (_, start, end) = cpu_spans.iter().find(|s| s.0 == format!("frame {frame}")).unwrap().clone();
         assert!(start >= previous_end - EPS, "frame {frame} starts before the last one ended");
         previous_end = end;
-        assert!(gpu_spans.len() >= 1 + TOP_LEVEL.len(), "frame {frame}: {gpu_spans:?}");
+        // The frame span and at least every top-level pass.
+        assert!(gpu_spans.len() > TOP_LEVEL.len(), "frame {frame}: {gpu_spans:?}");
         for (name, s, e) in cpu_spans.iter().chain(&gpu_spans) {
             assert!(*s >= start - EPS && *e <= end + EPS, "frame {frame}: {name} [{s}, {e}] outside [{start}, {end}]");
         }

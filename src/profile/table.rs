@@ -1,6 +1,6 @@
 //! The per-pass timing table.
 
-use super::report::{PassStats, ProfileReport};
+use super::report::{PassStats, ProfileReport, Stat};
 use super::stats::summarize;
 use crate::render::FrameReport;
 use std::fmt::Write as _;
@@ -36,6 +36,12 @@ pub fn pass_table(frames: &[FrameReport]) -> String {
     out
 }
 
+/// One row: label, median, p95, max and (for GPU passes) the share of the frame.
+fn row(out: &mut String, label: &str, s: &Stat, share: Option<f64>) {
+    let share = share.map_or(String::new(), |x| format!("{:>6.1}%", 100.0 * x));
+    let _ = writeln!(out, "{label:<28} {:>9.3} {:>9.3} {:>9.3} {share:>7}", s.median_ms, s.p95_ms, s.max_ms);
+}
+
 /// `piazza profile`'s table: device and resolution, then GPU passes (median, p95, max, share of
 /// the frame), CPU steps, counters and the warm-up cost.
 pub fn profile_table(report: &ProfileReport) -> String {
@@ -49,29 +55,16 @@ pub fn profile_table(report: &ProfileReport) -> String {
         report.warmup_frames,
         if report.culling { "on" } else { "off" }
     );
-    let row = |out: &mut String, label: &str, s: &super::report::Stat, share: Option<f64>| {
-        let share = share.map_or(String::new(), |x| format!("{:>6.1}%", 100.0 * x));
-        let _ = writeln!(out, "{label:<28} {:>9.3} {:>9.3} {:>9.3} {share:>7}", s.median_ms, s.p95_ms, s.max_ms);
-    };
     let _ = writeln!(out, "{:<28} {:>9} {:>9} {:>9} {:>7}", "pass (GPU)", "median ms", "p95 ms", "max ms", "share");
-    fn walk(
-        out: &mut String,
-        passes: &[PassStats],
-        depth: usize,
-        row: &dyn Fn(&mut String, &str, &super::report::Stat, Option<f64>),
-    ) {
+    fn walk(out: &mut String, passes: &[PassStats], depth: usize) {
         for p in passes {
             let leaf = p.name.rsplit('/').next().unwrap_or(&p.name);
             row(out, &format!("{}{leaf}", "  ".repeat(depth)), &p.stat, Some(p.share));
-            walk(out, &p.children, depth + 1, row);
+            walk(out, &p.children, depth + 1);
         }
     }
-    walk(&mut out, &report.passes, 0, &row);
-    let frame = super::report::Stat {
-        median_ms: report.frame_median_ms,
-        p95_ms: report.frame_p95_ms,
-        max_ms: report.frame_max_ms,
-    };
+    walk(&mut out, &report.passes, 0);
+    let frame = Stat { median_ms: report.frame_median_ms, p95_ms: report.frame_p95_ms, max_ms: report.frame_max_ms };
     row(&mut out, "frame", &frame, Some(1.0));
     let _ = writeln!(out, "{:<28} {:>9} {:>9} {:>9}", "step (CPU)", "median ms", "p95 ms", "max ms");
     for (name, stat) in &report.cpu.0 {
