@@ -26,6 +26,7 @@ use super::targets::Targets;
 use super::tonemap::TonemapPass;
 use crate::assets::upload::GpuMesh;
 use crate::assets::{Aabb, MeshData};
+use crate::profile::cpu::CpuTimeline;
 use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
 use crate::vk::error::Context as _;
@@ -69,6 +70,9 @@ pub struct FrameReport {
     pub pipelines_created: u64,
     /// Shadow caster draws, over every shadow view.
     pub shadow_draws: u32,
+    /// This frame's CPU steps, from the start of `submit` to reading its timings (`None` when
+    /// the frame was already reported once).
+    pub cpu: Option<CpuTimeline>,
 }
 
 impl FrameReport {
@@ -122,6 +126,8 @@ pub struct Renderer {
     /// Timings of the most recently completed frame.
     last_report: FrameReport,
     last_cpu_ms: f64,
+    /// The CPU steps of the frame in flight in each slot, until `finish` reports them.
+    cpu_timelines: Vec<Option<CpuTimeline>>,
     device: Arc<Device>,
 }
 
@@ -185,6 +191,7 @@ impl Renderer {
             counters: PassCounters::default(),
             last_report: FrameReport::default(),
             last_cpu_ms: 0.0,
+            cpu_timelines: vec![None; n],
             device: device.clone(),
         })
     }
@@ -387,9 +394,12 @@ impl Renderer {
     /// Records and submits a frame; returns its slot.
     fn submit(&mut self, scene: &RenderScene, present: Option<PresentTarget>) -> VkResult<usize> {
         let started = Instant::now();
+        let mut cpu = CpuTimeline::start();
         self.begin_frame()?;
+        cpu.lap("begin");
         let slot = self.reserved.take().ok_or_else(|| VkError::Other("no frame slot reserved".into()))?;
         self.prepare(scene)?;
+        cpu.lap("prepare");
         let (size, layers, cubes) =
             (scene.shadows.map_size.max(16), self.shadow_plan.layers_2d, self.shadow_plan.cubes);
         if !self.shadow_maps.fits(size, layers, cubes) {
@@ -429,6 +439,7 @@ impl Renderer {
         unsafe { device.raw.reset_command_pool(frame.pool.raw, vk::CommandPoolResetFlags::empty()) }
             .call("vkResetCommandPool")?;
         frame.upload(&device, &uniforms, &self.lights, &self.objects, &self.shadow_plan.views)?;
+        cpu.lap("upload");
 
         let cmd = frame.cmd;
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
@@ -493,6 +504,7 @@ impl Renderer {
         self.shadow_draws = shadow_draws;
 
         unsafe { device.raw.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
+        cpu.lap("record");
         let cmd_info = vk::CommandBufferSubmitInfo::default().command_buffer(cmd);
         let waits = present.map(|_| {
             vk::SemaphoreSubmitInfo::default()
@@ -511,6 +523,8 @@ impl Renderer {
         // SAFETY: the queue is only used from the renderer's thread.
         unsafe { device.raw.queue_submit2(device.queue, &[submit], frame.fence.raw) }.call("vkQueueSubmit2")?;
         frame.submitted = number;
+        cpu.lap("submit");
+        self.cpu_timelines[slot] = Some(cpu);
         self.last_cpu_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(slot)
     }
@@ -518,16 +532,24 @@ impl Renderer {
     /// Waits for the last submission from `slot` (if any), frees what it retired and reads its
     /// timings into `last_report`.
     fn finish(&mut self, slot: usize) -> VkResult<()> {
+        let waited = Instant::now();
         let frame = &self.frames[slot];
         frame.fence.wait()?;
         if frame.submitted == 0 {
             return Ok(());
+        }
+        let mut cpu = self.cpu_timelines[slot].take();
+        if let Some(cpu) = cpu.as_mut() {
+            cpu.span_since("wait", waited);
         }
         self.device.collect_garbage(frame.submitted);
         let passes = match &frame.timestamps {
             Some(t) => t.read()?,
             None => Vec::new(),
         };
+        if let Some(cpu) = cpu.as_mut() {
+            cpu.lap("timings");
+        }
         self.last_report = FrameReport {
             passes,
             cpu_record_ms: self.last_cpu_ms,
@@ -535,6 +557,7 @@ impl Renderer {
             gbuffer: self.counters,
             pipelines_created: self.pipelines.created,
             shadow_draws: self.shadow_draws,
+            cpu,
         };
         Ok(())
     }

@@ -79,17 +79,28 @@ impl ShadowPass {
         cmd_barriers(&device.raw, ctx.cmd, &to_write, &[]);
         let mut draws = 0;
         let extent = vk::Extent2D { width: maps.size, height: maps.size };
-        for render in &plan.renders {
-            let view = match render.target {
-                ShadowTarget::Layer(l) => maps.layer_views[l as usize].raw,
-                ShadowTarget::CubeFace { cube, face } => maps.face_views[(cube * 6 + face) as usize].raw,
-            };
-            let view_proj = plan.views[render.view as usize].view_proj;
-            Frustum::from_view_projection(&view_proj).visible_indices(boxes, &mut self.visible);
-            let visible = &self.visible;
-            draws += ctx.record_pass(&render.name, |ctx| {
-                self.record_view(ctx, view, extent, frame_set, render.view, visible, scene, meshes);
-                Ok(visible.len() as u32)
+        // One span per light, its cascades or cube faces nested inside.
+        for group in plan.renders.chunk_by(|a, b| a.light == b.light) {
+            draws += ctx.record_pass(&group[0].light, |ctx| {
+                let mut draws = 0;
+                for render in group {
+                    let view = match render.target {
+                        ShadowTarget::Layer(l) => maps.layer_views[l as usize].raw,
+                        ShadowTarget::CubeFace { cube, face } => maps.face_views[(cube * 6 + face) as usize].raw,
+                    };
+                    let view_proj = plan.views[render.view as usize].view_proj;
+                    Frustum::from_view_projection(&view_proj).visible_indices(boxes, &mut self.visible);
+                    let (visible, pass) = (&self.visible, &*self);
+                    let record = |ctx: &mut PassContext| {
+                        pass.record_view(ctx, view, extent, frame_set, render.view, visible, scene, meshes);
+                        Ok(visible.len() as u32)
+                    };
+                    draws += match &render.part {
+                        Some(part) => ctx.record_pass(part, record)?,
+                        None => record(ctx)?,
+                    };
+                }
+                Ok(draws)
             })?;
         }
         let to_read = [

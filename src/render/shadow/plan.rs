@@ -26,8 +26,10 @@ pub struct ShadowRender {
     /// Index into [`ShadowPlan::views`].
     pub view: u32,
     pub target: ShadowTarget,
-    /// The timing span (`light2/cascade0`, `light0/face3`, `light1`).
-    pub name: String,
+    /// The light's timing span (`light2`); its renders are recorded inside it.
+    pub light: String,
+    /// The render's own span inside the light's (`cascade0`, `face3`); `None` for a spot light.
+    pub part: Option<String>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -80,7 +82,8 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                             plan.renders.push(ShadowRender {
                                 view: plan.views.len() as u32,
                                 target: ShadowTarget::Layer(layer),
-                                name: format!("light{i}/cascade{c}"),
+                                light: format!("light{i}"),
+                                part: Some(format!("cascade{c}")),
                             });
                             plan.views.push(ShadowView {
                                 view_proj: cascade.view_proj,
@@ -101,7 +104,8 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                         plan.renders.push(ShadowRender {
                             view: plan.views.len() as u32,
                             target: ShadowTarget::Layer(layer),
-                            name: format!("light{i}"),
+                            light: format!("light{i}"),
+                            part: None,
                         });
                         plan.views.push(ShadowView {
                             view_proj: spot_view_proj(light.position, light.direction, outer_angle, range),
@@ -120,7 +124,8 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                             plan.renders.push(ShadowRender {
                                 view: plan.views.len() as u32,
                                 target: ShadowTarget::CubeFace { cube, face: face as u32 },
-                                name: format!("light{i}/face{face}"),
+                                light: format!("light{i}"),
+                                part: Some(format!("face{face}")),
                             });
                             plan.views.push(ShadowView {
                                 view_proj,
