@@ -3,6 +3,7 @@
 
 pub mod builtin;
 pub mod font;
+pub mod gen;
 pub mod handle;
 pub mod manager;
 pub mod material;
