@@ -111,7 +111,7 @@ fn names_are_unique_and_references_must_exist() {
     );
     check(
         "{ \"script\": \"surreal_demo\" }",
-        "scenes/a.jsonc:1:13: script: expected a registered script (turntable), found \"surreal_demo\"",
+        "scenes/a.jsonc:1:13: script: expected a registered script (piazza, turntable), found \"surreal_demo\"",
     );
 }
 
@@ -249,4 +249,34 @@ fn a_valid_scene_needs_no_fields_at_all() {
     let scene = load("// nothing but a comment\n{}").unwrap();
     assert_eq!(scene.objects().count(), 0);
     assert_eq!(scene.name, "a");
+}
+
+#[test]
+fn shadow_and_ssao_settings_parse_and_are_range_checked() {
+    let text = r#"{ "settings": { "shadow_filter": 1, "shadow_distance": 40, "ssao": { "half_res": true } },
+        "objects": [ { "name": "sun", "light": { "type": "directional", "shadows": true, "shadow_bias": 0.05, "shadow_normal_bias": 1.0 } } ] }"#;
+    let mut assets = piazza::assets::Assets::new();
+    let scene = piazza::scene::Scene::from_str(
+        std::path::Path::new("s.jsonc"),
+        text,
+        &mut assets,
+        &piazza::scene::ScriptRegistry::builtin(),
+    )
+    .unwrap();
+    assert_eq!(
+        (scene.settings.shadow_filter, scene.settings.shadow_distance, scene.settings.ssao.half_res),
+        (1, 40.0, true)
+    );
+    let light = scene.lights().next().unwrap().light;
+    assert_eq!((light.shadow_bias, light.shadow_normal_bias), (0.05, 1.0));
+    let bad = r#"{ "settings": { "shadow_filter": 9 } }"#;
+    let err = piazza::scene::Scene::from_str(
+        std::path::Path::new("s.jsonc"),
+        bad,
+        &mut assets,
+        &piazza::scene::ScriptRegistry::builtin(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("settings.shadow_filter: expected a PCF radius from 0 (hard) to 4 texels, found 9"), "{err}");
 }

@@ -133,11 +133,11 @@ fn frame_of(line: &str) -> u64 {
     tail.trim_end_matches(')').parse().unwrap()
 }
 
-/// Copies the default scene and its material file into `dir`; returns the scene's path and the
-/// texts of both files.
+/// Copies the viewer fixture scene (`tests/data/viewer`: a flat-sky piazza of built-in meshes)
+/// and its material file into `dir`; returns the scene's path and the texts of both files.
 fn copy_scene(dir: &std::path::Path) -> (std::path::PathBuf, String, String) {
     std::fs::create_dir_all(dir.join("materials")).unwrap();
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/viewer");
     let original = std::fs::read_to_string(root.join("piazza.jsonc")).unwrap();
     let stone = std::fs::read_to_string(root.join("materials/stone.json")).unwrap();
     let scene = dir.join("piazza.jsonc");

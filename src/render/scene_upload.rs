@@ -5,7 +5,7 @@ use super::materials::TextureUpload;
 use super::scene_input::{
     CameraView, DrawObject, Light, LightKind, Material, MaterialId, MaterialMaps, MeshId, RenderScene, TextureId,
 };
-use super::scene_input::{CubeMapId, ShadowSettings, SsaoSettings, DEFAULT_SHADOW_BIAS, DEFAULT_SHADOW_NORMAL_BIAS};
+use super::scene_input::{CubeMapId, ShadowSettings, SsaoSettings};
 use super::Renderer;
 use crate::assets::{Assets, TextureHandle};
 use crate::scene::light::LightKind as SceneLightKind;
@@ -110,8 +110,8 @@ impl SceneGpu {
                 color: l.light.color,
                 intensity: l.light.intensity,
                 shadows: l.light.shadows,
-                shadow_bias: DEFAULT_SHADOW_BIAS,
-                shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
+                shadow_bias: l.light.shadow_bias,
+                shadow_normal_bias: l.light.shadow_normal_bias,
             })
             .collect();
         let env = &scene.environment;
@@ -127,11 +127,16 @@ impl SceneGpu {
             exposure: scene.tonemap.exposure,
             tonemap: scene.tonemap.operator,
             post: scene.post.clone(),
-            ssao: ssao.enabled.then_some(SsaoSettings { samples: ssao.samples, radius: ssao.radius, half_res: false }),
+            ssao: ssao.enabled.then_some(SsaoSettings {
+                samples: ssao.samples,
+                radius: ssao.radius,
+                half_res: ssao.half_res,
+            }),
             shadows: ShadowSettings {
                 map_size: scene.settings.shadow_map_size,
                 cascades: scene.settings.cascades,
-                ..ShadowSettings::default()
+                filter: scene.settings.shadow_filter,
+                distance: scene.settings.shadow_distance,
             },
         }
     }

@@ -165,6 +165,8 @@ pub struct Ssao {
     pub samples: u32,
     /// World-space hemisphere radius.
     pub radius: f32,
+    /// Sample at half resolution (blurred back to full).
+    pub half_res: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -173,6 +175,10 @@ pub struct Settings {
     pub shadow_map_size: u32,
     /// Directional-light cascades, 1..4.
     pub cascades: u32,
+    /// PCF kernel radius in texels (0 hard, 2 the default 5x5).
+    pub shadow_filter: u32,
+    /// How far from the camera directional-light cascades reach.
+    pub shadow_distance: f32,
     pub ssao: Ssao,
     /// Upper limit for anisotropic filtering (1 disables it; the device may allow less).
     pub max_anisotropy: u32,
@@ -183,7 +189,9 @@ impl Default for Settings {
         Settings {
             shadow_map_size: 2048,
             cascades: 4,
-            ssao: Ssao { enabled: true, samples: 16, radius: 0.5 },
+            shadow_filter: 2,
+            shadow_distance: 100.0,
+            ssao: Ssao { enabled: true, samples: 16, radius: 0.5, half_res: false },
             max_anisotropy: 16,
         }
     }

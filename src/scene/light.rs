@@ -32,7 +32,15 @@ pub struct Light {
     /// A plain multiplier on `color`.
     pub intensity: f32,
     pub shadows: bool,
+    /// Receiver offset towards the light (world units, scaled up at grazing angles).
+    pub shadow_bias: f32,
+    /// Receiver offset along its normal, in shadow-map texels.
+    pub shadow_normal_bias: f32,
 }
+
+/// Defaults with neither acne nor peter-panning on the test scenes (after Bevy's 0.02 / 1.8).
+pub const DEFAULT_SHADOW_BIAS: f32 = 0.02;
+pub const DEFAULT_SHADOW_NORMAL_BIAS: f32 = 1.8;
 
 impl Light {
     pub fn light_type(&self) -> LightType {

@@ -181,6 +181,10 @@ pub fn settings(src: &Source, raw: Option<&RawSettings>) -> Result<Settings, Sce
     if let Some(v) = r.cascades {
         s.cascades = check(&["cascades"], v, (1..=4).contains(&v), "1 to 4 cascades")?;
     }
+    if let Some(v) = r.shadow_filter {
+        s.shadow_filter = check(&["shadow_filter"], v, v <= 4, "a PCF radius from 0 (hard) to 4 texels")?;
+    }
+    s.shadow_distance = r.shadow_distance.map_or(s.shadow_distance, |d| d.0);
     if let Some(v) = r.max_anisotropy {
         s.max_anisotropy = check(&["max_anisotropy"], v, (1..=16).contains(&v), "1 to 16")?;
     }
@@ -190,6 +194,7 @@ pub fn settings(src: &Source, raw: Option<&RawSettings>) -> Result<Settings, Sce
             s.ssao.samples = check(&["ssao", "samples"], v, (1..=64).contains(&v), "1 to 64 samples")?;
         }
         s.ssao.radius = ssao.radius.map_or(s.ssao.radius, |r| r.0);
+        s.ssao.half_res = ssao.half_res.unwrap_or(s.ssao.half_res);
     }
     Ok(s)
 }

@@ -10,6 +10,7 @@ use crate::scene::behaviour::Behaviour;
 use crate::scene::camera::*;
 use crate::scene::hierarchy::{Hierarchy, NodeId};
 use crate::scene::light::*;
+use crate::scene::light::{DEFAULT_SHADOW_BIAS, DEFAULT_SHADOW_NORMAL_BIAS};
 use crate::scene::object::{MeshObject, Object, ObjectKind};
 use crate::scene::transform::Transform;
 use glam::Vec3;
@@ -238,6 +239,8 @@ impl<'a> ObjectBuilder<'a> {
             color: l.color.map_or(Vec3::ONE, |c| c.0),
             intensity: l.intensity.map_or(1.0, |v| v.0),
             shadows: l.shadows.unwrap_or(false),
+            shadow_bias: l.shadow_bias.map_or(DEFAULT_SHADOW_BIAS, |v| v.0),
+            shadow_normal_bias: l.shadow_normal_bias.map_or(DEFAULT_SHADOW_NORMAL_BIAS, |v| v.0),
         })
     }
 

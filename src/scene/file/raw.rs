@@ -65,6 +65,8 @@ pub struct RawLight {
     pub color: Option<Rgb>,
     pub intensity: Option<NonNegative>,
     pub shadows: Option<bool>,
+    pub shadow_bias: Option<NonNegative>,
+    pub shadow_normal_bias: Option<NonNegative>,
     pub range: Option<Positive>,
     pub inner_angle: Option<NonNegative>,
     pub outer_angle: Option<Positive>,

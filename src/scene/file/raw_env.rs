@@ -87,6 +87,8 @@ impl<'de> Deserialize<'de> for RawPostColor {
 pub struct RawSettings {
     pub shadow_map_size: Option<u32>,
     pub cascades: Option<u32>,
+    pub shadow_filter: Option<u32>,
+    pub shadow_distance: Option<Positive>,
     pub ssao: Option<RawSsao>,
     pub max_anisotropy: Option<u32>,
 }
@@ -97,4 +99,5 @@ pub struct RawSsao {
     pub enabled: Option<bool>,
     pub samples: Option<u32>,
     pub radius: Option<Positive>,
+    pub half_res: Option<bool>,
 }
