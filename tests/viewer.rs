@@ -245,3 +245,24 @@ fn the_readme_controls_table_is_the_code_key_map() {
     }
     assert_eq!(&readme[start..stop], expected, "README controls table is stale; it should read:\n{expected}");
 }
+
+#[test]
+fn the_ssao_key_turns_ssao_off_like_the_no_ssao_flag() {
+    let x = Xvfb::start();
+    let dir = temp_dir("toggles");
+    let (scene, _, _) = copy_scene(&dir);
+    let scene = scene.to_str().unwrap();
+    let shot = dir.join("no-ssao.png");
+    let script = format!("@3 key 1\n@5 screenshot {}\n@6 quit\n", shot.display());
+    std::fs::write(dir.join("script.txt"), script).unwrap();
+    let script_path = dir.join("script.txt");
+    let args = [scene, "--validation", "--size", "160x90", "--paused", "--input-script", script_path.to_str().unwrap()];
+    assert_clean_exit(Viewer::start(&x, &args));
+    let off = headless_render(scene, (160, 90), &["--no-ssao"], &dir.join("off.headless.png"));
+    let on = headless_render(scene, (160, 90), &[], &dir.join("on.headless.png"));
+    let (mean_off, _) = difference(&open_rgb(&shot), &off, 8);
+    let (mean_on, _) = difference(&open_rgb(&shot), &on, 8);
+    assert!(mean_off < 0.5, "the viewer with SSAO toggled off should match --no-ssao (mean {mean_off:.3})");
+    assert!(mean_on > mean_off, "and differ from the render with SSAO ({mean_on:.3} vs {mean_off:.3})");
+    let _ = std::fs::remove_dir_all(&dir);
+}

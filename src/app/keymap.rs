@@ -5,6 +5,8 @@
 //! Keys are named here, not by the windowing library, so the table, the input scripts of the
 //! tests and the camera maths stay free of winit types.
 
+use super::toggles::Toggle;
+
 /// A key the viewer reacts to, independent of the windowing library.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Key {
@@ -128,6 +130,8 @@ pub enum Action {
     Screenshot,
     Help,
     Quit,
+    /// Turn one part of the frame off or on again, for comparison.
+    Toggle(Toggle),
 }
 
 impl Action {
@@ -178,6 +182,15 @@ pub const BINDINGS: &[Binding] = &[
     bind(Input::Key(Key::Char('p')), Action::PauseTime, "pause or resume scene time"),
     bind(Input::Key(Key::Char('r')), Action::Reload, "reload the scene and its materials"),
     bind(Input::Key(Key::F(12)), Action::Screenshot, "save a screenshot (piazza-YYYYMMDD-HHMMSS.png here)"),
+    bind(Input::Key(Key::Char('1')), Action::Toggle(Toggle::Ssao), "SSAO off / on"),
+    bind(Input::Key(Key::Char('2')), Action::Toggle(Toggle::Shadows), "shadows off / on"),
+    bind(
+        Input::Key(Key::Char('3')),
+        Action::Toggle(Toggle::Post),
+        "the post chain (sharpen, edges, ASCII, FXAA) off / on",
+    ),
+    bind(Input::Key(Key::Char('4')), Action::Toggle(Toggle::Fog), "fog off / on"),
+    bind(Input::Key(Key::Char('5')), Action::Toggle(Toggle::Culling), "frustum culling off / on"),
     bind(Input::Key(Key::Char('h')), Action::Help, "print this help"),
     bind(Input::Key(Key::Escape), Action::Quit, "quit"),
 ];

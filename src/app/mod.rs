@@ -13,5 +13,6 @@ pub mod rig;
 pub mod screenshot;
 pub mod script;
 pub mod session;
+pub mod toggles;
 pub mod viewer;
 pub mod watch;

@@ -7,6 +7,7 @@ use super::input::InputState;
 use super::keymap::{help_text, Action};
 use super::rig::{CameraRig, ControllerKind, SceneSphere};
 use super::screenshot::{default_dir, take_screenshot, ShotTarget};
+use super::toggles::Toggles;
 use super::viewer::ViewerDesc;
 use super::watch::Watcher;
 use crate::assets::Assets;
@@ -51,6 +52,8 @@ pub struct Session {
     pub minimised: bool,
     /// Screenshots to write after the next presented frame.
     shots: Vec<ShotTarget>,
+    /// Parts of the frame the number keys turned off.
+    toggles: Toggles,
 }
 
 fn sphere(scene: &Scene, assets: &Assets) -> SceneSphere {
@@ -115,6 +118,7 @@ impl Session {
             needs_resize: false,
             minimised: false,
             shots: Vec::new(),
+            toggles: Toggles::default(),
         })
     }
 
@@ -144,6 +148,11 @@ impl Session {
             Action::Reload => self.reload(),
             Action::Screenshot => self.shots.push(ShotTarget::Timestamped(default_dir())),
             Action::Help => print!("{}", help_text()),
+            Action::Toggle(t) => {
+                let (name, on) = self.toggles.flip(t);
+                self.renderer.set_culling(self.toggles.culling);
+                println!("{name} {}", if on { "on" } else { "off" });
+            }
             Action::Quit => return false,
             // Held keys and drags reach the camera through `InputState`, not here.
             _ => {}
@@ -244,6 +253,7 @@ impl Session {
         self.scene.advance_to(self.clock.seconds(now));
         let mut frame = self.gpu_scene.frame(&self.scene, &self.assets);
         frame.camera = self.rig.view();
+        self.toggles.apply(&mut frame);
 
         let acquire = self.renderer.begin_frame()?;
         let Some(swapchain) = self.swapchain.as_ref() else { return Ok(()) };
@@ -285,9 +295,10 @@ impl Session {
         let gpu: f64 = self.renderer.last_report().passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum();
         let paused = if self.clock.paused() { " - paused" } else { "" };
         format!(
-            "{} - piazza - GPU {gpu:.2} ms - {}{paused} - {} - H: help",
+            "{} - piazza - GPU {gpu:.2} ms - {}{paused}{} - {} - H: help",
             self.scene.name,
             self.rig.kind.name(),
+            self.toggles.off_list(),
             self.ctx.device.info.name
         )
     }
