@@ -129,6 +129,7 @@ pub enum Action {
     Reload,
     Screenshot,
     Help,
+    Hud,
     Quit,
     /// Turn one part of the frame off or on again, for comparison.
     Toggle(Toggle),
@@ -191,7 +192,8 @@ pub const BINDINGS: &[Binding] = &[
     ),
     bind(Input::Key(Key::Char('4')), Action::Toggle(Toggle::Fog), "fog off / on"),
     bind(Input::Key(Key::Char('5')), Action::Toggle(Toggle::Culling), "frustum culling off / on"),
-    bind(Input::Key(Key::Char('h')), Action::Help, "print this help"),
+    bind(Input::Key(Key::Char('h')), Action::Help, "show (and print) this help over the image"),
+    bind(Input::Key(Key::Char('u')), Action::Hud, "HUD on / off: frame times, per-pass GPU times, counters"),
     bind(Input::Key(Key::Escape), Action::Quit, "quit"),
 ];
 

@@ -54,6 +54,8 @@ pub struct Session {
     shots: Vec<ShotTarget>,
     /// Parts of the frame the number keys turned off.
     toggles: Toggles,
+    show_hud: bool,
+    show_help: bool,
 }
 
 fn sphere(scene: &Scene, assets: &Assets) -> SceneSphere {
@@ -119,6 +121,8 @@ impl Session {
             minimised: false,
             shots: Vec::new(),
             toggles: Toggles::default(),
+            show_hud: false,
+            show_help: false,
         })
     }
 
@@ -147,7 +151,13 @@ impl Session {
             }
             Action::Reload => self.reload(),
             Action::Screenshot => self.shots.push(ShotTarget::Timestamped(default_dir())),
-            Action::Help => print!("{}", help_text()),
+            Action::Help => {
+                self.show_help = !self.show_help;
+                if self.show_help {
+                    print!("{}", help_text());
+                }
+            }
+            Action::Hud => self.show_hud = !self.show_hud,
             Action::Toggle(t) => {
                 let (name, on) = self.toggles.flip(t);
                 self.renderer.set_culling(self.toggles.culling);
@@ -254,6 +264,13 @@ impl Session {
         let mut frame = self.gpu_scene.frame(&self.scene, &self.assets);
         frame.camera = self.rig.view();
         self.toggles.apply(&mut frame);
+        let overlay = if self.show_help {
+            Some(help_text())
+        } else {
+            self.show_hud
+                .then(|| hud_text(self.renderer.last_report(), self.renderer.extent(), &self.ctx.device.info.name, dt))
+        };
+        self.renderer.set_hud(overlay);
 
         let acquire = self.renderer.begin_frame()?;
         let Some(swapchain) = self.swapchain.as_ref() else { return Ok(()) };
@@ -302,6 +319,29 @@ impl Session {
             self.ctx.device.info.name
         )
     }
+}
+
+/// The HUD's lines: frame times, per-pass GPU times, counters, resolution and device.
+pub fn hud_text(report: &crate::render::FrameReport, extent: vk::Extent2D, device: &str, dt: f32) -> String {
+    let gpu: f64 = report.passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum();
+    let mut out = format!(
+        "{device}  {}x{}\nframe {:.1} ms ({:.1} fps)  GPU {gpu:.2} ms  CPU {:.2} ms\n",
+        extent.width,
+        extent.height,
+        dt * 1e3,
+        1.0 / dt.max(1e-6),
+        report.cpu_record_ms
+    );
+    for p in report.passes.iter().filter(|p| p.depth <= 1) {
+        let leaf = p.name.rsplit('/').next().unwrap_or(&p.name);
+        out.push_str(&format!("{}{leaf:<12} {:>8.3} ms\n", "  ".repeat(p.depth), p.ms));
+    }
+    let g = &report.gbuffer;
+    out.push_str(&format!(
+        "draws {}  culled {}  triangles {}  shadow draws {}",
+        g.draws, g.culled, g.triangles, report.shadow_draws
+    ));
+    out
 }
 
 /// A renderer for the swapchain's extent with `assets` uploaded.

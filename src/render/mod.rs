@@ -7,6 +7,7 @@ pub mod draw_list;
 pub mod frame;
 pub mod gbuffer;
 pub mod gpu_types;
+pub mod hud;
 pub mod lighting;
 pub mod materials;
 pub mod pass;

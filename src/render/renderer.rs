@@ -9,6 +9,7 @@ use super::gpu_types::{
     FrameUniforms, GpuLight, ObjectData, FOG_EXPONENTIAL, FOG_EXPONENTIAL_SQUARED, FOG_LINEAR, FOG_NONE,
     LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
 };
+use super::hud::HudPass;
 use super::lighting::LightingPass;
 use super::materials::{Materials, TextureUpload};
 use super::pass::PassContext;
@@ -93,6 +94,9 @@ pub struct Renderer {
     lighting: LightingPass,
     tonemap: TonemapPass,
     post_chain: PostChain,
+    hud: HudPass,
+    /// Text the HUD pass draws over the output (`None`: no HUD).
+    hud_text: Option<String>,
     pipelines: MeshPipelines,
     cube_maps: Vec<Image>,
     /// The cube map the composite pass's set points at.
@@ -163,6 +167,8 @@ impl Renderer {
             lighting: LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
+            hud: HudPass::new(device, n)?,
+            hud_text: None,
             pipelines: MeshPipelines::new(device, cache),
             cube_maps: Vec::new(),
             bound_skybox: None,
@@ -386,6 +392,11 @@ impl Renderer {
         Ok(())
     }
 
+    /// Text to draw over every frame's output (the viewer's HUD and help), or `None`.
+    pub fn set_hud(&mut self, text: Option<String>) {
+        self.hud_text = text;
+    }
+
     /// Frustum culling on (the default) or off, for comparison (`--no-culling`).
     pub fn set_culling(&mut self, on: bool) {
         self.culling = on;
@@ -459,6 +470,8 @@ impl Renderer {
             lighting,
             tonemap,
             post_chain,
+            hud,
+            hud_text,
             meshes,
             materials,
             pipelines,
@@ -493,6 +506,10 @@ impl Renderer {
             }
             Ok(())
         })?;
+        if let Some(text) = hud_text.as_deref() {
+            let extent = targets.extent;
+            ctx.record_pass("hud", |ctx| hud.record(ctx, slot, text, &mut targets.output, extent))?;
+        }
         if let Some(present) = &present {
             ctx.record_pass("present", |ctx| {
                 record_present_blit(ctx, targets, present);
