@@ -165,12 +165,6 @@ impl AsciiPass {
             desc.color_formats = vec![format];
             Pipeline::graphics(device, &layout, &desc)
         };
-        let nearest_info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::NEAREST)
-            .min_filter(vk::Filter::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(0.0);
         let (edges, cells) = screen_images(device, extent)?;
         let pass = AsciiPass {
             edges_pipeline: pipeline("ascii edges", shaders::POST_ASCII_EDGES_FRAG, EDGES_FORMAT)?,
@@ -184,7 +178,7 @@ impl AsciiPass {
             _atlas16: upload_atlas(device, 16)?,
             _pool: pool,
             _set_layout: set_layout,
-            nearest: Sampler::new(device, "ascii nearest", &nearest_info)?,
+            nearest: Sampler::nearest_clamp(device, "ascii nearest")?,
             device: device.clone(),
         };
         pass.write_sets(views);

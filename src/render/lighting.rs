@@ -48,13 +48,7 @@ impl LightingPass {
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![HDR_FORMAT];
         let pipeline = Pipeline::graphics(device, &layout, &desc)?;
-        let info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::NEAREST)
-            .min_filter(vk::Filter::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(0.0);
-        let sampler = Sampler::new(device, "gbuffer nearest", &info)?;
+        let sampler = Sampler::nearest_clamp(device, "gbuffer nearest")?;
         let shadow_views = (shadows.maps_2d.view, shadows.cube_maps.view);
         let pass = LightingPass { pipeline, layout, set, _pool: pool, _set_layout: set_layout, sampler, shadow_views };
         pass.resize(device, targets);

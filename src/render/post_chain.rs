@@ -77,12 +77,6 @@ impl PostChain {
             Pipeline::graphics(device, &layout, &desc)
         };
         let linear = Sampler::linear_clamp(device, "post linear")?;
-        let nearest_info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::NEAREST)
-            .min_filter(vk::Filter::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(0.0);
         let ascii = AsciiPass::new(device, frame_layout, targets.extent, ascii_views(targets))?;
         let chain = PostChain {
             sharpen: pipeline("sharpen", shaders::POST_SHARPEN_FRAG)?,
@@ -94,7 +88,7 @@ impl PostChain {
             _pool: pool,
             _set_layout: set_layout,
             linear,
-            nearest: Sampler::new(device, "post nearest", &nearest_info)?,
+            nearest: Sampler::nearest_clamp(device, "post nearest")?,
         };
         chain.write_sets(device, targets);
         Ok(chain)

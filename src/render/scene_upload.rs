@@ -7,10 +7,21 @@ use super::scene_input::{
 };
 use super::scene_input::{CubeMapId, ShadowSettings, SsaoSettings};
 use super::Renderer;
-use crate::assets::{Assets, TextureHandle};
+use crate::assets::{Assets, TextureData, TextureHandle};
 use crate::scene::light::LightKind as SceneLightKind;
 use crate::scene::Scene;
 use crate::vk::VkResult;
+
+/// A decoded texture (every mip; six faces back to back for a cube map) as the renderer takes it.
+fn upload_of(t: &TextureData) -> TextureUpload<'_> {
+    TextureUpload {
+        name: &t.name,
+        width: t.width,
+        height: t.height,
+        srgb: t.srgb,
+        levels: t.mips.iter().map(|m| m.data.as_slice()).collect(),
+    }
+}
 
 /// GPU ids of the asset manager's meshes, textures and materials, indexed by handle.
 pub struct SceneGpu {
@@ -24,18 +35,7 @@ impl SceneGpu {
     pub fn upload(renderer: &mut Renderer, assets: &Assets, scene: &Scene) -> VkResult<SceneGpu> {
         let mut textures: Vec<Option<TextureId>> = Vec::new();
         for (handle, t) in assets.textures() {
-            let id = if t.layers == 1 {
-                let upload = TextureUpload {
-                    name: &t.name,
-                    width: t.width,
-                    height: t.height,
-                    srgb: t.srgb,
-                    levels: t.mips.iter().map(|m| m.data.as_slice()).collect(),
-                };
-                Some(renderer.add_texture(&upload)?)
-            } else {
-                None
-            };
+            let id = if t.layers == 1 { Some(renderer.add_texture(&upload_of(t))?) } else { None };
             debug_assert_eq!(handle.index(), textures.len());
             textures.push(id);
         }
@@ -66,17 +66,7 @@ impl SceneGpu {
             materials.push(renderer.add_material(&m.name, &gpu)?);
         }
         let skybox = match scene.skybox {
-            Some(h) => {
-                let t = assets.texture(h);
-                let upload = TextureUpload {
-                    name: &t.name,
-                    width: t.width,
-                    height: t.height,
-                    srgb: t.srgb,
-                    levels: t.mips.iter().map(|m| m.data.as_slice()).collect(),
-                };
-                Some(renderer.add_cube_map(&upload)?)
-            }
+            Some(h) => Some(renderer.add_cube_map(&upload_of(assets.texture(h)))?),
             None => None,
         };
         Ok(SceneGpu { meshes, materials, skybox })

@@ -112,12 +112,6 @@ impl SsaoPass {
             bytemuck::cast_slice(&hemisphere_kernel(MAX_SAMPLES)),
             BufferAccess::ShaderRead,
         )?;
-        let nearest_info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::NEAREST)
-            .min_filter(vk::Filter::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(0.0);
         let pass = SsaoPass {
             sample_pipeline: pipeline("ssao", shaders::SSAO_FRAG, &sample_layout)?,
             blur_pipeline: pipeline("ssao blur", shaders::SSAO_BLUR_FRAG, &blur_layout)?,
@@ -129,7 +123,7 @@ impl SsaoPass {
             _sample_set_layout: sample_set_layout,
             _blur_set_layout: blur_set_layout,
             kernel,
-            nearest: Sampler::new(device, "ssao nearest", &nearest_info)?,
+            nearest: Sampler::nearest_clamp(device, "ssao nearest")?,
         };
         pass.resize(device, targets);
         Ok(pass)

@@ -62,12 +62,6 @@ impl TonemapPass {
         sky.cube = true;
         let black = [0u8, 0, 0, 255];
         let placeholder_sky = upload_image(device, &sky, &[vec![&black[..]; 6]])?;
-        let nearest_info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::NEAREST)
-            .min_filter(vk::Filter::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(0.0);
         let linear_info = vk::SamplerCreateInfo::default()
             .mag_filter(vk::Filter::LINEAR)
             .min_filter(vk::Filter::LINEAR)
@@ -84,7 +78,7 @@ impl TonemapPass {
             _pool: pool,
             _set_layout: set_layout,
             linear: Sampler::new(device, "tonemap linear", &linear_info)?,
-            nearest: Sampler::new(device, "tonemap nearest", &nearest_info)?,
+            nearest: Sampler::nearest_clamp(device, "tonemap nearest")?,
             placeholder_sky,
             skybox_view,
         };

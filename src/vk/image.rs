@@ -204,6 +204,21 @@ impl Sampler {
     }
 }
 
+impl Sampler {
+    /// Nearest, clamped to the edge, mip 0: for targets read texel for texel, and for depth
+    /// (no depth format is linearly filterable on lavapipe).
+    pub fn nearest_clamp(device: &Arc<Device>, name: &str) -> VkResult<Sampler> {
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::NEAREST)
+            .min_filter(vk::Filter::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(0.0);
+        Sampler::new(device, name, &info)
+    }
+}
+
 impl Drop for Sampler {
     fn drop(&mut self) {
         self.device.retire(Retired::Sampler(self.raw));
