@@ -57,7 +57,7 @@ fn wrong_array_lengths_and_element_types() {
     );
     check(
         "{ \"objects\": [ { \"position\": [1e39, 0, 0] } ] }",
-        "scenes/a.jsonc:1:31: objects[0].position[0]: expected a number, found 1e39",
+        "scenes/a.jsonc:1:31: objects[0].position[0]: expected a number, found 1e39, beyond the 3.4e38 limit of 32-bit floats",
     );
     check(
         "{ \"objects\": [ { \"light\": [] } ] }",

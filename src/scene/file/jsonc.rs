@@ -14,6 +14,12 @@ pub fn strip_comments(text: &str) -> Result<String, UnterminatedComment> {
     let mut out = text.as_bytes().to_vec();
     let b = text.as_bytes();
     let mut i = 0;
+    // A UTF-8 byte-order mark (Windows editors write one) is blanked like a comment, so the
+    // parser does not stop at 1:1 with "expected value".
+    if b.starts_with(&[0xEF, 0xBB, 0xBF]) {
+        out[..3].fill(b' ');
+        i = 3;
+    }
     while i < b.len() {
         match b[i] {
             b'"' => i = skip_string(b, i),

@@ -100,6 +100,14 @@ impl<'a> ObjectBuilder<'a> {
             // Scale was checked non-zero while reading; an error here would be a bug, reported anyway.
             let node = out.hierarchy.add(parent_node, rest).map_err(|e| self.error(i, &["scale"], e.to_string()))?;
             if let Some(target) = raw.look_at {
+                if (target.0 - out.hierarchy.position(node)).length_squared() < 1e-12 {
+                    let [x, y, z] = target.0.to_array();
+                    return Err(self.error(
+                        i,
+                        &["look_at"],
+                        format!("expected a point away from the object's own position, found [{x}, {y}, {z}]"),
+                    ));
+                }
                 out.hierarchy.look_at(node, target.0, Vec3::Y);
             }
             let kind = self.kind(i, &raw)?;

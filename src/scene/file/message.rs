@@ -5,7 +5,12 @@
 pub fn humanize(msg: &str) -> String {
     if let Some(rest) = msg.strip_prefix("invalid type: ").or_else(|| msg.strip_prefix("invalid value: ")) {
         if let Some((found, expected)) = rest.split_once(", expected ") {
-            return format!("expected {}, found {}", expected_words(expected), found_words(found));
+            return format!(
+                "expected {}, found {}{}",
+                expected_words(expected),
+                found_words(found),
+                hint(found, expected)
+            );
         }
     }
     if let Some(rest) = msg.strip_prefix("invalid length ") {
@@ -52,12 +57,34 @@ fn choices(s: &str) -> String {
     }
 }
 
+/// Why a number that looks right to a person was refused where a whole number belongs: JSON
+/// reads `1e9` and `256.0` as floating point, and `5000000000` does not fit in 32 bits.
+fn hint(found: &str, expected: &str) -> &'static str {
+    let unsigned = matches!(expected, "u8" | "u16" | "u32" | "u64" | "usize");
+    let whole = matches!(expected, "u8" | "u16" | "u32" | "u64" | "usize" | "i32" | "i64");
+    if let Some(v) = found.strip_prefix("floating point ").and_then(|v| unquote(v).parse::<f64>().ok()) {
+        if whole && v.fract() == 0.0 {
+            return " (write whole numbers without a decimal point or exponent)";
+        }
+    }
+    if let Some(v) = found.strip_prefix("integer ").and_then(|v| unquote(v).parse::<i128>().ok()) {
+        if unsigned && v > u32::MAX as i128 && expected == "u32" {
+            return " (at most 4294967295)";
+        }
+    }
+    ""
+}
+
 fn unquote(s: &str) -> &str {
     s.trim().trim_start_matches('`').trim_end_matches('`')
 }
 
 /// serde's `Unexpected` rendering, in JSON's words: `string "x"` -> `"x"`, `map` -> `an object`.
 fn found_words(s: &str) -> String {
+    if let Some(v) = s.strip_prefix("floating point ").and_then(|v| unquote(v).parse::<f64>().ok()) {
+        // serde writes `1e9` as `1000000000.0` and `1e20` as `1e20`: show it as it was probably written.
+        return super::values::show(v);
+    }
     for prefix in ["boolean ", "integer ", "floating point "] {
         if let Some(v) = s.strip_prefix(prefix) {
             return unquote(v).to_string();

@@ -55,6 +55,21 @@ pub fn parse_jsonc<T: DeserializeOwned>(file: &Path, text: &str) -> Result<(T, S
         message: "unterminated block comment (/* without */)".into(),
     })?;
     let source = Source { file: file.into(), text: stripped };
+    // serde lets a struct be written as an array, so `[1]` would be read as a scene whose name
+    // is 1 and reported as `[0]: expected a string`. Every file here holds one object: an array
+    // is refused as a whole, in T's own words (what reading `[]` into it says).
+    let start = source.text.len() - source.text.trim_start().len();
+    if source.text[start..].starts_with('[') {
+        if let Err(e) = serde_json::from_str::<T>("[]") {
+            let message = humanize(&e.to_string().split(" at line ").next().unwrap_or_default().to_string());
+            return Err(SceneError {
+                file: file.into(),
+                position: Some(line_col(&source.text, start)),
+                field: String::new(),
+                message,
+            });
+        }
+    }
     let mut json = serde_json::Deserializer::from_str(&source.text);
     json.disable_recursion_limit();
     let stacked = serde_stacker::Deserializer::new(&mut json);

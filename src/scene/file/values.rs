@@ -8,7 +8,10 @@ use serde::Deserialize;
 use std::fmt;
 
 /// Formats a number the way it was probably written: `2`, `-0.5`, `1e39`.
-fn show(v: f64) -> String {
+pub(super) fn show(v: f64) -> String {
+    // serde_json's fast float parsing can be one ulp off (1e-45 reads as 1.0000000000000001e-45):
+    // 15 significant digits are all anyone writes.
+    let v: f64 = format!("{v:.14e}").parse().unwrap_or(v);
     if v != 0.0 && !(1e-4..1e7).contains(&v.abs()) {
         format!("{v:e}")
     } else {
@@ -28,8 +31,15 @@ impl<'de> Visitor<'de> for NumVisitor {
         f.write_str(self.expecting)
     }
     fn visit_f64<E: de::Error>(self, v: f64) -> Result<f32, E> {
-        let finite = v.is_finite() && (v as f32).is_finite();
-        if finite && (self.ok)(v) {
+        if !(v as f32).is_finite() {
+            // Saying "expected a number >= 0, found 1e39" would be true and no help at all.
+            return Err(E::custom(format!(
+                "expected {}, found {}, beyond the 3.4e38 limit of 32-bit floats",
+                self.expecting,
+                show(v)
+            )));
+        }
+        if (self.ok)(v) {
             Ok(v as f32)
         } else {
             Err(E::custom(format!("expected {}, found {}", self.expecting, show(v))))
