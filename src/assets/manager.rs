@@ -10,7 +10,7 @@ use super::handle::Handle;
 use super::material::{Material, MaterialDesc, TextureHandle};
 use super::mesh::MeshData;
 use super::obj::{load_obj, ObjError};
-use super::texture::{fallback_texture, load_cube_map, load_texture, solid_cube_map, TextureData, TextureUsage};
+use super::texture::{fallback_texture, load_cube_map, load_texture_noting, solid_cube_map, TextureData, TextureUsage};
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
@@ -146,8 +146,16 @@ impl Assets {
         }
         let error = match self.failed_textures.get(&key) {
             Some(e) => e.clone(),
-            None => match load_texture(path, usage) {
-                Ok((texture, grey)) => {
+            None => match load_texture_noting(path, usage) {
+                Ok((texture, grey, note)) => {
+                    if let Some(note) = note {
+                        self.warn(format!(
+                            "{}: material \"{}\": texture {} {note}",
+                            material.source.display(),
+                            material.name,
+                            path.display()
+                        ));
+                    }
                     let h = self.insert_texture(texture, grey);
                     self.texture_keys.insert(key, h);
                     return h;

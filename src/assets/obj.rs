@@ -52,6 +52,19 @@ pub fn load_obj(path: &Path) -> Result<ObjMesh, ObjError> {
 /// Parses OBJ `bytes` named `name`; MTL libraries are read through `read` from `dir`.
 pub fn parse_obj(name: &str, bytes: &[u8], dir: &Path, read: &FileReader) -> Result<ObjMesh, ObjError> {
     let warnings = RefCell::new(Vec::new());
+    // tobj reads text lines and gives up with "read error" at the first invalid UTF-8 byte
+    // (Latin-1 comments and object names are common): read such a file with replacement
+    // characters instead, and say where.
+    let lossy;
+    let bytes = match std::str::from_utf8(bytes) {
+        Ok(_) => bytes,
+        Err(e) => {
+            let line = 1 + bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
+            warnings.borrow_mut().push(format!("{name}:{line}: not UTF-8 text; read with replacement characters"));
+            lossy = String::from_utf8_lossy(bytes).into_owned();
+            lossy.as_bytes()
+        }
+    };
     let libraries: RefCell<Vec<(PathBuf, usize)>> = RefCell::new(Vec::new());
     let load_mtl = |lib: &Path| load_libraries(name, lib, dir, read, &warnings, &libraries);
     let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
@@ -107,6 +120,11 @@ fn load_libraries(
                 warnings.borrow_mut().push(format!("{obj}: cannot read material library {}: {e}", path.display()));
                 continue;
             }
+        };
+        // As for the OBJ: invalid UTF-8 would stop tobj with "read error".
+        let bytes = match String::from_utf8(bytes) {
+            Ok(text) => text.into_bytes(),
+            Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned().into_bytes(),
         };
         match tobj::load_mtl_buf(&mut BufReader::new(Cursor::new(bytes))) {
             Ok((mats, _)) => {

@@ -79,8 +79,14 @@ pub enum TextureError {
     Empty,
 }
 
-/// Largest accepted side: bigger files are refused rather than risking a huge allocation.
+/// Largest side a texture keeps: bigger images are downscaled to it with a warning. 16384 is
+/// lavapipe's and most desktop GPUs' `maxImageDimension2D`; it is checked on the CPU, so a
+/// file that loads here loads on every device piazza targets.
 pub const MAX_TEXTURE_SIZE: u32 = 16384;
+
+/// Largest side decoded at all (the decoder's 512 MiB allocation limit applies too): bigger files
+/// are refused rather than risking a huge allocation.
+pub const MAX_DECODED_SIZE: u32 = 4 * MAX_TEXTURE_SIZE;
 
 /// Decodes an image file's bytes into RGBA8 pixels (and whether it is a greyscale format). The
 /// format comes from the content, or from `path`'s extension for TGA, which has no signature.
@@ -92,8 +98,8 @@ pub fn decode_rgba8(bytes: &[u8], path: &Path) -> Result<(u32, u32, Vec<u8>, boo
         }
     }
     let mut limits = image::Limits::default();
-    limits.max_image_width = Some(MAX_TEXTURE_SIZE);
-    limits.max_image_height = Some(MAX_TEXTURE_SIZE);
+    limits.max_image_width = Some(MAX_DECODED_SIZE);
+    limits.max_image_height = Some(MAX_DECODED_SIZE);
     reader.limits(limits);
     let img = reader.decode()?;
     let grey = !img.color().has_color();
@@ -108,10 +114,48 @@ pub fn decode_rgba8(bytes: &[u8], path: &Path) -> Result<(u32, u32, Vec<u8>, boo
 /// Loads a 2D texture from a file. Also says whether the image is greyscale (one channel, or all
 /// channels equal), which is how an MTL height map passed off as a normal map is spotted.
 pub fn load_texture(path: &Path, usage: TextureUsage) -> Result<(TextureData, bool), TextureError> {
+    load_texture_noting(path, usage).map(|(t, grey, _)| (t, grey))
+}
+
+/// [`load_texture`], also returning a note when the image was larger than
+/// [`MAX_TEXTURE_SIZE`] and has been downscaled to fit (for the caller's warning).
+pub fn load_texture_noting(
+    path: &Path,
+    usage: TextureUsage,
+) -> Result<(TextureData, bool, Option<String>), TextureError> {
     let bytes = std::fs::read(path)?;
     let (w, h, pixels, grey_format) = decode_rgba8(&bytes, path)?;
+    let (w, h, pixels, note) = match fit_to_max_size(w, h, pixels) {
+        Ok(same) => (same.0, same.1, same.2, None),
+        Err((nw, nh, smaller)) => {
+            let note = format!("is {w} x {h}, above the {MAX_TEXTURE_SIZE} limit per side: downscaled to {nw} x {nh}");
+            (nw, nh, smaller, Some(note))
+        }
+    };
     let grey = grey_format || pixels.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]);
-    Ok((TextureData::from_rgba8(path.display().to_string(), w, h, 1, pixels, usage), grey))
+    Ok((TextureData::from_rgba8(path.display().to_string(), w, h, 1, pixels, usage), grey, note))
+}
+
+type Rgba8 = (u32, u32, Vec<u8>);
+
+/// The image as it is when both sides fit [`MAX_TEXTURE_SIZE`] (`Ok`), else downscaled, aspect
+/// kept, so the longer side is exactly the limit (`Err`).
+fn fit_to_max_size(w: u32, h: u32, pixels: Vec<u8>) -> Result<Rgba8, Rgba8> {
+    if w <= MAX_TEXTURE_SIZE && h <= MAX_TEXTURE_SIZE {
+        return Ok((w, h, pixels));
+    }
+    let scale = MAX_TEXTURE_SIZE as f64 / w.max(h) as f64;
+    let nw = ((w as f64 * scale).round() as u32).clamp(1, MAX_TEXTURE_SIZE);
+    let nh = ((h as f64 * scale).round() as u32).clamp(1, MAX_TEXTURE_SIZE);
+    match image::RgbaImage::from_raw(w, h, pixels) {
+        Some(img) => {
+            let small = image::imageops::resize(&img, nw, nh, image::imageops::FilterType::Triangle);
+            Err((nw, nh, small.into_raw()))
+        }
+        // decode_rgba8 always hands over w * h * 4 bytes; a mismatch gets a flat mid-grey image
+        // of the right size rather than a panic.
+        None => Err((nw, nh, vec![128; nw as usize * nh as usize * 4])),
+    }
 }
 
 /// The stand-in for a texture that could not be loaded: loud for colour (a magenta and black
