@@ -29,11 +29,27 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> anyhow::R
     if !dir.is_dir() {
         anyhow::bail!("{}: folder {} does not exist", path.display(), dir.display());
     }
+    if path.is_dir() {
+        anyhow::bail!("{}: is a folder, not a file name", path.display());
+    }
     let tmp = dir.join(format!(".{}.partial", path.file_name().map(|n| n.to_string_lossy()).unwrap_or_default()));
-    image::save_buffer_with_format(&tmp, rgba, width, height, image::ExtendedColorType::Rgba8, image::ImageFormat::Png)
-        .with_context(|| format!("writing {}", path.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("moving the image into place at {}", path.display()))?;
-    Ok(())
+    let written = image::save_buffer_with_format(
+        &tmp,
+        rgba,
+        width,
+        height,
+        image::ExtendedColorType::Rgba8,
+        image::ImageFormat::Png,
+    )
+    .with_context(|| format!("writing {}", path.display()))
+    .and_then(|()| {
+        std::fs::rename(&tmp, path).with_context(|| format!("moving the image into place at {}", path.display()))
+    });
+    if written.is_err() {
+        // Whatever part of the temporary file was written is no use to anyone.
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
 }
 
 /// Parses `--size WxH` (`1280x720`).

@@ -1,0 +1,114 @@
+//! Hardening: the CLI never overwrites or loses a user's files, and a failed render leaves no
+//! partial image behind.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("piazza-harden-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn render_to(out: &Path, scene: &str) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_piazza"))
+        .args(["render", "--size", "32x18", "-o"])
+        .arg(out)
+        .arg(scene)
+        .output()
+        .unwrap()
+}
+
+const SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/post.jsonc");
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn bad_sizes_are_usage_errors() {
+    for size in ["0x0", "99999x99999", "abc", "16x", "-4x4"] {
+        let run =
+            Command::new(env!("CARGO_BIN_EXE_piazza")).args(["render", &format!("--size={size}")]).output().unwrap();
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{size}: {stderr}");
+        assert!(stderr.contains("WIDTHxHEIGHT"), "{size}: {stderr}");
+    }
+}
+
+#[test]
+fn output_into_a_missing_folder_names_it_and_creates_nothing() {
+    let dir = scratch("missing");
+    let out = dir.join("no/such/folder/x.png");
+    let run = render_to(&out, SCENE);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success());
+    assert!(stderr.contains(&format!("folder {} does not exist", dir.join("no/such/folder").display())), "{stderr}");
+    assert!(files_in(&dir).is_empty(), "{:?}", files_in(&dir));
+}
+
+#[test]
+fn output_onto_a_folder_is_refused_and_the_folder_is_untouched() {
+    let dir = scratch("isdir");
+    let target = dir.join("render.png");
+    std::fs::create_dir(&target).unwrap();
+    std::fs::write(target.join("keep.txt"), b"mine").unwrap();
+    let run = render_to(&target, SCENE);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success());
+    assert!(stderr.contains("is a folder, not a file name"), "{stderr}");
+    assert_eq!(files_in(&dir), ["render.png"], "no temporary file left behind");
+    assert_eq!(std::fs::read(target.join("keep.txt")).unwrap(), b"mine");
+}
+
+#[test]
+fn output_into_a_read_only_folder_fails_and_leaves_nothing() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = scratch("readonly");
+    let ro = dir.join("ro");
+    std::fs::create_dir(&ro).unwrap();
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o555)).unwrap();
+    // root ignores permissions: then the folder is not read-only to this process, and there is
+    // nothing to test.
+    if std::fs::write(ro.join("probe"), b"").is_ok() {
+        let _ = std::fs::remove_file(ro.join("probe"));
+        eprintln!("running as root: a read-only folder is writable here; skipped");
+        return;
+    }
+    let run = render_to(&ro.join("x.png"), SCENE);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success());
+    assert!(stderr.contains(&format!("writing {}", ro.join("x.png").display())), "{stderr}");
+    assert!(files_in(&ro).is_empty());
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o755)).unwrap();
+}
+
+#[test]
+fn a_failed_render_leaves_the_users_file_as_it_was() {
+    let dir = scratch("failed");
+    let out = dir.join("mine.png");
+    std::fs::write(&out, b"the user's own picture").unwrap();
+    let scene = dir.join("broken.jsonc");
+    std::fs::write(&scene, "{ \"objects\": [ { \"mesh\": \"missing.obj\" } ] }").unwrap();
+    let run = render_to(&out, scene.to_str().unwrap());
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(!run.status.success());
+    assert!(stderr.contains("missing.obj"), "{stderr}");
+    assert_eq!(std::fs::read(&out).unwrap(), b"the user's own picture");
+    assert_eq!(files_in(&dir), ["broken.jsonc", "mine.png"]);
+}
+
+#[test]
+fn a_named_output_is_replaced_whole_and_no_temporary_file_remains() {
+    let dir = scratch("replace");
+    let out = dir.join("x.png");
+    std::fs::write(&out, b"old").unwrap();
+    let run = render_to(&out, SCENE);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert_eq!(image::image_dimensions(&out).unwrap(), (32, 18));
+    assert_eq!(files_in(&dir), ["x.png"]);
+}
