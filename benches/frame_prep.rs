@@ -34,6 +34,9 @@ fn cpu_ms(report: &FrameReport, step: &str) -> f64 {
 
 fn bench_frame_prep(c: &mut Criterion) {
     let path = common::write_ring_scene(OBJECTS, "cube");
+    // The culling comparison's scene (docs/performance.md): 1000 spheres of 2304 triangles, so
+    // the GPU frame is vertex work that culling can remove.
+    println!("culling comparison scene: {}", common::write_ring_scene(1000, "sphere").display());
     let (scene, assets) = load_scene(&path, None, 0.0).expect("loading the generated scene");
     let ctx = Context::new(&ContextDesc { validation: false, gpu: None, surface_extensions: vec![] });
     match ctx {

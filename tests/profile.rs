@@ -102,7 +102,13 @@ fn trace_has_a_cpu_and_a_gpu_track_with_every_gpu_span_inside_its_frame() {
     let run = profile(&["--frames", "4", "--trace", path.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&run.stdout).contains("gbuffer"), "no table on stdout");
     let trace: Value = serde_json::from_slice(&std::fs::read(&path).unwrap()).unwrap();
-    assert_eq!(trace["otherData"]["gpu_alignment"], "submit");
+    // Calibrated where the device has VK_EXT_calibrated_timestamps (lavapipe does), else submit.
+    let alignment = trace["otherData"]["gpu_alignment"].as_str().unwrap().to_string();
+    assert!(["calibrated", "submit"].contains(&alignment.as_str()), "gpu_alignment {alignment}");
+    if trace["otherData"]["device"].as_str().is_some_and(|d| d.starts_with("llvmpipe")) {
+        assert_eq!(alignment, "calibrated", "lavapipe offers VK_EXT_calibrated_timestamps");
+    }
+    assert!(trace["otherData"]["gpu_alignment_note"].as_str().is_some_and(|n| !n.is_empty()));
     let events = trace["traceEvents"].as_array().unwrap();
     let track = |label: &str| {
         events

@@ -239,7 +239,7 @@ mod tests {
     use crate::vk::query::SpanTiming;
 
     fn span(name: &str, depth: usize, start_ms: f64, ms: f64) -> SpanTiming {
-        SpanTiming { name: name.into(), depth, ms, start_ms }
+        SpanTiming { name: name.into(), depth, ms, start_ms, cpu_start: None }
     }
 
     fn frame(gbuffer: f64) -> FrameReport {

@@ -94,7 +94,7 @@ mod tests {
 
     #[test]
     fn profile_table_heads_with_the_device_and_indents_children() {
-        let span = |name: &str, depth, ms| SpanTiming { name: name.into(), depth, ms, start_ms: 0.0 };
+        let span = |name: &str, depth, ms| SpanTiming { name: name.into(), depth, ms, start_ms: 0.0, cpu_start: None };
         let frames =
             [FrameReport { passes: vec![span("post", 0, 2.0), span("post/fxaa", 1, 1.0)], ..Default::default() }];
         let run = super::super::report::RunInfo { device: "llvmpipe".into(), size: [320, 180], ..Default::default() };
@@ -107,7 +107,7 @@ mod tests {
     }
 
     fn frame(forward: f64, tonemap: f64) -> FrameReport {
-        let span = |name: &str, depth, ms| SpanTiming { name: name.into(), depth, ms, start_ms: 0.0 };
+        let span = |name: &str, depth, ms| SpanTiming { name: name.into(), depth, ms, start_ms: 0.0, cpu_start: None };
         FrameReport {
             passes: vec![span("forward", 0, forward), span("post", 0, tonemap), span("post/tonemap", 1, tonemap)],
             cpu_record_ms: 0.1,

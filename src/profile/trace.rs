@@ -1,16 +1,23 @@
 //! Chrome trace-event JSON (opens in Perfetto and chrome://tracing): one CPU track with each
 //! frame's steps and one GPU track with its passes, both on the CPU's monotonic clock.
 //!
-//! GPU timestamps count on the device's own clock. Without VK_EXT_calibrated_timestamps (not
-//! enabled on piazza's device yet) the two clocks are tied at submit: each frame's first GPU
-//! timestamp is placed at the instant `vkQueueSubmit2` was called. The GPU cannot start before
-//! that, so the placed spans lie at or before where they ran, and never past the fence.
+//! GPU timestamps count on the device's own clock. Where the device has
+//! VK_EXT_calibrated_timestamps (lavapipe does), each frame's timings carry the CPU instant of
+//! its first timestamp (`SpanTiming::cpu_start`, from `vkGetCalibratedTimestampsEXT` over the
+//! DEVICE and CLOCK_MONOTONIC domains, sampled when the frame is read) and the trace says
+//! `"calibrated"`. Otherwise the two clocks are tied at submit: each frame's first GPU timestamp
+//! is placed at the instant `vkQueueSubmit2` was called (`"submit"`). The GPU cannot start
+//! before that, so submit-placed spans lie at or before where they ran, and never past the fence.
 
 use crate::render::FrameReport;
 use serde_json::{json, Value};
 
 /// How GPU spans were placed on the CPU clock (the trace's `otherData.gpu_alignment`).
 pub const ALIGNMENT_SUBMIT: &str = "submit";
+pub const ALIGNMENT_CALIBRATED: &str = "calibrated";
+const CALIBRATED_NOTE: &str = "each frame's first GPU timestamp is placed on the CPU clock by VK_EXT_calibrated_timestamps \
+     (vkGetCalibratedTimestampsEXT, DEVICE + CLOCK_MONOTONIC, sampled after the frame's fence; error: half the Instant bracket \
+     of the call plus its maxDeviation, about a microsecond); later spans keep their exact offsets from it";
 const ALIGNMENT_NOTE: &str = "each frame's first GPU timestamp is placed at the CPU instant vkQueueSubmit2 was called \
      (VK_EXT_calibrated_timestamps not used); GPU durations are exact, GPU start times are lower bounds";
 
@@ -30,6 +37,10 @@ pub fn chrome_trace(device: &str, frames: &[FrameReport]) -> Value {
         meta("thread_sort_index", GPU_TID, json!({ "sort_index": 1 })),
     ];
     let epoch = frames.iter().find_map(|f| f.cpu.as_ref()).map(|c| c.start);
+    // Calibrated only if every frame with GPU spans has its first one placed.
+    let calibrated = frames.iter().any(|f| !f.passes.is_empty())
+        && frames.iter().all(|f| f.passes.first().map_or(true, |p| p.cpu_start.is_some()));
+    let alignment = if calibrated { ALIGNMENT_CALIBRATED } else { ALIGNMENT_SUBMIT };
     for (index, frame) in frames.iter().enumerate() {
         let (Some(epoch), Some(cpu)) = (epoch, frame.cpu.as_ref()) else { continue };
         let origin = cpu.start.saturating_duration_since(epoch).as_nanos() as i64;
@@ -41,14 +52,20 @@ pub fn chrome_trace(device: &str, frames: &[FrameReport]) -> Value {
             events.push(complete(span.name, "cpu", CPU_TID, at(span.start_ms), at(span.start_ms + span.ms), args));
         }
 
-        let Some(submit) = cpu.span("submit") else { continue };
-        let gpu_origin = at(submit.start_ms);
+        let gpu_origin = match frame.passes.first().and_then(|p| p.cpu_start) {
+            // The first span starts at the frame's GPU origin (start_ms 0).
+            Some(instant) if calibrated => signed_ns(instant, epoch),
+            _ => {
+                let Some(submit) = cpu.span("submit") else { continue };
+                at(submit.start_ms)
+            }
+        };
         let gpu_at = |ms: f64| gpu_origin + (ms * 1e6).round() as i64;
         let gpu_end = frame.passes.iter().filter(|p| p.depth == 0).map(|p| gpu_at(p.start_ms + p.ms)).max();
-        let args = json!({ "frame": index, "alignment": ALIGNMENT_SUBMIT });
+        let args = json!({ "frame": index, "alignment": alignment });
         events.push(complete(&name, "gpu", GPU_TID, gpu_origin, gpu_end.unwrap_or(gpu_origin), args));
         for pass in &frame.passes {
-            let args = json!({ "frame": index, "depth": pass.depth, "alignment": ALIGNMENT_SUBMIT });
+            let args = json!({ "frame": index, "depth": pass.depth, "alignment": alignment });
             events.push(complete(
                 &pass.name,
                 "gpu",
@@ -65,11 +82,19 @@ pub fn chrome_trace(device: &str, frames: &[FrameReport]) -> Value {
         "otherData": {
             "device": device,
             "frames": frames.len(),
-            "gpu_alignment": ALIGNMENT_SUBMIT,
-            "gpu_alignment_note": ALIGNMENT_NOTE,
+            "gpu_alignment": alignment,
+            "gpu_alignment_note": if calibrated { CALIBRATED_NOTE } else { ALIGNMENT_NOTE },
             "clock": "CPU: std::time::Instant (monotonic); GPU: timestamp queries x timestampPeriod, masked to timestampValidBits",
         },
     })
+}
+
+/// Nanoseconds from `epoch` to `instant`, negative where it is earlier.
+fn signed_ns(instant: std::time::Instant, epoch: std::time::Instant) -> i64 {
+    match instant.checked_duration_since(epoch) {
+        Some(d) => d.as_nanos() as i64,
+        None => -(epoch.duration_since(instant).as_nanos() as i64),
+    }
 }
 
 fn meta(name: &str, tid: u32, args: Value) -> Value {
@@ -104,7 +129,8 @@ mod tests {
         cpu.lap("submit");
         cpu.lap("wait");
         let submit_us = cpu.span("submit").unwrap().start_ms * 1e3;
-        let span = |name: &str, depth, start_ms, ms| SpanTiming { name: name.into(), depth, ms, start_ms };
+        let span =
+            |name: &str, depth, start_ms, ms| SpanTiming { name: name.into(), depth, ms, start_ms, cpu_start: None };
         let frame = FrameReport {
             passes: vec![span("gbuffer", 0, 0.0, 1.0), span("post", 0, 1.25, 0.5), span("post/fxaa", 1, 1.5, 0.25)],
             cpu: Some(cpu),
@@ -122,5 +148,39 @@ mod tests {
         assert!((ts(3) - ts(0) - 1500.0).abs() < 1e-6 && (dur(3) - 250.0).abs() < 1e-6);
         assert_eq!(trace["otherData"]["gpu_alignment"], "submit");
         assert!(events.iter().any(|e| e["ph"] == "M" && e["args"]["name"] == "CPU"));
+    }
+
+    #[test]
+    fn calibrated_spans_start_at_their_calibrated_instant() {
+        let mut cpu = CpuTimeline::start();
+        cpu.lap("record");
+        cpu.lap("submit");
+        std::thread::sleep(std::time::Duration::from_millis(1));
+        cpu.lap("wait");
+        // The GPU began 200 us after the timeline's start (after submit, unlike the fallback).
+        let first = cpu.start + std::time::Duration::from_micros(200);
+        let span = |name: &str, depth, start_ms, ms, cpu_start| SpanTiming {
+            name: name.into(),
+            depth,
+            ms,
+            start_ms,
+            cpu_start,
+        };
+        let frame = FrameReport {
+            passes: vec![span("gbuffer", 0, 0.0, 0.5, Some(first)), span("post", 0, 0.6, 0.2, None)],
+            cpu: Some(cpu),
+            ..Default::default()
+        };
+        let trace = chrome_trace("test", &[frame.clone()]);
+        assert_eq!(trace["otherData"]["gpu_alignment"], "calibrated");
+        let events = trace["traceEvents"].as_array().unwrap();
+        let gpu: Vec<&Value> = events.iter().filter(|e| e["ph"] == "X" && e["tid"] == GPU_TID).collect();
+        assert!((gpu[0]["ts"].as_f64().unwrap() - 200.0).abs() < 1e-6, "{}", gpu[0]);
+        assert!((gpu[2]["ts"].as_f64().unwrap() - 800.0).abs() < 1e-6, "{}", gpu[2]);
+        assert_eq!(gpu[2]["args"]["alignment"], "calibrated");
+        // One frame without a calibration makes the whole trace fall back to submit.
+        let mut plain = frame;
+        plain.passes.iter_mut().for_each(|p| p.cpu_start = None);
+        assert_eq!(chrome_trace("test", &[plain])["otherData"]["gpu_alignment"], "submit");
     }
 }

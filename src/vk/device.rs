@@ -45,6 +45,10 @@ pub struct Device {
     pub features: Features,
     pub limits: vk::PhysicalDeviceLimits,
     pub debug_utils: Option<ash::ext::debug_utils::Device>,
+    /// VK_EXT_calibrated_timestamps, enabled where the device can sample its timestamp clock
+    /// together with CLOCK_MONOTONIC (the clock `std::time::Instant` reads on Linux): the
+    /// profile's trace places GPU spans on the CPU timeline with it.
+    pub calibrated_timestamps: Option<ash::ext::calibrated_timestamps::Device>,
     allocator: ManuallyDrop<Mutex<Allocator>>,
     retired: Mutex<RetireQueue>,
     /// The frame being recorded; frames count from 1, so 0 means "before any frame".
@@ -98,6 +102,11 @@ impl Device {
         if desc.swapchain {
             extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
+        // Calibrated timestamps (profiling): where offered with both time domains piazza needs.
+        let calibrated = supports_calibrated_timestamps(&instance, pd);
+        if calibrated {
+            extensions.push(ash::ext::calibrated_timestamps::NAME.as_ptr());
+        }
         let priorities = [1.0];
         let queue_info =
             vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities);
@@ -112,6 +121,9 @@ impl Device {
         let limits = unsafe { instance.raw.get_physical_device_properties(pd) }.limits;
         let debug_utils =
             instance.debug_utils.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance.raw, &raw));
+
+        let calibrated_timestamps =
+            calibrated.then(|| ash::ext::calibrated_timestamps::Device::new(&instance.raw, &raw));
 
         let allocator = Allocator::new(&AllocatorCreateDesc {
             instance: instance.raw.clone(),
@@ -137,6 +149,7 @@ impl Device {
             features,
             limits,
             debug_utils,
+            calibrated_timestamps,
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             retired: Mutex::new(RetireQueue::default()),
             frame: AtomicU64::new(0),
@@ -213,6 +226,22 @@ impl Device {
         self.collect_garbage(u64::MAX);
         Ok(())
     }
+}
+
+/// Whether `pd` offers VK_EXT_calibrated_timestamps with the DEVICE and CLOCK_MONOTONIC domains.
+fn supports_calibrated_timestamps(instance: &Instance, pd: vk::PhysicalDevice) -> bool {
+    // SAFETY: `pd` belongs to `instance`.
+    let Ok(extensions) = (unsafe { instance.raw.enumerate_device_extension_properties(pd) }) else {
+        return false;
+    };
+    let name = ash::ext::calibrated_timestamps::NAME;
+    if !extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(name)) {
+        return false;
+    }
+    let loader = ash::ext::calibrated_timestamps::Instance::new(&instance.entry, &instance.raw);
+    // SAFETY: the extension is offered by `pd`.
+    let domains = unsafe { loader.get_physical_device_calibrateable_time_domains(pd) }.unwrap_or_default();
+    domains.contains(&vk::TimeDomainEXT::DEVICE) && domains.contains(&vk::TimeDomainEXT::CLOCK_MONOTONIC)
 }
 
 impl Drop for Device {

@@ -10,6 +10,7 @@ use super::device::Device;
 use super::error::{Context, VkResult};
 use ash::vk;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 /// The measured GPU time of one span.
 #[derive(Clone, Debug, PartialEq)]
@@ -22,6 +23,48 @@ pub struct SpanTiming {
     /// Milliseconds from the frame's first timestamp to this span's start: where it lies on the
     /// frame's GPU timeline (the profile's trace places it on the CPU clock from there).
     pub start_ms: f64,
+    /// Where the span started on the CPU's monotonic clock, from VK_EXT_calibrated_timestamps
+    /// (`None` where the device lacks it: the trace then aligns the frame at submit).
+    pub cpu_start: Option<Instant>,
+}
+
+/// One calibration of the device's timestamp clock against the CPU's: a device tick and the
+/// CPU instant it was sampled at.
+#[derive(Clone, Copy, Debug)]
+pub struct GpuClock {
+    /// The device timestamp, masked to `timestampValidBits`.
+    pub ticks: u64,
+    /// The CPU instant of that tick: the middle of the `Instant::now()` pair bracketing
+    /// `vkGetCalibratedTimestampsEXT` (std's `Instant` reads CLOCK_MONOTONIC on Linux but keeps
+    /// its value opaque, so the host timestamp the call returns cannot be mapped onto it exactly).
+    pub cpu: Instant,
+    /// Bound on the placement error: half the bracket plus the call's maxDeviation.
+    pub error: Duration,
+}
+
+impl GpuClock {
+    /// Samples the device clock and CLOCK_MONOTONIC together; `None` without the extension.
+    pub fn sample(device: &Device) -> Option<GpuClock> {
+        let ext = device.calibrated_timestamps.as_ref()?;
+        let infos = [
+            vk::CalibratedTimestampInfoEXT::default().time_domain(vk::TimeDomainEXT::DEVICE),
+            vk::CalibratedTimestampInfoEXT::default().time_domain(vk::TimeDomainEXT::CLOCK_MONOTONIC),
+        ];
+        let before = Instant::now();
+        // SAFETY: the extension is enabled on this device and both domains were reported.
+        let (stamps, deviation_ns) = unsafe { ext.get_calibrated_timestamps(&infos) }.ok()?;
+        let after = Instant::now();
+        let half = after.duration_since(before) / 2;
+        let mask = valid_mask(device.info.timestamp_valid_bits);
+        Some(GpuClock { ticks: stamps[0] & mask, cpu: before + half, error: half + Duration::from_nanos(deviation_ns) })
+    }
+
+    /// The CPU instant of device tick `ticks` (taken before this calibration, within one
+    /// wraparound of it), with `period_ns` nanoseconds per tick.
+    pub fn cpu_instant(&self, ticks: u64, period_ns: f64, mask: u64) -> Instant {
+        let back = ticks_between(ticks & mask, self.ticks, mask) as f64 * period_ns;
+        self.cpu.checked_sub(Duration::from_nanos(back.round() as u64)).unwrap_or(self.cpu)
+    }
 }
 
 struct Span {
@@ -128,6 +171,8 @@ impl TimestampQueries {
         let to_ms = |ticks: u64| ticks as f64 * self.period_ns / 1e6;
         // Query 0 is the first span's begin: the origin of the frame's GPU timeline.
         let origin = raw[0];
+        // The frame has completed, so every stamp lies before this calibration.
+        let clock = GpuClock::sample(&self.device);
         Ok(self
             .spans
             .iter()
@@ -135,7 +180,14 @@ impl TimestampQueries {
                 let end = s.end?;
                 let ticks = ticks_between(raw[s.begin as usize], raw[end as usize], self.valid_mask);
                 let start = ticks_between(origin, raw[s.begin as usize], self.valid_mask);
-                Some(SpanTiming { name: s.name.clone(), depth: s.depth, ms: to_ms(ticks), start_ms: to_ms(start) })
+                let cpu_start = clock.map(|c| c.cpu_instant(raw[s.begin as usize], self.period_ns, self.valid_mask));
+                Some(SpanTiming {
+                    name: s.name.clone(),
+                    depth: s.depth,
+                    ms: to_ms(ticks),
+                    start_ms: to_ms(start),
+                    cpu_start,
+                })
             })
             .collect())
     }
@@ -170,6 +222,17 @@ mod tests {
         assert_eq!(ticks_between(mask - 5, 10, mask), 16);
         assert_eq!(ticks_between(100, 250, mask), 150);
         assert_eq!(ticks_between(u64::MAX - 1, 3, valid_mask(64)), 5);
+    }
+
+    #[test]
+    fn calibrated_ticks_map_back_from_the_calibration_across_wraparound() {
+        let mask = valid_mask(32);
+        let cpu = Instant::now() + Duration::from_secs(10);
+        let clock = GpuClock { ticks: 100, cpu, error: Duration::ZERO };
+        // 200 ticks before the calibration, across the wrap, at 2.5 ns per tick: 500 ns earlier.
+        let at = clock.cpu_instant(mask - 99, 2.5, mask);
+        assert_eq!(cpu.duration_since(at), Duration::from_nanos(500));
+        assert_eq!(clock.cpu_instant(100, 1.0, mask), cpu);
     }
 
     #[test]
