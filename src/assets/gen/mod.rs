@@ -5,13 +5,14 @@
 pub mod mesh;
 pub mod models;
 pub mod sky;
+pub mod tempietto;
 pub mod textures;
 
 use std::path::{Path, PathBuf};
 
 /// One generated file: its path relative to the output folder and its contents.
 pub enum Generated {
-    /// OBJ text (compared byte for byte).
+    /// OBJ or MTL text (compared byte for byte).
     Obj(String),
     /// An image (compared as decoded pixels: PNG encoders may differ, pixels may not).
     Rgb(image::RgbImage),
@@ -38,6 +39,11 @@ pub fn assets() -> Vec<(PathBuf, Generated)> {
     for (name, what, mesh) in meshes {
         out.push((PathBuf::from(format!("meshes/{name}.obj")), Generated::Obj(mesh.to_obj(&header(what)))));
     }
+    out.push((
+        PathBuf::from("meshes/tempietto.obj"),
+        Generated::Obj(tempietto::obj(&header("A round tempietto whose materials come only from tempietto.mtl"))),
+    ));
+    out.push((PathBuf::from("meshes/tempietto.mtl"), Generated::Obj(tempietto::MTL.to_string())));
     for (name, maps) in textures::all() {
         let dir = Path::new("textures");
         out.push((dir.join(format!("{name}_albedo.png")), Generated::Rgb(maps.albedo)));
