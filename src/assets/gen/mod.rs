@@ -12,8 +12,10 @@ use std::path::{Path, PathBuf};
 
 /// One generated file: its path relative to the output folder and its contents.
 pub enum Generated {
-    /// OBJ or MTL text (compared byte for byte).
+    /// OBJ text (compared byte for byte).
     Obj(String),
+    /// Other text, such as an MTL library (compared byte for byte).
+    Text(String),
     /// An image (compared as decoded pixels: PNG encoders may differ, pixels may not).
     Rgb(image::RgbImage),
     Gray(image::GrayImage),
@@ -43,7 +45,7 @@ pub fn assets() -> Vec<(PathBuf, Generated)> {
         PathBuf::from("meshes/tempietto.obj"),
         Generated::Obj(tempietto::obj(&header("A round tempietto whose materials come only from tempietto.mtl"))),
     ));
-    out.push((PathBuf::from("meshes/tempietto.mtl"), Generated::Obj(tempietto::MTL.to_string())));
+    out.push((PathBuf::from("meshes/tempietto.mtl"), Generated::Text(tempietto::MTL.to_string())));
     for (name, maps) in textures::all() {
         let dir = Path::new("textures");
         out.push((dir.join(format!("{name}_albedo.png")), Generated::Rgb(maps.albedo)));
@@ -66,7 +68,7 @@ pub fn write_all(root: &Path) -> anyhow::Result<Vec<PathBuf>> {
             std::fs::create_dir_all(parent).map_err(|e| anyhow::anyhow!("cannot create {}: {e}", parent.display()))?;
         }
         let result = match &asset {
-            Generated::Obj(text) => std::fs::write(&path, text).map_err(anyhow::Error::from),
+            Generated::Obj(text) | Generated::Text(text) => std::fs::write(&path, text).map_err(anyhow::Error::from),
             Generated::Rgb(img) => img.save(&path).map_err(anyhow::Error::from),
             Generated::Gray(img) => img.save(&path).map_err(anyhow::Error::from),
         };
