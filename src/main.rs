@@ -67,11 +67,30 @@ struct LookArgs {
     /// Turn screen-space ambient occlusion off (for comparison).
     #[arg(long)]
     no_ssao: bool,
+    /// Debug view: albedo, normal, roughness, metallic, depth, ao, emissive, shadow, cascades
+    /// (one full-screen view), or the overlays wireframe, bounds, axes, lights (repeat the flag,
+    /// or separate with commas, to combine them).
+    #[arg(long, value_name = "VIEW", value_parser = parse_debug_view_name)]
+    debug_view: Vec<String>,
+}
+
+/// One `--debug-view` value, checked name by name (combinations are checked in `overrides`).
+fn parse_debug_view_name(s: &str) -> Result<String, String> {
+    piazza::render::debug::DebugSettings::from_names(&[s])?;
+    Ok(s.to_string())
 }
 
 impl LookArgs {
-    fn overrides(&self) -> Overrides {
-        Overrides { post: self.post.clone().map(|p| p.0), tonemap: self.tonemap, no_ssao: self.no_ssao }
+    fn overrides(&self) -> anyhow::Result<Overrides> {
+        let debug = if self.debug_view.is_empty() {
+            None
+        } else {
+            Some(
+                piazza::render::debug::DebugSettings::from_names(&self.debug_view)
+                    .map_err(|e| anyhow::anyhow!("--debug-view: {e}"))?,
+            )
+        };
+        Ok(Overrides { post: self.post.clone().map(|p| p.0), tonemap: self.tonemap, no_ssao: self.no_ssao, debug })
     }
 }
 
@@ -268,7 +287,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         warmup_frames: 1,
         frames: 1,
         culling: !args.no_culling,
-        overrides: args.looks.overrides(),
+        overrides: args.looks.overrides()?,
     })?;
     write_png(&output, result.image.width, result.image.height, &result.image.to_srgb8())?;
     println!("wrote {} ({}x{}) on {}", output.display(), result.image.width, result.image.height, result.device_name);
@@ -288,7 +307,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         warmup_frames: args.warmup,
         frames: args.frames.max(1),
         culling: !args.no_culling,
-        overrides: args.looks.overrides(),
+        overrides: args.looks.overrides()?,
     })
     .context("profiling")?;
     let run = RunInfo {

@@ -1,5 +1,7 @@
-//! Command-line overrides of what a scene file says: `--post`, `--tonemap`, `--no-ssao`.
+//! Command-line overrides of what a scene file says: `--post`, `--tonemap`, `--no-ssao`,
+//! `--debug-view`.
 
+use crate::render::debug::DebugSettings;
 use crate::render::RenderScene;
 use crate::scene::environment::{AsciiSettings, DEFAULT_EDGE_THRESHOLD, DEFAULT_SHARPEN};
 use crate::scene::{PostEffect, TonemapOperator};
@@ -13,6 +15,8 @@ pub struct Overrides {
     pub tonemap: Option<TonemapOperator>,
     /// `--no-ssao`.
     pub no_ssao: bool,
+    /// `--debug-view` (repeatable): replaces the frame's debug settings when any is given.
+    pub debug: Option<DebugSettings>,
 }
 
 impl Overrides {
@@ -25,6 +29,9 @@ impl Overrides {
         }
         if self.no_ssao {
             frame.ssao = None;
+        }
+        if let Some(debug) = &self.debug {
+            frame.debug = debug.clone();
         }
     }
 }
@@ -95,7 +102,7 @@ mod tests {
     fn overrides_replace_only_what_they_name() {
         let mut frame = RenderScene { post: vec![PostEffect::Fxaa], ..RenderScene::default() };
         frame.ssao = Some(Default::default());
-        Overrides { post: None, tonemap: Some(TonemapOperator::Agx), no_ssao: true }.apply(&mut frame);
+        Overrides { post: None, tonemap: Some(TonemapOperator::Agx), no_ssao: true, debug: None }.apply(&mut frame);
         assert_eq!(frame.post, vec![PostEffect::Fxaa]);
         assert_eq!(frame.tonemap, TonemapOperator::Agx);
         assert!(frame.ssao.is_none());

@@ -2,6 +2,7 @@
 
 pub mod ascii;
 pub mod cull;
+pub mod debug;
 pub mod demo;
 pub mod draw_list;
 pub mod frame;

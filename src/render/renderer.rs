@@ -2,6 +2,7 @@
 //! the list of passes in DESIGN.md's order (those built so far).
 
 use super::cull::{AabbSoa, Frustum};
+use super::debug::{DebugFrame, DebugPass};
 use super::draw_list::{DrawList, KeyIds, SortKey};
 use super::frame::{frame_set_layout, FrameResources};
 use super::gbuffer::{GBufferPass, MeshDraw, PassCounters};
@@ -93,6 +94,7 @@ pub struct Renderer {
     lighting: LightingPass,
     tonemap: TonemapPass,
     post_chain: PostChain,
+    debug: DebugPass,
     pipelines: MeshPipelines,
     cube_maps: Vec<Image>,
     /// The cube map the composite pass's set points at.
@@ -163,6 +165,7 @@ impl Renderer {
             lighting: LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
+            debug: DebugPass::new(device, &frame_layout, n)?,
             pipelines: MeshPipelines::new(device, cache),
             cube_maps: Vec::new(),
             bound_skybox: None,
@@ -207,6 +210,7 @@ impl Renderer {
     /// Uploads `mesh` and returns the id draws refer to it by.
     pub fn add_mesh(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
         self.meshes.push(GpuMesh::upload(&self.device, mesh)?);
+        self.debug.add_mesh(mesh)?;
         Ok(MeshId(self.meshes.len() - 1))
     }
 
@@ -316,7 +320,9 @@ impl Renderer {
         self.visible.clear();
         if self.culling {
             let aspect = self.targets.extent.width as f32 / self.targets.extent.height.max(1) as f32;
-            Frustum::from_camera(&scene.camera, aspect).visible_indices(&self.boxes, &mut self.visible);
+            // The camera's frustum, or the one the debug view froze.
+            let view_proj = scene.debug.culling_view_projection(&scene.camera, aspect);
+            Frustum::from_view_projection(&view_proj).visible_indices(&self.boxes, &mut self.visible);
         } else {
             self.visible.extend(0..scene.objects.len() as u32);
         }
@@ -459,6 +465,7 @@ impl Renderer {
             lighting,
             tonemap,
             post_chain,
+            debug,
             meshes,
             materials,
             pipelines,
@@ -493,6 +500,12 @@ impl Renderer {
             }
             Ok(())
         })?;
+        // Debug views and overlays (issue 8), over the finished image; off unless asked for.
+        if scene.debug.is_active() {
+            let frame =
+                DebugFrame { slot, scene, frame_set: set, targets, draws, meshes, boxes, shadow_plan, shadow_maps };
+            ctx.record_pass("debug", |ctx| debug.record(ctx, frame))?;
+        }
         if let Some(present) = &present {
             ctx.record_pass("present", |ctx| {
                 record_present_blit(ctx, targets, present);

@@ -1,6 +1,7 @@
 //! What a frame draws, as plain data: the scene module (or a test) fills it, the renderer reads
 //! it. No handles but mesh ids from [`Renderer::add_mesh`](super::Renderer::add_mesh).
 
+use crate::render::debug::DebugSettings;
 use crate::scene::camera::{Camera, Projection};
 use crate::scene::{Fog, PostEffect, TonemapOperator};
 use glam::{Mat4, Vec3};
@@ -224,6 +225,8 @@ pub struct RenderScene {
     /// `None`: SSAO off (ambient is not occluded).
     pub ssao: Option<SsaoSettings>,
     pub shadows: ShadowSettings,
+    /// The debug view: full-screen views of intermediates and line overlays (off by default).
+    pub debug: DebugSettings,
 }
 
 /// Shadow-map parameters (`settings` in the scene file).
@@ -271,6 +274,7 @@ impl Default for RenderScene {
             post: Vec::new(),
             ssao: None,
             shadows: ShadowSettings::default(),
+            debug: DebugSettings::default(),
         }
     }
 }

@@ -138,6 +138,7 @@ impl SceneGpu {
                 filter: scene.settings.shadow_filter,
                 distance: scene.settings.shadow_distance,
             },
+            debug: Default::default(),
         }
     }
 }

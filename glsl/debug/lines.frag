@@ -1,0 +1,8 @@
+#version 460
+// Flat-coloured debug lines (the output is sRGB: the colour is linear).
+layout(location = 0) in vec4 in_color;
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    out_color = in_color;
+}

@@ -1,0 +1,167 @@
+//! The full-screen debug views: one triangle reading the G-buffer, SSAO and the 2D shadow-map
+//! array, alpha-blended over the output (raw views write alpha 1 and so replace it; the cascades
+//! view tints it).
+
+use super::DebugView;
+use crate::render::pass::{set_viewport, PassContext};
+use crate::render::shadow::maps::ShadowMaps;
+use crate::render::targets::{Targets, OUTPUT_FORMAT};
+use crate::shaders;
+use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::{Device, Sampler, VkResult};
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::Vec4;
+use std::sync::Arc;
+
+/// Set 1 bindings (`glsl/debug/views.frag`).
+const BINDING_ALBEDO_METALLIC: u32 = 0;
+const BINDING_NORMAL_ROUGHNESS: u32 = 1;
+const BINDING_EMISSIVE_AO: u32 = 2;
+const BINDING_DEPTH: u32 = 3;
+const BINDING_AO: u32 = 4;
+const BINDING_SHADOW_MAPS: u32 = 5;
+const BINDINGS: u32 = 6;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ViewPush {
+    pub mode: u32,
+    pub first_layer: u32,
+    pub layer_count: u32,
+    pub first_view: u32,
+    pub view_count: u32,
+    pub pad: [u32; 3],
+    /// x camera near, y camera far.
+    pub params: Vec4,
+}
+
+const _: () = assert!(std::mem::size_of::<ViewPush>() == 48);
+
+pub struct ViewsPass {
+    pipeline: Pipeline,
+    layout: PipelineLayout,
+    /// One set per frame in flight, rewritten when a view is drawn from that slot (its last
+    /// frame has finished by then), so resizes and new shadow maps need no hook here.
+    sets: Vec<vk::DescriptorSet>,
+    _pool: DescriptorPool,
+    _set_layout: DescriptorSetLayout,
+    nearest: Sampler,
+}
+
+impl ViewsPass {
+    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, slots: usize) -> VkResult<ViewsPass> {
+        let (fragment, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
+        let bindings: Vec<_> = (0..BINDINGS).map(|b| (b, sampled, fragment)).collect();
+        let set_layout = DescriptorSetLayout::new(device, "debug view inputs", &bindings)?;
+        let pool = DescriptorPool::new(device, "debug views", slots as u32, &[(sampled, BINDINGS * slots as u32)])?;
+        let sets = (0..slots)
+            .map(|i| pool.allocate(&set_layout, &format!("debug view inputs {i}")))
+            .collect::<VkResult<Vec<_>>>()?;
+        let layout = PipelineLayout::new(
+            device,
+            "debug views layout",
+            &[frame_layout.raw, set_layout.raw],
+            std::mem::size_of::<ViewPush>() as u32,
+        )?;
+        let mut desc = GraphicsPipelineDesc::new("debug views", shaders::FULLSCREEN_VERT, shaders::DEBUG_VIEWS_FRAG);
+        desc.cull_mode = vk::CullModeFlags::NONE;
+        desc.color_formats = vec![OUTPUT_FORMAT];
+        desc.alpha_blend = true;
+        let pipeline = Pipeline::graphics(device, &layout, &desc)?;
+        let nearest_info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::NEAREST)
+            .min_filter(vk::Filter::NEAREST)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(0.0);
+        Ok(ViewsPass {
+            pipeline,
+            layout,
+            sets,
+            _pool: pool,
+            _set_layout: set_layout,
+            nearest: Sampler::new(device, "debug views nearest", &nearest_info)?,
+        })
+    }
+
+    /// Draws `view` over the output.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &self,
+        ctx: &PassContext,
+        slot: usize,
+        targets: &mut Targets,
+        shadow_maps: &mut ShadowMaps,
+        frame_set: vk::DescriptorSet,
+        view: DebugView,
+        push: ViewPush,
+    ) {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let set = self.sets[slot % self.sets.len()];
+        let sampled = |binding, view| Write::SampledImage { binding, view, sampler: self.nearest.raw };
+        update_set(
+            ctx.device,
+            set,
+            &[
+                sampled(BINDING_ALBEDO_METALLIC, targets.albedo_metallic.image.view),
+                sampled(BINDING_NORMAL_ROUGHNESS, targets.normal_roughness.image.view),
+                sampled(BINDING_EMISSIVE_AO, targets.emissive_ao.image.view),
+                sampled(BINDING_DEPTH, targets.depth.image.view),
+                sampled(BINDING_AO, targets.ao.image.view),
+                sampled(BINDING_SHADOW_MAPS, shadow_maps.maps_2d.view),
+            ],
+        );
+        let mut barriers = vec![
+            targets.albedo_metallic.transition(ImageAccess::FragmentSampled),
+            targets.normal_roughness.transition(ImageAccess::FragmentSampled),
+            targets.emissive_ao.transition(ImageAccess::FragmentSampled),
+            targets.depth.transition(ImageAccess::FragmentSampled),
+            targets.ao.transition(ImageAccess::FragmentSampled),
+            targets.output.transition(ImageAccess::ColorAttachmentWrite),
+        ];
+        if shadow_maps.access_2d != ImageAccess::FragmentSampled {
+            barriers.push(image_barrier(
+                shadow_maps.maps_2d.raw,
+                shadow_maps.maps_2d.full_range(),
+                shadow_maps.access_2d,
+                ImageAccess::FragmentSampled,
+            ));
+            shadow_maps.access_2d = ImageAccess::FragmentSampled;
+        }
+        cmd_barriers(d, cmd, &barriers, &[]);
+        let color = vk::RenderingAttachmentInfo::default()
+            .image_view(targets.output.image.view)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::LOAD)
+            .store_op(vk::AttachmentStoreOp::STORE);
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
+            .layer_count(1)
+            .color_attachments(std::slice::from_ref(&color));
+        let push = ViewPush { mode: view.mode(), ..push };
+        // SAFETY: `cmd` is recording; every image the set names was moved to a sampled layout
+        // above and the output to a colour attachment; the set's slot finished its last frame.
+        unsafe {
+            d.cmd_begin_rendering(cmd, &rendering);
+            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);
+            d.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                self.layout.raw,
+                0,
+                &[frame_set, set],
+                &[],
+            );
+            d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
+        }
+        set_viewport(ctx.device, cmd, targets.extent);
+        unsafe {
+            d.cmd_draw(cmd, 3, 1, 0, 0);
+            d.cmd_end_rendering(cmd);
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! The wireframe overlay: every drawn object's triangles again, as lines, depth-tested against
+//! the G-buffer's depth. Polygon-mode line where the device has `fillModeNonSolid`; otherwise
+//! (or when asked) a line list of each triangle's three edges, built once per mesh at upload.
+
+use crate::assets::upload::GpuMesh;
+use crate::assets::MeshData;
+use crate::render::gbuffer::MeshDraw;
+use crate::render::pass::PassContext;
+use crate::render::targets::{DEPTH_FORMAT, OUTPUT_FORMAT};
+use crate::render::vertex_layout::mesh_vertex_layout;
+use crate::shaders;
+use crate::vk::barrier::BufferAccess;
+use crate::vk::descriptor::DescriptorSetLayout;
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::upload::upload_buffer;
+use crate::vk::{Buffer, Device, VkResult};
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::Vec4;
+use std::sync::Arc;
+
+/// The wireframe's colour (linear), bright enough to read over any shading.
+pub const WIRE_COLOR: Vec4 = Vec4::new(0.05, 1.0, 0.35, 1.0);
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+struct WirePush {
+    object: u32,
+    pad: [u32; 3],
+    color: Vec4,
+}
+
+/// Each triangle's edges as a line list, in triangle order (triangle `t` at `6 t`), so a submesh
+/// `(first, count)` of the triangle list is `(2 first, 2 count)` here.
+pub fn triangle_edges(indices: &[u32]) -> Vec<u32> {
+    indices.chunks_exact(3).flat_map(|t| [t[0], t[1], t[1], t[2], t[2], t[0]]).collect()
+}
+
+pub struct WireframePass {
+    /// `None` where the device lacks `fillModeNonSolid`.
+    polygon_lines: Option<Pipeline>,
+    line_list: Pipeline,
+    /// Shared with the debug lines (frame set, 32 bytes of push constants).
+    pub layout: PipelineLayout,
+    /// Per mesh (by `MeshId`), its edge list.
+    edges: Vec<Buffer>,
+}
+
+impl WireframePass {
+    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout) -> VkResult<WireframePass> {
+        let layout = PipelineLayout::new(
+            device,
+            "debug wireframe layout",
+            &[frame_layout.raw],
+            std::mem::size_of::<WirePush>() as u32,
+        )?;
+        let describe = |name, topology, polygon_mode| {
+            let mut desc = GraphicsPipelineDesc::new(name, shaders::DEBUG_WIRE_VERT, shaders::DEBUG_WIRE_FRAG);
+            desc.vertex_layout = Some(mesh_vertex_layout(&[0]));
+            desc.topology = topology;
+            desc.polygon_mode = polygon_mode;
+            desc.cull_mode = vk::CullModeFlags::NONE;
+            desc.color_formats = vec![OUTPUT_FORMAT];
+            desc.depth_format = Some(DEPTH_FORMAT);
+            desc.depth_test = true;
+            desc
+        };
+        let polygon_lines = if device.features.fill_mode_non_solid {
+            let desc = describe("debug wireframe", vk::PrimitiveTopology::TRIANGLE_LIST, vk::PolygonMode::LINE);
+            Some(Pipeline::graphics(device, &layout, &desc)?)
+        } else {
+            None
+        };
+        let desc = describe("debug wireframe lines", vk::PrimitiveTopology::LINE_LIST, vk::PolygonMode::FILL);
+        let line_list = Pipeline::graphics(device, &layout, &desc)?;
+        Ok(WireframePass { polygon_lines, line_list, layout, edges: Vec::new() })
+    }
+
+    /// Builds the edge list of the mesh just added (same order as the renderer's meshes).
+    pub fn add_mesh(&mut self, device: &Arc<Device>, mesh: &MeshData) -> VkResult<()> {
+        let edges = triangle_edges(&mesh.indices);
+        self.edges.push(upload_buffer(
+            device,
+            &format!("{} edges", mesh.name),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+            bytemuck::cast_slice::<u32, u8>(&edges),
+            BufferAccess::VertexInput,
+        )?);
+        Ok(())
+    }
+
+    /// Draws `draws` as lines inside the caller's rendering (output + depth, read-only).
+    pub fn record(&self, ctx: &PassContext, draws: &[MeshDraw], meshes: &[GpuMesh], force_line_list: bool) {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let polygon = self.polygon_lines.as_ref().filter(|_| !force_line_list);
+        let pipeline = polygon.unwrap_or(&self.line_list);
+        // SAFETY: `cmd` is recording inside the caller's rendering; meshes outlive the frame.
+        unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw) };
+        let mut bound = None;
+        for draw in draws {
+            let Some(mesh) = meshes.get(draw.mesh.0) else { continue };
+            let count = if draw.index_count == 0 { mesh.index_count } else { draw.index_count };
+            let (indices, first, count) = match polygon {
+                Some(_) => (&mesh.indices, draw.first_index, count),
+                None => match self.edges.get(draw.mesh.0) {
+                    Some(edges) => (edges, draw.first_index * 2, count * 2),
+                    None => continue,
+                },
+            };
+            let push = WirePush { object: draw.object, pad: [0; 3], color: WIRE_COLOR };
+            unsafe {
+                if bound != Some(draw.mesh) {
+                    d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
+                    d.cmd_bind_index_buffer(cmd, indices.raw, 0, vk::IndexType::UINT32);
+                    bound = Some(draw.mesh);
+                }
+                d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
+                d.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_triangle_becomes_its_three_edges_in_order() {
+        assert_eq!(triangle_edges(&[0, 1, 2, 2, 1, 3]), vec![0, 1, 1, 2, 2, 0, 2, 1, 1, 3, 3, 2]);
+    }
+}
