@@ -254,7 +254,10 @@ fn every_debug_view_renders_with_validation_clean() {
             let cube = object(r, &builtin("cube"), Mat4::from_translation(Vec3::new(0.0, 0.5, -2.0)), &unlit(Vec3::X))?;
             scene.objects.push(cube);
             scene.lights[0].shadows = true;
-            scene.lights.push(Light::point(Vec3::new(1.0, 1.0, -1.0), 3.0, Vec3::ONE, 2.0));
+            // A shadowed point light too, so the shadow view tiles cube faces.
+            let mut point = Light::point(Vec3::new(1.0, 1.0, -1.0), 3.0, Vec3::ONE, 2.0);
+            point.shadows = true;
+            scene.lights.push(point);
             scene.debug = debug;
             Ok(scene)
         });

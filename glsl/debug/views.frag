@@ -14,6 +14,7 @@ layout(set = 1, binding = 2) uniform sampler2D emissive_ao;
 layout(set = 1, binding = 3) uniform sampler2D depth_buffer;
 layout(set = 1, binding = 4) uniform sampler2D ao;
 layout(set = 1, binding = 5) uniform sampler2DArray shadow_maps;
+layout(set = 1, binding = 6) uniform sampler2DArray cube_faces;  // every cube's six faces
 
 // Modes: DebugView's order (src/render/debug/mod.rs).
 #define VIEW_ALBEDO 0u
@@ -32,7 +33,7 @@ layout(push_constant) uniform Push {
     uint layer_count;   // shadow: layers tiled
     uint first_view;    // cascades: the sun's first shadow view
     uint view_count;    // cascades: its cascades (0: no shadowed sun)
-    uint pad0;
+    uint face_count;    // shadow: point-light cube faces tiled after the layers
     uint pad1;
     uint pad2;
     vec4 params;        // x camera near, y camera far
@@ -85,19 +86,21 @@ void main() {
     } else if (view.mode == VIEW_EMISSIVE) {
         out_color = vec4(clamp(texelFetch(emissive_ao, pixel, 0).rgb, 0.0, 1.0), 1.0);
     } else if (view.mode == VIEW_SHADOW) {
-        // A near-square grid of tiles, one per layer, in layer order from the top-left.
-        uint n = max(view.layer_count, 1u);
+        // A near-square grid of tiles from the top-left: the 2D layers, then the cube faces
+        // (+X, -X, +Y, -Y, +Z, -Z of each point light).
+        uint n = max(view.layer_count + view.face_count, 1u);
         uint cols = uint(ceil(sqrt(float(n))));
         uint rows = (n + cols - 1u) / cols;
         vec2 grid = in_uv * vec2(cols, rows);
         uvec2 tile = min(uvec2(grid), uvec2(cols - 1u, rows - 1u));
         uint index = tile.y * cols + tile.x;
-        if (index >= n) {
-            out_color = data(vec3(0.1, 0.0, 0.1));
+        vec2 uv = fract(grid);
+        if (index < view.layer_count) {
+            out_color = data(vec3(texture(shadow_maps, vec3(uv, float(view.first_layer + index))).r));
+        } else if (index < view.layer_count + view.face_count) {
+            out_color = data(vec3(texture(cube_faces, vec3(uv, float(index - view.layer_count))).r));
         } else {
-            vec2 uv = fract(grid);
-            float d = texture(shadow_maps, vec3(uv, float(view.first_layer + index))).r;
-            out_color = data(vec3(d));
+            out_color = data(vec3(0.1, 0.0, 0.1));
         }
     } else if (view.mode == VIEW_CASCADES) {
         out_color = vec4(0.0);

@@ -233,9 +233,9 @@ fn view_push(settings: &DebugSettings, scene: &RenderScene, plan: &ShadowPlan, b
         .filter(|d| d.is_finite())
         .fold(0.0f32, f32::max);
     let far = if deepest > near { deepest.min(far) } else { far };
-    let (first_layer, layer_count) = match settings.shadow_layer {
-        Some(layer) => (layer.min(plan.layers_2d.saturating_sub(1)), 1),
-        None => (0, plan.layers_2d.max(1)),
+    let (first_layer, layer_count, face_count) = match settings.shadow_layer {
+        Some(layer) => (layer.min(plan.layers_2d.saturating_sub(1)), 1, 0),
+        None => (0, plan.layers_2d, plan.cubes * 6),
     };
     let (first_view, view_count) = first_sun_cascades(scene, plan).unwrap_or((0, 0));
     ViewPush {
@@ -244,7 +244,8 @@ fn view_push(settings: &DebugSettings, scene: &RenderScene, plan: &ShadowPlan, b
         layer_count,
         first_view,
         view_count,
-        pad: [0; 3],
+        face_count,
+        pad: [0; 2],
         params: Vec4::new(near.max(1e-4), far.max(near + 1e-3), 0.0, 0.0),
     }
 }

@@ -8,7 +8,9 @@ use crate::render::shadow::maps::ShadowMaps;
 use crate::render::targets::{Targets, OUTPUT_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::deferred::Retired;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::error::Context as _;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
 use crate::vk::{Device, Sampler, VkResult};
 use ash::vk;
@@ -23,7 +25,8 @@ const BINDING_EMISSIVE_AO: u32 = 2;
 const BINDING_DEPTH: u32 = 3;
 const BINDING_AO: u32 = 4;
 const BINDING_SHADOW_MAPS: u32 = 5;
-const BINDINGS: u32 = 6;
+const BINDING_CUBE_FACES: u32 = 6;
+const BINDINGS: u32 = 7;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -33,7 +36,9 @@ pub struct ViewPush {
     pub layer_count: u32,
     pub first_view: u32,
     pub view_count: u32,
-    pub pad: [u32; 3],
+    /// shadow: point-light cube faces tiled after the 2D layers.
+    pub face_count: u32,
+    pub pad: [u32; 2],
     /// x camera near, y camera far.
     pub params: Vec4,
 }
@@ -49,6 +54,7 @@ pub struct ViewsPass {
     _pool: DescriptorPool,
     _set_layout: DescriptorSetLayout,
     nearest: Sampler,
+    device: Arc<Device>,
 }
 
 impl ViewsPass {
@@ -85,6 +91,7 @@ impl ViewsPass {
             _pool: pool,
             _set_layout: set_layout,
             nearest: Sampler::new(device, "debug views nearest", &nearest_info)?,
+            device: device.clone(),
         })
     }
 
@@ -102,6 +109,15 @@ impl ViewsPass {
     ) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let set = self.sets[slot % self.sets.len()];
+        // The cube array seen as a 2D array of faces, made for this frame only (retired with
+        // it, so a recreated cube array never leaves a stale view behind).
+        let faces = match FacesView::new(&self.device, shadow_maps) {
+            Ok(v) => v,
+            Err(e) => {
+                log::warn!("debug view: no view of the shadow cube faces: {e}");
+                return;
+            }
+        };
         let sampled = |binding, view| Write::SampledImage { binding, view, sampler: self.nearest.raw };
         update_set(
             ctx.device,
@@ -113,6 +129,7 @@ impl ViewsPass {
                 sampled(BINDING_DEPTH, targets.depth.image.view),
                 sampled(BINDING_AO, targets.ao.image.view),
                 sampled(BINDING_SHADOW_MAPS, shadow_maps.maps_2d.view),
+                sampled(BINDING_CUBE_FACES, faces.raw),
             ],
         );
         let mut barriers = vec![
@@ -131,6 +148,15 @@ impl ViewsPass {
                 ImageAccess::FragmentSampled,
             ));
             shadow_maps.access_2d = ImageAccess::FragmentSampled;
+        }
+        if shadow_maps.access_cubes != ImageAccess::FragmentSampled {
+            barriers.push(image_barrier(
+                shadow_maps.cube_maps.raw,
+                shadow_maps.cube_maps.full_range(),
+                shadow_maps.access_cubes,
+                ImageAccess::FragmentSampled,
+            ));
+            shadow_maps.access_cubes = ImageAccess::FragmentSampled;
         }
         cmd_barriers(d, cmd, &barriers, &[]);
         let color = vk::RenderingAttachmentInfo::default()
@@ -163,5 +189,36 @@ impl ViewsPass {
             d.cmd_draw(cmd, 3, 1, 0, 0);
             d.cmd_end_rendering(cmd);
         }
+    }
+}
+
+/// Every face of the shadow cube array as layers of a 2D array view; one owner, retired to the
+/// frame being recorded when dropped.
+struct FacesView {
+    raw: vk::ImageView,
+    device: Arc<Device>,
+}
+
+impl FacesView {
+    fn new(device: &Arc<Device>, maps: &ShadowMaps) -> VkResult<FacesView> {
+        let image = &maps.cube_maps;
+        let range =
+            vk::ImageSubresourceRange::default().aspect_mask(image.aspect).level_count(1).layer_count(maps.cubes * 6);
+        let info = vk::ImageViewCreateInfo::default()
+            .image(image.raw)
+            .view_type(vk::ImageViewType::TYPE_2D_ARRAY)
+            .format(image.format)
+            .subresource_range(range);
+        // SAFETY: the range is the image's own (cubes x 6 layers); a 2D-array view of a
+        // cube-compatible image is allowed.
+        let raw = unsafe { device.raw.create_image_view(&info, None) }.call("vkCreateImageView")?;
+        device.set_name(raw, "debug view: shadow cube faces");
+        Ok(FacesView { raw, device: device.clone() })
+    }
+}
+
+impl Drop for FacesView {
+    fn drop(&mut self) {
+        self.device.retire(Retired::ImageView(self.raw));
     }
 }
