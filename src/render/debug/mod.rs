@@ -112,11 +112,18 @@ impl DebugSettings {
 
     /// Adds one `--debug-view` name: overlays combine; at most one full-screen view.
     pub fn enable(&mut self, name: &str) -> Result<(), String> {
+        let overlay = match name.trim() {
+            "wireframe" => Some(&mut self.wireframe),
+            "bounds" => Some(&mut self.bounds),
+            "axes" => Some(&mut self.axes),
+            "lights" => Some(&mut self.lights),
+            _ => None,
+        };
+        if let Some(on) = overlay {
+            *on = true;
+            return Ok(());
+        }
         let view = match name.trim() {
-            "wireframe" => return Ok(self.wireframe = true),
-            "bounds" => return Ok(self.bounds = true),
-            "axes" => return Ok(self.axes = true),
-            "lights" => return Ok(self.lights = true),
             "albedo" => DebugView::Albedo,
             "normal" => DebugView::Normal,
             "roughness" => DebugView::Roughness,

@@ -186,7 +186,7 @@ fn line_buffer<'a>(
     let needed = (vertices * std::mem::size_of::<LineVertex>()) as u64;
     let slot = slot % buffers.len();
     let entry = &mut buffers[slot];
-    if entry.as_ref().is_none_or(|b| b.size < needed) {
+    if !matches!(entry, Some(b) if b.size >= needed) {
         let vertices = vertices.max(INITIAL_LINE_VERTICES).next_power_of_two();
         // The old buffer (if any) is retired to the frame being recorded, so a frame still
         // drawing from it keeps it.
