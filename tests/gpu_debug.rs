@@ -296,3 +296,49 @@ fn frozen_culling_keeps_culling_against_the_frozen_view() {
     assert_eq!(frame.report.gbuffer.culled, 1, "the cube is outside the frozen frustum");
     assert_eq!(frame.report.gbuffer.draws, 0);
 }
+
+#[test]
+fn depth_tested_lines_hide_behind_geometry_and_on_top_lines_do_not() {
+    let gpu = GpuTest::new();
+    let scene = |r: &mut Renderer, on_top: bool| -> VkResult<RenderScene> {
+        let wall = object(r, &square(), Mat4::from_scale(Vec3::splat(3.0)), &unlit(Vec3::splat(0.3)))?;
+        let hidden = object(r, &builtin("cube"), Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0)), &unlit(Vec3::X))?;
+        let mut scene = base(front_camera(), vec![wall, hidden], DebugSettings::default());
+        scene.debug = DebugSettings { bounds: true, on_top, ..DebugSettings::default() };
+        // Only the hidden cube's box is of interest: the wall's lies on the screen's edges.
+        Ok(scene)
+    };
+    let count = |image: &LinearImage, frame: &Rendered| {
+        let (x0, y0) = frame.project(Vec3::new(-0.5, 0.5, -2.5));
+        let (x1, y1) = frame.project(Vec3::new(0.5, -0.5, -2.5));
+        let (x0, y0, x1, y1) = ((x0 - 4.0) as u32, (y0 - 4.0) as u32, (x1 + 4.0) as u32, (y1 + 4.0) as u32);
+        (y0..=y1).flat_map(|y| (x0..=x1).map(move |x| (x, y))).filter(|&(x, y)| is_bounds_line(image.at(x, y))).count()
+    };
+    let mut tested = gpu.render(W, H, |r| scene(r, false));
+    let mut on_top = gpu.render(W, H, |r| scene(r, true));
+    let (a, b) = (tested.linear("output"), on_top.linear("output"));
+    assert_eq!(count(&a, &tested), 0, "a box behind the wall is hidden when depth-tested");
+    assert!(count(&b, &on_top) > 20, "and drawn over the wall on top");
+}
+
+#[test]
+fn cascades_view_tints_near_floor_with_the_first_cascade_and_far_floor_with_the_next() {
+    let gpu = GpuTest::new();
+    let scene = |r: &mut Renderer, view: Option<DebugView>| -> VkResult<RenderScene> {
+        let mut scene = floor_scene(r, &Material::plain(Vec3::splat(0.5), 0.8, 0.0), DebugView::Cascades)?;
+        scene.lights[0].shadows = true;
+        scene.debug.view = view;
+        Ok(scene)
+    };
+    let mut plain = gpu.render(W, H, |r| scene(r, None));
+    let mut tinted = gpu.render(W, H, |r| scene(r, Some(DebugView::Cascades)));
+    let (a, b) = (plain.linear("output"), tinted.linear("output"));
+    // Two cascades over 100 units (practical splits): the first ends near 15 units away.
+    let near = tinted.project(Vec3::new(0.0, 0.0, 2.0));
+    let far = tinted.project(Vec3::new(0.0, 0.0, -16.0));
+    let tint =
+        |(x, y): (f32, f32)| b.patch_mean_around(x as u32, y as u32, 3) - a.patch_mean_around(x as u32, y as u32, 3);
+    let (n, f) = (tint(near), tint(far));
+    assert!(n.x > n.y + 0.05 && n.x > n.z + 0.05, "near floor is tinted red (cascade 0): {n}");
+    assert!(f.y > f.x + 0.05 && f.y > f.z + 0.05, "far floor is tinted green (cascade 1): {f}");
+}
