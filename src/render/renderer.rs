@@ -2,6 +2,7 @@
 //! the list of passes in DESIGN.md's order (those built so far).
 
 use super::cull::{AabbSoa, Frustum};
+use super::debug::{DebugFrame, DebugPass};
 use super::draw_list::{DrawList, KeyIds, SortKey};
 use super::frame::{frame_set_layout, FrameResources};
 use super::gbuffer::{GBufferPass, MeshDraw, PassCounters};
@@ -94,6 +95,7 @@ pub struct Renderer {
     lighting: LightingPass,
     tonemap: TonemapPass,
     post_chain: PostChain,
+    debug: DebugPass,
     hud: HudPass,
     /// Text the HUD pass draws over the output (`None`: no HUD).
     hud_text: Option<String>,
@@ -167,6 +169,7 @@ impl Renderer {
             lighting: LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
+            debug: DebugPass::new(device, &frame_layout, n)?,
             hud: HudPass::new(device, n)?,
             hud_text: None,
             pipelines: MeshPipelines::new(device, cache),
@@ -213,6 +216,7 @@ impl Renderer {
     /// Uploads `mesh` and returns the id draws refer to it by.
     pub fn add_mesh(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
         self.meshes.push(GpuMesh::upload(&self.device, mesh)?);
+        self.debug.add_mesh(mesh)?;
         Ok(MeshId(self.meshes.len() - 1))
     }
 
@@ -322,7 +326,9 @@ impl Renderer {
         self.visible.clear();
         if self.culling {
             let aspect = self.targets.extent.width as f32 / self.targets.extent.height.max(1) as f32;
-            Frustum::from_camera(&scene.camera, aspect).visible_indices(&self.boxes, &mut self.visible);
+            // The camera's frustum, or the one the debug view froze.
+            let view_proj = scene.debug.culling_view_projection(&scene.camera, aspect);
+            Frustum::from_view_projection(&view_proj).visible_indices(&self.boxes, &mut self.visible);
         } else {
             self.visible.extend(0..scene.objects.len() as u32);
         }
@@ -470,6 +476,7 @@ impl Renderer {
             lighting,
             tonemap,
             post_chain,
+            debug,
             hud,
             hud_text,
             meshes,
@@ -506,6 +513,12 @@ impl Renderer {
             }
             Ok(())
         })?;
+        // Debug views and overlays (issue 8), over the finished image; off unless asked for.
+        if scene.debug.is_active() {
+            let frame =
+                DebugFrame { slot, scene, frame_set: set, targets, draws, meshes, boxes, shadow_plan, shadow_maps };
+            ctx.record_pass("debug", |ctx| debug.record(ctx, frame))?;
+        }
         if let Some(text) = hud_text.as_deref() {
             let extent = targets.extent;
             ctx.record_pass("hud", |ctx| hud.record(ctx, slot, text, &mut targets.output, extent))?;
