@@ -133,6 +133,10 @@ pub enum Action {
     Quit,
     /// Turn one part of the frame off or on again, for comparison.
     Toggle(Toggle),
+    /// The next full-screen debug view (albedo, normal, ..., cascades, then the shaded image).
+    CycleDebugView,
+    /// Keep culling against the camera as it is now, while the camera moves on.
+    FreezeCulling,
 }
 
 impl Action {
@@ -192,6 +196,24 @@ pub const BINDINGS: &[Binding] = &[
     ),
     bind(Input::Key(Key::Char('4')), Action::Toggle(Toggle::Fog), "fog off / on"),
     bind(Input::Key(Key::Char('5')), Action::Toggle(Toggle::Culling), "frustum culling off / on"),
+    bind(
+        Input::Key(Key::Char('v')),
+        Action::CycleDebugView,
+        "next debug view: albedo, normal, roughness, metallic, depth, AO, emissive, shadow maps, cascades, shaded",
+    ),
+    bind(Input::Key(Key::Char('g')), Action::Toggle(Toggle::Wireframe), "wireframe overlay on / off"),
+    bind(
+        Input::Key(Key::Char('b')),
+        Action::Toggle(Toggle::Bounds),
+        "world bounding boxes (as the culler tests them) on / off",
+    ),
+    bind(Input::Key(Key::Char('x')), Action::Toggle(Toggle::Axes), "object axes on / off"),
+    bind(Input::Key(Key::Char('l')), Action::Toggle(Toggle::Gizmos), "light gizmos on / off"),
+    bind(
+        Input::Key(Key::Char('k')),
+        Action::FreezeCulling,
+        "freeze culling at the current camera (drawn as a frustum) / unfreeze",
+    ),
     bind(Input::Key(Key::Char('h')), Action::Help, "show (and print) this help over the image"),
     bind(Input::Key(Key::Char('u')), Action::Hud, "HUD on / off: frame times, per-pass GPU times, counters"),
     bind(Input::Key(Key::Escape), Action::Quit, "quit"),

@@ -158,6 +158,16 @@ impl Session {
                 }
             }
             Action::Hud => self.show_hud = !self.show_hud,
+            Action::CycleDebugView => println!("debug view: {}", self.toggles.cycle_view()),
+            Action::FreezeCulling => {
+                let e = self.renderer.extent();
+                let aspect = e.width as f32 / e.height.max(1) as f32;
+                self.toggles.frozen = match self.toggles.frozen {
+                    Some(_) => None,
+                    None => Some(self.rig.view().view_projection(aspect)),
+                };
+                println!("culling {}", if self.toggles.frozen.is_some() { "frozen" } else { "follows the camera" });
+            }
             Action::Toggle(t) => {
                 let (name, on) = self.toggles.flip(t);
                 self.renderer.set_culling(self.toggles.culling);

@@ -1,16 +1,39 @@
-//! The renderer toggles the viewer's number keys flip: each turns one part of the frame off for
-//! comparison, applied to every frame's scene before it is drawn.
+//! The renderer toggles the viewer's keys flip: the number keys turn one part of the frame off
+//! for comparison; the debug keys cycle the full-screen debug views, switch the overlays and
+//! freeze culling. Applied to every frame's scene before it is drawn.
 
+use crate::render::debug::{DebugSettings, DebugView};
 use crate::render::RenderScene;
 
+/// The full-screen debug views V cycles through, after the shaded image.
+const VIEW_CYCLE: [DebugView; 9] = [
+    DebugView::Albedo,
+    DebugView::Normal,
+    DebugView::Roughness,
+    DebugView::Metallic,
+    DebugView::Depth,
+    DebugView::Ao,
+    DebugView::Emissive,
+    DebugView::Shadow,
+    DebugView::Cascades,
+];
+
 /// Which parts of the frame are on. All on by default (as the scene file says).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Toggles {
     pub ssao: bool,
     pub shadows: bool,
     pub post: bool,
     pub fog: bool,
     pub culling: bool,
+    /// Index into the view cycle; `None` is the shaded image.
+    pub view: Option<usize>,
+    pub wireframe: bool,
+    pub bounds: bool,
+    pub axes: bool,
+    pub gizmos: bool,
+    /// The camera view-projection culling was frozen at (`K`); the debug pass outlines it.
+    pub frozen: Option<glam::Mat4>,
 }
 
 /// A toggle, by what it turns off.
@@ -21,11 +44,27 @@ pub enum Toggle {
     Post,
     Fog,
     Culling,
+    Wireframe,
+    Bounds,
+    Axes,
+    Gizmos,
 }
 
 impl Default for Toggles {
     fn default() -> Self {
-        Toggles { ssao: true, shadows: true, post: true, fog: true, culling: true }
+        Toggles {
+            ssao: true,
+            shadows: true,
+            post: true,
+            fog: true,
+            culling: true,
+            view: None,
+            wireframe: false,
+            bounds: false,
+            axes: false,
+            gizmos: false,
+            frozen: None,
+        }
     }
 }
 
@@ -38,13 +77,37 @@ impl Toggles {
             Toggle::Post => ("post effects", &mut self.post),
             Toggle::Fog => ("fog", &mut self.fog),
             Toggle::Culling => ("frustum culling", &mut self.culling),
+            Toggle::Wireframe => ("wireframe", &mut self.wireframe),
+            Toggle::Bounds => ("bounds", &mut self.bounds),
+            Toggle::Axes => ("axes", &mut self.axes),
+            Toggle::Gizmos => ("light gizmos", &mut self.gizmos),
         };
         *flag = !*flag;
         (name, *flag)
     }
 
-    /// Takes away from `frame` what is toggled off (culling is the renderer's, not the scene's).
+    /// The next full-screen debug view (after the last, back to the shaded image); its name.
+    pub fn cycle_view(&mut self) -> &'static str {
+        self.view = match self.view {
+            None => Some(0),
+            Some(i) if i + 1 < VIEW_CYCLE.len() => Some(i + 1),
+            Some(_) => None,
+        };
+        self.view.map_or("shaded", |i| view_name(VIEW_CYCLE[i]))
+    }
+
+    /// Takes away from `frame` what is toggled off and adds the debug views asked for (culling
+    /// on/off is the renderer's, not the scene's).
     pub fn apply(&self, frame: &mut RenderScene) {
+        frame.debug = DebugSettings {
+            view: self.view.map(|i| VIEW_CYCLE[i]),
+            wireframe: self.wireframe,
+            bounds: self.bounds,
+            axes: self.axes,
+            lights: self.gizmos,
+            frozen_culling: self.frozen,
+            ..std::mem::take(&mut frame.debug)
+        };
         if !self.ssao {
             frame.ssao = None;
         }
@@ -80,6 +143,20 @@ impl Toggles {
     }
 }
 
+fn view_name(v: DebugView) -> &'static str {
+    match v {
+        DebugView::Albedo => "albedo",
+        DebugView::Normal => "normal",
+        DebugView::Roughness => "roughness",
+        DebugView::Metallic => "metallic",
+        DebugView::Depth => "depth",
+        DebugView::Ao => "ao",
+        DebugView::Emissive => "emissive",
+        DebugView::Shadow => "shadow",
+        DebugView::Cascades => "cascades",
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,5 +183,18 @@ mod tests {
         let mut f = frame.clone();
         t.apply(&mut f);
         assert!(f.lights[0].shadows && f.ssao.is_none() && f.post.is_empty());
+    }
+
+    #[test]
+    fn the_view_cycle_visits_every_view_and_returns_to_the_shaded_image() {
+        let mut t = Toggles::default();
+        let names: Vec<&str> = (0..10).map(|_| t.cycle_view()).collect();
+        assert_eq!(names.first(), Some(&"albedo"));
+        assert_eq!(names[8], "cascades");
+        assert_eq!(names[9], "shaded");
+        t.flip(Toggle::Bounds);
+        let mut f = RenderScene::default();
+        t.apply(&mut f);
+        assert!(f.debug.bounds && f.debug.view.is_none() && f.debug.is_active());
     }
 }
