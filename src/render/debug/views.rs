@@ -77,20 +77,13 @@ impl ViewsPass {
         desc.color_formats = vec![OUTPUT_FORMAT];
         desc.alpha_blend = true;
         let pipeline = Pipeline::graphics(device, &layout, &desc)?;
-        let nearest_info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::NEAREST)
-            .min_filter(vk::Filter::NEAREST)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(0.0);
         Ok(ViewsPass {
             pipeline,
             layout,
             sets,
             _pool: pool,
             _set_layout: set_layout,
-            nearest: Sampler::new(device, "debug views nearest", &nearest_info)?,
+            nearest: Sampler::nearest_clamp(device, "debug views nearest")?,
             device: device.clone(),
         })
     }
