@@ -1,6 +1,7 @@
 //! The renderer: owns the targets, the passes and the frames in flight, and records a frame as
 //! the list of passes in DESIGN.md's order (those built so far).
 
+use super::cpu_timeline::CpuTimeline;
 use super::cull::{AabbSoa, Frustum};
 use super::debug::{DebugFrame, DebugPass};
 use super::draw_list::{DrawList, KeyIds, SortKey};
@@ -28,7 +29,6 @@ use super::targets::Targets;
 use super::tonemap::TonemapPass;
 use crate::assets::upload::GpuMesh;
 use crate::assets::{Aabb, MeshData};
-use crate::profile::cpu::CpuTimeline;
 use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
 use crate::vk::error::Context as _;
