@@ -4,12 +4,14 @@
 # Build: cmake, ninja, g++, python3 (the shaderc crate builds glslang from source; Debian's
 # libshaderc is unusable from Rust). Run: the Vulkan loader, Mesa's lavapipe, the Khronos
 # validation layers, Xvfb and the X libraries winit loads at run time (dlopen, so not link errors).
+# Tests: ImageMagick's `import`, with which the viewer tests capture the Xvfb screen.
 set -euo pipefail
 
 packages=(
   libvulkan1 mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   cmake ninja-build g++ python3 pkg-config
   xvfb xauth libxkbcommon-x11-0 libxcursor1 libxi6 libxrandr2 libx11-xcb1
+  imagemagick
 )
 
 if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
@@ -19,6 +21,7 @@ setup: this is not a Debian-like system, so nothing was installed. piazza needs:
   - the Khronos validation layer (VK_LAYER_KHRONOS_validation), for tests and --validation
   - cmake, ninja, a C++ compiler and python3 (to build shaderc from source)
   - for the viewer under a virtual display: Xvfb, libxkbcommon-x11, libXcursor, libXi, libXrandr
+  - for the viewer tests: ImageMagick (its `import` captures the virtual screen)
 Debian package names: ${packages[*]}
 MSG
   exit 1
