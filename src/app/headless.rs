@@ -2,6 +2,7 @@
 //! What `piazza render`, `piazza profile` and `view` on a machine without a display run.
 
 use super::overrides::Overrides;
+use crate::assets::mesh_cache::MeshCache;
 use crate::assets::Assets;
 use crate::render::scene_upload::SceneGpu;
 use crate::render::{FrameReport, Pixels, Renderer, RendererDesc};
@@ -48,7 +49,7 @@ pub struct HeadlessRender {
 /// Loads `path` with every file it names (CPU only), printing the scene's warnings, with the
 /// camera chosen and the time advanced.
 pub fn load_scene(path: &Path, camera: Option<&str>, time: f64) -> anyhow::Result<(Scene, Assets)> {
-    let mut assets = Assets::new();
+    let mut assets = Assets::new().with_mesh_cache(MeshCache::default_dir().map(MeshCache::new));
     let mut scene = Scene::load(path, &mut assets).map_err(|e| anyhow::anyhow!("{e}"))?;
     for warning in &scene.warnings {
         log::warn!("{warning}");

@@ -9,6 +9,7 @@ use super::builtin::builtin_mesh;
 use super::handle::Handle;
 use super::material::{Material, MaterialDesc, TextureHandle};
 use super::mesh::MeshData;
+use super::mesh_cache::MeshCache;
 use super::obj::{load_obj, ObjError};
 use super::texture::{fallback_texture, load_cube_map, load_texture_noting, solid_cube_map, TextureData, TextureUsage};
 use std::collections::{HashMap, HashSet};
@@ -45,6 +46,8 @@ pub struct Assets {
     default_material: MaterialHandle,
     warned: HashSet<String>,
     warnings: Vec<String>,
+    /// Where loaded OBJ meshes are kept between runs; `None` parses every time.
+    mesh_cache: Option<MeshCache>,
 }
 
 impl Default for Assets {
@@ -75,7 +78,14 @@ impl Assets {
             default_material: Handle::new(0),
             warned: HashSet::new(),
             warnings: Vec::new(),
+            mesh_cache: None,
         }
+    }
+
+    /// Keeps loaded OBJ meshes in `cache` (the CLI and viewer use [`MeshCache::default_dir`]).
+    pub fn with_mesh_cache(mut self, cache: Option<MeshCache>) -> Assets {
+        self.mesh_cache = cache;
+        self
     }
 
     /// Drops everything (at a scene change); handles from before are invalid afterwards.
@@ -109,7 +119,16 @@ impl Assets {
         if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) {
             return Err(AssetError::UnsupportedMesh(path.to_path_buf()));
         }
-        let obj = load_obj(path).map_err(|source| AssetError::Obj { path: path.to_path_buf(), source })?;
+        let obj = match self.mesh_cache.as_ref().and_then(|c| c.load(path)) {
+            Some(cached) => cached,
+            None => {
+                let obj = load_obj(path).map_err(|source| AssetError::Obj { path: path.to_path_buf(), source })?;
+                if let Some(cache) = &self.mesh_cache {
+                    cache.store(path, &obj);
+                }
+                obj
+            }
+        };
         for w in obj.warnings {
             self.warn(w);
         }

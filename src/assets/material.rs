@@ -4,11 +4,11 @@
 use super::handle::Handle;
 use super::texture::TextureData;
 use glam::{Vec2, Vec3, Vec4};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// Which shading model draws a material.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Shader {
     /// Metallic-roughness PBR (Cook-Torrance).
@@ -19,7 +19,7 @@ pub enum Shader {
 }
 
 /// Which faces are culled.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Cull {
     #[default]
@@ -29,8 +29,8 @@ pub enum Cull {
 }
 
 /// A material as written: factors and texture file paths (already resolved against the file
-/// that named them).
-#[derive(Clone, Debug, PartialEq)]
+/// that named them). Serialisable so the mesh cache can keep an OBJ's MTL materials.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 pub struct MaterialDesc {
     /// For messages: the material's name in the scene or MTL.
     pub name: String,

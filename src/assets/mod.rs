@@ -8,6 +8,7 @@ pub mod handle;
 pub mod manager;
 pub mod material;
 pub mod mesh;
+pub mod mesh_cache;
 pub mod mips;
 pub mod mtl;
 pub mod obj;
