@@ -219,6 +219,12 @@ impl Device {
         }
     }
 
+    /// Names of the memory allocations still alive (after [`Device::wait_idle`], only what some
+    /// owner still holds): how tests check that dropping an owner frees everything.
+    pub fn live_allocations(&self) -> Vec<String> {
+        self.allocator().generate_report().allocations.into_iter().map(|a| a.name).collect()
+    }
+
     /// Waits until the GPU is idle (resize, reload, shutdown only) and frees everything retired.
     pub fn wait_idle(&self) -> VkResult<()> {
         // SAFETY: the queue is externally synchronised by the single-threaded renderer.
@@ -255,6 +261,8 @@ impl Drop for Device {
             for handle in all {
                 deferred::destroy(&self.raw, &mut allocator, handle);
             }
+            // Anything still allocated now is an owner that outlived the device: a leak.
+            allocator.report_memory_leaks(log::Level::Error);
             drop(allocator);
             // gpu-allocator frees its memory blocks here, which needs the device alive.
             ManuallyDrop::drop(&mut self.allocator);
