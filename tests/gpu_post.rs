@@ -184,7 +184,7 @@ fn receding_floor(r: &mut Renderer, fog: Option<Fog>) -> VkResult<RenderScene> {
 fn fog_moves_the_floor_toward_its_colour_with_distance() {
     let gpu = GpuTest::new();
     let fog_color = Vec3::new(0.9, 0.3, 0.1);
-    let fog = Fog { mode: FogMode::Exponential { density: 0.08 }, color: fog_color };
+    let fog = Fog { mode: FogMode::Exponential { density: 0.08 }, color: fog_color, height: None };
     let mut foggy = gpu.render(64, 128, |r| receding_floor(r, Some(fog)));
     let mut clear = gpu.render(64, 128, |r| receding_floor(r, None));
     let (f, c) = (foggy.linear("output"), clear.linear("output"));
@@ -342,4 +342,38 @@ fn fxaa_smooths_a_diagonal_staircase_and_leaves_flat_regions_alone() {
     assert!(intermediate(&smoothed) > 20, "FXAA made {} intermediate pixels", intermediate(&smoothed));
     let corner = |img: &LinearImage| img.patch_mean(0, 0, 8, 8);
     assert_eq!(corner(&aliased), corner(&smoothed), "a flat region is unchanged");
+}
+
+#[test]
+fn height_fog_is_thicker_low_down_than_high_up() {
+    // A tall wall 30 m away, lit evenly; only height fog (the base mode's linear range lies far
+    // beyond it): the wall's foot is nearer the fog colour than its top, and without height fog
+    // both are the wall's own colour.
+    let gpu = GpuTest::new();
+    let fog_color = Vec3::new(0.9, 0.2, 0.1);
+    let render = |height: Option<piazza::scene::HeightFog>| {
+        let mut frame = gpu.render(64, 96, move |r| {
+            let wall = object(
+                r,
+                "plane",
+                Mat4::from_translation(Vec3::new(0.0, 10.0, -30.0))
+                    * Mat4::from_rotation_x(90f32.to_radians())
+                    * Mat4::from_scale(Vec3::splat(40.0)),
+                &unlit(Vec3::splat(0.5)),
+            )?;
+            Ok(RenderScene {
+                camera: CameraView::look_at(Vec3::new(0.0, 10.0, 0.0), Vec3::new(0.0, 10.0, -30.0), 60.0),
+                objects: vec![wall],
+                fog: Some(Fog { mode: FogMode::Linear { start: 1000.0, end: 2000.0 }, color: fog_color, height }),
+                tonemap: TonemapOperator::None,
+                ..RenderScene::default()
+            })
+        });
+        frame.linear("output")
+    };
+    let to_fog = |img: &LinearImage, y: u32| (img.patch_mean(8, y, 48, 2).truncate() - fog_color).length();
+    let foggy = render(Some(piazza::scene::HeightFog { base: 0.0, falloff: 0.25, density: 0.2 }));
+    let clear = render(None);
+    assert!(to_fog(&foggy, 90) < to_fog(&foggy, 4) - 0.05, "low {} vs high {}", to_fog(&foggy, 90), to_fog(&foggy, 4));
+    assert!((to_fog(&clear, 90) - to_fog(&clear, 4)).abs() < 0.01, "no height fog: the wall is even");
 }

@@ -280,3 +280,29 @@ fn shadow_and_ssao_settings_parse_and_are_range_checked() {
     .to_string();
     assert!(err.contains("settings.shadow_filter: expected a PCF radius from 0 (hard) to 4 texels, found 9"), "{err}");
 }
+
+#[test]
+fn height_fog_parses_with_defaults() {
+    let text =
+        r#"{ "environment": { "fog": { "mode": "exponential", "density": 0.01, "height": { "falloff": 0.5 } } } }"#;
+    let mut assets = piazza::assets::Assets::new();
+    let scene = piazza::scene::Scene::from_str(
+        std::path::Path::new("s.jsonc"),
+        text,
+        &mut assets,
+        &piazza::scene::ScriptRegistry::builtin(),
+    )
+    .unwrap();
+    let h = scene.environment.fog.unwrap().height.unwrap();
+    assert_eq!((h.base, h.falloff, h.density), (0.0, 0.5, 0.05));
+    let bad = r#"{ "environment": { "fog": { "mode": "linear", "height": { "falloff": 0 } } } }"#;
+    let err = piazza::scene::Scene::from_str(
+        std::path::Path::new("s.jsonc"),
+        bad,
+        &mut assets,
+        &piazza::scene::ScriptRegistry::builtin(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("environment.fog.height.falloff: expected a number > 0, found 0"), "{err}");
+}

@@ -44,6 +44,21 @@ float fog_amount(float distance) {
     return 0.0;
 }
 
+// Exponential height fog between `from` and `to`: the density `d * exp(-falloff * (y - base))`
+// integrated exactly along the segment (its limit when the segment is level).
+float height_fog_amount(vec3 from, vec3 to) {
+    if (frame.fog_height.w == 0.0) {
+        return 0.0;
+    }
+    float base = frame.fog_height.x;
+    float falloff = frame.fog_height.y;
+    float density = frame.fog_height.z;
+    float k = falloff * (to.y - from.y);
+    float along = abs(k) > 1e-4 ? (1.0 - exp(-k)) / k : 1.0;
+    float optical_depth = density * length(to - from) * exp(-falloff * (from.y - base)) * along;
+    return 1.0 - exp(-optical_depth);
+}
+
 void main() {
     vec2 ndc = vec2(in_uv.x * 2.0 - 1.0, 1.0 - in_uv.y * 2.0);
     float depth = texelFetch(depth_buffer, ivec2(gl_FragCoord.xy), 0).r;
@@ -57,13 +72,17 @@ void main() {
             // Geometry at infinity is fully fogged; the sky follows it at the horizon and
             // clears towards the zenith.
             float toward_horizon = 1.0 - smoothstep(0.0, 0.25, max(dir.y, 0.0));
-            color = mix(color, frame.fog_color.rgb, toward_horizon);
+            // Height fog thins upwards: the sky sees it over a long ray, most near the horizon.
+            float height = height_fog_amount(frame.camera_position.xyz, frame.camera_position.xyz + dir * 1000.0);
+            color = mix(color, frame.fog_color.rgb, max(toward_horizon, height));
         }
     } else {
         color = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
         if (has_fog) {
-            float distance = length(world_at(ndc, depth) - frame.camera_position.xyz);
-            color = mix(color, frame.fog_color.rgb, fog_amount(distance));
+            vec3 P = world_at(ndc, depth);
+            float distance = length(P - frame.camera_position.xyz);
+            float amount = 1.0 - (1.0 - fog_amount(distance)) * (1.0 - height_fog_amount(frame.camera_position.xyz, P));
+            color = mix(color, frame.fog_color.rgb, amount);
         }
     }
     out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), 1.0);

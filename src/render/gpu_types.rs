@@ -29,6 +29,8 @@ pub struct FrameUniforms {
     pub fog_params: Vec4,
     /// x tonemap operator (`TONEMAP_*`), y 1 when a skybox is bound.
     pub post: UVec4,
+    /// Height fog: x base height, y falloff, z density, w 1 when on.
+    pub fog_height: Vec4,
 }
 
 pub const FOG_NONE: f32 = 0.0;
@@ -36,7 +38,7 @@ pub const FOG_LINEAR: f32 = 1.0;
 pub const FOG_EXPONENTIAL: f32 = 2.0;
 pub const FOG_EXPONENTIAL_SQUARED: f32 = 3.0;
 
-const _: () = assert!(size_of::<FrameUniforms>() == 288 + 128 + 48);
+const _: () = assert!(size_of::<FrameUniforms>() == 288 + 128 + 64);
 const _: () = assert!(offset_of!(FrameUniforms, projection) == 288);
 const _: () = assert!(offset_of!(FrameUniforms, post) == 448);
 const _: () = assert!(offset_of!(FrameUniforms, camera_position) == 192);

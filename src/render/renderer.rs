@@ -678,5 +678,9 @@ fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, obje
         fog_color,
         fog_params,
         post: UVec4::new(tonemap_operator(scene.tonemap), 0, 0, 0),
+        fog_height: scene
+            .fog
+            .and_then(|f| f.height)
+            .map_or(Vec4::ZERO, |h| Vec4::new(h.base, h.falloff.max(1e-4), h.density, 1.0)),
     }
 }

@@ -52,6 +52,19 @@ pub struct Fog {
     pub mode: FogMode,
     /// Linear RGB.
     pub color: Vec3,
+    /// Extra fog that thickens towards the ground, on top of `mode`.
+    pub height: Option<HeightFog>,
+}
+
+/// Exponential height fog: density `density * exp(-falloff * (y - base))`, integrated exactly
+/// along each view ray, so low ground fills and high ground clears.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeightFog {
+    /// Height (world y) where the density is `density`.
+    pub base: f32,
+    /// How fast the fog thins with height, per unit; > 0.
+    pub falloff: f32,
+    pub density: f32,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]

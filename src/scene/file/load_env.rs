@@ -65,7 +65,12 @@ fn fog(src: &Source, f: &RawFog) -> Result<Fog, SceneError> {
             }
         }
     };
-    Ok(Fog { mode, color })
+    let height = f.height.as_ref().map(|h| HeightFog {
+        base: h.base.map_or(0.0, |v| v.0),
+        falloff: h.falloff.map_or(0.2, |v| v.0),
+        density: h.density.map_or(0.05, |v| v.0),
+    });
+    Ok(Fog { mode, color, height })
 }
 
 pub fn tonemap(raw: Option<&RawTonemap>) -> Tonemap {

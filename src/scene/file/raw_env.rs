@@ -1,6 +1,6 @@
 //! The scene-wide sections as serde reads them: environment, tonemap, post, settings.
 
-use super::values::{NonNegative, Positive, Rgb, Unit, V2};
+use super::values::{NonNegative, Num, Positive, Rgb, Unit, V2};
 use crate::scene::environment::{AsciiMode, FogModeName, PostEffectName, TonemapOperator};
 use serde::Deserialize;
 
@@ -28,6 +28,15 @@ pub struct RawFog {
     pub density: Option<NonNegative>,
     pub start: Option<NonNegative>,
     pub end: Option<Positive>,
+    pub height: Option<RawHeightFog>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "height fog (an object)")]
+pub struct RawHeightFog {
+    pub base: Option<Num>,
+    pub falloff: Option<Positive>,
+    pub density: Option<NonNegative>,
 }
 
 #[derive(Deserialize)]
