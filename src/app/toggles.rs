@@ -4,6 +4,7 @@
 
 use crate::render::debug::{DebugSettings, DebugView};
 use crate::render::RenderScene;
+use crate::scene::PostEffect;
 
 /// The full-screen debug views V cycles through, after the shaded image.
 const VIEW_CYCLE: [DebugView; 9] = [
@@ -32,6 +33,8 @@ pub struct Toggles {
     pub bounds: bool,
     pub axes: bool,
     pub gizmos: bool,
+    /// Each post effect kind on its own: sharpen, edges, ASCII, FXAA.
+    pub effects: [bool; 4],
     /// The camera view-projection culling was frozen at (`K`); the debug pass outlines it.
     pub frozen: Option<glam::Mat4>,
 }
@@ -48,6 +51,20 @@ pub enum Toggle {
     Bounds,
     Axes,
     Gizmos,
+    /// One post effect kind (index into [`EFFECT_NAMES`]).
+    Effect(usize),
+}
+
+/// The post effect kinds the viewer toggles one by one, in their key order.
+pub const EFFECT_NAMES: [&str; 4] = ["sharpen", "edges", "ascii", "fxaa"];
+
+fn effect_index(e: &PostEffect) -> usize {
+    match e {
+        PostEffect::Sharpen { .. } => 0,
+        PostEffect::Edges { .. } => 1,
+        PostEffect::Ascii(..) => 2,
+        PostEffect::Fxaa => 3,
+    }
 }
 
 impl Default for Toggles {
@@ -63,6 +80,7 @@ impl Default for Toggles {
             bounds: false,
             axes: false,
             gizmos: false,
+            effects: [true; 4],
             frozen: None,
         }
     }
@@ -81,6 +99,7 @@ impl Toggles {
             Toggle::Bounds => ("bounds", &mut self.bounds),
             Toggle::Axes => ("axes", &mut self.axes),
             Toggle::Gizmos => ("light gizmos", &mut self.gizmos),
+            Toggle::Effect(i) => (EFFECT_NAMES[i.min(3)], &mut self.effects[i.min(3)]),
         };
         *flag = !*flag;
         (name, *flag)
@@ -117,6 +136,7 @@ impl Toggles {
         if !self.post {
             frame.post.clear();
         }
+        frame.post.retain(|e| self.effects[effect_index(e)]);
         if !self.fog {
             frame.fog = None;
         }
@@ -124,17 +144,15 @@ impl Toggles {
 
     /// What is off, for the window title (empty when everything is on).
     pub fn off_list(&self) -> String {
-        let off: Vec<&str> = [
+        let parts = [
             (self.ssao, "SSAO"),
             (self.shadows, "shadows"),
             (self.post, "post"),
             (self.fog, "fog"),
             (self.culling, "culling"),
-        ]
-        .iter()
-        .filter(|(on, _)| !on)
-        .map(|(_, n)| *n)
-        .collect();
+        ];
+        let effects = self.effects.iter().copied().zip(EFFECT_NAMES);
+        let off: Vec<&str> = parts.into_iter().chain(effects).filter(|(on, _)| !on).map(|(_, n)| n).collect();
         if off.is_empty() {
             String::new()
         } else {
@@ -162,7 +180,6 @@ mod tests {
     use super::*;
     use crate::render::scene_input::SsaoSettings;
     use crate::render::Light;
-    use crate::scene::PostEffect;
 
     #[test]
     fn toggling_off_removes_only_that_part_and_toggling_again_restores_it() {
@@ -196,5 +213,21 @@ mod tests {
         let mut f = RenderScene::default();
         t.apply(&mut f);
         assert!(f.debug.bounds && f.debug.view.is_none() && f.debug.is_active());
+    }
+
+    #[test]
+    fn one_effect_can_be_turned_off_and_the_others_keep_their_order() {
+        let mut t = Toggles::default();
+        assert_eq!(t.flip(Toggle::Effect(1)), ("edges", false));
+        let mut f = RenderScene {
+            post: vec![
+                PostEffect::Sharpen { strength: 0.5 },
+                PostEffect::Edges { threshold: 0.1, color: glam::Vec3::ZERO },
+                PostEffect::Fxaa,
+            ],
+            ..RenderScene::default()
+        };
+        t.apply(&mut f);
+        assert_eq!(f.post, vec![PostEffect::Sharpen { strength: 0.5 }, PostEffect::Fxaa]);
     }
 }
