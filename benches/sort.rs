@@ -8,25 +8,10 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use piazza::render::draw_list::{DrawEntry, DrawList, KeyIds, SortKey};
 
-const DRAWS: u32 = 10_000;
+mod common;
+use common::Rng;
 
-/// SplitMix64: deterministic data without a dependency.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: u32) -> u32 {
-        (self.next() % u64::from(n)) as u32
-    }
-    fn unit(&mut self) -> f32 {
-        (self.next() >> 40) as f32 / (1u64 << 24) as f32
-    }
-}
+const DRAWS: u32 = 10_000;
 
 /// Each draw: a material of 64 (material m uses pipeline m % 8: a material names its shader),
 /// one of 200 meshes, a depth 0.5..200.

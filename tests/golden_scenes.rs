@@ -33,16 +33,9 @@ const TIME: f64 = 2.0;
 const SHADOW_MAP_SIZE: u32 = 512;
 const TOLERANCE: GoldenTolerance = GoldenTolerance { channel: 2, max_differing: 0.001 };
 
-/// Every scene the program ships, so a new one is covered without editing this file.
 fn scenes() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let mut all: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "jsonc"))
-        .collect();
-    all.sort();
-    assert!(all.len() >= 11, "expected the demo and the ten feature scenes in {}", dir.display());
+    let all = piazza::testing::shipped_scenes();
+    assert!(all.len() >= 11, "expected the demo and the ten feature scenes in scenes/");
     all
 }
 

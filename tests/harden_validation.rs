@@ -12,13 +12,7 @@ use std::process::Command;
 const SIZE: &str = "96x54";
 
 fn scenes() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let mut all: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "jsonc"))
-        .collect();
-    all.sort();
+    let all = piazza::testing::shipped_scenes();
     assert!(!all.is_empty());
     all
 }

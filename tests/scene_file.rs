@@ -255,29 +255,14 @@ fn a_valid_scene_needs_no_fields_at_all() {
 fn shadow_and_ssao_settings_parse_and_are_range_checked() {
     let text = r#"{ "settings": { "shadow_filter": 1, "shadow_distance": 40, "ssao": { "half_res": true } },
         "objects": [ { "name": "sun", "light": { "type": "directional", "shadows": true, "shadow_bias": 0.05, "shadow_normal_bias": 1.0 } } ] }"#;
-    let mut assets = piazza::assets::Assets::new();
-    let scene = piazza::scene::Scene::from_str(
-        std::path::Path::new("s.jsonc"),
-        text,
-        &mut assets,
-        &piazza::scene::ScriptRegistry::builtin(),
-    )
-    .unwrap();
+    let scene = load(text).unwrap();
     assert_eq!(
         (scene.settings.shadow_filter, scene.settings.shadow_distance, scene.settings.ssao.half_res),
         (1, 40.0, true)
     );
     let light = scene.lights().next().unwrap().light;
     assert_eq!((light.shadow_bias, light.shadow_normal_bias), (0.05, 1.0));
-    let bad = r#"{ "settings": { "shadow_filter": 9 } }"#;
-    let err = piazza::scene::Scene::from_str(
-        std::path::Path::new("s.jsonc"),
-        bad,
-        &mut assets,
-        &piazza::scene::ScriptRegistry::builtin(),
-    )
-    .unwrap_err()
-    .to_string();
+    let err = error(r#"{ "settings": { "shadow_filter": 9 } }"#);
     assert!(err.contains("settings.shadow_filter: expected a PCF radius from 0 (hard) to 4 texels, found 9"), "{err}");
 }
 
@@ -285,24 +270,8 @@ fn shadow_and_ssao_settings_parse_and_are_range_checked() {
 fn height_fog_parses_with_defaults() {
     let text =
         r#"{ "environment": { "fog": { "mode": "exponential", "density": 0.01, "height": { "falloff": 0.5 } } } }"#;
-    let mut assets = piazza::assets::Assets::new();
-    let scene = piazza::scene::Scene::from_str(
-        std::path::Path::new("s.jsonc"),
-        text,
-        &mut assets,
-        &piazza::scene::ScriptRegistry::builtin(),
-    )
-    .unwrap();
-    let h = scene.environment.fog.unwrap().height.unwrap();
+    let h = load(text).unwrap().environment.fog.unwrap().height.unwrap();
     assert_eq!((h.base, h.falloff, h.density), (0.0, 0.5, 0.05));
-    let bad = r#"{ "environment": { "fog": { "mode": "linear", "height": { "falloff": 0 } } } }"#;
-    let err = piazza::scene::Scene::from_str(
-        std::path::Path::new("s.jsonc"),
-        bad,
-        &mut assets,
-        &piazza::scene::ScriptRegistry::builtin(),
-    )
-    .unwrap_err()
-    .to_string();
+    let err = error(r#"{ "environment": { "fog": { "mode": "linear", "height": { "falloff": 0 } } } }"#);
     assert!(err.contains("environment.fog.height.falloff: expected a number > 0, found 0"), "{err}");
 }

@@ -1,19 +1,12 @@
 //! Every shipped scene passes `piazza check` and renders (160x90, a fixed time) under the Khronos
 //! validation layer with zero errors.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
-/// Every scene the program ships, so a new one is covered without editing this file.
 fn scenes() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let mut all: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "jsonc"))
-        .collect();
-    all.sort();
-    assert!(all.len() >= 6, "expected the demo and the feature scenes in {}", dir.display());
+    let all = piazza::testing::shipped_scenes();
+    assert!(all.len() >= 6, "expected the demo and the feature scenes in scenes/");
     all
 }
 

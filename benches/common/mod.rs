@@ -1,7 +1,28 @@
-//! Shared by the benches: generated scene files.
+//! Shared by the benches: deterministic random numbers and generated scene files.
+
+// Each bench binary compiles this module and uses only part of it.
+#![allow(dead_code)]
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
+
+/// SplitMix64: deterministic data without a dependency.
+pub struct Rng(pub u64);
+impl Rng {
+    pub fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    pub fn below(&mut self, n: u32) -> u32 {
+        (self.next() % u64::from(n)) as u32
+    }
+    pub fn unit(&mut self) -> f32 {
+        (self.next() >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
 
 /// A scene file with `n` copies of `mesh` (a `builtin:` name) on a ring around a camera at the
 /// origin looking down -Z at eye height: angles spread evenly over the full circle, distances

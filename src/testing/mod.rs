@@ -9,3 +9,16 @@ pub mod pixels;
 pub use golden::{assert_golden, GoldenTolerance};
 pub use gpu::{GpuTest, Rendered};
 pub use pixels::LinearImage;
+
+use std::path::{Path, PathBuf};
+
+/// Every scene the program ships (`scenes/*.jsonc`), sorted, so tests that sweep them cover a new
+/// one without being edited.
+pub fn shipped_scenes() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut all: Vec<PathBuf> =
+        std::fs::read_dir(&dir).map(|entries| entries.flatten().map(|e| e.path()).collect()).unwrap_or_default();
+    all.retain(|p| p.extension().is_some_and(|e| e == "jsonc"));
+    all.sort();
+    all
+}
