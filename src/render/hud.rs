@@ -31,8 +31,9 @@ pub struct HudPass {
     access: ImageAccess,
     /// One staging buffer per frame in flight, refilled when the text changes.
     staging: Vec<Buffer>,
-    /// The text each staging buffer holds, and the size it was drawn at.
-    staged: Vec<Option<(String, u32, u32)>>,
+    /// The text the image holds and the panel size it was drawn at: a steady HUD costs no
+    /// rasterising and no upload.
+    shown: Option<(String, u32, u32)>,
 }
 
 impl HudPass {
@@ -76,9 +77,27 @@ impl HudPass {
             _sampler: sampler,
             image,
             access: ImageAccess::Undefined,
-            staged: vec![None; staging.len()],
+            shown: None,
             staging,
         })
+    }
+
+    /// Rasterises `text` into a padded panel in `slot`'s staging buffer; returns the panel size.
+    fn stage(&mut self, slot: usize, text: &str) -> VkResult<(u32, u32)> {
+        let rendered = render_text(text, Cell::Px8, [235, 235, 225, 255], [0, 0, 0, 150]);
+        let (w, h) = ((rendered.width() + 8).min(HUD_WIDTH), (rendered.height() + 8).min(HUD_HEIGHT));
+        // The text inset by 4 pixels on a translucent dark background.
+        let mut panel = vec![0u8; (HUD_WIDTH * HUD_HEIGHT * 4) as usize];
+        for y in 0..h {
+            for x in 0..w {
+                let i = ((y * HUD_WIDTH + x) * 4) as usize;
+                let inside = x >= 4 && y >= 4 && x - 4 < rendered.width() && y - 4 < rendered.height();
+                let px = if inside { rendered.get_pixel(x - 4, y - 4).0 } else { [0, 0, 0, 150] };
+                panel[i..i + 4].copy_from_slice(&px);
+            }
+        }
+        self.staging[slot].write(0, &panel)?;
+        Ok((w, h))
     }
 
     /// Draws `text` over `output` at the top-left. `slot` is the frame in flight (whose fence has
@@ -92,50 +111,38 @@ impl HudPass {
         extent: vk::Extent2D,
     ) -> VkResult<()> {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-        let rendered = render_text(text, Cell::Px8, [235, 235, 225, 255], [0, 0, 0, 150]);
-        let (w, h) = (rendered.width().min(HUD_WIDTH) + 8, rendered.height().min(HUD_HEIGHT) + 8);
-        let (w, h) = (w.min(HUD_WIDTH), h.min(HUD_HEIGHT));
-        if self.staged[slot].as_ref().map(|(t, _, _)| t.as_str()) != Some(text) {
-            // A padded panel: the text inset by 4 pixels on a translucent dark background.
-            let mut panel = vec![0u8; (HUD_WIDTH * HUD_HEIGHT * 4) as usize];
-            for y in 0..h {
-                for x in 0..w {
-                    let i = ((y * HUD_WIDTH + x) * 4) as usize;
-                    let px = if x >= 4 && y >= 4 && x - 4 < rendered.width() && y - 4 < rendered.height() {
-                        rendered.get_pixel(x - 4, y - 4).0
-                    } else {
-                        [0, 0, 0, 150]
-                    };
-                    panel[i..i + 4].copy_from_slice(&px);
-                }
-            }
-            self.staging[slot].write(0, &panel)?;
-            self.staged[slot] = Some((text.to_string(), w, h));
-        }
-        let range = self.image.full_range();
-        let old = std::mem::replace(&mut self.access, ImageAccess::FragmentSampled);
-        cmd_barriers(d, cmd, &[image_barrier(self.image.raw, range, old, ImageAccess::TransferDst)], &[]);
-        let region = vk::BufferImageCopy::default()
-            .buffer_row_length(HUD_WIDTH)
-            .image_subresource(
-                vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
-            )
-            .image_extent(vk::Extent3D { width: HUD_WIDTH, height: HUD_HEIGHT, depth: 1 });
-        // SAFETY: the staging buffer holds the whole image; `cmd` is recording.
-        unsafe {
-            d.cmd_copy_buffer_to_image(
+        if self.shown.as_ref().map(|(t, _, _)| t.as_str()) != Some(text) {
+            let (w, h) = self.stage(slot, text)?;
+            let range = self.image.full_range();
+            let old = std::mem::replace(&mut self.access, ImageAccess::FragmentSampled);
+            cmd_barriers(d, cmd, &[image_barrier(self.image.raw, range, old, ImageAccess::TransferDst)], &[]);
+            let region = vk::BufferImageCopy::default()
+                .buffer_row_length(HUD_WIDTH)
+                .image_subresource(
+                    vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
+                )
+                .image_extent(vk::Extent3D { width: HUD_WIDTH, height: HUD_HEIGHT, depth: 1 });
+            // SAFETY: the staging buffer holds the whole image; `cmd` is recording.
+            unsafe {
+                d.cmd_copy_buffer_to_image(
+                    cmd,
+                    self.staging[slot].raw,
+                    self.image.raw,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[region],
+                )
+            };
+            cmd_barriers(
+                d,
                 cmd,
-                self.staging[slot].raw,
-                self.image.raw,
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &[region],
-            )
-        };
-        let barriers = [
-            image_barrier(self.image.raw, range, ImageAccess::TransferDst, ImageAccess::FragmentSampled),
-            output.transition(ImageAccess::ColorAttachmentWrite),
-        ];
-        cmd_barriers(d, cmd, &barriers, &[]);
+                &[image_barrier(self.image.raw, range, ImageAccess::TransferDst, ImageAccess::FragmentSampled)],
+                &[],
+            );
+            // Earlier frames' draws of the old text precede this copy in queue order.
+            self.shown = Some((text.to_string(), w, h));
+        }
+        let (w, h) = self.shown.as_ref().map_or((0, 0), |(_, w, h)| (*w, *h));
+        cmd_barriers(d, cmd, &[output.transition(ImageAccess::ColorAttachmentWrite)], &[]);
         let color = vk::RenderingAttachmentInfo::default()
             .image_view(output.image.view)
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
