@@ -112,6 +112,10 @@ struct ViewArgs {
     /// Start with scene time paused (P resumes).
     #[arg(long)]
     paused: bool,
+    /// GLSL folder to watch for shader hot reload (default: the glsl/ folder of the checkout
+    /// piazza was built from, when it exists).
+    #[arg(long, value_name = "DIR")]
+    shaders: Option<PathBuf>,
     /// Close after N frames (tests under Xvfb).
     #[arg(long, hide = true, alias = "max-frames", value_name = "N")]
     exit_after_frames: Option<u64>,
@@ -137,6 +141,7 @@ impl ViewArgs {
             camera: None,
             time: 0.0,
             paused: false,
+            shaders: None,
             exit_after_frames: None,
             input_script: None,
             screenshot_at: None,
@@ -254,6 +259,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         input_script: args.input_script,
         screenshot_at: args.screenshot_at,
         screenshot_path: args.screenshot_path,
+        shaders: args.shaders.or_else(piazza::shaders::reload::checkout_dir),
         ..ViewerDesc::new(args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)))
     };
     let counts = run_viewer(desc)?;

@@ -1,6 +1,6 @@
 //! The viewer under Xvfb, launched as a process (winit allows one event loop per process), with
 //! validation on: screenshots against headless renders and the window's own pixels, resizes down
-//! to 16x9 and a simulated minimise (with its CPU time), scene and material hot reload, and the
+//! to 16x9 and a simulated minimise (with its CPU time), scene, material and shader hot reload, and the
 //! README's controls table against the code's key map.
 
 #[path = "viewer/harness.rs"]
@@ -226,6 +226,91 @@ fn editing_the_scene_or_a_material_reloads_it_and_a_broken_edit_keeps_the_old_im
     let (green, _) = screenshot(&mut viewer, "green");
     let greenish = |img: &image::RgbImage| img.pixels().filter(|p| p[1] > p[0].saturating_add(40)).count();
     assert!(greenish(&green) > 50 + greenish(&red), "stone turned green: {} -> {}", greenish(&red), greenish(&green));
+    viewer.send("+0 quit");
+    assert_clean_exit(viewer);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap().flatten() {
+        let target = to.join(entry.file_name());
+        if entry.path().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}
+
+/// The mean absolute difference, in 8-bit levels, between `b` and `a` with red and blue swapped.
+fn swapped_difference(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
+    let swapped = image::RgbImage::from_fn(a.width(), a.height(), |x, y| {
+        let p = a.get_pixel(x, y);
+        image::Rgb([p[2], p[1], p[0]])
+    });
+    difference(&swapped, b, 255).0
+}
+
+/// The rows below `y0`, where the HUD's panel (top-left) never reaches at this size.
+fn below(img: &image::RgbImage, y0: u32) -> image::RgbImage {
+    image::imageops::crop_imm(img, 0, y0, img.width(), img.height() - y0).to_image()
+}
+
+#[test]
+fn editing_a_shader_rebuilds_its_pipeline_and_a_syntax_error_keeps_the_image_and_shows_the_error() {
+    let x = Xvfb::start();
+    let dir = temp_dir("shaders");
+    let (scene, _, _) = copy_scene(&dir);
+    let glsl = dir.join("glsl");
+    copy_dir(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl"), &glsl);
+    let shot = |name: &str| dir.join(format!("{name}.png"));
+    let args = [scene.to_str().unwrap(), "--validation", "--size", "320x180", "--paused"];
+    let mut viewer =
+        Viewer::start(&x, &[&args[..], &["--shaders", glsl.to_str().unwrap(), "--input-script", "-"]].concat());
+    viewer.wait_for("shaders: hot reload on", LONG);
+    let screenshot = |viewer: &mut Viewer, name: &str| {
+        viewer.send(&format!("+0 screenshot {}", shot(name).display()));
+        let line = viewer.wait_for(&format!("{name}.png"), LONG);
+        (open_rgb(&shot(name)), frame_of(&line))
+    };
+    let (before, _) = screenshot(&mut viewer, "before");
+
+    // The composite swaps red and blue: seen within a poll and a settle, one pipeline rebuilt.
+    let tonemap = glsl.join("post/tonemap.frag");
+    let original = std::fs::read_to_string(&tonemap).unwrap();
+    let line = "    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), 1.0);\n";
+    assert!(original.contains(line), "the test's anchor line is in tonemap.frag");
+    let swapped = original.replace(line, &format!("{line}    out_color.rgb = out_color.bgr;\n"));
+    let edited = Instant::now();
+    save(&tonemap, &swapped);
+    let report = viewer.wait_for("shaders: recompiled", Duration::from_secs(20));
+    let noticed = edited.elapsed();
+    println!("{report} ({noticed:?} after the save)");
+    assert!(report.contains("rebuilt 1 pipeline(s) (tonemap)"), "only the composite runs tonemap.frag: {report}");
+    assert!(noticed < Duration::from_secs(5), "the edit took {noticed:?} to reload");
+    let (after, frame) = screenshot(&mut viewer, "swapped");
+    assert!(frame > frame_of(&report), "the screenshot predates the reload");
+    let d = swapped_difference(&before, &after);
+    assert!(d < 1.0, "the viewer does not show red and blue swapped ({d:.2} levels off)");
+    assert!(difference(&before, &after, 8).0 > 5.0, "the swap shows (the sky is blue)");
+
+    // A syntax error: the message names file and line, on stderr and on screen; the scene stays.
+    save(&tonemap, &swapped.replace("out_color.rgb = out_color.bgr;", "out_color.rgb = out_color.bgr"));
+    let error = viewer.wait_for("shader error", Duration::from_secs(20));
+    assert!(error.contains(&format!("{}:", tonemap.display())) && error.contains("error"), "{error}");
+    let (broken, _) = screenshot(&mut viewer, "broken");
+    let kept = difference(&below(&after, 90), &below(&broken, 90), 8).0;
+    assert!(kept < 0.01, "a broken shader changed the image ({kept:.3} levels)");
+    let panel = difference(&after, &broken, 8).0;
+    assert!(panel > 0.5, "the error is not on screen ({panel:.3} levels of change)");
+
+    // Fixing it (back to the original) brings the first picture back and clears the error.
+    save(&tonemap, &original);
+    viewer.wait_for("shaders: recompiled", Duration::from_secs(20));
+    let (fixed, _) = screenshot(&mut viewer, "fixed");
+    let back = difference(&before, &fixed, 8).0;
+    assert!(back < 0.01, "the fixed shader does not draw the first picture ({back:.3} levels)");
     viewer.send("+0 quit");
     assert_clean_exit(viewer);
     let _ = std::fs::remove_dir_all(&dir);

@@ -1,5 +1,5 @@
 //! The program around the renderer: headless rendering to files and the viewer (window loop,
-//! camera controllers, the key map, screenshots, scene hot reload, input scripts for tests).
+//! camera controllers, the key map, screenshots, scene and shader hot reload, input scripts for tests).
 
 pub mod clock;
 pub mod fly;
@@ -13,6 +13,7 @@ pub mod rig;
 pub mod screenshot;
 pub mod script;
 pub mod session;
+pub mod shader_watch;
 pub mod toggles;
 pub mod viewer;
 pub mod watch;

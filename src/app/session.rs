@@ -7,6 +7,7 @@ use super::input::InputState;
 use super::keymap::{help_text, Action};
 use super::rig::{CameraRig, ControllerKind, SceneSphere};
 use super::screenshot::{default_dir, take_screenshot, ShotTarget};
+use super::shader_watch::ShaderWatch;
 use super::toggles::Toggles;
 use super::viewer::ViewerDesc;
 use super::watch::Watcher;
@@ -44,6 +45,8 @@ pub struct Session {
     clock: SceneClock,
     pub input: InputState,
     watcher: Watcher,
+    /// Shader hot reload, when there is a GLSL folder to watch.
+    shader_watch: Option<ShaderWatch>,
     /// Frames presented so far.
     pub frames: u64,
     last_frame: Instant,
@@ -93,13 +96,23 @@ impl Session {
         let rig =
             CameraRig::new(ControllerKind::Orbit, &camera.world, camera.camera.projection, sphere(&scene, &assets));
         let now = Instant::now();
-        let watcher = Watcher::new(&desc.scene, now);
+        let watcher = Watcher::for_scene(&desc.scene, now);
         println!(
             "viewer: {} ({} scene files watched under {}); H for help",
             scene.name,
             watcher.len(),
             watcher.root().display()
         );
+        let shader_watch = desc.shaders.as_deref().and_then(|root| match ShaderWatch::new(root, now) {
+            Ok(w) => {
+                println!("shaders: hot reload on, {} files watched under {}", w.len(), w.root().display());
+                Some(w)
+            }
+            Err(e) => {
+                eprintln!("shaders: no hot reload: {e}");
+                None
+            }
+        });
         Ok(Session {
             renderer,
             swapchain: Some(swapchain),
@@ -114,6 +127,7 @@ impl Session {
             clock: SceneClock::new(desc.time, desc.paused, now),
             input: InputState::default(),
             watcher,
+            shader_watch,
             frames: 0,
             last_frame: now,
             last_title: now - TITLE_INTERVAL,
@@ -241,10 +255,13 @@ impl Session {
         }
     }
 
-    /// Reloads when a watched file changed (called between frames).
+    /// Reloads the scene or recompiles shaders when a watched file changed (between frames).
     pub fn poll_files(&mut self, now: Instant) {
-        if self.watcher.poll(now) {
+        if self.watcher.poll(now).is_some() {
             self.reload();
+        }
+        if let Some(shaders) = self.shader_watch.as_mut() {
+            shaders.poll(now, &mut self.renderer, self.frames);
         }
     }
 
@@ -279,6 +296,12 @@ impl Session {
         } else {
             self.show_hud
                 .then(|| hud_text(self.renderer.last_report(), self.renderer.extent(), &self.ctx.device.info.name, dt))
+        };
+        // A shader compile error stays on screen, HUD or not, until an edit fixes it.
+        let error = self.shader_watch.as_ref().and_then(ShaderWatch::error_text);
+        let overlay = match (error, overlay) {
+            (Some(error), Some(text)) => Some(format!("{error}\n\n{text}")),
+            (error, text) => error.or(text),
         };
         self.renderer.set_hud(overlay);
 

@@ -42,6 +42,8 @@ pub struct ViewerDesc {
     pub screenshot_at: Option<u64>,
     /// ...to this path (default: a timestamped name in the current folder).
     pub screenshot_path: Option<PathBuf>,
+    /// The GLSL folder shader hot reload watches; `None`: no shader hot reload.
+    pub shaders: Option<PathBuf>,
 }
 
 impl ViewerDesc {
@@ -60,6 +62,7 @@ impl ViewerDesc {
             input_script: None,
             screenshot_at: None,
             screenshot_path: None,
+            shaders: crate::shaders::reload::checkout_dir(),
         }
     }
 }

@@ -1,9 +1,9 @@
-//! Scene hot reload without a file-watching dependency: every few hundred milliseconds, the
-//! modification time and size of each scene-related file under the scene's folder is compared
-//! with the last look. The folder is watched rather than the files, because editors save by
-//! writing a new file and renaming it over the old one (a new inode a per-file watch loses).
-//! A change is reported once the files have stopped changing for one poll (debounced), so a
-//! save that writes several files reloads once.
+//! Hot reload without a file-watching dependency: every few hundred milliseconds, the
+//! modification time and size of each watched file under a folder is compared with the last
+//! look. The folder is watched rather than the files, because editors save by writing a new file
+//! and renaming it over the old one (a new inode a per-file watch loses). A change is reported
+//! once the files have stopped changing for one poll (debounced), so a save that writes several
+//! files reloads once. The viewer watches the scene's folder and the GLSL folder.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -13,7 +13,9 @@ use std::time::{Duration, Instant, SystemTime};
 pub const POLL_INTERVAL: Duration = Duration::from_millis(250);
 /// File kinds a scene is made of: scene and material JSON, meshes and their MTL files.
 /// Images are left out so screenshots saved next to a scene do not trigger reloads.
-const WATCHED_EXTENSIONS: &[&str] = &["json", "jsonc", "obj", "mtl"];
+pub const SCENE_FILES: &[&str] = &["json", "jsonc", "obj", "mtl"];
+/// Shader stages and the headers they include.
+pub const SHADER_FILES: &[&str] = &["vert", "frag", "comp", "glsl"];
 /// Bounds the walk when a scene sits in a huge folder (a home directory, say).
 const MAX_FILES: usize = 4096;
 const MAX_DEPTH: usize = 4;
@@ -22,18 +24,26 @@ type Snapshot = BTreeMap<PathBuf, (Option<SystemTime>, u64)>;
 
 pub struct Watcher {
     root: PathBuf,
+    extensions: &'static [&'static str],
+    /// The files as of the last reported change (or the start).
+    reported: Snapshot,
+    /// The files as of the last poll.
     snapshot: Snapshot,
     next_poll: Instant,
-    /// A change was seen and the files have not yet been stable for a whole poll.
-    settling: bool,
 }
 
 impl Watcher {
-    /// Watches the folder holding `scene_file` and the folders below it.
-    pub fn new(scene_file: &Path, now: Instant) -> Watcher {
-        let root = scene_file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")).to_path_buf();
-        let snapshot = scan(&root);
-        Watcher { root, snapshot, next_poll: now + POLL_INTERVAL, settling: false }
+    /// Watches the files with one of `extensions` in `root` and the folders below it.
+    pub fn new(root: &Path, extensions: &'static [&'static str], now: Instant) -> Watcher {
+        let root = root.to_path_buf();
+        let snapshot = scan(&root, extensions);
+        Watcher { root, extensions, reported: snapshot.clone(), snapshot, next_poll: now + POLL_INTERVAL }
+    }
+
+    /// Watches the folder holding `scene_file` and the folders below it, for scene files.
+    pub fn for_scene(scene_file: &Path, now: Instant) -> Watcher {
+        let root = scene_file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        Watcher::new(root, SCENE_FILES, now)
     }
 
     /// How many files are watched.
@@ -49,23 +59,32 @@ impl Watcher {
         &self.root
     }
 
-    /// Looks at the files if a poll is due; true once a change has settled.
-    pub fn poll(&mut self, now: Instant) -> bool {
+    /// Looks at the files if a poll is due; once a change has settled, the files that were
+    /// added, removed or modified since the last report, sorted.
+    pub fn poll(&mut self, now: Instant) -> Option<Vec<PathBuf>> {
         if now < self.next_poll {
-            return false;
+            return None;
         }
         self.next_poll = now + POLL_INTERVAL;
-        let snapshot = scan(&self.root);
+        let snapshot = scan(&self.root, self.extensions);
         if snapshot != self.snapshot {
             self.snapshot = snapshot;
-            self.settling = true;
-            return false;
+            return None;
         }
-        std::mem::take(&mut self.settling)
+        if self.snapshot == self.reported {
+            return None;
+        }
+        let (old, new) = (&self.reported, &self.snapshot);
+        let mut changed: Vec<PathBuf> =
+            new.iter().filter(|(p, v)| old.get(*p) != Some(v)).map(|(p, _)| p.clone()).collect();
+        changed.extend(old.keys().filter(|p| !new.contains_key(*p)).cloned());
+        changed.sort();
+        self.reported = self.snapshot.clone();
+        Some(changed)
     }
 }
 
-fn scan(root: &Path) -> Snapshot {
+fn scan(root: &Path, extensions: &[&str]) -> Snapshot {
     let mut out = Snapshot::new();
     let mut stack = vec![(root.to_path_buf(), 0usize)];
     while let Some((dir, depth)) = stack.pop() {
@@ -85,7 +104,7 @@ fn scan(root: &Path) -> Snapshot {
                 if depth < MAX_DEPTH {
                     stack.push((path, depth + 1));
                 }
-            } else if path.extension().is_some_and(|e| WATCHED_EXTENSIONS.iter().any(|w| e.eq_ignore_ascii_case(w))) {
+            } else if path.extension().is_some_and(|e| extensions.iter().any(|w| e.eq_ignore_ascii_case(w))) {
                 out.insert(path, (meta.modified().ok(), meta.len()));
             }
         }
@@ -105,23 +124,30 @@ mod tests {
         std::fs::write(&scene, "{}").unwrap();
         std::fs::write(dir.join("materials/m.json"), "{}").unwrap();
         let t0 = Instant::now();
-        let mut watcher = Watcher::new(&scene, t0);
+        let mut watcher = Watcher::for_scene(&scene, t0);
         assert_eq!(watcher.len(), 2);
         let mut t = t0;
         let mut tick = |w: &mut Watcher| {
             t += POLL_INTERVAL;
             w.poll(t)
         };
-        assert!(!tick(&mut watcher), "nothing changed");
+        assert_eq!(tick(&mut watcher), None, "nothing changed");
         std::fs::write(dir.join("shot.png"), "not watched").unwrap();
-        assert!(!tick(&mut watcher), "images are not watched");
+        assert_eq!(tick(&mut watcher), None, "images are not watched");
         // An editor's save: write a temporary file, rename it over the material.
         std::fs::write(dir.join("materials/.m.json.tmp"), "{ \"albedo\": [1, 0, 0] }").unwrap();
         std::fs::rename(dir.join("materials/.m.json.tmp"), dir.join("materials/m.json")).unwrap();
-        assert!(!tick(&mut watcher), "the first poll sees the change and waits for it to settle");
-        assert!(tick(&mut watcher), "reported once it has not changed for a poll");
-        assert!(!tick(&mut watcher), "and only once");
-        assert!(!watcher.poll(t), "polls come no faster than the interval");
+        assert_eq!(tick(&mut watcher), None, "the first poll sees the change and waits for it to settle");
+        let changed = tick(&mut watcher);
+        assert_eq!(changed, Some(vec![dir.join("materials/m.json")]), "reported once it has not changed for a poll");
+        assert_eq!(tick(&mut watcher), None, "and only once");
+        // A new file and a removed one are changes too.
+        std::fs::write(dir.join("extra.json"), "{}").unwrap();
+        std::fs::remove_file(dir.join("materials/m.json")).unwrap();
+        tick(&mut watcher);
+        let changed = tick(&mut watcher);
+        assert_eq!(changed, Some(vec![dir.join("extra.json"), dir.join("materials/m.json")]));
+        assert_eq!(watcher.poll(t), None, "polls come no faster than the interval");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

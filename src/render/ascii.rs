@@ -185,6 +185,11 @@ impl AsciiPass {
         Ok(pass)
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        vec![&mut self.edges_pipeline, &mut self.cells_pipeline, &mut self.compose_pipeline]
+    }
+
     fn write_sets(&self, [ldr_a, ldr_b, depth, normal]: [vk::ImageView; 4]) {
         let s = self.nearest.raw;
         for (set, source) in self.sets.iter().zip([ldr_a, ldr_b]) {

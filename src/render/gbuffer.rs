@@ -61,7 +61,7 @@ impl GBufferPass {
         Ok(GBufferPass { layout })
     }
 
-    fn describe(key: &PipelineKey) -> GraphicsPipelineDesc<'static> {
+    fn describe(key: &PipelineKey) -> GraphicsPipelineDesc {
         let (name, fragment) = match key.shader {
             Shader::Pbr => ("gbuffer", shaders::GBUFFER_FRAG),
             Shader::Unlit => ("gbuffer unlit", shaders::GBUFFER_UNLIT_FRAG),

@@ -82,6 +82,11 @@ impl HudPass {
         })
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        vec![&mut self.pipeline]
+    }
+
     /// Rasterises `text` into a padded panel in `slot`'s staging buffer; returns the panel size.
     fn stage(&mut self, slot: usize, text: &str) -> VkResult<(u32, u32)> {
         let rendered = render_text(text, Cell::Px8, [235, 235, 225, 255], [0, 0, 0, 150]);

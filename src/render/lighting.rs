@@ -55,6 +55,11 @@ impl LightingPass {
         Ok(pass)
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        vec![&mut self.pipeline]
+    }
+
     /// Points the pass at the (new) targets. The device must be idle.
     pub fn resize(&self, device: &Device, t: &Targets) {
         let views = [

@@ -58,7 +58,7 @@ impl MeshPipelines {
         &mut self,
         key: PipelineKey,
         layout: &PipelineLayout,
-        describe: impl FnOnce(&PipelineKey) -> GraphicsPipelineDesc<'static>,
+        describe: impl FnOnce(&PipelineKey) -> GraphicsPipelineDesc,
     ) -> VkResult<vk::Pipeline> {
         if let Some(p) = self.pipelines.get(&key) {
             return Ok(p.raw);
@@ -78,5 +78,10 @@ impl MeshPipelines {
         let raw = pipeline.raw;
         self.pipelines.insert(key, pipeline);
         Ok(raw)
+    }
+
+    /// Every pipeline created so far, for shader hot reload to rebuild.
+    pub fn all(&mut self) -> impl Iterator<Item = &mut Pipeline> {
+        self.pipelines.values_mut()
     }
 }

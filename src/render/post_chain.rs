@@ -94,6 +94,13 @@ impl PostChain {
         Ok(chain)
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        let mut all = vec![&mut self.sharpen, &mut self.edges, &mut self.fxaa];
+        all.extend(self.ascii.pipelines());
+        all
+    }
+
     /// Points the sets at the (new) targets and resizes the ASCII effect's own images. The
     /// device must be idle.
     pub fn resize(&mut self, device: &Device, t: &Targets) -> VkResult<()> {

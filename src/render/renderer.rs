@@ -32,8 +32,10 @@ use crate::assets::{Aabb, MeshData};
 use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
 use crate::vk::error::Context as _;
+use crate::vk::pipeline::Pipeline;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::query::SpanTiming;
+use crate::vk::shader::Spirv;
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, VkError, VkResult};
 use crate::vk::{Image, ImageDesc};
@@ -256,6 +258,48 @@ impl Renderer {
     /// Makes a material's descriptor set (once, at load: a steady frame writes none).
     pub fn add_material(&mut self, name: &str, material: &Material) -> VkResult<MaterialId> {
         self.materials.add_material(name, material)
+    }
+
+    /// Shader hot reload: makes each shader stand for its new SPIR-V and rebuilds the pipelines
+    /// that run any of them, and only those; returns their names. Frames in flight finish with
+    /// the old pipelines (retired, not destroyed). If a rebuild fails, the shaders go back to
+    /// the code they ran before and the error is returned.
+    pub fn replace_shaders(&mut self, shaders: &[(Spirv, Vec<u32>)]) -> VkResult<Vec<String>> {
+        let names: Vec<&str> = shaders.iter().map(|(s, _)| s.name).collect();
+        let library = &self.device.shaders;
+        let previous: Vec<_> = shaders.iter().map(|(s, words)| library.replace(s, words)).collect();
+        let mut rebuilt = Vec::new();
+        let mut result = Ok(());
+        for pipeline in self.all_pipelines().into_iter().filter(|p| p.uses_any(&names)) {
+            result = pipeline.rebuild();
+            if result.is_err() {
+                break;
+            }
+            rebuilt.push(pipeline.name().to_string());
+        }
+        if let Err(e) = result {
+            for ((spirv, _), before) in shaders.iter().zip(previous) {
+                self.device.shaders.restore(spirv, before);
+            }
+            // Best effort back to one version everywhere; the first error is the one to report.
+            for pipeline in self.all_pipelines().into_iter().filter(|p| p.uses_any(&names)) {
+                let _ = pipeline.rebuild();
+            }
+            return Err(e);
+        }
+        Ok(rebuilt)
+    }
+
+    fn all_pipelines(&mut self) -> Vec<&mut Pipeline> {
+        let mut all: Vec<&mut Pipeline> = self.pipelines.all().collect();
+        all.extend(self.shadow.pipelines());
+        all.extend(self.ssao.pipelines());
+        all.extend(self.lighting.pipelines());
+        all.extend(self.tonemap.pipelines());
+        all.extend(self.post_chain.pipelines());
+        all.extend(self.debug.pipelines());
+        all.extend(self.hud.pipelines());
+        all
     }
 
     /// Recreates every screen-sized target at `extent`, together, and repoints the passes.

@@ -129,6 +129,11 @@ impl SsaoPass {
         Ok(pass)
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        vec![&mut self.sample_pipeline, &mut self.blur_pipeline]
+    }
+
     /// Points the sets at the (new) targets. The device must be idle.
     pub fn resize(&self, device: &Device, t: &Targets) {
         let s = self.nearest.raw;

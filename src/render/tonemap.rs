@@ -86,6 +86,11 @@ impl TonemapPass {
         Ok(pass)
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        vec![&mut self.pipeline]
+    }
+
     /// Points the pass at the (new) targets. The device must be idle.
     pub fn resize(&self, device: &Device, targets: &Targets) {
         update_set(

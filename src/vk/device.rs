@@ -8,6 +8,7 @@ use super::deferred::{self, RetireQueue, Retired};
 use super::error::{Context, VkError, VkResult};
 use super::instance::Instance;
 use super::physical::DeviceInfo;
+use super::shader::ShaderLibrary;
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use std::ffi::CStr;
@@ -53,6 +54,8 @@ pub struct Device {
     retired: Mutex<RetireQueue>,
     /// The frame being recorded; frames count from 1, so 0 means "before any frame".
     frame: AtomicU64,
+    /// The SPIR-V each shader stands for now (the build's, or a hot-reloaded version).
+    pub shaders: ShaderLibrary,
     pub instance: Arc<Instance>,
 }
 
@@ -153,6 +156,7 @@ impl Device {
             allocator: ManuallyDrop::new(Mutex::new(allocator)),
             retired: Mutex::new(RetireQueue::default()),
             frame: AtomicU64::new(0),
+            shaders: ShaderLibrary::default(),
             instance,
         };
         device.set_name(device.queue, "graphics queue");

@@ -25,6 +25,13 @@ pub enum VkError {
     NoSuchDevice { wanted: String, available: String },
     #[error("{call} failed: {result}")]
     Call { call: &'static str, result: vk::Result },
+    #[error(
+        "the GPU was lost during {call} (VK_ERROR_DEVICE_LOST: a driver crash, a GPU reset, or a \
+         hang such as a shader that never finishes); nothing more can be drawn with this device.\n\
+         run again with --validation to look for the cause; after a shader edit, look for a loop \
+         that does not end"
+    )]
+    DeviceLost { call: &'static str },
     #[error("allocating memory for {name}: {source}")]
     Alloc { name: String, source: gpu_allocator::AllocationError },
     #[error("{0}")]
@@ -40,6 +47,24 @@ pub trait Context<T> {
 
 impl<T> Context<T> for Result<T, vk::Result> {
     fn call(self, call: &'static str) -> VkResult<T> {
-        self.map_err(|result| VkError::Call { call, result })
+        self.map_err(|result| match result {
+            vk::Result::ERROR_DEVICE_LOST => VkError::DeviceLost { call },
+            result => VkError::Call { call, result },
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn device_loss_says_what_happened_and_what_to_do() {
+        let lost: VkResult<()> = Err(vk::Result::ERROR_DEVICE_LOST).call("vkQueueSubmit2");
+        let message = lost.unwrap_err().to_string();
+        assert!(message.starts_with("the GPU was lost during vkQueueSubmit2 (VK_ERROR_DEVICE_LOST"), "{message}");
+        assert!(message.contains("--validation"), "{message}");
+        let other: VkResult<()> = Err(vk::Result::ERROR_OUT_OF_DEVICE_MEMORY).call("vkAllocateMemory");
+        assert!(matches!(other, Err(VkError::Call { call: "vkAllocateMemory", .. })), "{other:?}");
     }
 }

@@ -54,8 +54,8 @@ pub struct VertexLayout {
 
 /// How to build a graphics pipeline. Viewport and scissor are dynamic state.
 #[derive(Clone, Debug)]
-pub struct GraphicsPipelineDesc<'a> {
-    pub name: &'a str,
+pub struct GraphicsPipelineDesc {
+    pub name: String,
     pub vertex: Spirv,
     pub fragment: Spirv,
     /// `None` for full-screen passes that generate vertices from `gl_VertexIndex`.
@@ -76,11 +76,11 @@ pub struct GraphicsPipelineDesc<'a> {
     pub dynamic_front_face: bool,
 }
 
-impl<'a> GraphicsPipelineDesc<'a> {
+impl GraphicsPipelineDesc {
     /// Opaque triangles, back faces culled, counter-clockwise front faces, reverse-Z depth.
-    pub fn new(name: &'a str, vertex: Spirv, fragment: Spirv) -> Self {
+    pub fn new(name: &str, vertex: Spirv, fragment: Spirv) -> Self {
         GraphicsPipelineDesc {
-            name,
+            name: name.to_string(),
             vertex,
             fragment,
             vertex_layout: None,
@@ -100,9 +100,15 @@ impl<'a> GraphicsPipelineDesc<'a> {
     }
 }
 
-/// A pipeline; one owner.
+/// A graphics pipeline; one owner. It keeps what it was made from, so shader hot reload can
+/// build it again with new code ([`Pipeline::rebuild`]).
 pub struct Pipeline {
     pub raw: vk::Pipeline,
+    desc: GraphicsPipelineDesc,
+    /// The layout it was made with. Its owner (the pass that owns this pipeline too) outlives
+    /// every rebuild; a destroyed layout is retired, not freed, until the frames using it end.
+    layout: vk::PipelineLayout,
+    cache: vk::PipelineCache,
     device: Arc<Device>,
 }
 
@@ -118,96 +124,118 @@ impl Pipeline {
         desc: &GraphicsPipelineDesc,
         cache: vk::PipelineCache,
     ) -> VkResult<Pipeline> {
-        let vs = ShaderModule::new(device, &desc.vertex)?;
-        let fs = ShaderModule::new(device, &desc.fragment)?;
-        let stages = [
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::VERTEX)
-                .module(vs.raw)
-                .name(c"main"),
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::FRAGMENT)
-                .module(fs.raw)
-                .name(c"main"),
-        ];
-        let (bindings, attributes) = match &desc.vertex_layout {
-            Some(l) => (
-                vec![vk::VertexInputBindingDescription::default()
-                    .binding(0)
-                    .stride(l.stride)
-                    .input_rate(vk::VertexInputRate::VERTEX)],
-                l.attributes
-                    .iter()
-                    .map(|&(location, format, offset)| {
-                        vk::VertexInputAttributeDescription::default()
-                            .location(location)
-                            .binding(0)
-                            .format(format)
-                            .offset(offset)
-                    })
-                    .collect(),
-            ),
-            None => (Vec::new(), Vec::new()),
-        };
-        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
-            .vertex_binding_descriptions(&bindings)
-            .vertex_attribute_descriptions(&attributes);
-        let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology);
-        let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
-        let raster = vk::PipelineRasterizationStateCreateInfo::default()
-            .polygon_mode(desc.polygon_mode)
-            .cull_mode(desc.cull_mode)
-            .front_face(desc.front_face)
-            .depth_clamp_enable(desc.depth_clamp)
-            .line_width(1.0);
-        let multisample =
-            vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
-        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
-            .depth_test_enable(desc.depth_test)
-            .depth_write_enable(desc.depth_write)
-            .depth_compare_op(desc.depth_compare);
-        let blend_attachment = if desc.alpha_blend {
-            vk::PipelineColorBlendAttachmentState::default()
-                .blend_enable(true)
-                .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
-                .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
-                .color_blend_op(vk::BlendOp::ADD)
-                .src_alpha_blend_factor(vk::BlendFactor::ONE)
-                .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
-                .alpha_blend_op(vk::BlendOp::ADD)
-                .color_write_mask(vk::ColorComponentFlags::RGBA)
-        } else {
-            vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)
-        };
-        let blend_attachments = vec![blend_attachment; desc.color_formats.len()];
-        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-        let mut dynamic_states = vec![vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
-        if desc.dynamic_front_face {
-            dynamic_states.push(vk::DynamicState::FRONT_FACE);
-        }
-        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
-        let mut rendering = vk::PipelineRenderingCreateInfo::default()
-            .color_attachment_formats(&desc.color_formats)
-            .depth_attachment_format(desc.depth_format.unwrap_or(vk::Format::UNDEFINED));
-        let info = vk::GraphicsPipelineCreateInfo::default()
-            .stages(&stages)
-            .vertex_input_state(&vertex_input)
-            .input_assembly_state(&input_assembly)
-            .viewport_state(&viewport)
-            .rasterization_state(&raster)
-            .multisample_state(&multisample)
-            .depth_stencil_state(&depth)
-            .color_blend_state(&blend)
-            .dynamic_state(&dynamic)
-            .layout(layout.raw)
-            .push_next(&mut rendering);
-        // SAFETY: every pointer in `info` borrows locals alive for the call.
-        let raw = unsafe { device.raw.create_graphics_pipelines(cache, &[info], None) }
-            .map_err(|(_, result)| result)
-            .call("vkCreateGraphicsPipelines")?[0];
-        device.set_name(raw, desc.name);
-        Ok(Pipeline { raw, device: device.clone() })
+        let raw = create_graphics(device, layout.raw, desc, cache)?;
+        Ok(Pipeline { raw, desc: desc.clone(), layout: layout.raw, cache, device: device.clone() })
     }
+
+    pub fn name(&self) -> &str {
+        &self.desc.name
+    }
+
+    /// Whether either of its stages is one of `shaders` (names under `glsl/`).
+    pub fn uses_any(&self, shaders: &[&str]) -> bool {
+        shaders.iter().any(|&s| s == self.desc.vertex.name || s == self.desc.fragment.name)
+    }
+
+    /// Builds the pipeline again from its description, with the code its shaders stand for now
+    /// (`Device::shaders`). The old pipeline is retired, so frames in flight finish with it; on
+    /// an error it stays in place.
+    pub fn rebuild(&mut self) -> VkResult<()> {
+        let raw = create_graphics(&self.device, self.layout, &self.desc, self.cache)?;
+        self.device.retire(Retired::Pipeline(std::mem::replace(&mut self.raw, raw)));
+        Ok(())
+    }
+}
+
+fn create_graphics(
+    device: &Arc<Device>,
+    layout: vk::PipelineLayout,
+    desc: &GraphicsPipelineDesc,
+    cache: vk::PipelineCache,
+) -> VkResult<vk::Pipeline> {
+    let vs = ShaderModule::new(device, &desc.vertex)?;
+    let fs = ShaderModule::new(device, &desc.fragment)?;
+    let stages = [
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vs.raw).name(c"main"),
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fs.raw).name(c"main"),
+    ];
+    let (bindings, attributes) = match &desc.vertex_layout {
+        Some(l) => (
+            vec![vk::VertexInputBindingDescription::default()
+                .binding(0)
+                .stride(l.stride)
+                .input_rate(vk::VertexInputRate::VERTEX)],
+            l.attributes
+                .iter()
+                .map(|&(location, format, offset)| {
+                    vk::VertexInputAttributeDescription::default()
+                        .location(location)
+                        .binding(0)
+                        .format(format)
+                        .offset(offset)
+                })
+                .collect(),
+        ),
+        None => (Vec::new(), Vec::new()),
+    };
+    let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+        .vertex_binding_descriptions(&bindings)
+        .vertex_attribute_descriptions(&attributes);
+    let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology);
+    let viewport = vk::PipelineViewportStateCreateInfo::default().viewport_count(1).scissor_count(1);
+    let raster = vk::PipelineRasterizationStateCreateInfo::default()
+        .polygon_mode(desc.polygon_mode)
+        .cull_mode(desc.cull_mode)
+        .front_face(desc.front_face)
+        .depth_clamp_enable(desc.depth_clamp)
+        .line_width(1.0);
+    let multisample =
+        vk::PipelineMultisampleStateCreateInfo::default().rasterization_samples(vk::SampleCountFlags::TYPE_1);
+    let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+        .depth_test_enable(desc.depth_test)
+        .depth_write_enable(desc.depth_write)
+        .depth_compare_op(desc.depth_compare);
+    let blend_attachment = if desc.alpha_blend {
+        vk::PipelineColorBlendAttachmentState::default()
+            .blend_enable(true)
+            .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+            .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+            .color_blend_op(vk::BlendOp::ADD)
+            .src_alpha_blend_factor(vk::BlendFactor::ONE)
+            .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+            .alpha_blend_op(vk::BlendOp::ADD)
+            .color_write_mask(vk::ColorComponentFlags::RGBA)
+    } else {
+        vk::PipelineColorBlendAttachmentState::default().color_write_mask(vk::ColorComponentFlags::RGBA)
+    };
+    let blend_attachments = vec![blend_attachment; desc.color_formats.len()];
+    let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
+    let mut dynamic_states = vec![vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    if desc.dynamic_front_face {
+        dynamic_states.push(vk::DynamicState::FRONT_FACE);
+    }
+    let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+    let mut rendering = vk::PipelineRenderingCreateInfo::default()
+        .color_attachment_formats(&desc.color_formats)
+        .depth_attachment_format(desc.depth_format.unwrap_or(vk::Format::UNDEFINED));
+    let info = vk::GraphicsPipelineCreateInfo::default()
+        .stages(&stages)
+        .vertex_input_state(&vertex_input)
+        .input_assembly_state(&input_assembly)
+        .viewport_state(&viewport)
+        .rasterization_state(&raster)
+        .multisample_state(&multisample)
+        .depth_stencil_state(&depth)
+        .color_blend_state(&blend)
+        .dynamic_state(&dynamic)
+        .layout(layout)
+        .push_next(&mut rendering);
+    // SAFETY: every pointer in `info` borrows locals alive for the call.
+    let raw = unsafe { device.raw.create_graphics_pipelines(cache, &[info], None) }
+        .map_err(|(_, result)| result)
+        .call("vkCreateGraphicsPipelines")?[0];
+    device.set_name(raw, &desc.name);
+    Ok(raw)
 }
 
 impl Drop for Pipeline {

@@ -152,7 +152,7 @@ impl Swapchain {
         match unsafe { self.loader.acquire_next_image(self.raw, u64::MAX, ready, vk::Fence::null()) } {
             Ok((index, _suboptimal)) => Ok(Some(index)),
             Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(None),
-            Err(result) => Err(VkError::Call { call: "vkAcquireNextImageKHR", result }),
+            Err(result) => Err(result).call("vkAcquireNextImageKHR"),
         }
     }
 
@@ -167,7 +167,7 @@ impl Swapchain {
         match unsafe { self.loader.queue_present(self.device.queue, &info) } {
             Ok(false) => Ok(true),
             Ok(true) | Err(vk::Result::ERROR_OUT_OF_DATE_KHR) => Ok(false),
-            Err(result) => Err(VkError::Call { call: "vkQueuePresentKHR", result }),
+            Err(result) => Err(result).call("vkQueuePresentKHR"),
         }
     }
 }

@@ -91,6 +91,14 @@ impl DebugPass {
         })
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        let mut all = vec![&mut self.depth_tested, &mut self.on_top];
+        all.extend(self.views.pipelines());
+        all.extend(self.wireframe.pipelines());
+        all
+    }
+
     /// Keeps what the wireframe fallback needs of a mesh the renderer just uploaded.
     pub fn add_mesh(&mut self, mesh: &MeshData) -> VkResult<()> {
         self.wireframe.add_mesh(&self.device, mesh)

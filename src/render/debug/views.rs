@@ -88,6 +88,11 @@ impl ViewsPass {
         })
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        vec![&mut self.pipeline]
+    }
+
     /// Draws `view` over the output.
     #[allow(clippy::too_many_arguments)]
     pub fn record(

@@ -76,6 +76,13 @@ impl WireframePass {
         Ok(WireframePass { polygon_lines, line_list, layout, edges: Vec::new() })
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        let mut all = vec![&mut self.line_list];
+        all.extend(self.polygon_lines.as_mut());
+        all
+    }
+
     /// Builds the edge list of the mesh just added (same order as the renderer's meshes).
     pub fn add_mesh(&mut self, device: &Arc<Device>, mesh: &MeshData) -> VkResult<()> {
         let edges = triangle_edges(&mesh.indices);

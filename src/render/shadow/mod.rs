@@ -55,6 +55,11 @@ impl ShadowPass {
         Ok(ShadowPass { pipeline, layout, visible: Vec::new() })
     }
 
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        vec![&mut self.pipeline]
+    }
+
     /// Renders every view of `plan` into `maps`, leaving them ready to sample; returns the
     /// caster draws recorded.
     #[allow(clippy::too_many_arguments)]
