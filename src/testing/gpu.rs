@@ -5,14 +5,16 @@ use super::pixels::LinearImage;
 use crate::render::{FrameReport, Pixels, RenderScene, Renderer, RendererDesc};
 use crate::vk::debug::ValidationCounts;
 use crate::vk::{Context, ContextDesc, VkResult};
+use std::mem::ManuallyDrop;
 use std::sync::{Arc, Mutex, MutexGuard};
 
 /// Serialises GPU tests inside one test binary (cargo runs test binaries one after another).
 static GPU: Mutex<()> = Mutex::new(());
 
 pub struct GpuTest {
-    /// Dropped before the lock is released (fields drop in order).
-    pub ctx: Context,
+    /// Destroyed in `drop` before the last validation check, so objects left undestroyed at
+    /// `vkDestroyDevice` fail the test too; before the lock is released (fields drop in order).
+    pub ctx: ManuallyDrop<Context>,
     counts: Arc<ValidationCounts>,
     expected_errors: u32,
     _lock: MutexGuard<'static, ()>,
@@ -35,7 +37,7 @@ impl GpuTest {
             surface_extensions: vec![],
         })?;
         let counts = ctx.instance.validation_counts();
-        Ok(GpuTest { ctx, counts, expected_errors: 0, _lock: lock })
+        Ok(GpuTest { ctx: ManuallyDrop::new(ctx), counts, expected_errors: 0, _lock: lock })
     }
 
     pub fn validation(&self) -> &ValidationCounts {
@@ -89,6 +91,8 @@ impl GpuTest {
 
 impl Drop for GpuTest {
     fn drop(&mut self) {
+        // SAFETY: `ctx` is not used again; this is its only drop.
+        unsafe { ManuallyDrop::drop(&mut self.ctx) };
         if !std::thread::panicking() {
             self.assert_no_validation_errors();
         }
