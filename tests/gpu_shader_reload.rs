@@ -186,3 +186,23 @@ fn a_shared_vertex_shader_edit_rebuilds_every_pipeline_that_runs_it() {
     gpu.assert_no_validation_errors();
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_edit_that_needs_a_binding_the_layout_lacks_is_refused_before_any_rebuild() {
+    let dir = glsl_copy("binding");
+    let sources = ShaderSources::new(&dir).unwrap();
+    let path = dir.join("post/fxaa.frag");
+    let source = std::fs::read_to_string(&path).unwrap();
+    let extra = "layout(set = 1, binding = 9) uniform sampler2D not_in_the_layout;\n";
+    let edited = source.replacen("void main() {", &format!("{extra}void main() {{"), 1);
+    let edited = edited.replacen("out_color = ", "out_color = texture(not_in_the_layout, vec2(0.5)) + ", 1);
+    assert_ne!(edited, source, "the anchors are in fxaa.frag");
+    std::fs::write(&path, edited).unwrap();
+    let out = sources.recompile(std::slice::from_ref(&path), |s, w| s.words == w);
+    assert!(out.changed.is_empty(), "a shader its pipeline layout cannot run was accepted");
+    let (name, message) = &out.errors[0];
+    assert_eq!(*name, "post/fxaa.frag");
+    let expected = format!("{}: error: uses descriptor set 1 binding 9,", path.display());
+    assert!(message.starts_with(&expected), "{message}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

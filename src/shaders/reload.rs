@@ -1,9 +1,11 @@
 //! Shader hot reload, the part that needs no window and no device: which of the built-in shaders
 //! an edit under a GLSL folder reaches (the file itself, or a header it includes at any depth),
-//! and their new SPIR-V, compiled exactly as build.rs compiles them. The renderer then rebuilds
-//! the pipelines that run them (`Renderer::replace_shaders`).
+//! and their new SPIR-V, compiled exactly as build.rs compiles them and checked against the
+//! interface the pipelines were made for. The renderer then rebuilds the pipelines that run them
+//! (`Renderer::replace_shaders`).
 
 use super::compile::{includes_in, resolve_include, stage_of, GlslCompiler};
+use super::interface::Interface;
 use super::{Spirv, ALL};
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -52,7 +54,13 @@ impl ShaderSources {
         for spirv in self.affected(edited) {
             match self.compiler.compile(Path::new(spirv.name)) {
                 Ok((words, _warnings)) if is_current(&spirv, &words) => out.unchanged.push(spirv.name),
-                Ok((words, _warnings)) => out.changed.push((spirv, words)),
+                Ok((words, _warnings)) => match fits_pipeline(&spirv, &words) {
+                    Ok(()) => out.changed.push((spirv, words)),
+                    Err(why) => {
+                        let name = self.compiler.display_name(Path::new(spirv.name));
+                        out.errors.push((spirv.name, format!("{name}: error: {why}")));
+                    }
+                },
                 Err(e) => out.errors.push((spirv.name, e.trim_end().to_string())),
             }
         }
@@ -84,6 +92,14 @@ impl ShaderSources {
         }
         seen
     }
+}
+
+/// Whether pipelines made for the build's `spirv` can run `words` (see [`Interface`]).
+fn fits_pipeline(spirv: &Spirv, words: &[u32]) -> Result<(), String> {
+    let (Some(built), Some(edited)) = (Interface::of(spirv.words), Interface::of(words)) else {
+        return Err("shaderc's output is not SPIR-V piazza can read".to_string());
+    };
+    edited.mismatch(&built, spirv.name.ends_with(".frag")).map_or(Ok(()), Err)
 }
 
 /// The `glsl/` folder of the checkout piazza was built from, where it still exists: the
