@@ -65,26 +65,63 @@ fn output_onto_a_folder_is_refused_and_the_folder_is_untouched() {
     assert_eq!(std::fs::read(target.join("keep.txt")).unwrap(), b"mine");
 }
 
-#[test]
-fn output_into_a_read_only_folder_fails_and_leaves_nothing() {
+/// Runs `cmd` with `dir` made read-only for it. Not root: the folder's permission bits do it. Root
+/// ignores those, so `dir` is bind-mounted over itself read-only inside a private mount namespace
+/// (`unshare --mount`), which only that process sees; a read-only mount refuses root too.
+/// Returns the output and the error the write must meet; `Err` says why neither is possible here.
+fn run_with_read_only(dir: &Path, cmd: &mut Command) -> Result<(Output, &'static str), String> {
     use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(dir, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let probe = dir.join("probe");
+    let writable = std::fs::write(&probe, b"").is_ok();
+    let _ = std::fs::remove_file(&probe);
+    if !writable {
+        let out = cmd.output().unwrap();
+        std::fs::set_permissions(dir, std::fs::Permissions::from_mode(0o755)).unwrap();
+        return Ok((out, "Permission denied (os error 13)"));
+    }
+    std::fs::set_permissions(dir, std::fs::Permissions::from_mode(0o755)).unwrap();
+    // Exit 97 from the shell means the mount was refused; the probe write must then fail.
+    let script = r#"mount --bind "$0" "$0" && mount -o remount,bind,ro "$0" || exit 97
+if touch "$0/probe" 2>/dev/null; then exit 98; fi
+exec "$@""#;
+    let mut wrapped = Command::new("unshare");
+    wrapped.args(["--mount", "--propagation", "private", "sh", "-c", script]).arg(dir);
+    wrapped.arg(cmd.get_program()).args(cmd.get_args());
+    wrapped.envs(cmd.get_envs().filter_map(|(k, v)| Some((k, v?))));
+    let out = wrapped.output().map_err(|e| format!("running as root and no unshare(1): {e}"))?;
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    match out.status.code() {
+        Some(97) => Err(format!("running as root and a read-only bind mount is not permitted here: {stderr}")),
+        Some(98) => panic!("the read-only bind mount still took a write"),
+        Some(1) if stderr.starts_with("unshare:") => Err(format!("running as root and unshare failed: {stderr}")),
+        _ => Ok((out, "Read-only file system (os error 30)")),
+    }
+}
+
+#[test]
+fn output_into_a_read_only_folder_fails_with_the_reason_and_leaves_nothing() {
     let dir = scratch("readonly");
     let ro = dir.join("ro");
     std::fs::create_dir(&ro).unwrap();
-    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o555)).unwrap();
-    // root ignores permissions: then the folder is not read-only to this process, and there is
-    // nothing to test.
-    if std::fs::write(ro.join("probe"), b"").is_ok() {
-        let _ = std::fs::remove_file(ro.join("probe"));
-        eprintln!("running as root: a read-only folder is writable here; skipped");
-        return;
-    }
-    let run = render_to(&ro.join("x.png"), SCENE);
+    let out = ro.join("x.png");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_piazza"));
+    cmd.args(["render", "--size", "32x18", "-o"]).arg(&out).arg(SCENE);
+    let (run, reason) = match run_with_read_only(&ro, &mut cmd) {
+        Ok(ran) => ran,
+        Err(why) => {
+            eprintln!("skipped: {why}");
+            return;
+        }
+    };
     let stderr = String::from_utf8_lossy(&run.stderr);
-    assert!(!run.status.success());
-    assert!(stderr.contains(&format!("writing {}", ro.join("x.png").display())), "{stderr}");
-    assert!(files_in(&ro).is_empty());
-    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o755)).unwrap();
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    // The message names the file and the reason, and is the last thing printed.
+    let last = stderr.lines().last().unwrap_or_default();
+    assert_eq!(last, format!("piazza: writing {}: {reason}", out.display()), "{stderr}");
+    println!("{last}");
+    assert!(files_in(&ro).is_empty(), "{:?}", files_in(&ro));
+    assert_eq!(files_in(&dir), ["ro"]);
 }
 
 #[test]
