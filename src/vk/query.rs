@@ -2,8 +2,11 @@
 //!
 //! One `TimestampQueries` per frame in flight: reset inside the frame's command buffer, spans
 //! opened and closed around passes (nested names join with `/`), results read after the frame's
-//! fence. Both stamps of a span are written at ALL_COMMANDS, so a span covers the work recorded
-//! inside it and never ends at a top-of-pipe stamp that would read early.
+//! fence. Both stamps of a span are written at BOTTOM_OF_PIPE, once every earlier command has
+//! finished, so a span covers the work recorded inside it and never ends at a top-of-pipe stamp
+//! that would read early. (In a first synchronization scope, which is what a timestamp's stage
+//! is, sync2 defines BOTTOM_OF_PIPE as ALL_COMMANDS with no access: the same stamp, without the
+//! best-practices warning that ALL_COMMANDS raises.)
 
 use super::deferred::Retired;
 use super::device::Device;
@@ -154,7 +157,7 @@ impl TimestampQueries {
         let q = self.next;
         self.next += 1;
         // SAFETY: `cmd` is recording and query `q` was reset at the start of this frame.
-        unsafe { self.device.raw.cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::ALL_COMMANDS, self.pool, q) };
+        unsafe { self.device.raw.cmd_write_timestamp2(cmd, vk::PipelineStageFlags2::BOTTOM_OF_PIPE, self.pool, q) };
         q
     }
 
