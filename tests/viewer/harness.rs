@@ -103,7 +103,13 @@ pub struct Viewer {
 
 impl Viewer {
     pub fn start(x: &Xvfb, args: &[&str]) -> Viewer {
+        Viewer::start_with_env(x, args, &[])
+    }
+
+    /// [`Viewer::start`] with extra environment variables (a validation-layer setting, say).
+    pub fn start_with_env(x: &Xvfb, args: &[&str], env: &[(&str, &str)]) -> Viewer {
         let mut child = piazza()
+            .envs(env.iter().copied())
             .env("DISPLAY", &x.display)
             .env_remove("WAYLAND_DISPLAY")
             .arg("view")
