@@ -186,6 +186,10 @@ struct ProfileArgs {
     /// Draw every object, visible or not (to compare against frustum culling).
     #[arg(long)]
     no_culling: bool,
+    /// Report the process's resident and peak memory after the upload and frames 1, 10, 100,
+    /// 1000, ... and the last (Linux: /proc/self/status).
+    #[arg(long)]
+    memory: bool,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -288,6 +292,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         frames: 1,
         culling: !args.no_culling,
         overrides: args.looks.overrides()?,
+        memory: false,
     })?;
     write_png(&output, result.image.width, result.image.height, &result.image.to_srgb8())?;
     println!("wrote {} ({}x{}) on {}", output.display(), result.image.width, result.image.height, result.device_name);
@@ -308,6 +313,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         frames: args.frames.max(1),
         culling: !args.no_culling,
         overrides: args.looks.overrides()?,
+        memory: args.memory,
     })
     .context("profiling")?;
     let run = RunInfo {
@@ -316,11 +322,13 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         size: [args.size.0, args.size.1],
         warmup_frames: args.warmup,
         culling: !args.no_culling,
+        load_ms: result.load_ms,
         setup_ms: result.setup_ms,
     };
     let mut report = ProfileReport::new(&run, &result.reports, &result.warmup_reports);
     report.validation =
         result.validation.as_ref().map(|c| ValidationSummary { errors: c.errors(), warnings: c.warnings() });
+    report.memory = args.memory.then(|| piazza::profile::memory::checkpoints(&result.memory));
     if let Some(path) = &args.trace {
         let trace = chrome_trace(&result.device_name, &result.reports);
         std::fs::write(path, serde_json::to_vec(&trace)?).with_context(|| format!("writing {}", path.display()))?;

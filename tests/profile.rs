@@ -165,3 +165,24 @@ fn trace_has_a_cpu_and_a_gpu_track_with_every_gpu_span_inside_its_frame() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn memory_report_lists_resident_and_peak_after_the_upload_and_decades_of_frames() {
+    let run = profile(&["--json", "--frames", "9", "--memory"]);
+    let report: Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(f(&report, "load_ms") > 0.0, "load_ms: {}", report["load_ms"]);
+    assert!(report["memory"].is_array(), "--memory gives a list: {}", report["memory"]);
+    // 3 warm-up frames and 9 measured: after the upload, frames 1 and 10, and the last (12).
+    let samples = report["memory"].as_array().unwrap();
+    let frames: Vec<u64> = samples.iter().map(|s| s["frame"].as_u64().unwrap()).collect();
+    assert_eq!(frames, [0, 1, 10, 12]);
+    let mut peak = 0;
+    for s in samples {
+        let (rss, hwm) = (s["rss_kib"].as_u64().unwrap(), s["peak_rss_kib"].as_u64().unwrap());
+        assert!(rss > 0 && rss <= hwm && hwm >= peak, "{s} after a peak of {peak} KiB");
+        peak = hwm;
+    }
+    let plain = profile(&["--json", "--frames", "1"]);
+    let plain: Value = serde_json::from_slice(&plain.stdout).unwrap();
+    assert!(plain["memory"].is_null(), "no --memory, no list: {}", plain["memory"]);
+}

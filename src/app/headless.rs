@@ -4,6 +4,7 @@
 use super::overrides::Overrides;
 use crate::assets::mesh_cache::MeshCache;
 use crate::assets::Assets;
+use crate::profile::memory::{self, MemorySample};
 use crate::render::scene_upload::SceneGpu;
 use crate::render::{FrameReport, Pixels, Renderer, RendererDesc};
 use crate::scene::Scene;
@@ -30,6 +31,8 @@ pub struct HeadlessDesc {
     /// Frustum culling (off only to compare against).
     pub culling: bool,
     pub overrides: Overrides,
+    /// Sample the process's resident memory after the upload and after every frame.
+    pub memory: bool,
 }
 
 pub struct HeadlessRender {
@@ -38,12 +41,16 @@ pub struct HeadlessRender {
     pub reports: Vec<FrameReport>,
     /// The warm-up frames, in order (the first includes shader compilation).
     pub warmup_reports: Vec<FrameReport>,
+    /// Milliseconds reading the scene file and every file it names (CPU only).
+    pub load_ms: f64,
     /// Milliseconds from before the Vulkan context was created until the scene was on the GPU.
     pub setup_ms: f64,
     pub device_name: String,
     /// The instance's validation counts, alive after the instance is gone (its destruction
     /// messages are counted too).
     pub validation: Option<Arc<ValidationCounts>>,
+    /// With `memory`: after the upload (frame 0), then after every frame, warm-up included.
+    pub memory: Vec<MemorySample>,
 }
 
 /// Loads `path` with every file it names (CPU only), printing the scene's warnings, with the
@@ -63,13 +70,16 @@ pub fn load_scene(path: &Path, camera: Option<&str>, time: f64) -> anyhow::Resul
 
 pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     // The scene is read before any Vulkan work, so a bad file fails fast and names itself.
+    let load = std::time::Instant::now();
     let (scene, assets) = load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?;
+    let load_ms = load.elapsed().as_secs_f64() * 1e3;
     let setup = std::time::Instant::now();
     let ctx =
         Context::new(&ContextDesc { validation: desc.validation, gpu: desc.gpu.clone(), surface_extensions: vec![] })?;
     let validation = desc.validation.then(|| ctx.instance.validation_counts());
     let device_name = ctx.device.info.name.clone();
     let setup_ms;
+    let mut memory_samples = Vec::with_capacity(if desc.memory { desc.warmup_frames + desc.frames + 2 } else { 0 });
     let (image, warmup_reports, reports) = {
         let mut renderer_desc = RendererDesc::headless(desc.size.0, desc.size.1);
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
@@ -79,12 +89,34 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         let mut frame = gpu.frame(&scene, &assets);
         desc.overrides.apply(&mut frame);
         setup_ms = setup.elapsed().as_secs_f64() * 1e3;
-        let warmup =
-            (0..desc.warmup_frames).map(|_| renderer.render_and_wait(&frame)).collect::<Result<Vec<_>, _>>()?;
-        let reports =
-            (0..desc.frames.max(1)).map(|_| renderer.render_and_wait(&frame)).collect::<Result<Vec<_>, _>>()?;
+        let frames = desc.frames.max(1);
+        let mut sample = |n: usize| {
+            if desc.memory {
+                memory_samples.extend(memory::sample(n));
+            }
+        };
+        sample(0);
+        let (mut warmup, mut reports) = (Vec::with_capacity(desc.warmup_frames), Vec::with_capacity(frames));
+        for n in 1..=desc.warmup_frames + frames {
+            let report = renderer.render_and_wait(&frame)?;
+            if n <= desc.warmup_frames {
+                warmup.push(report);
+            } else {
+                reports.push(report);
+            }
+            sample(n);
+        }
         (renderer.read_target("output")?, warmup, reports)
     };
     drop(ctx);
-    Ok(HeadlessRender { image, reports, warmup_reports, setup_ms, device_name, validation })
+    Ok(HeadlessRender {
+        image,
+        reports,
+        warmup_reports,
+        load_ms,
+        setup_ms,
+        device_name,
+        validation,
+        memory: memory_samples,
+    })
 }

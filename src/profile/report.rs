@@ -2,6 +2,7 @@
 //! counters and the warm-up cost. `piazza profile` prints it as a table or as one JSON object
 //! (the schema is in docs/performance.md).
 
+use super::memory::MemorySample;
 use super::stats::{summarize, Summary};
 use crate::render::FrameReport;
 use serde::ser::{Serialize, SerializeMap, Serializer};
@@ -14,6 +15,8 @@ pub struct RunInfo {
     pub size: [u32; 2],
     pub warmup_frames: usize,
     pub culling: bool,
+    /// Reading the scene file and every file it names (CPU only), milliseconds.
+    pub load_ms: f64,
     /// Context creation, renderer creation and scene upload, milliseconds.
     pub setup_ms: f64,
 }
@@ -113,9 +116,13 @@ pub struct ProfileReport {
     /// From the last measured frame (a static scene draws the same every frame).
     pub counters: Counters,
     pub warmup: Warmup,
+    pub load_ms: f64,
     pub setup_ms: f64,
     /// `null` unless run with `--validation`.
     pub validation: Option<ValidationSummary>,
+    /// `null` unless run with `--memory`: resident memory after the upload (frame 0), frames 1,
+    /// 10, 100, 1000, ... and the last frame (warm-up frames counted).
+    pub memory: Option<Vec<MemorySample>>,
 }
 
 /// GPU milliseconds of a frame: its top-level spans, which follow each other.
@@ -201,8 +208,10 @@ impl ProfileReport {
             cpu: Ordered(cpu),
             counters,
             warmup,
+            load_ms: run.load_ms,
             setup_ms: run.setup_ms,
             validation: None,
+            memory: None,
         }
     }
 }

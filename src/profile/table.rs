@@ -80,9 +80,16 @@ pub fn profile_table(report: &ProfileReport) -> String {
     if wu.frames > 0 {
         let _ = writeln!(
             out,
-            "first warm-up frame: {:.1} ms wall ({:.0}x the steady median), {:.1} ms GPU ({:.1}x); setup {:.0} ms",
-            wu.first_frame_wall_ms, wu.wall_ratio, wu.first_frame_gpu_ms, wu.gpu_ratio, report.setup_ms
+            "first warm-up frame: {:.1} ms wall ({:.0}x the steady median), {:.1} ms GPU ({:.1}x); scene load {:.0} ms, setup {:.0} ms",
+            wu.first_frame_wall_ms, wu.wall_ratio, wu.first_frame_gpu_ms, wu.gpu_ratio, report.load_ms, report.setup_ms
         );
+    }
+    if let Some(samples) = &report.memory {
+        let _ = writeln!(out, "{:<28} {:>9} {:>9}", "memory after frame", "RSS MiB", "peak MiB");
+        let mib = |kib: u64| kib as f64 / 1024.0;
+        for s in samples {
+            let _ = writeln!(out, "{:<28} {:>9.1} {:>9.1}", s.frame, mib(s.rss_kib), mib(s.peak_rss_kib));
+        }
     }
     out
 }
