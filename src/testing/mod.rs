@@ -5,6 +5,7 @@
 pub mod golden;
 pub mod gpu;
 pub mod pixels;
+pub mod stress;
 
 pub use golden::{assert_golden, GoldenTolerance};
 pub use gpu::{GpuTest, Rendered};
