@@ -1,6 +1,6 @@
 //! Stress: a generated scene of 100k objects and 1k point lights loads, culls and renders headless
 //! for 1000 frames, and the process's memory after frame 1000 is no more than after frame 100
-//! plus a small margin. The run takes ~12 minutes on lavapipe at 96x54, so it is ignored in `cargo test`:
+//! plus a small margin. The run takes ~13 minutes on lavapipe at 96x54, so it is ignored in `cargo test`:
 //!
 //! ```sh
 //! cargo test --release --test stress -- --ignored --nocapture
@@ -39,7 +39,7 @@ fn memory_at(report: &Value, frame: u64) -> (f64, f64) {
 }
 
 #[test]
-#[ignore = "~12 minutes on lavapipe: cargo test --release --test stress -- --ignored --nocapture"]
+#[ignore = "~13 minutes on lavapipe: cargo test --release --test stress -- --ignored --nocapture"]
 fn a_hundred_thousand_objects_and_a_thousand_lights_render_a_thousand_frames_in_bounded_memory() {
     let frames: u64 = std::env::var("PIAZZA_STRESS_FRAMES").ok().and_then(|v| v.parse().ok()).unwrap_or(1000);
     let warmup = 3;
