@@ -13,22 +13,10 @@ use piazza::testing::GpuTest;
 use piazza::vk::VkResult;
 use std::path::{Path, PathBuf};
 
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap().flatten() {
-        let target = to.join(entry.file_name());
-        if entry.path().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
-}
-
 fn glsl_copy(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("piazza-shader-reload-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    copy_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl"), &dir);
+    piazza::testing::copy_tree(&Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl"), &dir).unwrap();
     dir
 }
 

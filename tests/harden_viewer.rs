@@ -1,8 +1,9 @@
 //! The viewer's half of the validation sweep, with the layer's best-practices checks on as well:
 //! the viewer under Xvfb through resizes down to 16x9, a simulated minimise, the HUD, the help,
-//! debug views, a scene reload (R) and a hot reload from an edited file, exiting with zero
-//! validation errors. Every best-practices warning it raises must be one reviewed in
-//! docs/architecture.md ("Best practices"); each is printed once with its count.
+//! debug views, a scene reload (R), a hot reload from an edited file and a shader hot reload (an
+//! edit, a compile error, the fix), exiting with zero validation errors. Every best-practices
+//! warning it raises must be one reviewed in docs/architecture.md ("Best practices"); each is
+//! printed once with its count.
 
 #[path = "viewer/harness.rs"]
 #[allow(dead_code)] // each test binary uses part of the harness
@@ -85,8 +86,10 @@ fn a_hot_reload_and_a_broken_edit_pass_best_practices() {
         std::fs::write(&tmp, text).unwrap();
         std::fs::rename(&tmp, &scene).unwrap();
     };
-    let args = [scene.to_str().unwrap(), "--validation", "--size", "160x90", "--input-script", "-"];
-    let mut viewer = Viewer::start_with_env(&x, &args, &[BEST_PRACTICES]);
+    let glsl = dir.join("glsl");
+    piazza::testing::copy_tree(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl"), &glsl).unwrap();
+    let args = [scene.to_str().unwrap(), "--validation", "--size", "160x90", "--shaders", glsl.to_str().unwrap()];
+    let mut viewer = Viewer::start_with_env(&x, &[&args[..], &["--input-script", "-"]].concat(), &[BEST_PRACTICES]);
     viewer.send("@3 resize 200 120");
     viewer.send("@5 key u");
     let shot = dir.join("before.png");
@@ -100,6 +103,21 @@ fn a_hot_reload_and_a_broken_edit_pass_best_practices() {
     viewer.wait_for("reload failed", LONG);
     save(&original);
     viewer.wait_for("reloaded", LONG);
+    // A shader edit, a compile error and the fix: pipelines rebuilt while frames are in flight.
+    let tonemap = glsl.join("post/tonemap.frag");
+    let shader = std::fs::read_to_string(&tonemap).unwrap();
+    let dimmed = shader.replacen("out_color = vec4(tonemap(", "out_color = 0.5 * vec4(tonemap(", 1);
+    assert_ne!(dimmed, shader, "the anchor is in tonemap.frag");
+    let save_shader = |text: &str| {
+        std::fs::write(tonemap.with_extension("saving"), text).unwrap();
+        std::fs::rename(tonemap.with_extension("saving"), &tonemap).unwrap();
+    };
+    save_shader(&dimmed);
+    viewer.wait_for("shaders: recompiled", LONG);
+    save_shader(&dimmed.replacen("frame.post.x), 1.0);", "frame.post.x), 1.0)", 1));
+    viewer.wait_for("shader error", LONG);
+    save_shader(&shader);
+    viewer.wait_for("shaders: recompiled", LONG);
     viewer.send("+0 resize 0 0");
     viewer.wait_for("script: minimised", LONG);
     viewer.send("+500 resize 160 90");

@@ -231,18 +231,6 @@ fn editing_the_scene_or_a_material_reloads_it_and_a_broken_edit_keeps_the_old_im
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap().flatten() {
-        let target = to.join(entry.file_name());
-        if entry.path().is_dir() {
-            copy_dir(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
-}
-
 /// The mean absolute difference, in 8-bit levels, between `b` and `a` with red and blue swapped.
 fn swapped_difference(a: &image::RgbImage, b: &image::RgbImage) -> f64 {
     let swapped = image::RgbImage::from_fn(a.width(), a.height(), |x, y| {
@@ -263,7 +251,7 @@ fn editing_a_shader_rebuilds_its_pipeline_and_a_syntax_error_keeps_the_image_and
     let dir = temp_dir("shaders");
     let (scene, _, _) = copy_scene(&dir);
     let glsl = dir.join("glsl");
-    copy_dir(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl"), &glsl);
+    piazza::testing::copy_tree(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl"), &glsl).unwrap();
     let shot = |name: &str| dir.join(format!("{name}.png"));
     let args = [scene.to_str().unwrap(), "--validation", "--size", "320x180", "--paused"];
     let mut viewer =

@@ -23,3 +23,19 @@ pub fn shipped_scenes() -> Vec<PathBuf> {
     all.sort();
     all
 }
+
+/// Copies the folder `from` into `to` (created), recursively: tests edit copies, never the
+/// checkout's own files.
+pub fn copy_tree(from: &Path, to: &Path) -> std::io::Result<()> {
+    std::fs::create_dir_all(to)?;
+    for entry in std::fs::read_dir(from)? {
+        let entry = entry?;
+        let target = to.join(entry.file_name());
+        if entry.file_type()?.is_dir() {
+            copy_tree(&entry.path(), &target)?;
+        } else {
+            std::fs::copy(entry.path(), target)?;
+        }
+    }
+    Ok(())
+}
