@@ -342,3 +342,28 @@ fn cascades_view_tints_near_floor_with_the_first_cascade_and_far_floor_with_the_
     assert!(n.x > n.y + 0.05 && n.x > n.z + 0.05, "near floor is tinted red (cascade 0): {n}");
     assert!(f.y > f.x + 0.05 && f.y > f.z + 0.05, "far floor is tinted green (cascade 1): {f}");
 }
+
+#[test]
+fn the_shadow_view_tiles_every_map_as_a_square_as_large_as_fits() {
+    let gpu = GpuTest::new();
+    let mut frame = gpu.render(96, 64, |r| {
+        let mut scene = floor_scene(r, &Material::plain(Vec3::splat(0.6), 0.5, 0.0), DebugView::Shadow)?;
+        scene.lights[0].shadows = true;
+        let mut point = Light::point(Vec3::new(1.0, 1.0, -1.0), 3.0, Vec3::ONE, 2.0);
+        point.shadows = true;
+        scene.lights.push(point);
+        Ok(scene)
+    });
+    // 2 cascades and 6 cube faces: 4 columns of 24 px squares fill 96 x 48; the rows below are
+    // the background (0.1, 0, 0.1), and so is nothing above them.
+    let pixels = frame.pixels("output");
+    let is_background = |x: u32, y: u32| {
+        let i = ((y * 96 + x) * 4) as usize;
+        let p = &pixels.bytes[i..i + 3];
+        p[0].abs_diff(26) <= 2 && p[1] <= 2 && p[2].abs_diff(26) <= 2
+    };
+    let background_rows: Vec<u32> = (0..64).filter(|&y| (0..96).all(|x| is_background(x, y))).collect();
+    assert_eq!(background_rows, (48..64).collect::<Vec<_>>(), "square 24 px tiles leave rows 48-63 empty");
+    let tiles_shown = (0..48).step_by(24).flat_map(|y| (0..96).step_by(24).map(move |x| (x + 12, y + 12)));
+    assert_eq!(tiles_shown.filter(|&(x, y)| !is_background(x, y)).count(), 8, "all eight maps are drawn");
+}

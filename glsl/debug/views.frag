@@ -86,14 +86,22 @@ void main() {
     } else if (view.mode == VIEW_EMISSIVE) {
         out_color = vec4(clamp(texelFetch(emissive_ao, pixel, 0).rgb, 0.0, 1.0), 1.0);
     } else if (view.mode == VIEW_SHADOW) {
-        // A near-square grid of tiles from the top-left: the 2D layers, then the cube faces
-        // (+X, -X, +Y, -Y, +Z, -Z of each point light).
+        // Square tiles (every map is square) from the top-left, as large as the screen allows:
+        // the 2D layers, then the cube faces (+X, -X, +Y, -Y, +Z, -Z of each point light).
         uint n = max(view.layer_count + view.face_count, 1u);
-        uint cols = uint(ceil(sqrt(float(n))));
-        uint rows = (n + cols - 1u) / cols;
-        vec2 grid = in_uv * vec2(cols, rows);
-        uvec2 tile = min(uvec2(grid), uvec2(cols - 1u, rows - 1u));
-        uint index = tile.y * cols + tile.x;
+        vec2 screen = vec2(textureSize(albedo_metallic, 0));
+        uint cols = 1u;
+        float side = 0.0;
+        for (uint c = 1u; c <= n; ++c) {
+            float s = min(screen.x / float(c), screen.y / float((n + c - 1u) / c));
+            if (s > side) {
+                side = s;
+                cols = c;
+            }
+        }
+        vec2 grid = gl_FragCoord.xy / side;
+        uvec2 tile = uvec2(grid);
+        uint index = tile.x < cols ? tile.y * cols + tile.x : n;
         vec2 uv = fract(grid);
         if (index < view.layer_count) {
             out_color = data(vec3(texture(shadow_maps, vec3(uv, float(view.first_layer + index))).r));
