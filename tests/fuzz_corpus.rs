@@ -32,3 +32,8 @@ fn material_file_corpus_never_panics() {
 fn obj_mtl_corpus_never_panics() {
     replay("obj_mtl", piazza::scene::fuzzing::obj_mtl);
 }
+
+#[test]
+fn texture_corpus_never_panics() {
+    replay("texture", piazza::scene::fuzzing::texture);
+}

@@ -123,8 +123,17 @@ pub fn load_texture_noting(
     path: &Path,
     usage: TextureUsage,
 ) -> Result<(TextureData, bool, Option<String>), TextureError> {
-    let bytes = std::fs::read(path)?;
-    let (w, h, pixels, grey_format) = decode_rgba8(&bytes, path)?;
+    texture_from_bytes(&std::fs::read(path)?, path, usage)
+}
+
+/// [`load_texture_noting`] on a file's bytes already read; `path` names the texture and gives
+/// the format of a TGA, as in [`decode_rgba8`].
+pub fn texture_from_bytes(
+    bytes: &[u8],
+    path: &Path,
+    usage: TextureUsage,
+) -> Result<(TextureData, bool, Option<String>), TextureError> {
+    let (w, h, pixels, grey_format) = decode_rgba8(bytes, path)?;
     let (w, h, pixels, note) = match fit_to_max_size(w, h, pixels) {
         Ok(same) => (same.0, same.1, same.2, None),
         Err((nw, nh, smaller)) => {

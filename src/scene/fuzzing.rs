@@ -3,6 +3,7 @@
 //! must return without panicking, whatever they hold.
 
 use crate::assets::obj::parse_obj;
+use crate::assets::texture::{texture_from_bytes, TextureUsage};
 use crate::assets::Assets;
 use crate::scene::{parse_material_str, Scene, ScriptRegistry};
 use std::path::Path;
@@ -40,4 +41,29 @@ pub fn obj_mtl(data: &[u8]) {
     };
     let mtl = mtl.to_vec();
     let _ = parse_obj("fuzz.obj", obj, Path::new(FUZZ_DIR), &|_| Ok(mtl.clone()));
+}
+
+/// Largest image the texture target decodes, in pixels (4 MiB as RGBA8). The decoder's own limits
+/// allow far larger images (up to 512 MiB of decoded pixels, then expanded to RGBA8 and mipped),
+/// which would make each such input cost seconds and gigabytes; sides above
+/// `MAX_TEXTURE_SIZE`, and so the downscale, stay reachable (16385 x 1 is small).
+const TEXTURE_MAX_PIXELS: u64 = 1 << 20;
+
+/// A texture file (PNG or JPEG by signature, anything else as TGA, as for a `.tga` path), through
+/// the loader's own decode, 16-bit and greyscale expansion, downscale and mip chain. The usage
+/// (colour, normal, data) comes from the length, so every seed is a plain image file.
+pub fn texture(data: &[u8]) {
+    let path = Path::new(FUZZ_DIR).join("fuzz.tga");
+    let dimensions =
+        image::ImageReader::new(std::io::Cursor::new(data)).with_guessed_format().ok().and_then(|mut r| {
+            if r.format().is_none() {
+                r.set_format(image::ImageFormat::Tga);
+            }
+            r.into_dimensions().ok()
+        });
+    if dimensions.is_some_and(|(w, h)| w as u64 * h as u64 > TEXTURE_MAX_PIXELS) {
+        return;
+    }
+    let usage = [TextureUsage::Color, TextureUsage::Normal, TextureUsage::Data][data.len() % 3];
+    let _ = texture_from_bytes(data, &path, usage);
 }
