@@ -192,3 +192,32 @@ fn spot_model_gets_smooth_normals_and_orthonormal_tangents() {
     let mirrored = m.vertices.iter().filter(|v| v.tangent[3] < 0.0).count();
     println!("spot: {} vertices, {mirrored} with w = -1", m.vertices.len());
 }
+
+/// A triangle using material `m` from `m.mtl`, whose text is `mtl`.
+fn triangle_with_mtl(mtl: &'static str) -> piazza::assets::obj::ObjMesh {
+    let obj = b"mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n";
+    parse_obj("t.obj", obj, Path::new("d"), &|_| Ok(mtl.as_bytes().to_vec())).unwrap()
+}
+
+#[test]
+fn mtl_colour_with_one_value_is_a_grey() {
+    let obj = triangle_with_mtl("newmtl m\nKd 0.25\nKs 1 1 1\n");
+    assert!(obj.warnings.is_empty(), "{:?}", obj.warnings);
+    assert_eq!(obj.materials[0].albedo, glam::Vec4::new(0.25, 0.25, 0.25, 1.0));
+}
+
+#[test]
+fn mtl_colour_with_two_values_is_a_warning_with_its_line_not_a_parser_panic() {
+    // Found by the obj_mtl fuzz target: tobj 4.0.5 unwraps a short colour and panics.
+    let obj = triangle_with_mtl("newmtl m\n# two values\nKd 1 0\n");
+    assert_eq!(
+        obj.warnings,
+        ["d/m.mtl:3: cannot parse material library: Kd needs 3 numbers (or 1 for a grey), found \"1 0\""]
+    );
+    assert_eq!(obj.mesh.triangle_count(), 1, "the geometry still loads");
+    let obj = triangle_with_mtl("newmtl m\nKa\n");
+    assert_eq!(
+        obj.warnings,
+        ["d/m.mtl:2: cannot parse material library: Ka needs 3 numbers (or 1 for a grey), found \"\""]
+    );
+}

@@ -122,9 +122,17 @@ fn load_libraries(
             }
         };
         // As for the OBJ: invalid UTF-8 would stop tobj with "read error".
-        let bytes = match String::from_utf8(bytes) {
-            Ok(text) => text.into_bytes(),
-            Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned().into_bytes(),
+        let text = match String::from_utf8(bytes) {
+            Ok(text) => text,
+            Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned(),
+        };
+        let bytes = match expand_grey_colours(&text) {
+            Ok(Some(fixed)) => fixed.into_bytes(),
+            Ok(None) => text.into_bytes(),
+            Err((line, e)) => {
+                warnings.borrow_mut().push(format!("{}:{line}: cannot parse material library: {e}", path.display()));
+                continue;
+            }
         };
         match tobj::load_mtl_buf(&mut BufReader::new(Cursor::new(bytes))) {
             Ok((mats, _)) => {
@@ -138,6 +146,28 @@ fn load_libraries(
         }
     }
     Ok((all, names.into_iter().collect()))
+}
+
+/// tobj 4.0.5 panics (`parse_float3`'s unwrap) on a `Ka`, `Kd`, `Ks` or `Ke` line with fewer than
+/// three values. The MTL spec lets one value stand for a grey (`Kd 0.5` is `Kd 0.5 0.5 0.5`), so
+/// that is expanded (`Some` is the rewritten text); none or two is refused with its line number.
+fn expand_grey_colours(text: &str) -> Result<Option<String>, (usize, String)> {
+    let mut fixed: Option<Vec<String>> = None;
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() else { continue };
+        let values: Vec<&str> = words.collect();
+        let grey = match values[..] {
+            [_, _, _, ..] => continue,
+            [v] if v.parse::<f32>().is_ok() => v,
+            _ => {
+                return Err((i + 1, format!("{key} needs 3 numbers (or 1 for a grey), found \"{}\"", values.join(" "))))
+            }
+        };
+        let lines = fixed.get_or_insert_with(|| text.lines().map(str::to_owned).collect());
+        lines[i] = format!("{key} {grey} {grey} {grey}");
+    }
+    Ok(fixed.map(|lines| lines.join("\n")))
 }
 
 fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
