@@ -150,7 +150,7 @@ fn load_libraries(
 
 /// tobj 4.0.5 panics (`parse_float3`'s unwrap) on a `Ka`, `Kd`, `Ks` or `Ke` line with fewer than
 /// three values. The MTL spec lets one value stand for a grey (`Kd 0.5` is `Kd 0.5 0.5 0.5`), so
-/// that is expanded (`Some` is the rewritten text); none or two is refused with its line number.
+/// that is expanded (`Some` is the rewritten text); none or two numbers are refused with the line.
 fn expand_grey_colours(text: &str) -> Result<Option<String>, (usize, String)> {
     let mut fixed: Option<Vec<String>> = None;
     for (i, line) in text.lines().enumerate() {
@@ -158,8 +158,10 @@ fn expand_grey_colours(text: &str) -> Result<Option<String>, (usize, String)> {
         let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() else { continue };
         let values: Vec<&str> = words.collect();
         let grey = match values[..] {
+            // Three or more, or a word that is not a number: tobj's own checks apply.
             [_, _, _, ..] => continue,
-            [v] if v.parse::<f32>().is_ok() => v,
+            _ if values.iter().any(|v| v.parse::<f32>().is_err()) => continue,
+            [v] => v,
             _ => {
                 return Err((i + 1, format!("{key} needs 3 numbers (or 1 for a grey), found \"{}\"", values.join(" "))))
             }
