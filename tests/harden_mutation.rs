@@ -1,7 +1,7 @@
-//! A dependency-free stand-in for `cargo fuzz` (not installed here): seeded, deterministic byte
-//! mutations of the fuzz corpora fed through the same entry points the fuzz targets call,
-//! asserting only that nothing panics. A few thousand inputs per parser, well under a second or
-//! two in release.
+//! A dependency-free stand-in for `cargo fuzz` that runs under plain `cargo test`: seeded,
+//! deterministic byte mutations of the fuzz corpora fed through the same entry points the fuzz
+//! targets call, asserting only that nothing panics. A few thousand inputs per parser, well
+//! under a second or two in release.
 
 use std::path::Path;
 
@@ -121,4 +121,9 @@ fn mutated_material_files_never_panic() {
 #[test]
 fn mutated_obj_and_mtl_files_never_panic() {
     run("obj_mtl", 0x5eed_0003, 5000, piazza::scene::fuzzing::obj_mtl);
+}
+
+#[test]
+fn mutated_texture_files_never_panic() {
+    run("texture", 0x5eed_0004, 5000, piazza::scene::fuzzing::texture);
 }
