@@ -221,3 +221,21 @@ fn mtl_colour_with_two_values_is_a_warning_with_its_line_not_a_parser_panic() {
         ["d/m.mtl:2: cannot parse material library: Ka needs 3 numbers (or 1 for a grey), found \"\""]
     );
 }
+
+#[test]
+fn relative_face_indices_before_the_first_texcoord_or_normal_are_out_of_range_not_an_overflow() {
+    // Found by the obj_mtl fuzz target: tobj 4.0.5 multiplies such an index unchecked.
+    let err = |obj: &[u8]| parse_obj("t.obj", obj, Path::new(""), &|_| Err("none".into())).unwrap_err().to_string();
+    let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n";
+    assert_eq!(
+        err(format!("{tri}f 1/1/1 2/1/1 3/-11/1\n").as_bytes()),
+        "cannot parse: face texcoord index out of bounds"
+    );
+    assert_eq!(err(format!("{tri}f 1/1/1 2/1/1 3/1/-2\n").as_bytes()), "cannot parse: face normal index out of bounds");
+    assert_eq!(
+        err(format!("{tri}f 1/1/1 2/1/1 3/1/9223372036854775807\n").as_bytes()),
+        "cannot parse: face normal index out of bounds"
+    );
+    let ok = parse_obj("t.obj", format!("{tri}f 1/-1/-1 2/1/1 3/1/1\n").as_bytes(), Path::new(""), &|_| Err("".into()));
+    assert_eq!(ok.unwrap().mesh.triangle_count(), 1, "in-range relative indices still work");
+}

@@ -65,6 +65,7 @@ pub fn parse_obj(name: &str, bytes: &[u8], dir: &Path, read: &FileReader) -> Res
             lossy.as_bytes()
         }
     };
+    check_face_indices(std::str::from_utf8(bytes).unwrap_or_default())?;
     let libraries: RefCell<Vec<(PathBuf, usize)>> = RefCell::new(Vec::new());
     let load_mtl = |lib: &Path| load_libraries(name, lib, dir, read, &warnings, &libraries);
     let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
@@ -146,6 +147,39 @@ fn load_libraries(
         }
     }
     Ok((all, names.into_iter().collect()))
+}
+
+/// tobj 4.0.5 turns a relative (negative) face index reaching before the first element into a
+/// huge `usize`, then computes `vt * 2 + 1` and `vn * 3 + 2` unchecked: an overflow panic with
+/// overflow checks, a wrapped (possibly in-range) index without. Such texcoord and normal
+/// indices, and any beyond `u32::MAX`, get the error tobj gives an out-of-range index.
+fn check_face_indices(text: &str) -> Result<(), ObjError> {
+    let (mut texcoords, mut normals) = (0usize, 0usize);
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("vt") => texcoords += 1,
+            Some("vn") => normals += 1,
+            Some("f") => {
+                for vertex in words {
+                    let mut parts = vertex.split('/').skip(1);
+                    let out_of_range = |part: Option<&str>, count: usize| {
+                        part.and_then(|p| p.parse::<isize>().ok()).is_some_and(|x| {
+                            x.unsigned_abs() > u32::MAX as usize || (x < 0 && x.unsigned_abs() > count)
+                        })
+                    };
+                    if out_of_range(parts.next(), texcoords) {
+                        return Err(ObjError::Parse(tobj::LoadError::FaceTexCoordOutOfBounds));
+                    }
+                    if out_of_range(parts.next(), normals) {
+                        return Err(ObjError::Parse(tobj::LoadError::FaceNormalOutOfBounds));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// tobj 4.0.5 panics (`parse_float3`'s unwrap) on a `Ka`, `Kd`, `Ks` or `Ke` line with fewer than
