@@ -65,6 +65,7 @@ pub fn parse_obj(name: &str, bytes: &[u8], dir: &Path, read: &FileReader) -> Res
             lossy.as_bytes()
         }
     };
+    check_face_indices(std::str::from_utf8(bytes).unwrap_or_default())?;
     let libraries: RefCell<Vec<(PathBuf, usize)>> = RefCell::new(Vec::new());
     let load_mtl = |lib: &Path| load_libraries(name, lib, dir, read, &warnings, &libraries);
     let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
@@ -122,9 +123,17 @@ fn load_libraries(
             }
         };
         // As for the OBJ: invalid UTF-8 would stop tobj with "read error".
-        let bytes = match String::from_utf8(bytes) {
-            Ok(text) => text.into_bytes(),
-            Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned().into_bytes(),
+        let text = match String::from_utf8(bytes) {
+            Ok(text) => text,
+            Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned(),
+        };
+        let bytes = match expand_grey_colours(&text) {
+            Ok(Some(fixed)) => fixed.into_bytes(),
+            Ok(None) => text.into_bytes(),
+            Err((line, e)) => {
+                warnings.borrow_mut().push(format!("{}:{line}: cannot parse material library: {e}", path.display()));
+                continue;
+            }
         };
         match tobj::load_mtl_buf(&mut BufReader::new(Cursor::new(bytes))) {
             Ok((mats, _)) => {
@@ -138,6 +147,63 @@ fn load_libraries(
         }
     }
     Ok((all, names.into_iter().collect()))
+}
+
+/// tobj 4.0.5 turns a relative (negative) face index reaching before the first element into a
+/// huge `usize`, then computes `vt * 2 + 1` and `vn * 3 + 2` unchecked: an overflow panic with
+/// overflow checks, a wrapped (possibly in-range) index without. Such texcoord and normal
+/// indices, and any beyond `u32::MAX`, get the error tobj gives an out-of-range index.
+fn check_face_indices(text: &str) -> Result<(), ObjError> {
+    let (mut texcoords, mut normals) = (0usize, 0usize);
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("vt") => texcoords += 1,
+            Some("vn") => normals += 1,
+            Some("f") => {
+                for vertex in words {
+                    let mut parts = vertex.split('/').skip(1);
+                    let out_of_range = |part: Option<&str>, count: usize| {
+                        part.and_then(|p| p.parse::<isize>().ok()).is_some_and(|x| {
+                            x.unsigned_abs() > u32::MAX as usize || (x < 0 && x.unsigned_abs() > count)
+                        })
+                    };
+                    if out_of_range(parts.next(), texcoords) {
+                        return Err(ObjError::Parse(tobj::LoadError::FaceTexCoordOutOfBounds));
+                    }
+                    if out_of_range(parts.next(), normals) {
+                        return Err(ObjError::Parse(tobj::LoadError::FaceNormalOutOfBounds));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// tobj 4.0.5 panics (`parse_float3`'s unwrap) on a `Ka`, `Kd`, `Ks` or `Ke` line with fewer than
+/// three values. The MTL spec lets one value stand for a grey (`Kd 0.5` is `Kd 0.5 0.5 0.5`), so
+/// that is expanded (`Some` is the rewritten text); none or two numbers are refused with the line.
+fn expand_grey_colours(text: &str) -> Result<Option<String>, (usize, String)> {
+    let mut fixed: Option<Vec<String>> = None;
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() else { continue };
+        let values: Vec<&str> = words.collect();
+        let grey = match values[..] {
+            // Three or more, or a word that is not a number: tobj's own checks apply.
+            [_, _, _, ..] => continue,
+            _ if values.iter().any(|v| v.parse::<f32>().is_err()) => continue,
+            [v] => v,
+            _ => {
+                return Err((i + 1, format!("{key} needs 3 numbers (or 1 for a grey), found \"{}\"", values.join(" "))))
+            }
+        };
+        let lines = fixed.get_or_insert_with(|| text.lines().map(str::to_owned).collect());
+        lines[i] = format!("{key} {grey} {grey} {grey}");
+    }
+    Ok(fixed.map(|lines| lines.join("\n")))
 }
 
 fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
