@@ -140,6 +140,14 @@ fn broken_images_fail_with_a_message() {
 }
 
 #[test]
+fn an_image_too_big_as_rgba8_is_refused_from_its_header_before_decoding() {
+    // The header says 20000 x 20000 greyscale: 400 MB as grey (within the decoder's own limit),
+    // 1.6 GB once expanded to RGBA8. The file is 65 bytes, so only the header was read.
+    let err = load_texture(&bad("textures/huge_grey_header.png"), TextureUsage::Color).map(|_| ()).unwrap_err();
+    assert_eq!(err.to_string(), "is 20000 x 20000: 1525 MiB as RGBA8, above the 1024 MiB a texture may take");
+}
+
+#[test]
 fn cube_faces_of_different_sizes_or_not_square_fall_back_to_the_sky_colour() {
     let faces = |p: &str| load_cube_map(&bad(p)).map(|_| ()).unwrap_err();
     let s = bad("sky_sizes").display().to_string();

@@ -77,6 +77,12 @@ pub enum TextureError {
     Decode(#[from] image::ImageError),
     #[error("is empty (0 x 0)")]
     Empty,
+    #[error(
+        "is {width} x {height}: {} MiB as RGBA8, above the {} MiB a texture may take",
+        *width as u64 * *height as u64 * 4 >> 20,
+        MAX_RGBA8_BYTES >> 20
+    )]
+    TooLarge { width: u32, height: u32 },
 }
 
 /// Largest side a texture keeps: bigger images are downscaled to it with a warning. 16384 is
@@ -88,15 +94,28 @@ pub const MAX_TEXTURE_SIZE: u32 = 16384;
 /// are refused rather than risking a huge allocation.
 pub const MAX_DECODED_SIZE: u32 = 4 * MAX_TEXTURE_SIZE;
 
+/// Largest RGBA8 image a texture decodes to: 16384 x 16384, the biggest texture a device piazza
+/// targets can hold. Checked from the file's header before decoding, because the decoder's own
+/// 512 MiB limit is on the file's pixel format: a greyscale image within it would grow 4x here.
+pub const MAX_RGBA8_BYTES: u64 = MAX_TEXTURE_SIZE as u64 * MAX_TEXTURE_SIZE as u64 * 4;
+
 /// Decodes an image file's bytes into RGBA8 pixels (and whether it is a greyscale format). The
 /// format comes from the content, or from `path`'s extension for TGA, which has no signature.
 pub fn decode_rgba8(bytes: &[u8], path: &Path) -> Result<(u32, u32, Vec<u8>, bool), TextureError> {
-    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format()?;
-    if reader.format().is_none() {
-        if let Ok(format) = image::ImageFormat::from_path(path) {
-            reader.set_format(format);
+    let reader = || -> Result<_, TextureError> {
+        let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes)).with_guessed_format()?;
+        if reader.format().is_none() {
+            if let Ok(format) = image::ImageFormat::from_path(path) {
+                reader.set_format(format);
+            }
         }
+        Ok(reader)
+    };
+    let (width, height) = reader()?.into_dimensions()?;
+    if width as u64 * height as u64 * 4 > MAX_RGBA8_BYTES {
+        return Err(TextureError::TooLarge { width, height });
     }
+    let mut reader = reader()?;
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_DECODED_SIZE);
     limits.max_image_height = Some(MAX_DECODED_SIZE);
