@@ -294,8 +294,16 @@ impl Session {
         let overlay = if self.show_help {
             Some(help_text())
         } else {
-            self.show_hud
-                .then(|| hud_text(self.renderer.last_report(), self.renderer.extent(), &self.ctx.device.info.name, dt))
+            self.show_hud.then(|| {
+                let mut text =
+                    hud_text(self.renderer.last_report(), self.renderer.extent(), &self.ctx.device.info.name, dt);
+                // Say when what runs is no longer what was built.
+                let replaced = self.ctx.device.shaders.replaced();
+                if !replaced.is_empty() {
+                    text.push_str(&format!("\nhot-reloaded: {}", replaced.join(", ")));
+                }
+                text
+            })
         };
         // A shader compile error stays on screen, HUD or not, until an edit fixes it.
         let error = self.shader_watch.as_ref().and_then(ShaderWatch::error_text);
