@@ -1,7 +1,8 @@
 //! Shader hot reload without a window: a copy of `glsl/` is edited, recompiled at run time and
 //! handed to the renderer, which rebuilds exactly the pipelines running the edited shader; a
 //! compile error changes nothing; a renderer made afterwards (a scene reload) runs the new code;
-//! undoing the edit brings back the build's SPIR-V. Validation is on throughout.
+//! undoing the edit brings back the build's SPIR-V; a header edit rebuilds the mesh pipelines of
+//! the shaders whose code changed. Validation is on throughout.
 
 use glam::{Mat4, Vec3};
 use piazza::assets::builtin_mesh;
@@ -192,5 +193,38 @@ fn an_edit_that_needs_a_binding_the_layout_lacks_is_refused_before_any_rebuild()
     assert_eq!(*name, "post/fxaa.frag");
     let expected = format!("{}: error: uses descriptor set 1 binding 9,", path.display());
     assert!(message.starts_with(&expected), "{message}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_header_edit_rebuilds_the_mesh_pipelines_of_the_shaders_whose_code_changed() {
+    let gpu = GpuTest::new();
+    let dir = glsl_copy("gbuffer");
+    let sources = ShaderSources::new(&dir).unwrap();
+    let device = gpu.ctx.device.clone();
+    let mut renderer = Renderer::new(&device, &RendererDesc::headless(64, 48)).unwrap();
+    let frame = scene(&mut renderer).unwrap();
+    let before = output(&mut renderer, &frame);
+    // Half the albedo of lit materials: a header both G-buffer fragment shaders include, edited
+    // in the branch only the lit one compiles.
+    let header = dir.join("common/gbuffer_fragment.glsl");
+    let source = std::fs::read_to_string(&header).unwrap();
+    let lit = "    out_albedo_metallic = vec4(albedo.rgb, metallic);";
+    assert!(source.contains(lit), "the anchor is in gbuffer_fragment.glsl");
+    std::fs::write(&header, source.replace(lit, "    out_albedo_metallic = vec4(albedo.rgb * 0.5, metallic);"))
+        .unwrap();
+    let out = sources.recompile(std::slice::from_ref(&header), |s, w| device.shaders.is_current(s, w));
+    assert!(out.errors.is_empty(), "{:?}", out.errors);
+    let changed: Vec<_> = out.changed.iter().map(|(s, _)| s.name).collect();
+    assert_eq!(changed, vec![shaders::GBUFFER_FRAG.name]);
+    assert_eq!(out.unchanged, vec![shaders::GBUFFER_UNLIT_FRAG.name], "the unlit branch is untouched");
+    // The scene's one material is lit: the one mesh pipeline made so far is the one rebuilt.
+    let rebuilt = renderer.replace_shaders(&out.changed).unwrap();
+    assert_eq!(rebuilt, vec!["gbuffer".to_string()]);
+    let after = output(&mut renderer, &frame);
+    let lum = |p: &Pixels| p.to_srgb8().chunks_exact(4).map(|c| c[0] as u64 + c[1] as u64 + c[2] as u64).sum::<u64>();
+    assert!(lum(&after) < lum(&before), "half the albedo darkens the lit floor and cube");
+    drop(renderer);
+    gpu.assert_no_validation_errors();
     let _ = std::fs::remove_dir_all(&dir);
 }
