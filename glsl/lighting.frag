@@ -1,6 +1,7 @@
 #version 460
-// Deferred PBR resolve: every light in the storage buffer against the G-buffer, ambient scaled by
-// screen-space and material AO (ambient only, never direct light), plus emissive, into HDR.
+// Deferred PBR resolve: the lights reaching each screen tile against the G-buffer, ambient
+// scaled by screen-space and material AO (ambient only, never direct light), plus emissive, into
+// HDR.
 #include "common/shared.glsl"
 #include "common/pbr.glsl"
 #include "common/lights.glsl"
@@ -8,6 +9,8 @@
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
 layout(set = SET_FRAME, binding = BINDING_LIGHTS, std430) readonly buffer Lights { GpuLight lights[]; };
+// Per tile [offset, count] into the light indices that follow (src/render/light_tiles.rs).
+layout(set = SET_FRAME, binding = BINDING_LIGHT_TILES, std430) readonly buffer LightTiles { uint light_tiles[]; };
 
 layout(set = 1, binding = 0) uniform sampler2D gbuffer_albedo_metallic;
 layout(set = 1, binding = 1) uniform sampler2D gbuffer_normal_roughness;
@@ -64,7 +67,13 @@ void main() {
 
     float view_distance = -(frame.view * vec4(P, 1.0)).z;
     vec3 radiance = vec3(0.0);
-    for (uint i = 0u; i < frame.counts.x; ++i) {
+    // Only the lights whose range reaches this pixel's tile; the rest would add exactly zero.
+    uvec2 tile = uvec2(gl_FragCoord.xy) / LIGHT_TILE_SIZE;
+    uint tile_index = 2u * (tile.y * frame.counts.z + tile.x);
+    uint first = light_tiles[tile_index];
+    uint end = first + light_tiles[tile_index + 1u];
+    for (uint k = first; k < end; ++k) {
+        uint i = light_tiles[k];
         vec3 L;
         vec3 incoming;
         light_incidence(lights[i], P, L, incoming);

@@ -167,6 +167,9 @@ struct RenderArgs {
     /// Draw every object, visible or not (to compare against frustum culling).
     #[arg(long)]
     no_culling: bool,
+    /// Light every pixel with every light (to compare against light tiles; same image).
+    #[arg(long)]
+    no_light_culling: bool,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -191,6 +194,9 @@ struct ProfileArgs {
     /// Draw every object, visible or not (to compare against frustum culling).
     #[arg(long)]
     no_culling: bool,
+    /// Light every pixel with every light (to compare against light tiles; same image).
+    #[arg(long)]
+    no_light_culling: bool,
     /// Report the process's resident and peak memory after the upload and frames 1, 10, 100,
     /// 1000, ... and the last (Linux: /proc/self/status).
     #[arg(long)]
@@ -247,6 +253,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             time: args.time,
             camera: args.camera,
             no_culling: false,
+            no_light_culling: false,
             looks: LookArgs::default(),
         };
         return render(render_args, global);
@@ -297,6 +304,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         warmup_frames: 1,
         frames: 1,
         culling: !args.no_culling,
+        light_culling: !args.no_light_culling,
         overrides: args.looks.overrides()?,
         memory: false,
     })?;
@@ -318,6 +326,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         warmup_frames: args.warmup,
         frames: args.frames.max(1),
         culling: !args.no_culling,
+        light_culling: !args.no_light_culling,
         overrides: args.looks.overrides()?,
         memory: args.memory,
     })

@@ -194,3 +194,43 @@ fn unlit_materials_show_their_albedo_whatever_the_lights() {
     assert!((centre - albedo).abs().max_element() < 2e-3, "centre {centre} under a bright light");
     assert!((edge - albedo).abs().max_element() < 2e-3, "edge {edge}: no shading at grazing angles");
 }
+
+/// A floor under 200 small point and spot lights scattered over it, some behind the camera.
+fn scattered_lights(r: &mut Renderer) -> VkResult<RenderScene> {
+    let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(60.0)), &Material::plain(Vec3::splat(0.7), 0.6, 0.0))?;
+    let cube =
+        object(r, "cube", Mat4::from_translation(Vec3::new(0.0, 0.5, -4.0)), &Material::plain(Vec3::ONE, 0.3, 0.0))?;
+    let mut lights = Vec::new();
+    for i in 0..200u32 {
+        // A deterministic scatter over x in [-20, 20], z in [-30, 10].
+        let (a, b) = ((i * 37 % 200) as f32 / 200.0, (i * 91 % 200) as f32 / 200.0);
+        let position = Vec3::new(a * 40.0 - 20.0, 0.6, b * 40.0 - 30.0);
+        let color = Vec3::new(0.5 + a * 0.5, 0.6, 1.0 - a * 0.5);
+        let mut light = Light::point(position, 2.5, color, 4.0);
+        if i % 5 == 0 {
+            light.kind = LightKind::Spot { range: 3.0, inner_angle: 0.35, outer_angle: 0.6 };
+            light.direction = Vec3::new(0.0, -1.0, 0.2).normalize();
+        }
+        lights.push(light);
+    }
+    let camera = CameraView::look_at(Vec3::new(0.0, 3.0, 6.0), Vec3::new(0.0, 0.0, -6.0), 60.0);
+    Ok(RenderScene { ambient: Vec3::splat(0.02), ..scene(camera, vec![floor, cube], lights) })
+}
+
+#[test]
+fn light_tiles_draw_the_same_image_as_looping_over_every_light_for_far_less_work() {
+    let gpu = GpuTest::new();
+    let mut frame = gpu.render(320, 192, scattered_lights);
+    let tiled = frame.pixels("hdr");
+    let (entries, tiles) = frame.renderer.light_tile_entries();
+    frame.renderer.set_light_culling(false);
+    frame.renderer.render_and_wait(&frame.scene).unwrap();
+    let every = frame.pixels("hdr");
+    let (all_entries, _) = frame.renderer.light_tile_entries();
+    assert_eq!(all_entries, 200 * tiles as usize, "without culling every tile lists every light");
+    println!("light tiles: {entries} entries over {tiles} tiles, {all_entries} without culling");
+    assert!(entries * 4 < all_entries, "binning should leave most lights out of most tiles: {entries}");
+    assert!(tiled.bytes == every.bytes, "skipped lights must add exactly nothing: the HDR images differ");
+    let lit = LinearImage::from(&tiled).texels.iter().filter(|&&c| luminance(c) > 0.1).count();
+    assert!(lit > 500, "the scattered lights light the floor ({lit} bright pixels)");
+}

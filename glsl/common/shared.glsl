@@ -9,6 +9,9 @@
 #define BINDING_LIGHTS 1
 #define BINDING_OBJECTS 2
 #define BINDING_SHADOW_VIEWS 3
+#define BINDING_LIGHT_TILES 4
+// Side of a light tile in pixels (src/render/light_tiles.rs).
+#define LIGHT_TILE_SIZE 16u
 
 // Set 1 of mesh passes: the material.
 #define SET_MATERIAL 1
@@ -28,7 +31,7 @@ struct FrameUniforms {
     vec4 ambient;           // rgb colour x intensity, w unused
     vec4 sky_color;         // rgb, w unused
     vec4 exposure;          // x exposure multiplier, yzw unused
-    uvec4 counts;           // x lights, y objects, zw unused
+    uvec4 counts;           // x lights, y objects, z light tiles per row, w unused
     vec4 viewport;          // xy size in pixels, zw 1 / size
     mat4 projection;
     mat4 inverse_projection;

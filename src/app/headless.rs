@@ -30,6 +30,8 @@ pub struct HeadlessDesc {
     pub frames: usize,
     /// Frustum culling (off only to compare against).
     pub culling: bool,
+    /// Light culling by screen tile (off only to compare against: the image is the same).
+    pub light_culling: bool,
     pub overrides: Overrides,
     /// Sample the process's resident memory after the upload and after every frame.
     pub memory: bool,
@@ -85,6 +87,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
         renderer.set_culling(desc.culling);
+        renderer.set_light_culling(desc.light_culling);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
         let mut frame = gpu.frame(&scene, &assets);
         desc.overrides.apply(&mut frame);

@@ -15,14 +15,17 @@ const SPANS_PER_FRAME: u32 = 128;
 /// Initial capacities; buffers grow (to the next power of two) when a scene needs more.
 const INITIAL_LIGHTS: usize = 64;
 const INITIAL_OBJECTS: usize = 256;
+/// A 1280x720 screen's tiles with a few lights each.
+const INITIAL_TILE_WORDS: usize = 16384;
 
 /// Frame set bindings (`BINDING_*` in shared.glsl).
 pub const BINDING_FRAME_UNIFORMS: u32 = 0;
 pub const BINDING_LIGHTS: u32 = 1;
 pub const BINDING_OBJECTS: u32 = 2;
 pub const BINDING_SHADOW_VIEWS: u32 = 3;
+pub const BINDING_LIGHT_TILES: u32 = 4;
 
-/// The frame set's layout: uniforms, lights and objects.
+/// The frame set's layout: uniforms, lights, objects, shadow views and light tiles.
 pub fn frame_set_layout(device: &Arc<Device>) -> VkResult<DescriptorSetLayout> {
     use vk::ShaderStageFlags as S;
     DescriptorSetLayout::new(
@@ -33,6 +36,7 @@ pub fn frame_set_layout(device: &Arc<Device>) -> VkResult<DescriptorSetLayout> {
             (BINDING_LIGHTS, vk::DescriptorType::STORAGE_BUFFER, S::FRAGMENT | S::COMPUTE),
             (BINDING_OBJECTS, vk::DescriptorType::STORAGE_BUFFER, S::VERTEX),
             (BINDING_SHADOW_VIEWS, vk::DescriptorType::STORAGE_BUFFER, S::VERTEX | S::FRAGMENT),
+            (BINDING_LIGHT_TILES, vk::DescriptorType::STORAGE_BUFFER, S::FRAGMENT),
         ],
     )
 }
@@ -49,6 +53,8 @@ pub struct FrameResources {
     pub lights: Buffer,
     pub objects: Buffer,
     pub shadow_views: Buffer,
+    /// `LightTiles::words`: per-tile offsets and counts, then light indices.
+    pub light_tiles: Buffer,
     pub set: vk::DescriptorSet,
     pub timestamps: Option<TimestampQueries>,
     /// The device frame number last submitted from this slot (0: never).
@@ -94,6 +100,7 @@ impl FrameResources {
                 64 * size_of::<ShadowView>(),
                 storage,
             )?,
+            light_tiles: mapped(device, &format!("frame {index} light tiles"), INITIAL_TILE_WORDS * 4, storage)?,
             set: descriptors.allocate(layout, &format!("frame {index}"))?,
             timestamps: TimestampQueries::new(device, &format!("frame {index} timestamps"), SPANS_PER_FRAME)?,
             submitted: 0,
@@ -119,11 +126,16 @@ impl FrameResources {
                     buffer: self.shadow_views.raw,
                     range: self.shadow_views.size,
                 },
+                Write::StorageBuffer {
+                    binding: BINDING_LIGHT_TILES,
+                    buffer: self.light_tiles.raw,
+                    range: self.light_tiles.size,
+                },
             ],
         );
     }
 
-    /// Writes this frame's uniforms, lights and objects, growing the buffers if the scene needs
+    /// Writes this frame's uniforms, lights, objects, shadow views and light tiles, growing the buffers if the scene needs
     /// more room. Only called once the slot's fence has signalled, so the set is not in use.
     pub fn upload(
         &mut self,
@@ -132,6 +144,7 @@ impl FrameResources {
         lights: &[GpuLight],
         objects: &[ObjectData],
         shadow_views: &[ShadowView],
+        light_tiles: &[u32],
     ) -> VkResult<()> {
         let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
         let mut grown = false;
@@ -153,9 +166,16 @@ impl FrameResources {
             self.shadow_views = mapped(device, &format!("frame {} shadow views", self.index), size, storage)?;
             grown = true;
         }
+        let tile_bytes = std::mem::size_of_val(light_tiles).max(4);
+        if tile_bytes as u64 > self.light_tiles.size {
+            let size = tile_bytes.next_power_of_two();
+            self.light_tiles = mapped(device, &format!("frame {} light tiles", self.index), size, storage)?;
+            grown = true;
+        }
         if grown {
             self.write_set(device);
         }
+        self.light_tiles.write(0, bytemuck::cast_slice(light_tiles))?;
         self.shadow_views.write(0, bytemuck::cast_slice(shadow_views))?;
         self.uniforms.write(0, bytemuck::bytes_of(uniforms))?;
         self.lights.write(0, bytemuck::cast_slice(lights))?;

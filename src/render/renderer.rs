@@ -12,6 +12,7 @@ use super::gpu_types::{
     LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
 };
 use super::hud::HudPass;
+use super::light_tiles::LightTiles;
 use super::lighting::LightingPass;
 use super::materials::{Materials, TextureUpload};
 use super::pass::PassContext;
@@ -129,6 +130,10 @@ pub struct Renderer {
     shadow_draws: u32,
     cpu_prepare_ms: f64,
     lights: Vec<GpuLight>,
+    /// Which lights reach each screen tile, binned every frame in `prepare`.
+    light_tiles: LightTiles,
+    /// Whether `light_tiles` culls (off: every tile lists every light, for comparisons).
+    light_culling: bool,
     objects: Vec<ObjectData>,
     counters: PassCounters,
     /// Timings of the most recently completed frame.
@@ -147,7 +152,7 @@ impl Renderer {
             device,
             "frames",
             n as u32,
-            &[(vk::DescriptorType::UNIFORM_BUFFER, n as u32), (vk::DescriptorType::STORAGE_BUFFER, 3 * n as u32)],
+            &[(vk::DescriptorType::UNIFORM_BUFFER, n as u32), (vk::DescriptorType::STORAGE_BUFFER, 4 * n as u32)],
         )?;
         let frames = (0..n)
             .map(|i| FrameResources::new(device, i, &frame_layout, &frame_descriptors))
@@ -198,6 +203,8 @@ impl Renderer {
             shadow_draws: 0,
             cpu_prepare_ms: 0.0,
             lights: Vec::new(),
+            light_tiles: LightTiles::default(),
+            light_culling: true,
             objects: Vec::new(),
             counters: PassCounters::default(),
             last_report: FrameReport::default(),
@@ -394,6 +401,9 @@ impl Renderer {
         self.lights.extend(
             scene.lights.iter().zip(&self.shadow_plan.light_slots).map(|(l, &slot)| gpu_light(l, slot, filter)),
         );
+        let extent = self.targets.extent;
+        let view_proj = scene.camera.view_projection(extent.width as f32 / extent.height.max(1) as f32);
+        self.light_tiles.bin(&self.lights, &view_proj, extent, self.light_culling);
 
         let view = scene.camera.view();
         self.keys.clear();
@@ -447,6 +457,17 @@ impl Renderer {
         self.hud_text = text;
     }
 
+    /// Light culling by screen tile on (the default) or off (every pixel loops over every light;
+    /// the image is the same, only slower: for comparisons).
+    pub fn set_light_culling(&mut self, on: bool) {
+        self.light_culling = on;
+    }
+
+    /// Light indices the lighting pass loops over this frame, summed over tiles, and the tiles.
+    pub fn light_tile_entries(&self) -> (usize, u32) {
+        (self.light_tiles.total_entries(), self.light_tiles.tiles_x * self.light_tiles.tiles_y)
+    }
+
     /// Frustum culling on (the default) or off, for comparison (`--no-culling`).
     pub fn set_culling(&mut self, on: bool) {
         self.culling = on;
@@ -494,12 +515,20 @@ impl Renderer {
         let device = self.device.clone();
         let mut uniforms = frame_uniforms(scene, self.targets.extent, self.lights.len(), self.objects.len());
         uniforms.post.y = u32::from(self.bound_skybox.is_some());
+        uniforms.counts.z = self.light_tiles.tiles_x;
         let frame = &mut self.frames[slot];
         frame.fence.reset()?;
         // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
         unsafe { device.raw.reset_command_pool(frame.pool.raw, vk::CommandPoolResetFlags::empty()) }
             .call("vkResetCommandPool")?;
-        frame.upload(&device, &uniforms, &self.lights, &self.objects, &self.shadow_plan.views)?;
+        frame.upload(
+            &device,
+            &uniforms,
+            &self.lights,
+            &self.objects,
+            &self.shadow_plan.views,
+            &self.light_tiles.words,
+        )?;
         cpu.lap("upload");
 
         let cmd = frame.cmd;
