@@ -367,3 +367,36 @@ fn the_shadow_view_tiles_every_map_as_a_square_as_large_as_fits() {
     let tiles_shown = (0..48).step_by(24).flat_map(|y| (0..96).step_by(24).map(move |x| (x + 12, y + 12)));
     assert_eq!(tiles_shown.filter(|&(x, y)| !is_background(x, y)).count(), 8, "all eight maps are drawn");
 }
+
+#[test]
+fn the_light_tiles_view_tints_exactly_the_tiles_a_light_reaches() {
+    let gpu = GpuTest::new();
+    // One small point light on the left of the floor, no sun: most tiles list no light.
+    let build = |r: &mut Renderer, view: Option<DebugView>| {
+        let mut scene = floor_scene(r, &Material::plain(Vec3::splat(0.6), 0.5, 0.0), DebugView::Albedo)?;
+        scene.lights = vec![Light::point(Vec3::new(-3.0, 0.5, -3.0), 1.5, Vec3::ONE, 3.0)];
+        scene.debug.view = view;
+        Ok(scene)
+    };
+    let mut shaded = gpu.render(W, H, |r| build(r, None));
+    let mut tiled = gpu.render(W, H, |r| build(r, Some(DebugView::LightTiles)));
+    let (a, b) = (shaded.pixels("output"), tiled.pixels("output"));
+    let tiles = tiled.renderer.light_tiles();
+    let (mut lit, mut dark) = (0, 0);
+    for ty in 0..tiles.tiles_y {
+        for tx in 0..tiles.tiles_x {
+            // The tile's centre pixel (away from the marked edges).
+            let (x, y) = ((tx * 16 + 8).min(W - 1), (ty * 16 + 8).min(H - 1));
+            let i = ((y * W + x) * 4) as usize;
+            let same = a.bytes[i..i + 3] == b.bytes[i..i + 3];
+            if tiles.lights_of(tx, ty).is_empty() {
+                assert!(same, "tile ({tx}, {ty}) lists no light but is tinted");
+                dark += 1;
+            } else {
+                assert!(!same, "tile ({tx}, {ty}) lists a light but is not tinted");
+                lit += 1;
+            }
+        }
+    }
+    assert!(lit > 0 && dark > lit, "{lit} tiles with the light, {dark} without");
+}

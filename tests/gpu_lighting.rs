@@ -222,11 +222,12 @@ fn light_tiles_draw_the_same_image_as_looping_over_every_light_for_far_less_work
     let gpu = GpuTest::new();
     let mut frame = gpu.render(320, 192, scattered_lights);
     let tiled = frame.pixels("hdr");
-    let (entries, tiles) = frame.renderer.light_tile_entries();
+    let tiles = frame.renderer.light_tiles();
+    let (entries, tiles) = (tiles.total_entries(), tiles.tiles_x * tiles.tiles_y);
     frame.renderer.set_light_culling(false);
     frame.renderer.render_and_wait(&frame.scene).unwrap();
     let every = frame.pixels("hdr");
-    let (all_entries, _) = frame.renderer.light_tile_entries();
+    let all_entries = frame.renderer.light_tiles().total_entries();
     assert_eq!(all_entries, 200 * tiles as usize, "without culling every tile lists every light");
     println!("light tiles: {entries} entries over {tiles} tiles, {all_entries} without culling");
     assert!(entries * 4 < all_entries, "binning should leave most lights out of most tiles: {entries}");

@@ -8,6 +8,7 @@
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
 layout(set = SET_FRAME, binding = BINDING_SHADOW_VIEWS, std430) readonly buffer Views { ShadowView views[]; };
+layout(set = SET_FRAME, binding = BINDING_LIGHT_TILES, std430) readonly buffer LightTiles { uint light_tiles[]; };
 layout(set = 1, binding = 0) uniform sampler2D albedo_metallic;
 layout(set = 1, binding = 1) uniform sampler2D normal_roughness;
 layout(set = 1, binding = 2) uniform sampler2D emissive_ao;
@@ -26,6 +27,7 @@ layout(set = 1, binding = 6) uniform sampler2DArray cube_faces;  // every cube's
 #define VIEW_EMISSIVE 6u
 #define VIEW_SHADOW 7u
 #define VIEW_CASCADES 8u
+#define VIEW_LIGHT_TILES 9u
 
 layout(push_constant) uniform Push {
     uint mode;
@@ -121,6 +123,16 @@ void main() {
                 }
             }
         }
+    } else if (view.mode == VIEW_LIGHT_TILES) {
+        // Over the shaded image: the tile's light count as a heat colour, tile edges darker.
+        uvec2 tile = uvec2(gl_FragCoord.xy) / LIGHT_TILE_SIZE;
+        uint count = light_tiles[2u * (tile.y * frame.counts.z + tile.x) + 1u];
+        vec3 heat = count <= 4u ? mix(vec3(0.0, 0.2, 1.0), vec3(0.0, 1.0, 0.2), float(count - 1u) / 3.0)
+                  : count <= 8u ? mix(vec3(0.0, 1.0, 0.2), vec3(1.0, 1.0, 0.0), float(count - 4u) / 4.0)
+                                : mix(vec3(1.0, 1.0, 0.0), vec3(1.0, 0.0, 0.0), min(float(count - 8u) / 8.0, 1.0));
+        uvec2 in_tile = uvec2(gl_FragCoord.xy) % LIGHT_TILE_SIZE;
+        bool edge = in_tile.x == 0u || in_tile.y == 0u;
+        out_color = count == 0u ? vec4(0.0, 0.0, 0.0, edge ? 0.3 : 0.0) : vec4(edge ? heat * 0.5 : heat, 0.45);
     } else {
         out_color = vec4(1.0, 0.0, 1.0, 1.0);
     }

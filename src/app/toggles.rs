@@ -7,7 +7,7 @@ use crate::render::RenderScene;
 use crate::scene::PostEffect;
 
 /// The full-screen debug views V cycles through, after the shaded image.
-const VIEW_CYCLE: [DebugView; 9] = [
+const VIEW_CYCLE: [DebugView; 10] = [
     DebugView::Albedo,
     DebugView::Normal,
     DebugView::Roughness,
@@ -17,6 +17,7 @@ const VIEW_CYCLE: [DebugView; 9] = [
     DebugView::Emissive,
     DebugView::Shadow,
     DebugView::Cascades,
+    DebugView::LightTiles,
 ];
 
 /// Which parts of the frame are on. All on by default (as the scene file says).
@@ -172,6 +173,7 @@ fn view_name(v: DebugView) -> &'static str {
         DebugView::Emissive => "emissive",
         DebugView::Shadow => "shadow",
         DebugView::Cascades => "cascades",
+        DebugView::LightTiles => "light_tiles",
     }
 }
 
@@ -205,10 +207,11 @@ mod tests {
     #[test]
     fn the_view_cycle_visits_every_view_and_returns_to_the_shaded_image() {
         let mut t = Toggles::default();
-        let names: Vec<&str> = (0..10).map(|_| t.cycle_view()).collect();
+        let names: Vec<&str> = (0..11).map(|_| t.cycle_view()).collect();
         assert_eq!(names.first(), Some(&"albedo"));
         assert_eq!(names[8], "cascades");
-        assert_eq!(names[9], "shaded");
+        assert_eq!(names[9], "light_tiles");
+        assert_eq!(names[10], "shaded");
         t.flip(Toggle::Bounds);
         let mut f = RenderScene::default();
         t.apply(&mut f);

@@ -463,9 +463,9 @@ impl Renderer {
         self.light_culling = on;
     }
 
-    /// Light indices the lighting pass loops over this frame, summed over tiles, and the tiles.
-    pub fn light_tile_entries(&self) -> (usize, u32) {
-        (self.light_tiles.total_entries(), self.light_tiles.tiles_x * self.light_tiles.tiles_y)
+    /// The light tiles of the last frame prepared: which lights each screen tile loops over.
+    pub fn light_tiles(&self) -> &LightTiles {
+        &self.light_tiles
     }
 
     /// Frustum culling on (the default) or off, for comparison (`--no-culling`).

@@ -37,6 +37,9 @@ pub enum DebugView {
     /// The shaded image tinted by the cascade each pixel samples (first shadowed sun), with the
     /// cascades' light-space boxes drawn as lines.
     Cascades,
+    /// The shaded image tinted by how many lights each 16 x 16 tile loops over (blue 1, green
+    /// 4, yellow 8, red 16 or more; untinted: none), tile edges marked.
+    LightTiles,
 }
 
 impl DebugView {
@@ -72,7 +75,7 @@ pub struct DebugSettings {
 }
 
 /// The names `--debug-view` takes, in the order `--help` lists them.
-pub const DEBUG_VIEW_NAMES: [&str; 13] = [
+pub const DEBUG_VIEW_NAMES: [&str; 14] = [
     "albedo",
     "normal",
     "roughness",
@@ -82,6 +85,7 @@ pub const DEBUG_VIEW_NAMES: [&str; 13] = [
     "emissive",
     "shadow",
     "cascades",
+    "light_tiles",
     "wireframe",
     "bounds",
     "axes",
@@ -133,6 +137,7 @@ impl DebugSettings {
             "emissive" => DebugView::Emissive,
             "shadow" => DebugView::Shadow,
             "cascades" => DebugView::Cascades,
+            "light_tiles" => DebugView::LightTiles,
             other => {
                 return Err(format!("expected one of {}, found {other:?}", DEBUG_VIEW_NAMES.join(", ")));
             }
