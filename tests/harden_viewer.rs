@@ -9,7 +9,7 @@
 #[allow(dead_code)] // each test binary uses part of the harness
 mod harness;
 
-use harness::{temp_dir, Viewer, Xvfb};
+use harness::{save, temp_dir, Viewer, Xvfb};
 use std::collections::BTreeMap;
 use std::time::Duration;
 
@@ -81,11 +81,6 @@ fn a_hot_reload_and_a_broken_edit_pass_best_practices() {
     let original = std::fs::read_to_string(root.join("piazza.jsonc")).unwrap();
     let scene = dir.join("piazza.jsonc");
     std::fs::write(&scene, &original).unwrap();
-    let save = |text: &str| {
-        let tmp = scene.with_extension("saving");
-        std::fs::write(&tmp, text).unwrap();
-        std::fs::rename(&tmp, &scene).unwrap();
-    };
     let glsl = dir.join("glsl");
     piazza::testing::copy_tree(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl"), &glsl).unwrap();
     let args = [scene.to_str().unwrap(), "--validation", "--size", "160x90", "--shaders", glsl.to_str().unwrap()];
@@ -97,26 +92,22 @@ fn a_hot_reload_and_a_broken_edit_pass_best_practices() {
     viewer.wait_for("before.png", LONG);
     let red = original.replace("\"sky_color\": [0.35, 0.45, 0.65]", "\"sky_color\": [0.9, 0.1, 0.1]");
     assert_ne!(red, original);
-    save(&red);
+    save(&scene, &red);
     viewer.wait_for("reloaded", LONG);
-    save(&red.replacen("\"name\": \"Piazza\",", "\"name\": \"Piazza\"", 1));
+    save(&scene, &red.replacen("\"name\": \"Piazza\",", "\"name\": \"Piazza\"", 1));
     viewer.wait_for("reload failed", LONG);
-    save(&original);
+    save(&scene, &original);
     viewer.wait_for("reloaded", LONG);
     // A shader edit, a compile error and the fix: pipelines rebuilt while frames are in flight.
     let tonemap = glsl.join("post/tonemap.frag");
     let shader = std::fs::read_to_string(&tonemap).unwrap();
     let dimmed = shader.replacen("out_color = vec4(tonemap(", "out_color = 0.5 * vec4(tonemap(", 1);
     assert_ne!(dimmed, shader, "the anchor is in tonemap.frag");
-    let save_shader = |text: &str| {
-        std::fs::write(tonemap.with_extension("saving"), text).unwrap();
-        std::fs::rename(tonemap.with_extension("saving"), &tonemap).unwrap();
-    };
-    save_shader(&dimmed);
+    save(&tonemap, &dimmed);
     viewer.wait_for("shaders: recompiled", LONG);
-    save_shader(&dimmed.replacen("frame.post.x), 1.0);", "frame.post.x), 1.0)", 1));
+    save(&tonemap, &dimmed.replacen("frame.post.x), 1.0);", "frame.post.x), 1.0)", 1));
     viewer.wait_for("shader error", LONG);
-    save_shader(&shader);
+    save(&tonemap, &shader);
     viewer.wait_for("shaders: recompiled", LONG);
     viewer.send("+0 resize 0 0");
     viewer.wait_for("script: minimised", LONG);

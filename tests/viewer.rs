@@ -6,7 +6,7 @@
 #[path = "viewer/harness.rs"]
 mod harness;
 
-use harness::{cpu_seconds, difference, headless_render, mean_rgb, open_rgb, temp_dir, Viewer, Xvfb};
+use harness::{cpu_seconds, difference, headless_render, mean_rgb, open_rgb, save, temp_dir, Viewer, Xvfb};
 use std::time::{Duration, Instant};
 
 const SCENE: &str = "scenes/piazza.jsonc";
@@ -118,13 +118,6 @@ fn resizes_down_to_tiny_and_a_minimise_keep_showing_the_scene_without_busy_waiti
         assert!(mean < 1.0 && share < 0.01, "{size:?}: mean {mean:.3}, {:.2}% of pixels off", share * 100.0);
     }
     let _ = std::fs::remove_dir_all(&dir);
-}
-
-/// Replaces `path` the way editors save: a temporary file renamed over it.
-fn save(path: &std::path::Path, text: &str) {
-    let tmp = path.with_extension("saving");
-    std::fs::write(&tmp, text).unwrap();
-    std::fs::rename(&tmp, path).unwrap();
 }
 
 /// The frame number in a viewer line ending `(... frame N)`.

@@ -247,3 +247,10 @@ pub fn mean_rgb(img: &image::RgbImage, x0: u32, y0: u32, w: u32, h: u32) -> [f64
     }
     sum.map(|s| s / f64::from(w * h))
 }
+
+/// Replaces `path` the way editors save: a temporary file renamed over it.
+pub fn save(path: &std::path::Path, text: &str) {
+    let tmp = path.with_extension("saving");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
