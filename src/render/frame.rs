@@ -135,8 +135,9 @@ impl FrameResources {
         );
     }
 
-    /// Writes this frame's uniforms, lights, objects, shadow views and light tiles, growing the buffers if the scene needs
-    /// more room. Only called once the slot's fence has signalled, so the set is not in use.
+    /// Writes this frame's uniforms, lights, objects, shadow views and light tiles, growing the
+    /// buffers if the scene needs more room. Only called once the slot's fence has signalled, so
+    /// the set is not in use.
     pub fn upload(
         &mut self,
         device: &Arc<Device>,
@@ -146,40 +147,28 @@ impl FrameResources {
         shadow_views: &[ShadowView],
         light_tiles: &[u32],
     ) -> VkResult<()> {
-        let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+        let index = self.index;
         let mut grown = false;
-        let light_bytes = std::mem::size_of_val(lights).max(size_of::<GpuLight>());
-        if light_bytes as u64 > self.lights.size {
-            let size = light_bytes.next_power_of_two();
-            self.lights = mapped(device, &format!("frame {} lights", self.index), size, storage)?;
-            grown = true;
-        }
-        let object_bytes = std::mem::size_of_val(objects).max(size_of::<ObjectData>());
-        if object_bytes as u64 > self.objects.size {
-            let size = object_bytes.next_power_of_two();
-            self.objects = mapped(device, &format!("frame {} objects", self.index), size, storage)?;
-            grown = true;
-        }
-        let view_bytes = std::mem::size_of_val(shadow_views).max(size_of::<ShadowView>());
-        if view_bytes as u64 > self.shadow_views.size {
-            let size = view_bytes.next_power_of_two();
-            self.shadow_views = mapped(device, &format!("frame {} shadow views", self.index), size, storage)?;
-            grown = true;
-        }
-        let tile_bytes = std::mem::size_of_val(light_tiles).max(4);
-        if tile_bytes as u64 > self.light_tiles.size {
-            let size = tile_bytes.next_power_of_two();
-            self.light_tiles = mapped(device, &format!("frame {} light tiles", self.index), size, storage)?;
-            grown = true;
-        }
+        grown |= fit(device, &mut self.lights, index, "lights", bytemuck::cast_slice(lights))?;
+        grown |= fit(device, &mut self.objects, index, "objects", bytemuck::cast_slice(objects))?;
+        grown |= fit(device, &mut self.shadow_views, index, "shadow views", bytemuck::cast_slice(shadow_views))?;
+        grown |= fit(device, &mut self.light_tiles, index, "light tiles", bytemuck::cast_slice(light_tiles))?;
         if grown {
             self.write_set(device);
         }
-        self.light_tiles.write(0, bytemuck::cast_slice(light_tiles))?;
-        self.shadow_views.write(0, bytemuck::cast_slice(shadow_views))?;
         self.uniforms.write(0, bytemuck::bytes_of(uniforms))?;
-        self.lights.write(0, bytemuck::cast_slice(lights))?;
-        self.objects.write(0, bytemuck::cast_slice(objects))?;
         Ok(())
     }
+}
+
+/// Writes `bytes` into the storage buffer `buffer`, first replacing it with one of the next
+/// power-of-two size when they do not fit; true when it was replaced (the set must be rewritten).
+fn fit(device: &Arc<Device>, buffer: &mut Buffer, frame: usize, what: &str, bytes: &[u8]) -> VkResult<bool> {
+    let grown = bytes.len() as u64 > buffer.size;
+    if grown {
+        let size = bytes.len().next_power_of_two();
+        *buffer = mapped(device, &format!("frame {frame} {what}"), size, vk::BufferUsageFlags::STORAGE_BUFFER)?;
+    }
+    buffer.write(0, bytes)?;
+    Ok(grown)
 }
