@@ -16,6 +16,12 @@ pub enum Key {
     Space,
     Escape,
     Shift,
+    Enter,
+    /// The arrow keys (they adjust the workbench panel's focused widget).
+    Left,
+    Right,
+    Up,
+    Down,
     /// A function key, `F(5)` is F5.
     F(u8),
 }
@@ -29,11 +35,17 @@ impl Key {
             Key::Space => "Space".into(),
             Key::Escape => "Esc".into(),
             Key::Shift => "Shift".into(),
+            Key::Enter => "Enter".into(),
+            Key::Left => "Left".into(),
+            Key::Right => "Right".into(),
+            Key::Up => "Up".into(),
+            Key::Down => "Down".into(),
             Key::F(n) => format!("F{n}"),
         }
     }
 
-    /// A key by name as input scripts write it: `w`, `tab`, `space`, `esc`, `shift`, `f12`.
+    /// A key by name as input scripts write it: `w`, `tab`, `space`, `esc`, `shift`, `enter`,
+    /// `left`/`right`/`up`/`down`, `f12`.
     pub fn parse(name: &str) -> Option<Key> {
         let lower = name.to_ascii_lowercase();
         match lower.as_str() {
@@ -41,6 +53,11 @@ impl Key {
             "space" => Some(Key::Space),
             "esc" | "escape" => Some(Key::Escape),
             "shift" => Some(Key::Shift),
+            "enter" | "return" => Some(Key::Enter),
+            "left" => Some(Key::Left),
+            "right" => Some(Key::Right),
+            "up" => Some(Key::Up),
+            "down" => Some(Key::Down),
             _ => {
                 let mut chars = lower.chars();
                 match (chars.next(), chars.next()) {
@@ -130,6 +147,8 @@ pub enum Action {
     Screenshot,
     Help,
     Hud,
+    /// The workbench panel (egui) on / off.
+    Panel,
     Quit,
     /// Turn one part of the frame off or on again, for comparison.
     Toggle(Toggle),
@@ -212,6 +231,11 @@ pub const BINDINGS: &[Binding] = &[
     bind(Input::Key(Key::Char('k')), Action::FreezeCulling, "freeze culling at this camera (drawn) / unfreeze"),
     bind(Input::Key(Key::Char('h')), Action::Help, "show (and print) this help over the image"),
     bind(Input::Key(Key::Char('u')), Action::Hud, "HUD on / off: frame times, per-pass GPU times, counters"),
+    bind(
+        Input::Key(Key::F(1)),
+        Action::Panel,
+        "workbench panel on / off: pass times and graph, live parameters, pixel probe, scene objects",
+    ),
     bind(Input::Key(Key::Escape), Action::Quit, "quit"),
 ];
 

@@ -17,3 +17,4 @@ pub mod shader_watch;
 pub mod toggles;
 pub mod viewer;
 pub mod watch;
+pub mod workbench;

@@ -8,6 +8,7 @@
 //! @12 key w down       # held until `key w up`; plain `key X` presses and releases
 //! @12 mouse right down
 //! @13 mouse move 40 -5 # pixels, +x right, +y down
+//! @13 mouse at 200 90  # the cursor to a window pixel (the workbench panel and probe need it)
 //! @14 mouse right up
 //! @15 wheel 2
 //! @20 resize 320 180
@@ -44,6 +45,8 @@ pub enum ScriptEvent {
         pressed: bool,
     },
     MouseMove(f32, f32),
+    /// The cursor to this window pixel (motion from the last position, like a real cursor).
+    MouseAt(f32, f32),
     Wheel(f32),
     /// 0 in either dimension is a simulated minimise.
     Resize(u32, u32),
@@ -101,6 +104,7 @@ pub fn parse_line(raw: &str) -> Result<Option<ScriptLine>, String> {
             ScriptEvent::Key { key, pressed }
         }
         ["mouse", "move", dx, dy] => ScriptEvent::MouseMove(float(dx)?, float(dy)?),
+        ["mouse", "at", x, y] => ScriptEvent::MouseAt(float(x)?, float(y)?),
         ["mouse", button, state @ ("down" | "up")] => ScriptEvent::Button {
             button: Button::parse(button).ok_or_else(|| format!("unknown mouse button {button:?}"))?,
             pressed: *state == "down",

@@ -11,6 +11,7 @@ use super::shader_watch::ShaderWatch;
 use super::toggles::Toggles;
 use super::viewer::ViewerDesc;
 use super::watch::Watcher;
+use super::workbench::{self, PanelInputs, Settings, Workbench};
 use crate::assets::Assets;
 use crate::render::present::PresentTarget;
 use crate::render::scene_upload::SceneGpu;
@@ -59,6 +60,8 @@ pub struct Session {
     toggles: Toggles,
     show_hud: bool,
     show_help: bool,
+    /// The egui panel (F1); no Vulkan of its own (the renderer's `panel` pass draws it).
+    pub workbench: Workbench,
 }
 
 fn sphere(scene: &Scene, assets: &Assets) -> SceneSphere {
@@ -113,7 +116,9 @@ impl Session {
                 None
             }
         });
+        let workbench = Workbench::new(&window);
         Ok(Session {
+            workbench,
             renderer,
             swapchain: Some(swapchain),
             surface,
@@ -172,6 +177,7 @@ impl Session {
                 }
             }
             Action::Hud => self.show_hud = !self.show_hud,
+            Action::Panel => println!("panel {}", if self.workbench.toggle() { "shown" } else { "hidden" }),
             Action::CycleDebugView => println!("debug view: {}", self.toggles.cycle_view()),
             Action::FreezeCulling => {
                 let e = self.renderer.extent();
@@ -241,6 +247,7 @@ impl Session {
             Ok((renderer, gpu_scene)) => {
                 self.renderer = renderer;
                 self.gpu_scene = gpu_scene;
+                self.workbench.renderer_replaced(&self.window);
                 self.rig.set_sphere(sphere(&scene, &assets));
                 self.scene = scene;
                 self.assets = assets;
@@ -290,7 +297,10 @@ impl Session {
         self.scene.advance_to(self.clock.seconds(now));
         let mut frame = self.gpu_scene.frame(&self.scene, &self.assets);
         frame.camera = self.rig.view();
+        let panel = self.run_panel(&frame, now);
+        self.workbench.state.params.apply(&mut frame);
         self.toggles.apply(&mut frame);
+        self.renderer.set_panel(panel);
         let overlay = if self.show_help {
             Some(help_text())
         } else {
@@ -301,6 +311,9 @@ impl Session {
                 let replaced = self.ctx.device.shaders.replaced();
                 if !replaced.is_empty() {
                     text.push_str(&format!("\nhot-reloaded: {}", replaced.join(", ")));
+                }
+                if self.workbench.visible {
+                    text.push_str(&format!("\npanel CPU {:.2} ms", self.workbench.state.cpu_ms));
                 }
                 text
             })
@@ -346,6 +359,53 @@ impl Session {
             self.window.set_title(&self.title());
         }
         Ok(())
+    }
+
+    /// One frame of the workbench panel (`None` while hidden: no egui, no probe readback): its
+    /// history and probe take the renderer's latest results, then egui lays it out.
+    fn run_panel(
+        &mut self,
+        frame: &crate::render::RenderScene,
+        now: Instant,
+    ) -> Option<crate::render::panel::PanelFrame> {
+        if !self.workbench.visible {
+            self.renderer.set_probe(None);
+            return None;
+        }
+        let e = self.renderer.extent();
+        let inverse_view_proj = frame.camera.view_projection(e.width as f32 / e.height.max(1) as f32).inverse();
+        let state = &mut self.workbench.state;
+        state.history.push(self.renderer.last_report(), now);
+        state.probe.update(
+            self.renderer.probe_sample(),
+            inverse_view_proj,
+            (e.width, e.height),
+            frame.camera.position(),
+        );
+        let cursor = self.workbench.pointer_over_image().map(|(x, y)| (x as u32, y as u32));
+        self.renderer.set_probe(self.workbench.state.probe.target(cursor));
+        let mut inputs =
+            PanelInputs { scene: &mut self.scene, assets: &self.assets, settings: Settings::read(frame), now };
+        self.workbench.run(&self.window, |ctx, state| workbench::layout(ctx, state, &mut inputs))
+    }
+
+    /// A click on the image (not the panel): freezes the probe there and selects the object
+    /// under it.
+    pub fn image_click(&mut self, (x, y): (f32, f32)) {
+        if !self.workbench.visible {
+            return;
+        }
+        let e = self.renderer.extent();
+        let pixel = ((x as u32).min(e.width - 1), (y as u32).min(e.height - 1));
+        self.workbench.state.probe.click(pixel);
+        let inverse_view_proj = self.rig.view().view_projection(e.width as f32 / e.height.max(1) as f32).inverse();
+        let picked =
+            workbench::pick(&self.scene, &self.assets, inverse_view_proj, (x + 0.5, y + 0.5), (e.width, e.height));
+        self.workbench.state.selection.selected = picked;
+        match picked {
+            Some(node) => println!("selected: {} (pixel {} {})", self.scene.object(node).name, pixel.0, pixel.1),
+            None => println!("selected: nothing (pixel {} {})", pixel.0, pixel.1),
+        }
     }
 
     /// The scene's name, the last finished frame's GPU time, the controller and a help hint.

@@ -149,14 +149,42 @@ impl ViewerApp {
             let Some(frames) = self.session.as_ref().map(|s| s.frames) else { return };
             let Some(event) = self.script.next_due(frames, Instant::now()) else { return };
             let Some(session) = self.session.as_mut() else { return };
+            // While a panel widget has the keyboard focus, keys (but F1) go to egui instead.
+            let to_panel = |s: &Session, key: Key| key != Key::F(1) && s.workbench.wants_keyboard();
             match event {
+                ScriptEvent::Key { key, pressed: Some(p) } if to_panel(session, key) => {
+                    session.workbench.script_key(key, p)
+                }
+                ScriptEvent::Key { key, pressed: None } if to_panel(session, key) => {
+                    session.workbench.script_key(key, true);
+                    session.workbench.script_key(key, false);
+                }
                 ScriptEvent::Key { key, pressed: Some(p) } => self.key(event_loop, key, p, false),
                 ScriptEvent::Key { key, pressed: None } => {
                     self.key(event_loop, key, true, false);
                     self.key(event_loop, key, false, false);
                 }
-                ScriptEvent::Button { button, pressed } => session.input.button(button, pressed),
+                ScriptEvent::Button { button, pressed } => {
+                    let over_panel = session.workbench.wants_pointer();
+                    if session.workbench.visible && button == Button::Left {
+                        session.workbench.script_button(pressed);
+                    }
+                    if !over_panel || !pressed {
+                        session.input.button(button, pressed);
+                    }
+                    if !over_panel && button == Button::Left && session.workbench.visible {
+                        if let Some(at) = session.workbench.image_button(pressed) {
+                            session.image_click(at);
+                        }
+                    }
+                }
                 ScriptEvent::MouseMove(dx, dy) => session.input.motion(glam::Vec2::new(dx, dy)),
+                ScriptEvent::MouseAt(x, y) => {
+                    if let Some((px, py)) = session.workbench.pointer() {
+                        session.input.motion(glam::Vec2::new(x - px, y - py));
+                    }
+                    session.workbench.script_pointer(x, y);
+                }
                 ScriptEvent::Wheel(steps) => session.input.wheel(steps),
                 ScriptEvent::Resize(0, _) | ScriptEvent::Resize(_, 0) => {
                     // Xvfb has no window manager to minimise with: deliver what a minimise
@@ -200,6 +228,10 @@ impl ApplicationHandler<ScriptArrived> for ViewerApp {
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
         let Some(session) = self.session.as_mut() else { return };
+        let window = session.window.clone();
+        if session.workbench.on_window_event(&window, &event) {
+            return; // the panel's (a press on it, a key for its focused widget)
+        }
         match event {
             WindowEvent::CloseRequested => self.quit(event_loop),
             WindowEvent::KeyboardInput { event, .. } => {
@@ -216,7 +248,13 @@ impl ApplicationHandler<ScriptArrived> for ViewerApp {
                     MouseButton::Right => Button::Right,
                     _ => return,
                 };
-                session.input.button(button, state == ElementState::Pressed);
+                let pressed = state == ElementState::Pressed;
+                session.input.button(button, pressed);
+                if button == Button::Left && session.workbench.visible {
+                    if let Some(at) = session.workbench.image_button(pressed) {
+                        session.image_click(at);
+                    }
+                }
             }
             WindowEvent::CursorMoved { position, .. } => {
                 if let Some((x, y)) = self.cursor.replace((position.x, position.y)) {
@@ -278,6 +316,11 @@ fn key_of(key: &WinitKey) -> Option<Key> {
             NamedKey::Space => Some(Key::Space),
             NamedKey::Escape => Some(Key::Escape),
             NamedKey::Shift => Some(Key::Shift),
+            NamedKey::Enter => Some(Key::Enter),
+            NamedKey::ArrowLeft => Some(Key::Left),
+            NamedKey::ArrowRight => Some(Key::Right),
+            NamedKey::ArrowUp => Some(Key::Up),
+            NamedKey::ArrowDown => Some(Key::Down),
             NamedKey::F1 => Some(Key::F(1)),
             NamedKey::F5 => Some(Key::F(5)),
             NamedKey::F12 => Some(Key::F(12)),

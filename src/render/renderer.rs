@@ -15,10 +15,12 @@ use super::hud::HudPass;
 use super::light_tiles::LightTiles;
 use super::lighting::LightingPass;
 use super::materials::{Materials, TextureUpload};
+use super::panel::{PanelFrame, PanelPass};
 use super::pass::PassContext;
 use super::pipelines::{MeshPass, MeshPipelines, PipelineKey};
 use super::post_chain::{PostChain, Source};
 use super::present::{record_present_blit, PresentTarget};
+use super::probe::{ProbeReadback, ProbeSample};
 use super::readback::{read_target, Pixels};
 use super::scene_input::CubeMapId;
 use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, TextureId};
@@ -102,6 +104,12 @@ pub struct Renderer {
     hud: HudPass,
     /// Text the HUD pass draws over the output (`None`: no HUD).
     hud_text: Option<String>,
+    /// The workbench panel (egui), drawn after the HUD; `panel_frame` is `None` while hidden.
+    panel: PanelPass,
+    panel_frame: Option<PanelFrame>,
+    /// The pixel probe: which pixel to read back each frame (`None`: no probe pass).
+    probe: ProbeReadback,
+    probe_pixel: Option<(u32, u32)>,
     pipelines: MeshPipelines,
     cube_maps: Vec<Image>,
     /// The cube map the composite pass's set points at.
@@ -179,6 +187,10 @@ impl Renderer {
             debug: DebugPass::new(device, &frame_layout, n)?,
             hud: HudPass::new(device, n)?,
             hud_text: None,
+            panel: PanelPass::new(device, n)?,
+            panel_frame: None,
+            probe: ProbeReadback::new(device, n)?,
+            probe_pixel: None,
             pipelines: MeshPipelines::new(device, cache),
             cube_maps: Vec::new(),
             bound_skybox: None,
@@ -306,6 +318,7 @@ impl Renderer {
         all.extend(self.post_chain.pipelines());
         all.extend(self.debug.pipelines());
         all.extend(self.hud.pipelines());
+        all.extend(self.panel.pipelines());
         all
     }
 
@@ -457,6 +470,29 @@ impl Renderer {
         self.hud_text = text;
     }
 
+    /// The workbench panel to draw over the next frame (`None`: hidden, no pass recorded). A
+    /// frame that was set but never drawn passes its texture changes on to this one.
+    pub fn set_panel(&mut self, frame: Option<PanelFrame>) {
+        match (self.panel_frame.take(), frame) {
+            (Some(mut old), Some(new)) => {
+                old.textures.append(new.textures);
+                self.panel_frame = Some(PanelFrame { textures: old.textures, ..new });
+            }
+            (old, new) => self.panel_frame = new.or(old.filter(|o| !o.textures.is_empty())),
+        }
+    }
+
+    /// Reads back `pixel` of every target from each frame (`None`: off); the values arrive a
+    /// frame later in [`Renderer::probe_sample`].
+    pub fn set_probe(&mut self, pixel: Option<(u32, u32)>) {
+        self.probe_pixel = pixel;
+    }
+
+    /// The latest probe readback.
+    pub fn probe_sample(&self) -> Option<ProbeSample> {
+        self.probe.latest()
+    }
+
     /// Light culling by screen tile on (the default) or off (every pixel loops over every light;
     /// the image is the same, only slower: for comparisons).
     pub fn set_light_culling(&mut self, on: bool) {
@@ -552,6 +588,10 @@ impl Renderer {
             debug,
             hud,
             hud_text,
+            panel,
+            panel_frame,
+            probe,
+            probe_pixel,
             meshes,
             materials,
             pipelines,
@@ -592,9 +632,15 @@ impl Renderer {
                 DebugFrame { slot, scene, frame_set: set, targets, draws, meshes, boxes, shadow_plan, shadow_maps };
             ctx.record_pass("debug", |ctx| debug.record(ctx, frame))?;
         }
+        if let Some(pixel) = *probe_pixel {
+            ctx.record_pass("probe", |ctx| Ok(probe.record(ctx, slot, pixel, number, targets)))?;
+        }
         if let Some(text) = hud_text.as_deref() {
             let extent = targets.extent;
             ctx.record_pass("hud", |ctx| hud.record(ctx, slot, text, &mut targets.output, extent))?;
+        }
+        if let Some(ui) = panel_frame.take() {
+            ctx.record_pass("panel", |ctx| panel.record(ctx, slot, &ui, &mut targets.output))?;
         }
         if let Some(present) = &present {
             ctx.record_pass("present", |ctx| {
@@ -646,6 +692,7 @@ impl Renderer {
             cpu.span_since("wait", waited);
         }
         self.device.collect_garbage(frame.submitted);
+        self.probe.collect(slot)?;
         let passes = match &frame.timestamps {
             Some(t) => t.read()?,
             None => Vec::new(),

@@ -101,6 +101,11 @@ impl Scene {
         &self.objects[node.index()]
     }
 
+    /// The object at `node`, to edit (the viewer's workbench panel).
+    pub fn object_mut(&mut self, node: NodeId) -> &mut Object {
+        &mut self.objects[node.index()]
+    }
+
     pub fn find(&self, name: &str) -> Option<NodeId> {
         self.by_name.get(name).copied()
     }

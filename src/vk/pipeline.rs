@@ -72,6 +72,9 @@ pub struct GraphicsPipelineDesc {
     pub depth_compare: vk::CompareOp,
     pub depth_clamp: bool,
     pub alpha_blend: bool,
+    /// With `alpha_blend`: the colour is already multiplied by its alpha (egui's vertices and
+    /// textures), so the source factor is ONE rather than SRC_ALPHA.
+    pub premultiplied_alpha: bool,
     /// Front face as dynamic state (core in 1.3), so a mirroring transform can flip it per draw.
     pub dynamic_front_face: bool,
 }
@@ -95,6 +98,7 @@ impl GraphicsPipelineDesc {
             depth_compare: vk::CompareOp::GREATER_OR_EQUAL,
             depth_clamp: false,
             alpha_blend: false,
+            premultiplied_alpha: false,
             dynamic_front_face: false,
         }
     }
@@ -198,7 +202,11 @@ fn create_graphics(
     let blend_attachment = if desc.alpha_blend {
         vk::PipelineColorBlendAttachmentState::default()
             .blend_enable(true)
-            .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+            .src_color_blend_factor(if desc.premultiplied_alpha {
+                vk::BlendFactor::ONE
+            } else {
+                vk::BlendFactor::SRC_ALPHA
+            })
             .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
             .color_blend_op(vk::BlendOp::ADD)
             .src_alpha_blend_factor(vk::BlendFactor::ONE)

@@ -1,0 +1,38 @@
+//! The panel's layout: one side panel at the right with a section per tool.
+
+use super::params::Settings;
+use super::{WorkbenchState, PANEL_WIDTH};
+use crate::assets::Assets;
+use crate::scene::Scene;
+use std::time::Instant;
+
+/// What a panel frame reads (and, for the scene, edits).
+pub struct PanelInputs<'a> {
+    pub scene: &'a mut Scene,
+    pub assets: &'a Assets,
+    /// This frame's parameters as the scene file made them (before the panel's edits).
+    pub settings: Settings,
+    pub now: Instant,
+}
+
+/// Lays out the whole panel.
+pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut PanelInputs) {
+    egui::SidePanel::right("workbench").exact_width(PANEL_WIDTH).resizable(false).show(ctx, |ui| {
+        // Narrow sliders so each one's value and name fit beside it.
+        ui.spacing_mut().slider_width = 80.0;
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            ui.heading("piazza workbench");
+            egui::CollapsingHeader::new("Parameters").default_open(true).show(ui, |ui| {
+                state.params.ui(ui, &inputs.settings, state.focus_first);
+            });
+            egui::CollapsingHeader::new("Passes").default_open(true).show(ui, |ui| {
+                state.history.ui(ui, inputs.now, state.cpu_ms);
+            });
+            egui::CollapsingHeader::new("Probe").default_open(true).show(ui, |ui| state.probe.ui(ui));
+            egui::CollapsingHeader::new("Scene").default_open(true).show(ui, |ui| {
+                state.selection.ui(ui, inputs.scene, inputs.assets);
+            });
+            ui.small("F1 hides; Tab moves the focus, arrows change it, Esc hands the keys back");
+        });
+    });
+}

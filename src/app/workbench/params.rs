@@ -1,0 +1,173 @@
+//! The passes' live parameters: read from each frame as the scene file made it, edited in the
+//! panel, and written back over every later frame until reset (before the number-key toggles,
+//! so a toggle still turns its pass off).
+
+use crate::render::scene_input::SsaoSettings;
+use crate::render::RenderScene;
+use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
+
+/// Every operator, as the scene file names them.
+pub const TONEMAP_OPERATORS: [(TonemapOperator, &str); 6] = [
+    (TonemapOperator::None, "none"),
+    (TonemapOperator::Reinhard, "reinhard"),
+    (TonemapOperator::Aces, "aces"),
+    (TonemapOperator::Agx, "agx"),
+    (TonemapOperator::Uncharted2, "uncharted2"),
+    (TonemapOperator::KhronosNeutral, "khronos_neutral"),
+];
+
+pub fn tonemap_name(op: TonemapOperator) -> &'static str {
+    TONEMAP_OPERATORS.iter().find(|(o, _)| *o == op).map_or("?", |(_, n)| n)
+}
+
+/// What the panel can change about a frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub exposure: f32,
+    pub tonemap: TonemapOperator,
+    pub ssao: Option<SsaoSettings>,
+    /// PCF radius in texels.
+    pub shadow_filter: u32,
+    /// Every light's depth and normal bias (the panel edits them together).
+    pub shadow_bias: f32,
+    pub shadow_normal_bias: f32,
+    pub fog: Option<Fog>,
+    /// The post chain with its parameters (the panel edits values, not the order).
+    pub post: Vec<PostEffect>,
+}
+
+impl Settings {
+    pub fn read(frame: &RenderScene) -> Settings {
+        let light = frame.lights.first();
+        Settings {
+            exposure: frame.exposure,
+            tonemap: frame.tonemap,
+            ssao: frame.ssao,
+            shadow_filter: frame.shadows.filter,
+            shadow_bias: light.map_or(crate::render::scene_input::DEFAULT_SHADOW_BIAS, |l| l.shadow_bias),
+            shadow_normal_bias: light
+                .map_or(crate::render::scene_input::DEFAULT_SHADOW_NORMAL_BIAS, |l| l.shadow_normal_bias),
+            fog: frame.fog,
+            post: frame.post.clone(),
+        }
+    }
+
+    pub fn write(&self, frame: &mut RenderScene) {
+        frame.exposure = self.exposure;
+        frame.tonemap = self.tonemap;
+        frame.ssao = self.ssao;
+        frame.shadows.filter = self.shadow_filter;
+        for light in &mut frame.lights {
+            light.shadow_bias = self.shadow_bias;
+            light.shadow_normal_bias = self.shadow_normal_bias;
+        }
+        frame.fog = self.fog;
+        frame.post.clone_from(&self.post);
+    }
+}
+
+/// The panel's edits: `None` until something is changed (the scene's values apply).
+#[derive(Clone, Debug, Default)]
+pub struct Params {
+    pub edited: Option<Settings>,
+}
+
+impl Params {
+    /// Writes the edits over `frame`.
+    pub fn apply(&self, frame: &mut RenderScene) {
+        if let Some(s) = &self.edited {
+            s.write(frame);
+        }
+    }
+
+    /// The parameter widgets, starting from the edits or else `scene` (this frame's values).
+    /// `focus_first` gives the exposure slider the keyboard focus.
+    pub fn ui(&mut self, ui: &mut egui::Ui, scene: &Settings, focus_first: bool) {
+        let mut s = self.edited.clone().unwrap_or_else(|| scene.clone());
+        let exposure = ui.add(egui::Slider::new(&mut s.exposure, 0.0..=8.0).text("exposure").step_by(0.1));
+        if focus_first {
+            exposure.request_focus();
+        }
+        egui::ComboBox::from_label("tonemap").selected_text(tonemap_name(s.tonemap)).show_ui(ui, |ui| {
+            for (op, name) in TONEMAP_OPERATORS {
+                ui.selectable_value(&mut s.tonemap, op, name);
+            }
+        });
+        ui.separator();
+        let mut ssao_on = s.ssao.is_some();
+        ui.checkbox(&mut ssao_on, "SSAO");
+        s.ssao = match (ssao_on, s.ssao) {
+            (true, None) => Some(SsaoSettings::default()),
+            (false, _) => None,
+            (true, some) => some,
+        };
+        if let Some(ssao) = s.ssao.as_mut() {
+            ui.add(egui::Slider::new(&mut ssao.radius, 0.05..=4.0).text("SSAO radius"));
+            ui.add(egui::Slider::new(&mut ssao.samples, 1..=64).text("SSAO samples"));
+            ui.checkbox(&mut ssao.half_res, "SSAO half resolution");
+        }
+        ui.separator();
+        ui.add(egui::Slider::new(&mut s.shadow_filter, 0..=4).text("shadow PCF radius"));
+        ui.add(egui::Slider::new(&mut s.shadow_bias, 0.0..=0.2).text("shadow bias"));
+        ui.add(egui::Slider::new(&mut s.shadow_normal_bias, 0.0..=8.0).text("shadow normal bias"));
+        ui.separator();
+        match s.fog.as_mut() {
+            Some(fog) => match &mut fog.mode {
+                FogMode::Linear { start, end } => {
+                    ui.add(egui::Slider::new(start, 0.0..=200.0).text("fog start"));
+                    ui.add(egui::Slider::new(end, 0.0..=400.0).text("fog end"));
+                }
+                FogMode::Exponential { density } | FogMode::ExponentialSquared { density } => {
+                    ui.add(egui::Slider::new(density, 0.0..=0.5).text("fog density"));
+                }
+            },
+            None => {
+                ui.label("fog: none in this scene");
+            }
+        }
+        for effect in &mut s.post {
+            match effect {
+                PostEffect::Sharpen { strength } => {
+                    ui.add(egui::Slider::new(strength, 0.0..=1.0).text("sharpen"));
+                }
+                PostEffect::Edges { threshold, .. } => {
+                    ui.add(egui::Slider::new(threshold, 0.0..=1.0).text("edges threshold"));
+                }
+                PostEffect::Ascii(a) => {
+                    ui.add(egui::Slider::new(&mut a.cell, 4..=64).text("ASCII cell"));
+                    ui.add(egui::Slider::new(&mut a.levels, 2..=16).text("ASCII palette levels"));
+                }
+                PostEffect::Fxaa => {
+                    ui.label("FXAA (no parameters)");
+                }
+            }
+        }
+        if self.edited.is_some() && ui.button("back to the scene's values").clicked() {
+            self.edited = None;
+            return;
+        }
+        if s != *scene || self.edited.is_some() {
+            self.edited = Some(s);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edits_are_written_over_every_later_frame_and_nothing_before_an_edit() {
+        let mut frame = RenderScene { exposure: 1.0, ..RenderScene::default() };
+        let mut params = Params::default();
+        params.apply(&mut frame);
+        assert_eq!(frame.exposure, 1.0);
+        let mut s = Settings::read(&frame);
+        s.exposure = 2.5;
+        s.tonemap = TonemapOperator::Agx;
+        params.edited = Some(s);
+        let mut next = RenderScene::default();
+        params.apply(&mut next);
+        assert_eq!((next.exposure, next.tonemap), (2.5, TonemapOperator::Agx));
+    }
+}
