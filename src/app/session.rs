@@ -300,6 +300,13 @@ impl Session {
         let panel = self.run_panel(&frame, now);
         self.workbench.state.params.apply(&mut frame);
         self.toggles.apply(&mut frame);
+        let aspect = extent.width as f32 / extent.height.max(1) as f32;
+        let view_proj = frame.camera.view_projection(aspect);
+        let split = self.workbench.state.split.frames(&mut frame, view_proj, extent.width);
+        if let Some((side_b, _)) = &split {
+            self.renderer.render_split_side(side_b)?;
+        }
+        self.renderer.set_split(split.map(|(_, x)| x));
         self.renderer.set_panel(panel);
         let overlay = if self.show_help {
             Some(help_text())

@@ -24,6 +24,7 @@ pub mod renderer;
 pub mod scene_input;
 pub mod scene_upload;
 pub mod shadow;
+pub mod split;
 pub mod ssao;
 pub mod targets;
 pub mod tonemap;

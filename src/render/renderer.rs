@@ -27,6 +27,7 @@ use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, T
 use super::shadow::maps::ShadowMaps;
 use super::shadow::plan::{plan_shadows, ShadowPlan, MAX_2D_LAYERS, MAX_POINT_SHADOWS};
 use super::shadow::ShadowPass;
+use super::split::{SplitCompose, SplitStep};
 use super::ssao::SsaoPass;
 use super::targets::Targets;
 use super::tonemap::TonemapPass;
@@ -110,6 +111,9 @@ pub struct Renderer {
     /// The pixel probe: which pixel to read back each frame (`None`: no probe pass).
     probe: ProbeReadback,
     probe_pixel: Option<(u32, u32)>,
+    /// The workbench's A/B split: what the next frame keeps or composes.
+    split: SplitCompose,
+    split_step: SplitStep,
     pipelines: MeshPipelines,
     cube_maps: Vec<Image>,
     /// The cube map the composite pass's set points at.
@@ -191,6 +195,8 @@ impl Renderer {
             panel_frame: None,
             probe: ProbeReadback::new(device, n)?,
             probe_pixel: None,
+            split: SplitCompose::default(),
+            split_step: SplitStep::Off,
             pipelines: MeshPipelines::new(device, cache),
             cube_maps: Vec::new(),
             bound_skybox: None,
@@ -488,6 +494,23 @@ impl Renderer {
         self.probe_pixel = pixel;
     }
 
+    /// A/B split, side B: renders `scene` without presenting (no HUD, panel or probe) and keeps
+    /// its output; the next frame composes it right of the column [`Renderer::set_split`] gives.
+    pub fn render_split_side(&mut self, scene: &RenderScene) -> VkResult<()> {
+        let overlays = (self.hud_text.take(), self.panel_frame.take(), self.probe_pixel.take());
+        self.split_step = SplitStep::Keep;
+        let result = self.submit(scene, None).map(|_| ());
+        (self.hud_text, self.panel_frame, self.probe_pixel) = overlays;
+        self.split_step = SplitStep::Off;
+        result
+    }
+
+    /// A/B split, side A: the next frame shows the kept side B from column `x` rightwards
+    /// (`None`: no split).
+    pub fn set_split(&mut self, x: Option<u32>) {
+        self.split_step = x.map_or(SplitStep::Off, SplitStep::ComposeFrom);
+    }
+
     /// The latest probe readback.
     pub fn probe_sample(&self) -> Option<ProbeSample> {
         self.probe.latest()
@@ -592,6 +615,8 @@ impl Renderer {
             panel_frame,
             probe,
             probe_pixel,
+            split,
+            split_step,
             meshes,
             materials,
             pipelines,
@@ -631,6 +656,9 @@ impl Renderer {
             let frame =
                 DebugFrame { slot, scene, frame_set: set, targets, draws, meshes, boxes, shadow_plan, shadow_maps };
             ctx.record_pass("debug", |ctx| debug.record(ctx, frame))?;
+        }
+        if *split_step != SplitStep::Off {
+            ctx.record_pass("split", |ctx| split.record(ctx, &device, *split_step, &mut targets.output))?;
         }
         if let Some(pixel) = *probe_pixel {
             ctx.record_pass("probe", |ctx| Ok(probe.record(ctx, slot, pixel, number, targets)))?;

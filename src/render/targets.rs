@@ -97,7 +97,8 @@ impl Targets {
             hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color)?,
             ldr_a: Target::new(device, "ldr_a", extent, LDR_FORMAT, color)?,
             ldr_b: Target::new(device, "ldr_b", extent, LDR_FORMAT, color)?,
-            output: Target::new(device, "output", extent, OUTPUT_FORMAT, U::COLOR_ATTACHMENT)?,
+            // TRANSFER_DST: the workbench's A/B split copies the other side's columns over it.
+            output: Target::new(device, "output", extent, OUTPUT_FORMAT, U::COLOR_ATTACHMENT | U::TRANSFER_DST)?,
             ao_extent,
         })
     }

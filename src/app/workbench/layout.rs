@@ -22,6 +22,7 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
         ui.spacing_mut().slider_width = 80.0;
         egui::ScrollArea::vertical().show(ui, |ui| {
             ui.heading("piazza workbench");
+            egui::CollapsingHeader::new("A/B").default_open(true).show(ui, |ui| state.split.ui(ui));
             egui::CollapsingHeader::new("Parameters").default_open(true).show(ui, |ui| {
                 state.params.ui(ui, &inputs.settings, state.focus_first);
             });
@@ -35,4 +36,5 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
             ui.small("F1 hides; Tab moves the focus, arrows change it, Esc hands the keys back");
         });
     });
+    state.split.handle(ctx);
 }

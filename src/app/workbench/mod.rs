@@ -14,12 +14,14 @@ mod params;
 mod passes;
 mod probe_view;
 mod scene_view;
+mod split_view;
 
 pub use layout::{layout, PanelInputs};
 pub use params::{Params, Settings};
 pub use passes::PassHistory;
 pub use probe_view::{Probe, ProbeReading};
 pub use scene_view::{pick, SceneSelection};
+pub use split_view::{AbSplit, Side};
 
 use crate::render::panel::PanelFrame;
 use std::time::Instant;
@@ -36,6 +38,7 @@ pub struct WorkbenchState {
     pub history: PassHistory,
     pub probe: Probe,
     pub selection: SceneSelection,
+    pub split: AbSplit,
     /// CPU milliseconds the panel's last frame took (egui's layout and tessellation).
     pub cpu_ms: f64,
     /// The first widget takes the keyboard focus this frame (F1 just opened the panel).
@@ -78,6 +81,7 @@ impl Workbench {
                 history: PassHistory::default(),
                 probe: Probe::default(),
                 selection: SceneSelection::default(),
+                split: AbSplit::default(),
                 cpu_ms: 0.0,
                 focus_first: false,
             },
