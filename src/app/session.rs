@@ -393,7 +393,11 @@ impl Session {
         self.renderer.set_probe(self.workbench.state.probe.target(cursor));
         let mut inputs =
             PanelInputs { scene: &mut self.scene, assets: &self.assets, settings: Settings::read(frame), now };
-        self.workbench.run(&self.window, |ctx, state| workbench::layout(ctx, state, &mut inputs))
+        let panel = self.workbench.run(&self.window, |ctx, state| workbench::layout(ctx, state, &mut inputs));
+        if std::mem::take(&mut self.workbench.state.just_saved) {
+            self.watcher.accept_current();
+        }
+        panel
     }
 
     /// A click on the image (not the panel): freezes the probe there and selects the object

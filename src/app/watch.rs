@@ -46,6 +46,13 @@ impl Watcher {
         Watcher::new(root, SCENE_FILES, now)
     }
 
+    /// Takes the files as they are now as seen: what the viewer itself just wrote (the
+    /// workbench's saved copy of the scene) is no reason to reload.
+    pub fn accept_current(&mut self) {
+        self.snapshot = scan(&self.root, self.extensions);
+        self.reported = self.snapshot.clone();
+    }
+
     /// How many files are watched.
     pub fn len(&self) -> usize {
         self.snapshot.len()

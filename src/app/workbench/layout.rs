@@ -21,7 +21,28 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
         // Narrow sliders so each one's value and name fit beside it.
         ui.spacing_mut().slider_width = 80.0;
         egui::ScrollArea::vertical().show(ui, |ui| {
-            ui.heading("piazza workbench");
+            ui.horizontal(|ui| {
+                ui.heading("piazza workbench");
+                let save = ui.button("Save").on_hover_text("the edits to a new file beside the scene's");
+                if save.clicked() {
+                    let edited = &state.selection.edited;
+                    state.saved =
+                        Some(match super::save::save_edits(inputs.scene, state.params.edited.as_ref(), edited) {
+                            Ok(path) => {
+                                state.just_saved = true;
+                                println!("saved: {}", path.display());
+                                format!("saved {} (without the original's comments)", path.display())
+                            }
+                            Err(e) => {
+                                eprintln!("save failed: {e:#}");
+                                format!("save failed: {e:#}")
+                            }
+                        });
+                }
+            });
+            if let Some(saved) = &state.saved {
+                ui.small(saved.as_str());
+            }
             egui::CollapsingHeader::new("A/B").default_open(true).show(ui, |ui| state.split.ui(ui));
             egui::CollapsingHeader::new("Parameters").default_open(true).show(ui, |ui| {
                 state.params.ui(ui, &inputs.settings, state.focus_first);

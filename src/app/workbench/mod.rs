@@ -13,6 +13,7 @@ mod layout;
 mod params;
 mod passes;
 mod probe_view;
+mod save;
 mod scene_view;
 mod split_view;
 
@@ -39,6 +40,10 @@ pub struct WorkbenchState {
     pub probe: Probe,
     pub selection: SceneSelection,
     pub split: AbSplit,
+    /// What the last save wrote (or why it failed).
+    pub saved: Option<String>,
+    /// A file was saved this frame (the scene watcher must not take it for an edit).
+    pub just_saved: bool,
     /// CPU milliseconds the panel's last frame took (egui's layout and tessellation).
     pub cpu_ms: f64,
     /// The first widget takes the keyboard focus this frame (F1 just opened the panel).
@@ -82,6 +87,8 @@ impl Workbench {
                 probe: Probe::default(),
                 selection: SceneSelection::default(),
                 split: AbSplit::default(),
+                saved: None,
+                just_saved: false,
                 cpu_ms: 0.0,
                 focus_first: false,
             },

@@ -13,6 +13,8 @@ use glam::{EulerRot, Mat4, Quat, Vec3, Vec4};
 #[derive(Default)]
 pub struct SceneSelection {
     pub selected: Option<NodeId>,
+    /// Nodes whose transform or light the panel changed, for Save.
+    pub edited: Vec<NodeId>,
 }
 
 /// The mesh object whose world AABB the ray through `pixel` (top-left origin) enters first.
@@ -92,6 +94,7 @@ impl SceneSelection {
             }
         });
         if changed {
+            self.mark_edited(node);
             let r = euler.map(f32::to_radians);
             local.rotation = Quat::from_euler(EulerRot::YXZ, r.y, r.x, r.z);
             if let Err(e) = scene.hierarchy_mut().set_local(node, local) {
@@ -114,6 +117,7 @@ impl SceneSelection {
                 }
             }
             ObjectKind::Light(light) => {
+                let before = (light.color, light.intensity, light.shadows);
                 let mut rgb = light.color.to_array();
                 ui.horizontal(|ui| {
                     ui.label("colour");
@@ -122,8 +126,17 @@ impl SceneSelection {
                 light.color = Vec3::from_array(rgb);
                 ui.add(egui::Slider::new(&mut light.intensity, 0.0..=100.0).text("intensity").logarithmic(true));
                 ui.checkbox(&mut light.shadows, "casts shadows");
+                if before != (light.color, light.intensity, light.shadows) && !self.edited.contains(&node) {
+                    self.edited.push(node);
+                }
             }
             ObjectKind::Camera(_) | ObjectKind::Empty => {}
+        }
+    }
+
+    fn mark_edited(&mut self, node: NodeId) {
+        if !self.edited.contains(&node) {
+            self.edited.push(node);
         }
     }
 

@@ -1,0 +1,182 @@
+//! Save: the panel's edits written into a copy of the scene file beside the original
+//! (`NAME.edited.jsonc`, then `NAME.edited-1.jsonc`, ...: never over an existing file). The copy
+//! is the original parsed and written again with the edited values, so relative paths still
+//! resolve; the original's comments are not kept (the parser has no positions to put them back
+//! at), which the copy's first line says.
+
+use super::params::{tonemap_name, Settings};
+use crate::scene::{FogMode, NodeId, ObjectKind, PostEffect, Scene};
+use anyhow::Context as _;
+use glam::EulerRot;
+use serde_json::{json, Map, Value};
+use std::path::{Path, PathBuf};
+
+/// Writes `scene`'s file with `settings` (the panel's parameter edits, if any) and the current
+/// transform and light of each node in `edited`; returns the new file's path.
+pub fn save_edits(scene: &Scene, settings: Option<&Settings>, edited: &[NodeId]) -> anyhow::Result<PathBuf> {
+    let original = &scene.file;
+    let text = std::fs::read_to_string(original).with_context(|| format!("reading {}", original.display()))?;
+    let stripped = crate::scene::file::jsonc::strip_comments(&text)
+        .map_err(|e| anyhow::anyhow!("{}: unterminated comment at byte {}", original.display(), e.0))?;
+    let mut root: Value = serde_json::from_str(&stripped).with_context(|| format!("parsing {}", original.display()))?;
+    let top = root.as_object_mut().context("the scene file is not a JSON object")?;
+    if let Some(s) = settings {
+        write_settings(top, s);
+    }
+    for &node in edited {
+        let object = scene.object(node);
+        let Some(entry) = find_object(top.get_mut("objects"), &object.name) else { continue };
+        let local = scene.hierarchy().local(node);
+        let (y, x, z) = local.rotation.to_euler(EulerRot::YXZ);
+        entry.insert("position".into(), json!(local.position.to_array()));
+        entry.insert("rotation".into(), json!([x.to_degrees(), y.to_degrees(), z.to_degrees()]));
+        entry.insert("scale".into(), json!(local.scale.to_array()));
+        if let (ObjectKind::Light(light), Some(Value::Object(l))) = (&object.kind, entry.get_mut("light")) {
+            l.insert("color".into(), json!(light.color.to_array()));
+            l.insert("intensity".into(), json!(light.intensity));
+            l.insert("shadows".into(), json!(light.shadows));
+        }
+    }
+    let path = free_path(original);
+    let header = format!(
+        "// Saved by the piazza workbench from {} with the panel's edits; that file's comments are not kept.\n",
+        original.file_name().map_or("?".into(), |n| n.to_string_lossy())
+    );
+    let body = serde_json::to_string_pretty(&root)?;
+    std::fs::write(&path, format!("{header}{body}\n")).with_context(|| format!("writing {}", path.display()))?;
+    Ok(path)
+}
+
+fn write_settings(top: &mut Map<String, Value>, s: &Settings) {
+    top.insert("tonemap".into(), json!({ "operator": tonemap_name(s.tonemap), "exposure": s.exposure }));
+    let settings = object_at(top, "settings");
+    settings.insert("shadow_filter".into(), json!(s.shadow_filter));
+    settings.insert(
+        "ssao".into(),
+        match s.ssao {
+            Some(a) => json!({ "samples": a.samples, "radius": a.radius, "half_res": a.half_res }),
+            None => json!({ "enabled": false }),
+        },
+    );
+    if let Some(fog) = s.fog {
+        let f = object_at(object_at(top, "environment"), "fog");
+        match fog.mode {
+            FogMode::Linear { start, end } => {
+                f.insert("start".into(), json!(start));
+                f.insert("end".into(), json!(end));
+            }
+            FogMode::Exponential { density } | FogMode::ExponentialSquared { density } => {
+                f.insert("density".into(), json!(density));
+            }
+        }
+    }
+    // The post list as the panel edited it, entry by entry (the panel changes values, never
+    // the order or the kinds).
+    if let Some(Value::Array(post)) = top.get_mut("post") {
+        for (entry, effect) in post.iter_mut().zip(&s.post) {
+            let Some(e) = entry.as_object_mut() else { continue };
+            match effect {
+                PostEffect::Sharpen { strength } => drop(e.insert("strength".into(), json!(strength))),
+                PostEffect::Edges { threshold, .. } => drop(e.insert("threshold".into(), json!(threshold))),
+                PostEffect::Ascii(a) => {
+                    e.insert("cell".into(), json!(a.cell));
+                    e.insert("levels".into(), json!(a.levels));
+                }
+                PostEffect::Fxaa => {}
+            }
+        }
+    }
+    // Every light's shadow bias, as the panel sets them together.
+    visit_objects(top.get_mut("objects"), &mut |o| {
+        if let Some(Value::Object(l)) = o.get_mut("light") {
+            l.insert("shadow_bias".into(), json!(s.shadow_bias));
+            l.insert("shadow_normal_bias".into(), json!(s.shadow_normal_bias));
+        }
+    });
+}
+
+/// `map[key]` as an object, made when missing.
+fn object_at<'a>(map: &'a mut Map<String, Value>, key: &str) -> &'a mut Map<String, Value> {
+    let slot = map.entry(key).or_insert_with(|| json!({}));
+    if !slot.is_object() {
+        *slot = json!({});
+    }
+    slot.as_object_mut().expect("made an object just above")
+}
+
+fn visit_objects(list: Option<&mut Value>, f: &mut dyn FnMut(&mut Map<String, Value>)) {
+    let Some(Value::Array(items)) = list else { return };
+    for item in items {
+        if let Some(o) = item.as_object_mut() {
+            f(o);
+            visit_objects(o.get_mut("children"), f);
+        }
+    }
+}
+
+/// The object named `name` anywhere in the tree.
+fn find_object<'a>(list: Option<&'a mut Value>, name: &str) -> Option<&'a mut Map<String, Value>> {
+    let Some(Value::Array(items)) = list else { return None };
+    for item in items {
+        let Some(o) = item.as_object_mut() else { continue };
+        if o.get("name").and_then(Value::as_str) == Some(name) {
+            return Some(o);
+        }
+        if let Some(found) = find_object(o.get_mut("children"), name) {
+            return Some(found);
+        }
+    }
+    None
+}
+
+/// `DIR/STEM.edited.jsonc`, or `STEM.edited-N.jsonc` with the first N not taken.
+pub fn free_path(original: &Path) -> PathBuf {
+    let dir = original.parent().unwrap_or(Path::new("."));
+    let stem = original.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+    let stem = stem.strip_suffix(".edited").unwrap_or(&stem).to_string();
+    let first = dir.join(format!("{stem}.edited.jsonc"));
+    if !first.exists() {
+        return first;
+    }
+    (1..).map(|n| dir.join(format!("{stem}.edited-{n}.jsonc"))).find(|p| !p.exists()).unwrap_or(first)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_saved_copy_never_takes_an_existing_name() {
+        let dir = std::env::temp_dir().join(format!("piazza-save-names-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let original = dir.join("room.jsonc");
+        assert_eq!(free_path(&original), dir.join("room.edited.jsonc"));
+        std::fs::write(dir.join("room.edited.jsonc"), "{}").unwrap();
+        assert_eq!(free_path(&original), dir.join("room.edited-1.jsonc"));
+        std::fs::write(dir.join("room.edited-1.jsonc"), "{}").unwrap();
+        assert_eq!(free_path(&dir.join("room.edited.jsonc")), dir.join("room.edited-2.jsonc"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn settings_land_where_the_scene_format_reads_them() {
+        let mut top = Map::new();
+        top.insert("objects".into(), json!([{ "name": "sun", "light": { "type": "directional" } }]));
+        let s = Settings {
+            exposure: 2.0,
+            tonemap: crate::scene::TonemapOperator::Agx,
+            ssao: None,
+            shadow_filter: 1,
+            shadow_bias: 0.05,
+            shadow_normal_bias: 2.0,
+            fog: None,
+            post: Vec::new(),
+        };
+        write_settings(&mut top, &s);
+        assert_eq!(top["tonemap"], json!({ "operator": "agx", "exposure": 2.0 }));
+        assert_eq!(top["settings"]["ssao"], json!({ "enabled": false }));
+        assert_eq!(top["settings"]["shadow_filter"], json!(1));
+        assert_eq!(top["objects"][0]["light"]["shadow_bias"], json!(0.05));
+    }
+}

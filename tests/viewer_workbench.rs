@@ -1,0 +1,247 @@
+//! The workbench panel (F1) in the real viewer under Xvfb, driven by input scripts, validation
+//! on: the exposure slider by keyboard, a click that selects an object and probes a floor of
+//! known albedo and normal, the A/B split against headless renders with and without SSAO, and
+//! Save writing a new file that renders as the edited viewer did.
+
+#[path = "viewer/harness.rs"]
+mod harness;
+
+use harness::{difference, headless_render, mean_rgb, open_rgb, temp_dir, Viewer, Xvfb};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+const LONG: Duration = Duration::from_secs(180);
+/// Wide enough for the 260-point panel beside a useful image.
+const SIZE: (u32, u32) = (640, 360);
+/// Where the panel begins (its width plus egui's margin, at scale factor 1).
+const PANEL_LEFT: u32 = 372;
+const FLOOR_ALBEDO: [f32; 3] = [0.5, 0.25, 0.125];
+const CAMERA: [f32; 3] = [0.0, 3.0, 6.0];
+
+/// A floor of known albedo facing +Y with two boxes on it (creases for SSAO on each side of the
+/// middle column), a camera at `CAMERA` looking at the origin.
+const SCENE: &str = r#"// The workbench tests' scene.
+{
+  "name": "Workbench",
+  "environment": { "sky_color": [0.2, 0.3, 0.5], "ambient": { "color": [1, 1, 1], "intensity": 0.6 } },
+  "tonemap": { "operator": "aces", "exposure": 1.0 },
+  "settings": { "shadow_map_size": 512, "cascades": 1, "ssao": { "samples": 8, "radius": 1.0 } },
+  "materials": {
+    "floor": { "albedo": [0.5, 0.25, 0.125], "roughness": 0.7, "metallic": 0.0 },
+    "red": { "albedo": [0.8, 0.05, 0.05], "roughness": 0.4 }
+  },
+  "objects": [
+    { "name": "camera", "position": [0, 3, 6], "look_at": [0, 0, 0], "camera": { "fov": 50 } },
+    { "name": "sun", "rotation": [-50, 30, 0], "light": { "type": "directional", "intensity": 2.0, "shadows": true } },
+    { "name": "floor", "scale": [20, 1, 20], "mesh": "builtin:plane", "material": "floor" },
+    { "name": "box_left", "position": [-1.6, 0.5, 0], "mesh": "builtin:cube", "material": "red" },
+    { "name": "box_right", "position": [1.6, 0.5, 0], "mesh": "builtin:cube", "material": "red" }
+  ]
+}
+"#;
+
+fn write_scene(dir: &Path) -> PathBuf {
+    let path = dir.join("bench.jsonc");
+    std::fs::write(&path, SCENE).unwrap();
+    path
+}
+
+/// Runs the viewer on `scene` with `script` (paused, validation on) and returns its log.
+fn run(x: &Xvfb, dir: &Path, scene: &Path, script: &str) -> String {
+    let script_path = dir.join("script.txt");
+    std::fs::write(&script_path, script).unwrap();
+    let size = format!("{}x{}", SIZE.0, SIZE.1);
+    let args = [
+        scene.to_str().unwrap(),
+        "--validation",
+        "--size",
+        &size,
+        "--paused",
+        "--input-script",
+        script_path.to_str().unwrap(),
+    ];
+    let (ok, log) = Viewer::start(x, &args).finish(LONG);
+    assert!(ok, "the viewer failed:\n{log}");
+    assert!(log.contains("validation: 0 errors"), "validation errors or no summary:\n{log}");
+    log
+}
+
+fn luminance(img: &image::RgbImage, x0: u32, y0: u32, w: u32, h: u32) -> f64 {
+    mean_rgb(img, x0, y0, w, h).iter().sum::<f64>() / 3.0
+}
+
+fn crop(img: &image::RgbImage, x0: u32, w: u32) -> image::RgbImage {
+    image::imageops::crop_imm(img, x0, 0, w, img.height()).to_image()
+}
+
+#[test]
+fn f1_shows_the_panel_and_the_arrow_keys_raise_exposure_from_its_focused_slider() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-exposure");
+    let scene = write_scene(&dir);
+    let shot = |n: &str| dir.join(n);
+    // F1 opens the panel with the focus on exposure; five presses of Right add 0.5; F1 hides it
+    // again and the edit stays.
+    let script = format!(
+        "@3 screenshot {}\n@4 key f1\n@8 screenshot {}\n{}@18 screenshot {}\n@19 key f1\n@23 screenshot {}\n@24 quit\n",
+        shot("before.png").display(),
+        shot("panel.png").display(),
+        (0..5).map(|i| format!("@{} key right\n", 10 + i)).collect::<String>(),
+        shot("brighter.png").display(),
+        shot("hidden.png").display(),
+    );
+    let log = run(&x, &dir, &scene, &script);
+    assert!(log.contains("panel shown") && log.contains("panel hidden"), "{log}");
+    let (before, panel, brighter, hidden) = (
+        open_rgb(&shot("before.png")),
+        open_rgb(&shot("panel.png")),
+        open_rgb(&shot("brighter.png")),
+        open_rgb(&shot("hidden.png")),
+    );
+
+    // The panel covers the right of the screenshot (screenshots show what the window shows) and
+    // nothing left of it.
+    let (panel_diff, _) =
+        difference(&crop(&before, PANEL_LEFT, SIZE.0 - PANEL_LEFT), &crop(&panel, PANEL_LEFT, SIZE.0 - PANEL_LEFT), 8);
+    assert!(panel_diff > 20.0, "the panel is not in the screenshot (mean difference {panel_diff:.2})");
+    let (image_diff, _) = difference(&crop(&before, 0, PANEL_LEFT - 8), &crop(&panel, 0, PANEL_LEFT - 8), 8);
+    assert!(image_diff < 0.5, "opening the panel changed the image beside it ({image_diff:.3})");
+
+    let floor = |img: &image::RgbImage| luminance(img, 0, 250, 300, 100);
+    let (l0, l1, l2) = (floor(&panel), floor(&brighter), floor(&hidden));
+    println!("floor luminance: exposure 1.0 {l0:.1}, 1.5 {l1:.1}, panel hidden {l2:.1}");
+    assert!(l1 > l0 + 8.0, "exposure 1.5 should brighten the floor ({l0:.1} -> {l1:.1})");
+    assert!((l2 - l1).abs() < 1.0, "hiding the panel keeps the edit ({l1:.1} vs {l2:.1})");
+    // Hidden, the window is the plain image again: only the exposure differs from the start.
+    let (right_diff, _) = difference(
+        &crop(&hidden, PANEL_LEFT, SIZE.0 - PANEL_LEFT),
+        &crop(&brighter, PANEL_LEFT, SIZE.0 - PANEL_LEFT),
+        8,
+    );
+    assert!(right_diff > 20.0, "the panel should be gone once hidden");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The numbers after `key` in a `probe:` line.
+fn field(line: &str, key: &str, n: usize) -> Vec<f32> {
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let at = words.iter().position(|w| *w == key).unwrap_or_else(|| panic!("no {key} in {line}"));
+    words[at + 1..at + 1 + n].iter().map(|w| w.parse().unwrap()).collect()
+}
+
+#[test]
+fn a_click_selects_the_object_under_it_and_freezes_the_probe_on_known_floor_values() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-probe");
+    let scene = write_scene(&dir);
+    let (px, py) = (100u32, 300u32);
+    // The floor first, then box_left (at the middle of its projected front face).
+    let script = format!(
+        "@3 key f1\n@5 mouse at {px} {py}\n@6 mouse left down\n@7 mouse left up\n@12 mouse at 205 170\n@13 mouse left down\n@14 mouse left up\n@18 quit\n"
+    );
+    let log = run(&x, &dir, &scene, &script);
+    assert!(log.contains(&format!("selected: floor (pixel {px} {py})")), "{log}");
+    assert!(log.contains("selected: box_left"), "{log}");
+    let line =
+        log.lines().find(|l| l.starts_with(&format!("probe: pixel {px} {py} "))).unwrap_or_else(|| panic!("{log}"));
+    println!("{line}");
+
+    let normal = field(line, "normal", 3);
+    let albedo = field(line, "albedo", 3);
+    let world = field(line, "world", 3);
+    let distance = field(line, "distance", 1)[0];
+    assert!((normal[1] - 1.0).abs() < 0.01 && normal[0].abs() < 0.01 && normal[2].abs() < 0.01, "normal {normal:?}");
+    for (got, want) in albedo.iter().zip(FLOOR_ALBEDO) {
+        // The target is 8-bit sRGB: within a step of the material's linear albedo.
+        assert!((got - want).abs() < 0.006, "albedo {albedo:?}, the material says {FLOOR_ALBEDO:?}");
+    }
+    assert!((field(line, "roughness", 1)[0] - 0.7).abs() < 0.01 && field(line, "metallic", 1)[0] == 0.0, "{line}");
+
+    // Independently of the depth buffer: the pixel's ray from the camera against the plane y = 0.
+    let camera = piazza::render::CameraView::look_at(glam::Vec3::from(CAMERA), glam::Vec3::ZERO, 50.0);
+    let inverse = camera.view_projection(SIZE.0 as f32 / SIZE.1 as f32).inverse();
+    let ndc =
+        glam::Vec2::new((px as f32 + 0.5) / SIZE.0 as f32 * 2.0 - 1.0, 1.0 - (py as f32 + 0.5) / SIZE.1 as f32 * 2.0);
+    let unproject = |z: f32| inverse.project_point3(ndc.extend(z));
+    let (near, through) = (unproject(1.0), unproject(0.5));
+    let direction = (through - near).normalize();
+    let hit = near + direction * (-near.y / direction.y);
+    let probed = glam::Vec3::from_slice(&world);
+    println!("probe world {probed}, ray-plane {hit}");
+    assert!(probed.distance(hit) < 0.02, "probe world {probed} vs ray-plane {hit}");
+    assert!((distance - hit.distance(glam::Vec3::from(CAMERA))).abs() < 0.02, "distance {distance}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_dragged_split_shows_ssao_on_the_left_and_off_on_the_right_like_headless_renders() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-split");
+    let scene = write_scene(&dir);
+    let shot = dir.join("split.png");
+    // Tick "A/B split", drag its line from the middle (320) to 300, hide the panel to see the
+    // whole image, take the screenshot.
+    let script = format!(
+        "@3 key f1\n@6 mouse at 413 56\n@7 mouse left down\n@8 mouse left up\n@12 mouse at 320 180\n@13 mouse left down\n@14 mouse at 310 180\n@15 mouse at 300 180\n@16 mouse left up\n@20 key f1\n@24 screenshot {}\n@25 quit\n",
+        shot.display()
+    );
+    run(&x, &dir, &scene, &script);
+    let viewer = open_rgb(&shot);
+    let scene = scene.to_str().unwrap();
+    let with = headless_render(scene, SIZE, &[], &dir.join("ssao.png"));
+    let without = headless_render(scene, SIZE, &["--no-ssao"], &dir.join("no-ssao.png"));
+    let (left, right) = ((0, 290), (310, SIZE.0 - 310));
+    let compare =
+        |a: &image::RgbImage, b: &image::RgbImage, (x0, w): (u32, u32)| difference(&crop(a, x0, w), &crop(b, x0, w), 8);
+    // Each half must tell the two renders apart, or the comparison below would prove nothing.
+    for (name, half) in [("left", left), ("right", right)] {
+        let (_, share) = compare(&with, &without, half);
+        assert!(share > 0.003, "SSAO changes too little of the {name} half ({:.3}%)", share * 100.0);
+    }
+    let (mean_l, share_l) = compare(&viewer, &with, left);
+    let (mean_r, share_r) = compare(&viewer, &without, right);
+    println!(
+        "left vs SSAO: mean {mean_l:.4}, {:.3}% off; right vs no SSAO: mean {mean_r:.4}, {:.3}% off",
+        share_l * 100.0,
+        share_r * 100.0
+    );
+    assert!(mean_l < 0.5 && share_l < 0.002, "left half vs the SSAO render: mean {mean_l:.3}, {:.3}%", share_l * 100.0);
+    assert!(
+        mean_r < 0.5 && share_r < 0.002,
+        "right half vs the no-SSAO render: mean {mean_r:.3}, {:.3}%",
+        share_r * 100.0
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn save_writes_new_files_beside_the_scene_that_render_as_the_edited_viewer() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-save");
+    let scene = write_scene(&dir);
+    let shot = dir.join("viewer.png");
+    // Exposure 1.5 by keyboard, Save (the button beside the heading) twice, hide, screenshot.
+    let script = format!(
+        "@3 key f1\n{}@12 mouse at 551 13\n@13 mouse left down\n@14 mouse left up\n@16 mouse left down\n@17 mouse left up\n@19 key f1\n@23 screenshot {}\n@24 quit\n",
+        (0..5).map(|i| format!("@{} key right\n", 5 + i)).collect::<String>(),
+        shot.display()
+    );
+    let log = run(&x, &dir, &scene, &script);
+    let (first, second) = (dir.join("bench.edited.jsonc"), dir.join("bench.edited-1.jsonc"));
+    assert!(log.contains(&format!("saved: {}", first.display())), "{log}");
+    assert!(log.contains(&format!("saved: {}", second.display())), "a second save takes a new name:\n{log}");
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), SCENE, "the original is never overwritten");
+    let saved = std::fs::read_to_string(&first).unwrap();
+    assert!(saved.starts_with("// Saved by the piazza workbench from bench.jsonc"), "{saved}");
+    assert!(saved.contains("\"exposure\": 1.5"), "{saved}");
+
+    let viewer = open_rgb(&shot);
+    let reloaded = headless_render(first.to_str().unwrap(), SIZE, &[], &dir.join("reloaded.png"));
+    let original = headless_render(scene.to_str().unwrap(), SIZE, &[], &dir.join("original.png"));
+    let (mean, share) = difference(&viewer, &reloaded, 8);
+    println!("viewer after the edit vs the saved file: mean {mean:.4}, {:.3}% off", share * 100.0);
+    assert!(mean < 0.5 && share < 0.002, "the saved file renders as the viewer did (mean {mean:.3})");
+    let (mean_original, _) = difference(&viewer, &original, 8);
+    assert!(mean_original > 3.0, "and not as the original did ({mean_original:.3})");
+    let _ = std::fs::remove_dir_all(&dir);
+}
