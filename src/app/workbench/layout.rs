@@ -58,4 +58,5 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
         });
     });
     state.split.handle(ctx);
+    state.probe.marker(ctx);
 }

@@ -49,6 +49,15 @@ impl Probe {
         }
     }
 
+    /// A ring around the frozen pixel, over the image.
+    pub fn marker(&self, ctx: &egui::Context) {
+        let Some((x, y)) = self.frozen else { return };
+        let ppp = ctx.pixels_per_point();
+        let at = egui::pos2((x as f32 + 0.5) / ppp, (y as f32 + 0.5) / ppp);
+        let painter = ctx.layer_painter(egui::LayerId::new(egui::Order::Foreground, egui::Id::new("probe marker")));
+        painter.circle_stroke(at, 5.0, egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 220, 0)));
+    }
+
     pub fn ui(&self, ui: &mut egui::Ui) {
         let state = match self.frozen {
             Some((x, y)) => format!("frozen at ({x}, {y}); click it again to follow the cursor"),
@@ -60,7 +69,7 @@ impl Probe {
             return;
         };
         let s = &r.sample;
-        let v3 = |v: [f32; 3]| format!("{:.3} {:.3} {:.3}", v[0], v[1], v[2]);
+        let v3 = |v: [f32; 3]| format!("{:.2} {:.2} {:.2}", v[0], v[1], v[2]);
         egui::Grid::new("probe").num_columns(2).striped(true).show(ui, |ui| {
             let mut row = |name: &str, value: String| {
                 ui.label(name);
@@ -68,16 +77,16 @@ impl Probe {
                 ui.end_row();
             };
             row("pixel", format!("{} {}", s.pixel.0, s.pixel.1));
-            row("depth (reverse-Z)", format!("{:.6}", s.depth));
+            row("depth (rev. Z)", format!("{:.6}", s.depth));
             row("distance", r.distance.map_or("sky".into(), |d| format!("{d:.3}")));
             row("world", r.world.map_or("sky".into(), |w| v3(w.to_array())));
             row("normal", v3(s.normal));
-            row("albedo (linear)", v3(s.albedo));
+            row("albedo", v3(s.albedo));
             row("roughness", format!("{:.3}", s.roughness));
             row("metallic", format!("{:.3}", s.metallic));
-            row("AO (material, SSAO)", format!("{:.3} {:.3}", s.material_ao, s.ssao));
+            row("AO mat. / SSAO", format!("{:.3} {:.3}", s.material_ao, s.ssao));
             row("emissive", v3(s.emissive));
-            row("HDR radiance", v3(s.hdr));
+            row("HDR (linear)", v3(s.hdr));
             row("final sRGB", format!("{} {} {}", s.output[0], s.output[1], s.output[2]));
         });
     }
