@@ -75,50 +75,59 @@ fn crop(img: &image::RgbImage, x0: u32, w: u32) -> image::RgbImage {
 }
 
 #[test]
-fn f1_shows_the_panel_and_the_arrow_keys_raise_exposure_from_its_focused_slider() {
+fn f1_shows_the_panel_its_focused_slider_takes_the_keys_and_esc_gives_them_back_to_the_camera() {
     let x = Xvfb::start();
     let dir = temp_dir("wb-exposure");
     let scene = write_scene(&dir);
     let shot = |n: &str| dir.join(n);
-    // F1 opens the panel with the focus on exposure; five presses of Right add 0.5; F1 hides it
-    // again and the edit stays.
+    // Tab: the fly controller, where W moves. F1 opens the panel with the focus on exposure;
+    // five presses of Right add 0.5; W held while the slider has the keys moves nothing; after
+    // Esc it flies forward; F1 hides the panel and the edit stays.
     let script = format!(
-        "@3 screenshot {}\n@4 key f1\n@8 screenshot {}\n{}@18 screenshot {}\n@19 key f1\n@23 screenshot {}\n@24 quit\n",
+        "@2 key tab\n@3 screenshot {}\n@4 key f1\n@8 screenshot {}\n{}@16 screenshot {}\n\
+         @17 key w down\n@20 key w up\n@22 screenshot {}\n@23 key esc\n@24 key w down\n@27 key w up\n\
+         @29 screenshot {}\n@30 key f1\n@34 screenshot {}\n@35 quit\n",
         shot("before.png").display(),
         shot("panel.png").display(),
         (0..5).map(|i| format!("@{} key right\n", 10 + i)).collect::<String>(),
         shot("brighter.png").display(),
+        shot("typed.png").display(),
+        shot("moved.png").display(),
         shot("hidden.png").display(),
     );
     let log = run(&x, &dir, &scene, &script);
     assert!(log.contains("panel shown") && log.contains("panel hidden"), "{log}");
-    let (before, panel, brighter, hidden) = (
-        open_rgb(&shot("before.png")),
-        open_rgb(&shot("panel.png")),
-        open_rgb(&shot("brighter.png")),
-        open_rgb(&shot("hidden.png")),
+    let img = |n: &str| open_rgb(&shot(n));
+    let (before, panel, brighter, typed, moved, hidden) = (
+        img("before.png"),
+        img("panel.png"),
+        img("brighter.png"),
+        img("typed.png"),
+        img("moved.png"),
+        img("hidden.png"),
     );
+    let image_part = |a: &image::RgbImage, b: &image::RgbImage| {
+        difference(&crop(a, 0, PANEL_LEFT - 8), &crop(b, 0, PANEL_LEFT - 8), 8).0
+    };
+    let panel_part = |a: &image::RgbImage, b: &image::RgbImage| {
+        difference(&crop(a, PANEL_LEFT, SIZE.0 - PANEL_LEFT), &crop(b, PANEL_LEFT, SIZE.0 - PANEL_LEFT), 8).0
+    };
 
     // The panel covers the right of the screenshot (screenshots show what the window shows) and
     // nothing left of it.
-    let (panel_diff, _) =
-        difference(&crop(&before, PANEL_LEFT, SIZE.0 - PANEL_LEFT), &crop(&panel, PANEL_LEFT, SIZE.0 - PANEL_LEFT), 8);
-    assert!(panel_diff > 20.0, "the panel is not in the screenshot (mean difference {panel_diff:.2})");
-    let (image_diff, _) = difference(&crop(&before, 0, PANEL_LEFT - 8), &crop(&panel, 0, PANEL_LEFT - 8), 8);
-    assert!(image_diff < 0.5, "opening the panel changed the image beside it ({image_diff:.3})");
-
+    assert!(panel_part(&before, &panel) > 20.0, "the panel is not in the screenshot");
+    assert!(image_part(&before, &panel) < 0.5, "opening the panel changed the image beside it");
     let floor = |img: &image::RgbImage| luminance(img, 0, 250, 300, 100);
-    let (l0, l1, l2) = (floor(&panel), floor(&brighter), floor(&hidden));
-    println!("floor luminance: exposure 1.0 {l0:.1}, 1.5 {l1:.1}, panel hidden {l2:.1}");
+    let (l0, l1) = (floor(&panel), floor(&brighter));
+    println!("floor luminance: exposure 1.0 {l0:.1}, 1.5 {l1:.1}");
     assert!(l1 > l0 + 8.0, "exposure 1.5 should brighten the floor ({l0:.1} -> {l1:.1})");
-    assert!((l2 - l1).abs() < 1.0, "hiding the panel keeps the edit ({l1:.1} vs {l2:.1})");
-    // Hidden, the window is the plain image again: only the exposure differs from the start.
-    let (right_diff, _) = difference(
-        &crop(&hidden, PANEL_LEFT, SIZE.0 - PANEL_LEFT),
-        &crop(&brighter, PANEL_LEFT, SIZE.0 - PANEL_LEFT),
-        8,
-    );
-    assert!(right_diff > 20.0, "the panel should be gone once hidden");
+    let (still, flown) = (image_part(&brighter, &typed), image_part(&typed, &moved));
+    println!("W while the slider has the keys: {still:.3}; W after Esc: {flown:.3}");
+    assert!(still < 0.5, "W reached the camera while the panel had the keyboard ({still:.3})");
+    assert!(flown > 2.0, "after Esc, W should fly the camera forward ({flown:.3})");
+    // Hidden: the panel is gone, the image (edit and camera) is as it was.
+    assert!(panel_part(&moved, &hidden) > 20.0, "the panel should be gone once hidden");
+    assert!(image_part(&moved, &hidden) < 0.5, "hiding the panel keeps the edit and the view");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -243,5 +252,46 @@ fn save_writes_new_files_beside_the_scene_that_render_as_the_edited_viewer() {
     assert!(mean < 0.5 && share < 0.002, "the saved file renders as the viewer did (mean {mean:.3})");
     let (mean_original, _) = difference(&viewer, &original, 8);
     assert!(mean_original > 3.0, "and not as the original did ({mean_original:.3})");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_panel_scales_with_the_window_scale_factor() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-scale");
+    let scene = write_scene(&dir);
+    let (one, two) = (dir.join("scale1.png"), dir.join("scale2.png"));
+    let size = format!("{}x{}", SIZE.0, SIZE.1);
+    for (factor, shot) in [("1", &one), ("2", &two)] {
+        let script = dir.join(format!("script{factor}.txt"));
+        std::fs::write(&script, format!("@3 key f1\n@6 screenshot {}\n@7 quit\n", shot.display())).unwrap();
+        let args = [
+            scene.to_str().unwrap(),
+            "--validation",
+            "--size",
+            &size,
+            "--paused",
+            "--input-script",
+            script.to_str().unwrap(),
+        ];
+        // winit's X11 backend takes the scale factor from this variable when it is set.
+        let viewer = Viewer::start_with_env(&x, &args, &[("WINIT_X11_SCALE_FACTOR", factor)]);
+        let (ok, log) = viewer.finish(LONG);
+        assert!(ok && log.contains("validation: 0 errors"), "{log}");
+    }
+    // Where the panel's background (egui's dark grey 27) begins, the leftmost over a few rows.
+    let edge = |img: &image::RgbImage| {
+        (300..340)
+            .step_by(10)
+            .filter_map(|y| (0..SIZE.0).find(|&x| img.get_pixel(x, y).0.iter().all(|&c| c.abs_diff(27) <= 3)))
+            .min()
+            .unwrap_or(SIZE.0)
+    };
+    let (e1, e2) = (edge(&open_rgb(&one)), edge(&open_rgb(&two)));
+    let (w1, w2) = (SIZE.0 - e1, SIZE.0 - e2);
+    println!("panel width: scale 1 {w1} px, scale 2 {w2} px");
+    // About PANEL_WIDTH (260) points of background at scale 1, then twice that.
+    assert!((240..=290).contains(&w1), "at scale 1 the panel is {w1} px wide");
+    assert!(w2.abs_diff(2 * w1) <= 6, "at scale 2 it is twice as wide ({w1} -> {w2} px)");
     let _ = std::fs::remove_dir_all(&dir);
 }

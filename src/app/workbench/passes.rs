@@ -167,7 +167,7 @@ mod tests {
     use crate::vk::query::SpanTiming;
 
     fn report(lighting_ms: f64) -> FrameReport {
-        let span = |name: &str, depth, ms| SpanTiming { name: name.into(), depth, ms };
+        let span = |name: &str, depth, ms| SpanTiming { name: name.into(), depth, ms, start_ms: 0.0, cpu_start: None };
         FrameReport {
             passes: vec![span("lighting", 0, lighting_ms), span("post", 0, 1.0), span("post/tonemap", 1, 0.5)],
             cpu_record_ms: 2.0,

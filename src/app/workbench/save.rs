@@ -28,12 +28,12 @@ pub fn save_edits(scene: &Scene, settings: Option<&Settings>, edited: &[NodeId])
         let Some(entry) = find_object(top.get_mut("objects"), &object.name) else { continue };
         let local = scene.hierarchy().local(node);
         let (y, x, z) = local.rotation.to_euler(EulerRot::YXZ);
-        entry.insert("position".into(), json!(local.position.to_array()));
-        entry.insert("rotation".into(), json!([x.to_degrees(), y.to_degrees(), z.to_degrees()]));
-        entry.insert("scale".into(), json!(local.scale.to_array()));
+        entry.insert("position".into(), nums(&local.position.to_array()));
+        entry.insert("rotation".into(), nums(&[x.to_degrees(), y.to_degrees(), z.to_degrees()]));
+        entry.insert("scale".into(), nums(&local.scale.to_array()));
         if let (ObjectKind::Light(light), Some(Value::Object(l))) = (&object.kind, entry.get_mut("light")) {
-            l.insert("color".into(), json!(light.color.to_array()));
-            l.insert("intensity".into(), json!(light.intensity));
+            l.insert("color".into(), nums(&light.color.to_array()));
+            l.insert("intensity".into(), num(light.intensity));
             l.insert("shadows".into(), json!(light.shadows));
         }
     }
@@ -48,13 +48,13 @@ pub fn save_edits(scene: &Scene, settings: Option<&Settings>, edited: &[NodeId])
 }
 
 fn write_settings(top: &mut Map<String, Value>, s: &Settings) {
-    top.insert("tonemap".into(), json!({ "operator": tonemap_name(s.tonemap), "exposure": s.exposure }));
+    top.insert("tonemap".into(), json!({ "operator": tonemap_name(s.tonemap), "exposure": num(s.exposure) }));
     let settings = object_at(top, "settings");
     settings.insert("shadow_filter".into(), json!(s.shadow_filter));
     settings.insert(
         "ssao".into(),
         match s.ssao {
-            Some(a) => json!({ "samples": a.samples, "radius": a.radius, "half_res": a.half_res }),
+            Some(a) => json!({ "samples": a.samples, "radius": num(a.radius), "half_res": a.half_res }),
             None => json!({ "enabled": false }),
         },
     );
@@ -62,11 +62,11 @@ fn write_settings(top: &mut Map<String, Value>, s: &Settings) {
         let f = object_at(object_at(top, "environment"), "fog");
         match fog.mode {
             FogMode::Linear { start, end } => {
-                f.insert("start".into(), json!(start));
-                f.insert("end".into(), json!(end));
+                f.insert("start".into(), num(start));
+                f.insert("end".into(), num(end));
             }
             FogMode::Exponential { density } | FogMode::ExponentialSquared { density } => {
-                f.insert("density".into(), json!(density));
+                f.insert("density".into(), num(density));
             }
         }
     }
@@ -76,8 +76,8 @@ fn write_settings(top: &mut Map<String, Value>, s: &Settings) {
         for (entry, effect) in post.iter_mut().zip(&s.post) {
             let Some(e) = entry.as_object_mut() else { continue };
             match effect {
-                PostEffect::Sharpen { strength } => drop(e.insert("strength".into(), json!(strength))),
-                PostEffect::Edges { threshold, .. } => drop(e.insert("threshold".into(), json!(threshold))),
+                PostEffect::Sharpen { strength } => drop(e.insert("strength".into(), num(*strength))),
+                PostEffect::Edges { threshold, .. } => drop(e.insert("threshold".into(), num(*threshold))),
                 PostEffect::Ascii(a) => {
                     e.insert("cell".into(), json!(a.cell));
                     e.insert("levels".into(), json!(a.levels));
@@ -89,10 +89,19 @@ fn write_settings(top: &mut Map<String, Value>, s: &Settings) {
     // Every light's shadow bias, as the panel sets them together.
     visit_objects(top.get_mut("objects"), &mut |o| {
         if let Some(Value::Object(l)) = o.get_mut("light") {
-            l.insert("shadow_bias".into(), json!(s.shadow_bias));
-            l.insert("shadow_normal_bias".into(), json!(s.shadow_normal_bias));
+            l.insert("shadow_bias".into(), num(s.shadow_bias));
+            l.insert("shadow_normal_bias".into(), num(s.shadow_normal_bias));
         }
     });
+}
+
+/// An `f32` as the JSON number it prints as (`0.05`, not the `0.05000000074505806` of its f64).
+fn num(v: f32) -> Value {
+    v.to_string().parse::<f64>().ok().and_then(serde_json::Number::from_f64).map_or(Value::Null, Value::Number)
+}
+
+fn nums(v: &[f32]) -> Value {
+    Value::Array(v.iter().map(|&x| num(x)).collect())
 }
 
 /// `map[key]` as an object, made when missing.
@@ -101,6 +110,7 @@ fn object_at<'a>(map: &'a mut Map<String, Value>, key: &str) -> &'a mut Map<Stri
     if !slot.is_object() {
         *slot = json!({});
     }
+    // Only on Save, never per frame; the slot was made an object on the line above.
     slot.as_object_mut().expect("made an object just above")
 }
 
