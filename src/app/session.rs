@@ -391,9 +391,15 @@ impl Session {
         );
         let cursor = self.workbench.pointer_over_image().map(|(x, y)| (x as u32, y as u32));
         self.renderer.set_probe(self.workbench.state.probe.target(cursor));
-        let mut inputs =
-            PanelInputs { scene: &mut self.scene, assets: &self.assets, settings: Settings::read(frame), now };
+        let mut inputs = PanelInputs {
+            scene: &mut self.scene,
+            assets: &self.assets,
+            toggles: &mut self.toggles,
+            settings: Settings::read(frame),
+            now,
+        };
         let panel = self.workbench.run(&self.window, |ctx, state| workbench::layout(ctx, state, &mut inputs));
+        self.renderer.set_culling(self.toggles.culling);
         if std::mem::take(&mut self.workbench.state.just_saved) {
             self.watcher.accept_current();
         }

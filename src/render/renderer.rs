@@ -484,7 +484,11 @@ impl Renderer {
                 old.textures.append(new.textures);
                 self.panel_frame = Some(PanelFrame { textures: old.textures, ..new });
             }
-            (old, new) => self.panel_frame = new.or(old.filter(|o| !o.textures.is_empty())),
+            // Hidden now: nothing is drawn, but texture changes egui already sent must still land.
+            (Some(old), None) if !old.textures.is_empty() => {
+                self.panel_frame = Some(PanelFrame { primitives: Vec::new(), ..old });
+            }
+            (_, new) => self.panel_frame = new,
         }
     }
 

@@ -2,6 +2,7 @@
 
 use super::params::Settings;
 use super::{WorkbenchState, PANEL_WIDTH};
+use crate::app::toggles::{Toggles, EFFECT_NAMES};
 use crate::assets::Assets;
 use crate::scene::Scene;
 use std::time::Instant;
@@ -10,6 +11,8 @@ use std::time::Instant;
 pub struct PanelInputs<'a> {
     pub scene: &'a mut Scene,
     pub assets: &'a Assets,
+    /// The number keys' pass switches, also ticked here.
+    pub toggles: &'a mut Toggles,
     /// This frame's parameters as the scene file made them (before the panel's edits).
     pub settings: Settings,
     pub now: Instant,
@@ -48,6 +51,7 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
                 state.params.ui(ui, &inputs.settings, state.focus_first);
             });
             egui::CollapsingHeader::new("Passes").default_open(true).show(ui, |ui| {
+                switches(ui, inputs.toggles);
                 state.history.ui(ui, inputs.now, state.cpu_ms);
             });
             egui::CollapsingHeader::new("Probe").default_open(true).show(ui, |ui| state.probe.ui(ui));
@@ -59,4 +63,20 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
     });
     state.split.handle(ctx);
     state.probe.marker(ctx);
+}
+
+/// The passes' on/off switches (the same flags as the number keys).
+fn switches(ui: &mut egui::Ui, t: &mut Toggles) {
+    ui.horizontal_wrapped(|ui| {
+        ui.checkbox(&mut t.ssao, "SSAO");
+        ui.checkbox(&mut t.shadows, "shadows");
+        ui.checkbox(&mut t.fog, "fog");
+        ui.checkbox(&mut t.culling, "culling");
+        ui.checkbox(&mut t.post, "post");
+        for (on, name) in t.effects.iter_mut().zip(EFFECT_NAMES) {
+            ui.checkbox(on, name);
+        }
+        ui.checkbox(&mut t.wireframe, "wireframe");
+        ui.checkbox(&mut t.bounds, "bounds");
+    });
 }
