@@ -90,7 +90,10 @@ impl PassHistory {
         let cpu_x0 = rect.left() + gpu_w + gap;
         let cpu_bar = (rect.right() - cpu_x0) / GRAPH_FRAMES as f32;
         let scale = rect.height() / peak as f32;
+        // Newest at the right edge, as a rolling graph fills in from the right.
+        let skip = GRAPH_FRAMES - self.samples.len();
         for (i, s) in self.samples.iter().enumerate() {
+            let i = i + skip;
             let mut y = rect.bottom();
             for (name, depth, ms) in &s.passes {
                 if *depth != 0 {
@@ -117,7 +120,7 @@ impl PassHistory {
                 egui::Color32::from_gray(200),
             );
         }
-        let label = format!("GPU per pass (stacked) | CPU; top = {peak:.2} ms");
+        let label = format!("GPU by pass | CPU   top {peak:.1} ms");
         painter.text(
             rect.left_top(),
             egui::Align2::LEFT_TOP,
