@@ -14,12 +14,14 @@
 //! @30 resize 0 0       # minimised: the viewer stops drawing (frames stop counting)
 //! +2000 resize 320 180 # 2000 ms after the previous event (frames do not advance while minimised)
 //! @40 screenshot /tmp/shot.png
+//! @40 fault pass lighting  # the next frame fails there (prepare, resources, upload, submit, pass NAME)
 //! @41 quit
 //! ```
 //!
 //! Events fire in order, each no earlier than its time and never before the one above it.
 
 use super::keymap::{Button, Key};
+use crate::render::recovery::{FaultPoint, FAULT_PASSES};
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -48,6 +50,8 @@ pub enum ScriptEvent {
     /// 0 in either dimension is a simulated minimise.
     Resize(u32, u32),
     Screenshot(PathBuf),
+    /// The next frame fails at this point (fault injection, for tests of recovery).
+    Fault(FaultPoint),
     Quit,
 }
 
@@ -118,8 +122,17 @@ pub fn parse_line(raw: &str) -> Result<Option<ScriptLine>, String> {
             }
             ScriptEvent::Screenshot(PathBuf::from(path))
         }
+        ["fault", ..] => {
+            let point = rest["fault".len()..].trim();
+            ScriptEvent::Fault(FaultPoint::parse(point).ok_or_else(|| {
+                format!(
+                    "bad fault point {point:?} (prepare, resources, upload, submit, or pass NAME with NAME one of {})",
+                    FAULT_PASSES.join(", ")
+                )
+            })?)
+        }
         ["quit"] => ScriptEvent::Quit,
-        _ => return Err(format!("unknown event {rest:?} (key, mouse, wheel, resize, screenshot, quit)")),
+        _ => return Err(format!("unknown event {rest:?} (key, mouse, wheel, resize, screenshot, fault, quit)")),
     };
     Ok(Some(ScriptLine { when, event }))
 }
@@ -170,7 +183,7 @@ mod tests {
     #[test]
     fn every_event_kind_parses() {
         let text = "# a test\n\n@1 key c\n@2 key w down # held\n@3 mouse right down\n@3 mouse move 4 -2.5\n\
-                    +10 wheel -1\n@4 resize 0 0\n@5 screenshot /tmp/a b.png\n@6 quit\n";
+                    +10 wheel -1\n@4 resize 0 0\n@5 screenshot /tmp/a b.png\n@5 fault pass lighting\n@6 quit\n";
         let lines = parse_script(text, "t").unwrap();
         let events: Vec<_> = lines.iter().map(|l| l.event.clone()).collect();
         assert_eq!(
@@ -183,6 +196,7 @@ mod tests {
                 ScriptEvent::Wheel(-1.0),
                 ScriptEvent::Resize(0, 0),
                 ScriptEvent::Screenshot(PathBuf::from("/tmp/a b.png")),
+                ScriptEvent::Fault(FaultPoint::Pass("lighting")),
                 ScriptEvent::Quit,
             ]
         );
@@ -197,6 +211,7 @@ mod tests {
         assert!(parse_script("1 key c", "s").is_err());
         assert!(parse_script("@1 key nosuchkey", "s").is_err());
         assert!(parse_script("@1 screenshot", "s").is_err());
+        assert!(parse_script("@1 fault pass nosuchpass", "s").unwrap_err().contains("lighting"));
     }
 
     #[test]

@@ -13,11 +13,12 @@ use super::viewer::ViewerDesc;
 use super::watch::Watcher;
 use crate::assets::Assets;
 use crate::render::present::PresentTarget;
+use crate::render::recovery::FaultPoint;
 use crate::render::scene_upload::SceneGpu;
 use crate::render::{Renderer, RendererDesc};
 use crate::scene::Scene;
 use crate::vk::swapchain::{Surface, Swapchain};
-use crate::vk::{Context, ContextDesc, VkResult};
+use crate::vk::{Context, ContextDesc, VkError, VkResult};
 use anyhow::Context as _;
 use ash::vk;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
@@ -59,6 +60,8 @@ pub struct Session {
     toggles: Toggles,
     show_hud: bool,
     show_help: bool,
+    /// The last frame's error, so a failure that repeats every frame is printed once.
+    last_frame_error: Option<String>,
 }
 
 fn sphere(scene: &Scene, assets: &Assets) -> SceneSphere {
@@ -96,14 +99,14 @@ impl Session {
         let rig =
             CameraRig::new(ControllerKind::Orbit, &camera.world, camera.camera.projection, sphere(&scene, &assets));
         let now = Instant::now();
-        let watcher = Watcher::for_scene(&desc.scene, now);
+        let watcher = Watcher::for_scene(&desc.scene);
         println!(
             "viewer: {} ({} scene files watched under {}); H for help",
             scene.name,
             watcher.len(),
             watcher.root().display()
         );
-        let shader_watch = desc.shaders.as_deref().and_then(|root| match ShaderWatch::new(root, now) {
+        let shader_watch = desc.shaders.as_deref().and_then(|root| match ShaderWatch::new(root) {
             Ok(w) => {
                 println!("shaders: hot reload on, {} files watched under {}", w.len(), w.root().display());
                 Some(w)
@@ -137,6 +140,7 @@ impl Session {
             toggles: Toggles::default(),
             show_hud: false,
             show_help: false,
+            last_frame_error: None,
         })
     }
 
@@ -148,6 +152,11 @@ impl Session {
 
     pub fn request_screenshot(&mut self, target: ShotTarget) {
         self.shots.push(target);
+    }
+
+    /// Makes the next frame fail at `point` (input scripts' `fault`, for tests of recovery).
+    pub fn inject_fault(&mut self, point: FaultPoint) {
+        self.renderer.inject_fault(point);
     }
 
     /// Does a one-shot action; returns false for Quit, which the event loop carries out.
@@ -256,12 +265,12 @@ impl Session {
     }
 
     /// Reloads the scene or recompiles shaders when a watched file changed (between frames).
-    pub fn poll_files(&mut self, now: Instant) {
-        if self.watcher.poll(now).is_some() {
+    pub fn poll_files(&mut self) {
+        if self.watcher.poll().is_some() {
             self.reload();
         }
         if let Some(shaders) = self.shader_watch.as_mut() {
-            shaders.poll(now, &mut self.renderer, self.frames);
+            shaders.poll(&mut self.renderer, self.frames);
         }
     }
 
@@ -321,10 +330,26 @@ impl Session {
         };
         let target = PresentTarget {
             image: swapchain.images[index as usize],
+            view: swapchain.views[index as usize],
+            format: swapchain.format,
+            method: swapchain.method,
             extent: swapchain.extent,
             render_finished: swapchain.render_finished[index as usize].raw,
         };
-        self.renderer.render_and_present(&frame, target)?;
+        match self.renderer.render_and_present(&frame, target) {
+            Ok(()) => self.last_frame_error = None,
+            Err(e @ VkError::DeviceLost { .. }) => return Err(e.into()),
+            // The renderer recovered (the image is presentable, black this once): say why,
+            // once per distinct error, and go on, so a bad shader edit or a failed allocation
+            // does not end the session.
+            Err(e) => {
+                let message = e.to_string();
+                if self.last_frame_error.as_deref() != Some(message.as_str()) {
+                    eprintln!("frame {} failed: {message}", self.frames + 1);
+                }
+                self.last_frame_error = Some(message);
+            }
+        }
         if !swapchain.present(index)? {
             self.needs_resize = true;
         }

@@ -173,6 +173,7 @@ impl ViewerApp {
                     let _ = session.window.request_inner_size(winit::dpi::PhysicalSize::new(w, h));
                 }
                 ScriptEvent::Screenshot(path) => session.request_screenshot(ShotTarget::Path(path)),
+                ScriptEvent::Fault(point) => session.inject_fault(point),
                 ScriptEvent::Quit => self.quit(event_loop),
             }
         }
@@ -246,10 +247,9 @@ impl ApplicationHandler<ScriptArrived> for ViewerApp {
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
         self.run_script(event_loop);
-        let now = Instant::now();
         match self.session.as_mut() {
             Some(session) if !session.minimised => {
-                session.poll_files(now);
+                session.poll_files();
                 event_loop.set_control_flow(ControlFlow::Poll);
                 session.window.request_redraw();
             }

@@ -217,6 +217,12 @@ impl AsciiPass {
         Ok(())
     }
 
+    /// Forgets what its images hold (see `Targets::forget_contents`).
+    pub fn forget_contents(&mut self) {
+        self.edges.access = ImageAccess::Undefined;
+        self.cells.access = ImageAccess::Undefined;
+    }
+
     /// Records `edges`, `cells` and `compose` (nested in the caller's `ascii` span).
     pub fn record(
         &mut self,

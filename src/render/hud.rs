@@ -82,6 +82,13 @@ impl HudPass {
         })
     }
 
+    /// Forgets what the image holds, after a frame that was recorded but never submitted (its
+    /// upload never ran): the next frame uploads the text again, from `UNDEFINED`.
+    pub fn forget_contents(&mut self) {
+        self.access = ImageAccess::Undefined;
+        self.shown = None;
+    }
+
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
         vec![&mut self.pipeline]

@@ -1,6 +1,7 @@
 //! `record_pass`: every pass is recorded inside one debug label and one GPU timestamp span, so
 //! timings are keyed by name and a capture tool shows the frame as the list of passes.
 
+use super::recovery::{injected, FaultPoint};
 use crate::vk::query::TimestampQueries;
 use crate::vk::{Device, VkResult};
 use ash::vk;
@@ -11,11 +12,24 @@ pub struct PassContext<'a> {
     pub cmd: vk::CommandBuffer,
     pub device: &'a Device,
     timestamps: Option<&'a mut TimestampQueries>,
+    /// A pass a test asked to fail (`Renderer::inject_fault`).
+    fault: Option<FaultPoint>,
 }
 
 impl<'a> PassContext<'a> {
     pub fn new(device: &'a Device, cmd: vk::CommandBuffer, timestamps: Option<&'a mut TimestampQueries>) -> Self {
-        PassContext { cmd, device, timestamps }
+        PassContext { cmd, device, timestamps, fault: None }
+    }
+
+    /// Makes the pass `FaultPoint::Pass(name)` fail once its label and span are open (other
+    /// points are ignored here and handed back by [`PassContext::unused_fault`]).
+    pub fn fail_in_pass(&mut self, fault: Option<FaultPoint>) {
+        self.fault = fault;
+    }
+
+    /// The fault given to [`PassContext::fail_in_pass`] if no pass consumed it.
+    pub fn unused_fault(&mut self) -> Option<FaultPoint> {
+        self.fault.take()
     }
 
     /// Records `body` as the pass `name`, nested inside any pass that is recording it.
@@ -29,7 +43,13 @@ impl<'a> PassContext<'a> {
         if let Some(t) = self.timestamps.as_deref_mut() {
             t.begin(self.cmd, name);
         }
-        let result = body(self);
+        let result = match self.fault {
+            Some(point @ FaultPoint::Pass(pass)) if pass == name => {
+                self.fault = None;
+                Err(injected(point))
+            }
+            _ => body(self),
+        };
         if let Some(t) = self.timestamps.as_deref_mut() {
             t.end(self.cmd);
         }

@@ -109,6 +109,11 @@ impl PostChain {
         Ok(())
     }
 
+    /// Forgets what the effects' own images hold (see `Targets::forget_contents`).
+    pub fn forget_contents(&mut self) {
+        self.ascii.forget_contents();
+    }
+
     fn write_sets(&self, device: &Device, t: &Targets) {
         for (set, source) in self.sets.iter().zip([t.ldr_a.image.view, t.ldr_b.image.view]) {
             update_set(
@@ -135,11 +140,6 @@ impl PostChain {
             PostEffect::Fxaa => "fxaa",
             PostEffect::Ascii(_) => "ascii",
         }
-    }
-
-    /// Whether this build draws `effect` (every effect of the scene format, now).
-    pub fn supports(_effect: &PostEffect) -> bool {
-        true
     }
 
     /// Records `effect` reading `source` and writing `ldr_a`/`ldr_b` (the other one) or, when

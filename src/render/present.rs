@@ -1,17 +1,52 @@
 //! Copying the finished output into a swapchain image for presentation.
 
 use super::pass::PassContext;
+use super::present_draw::{DrawTarget, PresentDrawPass};
 use super::targets::Targets;
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::swapchain::PresentMethod;
+use crate::vk::VkResult;
 use ash::vk;
 
 /// The swapchain image a frame ends in, and the semaphore that says it is done.
 #[derive(Clone, Copy, Debug)]
 pub struct PresentTarget {
     pub image: vk::Image,
+    /// A colour view of `image`, for [`PresentMethod::Draw`].
+    pub view: vk::ImageView,
+    pub format: vk::Format,
     pub extent: vk::Extent2D,
+    /// Blit, or draw where the swapchain does not allow a blit (see `vk::swapchain`).
+    pub method: PresentMethod,
     /// Signalled when the frame has written `image` (the swapchain's per-image semaphore).
     pub render_finished: vk::Semaphore,
+}
+
+/// Copies the output into the swapchain image by the target's method, leaving it for present.
+pub fn record_present(
+    ctx: &PassContext,
+    targets: &mut Targets,
+    to: &PresentTarget,
+    draw: &mut PresentDrawPass,
+) -> VkResult<()> {
+    match to.method {
+        PresentMethod::Blit => {
+            record_present_blit(ctx, targets, to);
+            Ok(())
+        }
+        PresentMethod::Draw { encode_srgb } => {
+            let target = DrawTarget {
+                image: to.image,
+                view: to.view,
+                format: to.format,
+                extent: to.extent,
+                encode_srgb,
+                from: ImageAccess::SwapchainAcquired,
+                to: ImageAccess::Present,
+            };
+            draw.record(ctx, targets, &target)
+        }
+    }
 }
 
 /// Blits `output` into the swapchain image (scaling if a resize is still catching up) and hands

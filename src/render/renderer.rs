@@ -18,8 +18,10 @@ use super::materials::{Materials, TextureUpload};
 use super::pass::PassContext;
 use super::pipelines::{MeshPass, MeshPipelines, PipelineKey};
 use super::post_chain::{PostChain, Source};
-use super::present::{record_present_blit, PresentTarget};
+use super::present::{record_present, PresentTarget};
+use super::present_draw::{DrawTarget, PresentDrawPass};
 use super::readback::{read_target, Pixels};
+use super::recovery::{injected, recover, FaultPoint};
 use super::scene_input::CubeMapId;
 use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, TextureId};
 use super::shadow::maps::ShadowMaps;
@@ -100,6 +102,8 @@ pub struct Renderer {
     post_chain: PostChain,
     debug: DebugPass,
     hud: HudPass,
+    /// Presents by drawing where the swapchain does not allow a blit.
+    present_draw: PresentDrawPass,
     /// Text the HUD pass draws over the output (`None`: no HUD).
     hud_text: Option<String>,
     pipelines: MeshPipelines,
@@ -141,6 +145,8 @@ pub struct Renderer {
     last_cpu_ms: f64,
     /// The CPU steps of the frame in flight in each slot, until `finish` reports them.
     cpu_timelines: Vec<Option<CpuTimeline>>,
+    /// Where the next frame fails, when a test asked for it (`inject_fault`).
+    fault: Option<FaultPoint>,
     device: Arc<Device>,
 }
 
@@ -178,6 +184,7 @@ impl Renderer {
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
             debug: DebugPass::new(device, &frame_layout, n)?,
             hud: HudPass::new(device, n)?,
+            present_draw: PresentDrawPass::new(device, &targets)?,
             hud_text: None,
             pipelines: MeshPipelines::new(device, cache),
             cube_maps: Vec::new(),
@@ -210,6 +217,7 @@ impl Renderer {
             last_report: FrameReport::default(),
             last_cpu_ms: 0.0,
             cpu_timelines: vec![None; n],
+            fault: None,
             device: device.clone(),
         })
     }
@@ -306,6 +314,7 @@ impl Renderer {
         all.extend(self.post_chain.pipelines());
         all.extend(self.debug.pipelines());
         all.extend(self.hud.pipelines());
+        all.extend(self.present_draw.pipelines());
         all
     }
 
@@ -325,6 +334,7 @@ impl Renderer {
         self.lighting.resize(&self.device, &self.targets);
         self.tonemap.resize(&self.device, &self.targets);
         self.post_chain.resize(&self.device, &self.targets)?;
+        self.present_draw.resize(&self.targets);
         Ok(())
     }
 
@@ -473,15 +483,60 @@ impl Renderer {
         self.culling = on;
     }
 
-    /// Records and submits a frame; returns its slot.
+    /// Makes the next frame fail at `point` (once), for tests of what a failed frame leaves
+    /// behind: the frame after it must complete, with no hang and no validation error.
+    #[doc(hidden)]
+    pub fn inject_fault(&mut self, point: FaultPoint) {
+        self.fault = Some(point);
+    }
+
+    /// Fails here if a test asked for a fault at `point`.
+    fn fault_at(&mut self, point: FaultPoint) -> VkResult<()> {
+        match self.fault {
+            Some(p) if p == point => {
+                self.fault = None;
+                Err(injected(point))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Records and submits a frame; returns its slot. A frame that fails after reserving its
+    /// slot is recovered (see `recovery.rs`) before the error is returned, so the next frame
+    /// neither hangs on the slot's fence nor starts from layouts the GPU never reached.
     fn submit(&mut self, scene: &RenderScene, present: Option<PresentTarget>) -> VkResult<usize> {
         let started = Instant::now();
         let mut cpu = CpuTimeline::start();
         self.begin_frame()?;
         cpu.lap("begin");
         let slot = self.reserved.take().ok_or_else(|| VkError::Other("no frame slot reserved".into()))?;
+        let number = self.device.begin_frame();
+        match self.record_and_submit(slot, number, scene, present, started, cpu) {
+            Ok(()) => Ok(slot),
+            Err(e) => {
+                self.targets.forget_contents();
+                self.shadow_maps.forget_contents();
+                self.post_chain.forget_contents();
+                self.hud.forget_contents();
+                recover(&self.device, &mut self.frames[slot], present, number);
+                Err(e)
+            }
+        }
+    }
+
+    fn record_and_submit(
+        &mut self,
+        slot: usize,
+        number: u64,
+        scene: &RenderScene,
+        present: Option<PresentTarget>,
+        started: Instant,
+        mut cpu: CpuTimeline,
+    ) -> VkResult<()> {
+        self.fault_at(FaultPoint::Prepare)?;
         self.prepare(scene)?;
         cpu.lap("prepare");
+        self.fault_at(FaultPoint::Resources)?;
         let (size, layers, cubes) =
             (scene.shadows.map_size.max(16), self.shadow_plan.layers_2d, self.shadow_plan.cubes);
         if !self.shadow_maps.fits(size, layers, cubes) {
@@ -511,13 +566,13 @@ impl Renderer {
             self.tonemap.set_skybox(&self.device, view);
             self.bound_skybox = scene.skybox;
         }
-        let number = self.device.begin_frame();
         let device = self.device.clone();
         let mut uniforms = frame_uniforms(scene, self.targets.extent, self.lights.len(), self.objects.len());
         uniforms.post.y = u32::from(self.bound_skybox.is_some());
         uniforms.counts.z = self.light_tiles.tiles_x;
+        self.fault_at(FaultPoint::Upload)?;
+        let fault = self.fault.take();
         let frame = &mut self.frames[slot];
-        frame.fence.reset()?;
         // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
         unsafe { device.raw.reset_command_pool(frame.pool.raw, vk::CommandPoolResetFlags::empty()) }
             .call("vkResetCommandPool")?;
@@ -552,6 +607,7 @@ impl Renderer {
             debug,
             hud,
             hud_text,
+            present_draw,
             meshes,
             materials,
             pipelines,
@@ -559,6 +615,7 @@ impl Renderer {
             ..
         } = self;
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
+        ctx.fail_in_pass(fault);
         // The frame, pass by pass, in DESIGN.md's order.
         let shadow_draws =
             ctx.record_pass("shadow", |ctx| shadow.record(ctx, shadow_plan, shadow_maps, set, scene, boxes, meshes))?;
@@ -569,7 +626,7 @@ impl Renderer {
             None => lighting.record_neutral_ao(&ctx, targets),
         }
         ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set))?;
-        let effects: Vec<&PostEffect> = scene.post.iter().filter(|e| PostChain::supports(e)).collect();
+        let effects: Vec<&PostEffect> = scene.post.iter().collect();
         ctx.record_pass("post", |ctx| {
             let extent = targets.extent;
             ctx.record_pass("tonemap", |ctx| {
@@ -597,12 +654,11 @@ impl Renderer {
             ctx.record_pass("hud", |ctx| hud.record(ctx, slot, text, &mut targets.output, extent))?;
         }
         if let Some(present) = &present {
-            ctx.record_pass("present", |ctx| {
-                record_present_blit(ctx, targets, present);
-                Ok(())
-            })?;
+            ctx.record_pass("present", |ctx| record_present(ctx, targets, present, present_draw))?;
         }
+        let fault = ctx.unused_fault();
         drop(ctx);
+        self.fault = fault;
         self.counters = PassCounters { culled: self.culled, ..counters };
         self.shadow_draws = shadow_draws;
 
@@ -623,13 +679,19 @@ impl Renderer {
             .command_buffer_infos(std::slice::from_ref(&cmd_info))
             .wait_semaphore_infos(waits.as_slice())
             .signal_semaphore_infos(signals.as_slice());
+        if self.fault.take() == Some(FaultPoint::Submit) {
+            return Err(injected(FaultPoint::Submit));
+        }
+        // Reset right before the submit that signals it: an error earlier in the frame leaves
+        // the fence signalled, so nothing can wait on it forever.
+        frame.fence.reset()?;
         // SAFETY: the queue is only used from the renderer's thread.
         unsafe { device.raw.queue_submit2(device.queue, &[submit], frame.fence.raw) }.call("vkQueueSubmit2")?;
         frame.submitted = number;
         cpu.lap("submit");
         self.cpu_timelines[slot] = Some(cpu);
         self.last_cpu_ms = started.elapsed().as_secs_f64() * 1e3;
-        Ok(slot)
+        Ok(())
     }
 
     /// Waits for the last submission from `slot` (if any), frees what it retired and reads its
@@ -663,6 +725,17 @@ impl Renderer {
             cpu,
         };
         Ok(())
+    }
+
+    /// Draws the last frame's output into `to` as the present fallback does, and waits: for
+    /// tests of that path on an image of any format, without a swapchain.
+    #[doc(hidden)]
+    pub fn draw_output_into(&mut self, to: &DrawTarget) -> VkResult<()> {
+        let device = self.device.clone();
+        let (targets, pass) = (&mut self.targets, &mut self.present_draw);
+        crate::vk::command::submit_and_wait(&device, "present draw", |cmd| {
+            pass.record(&PassContext::new(&device, cmd, None), targets, to)
+        })
     }
 
     /// The shadow views of the last frame (cascades, spot lights, cube faces).

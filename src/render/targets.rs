@@ -97,9 +97,21 @@ impl Targets {
             hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color)?,
             ldr_a: Target::new(device, "ldr_a", extent, LDR_FORMAT, color)?,
             ldr_b: Target::new(device, "ldr_b", extent, LDR_FORMAT, color)?,
-            output: Target::new(device, "output", extent, OUTPUT_FORMAT, U::COLOR_ATTACHMENT)?,
+            // Sampled by the present fallback (a draw where a blit is not allowed).
+            output: Target::new(device, "output", extent, OUTPUT_FORMAT, U::COLOR_ATTACHMENT | U::SAMPLED)?,
             ao_extent,
         })
+    }
+
+    /// Forgets what every target holds: after a frame whose commands were recorded but never
+    /// submitted, the layouts tracked on the CPU no longer match the images, so the next use
+    /// of each must start from `UNDEFINED` (always a valid old layout).
+    pub fn forget_contents(&mut self) {
+        for name in ["ao_raw", "ldr_a", "ldr_b"].into_iter().chain(TARGET_NAMES) {
+            if let Some(target) = self.get_mut(name) {
+                target.access = ImageAccess::Undefined;
+            }
+        }
     }
 
     pub fn get_mut(&mut self, name: &str) -> Option<&mut Target> {

@@ -34,6 +34,9 @@ pub enum VkError {
     DeviceLost { call: &'static str },
     #[error("allocating memory for {name}: {source}")]
     Alloc { name: String, source: gpu_allocator::AllocationError },
+    /// A failure a test asked for (fault injection), at the named point of a frame.
+    #[error("injected fault at {0}")]
+    InjectedFault(String),
     #[error("{0}")]
     Other(String),
 }

@@ -56,6 +56,12 @@ impl ShadowMaps {
         })
     }
 
+    /// Forgets what the maps hold (see [`crate::render::targets::Targets::forget_contents`]).
+    pub fn forget_contents(&mut self) {
+        self.access_2d = ImageAccess::Undefined;
+        self.access_cubes = ImageAccess::Undefined;
+    }
+
     /// Whether these maps can hold a plan needing `layers_2d` layers and `cubes` cubes at `size`.
     pub fn fits(&self, size: u32, layers_2d: u32, cubes: u32) -> bool {
         self.size == size && self.layers_2d >= layers_2d && self.cubes >= cubes
