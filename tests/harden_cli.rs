@@ -107,13 +107,8 @@ fn output_into_a_read_only_folder_fails_with_the_reason_and_leaves_nothing() {
     let out = ro.join("x.png");
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_piazza"));
     cmd.args(["render", "--size", "32x18", "-o"]).arg(&out).arg(SCENE);
-    let (run, reason) = match run_with_read_only(&ro, &mut cmd) {
-        Ok(ran) => ran,
-        Err(why) => {
-            eprintln!("skipped: {why}");
-            return;
-        }
-    };
+    // No way to make a read-only folder is a failure, not a pass: the test must be able to fail.
+    let (run, reason) = run_with_read_only(&ro, &mut cmd).unwrap_or_else(|why| panic!("cannot run this test: {why}"));
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(1), "{stderr}");
     // The message names the file and the reason, and is the last thing printed.
