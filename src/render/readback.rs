@@ -111,7 +111,7 @@ impl Pixels {
             vk::Format::R16G16B16A16_SFLOAT => self
                 .bytes
                 .chunks_exact(8)
-                .map(|c| [0, 1, 2, 3].map(|i| f16_to_f32(u16::from_le_bytes([c[2 * i], c[2 * i + 1]]))))
+                .map(|c| [0, 1, 2, 3].map(|i| half::f16::from_le_bytes([c[2 * i], c[2 * i + 1]]).to_f32()))
                 .collect(),
             vk::Format::R32G32B32A32_SFLOAT => self
                 .bytes
@@ -157,31 +157,19 @@ pub fn linear_to_srgb(c: f32) -> u8 {
     (s * 255.0).round() as u8
 }
 
-/// IEEE 754 half to single precision (no dependency for one conversion).
-pub fn f16_to_f32(h: u16) -> f32 {
-    let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
-    let exponent = i32::from((h >> 10) & 0x1f);
-    let mantissa = f32::from(h & 0x3ff);
-    match exponent {
-        0 => sign * mantissa * 2f32.powi(-24),
-        31 if mantissa == 0.0 => sign * f32::INFINITY,
-        31 => f32::NAN,
-        e => sign * (1.0 + mantissa / 1024.0) * 2f32.powi(e - 15),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn half_floats_decode() {
-        assert_eq!(f16_to_f32(0x3c00), 1.0);
-        assert_eq!(f16_to_f32(0xc000), -2.0);
-        assert_eq!(f16_to_f32(0x3555), 0.333_251_95);
-        assert_eq!(f16_to_f32(0x0001), 2f32.powi(-24));
-        assert!(f16_to_f32(0x7c00).is_infinite());
-        assert!(f16_to_f32(0x7e00).is_nan());
+    fn half_float_targets_decode_to_linear_values() {
+        let halves: [u16; 4] = [0x3c00, 0xc000, 0x3555, 0x7c00]; // 1, -2, 0.333, +inf
+        let bytes = halves.iter().flat_map(|h| h.to_le_bytes()).collect();
+        let pixels = Pixels { width: 1, height: 1, format: vk::Format::R16G16B16A16_SFLOAT, bytes };
+        let [r, g, b, a] = pixels.to_linear()[0];
+        assert_eq!((r, g), (1.0, -2.0));
+        assert_eq!(b, 0.333_251_95);
+        assert!(a.is_infinite());
     }
 
     #[test]
