@@ -21,12 +21,12 @@ pub struct ShaderWatch {
 }
 
 impl ShaderWatch {
-    pub fn new(root: &Path, now: Instant) -> Result<ShaderWatch, String> {
+    pub fn new(root: &Path) -> Result<ShaderWatch, String> {
         if !root.is_dir() {
             return Err(format!("{}: no such folder", root.display()));
         }
         Ok(ShaderWatch {
-            watcher: Watcher::new(root, SHADER_FILES, now),
+            watcher: Watcher::new(root, SHADER_FILES),
             sources: ShaderSources::new(root)?,
             errors: BTreeMap::new(),
         })
@@ -63,8 +63,8 @@ impl ShaderWatch {
 
     /// Recompiles and rebuilds when a watched file changed (called between frames). Reports on
     /// stdout, errors on stderr; `frame` is the number of frames presented so far.
-    pub fn poll(&mut self, now: Instant, renderer: &mut Renderer, frame: u64) {
-        if let Some(edited) = self.watcher.poll(now) {
+    pub fn poll(&mut self, renderer: &mut Renderer, frame: u64) {
+        if let Some(edited) = self.watcher.poll() {
             self.reload(&edited, renderer, frame);
         }
     }

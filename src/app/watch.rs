@@ -1,120 +1,175 @@
-//! Hot reload without a file-watching dependency: every few hundred milliseconds, the
-//! modification time and size of each watched file under a folder is compared with the last
-//! look. The folder is watched rather than the files, because editors save by writing a new file
-//! and renaming it over the old one (a new inode a per-file watch loses). A change is reported
-//! once the files have stopped changing for one poll (debounced), so a save that writes several
-//! files reloads once. The viewer watches the scene's folder and the GLSL folder.
+//! Hot reload: file events under a folder (inotify through `notify`), debounced by
+//! `notify-debouncer-full`. The folder is watched rather than the files, because editors save
+//! by writing a new file and renaming it over the old one (a new inode that a per-file watch
+//! loses); the full debouncer stitches such a rename into one change of the target path. A
+//! change is reported once the folder has been quiet for [`SETTLE`], so a save that writes
+//! several files reloads once. Where native events are unavailable (inotify's watch limit
+//! reached, a file system without events), notify's poll watcher takes over, with a warning.
+//! The viewer watches the scene's folder and the GLSL folder.
 
-use std::collections::BTreeMap;
+use notify_debouncer_full::notify::{self, EventKind, PollWatcher, RecommendedWatcher, RecursiveMode};
+use notify_debouncer_full::{new_debouncer_opt, DebounceEventResult, Debouncer, RecommendedCache};
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant, SystemTime};
+use std::sync::mpsc::{channel, Receiver};
+use std::time::Duration;
+#[cfg(test)]
+use std::time::Instant;
 
-/// How often the folder is looked at: stat-ing a few dozen files costs microseconds.
-pub const POLL_INTERVAL: Duration = Duration::from_millis(250);
+/// How long the folder must be quiet before a change is reported.
+pub const SETTLE: Duration = Duration::from_millis(250);
 /// File kinds a scene is made of: scene and material JSON, meshes and their MTL files.
 /// Images are left out so screenshots saved next to a scene do not trigger reloads.
 pub const SCENE_FILES: &[&str] = &["json", "jsonc", "obj", "mtl"];
 /// Shader stages and the headers they include.
 pub const SHADER_FILES: &[&str] = &["vert", "frag", "comp", "glsl"];
-/// Bounds the walk when a scene sits in a huge folder (a home directory, say).
-const MAX_FILES: usize = 4096;
+/// Folders deeper than this below the root are not reported (a scene in a huge tree).
 const MAX_DEPTH: usize = 4;
 
-type Snapshot = BTreeMap<PathBuf, (Option<SystemTime>, u64)>;
+/// The debouncer in use: native events, or polling where those could not be had. Held only to
+/// be dropped: dropping a debouncer stops its thread and the watch.
+#[allow(dead_code)]
+enum Backend {
+    Native(Debouncer<RecommendedWatcher, RecommendedCache>),
+    Poll(Debouncer<PollWatcher, RecommendedCache>),
+    /// Neither could watch the folder (it does not exist, say): nothing is ever reported.
+    None,
+}
 
 pub struct Watcher {
     root: PathBuf,
     extensions: &'static [&'static str],
-    /// The files as of the last reported change (or the start).
-    reported: Snapshot,
-    /// The files as of the last poll.
-    snapshot: Snapshot,
-    next_poll: Instant,
+    events: Receiver<DebounceEventResult>,
+    /// Files watched when the watcher started (for the viewer's start-up line).
+    files_at_start: usize,
+    _backend: Backend,
 }
 
 impl Watcher {
     /// Watches the files with one of `extensions` in `root` and the folders below it.
-    pub fn new(root: &Path, extensions: &'static [&'static str], now: Instant) -> Watcher {
+    pub fn new(root: &Path, extensions: &'static [&'static str]) -> Watcher {
         let root = root.to_path_buf();
-        let snapshot = scan(&root, extensions);
-        Watcher { root, extensions, reported: snapshot.clone(), snapshot, next_poll: now + POLL_INTERVAL }
+        let (sender, events) = channel();
+        let native = new_debouncer_opt::<_, RecommendedWatcher, _>(
+            SETTLE,
+            None,
+            sender.clone(),
+            RecommendedCache::new(),
+            notify::Config::default(),
+        )
+        .and_then(|mut d| d.watch(&root, RecursiveMode::Recursive).map(|()| d));
+        let backend = match native {
+            Ok(d) => Backend::Native(d),
+            Err(e) => {
+                log::warn!("{}: no file events ({e}); polling for changes instead", root.display());
+                let config = notify::Config::default().with_poll_interval(SETTLE);
+                match new_debouncer_opt::<_, PollWatcher, _>(SETTLE, None, sender, RecommendedCache::new(), config)
+                    .and_then(|mut d| d.watch(&root, RecursiveMode::Recursive).map(|()| d))
+                {
+                    Ok(d) => Backend::Poll(d),
+                    Err(e) => {
+                        log::warn!("{}: cannot watch for changes: {e}", root.display());
+                        Backend::None
+                    }
+                }
+            }
+        };
+        let files_at_start = count_files(&root, extensions);
+        Watcher { root, extensions, events, files_at_start, _backend: backend }
     }
 
     /// Watches the folder holding `scene_file` and the folders below it, for scene files.
-    pub fn for_scene(scene_file: &Path, now: Instant) -> Watcher {
+    pub fn for_scene(scene_file: &Path) -> Watcher {
         let root = scene_file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        Watcher::new(root, SCENE_FILES, now)
+        Watcher::new(root, SCENE_FILES)
     }
 
-    /// How many files are watched.
+    /// How many watched files the folder held when watching began.
     pub fn len(&self) -> usize {
-        self.snapshot.len()
+        self.files_at_start
     }
 
     pub fn is_empty(&self) -> bool {
-        self.snapshot.is_empty()
+        self.files_at_start == 0
     }
 
     pub fn root(&self) -> &Path {
         &self.root
     }
 
-    /// Looks at the files if a poll is due; once a change has settled, the files that were
-    /// added, removed or modified since the last report, sorted.
-    pub fn poll(&mut self, now: Instant) -> Option<Vec<PathBuf>> {
-        if now < self.next_poll {
-            return None;
+    /// The watched files that were created, modified or removed since the last call, once the
+    /// change has settled, sorted; `None` when there are none.
+    pub fn poll(&mut self) -> Option<Vec<PathBuf>> {
+        let mut changed = Vec::new();
+        for result in self.events.try_iter() {
+            match result {
+                Ok(events) => {
+                    for event in events.iter().filter(|e| !matches!(e.event.kind, EventKind::Access(_))) {
+                        changed.extend(event.event.paths.iter().filter(|p| self.watches(p)).cloned());
+                    }
+                }
+                Err(errors) => {
+                    for e in errors {
+                        log::warn!("{}: watching for changes: {e}", self.root.display());
+                    }
+                }
+            }
         }
-        self.next_poll = now + POLL_INTERVAL;
-        let snapshot = scan(&self.root, self.extensions);
-        if snapshot != self.snapshot {
-            self.snapshot = snapshot;
-            return None;
-        }
-        if self.snapshot == self.reported {
-            return None;
-        }
-        let (old, new) = (&self.reported, &self.snapshot);
-        let mut changed: Vec<PathBuf> =
-            new.iter().filter(|(p, v)| old.get(*p) != Some(v)).map(|(p, _)| p.clone()).collect();
-        changed.extend(old.keys().filter(|p| !new.contains_key(*p)).cloned());
         changed.sort();
-        self.reported = self.snapshot.clone();
-        Some(changed)
+        changed.dedup();
+        (!changed.is_empty()).then_some(changed)
+    }
+
+    /// Whether `path` is a file this watcher reports: a watched kind, not hidden (editors' swap
+    /// and temporary files start with a dot), at most [`MAX_DEPTH`] folders below the root.
+    fn watches(&self, path: &Path) -> bool {
+        let Ok(relative) = path.strip_prefix(&self.root) else { return false };
+        let parts: Vec<_> = relative.components().collect();
+        let hidden = parts.iter().any(|c| c.as_os_str().to_string_lossy().starts_with('.'));
+        let kind = path.extension().is_some_and(|e| self.extensions.iter().any(|w| e.eq_ignore_ascii_case(w)));
+        kind && !hidden && parts.len() <= MAX_DEPTH + 1
     }
 }
 
-fn scan(root: &Path, extensions: &[&str]) -> Snapshot {
-    let mut out = Snapshot::new();
+/// The watched files under `root` now (bounded, for a start-up message only).
+fn count_files(root: &Path, extensions: &[&str]) -> usize {
+    let mut count = 0;
     let mut stack = vec![(root.to_path_buf(), 0usize)];
     while let Some((dir, depth)) = stack.pop() {
-        // An unreadable folder (removed mid-save, no permission) just watches nothing there.
         let Ok(entries) = std::fs::read_dir(&dir) else { continue };
         for entry in entries.flatten() {
-            if out.len() >= MAX_FILES {
-                return out;
-            }
             let path = entry.path();
-            let hidden = entry.file_name().to_string_lossy().starts_with('.');
-            let Ok(meta) = entry.metadata() else { continue };
-            if hidden {
-                continue; // editors' swap and temporary files
+            if entry.file_name().to_string_lossy().starts_with('.') {
+                continue;
             }
-            if meta.is_dir() {
-                if depth < MAX_DEPTH {
-                    stack.push((path, depth + 1));
+            match entry.file_type() {
+                Ok(t) if t.is_dir() && depth < MAX_DEPTH => stack.push((path, depth + 1)),
+                Ok(t) if t.is_file() => {
+                    count += usize::from(
+                        path.extension().is_some_and(|e| extensions.iter().any(|w| e.eq_ignore_ascii_case(w))),
+                    )
                 }
-            } else if path.extension().is_some_and(|e| extensions.iter().any(|w| e.eq_ignore_ascii_case(w))) {
-                out.insert(path, (meta.modified().ok(), meta.len()));
+                _ => {}
             }
         }
     }
-    out
+    count
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Polls until something is reported or `limit` passes.
+    fn wait_for_change(watcher: &mut Watcher, limit: Duration) -> Option<Vec<PathBuf>> {
+        let start = Instant::now();
+        while start.elapsed() < limit {
+            if let Some(changed) = watcher.poll() {
+                return Some(changed);
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        None
+    }
 
     #[test]
     fn a_replaced_file_is_reported_once_after_it_settles_and_images_are_ignored() {
@@ -123,31 +178,27 @@ mod tests {
         let scene = dir.join("s.jsonc");
         std::fs::write(&scene, "{}").unwrap();
         std::fs::write(dir.join("materials/m.json"), "{}").unwrap();
-        let t0 = Instant::now();
-        let mut watcher = Watcher::for_scene(&scene, t0);
+        let mut watcher = Watcher::for_scene(&scene);
         assert_eq!(watcher.len(), 2);
-        let mut t = t0;
-        let mut tick = |w: &mut Watcher| {
-            t += POLL_INTERVAL;
-            w.poll(t)
-        };
-        assert_eq!(tick(&mut watcher), None, "nothing changed");
+        assert_eq!(wait_for_change(&mut watcher, 3 * SETTLE), None, "nothing changed");
         std::fs::write(dir.join("shot.png"), "not watched").unwrap();
-        assert_eq!(tick(&mut watcher), None, "images are not watched");
+        assert_eq!(wait_for_change(&mut watcher, 3 * SETTLE), None, "images are not watched");
         // An editor's save: write a temporary file, rename it over the material.
         std::fs::write(dir.join("materials/.m.json.tmp"), "{ \"albedo\": [1, 0, 0] }").unwrap();
         std::fs::rename(dir.join("materials/.m.json.tmp"), dir.join("materials/m.json")).unwrap();
-        assert_eq!(tick(&mut watcher), None, "the first poll sees the change and waits for it to settle");
-        let changed = tick(&mut watcher);
-        assert_eq!(changed, Some(vec![dir.join("materials/m.json")]), "reported once it has not changed for a poll");
-        assert_eq!(tick(&mut watcher), None, "and only once");
-        // A new file and a removed one are changes too.
+        assert_eq!(watcher.poll(), None, "not reported before it settles");
+        let changed = wait_for_change(&mut watcher, Duration::from_secs(5));
+        assert_eq!(changed, Some(vec![dir.join("materials/m.json")]), "reported once it has settled");
+        assert_eq!(wait_for_change(&mut watcher, 3 * SETTLE), None, "and only once");
+        // A new file and a removed one are changes too, reported together.
         std::fs::write(dir.join("extra.json"), "{}").unwrap();
         std::fs::remove_file(dir.join("materials/m.json")).unwrap();
-        tick(&mut watcher);
-        let changed = tick(&mut watcher);
-        assert_eq!(changed, Some(vec![dir.join("extra.json"), dir.join("materials/m.json")]));
-        assert_eq!(watcher.poll(t), None, "polls come no faster than the interval");
+        let mut changed = wait_for_change(&mut watcher, Duration::from_secs(5)).unwrap_or_default();
+        if changed.len() < 2 {
+            changed.extend(wait_for_change(&mut watcher, 3 * SETTLE).unwrap_or_default());
+            changed.sort();
+        }
+        assert_eq!(changed, vec![dir.join("extra.json"), dir.join("materials/m.json")]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
