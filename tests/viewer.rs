@@ -332,3 +332,28 @@ fn the_ssao_key_turns_ssao_off_like_the_no_ssao_flag() {
     assert!(mean_on > mean_off, "and differ from the render with SSAO ({mean_on:.3} vs {mean_off:.3})");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A frame that fails in the window (an injected fault, mid-pass and at submit) is reported
+/// once, presents a black frame, and the next frames are the scene again: no hang on the
+/// swapchain semaphore or the slot's fence, validation clean.
+#[test]
+fn a_failed_frame_in_the_window_is_reported_and_the_next_frames_draw_the_scene() {
+    let x = Xvfb::start();
+    let dir = temp_dir("fault");
+    let shot = dir.join("after.png");
+    let mut viewer =
+        Viewer::start(&x, &[SCENE, "--validation", "--size", "320x180", "--paused", "--input-script", "-"]);
+    viewer.send("@3 fault pass lighting");
+    viewer.wait_for("failed: injected fault at Pass(\"lighting\")", LONG);
+    viewer.send("+0 fault submit");
+    viewer.wait_for("failed: injected fault at Submit", LONG);
+    viewer.send(&format!("+200 screenshot {}", shot.display()));
+    viewer.wait_for("screenshot: wrote", LONG);
+    viewer.send("+0 quit");
+    assert_clean_exit(viewer);
+    let after = open_rgb(&shot);
+    let headless = headless_render(SCENE, (320, 180), &[], &dir.join("headless.png"));
+    let (mean, share) = difference(&after, &headless, 8);
+    assert!(mean < 0.5 && share < 0.002, "after the failures: mean {mean:.3}, {:.3}% of pixels off", share * 100.0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
