@@ -5,6 +5,7 @@
 
 pub mod app;
 pub mod assets;
+pub mod compare;
 pub mod profile;
 pub mod render;
 pub mod scene;

@@ -53,6 +53,19 @@ enum Command {
     Check { scene: Option<PathBuf> },
     /// List the Vulkan devices.
     Devices,
+    /// Score a render against a golden: the Render-Fidelity metric (dB) and FLIP's mean.
+    Compare(CompareArgs),
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    /// The render being judged (its alpha > 0 pixels are the ones the metric counts).
+    candidate: PathBuf,
+    /// The reference image, same size.
+    golden: PathBuf,
+    /// Write FLIP's error map as a heat map PNG (magma: black = same, yellow = most different).
+    #[arg(long, value_name = "OUT.png")]
+    diff: Option<PathBuf>,
 }
 
 /// Overrides of the scene's look, shared by `render` and `profile`.
@@ -156,8 +169,9 @@ struct RenderArgs {
     /// Output PNG (written even if it exists). Default: `<scene>.png` here, never overwriting.
     #[arg(short, long)]
     output: Option<PathBuf>,
-    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
-    size: (u32, u32),
+    /// Image size (default 1280x720, or the scenario's dimensions).
+    #[arg(long, value_parser = parse_size)]
+    size: Option<(u32, u32)>,
     /// Scene time in seconds (advanced in fixed 1/60 s steps, so it is reproducible).
     #[arg(long, default_value_t = 0.0)]
     time: f64,
@@ -170,6 +184,18 @@ struct RenderArgs {
     /// Light every pixel with every light (to compare against light tiles; same image).
     #[arg(long)]
     no_light_culling: bool,
+    /// Frame the model as this Render-Fidelity scenario does (camera, size, background);
+    /// `--size` overrides its dimensions.
+    #[arg(long, value_name = "SCENARIO.json")]
+    scenario: Option<PathBuf>,
+    /// The scenario's HDR environment instead of its `lighting` (the packed scenarios name
+    /// `lightroom_14b.hdr`, which is not shipped).
+    #[arg(long, value_name = "HDR", requires = "scenario")]
+    env: Option<PathBuf>,
+    /// Render this many times larger and shrink the image (Lanczos3 on premultiplied alpha, as
+    /// the Render-Fidelity thumbnails were made): anti-aliased edges and coverage in alpha.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4), value_name = "N")]
+    supersample: u32,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -234,6 +260,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Profile(args)) => profile(args, &global),
         Some(Command::Check { scene }) => check(&scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE))),
         Some(Command::Devices) => devices(&global),
+        Some(Command::Compare(args)) => compare(&args),
     }
 }
 
@@ -249,11 +276,14 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         let render_args = RenderArgs {
             scene: args.scene,
             output: None,
-            size: args.size,
+            size: Some(args.size),
             time: args.time,
             camera: args.camera,
             no_culling: false,
             no_light_culling: false,
+            scenario: None,
+            env: None,
+            supersample: 1,
             looks: LookArgs::default(),
         };
         return render(render_args, global);
@@ -293,9 +323,21 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         Some(path) => path.clone(),
         None => free_output_path(Path::new("."), &scene_stem(&scene_path)),
     };
+    let scenario = match &args.scenario {
+        Some(path) => {
+            let mut scenario = piazza::scene::scenario::Scenario::load(path)?;
+            if let Some(env) = &args.env {
+                scenario.lighting = Some(env.clone());
+            }
+            Some(scenario)
+        }
+        None => None,
+    };
+    let size = args.size.or(scenario.as_ref().map(|s| s.size)).unwrap_or((1280, 720));
+    let ss = args.supersample;
     let result = render_headless(&HeadlessDesc {
         scene: scene_path.clone(),
-        size: args.size,
+        size: (size.0 * ss, size.1 * ss),
         time: args.time,
         camera: args.camera.clone(),
         validation: global.validation,
@@ -307,9 +349,13 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         light_culling: !args.no_light_culling,
         overrides: args.looks.overrides()?,
         memory: false,
+        scenario: scenario.clone(),
     })?;
-    write_png(&output, result.image.width, result.image.height, &result.image.to_srgb8())?;
-    println!("wrote {} ({}x{}) on {}", output.display(), result.image.width, result.image.height, result.device_name);
+    let rendered = piazza::compare::RgbaImage::new(result.image.width, result.image.height, result.image.to_srgb8())
+        .context("reading back the output image")?;
+    let image = piazza::compare::resize::resize_premultiplied(&rendered, size.0, size.1);
+    write_png(&output, image.width, image.height, &image.data)?;
+    println!("wrote {} ({}x{}) on {}", output.display(), image.width, image.height, result.device_name);
     print!("{}", pass_table(&result.reports));
     Ok(validation_exit(&result))
 }
@@ -329,6 +375,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         light_culling: !args.no_light_culling,
         overrides: args.looks.overrides()?,
         memory: args.memory,
+        scenario: None,
     })
     .context("profiling")?;
     let run = RunInfo {
@@ -380,6 +427,32 @@ fn check(scene: &Path) -> anyhow::Result<ExitCode> {
         eprintln!("error: {e}");
     }
     Ok(if report.is_ok() { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+fn compare(args: &CompareArgs) -> anyhow::Result<ExitCode> {
+    use piazza::compare::{compare, rf_metric, RgbaImage};
+    let candidate = RgbaImage::load_png(&args.candidate)?;
+    let golden = RgbaImage::load_png(&args.golden)?;
+    let (result, map) = compare(&candidate, &golden)?;
+    let rf = &result.rf;
+    println!(
+        "render-fidelity: {:.2} dB over {} px ({}; pass line {} dB)",
+        rf.db(),
+        rf.counted,
+        if rf.passes() { "pass" } else { "FAIL" },
+        rf_metric::PASS_DB
+    );
+    println!("flip mean: {:.4}", result.flip_mean);
+    let sil = piazza::compare::silhouette::silhouette(&candidate, &golden);
+    println!("silhouette iou: {:.4} (alpha > 0.5)", sil.iou);
+    if rf.degenerate {
+        eprintln!("piazza: warning: the candidate is uniformly black or white; the generator refuses such an image");
+    }
+    if let Some(path) = &args.diff {
+        write_png(path, map.width, map.height, &map.heat_map_rgba8())?;
+        println!("wrote {} (FLIP heat map)", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn devices(global: &Global) -> anyhow::Result<ExitCode> {

@@ -37,7 +37,7 @@ struct FrameUniforms {
     mat4 inverse_projection;
     vec4 fog_color;         // rgb linear, w mode (FOG_*)
     vec4 fog_params;        // x start, y end (linear), z density (exponential), w unused
-    uvec4 post;             // x tonemap operator (TONEMAP_*), y skybox bound (0/1), zw unused
+    uvec4 post;             // x tonemap operator (TONEMAP_*), y skybox bound (0/1), z transparent background (0/1), w unused
     vec4 fog_height;        // height fog: x base height, y falloff, z density, w 1 when on
 };
 

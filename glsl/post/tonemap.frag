@@ -85,5 +85,7 @@ void main() {
             color = mix(color, frame.fog_color.rgb, amount);
         }
     }
-    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), 1.0);
+    // A transparent background (Render-Fidelity scenarios) leaves alpha 0 where nothing is drawn.
+    float alpha = (depth <= 0.0 && frame.post.z != 0u) ? 0.0 : 1.0;
+    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), alpha);
 }

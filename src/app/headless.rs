@@ -35,6 +35,8 @@ pub struct HeadlessDesc {
     pub overrides: Overrides,
     /// Sample the process's resident memory after the upload and after every frame.
     pub memory: bool,
+    /// Draw the model as this Render-Fidelity scenario frames it (camera, background).
+    pub scenario: Option<crate::scene::scenario::Scenario>,
 }
 
 pub struct HeadlessRender {
@@ -90,6 +92,9 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         renderer.set_light_culling(desc.light_culling);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
         let mut frame = gpu.frame(&scene, &assets);
+        if let Some(scenario) = &desc.scenario {
+            super::scenario::apply(scenario, &scene, &assets, desc.size, &mut frame);
+        }
         desc.overrides.apply(&mut frame);
         setup_ms = setup.elapsed().as_secs_f64() * 1e3;
         let frames = desc.frames.max(1);

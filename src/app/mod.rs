@@ -10,6 +10,7 @@ pub mod orbit;
 pub mod output;
 pub mod overrides;
 pub mod rig;
+pub mod scenario;
 pub mod screenshot;
 pub mod script;
 pub mod session;

@@ -27,7 +27,8 @@ pub struct FrameUniforms {
     pub fog_color: Vec4,
     /// x start, y end (linear fog), z density (exponential fogs).
     pub fog_params: Vec4,
-    /// x tonemap operator (`TONEMAP_*`), y 1 when a skybox is bound.
+    /// x tonemap operator (`TONEMAP_*`), y 1 when a skybox is bound, z 1 for a transparent
+    /// background.
     pub post: UVec4,
     /// Height fog: x base height, y falloff, z density, w 1 when on.
     pub fog_height: Vec4,

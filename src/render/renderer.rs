@@ -750,7 +750,7 @@ fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, obje
         inverse_projection: projection.inverse(),
         fog_color,
         fog_params,
-        post: UVec4::new(tonemap_operator(scene.tonemap), 0, 0, 0),
+        post: UVec4::new(tonemap_operator(scene.tonemap), 0, u32::from(scene.transparent_background), 0),
         fog_height: scene
             .fog
             .and_then(|f| f.height)

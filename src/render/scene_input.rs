@@ -227,6 +227,9 @@ pub struct RenderScene {
     pub shadows: ShadowSettings,
     /// The debug view: full-screen views of intermediates and line overlays (off by default).
     pub debug: DebugSettings,
+    /// Alpha 0 where nothing is drawn (and no sky), as the Render-Fidelity goldens are; else
+    /// the output is opaque everywhere.
+    pub transparent_background: bool,
 }
 
 /// Shadow-map parameters (`settings` in the scene file).
@@ -275,6 +278,7 @@ impl Default for RenderScene {
             ssao: None,
             shadows: ShadowSettings::default(),
             debug: DebugSettings::default(),
+            transparent_background: false,
         }
     }
 }

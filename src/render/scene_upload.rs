@@ -129,6 +129,7 @@ impl SceneGpu {
                 distance: scene.settings.shadow_distance,
             },
             debug: Default::default(),
+            transparent_background: false,
         }
     }
 }
