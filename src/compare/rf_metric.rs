@@ -94,9 +94,14 @@ mod tests {
     }
 
     #[test]
-    fn black_against_white_is_the_largest_delta() {
+    fn black_against_white_is_all_luma_and_the_largest_delta_is_35215() {
         let d = color_delta([0, 0, 0, 255], [255, 255, 255, 255]);
-        assert!((d - MAX_COLOR_DISTANCE).abs() < 1.0, "{d}");
+        assert!((d - 0.5053 * 255.0 * 255.0).abs() < 0.1, "{d}");
+        // The delta is a quadratic form, so its maximum over the RGB cube is at two corners.
+        let corners: Vec<[u8; 4]> =
+            (0..8).map(|i| [255 * (i & 1) as u8, 255 * (i >> 1 & 1) as u8, 255 * (i >> 2 & 1) as u8, 255]).collect();
+        let max = corners.iter().flat_map(|a| corners.iter().map(|b| color_delta(*a, *b))).fold(0.0, f64::max);
+        assert!((max - MAX_COLOR_DISTANCE).abs() < 1.0, "{max}");
     }
 
     #[test]
@@ -107,7 +112,7 @@ mod tests {
         let gold = image(&[[0, 0, 0, 255], [9, 9, 9, 0]]);
         let s = score(&cand, &gold).unwrap();
         assert_eq!(s.counted, 1);
-        let grey = 255.0 - 255.0 * 128.0 / 255.0; // black over white at alpha 128/255
+        let grey: f64 = 255.0 - 255.0 * 128.0 / 255.0; // black over white at alpha 128/255
         let expected = 0.5053 * ((255.0 - grey) * (0.29889531 + 0.58662247 + 0.11448223)).powi(2);
         let ratio = (expected * expected).sqrt() / MAX_COLOR_DISTANCE;
         assert!((s.rms_ratio - ratio).abs() < 1e-9, "{} vs {ratio}", s.rms_ratio);
