@@ -61,7 +61,7 @@ fn panic_text(e: Box<dyn std::any::Any + Send>) -> String {
 
 #[test]
 fn every_scene_matches_its_golden_image() {
-    let gpu = GpuTest::new();
+    let gpu = GpuTest::for_goldens();
     let mut failures = Vec::new();
     for path in scenes() {
         let name = golden_name(&path);
@@ -92,7 +92,7 @@ fn every_scene_golden_belongs_to_a_scene() {
 #[test]
 #[ignore]
 fn measure_render_to_render_differences() {
-    let gpu = GpuTest::new();
+    let gpu = GpuTest::for_goldens();
     let exact = GoldenTolerance { channel: 0, max_differing: 0.0 };
     let golden_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
     for path in scenes() {

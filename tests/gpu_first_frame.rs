@@ -106,7 +106,7 @@ fn mirrored_object_is_drawn_with_its_faces_the_right_way_round() {
 
 #[test]
 fn demo_scene_matches_its_golden_image() {
-    let gpu = GpuTest::new();
+    let gpu = GpuTest::for_goldens();
     let mut frame = gpu.render(320, 180, |r| demo_scene(r, 0.0));
     assert_golden("demo_320x180", &frame.pixels("output"), GoldenTolerance::default());
 }

@@ -11,6 +11,11 @@ use std::sync::{Arc, Mutex, MutexGuard};
 /// Serialises GPU tests inside one test binary (cargo runs test binaries one after another).
 static GPU: Mutex<()> = Mutex::new(());
 
+/// The device golden images were blessed on (a part of its name, as `--gpu` takes it).
+pub const GOLDEN_DEVICE: &str = "llvmpipe";
+/// lavapipe's vector width when the goldens were blessed (it changes how floats round).
+pub const GOLDEN_VECTOR_WIDTH: (&str, &str) = ("LP_NATIVE_VECTOR_WIDTH", "256");
+
 pub struct GpuTest {
     /// Destroyed in `drop` before the last validation check, so objects left undestroyed at
     /// `vkDestroyDevice` fail the test too; before the lock is released (fields drop in order).
@@ -30,12 +35,33 @@ impl GpuTest {
     }
 
     pub fn try_new() -> VkResult<GpuTest> {
+        GpuTest::on(std::env::var("PIAZZA_GPU").ok())
+    }
+
+    /// For golden-image comparisons: the device the goldens were blessed on, lavapipe (Mesa's
+    /// CPU driver), whatever else the machine has, at the pinned vector width. Behaviour tests
+    /// use [`GpuTest::new`] (the default device, or `PIAZZA_GPU`) and tolerances that hold on
+    /// any conformant driver; a golden only holds where it was blessed. Fails, saying what to
+    /// install, where lavapipe is absent.
+    pub fn for_goldens() -> GpuTest {
+        if std::env::var(GOLDEN_VECTOR_WIDTH.0).ok().as_deref() != Some(GOLDEN_VECTOR_WIDTH.1) {
+            panic!(
+                "golden images are compared on lavapipe with {}={} (the Makefile sets it; so does `make test`)",
+                GOLDEN_VECTOR_WIDTH.0, GOLDEN_VECTOR_WIDTH.1
+            );
+        }
+        match GpuTest::on(Some(GOLDEN_DEVICE.to_string())) {
+            Ok(t) => t,
+            Err(e) => panic!(
+                "golden images are compared on lavapipe, the device they were blessed on; install \
+                 Mesa's CPU driver (Debian: mesa-vulkan-drivers, or scripts/setup.sh):\n{e}"
+            ),
+        }
+    }
+
+    fn on(gpu: Option<String>) -> VkResult<GpuTest> {
         let lock = GPU.lock().unwrap_or_else(|e| e.into_inner());
-        let ctx = Context::new(&ContextDesc {
-            validation: true,
-            gpu: std::env::var("PIAZZA_GPU").ok(),
-            surface_extensions: vec![],
-        })?;
+        let ctx = Context::new(&ContextDesc { validation: true, gpu, surface_extensions: vec![] })?;
         let counts = ctx.instance.validation_counts();
         Ok(GpuTest { ctx: ManuallyDrop::new(ctx), counts, expected_errors: 0, _lock: lock })
     }
