@@ -165,7 +165,7 @@ impl GBufferPass {
                     bound_mesh = Some(draw.mesh);
                     counters.vertex_buffer_binds += 1;
                 }
-                let push = DrawPush { object: draw.object, pad: [0; 3] };
+                let push = DrawPush { object: draw.object, ..DrawPush::default() };
                 d.cmd_push_constants(
                     cmd,
                     self.layout.raw,

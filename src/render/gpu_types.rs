@@ -1,9 +1,74 @@
-//! CPU mirrors of the structs in `glsl/common/shared.glsl`, with their sizes and offsets asserted
-//! at compile time so the two cannot drift apart silently.
+//! CPU mirrors of the structs in `glsl/common/shared.glsl`. Their sizes and member offsets are
+//! checked against the compiled shaders by reflection ([`LAYOUTS`], tested below), so the two
+//! cannot drift apart silently: a field added on one side only, a reordering, or padding the
+//! GLSL rules place differently fails the test naming the struct and the member.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, UVec4, Vec4};
 use std::mem::{offset_of, size_of};
+
+/// A Rust mirror of a GLSL struct: its name in the shaders, its size and its members' offsets.
+#[derive(Clone, Copy, Debug)]
+pub struct GpuLayout {
+    pub glsl: &'static str,
+    pub size: usize,
+    pub members: &'static [(&'static str, usize)],
+}
+
+/// The layout of `$t`, named `$glsl` in the shaders, listing every field in order.
+macro_rules! gpu_layout {
+    ($t:ty, $glsl:literal, [$($field:ident),* $(,)?]) => {
+        GpuLayout { glsl: $glsl, size: size_of::<$t>(), members: &[$((stringify!($field), offset_of!($t, $field))),*] }
+    };
+}
+
+/// Every struct the CPU fills for the GPU, as the reflection test checks them.
+pub const LAYOUTS: &[GpuLayout] = &[
+    gpu_layout!(
+        FrameUniforms,
+        "FrameUniforms",
+        [
+            view_proj,
+            inverse_view_proj,
+            view,
+            camera_position,
+            ambient,
+            sky_color,
+            exposure,
+            counts,
+            viewport,
+            projection,
+            inverse_projection,
+            fog_color,
+            fog_params,
+            post,
+            fog_height,
+        ]
+    ),
+    gpu_layout!(GpuLight, "GpuLight", [position_range, direction_kind, radiance, cone, shadow]),
+    gpu_layout!(ShadowView, "ShadowView", [view_proj, params]),
+    gpu_layout!(ObjectData, "ObjectData", [model, normal_matrix]),
+    gpu_layout!(MaterialUniforms, "MaterialUniforms", [albedo, emissive, params, uv_transform]),
+    gpu_layout!(DrawPush, "DrawPush", [object, pad0, pad1, pad2]),
+];
+
+/// Why `rust` does not describe the compiled struct `spirv`, if it does not.
+pub fn layout_mismatch(rust: &GpuLayout, spirv: &crate::shaders::interface::StructLayout) -> Option<String> {
+    let name = rust.glsl;
+    if rust.size != spirv.size {
+        return Some(format!("{name}: {} bytes in Rust, {} in the shaders", rust.size, spirv.size));
+    }
+    let rust_names: Vec<&str> = rust.members.iter().map(|(n, _)| *n).collect();
+    let glsl_names: Vec<&str> = spirv.members.iter().map(|(n, _)| n.as_str()).collect();
+    if rust_names != glsl_names {
+        return Some(format!("{name}: members {rust_names:?} in Rust, {glsl_names:?} in the shaders"));
+    }
+    rust.members
+        .iter()
+        .zip(&spirv.members)
+        .find(|((_, a), (_, b))| a != b)
+        .map(|((member, a), (_, b))| format!("{name}.{member}: at byte {a} in Rust, {b} in the shaders"))
+}
 
 /// Per-frame uniforms (`FrameUniforms`, set 0 binding 0).
 #[repr(C)]
@@ -39,12 +104,6 @@ pub const FOG_LINEAR: f32 = 1.0;
 pub const FOG_EXPONENTIAL: f32 = 2.0;
 pub const FOG_EXPONENTIAL_SQUARED: f32 = 3.0;
 
-const _: () = assert!(size_of::<FrameUniforms>() == 288 + 128 + 64);
-const _: () = assert!(offset_of!(FrameUniforms, projection) == 288);
-const _: () = assert!(offset_of!(FrameUniforms, post) == 448);
-const _: () = assert!(offset_of!(FrameUniforms, camera_position) == 192);
-const _: () = assert!(offset_of!(FrameUniforms, counts) == 256);
-
 /// Light kinds as the shader numbers them (`LIGHT_*`).
 pub const LIGHT_DIRECTIONAL: f32 = 0.0;
 pub const LIGHT_POINT: f32 = 1.0;
@@ -66,8 +125,6 @@ pub struct GpuLight {
     pub shadow: Vec4,
 }
 
-const _: () = assert!(size_of::<GpuLight>() == 80);
-
 /// One view a shadow map was rendered from (`ShadowView`, std430).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
@@ -76,8 +133,6 @@ pub struct ShadowView {
     /// x world size of a texel, y cascade far split (camera distance), z layer.
     pub params: Vec4,
 }
-
-const _: () = assert!(size_of::<ShadowView>() == 80);
 
 /// Per-object data in the objects storage buffer (`ObjectData`, std430).
 #[repr(C)]
@@ -88,8 +143,6 @@ pub struct ObjectData {
     /// flips tangent handedness under mirroring.
     pub normal_matrix: Mat4,
 }
-
-const _: () = assert!(size_of::<ObjectData>() == 128);
 
 impl ObjectData {
     pub fn new(model: Mat4) -> ObjectData {
@@ -115,14 +168,78 @@ pub struct MaterialUniforms {
     pub uv_transform: Vec4,
 }
 
-const _: () = assert!(size_of::<MaterialUniforms>() == 64);
-
 /// Push constants of a mesh draw (`DrawPush`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct DrawPush {
     pub object: u32,
-    pub pad: [u32; 3],
+    pub pad0: u32,
+    pub pad1: u32,
+    pub pad2: u32,
 }
 
-const _: () = assert!(size_of::<DrawPush>() == 16);
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shaders::compile::GlslCompiler;
+    use crate::shaders::interface::{Interface, StructLayout};
+    use crate::shaders::ALL;
+
+    /// Every shader compiled again with debug info (the build's optimised SPIR-V carries no
+    /// names), after checking that its blocks have the build's sizes.
+    fn shaders_with_names() -> Vec<(&'static str, Interface)> {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl");
+        let compiler = GlslCompiler::new(&root, "", false).expect("shaderc");
+        ALL.iter()
+            .map(|spirv| {
+                let (words, _) = compiler.compile(std::path::Path::new(spirv.name)).expect("the build compiled it");
+                let named = Interface::of(&words).unwrap_or_else(|| panic!("{}: not readable", spirv.name));
+                let built = Interface::of(spirv.words).unwrap_or_else(|| panic!("{}: not readable", spirv.name));
+                // The optimiser drops unused descriptors; those it keeps are laid out alike.
+                for (binding, descriptor) in &built.bindings {
+                    assert_eq!(named.bindings.get(binding), Some(descriptor), "{} {binding:?}", spirv.name);
+                }
+                if built.push_constant_bytes.is_some() {
+                    assert_eq!(named.push_constant_bytes, built.push_constant_bytes, "{}", spirv.name);
+                }
+                (spirv.name, named)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_shared_struct_matches_the_compiled_shaders_that_use_it() {
+        let shaders = shaders_with_names();
+        for layout in LAYOUTS {
+            let mut uses = 0;
+            for (name, interface) in &shaders {
+                if let Some(compiled) = interface.structs.get(layout.glsl) {
+                    uses += 1;
+                    if let Some(problem) = layout_mismatch(layout, compiled) {
+                        panic!("{problem} (in {name})");
+                    }
+                }
+            }
+            assert!(uses > 0, "no shader uses {}: its mirror is dead or misnamed", layout.glsl);
+        }
+    }
+
+    #[test]
+    fn a_moved_member_or_a_missing_one_is_reported() {
+        let light = LAYOUTS.iter().find(|l| l.glsl == "GpuLight").unwrap();
+        let compiled = |members: &[(&str, usize)], size| StructLayout {
+            size,
+            members: members.iter().map(|(n, o)| (n.to_string(), *o)).collect(),
+        };
+        let exact = compiled(light.members, light.size);
+        assert_eq!(layout_mismatch(light, &exact), None);
+        let mut moved = exact.clone();
+        moved.members[2].1 += 16;
+        assert_eq!(layout_mismatch(light, &moved).unwrap(), "GpuLight.radiance: at byte 32 in Rust, 48 in the shaders");
+        let mut shorter = exact.clone();
+        shorter.members.pop();
+        assert!(layout_mismatch(light, &shorter).unwrap().contains("members"));
+        let bigger = compiled(light.members, light.size + 16);
+        assert!(layout_mismatch(light, &bigger).unwrap().contains("80 bytes in Rust, 96 in the shaders"));
+    }
+}
