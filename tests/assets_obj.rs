@@ -59,12 +59,17 @@ fn mtl_options_backslashes_and_pbr_keys_are_read() {
 #[test]
 fn broken_files_fail_with_clear_errors() {
     let err = |p: &str| load_obj(&data(p)).unwrap_err().to_string();
-    assert_eq!(err("meshes/lines_only.obj"), "has no triangles (points and lines are not drawn)");
-    assert_eq!(err("meshes/nan.obj"), "vertex 0 has a position that is not a finite number");
+    assert_eq!(err("meshes/lines_only.obj"), "has no triangles (1 line element: points and lines are not drawn)");
+    let d = data("meshes").display().to_string();
+    assert_eq!(err("meshes/nan.obj"), format!("{d}/nan.obj:1: v: expected a finite number, found \"nan\""));
     assert_eq!(err("meshes/nope.obj"), "cannot read: No such file or directory (os error 2)");
     assert_eq!(
         load_obj(&data("meshes/bad_index.obj")).unwrap_err(),
-        ObjError::Parse(tobj::LoadError::FaceVertexOutOfBounds)
+        ObjError::Syntax {
+            file: format!("{d}/bad_index.obj"),
+            line: 5,
+            message: "f: expected a vertex index up to 3 (the file's vertices), found 7".into()
+        }
     );
 }
 
@@ -75,7 +80,7 @@ fn a_missing_mtl_is_a_warning_and_the_geometry_still_loads() {
     assert_eq!(obj.mesh.submeshes[0].material, None);
     assert_eq!(obj.warnings.len(), 1);
     let expected = format!(
-        "{}: cannot read material library {}: ",
+        "{}:1: cannot read material library {}: ",
         data("meshes/missing_mtl.obj").display(),
         data("meshes/nowhere.mtl").display()
     );
@@ -166,7 +171,7 @@ fn every_shared_obj_loads_or_fails_clearly_never_panics() {
             }
             Err(e) => {
                 let text = e.to_string();
-                assert!(!text.is_empty() && !matches!(e, ObjError::ParserPanicked(_)), "{}: {text}", f.display());
+                assert!(!text.is_empty(), "{}: {text}", f.display());
                 println!("{}: {text}", f.display());
                 failed += 1;
             }
@@ -208,33 +213,37 @@ fn mtl_colour_with_one_value_is_a_grey() {
 
 #[test]
 fn mtl_colour_with_two_values_is_a_warning_with_its_line_not_a_parser_panic() {
-    // Found by the obj_mtl fuzz target: tobj 4.0.5 unwraps a short colour and panics.
+    // Found by the obj_mtl fuzz target: tobj 4.0.5 unwrapped a short colour and panicked.
     let obj = triangle_with_mtl("newmtl m\n# two values\nKd 1 0\n");
     assert_eq!(
         obj.warnings,
-        ["d/m.mtl:3: cannot parse material library: Kd needs 3 numbers (or 1 for a grey), found \"1 0\""]
+        ["d/m.mtl:3: Kd: expected 3 finite numbers (or 1 for a grey), found \"1 0\"; the library is not used (its materials are the default)"]
     );
     assert_eq!(obj.mesh.triangle_count(), 1, "the geometry still loads");
+    assert_eq!(obj.mesh.submeshes[0].material, None, "with the default material");
     let obj = triangle_with_mtl("newmtl m\nKa\n");
     assert_eq!(
         obj.warnings,
-        ["d/m.mtl:2: cannot parse material library: Ka needs 3 numbers (or 1 for a grey), found \"\""]
+        ["d/m.mtl:2: Ka: expected 3 finite numbers (or 1 for a grey), found \"\"; the library is not used (its materials are the default)"]
     );
 }
 
 #[test]
-fn relative_face_indices_before_the_first_texcoord_or_normal_are_out_of_range_not_an_overflow() {
-    // Found by the obj_mtl fuzz target: tobj 4.0.5 multiplies such an index unchecked.
+fn relative_face_indices_before_the_first_texcoord_or_normal_are_errors_with_the_line() {
+    // Found by the obj_mtl fuzz target: tobj 4.0.5 multiplied such an index unchecked.
     let err = |obj: &[u8]| parse_obj("t.obj", obj, Path::new(""), &|_| Err("none".into())).unwrap_err().to_string();
     let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n";
     assert_eq!(
         err(format!("{tri}f 1/1/1 2/1/1 3/-11/1\n").as_bytes()),
-        "cannot parse: face texcoord index out of bounds"
+        "t.obj:6: f: expected a texcoord index from -1 (the texcoords so far), found -11 in \"3/-11/1\""
     );
-    assert_eq!(err(format!("{tri}f 1/1/1 2/1/1 3/1/-2\n").as_bytes()), "cannot parse: face normal index out of bounds");
+    assert_eq!(
+        err(format!("{tri}f 1/1/1 2/1/1 3/1/-2\n").as_bytes()),
+        "t.obj:6: f: expected a normal index from -1 (the normals so far), found -2 in \"3/1/-2\""
+    );
     assert_eq!(
         err(format!("{tri}f 1/1/1 2/1/1 3/1/9223372036854775807\n").as_bytes()),
-        "cannot parse: face normal index out of bounds"
+        "t.obj:6: f: expected a normal index up to 4294967295, found 9223372036854775807 in \"3/1/9223372036854775807\""
     );
     let ok = parse_obj("t.obj", format!("{tri}f 1/-1/-1 2/1/1 3/1/1\n").as_bytes(), Path::new(""), &|_| Err("".into()));
     assert_eq!(ok.unwrap().mesh.triangle_count(), 1, "in-range relative indices still work");

@@ -29,14 +29,34 @@ fn assert_finite_frames(m: &MeshData) {
 }
 
 #[test]
-fn malformed_obj_files_fail_with_a_message() {
-    assert_eq!(obj_err("meshes/empty.obj"), "has no triangles (points and lines are not drawn)");
-    assert_eq!(obj_err("meshes/only_short_faces.obj"), "has no triangles (points and lines are not drawn)");
-    assert_eq!(obj_err("meshes/inf_position.obj"), "vertex 1 has a position that is not a finite number");
-    assert_eq!(obj_err("meshes/truncated_number.obj"), "cannot parse: position parse error");
-    assert_eq!(obj_err("meshes/zero_index.obj"), "cannot parse: face vertex index out of bounds");
-    assert_eq!(obj_err("meshes/negative_index.obj"), "cannot parse: face vertex index out of bounds");
-    // Through a scene, the message names the file and the field that named it.
+fn malformed_obj_files_fail_with_a_message_naming_the_line() {
+    let d = bad("meshes").display().to_string();
+    assert_eq!(obj_err("meshes/empty.obj"), "has no triangles (no faces: points and lines are not drawn)");
+    assert_eq!(
+        obj_err("meshes/only_short_faces.obj"),
+        "has no triangles (1 line element and 1 point element: points and lines are not drawn)"
+    );
+    assert_eq!(
+        obj_err("meshes/inf_position.obj"),
+        format!("{d}/inf_position.obj:2: v: expected a finite number, found \"inf\"")
+    );
+    assert_eq!(
+        obj_err("meshes/truncated_number.obj"),
+        format!("{d}/truncated_number.obj:3: v: expected 3 numbers (x y z), found \"0 1\"")
+    );
+    assert_eq!(
+        obj_err("meshes/zero_index.obj"),
+        format!(
+            "{d}/zero_index.obj:4: f: expected a vertex index from 1 (or negative, counting back), found 0 in \"0\""
+        )
+    );
+    assert_eq!(
+        obj_err("meshes/negative_index.obj"),
+        format!(
+            "{d}/negative_index.obj:5: f: expected a vertex index from -3 (the vertices so far), found -9 in \"-9\""
+        )
+    );
+    // Through a scene, the message names the scene's field and then the OBJ's line.
     let scene = format!("{{ \"objects\": [ {{ \"mesh\": \"{}\" }} ] }}", bad("meshes/zero_index.obj").display());
     let e = piazza::scene::Scene::from_str(
         Path::new("scenes/a.jsonc"),
@@ -50,8 +70,7 @@ fn malformed_obj_files_fail_with_a_message() {
     assert_eq!(
         e,
         format!(
-            "scenes/a.jsonc:1:26: objects[0].mesh: cannot load {}: cannot parse: face vertex index out of bounds",
-            bad("meshes/zero_index.obj").display()
+            "scenes/a.jsonc:1:26: objects[0].mesh: {d}/zero_index.obj:4: f: expected a vertex index from 1 (or negative, counting back), found 0 in \"0\""
         )
     );
 }
@@ -103,16 +122,19 @@ fn mtl_problems_are_warnings_and_missing_textures_fall_back() {
     assert_eq!(
         warnings("meshes/missing_mtl.obj"),
         [format!(
-            "{d}/missing_mtl.obj: cannot read material library {d}/nowhere.mtl: No such file or directory (os error 2)"
+            "{d}/missing_mtl.obj:1: cannot read material library {d}/nowhere.mtl: No such file or directory (os error 2)"
         )]
     );
     assert_eq!(
         warnings("meshes/bad_mtl.obj"),
-        [format!("{d}/bad.mtl: cannot parse material library: material parse error")]
+        [format!("{d}/bad.mtl:3: not UTF-8 text; read with replacement characters"), format!("{d}/bad.mtl:2: Kd: expected 3 finite numbers (or 1 for a grey), found \"1 oops\"; the library is not used (its materials are the default)")]
     );
     assert_eq!(
         warnings("meshes/latin1_mtl.obj"),
-        [format!("{d}/latin1.mtl: cannot parse material library: material parse error")]
+        [
+            format!("{d}/latin1.mtl:3: not UTF-8 text; read with replacement characters"),
+            format!("{d}/latin1.mtl:3: Ns: expected a finite number, found \"\u{FFFD}\u{FFFD}\"; the library is not used (its materials are the default)"),
+        ]
     );
     assert!(warnings("meshes/missing_textures.obj").is_empty(), "textures are looked at when materials are made");
 

@@ -23,10 +23,18 @@ pub type MaterialHandle = Handle<Material>;
 pub enum AssetError {
     #[error("expected one of builtin:{}, found \"builtin:{0}\"", super::builtin::BUILTIN_NAMES.join(", builtin:"))]
     UnknownBuiltin(String),
-    #[error("cannot load {}: {source}", path.display())]
+    #[error("{}", obj_message(.path, .source))]
     Obj { path: PathBuf, source: ObjError },
     #[error("cannot load {}: only .obj meshes are supported", .0.display())]
     UnsupportedMesh(PathBuf),
+}
+
+/// A malformed line names its file and line itself; other OBJ errors get the path in front.
+fn obj_message(path: &Path, source: &ObjError) -> String {
+    match source {
+        ObjError::Syntax { .. } => source.to_string(),
+        _ => format!("cannot load {}: {source}", path.display()),
+    }
 }
 
 /// Every mesh, texture and material a scene uses, in CPU memory.

@@ -11,8 +11,13 @@ pub mod mesh;
 pub mod mesh_cache;
 pub mod mips;
 pub mod mtl;
+pub mod mtl_parse;
 pub mod obj;
+pub mod obj_conformance;
+pub mod obj_parse;
+pub mod obj_text;
 pub mod paths;
+pub mod polygon;
 pub mod tangents;
 pub mod texture;
 

@@ -16,12 +16,13 @@ pub struct TextureSpec {
     pub bump_multiplier: Option<f32>,
 }
 
-/// How many arguments each MTL texture option takes (`-o`, `-s`, `-t` take one to three numbers).
+/// How many arguments each MTL texture option takes (`-o`, `-s`, `-t` take one to three numbers;
+/// `-colorspace` is not in the 1995 spec but written by current exporters, with one word).
 fn option_arity(name: &str) -> Option<(usize, usize)> {
     Some(match name {
         "o" | "s" | "t" => (1, 3),
         "mm" => (2, 2),
-        "blendu" | "blendv" | "boost" | "texres" | "clamp" | "bm" | "imfchan" | "type" | "cc" => (1, 1),
+        "blendu" | "blendv" | "boost" | "texres" | "clamp" | "bm" | "imfchan" | "type" | "cc" | "colorspace" => (1, 1),
         _ => return None,
     })
 }

@@ -1,14 +1,17 @@
-//! Wavefront OBJ meshes through tobj: one index, triangulated, one submesh per material, normals
-//! generated when the file has none, Lengyel tangents, object-space bounds, `u32` indices.
-//! OBJ's V runs up from the bottom; ours runs down from the top, so V is flipped here.
+//! Wavefront OBJ meshes: parsed by [`super::obj_parse`] (errors with their line), one index per
+//! corner, faces triangulated by [`super::polygon`], one submesh per material, normals generated
+//! when the file has none, Lengyel tangents, object-space bounds, `u32` indices. OBJ's V runs up
+//! from the bottom; ours runs down from the top, so V is flipped here.
 
 use super::material::MaterialDesc;
 use super::mesh::{MeshData, Submesh, Vertex};
 use super::mtl::material_from_mtl;
+use super::mtl_parse::parse_mtl_text;
+use super::obj_parse::{parse_obj_text, Corner, MaterialLibraries, ObjFaces, NONE};
+use super::obj_text::decode_text;
+use super::polygon::triangulate;
 use super::tangents::{generate_normals, generate_tangents};
-use std::cell::RefCell;
 use std::collections::HashMap;
-use std::io::{BufReader, Cursor};
 use std::path::{Path, PathBuf};
 
 /// A loaded OBJ: the mesh, the MTL materials its submeshes index, and what went wrong along the
@@ -26,16 +29,14 @@ pub struct ObjMesh {
 pub enum ObjError {
     #[error("cannot read: {0}")]
     Io(String),
-    #[error("cannot parse: {0}")]
-    Parse(tobj::LoadError),
-    #[error("has no triangles (points and lines are not drawn)")]
-    NoTriangles,
-    #[error("vertex {0} has a position that is not a finite number")]
-    NonFinitePosition(usize),
+    /// A malformed line: `file:line: keyword: expected ..., found ...`.
+    #[error("{file}:{line}: {message}")]
+    Syntax { file: String, line: usize, message: String },
+    /// No faces; the line and point elements it skipped are counted.
+    #[error("has no triangles ({}: points and lines are not drawn)", skipped_text(*.lines, *.points, "no faces"))]
+    NoTriangles { lines: usize, points: usize },
     #[error("has more than 4294967295 vertices")]
     TooLarge,
-    #[error("the OBJ parser failed unexpectedly: {0}")]
-    ParserPanicked(String),
 }
 
 /// Reads the files an OBJ refers to (its MTL libraries), relative to the OBJ's folder.
@@ -51,166 +52,159 @@ pub fn load_obj(path: &Path) -> Result<ObjMesh, ObjError> {
 
 /// Parses OBJ `bytes` named `name`; MTL libraries are read through `read` from `dir`.
 pub fn parse_obj(name: &str, bytes: &[u8], dir: &Path, read: &FileReader) -> Result<ObjMesh, ObjError> {
-    let warnings = RefCell::new(Vec::new());
-    // tobj reads text lines and gives up with "read error" at the first invalid UTF-8 byte
-    // (Latin-1 comments and object names are common): read such a file with replacement
-    // characters instead, and say where.
-    let lossy;
-    let bytes = match std::str::from_utf8(bytes) {
-        Ok(_) => bytes,
-        Err(e) => {
-            let line = 1 + bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
-            warnings.borrow_mut().push(format!("{name}:{line}: not UTF-8 text; read with replacement characters"));
-            lossy = String::from_utf8_lossy(bytes).into_owned();
-            lossy.as_bytes()
-        }
-    };
-    check_face_indices(std::str::from_utf8(bytes).unwrap_or_default())?;
-    let libraries: RefCell<Vec<(PathBuf, usize)>> = RefCell::new(Vec::new());
-    let load_mtl = |lib: &Path| load_libraries(name, lib, dir, read, &warnings, &libraries);
-    let options = tobj::LoadOptions { single_index: true, triangulate: true, ignore_points: true, ignore_lines: true };
-    // tobj is third-party code fed arbitrary files: a panic in it must become an error, not
-    // take the viewer down.
-    let parsed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        tobj::load_obj_buf(&mut BufReader::new(Cursor::new(bytes)), &options, load_mtl)
-    }))
-    .map_err(|p| ObjError::ParserPanicked(panic_text(&p)))?;
-    let (models, materials) = parsed.map_err(ObjError::Parse)?;
-    let mut warnings = warnings.into_inner();
-    let materials = materials.unwrap_or_default();
-    let mut descs = Vec::with_capacity(materials.len());
-    let mut libs = libraries.into_inner().into_iter();
-    let mut current: Option<(PathBuf, usize)> = None;
-    for m in &materials {
-        while current.as_ref().map_or(true, |(_, left)| *left == 0) {
-            current = libs.next().or_else(|| Some((PathBuf::from(name), usize::MAX)));
-        }
-        if let Some((file, left)) = current.as_mut() {
-            *left -= 1;
-            let mtl_dir = file.parent().unwrap_or(dir).to_path_buf();
-            descs.push(material_from_mtl(m, file, &mtl_dir, &mut warnings));
-        }
+    let mut warnings = Vec::new();
+    let text = decode_text(name, bytes, &mut warnings);
+    let mut libraries = Libraries { obj: name, dir, read, materials: Vec::new(), by_name: HashMap::new(), warnings };
+    let faces = parse_obj_text(&text, &mut libraries).map_err(|(line, message)| ObjError::Syntax {
+        file: name.to_string(),
+        line,
+        message,
+    })?;
+    let Libraries { materials, mut warnings, .. } = libraries;
+    if faces.models.is_empty() {
+        return Err(ObjError::NoTriangles { lines: faces.skipped_lines, points: faces.skipped_points });
     }
+    if faces.skipped_lines + faces.skipped_points > 0 {
+        let skipped = skipped_text(faces.skipped_lines, faces.skipped_points, "");
+        warnings.push(format!("{name}: {skipped} skipped: points and lines are not drawn"));
+    }
+    if let Some(line) = faces.non_finite_normal {
+        warnings.push(format!("{name}:{line}: vn: not a finite number; its object's normals are generated instead"));
+    }
+    if let Some(line) = faces.non_finite_texcoord {
+        warnings.push(format!("{name}:{line}: vt: not a finite number; its object has no texture coordinates"));
+    }
+    if let Some(line) = faces.texcoord_indices_without_vt {
+        warnings.push(format!("{name}:{line}: f: texcoord indices in a file with no vt; ignored"));
+    }
+    if let Some(line) = faces.normal_indices_without_vn {
+        warnings
+            .push(format!("{name}:{line}: f: normal indices in a file with no vn; ignored (normals are generated)"));
+    }
+    let models = export_models(&faces);
+    let descs: Vec<MaterialDesc> = materials
+        .iter()
+        .map(|(m, file)| material_from_mtl(m, file, file.parent().unwrap_or(dir), &mut warnings))
+        .collect();
     let mesh = build_mesh(name, &models, descs.len())?;
     Ok(ObjMesh { mesh, materials: descs, warnings })
 }
 
-/// tobj's material callback: `mtllib a.mtl b.mtl` arrives as one path, so when it does not exist
-/// as a whole, each word is tried as its own library. Missing libraries become warnings.
-fn load_libraries(
-    obj: &str,
-    lib: &Path,
-    dir: &Path,
-    read: &FileReader,
-    warnings: &RefCell<Vec<String>>,
-    libraries: &RefCell<Vec<(PathBuf, usize)>>,
-) -> tobj::MTLLoadResult {
-    let written = lib.to_string_lossy().replace('\\', "/");
-    let whole = super::paths::resolve(dir, &written);
-    let candidates: Vec<PathBuf> = if read(&whole).is_ok() || !written.contains(' ') {
-        vec![whole]
-    } else {
-        written.split_whitespace().map(|w| super::paths::resolve(dir, w)).collect()
-    };
-    let mut all = Vec::new();
-    let mut names = HashMap::new();
-    for path in candidates {
-        let bytes = match read(&path) {
-            Ok(b) => b,
-            Err(e) => {
-                warnings.borrow_mut().push(format!("{obj}: cannot read material library {}: {e}", path.display()));
-                continue;
-            }
-        };
-        // As for the OBJ: invalid UTF-8 would stop tobj with "read error".
-        let text = match String::from_utf8(bytes) {
-            Ok(text) => text,
-            Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned(),
-        };
-        let bytes = match expand_grey_colours(&text) {
-            Ok(Some(fixed)) => fixed.into_bytes(),
-            Ok(None) => text.into_bytes(),
-            Err((line, e)) => {
-                warnings.borrow_mut().push(format!("{}:{line}: cannot parse material library: {e}", path.display()));
-                continue;
-            }
-        };
-        match tobj::load_mtl_buf(&mut BufReader::new(Cursor::new(bytes))) {
-            Ok((mats, _)) => {
-                libraries.borrow_mut().push((path.clone(), mats.len()));
-                for m in mats {
-                    names.insert(m.name.clone(), all.len());
-                    all.push(m);
-                }
-            }
-            Err(e) => warnings.borrow_mut().push(format!("{}: cannot parse material library: {e}", path.display())),
-        }
-    }
-    Ok((all, names.into_iter().collect()))
+/// "1 triangle", "2 triangles".
+pub fn count(n: usize, what: &str) -> String {
+    format!("{n} {what}{}", if n == 1 { "" } else { "s" })
 }
 
-/// tobj 4.0.5 turns a relative (negative) face index reaching before the first element into a
-/// huge `usize`, then computes `vt * 2 + 1` and `vn * 3 + 2` unchecked: an overflow panic with
-/// overflow checks, a wrapped (possibly in-range) index without. Such texcoord and normal
-/// indices, and any beyond `u32::MAX`, get the error tobj gives an out-of-range index.
-fn check_face_indices(text: &str) -> Result<(), ObjError> {
-    let (mut texcoords, mut normals) = (0usize, 0usize);
-    for line in text.lines() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("vt") => texcoords += 1,
-            Some("vn") => normals += 1,
-            Some("f") => {
-                for vertex in words {
-                    let mut parts = vertex.split('/').skip(1);
-                    let out_of_range = |part: Option<&str>, count: usize| {
-                        part.and_then(|p| p.parse::<isize>().ok()).is_some_and(|x| {
-                            x.unsigned_abs() > u32::MAX as usize || (x < 0 && x.unsigned_abs() > count)
-                        })
-                    };
-                    if out_of_range(parts.next(), texcoords) {
-                        return Err(ObjError::Parse(tobj::LoadError::FaceTexCoordOutOfBounds));
-                    }
-                    if out_of_range(parts.next(), normals) {
-                        return Err(ObjError::Parse(tobj::LoadError::FaceNormalOutOfBounds));
+/// "2 line elements and 1 point element" (or `none` when there are neither).
+fn skipped_text(lines: usize, points: usize, none: &str) -> String {
+    match (lines, points) {
+        (0, 0) => none.to_string(),
+        (l, 0) => count(l, "line element"),
+        (0, p) => count(p, "point element"),
+        (l, p) => format!("{} and {}", count(l, "line element"), count(p, "point element")),
+    }
+}
+
+/// The MTL libraries an OBJ names, loaded as `mtllib` lines are met (so `usemtl` finds what was
+/// loaded before it, as in tobj); missing or malformed ones are warnings with the default
+/// material in their place.
+struct Libraries<'a> {
+    obj: &'a str,
+    dir: &'a Path,
+    read: &'a FileReader<'a>,
+    /// Each material with the MTL file it came from.
+    materials: Vec<(tobj::Material, PathBuf)>,
+    by_name: HashMap<String, usize>,
+    warnings: Vec<String>,
+}
+
+impl MaterialLibraries for Libraries<'_> {
+    fn load(&mut self, files: Vec<String>, line: usize) {
+        let obj = self.obj;
+        if files.is_empty() {
+            self.warnings.push(format!("{obj}:{line}: mtllib: expected a file name, found nothing"));
+            return;
+        }
+        // A name with unescaped spaces reads as several names: the whole line wins if it exists.
+        let whole = super::paths::resolve(self.dir, &files.join(" "));
+        let paths: Vec<PathBuf> = if files.len() > 1 && (self.read)(&whole).is_ok() {
+            vec![whole]
+        } else {
+            files.iter().map(|f| super::paths::resolve(self.dir, f)).collect()
+        };
+        for path in paths {
+            let bytes = match (self.read)(&path) {
+                Ok(b) => b,
+                Err(e) => {
+                    let message = format!("{obj}:{line}: cannot read material library {}: {e}", path.display());
+                    self.warnings.push(message);
+                    continue;
+                }
+            };
+            let mtl = path.display().to_string();
+            let text = decode_text(&mtl, &bytes, &mut self.warnings);
+            match parse_mtl_text(&text) {
+                Ok(materials) => {
+                    for m in materials {
+                        self.by_name.insert(m.name.clone(), self.materials.len());
+                        self.materials.push((m, path.clone()));
                     }
                 }
+                Err((at, message)) => self
+                    .warnings
+                    .push(format!("{mtl}:{at}: {message}; the library is not used (its materials are the default)")),
             }
-            _ => {}
         }
     }
-    Ok(())
-}
 
-/// tobj 4.0.5 panics (`parse_float3`'s unwrap) on a `Ka`, `Kd`, `Ks` or `Ke` line with fewer than
-/// three values. The MTL spec lets one value stand for a grey (`Kd 0.5` is `Kd 0.5 0.5 0.5`), so
-/// that is expanded (`Some` is the rewritten text); none or two numbers are refused with the line.
-fn expand_grey_colours(text: &str) -> Result<Option<String>, (usize, String)> {
-    let mut fixed: Option<Vec<String>> = None;
-    for (i, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() else { continue };
-        let values: Vec<&str> = words.collect();
-        let grey = match values[..] {
-            // Three or more, or a word that is not a number: tobj's own checks apply.
-            [_, _, _, ..] => continue,
-            _ if values.iter().any(|v| v.parse::<f32>().is_err()) => continue,
-            [v] => v,
-            _ => {
-                return Err((i + 1, format!("{key} needs 3 numbers (or 1 for a grey), found \"{}\"", values.join(" "))))
-            }
-        };
-        let lines = fixed.get_or_insert_with(|| text.lines().map(str::to_owned).collect());
-        lines[i] = format!("{key} {grey} {grey} {grey}");
+    fn find(&self, name: &str) -> Option<usize> {
+        self.by_name.get(name).copied()
     }
-    Ok(fixed.map(|lines| lines.join("\n")))
 }
 
-fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
-    p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_default()
+/// One tobj-shaped mesh per model: corners de-duplicated by their (v, vt, vn) within the model,
+/// in first-use order, and each face triangulated ([`triangulate`]).
+fn export_models(obj: &ObjFaces) -> Vec<tobj::Model> {
+    let mut models = Vec::with_capacity(obj.models.len());
+    let mut points = Vec::new();
+    let mut local = Vec::new();
+    for model in &obj.models {
+        let mut mesh = tobj::Mesh { material_id: model.material, ..Default::default() };
+        let mut keys: HashMap<Corner, u32> = HashMap::new();
+        for &(first, count, _) in &model.faces {
+            let corners = &obj.corners[first as usize..(first + count) as usize];
+            local.clear();
+            for c in corners {
+                let next = keys.len() as u32;
+                let index = *keys.entry(*c).or_insert_with(|| {
+                    mesh.positions.extend_from_slice(&obj.positions[c[0] as usize]);
+                    // An index into an empty list is kept in the key (as tobj keeps it) but reads nothing.
+                    if c[1] != NONE && !obj.texcoords.is_empty() {
+                        mesh.texcoords.extend_from_slice(&obj.texcoords[c[1] as usize]);
+                    }
+                    if c[2] != NONE && !obj.normals.is_empty() {
+                        mesh.normals.extend_from_slice(&obj.normals[c[2] as usize]);
+                    }
+                    next
+                });
+                local.push(index);
+            }
+            if count == 3 {
+                mesh.indices.extend_from_slice(&local);
+                continue;
+            }
+            points.clear();
+            points.extend(corners.iter().map(|c| glam::Vec3::from(obj.positions[c[0] as usize])));
+            for t in triangulate(&points) {
+                mesh.indices.extend(t.map(|k| local[k]));
+            }
+        }
+        models.push(tobj::Model::new(mesh, model.name.clone()));
+    }
+    models
 }
 
-/// Concatenates tobj's models, grouped by material in order of first use, into one mesh.
+/// Concatenates the models, grouped by material in order of first use, into one mesh.
 fn build_mesh(name: &str, models: &[tobj::Model], material_count: usize) -> Result<MeshData, ObjError> {
     let mut groups: Vec<(Option<usize>, Vec<&tobj::Mesh>)> = Vec::new();
     for model in models.iter().filter(|m| !m.mesh.indices.is_empty()) {
@@ -232,7 +226,7 @@ fn build_mesh(name: &str, models: &[tobj::Model], material_count: usize) -> Resu
         submeshes.push(Submesh { first_index, index_count, material });
     }
     if indices.is_empty() {
-        return Err(ObjError::NoTriangles);
+        return Err(ObjError::NoTriangles { lines: 0, points: 0 });
     }
     generate_tangents(&mut vertices, &indices);
     let mut mesh = MeshData::new(name, vertices, indices);
@@ -240,7 +234,7 @@ fn build_mesh(name: &str, models: &[tobj::Model], material_count: usize) -> Resu
     Ok(mesh)
 }
 
-/// Appends one tobj mesh, flipping V and generating normals when it has none.
+/// Appends one model's mesh, flipping V and generating normals when it has none.
 fn append(vertices: &mut Vec<Vertex>, indices: &mut Vec<u32>, m: &tobj::Mesh) -> Result<(), ObjError> {
     let count = m.positions.len() / 3;
     let base = vertices.len();
@@ -250,16 +244,14 @@ fn append(vertices: &mut Vec<Vertex>, indices: &mut Vec<u32>, m: &tobj::Mesh) ->
     let has_normals = m.normals.len() == count * 3 && m.normals.iter().all(|v| v.is_finite());
     let has_uvs = m.texcoords.len() == count * 2 && m.texcoords.iter().all(|v| v.is_finite());
     for i in 0..count {
+        // Finite: the parser refuses a position that is not.
         let position = [m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]];
-        if !position.iter().all(|v| v.is_finite()) {
-            return Err(ObjError::NonFinitePosition(i));
-        }
         let normal =
             if has_normals { [m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]] } else { [0.0; 3] };
         let uv = if has_uvs { [m.texcoords[2 * i], 1.0 - m.texcoords[2 * i + 1]] } else { [0.0; 2] };
         vertices.push(Vertex { position, normal, uv, tangent: [0.0; 4] });
     }
-    // Triangles pointing past the vertices tobj gave are dropped rather than trusted.
+    // Triangles pointing past the model's vertices are dropped rather than trusted.
     let local: Vec<u32> =
         m.indices.chunks_exact(3).filter(|t| t.iter().all(|&i| (i as usize) < count)).flatten().copied().collect();
     let added = &mut vertices[base..];

@@ -1,0 +1,19 @@
+//! Rewrites docs/obj-conformance.md from the shared OBJ corpus:
+//! `cargo run --release --bin obj-conformance [-- CORPUS_DIR]` (default `../shared/testdata/obj`
+//! beside the repository). `tests/assets_obj_conformance.rs` checks the committed file is what
+//! this writes.
+
+use anyhow::Context as _;
+use std::path::PathBuf;
+
+fn main() -> anyhow::Result<()> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let corpus = std::env::args_os().nth(1).map(PathBuf::from).unwrap_or_else(|| root.join("../shared/testdata/obj"));
+    anyhow::ensure!(corpus.is_dir(), "{}: no such folder (the shared OBJ corpus)", corpus.display());
+    let corpus = std::fs::canonicalize(&corpus)?;
+    let out = root.join("docs/obj-conformance.md");
+    let table = piazza::assets::obj_conformance::conformance_table(&corpus);
+    std::fs::write(&out, &table).with_context(|| format!("writing {}", out.display()))?;
+    println!("wrote {} ({} files)", out.display(), table.lines().filter(|l| l.starts_with("| `")).count());
+    Ok(())
+}
