@@ -114,3 +114,66 @@ fn render_of_a_missing_scene_names_the_file_and_writes_nothing() {
     assert!(stderr.contains("no-such-scene.jsonc"), "{stderr}");
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "wrote something for a scene that does not exist");
 }
+
+/// A 2-unit cube, faces wound counter-clockwise seen from outside with a normal each, and a
+/// material library that does not exist (one warning).
+const BOX_OBJ: &str = "mtllib nowhere.mtl
+v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1
+vn 0 0 1\nvn 0 0 -1\nvn 1 0 0\nvn -1 0 0\nvn 0 1 0\nvn 0 -1 0
+f 5//1 6//1 7//1 8//1\nf 2//2 1//2 4//2 3//2\nf 6//3 2//3 3//3 7//3
+f 1//4 5//4 8//4 4//4\nf 8//5 7//5 3//5 4//5\nf 1//6 2//6 6//6 5//6
+";
+
+#[test]
+fn a_bare_obj_renders_framed_by_its_bounds_under_a_default_light() {
+    let dir = scratch("bare-model");
+    std::fs::write(dir.join("box.obj"), BOX_OBJ).unwrap();
+    let run = piazza()
+        .current_dir(&dir)
+        .args(["render", "box.obj", "-o", "box.png", "--size", "160x90", "--validation"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "stdout:\n{stdout}\nstderr:\n{}", String::from_utf8_lossy(&run.stderr));
+    assert!(stdout.contains("validation: 0 errors"), "{stdout}");
+    let img = image::open(dir.join("box.png")).unwrap().to_rgb8();
+    let sky = *img.get_pixel(1, 1);
+    let differs = |p: &image::Rgb<u8>| p.0.iter().zip(sky.0).map(|(a, b)| a.abs_diff(b) as u32).sum::<u32>() > 24;
+    let drawn: Vec<(u32, u32)> =
+        img.enumerate_pixels().filter(|(_, _, p)| differs(p)).map(|(x, y, _)| (x, y)).collect();
+    let (x0, x1) = (drawn.iter().map(|p| p.0).min().unwrap(), drawn.iter().map(|p| p.0).max().unwrap());
+    let (y0, y1) = (drawn.iter().map(|p| p.1).min().unwrap(), drawn.iter().map(|p| p.1).max().unwrap());
+    // Framed: centred, and filling a good part of the height (the bounding sphere fits the view).
+    assert!(((x0 + x1) as i32 - 160).abs() <= 16 && ((y0 + y1) as i32 - 90).abs() <= 16, "{x0}..{x1} x {y0}..{y1}");
+    assert!(y1 - y0 >= 36 && y1 - y0 < 90, "model spans rows {y0}..{y1} of 90");
+    // Lit by a sun: the faces it sees are brighter than the one it does not (seen from above).
+    let luma = |p: &image::Rgb<u8>| p.0.iter().map(|&c| c as u32).sum::<u32>();
+    let model: Vec<u32> = drawn.iter().map(|&(x, y)| luma(img.get_pixel(x, y))).collect();
+    assert!(model.iter().max().unwrap() - model.iter().min().unwrap() > 60, "faces shaded alike");
+    // `view` without a display renders the same bare model to a PNG.
+    let run = piazza()
+        .current_dir(&dir)
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .args(["view", "box.obj", "--size", "64x36"])
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert_eq!(png_size(&dir.join("box-1.png")), (64, 36));
+}
+
+#[test]
+fn each_warning_is_printed_once() {
+    let dir = scratch("warn-once");
+    std::fs::write(dir.join("box.obj"), BOX_OBJ).unwrap();
+    let check = piazza().current_dir(&dir).args(["check", "box.obj"]).output().unwrap();
+    let stdout = String::from_utf8_lossy(&check.stdout);
+    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
+    assert!(stdout.contains("12 triangles") && stdout.contains("1 directional"), "{stdout}");
+    let render = piazza().current_dir(&dir).args(["render", "box.obj", "--size", "32x18"]).output().unwrap();
+    assert!(render.status.success(), "{}", String::from_utf8_lossy(&render.stderr));
+    for run in [check, render] {
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(stderr.matches("nowhere.mtl").count(), 1, "{stderr}");
+    }
+}

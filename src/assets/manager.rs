@@ -152,10 +152,11 @@ impl Assets {
         h
     }
 
-    /// Records a warning once (the same text twice is one warning) and logs it.
+    /// Records a warning once (the same text twice is one warning). It is not logged here: the
+    /// scene collects it and the command that loaded the scene prints it, once.
     pub fn warn(&mut self, message: String) {
         if self.warned.insert(message.clone()) {
-            log::warn!("{message}");
+            log::debug!("asset warning: {message}");
             self.warnings.push(message);
         }
     }

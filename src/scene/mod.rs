@@ -11,6 +11,7 @@ pub mod fuzzing;
 pub mod hierarchy;
 pub mod hierarchy_space;
 pub mod light;
+pub mod model_scene;
 pub mod object;
 #[allow(clippy::module_inception)]
 pub mod scene;

@@ -21,8 +21,12 @@ impl Scene {
         Scene::load_with(path, assets, &ScriptRegistry::builtin())
     }
 
-    /// [`Scene::load`] with the scripts of `registry`.
+    /// [`Scene::load`] with the scripts of `registry`. A model file (`.obj`) is opened as a
+    /// scene of its own ([`crate::scene::model_scene`]).
     pub fn load_with(path: &Path, assets: &mut Assets, registry: &ScriptRegistry) -> Result<Scene, SceneError> {
+        if crate::scene::model_scene::is_model_file(path) {
+            return crate::scene::model_scene::model_scene(path, assets, registry);
+        }
         let (raw, src) = read_jsonc::<RawScene>(path)?;
         build(raw, src, assets, registry)
     }

@@ -1,0 +1,52 @@
+//! A Scene for a bare model file (`piazza render model.obj`), as f3d and other viewers open any
+//! model: the model at the origin as it was modelled, a default sun and ambient light and a sky,
+//! and no camera, so the scene's framing camera ([`Scene::framing_camera`]) is placed from the
+//! model's bounds. Which files count as models is decided by extension in one place,
+//! [`MODEL_EXTENSIONS`], so another mesh format joins by adding its extension there (the asset
+//! manager decides how to load it).
+
+use super::file::SceneError;
+use super::script::ScriptRegistry;
+use super::Scene;
+use crate::assets::Assets;
+use std::path::Path;
+
+/// File extensions (lower case) opened as a bare model instead of a scene file.
+pub const MODEL_EXTENSIONS: &[&str] = &["obj"];
+
+/// The light and sky a bare model is shown under: a sun from the upper left front, casting
+/// shadows, and a cool ambient fill so the sides turned away from it are not black.
+const DEFAULT_LOOK: &str = r#"
+  "environment": { "sky_color": [0.18, 0.24, 0.34], "ambient": { "color": [0.7, 0.76, 0.88], "intensity": 0.2 } },
+  "tonemap": { "operator": "aces", "exposure": 1.0 },
+  "post": [ { "effect": "fxaa" } ]"#;
+const DEFAULT_SUN: &str = r#"{ "name": "default sun", "rotation": [-60, 45, 0],
+    "light": { "type": "directional", "color": [1, 0.96, 0.9], "intensity": 1.5, "shadows": true } }"#;
+
+/// Whether `path` names a model file (by its extension, any case) rather than a scene file.
+pub fn is_model_file(path: &Path) -> bool {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    MODEL_EXTENSIONS.iter().any(|m| ext.eq_ignore_ascii_case(m))
+}
+
+/// The scene showing the model file at `path` under the default light, framed by its bounds.
+/// A model that cannot be loaded is an error naming the model file, not a generated scene.
+pub fn model_scene(path: &Path, assets: &mut Assets, registry: &ScriptRegistry) -> Result<Scene, SceneError> {
+    // Loaded here first so its error reads as the model's own; the scene below finds it loaded.
+    let warnings_before = assets.warnings().len();
+    assets.load_mesh(&path.to_string_lossy(), Path::new("")).map_err(|e| SceneError::file(path, e.to_string()))?;
+    let name = path.file_stem().map_or_else(|| "model".to_string(), |s| s.to_string_lossy().into_owned());
+    let file_name = path.file_name().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    // serde_json quotes the names, so any character in a file name is safe in the text.
+    let quote = |s: &str| serde_json::to_string(s).unwrap_or_default();
+    let text = format!(
+        "{{ \"name\": {}, {DEFAULT_LOOK},\n  \"objects\": [ {DEFAULT_SUN},\n    {{ \"name\": {}, \"mesh\": {} }} ] }}",
+        quote(&name),
+        quote(&name),
+        quote(&file_name),
+    );
+    let mut scene = Scene::from_str(path, &text, assets, registry)?;
+    // The model's warnings came before the scene was built, which only collects its own.
+    scene.warnings = assets.warnings()[warnings_before..].to_vec();
+    Ok(scene)
+}
