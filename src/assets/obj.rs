@@ -170,7 +170,8 @@ fn export_models(obj: &ObjFaces) -> Vec<tobj::Model> {
     let mut local = Vec::new();
     for model in &obj.models {
         let mut mesh = tobj::Mesh { material_id: model.material, ..Default::default() };
-        let mut keys: HashMap<Corner, u32> = HashMap::new();
+        let corners: usize = model.faces.iter().map(|f| f.1 as usize).sum();
+        let mut keys: HashMap<Corner, u32> = HashMap::with_capacity(corners);
         for &(first, count, _) in &model.faces {
             let corners = &obj.corners[first as usize..(first + count) as usize];
             local.clear();

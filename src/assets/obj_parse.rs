@@ -72,12 +72,13 @@ pub fn parse_obj_text(text: &str, libraries: &mut dyn MaterialLibraries) -> Resu
         let error = |message: String| (number, format!("{keyword}: {message}"));
         match keyword {
             "v" => {
-                let values: Vec<&str> = words.collect();
-                let xyz = numbers::<3>(&values, "3 numbers (x y z)", true).map_err(error)?;
-                let w = match values.len() {
+                let (buffer, count) = first_words(words);
+                let values = &buffer[..count.min(buffer.len())];
+                let xyz = numbers::<3>(values, "3 numbers (x y z)", true).map_err(error)?;
+                let w = match count {
                     3 => 1.0,
                     // `v x y z w`: homogeneous; `v x y z r g b`: a colour (not used).
-                    4 => number_at(&values, 3, true).map_err(error)?,
+                    4 => number_at(values, 3, true).map_err(error)?,
                     6 => 1.0,
                     _ => {
                         let found = values.join(" ");
@@ -90,18 +91,19 @@ pub fn parse_obj_text(text: &str, libraries: &mut dyn MaterialLibraries) -> Resu
                 obj.positions.push(xyz.map(|c| c / w));
             }
             "vt" => {
-                let values: Vec<&str> = words.take(2).collect();
+                let (buffer, count) = first_words(words.take(2));
+                let values = &buffer[..count];
                 // One value is a 1-D texture coordinate (v = 0), as tinyobjloader reads it.
-                let u = number_at(&values, 0, false).map_err(error)?;
-                let v = if values.len() > 1 { number_at(&values, 1, false).map_err(error)? } else { 0.0 };
+                let u = number_at(values, 0, false).map_err(error)?;
+                let v = if count > 1 { number_at(values, 1, false).map_err(error)? } else { 0.0 };
                 if !(u.is_finite() && v.is_finite()) {
                     obj.non_finite_texcoord.get_or_insert(number);
                 }
                 obj.texcoords.push([u, v]);
             }
             "vn" => {
-                let values: Vec<&str> = words.take(3).collect();
-                let n = numbers::<3>(&values, "3 numbers (x y z)", false).map_err(error)?;
+                let (buffer, count) = first_words(words.take(3));
+                let n = numbers::<3>(&buffer[..count], "3 numbers (x y z)", false).map_err(error)?;
                 if !n.iter().all(|c| c.is_finite()) {
                     obj.non_finite_normal.get_or_insert(number);
                 }
@@ -151,6 +153,20 @@ pub fn parse_obj_text(text: &str, libraries: &mut dyn MaterialLibraries) -> Resu
     finish(&mut obj.models, current);
     check_forward_indices(&mut obj)?;
     Ok(obj)
+}
+
+/// The first 7 words of `words` and how many there are in all, without allocating: `v`, `vt`
+/// and `vn` lines are most of a file.
+fn first_words<'a>(words: impl Iterator<Item = &'a str>) -> ([&'a str; 7], usize) {
+    let mut buffer = [""; 7];
+    let mut count = 0;
+    for word in words {
+        if let Some(slot) = buffer.get_mut(count) {
+            *slot = word;
+        }
+        count += 1;
+    }
+    (buffer, count)
 }
 
 /// Keeps a model only when it has faces (an `o` right after another starts nothing new).
