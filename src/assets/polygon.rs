@@ -132,6 +132,26 @@ mod tests {
     }
 
     #[test]
+    fn random_and_self_intersecting_outlines_always_get_n_minus_2_valid_triangles() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        for n in (4..200).step_by(7) {
+            let points: Vec<Vec3> = (0..n).map(|_| Vec3::new(next(), next(), next() * 0.1)).collect();
+            let t = triangulate(&points);
+            assert_eq!(t.len(), n - 2, "{n} corners");
+            assert!(t.iter().flatten().all(|&i| i < n));
+            // Each corner is used, and no triangle repeats a corner.
+            assert!(t.iter().all(|[a, b, c]| a != b && b != c && a != c));
+            assert!((0..n).all(|i| t.iter().flatten().any(|&j| j == i)));
+        }
+    }
+
+    #[test]
     fn a_degenerate_outline_still_gets_n_minus_2_triangles() {
         let line: Vec<Vec3> = (0..6).map(|i| Vec3::new(i as f32, 0.0, 0.0)).collect();
         assert_eq!(triangulate(&line).len(), 4);
