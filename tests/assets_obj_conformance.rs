@@ -342,3 +342,38 @@ fn files_without_polygons_or_polylines_load_exactly_as_tobj_loaded_them() {
     println!("{same} files identical to tobj's mesh, {polygons} with polygons (same vertices, as many triangles)");
     assert!(same >= 30, "{same}");
 }
+
+#[test]
+fn a_bare_model_is_a_scene_with_a_sun_and_a_camera_framing_it_and_its_errors_name_it_once() {
+    use piazza::scene::{LightType, ObjectKind, Scene};
+    let dir = std::env::temp_dir().join(format!("piazza-bare-model-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let model = dir.join("Offset Quad.OBJ");
+    std::fs::write(&model, "v 10 0 0\nv 12 0 0\nv 12 2 0\nv 10 2 0\nf 1 2 3 4\n").unwrap();
+    let mut assets = piazza::assets::Assets::new();
+    let scene = Scene::load(&model, &mut assets).unwrap();
+    assert_eq!(scene.name, "Offset Quad");
+    let lights: Vec<LightType> = scene
+        .objects()
+        .filter_map(|o| match &o.kind {
+            ObjectKind::Light(l) => Some(l.light_type()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(lights, [LightType::Directional]);
+    assert!(scene.active_camera_node().is_none(), "the framing camera is used");
+    // The camera looks at the model's centre (11, 1, 0), wherever the model sits.
+    let camera = scene.camera(&assets).world;
+    let forward = -camera.z_axis.truncate();
+    let to_centre = (Vec3::new(11.0, 1.0, 0.0) - camera.w_axis.truncate()).normalize();
+    assert!(forward.dot(to_centre) > 0.9999, "{forward} vs {to_centre}");
+    // A broken model names its file and line once, not as a scene file's field.
+    std::fs::write(&model, "v 0 0 0\nv 1 0 0\nf 1 2 3\n").unwrap();
+    let err = Scene::load(&model, &mut piazza::assets::Assets::new()).map(|_| ()).unwrap_err().to_string();
+    let m = model.display();
+    assert_eq!(err, format!("{m}:3: f: expected a vertex index up to 2 (the file's vertices), found 3"));
+    std::fs::write(&model, "v 0 0 0\n").unwrap();
+    let err = Scene::load(&model, &mut piazza::assets::Assets::new()).map(|_| ()).unwrap_err().to_string();
+    assert_eq!(err, format!("{m}: has no triangles (no faces: points and lines are not drawn)"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -8,7 +8,7 @@
 use super::file::SceneError;
 use super::script::ScriptRegistry;
 use super::Scene;
-use crate::assets::Assets;
+use crate::assets::{AssetError, Assets, ObjError};
 use std::path::Path;
 
 /// File extensions (lower case) opened as a bare model instead of a scene file.
@@ -34,7 +34,7 @@ pub fn is_model_file(path: &Path) -> bool {
 pub fn model_scene(path: &Path, assets: &mut Assets, registry: &ScriptRegistry) -> Result<Scene, SceneError> {
     // Loaded here first so its error reads as the model's own; the scene below finds it loaded.
     let warnings_before = assets.warnings().len();
-    assets.load_mesh(&path.to_string_lossy(), Path::new("")).map_err(|e| SceneError::file(path, e.to_string()))?;
+    assets.load_mesh(&path.to_string_lossy(), Path::new("")).map_err(|e| model_error(path, e))?;
     let name = path.file_stem().map_or_else(|| "model".to_string(), |s| s.to_string_lossy().into_owned());
     let file_name = path.file_name().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
     // serde_json quotes the names, so any character in a file name is safe in the text.
@@ -49,4 +49,15 @@ pub fn model_scene(path: &Path, assets: &mut Assets, registry: &ScriptRegistry) 
     // The model's warnings came before the scene was built, which only collects its own.
     scene.warnings = assets.warnings()[warnings_before..].to_vec();
     Ok(scene)
+}
+
+/// The model's own error, naming it once: `a.obj:3: f: ...` or `a.obj: has no triangles ...`.
+fn model_error(path: &Path, error: AssetError) -> SceneError {
+    match error {
+        AssetError::Obj { source: ObjError::Syntax { file, line, message }, .. } => {
+            SceneError { file: file.into(), position: Some((line, 0)), field: String::new(), message }
+        }
+        AssetError::Obj { source, .. } => SceneError::file(path, source.to_string()),
+        other => SceneError::file(path, other.to_string()),
+    }
 }

@@ -31,7 +31,8 @@ pub fn format_path(path: &[Seg]) -> String {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SceneError {
     pub file: PathBuf,
-    /// 1-based line and byte column.
+    /// 1-based line and byte column; column 0 when only the line is known (an OBJ's line, for a
+    /// model file opened as a scene).
     pub position: Option<(usize, usize)>,
     /// The field path (`objects[2].light.type`), empty for the whole file.
     pub field: String,
@@ -48,8 +49,10 @@ impl SceneError {
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", self.file.display())?;
-        if let Some((line, col)) = self.position {
-            write!(f, ":{line}:{col}")?;
+        match self.position {
+            Some((line, 0)) => write!(f, ":{line}")?,
+            Some((line, col)) => write!(f, ":{line}:{col}")?,
+            None => {}
         }
         if !self.field.is_empty() {
             write!(f, ": {}", self.field)?;
@@ -74,5 +77,7 @@ mod tests {
         };
         assert_eq!(e.to_string(), "scenes/a.jsonc:7:12: objects[2].light: expected an object, found 3");
         assert_eq!(SceneError::file(Path::new("x.jsonc"), "cannot read").to_string(), "x.jsonc: cannot read");
+        let line_only = SceneError { position: Some((3, 0)), ..SceneError::file(Path::new("a.obj"), "f: bad") };
+        assert_eq!(line_only.to_string(), "a.obj:3: f: bad");
     }
 }
