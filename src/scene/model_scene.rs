@@ -14,7 +14,7 @@ use std::path::Path;
 /// File extensions (lower case) opened as a bare model instead of a scene file.
 pub const MODEL_EXTENSIONS: &[&str] = &["obj"];
 
-/// The light and sky a bare model is shown under: a sun from the upper left front, casting
+/// The light and sky a bare model is shown under: a sun from the upper right front, casting
 /// shadows, and a cool ambient fill so the sides turned away from it are not black.
 const DEFAULT_LOOK: &str = r#"
   "environment": { "sky_color": [0.18, 0.24, 0.34], "ambient": { "color": [0.7, 0.76, 0.88], "intensity": 0.2 } },
