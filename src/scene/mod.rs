@@ -11,6 +11,7 @@ pub mod fuzzing;
 pub mod hierarchy;
 pub mod hierarchy_space;
 pub mod light;
+pub mod model_scene;
 pub mod object;
 pub mod scenario;
 #[allow(clippy::module_inception)]
