@@ -21,20 +21,53 @@ layout(set = 1, binding = 4) uniform sampler2D screen_ao;
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_radiance;
 
-// How much of `light` reaches P (1 lit, 0 in shadow), from its shadow map if it has one.
-float light_visibility(GpuLight light, vec3 P, vec3 N, vec3 L, float view_distance) {
+// How much of `light` reaches P (1 lit, 0 in shadow), from its shadow map if it has one. Ng is
+// the surface's geometric normal (the receiver plane the shadow lookup compares against).
+float light_visibility(GpuLight light, vec3 P, vec3 Ng, vec3 L, float view_distance) {
     if (light.cone.z < 0.0) {
         return 1.0;
     }
-    int radius = int(light.shadow.z);
     uint kind = uint(light.direction_kind.w);
     if (kind == LIGHT_DIRECTIONAL) {
-        return directional_visibility(light, P, N, L, view_distance, radius);
+        return directional_visibility(light, P, Ng, L, view_distance);
     }
     if (kind == LIGHT_SPOT) {
-        return spot_visibility(light, P, N, L, radius);
+        return spot_visibility(light, P, Ng, L);
     }
-    return point_visibility(light, P, N, L, radius);
+    return point_visibility(light, P, Ng, L);
+}
+
+vec3 world_at(ivec2 pixel, float depth) {
+    vec2 uv = (vec2(pixel) + 0.5) / vec2(textureSize(gbuffer_depth, 0));
+    vec4 world = frame.inverse_view_proj * vec4(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth, 1.0);
+    return world.xyz / world.w;
+}
+
+// The geometric normal from the depth of the neighbours (normal maps would tilt the receiver
+// plane the shadow lookup needs): on each axis the neighbour nearer in depth, so silhouettes do
+// not bend it; the shading normal where both are off the surface.
+vec3 geometric_normal(ivec2 pixel, vec3 P, vec3 N) {
+    ivec2 last = textureSize(gbuffer_depth, 0) - 1;
+    float d = texelFetch(gbuffer_depth, pixel, 0).r;
+    vec3 axis[2];
+    for (int a = 0; a < 2; ++a) {
+        ivec2 step_a = a == 0 ? ivec2(1, 0) : ivec2(0, 1);
+        ivec2 pp = clamp(pixel + step_a, ivec2(0), last);
+        ivec2 pm = clamp(pixel - step_a, ivec2(0), last);
+        float dp = texelFetch(gbuffer_depth, pp, 0).r;
+        float dm = texelFetch(gbuffer_depth, pm, 0).r;
+        bool plus = abs(dp - d) <= abs(dm - d);
+        axis[a] = plus ? world_at(pp, dp) - P : P - world_at(pm, dm);
+        if (min(abs(dp - d), abs(dm - d)) > 0.01 * d || (plus ? pp : pm) == pixel) {
+            return N;
+        }
+    }
+    vec3 n = cross(axis[1], axis[0]);
+    if (dot(n, n) < 1e-20) {
+        return N;
+    }
+    n = normalize(n);
+    return dot(n, N) < 0.0 ? -n : n;
 }
 
 void main() {
@@ -66,6 +99,7 @@ void main() {
     float roughness = normal_roughness.a;
 
     float view_distance = -(frame.view * vec4(P, 1.0)).z;
+    vec3 Ng = geometric_normal(pixel, P, N);
     vec3 radiance = vec3(0.0);
     // Only the lights whose range reaches this pixel's tile; the rest would add exactly zero.
     uvec2 tile = uvec2(gl_FragCoord.xy) / LIGHT_TILE_SIZE;
@@ -80,7 +114,7 @@ void main() {
         if (dot(incoming, incoming) <= 0.0 || dot(N, L) <= 0.0) {
             continue;
         }
-        float visibility = light_visibility(lights[i], P, N, L, view_distance);
+        float visibility = light_visibility(lights[i], P, Ng, L, view_distance);
         radiance += brdf_lit(N, V, L, albedo, roughness, metallic, incoming) * visibility;
     }
     // No environment map yet: ambient is diffuse plus a specular floor of f0, so metals keep

@@ -126,6 +126,7 @@ fn a_spot_light_adds_nothing_outside_its_outer_cone() {
         shadows: false,
         shadow_bias: 0.02,
         shadow_normal_bias: 1.8,
+        soft: None,
     };
     let without = floor(&gpu, vec![fill]);
     let with = floor(&gpu, vec![fill, spot]);

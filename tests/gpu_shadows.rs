@@ -64,6 +64,7 @@ fn every_light_kind_casts_away_from_itself() {
         shadows: true,
         shadow_bias: 0.02,
         shadow_normal_bias: 1.8,
+        soft: None,
     };
     let lights = [
         ("directional", Light::directional(Vec3::new(-1.0, -1.0, 0.0), Vec3::ONE, 3.0)),

@@ -267,6 +267,27 @@ fn shadow_and_ssao_settings_parse_and_are_range_checked() {
 }
 
 #[test]
+fn soft_shadows_parse_per_light_kind_and_are_checked() {
+    let text = r#"{ "objects": [
+        { "name": "sun", "light": { "type": "directional", "shadows": true, "soft": { "size": 3 } } },
+        { "name": "lamp", "light": { "type": "point", "shadows": true, "soft": { "size": 0.3 } } },
+        { "name": "plain", "light": { "type": "spot", "shadows": true } } ] }"#;
+    let scene = load(text).unwrap();
+    let soft: Vec<Option<f32>> = scene.lights().map(|l| l.light.soft.map(|s| s.size)).collect();
+    assert_eq!(soft, vec![Some(3f32.to_radians()), Some(0.3), None], "the sun's angle in radians, sizes in metres");
+    let err = error(r#"{ "objects": [ { "name": "l", "light": { "type": "point", "soft": { "size": 0 } } } ] }"#);
+    assert!(err.contains("objects[0].light.soft.size: expected a number > 0, found 0"), "{err}");
+    let err = error(r#"{ "objects": [ { "name": "l", "light": { "type": "point", "soft": { "radius": 1 } } } ] }"#);
+    assert!(err.contains("objects[0].light.soft") && err.contains("radius"), "{err}");
+    let err =
+        error(r#"{ "objects": [ { "name": "l", "light": { "type": "directional", "soft": { "size": 60 } } } ] }"#);
+    assert!(
+        err.contains("objects[0].light.soft.size: expected a directional light's angular diameter below 45"),
+        "{err}"
+    );
+}
+
+#[test]
 fn height_fog_parses_with_defaults() {
     let text =
         r#"{ "environment": { "fog": { "mode": "exponential", "density": 0.01, "height": { "falloff": 0.5 } } } }"#;

@@ -61,15 +61,16 @@ struct GpuLight {
     vec4 position_range;    // xyz world position, w range (point, spot)
     vec4 direction_kind;    // xyz unit direction the light shines along, w kind (as float)
     vec4 radiance;          // rgb colour x intensity, w unused
-    vec4 cone;              // x cos(inner), y cos(outer) (spot), z shadow index (-1: none), w shadow views
-    vec4 shadow;            // x depth bias (world units), y normal bias (texels), z PCF radius (texels)
+    vec4 cone;              // x cos(inner), y cos(outer) (spot), z first shadow view (-1: none), w shadow views
+    vec4 shadow;            // x depth bias, y normal bias (texels), z PCF tent half-width (texels), w PCSS size (0: off)
 };
 
 // One view a shadow map was rendered from. Directional lights own `cone.w` consecutive views
-// (their cascades) starting at `cone.z`; spot lights one; point lights index a cube slot instead.
+// (their cascades) starting at `cone.z`; spot lights one; point lights six (their cube faces).
 struct ShadowView {
     mat4 view_proj;
-    vec4 params;            // x world size of a texel, y cascade's far split (camera distance), z layer
+    vec4 params;            // x texel size (world; per unit view depth if perspective), y cascade split or far plane,
+                            // z layer, w depth range in world units (orthographic) or 0 (perspective)
 };
 
 struct ObjectData {

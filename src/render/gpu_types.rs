@@ -59,9 +59,10 @@ pub struct GpuLight {
     pub direction_kind: Vec4,
     /// rgb colour x intensity.
     pub radiance: Vec4,
-    /// x cos(inner), y cos(outer), z shadow index (-1: none), w number of shadow views.
+    /// x cos(inner), y cos(outer), z first shadow view (-1: none), w number of shadow views.
     pub cone: Vec4,
-    /// x depth bias (world units, scaled by slope), y normal bias (texels), z PCF radius (texels).
+    /// x depth bias, y normal bias (both in texels of the map read), z PCF tent half-width
+    /// (texels), w PCSS light size (world units; for the sun 2 tan(angular diameter / 2)), 0 off.
     pub shadow: Vec4,
 }
 
@@ -72,7 +73,9 @@ const _: () = assert!(size_of::<GpuLight>() == 80);
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct ShadowView {
     pub view_proj: Mat4,
-    /// x world size of a texel, y cascade far split (camera distance), z layer.
+    /// x texel size (world units, orthographic; per unit of view depth, perspective), y cascade
+    /// far split (camera distance) or far plane (perspective), z layer, w depth range in world
+    /// units (orthographic) or 0 (perspective).
     pub params: Vec4,
 }
 

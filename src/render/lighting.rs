@@ -13,10 +13,10 @@ use ash::vk;
 use std::sync::Arc;
 
 /// Set 1 bindings: albedo+metallic, normal+roughness, emissive+AO, depth, screen-space AO,
-/// then the shadow-map array and the shadow cube-map array.
+/// then the shadow-map array and the point-light cube faces as a 2D array.
 const INPUTS: u32 = 7;
 const BINDING_SHADOW_MAPS: u32 = 5;
-const BINDING_SHADOW_CUBES: u32 = 6;
+const BINDING_SHADOW_FACES: u32 = 6;
 
 pub struct LightingPass {
     pipeline: Pipeline,
@@ -49,7 +49,7 @@ impl LightingPass {
         desc.color_formats = vec![HDR_FORMAT];
         let pipeline = Pipeline::graphics(device, &layout, &desc)?;
         let sampler = Sampler::nearest_clamp(device, "gbuffer nearest")?;
-        let shadow_views = (shadows.maps_2d.view, shadows.cube_maps.view);
+        let shadow_views = (shadows.maps_2d.view, shadows.faces.raw);
         let pass = LightingPass { pipeline, layout, set, _pool: pool, _set_layout: set_layout, sampler, shadow_views };
         pass.resize(device, targets);
         Ok(pass)
@@ -79,14 +79,14 @@ impl LightingPass {
 
     /// Points the pass at (new) shadow maps. The device must be idle.
     pub fn set_shadow_maps(&mut self, device: &Device, shadows: &ShadowMaps) {
-        self.shadow_views = (shadows.maps_2d.view, shadows.cube_maps.view);
+        self.shadow_views = (shadows.maps_2d.view, shadows.faces.raw);
         let s = self.sampler.raw;
         update_set(
             device,
             self.set,
             &[
                 Write::SampledImage { binding: BINDING_SHADOW_MAPS, view: self.shadow_views.0, sampler: s },
-                Write::SampledImage { binding: BINDING_SHADOW_CUBES, view: self.shadow_views.1, sampler: s },
+                Write::SampledImage { binding: BINDING_SHADOW_FACES, view: self.shadow_views.1, sampler: s },
             ],
         );
     }

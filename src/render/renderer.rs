@@ -396,7 +396,7 @@ impl Renderer {
             );
             self.shadows_dropped_reported = true;
         }
-        let filter = scene.shadows.filter.min(4) as f32;
+        let filter = scene.shadows.filter;
         self.lights.clear();
         self.lights.extend(
             scene.lights.iter().zip(&self.shadow_plan.light_slots).map(|(l, &slot)| gpu_light(l, slot, filter)),
@@ -686,7 +686,7 @@ impl Renderer {
     }
 }
 
-fn gpu_light(light: &super::scene_input::Light, (shadow_index, shadow_views): (f32, f32), filter: f32) -> GpuLight {
+fn gpu_light(light: &super::scene_input::Light, (shadow_index, shadow_views): (f32, f32), filter: u32) -> GpuLight {
     let radiance = (light.color * light.intensity).extend(0.0);
     let direction = light.direction.normalize_or(-glam::Vec3::Z);
     let (kind, range, cone) = match light.kind {
@@ -698,7 +698,7 @@ fn gpu_light(light: &super::scene_input::Light, (shadow_index, shadow_views): (f
             (LIGHT_SPOT, range, Vec4::new(inner.cos(), outer.cos(), shadow_index, shadow_views))
         }
     };
-    let shadow = Vec4::new(light.shadow_bias, light.shadow_normal_bias, filter, 0.0);
+    let shadow = super::shadow::gpu_shadow_params(light, filter);
     GpuLight {
         position_range: light.position.extend(range),
         direction_kind: direction.extend(kind),

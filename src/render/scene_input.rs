@@ -146,15 +146,15 @@ pub struct Light {
     pub color: Vec3,
     pub intensity: f32,
     pub shadows: bool,
-    /// Receiver offset towards the light, world units, scaled up at grazing angles.
+    /// Receiver offset towards the light, in texels of the shadow map read.
     pub shadow_bias: f32,
-    /// Receiver offset along its normal, in shadow-map texels.
+    /// Receiver offset along its normal, in texels, times the sine of its angle to the light.
     pub shadow_normal_bias: f32,
+    /// Contact-hardening soft shadows from a light this size; `None`: the `shadows.filter` PCF.
+    pub soft: Option<SoftShadows>,
 }
 
-/// Defaults with neither acne nor peter-panning on the test scenes (after Bevy's 0.02 / 1.8).
-pub const DEFAULT_SHADOW_BIAS: f32 = 0.02;
-pub const DEFAULT_SHADOW_NORMAL_BIAS: f32 = 1.8;
+pub use crate::scene::light::{SoftShadows, DEFAULT_SHADOW_BIAS, DEFAULT_SHADOW_NORMAL_BIAS};
 
 impl Light {
     pub fn directional(direction: Vec3, color: Vec3, intensity: f32) -> Light {
@@ -167,6 +167,7 @@ impl Light {
             shadows: false,
             shadow_bias: DEFAULT_SHADOW_BIAS,
             shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
+            soft: None,
         }
     }
 
@@ -180,6 +181,7 @@ impl Light {
             shadows: false,
             shadow_bias: DEFAULT_SHADOW_BIAS,
             shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
+            soft: None,
         }
     }
 }

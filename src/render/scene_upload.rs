@@ -102,6 +102,7 @@ impl SceneGpu {
                 shadows: l.light.shadows,
                 shadow_bias: l.light.shadow_bias,
                 shadow_normal_bias: l.light.shadow_normal_bias,
+                soft: l.light.soft,
             })
             .collect();
         let env = &scene.environment;

@@ -32,15 +32,28 @@ pub struct Light {
     /// A plain multiplier on `color`.
     pub intensity: f32,
     pub shadows: bool,
-    /// Receiver offset towards the light (world units, scaled up at grazing angles).
+    /// Receiver offset towards the light, in shadow-map texels (world size of a texel of the
+    /// map read, at the receiver).
     pub shadow_bias: f32,
-    /// Receiver offset along its normal, in shadow-map texels.
+    /// Receiver offset along its normal, in shadow-map texels, times the sine of the angle
+    /// between the normal and the light.
     pub shadow_normal_bias: f32,
+    /// Contact-hardening soft shadows (PCSS); `None`: the fixed `shadow_filter` kernel.
+    pub soft: Option<SoftShadows>,
 }
 
-/// Defaults with neither acne nor peter-panning on the test scenes (after Bevy's 0.02 / 1.8).
-pub const DEFAULT_SHADOW_BIAS: f32 = 0.02;
-pub const DEFAULT_SHADOW_NORMAL_BIAS: f32 = 1.8;
+/// Receiver offsets (texels) that keep lit floors lit at every cascade down to a 20-degree sun,
+/// with the receiver-plane depth comparison doing the rest (tests/gpu_shadow_quality.rs).
+pub const DEFAULT_SHADOW_BIAS: f32 = 0.5;
+pub const DEFAULT_SHADOW_NORMAL_BIAS: f32 = 1.0;
+
+/// The light's size for soft shadows (`"soft": { "size": ... }`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoftShadows {
+    /// Point and spot lights: the emitter's diameter in world units. Directional lights: the
+    /// angular diameter, in radians (degrees in the scene file).
+    pub size: f32,
+}
 
 impl Light {
     pub fn light_type(&self) -> LightType {

@@ -24,7 +24,7 @@ pub use environment::{Environment, Fog, FogMode, HeightFog, PostEffect, Settings
 pub use file::{parse_material_str, SceneError};
 pub use hierarchy::{Hierarchy, HierarchyError, NodeId};
 pub use hierarchy_space::Space;
-pub use light::{Light, LightKind, LightType};
+pub use light::{Light, LightKind, LightType, SoftShadows};
 pub use object::{MeshObject, Object, ObjectKind};
 pub use scene::{CameraInstance, Draw, LightInstance, Scene};
 pub use script::{SceneScript, ScriptRegistry};

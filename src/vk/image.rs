@@ -168,6 +168,22 @@ impl LayerView {
         device.set_name(raw, &format!("{} layer {layer}", image.name));
         Ok(LayerView { raw, device: device.clone() })
     }
+
+    /// Every layer of `image` as one 2D array (a cube-map array read face by face).
+    pub fn all_layers(device: &Arc<Device>, image: &Image) -> VkResult<LayerView> {
+        let range =
+            vk::ImageSubresourceRange::default().aspect_mask(image.aspect).level_count(1).layer_count(image.layers);
+        let info = vk::ImageViewCreateInfo::default()
+            .image(image.raw)
+            .view_type(vk::ImageViewType::TYPE_2D_ARRAY)
+            .format(image.format)
+            .subresource_range(range);
+        // SAFETY: the range is the image's own layers; a 2D-array view of a cube-compatible
+        // image is allowed.
+        let raw = unsafe { device.raw.create_image_view(&info, None) }.call("vkCreateImageView")?;
+        device.set_name(raw, &format!("{} as 2D layers", image.name));
+        Ok(LayerView { raw, device: device.clone() })
+    }
 }
 
 impl Drop for LayerView {

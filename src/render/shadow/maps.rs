@@ -17,6 +17,9 @@ pub struct ShadowMaps {
     /// Layer views drop before their images (fields drop in order).
     pub layer_views: Vec<LayerView>,
     pub face_views: Vec<LayerView>,
+    /// Every cube face as a layer of one 2D array: the lighting pass reads faces by texel (a
+    /// cube sampler picks the face itself and offers no texel addressing for the filter taps).
+    pub faces: LayerView,
     pub maps_2d: Image,
     pub cube_maps: Image,
     pub access_2d: ImageAccess,
@@ -43,12 +46,14 @@ impl ShadowMaps {
         let cube_maps = Image::new(device, &cube_desc)?;
         let layer_views = (0..layers_2d).map(|l| LayerView::new(device, &maps_2d, l)).collect::<VkResult<_>>()?;
         let face_views = (0..cubes * 6).map(|l| LayerView::new(device, &cube_maps, l)).collect::<VkResult<_>>()?;
+        let faces = LayerView::all_layers(device, &cube_maps)?;
         Ok(ShadowMaps {
             size,
             layers_2d,
             cubes,
             layer_views,
             face_views,
+            faces,
             maps_2d,
             cube_maps,
             access_2d: ImageAccess::Undefined,

@@ -8,7 +8,7 @@ pub mod views;
 
 use super::cull::{AabbSoa, Frustum};
 use super::pass::PassContext;
-use super::scene_input::RenderScene;
+use super::scene_input::{Light, LightKind, RenderScene};
 use super::vertex_layout::mesh_vertex_layout;
 use crate::assets::upload::GpuMesh;
 use crate::shaders;
@@ -18,9 +18,23 @@ use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_S
 use crate::vk::{Device, VkResult};
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
+use glam::Vec4;
 use maps::{ShadowMaps, SHADOW_FORMAT};
 use plan::{ShadowPlan, ShadowTarget};
 use std::sync::Arc;
+
+/// A light's shadow settings as the lighting shader reads them (`GpuLight::shadow`): depth and
+/// normal bias in texels, the PCF tent's half-width in texels (`filter` + 1: filter 0 is one
+/// bilinear footprint, 2 the default 6 x 6 texels), and the PCSS size (0: off): world units for
+/// point and spot lights, the penumbra's growth per unit of blocker distance for the sun.
+pub fn gpu_shadow_params(light: &Light, filter: u32) -> Vec4 {
+    let soft = match (light.soft, light.kind) {
+        (None, _) => 0.0,
+        (Some(s), LightKind::Directional) => 2.0 * (0.5 * s.size).tan(),
+        (Some(s), _) => s.size,
+    };
+    Vec4::new(light.shadow_bias, light.shadow_normal_bias, filter.min(4) as f32 + 1.0, soft)
+}
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]

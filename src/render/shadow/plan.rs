@@ -1,7 +1,7 @@
 //! Which lights cast shadows this frame, into which layers, from which views. Pure data, built
 //! each frame from the scene; the pass records it and the lighting shader reads it.
 
-use super::views::{directional_cascades, point_face_view_projs, spot_view_proj};
+use super::views::{directional_cascades, face_half_tangent, point_face_view_projs, spot_view_proj};
 use crate::assets::Aabb;
 use crate::render::gpu_types::ShadowView;
 use crate::render::scene_input::{LightKind, RenderScene};
@@ -36,7 +36,7 @@ pub struct ShadowRender {
 pub struct ShadowPlan {
     pub views: Vec<ShadowView>,
     pub renders: Vec<ShadowRender>,
-    /// Per scene light: (shadow index, view count) for `GpuLight::cone.zw`, or `(-1, 0)`.
+    /// Per scene light: (first view index, view count) for `GpuLight::cone.zw`, or `(-1, 0)`.
     pub light_slots: Vec<(f32, f32)>,
     pub layers_2d: u32,
     pub cubes: u32,
@@ -87,7 +87,12 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                             });
                             plan.views.push(ShadowView {
                                 view_proj: cascade.view_proj,
-                                params: Vec4::new(cascade.texel_world, cascade.split_far, layer as f32, 0.0),
+                                params: Vec4::new(
+                                    cascade.texel_world,
+                                    cascade.split_far,
+                                    layer as f32,
+                                    cascade.depth_range,
+                                ),
                             });
                         }
                     } else {
@@ -109,7 +114,7 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                         });
                         plan.views.push(ShadowView {
                             view_proj: spot_view_proj(light.position, light.direction, outer_angle, range),
-                            params: Vec4::new(texel_at_unit, 0.0, layer as f32, 0.0),
+                            params: Vec4::new(texel_at_unit, range.max(0.1), layer as f32, 0.0),
                         });
                     } else {
                         plan.dropped += 1;
@@ -119,8 +124,11 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                     if plan.cubes < MAX_POINT_SHADOWS {
                         let cube = plan.cubes;
                         plan.cubes += 1;
-                        slot = (cube as f32, 6.0);
-                        for (face, view_proj) in point_face_view_projs(light.position, range).into_iter().enumerate() {
+                        // The light indexes its first face's view; the shader adds the face.
+                        slot = (plan.views.len() as f32, 6.0);
+                        let texel_at_unit = 2.0 * face_half_tangent(size) / size as f32;
+                        let faces = point_face_view_projs(light.position, range, size);
+                        for (face, view_proj) in faces.into_iter().enumerate() {
                             plan.renders.push(ShadowRender {
                                 view: plan.views.len() as u32,
                                 target: ShadowTarget::CubeFace { cube, face: face as u32 },
@@ -129,7 +137,7 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                             });
                             plan.views.push(ShadowView {
                                 view_proj,
-                                params: Vec4::new(0.0, 0.0, (cube * 6) as f32 + face as f32, 0.0),
+                                params: Vec4::new(texel_at_unit, range.max(0.1), (cube * 6) as f32 + face as f32, 0.0),
                             });
                         }
                     } else {
@@ -169,6 +177,7 @@ mod tests {
         assert_eq!(plan.layers_2d, 16, "four suns of four cascades fill the 2D layers");
         assert_eq!(plan.dropped, 2 + 1);
         assert_eq!(plan.light_slots.len(), scene.lights.len());
+        assert_eq!(plan.light_slots[1], (6.0, 6.0), "a point light indexes its first face's view");
         assert_eq!(plan.light_slots[4], (-1.0, 0.0), "the fifth point light has no cube");
         assert_eq!(plan.light_slots[6], (0.0 + 24.0, 4.0), "the first sun's cascades follow the cube faces' views");
         assert_eq!(*plan.light_slots.last().unwrap(), (-1.0, 0.0));

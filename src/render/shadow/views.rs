@@ -29,8 +29,10 @@ pub struct Cascade {
     pub view_proj: Mat4,
     /// Camera distance (along its view direction) where this cascade ends.
     pub split_far: f32,
-    /// World-space size of one shadow-map texel (for the normal offset).
+    /// World-space size of one shadow-map texel (biases and filter widths are in texels).
     pub texel_world: f32,
+    /// World distance along the light from depth 1 to depth 0 (PCSS turns depths into distances).
+    pub depth_range: f32,
 }
 
 /// The cascades of a directional light shining along `light_dir`, for a camera whose
@@ -86,7 +88,7 @@ pub fn directional_cascades(
             let (d_near, d_far) = light_depth_range(&light_view, scene_bounds, c.z - radius, c.z + radius);
             // Reverse-Z: glam maps its `near` argument to 0, so the far distance goes first.
             let ortho = Mat4::orthographic_rh(c.x - radius, c.x + radius, c.y - radius, c.y + radius, d_far, d_near);
-            Cascade { view_proj: ortho * light_view, split_far, texel_world: texel }
+            Cascade { view_proj: ortho * light_view, split_far, texel_world: texel, depth_range: d_far - d_near }
         })
         .collect()
 }
@@ -120,15 +122,27 @@ pub fn spot_view_proj(position: Vec3, direction: Vec3, outer_angle: f32, range: 
     perspective(fov, 0.05, range.max(0.1)) * Mat4::look_at_rh(position, position + dir, up)
 }
 
-/// Near plane of point-light cube faces.
+/// Near plane of point-light cube faces and spot-light maps.
 pub const POINT_NEAR: f32 = 0.05;
+
+/// Texels each point-light face is rendered past its 90 degrees on every side, so a filter
+/// centred on a receiver near a face's edge still reads that face's texels: at least the widest
+/// tent the shader uses (`SHADOW_MAX_KERNEL` in shadow.glsl) plus the gather's one.
+pub const FACE_GUARD: f32 = 9.0;
+
+/// Tangent of half a point-light face's field of view: 1 (90 degrees) widened by the guard band.
+pub fn face_half_tangent(size: u32) -> f32 {
+    let size = size as f32;
+    size / (size - 2.0 * FACE_GUARD).max(1.0)
+}
 
 /// The six view-projections of a point light's cube map, in Vulkan's face order
 /// (+X, -X, +Y, -Y, +Z, -Z), each oriented so that the face, sampled by direction, reads the
 /// texel the camera saw there: a cube face seen from inside is mirrored relative to a
 /// right-handed camera, so x is flipped (the shadow pass draws both faces, so the flipped
-/// winding does not matter).
-pub fn point_face_view_projs(position: Vec3, range: f32) -> [Mat4; 6] {
+/// winding does not matter). Each face is a little wider than 90 degrees ([`FACE_GUARD`]) for
+/// a `size`-texel map; the lighting pass reads the faces by their own matrices.
+pub fn point_face_view_projs(position: Vec3, range: f32, size: u32) -> [Mat4; 6] {
     let faces = [
         (Vec3::X, Vec3::Y),
         (Vec3::NEG_X, Vec3::Y),
@@ -137,8 +151,8 @@ pub fn point_face_view_projs(position: Vec3, range: f32) -> [Mat4; 6] {
         (Vec3::Z, Vec3::Y),
         (Vec3::NEG_Z, Vec3::Y),
     ];
-    let proj = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))
-        * perspective(std::f32::consts::FRAC_PI_2, POINT_NEAR, range.max(0.1));
+    let fov = 2.0 * face_half_tangent(size).atan();
+    let proj = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) * perspective(fov, POINT_NEAR, range.max(0.1));
     faces.map(|(dir, up)| proj * Mat4::look_at_rh(position, position + dir, up))
 }
 
@@ -234,12 +248,22 @@ mod tests {
     #[test]
     fn point_faces_see_along_their_axes_and_store_reverse_z_depth() {
         let pos = Vec3::new(1.0, 2.0, 3.0);
-        let faces = point_face_view_projs(pos, 10.0);
+        let faces = point_face_view_projs(pos, 10.0, 512);
         let axes = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z];
+        let guard = 1.0 / face_half_tangent(512);
         for (m, axis) in faces.iter().zip(axes) {
             let ndc = project(m, pos + axis * 4.0);
             assert!(ndc.x.abs() < 1e-4 && ndc.y.abs() < 1e-4, "{axis}: {ndc}");
             assert!((ndc.z - point_depth(4.0, 10.0)).abs() < 1e-5);
+            // A direction on the face's 45-degree edge lands inside the map, FACE_GUARD texels
+            // from its border.
+            let (u, v) = (axis.any_orthonormal_pair().0, axis.any_orthonormal_pair().1);
+            for edge in [u, -u, v, -v] {
+                let ndc = project(m, pos + (axis + edge) * 4.0);
+                let largest = ndc.x.abs().max(ndc.y.abs());
+                assert!((largest - guard).abs() < 1e-4, "{axis} edge {edge}: {ndc}");
+                assert!((1.0 - largest) * 256.0 >= FACE_GUARD - 1e-2);
+            }
         }
         assert!((point_depth(POINT_NEAR, 10.0) - 1.0).abs() < 1e-5);
         assert!(point_depth(10.0, 10.0).abs() < 1e-6);

@@ -242,6 +242,20 @@ impl<'a> ObjectBuilder<'a> {
                 }
             }
         };
+        let soft = match &l.soft {
+            None => None,
+            // The sun's size is an angle: its penumbra grows by 2 tan(size / 2) per unit of
+            // distance, which is unbounded at 180 degrees; real suns are half a degree.
+            Some(s) if kind == LightKind::Directional && s.size.0 >= 45.0 => {
+                return Err(self.error(
+                    i,
+                    &["light", "soft", "size"],
+                    format!("expected a directional light's angular diameter below 45 degrees, found {}", s.size.0),
+                ));
+            }
+            Some(s) if kind == LightKind::Directional => Some(SoftShadows { size: s.size.0.to_radians() }),
+            Some(s) => Some(SoftShadows { size: s.size.0 }),
+        };
         Ok(Light {
             kind,
             color: l.color.map_or(Vec3::ONE, |c| c.0),
@@ -249,6 +263,7 @@ impl<'a> ObjectBuilder<'a> {
             shadows: l.shadows.unwrap_or(false),
             shadow_bias: l.shadow_bias.map_or(DEFAULT_SHADOW_BIAS, |v| v.0),
             shadow_normal_bias: l.shadow_normal_bias.map_or(DEFAULT_SHADOW_NORMAL_BIAS, |v| v.0),
+            soft,
         })
     }
 

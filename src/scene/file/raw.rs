@@ -67,9 +67,17 @@ pub struct RawLight {
     pub shadows: Option<bool>,
     pub shadow_bias: Option<NonNegative>,
     pub shadow_normal_bias: Option<NonNegative>,
+    pub soft: Option<RawSoft>,
     pub range: Option<Positive>,
     pub inner_angle: Option<NonNegative>,
     pub outer_angle: Option<Positive>,
+}
+
+/// `"soft": { "size": 0.3 }`: contact-hardening shadows from a light this big.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "soft shadows (an object with a size)")]
+pub struct RawSoft {
+    pub size: Positive,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
