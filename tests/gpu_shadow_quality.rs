@@ -251,26 +251,30 @@ fn a_shadow_edge_across_the_texels_is_a_straight_monotonic_ramp() {
 #[test]
 fn a_resting_box_has_no_light_gap_under_its_shadow() {
     let gpu = GpuTest::new();
-    // A unit box on the floor, lit low from +X: its shadow must start at its -X wall.
+    // A box 0.1 m thin (x), 1 m tall and 1.5 m wide on the floor, lit low from +X: its shadow
+    // must start at its -X face. Thin, so that a bias moving receivers more than about 0.1 m
+    // towards the light (past the box) would open a lit gap there.
     let lights = [
         ("directional", sun(25.0, 90.0)),
         ("spot", spot(Vec3::new(4.0, 2.3, 0.0), Vec3::new(0.0, 0.3, 0.0))),
         ("point", Light::point(Vec3::new(3.5, 2.0, 0.0), 30.0, Vec3::ONE, 40.0)),
     ];
+    let slab =
+        Mat4::from_scale_rotation_translation(Vec3::new(0.1, 1.0, 1.5), Quat::IDENTITY, Vec3::new(0.0, 0.5, 0.0));
     for (name, light) in lights {
         let light = shadowed(light);
         let camera = CameraView::look_at(Vec3::new(-1.0, 5.0, 0.01), Vec3::new(-1.0, 0.0, 0.0), 30.0);
         let vis = Visibility::render(&gpu, 128, 128, |r, shadows| {
             let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(30.0)))?;
-            let block = object(r, "cube", Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)))?;
+            let block = object(r, "cube", slab)?;
             Ok(scene(camera, vec![floor, block], Light { shadows, ..light }, settings(512, 4, 100.0)))
         });
-        assert!(vis.at_point(Vec3::new(-1.0, 0.0, 1.3)) > 0.97, "{name}: the floor beside the shadow is lit");
-        for z in [-0.3, 0.0, 0.3] {
+        assert!(vis.at_point(Vec3::new(-1.5, 0.0, 1.25)) > 0.97, "{name}: the floor beside the shadow is lit");
+        for z in [-0.5, 0.0, 0.5] {
             for step in 0..24 {
-                // From 3 cm (1.5 pixels) off the wall to half a metre into the shadow.
+                // From 3 cm (1.5 pixels) off the box to half a metre into the shadow.
                 let d = 0.03 + 0.02 * step as f32;
-                let v = vis.at_point(Vec3::new(-0.5 - d, 0.0, z));
+                let v = vis.at_point(Vec3::new(-0.05 - d, 0.0, z));
                 assert!(v < 0.1, "{name}: the floor {d:.2} m from the box's foot (z {z}) is lit ({v:.3} of lit)");
             }
         }
