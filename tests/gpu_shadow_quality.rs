@@ -358,3 +358,35 @@ fn soft_shadows_harden_at_contact_and_widen_with_distance() {
     );
     assert!(soft_near < 1.5 * pcf, "at the foot PCSS is at least as hard as PCF: {soft_near} vs {pcf}");
 }
+
+#[test]
+fn a_spot_lights_soft_shadow_widens_with_distance_from_the_caster() {
+    let gpu = GpuTest::new();
+    // The same post under a spot light 0.5 m across, up and to the right: the penumbra is
+    // size (d_receiver - d_blocker) / d_blocker, measured along the spot's axis.
+    let post =
+        Mat4::from_scale_rotation_translation(Vec3::new(0.3, 4.0, 0.8), Quat::IDENTITY, Vec3::new(0.0, 2.0, 0.0));
+    let camera = CameraView::look_at(Vec3::new(-1.75, 7.0, 0.01), Vec3::new(-1.75, 0.0, 0.0), 35.0);
+    let (position, target) = (Vec3::new(6.0, 6.0, 0.0), Vec3::new(-1.5, 0.0, 0.0));
+    let size = 0.5;
+    let vis = Visibility::render(&gpu, 320, 180, |r, shadows| {
+        let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(40.0)))?;
+        let post = object(r, "cube", post)?;
+        let light = Light { shadows, soft: Some(SoftShadows { size }), ..spot(position, target) };
+        Ok(scene(camera, vec![floor, post], light, settings(512, 1, 10.0)))
+    });
+    let axis = (target - position).normalize();
+    // Depth along the axis of the floor point at x and of where its ray passes the post's edge.
+    let penumbra = |x: f32| {
+        let receiver = Vec3::new(x, 0.0, 0.0);
+        let t = (position.x - 0.15) / (position.x - x);
+        let blocker = position + (receiver - position) * t;
+        let (d_r, d_b) = ((receiver - position).dot(axis), (blocker - position).dot(axis));
+        size * (d_r - d_b) / d_b
+    };
+    let (near, far) = (penumbra_width(&vis, -0.6, 0.45), penumbra_width(&vis, -3.0, 0.65));
+    let expected = 1.106 * 0.5 * penumbra(-3.0);
+    eprintln!("spot PCSS 10-90% widths (m): {near:.3} / {far:.3}; expected far {expected:.3}");
+    assert!(far > 2.0 * near, "the spot's penumbra widens away from contact: {near} -> {far}");
+    assert!((0.6 * expected..1.5 * expected).contains(&far), "far penumbra {far} m, expected {expected}");
+}
