@@ -238,7 +238,8 @@ pub struct ShadowSettings {
     pub map_size: u32,
     /// Cascades per directional light, 1..=4.
     pub cascades: u32,
-    /// PCF kernel radius in texels: 0 is hard, 1 a 3x3 kernel, 2 a 5x5 (the default).
+    /// PCF tent half-width minus one, in texels: 0 one bilinear footprint, 2 (the default) 6x6
+    /// texels; lights with `soft` size their own.
     pub filter: u32,
     /// Camera distance the cascades cover.
     pub distance: f32,

@@ -188,7 +188,8 @@ pub struct Settings {
     pub shadow_map_size: u32,
     /// Directional-light cascades, 1..4.
     pub cascades: u32,
-    /// PCF kernel radius in texels (0 hard, 2 the default 5x5).
+    /// PCF kernel: a tent of half-width `shadow_filter + 1` texels (0: one bilinear footprint,
+    /// 2: the default, 6x6 texels), for lights without `soft`.
     pub shadow_filter: u32,
     /// How far from the camera directional-light cascades reach.
     pub shadow_distance: f32,
