@@ -59,6 +59,20 @@ vec3 tonemap_khronos_neutral(vec3 color) {
     return clamp(mix(color, vec3(new_peak), g), 0.0, 1.0);
 }
 
+// Stephen Hill's fit of the ACES RRT + ODT (BakingLab's ACES.hlsl), as the glTF Sample Viewer
+// runs it: sRGB to the RRT's working space, the fitted curve, back to sRGB, clamped. The Sample
+// Viewer then encodes with gamma 1/2.2 rather than the sRGB curve; returning the sRGB decoding of
+// that keeps its display values exact through piazza's sRGB target (darks differ otherwise).
+vec3 tonemap_aces_hill(vec3 c) {
+    const mat3 to_rrt = mat3(0.59719, 0.07600, 0.02840, 0.35458, 0.90834, 0.13383, 0.04823, 0.01566, 0.83777);
+    const mat3 from_odt = mat3(1.60475, -0.10208, -0.00327, -0.53108, 1.10813, -0.07276, -0.07367, -0.00605, 1.07602);
+    vec3 v = to_rrt * c;
+    v = (v * (v + 0.0245786) - 0.000090537) / (v * (0.983729 * v + 0.4329510) + 0.238081);
+    vec3 display = pow(clamp(from_odt * v, 0.0, 1.0), vec3(1.0 / 2.2));
+    // The sRGB EOTF (IEC 61966-2-1), the inverse of what the target applies on write.
+    return mix(display / 12.92, pow((display + 0.055) / 1.055, vec3(2.4)), greaterThan(display, vec3(0.04045)));
+}
+
 vec3 tonemap(vec3 c, uint op) {
     c = max(c, vec3(0.0));
     if (op == TONEMAP_REINHARD) return c / (1.0 + c);
@@ -66,6 +80,9 @@ vec3 tonemap(vec3 c, uint op) {
     if (op == TONEMAP_AGX) return tonemap_agx(c);
     if (op == TONEMAP_UNCHARTED2) return tonemap_uncharted2(c);
     if (op == TONEMAP_KHRONOS_NEUTRAL) return tonemap_khronos_neutral(c);
+    if (op == TONEMAP_ACES_HILL) return tonemap_aces_hill(c);
+    // The Sample Viewer's exposure boost (three.js PR 19621, after Narkowicz's 0.6 correction).
+    if (op == TONEMAP_ACES_HILL_EXPOSURE_BOOST) return tonemap_aces_hill(c / 0.6);
     return clamp(c, 0.0, 1.0); // TONEMAP_NONE clamps
 }
 

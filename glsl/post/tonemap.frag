@@ -10,6 +10,12 @@ layout(set = 1, binding = 0) uniform sampler2D hdr;
 layout(set = 1, binding = 1) uniform sampler2D depth_buffer;
 layout(set = 1, binding = 2) uniform samplerCube skybox;
 
+// Which part runs (`TonemapStage` in src/render/tonemap.rs): with bloom the composite writes HDR
+// radiance, bloom runs on it, and the tonemap reads the result back from `hdr`.
+layout(push_constant) uniform TonemapPush { uint stage; } push;
+const uint STAGE_COMPOSITE_ONLY = 1u;
+const uint STAGE_TONEMAP_ONLY = 2u;
+
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_color;
 
@@ -60,6 +66,11 @@ float height_fog_amount(vec3 from, vec3 to) {
 }
 
 void main() {
+    if (push.stage == STAGE_TONEMAP_ONLY) {
+        vec3 composited = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
+        out_color = vec4(tonemap(composited * frame.exposure.x, frame.post.x), 1.0);
+        return;
+    }
     vec2 ndc = vec2(in_uv.x * 2.0 - 1.0, 1.0 - in_uv.y * 2.0);
     float depth = texelFetch(depth_buffer, ivec2(gl_FragCoord.xy), 0).r;
     vec3 color;
@@ -84,6 +95,10 @@ void main() {
             float amount = 1.0 - (1.0 - fog_amount(distance)) * (1.0 - height_fog_amount(frame.camera_position.xyz, P));
             color = mix(color, frame.fog_color.rgb, amount);
         }
+    }
+    if (push.stage == STAGE_COMPOSITE_ONLY) {
+        out_color = vec4(color, 1.0);
+        return;
     }
     out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), 1.0);
 }

@@ -192,7 +192,7 @@ pub const BINDINGS: &[Binding] = &[
     bind(
         Input::Key(Key::Char('3')),
         Action::Toggle(Toggle::Post),
-        "the post chain (sharpen, edges, ASCII, FXAA) off / on",
+        "the post chain (sharpen, edges, ASCII, FXAA, bloom) off / on",
     ),
     bind(Input::Key(Key::Char('4')), Action::Toggle(Toggle::Fog), "fog off / on"),
     bind(Input::Key(Key::Char('5')), Action::Toggle(Toggle::Culling), "frustum culling off / on"),
@@ -200,6 +200,7 @@ pub const BINDINGS: &[Binding] = &[
     bind(Input::Key(Key::Char('7')), Action::Toggle(Toggle::Effect(1)), "edges off / on (when the scene has it)"),
     bind(Input::Key(Key::Char('8')), Action::Toggle(Toggle::Effect(2)), "ASCII art off / on (when the scene has it)"),
     bind(Input::Key(Key::Char('9')), Action::Toggle(Toggle::Effect(3)), "FXAA off / on (when the scene has it)"),
+    bind(Input::Key(Key::Char('0')), Action::Toggle(Toggle::Effect(4)), "bloom off / on (when the scene has it)"),
     bind(
         Input::Key(Key::Char('v')),
         Action::CycleDebugView,

@@ -3,7 +3,9 @@
 
 use crate::render::debug::DebugSettings;
 use crate::render::RenderScene;
-use crate::scene::environment::{AsciiSettings, DEFAULT_EDGE_THRESHOLD, DEFAULT_SHARPEN};
+use crate::scene::environment::{
+    AsciiSettings, DEFAULT_BLOOM_INTENSITY, DEFAULT_BLOOM_RADIUS, DEFAULT_EDGE_THRESHOLD, DEFAULT_SHARPEN,
+};
 use crate::scene::{PostEffect, TonemapOperator};
 use glam::Vec3;
 
@@ -45,7 +47,7 @@ pub fn parse_post_arg(s: &str) -> Result<PostList, String> {
     parse_post_list(s).map(PostList)
 }
 
-/// `sharpen,edges,fxaa` (each effect with its defaults), or `none`.
+/// `sharpen,edges,fxaa,bloom` (each effect with its defaults), or `none`.
 pub fn parse_post_list(s: &str) -> Result<Vec<PostEffect>, String> {
     if s.trim() == "none" {
         return Ok(Vec::new());
@@ -56,8 +58,9 @@ pub fn parse_post_list(s: &str) -> Result<Vec<PostEffect>, String> {
             "edges" => Ok(PostEffect::Edges { threshold: DEFAULT_EDGE_THRESHOLD, color: Vec3::ZERO }),
             "fxaa" => Ok(PostEffect::Fxaa),
             "ascii" => Ok(PostEffect::Ascii(AsciiSettings::default())),
+            "bloom" => Ok(PostEffect::Bloom { intensity: DEFAULT_BLOOM_INTENSITY, radius: DEFAULT_BLOOM_RADIUS }),
             other => Err(format!(
-                "expected a comma-separated list of sharpen, edges, fxaa, ascii (or none), found {other:?}"
+                "expected a comma-separated list of sharpen, edges, fxaa, ascii, bloom (or none), found {other:?}"
             )),
         })
         .collect()
@@ -71,9 +74,12 @@ pub fn parse_tonemap(s: &str) -> Result<TonemapOperator, String> {
         "agx" => TonemapOperator::Agx,
         "uncharted2" => TonemapOperator::Uncharted2,
         "khronos_neutral" => TonemapOperator::KhronosNeutral,
+        "aces_hill" => TonemapOperator::AcesHill,
+        "aces_hill_exposure_boost" => TonemapOperator::AcesHillExposureBoost,
         other => {
             return Err(format!(
-                "expected one of none, reinhard, aces, agx, uncharted2, khronos_neutral, found {other:?}"
+                "expected one of none, reinhard, aces, agx, uncharted2, khronos_neutral, aces_hill, \
+                 aces_hill_exposure_boost, found {other:?}"
             ))
         }
     })
@@ -89,12 +95,15 @@ mod tests {
         let list = parse_post_list("fxaa, sharpen").unwrap();
         assert_eq!(list[0], PostEffect::Fxaa);
         assert!(matches!(list[1], PostEffect::Sharpen { .. }));
-        assert!(parse_post_list("fxaa,bloom").unwrap_err().contains("\"bloom\""));
+        assert!(parse_post_list("fxaa,glow").unwrap_err().contains("\"glow\""));
+        assert!(matches!(parse_post_list("bloom").unwrap()[..], [PostEffect::Bloom { .. }]));
     }
 
     #[test]
     fn tonemap_names_parse() {
         assert_eq!(parse_tonemap("agx"), Ok(TonemapOperator::Agx));
+        assert_eq!(parse_tonemap("aces_hill"), Ok(TonemapOperator::AcesHill));
+        assert_eq!(parse_tonemap("aces_hill_exposure_boost"), Ok(TonemapOperator::AcesHillExposureBoost));
         assert!(parse_tonemap("filmic").is_err());
     }
 

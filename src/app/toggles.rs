@@ -34,8 +34,8 @@ pub struct Toggles {
     pub bounds: bool,
     pub axes: bool,
     pub gizmos: bool,
-    /// Each post effect kind on its own: sharpen, edges, ASCII, FXAA.
-    pub effects: [bool; 4],
+    /// Each post effect kind on its own: sharpen, edges, ASCII, FXAA, bloom.
+    pub effects: [bool; 5],
     /// The camera view-projection culling was frozen at (`K`); the debug pass outlines it.
     pub frozen: Option<glam::Mat4>,
 }
@@ -57,7 +57,7 @@ pub enum Toggle {
 }
 
 /// The post effect kinds the viewer toggles one by one, in their key order.
-pub const EFFECT_NAMES: [&str; 4] = ["sharpen", "edges", "ascii", "fxaa"];
+pub const EFFECT_NAMES: [&str; 5] = ["sharpen", "edges", "ascii", "fxaa", "bloom"];
 
 fn effect_index(e: &PostEffect) -> usize {
     match e {
@@ -65,6 +65,7 @@ fn effect_index(e: &PostEffect) -> usize {
         PostEffect::Edges { .. } => 1,
         PostEffect::Ascii(..) => 2,
         PostEffect::Fxaa => 3,
+        PostEffect::Bloom { .. } => 4,
     }
 }
 
@@ -81,7 +82,7 @@ impl Default for Toggles {
             bounds: false,
             axes: false,
             gizmos: false,
-            effects: [true; 4],
+            effects: [true; 5],
             frozen: None,
         }
     }
@@ -100,7 +101,10 @@ impl Toggles {
             Toggle::Bounds => ("bounds", &mut self.bounds),
             Toggle::Axes => ("axes", &mut self.axes),
             Toggle::Gizmos => ("light gizmos", &mut self.gizmos),
-            Toggle::Effect(i) => (EFFECT_NAMES[i.min(3)], &mut self.effects[i.min(3)]),
+            Toggle::Effect(i) => {
+                let i = i.min(EFFECT_NAMES.len() - 1);
+                (EFFECT_NAMES[i], &mut self.effects[i])
+            }
         };
         *flag = !*flag;
         (name, *flag)

@@ -10,7 +10,7 @@ use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
-use crate::vk::{Device, Sampler, VkResult};
+use crate::vk::{Device, Sampler, VkError, VkResult};
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
@@ -134,12 +134,14 @@ impl PostChain {
             PostEffect::Edges { .. } => "edges",
             PostEffect::Fxaa => "fxaa",
             PostEffect::Ascii(_) => "ascii",
+            PostEffect::Bloom { .. } => "bloom",
         }
     }
 
-    /// Whether this build draws `effect` (every effect of the scene format, now).
-    pub fn supports(_effect: &PostEffect) -> bool {
-        true
+    /// Whether the LDR chain draws `effect`: every effect but bloom, which runs in HDR before
+    /// tonemapping (`render::bloom`) wherever the list names it.
+    pub fn supports(effect: &PostEffect) -> bool {
+        !matches!(effect, PostEffect::Bloom { .. })
     }
 
     /// Records `effect` reading `source` and writing `ldr_a`/`ldr_b` (the other one) or, when
@@ -173,6 +175,7 @@ impl PostChain {
                 let t = AsciiTargets { source: src, depth, normal_roughness, output: dst, source_set: index };
                 return self.ascii.record(ctx, frame_set, &settings, t, extent);
             }
+            PostEffect::Bloom { .. } => return Err(VkError::Other("bloom is not an LDR effect".into())),
         };
         let set = self.sets[index];
         let barriers = [

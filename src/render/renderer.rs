@@ -1,6 +1,7 @@
 //! The renderer: owns the targets, the passes and the frames in flight, and records a frame as
 //! the list of passes in DESIGN.md's order (those built so far).
 
+use super::bloom::BloomPass;
 use super::cpu_timeline::CpuTimeline;
 use super::cull::{AabbSoa, Frustum};
 use super::debug::{DebugFrame, DebugPass};
@@ -27,7 +28,7 @@ use super::shadow::plan::{plan_shadows, ShadowPlan, MAX_2D_LAYERS, MAX_POINT_SHA
 use super::shadow::ShadowPass;
 use super::ssao::SsaoPass;
 use super::targets::Targets;
-use super::tonemap::TonemapPass;
+use super::tonemap::{TonemapPass, TonemapStage};
 use crate::assets::upload::GpuMesh;
 use crate::assets::{Aabb, MeshData};
 use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
@@ -97,6 +98,7 @@ pub struct Renderer {
     ssao: SsaoPass,
     lighting: LightingPass,
     tonemap: TonemapPass,
+    bloom: BloomPass,
     post_chain: PostChain,
     debug: DebugPass,
     hud: HudPass,
@@ -175,6 +177,7 @@ impl Renderer {
             ssao: SsaoPass::new(device, &frame_layout, &targets)?,
             lighting: LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
+            bloom: BloomPass::new(device)?,
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
             debug: DebugPass::new(device, &frame_layout, n)?,
             hud: HudPass::new(device, n)?,
@@ -303,6 +306,7 @@ impl Renderer {
         all.extend(self.ssao.pipelines());
         all.extend(self.lighting.pipelines());
         all.extend(self.tonemap.pipelines());
+        all.extend(self.bloom.pipelines());
         all.extend(self.post_chain.pipelines());
         all.extend(self.debug.pipelines());
         all.extend(self.hud.pipelines());
@@ -324,6 +328,7 @@ impl Renderer {
         self.ssao.resize(&self.device, &self.targets);
         self.lighting.resize(&self.device, &self.targets);
         self.tonemap.resize(&self.device, &self.targets);
+        self.bloom.resize();
         self.post_chain.resize(&self.device, &self.targets)?;
         Ok(())
     }
@@ -463,6 +468,11 @@ impl Renderer {
         self.light_culling = on;
     }
 
+    /// Bloom's firefly filter (Karis' average) on (the default) or off, for comparisons.
+    pub fn set_bloom_firefly_filter(&mut self, on: bool) {
+        self.bloom.set_firefly_filter(on);
+    }
+
     /// The light tiles of the last frame prepared: which lights each screen tile loops over.
     pub fn light_tiles(&self) -> &LightTiles {
         &self.light_tiles
@@ -548,6 +558,7 @@ impl Renderer {
             ssao,
             lighting,
             tonemap,
+            bloom,
             post_chain,
             debug,
             hud,
@@ -572,10 +583,12 @@ impl Renderer {
         let effects: Vec<&PostEffect> = scene.post.iter().filter(|e| PostChain::supports(e)).collect();
         ctx.record_pass("post", |ctx| {
             let extent = targets.extent;
+            // With bloom in the list: sky and fog into HDR, bloom, its result back in `hdr`.
+            let stage: TonemapStage = bloom.record(ctx, &scene.post, tonemap, targets, set)?;
             ctx.record_pass("tonemap", |ctx| {
                 let Targets { hdr, depth, ldr_a, output, .. } = &mut *targets;
                 let into = if effects.is_empty() { output } else { ldr_a };
-                tonemap.record(ctx, hdr, depth, into, set, extent);
+                tonemap.record(ctx, hdr, depth, into, set, extent, stage);
                 Ok(())
             })?;
             for (i, effect) in effects.iter().enumerate() {
@@ -716,6 +729,8 @@ fn tonemap_operator(op: TonemapOperator) -> u32 {
         TonemapOperator::Agx => 3,
         TonemapOperator::Uncharted2 => 4,
         TonemapOperator::KhronosNeutral => 5,
+        TonemapOperator::AcesHill => 6,
+        TonemapOperator::AcesHillExposureBoost => 7,
     }
 }
 

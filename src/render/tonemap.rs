@@ -3,11 +3,11 @@
 //! empty), through one full-screen triangle.
 
 use super::pass::{record_fullscreen, PassContext};
-use super::targets::{Target, Targets, OUTPUT_FORMAT};
+use super::targets::{Target, Targets, HDR_FORMAT, OUTPUT_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
 use ash::vk;
@@ -18,8 +18,21 @@ const BINDING_HDR: u32 = 0;
 const BINDING_DEPTH: u32 = 1;
 const BINDING_SKYBOX: u32 = 2;
 
+/// Which part of `post/tonemap.frag` runs. Bloom runs between the two halves, so that it sees
+/// the sky and the fog: [`TonemapStage::CompositeOnly`] writes HDR radiance for it, and
+/// [`TonemapStage::TonemapOnly`] tonemaps what it left in `hdr`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TonemapStage {
+    /// Sky, fog and tonemapping in one pass (no bloom).
+    Full = 0,
+    CompositeOnly = 1,
+    TonemapOnly = 2,
+}
+
 pub struct TonemapPass {
     pipeline: Pipeline,
+    /// The same shader writing HDR radiance (the composite half, for bloom).
+    composite: Pipeline,
     layout: PipelineLayout,
     /// Written on creation, on resize and when the skybox changes (the device idle each time).
     set: vk::DescriptorSet,
@@ -47,11 +60,14 @@ impl TonemapPass {
         )?;
         let pool = DescriptorPool::new(device, "tonemap", 1, &[(sampled, 3)])?;
         let set = pool.allocate(&set_layout, "tonemap inputs")?;
-        let layout = PipelineLayout::new(device, "tonemap layout", &[frame_layout.raw, set_layout.raw], 0)?;
+        let layout = PipelineLayout::new(device, "tonemap layout", &[frame_layout.raw, set_layout.raw], 4)?;
         let mut desc = GraphicsPipelineDesc::new("tonemap", shaders::FULLSCREEN_VERT, shaders::POST_TONEMAP_FRAG);
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![OUTPUT_FORMAT];
         let pipeline = Pipeline::graphics(device, &layout, &desc)?;
+        desc.name = "tonemap composite".into();
+        desc.color_formats = vec![HDR_FORMAT];
+        let composite = Pipeline::graphics(device, &layout, &desc)?;
         let mut sky = ImageDesc::new_2d(
             "no skybox",
             vk::Extent2D { width: 1, height: 1 },
@@ -73,6 +89,7 @@ impl TonemapPass {
         let skybox_view = placeholder_sky.view;
         let pass = TonemapPass {
             pipeline,
+            composite,
             layout,
             set,
             _pool: pool,
@@ -88,7 +105,7 @@ impl TonemapPass {
 
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
-        vec![&mut self.pipeline]
+        vec![&mut self.pipeline, &mut self.composite]
     }
 
     /// Points the pass at the (new) targets. The device must be idle.
@@ -118,7 +135,9 @@ impl TonemapPass {
         );
     }
 
-    /// Composites and tonemaps into `into` (the first LDR image or the output).
+    /// Runs `stage` from `hdr` into `into`: the first LDR image or the output, or an HDR image
+    /// for [`TonemapStage::CompositeOnly`].
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
         ctx: &PassContext,
@@ -127,6 +146,7 @@ impl TonemapPass {
         into: &mut Target,
         frame_set: vk::DescriptorSet,
         extent: vk::Extent2D,
+        stage: TonemapStage,
     ) {
         let barriers = [
             hdr.transition(ImageAccess::FragmentSampled),
@@ -134,6 +154,12 @@ impl TonemapPass {
             into.discard_to(ImageAccess::ColorAttachmentWrite),
         ];
         cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-        record_fullscreen(ctx, into.image.view, extent, self.pipeline.raw, self.layout.raw, &[frame_set, self.set]);
+        let pipeline = if stage == TonemapStage::CompositeOnly { &self.composite } else { &self.pipeline };
+        let push = stage as u32;
+        // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
+        unsafe {
+            ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
+        };
+        record_fullscreen(ctx, into.image.view, extent, pipeline.raw, self.layout.raw, &[frame_set, self.set]);
     }
 }

@@ -78,6 +78,12 @@ pub enum TonemapOperator {
     Agx,
     Uncharted2,
     KhronosNeutral,
+    /// Stephen Hill's fit of the ACES RRT + ODT, display-encoded with gamma 2.2 as the glTF
+    /// Sample Viewer does (its `TONEMAP_ACES_HILL`).
+    AcesHill,
+    /// [`TonemapOperator::AcesHill`] after dividing the input by 0.6 (the Sample Viewer's
+    /// `TONEMAP_ACES_HILL_EXPOSURE_BOOST`, which the glTF Render-Fidelity goldens use).
+    AcesHillExposureBoost,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,9 +106,11 @@ pub enum PostEffectName {
     Edges,
     Ascii,
     Fxaa,
+    Bloom,
 }
 
-/// One step of the LDR post chain, applied in file order.
+/// One step of the post chain. Bloom runs in HDR before tonemapping wherever it is listed; the
+/// others are LDR effects applied in file order after it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PostEffect {
     /// Contrast-adaptive sharpening, `strength` 0..1.
@@ -117,6 +125,13 @@ pub enum PostEffect {
     /// Text-mode art on `cell` x `cell` pixel cells.
     Ascii(AsciiSettings),
     Fxaa,
+    /// HDR bloom (Jimenez 2014): the image becomes `mix(image, blurred, intensity)`.
+    Bloom {
+        /// 0..1: how much of the image the blurred image replaces.
+        intensity: f32,
+        /// Spread of each upsampling tent, in texels of the level it reads (0..4].
+        radius: f32,
+    },
 }
 
 /// How the ASCII effect colours a cell.
@@ -171,6 +186,10 @@ impl Default for AsciiSettings {
 pub const DEFAULT_SHARPEN: f32 = 0.5;
 pub const DEFAULT_EDGE_THRESHOLD: f32 = 0.1;
 pub const DEFAULT_ASCII_CELL: u32 = 8;
+pub const DEFAULT_BLOOM_INTENSITY: f32 = 0.04;
+pub const DEFAULT_BLOOM_RADIUS: f32 = 1.0;
+/// The largest bloom `radius`: wider tents leave gaps between their taps.
+pub const MAX_BLOOM_RADIUS: f32 = 4.0;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ssao {

@@ -83,7 +83,18 @@ pub fn tonemap(raw: Option<&RawTonemap>) -> Tonemap {
 }
 
 pub fn post(src: &Source, raw: &[RawPost]) -> Result<Vec<PostEffect>, SceneError> {
-    raw.iter().enumerate().map(|(i, p)| post_effect(src, i, p)).collect()
+    let effects: Vec<PostEffect> =
+        raw.iter().enumerate().map(|(i, p)| post_effect(src, i, p)).collect::<Result<_, _>>()?;
+    // Bloom is one HDR step before tonemapping, not a place in the LDR order: a second one is a mistake.
+    let blooms: Vec<usize> =
+        raw.iter().enumerate().filter(|(_, p)| p.effect == PostEffectName::Bloom).map(|(i, _)| i).collect();
+    if let [first, second, ..] = blooms[..] {
+        return Err(src.error_at(
+            &[key("post"), Seg::Index(second), key("effect")],
+            format!("expected at most one bloom effect (post[{first}] is one already), found a second"),
+        ));
+    }
+    Ok(effects)
 }
 
 fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneError> {
@@ -93,6 +104,7 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
         PostEffectName::Edges => ("edges", &["threshold", "color"]),
         PostEffectName::Ascii => ("ascii", &ASCII_FIELDS),
         PostEffectName::Fxaa => ("fxaa", &[]),
+        PostEffectName::Bloom => ("bloom", &["intensity", "radius"]),
     };
     let present = [
         ("strength", p.strength.is_some()),
@@ -107,6 +119,8 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
         ("foreground", p.foreground.is_some()),
         ("background", p.background.is_some()),
         ("depth_fade", p.depth_fade.is_some()),
+        ("intensity", p.intensity.is_some()),
+        ("radius", p.radius.is_some()),
     ];
     if let Some((field, _)) = present.iter().find(|(f, set)| *set && !allowed.contains(f)) {
         let expected = if allowed.is_empty() { "no fields but effect".to_string() } else { allowed.join(", ") };
@@ -128,6 +142,16 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
         }
         PostEffectName::Ascii => PostEffect::Ascii(ascii(src, &base, p)?),
         PostEffectName::Fxaa => PostEffect::Fxaa,
+        PostEffectName::Bloom => {
+            let radius = p.radius.map_or(DEFAULT_BLOOM_RADIUS, |r| r.0);
+            if radius > MAX_BLOOM_RADIUS {
+                return Err(src.error_at(
+                    &at(&base, &["radius"]),
+                    format!("expected a radius above 0 and at most {MAX_BLOOM_RADIUS} texels, found {radius}"),
+                ));
+            }
+            PostEffect::Bloom { intensity: p.intensity.map_or(DEFAULT_BLOOM_INTENSITY, |i| i.0), radius }
+        }
     })
 }
 

@@ -64,6 +64,8 @@ pub struct RawPost {
     pub foreground: Option<Rgb>,
     pub background: Option<Rgb>,
     pub depth_fade: Option<V2>,
+    pub intensity: Option<Unit>,
+    pub radius: Option<Positive>,
 }
 
 /// `color` means an RGB colour for `edges` and a switch for `ascii`.

@@ -1,0 +1,342 @@
+//! HDR bloom before tonemapping, after Jimenez 2014 ("Next Generation Post Processing in Call of
+//! Duty: Advanced Warfare"): the composited image (sky and fog included) is downsampled through
+//! a chain of half-size levels with a 13-tap filter (Karis' average on the first step against
+//! fireflies), summed back up with a 3x3 tent at each level, and mixed into the image as
+//! `mix(image, bloom, intensity)`. Each level is its own timed pass (`bloom/down0`, ...,
+//! `bloom/up0`, `bloom/mix`); the result is left in `hdr` for the tonemap.
+//!
+//! The images are this pass's own, made on the first frame that asks for bloom (a scene without
+//! it allocates nothing and records nothing) and made again after a resize.
+
+use super::pass::{record_fullscreen, PassContext};
+use super::targets::{Target, Targets, HDR_FORMAT};
+use super::tonemap::{TonemapPass, TonemapStage};
+use crate::scene::PostEffect;
+use crate::shaders;
+use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::Vec4;
+use std::sync::Arc;
+
+/// Set 0 bindings (`common/bloom.glsl`).
+const BINDING_SOURCE: u32 = 0;
+const BINDING_DETAIL: u32 = 1;
+/// Jimenez uses 5-8 levels; fewer leave the glow too tight, more add little past the screen.
+pub const MIN_LEVELS: u32 = 5;
+pub const MAX_LEVELS: u32 = 8;
+/// The chain stops once the smallest level's short side would drop below about this (pixels).
+const SMALLEST_SIDE: u32 = 8;
+/// Span names, one per level (no per-frame formatting).
+const DOWN_NAMES: [&str; MAX_LEVELS as usize] =
+    ["down0", "down1", "down2", "down3", "down4", "down5", "down6", "down7"];
+const UP_NAMES: [&str; MAX_LEVELS as usize] = ["up0", "up1", "up2", "up3", "up4", "up5", "up6", "up7"];
+
+/// The bloom settings of a post list (its one bloom effect), if it has one.
+pub fn bloom_of(post: &[PostEffect]) -> Option<(f32, f32)> {
+    post.iter().find_map(|e| match *e {
+        PostEffect::Bloom { intensity, radius } => Some((intensity, radius)),
+        _ => None,
+    })
+}
+
+/// How many levels the chain has for a target of `extent`: until the short side is about
+/// [`SMALLEST_SIDE`] pixels, within [`MIN_LEVELS`]..=[`MAX_LEVELS`] (720 lines: 6 levels).
+pub fn level_count(extent: vk::Extent2D) -> u32 {
+    let short = extent.width.min(extent.height).max(1);
+    (short / SMALLEST_SIDE).max(1).ilog2().clamp(MIN_LEVELS, MAX_LEVELS)
+}
+
+/// The size of each level: half the one above, rounded up (level 0 is half the target).
+pub fn level_extents(extent: vk::Extent2D) -> Vec<vk::Extent2D> {
+    let mut size = extent;
+    (0..level_count(extent))
+        .map(|_| {
+            size = vk::Extent2D { width: size.width.div_ceil(2).max(1), height: size.height.div_ceil(2).max(1) };
+            size
+        })
+        .collect()
+}
+
+/// Push constants of every bloom pass (`common/bloom.glsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+struct BloomPush {
+    /// xy one texel of the source in uv, z the tent radius in those texels, w Karis (0/1).
+    params0: Vec4,
+    /// x intensity, y 1 / levels.
+    params1: Vec4,
+}
+
+/// The images and descriptor sets for one target size.
+struct Chain {
+    extent: vk::Extent2D,
+    /// The composited image (sky and fog in), full size: bloom's input and the mix's base.
+    scene: Target,
+    /// Level m downsampled, m = 0 (half size) ..
+    down: Vec<Target>,
+    /// Level m summed with every level below it; the smallest level has none (its sum is itself).
+    up: Vec<Target>,
+    /// Set of `down[m]` (reading the level above), of `up[m]` (the level below) and of the mix.
+    down_sets: Vec<vk::DescriptorSet>,
+    up_sets: Vec<vk::DescriptorSet>,
+    mix_set: vk::DescriptorSet,
+    _pool: DescriptorPool,
+}
+
+pub struct BloomPass {
+    down: Pipeline,
+    up: Pipeline,
+    mix: Pipeline,
+    layout: PipelineLayout,
+    set_layout: DescriptorSetLayout,
+    linear: Sampler,
+    /// `None` until a frame asks for bloom, and after a resize.
+    chain: Option<Chain>,
+    /// Karis' average on the first downsample (on unless turned off to compare).
+    firefly_filter: bool,
+    device: Arc<Device>,
+}
+
+impl BloomPass {
+    pub fn new(device: &Arc<Device>) -> VkResult<BloomPass> {
+        let (fragment, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
+        let set_layout = DescriptorSetLayout::new(
+            device,
+            "bloom inputs",
+            &[(BINDING_SOURCE, sampled, fragment), (BINDING_DETAIL, sampled, fragment)],
+        )?;
+        let layout =
+            PipelineLayout::new(device, "bloom layout", &[set_layout.raw], std::mem::size_of::<BloomPush>() as u32)?;
+        let pipeline = |name: &str, fragment| {
+            let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
+            desc.cull_mode = vk::CullModeFlags::NONE;
+            desc.color_formats = vec![HDR_FORMAT];
+            Pipeline::graphics(device, &layout, &desc)
+        };
+        Ok(BloomPass {
+            down: pipeline("bloom down", shaders::POST_BLOOM_DOWN_FRAG)?,
+            up: pipeline("bloom up", shaders::POST_BLOOM_UP_FRAG)?,
+            mix: pipeline("bloom mix", shaders::POST_BLOOM_MIX_FRAG)?,
+            layout,
+            set_layout,
+            linear: mirrored_linear(device)?,
+            chain: None,
+            firefly_filter: true,
+            device: device.clone(),
+        })
+    }
+
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        vec![&mut self.down, &mut self.up, &mut self.mix]
+    }
+
+    /// Karis' average on the first downsample on (the default) or off. Off, the chain is
+    /// linear and keeps the image's energy exactly, but one very bright pixel lights a wide
+    /// blob; on, it removes energy where one 4x4 box outshines its neighbours: for comparisons.
+    pub fn set_firefly_filter(&mut self, on: bool) {
+        self.firefly_filter = on;
+    }
+
+    /// Drops the images of the old size (retired until the frames using them end); the next
+    /// frame with bloom makes them at the new size.
+    pub fn resize(&mut self) {
+        self.chain = None;
+    }
+
+    /// With bloom in `post`, records `bloom`: the composite half of the tonemap pass into this
+    /// pass's scene image, the chain, and the mix into `hdr`; returns the stage the tonemap
+    /// pass runs next. Without bloom records nothing and the tonemap runs whole.
+    pub fn record(
+        &mut self,
+        ctx: &mut PassContext,
+        post: &[PostEffect],
+        tonemap: &TonemapPass,
+        targets: &mut Targets,
+        frame_set: vk::DescriptorSet,
+    ) -> VkResult<TonemapStage> {
+        let Some((intensity, radius)) = bloom_of(post) else { return Ok(TonemapStage::Full) };
+        if self.chain.as_ref().is_none_or(|c| c.extent != targets.extent) {
+            self.chain = Some(self.make_chain(targets.extent)?);
+        }
+        let Some(chain) = self.chain.as_mut() else { return Err(VkError::Other("bloom chain missing".into())) };
+        let (down, up, mix, layout) = (&self.down, &self.up, &self.mix, self.layout.raw);
+        let levels = chain.down.len();
+        let weight = 1.0 / levels as f32;
+        let karis = if self.firefly_filter { 1.0 } else { 0.0 };
+        ctx.record_pass("bloom", |ctx| {
+            let extent = targets.extent;
+            ctx.record_pass("composite", |ctx| {
+                let Targets { hdr, depth, .. } = &mut *targets;
+                tonemap.record(ctx, hdr, depth, &mut chain.scene, frame_set, extent, TonemapStage::CompositeOnly);
+                Ok(())
+            })?;
+            for m in 0..levels {
+                ctx.record_pass(DOWN_NAMES[m], |ctx| {
+                    let (above, rest) = chain.down.split_at_mut(m);
+                    let source = above.last_mut().unwrap_or(&mut chain.scene);
+                    let push = BloomPush {
+                        params0: texel(source).extend(0.0).extend(if m == 0 { karis } else { 0.0 }),
+                        params1: Vec4::ZERO,
+                    };
+                    let reads = [source.transition(ImageAccess::FragmentSampled)];
+                    draw(ctx, down, layout, chain.down_sets[m], &reads, &mut rest[0], push);
+                    Ok(())
+                })?;
+            }
+            for m in (0..levels - 1).rev() {
+                ctx.record_pass(UP_NAMES[m], |ctx| {
+                    let (here, below) = chain.up.split_at_mut(m + 1);
+                    let below = if m + 1 == levels - 1 { &mut chain.down[m + 1] } else { &mut below[0] };
+                    let push = BloomPush {
+                        params0: texel(below).extend(radius).extend(0.0),
+                        params1: Vec4::new(intensity, weight, 0.0, 0.0),
+                    };
+                    let reads = [
+                        below.transition(ImageAccess::FragmentSampled),
+                        chain.down[m].transition(ImageAccess::FragmentSampled),
+                    ];
+                    draw(ctx, up, layout, chain.up_sets[m], &reads, &mut here[m], push);
+                    Ok(())
+                })?;
+            }
+            ctx.record_pass("mix", |ctx| {
+                let top = &mut chain.up[0];
+                let push = BloomPush {
+                    params0: texel(top).extend(radius).extend(0.0),
+                    params1: Vec4::new(intensity, weight, 0.0, 0.0),
+                };
+                let reads = [
+                    top.transition(ImageAccess::FragmentSampled),
+                    chain.scene.transition(ImageAccess::FragmentSampled),
+                ];
+                draw(ctx, mix, layout, chain.mix_set, &reads, &mut targets.hdr, push);
+                Ok(())
+            })
+        })?;
+        Ok(TonemapStage::TonemapOnly)
+    }
+
+    fn make_chain(&self, extent: vk::Extent2D) -> VkResult<Chain> {
+        let device = &self.device;
+        let image = |name: &str, size| -> VkResult<Target> {
+            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+            let image = Image::new(device, &ImageDesc::new_2d(name, size, HDR_FORMAT, usage))?;
+            Ok(Target { image, access: ImageAccess::Undefined })
+        };
+        let sizes = level_extents(extent);
+        let levels = sizes.len();
+        let scene = image("bloom scene", extent)?;
+        let down = sizes
+            .iter()
+            .enumerate()
+            .map(|(m, &s)| image(&format!("bloom down{m}"), s))
+            .collect::<VkResult<Vec<_>>>()?;
+        let up = sizes[..levels - 1]
+            .iter()
+            .enumerate()
+            .map(|(m, &s)| image(&format!("bloom up{m}"), s))
+            .collect::<VkResult<Vec<_>>>()?;
+        let sets = 2 * levels as u32;
+        let pool =
+            DescriptorPool::new(device, "bloom", sets, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2 * sets)])?;
+        let write = |name: &str, source: &Target, detail: &Target| -> VkResult<vk::DescriptorSet> {
+            let set = pool.allocate(&self.set_layout, name)?;
+            let sampler = self.linear.raw;
+            update_set(
+                device,
+                set,
+                &[
+                    Write::SampledImage { binding: BINDING_SOURCE, view: source.image.view, sampler },
+                    Write::SampledImage { binding: BINDING_DETAIL, view: detail.image.view, sampler },
+                ],
+            );
+            Ok(set)
+        };
+        let down_sets = (0..levels)
+            .map(|m| write(&format!("bloom down{m}"), if m == 0 { &scene } else { &down[m - 1] }, &scene))
+            .collect::<VkResult<Vec<_>>>()?;
+        let up_sets = (0..levels - 1)
+            .map(|m| {
+                let below = if m + 1 == levels - 1 { &down[m + 1] } else { &up[m + 1] };
+                write(&format!("bloom up{m}"), below, &down[m])
+            })
+            .collect::<VkResult<Vec<_>>>()?;
+        let mix_set = write("bloom mix", &up[0], &scene)?;
+        Ok(Chain { extent, scene, down, up, down_sets, up_sets, mix_set, _pool: pool })
+    }
+}
+
+/// Bilinear, mirrored at the edges: a blur reflected at the image's edge keeps all its energy
+/// where clamping loses what blurs off screen (2.5% of a centred disc on a 128 x 64 image in a
+/// CPU model of this chain; mirrored keeps it exactly while every level halves evenly).
+fn mirrored_linear(device: &Arc<Device>) -> VkResult<Sampler> {
+    let mirror = vk::SamplerAddressMode::MIRRORED_REPEAT;
+    let info = vk::SamplerCreateInfo::default()
+        .mag_filter(vk::Filter::LINEAR)
+        .min_filter(vk::Filter::LINEAR)
+        .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+        .address_mode_u(mirror)
+        .address_mode_v(mirror)
+        .address_mode_w(mirror)
+        .max_lod(0.0);
+    Sampler::new(device, "bloom mirrored linear", &info)
+}
+
+/// One texel of `target` in uv.
+fn texel(target: &Target) -> glam::Vec2 {
+    let e = target.image.extent;
+    glam::Vec2::new(1.0 / e.width as f32, 1.0 / e.height as f32)
+}
+
+/// Moves what a bloom pass reads to sampled, its output to a colour attachment, and draws.
+fn draw(
+    ctx: &PassContext,
+    pipeline: &Pipeline,
+    layout: vk::PipelineLayout,
+    set: vk::DescriptorSet,
+    reads: &[vk::ImageMemoryBarrier2<'static>],
+    output: &mut Target,
+    push: BloomPush,
+) {
+    let mut barriers = reads.to_vec();
+    barriers.push(output.discard_to(ImageAccess::ColorAttachmentWrite));
+    cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
+    // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
+    unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, layout, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+    record_fullscreen(ctx, output.image.view, output.image.extent, pipeline.raw, layout, &[set]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn extent(width: u32, height: u32) -> vk::Extent2D {
+        vk::Extent2D { width, height }
+    }
+
+    #[test]
+    fn the_chain_has_five_to_eight_levels_sized_from_the_target() {
+        assert_eq!(level_count(extent(1280, 720)), 6);
+        assert_eq!(level_count(extent(1920, 1080)), 7);
+        assert_eq!(level_count(extent(3840, 2160)), 8);
+        assert_eq!(level_count(extent(7680, 4320)), 8);
+        assert_eq!(level_count(extent(320, 180)), 5);
+        assert_eq!(level_count(extent(1, 1)), 5);
+        let sizes = level_extents(extent(320, 180));
+        assert_eq!(sizes[0], extent(160, 90));
+        assert_eq!(sizes[2], extent(40, 23));
+        assert_eq!(sizes[4], extent(10, 6));
+    }
+
+    #[test]
+    fn the_post_list_s_bloom_is_found_wherever_it_is_listed() {
+        let bloom = PostEffect::Bloom { intensity: 0.1, radius: 2.0 };
+        assert_eq!(bloom_of(&[PostEffect::Fxaa, bloom]), Some((0.1, 2.0)));
+        assert_eq!(bloom_of(&[PostEffect::Fxaa]), None);
+    }
+}
