@@ -70,8 +70,8 @@ fn unknown_light_types_and_effects_list_the_choices() {
         "scenes/a.jsonc:1:37: objects[0].light.type: expected one of point, spot, directional, found \"area\"",
     );
     check(
-        "{ \"post\": [ { \"effect\": \"bloom\" } ] }",
-        "scenes/a.jsonc:1:25: post[0].effect: expected one of sharpen, edges, ascii, fxaa, found \"bloom\"",
+        "{ \"post\": [ { \"effect\": \"glow\" } ] }",
+        "scenes/a.jsonc:1:25: post[0].effect: expected one of sharpen, edges, ascii, fxaa, bloom, found \"glow\"",
     );
 }
 

@@ -180,7 +180,7 @@ fn behaviours_post_settings_and_environment() {
     );
     check(
         "{ \"post\": [ { \"effect\": \"blur\" } ] }",
-        "scenes/a.jsonc:1:25: post[0].effect: expected one of sharpen, edges, ascii, fxaa, found \"blur\"",
+        "scenes/a.jsonc:1:25: post[0].effect: expected one of sharpen, edges, ascii, fxaa, bloom, found \"blur\"",
     );
     check(
         "{ \"post\": [ { \"effect\": \"ascii\", \"cell\": 2 } ] }",
@@ -194,7 +194,7 @@ fn behaviours_post_settings_and_environment() {
         "{ \"settings\": { \"cascades\": -1 } }",
         "scenes/a.jsonc:1:29: settings.cascades: expected a whole number >= 0, found -1",
     );
-    check("{ \"tonemap\": { \"operator\": \"filmic\" } }", "scenes/a.jsonc:1:28: tonemap.operator: expected one of none, reinhard, aces, agx, uncharted2, khronos_neutral, found \"filmic\"");
+    check("{ \"tonemap\": { \"operator\": \"filmic\" } }", "scenes/a.jsonc:1:28: tonemap.operator: expected one of none, reinhard, aces, agx, uncharted2, khronos_neutral, aces_hill, aces_hill_exposure_boost, found \"filmic\"");
     check(
         "{ \"environment\": { \"fog\": { \"mode\": \"linear\", \"density\": 1 } } }",
         "scenes/a.jsonc:1:47: environment.fog.density: linear fog has no density",
@@ -274,4 +274,27 @@ fn height_fog_parses_with_defaults() {
     assert_eq!((h.base, h.falloff, h.density), (0.0, 0.5, 0.05));
     let err = error(r#"{ "environment": { "fog": { "mode": "linear", "height": { "falloff": 0 } } } }"#);
     assert!(err.contains("environment.fog.height.falloff: expected a number > 0, found 0"), "{err}");
+}
+
+#[test]
+fn bloom_takes_intensity_and_radius_once_and_refuses_what_is_out_of_range() {
+    use piazza::scene::PostEffect;
+    let scene = load("{ \"post\": [ { \"effect\": \"fxaa\" }, { \"effect\": \"bloom\", \"radius\": 2 } ] }").unwrap();
+    assert_eq!(scene.post, vec![PostEffect::Fxaa, PostEffect::Bloom { intensity: 0.04, radius: 2.0 }]);
+    check(
+        "{ \"post\": [ { \"effect\": \"bloom\", \"radius\": 6 } ] }",
+        "scenes/a.jsonc:1:44: post[0].radius: expected a radius above 0 and at most 4 texels, found 6",
+    );
+    check(
+        "{ \"post\": [ { \"effect\": \"bloom\", \"intensity\": 1.5 } ] }",
+        "scenes/a.jsonc:1:47: post[0].intensity: expected a number from 0 to 1, found 1.5",
+    );
+    check(
+        "{ \"post\": [ { \"effect\": \"bloom\", \"strength\": 1 } ] }",
+        "scenes/a.jsonc:1:34: post[0].strength: the bloom effect takes intensity, radius, found strength",
+    );
+    check(
+        "{ \"post\": [ { \"effect\": \"bloom\" }, { \"effect\": \"bloom\" } ] }",
+        "scenes/a.jsonc:1:48: post[1].effect: expected at most one bloom effect (post[0] is one already), found a second",
+    );
 }
