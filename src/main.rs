@@ -58,10 +58,11 @@ enum Command {
 /// Overrides of the scene's look, shared by `render` and `profile`.
 #[derive(Args, Clone, Default)]
 struct LookArgs {
-    /// Replace the scene's post list: comma-separated sharpen, edges, fxaa (or none).
+    /// Replace the scene's post list: comma-separated sharpen, edges, fxaa, ascii, bloom (or none).
     #[arg(long, value_name = "LIST", value_parser = parse_post_arg)]
     post: Option<PostList>,
-    /// Tonemapping operator: none, reinhard, aces, agx, uncharted2, khronos_neutral.
+    /// Tonemapping operator: none, reinhard, aces, agx, uncharted2, khronos_neutral, aces_hill,
+    /// aces_hill_exposure_boost.
     #[arg(long, value_name = "OP", value_parser = parse_tonemap)]
     tonemap: Option<TonemapOperator>,
     /// Turn screen-space ambient occlusion off (for comparison).
