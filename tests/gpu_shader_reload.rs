@@ -87,7 +87,11 @@ fn an_edited_shader_rebuilds_only_its_pipelines_and_a_broken_one_changes_nothing
     let changed: Vec<_> = out.changed.iter().map(|(s, _)| s.name).collect();
     assert_eq!(changed, vec![shaders::POST_TONEMAP_FRAG.name]);
     let rebuilt = renderer.replace_shaders(&out.changed).unwrap();
-    assert_eq!(rebuilt, vec!["tonemap".to_string()], "only the composite runs tonemap.frag");
+    assert_eq!(
+        rebuilt,
+        vec!["tonemap".to_string(), "tonemap composite".to_string()],
+        "only the tonemap pass's two pipelines (LDR, and HDR for bloom) run tonemap.frag"
+    );
     let after = output(&mut renderer, &frame);
     let d = swapped_difference(&before, &after);
     println!(
