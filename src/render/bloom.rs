@@ -303,9 +303,12 @@ fn draw(
     output: &mut Target,
     push: BloomPush,
 ) {
-    let mut barriers = reads.to_vec();
-    barriers.push(output.discard_to(ImageAccess::ColorAttachmentWrite));
-    cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
+    // At most two reads: a fixed array, so a frame allocates nothing here.
+    let mut barriers = [vk::ImageMemoryBarrier2::default(); 3];
+    let n = reads.len().min(2);
+    barriers[..n].copy_from_slice(&reads[..n]);
+    barriers[n] = output.discard_to(ImageAccess::ColorAttachmentWrite);
+    cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers[..=n], &[]);
     // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
     unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, layout, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
     record_fullscreen(ctx, output.image.view, output.image.extent, pipeline.raw, layout, &[set]);
