@@ -101,7 +101,7 @@ fn an_upload_recorded_by_a_failed_frame_is_made_again() {
     let gpu = GpuTest::new();
     let mut renderer = Renderer::new(&gpu.ctx.device, &RendererDesc::headless(W, H)).expect("renderer");
     let frame = scene(&mut renderer);
-    let mut render_with = |renderer: &mut Renderer, text: &str, fault: Option<FaultPoint>| {
+    let render_with = |renderer: &mut Renderer, text: &str, fault: Option<FaultPoint>| {
         renderer.set_hud(Some(text.into()));
         if let Some(point) = fault {
             renderer.inject_fault(point);
