@@ -1,11 +1,12 @@
 #version 460
-// Deferred PBR resolve: the lights reaching each screen tile against the G-buffer, ambient
-// scaled by screen-space and material AO (ambient only, never direct light), plus emissive, into
-// HDR.
+// Deferred PBR resolve: the lights reaching each screen tile against the G-buffer, then the
+// environment (image-based lighting) or, without one, a constant ambient, scaled by screen-space
+// and material AO (indirect light only, never direct light), plus emissive, into HDR.
 #include "common/shared.glsl"
 #include "common/pbr.glsl"
 #include "common/lights.glsl"
 #include "common/shadow.glsl"
+#include "common/ibl.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
 layout(set = SET_FRAME, binding = BINDING_LIGHTS, std430) readonly buffer Lights { GpuLight lights[]; };
@@ -17,6 +18,10 @@ layout(set = 1, binding = 1) uniform sampler2D gbuffer_normal_roughness;
 layout(set = 1, binding = 2) uniform sampler2D gbuffer_emissive_ao;
 layout(set = 1, binding = 3) uniform sampler2D gbuffer_depth;
 layout(set = 1, binding = 4) uniform sampler2D screen_ao;
+// Bindings 5 and 6 are the shadow maps (common/shadow.glsl); then the environment.
+layout(set = 1, binding = 7) uniform samplerCube ibl_prefiltered;
+layout(set = 1, binding = 8) uniform samplerCube ibl_irradiance;
+layout(set = 1, binding = 9) uniform sampler2D ibl_dfg;
 
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_radiance;
@@ -83,9 +88,16 @@ void main() {
         float visibility = light_visibility(lights[i], P, N, L, view_distance);
         radiance += brdf_lit(N, V, L, albedo, roughness, metallic, incoming) * visibility;
     }
-    // No environment map yet: ambient is diffuse plus a specular floor of f0, so metals keep
-    // their tint in shadow instead of turning black.
-    vec3 f0 = mix(vec3(0.04), albedo, metallic);
-    vec3 ambient = frame.ambient.rgb * ((1.0 - metallic) * albedo + f0) * emissive_ao.a * ssao;
-    out_radiance = vec4(radiance + ambient + emissive_ao.rgb, 1.0);
+    float ao = emissive_ao.a * ssao;
+    vec3 indirect;
+    if (frame.ambient.w > 0.0) {
+        indirect = ibl_radiance(ibl_prefiltered, ibl_irradiance, ibl_dfg, frame.ambient.w, N, V, albedo, metallic,
+                                roughness, ao);
+    } else {
+        // No environment map: ambient is diffuse plus a specular floor of f0, so metals keep
+        // their tint in shadow instead of turning black.
+        vec3 f0 = mix(vec3(0.04), albedo, metallic);
+        indirect = frame.ambient.rgb * ((1.0 - metallic) * albedo + f0) * ao;
+    }
+    out_radiance = vec4(radiance + indirect + emissive_ao.rgb, 1.0);
 }

@@ -9,7 +9,7 @@ use piazza::app::overrides::{parse_post_arg, parse_tonemap, Overrides, PostList}
 use piazza::app::viewer::{run_viewer, ViewerDesc};
 use piazza::profile::report::{ProfileReport, RunInfo, ValidationSummary};
 use piazza::profile::table::{pass_table, profile_table};
-use piazza::profile::trace::chrome_trace;
+use piazza::profile::trace::chrome_trace_with_one_off;
 use piazza::scene::TonemapOperator;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -340,12 +340,13 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         load_ms: result.load_ms,
         setup_ms: result.setup_ms,
     };
-    let mut report = ProfileReport::new(&run, &result.reports, &result.warmup_reports);
+    let mut report =
+        ProfileReport::new(&run, &result.reports, &result.warmup_reports).with_one_off(&result.one_off_reports);
     report.validation =
         result.validation.as_ref().map(|c| ValidationSummary { errors: c.errors(), warnings: c.warnings() });
     report.memory = args.memory.then(|| piazza::profile::memory::checkpoints(&result.memory));
     if let Some(path) = &args.trace {
-        let trace = chrome_trace(&result.device_name, &result.reports);
+        let trace = chrome_trace_with_one_off(&result.device_name, &result.one_off_reports, &result.reports);
         std::fs::write(path, serde_json::to_vec(&trace)?).with_context(|| format!("writing {}", path.display()))?;
         eprintln!("piazza: wrote {} ({} frames, GPU spans aligned at submit)", path.display(), result.reports.len());
     }

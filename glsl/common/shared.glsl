@@ -28,7 +28,7 @@ struct FrameUniforms {
     mat4 inverse_view_proj;
     mat4 view;
     vec4 camera_position;   // xyz world position, w unused
-    vec4 ambient;           // rgb colour x intensity, w unused
+    vec4 ambient;           // rgb colour x intensity (no map), w the prefiltered cube's last mip (0: no map)
     vec4 sky_color;         // rgb, w unused
     vec4 exposure;          // x exposure multiplier, yzw unused
     uvec4 counts;           // x lights, y objects, z light tiles per row, w unused

@@ -43,6 +43,8 @@ pub struct HeadlessRender {
     pub reports: Vec<FrameReport>,
     /// The warm-up frames, in order (the first includes shader compilation).
     pub warmup_reports: Vec<FrameReport>,
+    /// GPU work done once at upload, before any frame (the IBL precompute), one per submission.
+    pub one_off_reports: Vec<FrameReport>,
     /// Milliseconds reading the scene file and every file it names (CPU only).
     pub load_ms: f64,
     /// Milliseconds from before the Vulkan context was created until the scene was on the GPU.
@@ -82,7 +84,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     let device_name = ctx.device.info.name.clone();
     let setup_ms;
     let mut memory_samples = Vec::with_capacity(if desc.memory { desc.warmup_frames + desc.frames + 2 } else { 0 });
-    let (image, warmup_reports, reports) = {
+    let (image, warmup_reports, reports, one_off_reports) = {
         let mut renderer_desc = RendererDesc::headless(desc.size.0, desc.size.1);
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
@@ -109,13 +111,14 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
             }
             sample(n);
         }
-        (renderer.read_target("output")?, warmup, reports)
+        (renderer.read_target("output")?, warmup, reports, renderer.ibl().one_off_reports().to_vec())
     };
     drop(ctx);
     Ok(HeadlessRender {
         image,
         reports,
         warmup_reports,
+        one_off_reports,
         load_ms,
         setup_ms,
         device_name,

@@ -2,6 +2,7 @@
 //! that loads, checks and benchmarks anywhere.
 
 pub mod builtin;
+pub mod environment;
 pub mod font;
 pub mod gen;
 pub mod handle;

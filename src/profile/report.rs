@@ -118,6 +118,9 @@ pub struct ProfileReport {
     pub warmup: Warmup,
     pub load_ms: f64,
     pub setup_ms: f64,
+    /// GPU work done once before the frames (the IBL precompute, `ibl/...`), each span's
+    /// milliseconds (median = p95 = max: one sample), summed over the one-off submissions.
+    pub one_off: Vec<PassStats>,
     /// `null` unless run with `--validation`.
     pub validation: Option<ValidationSummary>,
     /// `null` unless run with `--memory`: resident memory after the upload (frame 0), frames 1,
@@ -210,9 +213,21 @@ impl ProfileReport {
             warmup,
             load_ms: run.load_ms,
             setup_ms: run.setup_ms,
+            one_off: Vec::new(),
             validation: None,
             memory: None,
         }
+    }
+
+    /// Adds the one-off GPU work (each report one submission, such as an IBL precompute).
+    pub fn with_one_off(mut self, reports: &[FrameReport]) -> ProfileReport {
+        let mut flat: Vec<(usize, PassStats)> = Vec::new();
+        for span in reports.iter().flat_map(|r| &r.passes) {
+            let one = Stat { median_ms: span.ms, p95_ms: span.ms, max_ms: span.ms };
+            flat.push((span.depth, PassStats { name: span.name.clone(), stat: one, share: 0.0, children: Vec::new() }));
+        }
+        self.one_off = nest(flat);
+        self
     }
 }
 

@@ -84,6 +84,17 @@ pub fn profile_table(report: &ProfileReport) -> String {
             wu.first_frame_wall_ms, wu.wall_ratio, wu.first_frame_gpu_ms, wu.gpu_ratio, report.load_ms, report.setup_ms
         );
     }
+    if !report.one_off.is_empty() {
+        let _ = writeln!(out, "{:<28} {:>9}", "one-off at load (GPU)", "ms");
+        fn one_off(out: &mut String, passes: &[PassStats], depth: usize) {
+            for p in passes {
+                let leaf = p.name.rsplit('/').next().unwrap_or(&p.name);
+                let _ = writeln!(out, "{:<28} {:>9.2}", format!("{}{leaf}", "  ".repeat(depth)), p.stat.median_ms);
+                one_off(out, &p.children, depth + 1);
+            }
+        }
+        one_off(&mut out, &report.one_off, 0);
+    }
     if let Some(samples) = &report.memory {
         let _ = writeln!(out, "{:<28} {:>9} {:>9}", "memory after frame", "RSS MiB", "peak MiB");
         let mib = |kib: u64| kib as f64 / 1024.0;

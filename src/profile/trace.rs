@@ -29,6 +29,20 @@ pub const GPU_TID: u32 = 2;
 /// Builds the trace of `frames` (the measured ones, in order), times in microseconds from the
 /// first frame's start.
 pub fn chrome_trace(device: &str, frames: &[FrameReport]) -> Value {
+    chrome_trace_with_one_off(device, &[], frames)
+}
+
+/// Like [`chrome_trace`], with one-off work before the frames (the IBL precompute at load),
+/// each shown as a span named `one-off i` on both tracks, placed on the same clock.
+pub fn chrome_trace_with_one_off(device: &str, one_off: &[FrameReport], measured: &[FrameReport]) -> Value {
+    let frames: Vec<&FrameReport> = one_off.iter().chain(measured).collect();
+    let label = |index: usize| {
+        if index < one_off.len() {
+            format!("one-off {index}")
+        } else {
+            format!("frame {}", index - one_off.len())
+        }
+    };
     let mut events = vec![
         meta("process_name", 0, json!({ "name": "piazza profile" })),
         meta("thread_name", CPU_TID, json!({ "name": "CPU" })),
@@ -45,7 +59,7 @@ pub fn chrome_trace(device: &str, frames: &[FrameReport]) -> Value {
         let (Some(epoch), Some(cpu)) = (epoch, frame.cpu.as_ref()) else { continue };
         let origin = cpu.start.saturating_duration_since(epoch).as_nanos() as i64;
         let at = |ms: f64| origin + (ms * 1e6).round() as i64;
-        let name = format!("frame {index}");
+        let name = label(index);
         events.push(complete(&name, "cpu", CPU_TID, origin, at(cpu.end_ms()), json!({ "frame": index })));
         for span in &cpu.spans {
             let args = json!({ "frame": index });
@@ -81,7 +95,8 @@ pub fn chrome_trace(device: &str, frames: &[FrameReport]) -> Value {
         "displayTimeUnit": "ms",
         "otherData": {
             "device": device,
-            "frames": frames.len(),
+            "frames": measured.len(),
+            "one_off": one_off.len(),
             "gpu_alignment": alignment,
             "gpu_alignment_note": if calibrated { CALIBRATED_NOTE } else { ALIGNMENT_NOTE },
             "clock": "CPU: std::time::Instant (monotonic); GPU: timestamp queries x timestampPeriod, masked to timestampValidBits",

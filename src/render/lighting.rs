@@ -13,10 +13,12 @@ use ash::vk;
 use std::sync::Arc;
 
 /// Set 1 bindings: albedo+metallic, normal+roughness, emissive+AO, depth, screen-space AO,
-/// then the shadow-map array and the shadow cube-map array.
-const INPUTS: u32 = 7;
+/// then the shadow-map array and the shadow cube-map array, then the environment's prefiltered
+/// cube, irradiance cube and DFG table (src/render/ibl/).
+const INPUTS: u32 = 10;
 const BINDING_SHADOW_MAPS: u32 = 5;
 const BINDING_SHADOW_CUBES: u32 = 6;
+const BINDING_IBL_FIRST: u32 = 7;
 
 pub struct LightingPass {
     pipeline: Pipeline,
@@ -89,6 +91,17 @@ impl LightingPass {
                 Write::SampledImage { binding: BINDING_SHADOW_CUBES, view: self.shadow_views.1, sampler: s },
             ],
         );
+    }
+
+    /// Points the pass at an environment's (prefiltered, irradiance, DFG) views, sampled with
+    /// `sampler`. The device must be idle.
+    pub fn set_ibl(&mut self, device: &Device, views: [vk::ImageView; 3], sampler: vk::Sampler) {
+        let writes: Vec<Write> = views
+            .iter()
+            .enumerate()
+            .map(|(i, &view)| Write::SampledImage { binding: BINDING_IBL_FIRST + i as u32, view, sampler })
+            .collect();
+        update_set(device, self.set, &writes);
     }
 
     /// With SSAO off, the AO input is cleared to 1 (unoccluded).

@@ -10,6 +10,7 @@ pub mod frame;
 pub mod gbuffer;
 pub mod gpu_types;
 pub mod hud;
+pub mod ibl;
 pub mod light_tiles;
 pub mod lighting;
 pub mod materials;

@@ -40,6 +40,18 @@ pub fn read_target(device: &Arc<Device>, target: &mut Target) -> VkResult<Pixels
 /// Copies mip 0 of `layer` of `image`, last used as `access`, into host memory and puts the image
 /// back as it was.
 pub fn read_image_layer(device: &Arc<Device>, image: &Image, access: &mut ImageAccess, layer: u32) -> VkResult<Pixels> {
+    read_image_level(device, image, access, layer, 0)
+}
+
+/// Copies mip `mip` of `layer` of `image`, last used as `access` (every mip), into host memory
+/// and puts the image back as it was.
+pub fn read_image_level(
+    device: &Arc<Device>,
+    image: &Image,
+    access: &mut ImageAccess,
+    layer: u32,
+    mip: u32,
+) -> VkResult<Pixels> {
     let texel = bytes_per_texel(image.format)
         .ok_or_else(|| VkError::Other(format!("{}: cannot read back format {:?}", image.name, image.format)))?;
     if *access == ImageAccess::Undefined {
@@ -48,7 +60,10 @@ pub fn read_image_layer(device: &Arc<Device>, image: &Image, access: &mut ImageA
     if layer >= image.layers {
         return Err(VkError::Other(format!("{}: no layer {layer} (it has {})", image.name, image.layers)));
     }
-    let (width, height) = (image.extent.width, image.extent.height);
+    if mip >= image.mip_levels {
+        return Err(VkError::Other(format!("{}: no mip {mip} (it has {})", image.name, image.mip_levels)));
+    }
+    let (width, height) = ((image.extent.width >> mip).max(1), (image.extent.height >> mip).max(1));
     let size = width as u64 * height as u64 * texel as u64;
     let mut buffer = Buffer::new(
         device,
@@ -65,7 +80,11 @@ pub fn read_image_layer(device: &Arc<Device>, image: &Image, access: &mut ImageA
         cmd_barriers(&device.raw, cmd, &[image_barrier(image.raw, range, restore, ImageAccess::TransferSrc)], &[]);
         let region = vk::BufferImageCopy::default()
             .image_subresource(
-                vk::ImageSubresourceLayers::default().aspect_mask(image.aspect).base_array_layer(layer).layer_count(1),
+                vk::ImageSubresourceLayers::default()
+                    .aspect_mask(image.aspect)
+                    .mip_level(mip)
+                    .base_array_layer(layer)
+                    .layer_count(1),
             )
             .image_extent(vk::Extent3D { width, height, depth: 1 });
         // SAFETY: the buffer holds the whole level; `cmd` is recording.

@@ -12,6 +12,7 @@ use super::gpu_types::{
     LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
 };
 use super::hud::HudPass;
+use super::ibl::{EnvironmentId, IblDesc, IblState, SkyBinding};
 use super::light_tiles::LightTiles;
 use super::lighting::LightingPass;
 use super::materials::{Materials, TextureUpload};
@@ -104,8 +105,10 @@ pub struct Renderer {
     hud_text: Option<String>,
     pipelines: MeshPipelines,
     cube_maps: Vec<Image>,
-    /// The cube map the composite pass's set points at.
-    bound_skybox: Option<CubeMapId>,
+    /// What the composite pass's sky binding points at.
+    bound_skybox: Option<SkyBinding>,
+    /// HDR environments precomputed for image-based lighting.
+    ibl: IblState,
     /// Whether the targets hold a half-resolution raw AO image.
     ao_half_res: bool,
     materials: Materials,
@@ -167,13 +170,17 @@ impl Renderer {
         let shadow_maps = ShadowMaps::new(device, 16, 1, 1)?;
         let materials = Materials::new(device)?;
         let cache = PipelineCache::new(device, desc.pipeline_cache.as_deref())?;
+        let ibl = IblState::new(device)?;
+        let mut lighting = LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?;
+        let (views, sampler) = ibl.placeholder_views();
+        lighting.set_ibl(device, views, sampler);
         Ok(Renderer {
             frames,
             next_frame: 0,
             shadow: ShadowPass::new(device, &frame_layout)?,
             gbuffer: GBufferPass::new(device, &frame_layout, &materials.set_layout)?,
             ssao: SsaoPass::new(device, &frame_layout, &targets)?,
-            lighting: LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?,
+            lighting,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
             debug: DebugPass::new(device, &frame_layout, n)?,
@@ -182,6 +189,7 @@ impl Renderer {
             pipelines: MeshPipelines::new(device, cache),
             cube_maps: Vec::new(),
             bound_skybox: None,
+            ibl,
             ao_half_res: false,
             materials,
             meshes: Vec::new(),
@@ -260,6 +268,21 @@ impl Renderer {
         }
         self.cube_maps.push(upload_image(&self.device, &desc, &levels)?);
         Ok(CubeMapId(self.cube_maps.len() - 1))
+    }
+
+    /// Precomputes an HDR environment for image-based lighting (GPU compute, waited for; its
+    /// timings are one-off reports, [`IblState::one_off_reports`]).
+    pub fn add_environment(
+        &mut self,
+        image: &crate::assets::environment::EnvironmentImage,
+        desc: &IblDesc,
+    ) -> VkResult<EnvironmentId> {
+        self.ibl.add(image, desc)
+    }
+
+    /// The precomputed environments (read back, one-off timings).
+    pub fn ibl(&self) -> &IblState {
+        &self.ibl
     }
 
     /// Makes a material's descriptor set (once, at load: a steady frame writes none).
@@ -499,22 +522,26 @@ impl Renderer {
         if half_res != self.ao_half_res {
             self.recreate_targets(self.targets.extent, half_res)?;
         }
-        if scene.skybox != self.bound_skybox {
+        let sky = IblState::sky(scene.environment.as_ref(), scene.skybox);
+        if sky != self.bound_skybox {
             // Rare (a scene change): the composite set is rewritten while nothing uses it.
             self.device.wait_idle()?;
-            let view = match scene.skybox {
-                Some(CubeMapId(i)) => {
+            let view = match sky {
+                Some(SkyBinding::Cube(CubeMapId(i))) => {
                     Some(self.cube_maps.get(i).ok_or_else(|| VkError::Other(format!("no cube map {i}")))?.view)
                 }
+                Some(SkyBinding::Environment(id, background)) => self.ibl.background_view(id, background)?,
                 None => None,
             };
             self.tonemap.set_skybox(&self.device, view);
-            self.bound_skybox = scene.skybox;
+            self.bound_skybox = sky;
         }
+        self.ibl.bind(&mut self.lighting, scene.environment.as_ref())?;
         let number = self.device.begin_frame();
         let device = self.device.clone();
         let mut uniforms = frame_uniforms(scene, self.targets.extent, self.lights.len(), self.objects.len());
         uniforms.post.y = u32::from(self.bound_skybox.is_some());
+        uniforms.ambient.w = self.ibl.max_lod(scene.environment.as_ref());
         uniforms.counts.z = self.light_tiles.tiles_x;
         let frame = &mut self.frames[slot];
         frame.fence.reset()?;

@@ -215,8 +215,10 @@ pub struct RenderScene {
     /// What shows where nothing is drawn when there is no skybox: the zenith colour of a
     /// vertical gradient, linear RGB.
     pub sky_color: Vec3,
-    /// A six-face sky, drawn where nothing else is.
+    /// A six-face sky, drawn where nothing else is (unused while `environment` is set).
     pub skybox: Option<CubeMapId>,
+    /// The HDR environment that lights the frame (image-based lighting; `ambient` unused then).
+    pub environment: Option<super::ibl::SceneEnvironment>,
     pub fog: Option<Fog>,
     pub exposure: f32,
     pub tonemap: TonemapOperator,
@@ -268,6 +270,7 @@ impl Default for RenderScene {
             ambient: Vec3::ZERO,
             sky_color: Vec3::ZERO,
             skybox: None,
+            environment: None,
             fog: None,
             exposure: 1.0,
             tonemap: TonemapOperator::Aces,

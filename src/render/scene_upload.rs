@@ -28,6 +28,7 @@ pub struct SceneGpu {
     meshes: Vec<MeshId>,
     materials: Vec<MaterialId>,
     skybox: Option<CubeMapId>,
+    environment: Option<super::ibl::EnvironmentId>,
 }
 
 impl SceneGpu {
@@ -69,7 +70,19 @@ impl SceneGpu {
             Some(h) => Some(renderer.add_cube_map(&upload_of(assets.texture(h)))?),
             None => None,
         };
-        Ok(SceneGpu { meshes, materials, skybox })
+        let env = &scene.environment;
+        let environment = match &scene.environment_map {
+            Some(map) => Some(renderer.add_environment(
+                map,
+                &super::ibl::IblDesc {
+                    intensity: env.intensity,
+                    rotation_degrees: env.rotation,
+                    background_blur: env.background_blur,
+                },
+            )?),
+            None => None,
+        };
+        Ok(SceneGpu { meshes, materials, skybox, environment })
     }
 
     /// The frame to draw for `scene` as it stands now (advance its time first).
@@ -113,6 +126,7 @@ impl SceneGpu {
             ambient: env.ambient_color * env.ambient_intensity,
             sky_color: env.sky_color,
             skybox: self.skybox,
+            environment: self.environment.map(|id| super::ibl::SceneEnvironment { id, background: env.background }),
             fog: env.fog,
             exposure: scene.tonemap.exposure,
             tonemap: scene.tonemap.operator,

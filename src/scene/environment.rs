@@ -9,6 +9,17 @@ use std::path::PathBuf;
 pub struct Environment {
     /// Folder with `px nx py ny pz nz` images, resolved against the scene file.
     pub skybox: Option<PathBuf>,
+    /// The HDR environment that lights the scene (image-based lighting): a Radiance `.hdr`
+    /// (equirectangular) or a six-face folder, resolved against the scene file.
+    pub map: Option<PathBuf>,
+    /// Scales the map's radiance, for lighting and background alike.
+    pub intensity: f32,
+    /// Degrees the map is turned about +Y (counter-clockwise seen from above).
+    pub rotation: f32,
+    /// What shows where nothing is drawn when there is a map.
+    pub background: Background,
+    /// Roughness (0..1) of the prefiltered map shown when `background` is `blur`.
+    pub background_blur: f32,
     /// What shows where nothing is drawn when there is no skybox (linear RGB).
     pub sky_color: Vec3,
     /// Ambient light colour x intensity is what the shader adds.
@@ -21,12 +32,30 @@ impl Default for Environment {
     fn default() -> Self {
         Environment {
             skybox: None,
+            map: None,
+            intensity: 1.0,
+            rotation: 0.0,
+            background: Background::Map,
+            background_blur: 0.5,
             sky_color: Vec3::new(0.05, 0.06, 0.08),
             ambient_color: Vec3::ONE,
             ambient_intensity: 0.1,
             fog: None,
         }
     }
+}
+
+/// What the background shows where nothing is drawn, when the environment has a `map`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Background {
+    /// The map itself.
+    #[default]
+    Map,
+    /// The prefiltered map at `background_blur` roughness.
+    Blur,
+    /// `sky_color`'s gradient, as without a map.
+    Color,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]

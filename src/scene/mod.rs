@@ -20,7 +20,9 @@ pub mod transform;
 pub use behaviour::Behaviour;
 pub use camera::{Camera, Projection};
 pub use check::{check_scene, CheckReport};
-pub use environment::{Environment, Fog, FogMode, HeightFog, PostEffect, Settings, Ssao, Tonemap, TonemapOperator};
+pub use environment::{
+    Background, Environment, Fog, FogMode, HeightFog, PostEffect, Settings, Ssao, Tonemap, TonemapOperator,
+};
 pub use file::{parse_material_str, SceneError};
 pub use hierarchy::{Hierarchy, HierarchyError, NodeId};
 pub use hierarchy_space::Space;

@@ -69,6 +69,8 @@ pub struct Scene {
     pub environment: Environment,
     /// The loaded skybox cube map (or its fallback), when the environment names one.
     pub skybox: Option<TextureHandle>,
+    /// The decoded `environment.map`, when the environment names one.
+    pub environment_map: Option<std::sync::Arc<crate::assets::environment::EnvironmentImage>>,
     pub tonemap: Tonemap,
     pub post: Vec<PostEffect>,
     pub settings: Settings,

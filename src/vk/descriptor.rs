@@ -84,9 +84,26 @@ impl Drop for DescriptorPool {
 
 /// One descriptor write, as piazza uses them.
 pub enum Write {
-    UniformBuffer { binding: u32, buffer: vk::Buffer, range: u64 },
-    StorageBuffer { binding: u32, buffer: vk::Buffer, range: u64 },
-    SampledImage { binding: u32, view: vk::ImageView, sampler: vk::Sampler },
+    UniformBuffer {
+        binding: u32,
+        buffer: vk::Buffer,
+        range: u64,
+    },
+    StorageBuffer {
+        binding: u32,
+        buffer: vk::Buffer,
+        range: u64,
+    },
+    SampledImage {
+        binding: u32,
+        view: vk::ImageView,
+        sampler: vk::Sampler,
+    },
+    /// A storage image, in GENERAL layout when used.
+    StorageImage {
+        binding: u32,
+        view: vk::ImageView,
+    },
 }
 
 /// Writes `writes` into `set`. The set must not be in use by a pending frame.
@@ -97,7 +114,7 @@ pub fn update_set(device: &Device, set: vk::DescriptorSet, writes: &[Write]) {
             Write::UniformBuffer { buffer, range, .. } | Write::StorageBuffer { buffer, range, .. } => {
                 [vk::DescriptorBufferInfo::default().buffer(buffer).offset(0).range(range)]
             }
-            Write::SampledImage { .. } => [vk::DescriptorBufferInfo::default()],
+            Write::SampledImage { .. } | Write::StorageImage { .. } => [vk::DescriptorBufferInfo::default()],
         })
         .collect();
     let images: Vec<[vk::DescriptorImageInfo; 1]> = writes
@@ -107,6 +124,9 @@ pub fn update_set(device: &Device, set: vk::DescriptorSet, writes: &[Write]) {
                 .image_view(view)
                 .sampler(sampler)
                 .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            Write::StorageImage { view, .. } => {
+                [vk::DescriptorImageInfo::default().image_view(view).image_layout(vk::ImageLayout::GENERAL)]
+            }
             _ => [vk::DescriptorImageInfo::default()],
         })
         .collect();
@@ -128,6 +148,9 @@ pub fn update_set(device: &Device, set: vk::DescriptorSet, writes: &[Write]) {
                     .dst_binding(binding)
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(&images[i]),
+                Write::StorageImage { binding, .. } => {
+                    base.dst_binding(binding).descriptor_type(vk::DescriptorType::STORAGE_IMAGE).image_info(&images[i])
+                }
             }
         })
         .collect();

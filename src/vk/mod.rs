@@ -7,6 +7,7 @@
 pub mod barrier;
 pub mod buffer;
 pub mod command;
+pub mod compute;
 pub mod context;
 pub mod debug;
 pub mod deferred;

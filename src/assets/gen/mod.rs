@@ -2,9 +2,11 @@
 //! `assets/` can be rebuilt and checked byte for byte (`cargo run --release --bin gen-assets`).
 //! Nothing is copied from elsewhere.
 
+pub mod dusk;
 pub mod mesh;
 pub mod models;
 pub mod sky;
+pub mod studio;
 pub mod tempietto;
 pub mod textures;
 
@@ -19,6 +21,8 @@ pub enum Generated {
     /// An image (compared as decoded pixels: PNG encoders may differ, pixels may not).
     Rgb(image::RgbImage),
     Gray(image::GrayImage),
+    /// Other bytes, such as a Radiance .hdr (compared byte for byte: the encoder is ours).
+    Bytes(Vec<u8>),
 }
 
 /// Every asset, in a fixed order, by relative path.
@@ -56,6 +60,11 @@ pub fn assets() -> Vec<(PathBuf, Generated)> {
     for (face, img) in sky::faces(2024) {
         out.push((PathBuf::from(format!("sky/stars/{face}.png")), Generated::Rgb(img)));
     }
+    // Encoding a finite in-memory image cannot fail; an empty file would fail the asset test.
+    let studio = crate::assets::environment::encode_hdr(&studio::image()).unwrap_or_default();
+    out.push((PathBuf::from("env/studio.hdr"), Generated::Bytes(studio)));
+    let dusk = crate::assets::environment::encode_hdr(&dusk::image()).unwrap_or_default();
+    out.push((PathBuf::from("env/dusk.hdr"), Generated::Bytes(dusk)));
     out
 }
 
@@ -71,6 +80,7 @@ pub fn write_all(root: &Path) -> anyhow::Result<Vec<PathBuf>> {
             Generated::Obj(text) | Generated::Text(text) => std::fs::write(&path, text).map_err(anyhow::Error::from),
             Generated::Rgb(img) => img.save(&path).map_err(anyhow::Error::from),
             Generated::Gray(img) => img.save(&path).map_err(anyhow::Error::from),
+            Generated::Bytes(bytes) => std::fs::write(&path, bytes).map_err(anyhow::Error::from),
         };
         result.map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
         written.push(rel);

@@ -62,6 +62,14 @@ fn build(mut raw: RawScene, src: Source, assets: &mut Assets, registry: &ScriptR
     };
     let skybox =
         environment.skybox.as_ref().map(|dir| assets.load_skybox(dir, &src.file, environment.sky_color.into()));
+    // A map lights the scene, so a missing or malformed one is an error, not a fallback.
+    let environment_map = match &environment.map {
+        Some(path) => Some(std::sync::Arc::new(
+            crate::assets::environment::load_environment(path)
+                .map_err(|e| src.error_at(&[key("environment"), key("map")], e.to_string()))?,
+        )),
+        None => None,
+    };
     let roots = std::mem::take(&mut raw.objects);
     let built = ObjectBuilder::new(&src, assets, &materials).build(roots)?;
     let active_camera = built.objects.iter().find(|o| matches!(o.kind, ObjectKind::Camera(_))).map(|o| o.node);
@@ -76,6 +84,7 @@ fn build(mut raw: RawScene, src: Source, assets: &mut Assets, registry: &ScriptR
         by_name: built.by_name,
         environment,
         skybox,
+        environment_map,
         tonemap,
         post,
         settings,

@@ -17,10 +17,13 @@ fn at(base: &[Seg], more: &[&str]) -> Vec<Seg> {
 pub fn environment(src: &Source, raw: Option<&RawEnvironment>) -> Result<Environment, SceneError> {
     let mut env = Environment::default();
     let Some(raw) = raw else { return Ok(env) };
-    env.skybox = raw.skybox.as_ref().map(|s| {
-        let dir = src.file.parent().unwrap_or(std::path::Path::new(""));
-        crate::assets::paths::resolve(dir, s)
-    });
+    let dir = src.file.parent().unwrap_or(std::path::Path::new(""));
+    env.skybox = raw.skybox.as_ref().map(|s| crate::assets::paths::resolve(dir, s));
+    env.map = raw.map.as_ref().map(|s| crate::assets::paths::resolve(dir, s));
+    env.intensity = raw.intensity.map_or(env.intensity, |i| i.0);
+    env.rotation = raw.rotation.map_or(env.rotation, |r| r.0);
+    env.background = raw.background.unwrap_or(env.background);
+    env.background_blur = raw.background_blur.map_or(env.background_blur, |b| b.0);
     if let Some(c) = raw.sky_color {
         env.sky_color = c.0;
     }

@@ -1,13 +1,18 @@
 //! The scene-wide sections as serde reads them: environment, tonemap, post, settings.
 
 use super::values::{NonNegative, Num, Positive, Rgb, Unit, V2};
-use crate::scene::environment::{AsciiMode, FogModeName, PostEffectName, TonemapOperator};
+use crate::scene::environment::{AsciiMode, Background, FogModeName, PostEffectName, TonemapOperator};
 use serde::Deserialize;
 
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields, expecting = "an environment (an object)")]
 pub struct RawEnvironment {
     pub skybox: Option<String>,
+    pub map: Option<String>,
+    pub intensity: Option<NonNegative>,
+    pub rotation: Option<Num>,
+    pub background: Option<Background>,
+    pub background_blur: Option<Unit>,
     pub sky_color: Option<Rgb>,
     pub ambient: Option<RawAmbient>,
     pub fog: Option<RawFog>,

@@ -1,0 +1,399 @@
+//! Image-based lighting and the BRDF against independent references: the DFG table against an
+//! f64 Monte-Carlo integral, the prefiltered and irradiance cubes against a brute-force CPU
+//! integral of the same lobes over a small map, the white furnace, a mirror sphere reflecting
+//! the map in the CPU-computed direction, and direct light against a CPU evaluation of GGX D,
+//! height-correlated Smith V and Schlick F.
+
+use glam::{DVec3, Mat4, Vec3, Vec4};
+use piazza::assets::builtin_mesh;
+use piazza::assets::environment::{cube_face_direction, EnvironmentImage};
+use piazza::render::ibl::{EnvironmentId, IblDesc, IblImage, SceneEnvironment, DFG_SIZE, PREFILTERED_MIPS};
+use piazza::render::{CameraView, DrawObject, Light, Material, RenderScene, Renderer};
+use piazza::scene::{Background, TonemapOperator};
+use piazza::testing::GpuTest;
+use piazza::vk::VkResult;
+use std::f64::consts::PI;
+
+const W: u32 = 160;
+const H: u32 = 96;
+
+fn sphere(renderer: &mut Renderer, centre: Vec3, radius: f32, material: &Material) -> VkResult<DrawObject> {
+    let mesh = renderer.add_mesh(&builtin_mesh("sphere").unwrap())?;
+    let material = renderer.add_material("test", material)?;
+    let world = Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(2.0 * radius));
+    Ok(DrawObject { mesh, world, material, index_range: None })
+}
+
+fn lit_by(id: EnvironmentId) -> Option<SceneEnvironment> {
+    Some(SceneEnvironment { id, background: Background::Map })
+}
+
+/// A smooth map whose every direction has its own colour (so a wrong orientation shows).
+fn smooth_radiance(d: Vec3) -> Vec3 {
+    Vec3::new(0.7 + 0.5 * d.x, 0.7 + 0.5 * d.y, 0.7 + 0.5 * d.z) + Vec3::splat(0.2 * d.x * d.y)
+}
+
+fn texels(p: &piazza::render::Pixels) -> Vec<Vec4> {
+    p.to_linear().into_iter().map(Vec4::from_array).collect()
+}
+
+// ---- DFG ---------------------------------------------------------------------------------
+
+/// A small PCG generator: the reference must not share the GPU's Hammersley points.
+struct Pcg(u64);
+impl Pcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let x = ((self.0 ^ (self.0 >> 22)) >> (22 + (self.0 >> 61))) as u32;
+        (f64::from(x) + 0.5) / 4294967296.0
+    }
+}
+
+fn v_smith(nov: f64, nol: f64, a: f64) -> f64 {
+    let a2 = a * a;
+    0.5 / (nol * (nov * nov * (1.0 - a2) + a2).sqrt() + nov * (nol * nol * (1.0 - a2) + a2).sqrt())
+}
+
+fn d_ggx(noh: f64, a: f64) -> f64 {
+    let k = a / (1.0 - noh * noh + (noh * a) * (noh * a));
+    k * k / PI
+}
+
+/// (A, B) by Monte Carlo in f64: H drawn from D(h) cos(theta_h) with random numbers,
+/// weighted by D V NoL / pdf(L).
+fn dfg_reference(nov: f64, roughness: f64, samples: u32, rng: &mut Pcg) -> (f64, f64) {
+    let a = roughness * roughness;
+    let v = DVec3::new((1.0 - nov * nov).sqrt(), 0.0, nov);
+    let (mut sa, mut sb) = (0.0, 0.0);
+    for _ in 0..samples {
+        let (u1, u2) = (rng.next(), rng.next());
+        let phi = 2.0 * PI * u1;
+        let cos_t = ((1.0 - u2) / (1.0 + (a * a - 1.0) * u2)).sqrt();
+        let sin_t = (1.0 - cos_t * cos_t).sqrt();
+        let h = DVec3::new(sin_t * phi.cos(), sin_t * phi.sin(), cos_t);
+        let voh = v.dot(h);
+        let l = 2.0 * voh * h - v;
+        if l.z <= 0.0 || voh <= 0.0 {
+            continue;
+        }
+        let pdf = d_ggx(h.z, a) * h.z / (4.0 * voh);
+        let w = d_ggx(h.z, a) * v_smith(nov, l.z, a) * l.z / pdf;
+        let fc = (1.0 - voh).powi(5);
+        sa += (1.0 - fc) * w;
+        sb += fc * w;
+    }
+    (sa / f64::from(samples), sb / f64::from(samples))
+}
+
+fn environment(
+    gpu: &GpuTest,
+    image: EnvironmentImage,
+    desc: IblDesc,
+) -> (piazza::testing::gpu::Rendered, EnvironmentId) {
+    let mut id = None;
+    let frame = gpu.render(16, 16, |r| {
+        let e = r.add_environment(&image, &desc)?;
+        id = Some(e);
+        Ok(RenderScene { environment: lit_by(e), ..RenderScene::default() })
+    });
+    (frame, id.unwrap())
+}
+
+#[test]
+fn dfg_table_matches_an_f64_monte_carlo_integral() {
+    let gpu = GpuTest::new();
+    let (frame, id) = environment(&gpu, EnvironmentImage::from_fn("grey", 32, 16, |_| Vec3::ONE), IblDesc::default());
+    let table = texels(&frame.renderer.ibl().read(id, IblImage::Dfg).unwrap());
+    let mut rng = Pcg(0x853c49e6748fea9b);
+    let mut worst = (0.0f64, 0, 0);
+    for j in (3..DFG_SIZE).step_by(8) {
+        for i in (3..DFG_SIZE).step_by(8) {
+            let (nov, r) = ((f64::from(i) + 0.5) / 128.0, (f64::from(j) + 0.5) / 128.0);
+            let (a, b) = dfg_reference(nov, r, 16384, &mut rng);
+            let t = table[(j * DFG_SIZE + i) as usize];
+            let err = (f64::from(t.x) - a).abs().max((f64::from(t.y) - b).abs());
+            if err > worst.0 {
+                worst = (err, i, j);
+            }
+        }
+    }
+    assert!(
+        worst.0 <= 0.01,
+        "DFG table differs from the CPU integral by {:.4} at texel {:?}",
+        worst.0,
+        (worst.1, worst.2)
+    );
+}
+
+#[test]
+fn without_multiple_scattering_rough_metals_would_lose_energy() {
+    let gpu = GpuTest::new();
+    let (frame, id) = environment(&gpu, EnvironmentImage::from_fn("grey", 32, 16, |_| Vec3::ONE), IblDesc::default());
+    let table = texels(&frame.renderer.ibl().read(id, IblImage::Dfg).unwrap());
+    // A white metal at roughness 1, NoV 0.5: single scattering alone (F0 A + B, F0 = 1)...
+    let t = table[((DFG_SIZE - 1) * DFG_SIZE + DFG_SIZE / 2) as usize];
+    let ess = t.x + t.y;
+    assert!(ess < 0.9, "single-scattering albedo {ess} should fall short of 1 by far more than the furnace's 3%");
+    // ...while the compensated sum the shader uses (Fdez-Aguera 2019) returns all of it.
+    let f_avg = 1.0f32;
+    let fms = ess * f_avg / (1.0 - (1.0 - ess) * f_avg);
+    let total = ess + fms * (1.0 - ess);
+    assert!((total - 1.0).abs() < 1e-3, "compensated albedo {total}");
+}
+
+// ---- Prefiltered and irradiance cubes ---------------------------------------------------
+
+/// Sum over every texel of `map` of `weight(L) L dω`, divided by the sum of `weight(L) dω`.
+fn weighted_mean(map: &EnvironmentImage, weight: impl Fn(DVec3) -> f64) -> DVec3 {
+    let (mut sum, mut total) = (DVec3::ZERO, 0.0);
+    for y in 0..map.height {
+        let theta0 = PI * f64::from(y) / f64::from(map.height);
+        let theta1 = PI * f64::from(y + 1) / f64::from(map.height);
+        let d_omega = (theta0.cos() - theta1.cos()) * 2.0 * PI / f64::from(map.width);
+        for x in 0..map.width {
+            let (u, v) = ((x as f32 + 0.5) / map.width as f32, (y as f32 + 0.5) / map.height as f32);
+            let l = piazza::assets::environment::equirect_direction(u, v).as_dvec3();
+            let w = weight(l) * d_omega;
+            if w > 0.0 {
+                let t = map.texels[(y * map.width + x) as usize];
+                sum += DVec3::new(f64::from(t[0]), f64::from(t[1]), f64::from(t[2])) * w;
+                total += w;
+            }
+        }
+    }
+    sum / total
+}
+
+#[test]
+fn prefiltered_and_irradiance_cubes_match_cpu_integrals_of_the_same_lobes() {
+    let gpu = GpuTest::new();
+    let map = EnvironmentImage::from_fn("smooth", 256, 128, smooth_radiance);
+    let (frame, id) = environment(&gpu, map.clone(), IblDesc::default());
+    let ibl = frame.renderer.ibl();
+    let mut report = Vec::new();
+    let mut worst = 0.0f64;
+    for face in 0..6u32 {
+        for mip in [0, 2, 3, 5] {
+            let p = ibl.read(id, IblImage::Prefiltered { face, mip }).unwrap();
+            let cube = texels(&p);
+            let roughness = f64::from(mip) / f64::from(PREFILTERED_MIPS - 1);
+            let a = roughness * roughness;
+            for (x, y) in [(p.width / 4, p.height / 3), (p.width / 2, p.height / 2), (p.width - 1, 0)] {
+                let s = (x as f32 + 0.5) / p.width as f32;
+                let t = (y as f32 + 0.5) / p.height as f32;
+                let n = cube_face_direction(face as usize, s, t).normalize().as_dvec3();
+                let expected = if mip == 0 {
+                    smooth_radiance(n.as_vec3()).as_dvec3()
+                } else {
+                    // N = V = R: weight NoL D(h), the density the GPU's estimator converges to.
+                    weighted_mean(&map, |l| {
+                        let nol = n.dot(l);
+                        if nol <= 0.0 {
+                            return 0.0;
+                        }
+                        nol * d_ggx(n.dot((n + l).normalize()), a)
+                    })
+                };
+                let got = cube[(y * p.width + x) as usize].truncate().as_dvec3();
+                let err = ((got - expected).abs() / expected).max_element();
+                worst = worst.max(err);
+                report.push(format!("face {face} mip {mip} ({x},{y}): {got:.3} vs {expected:.3}"));
+            }
+        }
+        let p = ibl.read(id, IblImage::Irradiance { face }).unwrap();
+        let cube = texels(&p);
+        for (x, y) in [(3, 5), (p.width / 2, p.height / 2), (p.width - 2, p.height - 1)] {
+            let s = (x as f32 + 0.5) / p.width as f32;
+            let t = (y as f32 + 0.5) / p.height as f32;
+            let n = cube_face_direction(face as usize, s, t).normalize().as_dvec3();
+            let expected = weighted_mean(&map, |l| n.dot(l).max(0.0));
+            let got = cube[(y * p.width + x) as usize].truncate().as_dvec3();
+            let err = ((got - expected).abs() / expected).max_element();
+            worst = worst.max(err);
+            report.push(format!("irradiance face {face} ({x},{y}): {got:.3} vs {expected:.3}"));
+        }
+    }
+    assert!(worst <= 0.03, "worst relative error {worst:.4}:\n{}", report.join("\n"));
+}
+
+// ---- Shading ----------------------------------------------------------------------------
+
+/// Per-pixel inputs the lighting pass read, and where the pixel is.
+struct Surface {
+    n: DVec3,
+    v: DVec3,
+    albedo: DVec3,
+    roughness: f64,
+}
+
+/// The G-buffer at (x, y): normal, roughness and albedo as stored, position from depth.
+fn surface_at(frame: &mut piazza::testing::gpu::Rendered, images: &GBuffer, x: u32, y: u32) -> Option<Surface> {
+    let i = (y * W + x) as usize;
+    let depth = images.depth[i].x;
+    if depth <= 0.0 {
+        return None;
+    }
+    let e = frame.renderer.extent();
+    let inverse = frame.scene.camera.view_projection(e.width as f32 / e.height as f32).inverse();
+    let ndc = Vec4::new((x as f32 + 0.5) / W as f32 * 2.0 - 1.0, 1.0 - (y as f32 + 0.5) / H as f32 * 2.0, depth, 1.0);
+    let world = inverse * ndc;
+    let p = (world.truncate() / world.w).as_dvec3();
+    let nr = images.normal_roughness[i];
+    Some(Surface {
+        n: nr.truncate().as_dvec3().normalize(),
+        v: (frame.scene.camera.position().as_dvec3() - p).normalize(),
+        albedo: images.albedo[i].truncate().as_dvec3(),
+        roughness: f64::from(nr.w),
+    })
+}
+
+struct GBuffer {
+    depth: Vec<Vec4>,
+    normal_roughness: Vec<Vec4>,
+    albedo: Vec<Vec4>,
+    hdr: Vec<Vec4>,
+}
+
+fn gbuffer(frame: &mut piazza::testing::gpu::Rendered) -> GBuffer {
+    GBuffer {
+        depth: frame.linear("depth").texels,
+        normal_roughness: frame.linear("normal_roughness").texels,
+        albedo: frame.linear("albedo_metallic").texels,
+        hdr: frame.linear("hdr").texels,
+    }
+}
+
+#[test]
+fn white_furnace_spheres_vanish_into_a_uniform_environment() {
+    let gpu = GpuTest::new();
+    let uniform = EnvironmentImage::from_fn("white", 64, 32, |_| Vec3::ONE);
+    let intensity = 0.5;
+    let roughness = [0.0, 0.25, 0.5, 0.75, 1.0];
+    let mut frame = gpu.render(W, H, |r| {
+        let id = r.add_environment(&uniform, &IblDesc { intensity, ..IblDesc::default() })?;
+        let mut objects = Vec::new();
+        for (row, metallic) in [(0, 1.0), (1, 0.0)] {
+            for (col, &rough) in roughness.iter().enumerate() {
+                let centre = Vec3::new(-2.2 + 1.1 * col as f32, 0.6 - 1.2 * row as f32, 0.0);
+                objects.push(sphere(r, centre, 0.45, &Material::plain(Vec3::ONE, rough, metallic))?);
+            }
+        }
+        Ok(RenderScene {
+            camera: CameraView::look_at(Vec3::new(0.0, 0.0, 6.5), Vec3::ZERO, 30.0),
+            objects,
+            environment: lit_by(id),
+            tonemap: TonemapOperator::None,
+            ..RenderScene::default()
+        })
+    });
+    let images = gbuffer(&mut frame);
+    let output = frame.linear("output");
+    let background = output.at(2, 2).truncate();
+    assert!((background - Vec3::splat(intensity)).abs().max_element() < 0.01, "background {background}");
+    let (mut worst_metal, mut worst_dielectric, mut pixels) = (0.0f32, 0.0f32, 0);
+    for y in 0..H {
+        for x in 0..W {
+            let i = (y * W + x) as usize;
+            if images.depth[i].x <= 0.0 {
+                continue;
+            }
+            pixels += 1;
+            let err = ((images.hdr[i].truncate() - Vec3::splat(intensity)).abs() / intensity).max_element();
+            if y < H / 2 {
+                worst_metal = worst_metal.max(err);
+            } else {
+                worst_dielectric = worst_dielectric.max(err);
+            }
+        }
+    }
+    assert!(pixels > 1000, "the spheres cover {pixels} pixels");
+    assert!(worst_metal <= 0.03, "metal spheres differ from the background by up to {worst_metal}");
+    assert!(worst_dielectric <= 0.05, "dielectric spheres differ from the background by up to {worst_dielectric}");
+}
+
+#[test]
+fn mirror_sphere_reflects_the_map_in_the_reflected_direction() {
+    let gpu = GpuTest::new();
+    let map = EnvironmentImage::from_fn("smooth", 512, 256, smooth_radiance);
+    let mut frame = gpu.render(W, H, |r| {
+        let id = r.add_environment(&map, &IblDesc::default())?;
+        Ok(RenderScene {
+            camera: CameraView::look_at(Vec3::new(0.0, 0.0, 3.2), Vec3::ZERO, 45.0),
+            objects: vec![sphere(r, Vec3::ZERO, 1.0, &Material::plain(Vec3::ONE, 0.0, 1.0))?],
+            environment: lit_by(id),
+            ..RenderScene::default()
+        })
+    });
+    let images = gbuffer(&mut frame);
+    let (mut checked, mut worst, mut report) = (0, 0.0f64, Vec::new());
+    for y in (2..H).step_by(5) {
+        for x in (2..W).step_by(5) {
+            let Some(s) = surface_at(&mut frame, &images, x, y) else { continue };
+            let nov = s.n.dot(s.v);
+            if nov < 0.4 {
+                continue;
+            }
+            let reflected = 2.0 * nov * s.n - s.v;
+            let expected = smooth_radiance(reflected.as_vec3()).as_dvec3();
+            let got = images.hdr[(y * W + x) as usize].truncate().as_dvec3();
+            let err = ((got - expected).abs() / expected).max_element();
+            worst = worst.max(err);
+            checked += 1;
+            report.push(format!("({x},{y}) R {reflected:.2}: {got:.3} vs {expected:.3}"));
+        }
+    }
+    assert!(checked > 50, "only {checked} pixels checked");
+    assert!(worst <= 0.04, "worst relative error {worst:.4}:\n{}", report.join("\n"));
+}
+
+/// Direct light as REFERENCES.md writes Filament's model, in f64.
+fn brdf_reference(s: &Surface, l: DVec3, metallic: f64, radiance: f64) -> DVec3 {
+    let roughness = s.roughness.clamp(0.089, 1.0);
+    let a = roughness * roughness;
+    let h = (s.v + l).normalize();
+    let nov = s.n.dot(s.v).abs() + 1e-5;
+    let nol = s.n.dot(l).clamp(0.0, 1.0);
+    let noh = s.n.dot(h).clamp(0.0, 1.0);
+    let voh = s.v.dot(h).clamp(0.0, 1.0);
+    let f0 = DVec3::splat(0.04).lerp(s.albedo, metallic);
+    let f90 = (f0.dot(DVec3::splat(16.5))).clamp(0.0, 1.0);
+    let f = f0 + (DVec3::splat(f90) - f0) * (1.0 - voh).powi(5);
+    let specular = f * d_ggx(noh, a) * v_smith(nov, nol, a);
+    let diffuse = (1.0 - metallic) * s.albedo / PI;
+    (diffuse + specular) * radiance * nol
+}
+
+#[test]
+fn direct_light_matches_a_cpu_evaluation_of_the_brdf() {
+    let gpu = GpuTest::new();
+    let toward_light = Vec3::new(0.4, 0.5, 0.75).normalize();
+    for (albedo, roughness, metallic) in [(Vec3::new(0.8, 0.5, 0.3), 0.35, 0.0), (Vec3::new(0.9, 0.7, 0.4), 0.5, 1.0)] {
+        let mut frame = gpu.render(W, H, |r| {
+            Ok(RenderScene {
+                camera: CameraView::look_at(Vec3::new(0.0, 0.0, 3.2), Vec3::ZERO, 45.0),
+                objects: vec![sphere(r, Vec3::ZERO, 1.0, &Material::plain(albedo, roughness, metallic))?],
+                lights: vec![Light::directional(-toward_light, Vec3::ONE, 3.0)],
+                ..RenderScene::default()
+            })
+        });
+        let images = gbuffer(&mut frame);
+        let (mut checked, mut worst, mut report) = (0, 0.0f64, Vec::new());
+        for y in (1..H).step_by(4) {
+            for x in (1..W).step_by(4) {
+                let Some(s) = surface_at(&mut frame, &images, x, y) else { continue };
+                if s.n.dot(toward_light.as_dvec3()) < 0.1 || s.n.dot(s.v) < 0.1 {
+                    continue;
+                }
+                let expected = brdf_reference(&s, toward_light.as_dvec3(), f64::from(metallic), 3.0);
+                let got = images.hdr[(y * W + x) as usize].truncate().as_dvec3();
+                // Relative, with a floor for dark pixels where f16 steps dominate.
+                let err = ((got - expected).abs() / expected.max(DVec3::splat(0.05))).max_element();
+                worst = worst.max(err);
+                checked += 1;
+                report.push(format!("({x},{y}): {got:.4} vs {expected:.4}"));
+            }
+        }
+        assert!(checked > 100, "only {checked} pixels checked");
+        assert!(worst <= 0.01, "metallic {metallic}: worst relative error {worst:.4}:\n{}", report.join("\n"));
+    }
+}
