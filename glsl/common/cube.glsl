@@ -41,6 +41,30 @@ vec3 importance_sample_ggx(vec2 xi, vec3 N, float alpha) {
     return normalize(tangent * h.x + bitangent * h.y + N * h.z);
 }
 
+// A half vector in tangent space (N = +Z) distributed as GGX's visible normals seen from V
+// (Heitz 2018): its weight D V NoL / pdf(L) = 4 V NoL NoV / G1(V) is bounded, so grazing
+// views need no more samples than head-on ones.
+vec3 sample_ggx_visible(vec2 xi, vec3 V, float alpha) {
+    vec3 Vh = normalize(vec3(alpha * V.x, alpha * V.y, V.z));
+    float lensq = Vh.x * Vh.x + Vh.y * Vh.y;
+    vec3 T1 = lensq > 0.0 ? vec3(-Vh.y, Vh.x, 0.0) * inversesqrt(lensq) : vec3(1.0, 0.0, 0.0);
+    vec3 T2 = cross(Vh, T1);
+    float r = sqrt(xi.x);
+    float phi = 2.0 * PI * xi.y;
+    float t1 = r * cos(phi);
+    float t2 = r * sin(phi);
+    float s = 0.5 * (1.0 + Vh.z);
+    t2 = (1.0 - s) * sqrt(1.0 - t1 * t1) + s * t2;
+    vec3 Nh = t1 * T1 + t2 * T2 + sqrt(max(0.0, 1.0 - t1 * t1 - t2 * t2)) * Vh;
+    return normalize(vec3(alpha * Nh.x, alpha * Nh.y, max(0.0, Nh.z)));
+}
+
+// Smith's masking term for GGX, G1(V).
+float g1_smith_ggx(float NoV, float alpha) {
+    float a2 = alpha * alpha;
+    return 2.0 * NoV / (NoV + sqrt(a2 + (1.0 - a2) * NoV * NoV));
+}
+
 // Exact solid angle of the texel (x, y) of a face `size` texels wide (the area element of the
 // unit cube projected on the sphere, integrated over the texel).
 float texel_solid_angle(uint x, uint y, uint size) {

@@ -40,7 +40,7 @@ void main() {
                 // V = N, so VoH = NoH and the pdf of L is D / 4.
                 float pdf = d_ggx(NoH, alpha) * 0.25 + 1e-6;
                 float sample_angle = 1.0 / (float(push.samples) * pdf);
-                float lod = clamp(0.5 * log2(sample_angle / texel_angle) + 1.0, 0.0, push.source_lods);
+                float lod = clamp(0.5 * log2(sample_angle / texel_angle), 0.0, push.source_lods);
                 sum += textureLod(environment, L, lod).rgb * NoL;
                 weight += NoL;
             }

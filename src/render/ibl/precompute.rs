@@ -132,7 +132,8 @@ pub fn run(
     if image.width == 0 || image.height == 0 || image.texels.len() != (image.width * image.height) as usize {
         return Err(VkError::Other(format!("{}: environment image has no texels", image.name)));
     }
-    let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+    // TRANSFER_SRC on all: tests and debugging read them back.
+    let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
     let transfer = vk::ImageUsageFlags::TRANSFER_SRC | vk::ImageUsageFlags::TRANSFER_DST;
     let source_desc = ImageDesc::new_2d(
         &image.name,
