@@ -97,7 +97,7 @@ void main() {
         // No environment map: ambient is diffuse plus a specular floor of f0, so metals keep
         // their tint in shadow instead of turning black.
         vec3 f0 = mix(vec3(0.04), albedo, metallic);
-        indirect = frame.ambient.rgb * ((1.0 - metallic) * albedo + f0) * ao;
+        indirect = frame.ambient.rgb * ((1.0 - metallic) * albedo + f0) * emissive_ao.a * ssao;
     }
     out_radiance = vec4(radiance + indirect + emissive_ao.rgb, 1.0);
 }
