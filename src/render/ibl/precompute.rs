@@ -1,5 +1,5 @@
 //! The one-off IBL compute passes, recorded into one command buffer under the timed pass `ibl`:
-//! `ibl/cube` (equirectangular to cube), `ibl/mips` (the cube's mip chain by blits),
+//! `ibl/cube` (equirectangular to cube), `ibl/mips` (the cube's mip chain, 2 x 2 means),
 //! `ibl/prefilter`, `ibl/irradiance` and, the first time only, `ibl/dfg`.
 
 use super::{
@@ -31,6 +31,7 @@ const GROUP: u32 = 8;
 struct Kernels {
     sets: Vec<vk::DescriptorSet>,
     cube: ComputePipeline,
+    downsample: ComputePipeline,
     prefilter: ComputePipeline,
     irradiance: ComputePipeline,
     dfg: ComputePipeline,
@@ -61,6 +62,7 @@ impl Kernels {
         Ok(Kernels {
             sets,
             cube: ComputePipeline::new(device, "ibl/cube", &layout, &shaders::IBL_CUBE_COMP)?,
+            downsample: ComputePipeline::new(device, "ibl/mips", &layout, &shaders::IBL_DOWNSAMPLE_COMP)?,
             prefilter: ComputePipeline::new(device, "ibl/prefilter", &layout, &shaders::IBL_PREFILTER_COMP)?,
             irradiance: ComputePipeline::new(device, "ibl/irradiance", &layout, &shaders::IBL_IRRADIANCE_COMP)?,
             dfg: ComputePipeline::new(device, "ibl/dfg", &layout, &shaders::IBL_DFG_COMP)?,
@@ -134,7 +136,6 @@ pub fn run(
     }
     // TRANSFER_SRC on all: tests and debugging read them back.
     let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
-    let transfer = vk::ImageUsageFlags::TRANSFER_SRC | vk::ImageUsageFlags::TRANSFER_DST;
     let source_desc = ImageDesc::new_2d(
         &image.name,
         vk::Extent2D { width: image.width, height: image.height },
@@ -146,7 +147,7 @@ pub fn run(
 
     let face = environment_face(image.width);
     let env_mips = face.ilog2() + 1;
-    let environment = Image::new(device, &cube_desc("environment cube", face, env_mips, storage | transfer))?;
+    let environment = Image::new(device, &cube_desc("environment cube", face, env_mips, storage))?;
     let pre_face = PREFILTERED_FACE.min(face);
     let prefiltered = Image::new(device, &cube_desc("prefiltered cube", pre_face, PREFILTERED_MIPS, storage))?;
     let irradiance = Image::new(device, &cube_desc("irradiance cube", IRRADIANCE_FACE, 1, storage))?;
@@ -158,7 +159,8 @@ pub fn run(
     };
 
     // Views: storage views of every target mip, sampled through each image's full view.
-    let env_store = CubeMipView::new(device, &environment, 0, false)?;
+    let env_store: Vec<CubeMipView> =
+        (0..env_mips).map(|m| CubeMipView::new(device, &environment, m, false)).collect::<VkResult<_>>()?;
     let pre_store: Vec<CubeMipView> =
         (0..PREFILTERED_MIPS).map(|m| CubeMipView::new(device, &prefiltered, m, false)).collect::<VkResult<_>>()?;
     let irr_store = CubeMipView::new(device, &irradiance, 0, false)?;
@@ -166,7 +168,8 @@ pub fn run(
     let blur_mip = (desc.background_blur.clamp(0.0, 1.0) * (PREFILTERED_MIPS - 1) as f32).round() as u32;
     let blur_view = CubeMipView::new(device, &prefiltered, blur_mip, true)?;
 
-    let kernels = Kernels::new(device, 3 + PREFILTERED_MIPS)?;
+    // Sets: the cube, each lower environment mip, each prefiltered mip, irradiance, dfg.
+    let kernels = Kernels::new(device, 2 + env_mips + PREFILTERED_MIPS)?;
     let equirect_sampler = Sampler::new(
         device,
         "ibl equirect",
@@ -192,11 +195,15 @@ pub fn run(
     let sampled = |view, sampler: &Sampler| Write::SampledImage { binding: BINDING_SOURCE, view, sampler: sampler.raw };
     let target = |view| Write::StorageImage { binding: BINDING_TARGET, view };
     let s = &kernels.sets;
-    update_set(device, s[0], &[sampled(source.view, &equirect_sampler), target(env_store.raw)]);
-    for (m, view) in pre_store.iter().enumerate() {
-        update_set(device, s[1 + m], &[sampled(environment.view, &cube_sampler), target(view.raw)]);
+    update_set(device, s[0], &[sampled(source.view, &equirect_sampler), target(env_store[0].raw)]);
+    for m in 1..env_mips as usize {
+        update_set(device, s[m], &[sampled(env_store[m - 1].raw, &cube_sampler), target(env_store[m].raw)]);
     }
-    let irr_set = 1 + PREFILTERED_MIPS as usize;
+    let pre_set = env_mips as usize;
+    for (m, view) in pre_store.iter().enumerate() {
+        update_set(device, s[pre_set + m], &[sampled(environment.view, &cube_sampler), target(view.raw)]);
+    }
+    let irr_set = pre_set + PREFILTERED_MIPS as usize;
     update_set(device, s[irr_set], &[sampled(environment.view, &cube_sampler), target(irr_store.raw)]);
     if let Some(view) = &dfg_store {
         update_set(device, s[irr_set + 1], &[sampled(environment.view, &cube_sampler), target(view.raw)]);
@@ -231,7 +238,26 @@ pub fn run(
                 Ok(())
             })?;
             ctx.record_pass("mips", |ctx| {
-                record_mips(ctx, &environment);
+                for mip in 1..env_mips {
+                    barrier(
+                        ctx,
+                        &environment,
+                        mip_range(&environment, mip - 1, 1),
+                        ImageAccess::ComputeStorage,
+                        ImageAccess::ComputeSampled,
+                    );
+                    barrier(
+                        ctx,
+                        &environment,
+                        mip_range(&environment, mip, 1),
+                        ImageAccess::Undefined,
+                        ImageAccess::ComputeStorage,
+                    );
+                    let size = (face >> mip).max(1);
+                    kernels.dispatch(ctx, &kernels.downsample, mip as usize, &[size], size, 6);
+                }
+                let last = mip_range(&environment, env_mips - 1, 1);
+                barrier(ctx, &environment, last, ImageAccess::ComputeStorage, ImageAccess::ComputeSampled);
                 Ok(())
             })?;
             ctx.record_pass("prefilter", |ctx| {
@@ -246,7 +272,7 @@ pub fn run(
                         (face as f32).to_bits(),
                         ((env_mips - 1) as f32).to_bits(),
                     ];
-                    kernels.dispatch(ctx, &kernels.prefilter, 1 + m as usize, &push, size, 6);
+                    kernels.dispatch(ctx, &kernels.prefilter, pre_set + m as usize, &push, size, 6);
                 }
                 barrier(
                     ctx,
@@ -288,44 +314,4 @@ pub fn run(
     let report = FrameReport { passes, cpu: Some(cpu), ..FrameReport::default() };
     let maps = EnvironmentMaps { blur_view, environment, prefiltered, irradiance };
     Ok((maps, dfg, report))
-}
-
-/// Mips 1.. of the environment cube, each a linear blit of the one above; leaves every mip
-/// ready for compute sampling.
-fn record_mips(ctx: &PassContext, cube: &Image) {
-    let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-    let mut above = ImageAccess::ComputeStorage;
-    for mip in 1..cube.mip_levels {
-        barrier(ctx, cube, mip_range(cube, mip - 1, 1), above, ImageAccess::TransferSrc);
-        barrier(ctx, cube, mip_range(cube, mip, 1), ImageAccess::Undefined, ImageAccess::TransferDst);
-        let size = |m: u32| (cube.extent.width >> m).max(1) as i32;
-        let layers = |m: u32| {
-            vk::ImageSubresourceLayers::default()
-                .aspect_mask(vk::ImageAspectFlags::COLOR)
-                .mip_level(m)
-                .base_array_layer(0)
-                .layer_count(6)
-        };
-        let blit = vk::ImageBlit::default()
-            .src_subresource(layers(mip - 1))
-            .src_offsets([vk::Offset3D::default(), vk::Offset3D { x: size(mip - 1), y: size(mip - 1), z: 1 }])
-            .dst_subresource(layers(mip))
-            .dst_offsets([vk::Offset3D::default(), vk::Offset3D { x: size(mip), y: size(mip), z: 1 }]);
-        // SAFETY: `cmd` is recording; the two mips are in the layouts the barriers above set.
-        unsafe {
-            d.cmd_blit_image(
-                cmd,
-                cube.raw,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                cube.raw,
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &[blit],
-                vk::Filter::LINEAR,
-            )
-        };
-        barrier(ctx, cube, mip_range(cube, mip - 1, 1), ImageAccess::TransferSrc, ImageAccess::ComputeSampled);
-        above = ImageAccess::TransferDst;
-    }
-    let last = cube.mip_levels - 1;
-    barrier(ctx, cube, mip_range(cube, last, 1), above, ImageAccess::ComputeSampled);
 }
