@@ -93,6 +93,13 @@ fn json_report_holds_every_top_level_pass_with_nested_children_and_sane_numbers(
     assert!(report["counters"]["draws"].as_u64().unwrap() > 0, "{}", report["counters"]);
     assert_eq!(report["warmup"]["frames"], 3);
     assert!(f(&report["warmup"], "first_frame_wall_ms") > 0.0);
+    // The demo is lit by an HDR map: its precompute is reported once, outside every frame.
+    let one_off = &report["one_off"][0];
+    assert_eq!(one_off["name"], "ibl", "{}", report["one_off"]);
+    let steps: Vec<&str> =
+        one_off["children"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect();
+    assert_eq!(steps, ["ibl/cube", "ibl/mips", "ibl/prefilter", "ibl/irradiance", "ibl/dfg"]);
+    assert!(f(one_off, "median_ms") > 0.0 && !names.contains(&"ibl"), "{one_off}");
 }
 
 #[test]

@@ -60,9 +60,15 @@ pub fn chrome_trace_with_one_off(device: &str, one_off: &[FrameReport], measured
         let origin = cpu.start.saturating_duration_since(epoch).as_nanos() as i64;
         let at = |ms: f64| origin + (ms * 1e6).round() as i64;
         let name = label(index);
-        events.push(complete(&name, "cpu", CPU_TID, origin, at(cpu.end_ms()), json!({ "frame": index })));
+        // Frames keep their own numbering (`args.frame`); one-off work is `args.one_off`.
+        let (key, number) = if index < one_off.len() { ("one_off", index) } else { ("frame", index - one_off.len()) };
+        let tagged = |mut args: Value| {
+            args[key] = json!(number);
+            args
+        };
+        events.push(complete(&name, "cpu", CPU_TID, origin, at(cpu.end_ms()), tagged(json!({}))));
         for span in &cpu.spans {
-            let args = json!({ "frame": index });
+            let args = tagged(json!({}));
             events.push(complete(span.name, "cpu", CPU_TID, at(span.start_ms), at(span.start_ms + span.ms), args));
         }
 
@@ -76,10 +82,10 @@ pub fn chrome_trace_with_one_off(device: &str, one_off: &[FrameReport], measured
         };
         let gpu_at = |ms: f64| gpu_origin + (ms * 1e6).round() as i64;
         let gpu_end = frame.passes.iter().filter(|p| p.depth == 0).map(|p| gpu_at(p.start_ms + p.ms)).max();
-        let args = json!({ "frame": index, "alignment": alignment });
+        let args = tagged(json!({ "alignment": alignment }));
         events.push(complete(&name, "gpu", GPU_TID, gpu_origin, gpu_end.unwrap_or(gpu_origin), args));
         for pass in &frame.passes {
-            let args = json!({ "frame": index, "depth": pass.depth, "alignment": alignment });
+            let args = tagged(json!({ "depth": pass.depth, "alignment": alignment }));
             events.push(complete(
                 &pass.name,
                 "gpu",
@@ -197,5 +203,23 @@ mod tests {
         let mut plain = frame;
         plain.passes.iter_mut().for_each(|p| p.cpu_start = None);
         assert_eq!(chrome_trace("test", &[plain])["otherData"]["gpu_alignment"], "submit");
+    }
+
+    #[test]
+    fn one_off_work_precedes_the_frames_which_keep_their_numbering() {
+        let report = |name: &str| {
+            let mut cpu = CpuTimeline::start();
+            cpu.lap("submit");
+            let pass = SpanTiming { name: name.into(), depth: 0, ms: 1.0, start_ms: 0.0, cpu_start: None };
+            FrameReport { passes: vec![pass], cpu: Some(cpu), ..Default::default() }
+        };
+        let trace = chrome_trace_with_one_off("test", &[report("ibl")], &[report("gbuffer")]);
+        let events = trace["traceEvents"].as_array().unwrap();
+        let named = |n: &str| events.iter().find(|e| e["ph"] == "X" && e["name"] == n).unwrap().clone();
+        assert_eq!(named("ibl")["args"]["one_off"], 0);
+        assert!(named("ibl")["args"]["frame"].is_null());
+        assert_eq!(named("gbuffer")["args"]["frame"], 0);
+        assert!(named("one-off 0")["ts"].as_f64().unwrap() <= named("frame 0")["ts"].as_f64().unwrap());
+        assert_eq!((trace["otherData"]["frames"].as_u64(), trace["otherData"]["one_off"].as_u64()), (Some(1), Some(1)));
     }
 }
