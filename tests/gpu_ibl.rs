@@ -366,6 +366,91 @@ fn mirror_sphere_reflects_the_map_in_the_reflected_direction() {
     assert!(worst <= 0.04, "worst relative error {worst:.4}:\n{}", report.join("\n"));
 }
 
+#[test]
+fn rotation_turns_the_map_about_y() {
+    let gpu = GpuTest::new();
+    let map = EnvironmentImage::from_fn("smooth", 512, 256, smooth_radiance);
+    let mut frame = gpu.render(W, H, |r| {
+        let id = r.add_environment(&map, &IblDesc { rotation_degrees: 90.0, ..IblDesc::default() })?;
+        Ok(RenderScene {
+            camera: CameraView::look_at(Vec3::new(0.0, 0.0, 3.2), Vec3::ZERO, 45.0),
+            objects: vec![sphere(r, Vec3::ZERO, 1.0, &Material::plain(Vec3::ONE, 0.0, 1.0))?],
+            environment: lit_by(id),
+            tonemap: TonemapOperator::None,
+            ..RenderScene::default()
+        })
+    });
+    let images = gbuffer(&mut frame);
+    // Turned +90 degrees about +Y (counter-clockwise seen from above), what was at +X is now
+    // straight ahead (-Z): direction d sees the unturned map at R_y(-90) d = (-d.z, d.y, d.x).
+    let turned = |d: DVec3| smooth_radiance(Vec3::new(-d.z as f32, d.y as f32, d.x as f32)).as_dvec3();
+    let (mut worst_turned, mut worst_unturned) = (0.0f64, 0.0f64);
+    for y in (2..H).step_by(5) {
+        for x in (2..W).step_by(5) {
+            let Some(s) = surface_at(&mut frame, &images, x, y) else { continue };
+            let nov = s.n.dot(s.v);
+            if nov < 0.4 {
+                continue;
+            }
+            let reflected = 2.0 * nov * s.n - s.v;
+            let got = images.hdr[(y * W + x) as usize].truncate().as_dvec3();
+            let rel = |e: DVec3| ((got - e).abs() / e).max_element();
+            worst_turned = worst_turned.max(rel(turned(reflected)));
+            worst_unturned = worst_unturned.max(rel(smooth_radiance(reflected.as_vec3()).as_dvec3()));
+        }
+    }
+    assert!(worst_turned <= 0.04, "the turned map is off by {worst_turned:.4}");
+    assert!(worst_unturned > 0.2, "the unturned map should not fit ({worst_unturned:.4})");
+    // The background turns with it.
+    let ahead = frame.linear("output").at(W / 2, 2).truncate();
+    let top = images.depth[(2 * W + W / 2) as usize].x;
+    assert_eq!(top, 0.0, "the top centre pixel is background");
+    let ray = Vec3::new(0.0, (22.5f32.to_radians()).tan() * (1.0 - 5.0 / H as f32), -1.0).normalize();
+    // Tonemap `none` clamps to 1.
+    let expected = turned(ray.as_dvec3()).as_vec3().min(Vec3::ONE);
+    assert!((ahead - expected).abs().max_element() < 0.03, "background {ahead} vs {expected}");
+}
+
+/// A dark map with one bright disc straight ahead (-Z), 20 degrees across.
+fn spot_radiance(d: Vec3) -> Vec3 {
+    if d.dot(Vec3::NEG_Z) > 10f32.to_radians().cos() {
+        Vec3::splat(0.9)
+    } else {
+        Vec3::splat(0.05)
+    }
+}
+
+#[test]
+fn background_shows_the_map_its_blur_or_the_sky_colour() {
+    let gpu = GpuTest::new();
+    let map = EnvironmentImage::from_fn("spot", 512, 256, spot_radiance);
+    let sky_color = Vec3::new(0.1, 0.2, 0.4);
+    let mut centre = Vec::new();
+    for background in [Background::Map, Background::Blur, Background::Color] {
+        let mut frame = gpu.render(W, H, |r| {
+            let id = r.add_environment(&map, &IblDesc { background_blur: 1.0, ..IblDesc::default() })?;
+            Ok(RenderScene {
+                camera: CameraView::look_at(Vec3::ZERO, Vec3::NEG_Z, 45.0),
+                environment: Some(SceneEnvironment { id, background }),
+                sky_color,
+                tonemap: TonemapOperator::None,
+                ..RenderScene::default()
+            })
+        });
+        let out = frame.linear("output");
+        centre.push((background, out.at(W / 2, H / 2).truncate(), out.at(W / 2, 2).truncate()));
+    }
+    let [(_, map_centre, map_edge), (_, blur_centre, blur_edge), (_, color_centre, _)] = centre[..] else {
+        unreachable!()
+    };
+    assert!((map_centre - Vec3::splat(0.9)).abs().max_element() < 0.02, "map: the disc at the centre, {map_centre}");
+    assert!((map_edge - Vec3::splat(0.05)).abs().max_element() < 0.02, "map: dark outside the disc, {map_edge}");
+    // Roughness 1 spreads the disc's light over the hemisphere: dimmer at the centre, brighter out.
+    assert!(blur_centre.x < 0.5 * map_centre.x && blur_edge.x > map_edge.x + 0.01, "blur: {blur_centre} / {blur_edge}");
+    // The sky gradient: no trace of the disc, the sky colour's hue.
+    assert!(color_centre.z > color_centre.x && color_centre.x < 0.5, "color background {color_centre}");
+}
+
 /// Direct light as REFERENCES.md writes Filament's model, in f64.
 fn brdf_reference(s: &Surface, l: DVec3, metallic: f64, radiance: f64) -> DVec3 {
     let roughness = s.roughness.clamp(0.089, 1.0);

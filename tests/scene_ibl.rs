@@ -94,3 +94,20 @@ fn the_shipped_studio_map_decodes() {
     let brightest = map.texels.iter().map(|t| t[0].max(t[1]).max(t[2])).fold(0.0, f32::max);
     assert!(brightest > 5.0, "the softboxes are HDR: brightest texel {brightest}");
 }
+
+#[test]
+fn a_six_face_folder_is_resampled_so_each_direction_sees_its_face() {
+    let colours: [[u8; 3]; 6] = [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 0], [0, 255, 255], [255, 0, 255]];
+    let dir = folder("faces", &[]);
+    for (name, c) in ["px", "nx", "py", "ny", "pz", "nz"].iter().zip(colours) {
+        image::RgbImage::from_pixel(8, 8, image::Rgb(c)).save(dir.join(format!("{name}.png"))).unwrap();
+    }
+    let map = load_environment(&dir).unwrap();
+    assert_eq!((map.width, map.height), (32, 16), "4 x 2 faces");
+    let axes = [glam::Vec3::X, glam::Vec3::NEG_X, glam::Vec3::Y, glam::Vec3::NEG_Y, glam::Vec3::Z, glam::Vec3::NEG_Z];
+    for (axis, c) in axes.iter().zip(colours) {
+        let got = map.sample(*axis);
+        let expected = glam::Vec3::new(f32::from(c[0]), f32::from(c[1]), f32::from(c[2])) / 255.0;
+        assert!((got - expected).abs().max_element() < 1e-3, "towards {axis}: {got} vs {expected}");
+    }
+}
