@@ -33,7 +33,7 @@ pub const IRRADIANCE_FACE: u32 = 16;
 pub const IRRADIANCE_SOURCE_FACE: u32 = 16;
 /// The DFG table is DFG_SIZE^2 over (NoV, perceptual roughness), DFG_SAMPLES each.
 pub const DFG_SIZE: u32 = 128;
-pub const DFG_SAMPLES: u32 = 1024;
+pub const DFG_SAMPLES: u32 = 512;
 
 /// An environment the renderer has precomputed ([`crate::render::Renderer::add_environment`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
