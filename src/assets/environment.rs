@@ -50,14 +50,6 @@ impl EnvironmentImage {
         EnvironmentImage { name: name.to_string(), width, height, texels }
     }
 
-    /// The texel nearest `(u, v)` (wrapping in u, clamped in v), as the GPU's nearest fetch does.
-    pub fn nearest(&self, u: f32, v: f32) -> Vec3 {
-        let x = ((u.rem_euclid(1.0) * self.width as f32) as u32).min(self.width - 1);
-        let y = ((v.clamp(0.0, 1.0) * self.height as f32) as u32).min(self.height - 1);
-        let t = self.texels[(y * self.width + x) as usize];
-        Vec3::new(t[0], t[1], t[2])
-    }
-
     /// Bilinear lookup in `direction` (wrapping in u, clamped in v), as the GPU's linear filter.
     pub fn sample(&self, direction: Vec3) -> Vec3 {
         let (u, v) = direction_to_equirect(direction);

@@ -37,7 +37,7 @@ struct Kernels {
     dfg: ComputePipeline,
     layout: PipelineLayout,
     _pool: DescriptorPool,
-    set_layout: DescriptorSetLayout,
+    _set_layout: DescriptorSetLayout,
 }
 
 impl Kernels {
@@ -68,7 +68,7 @@ impl Kernels {
             dfg: ComputePipeline::new(device, "ibl/dfg", &layout, &shaders::IBL_DFG_COMP)?,
             layout,
             _pool: pool,
-            set_layout,
+            _set_layout: set_layout,
         })
     }
 
@@ -208,7 +208,6 @@ pub fn run(
     if let Some(view) = &dfg_store {
         update_set(device, s[irr_set + 1], &[sampled(environment.view, &cube_sampler), target(view.raw)]);
     }
-    let _ = &kernels.set_layout;
 
     let mut timestamps = TimestampQueries::new(device, "ibl timestamps", 16)?;
     cpu.lap("prepare");
