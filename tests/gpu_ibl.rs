@@ -8,6 +8,7 @@ use glam::{DVec3, Mat4, Vec3, Vec4};
 use piazza::assets::builtin_mesh;
 use piazza::assets::environment::{cube_face_direction, EnvironmentImage};
 use piazza::render::ibl::{EnvironmentId, IblDesc, IblImage, SceneEnvironment, DFG_SIZE, PREFILTERED_MIPS};
+use piazza::render::materials::TextureUpload;
 use piazza::render::{CameraView, DrawObject, Light, Material, RenderScene, Renderer};
 use piazza::scene::{Background, TonemapOperator};
 use piazza::testing::GpuTest;
@@ -501,4 +502,73 @@ fn direct_light_matches_a_cpu_evaluation_of_the_brdf() {
         assert!(checked > 100, "only {checked} pixels checked");
         assert!(worst <= 0.01, "metallic {metallic}: worst relative error {worst:.4}:\n{}", report.join("\n"));
     }
+}
+
+/// The DFG table's (A, B) at (NoV, roughness), bilinear between texel centres and clamped at the
+/// edges, as the lighting pass's sampler reads it.
+fn lut(table: &[Vec4], nov: f64, roughness: f64) -> (f64, f64) {
+    let n = DFG_SIZE as f64;
+    let (fx, fy) = ((nov * n - 0.5).clamp(0.0, n - 1.0), (roughness * n - 0.5).clamp(0.0, n - 1.0));
+    let (x0, y0) = (fx.floor() as u32, fy.floor() as u32);
+    let (x1, y1) = ((x0 + 1).min(DFG_SIZE - 1), (y0 + 1).min(DFG_SIZE - 1));
+    let (tx, ty) = (fx - f64::from(x0), fy - f64::from(y0));
+    let at = |x: u32, y: u32| table[(y * DFG_SIZE + x) as usize].truncate().truncate().as_dvec2();
+    let v = at(x0, y0).lerp(at(x1, y0), tx).lerp(at(x0, y1).lerp(at(x1, y1), tx), ty);
+    (v.x, v.y)
+}
+
+#[test]
+fn ambient_occlusion_scales_diffuse_and_occludes_specular_as_lagarde() {
+    let gpu = GpuTest::new();
+    let uniform = EnvironmentImage::from_fn("white", 64, 32, |_| Vec3::ONE);
+    let quarter = [64u8, 64, 64, 255];
+    let mut id = None;
+    let mut frame = gpu.render(W, H, |r| {
+        let e = r.add_environment(&uniform, &IblDesc::default())?;
+        id = Some(e);
+        let ao =
+            r.add_texture(&TextureUpload { name: "ao 1/4", width: 1, height: 1, srgb: false, levels: vec![&quarter] })?;
+        let mut material = Material::plain(Vec3::ONE, 0.5, 0.0);
+        material.maps.ao = Some(ao);
+        Ok(RenderScene {
+            camera: CameraView::look_at(Vec3::new(0.0, 0.0, 3.2), Vec3::ZERO, 45.0),
+            objects: vec![sphere(r, Vec3::ZERO, 1.0, &material)?],
+            environment: lit_by(e),
+            ..RenderScene::default()
+        })
+    });
+    let table = texels(&frame.renderer.ibl().read(id.unwrap(), IblImage::Dfg).unwrap());
+    let images = gbuffer(&mut frame);
+    let ao_target = frame.linear("emissive_ao").texels;
+    let (mut checked, mut telling, mut worst, mut report) = (0, 0, 0.0f64, Vec::new());
+    for y in (1..H).step_by(4) {
+        for x in (1..W).step_by(4) {
+            let Some(s) = surface_at(&mut frame, &images, x, y) else { continue };
+            let i = (y * W + x) as usize;
+            let ao = f64::from(ao_target[i].w);
+            let nov = s.n.dot(s.v).clamp(1e-4, 1.0);
+            let (a, b) = lut(&table, nov, s.roughness);
+            // Fdez-Aguera with F0 = 0.04, f90 = 1, in a uniform environment of radiance 1.
+            let (f0, ems) = (0.04, 1.0 - (a + b));
+            let fss_ess = f0 * a + b;
+            let f_avg = f0 + (1.0 - f0) / 21.0;
+            let specular = fss_ess + fss_ess * f_avg / (1.0 - ems * f_avg) * ems;
+            let occlusion =
+                ((nov + ao).powf((-16.0 * s.roughness * s.roughness - 1.0).exp2()) - 1.0 + ao).clamp(0.0, 1.0);
+            let expected = specular * occlusion + (1.0 - specular) * ao;
+            let got = f64::from(images.hdr[i].x);
+            let err = (got - expected).abs() / expected;
+            worst = worst.max(err);
+            checked += 1;
+            report.push(format!("({x},{y}) NoV {nov:.2} ao {ao:.3}: {got:.4} vs {expected:.4}"));
+            // Without specular occlusion (AO on the diffuse term alone) the pixel would be this.
+            let unoccluded_specular = specular + (1.0 - specular) * ao;
+            if (unoccluded_specular - expected).abs() > 0.05 * expected {
+                telling += 1;
+            }
+        }
+    }
+    assert!(checked > 100, "only {checked} pixels checked");
+    assert!(telling > checked / 4, "only {telling} of {checked} pixels would show a missing specular occlusion");
+    assert!(worst <= 0.01, "worst relative error {worst:.4}:\n{}", report.join("\n"));
 }
