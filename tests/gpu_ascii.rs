@@ -1,6 +1,6 @@
 //! The ASCII-art post effect, measured on the output's pixels: every cell is read back as a
-//! glyph of piazza's font (by comparing its pixel pattern with each glyph), never as a golden
-//! image.
+//! glyph of piazza's font (by comparing its pixel pattern with each glyph) and every pixel as a
+//! palette colour, never as a golden image.
 
 use glam::{Mat4, Vec3};
 use piazza::assets::builtin_mesh;
@@ -8,7 +8,8 @@ use piazza::assets::font::{self, Cell, FILL_RAMP, FILL_RAMP_INK, GLYPH_COUNT};
 use piazza::render::scene_input::Shader;
 use piazza::render::{CameraView, DrawObject, Light, Material, Pixels, RenderScene, Renderer};
 use piazza::scene::camera::Projection;
-use piazza::scene::environment::{AsciiMode, AsciiSettings};
+use piazza::scene::environment::{AsciiMode, AsciiSettings, NamedPalette, Palette, PaletteList};
+use piazza::scene::palette::{srgb_decode, srgb_encode};
 use piazza::scene::{PostEffect, TonemapOperator};
 use piazza::testing::GpuTest;
 use piazza::vk::VkResult;
@@ -29,7 +30,7 @@ fn unlit(color: Vec3) -> Material {
 fn classic(cell: u32) -> AsciiSettings {
     AsciiSettings {
         cell,
-        levels: 2,
+        palette: Palette::Levels(2),
         mode: AsciiMode::Classic,
         foreground: Vec3::ONE,
         background: Vec3::ZERO,
@@ -90,46 +91,192 @@ fn box_on_floor(r: &mut Renderer) -> VkResult<RenderScene> {
     })
 }
 
-#[test]
-fn every_full_cell_is_one_glyph_in_two_palette_colours() {
-    let gpu = GpuTest::new();
-    let levels = 4;
-    let settings = AsciiSettings { levels, mode: AsciiMode::Color, ..AsciiSettings::default() };
-    let mut frame = gpu.render(160, 120, |r| Ok(ascii_scene(box_on_floor(r)?, settings)));
-    let p = frame.pixels("output");
-    let palette: Vec<i32> = (0..levels).map(|k| (255.0 * k as f32 / (levels - 1) as f32).round() as i32).collect();
-    let in_palette = |c: [u8; 3]| c.iter().all(|&v| palette.iter().any(|&q| (q - v as i32).abs() <= 1));
-    let (mut two_colour, mut glyphs_seen) = (0, std::collections::BTreeSet::new());
-    for cy in 0..120 / 8 {
-        for cx in 0..160 / 8 {
-            let (x0, y0) = (cx * 8, cy * 8);
-            let mut colours: Vec<[u8; 3]> = Vec::new();
-            for y in 0..8 {
-                for x in 0..8 {
-                    let c = rgb(&p, x0 + x, y0 + y);
-                    if !colours.contains(&c) {
-                        colours.push(c);
-                    }
-                }
+/// The byte an sRGB target stores for a linear value.
+fn srgb_byte(v: f32) -> u8 {
+    (srgb_encode(v) * 255.0).round() as u8
+}
+
+fn palette_bytes(palette: &Palette) -> Vec<[u8; 3]> {
+    palette.colors().iter().map(|c| [srgb_byte(c.x), srgb_byte(c.y), srgb_byte(c.z)]).collect()
+}
+
+/// The index of the palette entry `c` shows (to 1 in 255), if any.
+fn entry_of(bytes: &[[u8; 3]], c: [u8; 3]) -> Option<usize> {
+    bytes.iter().position(|e| e.iter().zip(c).all(|(&a, b)| (a as i32 - b as i32).abs() <= 1))
+}
+
+/// The distinct colours of the `cell` x `cell` block at cell (`cx`, `cy`).
+fn cell_colours(p: &Pixels, cell: u32, cx: u32, cy: u32) -> Vec<[u8; 3]> {
+    let mut colours = Vec::new();
+    for y in cy * cell..(cy + 1) * cell {
+        for x in cx * cell..(cx + 1) * cell {
+            let c = rgb(p, x, y);
+            if !colours.contains(&c) {
+                colours.push(c);
             }
-            assert!(colours.len() <= 2, "cell ({cx}, {cy}) holds {} colours: {colours:?}", colours.len());
-            for c in &colours {
-                assert!(in_palette(*c), "cell ({cx}, {cy}): {c:?} is not in the {levels}-level palette {palette:?}");
-            }
-            // Ink is the upper palette colour of the pair: brighter in every channel.
-            let ink = *colours.iter().max_by_key(|c| c.iter().map(|&v| v as u32).sum::<u32>()).unwrap();
-            let glyphs = if colours.len() == 2 {
-                two_colour += 1;
-                matching_glyphs(8, 8, 8, |x, y| rgb(&p, x0 + x, y0 + y) == ink)
-            } else {
-                vec![0, font::BLOCK] // one colour: a space (all paper) or a block (all ink)
-            };
-            assert!(!glyphs.is_empty(), "cell ({cx}, {cy}) is not a glyph of the font");
-            glyphs_seen.insert(glyphs[0]);
         }
     }
-    assert!(two_colour > 50, "only {two_colour} cells show a glyph in two colours");
+    colours
+}
+
+#[test]
+fn colour_mode_draws_each_cells_classic_glyph_in_palette_colours_on_the_paper() {
+    let gpu = GpuTest::new();
+    let palette = Palette::Levels(4);
+    let settings = AsciiSettings { palette, mode: AsciiMode::Color, ..AsciiSettings::default() };
+    let mut frame = gpu.render(160, 120, |r| Ok(ascii_scene(box_on_floor(r)?, settings)));
+    let colour = frame.pixels("output");
+    // The glyph is chosen from luma and edges alone, so a classic render shows the same glyphs.
+    let mut frame = gpu.render(160, 120, |r| Ok(ascii_scene(box_on_floor(r)?, classic(8))));
+    let glyphs = read_glyphs(&frame.pixels("output"), 8);
+    let entries = palette_bytes(&palette);
+    let paper = [0u8; 3];
+    let (mut two_inks, mut glyphs_seen) = (0, std::collections::BTreeSet::new());
+    for cy in 0..120 / 8 {
+        for cx in 0..160 / 8 {
+            let glyph = glyphs[cy as usize][cx as usize].unwrap_or_else(|| panic!("cell ({cx}, {cy}): no glyph"));
+            glyphs_seen.insert(glyph);
+            let colours = cell_colours(&colour, 8, cx, cy);
+            for c in &colours {
+                assert!(entry_of(&entries, *c).is_some(), "cell ({cx}, {cy}): {c:?} is not a palette colour");
+            }
+            let inks: Vec<_> = colours.iter().filter(|&&c| c != paper).collect();
+            assert!(inks.len() <= 2, "cell ({cx}, {cy}) has ink in {} colours: {colours:?}", inks.len());
+            two_inks += (inks.len() == 2) as u32;
+            for y in 0..8 {
+                for x in 0..8 {
+                    let ink = font::ink(glyph, Cell::Px8, x, y);
+                    let c = rgb(&colour, cx * 8 + x, cy * 8 + y);
+                    assert!(ink || c == paper, "cell ({cx}, {cy}) pixel ({x}, {y}) is {c:?} off glyph {glyph}'s ink");
+                }
+            }
+        }
+    }
+    assert!(two_inks > 50, "only {two_inks} cells split their ink between two palette colours");
     assert!(glyphs_seen.len() >= 4, "a lit box on a floor uses several glyphs, found {glyphs_seen:?}");
+}
+
+#[test]
+fn a_grey_ramp_is_drawn_in_grey_palette_entries_and_each_cell_is_brighter_than_the_last() {
+    let gpu = GpuTest::new();
+    // 80 unlit strips, 4 px each, perceptual luma rising 0.1 to 0.95 left to right: each 8 px
+    // cell averages two of them.
+    let (width, strips) = (320u32, 80);
+    let palette = Palette::Levels(4);
+    let settings = AsciiSettings { palette, mode: AsciiMode::Color, ..AsciiSettings::default() };
+    let mut frame = gpu.render(width, 32, |r| {
+        let mut objects = Vec::new();
+        let strip = 10.0 / strips as f32; // world units: an orthographic view 10 wide
+        for i in 0..strips {
+            let l = 0.1 + 0.85 * i as f32 / (strips - 1) as f32;
+            let x = -5.0 + (i as f32 + 0.5) * strip;
+            let world = Mat4::from_translation(Vec3::new(x, 0.0, 0.0))
+                * Mat4::from_rotation_x(90f32.to_radians())
+                * Mat4::from_scale(Vec3::new(strip, 1.0, 4.0));
+            objects.push(object(r, "plane", world, &unlit(Vec3::splat(l * l)))?);
+        }
+        let mut camera = CameraView::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 50.0);
+        camera.projection = Projection::Orthographic { height: 1.0, near: 0.1, far: 20.0 };
+        Ok(ascii_scene(RenderScene { camera, objects, ..RenderScene::default() }, settings))
+    });
+    let p = frame.pixels("output");
+    let entries = palette_bytes(&palette);
+    for y in 0..p.height {
+        for x in 0..width {
+            let c = rgb(&p, x, y);
+            assert!(c[0] == c[1] && c[1] == c[2], "pixel ({x}, {y}) is {c:?}, not grey");
+            assert!(entry_of(&entries, c).is_some(), "pixel ({x}, {y}) is {c:?}, not a palette entry");
+        }
+    }
+    let cell_luminance = |cx: u32, cy: u32| {
+        let sum: f32 = (0..64).map(|i| srgb_decode(rgb(&p, cx * 8 + i % 8, cy * 8 + i / 8)[0] as f32 / 255.0)).sum();
+        sum / 64.0
+    };
+    for cy in 0..p.height / 8 {
+        let means: Vec<f32> = (0..width / 8).map(|cx| cell_luminance(cx, cy)).collect();
+        for (cx, w) in means.windows(2).enumerate() {
+            assert!(
+                w[1] >= w[0],
+                "row {cy}: cell {} ({}) is darker than cell {cx} ({}): {means:?}",
+                cx + 1,
+                w[1],
+                w[0]
+            );
+        }
+        assert!(means[means.len() - 1] > 4.0 * means[0], "row {cy}: the ramp barely rises: {means:?}");
+    }
+}
+
+#[test]
+fn a_flat_wall_is_drawn_with_the_same_palette_pair_in_every_cell() {
+    let gpu = GpuTest::new();
+    let palette = Palette::Levels(4);
+    // Ochre, whose best pair costs half what the next does (so the GPU's float rounding
+    // cannot make it a different pair from the CPU reference's).
+    let wall_colour = Vec3::new(0.6, 0.35, 0.1);
+    let settings = AsciiSettings { palette, mode: AsciiMode::Color, ..AsciiSettings::default() };
+    let mut frame = gpu.render(160, 96, |r| {
+        let world = Mat4::from_rotation_x(90f32.to_radians()) * Mat4::from_scale(Vec3::splat(40.0));
+        let wall = object(r, "plane", world, &unlit(wall_colour))?;
+        let camera = CameraView::look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 50.0);
+        Ok(ascii_scene(RenderScene { camera, objects: vec![wall], ..RenderScene::default() }, settings))
+    });
+    let p = frame.pixels("output");
+    // The reference: the CPU bracket of the colour the effect read (its 8-bit source, `ldr_a`).
+    let source = frame.pixels("ldr_a");
+    let stored = rgb(&source, 80, 48);
+    assert!((0..160).all(|x| (0..96).all(|y| rgb(&source, x, y) == stored)), "the wall is one flat colour");
+    let expected = palette.bracket(Vec3::from(stored.map(|v| srgb_decode(v as f32 / 255.0))));
+    assert_ne!(expected.low, expected.high, "the wall colour lies between palette entries");
+    let entries = palette_bytes(&palette);
+    let (mut high, mut ink) = (0, 0);
+    for cy in 0..96 / 8 {
+        for cx in 0..160 / 8 {
+            let colours = cell_colours(&p, 8, cx, cy);
+            let mut inks: Vec<usize> =
+                colours.iter().filter(|&&c| c != [0; 3]).filter_map(|&c| entry_of(&entries, c)).collect();
+            inks.sort();
+            assert_eq!(inks, vec![expected.low, expected.high], "cell ({cx}, {cy}): {colours:?}");
+            for i in 0..64 {
+                match entry_of(&entries, rgb(&p, cx * 8 + i % 8, cy * 8 + i / 8)) {
+                    Some(e) if e == expected.high => (high, ink) = (high + 1, ink + 1),
+                    Some(e) if e == expected.low => ink += 1,
+                    _ => {}
+                }
+            }
+        }
+    }
+    let share = high as f32 / ink as f32;
+    assert!((share - expected.high_share).abs() < 0.05, "the ink is {share} high, the bracket says {expected:?}");
+}
+
+#[test]
+fn a_palette_given_as_a_list_or_a_name_draws_only_its_colours() {
+    let gpu = GpuTest::new();
+    let list = [
+        Vec3::new(0.02, 0.02, 0.05),
+        Vec3::new(0.6, 0.1, 0.05),
+        Vec3::new(0.1, 0.35, 0.1),
+        Vec3::new(0.3, 0.4, 0.8),
+        Vec3::new(0.9, 0.8, 0.5),
+    ];
+    let palettes = [Palette::List(PaletteList::new(&list).unwrap()), Palette::Named(NamedPalette::Pico8)];
+    for palette in palettes {
+        let settings = AsciiSettings { palette, ..AsciiSettings::default() };
+        let mut frame = gpu.render(160, 120, |r| Ok(ascii_scene(box_on_floor(r)?, settings)));
+        let p = frame.pixels("output");
+        let entries = palette_bytes(&palette);
+        let mut used = std::collections::BTreeSet::new();
+        for y in 0..120 {
+            for x in 0..160 {
+                let c = rgb(&p, x, y);
+                let e = entry_of(&entries, c);
+                assert!(e.is_some(), "{palette:?}: pixel ({x}, {y}) is {c:?}, not one of {entries:?}");
+                used.extend(e);
+            }
+        }
+        assert!(used.len() >= 3, "{palette:?}: a lit box on a floor uses several colours, used {used:?}");
+    }
 }
 
 #[test]

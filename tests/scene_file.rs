@@ -275,3 +275,46 @@ fn height_fog_parses_with_defaults() {
     let err = error(r#"{ "environment": { "fog": { "mode": "linear", "height": { "falloff": 0 } } } }"#);
     assert!(err.contains("environment.fog.height.falloff: expected a number > 0, found 0"), "{err}");
 }
+
+#[test]
+fn ascii_palettes_are_read_by_name_or_as_a_list_and_checked() {
+    use piazza::scene::environment::{NamedPalette, Palette, PostEffect};
+    let palette_of = |text: &str| match load(text).expect("a valid scene").post[0] {
+        PostEffect::Ascii(a) => a.palette,
+        other => panic!("expected ascii, got {other:?}"),
+    };
+    assert_eq!(palette_of(r#"{ "post": [ { "effect": "ascii" } ] }"#), Palette::Levels(4));
+    assert_eq!(palette_of(r#"{ "post": [ { "effect": "ascii", "levels": 6 } ] }"#), Palette::Levels(6));
+    assert_eq!(
+        palette_of(r#"{ "post": [ { "effect": "ascii", "palette": "pico8" } ] }"#),
+        Palette::Named(NamedPalette::Pico8)
+    );
+    match palette_of(r#"{ "post": [ { "effect": "ascii", "palette": [[0, 0, 0], [1, 0.5, 0], [1, 1, 1]] } ] }"#) {
+        Palette::List(list) => assert_eq!(list.colors()[1], glam::Vec3::new(1.0, 0.5, 0.0)),
+        other => panic!("expected a list, got {other:?}"),
+    }
+    check(
+        r#"{ "post": [ { "effect": "ascii", "palette": "vga" } ] }"#,
+        "scenes/a.jsonc:1:45: post[0].palette: expected one of cga, ega, pico8, gameboy, found \"vga\"",
+    );
+    check(
+        r#"{ "post": [ { "effect": "ascii", "palette": [[0, 0, 0], [1, 2, 0]] } ] }"#,
+        "scenes/a.jsonc:1:57: post[0].palette[1]: expected a displayable colour (each channel 0 to 1), found [1, 2, 0]",
+    );
+    check(
+        r#"{ "post": [ { "effect": "ascii", "palette": [[0, 0, 0]] } ] }"#,
+        "scenes/a.jsonc:1:45: post[0].palette: expected 2 to 64 colours, found 1",
+    );
+    check(
+        r#"{ "post": [ { "effect": "ascii", "palette": [[0, 0]] } ] }"#,
+        "scenes/a.jsonc:1:46: post[0].palette[0]: expected an RGB colour [r, g, b], found 2 elements",
+    );
+    check(
+        r#"{ "post": [ { "effect": "ascii", "levels": 4, "palette": "cga" } ] }"#,
+        "scenes/a.jsonc:1:47: post[0].palette: give levels or a palette, not both",
+    );
+    check(
+        r#"{ "post": [ { "effect": "edges", "palette": "cga" } ] }"#,
+        "scenes/a.jsonc:1:34: post[0].palette: the edges effect takes threshold, color, found palette",
+    );
+}

@@ -15,6 +15,10 @@ layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameU
 #define ASCII_BINDING_CELLS 4
 #define ASCII_BINDING_ATLAS_8 5
 #define ASCII_BINDING_ATLAS_16 6
+#define ASCII_BINDING_PALETTE 7
+#define ASCII_BINDING_LUMA_BLUR 8
+#define ASCII_BINDING_INK_ORDER_8 9
+#define ASCII_BINDING_INK_ORDER_16 10
 
 // Per-pixel edge codes in the edges image (R8 UNORM, code / 4).
 #define ASCII_EDGE_NONE 0u
@@ -28,7 +32,8 @@ layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameU
 
 layout(push_constant) uniform AsciiPush {
     vec4 foreground_mode;   // rgb classic glyph colour (linear), w mode (ASCII_MODE_*)
-    vec4 background_levels; // rgb paper / fade colour (linear), w palette levels per channel
+    vec4 palette_info;      // x levels per channel (0: the list in the palette buffer), y list
+                            // length, z paper's palette index
     vec4 tone;              // x exposure, y gamma, z edge share, w cell size (px)
     vec4 fade;              // x start, y end (view distance), z enabled (0/1), w atlas cell (8/16)
 } ascii;

@@ -1,18 +1,20 @@
 #version 460
 // ASCII pass 2 (post/ascii/cells): one fragment per cell reads every pixel of its cell (clipped
-// at the right and bottom edges) and writes the cell's colour (rgb: the glyph colour, already
-// faded toward the background with depth) and its glyph index (a). The glyph is the edge glyph
+// at the right and bottom edges) and writes its glyph index (x) and how its ink is coloured: the
+// two palette entries (y, z: low index first) that bracket the glyph colour (the cell's true
+// mean colour, or the classic foreground; faded toward the paper with depth), and the share of
+// the ink the high one takes (w, in 1/65535). The glyph is the edge glyph
 // most of the cell's directed pixels agree on when at least `edge share` of all its pixels do
 // (pixels without a direction do not vote); otherwise the fill glyph whose measured ink is
 // nearest the cell's mean luma after exposure and the power curve.
-#include "common/ascii.glsl"
+#include "common/ascii_palette.glsl"
 
 layout(set = 1, binding = ASCII_BINDING_SOURCE) uniform sampler2D source;
 layout(set = 1, binding = ASCII_BINDING_DEPTH) uniform sampler2D depth_buffer;
 layout(set = 1, binding = ASCII_BINDING_EDGES) uniform sampler2D edges;
 
 layout(location = 0) in vec2 in_uv;
-layout(location = 0) out vec4 out_cell;
+layout(location = 0) out uvec4 out_cell;
 
 const uint EDGE_GLYPHS[5] =
     uint[](0u, FONT_EDGE_VERTICAL, FONT_EDGE_HORIZONTAL, FONT_EDGE_RISING, FONT_EDGE_FALLING);
@@ -64,7 +66,9 @@ void main() {
 
     vec3 ink = ascii.foreground_mode.w == ASCII_MODE_CLASSIC ? ascii.foreground_mode.rgb : mean_color;
     if (fading) {
-        ink = mix(ink, ascii.background_levels.rgb, fade_sum / count);
+        ink = mix(ink, palette_color(uint(ascii.palette_info.z + 0.5)), fade_sum / count);
     }
-    out_cell = vec4(ink, float(glyph));
+    float high_share;
+    uvec2 pair = palette_bracket(ink, high_share);
+    out_cell = uvec4(glyph, pair, uint(round(clamp(high_share, 0.0, 1.0) * 65535.0)));
 }

@@ -2,14 +2,17 @@
 // ASCII pass 1 (post/ascii/edges): per pixel, is it on an edge and which way does the edge run?
 // Edges come from the G-buffer (a jump in the second difference of reverse-Z depth, which is
 // zero on any plane because depth is affine in 1/z; a turn of the normal) and from a
-// difference of Gaussians on luma (texture and shadow edges). The direction is the principal
-// axis of the structure tensor of the signals that flagged the edge (unit Sobel gradients, y
-// up); where they disagree (corners, noise) the pixel has no direction and will not vote.
+// difference of Gaussians on luma (texture and shadow edges; post/ascii/blur did its horizontal
+// half). The direction is the principal axis of the structure tensor of the signals that
+// flagged the edge (unit Sobel gradients, y up); where they disagree (corners, noise) the pixel
+// has no direction and will not vote.
 #include "common/ascii.glsl"
+#include "common/ascii_dog.glsl"
 
 layout(set = 1, binding = ASCII_BINDING_SOURCE) uniform sampler2D source;
 layout(set = 1, binding = ASCII_BINDING_DEPTH) uniform sampler2D depth_buffer;
 layout(set = 1, binding = ASCII_BINDING_NORMAL) uniform sampler2D normal_roughness;
+layout(set = 1, binding = ASCII_BINDING_LUMA_BLUR) uniform sampler2D luma_blur;
 
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out float out_code;
@@ -20,9 +23,6 @@ const float DEPTH_EDGE = 0.05;
 const float NORMAL_EDGE = 0.4;
 // |G(sigma 1) - G(sigma 1.6)| of luma; a linear gradient gives 0, a step of 0.25 about 0.03.
 const float DOG_EDGE = 0.02;
-const float DOG_SIGMA = 1.0;
-const float DOG_K = 1.6;
-const int DOG_RADIUS = 4;
 // Minimum (l1 - l2) / (l1 + l2) of the structure tensor for a direction.
 const float COHERENCE = 0.6;
 
@@ -74,21 +74,13 @@ void main() {
         normal_edge = normal_edge || d.x + d.y + d.z > NORMAL_EDGE;
     }
 
-    // Texture: difference of Gaussians on luma.
-    float g1 = 0.0, w1 = 0.0, g2 = 0.0, w2 = 0.0;
+    // Texture: difference of Gaussians on luma, the vertical half over post/ascii/blur's rows.
+    vec2 blurred = vec2(0.0);
     for (int y = -DOG_RADIUS; y <= DOG_RADIUS; ++y) {
-        for (int x = -DOG_RADIUS; x <= DOG_RADIUS; ++x) {
-            float r2 = float(x * x + y * y);
-            float l = luma_at(p + ivec2(x, y));
-            float a = exp(-r2 / (2.0 * DOG_SIGMA * DOG_SIGMA));
-            float b = exp(-r2 / (2.0 * DOG_SIGMA * DOG_SIGMA * DOG_K * DOG_K));
-            g1 += a * l;
-            w1 += a;
-            g2 += b * l;
-            w2 += b;
-        }
+        blurred += dog_weights(y) * texelFetch(luma_blur, clamp_to_image(p + ivec2(0, y)), 0).rg;
     }
-    bool texture_edge = abs(g1 / w1 - g2 / w2) > DOG_EDGE;
+    blurred /= dog_weight_sums();
+    bool texture_edge = abs(blurred.x - blurred.y) > DOG_EDGE;
 
     vec3 tensor = vec3(0.0);
     if (depth_edge) {

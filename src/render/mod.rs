@@ -1,6 +1,7 @@
 //! The frame: targets, passes, GPU structs and readback. Depends on `vk` and on plain scene data.
 
 pub mod ascii;
+pub mod ascii_dither;
 pub mod cpu_timeline;
 pub mod cull;
 pub mod debug;

@@ -1,6 +1,7 @@
 //! The scene-wide sections: environment (sky, ambient, fog), tonemapping, the post chain and
 //! renderer settings, as typed values with their defaults.
 
+pub use super::palette::{NamedPalette, Palette, PaletteList};
 use glam::Vec3;
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -123,9 +124,10 @@ pub enum PostEffect {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AsciiMode {
-    /// Foreground glyphs on the background colour (both reduced to the palette).
+    /// Foreground glyphs on the background colour (both drawn with the palette).
     Classic,
-    /// Each cell's own colour: the glyph is the mask between the two palette colours nearest it.
+    /// Each cell's own (mean) colour, drawn as glyph ink split between the two palette colours
+    /// that bracket it, on the background.
     #[default]
     Color,
 }
@@ -135,8 +137,8 @@ pub enum AsciiMode {
 pub struct AsciiSettings {
     /// Cell size in pixels (4..=64).
     pub cell: u32,
-    /// Palette levels per channel (2..=16).
-    pub levels: u32,
+    /// The colours it draws with (`levels` per channel, a named palette or a list).
+    pub palette: Palette,
     /// Multiplier on each cell's mean luminance before the power curve.
     pub exposure: f32,
     /// Power curve on that luminance (`(exposure * l)^gamma`): above 1 darkens the midtones.
@@ -146,7 +148,7 @@ pub struct AsciiSettings {
     pub mode: AsciiMode,
     /// Glyph colour in classic mode (linear RGB).
     pub foreground: Vec3,
-    /// Paper colour in classic mode and the colour depth fades toward (linear RGB).
+    /// The paper (as its nearest palette colour) and what depth fades toward (linear RGB).
     pub background: Vec3,
     /// View distances (start, end) over which cells fade to the background; `None`: no fade.
     pub depth_fade: Option<(f32, f32)>,
@@ -156,7 +158,7 @@ impl Default for AsciiSettings {
     fn default() -> Self {
         AsciiSettings {
             cell: DEFAULT_ASCII_CELL,
-            levels: 4,
+            palette: Palette::Levels(4),
             exposure: 1.0,
             gamma: 1.0,
             edge_threshold: 0.125,

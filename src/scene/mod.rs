@@ -12,6 +12,7 @@ pub mod hierarchy;
 pub mod hierarchy_space;
 pub mod light;
 pub mod object;
+pub mod palette;
 #[allow(clippy::module_inception)]
 pub mod scene;
 pub mod script;

@@ -2,8 +2,9 @@
 
 use super::error::{SceneError, Seg};
 use super::parse::Source;
-use super::raw_env::{RawEnvironment, RawFog, RawPost, RawPostColor, RawSettings, RawTonemap};
+use super::raw_env::{RawEnvironment, RawFog, RawPalette, RawPost, RawPostColor, RawSettings, RawTonemap};
 use crate::scene::environment::*;
+use crate::scene::palette::PALETTE_MAX;
 
 fn key(k: &str) -> Seg {
     Seg::Key(k.to_string())
@@ -107,6 +108,7 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
         ("foreground", p.foreground.is_some()),
         ("background", p.background.is_some()),
         ("depth_fade", p.depth_fade.is_some()),
+        ("palette", p.palette.is_some()),
     ];
     if let Some((field, _)) = present.iter().find(|(f, set)| *set && !allowed.contains(f)) {
         let expected = if allowed.is_empty() { "no fields but effect".to_string() } else { allowed.join(", ") };
@@ -132,8 +134,18 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
 }
 
 /// The fields the ascii effect takes.
-const ASCII_FIELDS: [&str; 9] =
-    ["cell", "levels", "exposure", "gamma", "edge_threshold", "mode", "foreground", "background", "depth_fade"];
+const ASCII_FIELDS: [&str; 10] = [
+    "cell",
+    "levels",
+    "palette",
+    "exposure",
+    "gamma",
+    "edge_threshold",
+    "mode",
+    "foreground",
+    "background",
+    "depth_fade",
+];
 
 fn ascii(src: &Source, base: &[Seg], p: &RawPost) -> Result<AsciiSettings, SceneError> {
     let mut a = AsciiSettings::default();
@@ -147,7 +159,13 @@ fn ascii(src: &Source, base: &[Seg], p: &RawPost) -> Result<AsciiSettings, Scene
         if !(2..=16).contains(&levels) {
             return Err(src.error_at(&at(base, &["levels"]), format!("expected 2 to 16 levels, found {levels}")));
         }
-        a.levels = levels;
+        if p.palette.is_some() {
+            return Err(src.error_at_key(&at(base, &["palette"]), "give levels or a palette, not both"));
+        }
+        a.palette = Palette::Levels(levels);
+    }
+    if let Some(palette) = &p.palette {
+        a.palette = ascii_palette(src, base, palette)?;
     }
     a.exposure = p.exposure.map_or(a.exposure, |e| e.0);
     a.gamma = p.gamma.map_or(a.gamma, |g| g.0);
@@ -166,6 +184,27 @@ fn ascii(src: &Source, base: &[Seg], p: &RawPost) -> Result<AsciiSettings, Scene
         a.depth_fade = Some((start, end));
     }
     Ok(a)
+}
+
+fn ascii_palette(src: &Source, base: &[Seg], raw: &RawPalette) -> Result<Palette, SceneError> {
+    let colors = match raw {
+        RawPalette::Named(name) => return Ok(Palette::Named(*name)),
+        RawPalette::List(colors) => colors,
+    };
+    let path = at(base, &["palette"]);
+    for (i, c) in colors.iter().enumerate() {
+        if c.0.max_element() > 1.0 {
+            let mut entry = path.clone();
+            entry.push(Seg::Index(i));
+            let [r, g, b] = c.0.to_array();
+            let message = format!("expected a displayable colour (each channel 0 to 1), found [{r}, {g}, {b}]");
+            return Err(src.error_at(&entry, message));
+        }
+    }
+    let list = PaletteList::new(&colors.iter().map(|c| c.0).collect::<Vec<_>>())
+        .filter(|_| colors.len() >= 2)
+        .ok_or_else(|| src.error_at(&path, format!("expected 2 to {PALETTE_MAX} colours, found {}", colors.len())))?;
+    Ok(Palette::List(list))
 }
 
 pub fn settings(src: &Source, raw: Option<&RawSettings>) -> Result<Settings, SceneError> {

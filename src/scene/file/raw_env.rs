@@ -1,7 +1,7 @@
 //! The scene-wide sections as serde reads them: environment, tonemap, post, settings.
 
 use super::values::{NonNegative, Num, Positive, Rgb, Unit, V2};
-use crate::scene::environment::{AsciiMode, FogModeName, PostEffectName, TonemapOperator};
+use crate::scene::environment::{AsciiMode, FogModeName, NamedPalette, PostEffectName, TonemapOperator};
 use serde::Deserialize;
 
 #[derive(Deserialize, Default)]
@@ -64,6 +64,33 @@ pub struct RawPost {
     pub foreground: Option<Rgb>,
     pub background: Option<Rgb>,
     pub depth_fade: Option<V2>,
+    pub palette: Option<RawPalette>,
+}
+
+/// `palette`: a name (`"pico8"`) or a list of linear RGB colours.
+pub enum RawPalette {
+    Named(NamedPalette),
+    List(Vec<Rgb>),
+}
+
+impl<'de> Deserialize<'de> for RawPalette {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = RawPalette;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a palette name (cga, ega, pico8, gameboy) or a list of RGB colours")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<RawPalette, E> {
+                use serde::de::IntoDeserializer;
+                NamedPalette::deserialize(v.into_deserializer()).map(RawPalette::Named)
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<RawPalette, A::Error> {
+                Vec::<Rgb>::deserialize(serde::de::value::SeqAccessDeserializer::new(seq)).map(RawPalette::List)
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 /// `color` means an RGB colour for `edges` and a switch for `ascii`.
