@@ -162,7 +162,7 @@ fn a_grey_ramp_is_drawn_in_grey_palette_entries_and_each_cell_is_brighter_than_t
     // 80 unlit strips, 4 px each, perceptual luma rising 0.1 to 0.95 left to right: each 8 px
     // cell averages two of them.
     let (width, strips) = (320u32, 80);
-    let palette = Palette::Levels(4);
+    let palette = AsciiSettings::default().palette;
     let settings = AsciiSettings { palette, mode: AsciiMode::Color, ..AsciiSettings::default() };
     let mut frame = gpu.render(width, 32, |r| {
         let mut objects = Vec::new();

@@ -283,8 +283,8 @@ fn ascii_palettes_are_read_by_name_or_as_a_list_and_checked() {
         PostEffect::Ascii(a) => a.palette,
         other => panic!("expected ascii, got {other:?}"),
     };
-    assert_eq!(palette_of(r#"{ "post": [ { "effect": "ascii" } ] }"#), Palette::Levels(4));
-    assert_eq!(palette_of(r#"{ "post": [ { "effect": "ascii", "levels": 6 } ] }"#), Palette::Levels(6));
+    assert_eq!(palette_of(r#"{ "post": [ { "effect": "ascii" } ] }"#), Palette::Levels(6));
+    assert_eq!(palette_of(r#"{ "post": [ { "effect": "ascii", "levels": 3 } ] }"#), Palette::Levels(3));
     assert_eq!(
         palette_of(r#"{ "post": [ { "effect": "ascii", "palette": "pico8" } ] }"#),
         Palette::Named(NamedPalette::Pico8)

@@ -158,7 +158,7 @@ impl Default for AsciiSettings {
     fn default() -> Self {
         AsciiSettings {
             cell: DEFAULT_ASCII_CELL,
-            palette: Palette::Levels(4),
+            palette: Palette::Levels(6),
             exposure: 1.0,
             gamma: 1.0,
             edge_threshold: 0.125,
