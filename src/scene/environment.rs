@@ -104,6 +104,8 @@ pub enum PostEffectName {
 }
 
 /// One step of the LDR post chain, applied in file order.
+// `Ascii` carries its palette by value (see `Palette`), so it is the large variant.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PostEffect {
     /// Contrast-adaptive sharpening, `strength` 0..1.

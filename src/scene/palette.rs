@@ -83,6 +83,8 @@ impl PaletteList {
 }
 
 /// The colours the ASCII effect draws with.
+// A list is held by value (776 bytes) so the post chain stays `Copy`; a scene has a few effects.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Palette {
     /// `n` even steps per channel in sRGB-encoded values (`n`^3 colours), 2..=16.
