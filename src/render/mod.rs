@@ -2,6 +2,7 @@
 
 pub mod ascii;
 pub mod bloom;
+pub mod ascii_dither;
 pub mod cpu_timeline;
 pub mod cull;
 pub mod debug;

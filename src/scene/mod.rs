@@ -14,6 +14,7 @@ pub mod light;
 pub mod model_scene;
 pub mod object;
 pub mod scenario;
+pub mod palette;
 #[allow(clippy::module_inception)]
 pub mod scene;
 pub mod script;
