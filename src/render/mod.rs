@@ -1,8 +1,8 @@
 //! The frame: targets, passes, GPU structs and readback. Depends on `vk` and on plain scene data.
 
 pub mod ascii;
-pub mod bloom;
 pub mod ascii_dither;
+pub mod bloom;
 pub mod cpu_timeline;
 pub mod cull;
 pub mod debug;

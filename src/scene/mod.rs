@@ -13,8 +13,8 @@ pub mod hierarchy_space;
 pub mod light;
 pub mod model_scene;
 pub mod object;
-pub mod scenario;
 pub mod palette;
+pub mod scenario;
 #[allow(clippy::module_inception)]
 pub mod scene;
 pub mod script;
