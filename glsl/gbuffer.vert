@@ -1,5 +1,6 @@
 #version 460
-// G-buffer geometry: world-space normal and tangent frame, UVs through the material's transform.
+// G-buffer geometry: world-space normal and tangent frame, both UV sets through the material's
+// transform, the vertex colour.
 #include "common/shared.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
@@ -11,10 +12,22 @@ layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
 layout(location = 3) in vec4 in_tangent;
+layout(location = 4) in vec2 in_uv1;
+layout(location = 5) in vec4 in_color;
 
 layout(location = 0) out vec3 out_normal;
 layout(location = 1) out vec4 out_tangent;
 layout(location = 2) out vec2 out_uv;
+layout(location = 3) out vec2 out_uv1;
+layout(location = 4) out vec4 out_color;
+layout(location = 5) out vec3 out_world_position;
+
+// Scale, then rotate, then offset (KHR_texture_transform's order; rotation 0 for OBJ materials).
+vec2 transform_uv(vec2 uv) {
+    vec2 s = uv * material.uv_transform.xy;
+    float c = material.uv_rotation.x, r = material.uv_rotation.y;
+    return vec2(c * s.x - r * s.y, r * s.x + c * s.y) + material.uv_transform.zw;
+}
 
 void main() {
     ObjectData object = objects[draw.object];
@@ -23,6 +36,10 @@ void main() {
     // Tangents transform with the model matrix (they lie in the surface); w keeps handedness,
     // flipped again by a mirroring transform (normal_matrix[3][3] carries the determinant's sign).
     out_tangent = vec4(mat3(object.model) * in_tangent.xyz, in_tangent.w * object.normal_matrix[3][3]);
-    out_uv = in_uv * material.uv_transform.xy + material.uv_transform.zw;
-    gl_Position = frame.view_proj * (object.model * vec4(in_position, 1.0));
+    out_uv = transform_uv(in_uv);
+    out_uv1 = transform_uv(in_uv1);
+    out_color = in_color;
+    vec4 world = object.model * vec4(in_position, 1.0);
+    out_world_position = world.xyz;
+    gl_Position = frame.view_proj * world;
 }

@@ -41,8 +41,9 @@ void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
     float depth = texelFetch(gbuffer_depth, pixel, 0).r;
     if (depth <= 0.0) {
-        // Reverse-Z: nothing was drawn here (cleared to the far plane); the composite draws sky.
-        out_radiance = vec4(0.0, 0.0, 0.0, 1.0);
+        // Reverse-Z: nothing was drawn here (cleared to the far plane); the composite draws sky
+        // behind whatever the forward pass blends here (alpha: its coverage, 0 so far).
+        out_radiance = vec4(0.0, 0.0, 0.0, 0.0);
         return;
     }
     vec4 albedo_metallic = texelFetch(gbuffer_albedo_metallic, pixel, 0);

@@ -37,3 +37,8 @@ fn obj_mtl_corpus_never_panics() {
 fn texture_corpus_never_panics() {
     replay("texture", piazza::scene::fuzzing::texture);
 }
+
+#[test]
+fn gltf_corpus_never_panics() {
+    replay("gltf", piazza::scene::fuzzing::gltf);
+}

@@ -50,6 +50,7 @@ fn square() -> MeshData {
         normal: [0.0, 0.0, 1.0],
         uv: [x * 0.5 + 0.5, 0.5 - y * 0.5],
         tangent: [1.0, 0.0, 0.0, 1.0],
+        ..Vertex::default()
     };
     MeshData::new("square", vec![v(-1.0, -1.0), v(1.0, -1.0), v(1.0, 1.0), v(-1.0, 1.0)], vec![0, 1, 2, 0, 2, 3])
 }

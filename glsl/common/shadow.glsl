@@ -9,8 +9,13 @@
 #include "common/shared.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_SHADOW_VIEWS, std430) readonly buffer ShadowViews { ShadowView shadow_views[]; };
-layout(set = 1, binding = 5) uniform sampler2DArray shadow_maps;
-layout(set = 1, binding = 6) uniform samplerCubeArray shadow_cubes;
+// The lighting pass reads the maps from its set 1; the forward pass defines SHADOW_SET 2 (its set
+// 1 is the material's).
+#ifndef SHADOW_SET
+#define SHADOW_SET 1
+#endif
+layout(set = SHADOW_SET, binding = 5) uniform sampler2DArray shadow_maps;
+layout(set = SHADOW_SET, binding = 6) uniform samplerCubeArray shadow_cubes;
 
 const float POINT_NEAR = 0.05; // mirrors render/shadow/views.rs
 

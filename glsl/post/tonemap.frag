@@ -76,6 +76,10 @@ void main() {
             float height = height_fog_amount(frame.camera_position.xyz, frame.camera_position.xyz + dir * 1000.0);
             color = mix(color, frame.fog_color.rgb, max(toward_horizon, height));
         }
+        // Blended surfaces over empty depth (the forward pass): premultiplied colour with its
+        // coverage in alpha, over the sky. Without them the lighting pass left (0, 0, 0, 0).
+        vec4 blended = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0);
+        color = blended.rgb + color * (1.0 - blended.a);
     } else {
         color = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
         if (has_fog) {

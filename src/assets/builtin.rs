@@ -91,7 +91,13 @@ fn vertex(s: &Sample, uv: Vec2) -> Vertex {
     let n = s.normal.normalize();
     let t = (s.dp_du - n * n.dot(s.dp_du)).normalize_or(n.any_orthonormal_vector());
     let w = if n.cross(t).dot(-s.dp_dv) < 0.0 { -1.0 } else { 1.0 };
-    Vertex { position: s.position.into(), normal: n.into(), uv: uv.into(), tangent: t.extend(w).into() }
+    Vertex {
+        position: s.position.into(),
+        normal: n.into(),
+        uv: uv.into(),
+        tangent: t.extend(w).into(),
+        ..Vertex::default()
+    }
 }
 
 fn plane(b: &mut Builder) {

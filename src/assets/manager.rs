@@ -48,6 +48,8 @@ pub struct Assets {
     warnings: Vec<String>,
     /// Where loaded OBJ meshes are kept between runs; `None` parses every time.
     mesh_cache: Option<MeshCache>,
+    /// Loaded glTF files by canonical path (`gltf_assets.rs`).
+    pub(super) gltf_files: HashMap<PathBuf, std::sync::Arc<super::gltf_assets::GltfAsset>>,
 }
 
 impl Default for Assets {
@@ -79,6 +81,7 @@ impl Assets {
             warned: HashSet::new(),
             warnings: Vec::new(),
             mesh_cache: None,
+            gltf_files: HashMap::new(),
         }
     }
 
@@ -93,7 +96,8 @@ impl Assets {
         *self = Assets::new();
     }
 
-    /// A mesh by its scene-file name: `builtin:NAME` or a path to an `.obj` file.
+    /// A mesh by its scene-file name: `builtin:NAME` or a path to an `.obj` file (a glTF is a
+    /// tree of nodes, not one mesh: scene files name it with `gltf`, see [`Assets::load_gltf`]).
     pub fn load_mesh(&mut self, source: &str, base_dir: &Path) -> Result<MeshHandle, AssetError> {
         match source.strip_prefix("builtin:") {
             Some(name) => self.builtin(name),
@@ -136,7 +140,7 @@ impl Assets {
         Ok(self.insert_mesh(key, obj.mesh, materials))
     }
 
-    fn insert_mesh(&mut self, key: PathBuf, mesh: MeshData, materials: Vec<MaterialHandle>) -> MeshHandle {
+    pub(super) fn insert_mesh(&mut self, key: PathBuf, mesh: MeshData, materials: Vec<MaterialHandle>) -> MeshHandle {
         let h = Handle::new(self.meshes.len());
         self.meshes.push(mesh);
         self.mesh_materials.push(materials);
@@ -196,6 +200,11 @@ impl Assets {
         fallback
     }
 
+    /// Adds an already decoded texture (glTF's, keyed by the manager's caller).
+    pub(super) fn insert_texture_data(&mut self, texture: TextureData, grey: bool) -> TextureHandle {
+        self.insert_texture(texture, grey)
+    }
+
     fn insert_texture(&mut self, texture: TextureData, grey: bool) -> TextureHandle {
         let h = Handle::new(self.textures.len());
         self.textures.push(texture);
@@ -253,6 +262,13 @@ impl Assets {
         }
         let h = Handle::new(self.materials.len());
         self.materials.push(m);
+        h
+    }
+
+    /// Registers a material whose textures are already handles (glTF's).
+    pub fn insert_material(&mut self, material: Material) -> MaterialHandle {
+        let h = Handle::new(self.materials.len());
+        self.materials.push(material);
         h
     }
 

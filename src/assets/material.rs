@@ -112,7 +112,17 @@ pub struct Material {
     pub emissive_map: Option<TextureHandle>,
     pub uv_scale: Vec2,
     pub uv_offset: Vec2,
+    /// Radians, counter-clockwise, after the scale and before the offset (KHR_texture_transform).
+    pub uv_rotation: f32,
+    /// Bit `i`: the map at material binding `i + 1` reads the second UV set (glTF texCoord 1).
+    pub uv1_maps: u32,
+    /// Roughness in G and metallic in B of their maps (glTF's packing) instead of both in R.
+    pub packed_metallic_roughness: bool,
+    /// 0 ignores the AO map, 1 applies it fully (glTF occlusion strength).
+    pub occlusion_strength: f32,
     pub alpha_cutoff: Option<f32>,
+    /// Blended over what lies behind (glTF BLEND): drawn by the forward pass, back to front.
+    pub blend: bool,
     pub cull: Cull,
     pub wireframe: bool,
 }
@@ -141,7 +151,12 @@ impl Material {
             emissive_map: None,
             uv_scale: desc.uv_scale,
             uv_offset: desc.uv_offset,
+            uv_rotation: 0.0,
+            uv1_maps: 0,
+            packed_metallic_roughness: false,
+            occlusion_strength: 1.0,
             alpha_cutoff: desc.alpha_cutoff,
+            blend: false,
             cull: desc.cull,
             wireframe: desc.wireframe,
         }

@@ -5,21 +5,34 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
-/// The vertex layout shared by every mesh pipeline (mirrored by the vertex inputs in
-/// `glsl/common/shared.glsl`). Tangent `w` is the bitangent's handedness (+1 or -1).
+/// The vertex layout shared by every mesh pipeline (mirrored by the vertex inputs of
+/// `glsl/gbuffer.vert`). Tangent `w` is the bitangent's handedness (+1 or -1). `uv1` is the second
+/// texture-coordinate set and `color` a linear RGBA vertex colour multiplying the albedo (glTF's
+/// TEXCOORD_1 and COLOR_0); meshes without them keep the defaults (zero, opaque white).
 #[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct Vertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
     pub uv: [f32; 2],
     pub tangent: [f32; 4],
+    pub uv1: [f32; 2],
+    pub color: [f32; 4],
 }
 
-const _: () = assert!(std::mem::size_of::<Vertex>() == 48);
+impl Default for Vertex {
+    /// Everything zero but the colour, which is opaque white (it multiplies the albedo).
+    fn default() -> Self {
+        Vertex { position: [0.0; 3], normal: [0.0; 3], uv: [0.0; 2], tangent: [0.0; 4], uv1: [0.0; 2], color: [1.0; 4] }
+    }
+}
+
+const _: () = assert!(std::mem::size_of::<Vertex>() == 72);
 const _: () = assert!(std::mem::offset_of!(Vertex, normal) == 12);
 const _: () = assert!(std::mem::offset_of!(Vertex, uv) == 24);
 const _: () = assert!(std::mem::offset_of!(Vertex, tangent) == 32);
+const _: () = assert!(std::mem::offset_of!(Vertex, uv1) == 48);
+const _: () = assert!(std::mem::offset_of!(Vertex, color) == 56);
 
 /// A range of the index buffer drawn with one material.
 #[derive(Clone, Debug, PartialEq)]

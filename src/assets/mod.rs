@@ -4,6 +4,8 @@
 pub mod builtin;
 pub mod font;
 pub mod gen;
+pub mod gltf;
+pub mod gltf_assets;
 pub mod handle;
 pub mod manager;
 pub mod material;
@@ -17,10 +19,11 @@ pub mod tangents;
 pub mod texture;
 
 pub use builtin::{builtin_mesh, BUILTIN_NAMES};
+pub use gltf_assets::GltfAsset;
 pub use handle::Handle;
 pub use manager::{AssetError, Assets, MaterialHandle, MeshHandle};
 pub use material::{Cull, Material, MaterialDesc, Shader, TextureHandle};
 pub use mesh::{Aabb, MeshData, Submesh, Vertex};
 pub use obj::{load_obj, parse_obj, ObjError, ObjMesh};
-pub use texture::{TextureData, TextureUsage};
+pub use texture::{SamplerDesc, TextureData, TextureUsage, Wrap};
 pub mod upload;

@@ -257,7 +257,7 @@ fn append(vertices: &mut Vec<Vertex>, indices: &mut Vec<u32>, m: &tobj::Mesh) ->
         let normal =
             if has_normals { [m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]] } else { [0.0; 3] };
         let uv = if has_uvs { [m.texcoords[2 * i], 1.0 - m.texcoords[2 * i + 1]] } else { [0.0; 2] };
-        vertices.push(Vertex { position, normal, uv, tangent: [0.0; 4] });
+        vertices.push(Vertex { position, normal, uv, ..Vertex::default() });
     }
     // Triangles pointing past the vertices tobj gave are dropped rather than trusted.
     let local: Vec<u32> =

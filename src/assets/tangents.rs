@@ -96,7 +96,7 @@ mod tests {
         // A unit quad in XZ facing +Y, corners (-x,-z), (+x,-z), (+x,+z), (-x,+z).
         let pos = [[-0.5, 0.0, -0.5], [0.5, 0.0, -0.5], [0.5, 0.0, 0.5], [-0.5, 0.0, 0.5]];
         let vertices = (0..4)
-            .map(|i| Vertex { position: pos[i], normal: [0.0, 1.0, 0.0], uv: uv[i], tangent: [0.0; 4] })
+            .map(|i| Vertex { position: pos[i], normal: [0.0, 1.0, 0.0], uv: uv[i], ..Vertex::default() })
             .collect();
         (vertices, vec![0, 2, 1, 0, 3, 2])
     }

@@ -22,6 +22,31 @@ impl TextureUsage {
     }
 }
 
+/// How a texture coordinate outside [0, 1] wraps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Wrap {
+    #[default]
+    Repeat,
+    MirroredRepeat,
+    ClampToEdge,
+}
+
+/// How a texture is sampled (glTF's sampler; OBJ and scene textures keep the default: repeat,
+/// trilinear).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct SamplerDesc {
+    pub wrap_u: Wrap,
+    pub wrap_v: Wrap,
+    /// Magnification picks the nearest texel instead of filtering.
+    pub mag_nearest: bool,
+    /// Minification within a level picks the nearest texel.
+    pub min_nearest: bool,
+    /// Between mip levels: nearest level instead of blending two.
+    pub mip_nearest: bool,
+    /// Only level 0 is read (glTF's NEAREST and LINEAR minification filters).
+    pub no_mipmaps: bool,
+}
+
 /// One level of a mip chain: `layers` RGBA8 images of `width` x `height`, one after another.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MipLevel {
@@ -42,6 +67,7 @@ pub struct TextureData {
     pub srgb: bool,
     /// Level 0 first, down to 1x1.
     pub mips: Vec<MipLevel>,
+    pub sampler: SamplerDesc,
 }
 
 impl TextureData {
@@ -55,7 +81,15 @@ impl TextureData {
         usage: TextureUsage,
     ) -> TextureData {
         let mips = mip_chain(width, height, layers, pixels, usage);
-        TextureData { name: name.into(), width, height, layers, srgb: usage.is_srgb(), mips }
+        TextureData {
+            name: name.into(),
+            width,
+            height,
+            layers,
+            srgb: usage.is_srgb(),
+            mips,
+            sampler: SamplerDesc::default(),
+        }
     }
 
     pub fn is_cube(&self) -> bool {

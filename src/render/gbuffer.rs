@@ -67,7 +67,7 @@ impl GBufferPass {
             Shader::Unlit => ("gbuffer unlit", shaders::GBUFFER_UNLIT_FRAG),
         };
         let mut desc = GraphicsPipelineDesc::new(name, shaders::GBUFFER_VERT, fragment);
-        desc.vertex_layout = Some(mesh_vertex_layout(&[0, 1, 2, 3]));
+        desc.vertex_layout = Some(mesh_vertex_layout(&[0, 1, 2, 3, 4, 5]));
         desc.color_formats = vec![ALBEDO_METALLIC_FORMAT, NORMAL_ROUGHNESS_FORMAT, EMISSIVE_AO_FORMAT];
         desc.depth_format = Some(DEPTH_FORMAT);
         desc.depth_test = true;
@@ -128,59 +128,64 @@ impl GBufferPass {
             d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[frame_set], &[]);
         }
         set_viewport(ctx.device, cmd, targets.extent);
-        let mut counters = PassCounters::default();
-        let (mut bound_pipeline, mut bound_material, mut bound_mesh, mut bound_front) = (None, None, None, None);
-        for draw in draws {
-            let (Some(mesh), Some((_, material_set))) = (meshes.get(draw.mesh.0), materials.get(draw.material)) else {
-                continue;
-            };
-            let pipeline = pipelines.get(draw.pipeline, &self.layout, Self::describe)?;
-            unsafe {
-                if bound_pipeline != Some(pipeline) {
-                    d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
-                    bound_pipeline = Some(pipeline);
-                    counters.pipeline_binds += 1;
-                }
-                // A mirroring transform flips the winding, so the front face flips with it.
-                let front = if draw.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
-                if bound_front != Some(front) {
-                    d.cmd_set_front_face(cmd, front);
-                    bound_front = Some(front);
-                }
-                if bound_material != Some(draw.material) {
-                    d.cmd_bind_descriptor_sets(
-                        cmd,
-                        vk::PipelineBindPoint::GRAPHICS,
-                        self.layout.raw,
-                        1,
-                        &[material_set],
-                        &[],
-                    );
-                    bound_material = Some(draw.material);
-                    counters.descriptor_binds += 1;
-                }
-                if bound_mesh != Some(draw.mesh) {
-                    d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                    d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-                    bound_mesh = Some(draw.mesh);
-                    counters.vertex_buffer_binds += 1;
-                }
-                let push = DrawPush { object: draw.object, pad: [0; 3] };
-                d.cmd_push_constants(
-                    cmd,
-                    self.layout.raw,
-                    crate::vk::pipeline::PUSH_STAGES,
-                    0,
-                    bytemuck::bytes_of(&push),
-                );
-                let count = if draw.index_count == 0 { mesh.index_count } else { draw.index_count };
-                d.cmd_draw_indexed(cmd, count, 1, draw.first_index, 0, 0);
-            }
-            counters.draws += 1;
-            counters.triangles +=
-                u64::from(if draw.index_count == 0 { mesh.index_count } else { draw.index_count } / 3);
-        }
+        let counters = record_mesh_draws(ctx, &self.layout, draws, meshes, materials, pipelines, Self::describe)?;
         unsafe { d.cmd_end_rendering(cmd) };
         Ok(counters)
     }
+}
+
+/// Binds and draws `draws` in order inside an open rendering scope whose frame set is bound:
+/// pipeline, front face, material set and vertex buffers each change only when the draw needs
+/// another (shared by the G-buffer and forward passes).
+pub fn record_mesh_draws(
+    ctx: &PassContext,
+    layout: &PipelineLayout,
+    draws: &[MeshDraw],
+    meshes: &[GpuMesh],
+    materials: &Materials,
+    pipelines: &mut MeshPipelines,
+    describe: fn(&PipelineKey) -> GraphicsPipelineDesc,
+) -> VkResult<PassCounters> {
+    let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+    let mut counters = PassCounters::default();
+    let (mut bound_pipeline, mut bound_material, mut bound_mesh, mut bound_front) = (None, None, None, None);
+    for draw in draws {
+        let (Some(mesh), Some((_, material_set))) = (meshes.get(draw.mesh.0), materials.get(draw.material)) else {
+            continue;
+        };
+        let pipeline = pipelines.get(draw.pipeline, layout, describe)?;
+        // SAFETY: `cmd` is recording inside a rendering scope; the mesh buffers and material set
+        // are owned by the renderer and retired only after the frames that used them.
+        unsafe {
+            if bound_pipeline != Some(pipeline) {
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+                bound_pipeline = Some(pipeline);
+                counters.pipeline_binds += 1;
+            }
+            // A mirroring transform flips the winding, so the front face flips with it.
+            let front = if draw.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
+            if bound_front != Some(front) {
+                d.cmd_set_front_face(cmd, front);
+                bound_front = Some(front);
+            }
+            if bound_material != Some(draw.material) {
+                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout.raw, 1, &[material_set], &[]);
+                bound_material = Some(draw.material);
+                counters.descriptor_binds += 1;
+            }
+            if bound_mesh != Some(draw.mesh) {
+                d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
+                d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
+                bound_mesh = Some(draw.mesh);
+                counters.vertex_buffer_binds += 1;
+            }
+            let push = DrawPush { object: draw.object, pad: [0; 3] };
+            d.cmd_push_constants(cmd, layout.raw, crate::vk::pipeline::PUSH_STAGES, 0, bytemuck::bytes_of(&push));
+            let count = if draw.index_count == 0 { mesh.index_count } else { draw.index_count };
+            d.cmd_draw_indexed(cmd, count, 1, draw.first_index, 0, 0);
+        }
+        counters.draws += 1;
+        counters.triangles += u64::from(if draw.index_count == 0 { mesh.index_count } else { draw.index_count } / 3);
+    }
+    Ok(counters)
 }

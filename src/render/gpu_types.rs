@@ -112,9 +112,15 @@ pub struct MaterialUniforms {
     pub params: Vec4,
     /// xy scale, zw offset.
     pub uv_transform: Vec4,
+    /// x cos, y sin of the UV rotation (applied after the scale, before the offset, as
+    /// KHR_texture_transform does); z occlusion strength.
+    pub uv_rotation: Vec4,
+    /// x: bit `i` set when the map at binding `i + 1` reads the second UV set; y: 1 when
+    /// roughness is in G and metallic in B of their maps (glTF's packing), else both read R.
+    pub map_flags: UVec4,
 }
 
-const _: () = assert!(size_of::<MaterialUniforms>() == 64);
+const _: () = assert!(size_of::<MaterialUniforms>() == 96);
 
 /// Push constants of a mesh draw (`DrawPush`).
 #[repr(C)]

@@ -3,12 +3,14 @@
 
 use super::gpu_types::MaterialUniforms;
 use super::scene_input::{Material, MaterialId, TextureId};
+use crate::assets::{SamplerDesc, Wrap};
 use crate::vk::barrier::BufferAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::upload::{upload_buffer, upload_image};
 use crate::vk::{Buffer, Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
-use glam::Vec4;
+use glam::{UVec4, Vec4};
+use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Bindings of the material set (`BINDING_*` in shared.glsl).
@@ -35,15 +37,41 @@ struct MaterialEntry {
 
 pub struct Materials {
     entries: Vec<MaterialEntry>,
-    textures: Vec<Image>,
+    /// Each texture with the index of its sampler in `samplers`.
+    textures: Vec<(Image, usize)>,
     /// White (albedo, roughness, metallic, AO, emissive under its factor) and a flat normal.
     white: Image,
     flat_normal: Image,
-    sampler: Sampler,
+    /// One per distinct [`SamplerDesc`] (index 0 the default: repeat, trilinear), made on demand.
+    samplers: Vec<Sampler>,
+    sampler_index: HashMap<SamplerDesc, usize>,
     pools: Vec<DescriptorPool>,
     sets_in_last_pool: u32,
     pub set_layout: DescriptorSetLayout,
     device: Arc<Device>,
+}
+
+/// The `VkSampler` for `desc`: glTF's wrap and filter modes; anisotropy where the device has it
+/// and the texture is filtered.
+fn make_sampler(device: &Arc<Device>, desc: &SamplerDesc) -> VkResult<Sampler> {
+    let wrap = |w: Wrap| match w {
+        Wrap::Repeat => vk::SamplerAddressMode::REPEAT,
+        Wrap::MirroredRepeat => vk::SamplerAddressMode::MIRRORED_REPEAT,
+        Wrap::ClampToEdge => vk::SamplerAddressMode::CLAMP_TO_EDGE,
+    };
+    let filter = |nearest: bool| if nearest { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
+    let anisotropy = device.features.sampler_anisotropy && !desc.min_nearest && !desc.no_mipmaps;
+    let info = vk::SamplerCreateInfo::default()
+        .mag_filter(filter(desc.mag_nearest))
+        .min_filter(filter(desc.min_nearest))
+        .mipmap_mode(if desc.mip_nearest { vk::SamplerMipmapMode::NEAREST } else { vk::SamplerMipmapMode::LINEAR })
+        .address_mode_u(wrap(desc.wrap_u))
+        .address_mode_v(wrap(desc.wrap_v))
+        .address_mode_w(vk::SamplerAddressMode::REPEAT)
+        .anisotropy_enable(anisotropy)
+        .max_anisotropy(if anisotropy { device.limits.max_sampler_anisotropy.min(8.0) } else { 1.0 })
+        .max_lod(if desc.no_mipmaps { 0.0 } else { vk::LOD_CLAMP_NONE });
+    Sampler::new(device, &format!("material maps {desc:?}"), &info)
 }
 
 fn texel_image(device: &Arc<Device>, name: &str, rgba: [u8; 4]) -> VkResult<Image> {
@@ -63,23 +91,14 @@ impl Materials {
             vec![(BINDING_MATERIAL, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::VERTEX | fragment)];
         bindings.extend(MAP_BINDINGS.iter().map(|&b| (b, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment)));
         let set_layout = DescriptorSetLayout::new(device, "material", &bindings)?;
-        let anisotropy = device.features.sampler_anisotropy;
-        let sampler_info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::LINEAR)
-            .min_filter(vk::Filter::LINEAR)
-            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
-            .address_mode_u(vk::SamplerAddressMode::REPEAT)
-            .address_mode_v(vk::SamplerAddressMode::REPEAT)
-            .address_mode_w(vk::SamplerAddressMode::REPEAT)
-            .anisotropy_enable(anisotropy)
-            .max_anisotropy(if anisotropy { device.limits.max_sampler_anisotropy.min(8.0) } else { 1.0 })
-            .max_lod(vk::LOD_CLAMP_NONE);
+        let default = SamplerDesc::default();
         Ok(Materials {
             entries: Vec::new(),
             textures: Vec::new(),
             white: texel_image(device, "white texel", [255; 4])?,
             flat_normal: texel_image(device, "flat normal texel", [128, 128, 255, 255])?,
-            sampler: Sampler::new(device, "material maps", &sampler_info)?,
+            samplers: vec![make_sampler(device, &default)?],
+            sampler_index: HashMap::from([(default, 0)]),
             pools: Vec::new(),
             sets_in_last_pool: 0,
             set_layout,
@@ -87,7 +106,22 @@ impl Materials {
         })
     }
 
+    /// Uploads a texture sampled with the default sampler (repeat, trilinear).
     pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
+        self.add_texture_sampled(texture, &SamplerDesc::default())
+    }
+
+    /// Uploads a texture that materials sample through `sampler` (one `VkSampler` per distinct
+    /// description, shared).
+    pub fn add_texture_sampled(&mut self, texture: &TextureUpload, sampler: &SamplerDesc) -> VkResult<TextureId> {
+        let sampler = match self.sampler_index.get(sampler) {
+            Some(&i) => i,
+            None => {
+                self.samplers.push(make_sampler(&self.device, sampler)?);
+                self.sampler_index.insert(*sampler, self.samplers.len() - 1);
+                self.samplers.len() - 1
+            }
+        };
         let format = if texture.srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
         let mut desc = ImageDesc::new_2d(
             texture.name,
@@ -107,7 +141,7 @@ impl Materials {
             }
         }
         let levels: Vec<Vec<&[u8]>> = texture.levels.iter().map(|l| vec![*l]).collect();
-        self.textures.push(upload_image(&self.device, &desc, &levels)?);
+        self.textures.push((upload_image(&self.device, &desc, &levels)?, sampler));
         Ok(TextureId(self.textures.len() - 1))
     }
 
@@ -117,7 +151,9 @@ impl Materials {
             albedo: m.albedo,
             emissive: m.emissive.extend(0.0),
             params: Vec4::new(m.roughness, m.metallic, m.normal_scale, m.alpha_cutoff.unwrap_or(0.0)),
-            uv_transform: Vec4::new(m.uv_scale.x, m.uv_scale.y, 0.0, 0.0),
+            uv_transform: Vec4::new(m.uv_scale.x, m.uv_scale.y, m.uv_offset.x, m.uv_offset.y),
+            uv_rotation: Vec4::new(m.uv_rotation.cos(), m.uv_rotation.sin(), m.occlusion_strength, 0.0),
+            map_flags: UVec4::new(m.uv1_maps, m.packed_metallic_roughness as u32, 0, 0),
         };
         let buffer = upload_buffer(
             &self.device,
@@ -127,13 +163,13 @@ impl Materials {
             BufferAccess::ShaderRead,
         )?;
         let set = self.allocate_set(name)?;
-        let map = |id: Option<TextureId>, fallback: &Image| -> VkResult<vk::ImageView> {
+        let map = |id: Option<TextureId>, fallback: &Image| -> VkResult<(vk::ImageView, vk::Sampler)> {
             match id {
-                None => Ok(fallback.view),
+                None => Ok((fallback.view, self.samplers[0].raw)),
                 Some(TextureId(i)) => self
                     .textures
                     .get(i)
-                    .map(|t| t.view)
+                    .map(|(t, s)| (t.view, self.samplers[*s].raw))
                     .ok_or_else(|| VkError::Other(format!("material {name}: no texture {i}"))),
             }
         };
@@ -148,10 +184,10 @@ impl Materials {
         ];
         let mut writes =
             vec![Write::UniformBuffer { binding: BINDING_MATERIAL, buffer: buffer.raw, range: buffer.size }];
-        writes.extend(MAP_BINDINGS.iter().zip(views).map(|(&binding, view)| Write::SampledImage {
+        writes.extend(MAP_BINDINGS.iter().zip(views).map(|(&binding, (view, sampler))| Write::SampledImage {
             binding,
             view,
-            sampler: self.sampler.raw,
+            sampler,
         }));
         update_set(&self.device, set, &writes);
         self.entries.push(MaterialEntry { set, material: *m, _uniforms: buffer });

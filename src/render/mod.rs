@@ -6,6 +6,7 @@ pub mod cull;
 pub mod debug;
 pub mod demo;
 pub mod draw_list;
+pub mod forward;
 pub mod frame;
 pub mod gbuffer;
 pub mod gpu_types;

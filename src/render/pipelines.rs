@@ -13,6 +13,8 @@ use std::sync::Arc;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum MeshPass {
     GBuffer,
+    /// Blended surfaces, after lighting (render/forward.rs).
+    Forward,
 }
 
 /// Everything that makes two mesh pipelines differ.

@@ -5,6 +5,7 @@ use super::cpu_timeline::CpuTimeline;
 use super::cull::{AabbSoa, Frustum};
 use super::debug::{DebugFrame, DebugPass};
 use super::draw_list::{DrawList, KeyIds, SortKey};
+use super::forward::ForwardPass;
 use super::frame::{frame_set_layout, FrameResources};
 use super::gbuffer::{GBufferPass, MeshDraw, PassCounters};
 use super::gpu_types::{
@@ -29,6 +30,7 @@ use super::ssao::SsaoPass;
 use super::targets::Targets;
 use super::tonemap::TonemapPass;
 use crate::assets::upload::GpuMesh;
+use crate::assets::SamplerDesc;
 use crate::assets::{Aabb, MeshData};
 use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
@@ -96,6 +98,7 @@ pub struct Renderer {
     gbuffer: GBufferPass,
     ssao: SsaoPass,
     lighting: LightingPass,
+    forward: ForwardPass,
     tonemap: TonemapPass,
     post_chain: PostChain,
     debug: DebugPass,
@@ -125,6 +128,8 @@ pub struct Renderer {
     candidates: Vec<MeshDraw>,
     draw_list: DrawList,
     draws: Vec<MeshDraw>,
+    /// Where the forward pass's (blended, back-to-front) draws begin in `draws`.
+    forward_start: usize,
     culling: bool,
     culled: u32,
     shadow_draws: u32,
@@ -174,6 +179,7 @@ impl Renderer {
             gbuffer: GBufferPass::new(device, &frame_layout, &materials.set_layout)?,
             ssao: SsaoPass::new(device, &frame_layout, &targets)?,
             lighting: LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?,
+            forward: ForwardPass::new(device, &frame_layout, &materials.set_layout, &shadow_maps)?,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
             debug: DebugPass::new(device, &frame_layout, n)?,
@@ -198,6 +204,7 @@ impl Renderer {
             candidates: Vec::new(),
             draw_list: DrawList::new(),
             draws: Vec::new(),
+            forward_start: 0,
             culling: true,
             culled: 0,
             shadow_draws: 0,
@@ -235,6 +242,11 @@ impl Renderer {
 
     pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
         self.materials.add_texture(texture)
+    }
+
+    /// Uploads a texture that materials sample through `sampler` (glTF wrap and filter modes).
+    pub fn add_texture_sampled(&mut self, texture: &TextureUpload, sampler: &SamplerDesc) -> VkResult<TextureId> {
+        self.materials.add_texture_sampled(texture, sampler)
     }
 
     /// Uploads a six-face cube map (each level holds the faces +X, -X, +Y, -Y, +Z, -Z back to
@@ -413,12 +425,10 @@ impl Renderer {
             let (material, _) = self.materials.get(object.material).ok_or_else(|| {
                 VkError::Other(format!("object {index} names material {} that was never added", object.material.0))
             })?;
-            let pipeline = PipelineKey {
-                pass: MeshPass::GBuffer,
-                shader: material.shader,
-                cull: material.cull,
-                wireframe: material.wireframe,
-            };
+            // Blended materials go to the forward pass; everything else to the G-buffer.
+            let pass = if material.blend { MeshPass::Forward } else { MeshPass::GBuffer };
+            let pipeline =
+                PipelineKey { pass, shader: material.shader, cull: material.cull, wireframe: material.wireframe };
             let (first_index, index_count) = object.index_range.unwrap_or((0, 0));
             self.candidates.push(MeshDraw {
                 object: index as u32,
@@ -433,13 +443,18 @@ impl Renderer {
         for &i in &self.visible {
             let draw = &self.candidates[i as usize];
             let ids = KeyIds {
-                pass: MeshPass::GBuffer as u32,
+                pass: draw.pipeline.pass as u32,
                 pipeline: draw.pipeline.ordinal(),
                 material: draw.material.0 as u32,
                 mesh: draw.mesh.0 as u32,
             };
             let depth = -view.transform_point3(scene.objects[i as usize].world.w_axis.truncate()).z;
-            let key = SortKey::opaque(ids, depth).map_err(|e| VkError::Other(format!("sorting draws: {e}")))?;
+            let key = if draw.pipeline.pass == MeshPass::Forward {
+                SortKey::translucent(ids, depth)
+            } else {
+                SortKey::opaque(ids, depth)
+            };
+            let key = key.map_err(|e| VkError::Other(format!("sorting draws: {e}")))?;
             self.keys[i as usize] = Some(key);
         }
         // Pipeline, then material, then mesh, then front to back: each state changes as rarely
@@ -447,6 +462,9 @@ impl Renderer {
         self.draw_list.rebuild(&self.keys);
         self.draws.clear();
         self.draws.extend(self.draw_list.entries().iter().map(|e| self.candidates[e.draw as usize]));
+        // The forward pass sorts after the G-buffer's, so its draws are the list's tail.
+        self.forward_start =
+            self.draws.iter().position(|d| d.pipeline.pass == MeshPass::Forward).unwrap_or(self.draws.len());
         self.culled = (scene.objects.len() - self.visible.len()) as u32;
         self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(())
@@ -494,6 +512,7 @@ impl Renderer {
                 cubes.max(self.shadow_maps.cubes),
             )?;
             self.lighting.set_shadow_maps(&self.device, &self.shadow_maps);
+            self.forward.set_shadow_maps(&self.device, &self.shadow_maps);
         }
         let half_res = scene.ssao.is_some_and(|s| s.half_res);
         if half_res != self.ao_half_res {
@@ -547,6 +566,7 @@ impl Renderer {
             gbuffer,
             ssao,
             lighting,
+            forward,
             tonemap,
             post_chain,
             debug,
@@ -556,19 +576,27 @@ impl Renderer {
             materials,
             pipelines,
             draws,
+            forward_start,
             ..
         } = self;
+        let (opaque_draws, blended_draws) = draws.split_at(*forward_start);
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
         // The frame, pass by pass, in DESIGN.md's order.
         let shadow_draws =
             ctx.record_pass("shadow", |ctx| shadow.record(ctx, shadow_plan, shadow_maps, set, scene, boxes, meshes))?;
-        let counters =
-            ctx.record_pass("gbuffer", |ctx| gbuffer.record(ctx, targets, set, draws, meshes, materials, pipelines))?;
+        let counters = ctx.record_pass("gbuffer", |ctx| {
+            gbuffer.record(ctx, targets, set, opaque_draws, meshes, materials, pipelines)
+        })?;
         match &scene.ssao {
             Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
             None => lighting.record_neutral_ao(&ctx, targets),
         }
         ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set))?;
+        if !blended_draws.is_empty() {
+            ctx.record_pass("forward", |ctx| {
+                forward.record(ctx, targets, set, blended_draws, meshes, materials, pipelines)
+            })?;
+        }
         let effects: Vec<&PostEffect> = scene.post.iter().filter(|e| PostChain::supports(e)).collect();
         ctx.record_pass("post", |ctx| {
             let extent = targets.extent;

@@ -90,6 +90,18 @@ pub struct Material {
     /// Fragments with alpha below this are discarded; `None` is opaque.
     pub alpha_cutoff: Option<f32>,
     pub uv_scale: glam::Vec2,
+    pub uv_offset: glam::Vec2,
+    /// Radians, counter-clockwise, applied after the scale and before the offset.
+    pub uv_rotation: f32,
+    /// Bit `i` set: the map at material binding `i + 1` (albedo, normal, roughness, metallic,
+    /// AO, emissive) reads the second UV set.
+    pub uv1_maps: u32,
+    /// Roughness in G and metallic in B of their maps (glTF), instead of both in R.
+    pub packed_metallic_roughness: bool,
+    /// Scales the AO map's darkening: 0 ignores it, 1 uses it as is.
+    pub occlusion_strength: f32,
+    /// Drawn blended over what is behind it (glTF BLEND) by the forward pass, not the G-buffer.
+    pub blend: bool,
     pub maps: MaterialMaps,
     pub cull: Cull,
     pub wireframe: bool,
@@ -107,6 +119,12 @@ impl Material {
             normal_scale: 1.0,
             alpha_cutoff: None,
             uv_scale: glam::Vec2::ONE,
+            uv_offset: glam::Vec2::ZERO,
+            uv_rotation: 0.0,
+            uv1_maps: 0,
+            packed_metallic_roughness: false,
+            occlusion_strength: 1.0,
+            blend: false,
             maps: MaterialMaps::default(),
             cull: Cull::Back,
             wireframe: false,

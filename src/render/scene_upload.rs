@@ -35,7 +35,7 @@ impl SceneGpu {
     pub fn upload(renderer: &mut Renderer, assets: &Assets, scene: &Scene) -> VkResult<SceneGpu> {
         let mut textures: Vec<Option<TextureId>> = Vec::new();
         for (handle, t) in assets.textures() {
-            let id = if t.layers == 1 { Some(renderer.add_texture(&upload_of(t))?) } else { None };
+            let id = if t.layers == 1 { Some(renderer.add_texture_sampled(&upload_of(t), &t.sampler)?) } else { None };
             debug_assert_eq!(handle.index(), textures.len());
             textures.push(id);
         }
@@ -51,6 +51,12 @@ impl SceneGpu {
                 normal_scale: m.normal_scale,
                 alpha_cutoff: m.alpha_cutoff,
                 uv_scale: m.uv_scale,
+                uv_offset: m.uv_offset,
+                uv_rotation: m.uv_rotation,
+                uv1_maps: m.uv1_maps,
+                packed_metallic_roughness: m.packed_metallic_roughness,
+                occlusion_strength: m.occlusion_strength,
+                blend: m.blend,
                 maps: MaterialMaps {
                     albedo: texture(m.albedo_map),
                     normal: texture(m.normal_map),

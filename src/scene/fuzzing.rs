@@ -67,3 +67,13 @@ pub fn texture(data: &[u8]) {
     let usage = [TextureUsage::Color, TextureUsage::Normal, TextureUsage::Data][data.len() % 3];
     let _ = texture_from_bytes(data, &path, usage);
 }
+
+/// glTF JSON or GLB bytes, parsed, read (every accessor of every primitive) and turned into
+/// handles and scene objects, without a GPU. External buffers and images resolve under the
+/// nonexistent fuzz folder, so they are missing-file errors and fallbacks, never real files.
+pub fn gltf(data: &[u8]) {
+    let path = Path::new(FUZZ_DIR).join("fuzz.glb");
+    let Ok(model) = crate::assets::gltf::parse_gltf(data, &path) else { return };
+    let _ = model.nodes.iter().filter_map(|n| n.light.as_ref()).map(crate::scene::gltf_nodes::scene_light).count();
+    let _ = model.nodes.iter().filter_map(|n| n.camera.as_ref()).map(crate::scene::gltf_nodes::scene_camera).count();
+}

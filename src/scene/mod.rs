@@ -8,6 +8,7 @@ pub mod clock;
 pub mod environment;
 pub mod file;
 pub mod fuzzing;
+pub mod gltf_nodes;
 pub mod hierarchy;
 pub mod hierarchy_space;
 pub mod light;

@@ -116,7 +116,10 @@ impl<'a> ObjectBuilder<'a> {
                 out.by_name.insert(name.clone(), node);
             }
             let rest = *out.hierarchy.local(node);
-            out.objects.push(Object { name, node, kind, rest, behaviours });
+            out.objects.push(Object { name: name.clone(), node, kind, rest, behaviours });
+            if let Some(file) = &raw.gltf {
+                self.add_gltf(i, file, node, &name, &mut out)?;
+            }
         }
         for (i, b, target) in std::mem::take(&mut self.targets) {
             let mut path = self.path(i, &["behaviours"]);
@@ -142,17 +145,21 @@ impl<'a> ObjectBuilder<'a> {
     }
 
     fn kind(&mut self, i: usize, raw: &RawObject) -> Result<ObjectKind, SceneError> {
-        let set: Vec<&str> =
-            [("mesh", raw.mesh.is_some()), ("light", raw.light.is_some()), ("camera", raw.camera.is_some())]
-                .iter()
-                .filter(|(_, s)| *s)
-                .map(|(n, _)| *n)
-                .collect();
+        let set: Vec<&str> = [
+            ("mesh", raw.mesh.is_some()),
+            ("gltf", raw.gltf.is_some()),
+            ("light", raw.light.is_some()),
+            ("camera", raw.camera.is_some()),
+        ]
+        .iter()
+        .filter(|(_, s)| *s)
+        .map(|(n, _)| *n)
+        .collect();
         if set.len() > 1 {
             return Err(self.error_key(
                 i,
                 &[set[1]],
-                format!("expected at most one of mesh, light, camera, found {}", set.join(" and ")),
+                format!("expected at most one of mesh, gltf, light, camera, found {}", set.join(" and ")),
             ));
         }
         if raw.mesh.is_none() {
@@ -191,6 +198,27 @@ impl<'a> ObjectBuilder<'a> {
             return self.camera(i, c).map(ObjectKind::Camera);
         }
         Ok(ObjectKind::Empty)
+    }
+
+    /// Loads the glTF `file` (relative to the scene file) and adds its nodes under object `i`.
+    /// They get origins like file objects so object indices and origins stay in step.
+    fn add_gltf(&mut self, i: usize, file: &str, node: NodeId, name: &str, out: &mut Built) -> Result<(), SceneError> {
+        let dir = self.src.file.parent().unwrap_or(Path::new("")).to_path_buf();
+        let path = crate::assets::paths::resolve(&dir, file);
+        let asset = self.assets.load_gltf(&path).map_err(|e| self.error(i, &["gltf"], e.to_string()))?;
+        let mut warnings = Vec::new();
+        let target = crate::scene::gltf_nodes::Target {
+            hierarchy: &mut out.hierarchy,
+            objects: &mut out.objects,
+            by_name: &mut out.by_name,
+            warnings: &mut warnings,
+        };
+        let added = crate::scene::gltf_nodes::instantiate(&asset, node, name, target);
+        for w in warnings {
+            self.assets.warn(w);
+        }
+        self.origins.extend((0..added).map(|slot| Origin { parent: Some(i), slot }));
+        Ok(())
     }
 
     fn light(&self, i: usize, l: &RawLight) -> Result<Light, SceneError> {

@@ -28,7 +28,7 @@ pub struct RawScene {
 }
 
 #[derive(Deserialize, Default)]
-#[serde(deny_unknown_fields, expecting = "an object (with name, position, mesh, light, camera, children...)")]
+#[serde(deny_unknown_fields, expecting = "an object (with name, position, mesh, gltf, light, camera, children...)")]
 pub struct RawObject {
     pub name: Option<String>,
     pub position: Option<V3>,
@@ -36,6 +36,8 @@ pub struct RawObject {
     pub scale: Option<Scale>,
     pub look_at: Option<V3>,
     pub mesh: Option<String>,
+    /// A glTF file whose default scene becomes this object's children.
+    pub gltf: Option<String>,
     pub material: Option<String>,
     pub cast_shadows: Option<bool>,
     pub light: Option<RawLight>,

@@ -1,0 +1,66 @@
+// A material's surface at one fragment: every map sampled through its UV set, factors applied,
+// the normal map in the MikkTSpace frame. Shared by the G-buffer (opaque, masked) and the
+// forward pass (blended), so both read a material the same way.
+#ifndef PIAZZA_MATERIAL_SAMPLE_GLSL
+#define PIAZZA_MATERIAL_SAMPLE_GLSL
+#include "common/shared.glsl"
+
+layout(set = SET_MATERIAL, binding = BINDING_MATERIAL) uniform Material { MaterialUniforms material; };
+layout(set = SET_MATERIAL, binding = BINDING_ALBEDO_MAP) uniform sampler2D albedo_map;
+layout(set = SET_MATERIAL, binding = BINDING_NORMAL_MAP) uniform sampler2D normal_map;
+layout(set = SET_MATERIAL, binding = BINDING_ROUGHNESS_MAP) uniform sampler2D roughness_map;
+layout(set = SET_MATERIAL, binding = BINDING_METALLIC_MAP) uniform sampler2D metallic_map;
+layout(set = SET_MATERIAL, binding = BINDING_AO_MAP) uniform sampler2D ao_map;
+layout(set = SET_MATERIAL, binding = BINDING_EMISSIVE_MAP) uniform sampler2D emissive_map;
+
+layout(location = 0) in vec3 in_normal;
+layout(location = 1) in vec4 in_tangent;
+layout(location = 2) in vec2 in_uv;
+layout(location = 3) in vec2 in_uv1;
+layout(location = 4) in vec4 in_color;
+layout(location = 5) in vec3 in_world_position;
+
+struct Surface {
+    vec4 albedo; // linear rgb, a coverage
+    vec3 normal; // world space, unit, facing the viewer's side for two-sided materials
+    float roughness;
+    float metallic;
+    vec3 emissive;
+    float ao;
+};
+
+// The UV set of the map at `binding` (bit binding-1 of map_flags.x picks TEXCOORD_1).
+vec2 map_uv(uint binding) {
+    return (material.map_flags.x & (1u << (binding - 1u))) != 0u ? in_uv1 : in_uv;
+}
+
+Surface sample_surface() {
+    Surface s;
+    s.albedo = material.albedo * in_color * texture(albedo_map, map_uv(BINDING_ALBEDO_MAP));
+    // Green-up tangent-space normal; the bitangent is cross(N, T) * w (see assets/builtin.rs).
+    vec3 N = normalize(in_normal);
+    if (!gl_FrontFacing) {
+        N = -N; // two-sided materials light their back faces from the back
+    }
+    vec3 T = in_tangent.xyz - N * dot(N, in_tangent.xyz);
+    float t_len = length(T);
+    if (t_len > 1e-6) {
+        T /= t_len;
+        vec3 B = cross(N, T) * (in_tangent.w < 0.0 ? -1.0 : 1.0);
+        vec3 m = texture(normal_map, map_uv(BINDING_NORMAL_MAP)).xyz * 2.0 - 1.0;
+        m.xy *= material.params.z;
+        N = normalize(T * m.x + B * m.y + N * max(m.z, 1e-4));
+    }
+    s.normal = N;
+    bool packed = material.map_flags.y != 0u;
+    vec4 r = texture(roughness_map, map_uv(BINDING_ROUGHNESS_MAP));
+    vec4 m = texture(metallic_map, map_uv(BINDING_METALLIC_MAP));
+    s.roughness = material.params.x * (packed ? r.g : r.r);
+    s.metallic = material.params.y * (packed ? m.b : m.r);
+    s.emissive = material.emissive.rgb * texture(emissive_map, map_uv(BINDING_EMISSIVE_MAP)).rgb;
+    // glTF's occlusion strength: 1 + strength * (texel - 1); strength 1 is the texel itself.
+    float ao = texture(ao_map, map_uv(BINDING_AO_MAP)).r;
+    s.ao = 1.0 + material.uv_rotation.z * (ao - 1.0);
+    return s;
+}
+#endif

@@ -1,0 +1,185 @@
+//! A glTF file through the resource manager: its meshes, materials and textures become handles
+//! (each file once, each texture once per usage), and its node tree comes back for the scene
+//! to turn into objects.
+
+use super::gltf::{load_gltf, AlphaMode, GltfError, GltfMaterial, GltfModel, GltfNode, ImageSource, TextureRef};
+use super::manager::{canonical, Assets, MaterialHandle, MeshHandle};
+use super::material::{Cull, Material, Shader, TextureHandle};
+use super::texture::{texture_from_bytes, TextureUsage};
+use glam::Vec2;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A loaded glTF: the default scene's nodes (parents first) and the handle of each glTF mesh.
+#[derive(Debug)]
+pub struct GltfAsset {
+    pub file: PathBuf,
+    pub nodes: Vec<GltfNode>,
+    /// By glTF mesh index.
+    pub meshes: Vec<MeshHandle>,
+    /// Triangles over every mesh (each mesh once), for summaries.
+    pub triangles: usize,
+    pub materials: usize,
+    pub textures: usize,
+}
+
+/// Bits of `Material::uv1_maps`, in material binding order.
+const UV1_ALBEDO: u32 = 1 << 0;
+const UV1_NORMAL: u32 = 1 << 1;
+const UV1_ROUGHNESS: u32 = 1 << 2;
+const UV1_METALLIC: u32 = 1 << 3;
+const UV1_AO: u32 = 1 << 4;
+const UV1_EMISSIVE: u32 = 1 << 5;
+
+impl Assets {
+    /// Loads a `.gltf` or `.glb` once (by canonical path); later calls share the first load.
+    pub fn load_gltf(&mut self, path: &Path) -> Result<Arc<GltfAsset>, GltfError> {
+        let key = canonical(path);
+        if let Some(a) = self.gltf_files.get(&key) {
+            return Ok(a.clone());
+        }
+        let model = load_gltf(path)?;
+        let asset = Arc::new(self.insert_gltf(path, &key, model));
+        self.gltf_files.insert(key, asset.clone());
+        Ok(asset)
+    }
+
+    fn insert_gltf(&mut self, path: &Path, key: &Path, model: GltfModel) -> GltfAsset {
+        for w in &model.warnings {
+            self.warn(w.clone());
+        }
+        let mut textures: Vec<[Option<TextureHandle>; 3]> = vec![[None; 3]; model.textures.len()];
+        let mut material_handles = Vec::with_capacity(model.materials.len());
+        for m in &model.materials {
+            material_handles.push(self.gltf_material(key, &model, m, &mut textures));
+        }
+        let default = self.gltf_material(key, &model, &GltfMaterial::default_material(), &mut textures);
+        let mut triangles = 0;
+        let meshes = model
+            .meshes
+            .into_iter()
+            .enumerate()
+            .map(|(i, m)| {
+                triangles += m.data.triangle_count();
+                let materials = m
+                    .materials
+                    .iter()
+                    .map(|mi| mi.and_then(|i| material_handles.get(i).copied()).unwrap_or(default))
+                    .collect();
+                let mesh_key = PathBuf::from(format!("{}#meshes[{i}]", key.display()));
+                self.insert_mesh(mesh_key, m.data, materials)
+            })
+            .collect();
+        GltfAsset {
+            file: path.to_path_buf(),
+            nodes: model.nodes,
+            meshes,
+            triangles,
+            materials: material_handles.len(),
+            textures: textures.iter().filter(|t| t.iter().any(Option::is_some)).count(),
+        }
+    }
+
+    /// The texture `r` names, decoded for `usage` (once per texture and usage); a missing or
+    /// undecodable image gets the usage's fallback and one warning naming its JSON path.
+    fn gltf_texture(
+        &mut self,
+        model: &GltfModel,
+        r: Option<TextureRef>,
+        usage: TextureUsage,
+        cache: &mut [[Option<TextureHandle>; 3]],
+    ) -> Option<TextureHandle> {
+        let r = r?;
+        let slot = match usage {
+            TextureUsage::Color => 0,
+            TextureUsage::Normal => 1,
+            TextureUsage::Data => 2,
+        };
+        let t = model.textures.get(r.texture)?;
+        if let Some(h) = cache.get(r.texture).and_then(|c| c[slot]) {
+            return Some(h);
+        }
+        let decoded = match &t.image {
+            ImageSource::Bytes(bytes) => {
+                texture_from_bytes(bytes, Path::new(&t.name), usage).map_err(|e| e.to_string())
+            }
+            ImageSource::File(file) => std::fs::read(file)
+                .map_err(|e| format!("cannot read {}: {e}", file.display()))
+                .and_then(|b| texture_from_bytes(&b, file, usage).map_err(|e| e.to_string())),
+        };
+        let h = match decoded {
+            Ok((mut texture, grey, note)) => {
+                if let Some(note) = note {
+                    self.warn(format!("{}: {}: {note}", t.name, t.json_path));
+                }
+                texture.sampler = t.sampler;
+                self.insert_texture_data(texture, grey)
+            }
+            Err(e) => {
+                let fallback = self.fallback(usage);
+                self.warn(format!("{}: {}: {e}; using a fallback texture", t.name, t.json_path));
+                fallback
+            }
+        };
+        if let Some(c) = cache.get_mut(r.texture) {
+            c[slot] = Some(h);
+        }
+        Some(h)
+    }
+
+    fn gltf_material(
+        &mut self,
+        key: &Path,
+        model: &GltfModel,
+        m: &GltfMaterial,
+        cache: &mut [[Option<TextureHandle>; 3]],
+    ) -> MaterialHandle {
+        let mut out = Material::default_material();
+        out.name =
+            format!("{}#{}", key.file_name().map_or_else(String::new, |f| f.to_string_lossy().into_owned()), m.name);
+        out.shader = if m.unlit { Shader::Unlit } else { Shader::Pbr };
+        out.albedo = m.base_color;
+        out.albedo_map = self.gltf_texture(model, m.base_color_texture, TextureUsage::Color, cache);
+        out.normal_map = self.gltf_texture(model, m.normal_texture, TextureUsage::Normal, cache);
+        out.normal_scale = m.normal_scale;
+        out.roughness = m.roughness;
+        out.metallic = m.metallic;
+        let mr = self.gltf_texture(model, m.metallic_roughness_texture, TextureUsage::Data, cache);
+        out.roughness_map = mr;
+        out.metallic_map = mr;
+        out.packed_metallic_roughness = true;
+        out.ao_map = self.gltf_texture(model, m.occlusion_texture, TextureUsage::Data, cache);
+        out.occlusion_strength = m.occlusion_strength;
+        out.emissive = m.emissive;
+        out.emissive_map = self.gltf_texture(model, m.emissive_texture, TextureUsage::Color, cache);
+        let bit = |r: Option<TextureRef>, b: u32| if r.is_some_and(|r| r.tex_coord == 1) { b } else { 0 };
+        out.uv1_maps = bit(m.base_color_texture, UV1_ALBEDO)
+            | bit(m.normal_texture, UV1_NORMAL)
+            | bit(m.metallic_roughness_texture, UV1_ROUGHNESS | UV1_METALLIC)
+            | bit(m.occlusion_texture, UV1_AO)
+            | bit(m.emissive_texture, UV1_EMISSIVE);
+        // piazza has one UV transform per material: the base colour's, else the first map's.
+        let transforms: Vec<_> = m.texture_refs().iter().filter_map(|(_, r)| r.and_then(|r| r.transform)).collect();
+        if let Some(t) = transforms.first() {
+            out.uv_scale = t.scale;
+            out.uv_offset = t.offset;
+            out.uv_rotation = t.rotation;
+            if transforms.iter().any(|o| o != t) {
+                self.warn(format!(
+                    "{}: material \"{}\": maps with different KHR_texture_transforms; all use the first",
+                    key.display(),
+                    m.name
+                ));
+            }
+        } else {
+            out.uv_scale = Vec2::ONE;
+        }
+        match m.alpha {
+            AlphaMode::Opaque => out.albedo.w = 1.0,
+            AlphaMode::Mask(cutoff) => out.alpha_cutoff = Some(cutoff.max(1e-6)),
+            AlphaMode::Blend => out.blend = true,
+        }
+        out.cull = if m.double_sided { Cull::None } else { Cull::Back };
+        self.insert_material(out)
+    }
+}

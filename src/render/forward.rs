@@ -1,0 +1,147 @@
+//! The forward pass: blended (glTF BLEND) surfaces drawn back to front over the lit HDR image,
+//! after the lighting resolve, depth-tested against the opaque depth but not writing it. Each
+//! fragment is shaded with the lighting pass's lights, tiles, shadows and ambient
+//! (`glsl/common/forward_fragment.glsl`) and blended "over" with its coverage in alpha, which
+//! the composite uses to put the sky behind blended surfaces where nothing opaque is.
+
+use super::gbuffer::{record_mesh_draws, MeshDraw, PassCounters};
+use super::gpu_types::DrawPush;
+use super::materials::Materials;
+use super::pass::{set_viewport, PassContext};
+use super::pipelines::{MeshPipelines, PipelineKey};
+use super::scene_input::Shader;
+use super::shadow::maps::ShadowMaps;
+use super::targets::{Targets, DEPTH_FORMAT, HDR_FORMAT};
+use super::vertex_layout::mesh_vertex_layout;
+use crate::assets::upload::GpuMesh;
+use crate::shaders;
+use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::pipeline::{GraphicsPipelineDesc, PipelineLayout};
+use crate::vk::{Device, Sampler, VkResult};
+use ash::vk;
+use std::sync::Arc;
+
+/// Set 2 (`SHADOW_SET` in the shader): the shadow-map array and the shadow cube-map array, at
+/// the bindings shadow.glsl gives them.
+const BINDING_SHADOW_MAPS: u32 = 5;
+const BINDING_SHADOW_CUBES: u32 = 6;
+
+pub struct ForwardPass {
+    pub layout: PipelineLayout,
+    set: vk::DescriptorSet,
+    _pool: DescriptorPool,
+    _set_layout: DescriptorSetLayout,
+    /// Nearest: depth formats are not linearly filterable on lavapipe; PCF is in the shader.
+    sampler: Sampler,
+}
+
+impl ForwardPass {
+    pub fn new(
+        device: &Arc<Device>,
+        frame_layout: &DescriptorSetLayout,
+        material_layout: &DescriptorSetLayout,
+        shadows: &ShadowMaps,
+    ) -> VkResult<ForwardPass> {
+        let fragment = vk::ShaderStageFlags::FRAGMENT;
+        let bindings = [
+            (BINDING_SHADOW_MAPS, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment),
+            (BINDING_SHADOW_CUBES, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment),
+        ];
+        let set_layout = DescriptorSetLayout::new(device, "forward shadow maps", &bindings)?;
+        let pool = DescriptorPool::new(device, "forward", 1, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2)])?;
+        let set = pool.allocate(&set_layout, "forward shadow maps")?;
+        let layout = PipelineLayout::new(
+            device,
+            "forward layout",
+            &[frame_layout.raw, material_layout.raw, set_layout.raw],
+            std::mem::size_of::<DrawPush>() as u32,
+        )?;
+        let sampler = Sampler::nearest_clamp(device, "forward shadow nearest")?;
+        let mut pass = ForwardPass { layout, set, _pool: pool, _set_layout: set_layout, sampler };
+        pass.set_shadow_maps(device, shadows);
+        Ok(pass)
+    }
+
+    /// Points the pass at (new) shadow maps. The device must be idle.
+    pub fn set_shadow_maps(&mut self, device: &Device, shadows: &ShadowMaps) {
+        let s = self.sampler.raw;
+        update_set(
+            device,
+            self.set,
+            &[
+                Write::SampledImage { binding: BINDING_SHADOW_MAPS, view: shadows.maps_2d.view, sampler: s },
+                Write::SampledImage { binding: BINDING_SHADOW_CUBES, view: shadows.cube_maps.view, sampler: s },
+            ],
+        );
+    }
+
+    fn describe(key: &PipelineKey) -> GraphicsPipelineDesc {
+        let (name, fragment) = match key.shader {
+            Shader::Pbr => ("forward", shaders::FORWARD_FRAG),
+            Shader::Unlit => ("forward unlit", shaders::FORWARD_UNLIT_FRAG),
+        };
+        let mut desc = GraphicsPipelineDesc::new(name, shaders::GBUFFER_VERT, fragment);
+        desc.vertex_layout = Some(mesh_vertex_layout(&[0, 1, 2, 3, 4, 5]));
+        desc.color_formats = vec![HDR_FORMAT];
+        desc.depth_format = Some(DEPTH_FORMAT);
+        desc.depth_test = true;
+        // Blended surfaces do not hide what is behind them, nor each other.
+        desc.depth_write = false;
+        desc.alpha_blend = true;
+        desc.dynamic_front_face = true;
+        desc
+    }
+
+    /// Draws `draws` (blended, sorted back to front) over `targets.hdr`. With no draws it
+    /// records nothing at all, so scenes without blending pay nothing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &self,
+        ctx: &PassContext,
+        targets: &mut Targets,
+        frame_set: vk::DescriptorSet,
+        draws: &[MeshDraw],
+        meshes: &[GpuMesh],
+        materials: &Materials,
+        pipelines: &mut MeshPipelines,
+    ) -> VkResult<PassCounters> {
+        if draws.is_empty() {
+            return Ok(PassCounters::default());
+        }
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let barriers = [
+            targets.hdr.transition(ImageAccess::ColorAttachmentWrite),
+            targets.depth.transition(ImageAccess::DepthAttachmentWrite),
+        ];
+        cmd_barriers(d, cmd, &barriers, &[]);
+        let color = [vk::RenderingAttachmentInfo::default()
+            .image_view(targets.hdr.image.view)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::LOAD)
+            .store_op(vk::AttachmentStoreOp::STORE)];
+        let depth = vk::RenderingAttachmentInfo::default()
+            .image_view(targets.depth.image.view)
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::LOAD)
+            .store_op(vk::AttachmentStoreOp::STORE);
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
+            .layer_count(1)
+            .color_attachments(&color)
+            .depth_attachment(&depth);
+        // SAFETY: `cmd` is recording; the attachments were transitioned above; the sets outlive
+        // the frame (their owners retire through the device).
+        unsafe {
+            d.cmd_begin_rendering(cmd, &rendering);
+            let graphics = vk::PipelineBindPoint::GRAPHICS;
+            d.cmd_bind_descriptor_sets(cmd, graphics, self.layout.raw, 0, &[frame_set], &[]);
+            d.cmd_bind_descriptor_sets(cmd, graphics, self.layout.raw, 2, &[self.set], &[]);
+        }
+        set_viewport(ctx.device, cmd, targets.extent);
+        let counters = record_mesh_draws(ctx, &self.layout, draws, meshes, materials, pipelines, Self::describe)?;
+        // SAFETY: closes the scope begun above.
+        unsafe { d.cmd_end_rendering(cmd) };
+        Ok(counters)
+    }
+}
