@@ -86,7 +86,7 @@ fn every_attribute_component_type_converts_as_the_spec_says() {
     let t = b.accessor(&i16s(&[32767, 0, 0, 32767, 0, 32767, 0, -32767, 0, 0, 32767, 32767]), SHORT, 3, "VEC4", true);
     let uv0 = b.accessor(&u16s(&[0, 0, 65535, 0, 0, 65535]), UNSIGNED_SHORT, 3, "VEC2", true);
     let uv1 = b.accessor(&[0, 255, 255, 255, 51, 0, 0, 0], UNSIGNED_BYTE, 3, "VEC2", true);
-    let color_bytes = [255u8, 0, 0, 0, 255, 0, 0, 0, 255, 0, 0, 0];
+    let color_bytes = [255u8, 0, 0, 0, 0, 255, 0, 0, 0, 0, 255, 0];
     let c = b.accessor(&color_bytes, UNSIGNED_BYTE, 3, "VEC3", true);
     b.views[b.accessors[c]["bufferView"].as_u64().unwrap() as usize]["byteStride"] = json!(4);
     let attributes = json!({ "NORMAL": n, "TANGENT": t, "TEXCOORD_0": uv0, "TEXCOORD_1": uv1, "COLOR_0": c });

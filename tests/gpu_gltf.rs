@@ -212,7 +212,7 @@ fn render_model(gpu: &GpuTest, name: &str, eye: [f32; 3], target: [f32; 3]) -> O
     let dir = std::env::temp_dir().join(format!("piazza-gpu-model-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let scene = json!({
-        "environment": { "ambient": [0.25, 0.25, 0.25] },
+        "environment": { "ambient": { "intensity": 0.25 } },
         "objects": [
             { "name": "camera", "position": eye, "look_at": target, "camera": { "fov": 45, "near": 0.01 } },
             { "name": "sun", "rotation": [-50, 30, 0], "light": { "type": "directional", "intensity": 2.5 } },
