@@ -12,6 +12,7 @@ pub mod gltf_nodes;
 pub mod hierarchy;
 pub mod hierarchy_space;
 pub mod light;
+pub mod model_scene;
 pub mod object;
 #[allow(clippy::module_inception)]
 pub mod scene;
