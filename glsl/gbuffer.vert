@@ -23,10 +23,13 @@ layout(location = 4) out vec4 out_color;
 layout(location = 5) out vec3 out_world_position;
 
 // Scale, then rotate, then offset (KHR_texture_transform's order; rotation 0 for OBJ materials).
+// The rotation turns the UVs counter-clockwise in the image (v points down), which is
+// u' = c u + s v, v' = -s u + c v: what the glTF Sample Viewer and three.js do and the
+// TextureTransformTest model's markers check (its README's GLSL matrix is the transpose).
 vec2 transform_uv(vec2 uv) {
     vec2 s = uv * material.uv_transform.xy;
     float c = material.uv_rotation.x, r = material.uv_rotation.y;
-    return vec2(c * s.x - r * s.y, r * s.x + c * s.y) + material.uv_transform.zw;
+    return vec2(c * s.x + r * s.y, -r * s.x + c * s.y) + material.uv_transform.zw;
 }
 
 void main() {

@@ -158,37 +158,46 @@ fn texture_transform_sampler_and_vertex_colour_reach_the_shader() {
     let gpu = GpuTest::new();
     let mut b = Builder::default();
     let prim = quad(&mut b, Some([0.5, 0.5, 0.5, 1.0]));
-    let material = |offset: f32| {
+    let material = |offset: f32, rotation: f32| {
         json!({ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0,
-            "extensions": { "KHR_texture_transform": { "offset": [offset, 0] } } } },
+            "extensions": { "KHR_texture_transform": { "offset": [offset, 0], "rotation": rotation } } } },
             "extensions": { "KHR_materials_unlit": {} } })
     };
     let file = b.gltf(json!({
         "extensionsUsed": ["KHR_materials_unlit", "KHR_texture_transform"],
-        "materials": [material(0.0), material(0.5)],
+        "materials": [material(0.0, 0.0), material(0.5, 0.0), material(0.0, std::f32::consts::FRAC_PI_2)],
         "samplers": [{ "magFilter": 9728, "minFilter": 9728, "wrapS": 10497, "wrapT": 33071 }],
         "images": [{ "uri": red_blue_png() }],
         "textures": [{ "source": 0, "sampler": 0 }],
         "meshes": [
             { "primitives": [{ "attributes": prim["attributes"], "indices": prim["indices"], "material": 0 }] },
             { "primitives": [{ "attributes": prim["attributes"], "indices": prim["indices"], "material": 1 }] },
+            { "primitives": [{ "attributes": prim["attributes"], "indices": prim["indices"], "material": 2 }] },
         ],
         "nodes": [
-            { "mesh": 0, "translation": [0, 0.6, 0], "scale": [1, 0.4, 1] },
-            { "mesh": 1, "translation": [0, -0.6, 0], "scale": [1, 0.4, 1] },
+            { "mesh": 0, "translation": [0, 1.0, 0], "scale": [1, 0.4, 1] },
+            { "mesh": 1, "translation": [0, 0, 0], "scale": [1, 0.4, 1] },
+            { "mesh": 2, "translation": [0, -1.0, 0], "scale": [1, 0.4, 1] },
         ],
-        "scenes": [{ "nodes": [0, 1] }],
+        "scenes": [{ "nodes": [0, 1, 2] }],
     }));
     let (hdr, frame) = render(&gpu, "transform", &file);
-    let at = |x: f32, y: f32| {
-        let (px, py) = pixel(&frame, Vec3::new(x, y, 0.0));
-        hdr.patch_mean_around(px, py, 2)
+    // The texel seen at texture coordinate (u, v) of the quad centred at height `row`.
+    let at = |u: f32, v: f32, row: f32| {
+        let (px, py) = pixel(&frame, Vec3::new(2.0 * u - 1.0, row + (1.0 - 2.0 * v) * 0.4, 0.0));
+        hdr.patch_mean_around(px, py, 1)
     };
     let (red, blue) = (Vec4::new(0.5, 0.0, 0.0, 1.0), Vec4::new(0.0, 0.0, 0.5, 1.0));
     // Untransformed: red on the left, blue on the right, halved by the vertex colour.
-    assert!(close(at(-0.5, 0.6), red) && close(at(0.5, 0.6), blue), "{} {}", at(-0.5, 0.6), at(0.5, 0.6));
+    let (l, r) = (at(0.25, 0.5, 1.0), at(0.75, 0.5, 1.0));
+    assert!(close(l, red) && close(r, blue), "untransformed: {l} {r}");
     // Offset by half: the repeat wrap swaps them (nearest filtering keeps them exact).
-    assert!(close(at(-0.5, -0.6), blue) && close(at(0.5, -0.6), red), "{} {}", at(-0.5, -0.6), at(0.5, -0.6));
+    let (l, r) = (at(0.25, 0.5, 0.0), at(0.75, 0.5, 0.0));
+    assert!(close(l, blue) && close(r, red), "offset: {l} {r}");
+    // A quarter turn counter-clockwise in the image: u' = v, v' = -u, so the colour follows v
+    // (the other direction, u' = -v, would show the opposite colours).
+    let (bottom_left, top_right) = (at(0.25, 0.75, -1.0), at(0.75, 0.25, -1.0));
+    assert!(close(bottom_left, blue) && close(top_right, red), "rotated: {bottom_left} {top_right}");
 }
 
 fn sample_model(name: &str) -> Option<PathBuf> {

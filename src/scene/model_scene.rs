@@ -12,7 +12,7 @@ use crate::assets::Assets;
 use std::path::Path;
 
 /// File extensions (lower case) opened as a bare model instead of a scene file.
-pub const MODEL_EXTENSIONS: &[&str] = &["obj"];
+pub const MODEL_EXTENSIONS: &[&str] = &["obj", "gltf", "glb"];
 
 /// The light and sky a bare model is shown under: a sun from the upper left front, casting
 /// shadows, and a cool ambient fill so the sides turned away from it are not black.
@@ -34,13 +34,25 @@ pub fn is_model_file(path: &Path) -> bool {
 pub fn model_scene(path: &Path, assets: &mut Assets, registry: &ScriptRegistry) -> Result<Scene, SceneError> {
     // Loaded here first so its error reads as the model's own; the scene below finds it loaded.
     let warnings_before = assets.warnings().len();
-    assets.load_mesh(&path.to_string_lossy(), Path::new("")).map_err(|e| SceneError::file(path, e.to_string()))?;
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let is_gltf = ext == "gltf" || ext == "glb";
+    // A glTF's own lights replace the default sun; its first camera (if any) is the active one,
+    // else the framing camera is used as for OBJ.
+    let mut has_lights = false;
+    if is_gltf {
+        let asset = assets.load_gltf(path).map_err(|e| SceneError::file(path, e.detail()))?;
+        has_lights = asset.nodes.iter().any(|n| n.light.is_some());
+    } else {
+        assets.load_mesh(&path.to_string_lossy(), Path::new("")).map_err(|e| SceneError::file(path, e.to_string()))?;
+    }
     let name = path.file_stem().map_or_else(|| "model".to_string(), |s| s.to_string_lossy().into_owned());
     let file_name = path.file_name().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
     // serde_json quotes the names, so any character in a file name is safe in the text.
     let quote = |s: &str| serde_json::to_string(s).unwrap_or_default();
+    let sun = if has_lights { String::new() } else { format!("{DEFAULT_SUN},") };
+    let field = if is_gltf { "gltf" } else { "mesh" };
     let text = format!(
-        "{{ \"name\": {}, {DEFAULT_LOOK},\n  \"objects\": [ {DEFAULT_SUN},\n    {{ \"name\": {}, \"mesh\": {} }} ] }}",
+        "{{ \"name\": {}, {DEFAULT_LOOK},\n  \"objects\": [ {sun}\n    {{ \"name\": {}, \"{field}\": {} }} ] }}",
         quote(&name),
         quote(&name),
         quote(&file_name),

@@ -14,6 +14,16 @@ pub struct GltfError {
 }
 
 impl GltfError {
+    /// The message without the file name: `json.path: what is wrong` (for callers that name
+    /// the file themselves).
+    pub fn detail(&self) -> String {
+        if self.json_path.is_empty() {
+            self.message.clone()
+        } else {
+            format!("{}: {}", self.json_path, self.message)
+        }
+    }
+
     pub fn new(file: &Path, json_path: impl Into<String>, message: impl Into<String>) -> GltfError {
         GltfError { file: file.to_path_buf(), json_path: json_path.into(), message: message.into() }
     }
