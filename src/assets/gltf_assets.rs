@@ -5,10 +5,76 @@
 use super::gltf::{load_gltf, AlphaMode, GltfError, GltfMaterial, GltfModel, GltfNode, ImageSource, TextureRef};
 use super::manager::{canonical, Assets, MaterialHandle, MeshHandle};
 use super::material::{Cull, Material, Shader, TextureHandle};
-use super::texture::{texture_from_bytes, TextureUsage};
+use super::texture::{texture_level0_from_bytes, TextureUsage};
 use glam::Vec2;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+
+/// A texture decoded for one usage: the texture, whether it is greyscale, a note for a warning;
+/// or why it could not be decoded.
+type Decoded = Result<(super::texture::TextureData, bool, Option<String>), String>;
+
+fn slot(usage: TextureUsage) -> usize {
+    match usage {
+        TextureUsage::Color => 0,
+        TextureUsage::Normal => 1,
+        TextureUsage::Data => 2,
+    }
+}
+
+/// Decodes texture `index` of `model` for `usage` (level 0 only but for normal maps: the GPU
+/// builds the other mips).
+fn decode(model: &GltfModel, index: usize, usage: TextureUsage) -> Decoded {
+    let Some(t) = model.textures.get(index) else { return Err(format!("no textures[{index}]")) };
+    match &t.image {
+        ImageSource::Bytes(bytes) => {
+            texture_level0_from_bytes(bytes, Path::new(&t.name), usage).map_err(|e| e.to_string())
+        }
+        ImageSource::File(file) => std::fs::read(file)
+            .map_err(|e| format!("cannot read {}: {e}", file.display()))
+            .and_then(|b| texture_level0_from_bytes(&b, file, usage).map_err(|e| e.to_string())),
+    }
+}
+
+/// Every (texture, usage) the materials use, decoded on all cores at once: image decoding is
+/// most of a textured glTF's load time, and the images are independent.
+fn decode_textures(model: &GltfModel) -> HashMap<(usize, usize), Decoded> {
+    let mut wanted: Vec<(usize, TextureUsage)> = Vec::new();
+    for m in &model.materials {
+        let uses = [
+            (m.base_color_texture, TextureUsage::Color),
+            (m.normal_texture, TextureUsage::Normal),
+            (m.metallic_roughness_texture, TextureUsage::Data),
+            (m.occlusion_texture, TextureUsage::Data),
+            (m.emissive_texture, TextureUsage::Color),
+        ];
+        for (r, usage) in uses {
+            if let Some(r) = r.filter(|r| r.texture < model.textures.len()) {
+                if !wanted.contains(&(r.texture, usage)) {
+                    wanted.push((r.texture, usage));
+                }
+            }
+        }
+    }
+    let next = AtomicUsize::new(0);
+    let out = Mutex::new(HashMap::new());
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get()).min(wanted.len());
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&(texture, usage)) = wanted.get(i) else { break };
+                let d = decode(model, texture, usage);
+                if let Ok(mut map) = out.lock() {
+                    map.insert((texture, slot(usage)), d);
+                }
+            });
+        }
+    });
+    out.into_inner().unwrap_or_default()
+}
 
 /// A loaded glTF: the default scene's nodes (parents first) and the handle of each glTF mesh.
 #[derive(Debug)]
@@ -49,11 +115,12 @@ impl Assets {
             self.warn(w.clone());
         }
         let mut textures: Vec<[Option<TextureHandle>; 3]> = vec![[None; 3]; model.textures.len()];
+        let mut decoded = decode_textures(&model);
         let mut material_handles = Vec::with_capacity(model.materials.len());
         for m in &model.materials {
-            material_handles.push(self.gltf_material(key, &model, m, &mut textures));
+            material_handles.push(self.gltf_material(key, &model, m, &mut textures, &mut decoded));
         }
-        let default = self.gltf_material(key, &model, &GltfMaterial::default_material(), &mut textures);
+        let default = self.gltf_material(key, &model, &GltfMaterial::default_material(), &mut textures, &mut decoded);
         let mut triangles = 0;
         let meshes = model
             .meshes
@@ -88,25 +155,15 @@ impl Assets {
         r: Option<TextureRef>,
         usage: TextureUsage,
         cache: &mut [[Option<TextureHandle>; 3]],
+        decoded: &mut HashMap<(usize, usize), Decoded>,
     ) -> Option<TextureHandle> {
         let r = r?;
-        let slot = match usage {
-            TextureUsage::Color => 0,
-            TextureUsage::Normal => 1,
-            TextureUsage::Data => 2,
-        };
+        let slot = slot(usage);
         let t = model.textures.get(r.texture)?;
         if let Some(h) = cache.get(r.texture).and_then(|c| c[slot]) {
             return Some(h);
         }
-        let decoded = match &t.image {
-            ImageSource::Bytes(bytes) => {
-                texture_from_bytes(bytes, Path::new(&t.name), usage).map_err(|e| e.to_string())
-            }
-            ImageSource::File(file) => std::fs::read(file)
-                .map_err(|e| format!("cannot read {}: {e}", file.display()))
-                .and_then(|b| texture_from_bytes(&b, file, usage).map_err(|e| e.to_string())),
-        };
+        let decoded = decoded.remove(&(r.texture, slot)).unwrap_or_else(|| decode(model, r.texture, usage));
         let h = match decoded {
             Ok((mut texture, grey, note)) => {
                 if let Some(note) = note {
@@ -133,25 +190,26 @@ impl Assets {
         model: &GltfModel,
         m: &GltfMaterial,
         cache: &mut [[Option<TextureHandle>; 3]],
+        decoded: &mut HashMap<(usize, usize), Decoded>,
     ) -> MaterialHandle {
         let mut out = Material::default_material();
         out.name =
             format!("{}#{}", key.file_name().map_or_else(String::new, |f| f.to_string_lossy().into_owned()), m.name);
         out.shader = if m.unlit { Shader::Unlit } else { Shader::Pbr };
         out.albedo = m.base_color;
-        out.albedo_map = self.gltf_texture(model, m.base_color_texture, TextureUsage::Color, cache);
-        out.normal_map = self.gltf_texture(model, m.normal_texture, TextureUsage::Normal, cache);
+        out.albedo_map = self.gltf_texture(model, m.base_color_texture, TextureUsage::Color, cache, decoded);
+        out.normal_map = self.gltf_texture(model, m.normal_texture, TextureUsage::Normal, cache, decoded);
         out.normal_scale = m.normal_scale;
         out.roughness = m.roughness;
         out.metallic = m.metallic;
-        let mr = self.gltf_texture(model, m.metallic_roughness_texture, TextureUsage::Data, cache);
+        let mr = self.gltf_texture(model, m.metallic_roughness_texture, TextureUsage::Data, cache, decoded);
         out.roughness_map = mr;
         out.metallic_map = mr;
         out.packed_metallic_roughness = true;
-        out.ao_map = self.gltf_texture(model, m.occlusion_texture, TextureUsage::Data, cache);
+        out.ao_map = self.gltf_texture(model, m.occlusion_texture, TextureUsage::Data, cache, decoded);
         out.occlusion_strength = m.occlusion_strength;
         out.emissive = m.emissive;
-        out.emissive_map = self.gltf_texture(model, m.emissive_texture, TextureUsage::Color, cache);
+        out.emissive_map = self.gltf_texture(model, m.emissive_texture, TextureUsage::Color, cache, decoded);
         let bit = |r: Option<TextureRef>, b: u32| if r.is_some_and(|r| r.tex_coord == 1) { b } else { 0 };
         out.uv1_maps = bit(m.base_color_texture, UV1_ALBEDO)
             | bit(m.normal_texture, UV1_NORMAL)

@@ -68,6 +68,9 @@ pub struct TextureData {
     /// Level 0 first, down to 1x1.
     pub mips: Vec<MipLevel>,
     pub sampler: SamplerDesc,
+    /// `mips` holds level 0 only and the renderer builds the rest on the GPU (blits), where the
+    /// device can; glTF colour and data maps load this way ([`texture_level0_from_bytes`]).
+    pub gpu_mips: bool,
 }
 
 impl TextureData {
@@ -89,6 +92,7 @@ impl TextureData {
             srgb: usage.is_srgb(),
             mips,
             sampler: SamplerDesc::default(),
+            gpu_mips: false,
         }
     }
 
@@ -196,6 +200,39 @@ pub fn texture_from_bytes(
     };
     let grey = grey_format || pixels.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]);
     Ok((TextureData::from_rgba8(path.display().to_string(), w, h, 1, pixels, usage), grey, note))
+}
+
+/// [`texture_from_bytes`] without the CPU mip chain: level 0 only, `gpu_mips` set, for the
+/// renderer to build the chain with blits (a box filter; sRGB filtered in linear light by the
+/// blit). Normal maps keep the CPU chain, which renormalises.
+pub fn texture_level0_from_bytes(
+    bytes: &[u8],
+    path: &Path,
+    usage: TextureUsage,
+) -> Result<(TextureData, bool, Option<String>), TextureError> {
+    if usage == TextureUsage::Normal {
+        return texture_from_bytes(bytes, path, usage);
+    }
+    let (w, h, pixels, grey_format) = decode_rgba8(bytes, path)?;
+    let (w, h, pixels, note) = match fit_to_max_size(w, h, pixels) {
+        Ok(same) => (same.0, same.1, same.2, None),
+        Err((nw, nh, smaller)) => {
+            let note = format!("is {w} x {h}, above the {MAX_TEXTURE_SIZE} limit per side: downscaled to {nw} x {nh}");
+            (nw, nh, smaller, Some(note))
+        }
+    };
+    let grey = grey_format || pixels.chunks_exact(4).all(|p| p[0] == p[1] && p[1] == p[2]);
+    let texture = TextureData {
+        name: path.display().to_string(),
+        width: w,
+        height: h,
+        layers: 1,
+        srgb: usage.is_srgb(),
+        mips: vec![MipLevel { width: w, height: h, data: pixels }],
+        sampler: SamplerDesc::default(),
+        gpu_mips: true,
+    };
+    Ok((texture, grey, note))
 }
 
 type Rgba8 = (u32, u32, Vec<u8>);

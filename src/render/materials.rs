@@ -3,10 +3,11 @@
 
 use super::gpu_types::MaterialUniforms;
 use super::scene_input::{Material, MaterialId, TextureId};
-use crate::assets::{SamplerDesc, Wrap};
+use crate::assets::mips::mip_chain;
+use crate::assets::{SamplerDesc, TextureUsage, Wrap};
 use crate::vk::barrier::BufferAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::upload::{upload_buffer, upload_image};
+use crate::vk::upload::{can_blit_mips, upload_buffer, upload_image, upload_image_mipmapped};
 use crate::vk::{Buffer, Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
 use glam::{UVec4, Vec4};
@@ -108,12 +109,18 @@ impl Materials {
 
     /// Uploads a texture sampled with the default sampler (repeat, trilinear).
     pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
-        self.add_texture_sampled(texture, &SamplerDesc::default())
+        self.add_texture_sampled(texture, &SamplerDesc::default(), false)
     }
 
     /// Uploads a texture that materials sample through `sampler` (one `VkSampler` per distinct
-    /// description, shared).
-    pub fn add_texture_sampled(&mut self, texture: &TextureUpload, sampler: &SamplerDesc) -> VkResult<TextureId> {
+    /// description, shared). With `gpu_mips`, `texture` holds level 0 only and the chain is
+    /// built by blits (on the CPU where the device cannot blit its format).
+    pub fn add_texture_sampled(
+        &mut self,
+        texture: &TextureUpload,
+        sampler: &SamplerDesc,
+        gpu_mips: bool,
+    ) -> VkResult<TextureId> {
         let sampler = match self.sampler_index.get(sampler) {
             Some(&i) => i,
             None => {
@@ -129,6 +136,9 @@ impl Materials {
             format,
             vk::ImageUsageFlags::SAMPLED,
         );
+        if gpu_mips && texture.levels.len() == 1 {
+            return self.add_texture_gpu_mips(texture, desc, sampler);
+        }
         desc.mip_levels = texture.levels.len() as u32;
         for (i, level) in texture.levels.iter().enumerate() {
             let (w, h) = ((texture.width >> i).max(1), (texture.height >> i).max(1));
@@ -142,6 +152,29 @@ impl Materials {
         }
         let levels: Vec<Vec<&[u8]>> = texture.levels.iter().map(|l| vec![*l]).collect();
         self.textures.push((upload_image(&self.device, &desc, &levels)?, sampler));
+        Ok(TextureId(self.textures.len() - 1))
+    }
+
+    fn add_texture_gpu_mips(
+        &mut self,
+        texture: &TextureUpload,
+        mut desc: ImageDesc,
+        sampler: usize,
+    ) -> VkResult<TextureId> {
+        let (w, h) = (texture.width, texture.height);
+        if texture.levels[0].len() != (w * h * 4) as usize {
+            return Err(VkError::Other(format!("{}: level 0 is not {w}x{h} RGBA8", texture.name)));
+        }
+        desc.mip_levels = 32 - w.max(h).max(1).leading_zeros();
+        let image = if can_blit_mips(&self.device, desc.format) {
+            upload_image_mipmapped(&self.device, &desc, texture.levels[0])?
+        } else {
+            let usage = if texture.srgb { TextureUsage::Color } else { TextureUsage::Data };
+            let chain = mip_chain(w, h, 1, texture.levels[0].to_vec(), usage);
+            let levels: Vec<Vec<&[u8]>> = chain.iter().map(|l| vec![l.data.as_slice()]).collect();
+            upload_image(&self.device, &desc, &levels)?
+        };
+        self.textures.push((image, sampler));
         Ok(TextureId(self.textures.len() - 1))
     }
 

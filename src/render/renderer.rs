@@ -244,9 +244,15 @@ impl Renderer {
         self.materials.add_texture(texture)
     }
 
-    /// Uploads a texture that materials sample through `sampler` (glTF wrap and filter modes).
-    pub fn add_texture_sampled(&mut self, texture: &TextureUpload, sampler: &SamplerDesc) -> VkResult<TextureId> {
-        self.materials.add_texture_sampled(texture, sampler)
+    /// Uploads a texture that materials sample through `sampler` (glTF wrap and filter modes);
+    /// with `gpu_mips`, `texture` is level 0 only and the mip chain is built on the GPU.
+    pub fn add_texture_sampled(
+        &mut self,
+        texture: &TextureUpload,
+        sampler: &SamplerDesc,
+        gpu_mips: bool,
+    ) -> VkResult<TextureId> {
+        self.materials.add_texture_sampled(texture, sampler, gpu_mips)
     }
 
     /// Uploads a six-face cube map (each level holds the faces +X, -X, +Y, -Y, +Z, -Z back to

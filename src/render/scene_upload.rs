@@ -35,7 +35,11 @@ impl SceneGpu {
     pub fn upload(renderer: &mut Renderer, assets: &Assets, scene: &Scene) -> VkResult<SceneGpu> {
         let mut textures: Vec<Option<TextureId>> = Vec::new();
         for (handle, t) in assets.textures() {
-            let id = if t.layers == 1 { Some(renderer.add_texture_sampled(&upload_of(t), &t.sampler)?) } else { None };
+            let id = if t.layers == 1 {
+                Some(renderer.add_texture_sampled(&upload_of(t), &t.sampler, t.gpu_mips)?)
+            } else {
+                None
+            };
             debug_assert_eq!(handle.index(), textures.len());
             textures.push(id);
         }

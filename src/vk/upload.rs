@@ -117,3 +117,82 @@ pub fn upload_image(device: &Arc<Device>, desc: &ImageDesc, levels: &[Vec<&[u8]>
     })?;
     Ok(image)
 }
+
+/// Whether `format` (optimal tiling) can be the source and destination of a linear blit, which
+/// [`upload_image_mipmapped`] needs.
+pub fn can_blit_mips(device: &Device, format: vk::Format) -> bool {
+    // SAFETY: a plain query on the device's own physical device.
+    let props = unsafe { device.instance.raw.get_physical_device_format_properties(device.info.raw, format) };
+    let need = vk::FormatFeatureFlags::BLIT_SRC
+        | vk::FormatFeatureFlags::BLIT_DST
+        | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR;
+    props.optimal_tiling_features.contains(need)
+}
+
+/// A 2D image (one layer) from its level 0, every smaller level built on the GPU by a chain of
+/// linear blits, each level from the one above (sRGB formats filter in linear light, as the
+/// blit converts). `desc.mip_levels` is the whole chain; check [`can_blit_mips`] first.
+pub fn upload_image_mipmapped(device: &Arc<Device>, desc: &ImageDesc, level0: &[u8]) -> VkResult<Image> {
+    let mut desc = desc.clone();
+    desc.usage |= vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC;
+    let image = Image::new(device, &desc)?;
+    let staging = staging(device, desc.name, level0)?;
+    let level = |mip: u32| image.full_range().base_mip_level(mip).level_count(1);
+    let layers = |mip: u32| {
+        vk::ImageSubresourceLayers::default()
+            .aspect_mask(image.aspect)
+            .mip_level(mip)
+            .base_array_layer(0)
+            .layer_count(1)
+    };
+    let corner = |mip: u32| vk::Offset3D {
+        x: (desc.extent.width >> mip).max(1) as i32,
+        y: (desc.extent.height >> mip).max(1) as i32,
+        z: 1,
+    };
+    submit_and_wait(device, &format!("upload {} (GPU mips)", desc.name), |cmd| {
+        let d = &device.raw;
+        let full = image.full_range();
+        cmd_barriers(d, cmd, &[image_barrier(image.raw, full, ImageAccess::Undefined, ImageAccess::TransferDst)], &[]);
+        let copy = vk::BufferImageCopy::default().image_subresource(layers(0)).image_extent(vk::Extent3D {
+            width: desc.extent.width,
+            height: desc.extent.height,
+            depth: 1,
+        });
+        // SAFETY: the region is level 0, which the staging buffer holds exactly; `cmd` is recording.
+        unsafe {
+            d.cmd_copy_buffer_to_image(cmd, staging.raw, image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[copy])
+        };
+        for mip in 1..desc.mip_levels {
+            let src = image_barrier(image.raw, level(mip - 1), ImageAccess::TransferDst, ImageAccess::TransferSrc);
+            cmd_barriers(d, cmd, &[src], &[]);
+            let blit = vk::ImageBlit::default()
+                .src_subresource(layers(mip - 1))
+                .src_offsets([vk::Offset3D::default(), corner(mip - 1)])
+                .dst_subresource(layers(mip))
+                .dst_offsets([vk::Offset3D::default(), corner(mip)]);
+            // SAFETY: level mip-1 is TRANSFER_SRC (barrier above), level mip still TRANSFER_DST.
+            unsafe {
+                d.cmd_blit_image(
+                    cmd,
+                    image.raw,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    image.raw,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[blit],
+                    vk::Filter::LINEAR,
+                )
+            };
+        }
+        let last = desc.mip_levels - 1;
+        let mut to_sampled =
+            vec![image_barrier(image.raw, level(last), ImageAccess::TransferDst, ImageAccess::FragmentSampled)];
+        if last > 0 {
+            let above = image.full_range().base_mip_level(0).level_count(last);
+            to_sampled.push(image_barrier(image.raw, above, ImageAccess::TransferSrc, ImageAccess::FragmentSampled));
+        }
+        cmd_barriers(d, cmd, &to_sampled, &[]);
+        Ok(())
+    })?;
+    Ok(image)
+}
