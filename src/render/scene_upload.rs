@@ -139,6 +139,7 @@ impl SceneGpu {
                 distance: scene.settings.shadow_distance,
             },
             debug: Default::default(),
+            transparent_background: false,
         }
     }
 }
