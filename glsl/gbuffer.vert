@@ -27,8 +27,12 @@ layout(location = 5) out vec3 out_world_position;
 // u' = c u + s v, v' = -s u + c v: what the glTF Sample Viewer and three.js do and the
 // TextureTransformTest model's markers check (its README's GLSL matrix is the transpose).
 vec2 transform_uv(vec2 uv) {
-    vec2 s = uv * material.uv_transform.xy;
     float c = material.uv_rotation.x, r = material.uv_rotation.y;
+    if (r == 0.0 && c == 1.0) {
+        // Unrotated (every OBJ and scene material): the expression as it always was.
+        return uv * material.uv_transform.xy + material.uv_transform.zw;
+    }
+    vec2 s = uv * material.uv_transform.xy;
     return vec2(c * s.x + r * s.y, -r * s.x + c * s.y) + material.uv_transform.zw;
 }
 

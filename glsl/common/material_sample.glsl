@@ -36,7 +36,12 @@ vec2 map_uv(uint binding) {
 
 Surface sample_surface() {
     Surface s;
-    s.albedo = material.albedo * in_color * texture(albedo_map, map_uv(BINDING_ALBEDO_MAP));
+    s.albedo = material.albedo * texture(albedo_map, map_uv(BINDING_ALBEDO_MAP));
+    if (material.map_flags.z != 0u) {
+        // Only where asked (glTF): an interpolated constant white is not exactly 1, and OBJ and
+        // scene materials should stay bit-identical to before vertex colours existed.
+        s.albedo *= in_color;
+    }
     // Green-up tangent-space normal; the bitangent is cross(N, T) * w (see assets/builtin.rs).
     vec3 N = normalize(in_normal);
     if (!gl_FrontFacing) {
@@ -58,9 +63,9 @@ Surface sample_surface() {
     s.roughness = material.params.x * (packed ? r.g : r.r);
     s.metallic = material.params.y * (packed ? m.b : m.r);
     s.emissive = material.emissive.rgb * texture(emissive_map, map_uv(BINDING_EMISSIVE_MAP)).rgb;
-    // glTF's occlusion strength: 1 + strength * (texel - 1); strength 1 is the texel itself.
-    float ao = texture(ao_map, map_uv(BINDING_AO_MAP)).r;
-    s.ao = 1.0 + material.uv_rotation.z * (ao - 1.0);
+    // glTF's occlusion strength k: 1 + k * (texel - 1), written so that k = 1 is the texel exactly.
+    float k = material.uv_rotation.z;
+    s.ao = texture(ao_map, map_uv(BINDING_AO_MAP)).r * k + (1.0 - k);
     return s;
 }
 #endif

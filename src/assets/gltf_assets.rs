@@ -208,6 +208,7 @@ impl Assets {
         out.packed_metallic_roughness = true;
         out.ao_map = self.gltf_texture(model, m.occlusion_texture, TextureUsage::Data, cache, decoded);
         out.occlusion_strength = m.occlusion_strength;
+        out.vertex_colors = true;
         out.emissive = m.emissive;
         out.emissive_map = self.gltf_texture(model, m.emissive_texture, TextureUsage::Color, cache, decoded);
         let bit = |r: Option<TextureRef>, b: u32| if r.is_some_and(|r| r.tex_coord == 1) { b } else { 0 };

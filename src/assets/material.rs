@@ -120,6 +120,8 @@ pub struct Material {
     pub packed_metallic_roughness: bool,
     /// 0 ignores the AO map, 1 applies it fully (glTF occlusion strength).
     pub occlusion_strength: f32,
+    /// The vertex colour multiplies the albedo (glTF materials).
+    pub vertex_colors: bool,
     pub alpha_cutoff: Option<f32>,
     /// Blended over what lies behind (glTF BLEND): drawn by the forward pass, back to front.
     pub blend: bool,
@@ -155,6 +157,7 @@ impl Material {
             uv1_maps: 0,
             packed_metallic_roughness: false,
             occlusion_strength: 1.0,
+            vertex_colors: false,
             alpha_cutoff: desc.alpha_cutoff,
             blend: false,
             cull: desc.cull,

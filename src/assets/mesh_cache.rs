@@ -16,7 +16,7 @@ use std::time::UNIX_EPOCH;
 
 const MAGIC: &[u8; 4] = b"PZMC";
 /// Bumped whenever the entry layout or what the loader produces changes.
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 /// A file an entry depends on, with what it looked like when the entry was written.
 #[derive(Clone, Debug, PartialEq, Eq, Deserialize, Serialize)]

@@ -117,7 +117,8 @@ pub struct MaterialUniforms {
     /// KHR_texture_transform does); z occlusion strength.
     pub uv_rotation: Vec4,
     /// x: bit `i` set when the map at binding `i + 1` reads the second UV set; y: 1 when
-    /// roughness is in G and metallic in B of their maps (glTF's packing), else both read R.
+    /// roughness is in G and metallic in B of their maps (glTF's packing), else both read R;
+    /// z: 1 when the vertex colour multiplies the albedo.
     pub map_flags: UVec4,
 }
 

@@ -186,7 +186,7 @@ impl Materials {
             params: Vec4::new(m.roughness, m.metallic, m.normal_scale, m.alpha_cutoff.unwrap_or(0.0)),
             uv_transform: Vec4::new(m.uv_scale.x, m.uv_scale.y, m.uv_offset.x, m.uv_offset.y),
             uv_rotation: Vec4::new(m.uv_rotation.cos(), m.uv_rotation.sin(), m.occlusion_strength, 0.0),
-            map_flags: UVec4::new(m.uv1_maps, m.packed_metallic_roughness as u32, 0, 0),
+            map_flags: UVec4::new(m.uv1_maps, m.packed_metallic_roughness as u32, m.vertex_colors as u32, 0),
         };
         let buffer = upload_buffer(
             &self.device,

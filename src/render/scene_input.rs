@@ -100,6 +100,8 @@ pub struct Material {
     pub packed_metallic_roughness: bool,
     /// Scales the AO map's darkening: 0 ignores it, 1 uses it as is.
     pub occlusion_strength: f32,
+    /// The vertex colour multiplies the albedo (glTF COLOR_0; white where a mesh has none).
+    pub vertex_colors: bool,
     /// Drawn blended over what is behind it (glTF BLEND) by the forward pass, not the G-buffer.
     pub blend: bool,
     pub maps: MaterialMaps,
@@ -124,6 +126,7 @@ impl Material {
             uv1_maps: 0,
             packed_metallic_roughness: false,
             occlusion_strength: 1.0,
+            vertex_colors: false,
             blend: false,
             maps: MaterialMaps::default(),
             cull: Cull::Back,

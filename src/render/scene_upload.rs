@@ -60,6 +60,7 @@ impl SceneGpu {
                 uv1_maps: m.uv1_maps,
                 packed_metallic_roughness: m.packed_metallic_roughness,
                 occlusion_strength: m.occlusion_strength,
+                vertex_colors: m.vertex_colors,
                 blend: m.blend,
                 maps: MaterialMaps {
                     albedo: texture(m.albedo_map),
