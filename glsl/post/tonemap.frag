@@ -63,6 +63,8 @@ void main() {
     vec2 ndc = vec2(in_uv.x * 2.0 - 1.0, 1.0 - in_uv.y * 2.0);
     float depth = texelFetch(depth_buffer, ivec2(gl_FragCoord.xy), 0).r;
     vec3 color;
+    // How much of the pixel is covered: 1 but where only blended surfaces are (their alpha).
+    float coverage = 0.0;
     bool has_fog = uint(frame.fog_color.w) != FOG_NONE;
     if (depth <= 0.0) {
         // Reverse-Z: nothing drawn. The ray runs from the near plane (depth 1) to the far (0).
@@ -79,7 +81,13 @@ void main() {
         // Blended surfaces over empty depth (the forward pass): premultiplied colour with its
         // coverage in alpha, over the sky. Without them the lighting pass left (0, 0, 0, 0).
         vec4 blended = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0);
-        color = blended.rgb + color * (1.0 - blended.a);
+        coverage = blended.a;
+        if (frame.post.z != 0u) {
+            // Transparent background: the blended colour alone, its coverage in alpha.
+            color = coverage > 0.0 ? blended.rgb / coverage : vec3(0.0);
+        } else {
+            color = blended.rgb + color * (1.0 - coverage);
+        }
     } else {
         color = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
         if (has_fog) {
@@ -89,7 +97,8 @@ void main() {
             color = mix(color, frame.fog_color.rgb, amount);
         }
     }
-    // A transparent background (Render-Fidelity scenarios) leaves alpha 0 where nothing is drawn.
-    float alpha = (depth <= 0.0 && frame.post.z != 0u) ? 0.0 : 1.0;
+    // A transparent background (Render-Fidelity scenarios) leaves alpha 0 where nothing is drawn
+    // (and the coverage of blended surfaces alone).
+    float alpha = (depth <= 0.0 && frame.post.z != 0u) ? coverage : 1.0;
     out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), alpha);
 }
