@@ -440,6 +440,17 @@ fn malformed_files_are_errors_naming_the_json_path() {
     f["meshes"][0]["primitives"][1]["attributes"]["POSITION"] = json!(42);
     expect_error(&f, &["meshes[0].primitives[1].attributes.POSITION", "names accessors[42]"]);
 
+    // Each of these made gltf 1.4.1 unwrap a None (found by tests/harden_mutation.rs).
+    let mut f = good.clone();
+    f["images"] = json!([{ "name": "no source" }]);
+    expect_error(&f, &["images[0]", "expected a uri or a bufferView"]);
+    let mut f = good.clone();
+    f["cameras"] = json!([{ "type": "perspective" }]);
+    expect_error(&f, &["cameras[0]", "no object for its type"]);
+    let mut f = good.clone();
+    f["extensions"] = json!({ "KHR_lights_punctual": { "lights": [{ "type": "spot" }] } });
+    expect_error(&f, &["extensions.KHR_lights_punctual.lights[0]", "needs \"spot\""]);
+
     let mut f = good.clone();
     f["nodes"] = json!([{ "mesh": 0, "children": [0] }]);
     expect_error(&f, &["nodes[0]", "reached twice"]);

@@ -127,3 +127,8 @@ fn mutated_obj_and_mtl_files_never_panic() {
 fn mutated_texture_files_never_panic() {
     run("texture", 0x5eed_0004, 5000, piazza::scene::fuzzing::texture);
 }
+
+#[test]
+fn mutated_gltf_and_glb_files_never_panic() {
+    run("gltf", 0x5eed_0005, 5000, piazza::scene::fuzzing::gltf);
+}

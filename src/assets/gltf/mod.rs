@@ -14,6 +14,7 @@ pub mod geometry;
 pub mod materials;
 pub mod meshes;
 pub mod nodes;
+pub mod precheck;
 
 pub use error::GltfError;
 pub use materials::{AlphaMode, GltfMaterial, GltfTexture, ImageSource, TextureRef, UvTransform};
@@ -99,19 +100,7 @@ fn parse_document(at: At, bytes: &[u8]) -> Result<gltf::Gltf, GltfError> {
         }
     }
     json.extensions_required.clear();
-    // gltf-json 1.4.1's validation indexes the accessor a POSITION names without a bounds check
-    // (mesh.rs, primitive_validate_hook), so a dangling one would panic there: refuse it first.
-    for (m, mesh) in json.meshes.iter().enumerate() {
-        for (p, prim) in mesh.primitives.iter().enumerate() {
-            let position = prim.attributes.get(&gltf::json::validation::Checked::Valid(gltf::Semantic::Positions));
-            if let Some(index) = position.filter(|i| i.value() >= json.accessors.len()) {
-                return Err(at.err(
-                    format!("meshes[{m}].primitives[{p}].attributes.POSITION"),
-                    format!("names accessors[{}], but there are {}", index.value(), json.accessors.len()),
-                ));
-            }
-        }
-    }
+    precheck::precheck(at, &json)?;
     let document = gltf::Document::from_json(json).map_err(|e| crate_error(at, e))?;
     Ok(gltf::Gltf { document, blob: raw.blob })
 }
