@@ -25,9 +25,14 @@
 #include "common/shared.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_SHADOW_VIEWS, std430) readonly buffer ShadowViews { ShadowView shadow_views[]; };
-layout(set = 1, binding = 5) uniform sampler2DArray shadow_maps;
+// The lighting pass reads the maps from its set 1; the forward pass defines SHADOW_SET 2 (its set
+// 1 is the material's).
+#ifndef SHADOW_SET
+#define SHADOW_SET 1
+#endif
+layout(set = SHADOW_SET, binding = 5) uniform sampler2DArray shadow_maps;
 // Every point-light cube's six faces as layers of a 2D array (face f of cube c is layer 6c + f).
-layout(set = 1, binding = 6) uniform sampler2DArray shadow_faces;
+layout(set = SHADOW_SET, binding = 6) uniform sampler2DArray shadow_faces;
 
 const float SHADOW_NEAR = 0.05; // mirrors render/shadow/views.rs (POINT_NEAR, spot near plane)
 // Widest tent (half-width, texels) a PCSS penumbra may ask for, and the blocker search's reach.

@@ -48,7 +48,7 @@ pub const LAYOUTS: &[GpuLayout] = &[
     gpu_layout!(GpuLight, "GpuLight", [position_range, direction_kind, radiance, cone, shadow]),
     gpu_layout!(ShadowView, "ShadowView", [view_proj, params]),
     gpu_layout!(ObjectData, "ObjectData", [model, normal_matrix]),
-    gpu_layout!(MaterialUniforms, "MaterialUniforms", [albedo, emissive, params, uv_transform]),
+    gpu_layout!(MaterialUniforms, "MaterialUniforms", [albedo, emissive, params, uv_transform, uv_rotation, map_flags]),
     gpu_layout!(DrawPush, "DrawPush", [object, pad0, pad1, pad2]),
 ];
 
@@ -169,6 +169,13 @@ pub struct MaterialUniforms {
     pub params: Vec4,
     /// xy scale, zw offset.
     pub uv_transform: Vec4,
+    /// x cos, y sin of the UV rotation (applied after the scale, before the offset, as
+    /// KHR_texture_transform does); z occlusion strength.
+    pub uv_rotation: Vec4,
+    /// x: bit `i` set when the map at binding `i + 1` reads the second UV set; y: 1 when
+    /// roughness is in G and metallic in B of their maps (glTF's packing), else both read R;
+    /// z: 1 when the vertex colour multiplies the albedo.
+    pub map_flags: UVec4,
 }
 
 /// Push constants of a mesh draw (`DrawPush`).
