@@ -213,9 +213,9 @@ fn a_header_edit_rebuilds_the_mesh_pipelines_of_the_shaders_whose_code_changed()
     // in the branch only the lit one compiles.
     let header = dir.join("common/gbuffer_fragment.glsl");
     let source = std::fs::read_to_string(&header).unwrap();
-    let lit = "    out_albedo_metallic = vec4(albedo.rgb, metallic);";
+    let lit = "    out_albedo_metallic = vec4(s.albedo.rgb, s.metallic);";
     assert!(source.contains(lit), "the anchor is in gbuffer_fragment.glsl");
-    std::fs::write(&header, source.replace(lit, "    out_albedo_metallic = vec4(albedo.rgb * 0.5, metallic);"))
+    std::fs::write(&header, source.replace(lit, "    out_albedo_metallic = vec4(s.albedo.rgb * 0.5, s.metallic);"))
         .unwrap();
     let out = sources.recompile(std::slice::from_ref(&header), |s, w| device.shaders.is_current(s, w));
     assert!(out.errors.is_empty(), "{:?}", out.errors);
