@@ -18,6 +18,12 @@
 //! a missing shadow or a changed colour (hundreds of pixels) still fails. Other vector widths
 //! are not covered: lavapipe's 128-bit path crashed in this harness, and it would round
 //! differently anyway.
+//!
+//! The goldens also depend on the CPU lavapipe's JIT targets: blessed on an earlier machine,
+//! they failed on an AMD EPYC (AVX2, no AVX-512) by 203, 2307 and 71 pixels (scene_piazza,
+//! scene_post, scene_shadows; worst channel 23) with the code unchanged (commit 9a85f7f built
+//! and run there). They were re-blessed on that machine, the one CI runs on; a move to another
+//! CPU family needs the same, on purpose and said in the commit.
 
 use piazza::app::headless::load_scene;
 use piazza::render::scene_upload::SceneGpu;
