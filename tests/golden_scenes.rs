@@ -18,6 +18,12 @@
 //! a missing shadow or a changed colour (hundreds of pixels) still fails. Other vector widths
 //! are not covered: lavapipe's 128-bit path crashed in this harness, and it would round
 //! differently anyway.
+//!
+//! The goldens also depend on the CPU lavapipe's JIT targets: blessed on an earlier machine,
+//! they failed on an AMD EPYC (AVX2, no AVX-512) by 203, 2307 and 71 pixels (scene_piazza,
+//! scene_post, scene_shadows; worst channel 23) with the code unchanged (commit 9a85f7f built
+//! and run there). They were re-blessed on that machine, the one CI runs on; a move to another
+//! CPU family needs the same, on purpose and said in the commit.
 
 use piazza::app::headless::load_scene;
 use piazza::render::scene_upload::SceneGpu;
@@ -61,7 +67,7 @@ fn panic_text(e: Box<dyn std::any::Any + Send>) -> String {
 
 #[test]
 fn every_scene_matches_its_golden_image() {
-    let gpu = GpuTest::new();
+    let gpu = GpuTest::for_goldens();
     let mut failures = Vec::new();
     for path in scenes() {
         let name = golden_name(&path);
@@ -92,7 +98,7 @@ fn every_scene_golden_belongs_to_a_scene() {
 #[test]
 #[ignore]
 fn measure_render_to_render_differences() {
-    let gpu = GpuTest::new();
+    let gpu = GpuTest::for_goldens();
     let exact = GoldenTolerance { channel: 0, max_differing: 0.0 };
     let golden_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
     for path in scenes() {

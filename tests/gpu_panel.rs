@@ -5,7 +5,7 @@
 
 use piazza::render::demo::{demo_scene_at, upload_demo_meshes};
 use piazza::render::panel::PanelFrame;
-use piazza::render::readback::{f16_to_f32, linear_to_srgb, srgb_to_linear};
+use piazza::render::readback::{linear_to_srgb, srgb_to_linear};
 use piazza::render::{Pixels, Renderer, RendererDesc};
 use piazza::testing::GpuTest;
 
@@ -109,7 +109,7 @@ fn the_probe_reads_each_target_at_its_pixel_as_a_full_readback_does() {
     let albedo = texel("albedo_metallic", 4);
     assert_eq!(s.albedo, [0, 1, 2].map(|c| srgb_to_linear(albedo[c])));
     assert_eq!(s.metallic, f32::from(albedo[3]) / 255.0);
-    let half = |b: &[u8], i: usize| f16_to_f32(u16::from_le_bytes([b[2 * i], b[2 * i + 1]]));
+    let half = |b: &[u8], i: usize| half::f16::from_le_bytes([b[2 * i], b[2 * i + 1]]).to_f32();
     let normal = texel("normal_roughness", 8);
     assert_eq!(s.normal, [0, 1, 2].map(|i| half(&normal, i)));
     assert_eq!(s.roughness, half(&normal, 3));

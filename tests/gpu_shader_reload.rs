@@ -78,7 +78,7 @@ fn an_edited_shader_rebuilds_only_its_pipelines_and_a_broken_one_changes_nothing
     // The composite's last line swaps red and blue.
     let tonemap = dir.join("post/tonemap.frag");
     let original = std::fs::read_to_string(&tonemap).unwrap();
-    let line = "    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), 1.0);\n";
+    let line = "    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), alpha);\n";
     assert!(original.contains(line), "the test's anchor line is in tonemap.frag");
     let swapped = original.replace(line, &format!("{line}    out_color.rgb = out_color.bgr;\n"));
     std::fs::write(&tonemap, &swapped).unwrap();
@@ -87,7 +87,11 @@ fn an_edited_shader_rebuilds_only_its_pipelines_and_a_broken_one_changes_nothing
     let changed: Vec<_> = out.changed.iter().map(|(s, _)| s.name).collect();
     assert_eq!(changed, vec![shaders::POST_TONEMAP_FRAG.name]);
     let rebuilt = renderer.replace_shaders(&out.changed).unwrap();
-    assert_eq!(rebuilt, vec!["tonemap".to_string()], "only the composite runs tonemap.frag");
+    assert_eq!(
+        rebuilt,
+        vec!["tonemap".to_string(), "tonemap composite".to_string()],
+        "only the tonemap pass's two pipelines (LDR, and HDR for bloom) run tonemap.frag"
+    );
     let after = output(&mut renderer, &frame);
     let d = swapped_difference(&before, &after);
     println!(
@@ -209,9 +213,9 @@ fn a_header_edit_rebuilds_the_mesh_pipelines_of_the_shaders_whose_code_changed()
     // in the branch only the lit one compiles.
     let header = dir.join("common/gbuffer_fragment.glsl");
     let source = std::fs::read_to_string(&header).unwrap();
-    let lit = "    out_albedo_metallic = vec4(albedo.rgb, metallic);";
+    let lit = "    out_albedo_metallic = vec4(s.albedo.rgb, s.metallic);";
     assert!(source.contains(lit), "the anchor is in gbuffer_fragment.glsl");
-    std::fs::write(&header, source.replace(lit, "    out_albedo_metallic = vec4(albedo.rgb * 0.5, metallic);"))
+    std::fs::write(&header, source.replace(lit, "    out_albedo_metallic = vec4(s.albedo.rgb * 0.5, s.metallic);"))
         .unwrap();
     let out = sources.recompile(std::slice::from_ref(&header), |s, w| device.shaders.is_current(s, w));
     assert!(out.errors.is_empty(), "{:?}", out.errors);

@@ -39,7 +39,7 @@ fn line_and_column_stay_exact_after_multi_line_block_comments() {
 fn unknown_field_points_at_its_key_and_lists_the_fields() {
     check(
         "{ \"objects\": [ { \"colour\": 1 } ] }",
-        "scenes/a.jsonc:1:18: objects[0].colour: expected one of name, position, rotation, scale, look_at, mesh, material, \
+        "scenes/a.jsonc:1:18: objects[0].colour: expected one of name, position, rotation, scale, look_at, mesh, gltf, material, \
          cast_shadows, light, camera, behaviours, children, found unknown field \"colour\"",
     );
     check("{ \"nmae\": \"x\" }", "scenes/a.jsonc:1:3: nmae: expected one of name, environment, tonemap, post, settings, materials, script, objects, found unknown field \"nmae\"");
@@ -124,7 +124,7 @@ fn meshes_and_kinds() {
     );
     check(
         "{ \"objects\": [ { \"mesh\": \"builtin:cube\", \"light\": { \"type\": \"point\" } } ] }",
-        "scenes/a.jsonc:1:42: objects[0].light: expected at most one of mesh, light, camera, found mesh and light",
+        "scenes/a.jsonc:1:42: objects[0].light: expected at most one of mesh, gltf, light, camera, found mesh and light",
     );
     check(
         "{ \"objects\": [ { \"material\": \"x\" } ] }",
@@ -180,7 +180,7 @@ fn behaviours_post_settings_and_environment() {
     );
     check(
         "{ \"post\": [ { \"effect\": \"blur\" } ] }",
-        "scenes/a.jsonc:1:25: post[0].effect: expected one of sharpen, edges, ascii, fxaa, found \"blur\"",
+        "scenes/a.jsonc:1:25: post[0].effect: expected one of sharpen, edges, ascii, fxaa, bloom, found \"blur\"",
     );
     check(
         "{ \"post\": [ { \"effect\": \"ascii\", \"cell\": 2 } ] }",
@@ -194,7 +194,7 @@ fn behaviours_post_settings_and_environment() {
         "{ \"settings\": { \"cascades\": -1 } }",
         "scenes/a.jsonc:1:29: settings.cascades: expected a whole number >= 0, found -1",
     );
-    check("{ \"tonemap\": { \"operator\": \"filmic\" } }", "scenes/a.jsonc:1:28: tonemap.operator: expected one of none, reinhard, aces, agx, uncharted2, khronos_neutral, found \"filmic\"");
+    check("{ \"tonemap\": { \"operator\": \"filmic\" } }", "scenes/a.jsonc:1:28: tonemap.operator: expected one of none, reinhard, aces, agx, uncharted2, khronos_neutral, aces_hill, aces_hill_exposure_boost, found \"filmic\"");
     check(
         "{ \"environment\": { \"fog\": { \"mode\": \"linear\", \"density\": 1 } } }",
         "scenes/a.jsonc:1:47: environment.fog.density: linear fog has no density",
@@ -267,6 +267,27 @@ fn shadow_and_ssao_settings_parse_and_are_range_checked() {
 }
 
 #[test]
+fn soft_shadows_parse_per_light_kind_and_are_checked() {
+    let text = r#"{ "objects": [
+        { "name": "sun", "light": { "type": "directional", "shadows": true, "soft": { "size": 3 } } },
+        { "name": "lamp", "light": { "type": "point", "shadows": true, "soft": { "size": 0.3 } } },
+        { "name": "plain", "light": { "type": "spot", "shadows": true } } ] }"#;
+    let scene = load(text).unwrap();
+    let soft: Vec<Option<f32>> = scene.lights().map(|l| l.light.soft.map(|s| s.size)).collect();
+    assert_eq!(soft, vec![Some(3f32.to_radians()), Some(0.3), None], "the sun's angle in radians, sizes in metres");
+    let err = error(r#"{ "objects": [ { "name": "l", "light": { "type": "point", "soft": { "size": 0 } } } ] }"#);
+    assert!(err.contains("objects[0].light.soft.size: expected a number > 0, found 0"), "{err}");
+    let err = error(r#"{ "objects": [ { "name": "l", "light": { "type": "point", "soft": { "radius": 1 } } } ] }"#);
+    assert!(err.contains("objects[0].light.soft") && err.contains("radius"), "{err}");
+    let err =
+        error(r#"{ "objects": [ { "name": "l", "light": { "type": "directional", "soft": { "size": 60 } } } ] }"#);
+    assert!(
+        err.contains("objects[0].light.soft.size: expected a directional light's angular diameter below 45"),
+        "{err}"
+    );
+}
+
+#[test]
 fn height_fog_parses_with_defaults() {
     let text =
         r#"{ "environment": { "fog": { "mode": "exponential", "density": 0.01, "height": { "falloff": 0.5 } } } }"#;
@@ -274,4 +295,70 @@ fn height_fog_parses_with_defaults() {
     assert_eq!((h.base, h.falloff, h.density), (0.0, 0.5, 0.05));
     let err = error(r#"{ "environment": { "fog": { "mode": "linear", "height": { "falloff": 0 } } } }"#);
     assert!(err.contains("environment.fog.height.falloff: expected a number > 0, found 0"), "{err}");
+}
+
+#[test]
+fn bloom_takes_intensity_and_radius_once_and_refuses_what_is_out_of_range() {
+    use piazza::scene::PostEffect;
+    let scene = load("{ \"post\": [ { \"effect\": \"fxaa\" }, { \"effect\": \"bloom\", \"radius\": 2 } ] }").unwrap();
+    assert_eq!(scene.post, vec![PostEffect::Fxaa, PostEffect::Bloom { intensity: 0.04, radius: 2.0 }]);
+    check(
+        "{ \"post\": [ { \"effect\": \"bloom\", \"radius\": 6 } ] }",
+        "scenes/a.jsonc:1:44: post[0].radius: expected a radius above 0 and at most 4 texels, found 6",
+    );
+    check(
+        "{ \"post\": [ { \"effect\": \"bloom\", \"intensity\": 1.5 } ] }",
+        "scenes/a.jsonc:1:47: post[0].intensity: expected a number from 0 to 1, found 1.5",
+    );
+    check(
+        "{ \"post\": [ { \"effect\": \"bloom\", \"strength\": 1 } ] }",
+        "scenes/a.jsonc:1:34: post[0].strength: the bloom effect takes intensity, radius, found strength",
+    );
+    check(
+        "{ \"post\": [ { \"effect\": \"bloom\" }, { \"effect\": \"bloom\" } ] }",
+        "scenes/a.jsonc:1:48: post[1].effect: expected at most one bloom effect (post[0] is one already), found a second",
+    );
+}
+
+#[test]
+fn ascii_palettes_are_read_by_name_or_as_a_list_and_checked() {
+    use piazza::scene::environment::{NamedPalette, Palette, PostEffect};
+    let palette_of = |text: &str| match load(text).expect("a valid scene").post[0] {
+        PostEffect::Ascii(a) => a.palette,
+        other => panic!("expected ascii, got {other:?}"),
+    };
+    assert_eq!(palette_of(r#"{ "post": [ { "effect": "ascii" } ] }"#), Palette::Levels(6));
+    assert_eq!(palette_of(r#"{ "post": [ { "effect": "ascii", "levels": 3 } ] }"#), Palette::Levels(3));
+    assert_eq!(
+        palette_of(r#"{ "post": [ { "effect": "ascii", "palette": "pico8" } ] }"#),
+        Palette::Named(NamedPalette::Pico8)
+    );
+    match palette_of(r#"{ "post": [ { "effect": "ascii", "palette": [[0, 0, 0], [1, 0.5, 0], [1, 1, 1]] } ] }"#) {
+        Palette::List(list) => assert_eq!(list.colors()[1], glam::Vec3::new(1.0, 0.5, 0.0)),
+        other => panic!("expected a list, got {other:?}"),
+    }
+    check(
+        r#"{ "post": [ { "effect": "ascii", "palette": "vga" } ] }"#,
+        "scenes/a.jsonc:1:45: post[0].palette: expected one of cga, ega, pico8, gameboy, found \"vga\"",
+    );
+    check(
+        r#"{ "post": [ { "effect": "ascii", "palette": [[0, 0, 0], [1, 2, 0]] } ] }"#,
+        "scenes/a.jsonc:1:57: post[0].palette[1]: expected a displayable colour (each channel 0 to 1), found [1, 2, 0]",
+    );
+    check(
+        r#"{ "post": [ { "effect": "ascii", "palette": [[0, 0, 0]] } ] }"#,
+        "scenes/a.jsonc:1:45: post[0].palette: expected 2 to 64 colours, found 1",
+    );
+    check(
+        r#"{ "post": [ { "effect": "ascii", "palette": [[0, 0]] } ] }"#,
+        "scenes/a.jsonc:1:46: post[0].palette[0]: expected an RGB colour [r, g, b], found 2 elements",
+    );
+    check(
+        r#"{ "post": [ { "effect": "ascii", "levels": 4, "palette": "cga" } ] }"#,
+        "scenes/a.jsonc:1:47: post[0].palette: give levels or a palette, not both",
+    );
+    check(
+        r#"{ "post": [ { "effect": "edges", "palette": "cga" } ] }"#,
+        "scenes/a.jsonc:1:34: post[0].palette: the edges effect takes threshold, color, found palette",
+    );
 }

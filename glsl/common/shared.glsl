@@ -28,7 +28,7 @@ struct FrameUniforms {
     mat4 inverse_view_proj;
     mat4 view;
     vec4 camera_position;   // xyz world position, w unused
-    vec4 ambient;           // rgb colour x intensity, w unused
+    vec4 ambient;           // rgb colour x intensity (no map), w the prefiltered cube's last mip (0: no map)
     vec4 sky_color;         // rgb, w unused
     vec4 exposure;          // x exposure multiplier, yzw unused
     uvec4 counts;           // x lights, y objects, z light tiles per row, w unused
@@ -37,7 +37,7 @@ struct FrameUniforms {
     mat4 inverse_projection;
     vec4 fog_color;         // rgb linear, w mode (FOG_*)
     vec4 fog_params;        // x start, y end (linear), z density (exponential), w unused
-    uvec4 post;             // x tonemap operator (TONEMAP_*), y skybox bound (0/1), zw unused
+    uvec4 post;             // x tonemap operator (TONEMAP_*), y skybox bound (0/1), z transparent background (0/1), w unused
     vec4 fog_height;        // height fog: x base height, y falloff, z density, w 1 when on
 };
 
@@ -52,6 +52,8 @@ struct FrameUniforms {
 #define TONEMAP_AGX 3u
 #define TONEMAP_UNCHARTED2 4u
 #define TONEMAP_KHRONOS_NEUTRAL 5u
+#define TONEMAP_ACES_HILL 6u
+#define TONEMAP_ACES_HILL_EXPOSURE_BOOST 7u
 
 #define LIGHT_DIRECTIONAL 0u
 #define LIGHT_POINT 1u
@@ -61,15 +63,16 @@ struct GpuLight {
     vec4 position_range;    // xyz world position, w range (point, spot)
     vec4 direction_kind;    // xyz unit direction the light shines along, w kind (as float)
     vec4 radiance;          // rgb colour x intensity, w unused
-    vec4 cone;              // x cos(inner), y cos(outer) (spot), z shadow index (-1: none), w shadow views
-    vec4 shadow;            // x depth bias (world units), y normal bias (texels), z PCF radius (texels)
+    vec4 cone;              // x cos(inner), y cos(outer) (spot), z first shadow view (-1: none), w shadow views
+    vec4 shadow;            // x depth bias, y normal bias (texels), z PCF tent half-width (texels), w PCSS size (0: off)
 };
 
 // One view a shadow map was rendered from. Directional lights own `cone.w` consecutive views
-// (their cascades) starting at `cone.z`; spot lights one; point lights index a cube slot instead.
+// (their cascades) starting at `cone.z`; spot lights one; point lights six (their cube faces).
 struct ShadowView {
     mat4 view_proj;
-    vec4 params;            // x world size of a texel, y cascade's far split (camera distance), z layer
+    vec4 params;            // x texel size (world; per unit view depth if perspective), y cascade split or far plane,
+                            // z layer, w depth range in world units (orthographic) or 0 (perspective)
 };
 
 struct ObjectData {
@@ -82,6 +85,8 @@ struct MaterialUniforms {
     vec4 emissive;          // rgb linear, a unused
     vec4 params;            // x roughness, y metallic, z normal scale, w alpha cutoff (0: opaque)
     vec4 uv_transform;      // xy scale, zw offset
+    vec4 uv_rotation;       // x cos, y sin of the UV rotation (after scale, before offset); z occlusion strength
+    uvec4 map_flags;        // x bit i: map at binding i+1 reads the second UV set; y 1: roughness in G and metallic in B (glTF); z 1: vertex colour multiplies albedo
 };
 
 // Push constants of mesh draws.

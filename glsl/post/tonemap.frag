@@ -10,6 +10,12 @@ layout(set = 1, binding = 0) uniform sampler2D hdr;
 layout(set = 1, binding = 1) uniform sampler2D depth_buffer;
 layout(set = 1, binding = 2) uniform samplerCube skybox;
 
+// Which part runs (`TonemapStage` in src/render/tonemap.rs): with bloom the composite writes HDR
+// radiance, bloom runs on it, and the tonemap reads the result back from `hdr`.
+layout(push_constant) uniform TonemapPush { uint stage; } push;
+const uint STAGE_COMPOSITE_ONLY = 1u;
+const uint STAGE_TONEMAP_ONLY = 2u;
+
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_color;
 
@@ -60,9 +66,16 @@ float height_fog_amount(vec3 from, vec3 to) {
 }
 
 void main() {
+    if (push.stage == STAGE_TONEMAP_ONLY) {
+        vec3 composited = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
+        out_color = vec4(tonemap(composited * frame.exposure.x, frame.post.x), 1.0);
+        return;
+    }
     vec2 ndc = vec2(in_uv.x * 2.0 - 1.0, 1.0 - in_uv.y * 2.0);
     float depth = texelFetch(depth_buffer, ivec2(gl_FragCoord.xy), 0).r;
     vec3 color;
+    // How much of the pixel is covered: 1 but where only blended surfaces are (their alpha).
+    float coverage = 0.0;
     bool has_fog = uint(frame.fog_color.w) != FOG_NONE;
     if (depth <= 0.0) {
         // Reverse-Z: nothing drawn. The ray runs from the near plane (depth 1) to the far (0).
@@ -76,6 +89,16 @@ void main() {
             float height = height_fog_amount(frame.camera_position.xyz, frame.camera_position.xyz + dir * 1000.0);
             color = mix(color, frame.fog_color.rgb, max(toward_horizon, height));
         }
+        // Blended surfaces over empty depth (the forward pass): premultiplied colour with its
+        // coverage in alpha, over the sky. Without them the lighting pass left (0, 0, 0, 0).
+        vec4 blended = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0);
+        coverage = blended.a;
+        if (frame.post.z != 0u) {
+            // Transparent background: the blended colour alone, its coverage in alpha.
+            color = coverage > 0.0 ? blended.rgb / coverage : vec3(0.0);
+        } else {
+            color = blended.rgb + color * (1.0 - coverage);
+        }
     } else {
         color = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
         if (has_fog) {
@@ -85,5 +108,12 @@ void main() {
             color = mix(color, frame.fog_color.rgb, amount);
         }
     }
-    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), 1.0);
+    if (push.stage == STAGE_COMPOSITE_ONLY) {
+        out_color = vec4(color, 1.0);
+        return;
+    }
+    // A transparent background (Render-Fidelity scenarios) leaves alpha 0 where nothing is drawn
+    // (and the coverage of blended surfaces alone).
+    float alpha = (depth <= 0.0 && frame.post.z != 0u) ? coverage : 1.0;
+    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), alpha);
 }

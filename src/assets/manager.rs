@@ -23,10 +23,18 @@ pub type MaterialHandle = Handle<Material>;
 pub enum AssetError {
     #[error("expected one of builtin:{}, found \"builtin:{0}\"", super::builtin::BUILTIN_NAMES.join(", builtin:"))]
     UnknownBuiltin(String),
-    #[error("cannot load {}: {source}", path.display())]
+    #[error("{}", obj_message(.path, .source))]
     Obj { path: PathBuf, source: ObjError },
     #[error("cannot load {}: only .obj meshes are supported", .0.display())]
     UnsupportedMesh(PathBuf),
+}
+
+/// A malformed line names its file and line itself; other OBJ errors get the path in front.
+fn obj_message(path: &Path, source: &ObjError) -> String {
+    match source {
+        ObjError::Syntax { .. } => source.to_string(),
+        _ => format!("cannot load {}: {source}", path.display()),
+    }
 }
 
 /// Every mesh, texture and material a scene uses, in CPU memory.
@@ -48,6 +56,8 @@ pub struct Assets {
     warnings: Vec<String>,
     /// Where loaded OBJ meshes are kept between runs; `None` parses every time.
     mesh_cache: Option<MeshCache>,
+    /// Loaded glTF files by canonical path (`gltf_assets.rs`).
+    pub(super) gltf_files: HashMap<PathBuf, std::sync::Arc<super::gltf_assets::GltfAsset>>,
 }
 
 impl Default for Assets {
@@ -79,6 +89,7 @@ impl Assets {
             warned: HashSet::new(),
             warnings: Vec::new(),
             mesh_cache: None,
+            gltf_files: HashMap::new(),
         }
     }
 
@@ -93,7 +104,8 @@ impl Assets {
         *self = Assets::new();
     }
 
-    /// A mesh by its scene-file name: `builtin:NAME` or a path to an `.obj` file.
+    /// A mesh by its scene-file name: `builtin:NAME` or a path to an `.obj` file (a glTF is a
+    /// tree of nodes, not one mesh: scene files name it with `gltf`, see [`Assets::load_gltf`]).
     pub fn load_mesh(&mut self, source: &str, base_dir: &Path) -> Result<MeshHandle, AssetError> {
         match source.strip_prefix("builtin:") {
             Some(name) => self.builtin(name),
@@ -136,7 +148,7 @@ impl Assets {
         Ok(self.insert_mesh(key, obj.mesh, materials))
     }
 
-    fn insert_mesh(&mut self, key: PathBuf, mesh: MeshData, materials: Vec<MaterialHandle>) -> MeshHandle {
+    pub(super) fn insert_mesh(&mut self, key: PathBuf, mesh: MeshData, materials: Vec<MaterialHandle>) -> MeshHandle {
         let h = Handle::new(self.meshes.len());
         self.meshes.push(mesh);
         self.mesh_materials.push(materials);
@@ -144,10 +156,11 @@ impl Assets {
         h
     }
 
-    /// Records a warning once (the same text twice is one warning) and logs it.
+    /// Records a warning once (the same text twice is one warning). It is not logged here: the
+    /// scene collects it and the command that loaded the scene prints it, once.
     pub fn warn(&mut self, message: String) {
         if self.warned.insert(message.clone()) {
-            log::warn!("{message}");
+            log::debug!("asset warning: {message}");
             self.warnings.push(message);
         }
     }
@@ -194,6 +207,11 @@ impl Assets {
             path.display()
         ));
         fallback
+    }
+
+    /// Adds an already decoded texture (glTF's, keyed by the manager's caller).
+    pub(super) fn insert_texture_data(&mut self, texture: TextureData, grey: bool) -> TextureHandle {
+        self.insert_texture(texture, grey)
     }
 
     fn insert_texture(&mut self, texture: TextureData, grey: bool) -> TextureHandle {
@@ -253,6 +271,13 @@ impl Assets {
         }
         let h = Handle::new(self.materials.len());
         self.materials.push(m);
+        h
+    }
+
+    /// Registers a material whose textures are already handles (glTF's).
+    pub fn insert_material(&mut self, material: Material) -> MaterialHandle {
+        let h = Handle::new(self.materials.len());
+        self.materials.push(material);
         h
     }
 

@@ -1,15 +1,19 @@
 //! The frame: targets, passes, GPU structs and readback. Depends on `vk` and on plain scene data.
 
 pub mod ascii;
+pub mod ascii_dither;
+pub mod bloom;
 pub mod cpu_timeline;
 pub mod cull;
 pub mod debug;
 pub mod demo;
 pub mod draw_list;
+pub mod forward;
 pub mod frame;
 pub mod gbuffer;
 pub mod gpu_types;
 pub mod hud;
+pub mod ibl;
 pub mod light_tiles;
 pub mod lighting;
 pub mod materials;
@@ -18,8 +22,10 @@ pub mod pass;
 pub mod pipelines;
 pub mod post_chain;
 pub mod present;
+pub mod present_draw;
 pub mod probe;
 pub mod readback;
+pub mod recovery;
 pub mod renderer;
 pub mod scene_input;
 pub mod scene_upload;

@@ -3,7 +3,7 @@
 //! so probing never stalls the frame. The viewer's workbench panel shows what it read.
 
 use super::pass::PassContext;
-use super::readback::{f16_to_f32, srgb_to_linear};
+use super::readback::srgb_to_linear;
 use super::targets::Targets;
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess, ImageAccess};
 use crate::vk::{Buffer, BufferDesc, Device, VkResult};
@@ -122,7 +122,7 @@ impl ProbeReadback {
 }
 
 fn decode(b: &[u8], pixel: (u32, u32), frame: u64) -> ProbeSample {
-    let half = |at: usize| f16_to_f32(u16::from_le_bytes([b[at], b[at + 1]]));
+    let half = |at: usize| half::f16::from_le_bytes([b[at], b[at + 1]]).to_f32();
     let halves = |at: usize| [half(at), half(at + 2), half(at + 4), half(at + 6)];
     let [nx, ny, nz, roughness] = halves(8);
     let [ex, ey, ez, material_ao] = halves(16);

@@ -40,6 +40,18 @@ pub fn read_target(device: &Arc<Device>, target: &mut Target) -> VkResult<Pixels
 /// Copies mip 0 of `layer` of `image`, last used as `access`, into host memory and puts the image
 /// back as it was.
 pub fn read_image_layer(device: &Arc<Device>, image: &Image, access: &mut ImageAccess, layer: u32) -> VkResult<Pixels> {
+    read_image_level(device, image, access, layer, 0)
+}
+
+/// Copies mip `mip` of `layer` of `image`, last used as `access` (every mip), into host memory
+/// and puts the image back as it was.
+pub fn read_image_level(
+    device: &Arc<Device>,
+    image: &Image,
+    access: &mut ImageAccess,
+    layer: u32,
+    mip: u32,
+) -> VkResult<Pixels> {
     let texel = bytes_per_texel(image.format)
         .ok_or_else(|| VkError::Other(format!("{}: cannot read back format {:?}", image.name, image.format)))?;
     if *access == ImageAccess::Undefined {
@@ -48,7 +60,10 @@ pub fn read_image_layer(device: &Arc<Device>, image: &Image, access: &mut ImageA
     if layer >= image.layers {
         return Err(VkError::Other(format!("{}: no layer {layer} (it has {})", image.name, image.layers)));
     }
-    let (width, height) = (image.extent.width, image.extent.height);
+    if mip >= image.mip_levels {
+        return Err(VkError::Other(format!("{}: no mip {mip} (it has {})", image.name, image.mip_levels)));
+    }
+    let (width, height) = ((image.extent.width >> mip).max(1), (image.extent.height >> mip).max(1));
     let size = width as u64 * height as u64 * texel as u64;
     let mut buffer = Buffer::new(
         device,
@@ -65,7 +80,11 @@ pub fn read_image_layer(device: &Arc<Device>, image: &Image, access: &mut ImageA
         cmd_barriers(&device.raw, cmd, &[image_barrier(image.raw, range, restore, ImageAccess::TransferSrc)], &[]);
         let region = vk::BufferImageCopy::default()
             .image_subresource(
-                vk::ImageSubresourceLayers::default().aspect_mask(image.aspect).base_array_layer(layer).layer_count(1),
+                vk::ImageSubresourceLayers::default()
+                    .aspect_mask(image.aspect)
+                    .mip_level(mip)
+                    .base_array_layer(layer)
+                    .layer_count(1),
             )
             .image_extent(vk::Extent3D { width, height, depth: 1 });
         // SAFETY: the buffer holds the whole level; `cmd` is recording.
@@ -111,7 +130,7 @@ impl Pixels {
             vk::Format::R16G16B16A16_SFLOAT => self
                 .bytes
                 .chunks_exact(8)
-                .map(|c| [0, 1, 2, 3].map(|i| f16_to_f32(u16::from_le_bytes([c[2 * i], c[2 * i + 1]]))))
+                .map(|c| [0, 1, 2, 3].map(|i| half::f16::from_le_bytes([c[2 * i], c[2 * i + 1]]).to_f32()))
                 .collect(),
             vk::Format::R32G32B32A32_SFLOAT => self
                 .bytes
@@ -157,31 +176,19 @@ pub fn linear_to_srgb(c: f32) -> u8 {
     (s * 255.0).round() as u8
 }
 
-/// IEEE 754 half to single precision (no dependency for one conversion).
-pub fn f16_to_f32(h: u16) -> f32 {
-    let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
-    let exponent = i32::from((h >> 10) & 0x1f);
-    let mantissa = f32::from(h & 0x3ff);
-    match exponent {
-        0 => sign * mantissa * 2f32.powi(-24),
-        31 if mantissa == 0.0 => sign * f32::INFINITY,
-        31 => f32::NAN,
-        e => sign * (1.0 + mantissa / 1024.0) * 2f32.powi(e - 15),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn half_floats_decode() {
-        assert_eq!(f16_to_f32(0x3c00), 1.0);
-        assert_eq!(f16_to_f32(0xc000), -2.0);
-        assert_eq!(f16_to_f32(0x3555), 0.333_251_95);
-        assert_eq!(f16_to_f32(0x0001), 2f32.powi(-24));
-        assert!(f16_to_f32(0x7c00).is_infinite());
-        assert!(f16_to_f32(0x7e00).is_nan());
+    fn half_float_targets_decode_to_linear_values() {
+        let halves: [u16; 4] = [0x3c00, 0xc000, 0x3555, 0x7c00]; // 1, -2, 0.333, +inf
+        let bytes = halves.iter().flat_map(|h| h.to_le_bytes()).collect();
+        let pixels = Pixels { width: 1, height: 1, format: vk::Format::R16G16B16A16_SFLOAT, bytes };
+        let [r, g, b, a] = pixels.to_linear()[0];
+        assert_eq!((r, g), (1.0, -2.0));
+        assert_eq!(b, 0.333_251_95);
+        assert!(a.is_infinite());
     }
 
     #[test]

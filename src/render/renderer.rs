@@ -1,10 +1,12 @@
 //! The renderer: owns the targets, the passes and the frames in flight, and records a frame as
 //! the list of passes in DESIGN.md's order (those built so far).
 
+use super::bloom::BloomPass;
 use super::cpu_timeline::CpuTimeline;
 use super::cull::{AabbSoa, Frustum};
 use super::debug::{DebugFrame, DebugPass};
 use super::draw_list::{DrawList, KeyIds, SortKey};
+use super::forward::ForwardPass;
 use super::frame::{frame_set_layout, FrameResources};
 use super::gbuffer::{GBufferPass, MeshDraw, PassCounters};
 use super::gpu_types::{
@@ -12,6 +14,7 @@ use super::gpu_types::{
     LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
 };
 use super::hud::HudPass;
+use super::ibl::{EnvironmentId, IblDesc, IblState, SkyBinding};
 use super::light_tiles::LightTiles;
 use super::lighting::LightingPass;
 use super::materials::{Materials, TextureUpload};
@@ -19,9 +22,11 @@ use super::panel::{PanelFrame, PanelPass};
 use super::pass::PassContext;
 use super::pipelines::{MeshPass, MeshPipelines, PipelineKey};
 use super::post_chain::{PostChain, Source};
-use super::present::{record_present_blit, PresentTarget};
+use super::present::{record_present, PresentTarget};
+use super::present_draw::{DrawTarget, PresentDrawPass};
 use super::probe::{ProbeReadback, ProbeSample};
 use super::readback::{read_target, Pixels};
+use super::recovery::{injected, recover, FaultPoint};
 use super::scene_input::CubeMapId;
 use super::scene_input::{LightKind, Material, MaterialId, MeshId, RenderScene, TextureId};
 use super::shadow::maps::ShadowMaps;
@@ -30,8 +35,9 @@ use super::shadow::ShadowPass;
 use super::split::{SplitCompose, SplitStep};
 use super::ssao::SsaoPass;
 use super::targets::Targets;
-use super::tonemap::TonemapPass;
+use super::tonemap::{TonemapPass, TonemapStage};
 use crate::assets::upload::GpuMesh;
+use crate::assets::SamplerDesc;
 use crate::assets::{Aabb, MeshData};
 use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
 use crate::vk::descriptor::{DescriptorPool, DescriptorSetLayout};
@@ -99,10 +105,14 @@ pub struct Renderer {
     gbuffer: GBufferPass,
     ssao: SsaoPass,
     lighting: LightingPass,
+    forward: ForwardPass,
     tonemap: TonemapPass,
+    bloom: BloomPass,
     post_chain: PostChain,
     debug: DebugPass,
     hud: HudPass,
+    /// Presents by drawing where the swapchain does not allow a blit.
+    present_draw: PresentDrawPass,
     /// Text the HUD pass draws over the output (`None`: no HUD).
     hud_text: Option<String>,
     /// The workbench panel (egui), drawn after the HUD; `panel_frame` is `None` while hidden.
@@ -116,8 +126,10 @@ pub struct Renderer {
     split_step: SplitStep,
     pipelines: MeshPipelines,
     cube_maps: Vec<Image>,
-    /// The cube map the composite pass's set points at.
-    bound_skybox: Option<CubeMapId>,
+    /// What the composite pass's sky binding points at.
+    bound_skybox: Option<SkyBinding>,
+    /// HDR environments precomputed for image-based lighting.
+    ibl: IblState,
     /// Whether the targets hold a half-resolution raw AO image.
     ao_half_res: bool,
     materials: Materials,
@@ -137,6 +149,8 @@ pub struct Renderer {
     candidates: Vec<MeshDraw>,
     draw_list: DrawList,
     draws: Vec<MeshDraw>,
+    /// Where the forward pass's (blended, back-to-front) draws begin in `draws`.
+    forward_start: usize,
     culling: bool,
     culled: u32,
     shadow_draws: u32,
@@ -153,6 +167,8 @@ pub struct Renderer {
     last_cpu_ms: f64,
     /// The CPU steps of the frame in flight in each slot, until `finish` reports them.
     cpu_timelines: Vec<Option<CpuTimeline>>,
+    /// Where the next frame fails, when a test asked for it (`inject_fault`).
+    fault: Option<FaultPoint>,
     device: Arc<Device>,
 }
 
@@ -179,17 +195,24 @@ impl Renderer {
         let shadow_maps = ShadowMaps::new(device, 16, 1, 1)?;
         let materials = Materials::new(device)?;
         let cache = PipelineCache::new(device, desc.pipeline_cache.as_deref())?;
+        let ibl = IblState::new(device)?;
+        let mut lighting = LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?;
+        let (views, sampler) = ibl.placeholder_views();
+        lighting.set_ibl(device, views, sampler);
         Ok(Renderer {
             frames,
             next_frame: 0,
             shadow: ShadowPass::new(device, &frame_layout)?,
             gbuffer: GBufferPass::new(device, &frame_layout, &materials.set_layout)?,
             ssao: SsaoPass::new(device, &frame_layout, &targets)?,
-            lighting: LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?,
+            lighting,
+            forward: ForwardPass::new(device, &frame_layout, &materials.set_layout, &shadow_maps)?,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
+            bloom: BloomPass::new(device)?,
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
             debug: DebugPass::new(device, &frame_layout, n)?,
             hud: HudPass::new(device, n)?,
+            present_draw: PresentDrawPass::new(device, &targets)?,
             hud_text: None,
             panel: PanelPass::new(device, n)?,
             panel_frame: None,
@@ -200,6 +223,7 @@ impl Renderer {
             pipelines: MeshPipelines::new(device, cache),
             cube_maps: Vec::new(),
             bound_skybox: None,
+            ibl,
             ao_half_res: false,
             materials,
             meshes: Vec::new(),
@@ -216,6 +240,7 @@ impl Renderer {
             candidates: Vec::new(),
             draw_list: DrawList::new(),
             draws: Vec::new(),
+            forward_start: 0,
             culling: true,
             culled: 0,
             shadow_draws: 0,
@@ -228,6 +253,7 @@ impl Renderer {
             last_report: FrameReport::default(),
             last_cpu_ms: 0.0,
             cpu_timelines: vec![None; n],
+            fault: None,
             device: device.clone(),
         })
     }
@@ -255,6 +281,17 @@ impl Renderer {
         self.materials.add_texture(texture)
     }
 
+    /// Uploads a texture that materials sample through `sampler` (glTF wrap and filter modes);
+    /// with `gpu_mips`, `texture` is level 0 only and the mip chain is built on the GPU.
+    pub fn add_texture_sampled(
+        &mut self,
+        texture: &TextureUpload,
+        sampler: &SamplerDesc,
+        gpu_mips: bool,
+    ) -> VkResult<TextureId> {
+        self.materials.add_texture_sampled(texture, sampler, gpu_mips)
+    }
+
     /// Uploads a six-face cube map (each level holds the faces +X, -X, +Y, -Y, +Z, -Z back to
     /// back) for use as a skybox.
     pub fn add_cube_map(&mut self, texture: &TextureUpload) -> VkResult<CubeMapId> {
@@ -278,6 +315,21 @@ impl Renderer {
         }
         self.cube_maps.push(upload_image(&self.device, &desc, &levels)?);
         Ok(CubeMapId(self.cube_maps.len() - 1))
+    }
+
+    /// Precomputes an HDR environment for image-based lighting (GPU compute, waited for; its
+    /// timings are one-off reports, [`IblState::one_off_reports`]).
+    pub fn add_environment(
+        &mut self,
+        image: &crate::assets::environment::EnvironmentImage,
+        desc: &IblDesc,
+    ) -> VkResult<EnvironmentId> {
+        self.ibl.add(image, desc)
+    }
+
+    /// The precomputed environments (read back, one-off timings).
+    pub fn ibl(&self) -> &IblState {
+        &self.ibl
     }
 
     /// Makes a material's descriptor set (once, at load: a steady frame writes none).
@@ -321,10 +373,12 @@ impl Renderer {
         all.extend(self.ssao.pipelines());
         all.extend(self.lighting.pipelines());
         all.extend(self.tonemap.pipelines());
+        all.extend(self.bloom.pipelines());
         all.extend(self.post_chain.pipelines());
         all.extend(self.debug.pipelines());
         all.extend(self.hud.pipelines());
         all.extend(self.panel.pipelines());
+        all.extend(self.present_draw.pipelines());
         all
     }
 
@@ -343,7 +397,9 @@ impl Renderer {
         self.ssao.resize(&self.device, &self.targets);
         self.lighting.resize(&self.device, &self.targets);
         self.tonemap.resize(&self.device, &self.targets);
+        self.bloom.resize();
         self.post_chain.resize(&self.device, &self.targets)?;
+        self.present_draw.resize(&self.targets);
         Ok(())
     }
 
@@ -415,7 +471,7 @@ impl Renderer {
             );
             self.shadows_dropped_reported = true;
         }
-        let filter = scene.shadows.filter.min(4) as f32;
+        let filter = scene.shadows.filter;
         self.lights.clear();
         self.lights.extend(
             scene.lights.iter().zip(&self.shadow_plan.light_slots).map(|(l, &slot)| gpu_light(l, slot, filter)),
@@ -432,12 +488,10 @@ impl Renderer {
             let (material, _) = self.materials.get(object.material).ok_or_else(|| {
                 VkError::Other(format!("object {index} names material {} that was never added", object.material.0))
             })?;
-            let pipeline = PipelineKey {
-                pass: MeshPass::GBuffer,
-                shader: material.shader,
-                cull: material.cull,
-                wireframe: material.wireframe,
-            };
+            // Blended materials go to the forward pass; everything else to the G-buffer.
+            let pass = if material.blend { MeshPass::Forward } else { MeshPass::GBuffer };
+            let pipeline =
+                PipelineKey { pass, shader: material.shader, cull: material.cull, wireframe: material.wireframe };
             let (first_index, index_count) = object.index_range.unwrap_or((0, 0));
             self.candidates.push(MeshDraw {
                 object: index as u32,
@@ -452,13 +506,18 @@ impl Renderer {
         for &i in &self.visible {
             let draw = &self.candidates[i as usize];
             let ids = KeyIds {
-                pass: MeshPass::GBuffer as u32,
+                pass: draw.pipeline.pass as u32,
                 pipeline: draw.pipeline.ordinal(),
                 material: draw.material.0 as u32,
                 mesh: draw.mesh.0 as u32,
             };
             let depth = -view.transform_point3(scene.objects[i as usize].world.w_axis.truncate()).z;
-            let key = SortKey::opaque(ids, depth).map_err(|e| VkError::Other(format!("sorting draws: {e}")))?;
+            let key = if draw.pipeline.pass == MeshPass::Forward {
+                SortKey::translucent(ids, depth)
+            } else {
+                SortKey::opaque(ids, depth)
+            };
+            let key = key.map_err(|e| VkError::Other(format!("sorting draws: {e}")))?;
             self.keys[i as usize] = Some(key);
         }
         // Pipeline, then material, then mesh, then front to back: each state changes as rarely
@@ -466,6 +525,9 @@ impl Renderer {
         self.draw_list.rebuild(&self.keys);
         self.draws.clear();
         self.draws.extend(self.draw_list.entries().iter().map(|e| self.candidates[e.draw as usize]));
+        // The forward pass sorts after the G-buffer's, so its draws are the list's tail.
+        self.forward_start =
+            self.draws.iter().position(|d| d.pipeline.pass == MeshPass::Forward).unwrap_or(self.draws.len());
         self.culled = (scene.objects.len() - self.visible.len()) as u32;
         self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(())
@@ -526,6 +588,11 @@ impl Renderer {
         self.light_culling = on;
     }
 
+    /// Bloom's firefly filter (Karis' average) on (the default) or off, for comparisons.
+    pub fn set_bloom_firefly_filter(&mut self, on: bool) {
+        self.bloom.set_firefly_filter(on);
+    }
+
     /// The light tiles of the last frame prepared: which lights each screen tile loops over.
     pub fn light_tiles(&self) -> &LightTiles {
         &self.light_tiles
@@ -536,15 +603,60 @@ impl Renderer {
         self.culling = on;
     }
 
-    /// Records and submits a frame; returns its slot.
+    /// Makes the next frame fail at `point` (once), for tests of what a failed frame leaves
+    /// behind: the frame after it must complete, with no hang and no validation error.
+    #[doc(hidden)]
+    pub fn inject_fault(&mut self, point: FaultPoint) {
+        self.fault = Some(point);
+    }
+
+    /// Fails here if a test asked for a fault at `point`.
+    fn fault_at(&mut self, point: FaultPoint) -> VkResult<()> {
+        match self.fault {
+            Some(p) if p == point => {
+                self.fault = None;
+                Err(injected(point))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Records and submits a frame; returns its slot. A frame that fails after reserving its
+    /// slot is recovered (see `recovery.rs`) before the error is returned, so the next frame
+    /// neither hangs on the slot's fence nor starts from layouts the GPU never reached.
     fn submit(&mut self, scene: &RenderScene, present: Option<PresentTarget>) -> VkResult<usize> {
         let started = Instant::now();
         let mut cpu = CpuTimeline::start();
         self.begin_frame()?;
         cpu.lap("begin");
         let slot = self.reserved.take().ok_or_else(|| VkError::Other("no frame slot reserved".into()))?;
+        let number = self.device.begin_frame();
+        match self.record_and_submit(slot, number, scene, present, started, cpu) {
+            Ok(()) => Ok(slot),
+            Err(e) => {
+                self.targets.forget_contents();
+                self.shadow_maps.forget_contents();
+                self.post_chain.forget_contents();
+                self.hud.forget_contents();
+                recover(&self.device, &mut self.frames[slot], present, number);
+                Err(e)
+            }
+        }
+    }
+
+    fn record_and_submit(
+        &mut self,
+        slot: usize,
+        number: u64,
+        scene: &RenderScene,
+        present: Option<PresentTarget>,
+        started: Instant,
+        mut cpu: CpuTimeline,
+    ) -> VkResult<()> {
+        self.fault_at(FaultPoint::Prepare)?;
         self.prepare(scene)?;
         cpu.lap("prepare");
+        self.fault_at(FaultPoint::Resources)?;
         let (size, layers, cubes) =
             (scene.shadows.map_size.max(16), self.shadow_plan.layers_2d, self.shadow_plan.cubes);
         if !self.shadow_maps.fits(size, layers, cubes) {
@@ -557,30 +669,35 @@ impl Renderer {
                 cubes.max(self.shadow_maps.cubes),
             )?;
             self.lighting.set_shadow_maps(&self.device, &self.shadow_maps);
+            self.forward.set_shadow_maps(&self.device, &self.shadow_maps);
         }
         let half_res = scene.ssao.is_some_and(|s| s.half_res);
         if half_res != self.ao_half_res {
             self.recreate_targets(self.targets.extent, half_res)?;
         }
-        if scene.skybox != self.bound_skybox {
+        let sky = IblState::sky(scene.environment.as_ref(), scene.skybox);
+        if sky != self.bound_skybox {
             // Rare (a scene change): the composite set is rewritten while nothing uses it.
             self.device.wait_idle()?;
-            let view = match scene.skybox {
-                Some(CubeMapId(i)) => {
+            let view = match sky {
+                Some(SkyBinding::Cube(CubeMapId(i))) => {
                     Some(self.cube_maps.get(i).ok_or_else(|| VkError::Other(format!("no cube map {i}")))?.view)
                 }
+                Some(SkyBinding::Environment(id, background)) => self.ibl.background_view(id, background)?,
                 None => None,
             };
             self.tonemap.set_skybox(&self.device, view);
-            self.bound_skybox = scene.skybox;
+            self.bound_skybox = sky;
         }
-        let number = self.device.begin_frame();
+        self.ibl.bind(&mut self.lighting, scene.environment.as_ref())?;
         let device = self.device.clone();
         let mut uniforms = frame_uniforms(scene, self.targets.extent, self.lights.len(), self.objects.len());
         uniforms.post.y = u32::from(self.bound_skybox.is_some());
+        uniforms.ambient.w = self.ibl.max_lod(scene.environment.as_ref());
         uniforms.counts.z = self.light_tiles.tiles_x;
+        self.fault_at(FaultPoint::Upload)?;
+        let fault = self.fault.take();
         let frame = &mut self.frames[slot];
-        frame.fence.reset()?;
         // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
         unsafe { device.raw.reset_command_pool(frame.pool.raw, vk::CommandPoolResetFlags::empty()) }
             .call("vkResetCommandPool")?;
@@ -610,7 +727,9 @@ impl Renderer {
             gbuffer,
             ssao,
             lighting,
+            forward,
             tonemap,
+            bloom,
             post_chain,
             debug,
             hud,
@@ -621,30 +740,42 @@ impl Renderer {
             probe_pixel,
             split,
             split_step,
+            present_draw,
             meshes,
             materials,
             pipelines,
             draws,
+            forward_start,
             ..
         } = self;
+        let (opaque_draws, blended_draws) = draws.split_at(*forward_start);
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
+        ctx.fail_in_pass(fault);
         // The frame, pass by pass, in DESIGN.md's order.
         let shadow_draws =
             ctx.record_pass("shadow", |ctx| shadow.record(ctx, shadow_plan, shadow_maps, set, scene, boxes, meshes))?;
-        let counters =
-            ctx.record_pass("gbuffer", |ctx| gbuffer.record(ctx, targets, set, draws, meshes, materials, pipelines))?;
+        let counters = ctx.record_pass("gbuffer", |ctx| {
+            gbuffer.record(ctx, targets, set, opaque_draws, meshes, materials, pipelines)
+        })?;
         match &scene.ssao {
             Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
             None => lighting.record_neutral_ao(&ctx, targets),
         }
         ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set))?;
+        if !blended_draws.is_empty() {
+            ctx.record_pass("forward", |ctx| {
+                forward.record(ctx, targets, set, blended_draws, meshes, materials, pipelines)
+            })?;
+        }
         let effects: Vec<&PostEffect> = scene.post.iter().filter(|e| PostChain::supports(e)).collect();
         ctx.record_pass("post", |ctx| {
             let extent = targets.extent;
+            // With bloom in the list: sky and fog into HDR, bloom, its result back in `hdr`.
+            let stage: TonemapStage = bloom.record(ctx, &scene.post, tonemap, targets, set)?;
             ctx.record_pass("tonemap", |ctx| {
                 let Targets { hdr, depth, ldr_a, output, .. } = &mut *targets;
                 let into = if effects.is_empty() { output } else { ldr_a };
-                tonemap.record(ctx, hdr, depth, into, set, extent);
+                tonemap.record(ctx, hdr, depth, into, set, extent, stage);
                 Ok(())
             })?;
             for (i, effect) in effects.iter().enumerate() {
@@ -675,12 +806,11 @@ impl Renderer {
             ctx.record_pass("panel", |ctx| panel.record(ctx, slot, &ui, &mut targets.output))?;
         }
         if let Some(present) = &present {
-            ctx.record_pass("present", |ctx| {
-                record_present_blit(ctx, targets, present);
-                Ok(())
-            })?;
+            ctx.record_pass("present", |ctx| record_present(ctx, targets, present, present_draw))?;
         }
+        let fault = ctx.unused_fault();
         drop(ctx);
+        self.fault = fault;
         self.counters = PassCounters { culled: self.culled, ..counters };
         self.shadow_draws = shadow_draws;
 
@@ -701,13 +831,19 @@ impl Renderer {
             .command_buffer_infos(std::slice::from_ref(&cmd_info))
             .wait_semaphore_infos(waits.as_slice())
             .signal_semaphore_infos(signals.as_slice());
+        if self.fault.take() == Some(FaultPoint::Submit) {
+            return Err(injected(FaultPoint::Submit));
+        }
+        // Reset right before the submit that signals it: an error earlier in the frame leaves
+        // the fence signalled, so nothing can wait on it forever.
+        frame.fence.reset()?;
         // SAFETY: the queue is only used from the renderer's thread.
         unsafe { device.raw.queue_submit2(device.queue, &[submit], frame.fence.raw) }.call("vkQueueSubmit2")?;
         frame.submitted = number;
         cpu.lap("submit");
         self.cpu_timelines[slot] = Some(cpu);
         self.last_cpu_ms = started.elapsed().as_secs_f64() * 1e3;
-        Ok(slot)
+        Ok(())
     }
 
     /// Waits for the last submission from `slot` (if any), frees what it retired and reads its
@@ -744,6 +880,17 @@ impl Renderer {
         Ok(())
     }
 
+    /// Draws the last frame's output into `to` as the present fallback does, and waits: for
+    /// tests of that path on an image of any format, without a swapchain.
+    #[doc(hidden)]
+    pub fn draw_output_into(&mut self, to: &DrawTarget) -> VkResult<()> {
+        let device = self.device.clone();
+        let (targets, pass) = (&mut self.targets, &mut self.present_draw);
+        crate::vk::command::submit_and_wait(&device, "present draw", |cmd| {
+            pass.record(&PassContext::new(&device, cmd, None), targets, to)
+        })
+    }
+
     /// The shadow views of the last frame (cascades, spot lights, cube faces).
     pub fn shadow_plan(&self) -> &ShadowPlan {
         &self.shadow_plan
@@ -765,7 +912,7 @@ impl Renderer {
     }
 }
 
-fn gpu_light(light: &super::scene_input::Light, (shadow_index, shadow_views): (f32, f32), filter: f32) -> GpuLight {
+fn gpu_light(light: &super::scene_input::Light, (shadow_index, shadow_views): (f32, f32), filter: u32) -> GpuLight {
     let radiance = (light.color * light.intensity).extend(0.0);
     let direction = light.direction.normalize_or(-glam::Vec3::Z);
     let (kind, range, cone) = match light.kind {
@@ -777,7 +924,7 @@ fn gpu_light(light: &super::scene_input::Light, (shadow_index, shadow_views): (f
             (LIGHT_SPOT, range, Vec4::new(inner.cos(), outer.cos(), shadow_index, shadow_views))
         }
     };
-    let shadow = Vec4::new(light.shadow_bias, light.shadow_normal_bias, filter, 0.0);
+    let shadow = super::shadow::gpu_shadow_params(light, filter);
     GpuLight {
         position_range: light.position.extend(range),
         direction_kind: direction.extend(kind),
@@ -795,6 +942,8 @@ fn tonemap_operator(op: TonemapOperator) -> u32 {
         TonemapOperator::Agx => 3,
         TonemapOperator::Uncharted2 => 4,
         TonemapOperator::KhronosNeutral => 5,
+        TonemapOperator::AcesHill => 6,
+        TonemapOperator::AcesHillExposureBoost => 7,
     }
 }
 
@@ -829,7 +978,7 @@ fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, obje
         inverse_projection: projection.inverse(),
         fog_color,
         fog_params,
-        post: UVec4::new(tonemap_operator(scene.tonemap), 0, 0, 0),
+        post: UVec4::new(tonemap_operator(scene.tonemap), 0, u32::from(scene.transparent_background), 0),
         fog_height: scene
             .fog
             .and_then(|f| f.height)

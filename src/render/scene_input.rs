@@ -90,6 +90,20 @@ pub struct Material {
     /// Fragments with alpha below this are discarded; `None` is opaque.
     pub alpha_cutoff: Option<f32>,
     pub uv_scale: glam::Vec2,
+    pub uv_offset: glam::Vec2,
+    /// Radians, counter-clockwise, applied after the scale and before the offset.
+    pub uv_rotation: f32,
+    /// Bit `i` set: the map at material binding `i + 1` (albedo, normal, roughness, metallic,
+    /// AO, emissive) reads the second UV set.
+    pub uv1_maps: u32,
+    /// Roughness in G and metallic in B of their maps (glTF), instead of both in R.
+    pub packed_metallic_roughness: bool,
+    /// Scales the AO map's darkening: 0 ignores it, 1 uses it as is.
+    pub occlusion_strength: f32,
+    /// The vertex colour multiplies the albedo (glTF COLOR_0; white where a mesh has none).
+    pub vertex_colors: bool,
+    /// Drawn blended over what is behind it (glTF BLEND) by the forward pass, not the G-buffer.
+    pub blend: bool,
     pub maps: MaterialMaps,
     pub cull: Cull,
     pub wireframe: bool,
@@ -107,6 +121,13 @@ impl Material {
             normal_scale: 1.0,
             alpha_cutoff: None,
             uv_scale: glam::Vec2::ONE,
+            uv_offset: glam::Vec2::ZERO,
+            uv_rotation: 0.0,
+            uv1_maps: 0,
+            packed_metallic_roughness: false,
+            occlusion_strength: 1.0,
+            vertex_colors: false,
+            blend: false,
             maps: MaterialMaps::default(),
             cull: Cull::Back,
             wireframe: false,
@@ -146,15 +167,15 @@ pub struct Light {
     pub color: Vec3,
     pub intensity: f32,
     pub shadows: bool,
-    /// Receiver offset towards the light, world units, scaled up at grazing angles.
+    /// Receiver offset towards the light, in texels of the shadow map read.
     pub shadow_bias: f32,
-    /// Receiver offset along its normal, in shadow-map texels.
+    /// Receiver offset along its normal, in texels, times the sine of its angle to the light.
     pub shadow_normal_bias: f32,
+    /// Contact-hardening soft shadows from a light this size; `None`: the `shadows.filter` PCF.
+    pub soft: Option<SoftShadows>,
 }
 
-/// Defaults with neither acne nor peter-panning on the test scenes (after Bevy's 0.02 / 1.8).
-pub const DEFAULT_SHADOW_BIAS: f32 = 0.02;
-pub const DEFAULT_SHADOW_NORMAL_BIAS: f32 = 1.8;
+pub use crate::scene::light::{SoftShadows, DEFAULT_SHADOW_BIAS, DEFAULT_SHADOW_NORMAL_BIAS};
 
 impl Light {
     pub fn directional(direction: Vec3, color: Vec3, intensity: f32) -> Light {
@@ -167,6 +188,7 @@ impl Light {
             shadows: false,
             shadow_bias: DEFAULT_SHADOW_BIAS,
             shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
+            soft: None,
         }
     }
 
@@ -180,6 +202,7 @@ impl Light {
             shadows: false,
             shadow_bias: DEFAULT_SHADOW_BIAS,
             shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
+            soft: None,
         }
     }
 }
@@ -215,8 +238,10 @@ pub struct RenderScene {
     /// What shows where nothing is drawn when there is no skybox: the zenith colour of a
     /// vertical gradient, linear RGB.
     pub sky_color: Vec3,
-    /// A six-face sky, drawn where nothing else is.
+    /// A six-face sky, drawn where nothing else is (unused while `environment` is set).
     pub skybox: Option<CubeMapId>,
+    /// The HDR environment that lights the frame (image-based lighting; `ambient` unused then).
+    pub environment: Option<super::ibl::SceneEnvironment>,
     pub fog: Option<Fog>,
     pub exposure: f32,
     pub tonemap: TonemapOperator,
@@ -227,6 +252,9 @@ pub struct RenderScene {
     pub shadows: ShadowSettings,
     /// The debug view: full-screen views of intermediates and line overlays (off by default).
     pub debug: DebugSettings,
+    /// Alpha 0 where nothing is drawn (and no sky), as the Render-Fidelity goldens are; else
+    /// the output is opaque everywhere.
+    pub transparent_background: bool,
 }
 
 /// Shadow-map parameters (`settings` in the scene file).
@@ -236,7 +264,8 @@ pub struct ShadowSettings {
     pub map_size: u32,
     /// Cascades per directional light, 1..=4.
     pub cascades: u32,
-    /// PCF kernel radius in texels: 0 is hard, 1 a 3x3 kernel, 2 a 5x5 (the default).
+    /// PCF tent half-width minus one, in texels: 0 one bilinear footprint, 2 (the default) 6x6
+    /// texels; lights with `soft` size their own.
     pub filter: u32,
     /// Camera distance the cascades cover.
     pub distance: f32,
@@ -268,6 +297,7 @@ impl Default for RenderScene {
             ambient: Vec3::ZERO,
             sky_color: Vec3::ZERO,
             skybox: None,
+            environment: None,
             fog: None,
             exposure: 1.0,
             tonemap: TonemapOperator::Aces,
@@ -275,6 +305,7 @@ impl Default for RenderScene {
             ssao: None,
             shadows: ShadowSettings::default(),
             debug: DebugSettings::default(),
+            transparent_background: false,
         }
     }
 }

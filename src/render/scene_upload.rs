@@ -28,6 +28,7 @@ pub struct SceneGpu {
     meshes: Vec<MeshId>,
     materials: Vec<MaterialId>,
     skybox: Option<CubeMapId>,
+    environment: Option<super::ibl::EnvironmentId>,
 }
 
 impl SceneGpu {
@@ -35,7 +36,11 @@ impl SceneGpu {
     pub fn upload(renderer: &mut Renderer, assets: &Assets, scene: &Scene) -> VkResult<SceneGpu> {
         let mut textures: Vec<Option<TextureId>> = Vec::new();
         for (handle, t) in assets.textures() {
-            let id = if t.layers == 1 { Some(renderer.add_texture(&upload_of(t))?) } else { None };
+            let id = if t.layers == 1 {
+                Some(renderer.add_texture_sampled(&upload_of(t), &t.sampler, t.gpu_mips)?)
+            } else {
+                None
+            };
             debug_assert_eq!(handle.index(), textures.len());
             textures.push(id);
         }
@@ -51,6 +56,13 @@ impl SceneGpu {
                 normal_scale: m.normal_scale,
                 alpha_cutoff: m.alpha_cutoff,
                 uv_scale: m.uv_scale,
+                uv_offset: m.uv_offset,
+                uv_rotation: m.uv_rotation,
+                uv1_maps: m.uv1_maps,
+                packed_metallic_roughness: m.packed_metallic_roughness,
+                occlusion_strength: m.occlusion_strength,
+                vertex_colors: m.vertex_colors,
+                blend: m.blend,
                 maps: MaterialMaps {
                     albedo: texture(m.albedo_map),
                     normal: texture(m.normal_map),
@@ -69,7 +81,19 @@ impl SceneGpu {
             Some(h) => Some(renderer.add_cube_map(&upload_of(assets.texture(h)))?),
             None => None,
         };
-        Ok(SceneGpu { meshes, materials, skybox })
+        let env = &scene.environment;
+        let environment = match &scene.environment_map {
+            Some(map) => Some(renderer.add_environment(
+                map,
+                &super::ibl::IblDesc {
+                    intensity: env.intensity,
+                    rotation_degrees: env.rotation,
+                    background_blur: env.background_blur,
+                },
+            )?),
+            None => None,
+        };
+        Ok(SceneGpu { meshes, materials, skybox, environment })
     }
 
     /// The frame to draw for `scene` as it stands now (advance its time first).
@@ -102,6 +126,7 @@ impl SceneGpu {
                 shadows: l.light.shadows,
                 shadow_bias: l.light.shadow_bias,
                 shadow_normal_bias: l.light.shadow_normal_bias,
+                soft: l.light.soft,
             })
             .collect();
         let env = &scene.environment;
@@ -113,6 +138,7 @@ impl SceneGpu {
             ambient: env.ambient_color * env.ambient_intensity,
             sky_color: env.sky_color,
             skybox: self.skybox,
+            environment: self.environment.map(|id| super::ibl::SceneEnvironment { id, background: env.background }),
             fog: env.fog,
             exposure: scene.tonemap.exposure,
             tonemap: scene.tonemap.operator,
@@ -129,6 +155,7 @@ impl SceneGpu {
                 distance: scene.settings.shadow_distance,
             },
             debug: Default::default(),
+            transparent_background: false,
         }
     }
 }

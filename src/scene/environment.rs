@@ -1,6 +1,7 @@
 //! The scene-wide sections: environment (sky, ambient, fog), tonemapping, the post chain and
 //! renderer settings, as typed values with their defaults.
 
+pub use super::palette::{NamedPalette, Palette, PaletteList};
 use glam::Vec3;
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -9,6 +10,17 @@ use std::path::PathBuf;
 pub struct Environment {
     /// Folder with `px nx py ny pz nz` images, resolved against the scene file.
     pub skybox: Option<PathBuf>,
+    /// The HDR environment that lights the scene (image-based lighting): a Radiance `.hdr`
+    /// (equirectangular) or a six-face folder, resolved against the scene file.
+    pub map: Option<PathBuf>,
+    /// Scales the map's radiance, for lighting and background alike.
+    pub intensity: f32,
+    /// Degrees the map is turned about +Y (counter-clockwise seen from above).
+    pub rotation: f32,
+    /// What shows where nothing is drawn when there is a map.
+    pub background: Background,
+    /// Roughness (0..1) of the prefiltered map shown when `background` is `blur`.
+    pub background_blur: f32,
     /// What shows where nothing is drawn when there is no skybox (linear RGB).
     pub sky_color: Vec3,
     /// Ambient light colour x intensity is what the shader adds.
@@ -21,12 +33,30 @@ impl Default for Environment {
     fn default() -> Self {
         Environment {
             skybox: None,
+            map: None,
+            intensity: 1.0,
+            rotation: 0.0,
+            background: Background::Map,
+            background_blur: 0.5,
             sky_color: Vec3::new(0.05, 0.06, 0.08),
             ambient_color: Vec3::ONE,
             ambient_intensity: 0.1,
             fog: None,
         }
     }
+}
+
+/// What the background shows where nothing is drawn, when the environment has a `map`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Background {
+    /// The map itself.
+    #[default]
+    Map,
+    /// The prefiltered map at `background_blur` roughness.
+    Blur,
+    /// `sky_color`'s gradient, as without a map.
+    Color,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -78,6 +108,12 @@ pub enum TonemapOperator {
     Agx,
     Uncharted2,
     KhronosNeutral,
+    /// Stephen Hill's fit of the ACES RRT + ODT, display-encoded with gamma 2.2 as the glTF
+    /// Sample Viewer does (its `TONEMAP_ACES_HILL`).
+    AcesHill,
+    /// [`TonemapOperator::AcesHill`] after dividing the input by 0.6 (the Sample Viewer's
+    /// `TONEMAP_ACES_HILL_EXPOSURE_BOOST`, which the glTF Render-Fidelity goldens use).
+    AcesHillExposureBoost,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,9 +136,13 @@ pub enum PostEffectName {
     Edges,
     Ascii,
     Fxaa,
+    Bloom,
 }
 
-/// One step of the LDR post chain, applied in file order.
+/// One step of the post chain. Bloom runs in HDR before tonemapping wherever it is listed; the
+/// others are LDR effects applied in file order after it.
+// `Ascii` carries its palette by value (see `Palette`), so it is the large variant.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PostEffect {
     /// Contrast-adaptive sharpening, `strength` 0..1.
@@ -117,15 +157,23 @@ pub enum PostEffect {
     /// Text-mode art on `cell` x `cell` pixel cells.
     Ascii(AsciiSettings),
     Fxaa,
+    /// HDR bloom (Jimenez 2014): the image becomes `mix(image, blurred, intensity)`.
+    Bloom {
+        /// 0..1: how much of the image the blurred image replaces.
+        intensity: f32,
+        /// Spread of each upsampling tent, in texels of the level it reads (0..4].
+        radius: f32,
+    },
 }
 
 /// How the ASCII effect colours a cell.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AsciiMode {
-    /// Foreground glyphs on the background colour (both reduced to the palette).
+    /// Foreground glyphs on the background colour (both drawn with the palette).
     Classic,
-    /// Each cell's own colour: the glyph is the mask between the two palette colours nearest it.
+    /// Each cell's own (mean) colour, drawn as glyph ink split between the two palette colours
+    /// that bracket it, on the background.
     #[default]
     Color,
 }
@@ -135,8 +183,8 @@ pub enum AsciiMode {
 pub struct AsciiSettings {
     /// Cell size in pixels (4..=64).
     pub cell: u32,
-    /// Palette levels per channel (2..=16).
-    pub levels: u32,
+    /// The colours it draws with (`levels` per channel, a named palette or a list).
+    pub palette: Palette,
     /// Multiplier on each cell's mean luminance before the power curve.
     pub exposure: f32,
     /// Power curve on that luminance (`(exposure * l)^gamma`): above 1 darkens the midtones.
@@ -146,7 +194,7 @@ pub struct AsciiSettings {
     pub mode: AsciiMode,
     /// Glyph colour in classic mode (linear RGB).
     pub foreground: Vec3,
-    /// Paper colour in classic mode and the colour depth fades toward (linear RGB).
+    /// The paper (as its nearest palette colour) and what depth fades toward (linear RGB).
     pub background: Vec3,
     /// View distances (start, end) over which cells fade to the background; `None`: no fade.
     pub depth_fade: Option<(f32, f32)>,
@@ -156,7 +204,7 @@ impl Default for AsciiSettings {
     fn default() -> Self {
         AsciiSettings {
             cell: DEFAULT_ASCII_CELL,
-            levels: 4,
+            palette: Palette::Levels(6),
             exposure: 1.0,
             gamma: 1.0,
             edge_threshold: 0.125,
@@ -171,6 +219,10 @@ impl Default for AsciiSettings {
 pub const DEFAULT_SHARPEN: f32 = 0.5;
 pub const DEFAULT_EDGE_THRESHOLD: f32 = 0.1;
 pub const DEFAULT_ASCII_CELL: u32 = 8;
+pub const DEFAULT_BLOOM_INTENSITY: f32 = 0.04;
+pub const DEFAULT_BLOOM_RADIUS: f32 = 1.0;
+/// The largest bloom `radius`: wider tents leave gaps between their taps.
+pub const MAX_BLOOM_RADIUS: f32 = 4.0;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Ssao {
@@ -188,7 +240,8 @@ pub struct Settings {
     pub shadow_map_size: u32,
     /// Directional-light cascades, 1..4.
     pub cascades: u32,
-    /// PCF kernel radius in texels (0 hard, 2 the default 5x5).
+    /// PCF kernel: a tent of half-width `shadow_filter + 1` texels (0: one bilinear footprint,
+    /// 2: the default, 6x6 texels), for lights without `soft`.
     pub shadow_filter: u32,
     /// How far from the camera directional-light cascades reach.
     pub shadow_distance: f32,

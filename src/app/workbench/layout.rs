@@ -32,7 +32,7 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
                     state.saved =
                         Some(match super::save::save_edits(inputs.scene, state.params.edited.as_ref(), edited) {
                             Ok(path) => {
-                                state.just_saved = true;
+                                state.just_saved = Some(path.clone());
                                 println!("saved: {}", path.display());
                                 format!("saved {} (without the original's comments)", path.display())
                             }

@@ -43,7 +43,7 @@ pub struct WorkbenchState {
     /// What the last save wrote (or why it failed).
     pub saved: Option<String>,
     /// A file was saved this frame (the scene watcher must not take it for an edit).
-    pub just_saved: bool,
+    pub just_saved: Option<std::path::PathBuf>,
     /// CPU milliseconds the panel's last frame took (egui's layout and tessellation).
     pub cpu_ms: f64,
     /// The first widget takes the keyboard focus this frame (F1 just opened the panel).
@@ -88,7 +88,7 @@ impl Workbench {
                 selection: SceneSelection::default(),
                 split: AbSplit::default(),
                 saved: None,
-                just_saved: false,
+                just_saved: None,
                 cpu_ms: 0.0,
                 focus_first: false,
             },

@@ -135,10 +135,14 @@ impl Params {
                 }
                 PostEffect::Ascii(a) => {
                     ui.add(egui::Slider::new(&mut a.cell, 4..=64).text("ASCII cell"));
-                    ui.add(egui::Slider::new(&mut a.levels, 2..=16).text("ASCII palette levels"));
+                    ui.add(egui::Slider::new(&mut a.exposure, 0.1..=4.0).text("ASCII exposure"));
                 }
                 PostEffect::Fxaa => {
                     ui.label("FXAA (no parameters)");
+                }
+                PostEffect::Bloom { intensity, radius } => {
+                    ui.add(egui::Slider::new(intensity, 0.0..=1.0).text("bloom intensity"));
+                    ui.add(egui::Slider::new(radius, 0.1..=4.0).text("bloom radius"));
                 }
             }
         }

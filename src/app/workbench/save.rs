@@ -80,7 +80,11 @@ fn write_settings(top: &mut Map<String, Value>, s: &Settings) {
                 PostEffect::Edges { threshold, .. } => drop(e.insert("threshold".into(), num(*threshold))),
                 PostEffect::Ascii(a) => {
                     e.insert("cell".into(), json!(a.cell));
-                    e.insert("levels".into(), json!(a.levels));
+                    e.insert("exposure".into(), num(a.exposure));
+                }
+                PostEffect::Bloom { intensity, radius } => {
+                    e.insert("intensity".into(), num(*intensity));
+                    e.insert("radius".into(), num(*radius));
                 }
                 PostEffect::Fxaa => {}
             }

@@ -2,8 +2,9 @@
 
 use super::error::{SceneError, Seg};
 use super::parse::Source;
-use super::raw_env::{RawEnvironment, RawFog, RawPost, RawPostColor, RawSettings, RawTonemap};
+use super::raw_env::{RawEnvironment, RawFog, RawPalette, RawPost, RawPostColor, RawSettings, RawTonemap};
 use crate::scene::environment::*;
+use crate::scene::palette::PALETTE_MAX;
 
 fn key(k: &str) -> Seg {
     Seg::Key(k.to_string())
@@ -17,10 +18,13 @@ fn at(base: &[Seg], more: &[&str]) -> Vec<Seg> {
 pub fn environment(src: &Source, raw: Option<&RawEnvironment>) -> Result<Environment, SceneError> {
     let mut env = Environment::default();
     let Some(raw) = raw else { return Ok(env) };
-    env.skybox = raw.skybox.as_ref().map(|s| {
-        let dir = src.file.parent().unwrap_or(std::path::Path::new(""));
-        crate::assets::paths::resolve(dir, s)
-    });
+    let dir = src.file.parent().unwrap_or(std::path::Path::new(""));
+    env.skybox = raw.skybox.as_ref().map(|s| crate::assets::paths::resolve(dir, s));
+    env.map = raw.map.as_ref().map(|s| crate::assets::paths::resolve(dir, s));
+    env.intensity = raw.intensity.map_or(env.intensity, |i| i.0);
+    env.rotation = raw.rotation.map_or(env.rotation, |r| r.0);
+    env.background = raw.background.unwrap_or(env.background);
+    env.background_blur = raw.background_blur.map_or(env.background_blur, |b| b.0);
     if let Some(c) = raw.sky_color {
         env.sky_color = c.0;
     }
@@ -83,7 +87,18 @@ pub fn tonemap(raw: Option<&RawTonemap>) -> Tonemap {
 }
 
 pub fn post(src: &Source, raw: &[RawPost]) -> Result<Vec<PostEffect>, SceneError> {
-    raw.iter().enumerate().map(|(i, p)| post_effect(src, i, p)).collect()
+    let effects: Vec<PostEffect> =
+        raw.iter().enumerate().map(|(i, p)| post_effect(src, i, p)).collect::<Result<_, _>>()?;
+    // Bloom is one HDR step before tonemapping, not a place in the LDR order: a second one is a mistake.
+    let blooms: Vec<usize> =
+        raw.iter().enumerate().filter(|(_, p)| p.effect == PostEffectName::Bloom).map(|(i, _)| i).collect();
+    if let [first, second, ..] = blooms[..] {
+        return Err(src.error_at(
+            &[key("post"), Seg::Index(second), key("effect")],
+            format!("expected at most one bloom effect (post[{first}] is one already), found a second"),
+        ));
+    }
+    Ok(effects)
 }
 
 fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneError> {
@@ -93,6 +108,7 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
         PostEffectName::Edges => ("edges", &["threshold", "color"]),
         PostEffectName::Ascii => ("ascii", &ASCII_FIELDS),
         PostEffectName::Fxaa => ("fxaa", &[]),
+        PostEffectName::Bloom => ("bloom", &["intensity", "radius"]),
     };
     let present = [
         ("strength", p.strength.is_some()),
@@ -107,6 +123,9 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
         ("foreground", p.foreground.is_some()),
         ("background", p.background.is_some()),
         ("depth_fade", p.depth_fade.is_some()),
+        ("intensity", p.intensity.is_some()),
+        ("radius", p.radius.is_some()),
+        ("palette", p.palette.is_some()),
     ];
     if let Some((field, _)) = present.iter().find(|(f, set)| *set && !allowed.contains(f)) {
         let expected = if allowed.is_empty() { "no fields but effect".to_string() } else { allowed.join(", ") };
@@ -128,12 +147,32 @@ fn post_effect(src: &Source, i: usize, p: &RawPost) -> Result<PostEffect, SceneE
         }
         PostEffectName::Ascii => PostEffect::Ascii(ascii(src, &base, p)?),
         PostEffectName::Fxaa => PostEffect::Fxaa,
+        PostEffectName::Bloom => {
+            let radius = p.radius.map_or(DEFAULT_BLOOM_RADIUS, |r| r.0);
+            if radius > MAX_BLOOM_RADIUS {
+                return Err(src.error_at(
+                    &at(&base, &["radius"]),
+                    format!("expected a radius above 0 and at most {MAX_BLOOM_RADIUS} texels, found {radius}"),
+                ));
+            }
+            PostEffect::Bloom { intensity: p.intensity.map_or(DEFAULT_BLOOM_INTENSITY, |i| i.0), radius }
+        }
     })
 }
 
 /// The fields the ascii effect takes.
-const ASCII_FIELDS: [&str; 9] =
-    ["cell", "levels", "exposure", "gamma", "edge_threshold", "mode", "foreground", "background", "depth_fade"];
+const ASCII_FIELDS: [&str; 10] = [
+    "cell",
+    "levels",
+    "palette",
+    "exposure",
+    "gamma",
+    "edge_threshold",
+    "mode",
+    "foreground",
+    "background",
+    "depth_fade",
+];
 
 fn ascii(src: &Source, base: &[Seg], p: &RawPost) -> Result<AsciiSettings, SceneError> {
     let mut a = AsciiSettings::default();
@@ -147,7 +186,13 @@ fn ascii(src: &Source, base: &[Seg], p: &RawPost) -> Result<AsciiSettings, Scene
         if !(2..=16).contains(&levels) {
             return Err(src.error_at(&at(base, &["levels"]), format!("expected 2 to 16 levels, found {levels}")));
         }
-        a.levels = levels;
+        if p.palette.is_some() {
+            return Err(src.error_at_key(&at(base, &["palette"]), "give levels or a palette, not both"));
+        }
+        a.palette = Palette::Levels(levels);
+    }
+    if let Some(palette) = &p.palette {
+        a.palette = ascii_palette(src, base, palette)?;
     }
     a.exposure = p.exposure.map_or(a.exposure, |e| e.0);
     a.gamma = p.gamma.map_or(a.gamma, |g| g.0);
@@ -166,6 +211,27 @@ fn ascii(src: &Source, base: &[Seg], p: &RawPost) -> Result<AsciiSettings, Scene
         a.depth_fade = Some((start, end));
     }
     Ok(a)
+}
+
+fn ascii_palette(src: &Source, base: &[Seg], raw: &RawPalette) -> Result<Palette, SceneError> {
+    let colors = match raw {
+        RawPalette::Named(name) => return Ok(Palette::Named(*name)),
+        RawPalette::List(colors) => colors,
+    };
+    let path = at(base, &["palette"]);
+    for (i, c) in colors.iter().enumerate() {
+        if c.0.max_element() > 1.0 {
+            let mut entry = path.clone();
+            entry.push(Seg::Index(i));
+            let [r, g, b] = c.0.to_array();
+            let message = format!("expected a displayable colour (each channel 0 to 1), found [{r}, {g}, {b}]");
+            return Err(src.error_at(&entry, message));
+        }
+    }
+    let list = PaletteList::new(&colors.iter().map(|c| c.0).collect::<Vec<_>>())
+        .filter(|_| colors.len() >= 2)
+        .ok_or_else(|| src.error_at(&path, format!("expected 2 to {PALETTE_MAX} colours, found {}", colors.len())))?;
+    Ok(Palette::List(list))
 }
 
 pub fn settings(src: &Source, raw: Option<&RawSettings>) -> Result<Settings, SceneError> {
