@@ -260,7 +260,7 @@ fn editing_a_shader_rebuilds_its_pipeline_and_a_syntax_error_keeps_the_image_and
     // The composite swaps red and blue: seen within a poll and a settle, one pipeline rebuilt.
     let tonemap = glsl.join("post/tonemap.frag");
     let original = std::fs::read_to_string(&tonemap).unwrap();
-    let line = "    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), 1.0);\n";
+    let line = "    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), alpha);\n";
     assert!(original.contains(line), "the test's anchor line is in tonemap.frag");
     let swapped = original.replace(line, &format!("{line}    out_color.rgb = out_color.bgr;\n"));
     let edited = Instant::now();
@@ -268,7 +268,10 @@ fn editing_a_shader_rebuilds_its_pipeline_and_a_syntax_error_keeps_the_image_and
     let report = viewer.wait_for("shaders: recompiled", Duration::from_secs(20));
     let noticed = edited.elapsed();
     println!("{report} ({noticed:?} after the save)");
-    assert!(report.contains("rebuilt 1 pipeline(s) (tonemap)"), "only the composite runs tonemap.frag: {report}");
+    assert!(
+        report.contains("rebuilt 2 pipeline(s) (tonemap, tonemap composite)"),
+        "only the tonemap pass's two pipelines (LDR, and HDR for bloom) run tonemap.frag: {report}"
+    );
     assert!(noticed < Duration::from_secs(5), "the edit took {noticed:?} to reload");
     let (after, frame) = screenshot(&mut viewer, "swapped");
     assert!(frame > frame_of(&report), "the screenshot predates the reload");

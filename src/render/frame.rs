@@ -2,8 +2,10 @@
 //! (uniforms, lights, per-object data) with the descriptor set that points at them.
 
 use super::gpu_types::{FrameUniforms, GpuLight, ObjectData, ShadowView};
+use super::present::PresentTarget;
 use crate::vk::command::{CommandPool, Fence, Semaphore};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::error::Context as _;
 use crate::vk::query::TimestampQueries;
 use crate::vk::{Buffer, BufferDesc, Device, VkResult};
 use ash::vk;
@@ -66,6 +68,33 @@ fn mapped(device: &Arc<Device>, name: &str, size: usize, usage: vk::BufferUsageF
 }
 
 impl FrameResources {
+    /// Submits this slot's command buffer, signalling its fence. When presenting, the submit
+    /// waits for the swapchain image (`image_available`, before the transfer or draw that
+    /// writes it) and signals the image's `render_finished`. The fence is reset right before
+    /// the submit: an error earlier in a frame leaves it signalled, so nothing waits on it
+    /// forever.
+    pub fn submit(&mut self, device: &Device, present: Option<&PresentTarget>) -> VkResult<()> {
+        let cmd_info = vk::CommandBufferSubmitInfo::default().command_buffer(self.cmd);
+        let waits = present.map(|_| {
+            vk::SemaphoreSubmitInfo::default()
+                .semaphore(self.image_available.raw)
+                .stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
+        });
+        let signals = present.map(|p| {
+            vk::SemaphoreSubmitInfo::default()
+                .semaphore(p.render_finished)
+                .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
+        });
+        let submit = vk::SubmitInfo2::default()
+            .command_buffer_infos(std::slice::from_ref(&cmd_info))
+            .wait_semaphore_infos(waits.as_slice())
+            .signal_semaphore_infos(signals.as_slice());
+        self.fence.reset()?;
+        // SAFETY: the queue is only used from the renderer's thread; the command buffer has
+        // ended and nothing else of this slot is pending (its fence had signalled).
+        unsafe { device.raw.queue_submit2(device.queue, &[submit], self.fence.raw) }.call("vkQueueSubmit2")
+    }
+
     pub fn new(
         device: &Arc<Device>,
         index: usize,

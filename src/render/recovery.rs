@@ -106,25 +106,7 @@ fn submit_recovery(device: &Arc<Device>, frame: &mut FrameResources, present: Op
     }
     // SAFETY: `cmd` is recording.
     unsafe { d.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
-    let cmd_info = vk::CommandBufferSubmitInfo::default().command_buffer(cmd);
-    let waits = present.map(|_| {
-        vk::SemaphoreSubmitInfo::default()
-            .semaphore(frame.image_available.raw)
-            .stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-    });
-    let signals = present.map(|p| {
-        vk::SemaphoreSubmitInfo::default()
-            .semaphore(p.render_finished)
-            .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
-    });
-    let submit = vk::SubmitInfo2::default()
-        .command_buffer_infos(std::slice::from_ref(&cmd_info))
-        .wait_semaphore_infos(waits.as_slice())
-        .signal_semaphore_infos(signals.as_slice());
     // The fence may be signalled (the frame failed before its submit) or reset with nothing
-    // pending (vkQueueSubmit2 itself failed); either way it is reset right before the submit
-    // that signals it.
-    frame.fence.reset()?;
-    // SAFETY: the queue is only used from the renderer's thread.
-    unsafe { d.queue_submit2(device.queue, &[submit], frame.fence.raw) }.call("vkQueueSubmit2")
+    // pending (vkQueueSubmit2 itself failed); either way `submit` resets it right before.
+    frame.submit(device, present.as_ref())
 }

@@ -738,29 +738,10 @@ impl Renderer {
 
         unsafe { device.raw.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
         cpu.lap("record");
-        let cmd_info = vk::CommandBufferSubmitInfo::default().command_buffer(cmd);
-        let waits = present.map(|_| {
-            vk::SemaphoreSubmitInfo::default()
-                .semaphore(frame.image_available.raw)
-                .stage_mask(vk::PipelineStageFlags2::ALL_TRANSFER)
-        });
-        let signals = present.map(|p| {
-            vk::SemaphoreSubmitInfo::default()
-                .semaphore(p.render_finished)
-                .stage_mask(vk::PipelineStageFlags2::ALL_COMMANDS)
-        });
-        let submit = vk::SubmitInfo2::default()
-            .command_buffer_infos(std::slice::from_ref(&cmd_info))
-            .wait_semaphore_infos(waits.as_slice())
-            .signal_semaphore_infos(signals.as_slice());
         if self.fault.take() == Some(FaultPoint::Submit) {
             return Err(injected(FaultPoint::Submit));
         }
-        // Reset right before the submit that signals it: an error earlier in the frame leaves
-        // the fence signalled, so nothing can wait on it forever.
-        frame.fence.reset()?;
-        // SAFETY: the queue is only used from the renderer's thread.
-        unsafe { device.raw.queue_submit2(device.queue, &[submit], frame.fence.raw) }.call("vkQueueSubmit2")?;
+        frame.submit(&device, present.as_ref())?;
         frame.submitted = number;
         cpu.lap("submit");
         self.cpu_timelines[slot] = Some(cpu);
