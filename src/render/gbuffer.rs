@@ -129,6 +129,7 @@ impl GBufferPass {
         }
         set_viewport(ctx.device, cmd, targets.extent);
         let counters = record_mesh_draws(ctx, &self.layout, draws, meshes, materials, pipelines, Self::describe)?;
+        // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { d.cmd_end_rendering(cmd) };
         Ok(counters)
     }

@@ -183,6 +183,8 @@ impl HudPass {
             offset: vk::Offset2D { x: MARGIN, y: MARGIN },
             extent: vk::Extent2D { width: pw, height: ph },
         };
+        // SAFETY: `cmd` is recording; the HUD image is readable and the output a colour attachment
+        // (barriers above); the viewport and scissor lie inside the output.
         unsafe {
             d.cmd_begin_rendering(cmd, &rendering);
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);

@@ -108,6 +108,7 @@ pub fn record_fullscreen(
         d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, sets, &[]);
     }
     set_viewport(ctx.device, cmd, extent);
+    // SAFETY: rendering was begun just above with the pipeline bound.
     unsafe {
         d.cmd_draw(cmd, 3, 1, 0, 0);
         d.cmd_end_rendering(cmd);

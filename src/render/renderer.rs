@@ -650,6 +650,7 @@ impl Renderer {
 
         let cmd = frame.cmd;
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: the slot's pool was just reset, so `cmd` is in the initial state.
         unsafe { device.raw.begin_command_buffer(cmd, &begin) }.call("vkBeginCommandBuffer")?;
         if let Some(t) = frame.timestamps.as_mut() {
             t.reset(cmd);
@@ -736,6 +737,7 @@ impl Renderer {
         self.counters = PassCounters { culled: self.culled, ..counters };
         self.shadow_draws = shadow_draws;
 
+        // SAFETY: `cmd` is recording and every pass's rendering has ended.
         unsafe { device.raw.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
         cpu.lap("record");
         if self.fault.take() == Some(FaultPoint::Submit) {

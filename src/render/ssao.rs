@@ -204,6 +204,8 @@ impl SsaoPass {
                 [t.ao_raw.transition(ImageAccess::FragmentSampled), t.ao.discard_to(ImageAccess::ColorAttachmentWrite)];
             cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
             let blur = BlurPush { scale, pad: [0; 3] };
+            // SAFETY: `cmd` is recording; the raw AO is readable and the AO target a colour attachment
+            // (barriers above).
             unsafe {
                 ctx.device.raw.cmd_push_constants(
                     ctx.cmd,

@@ -47,6 +47,7 @@ impl Buffer {
         let allocation = match allocation {
             Ok(a) => a,
             Err(source) => {
+                // SAFETY: the buffer was never bound or used; it is destroyed once, here.
                 unsafe { device.raw.destroy_buffer(raw, None) };
                 return Err(VkError::Alloc { name: desc.name.to_string(), source });
             }

@@ -117,6 +117,7 @@ unsafe fn c_text(p: *const std::ffi::c_char) -> String {
     if p.is_null() {
         String::new()
     } else {
+        // SAFETY: the layer passes a NUL-terminated string that lives for the callback's duration.
         unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
     }
 }

@@ -139,6 +139,7 @@ impl Device {
         let allocator = match allocator {
             Ok(a) => a,
             Err(e) => {
+                // SAFETY: nothing was created from the device yet; it is destroyed once, here.
                 unsafe { raw.destroy_device(None) };
                 return Err(VkError::Other(format!("creating the memory allocator: {e}")));
             }

@@ -81,6 +81,7 @@ impl Image {
         let allocation = match allocation {
             Ok(a) => a,
             Err(source) => {
+                // SAFETY: the image was never bound or used; it is destroyed once, here.
                 unsafe { device.raw.destroy_image(raw, None) };
                 return Err(VkError::Alloc { name: desc.name.to_string(), source });
             }
@@ -113,6 +114,7 @@ impl Image {
             .view_type(view_type)
             .format(desc.format)
             .subresource_range(image.full_range());
+        // SAFETY: the image is live and bound to memory; the view covers its whole range.
         image.view = unsafe { device.raw.create_image_view(&view_info, None) }.call("vkCreateImageView")?;
         device.set_name(raw, desc.name);
         device.set_name(image.view, &format!("{} view", desc.name));

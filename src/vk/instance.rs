@@ -46,6 +46,7 @@ impl Instance {
             return Err(VkError::ValidationLayerMissing);
         }
         let has_debug_utils = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
+        // SAFETY: a global query on a loaded entry point.
         let api = unsafe { entry.try_enumerate_instance_version() }.call("vkEnumerateInstanceVersion")?;
         let api = api.unwrap_or(vk::API_VERSION_1_0);
         if api < vk::API_VERSION_1_3 {

@@ -136,6 +136,7 @@ impl Swapchain {
         if !supported {
             return Err(VkError::Other(format!("{} cannot present to this window", device.info.name)));
         }
+        // SAFETY (these three queries): live physical device and surface.
         let caps = unsafe { surface.loader.get_physical_device_surface_capabilities(pd, surface.raw) }
             .call("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?;
         let formats = unsafe { surface.loader.get_physical_device_surface_formats(pd, surface.raw) }
@@ -183,8 +184,11 @@ impl Swapchain {
             .present_mode(present_mode)
             .clipped(true)
             .old_swapchain(old.as_ref().map_or(vk::SwapchainKHR::null(), |o| o.raw));
+        // SAFETY: the create info names a live surface and, as the old swapchain, one not yet
+        // destroyed (dropped just after).
         let raw = unsafe { loader.create_swapchain(&info, None) }.call("vkCreateSwapchainKHR")?;
         drop(old);
+        // SAFETY: `raw` was just created.
         let images = unsafe { loader.get_swapchain_images(raw) }.call("vkGetSwapchainImagesKHR")?;
         let mut views = Vec::with_capacity(images.len());
         for (i, &image) in images.iter().enumerate() {

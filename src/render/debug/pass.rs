@@ -119,6 +119,7 @@ impl DebugPass {
             ctx.record_pass("wireframe", |ctx| {
                 begin_overlay(ctx, targets, frame_set, &self.wireframe.layout);
                 self.wireframe.record(ctx, draws, meshes, settings.line_list_wireframe);
+                // SAFETY: `cmd` is recording inside the rendering the debug pass began above.
                 unsafe { ctx.device.raw.cmd_end_rendering(ctx.cmd) };
                 Ok(())
             })?;

@@ -183,6 +183,8 @@ impl ViewsPass {
             d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
         }
         set_viewport(ctx.device, cmd, targets.extent);
+        // SAFETY: `cmd` is recording; every image the set names was made readable above and the
+        // output a colour attachment.
         unsafe {
             d.cmd_draw(cmd, 3, 1, 0, 0);
             d.cmd_end_rendering(cmd);

@@ -115,6 +115,8 @@ impl WireframePass {
                 },
             };
             let push = WirePush { object: draw.object, pad: [0; 3], color: WIRE_COLOR };
+            // SAFETY: `cmd` is recording inside the wireframe's rendering, with its pipeline and the
+            // draw's mesh buffers bound.
             unsafe {
                 if bound != Some(draw.mesh) {
                     d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);

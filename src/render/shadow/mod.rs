@@ -178,6 +178,8 @@ impl ShadowPass {
                 None => (0, mesh.index_count),
             };
             let push = ShadowPush { object: i, view };
+            // SAFETY: `cmd` is recording inside this view's rendering, with the shadow pipeline and the
+            // caster's mesh buffers bound.
             unsafe {
                 if bound != Some(object.mesh) {
                     d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
@@ -188,6 +190,7 @@ impl ShadowPass {
                 d.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
             }
         }
+        // SAFETY: `cmd` is recording inside the rendering begun for this view.
         unsafe { d.cmd_end_rendering(cmd) };
     }
 }
