@@ -1,6 +1,7 @@
 // Forward shading of blended (glTF BLEND) surfaces, over the lit HDR image, back to front: the
-// material read as the G-buffer reads it, lit by the same tiled lights, shadows and ambient as
-// the lighting pass, written with its coverage for the composite's "over" (premultiplied sky).
+// material read as the G-buffer reads it, lit by the same tiled lights, shadows and environment
+// (or ambient) as the lighting pass, written with its coverage for the composite's "over"
+// (premultiplied sky).
 #ifndef PIAZZA_FORWARD_FRAGMENT_GLSL
 #define PIAZZA_FORWARD_FRAGMENT_GLSL
 #define SHADOW_SET 2
@@ -8,10 +9,16 @@
 #include "common/pbr.glsl"
 #include "common/lights.glsl"
 #include "common/shadow.glsl"
+#include "common/ibl.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
 layout(set = SET_FRAME, binding = BINDING_LIGHTS, std430) readonly buffer Lights { GpuLight lights[]; };
 layout(set = SET_FRAME, binding = BINDING_LIGHT_TILES, std430) readonly buffer LightTiles { uint light_tiles[]; };
+
+// After the shadow maps (bindings 5 and 6), the environment, as the lighting pass binds it.
+layout(set = SHADOW_SET, binding = 7) uniform samplerCube ibl_prefiltered;
+layout(set = SHADOW_SET, binding = 8) uniform samplerCube ibl_irradiance;
+layout(set = SHADOW_SET, binding = 9) uniform sampler2D ibl_dfg;
 
 layout(location = 0) out vec4 out_radiance;
 
@@ -59,10 +66,17 @@ void main() {
         float visibility = light_visibility(lights[i], P, Ng, L, view_distance);
         radiance += brdf_lit(N, V, L, s.albedo.rgb, s.roughness, s.metallic, incoming) * visibility;
     }
-    // The lighting pass's ambient (no screen-space AO: it was computed for the opaque surface).
-    vec3 f0 = mix(vec3(0.04), s.albedo.rgb, s.metallic);
-    vec3 ambient = frame.ambient.rgb * ((1.0 - s.metallic) * s.albedo.rgb + f0) * s.ao;
-    vec3 color = radiance + ambient + s.emissive;
+    // The lighting pass's environment or ambient (no screen-space AO: it was computed for the
+    // opaque surface).
+    vec3 indirect;
+    if (frame.ambient.w > 0.0) {
+        indirect = ibl_radiance(ibl_prefiltered, ibl_irradiance, ibl_dfg, frame.ambient.w, N, V, s.albedo.rgb,
+                                s.metallic, s.roughness, s.ao);
+    } else {
+        vec3 f0 = mix(vec3(0.04), s.albedo.rgb, s.metallic);
+        indirect = frame.ambient.rgb * ((1.0 - s.metallic) * s.albedo.rgb + f0) * s.ao;
+    }
+    vec3 color = radiance + indirect + s.emissive;
 #endif
     out_radiance = vec4(color, clamp(s.albedo.a, 0.0, 1.0));
 }

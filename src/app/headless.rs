@@ -77,7 +77,10 @@ pub fn load_scene(path: &Path, camera: Option<&str>, time: f64) -> anyhow::Resul
 pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     // The scene is read before any Vulkan work, so a bad file fails fast and names itself.
     let load = std::time::Instant::now();
-    let (scene, assets) = load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?;
+    let (scene, assets) = match &desc.scenario {
+        Some(scenario) => super::scenario::load_scene(&desc.scene, scenario, desc.time)?,
+        None => load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?,
+    };
     let load_ms = load.elapsed().as_secs_f64() * 1e3;
     let setup = std::time::Instant::now();
     let ctx =

@@ -1,14 +1,62 @@
 //! `piazza render MODEL --scenario S.json`: a loaded model drawn as the Render-Fidelity
 //! generator draws it in the glTF Sample Viewer: the scenario's camera (from the model's
-//! bounds, `scene::scenario`), a transparent background unless `renderSkybox`, no post effects,
-//! no SSAO or fog (the Sample Viewer has neither), exposure 1.
+//! bounds, `scene::scenario`), lit by the scenario's HDR through `environment.map` at intensity
+//! 1 and rotation 0 with no light added (the Sample Viewer adds its default lights only without
+//! an environment), tonemapped with ACES_HILL_EXPOSURE_BOOST at exposure 1, the environment
+//! behind the model if `renderSkybox` and a transparent background otherwise, no post effects,
+//! no SSAO or fog (the Sample Viewer has neither).
 
 use crate::assets::mesh::Aabb;
+use crate::assets::mesh_cache::MeshCache;
 use crate::assets::Assets;
 use crate::render::{CameraView, RenderScene};
+use crate::scene::environment::{Background, TonemapOperator};
+use crate::scene::model_scene::{is_model_file, model_scene_with, ModelLook};
 use crate::scene::scenario::Scenario;
+use crate::scene::script::ScriptRegistry;
 use crate::scene::{Projection, Scene};
+use anyhow::Context as _;
 use glam::Mat4;
+use std::path::Path;
+
+/// Loads the model (or scene file) at `path` for `scenario`, lit as the scenario says: with a
+/// `lighting` HDR (a missing or malformed one is an error naming the scenario and the file) a
+/// bare model gets no default sun, sky or post effects ([`ModelLook::OwnLightsOnly`]), a scene
+/// file keeps its lights, and the HDR becomes the environment map; without one a bare model
+/// keeps the default look.
+pub fn load_scene(path: &Path, scenario: &Scenario, time: f64) -> anyhow::Result<(Scene, Assets)> {
+    let mut assets = Assets::new().with_mesh_cache(MeshCache::default_dir().map(MeshCache::new));
+    let registry = ScriptRegistry::builtin();
+    let loaded = if is_model_file(path) {
+        let look = if scenario.lighting.is_some() { ModelLook::OwnLightsOnly } else { ModelLook::Default };
+        model_scene_with(path, &mut assets, &registry, look)
+    } else {
+        Scene::load_with(path, &mut assets, &registry)
+    };
+    let mut scene = loaded.map_err(|e| anyhow::anyhow!("{e}"))?;
+    for warning in &scene.warnings {
+        log::warn!("{warning}");
+    }
+    scene.advance_to(time);
+    if let Some(hdr) = &scenario.lighting {
+        light_with_environment(&mut scene, hdr).with_context(|| format!("{}: lighting", scenario.file.display()))?;
+    }
+    scene.tonemap.operator = TonemapOperator::AcesHillExposureBoost;
+    scene.tonemap.exposure = 1.0;
+    Ok((scene, assets))
+}
+
+/// Makes `hdr` the scene's environment map at the generator's settings: intensity 1, rotation
+/// 0, the map itself as the background (shown only with `renderSkybox`, see [`apply`]).
+fn light_with_environment(scene: &mut Scene, hdr: &Path) -> anyhow::Result<()> {
+    let image = crate::assets::environment::load_environment(hdr)?;
+    scene.environment.map = Some(hdr.to_path_buf());
+    scene.environment.intensity = 1.0;
+    scene.environment.rotation = 0.0;
+    scene.environment.background = Background::Map;
+    scene.environment_map = Some(std::sync::Arc::new(image));
+    Ok(())
+}
 
 /// The scene's extents as the Sample Viewer's `getSceneExtents` takes them: each mesh's world
 /// box (its bounds through its node's world matrix) grown to the cube around that box's
@@ -38,15 +86,6 @@ pub fn apply(scenario: &Scenario, scene: &Scene, assets: &Assets, size: (u32, u3
     frame.transparent_background = !scenario.render_skybox;
     if !scenario.render_skybox {
         frame.skybox = None;
-    }
-    if let Some(hdr) = &scenario.lighting {
-        // TODO(issue 17, ibl branch): light with the HDR (intensity 1, rotation 0) once piazza
-        // has image-based lighting; until then the render says so rather than pretend.
-        log::warn!(
-            "{}: lighting {}: HDR environment lighting is not in this build; lit by the model's own lights",
-            scenario.file.display(),
-            hdr.display()
-        );
     }
     frame.exposure = 1.0;
     frame.post.clear();

@@ -23,9 +23,12 @@ use ash::vk;
 use std::sync::Arc;
 
 /// Set 2 (`SHADOW_SET` in the shader): the shadow-map array and the shadow cube-map array, at
-/// the bindings shadow.glsl gives them.
+/// the bindings shadow.glsl gives them, then the environment's prefiltered cube, irradiance
+/// cube and DFG table at the lighting pass's bindings (src/render/ibl/).
 const BINDING_SHADOW_MAPS: u32 = 5;
 const BINDING_SHADOW_FACES: u32 = 6;
+const BINDING_IBL_FIRST: u32 = 7;
+const IBL_VIEWS: u32 = 3;
 
 pub struct ForwardPass {
     pub layout: PipelineLayout,
@@ -44,13 +47,15 @@ impl ForwardPass {
         shadows: &ShadowMaps,
     ) -> VkResult<ForwardPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
-        let bindings = [
-            (BINDING_SHADOW_MAPS, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment),
-            (BINDING_SHADOW_FACES, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment),
-        ];
-        let set_layout = DescriptorSetLayout::new(device, "forward shadow maps", &bindings)?;
-        let pool = DescriptorPool::new(device, "forward", 1, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2)])?;
-        let set = pool.allocate(&set_layout, "forward shadow maps")?;
+        let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
+        let bindings: Vec<_> = [BINDING_SHADOW_MAPS, BINDING_SHADOW_FACES]
+            .into_iter()
+            .chain(BINDING_IBL_FIRST..BINDING_IBL_FIRST + IBL_VIEWS)
+            .map(|b| (b, sampled, fragment))
+            .collect();
+        let set_layout = DescriptorSetLayout::new(device, "forward shadow maps and environment", &bindings)?;
+        let pool = DescriptorPool::new(device, "forward", 1, &[(sampled, bindings.len() as u32)])?;
+        let set = pool.allocate(&set_layout, "forward shadow maps and environment")?;
         let layout = PipelineLayout::new(
             device,
             "forward layout",
@@ -74,6 +79,17 @@ impl ForwardPass {
                 Write::SampledImage { binding: BINDING_SHADOW_FACES, view: shadows.faces.raw, sampler: s },
             ],
         );
+    }
+
+    /// Points the pass at an environment's (prefiltered, irradiance, DFG) views, sampled with
+    /// `sampler`, as [`super::lighting::LightingPass::set_ibl`]. The device must be idle.
+    pub fn set_ibl(&mut self, device: &Device, views: [vk::ImageView; 3], sampler: vk::Sampler) {
+        let writes: Vec<Write> = views
+            .iter()
+            .enumerate()
+            .map(|(i, &view)| Write::SampledImage { binding: BINDING_IBL_FIRST + i as u32, view, sampler })
+            .collect();
+        update_set(device, self.set, &writes);
     }
 
     fn describe(key: &PipelineKey) -> GraphicsPipelineDesc {

@@ -187,6 +187,8 @@ impl Renderer {
         let mut lighting = LightingPass::new(device, &frame_layout, &targets, &shadow_maps)?;
         let (views, sampler) = ibl.placeholder_views();
         lighting.set_ibl(device, views, sampler);
+        let mut forward = ForwardPass::new(device, &frame_layout, &materials.set_layout, &shadow_maps)?;
+        forward.set_ibl(device, views, sampler);
         Ok(Renderer {
             frames,
             next_frame: 0,
@@ -194,7 +196,7 @@ impl Renderer {
             gbuffer: GBufferPass::new(device, &frame_layout, &materials.set_layout)?,
             ssao: SsaoPass::new(device, &frame_layout, &targets)?,
             lighting,
-            forward: ForwardPass::new(device, &frame_layout, &materials.set_layout, &shadow_maps)?,
+            forward,
             tonemap: TonemapPass::new(device, &frame_layout, &targets)?,
             bloom: BloomPass::new(device)?,
             post_chain: PostChain::new(device, &frame_layout, &targets)?,
@@ -626,7 +628,7 @@ impl Renderer {
             self.tonemap.set_skybox(&self.device, view);
             self.bound_skybox = sky;
         }
-        self.ibl.bind(&mut self.lighting, scene.environment.as_ref())?;
+        self.ibl.bind(&mut self.lighting, &mut self.forward, scene.environment.as_ref())?;
         let device = self.device.clone();
         let mut uniforms = frame_uniforms(scene, self.targets.extent, self.lights.len(), self.objects.len());
         uniforms.post.y = u32::from(self.bound_skybox.is_some());

@@ -29,9 +29,29 @@ pub fn is_model_file(path: &Path) -> bool {
     MODEL_EXTENSIONS.iter().any(|m| ext.eq_ignore_ascii_case(m))
 }
 
+/// How a bare model's scene is lit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelLook {
+    /// The default sun (unless the glTF has lights), ambient light, sky, ACES and FXAA.
+    Default,
+    /// Only the model's own lights, no post effects: the caller lights it (a Render-Fidelity
+    /// scenario sets an HDR environment, as the Sample Viewer adds no lights of its own then).
+    OwnLightsOnly,
+}
+
 /// The scene showing the model file at `path` under the default light, framed by its bounds.
 /// A model that cannot be loaded is an error naming the model file, not a generated scene.
 pub fn model_scene(path: &Path, assets: &mut Assets, registry: &ScriptRegistry) -> Result<Scene, SceneError> {
+    model_scene_with(path, assets, registry, ModelLook::Default)
+}
+
+/// [`model_scene`] with the look chosen.
+pub fn model_scene_with(
+    path: &Path,
+    assets: &mut Assets,
+    registry: &ScriptRegistry,
+    look: ModelLook,
+) -> Result<Scene, SceneError> {
     // Loaded here first so its error reads as the model's own; the scene below finds it loaded.
     let warnings_before = assets.warnings().len();
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
@@ -49,10 +69,14 @@ pub fn model_scene(path: &Path, assets: &mut Assets, registry: &ScriptRegistry) 
     let file_name = path.file_name().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
     // serde_json quotes the names, so any character in a file name is safe in the text.
     let quote = |s: &str| serde_json::to_string(s).unwrap_or_default();
-    let sun = if has_lights { String::new() } else { format!("{DEFAULT_SUN},") };
+    let sun = if has_lights || look == ModelLook::OwnLightsOnly { String::new() } else { format!("{DEFAULT_SUN},") };
+    let look_text = match look {
+        ModelLook::Default => DEFAULT_LOOK,
+        ModelLook::OwnLightsOnly => r#"  "post": []"#,
+    };
     let field = if is_gltf { "gltf" } else { "mesh" };
     let text = format!(
-        "{{ \"name\": {}, {DEFAULT_LOOK},\n  \"objects\": [ {sun}\n    {{ \"name\": {}, \"{field}\": {} }} ] }}",
+        "{{ \"name\": {}, {look_text},\n  \"objects\": [ {sun}\n    {{ \"name\": {}, \"{field}\": {} }} ] }}",
         quote(&name),
         quote(&name),
         quote(&file_name),

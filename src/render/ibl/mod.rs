@@ -6,6 +6,7 @@
 
 mod precompute;
 
+use super::forward::ForwardPass;
 use super::lighting::LightingPass;
 use super::readback::{read_image_level, Pixels};
 use super::renderer::FrameReport;
@@ -167,9 +168,14 @@ impl IblState {
         ([cube, cube, self.placeholder_dfg.view], self.sampler.raw)
     }
 
-    /// Points the lighting pass at `environment` if it is not already (waiting for the device
-    /// when it changes: a scene change, not a per-frame cost).
-    pub fn bind(&mut self, lighting: &mut LightingPass, environment: Option<&SceneEnvironment>) -> VkResult<()> {
+    /// Points the lighting and forward passes at `environment` if they are not already (waiting
+    /// for the device when it changes: a scene change, not a per-frame cost).
+    pub fn bind(
+        &mut self,
+        lighting: &mut LightingPass,
+        forward: &mut ForwardPass,
+        environment: Option<&SceneEnvironment>,
+    ) -> VkResult<()> {
         let wanted = environment.map(|e| e.id);
         if wanted == self.bound {
             return Ok(());
@@ -184,6 +190,7 @@ impl IblState {
         };
         self.device.wait_idle()?;
         lighting.set_ibl(&self.device, views, self.sampler.raw);
+        forward.set_ibl(&self.device, views, self.sampler.raw);
         self.bound = wanted;
         Ok(())
     }
