@@ -46,13 +46,23 @@ pub fn load_scene(path: &Path, scenario: &Scenario, time: f64) -> anyhow::Result
     Ok((scene, assets))
 }
 
+/// piazza's `environment.rotation` (degrees about +Y) that shows an equirectangular map as the
+/// Sample Viewer does at its rotation 0. Its panorama-to-cube shader reads the map at
+/// `u = 0.5 + atan(z, x) / 2pi`, so the image's centre column faces +X and u = 0.75 faces +Z;
+/// piazza puts the centre at -Z and u = 0.75 at +X (`assets::environment::equirect_direction`).
+/// Turning piazza's map by -90 degrees (direction d sees the map at R(+90) d, which takes +X to
+/// -Z) lines the two up: the MetalRoughSpheres background and reflections then match the
+/// reference render, and Box goes from -15.6 to -22.8 dB.
+pub const SAMPLE_VIEWER_ENVIRONMENT_ROTATION: f32 = -90.0;
+
 /// Makes `hdr` the scene's environment map at the generator's settings: intensity 1, rotation
-/// 0, the map itself as the background (shown only with `renderSkybox`, see [`apply`]).
+/// 0 (the Sample Viewer's, [`SAMPLE_VIEWER_ENVIRONMENT_ROTATION`] in piazza's terms), the map
+/// itself as the background (shown only with `renderSkybox`, see [`apply`]).
 fn light_with_environment(scene: &mut Scene, hdr: &Path) -> anyhow::Result<()> {
     let image = crate::assets::environment::load_environment(hdr)?;
     scene.environment.map = Some(hdr.to_path_buf());
     scene.environment.intensity = 1.0;
-    scene.environment.rotation = 0.0;
+    scene.environment.rotation = SAMPLE_VIEWER_ENVIRONMENT_ROTATION;
     scene.environment.background = Background::Map;
     scene.environment_map = Some(std::sync::Arc::new(image));
     Ok(())
