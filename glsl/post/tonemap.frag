@@ -35,6 +35,21 @@ vec3 sky(vec3 dir) {
     return up >= 0.0 ? mix(horizon, zenith, sqrt(up)) : mix(horizon, zenith * 0.4, sqrt(-up));
 }
 
+// The glTF Sample Viewer's background (cubemap.vert): a cube of half-size 1 around the camera,
+// its view-projection's translation column replaced by (0, 0, 0, 0.1), so clip w = -z + 0.1.
+// A pixel then sees the cube from 0.1 behind the camera along its own ray direction, and the
+// cube map is read at the point hit (perspective-correct interpolation of the corner
+// directions finds exactly that point).
+vec3 sample_viewer_sky_direction(vec3 dir) {
+    // The camera's backward axis in world space: the view matrix's third row.
+    vec3 back = vec3(frame.view[0][2], frame.view[1][2], frame.view[2][2]);
+    vec3 origin = 0.1 * back;
+    vec3 safe = mix(dir, vec3(1e-8), lessThan(abs(dir), vec3(1e-8)));
+    vec3 to_wall = (sign(safe) - origin) / safe;
+    float t = min(to_wall.x, min(to_wall.y, to_wall.z));
+    return origin + t * dir;
+}
+
 float fog_amount(float distance) {
     uint mode = uint(frame.fog_color.w);
     if (mode == FOG_LINEAR) {
@@ -80,6 +95,9 @@ void main() {
     if (depth <= 0.0) {
         // Reverse-Z: nothing drawn. The ray runs from the near plane (depth 1) to the far (0).
         vec3 dir = normalize(world_at(ndc, 0.0) - world_at(ndc, 1.0));
+        if (frame.post.w != 0u) {
+            dir = sample_viewer_sky_direction(dir);
+        }
         color = sky(dir);
         if (has_fog) {
             // Geometry at infinity is fully fogged; the sky follows it at the horizon and

@@ -94,6 +94,7 @@ pub fn apply(scenario: &Scenario, scene: &Scene, assets: &Assets, size: (u32, u3
         projection: Projection::Perspective { fov_y: camera.fov_y, near: camera.near, far: camera.far },
     };
     frame.transparent_background = !scenario.render_skybox;
+    frame.sample_viewer_sky = true;
     if !scenario.render_skybox {
         frame.skybox = None;
     }

@@ -93,7 +93,7 @@ pub struct FrameUniforms {
     /// x start, y end (linear fog), z density (exponential fogs).
     pub fog_params: Vec4,
     /// x tonemap operator (`TONEMAP_*`), y 1 when a skybox is bound, z 1 for a transparent
-    /// background.
+    /// background, w 1 for the Sample Viewer's sky projection.
     pub post: UVec4,
     /// Height fog: x base height, y falloff, z density, w 1 when on.
     pub fog_height: Vec4,

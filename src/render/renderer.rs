@@ -901,7 +901,12 @@ fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, obje
         inverse_projection: projection.inverse(),
         fog_color,
         fog_params,
-        post: UVec4::new(tonemap_operator(scene.tonemap), 0, u32::from(scene.transparent_background), 0),
+        post: UVec4::new(
+            tonemap_operator(scene.tonemap),
+            0,
+            u32::from(scene.transparent_background),
+            u32::from(scene.sample_viewer_sky),
+        ),
         fog_height: scene
             .fog
             .and_then(|f| f.height)

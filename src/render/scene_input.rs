@@ -255,6 +255,10 @@ pub struct RenderScene {
     /// Alpha 0 where nothing is drawn (and no sky), as the Render-Fidelity goldens are; else
     /// the output is opaque everywhere.
     pub transparent_background: bool,
+    /// Look the sky up as the glTF Sample Viewer draws it (Render-Fidelity scenarios): its
+    /// cube of half-size 1 around the camera is projected with 0.1 added to clip w, which is
+    /// the cube seen from 0.1 behind the camera, so the background is wider than the view.
+    pub sample_viewer_sky: bool,
 }
 
 /// Shadow-map parameters (`settings` in the scene file).
@@ -306,6 +310,7 @@ impl Default for RenderScene {
             shadows: ShadowSettings::default(),
             debug: DebugSettings::default(),
             transparent_background: false,
+            sample_viewer_sky: false,
         }
     }
 }

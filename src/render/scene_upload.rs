@@ -156,6 +156,7 @@ impl SceneGpu {
             },
             debug: Default::default(),
             transparent_background: false,
+            sample_viewer_sky: false,
         }
     }
 }
