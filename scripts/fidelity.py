@@ -115,7 +115,7 @@ def write_doc(rows):
     lines = [
         '# Render fidelity: piazza against the Khronos glTF Sample Renderer',
         '',
-        'Regenerate (about 3 minutes; the first run also renders the references, ~2 more):',
+        'Regenerate (about 40 s on the 2-core build machine; the first run also renders the references, ~2 minutes more):',
         '`python3 scripts/fidelity.py` after `cargo build --release` (it documents itself: head of the file).',
         '',
         'Scores are the Render-Fidelity generator\'s metric (`piazza compare`: pixelmatch YIQ delta over the',
@@ -143,6 +143,19 @@ def write_doc(rows):
                      f"{fmt(rg and rg['dB'])} | {fmt(p['filament'])} | {fmt(p['model-viewer'])} | {fmt(p['blender-cycles'])} |")
     lines += ['', f'Rendered {len(scored)} of {len(rows)} scenarios' +
               (f'; median {statistics.median(scored):.2f} dB, worst {max(scored):.2f} dB.' if scored else '.'), '']
+    ious = [r['vs_golden']['iou'] for r in rows if r.get('vs_golden')]
+    errors = sum(r['validation_errors'] or 0 for r in rows)
+    if scored and ious:
+        def verdict(ok):
+            return 'met' if ok else '**missed**'
+        lines += [
+            '| goal | result | |',
+            '| --- | --- | --- |',
+            f"| every scenario <= -17 dB | worst {max(scored):.2f} dB | {verdict(max(scored) <= -17 and len(scored) == len(rows))} |",
+            f"| median <= -22 dB | {statistics.median(scored):.2f} dB | {verdict(statistics.median(scored) <= -22)} |",
+            f"| every IoU >= 0.99 | lowest {min(ious):.4f} | {verdict(min(ious) >= 0.99 and len(ious) == len(rows))} |",
+            f"| zero validation errors | {errors} | {verdict(errors == 0)} |",
+            '']
     doc = ROOT / 'docs/fidelity.md'
     # Hand-written findings below the marker survive regeneration.
     marker = '<!-- findings: kept by scripts/fidelity.py -->'
