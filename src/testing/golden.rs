@@ -21,17 +21,21 @@ impl Default for GoldenTolerance {
     }
 }
 
-fn golden_dir() -> PathBuf {
+/// `tests/golden/`, where blessed images live.
+pub fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-fn output_dir() -> PathBuf {
+/// Where failing tests write their actual and diff images (`PIAZZA_TEST_OUTPUT`, default
+/// `$TMPDIR/piazza-test-output`).
+pub fn output_dir() -> PathBuf {
     std::env::var_os("PIAZZA_TEST_OUTPUT")
         .map(PathBuf::from)
         .unwrap_or_else(|| std::env::temp_dir().join("piazza-test-output"))
 }
 
-fn save(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), String> {
+/// Writes `rgba` (8-bit sRGB, straight alpha) as a PNG, creating its folder.
+pub fn save(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), String> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
