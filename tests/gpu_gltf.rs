@@ -251,3 +251,63 @@ fn sample_models_box_textured_and_alpha_blend_render_cleanly() {
     }
     render_model(&gpu, "AlphaBlendModeTest", [0.0, 1.0, 6.0], [0.0, 1.0, 0.0]);
 }
+
+#[test]
+fn blended_surfaces_are_lit_by_the_environment_like_opaque_ones() {
+    let gpu = GpuTest::new();
+    let mut b = Builder::default();
+    let prim = quad(&mut b, None);
+    let lit = |mode: &str| {
+        json!({ "alphaMode": mode, "pbrMetallicRoughness": { "baseColorFactor": [0.8, 0.8, 0.8, 1.0],
+                "metallicFactor": 0.0, "roughnessFactor": 0.5 } })
+    };
+    let file = b.gltf(json!({
+        "materials": [lit("OPAQUE"), lit("BLEND")],
+        "meshes": [
+            { "primitives": [{ "attributes": prim["attributes"], "indices": prim["indices"], "material": 0 }] },
+            { "primitives": [{ "attributes": prim["attributes"], "indices": prim["indices"], "material": 1 }] },
+        ],
+        "nodes": [
+            { "mesh": 0, "translation": [-0.6, 0, 0], "scale": [0.5, 0.5, 1] },
+            { "mesh": 1, "translation": [0.6, 0, 0], "scale": [0.5, 0.5, 1] },
+        ],
+        "scenes": [{ "nodes": [0, 1] }],
+    }));
+    let dir = std::env::temp_dir().join(format!("piazza-gpu-gltf-blend-ibl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("model.gltf"), serde_json::to_vec(&file).unwrap()).unwrap();
+    // No light: everything the quads return comes from the environment (or, without one reaching
+    // the forward pass, from the 0.1 ambient, about 0.08 here).
+    let scene_json = r#"{ "objects": [
+        { "name": "camera", "position": [0, 0, 5], "camera": { "fov": 40 } },
+        { "name": "model", "gltf": "model.gltf" } ] }"#;
+    std::fs::write(dir.join("scene.json"), scene_json).unwrap();
+    let mut assets = Assets::new();
+    let mut scene = Scene::load(&dir.join("scene.json"), &mut assets).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::remove_dir_all(&dir).ok();
+    // A sky brighter above and bluer towards +Z, so the answer depends on the direction looked up.
+    let sky =
+        |d: Vec3| Vec3::new(0.6, 0.7, 0.8) + Vec3::new(0.2, 0.2, 0.6) * d.y.max(0.0) + Vec3::Z * 0.4 * d.z.max(0.0);
+    scene.environment_map =
+        Some(std::sync::Arc::new(piazza::assets::environment::EnvironmentImage::from_fn("test sky", 64, 32, sky)));
+    let mut frame = gpu.render(W, H, |r| {
+        let uploaded = SceneGpu::upload(r, &assets, &scene)?;
+        let mut frame = uploaded.frame(&scene, &assets);
+        frame.shadows.map_size = 512;
+        Ok(frame)
+    });
+    let hdr = frame.linear("hdr");
+    let at = |p: Vec3| {
+        let (x, y) = pixel(&frame, p);
+        hdr.patch_mean_around(x, y, 2)
+    };
+    let opaque = at(Vec3::new(-0.6, 0.0, 0.0));
+    let blended = at(Vec3::new(0.6, 0.0, 0.0));
+    assert!(opaque.x > 0.4, "the opaque quad is lit by the environment: {opaque}");
+    assert!(
+        (blended.truncate() - opaque.truncate()).abs().max_element() < 0.02 * opaque.truncate().max_element(),
+        "a BLEND surface at alpha 1 returns what the same OPAQUE one does under the environment: \
+         blended {blended}, opaque {opaque}"
+    );
+    assert!(close(Vec4::new(0.0, 0.0, 0.0, blended.w), Vec4::new(0.0, 0.0, 0.0, 1.0)), "full coverage: {blended}");
+}
