@@ -17,7 +17,7 @@ fn setup(name: &str, lighting: &str) -> (PathBuf, PathBuf, PathBuf) {
     std::fs::write(&model, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
     let mut hdr = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 4\n".to_vec();
     // RGBE (64, 96, 128, 129): (0.5, 0.75, 1.0) for every texel.
-    hdr.extend(std::iter::repeat_n([64u8, 96, 128, 129], 8).flatten());
+    hdr.extend([64u8, 96, 128, 129].repeat(8));
     std::fs::write(dir.join("sky.hdr"), hdr).unwrap();
     let scenario = dir.join("scenario.json");
     std::fs::write(
