@@ -232,7 +232,18 @@ struct ProfileArgs {
     looks: LookArgs,
 }
 
+/// Rust ignores SIGPIPE, so printing into a closed pipe (`piazza render ... | head -1`) would
+/// make `println!` panic; like other Unix tools, piazza ends quietly instead.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in main, before any thread exists; SIG_DFL is always a valid handler.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = Cli::parse();
     let level = match cli.global.verbose {
         0 => "warn",

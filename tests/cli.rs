@@ -177,3 +177,23 @@ fn each_warning_is_printed_once() {
         assert_eq!(stderr.matches("nowhere.mtl").count(), 1, "{stderr}");
     }
 }
+
+/// Output into a pipe whose reader has gone (`piazza check ... | head -0`) ends the process
+/// quietly, as other Unix tools do, instead of `println!` panicking on EPIPE.
+#[test]
+fn printing_into_a_closed_pipe_ends_quietly_without_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let mut child = piazza()
+        .args(["check", "scenes/piazza.jsonc"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before anything is printed
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "ended by SIGPIPE, as `head` expects: {:?}", out.status);
+}
