@@ -4,6 +4,8 @@
 //! Save writing a new file that renders as the edited viewer did.
 
 #[path = "viewer/harness.rs"]
+// Shared with tests/viewer.rs; this file uses part of it.
+#[allow(dead_code)]
 mod harness;
 
 use harness::{difference, headless_render, mean_rgb, open_rgb, temp_dir, Viewer, Xvfb};
