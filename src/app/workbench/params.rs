@@ -7,13 +7,15 @@ use crate::render::RenderScene;
 use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
 
 /// Every operator, as the scene file names them.
-pub const TONEMAP_OPERATORS: [(TonemapOperator, &str); 6] = [
+pub const TONEMAP_OPERATORS: [(TonemapOperator, &str); 8] = [
     (TonemapOperator::None, "none"),
     (TonemapOperator::Reinhard, "reinhard"),
     (TonemapOperator::Aces, "aces"),
     (TonemapOperator::Agx, "agx"),
     (TonemapOperator::Uncharted2, "uncharted2"),
     (TonemapOperator::KhronosNeutral, "khronos_neutral"),
+    (TonemapOperator::AcesHill, "aces_hill"),
+    (TonemapOperator::AcesHillExposureBoost, "aces_hill_exposure_boost"),
 ];
 
 pub fn tonemap_name(op: TonemapOperator) -> &'static str {
@@ -173,5 +175,31 @@ mod tests {
         let mut next = RenderScene::default();
         params.apply(&mut next);
         assert_eq!((next.exposure, next.tonemap), (2.5, TonemapOperator::Agx));
+    }
+}
+
+#[cfg(test)]
+mod operator_tests {
+    use super::*;
+
+    /// The panel offers every operator, under the name the scene format reads: a variant added
+    /// to the enum stops this match compiling until it is listed.
+    #[test]
+    fn the_panel_lists_every_tonemap_operator_by_its_scene_file_name() {
+        let slot = |op: TonemapOperator| match op {
+            TonemapOperator::None => 0,
+            TonemapOperator::Reinhard => 1,
+            TonemapOperator::Aces => 2,
+            TonemapOperator::Agx => 3,
+            TonemapOperator::Uncharted2 => 4,
+            TonemapOperator::KhronosNeutral => 5,
+            TonemapOperator::AcesHill => 6,
+            TonemapOperator::AcesHillExposureBoost => 7,
+        };
+        for (i, (op, name)) in TONEMAP_OPERATORS.iter().enumerate() {
+            assert_eq!(slot(*op), i, "{name}");
+            let parsed: TonemapOperator = serde_json::from_str(&format!("\"{name}\"")).expect(name);
+            assert_eq!(parsed, *op, "{name}");
+        }
     }
 }
