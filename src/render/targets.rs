@@ -114,10 +114,23 @@ impl Targets {
     /// submitted, the layouts tracked on the CPU no longer match the images, so the next use
     /// of each must start from `UNDEFINED` (always a valid old layout).
     pub fn forget_contents(&mut self) {
-        for name in ["ao_raw", "ldr_a", "ldr_b"].into_iter().chain(TARGET_NAMES) {
-            if let Some(target) = self.get_mut(name) {
-                target.access = ImageAccess::Undefined;
-            }
+        // Every field named (no `..`), so a new target cannot be left out.
+        let Targets {
+            extent: _,
+            ao_extent: _,
+            albedo_metallic,
+            normal_roughness,
+            emissive_ao,
+            depth,
+            ao_raw,
+            ao,
+            hdr,
+            ldr_a,
+            ldr_b,
+            output,
+        } = self;
+        for target in [albedo_metallic, normal_roughness, emissive_ao, depth, ao_raw, ao, hdr, ldr_a, ldr_b, output] {
+            target.access = ImageAccess::Undefined;
         }
     }
 
