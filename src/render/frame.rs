@@ -167,7 +167,7 @@ impl FrameResources {
     /// Writes this frame's uniforms, lights, objects, shadow views and light tiles, growing the
     /// buffers if the scene needs more room. Only called once the slot's fence has signalled, so
     /// the set is not in use.
-    pub fn upload(
+    fn upload(
         &mut self,
         device: &Arc<Device>,
         uniforms: &FrameUniforms,
@@ -188,6 +188,32 @@ impl FrameResources {
         self.uniforms.write(0, bytemuck::bytes_of(uniforms))?;
         Ok(())
     }
+
+    /// Starts this slot's frame once its fence has signalled: resets its command pool, writes
+    /// its buffers (`data`), begins its command buffer and resets its timestamp queries.
+    pub fn begin(&mut self, device: &Arc<Device>, data: &FrameData) -> VkResult<vk::CommandBuffer> {
+        // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
+        unsafe { device.raw.reset_command_pool(self.pool.raw, vk::CommandPoolResetFlags::empty()) }
+            .call("vkResetCommandPool")?;
+        self.upload(device, data.uniforms, data.lights, data.objects, data.shadow_views, data.light_tiles)?;
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        // SAFETY: the pool was just reset, so `cmd` is in the initial state.
+        unsafe { device.raw.begin_command_buffer(self.cmd, &begin) }.call("vkBeginCommandBuffer")?;
+        if let Some(t) = self.timestamps.as_mut() {
+            t.reset(self.cmd);
+        }
+        Ok(self.cmd)
+    }
+}
+
+/// What a frame writes into its slot's buffers before recording.
+pub struct FrameData<'a> {
+    pub uniforms: &'a FrameUniforms,
+    pub lights: &'a [GpuLight],
+    pub objects: &'a [ObjectData],
+    pub shadow_views: &'a [ShadowView],
+    /// `LightTiles::words`.
+    pub light_tiles: &'a [u32],
 }
 
 /// Writes `bytes` into the storage buffer `buffer`, first replacing it with one of the next

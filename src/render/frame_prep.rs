@@ -1,0 +1,201 @@
+//! A frame's CPU preparation, before anything is recorded: per-object data, frustum culling,
+//! the sorted draw list, the shadow plan, the GPU lights and their screen tiles. The lists are
+//! kept between frames and reused (no per-frame allocation once warm).
+
+use super::cull::{AabbSoa, Frustum};
+use super::draw_list::{DrawList, KeyIds, SortKey};
+use super::gbuffer::MeshDraw;
+use super::gpu_scene::GpuScene;
+use super::gpu_types::{GpuLight, ObjectData, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use super::light_tiles::LightTiles;
+use super::pipelines::{MeshPass, PipelineKey};
+use super::scene_input::{Light, LightKind, RenderScene};
+use super::shadow::plan::{plan_shadows, ShadowPlan, MAX_2D_LAYERS, MAX_POINT_SHADOWS};
+use crate::assets::Aabb;
+use crate::vk::{VkError, VkResult};
+use ash::vk;
+use glam::Vec4;
+use std::time::Instant;
+
+pub struct FramePrep {
+    pub objects: Vec<ObjectData>,
+    /// The world AABB of every object, by object index (what the culler tested).
+    pub boxes: AabbSoa,
+    visible: Vec<u32>,
+    keys: Vec<Option<SortKey>>,
+    candidates: Vec<MeshDraw>,
+    draw_list: DrawList,
+    /// The visible draws, sorted: the G-buffer's first, then the forward pass's.
+    pub draws: Vec<MeshDraw>,
+    /// Where the forward pass's (blended, back-to-front) draws begin in `draws`.
+    forward_start: usize,
+    /// Frustum culling on (off only to compare against).
+    pub culling: bool,
+    /// Objects the frustum culler removed this frame.
+    pub culled: u32,
+    pub cpu_prepare_ms: f64,
+    pub shadow_plan: ShadowPlan,
+    shadows_dropped_reported: bool,
+    pub lights: Vec<GpuLight>,
+    /// Which lights reach each screen tile.
+    pub light_tiles: LightTiles,
+    /// Whether `light_tiles` culls (off: every tile lists every light, for comparisons).
+    pub light_culling: bool,
+}
+
+impl Default for FramePrep {
+    fn default() -> FramePrep {
+        FramePrep {
+            objects: Vec::new(),
+            boxes: AabbSoa::default(),
+            visible: Vec::new(),
+            keys: Vec::new(),
+            candidates: Vec::new(),
+            draw_list: DrawList::new(),
+            draws: Vec::new(),
+            forward_start: 0,
+            culling: true,
+            culled: 0,
+            cpu_prepare_ms: 0.0,
+            shadow_plan: ShadowPlan::default(),
+            shadows_dropped_reported: false,
+            lights: Vec::new(),
+            light_tiles: LightTiles::default(),
+            light_culling: true,
+        }
+    }
+}
+
+impl FramePrep {
+    /// The G-buffer's draws and the forward pass's (blended, back to front).
+    pub fn opaque_and_blended(&self) -> (&[MeshDraw], &[MeshDraw]) {
+        self.draws.split_at(self.forward_start)
+    }
+
+    /// Fills the lists for `scene` at `extent`: GPU lights, per-object data, and the draws that
+    /// survive frustum culling, sorted (reusing last frame's order, which is nearly right).
+    pub fn prepare(&mut self, scene: &RenderScene, gpu: &GpuScene, extent: vk::Extent2D) -> VkResult<()> {
+        let started = Instant::now();
+        let aspect = extent.width as f32 / extent.height.max(1) as f32;
+        self.objects.clear();
+        self.objects.extend(scene.objects.iter().map(|o| ObjectData::new(o.world)));
+
+        self.boxes.clear();
+        for object in &scene.objects {
+            let bounds = gpu.mesh(object.mesh).map_or(Aabb::EMPTY, |m| m.aabb);
+            self.boxes.push(&bounds.transformed(&object.world));
+        }
+        self.visible.clear();
+        if self.culling {
+            // The camera's frustum, or the one the debug view froze.
+            let view_proj = scene.debug.culling_view_projection(&scene.camera, aspect);
+            Frustum::from_view_projection(&view_proj).visible_indices(&self.boxes, &mut self.visible);
+        } else {
+            self.visible.extend(0..scene.objects.len() as u32);
+        }
+
+        self.plan_shadows(scene, aspect);
+        let filter = scene.shadows.filter;
+        self.lights.clear();
+        self.lights.extend(
+            scene.lights.iter().zip(&self.shadow_plan.light_slots).map(|(l, &slot)| gpu_light(l, slot, filter)),
+        );
+        let view_proj = scene.camera.view_projection(aspect);
+        self.light_tiles.bin(&self.lights, &view_proj, extent, self.light_culling);
+
+        self.sort_draws(scene, gpu)?;
+        self.culled = (scene.objects.len() - self.visible.len()) as u32;
+        self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
+        Ok(())
+    }
+
+    fn plan_shadows(&mut self, scene: &RenderScene, aspect: f32) {
+        let bounds = (0..self.boxes.len()).filter_map(|i| self.boxes.get(i)).fold(Aabb::EMPTY, |b, a| b.union(&a));
+        self.shadow_plan = plan_shadows(scene, aspect, &bounds);
+        if self.shadow_plan.dropped > 0 && !self.shadows_dropped_reported {
+            log::warn!(
+                "{} shadowed light(s) beyond the limits ({} shadow-map layers, {} point-light cubes) are lit without shadows",
+                self.shadow_plan.dropped,
+                MAX_2D_LAYERS,
+                MAX_POINT_SHADOWS
+            );
+            self.shadows_dropped_reported = true;
+        }
+    }
+
+    /// The visible objects' draws in pipeline, material, mesh and depth order.
+    fn sort_draws(&mut self, scene: &RenderScene, gpu: &GpuScene) -> VkResult<()> {
+        let view = scene.camera.view();
+        self.keys.clear();
+        self.keys.resize(scene.objects.len(), None);
+        self.candidates.clear();
+        for (index, object) in scene.objects.iter().enumerate() {
+            let (material, _) = gpu.materials.get(object.material).ok_or_else(|| VkError::Unknown {
+                kind: "material",
+                id: format!("{} (named by object {index})", object.material.0),
+            })?;
+            // Blended materials go to the forward pass; everything else to the G-buffer.
+            let pass = if material.blend { MeshPass::Forward } else { MeshPass::GBuffer };
+            let pipeline =
+                PipelineKey { pass, shader: material.shader, cull: material.cull, wireframe: material.wireframe };
+            let (first_index, index_count) = object.index_range.unwrap_or((0, 0));
+            self.candidates.push(MeshDraw {
+                object: index as u32,
+                mesh: object.mesh,
+                material: object.material,
+                pipeline,
+                mirrored: object.world.determinant() < 0.0,
+                first_index,
+                index_count,
+            });
+        }
+        for &i in &self.visible {
+            let draw = &self.candidates[i as usize];
+            let ids = KeyIds {
+                pass: draw.pipeline.pass as u32,
+                pipeline: draw.pipeline.ordinal(),
+                material: draw.material.0 as u32,
+                mesh: draw.mesh.0 as u32,
+            };
+            let depth = -view.transform_point3(scene.objects[i as usize].world.w_axis.truncate()).z;
+            let key = if draw.pipeline.pass == MeshPass::Forward {
+                SortKey::translucent(ids, depth)
+            } else {
+                SortKey::opaque(ids, depth)
+            };
+            let key = key.map_err(|e| VkError::Internal(format!("sorting draws: {e}")))?;
+            self.keys[i as usize] = Some(key);
+        }
+        // Pipeline, then material, then mesh, then front to back: each state changes as rarely
+        // as it can, and the list is re-sorted from last frame's order.
+        self.draw_list.rebuild(&self.keys);
+        self.draws.clear();
+        self.draws.extend(self.draw_list.entries().iter().map(|e| self.candidates[e.draw as usize]));
+        // The forward pass sorts after the G-buffer's, so its draws are the list's tail.
+        self.forward_start =
+            self.draws.iter().position(|d| d.pipeline.pass == MeshPass::Forward).unwrap_or(self.draws.len());
+        Ok(())
+    }
+}
+
+fn gpu_light(light: &Light, (shadow_index, shadow_views): (f32, f32), filter: u32) -> GpuLight {
+    let radiance = (light.color * light.intensity).extend(0.0);
+    let direction = light.direction.normalize_or(-glam::Vec3::Z);
+    let (kind, range, cone) = match light.kind {
+        LightKind::Directional => (LIGHT_DIRECTIONAL, 0.0, Vec4::new(1.0, 1.0, shadow_index, shadow_views)),
+        LightKind::Point { range } => (LIGHT_POINT, range, Vec4::new(1.0, 1.0, shadow_index, shadow_views)),
+        LightKind::Spot { range, inner_angle, outer_angle } => {
+            let outer = outer_angle.clamp(0.0, std::f32::consts::FRAC_PI_2);
+            let inner = inner_angle.clamp(0.0, outer);
+            (LIGHT_SPOT, range, Vec4::new(inner.cos(), outer.cos(), shadow_index, shadow_views))
+        }
+    };
+    let shadow = super::shadow::gpu_shadow_params(light, filter);
+    GpuLight {
+        position_range: light.position.extend(range),
+        direction_kind: direction.extend(kind),
+        radiance,
+        cone,
+        shadow,
+    }
+}

@@ -1,0 +1,101 @@
+//! The scene's GPU resources, uploaded at load and kept while the scene is shown: meshes,
+//! materials and their textures, skybox cube maps, and the environments precomputed for
+//! image-based lighting. Frames read them; only loading (and hot reload of a scene) writes them.
+
+use super::ibl::{EnvironmentId, IblDesc, IblState};
+use super::materials::{Materials, TextureUpload};
+use super::scene_input::{CubeMapId, Material, MaterialId, MeshId, TextureId};
+use crate::assets::environment::EnvironmentImage;
+use crate::assets::upload::GpuMesh;
+use crate::assets::{MeshData, SamplerDesc};
+use crate::vk::upload::upload_image;
+use crate::vk::{Device, Image, ImageDesc, VkError, VkResult};
+use ash::vk;
+use std::sync::Arc;
+
+/// Teardown: each field retires its own handles to the device.
+pub struct GpuScene {
+    pub meshes: Vec<GpuMesh>,
+    pub materials: Materials,
+    cube_maps: Vec<Image>,
+    /// HDR environments precomputed for image-based lighting.
+    pub ibl: IblState,
+    device: Arc<Device>,
+}
+
+impl GpuScene {
+    pub fn new(device: &Arc<Device>) -> VkResult<GpuScene> {
+        Ok(GpuScene {
+            meshes: Vec::new(),
+            materials: Materials::new(device)?,
+            cube_maps: Vec::new(),
+            ibl: IblState::new(device)?,
+            device: device.clone(),
+        })
+    }
+
+    /// Uploads `mesh` and returns the id draws refer to it by.
+    pub fn add_mesh(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
+        self.meshes.push(GpuMesh::upload(&self.device, mesh)?);
+        Ok(MeshId(self.meshes.len() - 1))
+    }
+
+    pub fn mesh(&self, id: MeshId) -> Option<&GpuMesh> {
+        self.meshes.get(id.0)
+    }
+
+    pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
+        self.materials.add_texture(texture)
+    }
+
+    /// Uploads a texture that materials sample through `sampler` (glTF wrap and filter modes);
+    /// with `gpu_mips`, `texture` is level 0 only and the mip chain is built on the GPU.
+    pub fn add_texture_sampled(
+        &mut self,
+        texture: &TextureUpload,
+        sampler: &SamplerDesc,
+        gpu_mips: bool,
+    ) -> VkResult<TextureId> {
+        self.materials.add_texture_sampled(texture, sampler, gpu_mips)
+    }
+
+    /// Makes a material's descriptor set (once, at load: a steady frame writes none).
+    pub fn add_material(&mut self, name: &str, material: &Material) -> VkResult<MaterialId> {
+        self.materials.add_material(name, material)
+    }
+
+    /// Uploads a six-face cube map (each level holds the faces +X, -X, +Y, -Y, +Z, -Z back to
+    /// back) for use as a skybox.
+    pub fn add_cube_map(&mut self, texture: &TextureUpload) -> VkResult<CubeMapId> {
+        let format = if texture.srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
+        let extent = vk::Extent2D { width: texture.width, height: texture.height };
+        let mut desc = ImageDesc::new_2d(texture.name, extent, format, vk::ImageUsageFlags::SAMPLED);
+        desc.mip_levels = texture.levels.len() as u32;
+        desc.layers = 6;
+        desc.cube = true;
+        let mut levels = Vec::new();
+        for (i, level) in texture.levels.iter().enumerate() {
+            let face = ((texture.width >> i).max(1) * (texture.height >> i).max(1) * 4) as usize;
+            if level.len() != face * 6 {
+                return Err(VkError::InvalidData {
+                    what: texture.name.to_string(),
+                    problem: format!("mip {i} holds {} bytes, not six faces of {face}", level.len()),
+                });
+            }
+            levels.push(level.chunks_exact(face).collect::<Vec<_>>());
+        }
+        self.cube_maps.push(upload_image(&self.device, &desc, &levels)?);
+        Ok(CubeMapId(self.cube_maps.len() - 1))
+    }
+
+    /// The view of a skybox cube map.
+    pub fn cube_map_view(&self, CubeMapId(i): CubeMapId) -> VkResult<vk::ImageView> {
+        self.cube_maps.get(i).map(|c| c.view).ok_or_else(|| VkError::Unknown { kind: "cube map", id: i.to_string() })
+    }
+
+    /// Precomputes an HDR environment for image-based lighting (GPU compute, waited for; its
+    /// timings are one-off reports, [`IblState::one_off_reports`]).
+    pub fn add_environment(&mut self, image: &EnvironmentImage, desc: &IblDesc) -> VkResult<EnvironmentId> {
+        self.ibl.add(image, desc)
+    }
+}
