@@ -19,7 +19,7 @@ pub struct GpuMesh {
 impl GpuMesh {
     pub fn upload(device: &Arc<Device>, mesh: &MeshData) -> VkResult<GpuMesh> {
         if mesh.vertices.is_empty() || mesh.indices.is_empty() {
-            return Err(VkError::Other(format!("{}: mesh has no triangles", mesh.name)));
+            return Err(VkError::InvalidData { what: mesh.name.clone(), problem: "mesh has no triangles".into() });
         }
         let vertices = upload_buffer(
             device,

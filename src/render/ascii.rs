@@ -181,7 +181,7 @@ fn screen_images(device: &Arc<Device>, extent: vk::Extent2D) -> VkResult<[Target
 
 /// The `cell` px atlas (R8 ink) and its ink order (R32F thresholds).
 fn upload_atlas(device: &Arc<Device>, cell: u32) -> VkResult<(Image, Image)> {
-    let atlas = FontAtlas::new(cell).map_err(|e| VkError::Other(format!("ascii font atlas: {e}")))?;
+    let atlas = FontAtlas::new(cell).map_err(|e| VkError::Internal(format!("ascii font atlas: {e}")))?;
     let extent = vk::Extent2D { width: atlas.width(), height: atlas.height() };
     let name = format!("ascii font {cell}");
     let desc = ImageDesc::new_2d(&name, extent, vk::Format::R8_UNORM, vk::ImageUsageFlags::SAMPLED);

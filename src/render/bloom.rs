@@ -163,7 +163,7 @@ impl BloomPass {
         if self.chain.as_ref().is_none_or(|c| c.extent != targets.extent) {
             self.chain = Some(self.make_chain(targets.extent)?);
         }
-        let Some(chain) = self.chain.as_mut() else { return Err(VkError::Other("bloom chain missing".into())) };
+        let Some(chain) = self.chain.as_mut() else { return Err(VkError::Internal("bloom chain missing".into())) };
         let (down, up, mix, layout) = (&self.down, &self.up, &self.mix, self.layout.raw);
         let levels = chain.down.len();
         let weight = 1.0 / levels as f32;

@@ -23,7 +23,8 @@ pub struct DemoMeshes {
 
 pub fn upload_demo_meshes(renderer: &mut Renderer) -> VkResult<DemoMeshes> {
     let mut mesh = |name: &str| {
-        let data = builtin_mesh(name).ok_or_else(|| VkError::Other(format!("no built-in mesh {name}")))?;
+        let data =
+            builtin_mesh(name).ok_or_else(|| VkError::Unknown { kind: "built-in mesh", id: name.to_string() })?;
         renderer.add_mesh(&data)
     };
     let (plane, sphere, cube) = (mesh("plane")?, mesh("sphere")?, mesh("cube")?);

@@ -143,11 +143,10 @@ impl Materials {
         for (i, level) in texture.levels.iter().enumerate() {
             let (w, h) = ((texture.width >> i).max(1), (texture.height >> i).max(1));
             if level.len() != (w * h * 4) as usize {
-                return Err(VkError::Other(format!(
-                    "{}: mip {i} has {} bytes, expected {w}x{h} RGBA8",
-                    texture.name,
-                    level.len()
-                )));
+                return Err(VkError::InvalidData {
+                    what: texture.name.to_string(),
+                    problem: format!("mip {i} has {} bytes, expected {w}x{h} RGBA8", level.len()),
+                });
             }
         }
         let levels: Vec<Vec<&[u8]>> = texture.levels.iter().map(|l| vec![*l]).collect();
@@ -163,7 +162,10 @@ impl Materials {
     ) -> VkResult<TextureId> {
         let (w, h) = (texture.width, texture.height);
         if texture.levels[0].len() != (w * h * 4) as usize {
-            return Err(VkError::Other(format!("{}: level 0 is not {w}x{h} RGBA8", texture.name)));
+            return Err(VkError::InvalidData {
+                what: texture.name.to_string(),
+                problem: format!("level 0 is not {w}x{h} RGBA8"),
+            });
         }
         desc.mip_levels = 32 - w.max(h).max(1).leading_zeros();
         let image = if can_blit_mips(&self.device, desc.format) {
@@ -203,7 +205,7 @@ impl Materials {
                     .textures
                     .get(i)
                     .map(|(t, s)| (t.view, self.samplers[*s].raw))
-                    .ok_or_else(|| VkError::Other(format!("material {name}: no texture {i}"))),
+                    .ok_or_else(|| VkError::Unknown { kind: "texture", id: format!("{i} (named by material {name})") }),
             }
         };
         let views = [
@@ -243,7 +245,7 @@ impl Materials {
             self.sets_in_last_pool = 0;
         }
         self.sets_in_last_pool += 1;
-        let pool = self.pools.last().ok_or_else(|| VkError::Other("no descriptor pool".into()))?;
+        let pool = self.pools.last().ok_or_else(|| VkError::Internal("no descriptor pool".into()))?;
         pool.allocate(&self.set_layout, &format!("material {name}"))
     }
 

@@ -243,7 +243,7 @@ impl PanelPass {
             let [w, h] = image.image.size().map(|s| s as u32);
             let at = image.pos.map_or([0, 0], |p| p.map(|s| s as i32));
             let texture = self.textures.get_mut(id).ok_or_else(|| {
-                VkError::Other(format!("egui patched texture {id:?} before creating it (panel pass)"))
+                VkError::Internal(format!("egui patched texture {id:?} before creating it (panel pass)"))
             })?;
             let range = texture.image.full_range();
             let old = std::mem::replace(&mut texture.access, ImageAccess::FragmentSampled);
@@ -308,7 +308,7 @@ fn grown<'a>(
         let size = size.next_power_of_two().max(4096);
         *slot = Some(Buffer::new(device, &BufferDesc { name, size, usage, location: MemoryLocation::CpuToGpu })?);
     }
-    slot.as_mut().ok_or_else(|| VkError::Other(format!("{name}: no buffer")))
+    slot.as_mut().ok_or_else(|| VkError::Internal(format!("{name}: no buffer")))
 }
 
 /// The clip rectangle in pixels, inside the image; `None` when nothing of it is visible.

@@ -180,7 +180,7 @@ impl PostChain {
                 let t = AsciiTargets { source: src, depth, normal_roughness, output: dst, source_set: index };
                 return self.ascii.record(ctx, frame_set, &settings, t, extent);
             }
-            PostEffect::Bloom { .. } => return Err(VkError::Other("bloom is not an LDR effect".into())),
+            PostEffect::Bloom { .. } => return Err(VkError::Internal("bloom is not an LDR effect".into())),
         };
         let set = self.sets[index];
         let barriers = [

@@ -3,6 +3,7 @@
 use super::targets::Target;
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, image_barrier, BufferAccess, ImageAccess};
 use crate::vk::command::submit_and_wait;
+use crate::vk::error::ReadbackProblem;
 use crate::vk::{Buffer, BufferDesc, Device, Image, VkError, VkResult};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -43,6 +44,10 @@ pub fn read_image_layer(device: &Arc<Device>, image: &Image, access: &mut ImageA
     read_image_level(device, image, access, layer, 0)
 }
 
+fn readback_error(image: &Image, problem: ReadbackProblem) -> VkError {
+    VkError::Readback { image: image.name.clone(), problem }
+}
+
 /// Copies mip `mip` of `layer` of `image`, last used as `access` (every mip), into host memory
 /// and puts the image back as it was.
 pub fn read_image_level(
@@ -52,16 +57,16 @@ pub fn read_image_level(
     layer: u32,
     mip: u32,
 ) -> VkResult<Pixels> {
-    let texel = bytes_per_texel(image.format)
-        .ok_or_else(|| VkError::Other(format!("{}: cannot read back format {:?}", image.name, image.format)))?;
+    let texel =
+        bytes_per_texel(image.format).ok_or_else(|| readback_error(image, ReadbackProblem::Format(image.format)))?;
     if *access == ImageAccess::Undefined {
-        return Err(VkError::Other(format!("{}: nothing has been rendered into it yet", image.name)));
+        return Err(readback_error(image, ReadbackProblem::NothingRendered));
     }
     if layer >= image.layers {
-        return Err(VkError::Other(format!("{}: no layer {layer} (it has {})", image.name, image.layers)));
+        return Err(readback_error(image, ReadbackProblem::NoLayer { layer, layers: image.layers }));
     }
     if mip >= image.mip_levels {
-        return Err(VkError::Other(format!("{}: no mip {mip} (it has {})", image.name, image.mip_levels)));
+        return Err(readback_error(image, ReadbackProblem::NoMip { mip, mips: image.mip_levels }));
     }
     let (width, height) = ((image.extent.width >> mip).max(1), (image.extent.height >> mip).max(1));
     let size = width as u64 * height as u64 * texel as u64;

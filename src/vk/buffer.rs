@@ -72,23 +72,22 @@ impl Buffer {
     /// real GPU. This refuses it everywhere.
     pub fn mapped_mut(&mut self) -> VkResult<&mut [u8]> {
         if self.location == MemoryLocation::GpuOnly {
-            return Err(VkError::Other(format!("{}: mapping a GPU-only buffer (upload through staging)", self.name)));
+            return Err(VkError::NotHostVisible { buffer: self.name.clone() });
         }
         let size = self.size as usize;
         self.allocation
             .as_mut()
             .and_then(|a| a.mapped_slice_mut())
             .map(|s| &mut s[..size])
-            .ok_or_else(|| VkError::Other(format!("{}: memory is not host-visible", self.name)))
+            .ok_or_else(|| VkError::NotHostVisible { buffer: self.name.clone() })
     }
 
     /// Copies `bytes` into a CPU-visible buffer at `offset`.
     pub fn write(&mut self, offset: usize, bytes: &[u8]) -> VkResult<()> {
-        let name = self.name.clone();
+        let (name, size) = (self.name.clone(), self.size);
         let mapped = self.mapped_mut()?;
-        let dst = mapped.get_mut(offset..offset + bytes.len()).ok_or_else(|| {
-            VkError::Other(format!("{name}: write of {} bytes at {offset} is out of bounds", bytes.len()))
-        })?;
+        let out_of_bounds = || VkError::OutOfBounds { buffer: name, offset, len: bytes.len(), size };
+        let dst = mapped.get_mut(offset..offset + bytes.len()).ok_or_else(out_of_bounds)?;
         dst.copy_from_slice(bytes);
         Ok(())
     }

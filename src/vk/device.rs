@@ -141,7 +141,7 @@ impl Device {
             Err(e) => {
                 // SAFETY: nothing was created from the device yet; it is destroyed once, here.
                 unsafe { raw.destroy_device(None) };
-                return Err(VkError::Other(format!("creating the memory allocator: {e}")));
+                return Err(VkError::Alloc { name: "the memory allocator".into(), source: e });
             }
         };
         log::info!("device: {} ({}), features: {features:?}", info.name, info.driver_info);

@@ -37,8 +37,40 @@ pub enum VkError {
     /// A failure a test asked for (fault injection), at the named point of a frame.
     #[error("injected fault at {0}")]
     InjectedFault(String),
-    #[error("{0}")]
-    Other(String),
+    /// The device or window lacks something piazza needs (a feature, a format, a usage).
+    #[error("{device} {lacks}")]
+    Unsupported { device: String, lacks: String },
+    /// Data handed to the renderer is not what it says it is (sizes, counts), named by `what`.
+    #[error("{what}: {problem}")]
+    InvalidData { what: String, problem: String },
+    /// An id or name that was never added (`kind` says of what).
+    #[error("no {kind} {id}")]
+    Unknown { kind: &'static str, id: String },
+    /// A write past the end of a mapped buffer.
+    #[error("{buffer}: write of {len} bytes at {offset} is out of bounds (the buffer holds {size})")]
+    OutOfBounds { buffer: String, offset: usize, len: usize, size: u64 },
+    /// A CPU write to a buffer whose memory the CPU cannot see.
+    #[error("{buffer}: memory is not host-visible (upload through staging)")]
+    NotHostVisible { buffer: String },
+    /// An image that cannot be read back as asked.
+    #[error("{image}: {problem}")]
+    Readback { image: String, problem: ReadbackProblem },
+    /// A broken invariant: a bug in piazza, not something the caller did.
+    #[error("internal error: {0} (a bug in piazza)")]
+    Internal(String),
+}
+
+/// Why an image cannot be read back.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ReadbackProblem {
+    #[error("cannot read back format {0:?}")]
+    Format(vk::Format),
+    #[error("nothing has been rendered into it yet")]
+    NothingRendered,
+    #[error("no layer {layer} (it has {layers})")]
+    NoLayer { layer: u32, layers: u32 },
+    #[error("no mip {mip} (it has {mips})")]
+    NoMip { mip: u32, mips: u32 },
 }
 
 pub type VkResult<T> = Result<T, VkError>;

@@ -126,10 +126,10 @@ pub fn choose_device(devices: &[DeviceInfo], wanted: Option<&str>) -> VkResult<D
         };
         return match found {
             Some(d) if d.usable() => Ok(d.clone()),
-            Some(d) => Err(VkError::Other(format!(
-                "--gpu {wanted:?} is {}, which is not usable: piazza needs Vulkan 1.3 and a graphics queue",
-                d.name
-            ))),
+            Some(d) => Err(VkError::Unsupported {
+                device: format!("--gpu {wanted:?} is {}, which", d.name),
+                lacks: "Vulkan 1.3 or a graphics queue (piazza needs both)".into(),
+            }),
             None => Err(VkError::NoSuchDevice { wanted: wanted.to_string(), available: listing() }),
         };
     }

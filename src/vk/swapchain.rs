@@ -134,7 +134,10 @@ impl Swapchain {
             unsafe { surface.loader.get_physical_device_surface_support(pd, device.queue_family, surface.raw) }
                 .call("vkGetPhysicalDeviceSurfaceSupportKHR")?;
         if !supported {
-            return Err(VkError::Other(format!("{} cannot present to this window", device.info.name)));
+            return Err(VkError::Unsupported {
+                device: device.info.name.clone(),
+                lacks: "a queue that presents to this window".into(),
+            });
         }
         // SAFETY (these three queries): live physical device and surface.
         let caps = unsafe { surface.loader.get_physical_device_surface_capabilities(pd, surface.raw) }
@@ -144,9 +147,12 @@ impl Swapchain {
         let modes = unsafe { surface.loader.get_physical_device_surface_present_modes(pd, surface.raw) }
             .call("vkGetPhysicalDeviceSurfacePresentModesKHR")?;
         let format = choose_surface_format(&formats)
-            .ok_or_else(|| VkError::Other("the window surface offers no formats".into()))?;
+            .ok_or_else(|| VkError::Unsupported { device: "the window surface".into(), lacks: "any format".into() })?;
         if !caps.supported_usage_flags.contains(vk::ImageUsageFlags::COLOR_ATTACHMENT) {
-            return Err(VkError::Other("the window surface's images cannot be colour attachments".into()));
+            return Err(VkError::Unsupported {
+                device: "the window surface".into(),
+                lacks: "colour-attachment images".into(),
+            });
         }
         // SAFETY: a query on a live physical device.
         let features = unsafe { device.instance.raw.get_physical_device_format_properties(pd, format.format) }

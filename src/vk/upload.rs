@@ -57,10 +57,10 @@ pub fn upload_buffer(
 /// sampled by fragment shaders.
 pub fn upload_image(device: &Arc<Device>, desc: &ImageDesc, levels: &[Vec<&[u8]>]) -> VkResult<Image> {
     if levels.len() != desc.mip_levels as usize || levels.iter().any(|l| l.len() != desc.layers as usize) {
-        return Err(VkError::Other(format!(
-            "{}: upload data does not match {} mips x {} layers",
-            desc.name, desc.mip_levels, desc.layers
-        )));
+        return Err(VkError::InvalidData {
+            what: desc.name.to_string(),
+            problem: format!("upload data does not match {} mips x {} layers", desc.mip_levels, desc.layers),
+        });
     }
     let mut desc = desc.clone();
     desc.usage |= vk::ImageUsageFlags::TRANSFER_DST;

@@ -209,7 +209,7 @@ fn line_buffer<'a>(
             },
         )?);
     }
-    entry.as_mut().ok_or_else(|| crate::vk::VkError::Other("debug line buffer missing".into()))
+    entry.as_mut().ok_or_else(|| crate::vk::VkError::Internal("debug line buffer missing".into()))
 }
 
 /// The first shadowed directional light's (first shadow view, cascade count), if any.

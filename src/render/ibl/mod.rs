@@ -154,7 +154,7 @@ impl IblState {
     }
 
     fn maps(&self, id: EnvironmentId) -> VkResult<&EnvironmentMaps> {
-        self.maps.get(id.0).ok_or_else(|| VkError::Other(format!("no environment {}", id.0)))
+        self.maps.get(id.0).ok_or_else(|| VkError::Unknown { kind: "environment", id: id.0.to_string() })
     }
 
     /// The prefiltered cube's last mip for the frame's `frame.ambient.w` (0: no environment).
@@ -184,7 +184,8 @@ impl IblState {
             None => self.placeholder_views().0,
             Some(id) => {
                 let maps = self.maps(id)?;
-                let dfg = self.dfg.as_ref().ok_or_else(|| VkError::Other("the DFG table was never computed".into()))?;
+                let dfg =
+                    self.dfg.as_ref().ok_or_else(|| VkError::Internal("the DFG table was never computed".into()))?;
                 [maps.prefiltered.view, maps.irradiance.view, dfg.view]
             }
         };
@@ -222,7 +223,7 @@ impl IblState {
             IblImage::Environment { face, mip } => (&maps.environment, face, mip),
             IblImage::Prefiltered { face, mip } => (&maps.prefiltered, face, mip),
             IblImage::Irradiance { face } => (&maps.irradiance, face, 0),
-            IblImage::Dfg => (self.dfg.as_ref().ok_or_else(|| VkError::Other("no DFG table".into()))?, 0, 0),
+            IblImage::Dfg => (self.dfg.as_ref().ok_or_else(|| VkError::Internal("no DFG table".into()))?, 0, 0),
         };
         let mut access = ImageAccess::FragmentSampled;
         read_image_level(&self.device, image, &mut access, layer, mip)

@@ -132,7 +132,10 @@ pub fn run(
 ) -> VkResult<(EnvironmentMaps, Option<Image>, FrameReport)> {
     let mut cpu = CpuTimeline::start();
     if image.width == 0 || image.height == 0 || image.texels.len() != (image.width * image.height) as usize {
-        return Err(VkError::Other(format!("{}: environment image has no texels", image.name)));
+        return Err(VkError::InvalidData {
+            what: image.name.clone(),
+            problem: "environment image has no texels".into(),
+        });
     }
     // TRANSFER_SRC on all: tests and debugging read them back.
     let storage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
