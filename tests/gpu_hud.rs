@@ -40,3 +40,36 @@ fn hud_text_is_drawn_glyph_for_glyph_in_its_panel_and_nowhere_else() {
     }
     assert!(with_hud.report.gpu_ms("hud").is_some(), "the HUD pass is timed");
 }
+
+/// Changing one line of a multi-line HUD uploads only that line's band, and the image is then
+/// exactly what a renderer that only ever drew the new text shows.
+#[test]
+fn a_changed_line_uploads_only_its_band_and_draws_as_a_fresh_hud() {
+    let gpu = GpuTest::new();
+    let before = "frame 16.6 ms\nshadow 1.2 ms\ngbuffer 3.4 ms\nlighting 2.1 ms";
+    let after = "frame 16.6 ms\nshadow 1.2 ms\ngbuffer 3.9 ms\nlighting 2.1 ms";
+    let mut edited = gpu.render(320, 180, |r| {
+        r.set_hud(Some(before.into()));
+        demo_scene(r, 0.0)
+    });
+    // The first of the two frames uploaded the panel; the second, the same text, nothing.
+    assert_eq!(edited.report.hud_upload_bytes, 0, "a steady HUD uploads nothing");
+    edited.renderer.set_hud(Some(after.into()));
+    let report = edited.renderer.render_and_wait(&edited.scene).expect("frame with the edited line");
+    let panel_bytes = (4 + 8 * 15 + 4) * (4 + 8 * 4 + 4) * 4;
+    assert!(report.hud_upload_bytes > 0, "the change is uploaded");
+    assert!(
+        report.hud_upload_bytes * 4 <= panel_bytes,
+        "one changed line of four uploads at most its band: {} of a {panel_bytes}-byte panel",
+        report.hud_upload_bytes
+    );
+    let mut fresh = gpu.render(320, 180, |r| {
+        r.set_hud(Some(after.into()));
+        demo_scene(r, 0.0)
+    });
+    assert!(
+        edited.pixels("output").bytes == fresh.pixels("output").bytes,
+        "the partly uploaded HUD differs from one drawn from scratch"
+    );
+    gpu.assert_no_validation_errors();
+}

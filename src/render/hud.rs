@@ -1,6 +1,8 @@
 //! The HUD: text rasterised on the CPU with piazza's own bitmap font (a few thousand pixels,
 //! far cheaper than a glyph pipeline on any device), uploaded into a small image each frame it
-//! changes, and blended over the output in a viewport at the top-left corner.
+//! changes, and blended over the output in a viewport at the top-left corner. Only the bands of
+//! rows whose texels changed are uploaded: frame times change a few digits every frame, not the
+//! whole 1 MB image.
 
 use super::pass::PassContext;
 use super::targets::{Target, OUTPUT_FORMAT};
@@ -19,6 +21,9 @@ pub const HUD_WIDTH: u32 = 640;
 pub const HUD_HEIGHT: u32 = 400;
 /// Margin from the window's corner, in pixels.
 const MARGIN: i32 = 8;
+/// Rows compared and uploaded together: one 8 px line of text.
+const BAND: u32 = 8;
+const HUD_BYTES: usize = (HUD_WIDTH * HUD_HEIGHT * 4) as usize;
 
 pub struct HudPass {
     pipeline: Pipeline,
@@ -34,6 +39,12 @@ pub struct HudPass {
     /// The text the image holds and the panel size it was drawn at: a steady HUD costs no
     /// rasterising and no upload.
     shown: Option<(String, u32, u32)>,
+    /// The image's texels as uploaded (meaningful while `shown` is `Some`), and the next panel
+    /// rasterised beside them, compared band by band to find what changed.
+    held: Vec<u8>,
+    next: Vec<u8>,
+    /// Bytes the last recorded frame uploaded (0 when the text did not change).
+    uploaded: u64,
 }
 
 impl HudPass {
@@ -79,6 +90,9 @@ impl HudPass {
             access: ImageAccess::Undefined,
             shown: None,
             staging,
+            held: vec![0; HUD_BYTES],
+            next: vec![0; HUD_BYTES],
+            uploaded: 0,
         })
     }
 
@@ -94,22 +108,60 @@ impl HudPass {
         vec![&mut self.pipeline]
     }
 
-    /// Rasterises `text` into a padded panel in `slot`'s staging buffer; returns the panel size.
-    fn stage(&mut self, slot: usize, text: &str) -> VkResult<(u32, u32)> {
+    /// Bytes the last recorded frame uploaded into the HUD image (0: the text was unchanged).
+    pub fn uploaded_bytes(&self) -> u64 {
+        self.uploaded
+    }
+
+    /// Rasterises `text` into a padded panel and stages, in `slot`'s staging buffer, the bands
+    /// of it that differ from what the image holds (all of it when the image holds nothing);
+    /// returns the panel size and the copies to make.
+    fn stage(&mut self, slot: usize, text: &str) -> VkResult<((u32, u32), Vec<vk::BufferImageCopy>)> {
         let rendered = render_text(text, Cell::Px8, [235, 235, 225, 255], [0, 0, 0, 150]);
         let (w, h) = ((rendered.width() + 8).min(HUD_WIDTH), (rendered.height() + 8).min(HUD_HEIGHT));
-        // The text inset by 4 pixels on a translucent dark background.
-        let mut panel = vec![0u8; (HUD_WIDTH * HUD_HEIGHT * 4) as usize];
+        // The text inset by 4 pixels on a translucent dark background; zero outside the panel.
+        self.next.fill(0);
         for y in 0..h {
             for x in 0..w {
                 let i = ((y * HUD_WIDTH + x) * 4) as usize;
                 let inside = x >= 4 && y >= 4 && x - 4 < rendered.width() && y - 4 < rendered.height();
                 let px = if inside { rendered.get_pixel(x - 4, y - 4).0 } else { [0, 0, 0, 150] };
-                panel[i..i + 4].copy_from_slice(&px);
+                self.next[i..i + 4].copy_from_slice(&px);
             }
         }
-        self.staging[slot].write(0, &panel)?;
-        Ok((w, h))
+        let (dirty_w, dirty_h, compare) = match &self.shown {
+            // Texels of the old panel that the new one does not cover go back to zero too.
+            Some((_, old_w, old_h)) => (w.max(*old_w), h.max(*old_h), true),
+            None => (w, h, false),
+        };
+        let mut staged = Vec::new();
+        let mut copies = Vec::new();
+        for y0 in (0..dirty_h).step_by(BAND as usize) {
+            let rows = y0..(y0 + BAND).min(dirty_h);
+            let columns =
+                if compare { changed_columns(&self.held, &self.next, rows.clone(), dirty_w) } else { Some(0..dirty_w) };
+            let Some(columns) = columns else { continue };
+            let offset = staged.len() as u64;
+            for y in rows.clone() {
+                let row = ((y * HUD_WIDTH + columns.start) * 4) as usize..((y * HUD_WIDTH + columns.end) * 4) as usize;
+                staged.extend_from_slice(&self.next[row]);
+            }
+            copies.push(
+                vk::BufferImageCopy::default()
+                    .buffer_offset(offset)
+                    .image_subresource(
+                        vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
+                    )
+                    .image_offset(vk::Offset3D { x: columns.start as i32, y: rows.start as i32, z: 0 })
+                    .image_extent(vk::Extent3D { width: columns.len() as u32, height: rows.len() as u32, depth: 1 }),
+            );
+        }
+        if !staged.is_empty() {
+            self.staging[slot].write(0, &staged)?;
+        }
+        self.uploaded = staged.len() as u64;
+        std::mem::swap(&mut self.held, &mut self.next);
+        Ok(((w, h), copies))
     }
 
     /// Draws `text` over `output` at the top-left. `slot` is the frame in flight (whose fence has
@@ -123,33 +175,27 @@ impl HudPass {
         extent: vk::Extent2D,
     ) -> VkResult<()> {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        self.uploaded = 0;
         if self.shown.as_ref().map(|(t, _, _)| t.as_str()) != Some(text) {
-            let (w, h) = self.stage(slot, text)?;
-            let range = self.image.full_range();
-            let old = std::mem::replace(&mut self.access, ImageAccess::FragmentSampled);
-            cmd_barriers(d, cmd, &[image_barrier(self.image.raw, range, old, ImageAccess::TransferDst)], &[]);
-            let region = vk::BufferImageCopy::default()
-                .buffer_row_length(HUD_WIDTH)
-                .image_subresource(
-                    vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1),
-                )
-                .image_extent(vk::Extent3D { width: HUD_WIDTH, height: HUD_HEIGHT, depth: 1 });
-            // SAFETY: the staging buffer holds the whole image; `cmd` is recording.
-            unsafe {
-                d.cmd_copy_buffer_to_image(
-                    cmd,
-                    self.staging[slot].raw,
-                    self.image.raw,
-                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                    &[region],
-                )
-            };
-            cmd_barriers(
-                d,
-                cmd,
-                &[image_barrier(self.image.raw, range, ImageAccess::TransferDst, ImageAccess::FragmentSampled)],
-                &[],
-            );
+            let ((w, h), copies) = self.stage(slot, text)?;
+            if !copies.is_empty() {
+                let range = self.image.full_range();
+                let old = std::mem::replace(&mut self.access, ImageAccess::FragmentSampled);
+                cmd_barriers(d, cmd, &[image_barrier(self.image.raw, range, old, ImageAccess::TransferDst)], &[]);
+                // SAFETY: every copy lies inside the staged bytes and the image; `cmd` is recording.
+                unsafe {
+                    d.cmd_copy_buffer_to_image(
+                        cmd,
+                        self.staging[slot].raw,
+                        self.image.raw,
+                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                        &copies,
+                    )
+                };
+                let to_sampled =
+                    image_barrier(self.image.raw, range, ImageAccess::TransferDst, ImageAccess::FragmentSampled);
+                cmd_barriers(d, cmd, &[to_sampled], &[]);
+            }
             // Earlier frames' draws of the old text precede this copy in queue order.
             self.shown = Some((text.to_string(), w, h));
         }
@@ -197,5 +243,41 @@ impl HudPass {
             d.cmd_end_rendering(cmd);
         }
         Ok(())
+    }
+}
+
+/// The columns, within the first `width`, where `a` and `b` differ in any of `rows`; `None`
+/// when the band is the same in both.
+fn changed_columns(a: &[u8], b: &[u8], rows: std::ops::Range<u32>, width: u32) -> Option<std::ops::Range<u32>> {
+    let mut changed: Option<std::ops::Range<u32>> = None;
+    for y in rows {
+        let start = (y * HUD_WIDTH * 4) as usize;
+        let (ra, rb) = (&a[start..start + width as usize * 4], &b[start..start + width as usize * 4]);
+        let Some(first) = ra.chunks_exact(4).zip(rb.chunks_exact(4)).position(|(p, q)| p != q) else { continue };
+        let last = ra.chunks_exact(4).zip(rb.chunks_exact(4)).rposition(|(p, q)| p != q).unwrap_or(first);
+        let (first, end) = (first as u32, last as u32 + 1);
+        changed = Some(match changed {
+            Some(c) => c.start.min(first)..c.end.max(end),
+            None => first..end,
+        });
+    }
+    changed
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn changed_columns_bound_the_texels_that_differ_in_a_band() {
+        let mut a = vec![0u8; HUD_BYTES];
+        let b = a.clone();
+        assert_eq!(changed_columns(&a, &b, 0..8, 100), None);
+        a[((3 * HUD_WIDTH + 10) * 4) as usize] = 1;
+        a[((5 * HUD_WIDTH + 40) * 4 + 3) as usize] = 1;
+        assert_eq!(changed_columns(&a, &b, 0..8, 100), Some(10..41));
+        // Outside the compared width or rows, a difference does not count.
+        assert_eq!(changed_columns(&a, &b, 0..8, 10), None);
+        assert_eq!(changed_columns(&a, &b, 8..16, 100), None);
     }
 }
