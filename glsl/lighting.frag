@@ -126,8 +126,8 @@ void main() {
     float ao = emissive_ao.a * ssao;
     vec3 indirect;
     if (frame.ambient.w > 0.0) {
-        indirect = ibl_radiance(ibl_prefiltered, ibl_irradiance, ibl_dfg, frame.ambient.w, N, V, albedo, metallic,
-                                roughness, ao);
+        indirect = ibl_radiance(ibl_prefiltered, ibl_irradiance, ibl_dfg, frame.ambient.w, frame.environment, N, V,
+                                albedo, metallic, roughness, ao);
     } else {
         // No environment map: ambient is diffuse plus a specular floor of f0, so metals keep
         // their tint in shadow instead of turning black.

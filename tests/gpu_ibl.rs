@@ -26,7 +26,7 @@ fn sphere(renderer: &mut Renderer, centre: Vec3, radius: f32, material: &Materia
 }
 
 fn lit_by(id: EnvironmentId) -> Option<SceneEnvironment> {
-    Some(SceneEnvironment { id, background: Background::Map })
+    Some(SceneEnvironment::new(id, Background::Map))
 }
 
 /// A smooth map whose every direction has its own colour (so a wrong orientation shows).
@@ -412,6 +412,76 @@ fn rotation_turns_the_map_about_y() {
     assert!((ahead - expected).abs().max_element() < 0.03, "background {ahead} vs {expected}");
 }
 
+/// A smooth map with a bright soft-edged disc off to one side (+X, up a little), so both a
+/// turn and a scale show in reflections, rough lobes and the background. The edge is soft
+/// (10 degrees) so the comparison measures interpolation, not where a hard edge aliases.
+fn lopsided_radiance(d: Vec3) -> Vec3 {
+    let cos = d.dot(Vec3::new(0.9, 0.3, -0.3).normalize());
+    let t = ((cos - 25f32.to_radians().cos()) / (15f32.to_radians().cos() - 25f32.to_radians().cos())).clamp(0.0, 1.0);
+    0.5 * smooth_radiance(d) + Vec3::new(0.8, 0.7, 0.5) * (t * t * (3.0 - 2.0 * t))
+}
+
+/// Three spheres (mirror metal, rough metal, rough dielectric) in front of the background.
+fn three_spheres(r: &mut Renderer, environment: SceneEnvironment) -> VkResult<RenderScene> {
+    Ok(RenderScene {
+        camera: CameraView::look_at(Vec3::new(0.0, 0.3, 4.0), Vec3::ZERO, 45.0),
+        objects: vec![
+            sphere(r, Vec3::new(-1.1, 0.0, 0.0), 0.5, &Material::plain(Vec3::ONE, 0.0, 1.0))?,
+            sphere(r, Vec3::new(0.0, 0.0, 0.0), 0.5, &Material::plain(Vec3::new(0.9, 0.8, 0.6), 0.5, 1.0))?,
+            sphere(r, Vec3::new(1.1, 0.0, 0.0), 0.5, &Material::plain(Vec3::new(0.6, 0.6, 0.6), 0.9, 0.0))?,
+        ],
+        environment: Some(environment),
+        tonemap: TonemapOperator::None,
+        ..RenderScene::default()
+    })
+}
+
+/// The scene's intensity and rotation are applied at lookup (turned direction, scaled result)
+/// instead of baked, so the panel changes them for free: the image must be the baked one.
+#[test]
+fn live_intensity_and_rotation_match_the_baked_ones() {
+    let gpu = GpuTest::new();
+    let map = EnvironmentImage::from_fn("lopsided", 512, 256, lopsided_radiance);
+    let (intensity, rotation_degrees) = (0.6, 50.0);
+    let mut images = Vec::new();
+    for (baked, live) in [
+        (IblDesc { intensity, rotation_degrees }, (1.0, 0.0)),
+        (IblDesc::default(), (intensity, rotation_degrees)),
+        (IblDesc::default(), (1.0, 0.0)),
+    ] {
+        let mut frame = gpu.render(W, H, |r| {
+            let id = r.add_environment(&map, &baked)?;
+            let look = SceneEnvironment {
+                intensity: live.0,
+                rotation_degrees: live.1,
+                ..SceneEnvironment::new(id, Background::Map)
+            };
+            three_spheres(r, look)
+        });
+        let depth = frame.linear("depth").texels;
+        images.push((frame.linear("output").texels, depth));
+    }
+    let [(baked, depth), (live, _), (unturned, _)] = &images[..] else { unreachable!() };
+    let (mut surface, mut sky, mut worst, mut mean, mut differs) = (0, 0, 0.0f32, 0.0f32, 0.0f32);
+    for i in 0..baked.len() {
+        let err = (baked[i] - live[i]).truncate().abs().max_element();
+        worst = worst.max(err);
+        mean += err;
+        differs = differs.max((baked[i] - unturned[i]).truncate().abs().max_element());
+        if depth[i].x > 0.0 {
+            surface += 1;
+        } else {
+            sky += 1;
+        }
+    }
+    mean /= baked.len() as f32;
+    eprintln!("live vs baked: mean {mean:.5}, worst {worst:.4}; unturned differs by {differs:.3}");
+    assert!(surface > 1500 && sky > 5000, "spheres {surface} px, background {sky} px");
+    assert!(differs > 0.3, "the unturned, unscaled map must look different (by {differs})");
+    // Resampling the turned cube differs from turning the lookup by a texel's interpolation.
+    assert!(mean < 0.002 && worst < 0.03, "live vs baked: mean {mean:.5}, worst {worst:.4}");
+}
+
 /// A dark map with one bright disc straight ahead (-Z), 20 degrees across.
 fn spot_radiance(d: Vec3) -> Vec3 {
     if d.dot(Vec3::NEG_Z) > 10f32.to_radians().cos() {
@@ -429,10 +499,10 @@ fn background_shows_the_map_its_blur_or_the_sky_colour() {
     let mut centre = Vec::new();
     for background in [Background::Map, Background::Blur, Background::Color] {
         let mut frame = gpu.render(W, H, |r| {
-            let id = r.add_environment(&map, &IblDesc { background_blur: 1.0, ..IblDesc::default() })?;
+            let id = r.add_environment(&map, &IblDesc::default())?;
             Ok(RenderScene {
                 camera: CameraView::look_at(Vec3::ZERO, Vec3::NEG_Z, 45.0),
-                environment: Some(SceneEnvironment { id, background }),
+                environment: Some(SceneEnvironment { background_blur: 1.0, ..SceneEnvironment::new(id, background) }),
                 sky_color,
                 tonemap: TonemapOperator::None,
                 ..RenderScene::default()

@@ -70,8 +70,8 @@ void main() {
     // opaque surface).
     vec3 indirect;
     if (frame.ambient.w > 0.0) {
-        indirect = ibl_radiance(ibl_prefiltered, ibl_irradiance, ibl_dfg, frame.ambient.w, N, V, s.albedo.rgb,
-                                s.metallic, s.roughness, s.ao);
+        indirect = ibl_radiance(ibl_prefiltered, ibl_irradiance, ibl_dfg, frame.ambient.w, frame.environment, N, V,
+                                s.albedo.rgb, s.metallic, s.roughness, s.ao);
     } else {
         vec3 f0 = mix(vec3(0.04), s.albedo.rgb, s.metallic);
         indirect = frame.ambient.rgb * ((1.0 - s.metallic) * s.albedo.rgb + f0) * s.ao;

@@ -7,10 +7,20 @@
 #define PIAZZA_IBL_GLSL
 #include "pbr.glsl"
 
+// Where a world direction looks in the cubes baked unturned: the map is turned by +rotation
+// about +Y, so d sees it at R(-rotation) d (ibl/cube.comp's formula). `look` is
+// FrameUniforms.environment: y cos, z sin of the rotation. Turning the lookup instead of the
+// bake is exact for the prefiltered and irradiance cubes (both lobes are symmetric about
+// their axis, so convolution commutes with the rotation); only the resampling differs.
+vec3 environment_direction(vec4 look, vec3 d) {
+    return vec3(look.y * d.x - look.z * d.z, d.y, look.z * d.x + look.y * d.z);
+}
+
 // Radiance leaving towards V from the environment. `ao` occludes the diffuse term directly
-// and the specular term through Lagarde's cone approximation.
-vec3 ibl_radiance(samplerCube prefiltered, samplerCube irradiance, sampler2D dfg, float max_lod, vec3 N, vec3 V,
-                  vec3 albedo, float metallic, float perceptual_roughness, float ao) {
+// and the specular term through Lagarde's cone approximation. `look` turns the lookups and
+// scales the result by the intensity (x), both live (FrameUniforms.environment).
+vec3 ibl_radiance(samplerCube prefiltered, samplerCube irradiance, sampler2D dfg, float max_lod, vec4 look, vec3 N,
+                  vec3 V, vec3 albedo, float metallic, float perceptual_roughness, float ao) {
     float NoV = clamp(dot(N, V), 1e-4, 1.0);
     float roughness = clamp(perceptual_roughness, 0.0, 1.0);
     vec3 R = reflect(-V, N);
@@ -23,8 +33,8 @@ vec3 ibl_radiance(samplerCube prefiltered, samplerCube irradiance, sampler2D dfg
     float ems = 1.0 - ess;
     vec3 f_avg = f0 + (1.0 - f0) / 21.0;
     vec3 fms = fss_ess * f_avg / (1.0 - ems * f_avg);
-    vec3 specular_light = textureLod(prefiltered, R, roughness * max_lod).rgb;
-    vec3 diffuse_light = textureLod(irradiance, N, 0.0).rgb;
+    vec3 specular_light = look.x * textureLod(prefiltered, environment_direction(look, R), roughness * max_lod).rgb;
+    vec3 diffuse_light = look.x * textureLod(irradiance, environment_direction(look, N), 0.0).rgb;
     float a = roughness * roughness;
     float specular_ao = clamp(pow(NoV + ao, exp2(-16.0 * a - 1.0)) - 1.0 + ao, 0.0, 1.0);
     vec3 specular = (fss_ess * specular_light + fms * ems * diffuse_light) * specular_ao;

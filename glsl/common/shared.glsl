@@ -39,6 +39,7 @@ struct FrameUniforms {
     vec4 fog_params;        // x start, y end (linear), z density (exponential), w unused
     uvec4 post;             // x tonemap operator (TONEMAP_*), y skybox bound (0/1), z transparent background (0/1), w unused
     vec4 fog_height;        // height fog: x base height, y falloff, z density, w 1 when on
+    vec4 environment;       // x intensity, y cos / z sin of the rotation about +Y, w background mip (-1: own LOD)
 };
 
 #define FOG_NONE 0u

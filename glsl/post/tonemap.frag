@@ -4,6 +4,7 @@
 // the horizon), then exposure and the scene's operator into an sRGB target.
 #include "common/shared.glsl"
 #include "common/tonemap.glsl"
+#include "common/ibl.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
 layout(set = 1, binding = 0) uniform sampler2D hdr;
@@ -26,7 +27,12 @@ vec3 world_at(vec2 ndc, float depth) {
 
 vec3 sky(vec3 dir) {
     if (frame.post.y != 0u) {
-        return texture(skybox, dir).rgb;
+        // An environment's background turns and scales live, as its light does (identity for a
+        // skybox); `blur` reads the prefiltered cube at its mip, the others their own LOD.
+        vec3 d = environment_direction(frame.environment, dir);
+        vec3 radiance =
+            frame.environment.w >= 0.0 ? textureLod(skybox, d, frame.environment.w).rgb : texture(skybox, d).rgb;
+        return frame.environment.x * radiance;
     }
     // Zenith at the sky colour, a paler horizon, a darker ground below it.
     vec3 zenith = frame.sky_color.rgb;

@@ -97,6 +97,9 @@ pub struct FrameUniforms {
     pub post: UVec4,
     /// Height fog: x base height, y falloff, z density, w 1 when on.
     pub fog_height: Vec4,
+    /// The environment as looked up (applied live, not baked): x intensity, y cos and z sin of
+    /// its rotation about +Y, w the background's prefiltered mip (-1: the bound cube's own LOD).
+    pub environment: Vec4,
 }
 
 pub const FOG_NONE: f32 = 0.0;

@@ -696,6 +696,7 @@ impl Renderer {
         let mut uniforms = frame_uniforms(scene, self.targets.extent, self.lights.len(), self.objects.len());
         uniforms.post.y = u32::from(self.bound_skybox.is_some());
         uniforms.ambient.w = self.ibl.max_lod(scene.environment.as_ref());
+        uniforms.environment = super::ibl::look_uniform(scene.environment.as_ref(), uniforms.ambient.w);
         uniforms.counts.z = self.light_tiles.tiles_x;
         self.fault_at(FaultPoint::Upload)?;
         let fault = self.fault.take();
@@ -973,5 +974,6 @@ fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, obje
             .fog
             .and_then(|f| f.height)
             .map_or(Vec4::ZERO, |h| Vec4::new(h.base, h.falloff.max(1e-4), h.density, 1.0)),
+        environment: super::ibl::look_uniform(None, 0.0),
     }
 }

@@ -81,16 +81,9 @@ impl SceneGpu {
             Some(h) => Some(renderer.add_cube_map(&upload_of(assets.texture(h)))?),
             None => None,
         };
-        let env = &scene.environment;
         let environment = match &scene.environment_map {
-            Some(map) => Some(renderer.add_environment(
-                map,
-                &super::ibl::IblDesc {
-                    intensity: env.intensity,
-                    rotation_degrees: env.rotation,
-                    background_blur: env.background_blur,
-                },
-            )?),
+            // Baked unturned at intensity 1: the scene's look is applied live (`frame`).
+            Some(map) => Some(renderer.add_environment(map, &super::ibl::IblDesc::default())?),
             None => None,
         };
         Ok(SceneGpu { meshes, materials, skybox, environment })
@@ -138,7 +131,13 @@ impl SceneGpu {
             ambient: env.ambient_color * env.ambient_intensity,
             sky_color: env.sky_color,
             skybox: self.skybox,
-            environment: self.environment.map(|id| super::ibl::SceneEnvironment { id, background: env.background }),
+            environment: self.environment.map(|id| super::ibl::SceneEnvironment {
+                id,
+                background: env.background,
+                intensity: env.intensity,
+                rotation_degrees: env.rotation,
+                background_blur: env.background_blur,
+            }),
             fog: env.fog,
             exposure: scene.tonemap.exposure,
             tonemap: scene.tonemap.operator,

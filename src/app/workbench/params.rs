@@ -2,9 +2,10 @@
 //! panel, and written back over every later frame until reset (before the number-key toggles,
 //! so a toggle still turns its pass off).
 
+use crate::render::ibl::SceneEnvironment;
 use crate::render::scene_input::SsaoSettings;
 use crate::render::RenderScene;
-use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
+use crate::scene::{Background, Fog, FogMode, PostEffect, TonemapOperator};
 
 /// Every operator, as the scene file names them.
 pub const TONEMAP_OPERATORS: [(TonemapOperator, &str); 8] = [
@@ -36,6 +37,8 @@ pub struct Settings {
     pub fog: Option<Fog>,
     /// The post chain with its parameters (the panel edits values, not the order).
     pub post: Vec<PostEffect>,
+    /// The environment map's live look (intensity, rotation, background); `None` without a map.
+    pub environment: Option<SceneEnvironment>,
 }
 
 impl Settings {
@@ -51,6 +54,7 @@ impl Settings {
                 .map_or(crate::render::scene_input::DEFAULT_SHADOW_NORMAL_BIAS, |l| l.shadow_normal_bias),
             fog: frame.fog,
             post: frame.post.clone(),
+            environment: frame.environment,
         }
     }
 
@@ -65,6 +69,13 @@ impl Settings {
         }
         frame.fog = self.fog;
         frame.post.clone_from(&self.post);
+        // The look only: the map itself stays the scene's (a reload may have replaced it).
+        if let (Some(edit), Some(env)) = (self.environment, frame.environment.as_mut()) {
+            env.background = edit.background;
+            env.intensity = edit.intensity;
+            env.rotation_degrees = edit.rotation_degrees;
+            env.background_blur = edit.background_blur;
+        }
     }
 }
 
@@ -113,6 +124,8 @@ impl Params {
         ui.add(egui::Slider::new(&mut s.shadow_bias, 0.0..=0.2).text("shadow bias"));
         ui.add(egui::Slider::new(&mut s.shadow_normal_bias, 0.0..=8.0).text("shadow normal bias"));
         ui.separator();
+        environment_ui(ui, s.environment.as_mut());
+        ui.separator();
         match s.fog.as_mut() {
             Some(fog) => match &mut fog.mode {
                 FogMode::Linear { start, end } => {
@@ -155,6 +168,34 @@ impl Params {
         if s != *scene || self.edited.is_some() {
             self.edited = Some(s);
         }
+    }
+}
+
+/// The environment's intensity, rotation and background: all applied at lookup, so changing
+/// them re-bakes nothing (only the background mode rebinds the sky's cube).
+fn environment_ui(ui: &mut egui::Ui, environment: Option<&mut SceneEnvironment>) {
+    let Some(env) = environment else {
+        ui.label("environment: no map in this scene");
+        return;
+    };
+    ui.add(egui::Slider::new(&mut env.intensity, 0.0..=8.0).text("environment intensity"));
+    ui.add(egui::Slider::new(&mut env.rotation_degrees, -180.0..=180.0).text("environment rotation").suffix("°"));
+    egui::ComboBox::from_label("background").selected_text(background_name(env.background)).show_ui(ui, |ui| {
+        for mode in [Background::Map, Background::Blur, Background::Color] {
+            ui.selectable_value(&mut env.background, mode, background_name(mode));
+        }
+    });
+    if env.background == Background::Blur {
+        ui.add(egui::Slider::new(&mut env.background_blur, 0.0..=1.0).text("background blur"));
+    }
+}
+
+/// A background mode as the scene file names it.
+pub fn background_name(mode: Background) -> &'static str {
+    match mode {
+        Background::Map => "map",
+        Background::Blur => "blur",
+        Background::Color => "color",
     }
 }
 

@@ -4,7 +4,7 @@
 //! resolve; the original's comments are not kept (the parser has no positions to put them back
 //! at), which the copy's first line says.
 
-use super::params::{tonemap_name, Settings};
+use super::params::{background_name, tonemap_name, Settings};
 use crate::scene::{FogMode, NodeId, ObjectKind, PostEffect, Scene};
 use anyhow::Context as _;
 use glam::EulerRot;
@@ -69,6 +69,13 @@ fn write_settings(top: &mut Map<String, Value>, s: &Settings) {
                 f.insert("density".into(), num(density));
             }
         }
+    }
+    if let Some(env) = s.environment {
+        let e = object_at(top, "environment");
+        e.insert("intensity".into(), num(env.intensity));
+        e.insert("rotation".into(), num(env.rotation_degrees));
+        e.insert("background".into(), json!(background_name(env.background)));
+        e.insert("background_blur".into(), num(env.background_blur));
     }
     // The post list as the panel edited it, entry by entry (the panel changes values, never
     // the order or the kinds).
@@ -186,11 +193,24 @@ mod tests {
             shadow_normal_bias: 2.0,
             fog: None,
             post: Vec::new(),
+            environment: Some(crate::render::ibl::SceneEnvironment {
+                intensity: 0.5,
+                rotation_degrees: -90.0,
+                background_blur: 0.25,
+                ..crate::render::ibl::SceneEnvironment::new(
+                    crate::render::ibl::EnvironmentId(0),
+                    crate::scene::Background::Blur,
+                )
+            }),
         };
         write_settings(&mut top, &s);
         assert_eq!(top["tonemap"], json!({ "operator": "agx", "exposure": 2.0 }));
         assert_eq!(top["settings"]["ssao"], json!({ "enabled": false }));
         assert_eq!(top["settings"]["shadow_filter"], json!(1));
         assert_eq!(top["objects"][0]["light"]["shadow_bias"], json!(0.05));
+        assert_eq!(
+            top["environment"],
+            json!({ "intensity": 0.5, "rotation": -90.0, "background": "blur", "background_blur": 0.25 })
+        );
     }
 }

@@ -40,28 +40,55 @@ pub const DFG_SAMPLES: u32 = 512;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct EnvironmentId(pub usize);
 
-/// How an environment is turned into light (the scene's `environment` section).
+/// What the precompute bakes into the cubes. Scenes bake the default (intensity 1, unturned)
+/// and apply their own intensity and rotation live ([`SceneEnvironment`]), so the panel can
+/// change them without a re-bake; a baked look is kept for the tests that compare the two.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IblDesc {
     /// Multiplies the map's radiance (lighting and background).
     pub intensity: f32,
     /// Degrees about +Y.
     pub rotation_degrees: f32,
-    /// Roughness of the prefiltered mip shown by `background: blur`.
-    pub background_blur: f32,
 }
 
 impl Default for IblDesc {
     fn default() -> Self {
-        IblDesc { intensity: 1.0, rotation_degrees: 0.0, background_blur: 0.5 }
+        IblDesc { intensity: 1.0, rotation_degrees: 0.0 }
     }
 }
 
-/// The environment a frame is lit by, and what its background shows.
+/// The environment a frame is lit by, what its background shows, and the look applied at
+/// lookup (on top of whatever the bake holds), all live: changing them costs nothing.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SceneEnvironment {
     pub id: EnvironmentId,
     pub background: Background,
+    /// Multiplies the radiance of lighting and background.
+    pub intensity: f32,
+    /// Degrees the map is turned about +Y (counter-clockwise seen from above).
+    pub rotation_degrees: f32,
+    /// Perceptual roughness (0..1) of the prefiltered cube `background: blur` shows.
+    pub background_blur: f32,
+}
+
+impl SceneEnvironment {
+    /// `id` with `background`, as baked: intensity 1, unturned, blur 0.5.
+    pub fn new(id: EnvironmentId, background: Background) -> SceneEnvironment {
+        SceneEnvironment { id, background, intensity: 1.0, rotation_degrees: 0.0, background_blur: 0.5 }
+    }
+}
+
+/// `FrameUniforms::environment` for `environment` (identity without one): x intensity, y cos
+/// and z sin of the rotation, w the background's prefiltered mip (`blur`) or -1 (the bound
+/// cube's own LOD). `max_lod` is the prefiltered cube's last mip.
+pub fn look_uniform(environment: Option<&SceneEnvironment>, max_lod: f32) -> glam::Vec4 {
+    let Some(e) = environment else { return glam::Vec4::new(1.0, 1.0, 0.0, -1.0) };
+    let radians = e.rotation_degrees.to_radians();
+    let mip = match e.background {
+        Background::Blur => e.background_blur.clamp(0.0, 1.0) * max_lod,
+        Background::Map | Background::Color => -1.0,
+    };
+    glam::Vec4::new(e.intensity, radians.cos(), radians.sin(), mip)
 }
 
 /// What the composite pass draws where nothing is: an uploaded skybox or an environment.
@@ -81,10 +108,8 @@ pub enum IblImage {
     Dfg,
 }
 
-/// One environment's images. Teardown: the views before their images (field order).
+/// One environment's images.
 pub struct EnvironmentMaps {
-    /// One prefiltered mip as a cube, for `background: blur`.
-    blur_view: CubeMipView,
     pub environment: Image,
     pub prefiltered: Image,
     pub irradiance: Image,
@@ -205,12 +230,12 @@ impl IblState {
         }
     }
 
-    /// The cube view an environment background samples.
+    /// The cube view an environment background samples (`blur` reads its mip at lookup).
     pub fn background_view(&self, id: EnvironmentId, background: Background) -> VkResult<Option<vk::ImageView>> {
         let maps = self.maps(id)?;
         Ok(match background {
             Background::Map => Some(maps.environment.view),
-            Background::Blur => Some(maps.blur_view.raw),
+            Background::Blur => Some(maps.prefiltered.view),
             Background::Color => None,
         })
     }

@@ -165,8 +165,6 @@ pub fn run(
         (0..PREFILTERED_MIPS).map(|m| CubeMipView::new(device, &prefiltered, m, false)).collect::<VkResult<_>>()?;
     let irr_store = CubeMipView::new(device, &irradiance, 0, false)?;
     let dfg_store = dfg.as_ref().map(|d| CubeMipView::new(device, d, 0, false)).transpose()?;
-    let blur_mip = (desc.background_blur.clamp(0.0, 1.0) * (PREFILTERED_MIPS - 1) as f32).round() as u32;
-    let blur_view = CubeMipView::new(device, &prefiltered, blur_mip, true)?;
 
     // Sets: the cube, each lower environment mip, each prefiltered mip, irradiance, dfg.
     let kernels = Kernels::new(device, 2 + env_mips + PREFILTERED_MIPS)?;
@@ -311,6 +309,6 @@ pub fn run(
     };
     cpu.lap("timings");
     let report = FrameReport { passes, cpu: Some(cpu), ..FrameReport::default() };
-    let maps = EnvironmentMaps { blur_view, environment, prefiltered, irradiance };
+    let maps = EnvironmentMaps { environment, prefiltered, irradiance };
     Ok((maps, dfg, report))
 }
