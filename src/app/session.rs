@@ -408,11 +408,13 @@ impl Session {
         let inverse_view_proj = frame.camera.view_projection(e.width as f32 / e.height.max(1) as f32).inverse();
         let state = &mut self.workbench.state;
         state.history.push(self.renderer.last_report(), now);
+        let (renderer, view) = (&self.renderer, frame.camera.view());
         state.probe.update(
             self.renderer.probe_sample(),
             inverse_view_proj,
             (e.width, e.height),
             frame.camera.position(),
+            |pixel, world| renderer.probe_lighting(pixel, -(view * world.extend(1.0)).z),
         );
         let cursor = self.workbench.pointer_over_image().map(|(x, y)| (x as u32, y as u32));
         self.renderer.set_probe(self.workbench.state.probe.target(cursor));

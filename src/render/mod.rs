@@ -24,6 +24,7 @@ pub mod post_chain;
 pub mod present;
 pub mod present_draw;
 pub mod probe;
+pub mod probe_lighting;
 pub mod readback;
 pub mod recovery;
 pub mod renderer;

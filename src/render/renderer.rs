@@ -600,6 +600,18 @@ impl Renderer {
         &self.light_tiles
     }
 
+    /// What the lighting pass chose at `pixel` for a surface at `view_depth` in the last frame
+    /// prepared: its tile's lights and each shadowed sun's cascade (the probe shows them).
+    pub fn probe_lighting(&self, pixel: (u32, u32), view_depth: f32) -> Option<super::probe_lighting::ProbeLighting> {
+        super::probe_lighting::probe_lighting(
+            &self.light_tiles,
+            &self.lights,
+            &self.shadow_plan.views,
+            pixel,
+            view_depth,
+        )
+    }
+
     /// Frustum culling on (the default) or off, for comparison (`--no-culling`).
     pub fn set_culling(&mut self, on: bool) {
         self.culling = on;

@@ -3,16 +3,19 @@
 //! a distance from the camera.
 
 use crate::render::probe::ProbeSample;
+use crate::render::probe_lighting::ProbeLighting;
 use glam::{Mat4, Vec3, Vec4};
 
 /// A probe sample with what follows from the depth.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct ProbeReading {
     pub sample: ProbeSample,
     /// `None` where nothing was drawn (depth 0, the far plane of reverse-Z).
     pub world: Option<Vec3>,
     /// From the camera to `world`.
     pub distance: Option<f32>,
+    /// The lighting pass's choices there: the tile's lights and each shadowed sun's cascade.
+    pub lighting: Option<ProbeLighting>,
 }
 
 #[derive(Default)]
@@ -36,11 +39,20 @@ impl Probe {
         self.frozen.or(cursor)
     }
 
-    /// Takes the renderer's latest sample, read with the camera of this frame.
-    pub fn update(&mut self, sample: Option<ProbeSample>, inverse_view_proj: Mat4, extent: (u32, u32), eye: Vec3) {
+    /// Takes the renderer's latest sample, read with the camera of this frame; `lighting` gives
+    /// the lighting pass's choices for the sampled pixel at its world position.
+    pub fn update(
+        &mut self,
+        sample: Option<ProbeSample>,
+        inverse_view_proj: Mat4,
+        extent: (u32, u32),
+        eye: Vec3,
+        lighting: impl FnOnce((u32, u32), Vec3) -> Option<ProbeLighting>,
+    ) {
         let Some(sample) = sample else { return };
         let world = (sample.depth > 0.0).then(|| unproject(sample.pixel, sample.depth, inverse_view_proj, extent));
-        self.reading = Some(ProbeReading { sample, world, distance: world.map(|w| w.distance(eye)) });
+        let lighting = world.and_then(|w| lighting(sample.pixel, w));
+        self.reading = Some(ProbeReading { sample, world, distance: world.map(|w| w.distance(eye)), lighting });
         if self.frozen == Some(sample.pixel) && !self.printed {
             self.printed = true;
             if let Some(r) = &self.reading {
@@ -88,7 +100,31 @@ impl Probe {
             row("emissive", v3(s.emissive));
             row("HDR (linear)", v3(s.hdr));
             row("final sRGB", format!("{} {} {}", s.output[0], s.output[1], s.output[2]));
+            if let Some(l) = &r.lighting {
+                row("light tile", format!("{} {}", l.tile.0, l.tile.1));
+                row("tile lights", light_list(&l.tile_lights));
+                for c in &l.cascades {
+                    row(&format!("cascade (light {})", c.light), cascade_text(c));
+                }
+            }
         });
+    }
+}
+
+/// Light indices as `0 2 5` (`none` for an empty tile).
+fn light_list(lights: &[u32]) -> String {
+    if lights.is_empty() {
+        return "none".into();
+    }
+    lights.iter().map(u32::to_string).collect::<Vec<_>>().join(" ")
+}
+
+/// `1`, `1 (+0.40 of 2)` inside a blend band, or `beyond` past the last cascade.
+fn cascade_text(c: &crate::render::probe_lighting::CascadeChoice) -> String {
+    match c.cascade {
+        None => "beyond".into(),
+        Some(i) if c.blend_next > 0.0 => format!("{i} (+{:.2} of {})", c.blend_next, i + 1),
+        Some(i) => i.to_string(),
     }
 }
 
@@ -101,13 +137,28 @@ pub fn unproject(pixel: (u32, u32), depth: f32, inverse_view_proj: Mat4, (w, h):
     p.truncate() / p.w
 }
 
-/// One line a test can parse: `probe: pixel X Y depth D distance L world X Y Z normal ...`.
+/// One line a test can parse: `probe: pixel X Y depth D distance L world X Y Z normal ...`,
+/// ending `tile X Y lights [I ...] cascades [LIGHT:CASCADE ...]` (`-` beyond the last).
 fn log_line(r: &ProbeReading) -> String {
     let s = &r.sample;
+    let lighting = r.lighting.as_ref().map_or(" tile - - lights [] cascades []".into(), |l| {
+        let cascades: Vec<String> = l
+            .cascades
+            .iter()
+            .map(|c| format!("{}:{}", c.light, c.cascade.map_or("-".into(), |i| i.to_string())))
+            .collect();
+        format!(
+            " tile {} {} lights [{}] cascades [{}]",
+            l.tile.0,
+            l.tile.1,
+            light_list(&l.tile_lights),
+            cascades.join(" ")
+        )
+    });
     let v = |a: [f32; 3]| format!("{:.4} {:.4} {:.4}", a[0], a[1], a[2]);
     let world = r.world.map_or([f32::NAN; 3], |w| w.to_array());
     format!(
-        "probe: pixel {} {} depth {:.6} distance {:.4} world {} normal {} albedo {} roughness {:.4} metallic {:.4} ao {:.4} ssao {:.4} hdr {} srgb {} {} {}",
+        "probe: pixel {} {} depth {:.6} distance {:.4} world {} normal {} albedo {} roughness {:.4} metallic {:.4} ao {:.4} ssao {:.4} hdr {} srgb {} {} {}{}",
         s.pixel.0,
         s.pixel.1,
         s.depth,
@@ -122,7 +173,8 @@ fn log_line(r: &ProbeReading) -> String {
         v(s.hdr),
         s.output[0],
         s.output[1],
-        s.output[2]
+        s.output[2],
+        lighting
     )
 }
 
