@@ -1,16 +1,18 @@
 //! Materials and their textures on the GPU: one descriptor set per material, written once at
-//! load, so a steady frame writes no descriptors. Missing maps bind neutral 1x1 textures.
+//! load, so a steady frame writes no descriptors. Missing maps bind neutral 1x1 textures. An
+//! edited material's uniforms (the workbench panel) are rewritten in the next frame's command
+//! buffer, that material only, with no wait for the device.
 
 use super::gpu_types::MaterialUniforms;
 use super::scene_input::{Material, MaterialId, TextureId};
 use crate::assets::mips::mip_chain;
 use crate::assets::{SamplerDesc, TextureUsage, Wrap};
-use crate::vk::barrier::BufferAccess;
+use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::upload::{can_blit_mips, upload_buffer, upload_image, upload_image_mipmapped};
 use crate::vk::{Buffer, Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
-use glam::{UVec4, Vec4};
+use glam::{UVec4, Vec3, Vec4};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -33,7 +35,35 @@ pub struct TextureUpload<'a> {
 struct MaterialEntry {
     set: vk::DescriptorSet,
     material: Material,
-    _uniforms: Buffer,
+    uniforms: Buffer,
+}
+
+/// What the panel edits of a material: its factors (the maps stay).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MaterialParams {
+    /// Linear RGB, alpha in w.
+    pub albedo: Vec4,
+    pub emissive: Vec3,
+    pub roughness: f32,
+    pub metallic: f32,
+}
+
+impl MaterialParams {
+    pub fn of(m: &Material) -> MaterialParams {
+        MaterialParams { albedo: m.albedo, emissive: m.emissive, roughness: m.roughness, metallic: m.metallic }
+    }
+}
+
+/// The uniform block of `m` (`MaterialUniforms` in shared.glsl).
+fn uniforms_of(m: &Material) -> MaterialUniforms {
+    MaterialUniforms {
+        albedo: m.albedo,
+        emissive: m.emissive.extend(0.0),
+        params: Vec4::new(m.roughness, m.metallic, m.normal_scale, m.alpha_cutoff.unwrap_or(0.0)),
+        uv_transform: Vec4::new(m.uv_scale.x, m.uv_scale.y, m.uv_offset.x, m.uv_offset.y),
+        uv_rotation: Vec4::new(m.uv_rotation.cos(), m.uv_rotation.sin(), m.occlusion_strength, 0.0),
+        map_flags: UVec4::new(m.uv1_maps, m.packed_metallic_roughness as u32, m.vertex_colors as u32, 0),
+    }
 }
 
 pub struct Materials {
@@ -48,6 +78,8 @@ pub struct Materials {
     sampler_index: HashMap<SamplerDesc, usize>,
     pools: Vec<DescriptorPool>,
     sets_in_last_pool: u32,
+    /// Materials edited since the last frame recorded: their uniforms are rewritten in it.
+    edited: Vec<usize>,
     pub set_layout: DescriptorSetLayout,
     device: Arc<Device>,
 }
@@ -102,6 +134,7 @@ impl Materials {
             sampler_index: HashMap::from([(default, 0)]),
             pools: Vec::new(),
             sets_in_last_pool: 0,
+            edited: Vec::new(),
             set_layout,
             device: device.clone(),
         })
@@ -180,14 +213,7 @@ impl Materials {
 
     /// Makes the material's uniform buffer and descriptor set, once.
     pub fn add_material(&mut self, name: &str, m: &Material) -> VkResult<MaterialId> {
-        let uniforms = MaterialUniforms {
-            albedo: m.albedo,
-            emissive: m.emissive.extend(0.0),
-            params: Vec4::new(m.roughness, m.metallic, m.normal_scale, m.alpha_cutoff.unwrap_or(0.0)),
-            uv_transform: Vec4::new(m.uv_scale.x, m.uv_scale.y, m.uv_offset.x, m.uv_offset.y),
-            uv_rotation: Vec4::new(m.uv_rotation.cos(), m.uv_rotation.sin(), m.occlusion_strength, 0.0),
-            map_flags: UVec4::new(m.uv1_maps, m.packed_metallic_roughness as u32, m.vertex_colors as u32, 0),
-        };
+        let uniforms = uniforms_of(m);
         let buffer = upload_buffer(
             &self.device,
             &format!("material {name}"),
@@ -223,7 +249,7 @@ impl Materials {
             sampler,
         }));
         update_set(&self.device, set, &writes);
-        self.entries.push(MaterialEntry { set, material: *m, _uniforms: buffer });
+        self.entries.push(MaterialEntry { set, material: *m, uniforms: buffer });
         Ok(MaterialId(self.entries.len() - 1))
     }
 
@@ -245,6 +271,46 @@ impl Materials {
         self.sets_in_last_pool += 1;
         let pool = self.pools.last().ok_or_else(|| VkError::Other("no descriptor pool".into()))?;
         pool.allocate(&self.set_layout, &format!("material {name}"))
+    }
+
+    /// Changes material `id`'s factors; the next frame recorded rewrites its uniforms.
+    pub fn edit(&mut self, id: MaterialId, params: &MaterialParams) -> VkResult<()> {
+        let entry = self.entries.get_mut(id.0).ok_or_else(|| VkError::Other(format!("no material {}", id.0)))?;
+        let m = &mut entry.material;
+        (m.albedo, m.emissive, m.roughness, m.metallic) =
+            (params.albedo, params.emissive, params.roughness, params.metallic);
+        if !self.edited.contains(&id.0) {
+            self.edited.push(id.0);
+        }
+        Ok(())
+    }
+
+    /// Rewrites the edited materials' uniform buffers at the start of `cmd` (outside any
+    /// rendering): the barrier before waits for every earlier read of them, in this and the
+    /// frames already submitted to the queue, so nothing waits on the CPU; the one after makes
+    /// the new values visible to this frame's shaders. vkCmdUpdateBuffer carries the bytes in
+    /// the command buffer itself (a material's uniforms are far below its 64 KiB limit).
+    pub fn record_edits(&mut self, device: &ash::Device, cmd: vk::CommandBuffer) {
+        for i in std::mem::take(&mut self.edited) {
+            let Some(entry) = self.entries.get(i) else { continue };
+            let uniforms = uniforms_of(&entry.material);
+            let buffer = entry.uniforms.raw;
+            cmd_barriers(
+                device,
+                cmd,
+                &[],
+                &[buffer_barrier(buffer, BufferAccess::ShaderRead, BufferAccess::TransferDst)],
+            );
+            // SAFETY: `cmd` is recording outside a render pass; the buffer was made with
+            // TRANSFER_DST (upload_buffer) and is the block's size, a multiple of 4 bytes.
+            unsafe { device.cmd_update_buffer(cmd, buffer, 0, bytemuck::bytes_of(&uniforms)) };
+            cmd_barriers(
+                device,
+                cmd,
+                &[],
+                &[buffer_barrier(buffer, BufferAccess::TransferDst, BufferAccess::ShaderRead)],
+            );
+        }
     }
 
     pub fn get(&self, id: MaterialId) -> Option<(&Material, vk::DescriptorSet)> {

@@ -334,6 +334,11 @@ impl Renderer {
         &self.ibl
     }
 
+    /// Changes a material's factors from the next frame on (its uniforms only, no wait).
+    pub fn edit_material(&mut self, id: MaterialId, params: &super::materials::MaterialParams) -> VkResult<()> {
+        self.materials.edit(id, params)
+    }
+
     /// Makes a material's descriptor set (once, at load: a steady frame writes none).
     pub fn add_material(&mut self, name: &str, material: &Material) -> VkResult<MaterialId> {
         self.materials.add_material(name, material)
@@ -733,6 +738,7 @@ impl Renderer {
         if let Some(t) = frame.timestamps.as_mut() {
             t.reset(cmd);
         }
+        self.materials.record_edits(&device.raw, cmd); // the panel's material edits, if any
         let set = frame.set;
         let Renderer {
             targets,
