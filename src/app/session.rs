@@ -420,12 +420,20 @@ impl Session {
         self.renderer.set_probe(self.workbench.state.probe.target(cursor));
         let mut inputs = PanelInputs {
             scene: &mut self.scene,
-            assets: &self.assets,
+            assets: &mut self.assets,
             toggles: &mut self.toggles,
             settings: Settings::read(frame),
             now,
         };
         let panel = self.workbench.run(&self.window, |ctx, state| workbench::layout(ctx, state, &mut inputs));
+        for h in self.workbench.state.selection.take_changed_materials() {
+            let params = crate::render::materials::MaterialParams::of_asset(self.assets.material(h));
+            if let Some(id) = self.gpu_scene.material(h) {
+                if let Err(e) = self.renderer.edit_material(id, &params) {
+                    eprintln!("editing material {}: {e}", self.assets.material(h).name);
+                }
+            }
+        }
         self.renderer.set_culling(self.toggles.culling);
         if let Some(saved) = self.workbench.state.just_saved.take() {
             // Events name absolute paths under the watched root, as the save path is.

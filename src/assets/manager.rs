@@ -309,6 +309,11 @@ impl Assets {
         &self.materials[h.index()]
     }
 
+    /// A material to edit in place (the workbench panel; the GPU copy is told separately).
+    pub fn material_mut(&mut self, h: MaterialHandle) -> &mut Material {
+        &mut self.materials[h.index()]
+    }
+
     /// The MTL material of submesh `submesh` of `mesh`, if its OBJ gave it one.
     pub fn submesh_material(&self, mesh: MeshHandle, submesh: usize) -> Option<MaterialHandle> {
         let m = self.meshes[mesh.index()].submeshes.get(submesh)?.material?;

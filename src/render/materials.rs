@@ -52,6 +52,11 @@ impl MaterialParams {
     pub fn of(m: &Material) -> MaterialParams {
         MaterialParams { albedo: m.albedo, emissive: m.emissive, roughness: m.roughness, metallic: m.metallic }
     }
+
+    /// The factors of an asset material (as `SceneGpu::upload` hands them on).
+    pub fn of_asset(m: &crate::assets::Material) -> MaterialParams {
+        MaterialParams { albedo: m.albedo, emissive: m.emissive, roughness: m.roughness, metallic: m.metallic }
+    }
 }
 
 /// The uniform block of `m` (`MaterialUniforms` in shared.glsl).

@@ -32,6 +32,11 @@ pub struct SceneGpu {
 }
 
 impl SceneGpu {
+    /// The GPU material of asset material `h`.
+    pub fn material(&self, h: crate::assets::MaterialHandle) -> Option<MaterialId> {
+        self.materials.get(h.index()).copied()
+    }
+
     /// Uploads everything `assets` holds, and the scene's skybox.
     pub fn upload(renderer: &mut Renderer, assets: &Assets, scene: &Scene) -> VkResult<SceneGpu> {
         let mut textures: Vec<Option<TextureId>> = Vec::new();

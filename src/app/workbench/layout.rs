@@ -10,7 +10,7 @@ use std::time::Instant;
 /// What a panel frame reads (and, for the scene, edits).
 pub struct PanelInputs<'a> {
     pub scene: &'a mut Scene,
-    pub assets: &'a Assets,
+    pub assets: &'a mut Assets,
     /// The number keys' pass switches, also ticked here.
     pub toggles: &'a mut Toggles,
     /// This frame's parameters as the scene file made them (before the panel's edits).
@@ -28,19 +28,22 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
                 ui.heading("piazza workbench");
                 let save = ui.button("Save").on_hover_text("the edits to a new file beside the scene's");
                 if save.clicked() {
-                    let edited = &state.selection.edited;
-                    state.saved =
-                        Some(match super::save::save_edits(inputs.scene, state.params.edited.as_ref(), edited) {
-                            Ok(path) => {
-                                state.just_saved = Some(path.clone());
-                                println!("saved: {}", path.display());
-                                format!("saved {} (without the original's comments)", path.display())
-                            }
-                            Err(e) => {
-                                eprintln!("save failed: {e:#}");
-                                format!("save failed: {e:#}")
-                            }
-                        });
+                    let edits = super::save::Edits {
+                        settings: state.params.edited.as_ref(),
+                        nodes: &state.selection.edited,
+                        materials: &state.selection.edited_materials,
+                    };
+                    state.saved = Some(match super::save::save_edits(inputs.scene, inputs.assets, &edits) {
+                        Ok(path) => {
+                            state.just_saved = Some(path.clone());
+                            println!("saved: {}", path.display());
+                            format!("saved {} (without the original's comments)", path.display())
+                        }
+                        Err(e) => {
+                            eprintln!("save failed: {e:#}");
+                            format!("save failed: {e:#}")
+                        }
+                    });
                 }
             });
             if let Some(saved) = &state.saved {

@@ -2,18 +2,32 @@
 //! (`NAME.edited.jsonc`, then `NAME.edited-1.jsonc`, ...: never over an existing file). The copy
 //! is the original parsed and written again with the edited values, so relative paths still
 //! resolve; the original's comments are not kept (the parser has no positions to put them back
-//! at), which the copy's first line says.
+//! at), which the copy's first line says. An edited material defined inline is rewritten in the
+//! copy; one in its own file gets a new file beside that one (`NAME.edited.jsonc`, so its map
+//! paths still resolve), which the copy names instead.
 
 use super::params::{background_name, tonemap_name, Settings};
+use crate::assets::{Assets, MaterialHandle};
 use crate::scene::{FogMode, NodeId, ObjectKind, PostEffect, Scene};
 use anyhow::Context as _;
 use glam::EulerRot;
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
 
-/// Writes `scene`'s file with `settings` (the panel's parameter edits, if any) and the current
-/// transform and light of each node in `edited`; returns the new file's path.
-pub fn save_edits(scene: &Scene, settings: Option<&Settings>, edited: &[NodeId]) -> anyhow::Result<PathBuf> {
+/// What the panel changed.
+pub struct Edits<'a> {
+    /// The passes' parameters, if edited.
+    pub settings: Option<&'a Settings>,
+    /// Nodes whose transform or light changed.
+    pub nodes: &'a [NodeId],
+    /// Materials whose factors changed (those the scene file names are saved).
+    pub materials: &'a [MaterialHandle],
+}
+
+/// Writes `scene`'s file with the panel's `edits`: parameters, the current transform and light
+/// of each edited node, the current factors of each edited material; returns the new path.
+pub fn save_edits(scene: &Scene, assets: &Assets, edits: &Edits) -> anyhow::Result<PathBuf> {
+    let (settings, edited) = (edits.settings, edits.nodes);
     let original = &scene.file;
     let text = std::fs::read_to_string(original).with_context(|| format!("reading {}", original.display()))?;
     let stripped = crate::scene::file::jsonc::strip_comments(&text)
@@ -35,6 +49,21 @@ pub fn save_edits(scene: &Scene, settings: Option<&Settings>, edited: &[NodeId])
             l.insert("color".into(), nums(&light.color.to_array()));
             l.insert("intensity".into(), num(light.intensity));
             l.insert("shadows".into(), json!(light.shadows));
+        }
+    }
+    for &h in edits.materials {
+        let Some(name) = scene.materials.iter().find(|(_, &m)| m == h).map(|(n, _)| n.clone()) else { continue };
+        let Some(Value::Object(list)) = top.get_mut("materials") else { continue };
+        let Some(entry) = list.get_mut(&name) else { continue };
+        let m = assets.material(h);
+        match entry {
+            Value::Object(fields) => write_material(fields, m),
+            Value::String(file) => {
+                let copy = save_material_file(&original.parent().unwrap_or(Path::new(".")).join(&*file), m)?;
+                let new_name = copy.file_name().map_or("".into(), |n| n.to_string_lossy().into_owned());
+                *file = Path::new(file.as_str()).with_file_name(new_name).to_string_lossy().replace('\\', "/");
+            }
+            _ => {}
         }
     }
     let path = free_path(original);
@@ -104,6 +133,32 @@ fn write_settings(top: &mut Map<String, Value>, s: &Settings) {
             l.insert("shadow_normal_bias".into(), num(s.shadow_normal_bias));
         }
     });
+}
+
+/// A material's factors over its JSON fields (the others, maps included, stay).
+fn write_material(fields: &mut Map<String, Value>, m: &crate::assets::Material) {
+    fields.insert("albedo".into(), nums(&m.albedo.to_array()));
+    fields.insert("roughness".into(), num(m.roughness));
+    fields.insert("metallic".into(), num(m.metallic));
+    fields.insert("emissive".into(), nums(&m.emissive.to_array()));
+}
+
+/// A copy of material file `file` with `m`'s factors, beside it under a free name.
+fn save_material_file(file: &Path, m: &crate::assets::Material) -> anyhow::Result<PathBuf> {
+    let text = std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+    let stripped = crate::scene::file::jsonc::strip_comments(&text)
+        .map_err(|e| anyhow::anyhow!("{}: unterminated comment at byte {}", file.display(), e.0))?;
+    let mut value: Value = serde_json::from_str(&stripped).with_context(|| format!("parsing {}", file.display()))?;
+    let fields = value.as_object_mut().with_context(|| format!("{}: not a JSON object", file.display()))?;
+    write_material(fields, m);
+    let path = free_path(file);
+    let header = format!(
+        "// Saved by the piazza workbench from {} with the panel's edits; that file's comments are not kept.\n",
+        file.file_name().map_or("?".into(), |n| n.to_string_lossy())
+    );
+    let body = serde_json::to_string_pretty(&value)?;
+    std::fs::write(&path, format!("{header}{body}\n")).with_context(|| format!("writing {}", path.display()))?;
+    Ok(path)
 }
 
 /// An `f32` as the JSON number it prints as (`0.05`, not the `0.05000000074505806` of its f64).

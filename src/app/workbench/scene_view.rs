@@ -1,12 +1,12 @@
 //! The Scene section: the object tree, the selected object's transform (edited live), its
-//! material's parameters (shown; materials are uploaded once at load, so editing them is left to
-//! the file and hot reload) and its light (colour and intensity, edited live).
+//! material's factors (albedo, roughness, metallic, emissive: edited live, the renderer
+//! rewrites that material's uniforms) and its light (colour and intensity, edited live).
 //!
 //! Clicking the image selects the nearest object whose world AABB the pixel's ray enters: the
 //! renderer has no object-id target, so picking is a CPU ray against the culler's boxes, which
 //! can pick a box's empty corner over the object behind it.
 
-use crate::assets::{Aabb, Assets};
+use crate::assets::{Aabb, Assets, MaterialHandle};
 use crate::scene::{NodeId, ObjectKind, Scene};
 use glam::{EulerRot, Mat4, Quat, Vec3, Vec4};
 
@@ -15,6 +15,10 @@ pub struct SceneSelection {
     pub selected: Option<NodeId>,
     /// Nodes whose transform or light the panel changed, for Save.
     pub edited: Vec<NodeId>,
+    /// Materials the panel changed, for Save.
+    pub edited_materials: Vec<MaterialHandle>,
+    /// Materials changed this frame, for the renderer (the session drains it).
+    pub changed_materials: Vec<MaterialHandle>,
 }
 
 /// The mesh object whose world AABB the ray through `pixel` (top-left origin) enters first.
@@ -57,7 +61,7 @@ fn ray_box(origin: Vec3, direction: Vec3, b: &Aabb) -> Option<f32> {
 }
 
 impl SceneSelection {
-    pub fn ui(&mut self, ui: &mut egui::Ui, scene: &mut Scene, assets: &Assets) {
+    pub fn ui(&mut self, ui: &mut egui::Ui, scene: &mut Scene, assets: &mut Assets) {
         let roots = scene.hierarchy().roots().to_vec();
         egui::ScrollArea::vertical().id_salt("object tree").max_height(140.0).show(ui, |ui| {
             for root in roots {
@@ -102,20 +106,19 @@ impl SceneSelection {
             }
         }
         match &mut scene.object_mut(node).kind {
-            ObjectKind::Mesh(m) => {
-                let material = m.material.map(|h| assets.material(h));
-                match material {
-                    Some(mat) => {
-                        ui.label(format!(
-                            "material: albedo {:.3} {:.3} {:.3}, roughness {:.3}, metallic {:.3}",
-                            mat.albedo.x, mat.albedo.y, mat.albedo.z, mat.roughness, mat.metallic
-                        ));
-                    }
-                    None => {
-                        ui.label("material: the mesh's own");
+            ObjectKind::Mesh(m) => match m.material {
+                Some(h) => {
+                    if material_ui(ui, assets, h) {
+                        self.changed_materials.push(h);
+                        if !self.edited_materials.contains(&h) {
+                            self.edited_materials.push(h);
+                        }
                     }
                 }
-            }
+                None => {
+                    ui.label("material: the mesh's own");
+                }
+            },
             ObjectKind::Light(light) => {
                 let before = (light.color, light.intensity, light.shadows);
                 let mut rgb = light.color.to_array();
@@ -132,6 +135,11 @@ impl SceneSelection {
             }
             ObjectKind::Camera(_) | ObjectKind::Empty => {}
         }
+    }
+
+    /// Whether the panel should rewrite a material (the session takes the changes).
+    pub fn take_changed_materials(&mut self) -> Vec<MaterialHandle> {
+        std::mem::take(&mut self.changed_materials)
     }
 
     fn mark_edited(&mut self, node: NodeId) {
@@ -164,6 +172,28 @@ impl SceneSelection {
                 });
         }
     }
+}
+
+/// Material `h`'s factors as widgets; true when one changed.
+fn material_ui(ui: &mut egui::Ui, assets: &mut Assets, h: MaterialHandle) -> bool {
+    let m = assets.material_mut(h);
+    let before = (m.albedo, m.roughness, m.metallic, m.emissive);
+    ui.label(format!("material {}", m.name));
+    let mut rgb = m.albedo.truncate().to_array();
+    ui.horizontal(|ui| {
+        ui.label("base colour");
+        ui.color_edit_button_rgb(&mut rgb);
+    });
+    m.albedo = Vec3::from_array(rgb).extend(m.albedo.w);
+    ui.add(egui::Slider::new(&mut m.roughness, 0.0..=1.0).text("roughness"));
+    ui.add(egui::Slider::new(&mut m.metallic, 0.0..=1.0).text("metallic"));
+    ui.horizontal(|ui| {
+        ui.label("emissive");
+        for v in [&mut m.emissive.x, &mut m.emissive.y, &mut m.emissive.z] {
+            ui.add(egui::DragValue::new(v).speed(0.02).range(0.0..=100.0));
+        }
+    });
+    before != (m.albedo, m.roughness, m.metallic, m.emissive)
 }
 
 #[cfg(test)]
