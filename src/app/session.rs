@@ -408,22 +408,32 @@ impl Session {
         let inverse_view_proj = frame.camera.view_projection(e.width as f32 / e.height.max(1) as f32).inverse();
         let state = &mut self.workbench.state;
         state.history.push(self.renderer.last_report(), now);
+        let (renderer, view) = (&self.renderer, frame.camera.view());
         state.probe.update(
             self.renderer.probe_sample(),
             inverse_view_proj,
             (e.width, e.height),
             frame.camera.position(),
+            |pixel, world| renderer.probe_lighting(pixel, -(view * world.extend(1.0)).z),
         );
         let cursor = self.workbench.pointer_over_image().map(|(x, y)| (x as u32, y as u32));
         self.renderer.set_probe(self.workbench.state.probe.target(cursor));
         let mut inputs = PanelInputs {
             scene: &mut self.scene,
-            assets: &self.assets,
+            assets: &mut self.assets,
             toggles: &mut self.toggles,
             settings: Settings::read(frame),
             now,
         };
         let panel = self.workbench.run(&self.window, |ctx, state| workbench::layout(ctx, state, &mut inputs));
+        for h in self.workbench.state.selection.take_changed_materials() {
+            let params = crate::render::materials::MaterialParams::of_asset(self.assets.material(h));
+            if let Some(id) = self.gpu_scene.material(h) {
+                if let Err(e) = self.renderer.edit_material(id, &params) {
+                    eprintln!("editing material {}: {e}", self.assets.material(h).name);
+                }
+            }
+        }
         self.renderer.set_culling(self.toggles.culling);
         if let Some(saved) = self.workbench.state.just_saved.take() {
             // Events name absolute paths under the watched root, as the save path is.

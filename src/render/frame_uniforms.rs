@@ -38,6 +38,7 @@ pub fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, 
             .fog
             .and_then(|f| f.height)
             .map_or(Vec4::ZERO, |h| Vec4::new(h.base, h.falloff.max(1e-4), h.density, 1.0)),
+        environment: super::ibl::look_uniform(None, 0.0),
     }
 }
 

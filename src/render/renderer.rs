@@ -197,6 +197,11 @@ impl Renderer {
         &self.scene.ibl
     }
 
+    /// Changes a material's factors from the next frame on (its uniforms only, no wait).
+    pub fn edit_material(&mut self, id: MaterialId, params: &super::materials::MaterialParams) -> VkResult<()> {
+        self.scene.materials.edit(id, params)
+    }
+
     /// Makes a material's descriptor set (once, at load: a steady frame writes none).
     pub fn add_material(&mut self, name: &str, material: &Material) -> VkResult<MaterialId> {
         self.scene.add_material(name, material)
@@ -345,6 +350,19 @@ impl Renderer {
         &self.prep.light_tiles
     }
 
+    /// What the lighting pass chose at `pixel` for a surface at `view_depth` in the last frame
+    /// prepared: its tile's lights and each shadowed sun's cascade (the probe shows them).
+    pub fn probe_lighting(&self, pixel: (u32, u32), view_depth: f32) -> Option<super::probe_lighting::ProbeLighting> {
+        let prep = &self.prep;
+        super::probe_lighting::probe_lighting(
+            &prep.light_tiles,
+            &prep.lights,
+            &prep.shadow_plan.views,
+            pixel,
+            view_depth,
+        )
+    }
+
     /// Frustum culling on (the default) or off, for comparison (`--no-culling`).
     pub fn set_culling(&mut self, on: bool) {
         self.prep.culling = on;
@@ -418,6 +436,7 @@ impl Renderer {
             light_tiles: &prep.light_tiles.words,
         };
         let cmd = frame.begin(&device, &data)?;
+        self.scene.materials.record_edits(&device.raw, cmd); // the panel's material edits, if any
         cpu.lap("upload");
 
         let frame_set = frame.set;
@@ -492,6 +511,7 @@ impl Renderer {
         let mut uniforms = frame_uniforms(scene, self.targets.extent, prep.lights.len(), prep.objects.len());
         uniforms.post.y = u32::from(self.bound_skybox.is_some());
         uniforms.ambient.w = self.scene.ibl.max_lod(scene.environment.as_ref());
+        uniforms.environment = super::ibl::look_uniform(scene.environment.as_ref(), uniforms.ambient.w);
         uniforms.counts.z = prep.light_tiles.tiles_x;
         uniforms
     }

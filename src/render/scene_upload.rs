@@ -32,6 +32,11 @@ pub struct SceneGpu {
 }
 
 impl SceneGpu {
+    /// The GPU material of asset material `h`.
+    pub fn material(&self, h: crate::assets::MaterialHandle) -> Option<MaterialId> {
+        self.materials.get(h.index()).copied()
+    }
+
     /// Uploads everything `assets` holds, and the scene's skybox.
     pub fn upload(renderer: &mut Renderer, assets: &Assets, scene: &Scene) -> VkResult<SceneGpu> {
         let mut textures: Vec<Option<TextureId>> = Vec::new();
@@ -81,16 +86,9 @@ impl SceneGpu {
             Some(h) => Some(renderer.add_cube_map(&upload_of(assets.texture(h)))?),
             None => None,
         };
-        let env = &scene.environment;
         let environment = match &scene.environment_map {
-            Some(map) => Some(renderer.add_environment(
-                map,
-                &super::ibl::IblDesc {
-                    intensity: env.intensity,
-                    rotation_degrees: env.rotation,
-                    background_blur: env.background_blur,
-                },
-            )?),
+            // Baked unturned at intensity 1: the scene's look is applied live (`frame`).
+            Some(map) => Some(renderer.add_environment(map, &super::ibl::IblDesc::default())?),
             None => None,
         };
         Ok(SceneGpu { meshes, materials, skybox, environment })
@@ -138,7 +136,13 @@ impl SceneGpu {
             ambient: env.ambient_color * env.ambient_intensity,
             sky_color: env.sky_color,
             skybox: self.skybox,
-            environment: self.environment.map(|id| super::ibl::SceneEnvironment { id, background: env.background }),
+            environment: self.environment.map(|id| super::ibl::SceneEnvironment {
+                id,
+                background: env.background,
+                intensity: env.intensity,
+                rotation_degrees: env.rotation,
+                background_blur: env.background_blur,
+            }),
             fog: env.fog,
             exposure: scene.tonemap.exposure,
             tonemap: scene.tonemap.operator,
