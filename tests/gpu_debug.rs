@@ -160,6 +160,10 @@ fn wireframe_over_a_square(line_list: bool) {
     }
     assert_eq!(changed_inside, 0, "line_list={line_list}: {changed_inside} of {inside} interior pixels changed");
     assert!(is_wire(lb.at(0, 0)) == is_wire(la.at(0, 0)), "outside the mesh nothing changes");
+    // Edge lists cost a build and an upload: made only for the line-list fallback, never at load.
+    assert!(!plain.renderer.wireframe_edges_built(), "no wireframe drawn, yet edge lists were built");
+    let fallback = line_list || !gpu.ctx.device.features.fill_mode_non_solid;
+    assert_eq!(wired.renderer.wireframe_edges_built(), fallback, "line_list={line_list}");
 }
 
 #[test]

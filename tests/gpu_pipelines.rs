@@ -29,7 +29,7 @@ fn sorted_draws_bind_each_pipeline_and_material_once() {
     assert_eq!(report.gbuffer.draws, 90);
     assert_eq!(report.gbuffer.pipeline_binds, 1, "one pipeline in the scene");
     assert_eq!(report.gbuffer.descriptor_binds, 3, "three materials");
-    assert_eq!(report.gbuffer.vertex_buffer_binds, 3, "three meshes, one per material here");
+    assert_eq!(report.gbuffer.vertex_buffer_binds, 1, "three meshes, all in the one mesh pool");
 }
 
 #[test]

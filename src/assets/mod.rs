@@ -1,5 +1,5 @@
-//! Assets: meshes, textures, materials. Only `upload.rs` touches Vulkan; the rest is CPU data
-//! that loads, checks and benchmarks anywhere.
+//! Assets: meshes, textures, materials: CPU data that loads, checks and benchmarks anywhere, with
+//! no Vulkan (the GPU copies are `render::mesh_pool` and `render::materials`).
 
 pub mod builtin;
 pub mod environment;
@@ -32,4 +32,3 @@ pub use material::{Cull, Material, MaterialDesc, Shader, TextureHandle};
 pub use mesh::{Aabb, MeshData, Submesh, Vertex};
 pub use obj::{load_obj, parse_obj, ObjError, ObjMesh};
 pub use texture::{SamplerDesc, TextureData, TextureUsage, Wrap};
-pub mod upload;

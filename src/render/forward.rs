@@ -7,13 +7,13 @@
 use super::gbuffer::{record_mesh_draws, MeshDraw, PassCounters};
 use super::gpu_types::DrawPush;
 use super::materials::Materials;
+use super::mesh_pool::MeshPool;
 use super::pass::{set_viewport, PassContext};
 use super::pipelines::{MeshPipelines, PipelineKey};
 use super::scene_input::Shader;
 use super::shadow::maps::ShadowMaps;
 use super::targets::{Targets, DEPTH_FORMAT, HDR_FORMAT};
 use super::vertex_layout::mesh_vertex_layout;
-use crate::assets::upload::GpuMesh;
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
@@ -118,7 +118,7 @@ impl ForwardPass {
         targets: &mut Targets,
         frame_set: vk::DescriptorSet,
         draws: &[MeshDraw],
-        meshes: &[GpuMesh],
+        meshes: &MeshPool,
         materials: &Materials,
         pipelines: &mut MeshPipelines,
     ) -> VkResult<PassCounters> {

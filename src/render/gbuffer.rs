@@ -3,12 +3,12 @@
 
 use super::gpu_types::DrawPush;
 use super::materials::Materials;
+use super::mesh_pool::MeshPool;
 use super::pass::{set_viewport, PassContext};
 use super::pipelines::{MeshPipelines, PipelineKey};
 use super::scene_input::{MaterialId, MeshId, Shader};
 use super::targets::{Targets, ALBEDO_METALLIC_FORMAT, DEPTH_FORMAT, EMISSIVE_AO_FORMAT, NORMAL_ROUGHNESS_FORMAT};
 use super::vertex_layout::mesh_vertex_layout;
-use crate::assets::upload::GpuMesh;
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
@@ -84,7 +84,7 @@ impl GBufferPass {
         targets: &mut Targets,
         frame_set: vk::DescriptorSet,
         draws: &[MeshDraw],
-        meshes: &[GpuMesh],
+        meshes: &MeshPool,
         materials: &Materials,
         pipelines: &mut MeshPipelines,
     ) -> VkResult<PassCounters> {
@@ -136,22 +136,26 @@ impl GBufferPass {
 }
 
 /// Binds and draws `draws` in order inside an open rendering scope whose frame set is bound:
-/// pipeline, front face, material set and vertex buffers each change only when the draw needs
-/// another (shared by the G-buffer and forward passes).
+/// pipeline, front face and material set each change only when the draw needs another; the
+/// mesh pool's buffers are bound once (shared by the G-buffer and forward passes).
 pub fn record_mesh_draws(
     ctx: &PassContext,
     layout: &PipelineLayout,
     draws: &[MeshDraw],
-    meshes: &[GpuMesh],
+    meshes: &MeshPool,
     materials: &Materials,
     pipelines: &mut MeshPipelines,
     describe: fn(&PipelineKey) -> GraphicsPipelineDesc,
 ) -> VkResult<PassCounters> {
     let (d, cmd) = (&ctx.device.raw, ctx.cmd);
     let mut counters = PassCounters::default();
-    let (mut bound_pipeline, mut bound_material, mut bound_mesh, mut bound_front) = (None, None, None, None);
+    let (mut bound_pipeline, mut bound_material, mut bound_front) = (None, None, None);
+    if !draws.is_empty() {
+        meshes.bind(d, cmd);
+        counters.vertex_buffer_binds += 1;
+    }
     for draw in draws {
-        let (Some(mesh), Some((_, material_set))) = (meshes.get(draw.mesh.0), materials.get(draw.material)) else {
+        let (Some(mesh), Some((_, material_set))) = (meshes.get(draw.mesh), materials.get(draw.material)) else {
             continue;
         };
         let pipeline = pipelines.get(draw.pipeline, layout, describe)?;
@@ -174,16 +178,10 @@ pub fn record_mesh_draws(
                 bound_material = Some(draw.material);
                 counters.descriptor_binds += 1;
             }
-            if bound_mesh != Some(draw.mesh) {
-                d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-                bound_mesh = Some(draw.mesh);
-                counters.vertex_buffer_binds += 1;
-            }
             let push = DrawPush { object: draw.object, ..DrawPush::default() };
             d.cmd_push_constants(cmd, layout.raw, crate::vk::pipeline::PUSH_STAGES, 0, bytemuck::bytes_of(&push));
             let count = if draw.index_count == 0 { mesh.index_count } else { draw.index_count };
-            d.cmd_draw_indexed(cmd, count, 1, draw.first_index, 0, 0);
+            d.cmd_draw_indexed(cmd, count, 1, mesh.first_index + draw.first_index, mesh.vertex_offset, 0);
         }
         counters.draws += 1;
         counters.triangles += u64::from(if draw.index_count == 0 { mesh.index_count } else { draw.index_count } / 3);

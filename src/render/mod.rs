@@ -17,6 +17,7 @@ pub mod ibl;
 pub mod light_tiles;
 pub mod lighting;
 pub mod materials;
+pub mod mesh_pool;
 pub mod panel;
 pub mod pass;
 pub mod pipelines;

@@ -18,6 +18,7 @@ use super::ibl::{EnvironmentId, IblDesc, IblState, SkyBinding};
 use super::light_tiles::LightTiles;
 use super::lighting::LightingPass;
 use super::materials::{Materials, TextureUpload};
+use super::mesh_pool::{MeshPool, PooledMesh};
 use super::panel::{PanelFrame, PanelPass};
 use super::pass::PassContext;
 use super::pipelines::{MeshPass, MeshPipelines, PipelineKey};
@@ -36,7 +37,6 @@ use super::split::{SplitCompose, SplitStep};
 use super::ssao::SsaoPass;
 use super::targets::Targets;
 use super::tonemap::{TonemapPass, TonemapStage};
-use crate::assets::upload::GpuMesh;
 use crate::assets::SamplerDesc;
 use crate::assets::{Aabb, MeshData};
 use crate::scene::{Fog, FogMode, PostEffect, TonemapOperator};
@@ -133,7 +133,7 @@ pub struct Renderer {
     /// Whether the targets hold a half-resolution raw AO image.
     ao_half_res: bool,
     materials: Materials,
-    meshes: Vec<GpuMesh>,
+    meshes: MeshPool,
     pub targets: Targets,
     shadow_maps: ShadowMaps,
     shadow_plan: ShadowPlan,
@@ -228,7 +228,7 @@ impl Renderer {
             ibl,
             ao_half_res: false,
             materials,
-            meshes: Vec::new(),
+            meshes: MeshPool::new(device),
             targets,
             shadow_maps,
             shadow_plan: ShadowPlan::default(),
@@ -268,15 +268,30 @@ impl Renderer {
         self.targets.extent
     }
 
-    /// Uploads `mesh` and returns the id draws refer to it by.
+    /// Adds `mesh` to the mesh pool and returns the id draws refer to it by. The upload waits
+    /// for [`Renderer::flush_uploads`] or the next frame, so a scene's meshes go in one submit.
     pub fn add_mesh(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
-        self.meshes.push(GpuMesh::upload(&self.device, mesh)?);
-        self.debug.add_mesh(mesh)?;
-        Ok(MeshId(self.meshes.len() - 1))
+        self.meshes.add(mesh)
     }
 
-    pub fn mesh(&self, id: MeshId) -> Option<&GpuMesh> {
-        self.meshes.get(id.0)
+    /// Uploads every mesh added since the last flush (one staging buffer, one submit).
+    pub fn flush_uploads(&mut self) -> VkResult<()> {
+        self.meshes.flush()
+    }
+
+    pub fn mesh(&self, id: MeshId) -> Option<&PooledMesh> {
+        self.meshes.get(id)
+    }
+
+    /// Whether the wireframe's line-list fallback has built its edge lists (not at load: only
+    /// once a frame draws it).
+    pub fn wireframe_edges_built(&self) -> bool {
+        self.debug.wireframe_edges_built()
+    }
+
+    /// The shared vertex and index buffers every mesh lives in.
+    pub fn mesh_pool(&self) -> &MeshPool {
+        &self.meshes
     }
 
     pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
@@ -443,12 +458,13 @@ impl Renderer {
     /// survive frustum culling, sorted (reusing last frame's order, which is nearly right).
     fn prepare(&mut self, scene: &RenderScene) -> VkResult<()> {
         let started = Instant::now();
+        self.meshes.flush()?;
         self.objects.clear();
         self.objects.extend(scene.objects.iter().map(|o| ObjectData::new(o.world)));
 
         self.boxes.clear();
         for object in &scene.objects {
-            let bounds = self.meshes.get(object.mesh.0).map_or(Aabb::EMPTY, |m| m.aabb);
+            let bounds = self.meshes.get(object.mesh).map_or(Aabb::EMPTY, |m| m.aabb);
             self.boxes.push(&bounds.transformed(&object.world));
         }
         self.visible.clear();

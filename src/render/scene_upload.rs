@@ -45,6 +45,7 @@ impl SceneGpu {
             textures.push(id);
         }
         let meshes = assets.meshes().map(|(_, m)| renderer.add_mesh(m)).collect::<VkResult<Vec<_>>>()?;
+        renderer.flush_uploads()?;
         let texture = |h: Option<TextureHandle>| h.and_then(|h| textures.get(h.index()).copied().flatten());
         let mut materials = Vec::new();
         for (_, m) in assets.materials() {

@@ -5,10 +5,9 @@ use super::lines::{LineList, LineVertex, BOUNDS, CASCADE_COLORS, FRUSTUM};
 use super::views::{ViewPush, ViewsPass};
 use super::wireframe::WireframePass;
 use super::{DebugSettings, DebugView};
-use crate::assets::upload::GpuMesh;
-use crate::assets::MeshData;
 use crate::render::cull::AabbSoa;
 use crate::render::gbuffer::MeshDraw;
+use crate::render::mesh_pool::MeshPool;
 use crate::render::pass::{set_viewport, PassContext};
 use crate::render::scene_input::{LightKind, RenderScene};
 use crate::render::shadow::maps::ShadowMaps;
@@ -39,7 +38,7 @@ pub struct DebugFrame<'a> {
     pub targets: &'a mut Targets,
     /// The frame's culled, sorted draws (what the wireframe outlines).
     pub draws: &'a [MeshDraw],
-    pub meshes: &'a [GpuMesh],
+    pub meshes: &'a MeshPool,
     /// The world AABBs the culler tested, by object index.
     pub boxes: &'a AabbSoa,
     pub shadow_plan: &'a ShadowPlan,
@@ -99,9 +98,9 @@ impl DebugPass {
         all
     }
 
-    /// Keeps what the wireframe fallback needs of a mesh the renderer just uploaded.
-    pub fn add_mesh(&mut self, mesh: &MeshData) -> VkResult<()> {
-        self.wireframe.add_mesh(&self.device, mesh)
+    /// Whether the wireframe's line-list edges were ever built (only the fallback needs them).
+    pub fn wireframe_edges_built(&self) -> bool {
+        self.wireframe.has_edges()
     }
 
     /// Records everything `frame.scene.debug` asks for over the output.
@@ -116,6 +115,7 @@ impl DebugPass {
             })?;
         }
         if settings.wireframe {
+            self.wireframe.prepare(meshes, settings.line_list_wireframe)?;
             ctx.record_pass("wireframe", |ctx| {
                 begin_overlay(ctx, targets, frame_set, &self.wireframe.layout);
                 self.wireframe.record(ctx, draws, meshes, settings.line_list_wireframe);

@@ -1,10 +1,10 @@
 //! The wireframe overlay: every drawn object's triangles again, as lines, depth-tested against
 //! the G-buffer's depth. Polygon-mode line where the device has `fillModeNonSolid`; otherwise
-//! (or when asked) a line list of each triangle's three edges, built once per mesh at upload.
+//! (or when asked) a line list of each triangle's three edges, built for the whole mesh pool the
+//! first time it is needed (and again only when meshes were added since), never at load.
 
-use crate::assets::upload::GpuMesh;
-use crate::assets::MeshData;
 use crate::render::gbuffer::MeshDraw;
+use crate::render::mesh_pool::MeshPool;
 use crate::render::pass::PassContext;
 use crate::render::targets::{DEPTH_FORMAT, OUTPUT_FORMAT};
 use crate::render::vertex_layout::mesh_vertex_layout;
@@ -42,8 +42,10 @@ pub struct WireframePass {
     line_list: Pipeline,
     /// Shared with the debug lines (frame set, 32 bytes of push constants).
     pub layout: PipelineLayout,
-    /// Per mesh (by `MeshId`), its edge list.
-    edges: Vec<Buffer>,
+    /// The pool's edge list (mesh `m`'s at twice its `first_index`) and how many pool indices it
+    /// covers; `None` until the line-list fallback is first drawn.
+    edges: Option<(Buffer, usize)>,
+    device: Arc<Device>,
 }
 
 impl WireframePass {
@@ -73,7 +75,7 @@ impl WireframePass {
         };
         let desc = describe("debug wireframe lines", vk::PrimitiveTopology::LINE_LIST, vk::PolygonMode::FILL);
         let line_list = Pipeline::graphics(device, &layout, &desc)?;
-        Ok(WireframePass { polygon_lines, line_list, layout, edges: Vec::new() })
+        Ok(WireframePass { polygon_lines, line_list, layout, edges: None, device: device.clone() })
     }
 
     /// Its pipelines, for shader hot reload to rebuild.
@@ -83,48 +85,66 @@ impl WireframePass {
         all
     }
 
-    /// Builds the edge list of the mesh just added (same order as the renderer's meshes).
-    pub fn add_mesh(&mut self, device: &Arc<Device>, mesh: &MeshData) -> VkResult<()> {
-        let edges = triangle_edges(&mesh.indices);
-        self.edges.push(upload_buffer(
-            device,
-            &format!("{} edges", mesh.name),
+    /// Whether the next [`WireframePass::record`] draws line lists (no `fillModeNonSolid`, or
+    /// asked to).
+    pub fn uses_line_list(&self, force_line_list: bool) -> bool {
+        force_line_list || self.polygon_lines.is_none()
+    }
+
+    /// Builds and uploads the pool's edge list if the line-list fallback is about to be drawn
+    /// and the list is missing or older than the pool's last mesh (a one-off, waited-for upload).
+    pub fn prepare(&mut self, meshes: &MeshPool, force_line_list: bool) -> VkResult<()> {
+        let indices = meshes.cpu_indices();
+        if !self.uses_line_list(force_line_list) || self.edges.as_ref().is_some_and(|(_, n)| *n == indices.len()) {
+            return Ok(());
+        }
+        let edges = triangle_edges(indices);
+        let buffer = upload_buffer(
+            &self.device,
+            "mesh pool edges",
             vk::BufferUsageFlags::INDEX_BUFFER,
             bytemuck::cast_slice::<u32, u8>(&edges),
             BufferAccess::VertexInput,
-        )?);
+        )?;
+        self.edges = Some((buffer, indices.len()));
         Ok(())
     }
 
+    /// Whether an edge list has been built (the line-list fallback was drawn).
+    pub fn has_edges(&self) -> bool {
+        self.edges.is_some()
+    }
+
     /// Draws `draws` as lines inside the caller's rendering (output + depth, read-only).
-    pub fn record(&self, ctx: &PassContext, draws: &[MeshDraw], meshes: &[GpuMesh], force_line_list: bool) {
+    /// Line lists need [`WireframePass::prepare`] first (nothing is drawn without an edge list).
+    pub fn record(&self, ctx: &PassContext, draws: &[MeshDraw], meshes: &MeshPool, force_line_list: bool) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let polygon = self.polygon_lines.as_ref().filter(|_| !force_line_list);
         let pipeline = polygon.unwrap_or(&self.line_list);
-        // SAFETY: `cmd` is recording inside the caller's rendering; meshes outlive the frame.
-        unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw) };
-        let mut bound = None;
+        let Some((vertices, triangles)) = meshes.buffers() else { return };
+        let indices = match (polygon, &self.edges) {
+            (Some(_), _) => triangles,
+            (None, Some((edges, _))) => edges.raw,
+            (None, None) => return,
+        };
+        // SAFETY: `cmd` is recording inside the caller's rendering; the pool and edge buffers
+        // retire through the device, so they outlive the frame.
+        unsafe {
+            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline.raw);
+            d.cmd_bind_vertex_buffers(cmd, 0, &[vertices], &[0]);
+            d.cmd_bind_index_buffer(cmd, indices, 0, vk::IndexType::UINT32);
+        }
         for draw in draws {
-            let Some(mesh) = meshes.get(draw.mesh.0) else { continue };
+            let Some(mesh) = meshes.get(draw.mesh) else { continue };
             let count = if draw.index_count == 0 { mesh.index_count } else { draw.index_count };
-            let (indices, first, count) = match polygon {
-                Some(_) => (&mesh.indices, draw.first_index, count),
-                None => match self.edges.get(draw.mesh.0) {
-                    Some(edges) => (edges, draw.first_index * 2, count * 2),
-                    None => continue,
-                },
-            };
+            let first = mesh.first_index + draw.first_index;
+            let (first, count) = if polygon.is_some() { (first, count) } else { (first * 2, count * 2) };
             let push = WirePush { object: draw.object, pad: [0; 3], color: WIRE_COLOR };
             // SAFETY: `cmd` is recording inside the wireframe's rendering, with its pipeline and the
-            // draw's mesh buffers bound.
+            // pool's buffers bound.
             unsafe {
-                if bound != Some(draw.mesh) {
-                    d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                    d.cmd_bind_index_buffer(cmd, indices.raw, 0, vk::IndexType::UINT32);
-                    bound = Some(draw.mesh);
-                }
                 d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
-                d.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
+                d.cmd_draw_indexed(cmd, count, 1, first, mesh.vertex_offset, 0);
             }
         }
     }

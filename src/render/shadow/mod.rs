@@ -7,10 +7,10 @@ pub mod plan;
 pub mod views;
 
 use super::cull::{AabbSoa, Frustum};
+use super::mesh_pool::MeshPool;
 use super::pass::PassContext;
 use super::scene_input::{Light, LightKind, RenderScene};
 use super::vertex_layout::mesh_vertex_layout;
-use crate::assets::upload::GpuMesh;
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
@@ -85,7 +85,7 @@ impl ShadowPass {
         frame_set: vk::DescriptorSet,
         scene: &RenderScene,
         boxes: &AabbSoa,
-        meshes: &[GpuMesh],
+        meshes: &MeshPool,
     ) -> VkResult<u32> {
         let device = ctx.device;
         let (range_2d, range_cubes) = (maps.maps_2d.full_range(), maps.cube_maps.full_range());
@@ -147,7 +147,7 @@ impl ShadowPass {
         view: u32,
         visible: &[u32],
         scene: &RenderScene,
-        meshes: &[GpuMesh],
+        meshes: &MeshPool,
     ) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let depth = vk::RenderingAttachmentInfo::default()
@@ -169,25 +169,20 @@ impl ShadowPass {
             d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[frame_set], &[]);
         }
         super::pass::set_viewport(ctx.device, cmd, extent);
-        let mut bound = None;
+        meshes.bind(d, cmd);
         for &i in visible {
             let object = &scene.objects[i as usize];
-            let Some(mesh) = meshes.get(object.mesh.0) else { continue };
+            let Some(mesh) = meshes.get(object.mesh) else { continue };
             let (first, count) = match object.index_range {
                 Some((first, count)) => (first, count),
                 None => (0, mesh.index_count),
             };
             let push = ShadowPush { object: i, view };
             // SAFETY: `cmd` is recording inside this view's rendering, with the shadow pipeline and the
-            // caster's mesh buffers bound.
+            // mesh pool bound.
             unsafe {
-                if bound != Some(object.mesh) {
-                    d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                    d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-                    bound = Some(object.mesh);
-                }
                 d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
-                d.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
+                d.cmd_draw_indexed(cmd, count, 1, mesh.first_index + first, mesh.vertex_offset, 0);
             }
         }
         // SAFETY: `cmd` is recording inside the rendering begun for this view.
