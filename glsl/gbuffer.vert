@@ -37,7 +37,8 @@ vec2 transform_uv(vec2 uv) {
 }
 
 void main() {
-    ObjectData object = objects[draw.object];
+    // CPU-recorded draws push the object; GPU-culled ones pass it as firstInstance (push 0).
+    ObjectData object = objects[draw.object + gl_InstanceIndex];
     mat3 normal_matrix = mat3(object.normal_matrix);
     out_normal = normal_matrix * in_normal;
     // Tangents transform with the model matrix (they lie in the surface); w keeps handedness,

@@ -13,5 +13,6 @@ layout(push_constant) uniform Push {
 layout(location = 0) in vec3 in_position;
 
 void main() {
-    gl_Position = views[draw.view].view_proj * (objects[draw.object].model * vec4(in_position, 1.0));
+    // CPU-recorded draws push the object; GPU-culled ones pass it as firstInstance (push 0).
+    gl_Position = views[draw.view].view_proj * (objects[draw.object + gl_InstanceIndex].model * vec4(in_position, 1.0));
 }

@@ -1,6 +1,7 @@
 //! The G-buffer pass: opaque geometry, sorted by pipeline, material and mesh, into albedo +
 //! metallic, normal + roughness, emissive + AO and reverse-Z depth.
 
+use super::gpu_cull::GpuCull;
 use super::gpu_types::DrawPush;
 use super::materials::Materials;
 use super::mesh_pool::MeshPool;
@@ -76,7 +77,8 @@ impl GBufferPass {
         desc
     }
 
-    /// Records `draws` (already culled and sorted); returns what it bound.
+    /// Records `draws` (already culled and sorted), or with `gpu` the GPU-culled buckets of
+    /// that frame slot as indirect draws; returns what it bound.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -84,6 +86,7 @@ impl GBufferPass {
         targets: &mut Targets,
         frame_set: vk::DescriptorSet,
         draws: &[MeshDraw],
+        gpu: Option<(&GpuCull, usize)>,
         meshes: &MeshPool,
         materials: &Materials,
         pipelines: &mut MeshPipelines,
@@ -128,7 +131,10 @@ impl GBufferPass {
             d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[frame_set], &[]);
         }
         set_viewport(ctx.device, cmd, targets.extent);
-        let counters = record_mesh_draws(ctx, &self.layout, draws, meshes, materials, pipelines, Self::describe)?;
+        let counters = match gpu {
+            Some((cull, slot)) => record_bucket_draws(ctx, &self.layout, cull, slot, meshes, materials, pipelines)?,
+            None => record_mesh_draws(ctx, &self.layout, draws, meshes, materials, pipelines, Self::describe)?,
+        };
         // SAFETY: `cmd` is recording inside the rendering begun above.
         unsafe { d.cmd_end_rendering(cmd) };
         Ok(counters)
@@ -185,6 +191,53 @@ pub fn record_mesh_draws(
         }
         counters.draws += 1;
         counters.triangles += u64::from(if draw.index_count == 0 { mesh.index_count } else { draw.index_count } / 3);
+    }
+    Ok(counters)
+}
+
+/// Draws each GPU-culled camera bucket of `slot` with one indirect multi-draw, binding pipeline,
+/// front face and material set only where the bucket needs another (buckets come sorted by
+/// pipeline, then material). Draw and triangle counts arrive with the frame's read-back.
+fn record_bucket_draws(
+    ctx: &PassContext,
+    layout: &PipelineLayout,
+    cull: &GpuCull,
+    slot: usize,
+    meshes: &MeshPool,
+    materials: &Materials,
+    pipelines: &mut MeshPipelines,
+) -> VkResult<PassCounters> {
+    let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+    let mut counters = PassCounters::default();
+    let (mut bound_pipeline, mut bound_material, mut bound_front) = (None, None, None);
+    meshes.bind(d, cmd);
+    counters.vertex_buffer_binds += 1;
+    // The object comes from firstInstance (`gl_InstanceIndex`); the pushed index stays 0.
+    let push = DrawPush::default();
+    for (index, bucket) in cull.camera_buckets().iter().enumerate() {
+        let Some((_, material_set)) = materials.get(bucket.material) else { continue };
+        let pipeline = pipelines.get(bucket.pipeline, layout, GBufferPass::describe)?;
+        // SAFETY: `cmd` is recording inside the G-buffer's rendering; the material sets and
+        // pipelines outlive the frame (owners retire through the device).
+        unsafe {
+            if bound_pipeline != Some(pipeline) {
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+                d.cmd_push_constants(cmd, layout.raw, crate::vk::pipeline::PUSH_STAGES, 0, bytemuck::bytes_of(&push));
+                bound_pipeline = Some(pipeline);
+                counters.pipeline_binds += 1;
+            }
+            let front = if bucket.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
+            if bound_front != Some(front) {
+                d.cmd_set_front_face(cmd, front);
+                bound_front = Some(front);
+            }
+            if bound_material != Some(bucket.material) {
+                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout.raw, 1, &[material_set], &[]);
+                bound_material = Some(bucket.material);
+                counters.descriptor_binds += 1;
+            }
+        }
+        cull.draw_bucket(ctx.device, cmd, slot, index);
     }
     Ok(counters)
 }

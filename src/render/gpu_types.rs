@@ -50,6 +50,10 @@ pub const LAYOUTS: &[GpuLayout] = &[
     gpu_layout!(ObjectData, "ObjectData", [model, normal_matrix]),
     gpu_layout!(MaterialUniforms, "MaterialUniforms", [albedo, emissive, params, uv_transform, uv_rotation, map_flags]),
     gpu_layout!(DrawPush, "DrawPush", [object, pad0, pad1, pad2]),
+    gpu_layout!(CullObject, "CullObject", [aabb_min, aabb_max, draw]),
+    gpu_layout!(CullView, "CullView", [planes, params]),
+    gpu_layout!(CullBucket, "CullBucket", [first_command, capacity, pad0, pad1]),
+    gpu_layout!(DrawCommand, "DrawCommand", [index_count, instance_count, first_index, vertex_offset, first_instance]),
 ];
 
 /// Why `rust` does not describe the compiled struct `spirv`, if it does not.
@@ -186,6 +190,49 @@ pub struct DrawPush {
     pub pad0: u32,
     pub pad1: u32,
     pub pad2: u32,
+}
+
+/// One object as GPU culling reads it (`CullObject`, glsl/common/cull.glsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct CullObject {
+    pub aabb_min: Vec4,
+    pub aabb_max: Vec4,
+    /// x first index in the mesh pool, y index count, z vertex offset (`i32` bits), w the camera
+    /// bucket (`u32::MAX`: none).
+    pub draw: UVec4,
+}
+
+/// One view GPU culling tests every object against (`CullView`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct CullView {
+    /// The planes of [`crate::render::cull::Frustum`].
+    pub planes: [Vec4; 6],
+    /// x first bucket, y 1 to add each object's camera bucket (0: one bucket for every object).
+    pub params: UVec4,
+}
+
+/// Where a bucket's draw commands go (`CullBucket`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct CullBucket {
+    pub first_command: u32,
+    pub capacity: u32,
+    pub pad0: u32,
+    pub pad1: u32,
+}
+
+/// `VkDrawIndexedIndirectCommand` as the cull shader writes it (`DrawCommand`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct DrawCommand {
+    pub index_count: u32,
+    pub instance_count: u32,
+    pub first_index: u32,
+    pub vertex_offset: i32,
+    /// The object index (`gl_InstanceIndex` in the vertex shaders).
+    pub first_instance: u32,
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@ pub mod draw_list;
 pub mod forward;
 pub mod frame;
 pub mod gbuffer;
+pub mod gpu_cull;
 pub mod gpu_types;
 pub mod hud;
 pub mod ibl;

@@ -9,6 +9,7 @@ use super::draw_list::{DrawList, KeyIds, SortKey};
 use super::forward::ForwardPass;
 use super::frame::{frame_set_layout, FrameResources};
 use super::gbuffer::{GBufferPass, MeshDraw, PassCounters};
+use super::gpu_cull::{CullCounters, CullingMode, GpuCull};
 use super::gpu_types::{
     FrameUniforms, GpuLight, ObjectData, FOG_EXPONENTIAL, FOG_EXPONENTIAL_SQUARED, FOG_LINEAR, FOG_NONE,
     LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT,
@@ -87,6 +88,8 @@ pub struct FrameReport {
     /// This frame's CPU steps, from the start of `submit` to reading its timings (`None` when
     /// the frame was already reported once).
     pub cpu: Option<CpuTimeline>,
+    /// What GPU culling found, read back after the frame (`None`: culled on the CPU or not).
+    pub gpu_cull: Option<CullCounters>,
 }
 
 impl FrameReport {
@@ -152,6 +155,9 @@ pub struct Renderer {
     /// Where the forward pass's (blended, back-to-front) draws begin in `draws`.
     forward_start: usize,
     culling: bool,
+    /// Cull on the GPU where the device can (`culling` still switches culling off altogether).
+    gpu_culling: bool,
+    gpu_cull: GpuCull,
     culled: u32,
     shadow_draws: u32,
     cpu_prepare_ms: f64,
@@ -244,6 +250,8 @@ impl Renderer {
             draws: Vec::new(),
             forward_start: 0,
             culling: true,
+            gpu_culling: true,
+            gpu_cull: GpuCull::new(device, n)?,
             culled: 0,
             shadow_draws: 0,
             cpu_prepare_ms: 0.0,
@@ -456,7 +464,7 @@ impl Renderer {
 
     /// Fills the scratch lists for `scene`: GPU lights, per-object data, and the draws that
     /// survive frustum culling, sorted (reusing last frame's order, which is nearly right).
-    fn prepare(&mut self, scene: &RenderScene) -> VkResult<()> {
+    fn prepare(&mut self, scene: &RenderScene, slot: usize) -> VkResult<()> {
         let started = Instant::now();
         self.meshes.flush()?;
         self.objects.clear();
@@ -488,6 +496,12 @@ impl Renderer {
                 MAX_POINT_SHADOWS
             );
             self.shadows_dropped_reported = true;
+        }
+        let gpu = self.culling_mode() == CullingMode::Gpu;
+        if gpu {
+            let view_proj = scene.debug.culling_view_projection(&scene.camera, aspect);
+            let (boxes, views) = (&self.boxes, &self.shadow_plan.views);
+            self.gpu_cull.prepare(slot, scene, boxes, &self.meshes, &self.materials, &view_proj, views)?;
         }
         let filter = scene.shadows.filter;
         self.lights.clear();
@@ -521,6 +535,12 @@ impl Renderer {
                 index_count,
             });
         }
+        // GPU culling draws the opaque objects; the CPU list keeps the blended ones (sorted back
+        // to front for the forward pass), and every object for the debug overlays.
+        if gpu && !scene.debug.is_active() {
+            let candidates = &self.candidates;
+            self.visible.retain(|&i| candidates[i as usize].pipeline.pass == MeshPass::Forward);
+        }
         for &i in &self.visible {
             let draw = &self.candidates[i as usize];
             let ids = KeyIds {
@@ -546,7 +566,10 @@ impl Renderer {
         // The forward pass sorts after the G-buffer's, so its draws are the list's tail.
         self.forward_start =
             self.draws.iter().position(|d| d.pipeline.pass == MeshPass::Forward).unwrap_or(self.draws.len());
-        self.culled = (scene.objects.len() - self.visible.len()) as u32;
+        // With GPU culling, the opaque objects' culled count arrives with the read-back.
+        let tested = if gpu { scene.objects.len() - self.gpu_cull.tested() as usize } else { scene.objects.len() };
+        let kept = if gpu { self.draws.len() - self.forward_start } else { self.visible.len() };
+        self.culled = tested.saturating_sub(kept) as u32;
         self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(())
     }
@@ -621,6 +644,34 @@ impl Renderer {
         self.culling = on;
     }
 
+    /// Where culling runs: `Gpu` (the default; falls back to `Cpu` on a device without
+    /// indirect-count draws), `Cpu`, or `None` (every object drawn).
+    pub fn set_culling_mode(&mut self, mode: CullingMode) {
+        self.culling = mode != CullingMode::None;
+        self.gpu_culling = mode == CullingMode::Gpu;
+    }
+
+    /// The culling the next frame uses.
+    pub fn culling_mode(&self) -> CullingMode {
+        match (self.culling, self.gpu_culling && self.device.features.indirect_draws) {
+            (false, _) => CullingMode::None,
+            (true, true) => CullingMode::Gpu,
+            (true, false) => CullingMode::Cpu,
+        }
+    }
+
+    /// For tests: the objects the GPU culler drew in the last frame of `slot` (0 headless), per
+    /// bucket: the camera's buckets in draw order, then each shadow view's (waits).
+    #[doc(hidden)]
+    pub fn read_gpu_visible(&mut self, slot: usize) -> VkResult<Vec<Vec<u32>>> {
+        self.gpu_cull.read_visible(slot)
+    }
+
+    /// The camera buckets of the last frame GPU culling prepared.
+    pub fn gpu_camera_buckets(&self) -> usize {
+        self.gpu_cull.camera_buckets().len()
+    }
+
     /// Makes the next frame fail at `point` (once), for tests of what a failed frame leaves
     /// behind: the frame after it must complete, with no hang and no validation error.
     #[doc(hidden)]
@@ -656,6 +707,7 @@ impl Renderer {
                 self.shadow_maps.forget_contents();
                 self.post_chain.forget_contents();
                 self.hud.forget_contents();
+                self.gpu_cull.forget(slot);
                 recover(&self.device, &mut self.frames[slot], present, number);
                 Err(e)
             }
@@ -672,7 +724,7 @@ impl Renderer {
         mut cpu: CpuTimeline,
     ) -> VkResult<()> {
         self.fault_at(FaultPoint::Prepare)?;
-        self.prepare(scene)?;
+        self.prepare(scene, slot)?;
         cpu.lap("prepare");
         self.fault_at(FaultPoint::Resources)?;
         let (size, layers, cubes) =
@@ -715,6 +767,10 @@ impl Renderer {
         uniforms.counts.z = self.light_tiles.tiles_x;
         self.fault_at(FaultPoint::Upload)?;
         let fault = self.fault.take();
+        let gpu = self.culling_mode() == CullingMode::Gpu;
+        if !gpu {
+            self.gpu_cull.forget(slot);
+        }
         let frame = &mut self.frames[slot];
         // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
         unsafe { device.raw.reset_command_pool(frame.pool.raw, vk::CommandPoolResetFlags::empty()) }
@@ -765,16 +821,23 @@ impl Renderer {
             pipelines,
             draws,
             forward_start,
+            gpu_cull,
             ..
         } = self;
         let (opaque_draws, blended_draws) = draws.split_at(*forward_start);
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
         ctx.fail_in_pass(fault);
         // The frame, pass by pass, in DESIGN.md's order.
-        let shadow_draws =
-            ctx.record_pass("shadow", |ctx| shadow.record(ctx, shadow_plan, shadow_maps, set, scene, boxes, meshes))?;
+        if gpu {
+            ctx.record_pass("cull", |ctx| Ok(gpu_cull.record(ctx.device, ctx.cmd, slot)))?;
+        }
+        let culled_on_gpu = gpu.then_some((&*gpu_cull, slot));
+        let shadow_draws = ctx.record_pass("shadow", |ctx| {
+            shadow.record(ctx, shadow_plan, shadow_maps, set, scene, boxes, meshes, culled_on_gpu)
+        })?;
         let counters = ctx.record_pass("gbuffer", |ctx| {
-            gbuffer.record(ctx, targets, set, opaque_draws, meshes, materials, pipelines)
+            let opaque = if culled_on_gpu.is_some() { &[] } else { opaque_draws };
+            gbuffer.record(ctx, targets, set, opaque, culled_on_gpu, meshes, materials, pipelines)
         })?;
         match &scene.ssao {
             Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
@@ -862,6 +925,7 @@ impl Renderer {
         }
         self.device.collect_garbage(frame.submitted);
         self.probe.collect(slot)?;
+        let gpu_cull = self.gpu_cull.read_counters(slot)?;
         let passes = match &frame.timestamps {
             Some(t) => t.read()?,
             None => Vec::new(),
@@ -877,7 +941,13 @@ impl Renderer {
             pipelines_created: self.pipelines.created,
             shadow_draws: self.shadow_draws,
             cpu,
+            gpu_cull,
         };
+        if let Some(c) = gpu_cull {
+            let g = &mut self.last_report.gbuffer;
+            (g.draws, g.culled, g.triangles) = (c.drawn, g.culled + c.frustum_culled, c.triangles);
+            self.last_report.shadow_draws = c.shadow_draws;
+        }
         Ok(())
     }
 

@@ -80,6 +80,10 @@ pub enum BufferAccess {
     /// Uniform or storage reads in vertex, fragment or compute shaders.
     ShaderRead,
     HostRead,
+    /// Storage reads and writes (atomics) in compute shaders.
+    ComputeReadWrite,
+    /// Indirect draw commands and counts read by `vkCmdDrawIndexedIndirectCount`.
+    IndirectRead,
 }
 
 impl BufferAccess {
@@ -90,6 +94,8 @@ impl BufferAccess {
             Self::VertexInput => S::VERTEX_INPUT,
             Self::ShaderRead => S::VERTEX_SHADER | S::FRAGMENT_SHADER | S::COMPUTE_SHADER,
             Self::HostRead => S::HOST,
+            Self::ComputeReadWrite => S::COMPUTE_SHADER,
+            Self::IndirectRead => S::DRAW_INDIRECT,
         }
     }
 
@@ -101,6 +107,8 @@ impl BufferAccess {
             Self::VertexInput => A::VERTEX_ATTRIBUTE_READ | A::INDEX_READ,
             Self::ShaderRead => A::UNIFORM_READ | A::SHADER_STORAGE_READ,
             Self::HostRead => A::HOST_READ,
+            Self::ComputeReadWrite => A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,
+            Self::IndirectRead => A::INDIRECT_COMMAND_READ,
         }
     }
 }

@@ -29,6 +29,9 @@ pub struct Features {
     pub sampler_anisotropy: bool,
     /// Debug lines wider than one pixel; without it one pixel.
     pub wide_lines: bool,
+    /// GPU-driven draws: multiDrawIndirect, drawIndirectFirstInstance and drawIndirectCount
+    /// together; without them culling runs on the CPU.
+    pub indirect_draws: bool,
 }
 
 /// How to create a [`Device`].
@@ -67,7 +70,8 @@ impl Device {
             .ok_or_else(|| VkError::NoDevice(format!(" ({} has no graphics queue)", info.name)))?;
 
         let mut have13 = vk::PhysicalDeviceVulkan13Features::default();
-        let mut have = vk::PhysicalDeviceFeatures2::default().push_next(&mut have13);
+        let mut have12 = vk::PhysicalDeviceVulkan12Features::default();
+        let mut have = vk::PhysicalDeviceFeatures2::default().push_next(&mut have13).push_next(&mut have12);
         // SAFETY: `pd` belongs to `instance`; the chain borrows locals.
         unsafe { instance.raw.get_physical_device_features2(pd, &mut have) };
         let have = have.features;
@@ -87,13 +91,19 @@ impl Device {
             image_cube_array: have.image_cube_array == vk::TRUE,
             sampler_anisotropy: have.sampler_anisotropy == vk::TRUE,
             wide_lines: have.wide_lines == vk::TRUE,
+            indirect_draws: have.multi_draw_indirect == vk::TRUE
+                && have.draw_indirect_first_instance == vk::TRUE
+                && have12.draw_indirect_count == vk::TRUE,
         };
         let core = vk::PhysicalDeviceFeatures::default()
             .fill_mode_non_solid(features.fill_mode_non_solid)
             .depth_clamp(features.depth_clamp)
             .image_cube_array(features.image_cube_array)
             .sampler_anisotropy(features.sampler_anisotropy)
-            .wide_lines(features.wide_lines);
+            .wide_lines(features.wide_lines)
+            .multi_draw_indirect(features.indirect_draws)
+            .draw_indirect_first_instance(features.indirect_draws);
+        let mut want12 = vk::PhysicalDeviceVulkan12Features::default().draw_indirect_count(features.indirect_draws);
         let mut want13 = vk::PhysicalDeviceVulkan13Features::default()
             .dynamic_rendering(true)
             .synchronization2(true)
@@ -117,7 +127,8 @@ impl Device {
             .queue_create_infos(std::slice::from_ref(&queue_info))
             .enabled_extension_names(&extensions)
             .enabled_features(&core)
-            .push_next(&mut want13);
+            .push_next(&mut want13)
+            .push_next(&mut want12);
         // SAFETY: the create-info borrows locals that outlive the call.
         let raw = unsafe { instance.raw.create_device(pd, &create, None) }.call("vkCreateDevice")?;
         let queue = unsafe { raw.get_device_queue(queue_family, 0) };

@@ -7,6 +7,7 @@ pub mod plan;
 pub mod views;
 
 use super::cull::{AabbSoa, Frustum};
+use super::gpu_cull::GpuCull;
 use super::mesh_pool::MeshPool;
 use super::pass::PassContext;
 use super::scene_input::{Light, LightKind, RenderScene};
@@ -43,6 +44,12 @@ struct ShadowPush {
     view: u32,
 }
 
+/// Which casters a shadow view draws: the CPU-culled list, or a GPU-culled bucket.
+enum Casters<'a> {
+    Cpu(&'a [u32], &'a RenderScene),
+    Gpu((&'a GpuCull, usize)),
+}
+
 pub struct ShadowPass {
     pipeline: Pipeline,
     layout: PipelineLayout,
@@ -75,7 +82,8 @@ impl ShadowPass {
     }
 
     /// Renders every view of `plan` into `maps`, leaving them ready to sample; returns the
-    /// caster draws recorded.
+    /// caster draws recorded (with `gpu`, each view draws its GPU-culled bucket of that frame
+    /// slot and the count arrives with the frame's read-back: 0 here).
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
@@ -86,6 +94,7 @@ impl ShadowPass {
         scene: &RenderScene,
         boxes: &AabbSoa,
         meshes: &MeshPool,
+        gpu: Option<(&GpuCull, usize)>,
     ) -> VkResult<u32> {
         let device = ctx.device;
         let (range_2d, range_cubes) = (maps.maps_2d.full_range(), maps.cube_maps.full_range());
@@ -107,12 +116,18 @@ impl ShadowPass {
                         ShadowTarget::Layer(l) => maps.layer_views[l as usize].raw,
                         ShadowTarget::CubeFace { cube, face } => maps.face_views[(cube * 6 + face) as usize].raw,
                     };
-                    let view_proj = plan.views[render.view as usize].view_proj;
-                    Frustum::from_view_projection(&view_proj).visible_indices(boxes, &mut self.visible);
+                    if gpu.is_none() {
+                        let view_proj = plan.views[render.view as usize].view_proj;
+                        Frustum::from_view_projection(&view_proj).visible_indices(boxes, &mut self.visible);
+                    }
                     let (visible, pass) = (&self.visible, &*self);
                     let record = |ctx: &mut PassContext| {
-                        pass.record_view(ctx, view, extent, frame_set, render.view, visible, scene, meshes);
-                        Ok(visible.len() as u32)
+                        let casters = match gpu {
+                            Some(cull) => Casters::Gpu(cull),
+                            None => Casters::Cpu(visible, scene),
+                        };
+                        pass.record_view(ctx, view, extent, frame_set, render.view, casters, meshes);
+                        Ok(if gpu.is_some() { 0 } else { visible.len() as u32 })
                     };
                     draws += match &render.part {
                         Some(part) => ctx.record_pass(part, record)?,
@@ -145,8 +160,7 @@ impl ShadowPass {
         extent: vk::Extent2D,
         frame_set: vk::DescriptorSet,
         view: u32,
-        visible: &[u32],
-        scene: &RenderScene,
+        casters: Casters,
         meshes: &MeshPool,
     ) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
@@ -170,6 +184,18 @@ impl ShadowPass {
         }
         super::pass::set_viewport(ctx.device, cmd, extent);
         meshes.bind(d, cmd);
+        let (visible, scene) = match casters {
+            Casters::Gpu((cull, slot)) => {
+                let push = ShadowPush { object: 0, view };
+                // SAFETY: `cmd` is recording inside this view's rendering with the shadow pipeline bound.
+                unsafe { d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+                cull.draw_bucket(ctx.device, cmd, slot, cull.shadow_bucket(view));
+                // SAFETY: `cmd` is recording inside the rendering begun for this view.
+                unsafe { d.cmd_end_rendering(cmd) };
+                return;
+            }
+            Casters::Cpu(visible, scene) => (visible, scene),
+        };
         for &i in visible {
             let object = &scene.objects[i as usize];
             let Some(mesh) = meshes.get(object.mesh) else { continue };

@@ -1,0 +1,60 @@
+#version 460
+// cull/frustum: every object against one view's six planes (workgroup y = the view), appending
+// a draw command for each survivor to its bucket. The test is src/render/cull.rs's p-vertex
+// test written term for term (`precise`, so no fused multiply-add changes a borderline answer).
+#include "../common/cull.glsl"
+
+layout(local_size_x = CULL_GROUP_SIZE) in;
+layout(set = 0, binding = BINDING_CULL_OBJECTS, std430) readonly buffer Objects { CullObject objects[]; };
+layout(set = 0, binding = BINDING_CULL_VIEWS, std430) readonly buffer Views { CullView views[]; };
+layout(set = 0, binding = BINDING_CULL_BUCKETS, std430) readonly buffer Buckets { CullBucket buckets[]; };
+layout(set = 0, binding = BINDING_CULL_COMMANDS, std430) writeonly buffer Commands { DrawCommand commands[]; };
+layout(set = 0, binding = BINDING_CULL_COUNTS, std430) buffer Counts { uint counts[]; };
+layout(push_constant) uniform Push {
+    uint object_count;
+    uint bucket_count;      // counts[bucket_count] sums the camera's triangles
+    uint pad1;
+    uint pad2;
+} push;
+
+bool outside(vec4 p, vec3 lo, vec3 hi) {
+    // The p-vertex: per axis, the box's max where the normal is >= 0, else its min.
+    precise float x = p.x >= 0.0 ? hi.x : lo.x;
+    precise float y = p.y >= 0.0 ? hi.y : lo.y;
+    precise float z = p.z >= 0.0 ? hi.z : lo.z;
+    precise float d = p.x * x + p.y * y + p.z * z + p.w;
+    return d < 0.0;
+}
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= push.object_count) {
+        return;
+    }
+    CullView view = views[gl_WorkGroupID.y];
+    CullObject o = objects[i];
+    uint bucket = view.params.x;
+    if (view.params.y != 0u) {
+        if (o.draw.w == CULL_NO_BUCKET) {
+            return;
+        }
+        bucket += o.draw.w;
+    }
+    vec3 lo = o.aabb_min.xyz, hi = o.aabb_max.xyz;
+    // Empty boxes are culled; NaN bounds count as non-empty, as on the CPU.
+    bool visible = !(lo.x > hi.x) && !(lo.y > hi.y) && !(lo.z > hi.z);
+    for (int p = 0; p < 6 && visible; p++) {
+        visible = !outside(view.planes[p], lo, hi);
+    }
+    if (!visible) {
+        return;
+    }
+    uint slot = atomicAdd(counts[bucket], 1u);
+    CullBucket b = buckets[bucket];
+    if (slot < b.capacity) {
+        commands[b.first_command + slot] = DrawCommand(o.draw.y, 1u, o.draw.x, int(o.draw.z), i);
+        if (view.params.y != 0u) {
+            atomicAdd(counts[push.bucket_count], o.draw.y / 3u);
+        }
+    }
+}

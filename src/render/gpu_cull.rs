@@ -1,0 +1,534 @@
+//! GPU-driven culling: one compute dispatch tests every object against the camera's frustum and
+//! each shadow view's, and appends a `VkDrawIndexedIndirectCommand` per survivor to its bucket.
+//! The G-buffer then draws each camera bucket (one pipeline and material) with one
+//! `vkCmdDrawIndexedIndirectCount`, and each shadow view its own bucket, so the CPU records a
+//! handful of draws whatever the scene holds.
+//!
+//! Buffers, one set per frame in flight (the GPU of frame N may still read slot N's commands
+//! while the CPU fills slot N+1):
+//! - objects (`CullObject`, host-written): world box, mesh-pool range, camera bucket;
+//! - views (`CullView`): the camera (view 0, bucketed by object) then each shadow view;
+//! - buckets (`CullBucket`): where each bucket's commands begin and how many fit;
+//! - commands (`DrawCommand`, GPU-only): written by the shader, read by the indirect draws;
+//! - counts (host-readable): per bucket, how many commands were written, then the camera's
+//!   triangle total; zeroed each frame, read back once the frame's fence has signalled.
+//!
+//! Barriers, in the frame's command buffer: counts from the last indirect read to the fill;
+//! the fill to the shader's atomics; the shader's writes of commands and counts to the indirect
+//! draws' reads (`DRAW_INDIRECT`).
+
+use super::cull::{AabbSoa, Frustum};
+use super::gpu_types::{CullBucket, CullObject, CullView, DrawCommand, ShadowView};
+use super::materials::Materials;
+use super::mesh_pool::MeshPool;
+use super::pipelines::{MeshPass, PipelineKey};
+use super::scene_input::{MaterialId, RenderScene};
+use crate::shaders;
+use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess};
+use crate::vk::compute::ComputePipeline;
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
+use crate::vk::{Buffer, BufferDesc, Device, VkError, VkResult};
+use ash::vk;
+use glam::{Mat4, UVec4, Vec4};
+use gpu_allocator::MemoryLocation;
+use std::sync::Arc;
+
+/// Objects per workgroup (`CULL_GROUP_SIZE` in glsl/common/cull.glsl).
+const GROUP_SIZE: u32 = 64;
+/// An object drawn by no camera bucket (`CULL_NO_BUCKET`): blended, sorted on the CPU instead.
+pub const NO_BUCKET: u32 = u32::MAX;
+const BINDINGS: [u32; 5] = [0, 1, 2, 3, 4];
+
+/// How draws are culled: on the GPU (indirect draws), on the CPU (sorted draw list), or not.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CullingMode {
+    #[default]
+    Gpu,
+    Cpu,
+    None,
+}
+
+impl std::str::FromStr for CullingMode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "gpu" => Ok(CullingMode::Gpu),
+            "cpu" => Ok(CullingMode::Cpu),
+            "none" => Ok(CullingMode::None),
+            _ => Err(format!("{s:?} is not a culling mode (gpu, cpu or none)")),
+        }
+    }
+}
+
+impl CullingMode {
+    pub fn name(self) -> &'static str {
+        match self {
+            CullingMode::Gpu => "gpu",
+            CullingMode::Cpu => "cpu",
+            CullingMode::None => "none",
+        }
+    }
+}
+
+/// One camera bucket: the G-buffer draws it as one indirect multi-draw.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CameraBucket {
+    pub pipeline: PipelineKey,
+    pub material: MaterialId,
+    /// Drawn with clockwise front faces (a mirroring transform).
+    pub mirrored: bool,
+}
+
+/// What the cull pass found in a finished frame (read back after its fence).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CullCounters {
+    /// Objects tested against the camera (those in a camera bucket).
+    pub tested: u32,
+    pub frustum_culled: u32,
+    /// Always 0 until occlusion culling exists.
+    pub occlusion_culled: u32,
+    pub drawn: u32,
+    pub triangles: u64,
+    /// Caster draws over every shadow view.
+    pub shadow_draws: u32,
+}
+
+/// One frame slot's buffers and the descriptor set over them.
+struct Slot {
+    objects: Buffer,
+    views: Buffer,
+    buckets: Buffer,
+    commands: Buffer,
+    counts: Buffer,
+    set: vk::DescriptorSet,
+    /// What this slot's last recorded frame dispatched: (tested objects, buckets, camera
+    /// buckets), for reading its counts back.
+    recorded: Option<(u32, usize, usize)>,
+}
+
+pub struct GpuCull {
+    pipeline: ComputePipeline,
+    layout: PipelineLayout,
+    _set_layout: DescriptorSetLayout,
+    _pool: DescriptorPool,
+    slots: Vec<Slot>,
+    /// This frame's data, built by `prepare` (scratch reused across frames).
+    objects: Vec<CullObject>,
+    views: Vec<CullView>,
+    buckets: Vec<CullBucket>,
+    camera_buckets: Vec<CameraBucket>,
+    /// Per (material, mirrored), the camera bucket, or [`NO_BUCKET`].
+    bucket_of: Vec<u32>,
+    /// Objects in some camera bucket this frame.
+    tested: u32,
+    device: Arc<Device>,
+}
+
+fn buffer(
+    device: &Arc<Device>,
+    name: &str,
+    size: u64,
+    usage: vk::BufferUsageFlags,
+    location: MemoryLocation,
+) -> VkResult<Buffer> {
+    Buffer::new(device, &BufferDesc { name, size: size.max(256), usage, location })
+}
+
+impl GpuCull {
+    pub fn new(device: &Arc<Device>, frames: usize) -> VkResult<GpuCull> {
+        use vk::DescriptorType as T;
+        let set_layout = DescriptorSetLayout::new(
+            device,
+            "gpu cull",
+            &BINDINGS.map(|b| (b, T::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE)),
+        )?;
+        let pool = DescriptorPool::new(device, "gpu cull", frames as u32, &[(T::STORAGE_BUFFER, 5 * frames as u32)])?;
+        let layout = PipelineLayout::new(device, "gpu cull", &[set_layout.raw], 16)?;
+        let pipeline = ComputePipeline::new(device, "cull/frustum", &layout, &shaders::CULL_FRUSTUM_COMP)?;
+        let mut slots = Vec::new();
+        for i in 0..frames {
+            let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
+            let indirect = storage | vk::BufferUsageFlags::INDIRECT_BUFFER;
+            let commands = indirect | vk::BufferUsageFlags::TRANSFER_SRC;
+            let host = MemoryLocation::CpuToGpu;
+            let slot = Slot {
+                objects: buffer(device, &format!("cull {i} objects"), 1 << 12, storage, host)?,
+                views: buffer(device, &format!("cull {i} views"), 1 << 10, storage, host)?,
+                buckets: buffer(device, &format!("cull {i} buckets"), 1 << 10, storage, host)?,
+                commands: buffer(device, &format!("cull {i} commands"), 1 << 12, commands, MemoryLocation::GpuOnly)?,
+                counts: buffer(
+                    device,
+                    &format!("cull {i} counts"),
+                    1 << 10,
+                    indirect | vk::BufferUsageFlags::TRANSFER_DST,
+                    MemoryLocation::GpuToCpu,
+                )?,
+                set: pool.allocate(&set_layout, &format!("gpu cull {i}"))?,
+                recorded: None,
+            };
+            write_set(device, &slot);
+            slots.push(slot);
+        }
+        Ok(GpuCull {
+            pipeline,
+            layout,
+            _set_layout: set_layout,
+            _pool: pool,
+            slots,
+            objects: Vec::new(),
+            views: Vec::new(),
+            buckets: Vec::new(),
+            camera_buckets: Vec::new(),
+            bucket_of: Vec::new(),
+            tested: 0,
+            device: device.clone(),
+        })
+    }
+
+    /// Objects of the frame last prepared that are in a camera bucket (opaque ones).
+    pub fn tested(&self) -> u32 {
+        self.tested
+    }
+
+    /// The camera buckets of the frame last prepared, in draw order (pipeline, then material).
+    pub fn camera_buckets(&self) -> &[CameraBucket] {
+        &self.camera_buckets
+    }
+
+    /// Builds this frame's objects, views and buckets and writes them into `slot`'s buffers:
+    /// `boxes` are the objects' world boxes, `camera` the view-projection culled against (the
+    /// camera's, or the frozen one), `shadow_views` one view each.
+    #[allow(clippy::too_many_arguments)]
+    pub fn prepare(
+        &mut self,
+        slot: usize,
+        scene: &RenderScene,
+        boxes: &AabbSoa,
+        meshes: &MeshPool,
+        materials: &Materials,
+        camera: &Mat4,
+        shadow_views: &[ShadowView],
+    ) -> VkResult<()> {
+        self.assign_buckets(scene, materials)?;
+        let n = scene.objects.len();
+        // Commands: each camera bucket has room for its objects, each shadow view for all.
+        self.buckets.clear();
+        let mut first = 0u32;
+        let mut sizes = vec![0u32; self.camera_buckets.len()];
+        for o in &self.objects {
+            if o.draw.w != NO_BUCKET {
+                sizes[o.draw.w as usize] += 1;
+            }
+        }
+        for &capacity in &sizes {
+            self.buckets.push(CullBucket { first_command: first, capacity, ..CullBucket::default() });
+            first += capacity;
+        }
+        for _ in shadow_views {
+            self.buckets.push(CullBucket { first_command: first, capacity: n as u32, ..CullBucket::default() });
+            first =
+                first.checked_add(n as u32).ok_or_else(|| VkError::Other("gpu cull: too many draw commands".into()))?;
+        }
+        for (i, object) in scene.objects.iter().enumerate() {
+            let mesh = meshes.get(object.mesh);
+            let bounds = boxes.get(i).unwrap_or(crate::assets::Aabb::EMPTY);
+            let o = &mut self.objects[i];
+            o.aabb_min = bounds.min.extend(0.0);
+            o.aabb_max = bounds.max.extend(0.0);
+            let (first_index, count, vertex_offset) = match (mesh, object.index_range) {
+                (Some(m), Some((f, c))) => (m.first_index + f, c, m.vertex_offset),
+                (Some(m), None) => (m.first_index, m.index_count, m.vertex_offset),
+                // No such mesh: an empty box draws nothing, as the CPU path skips it.
+                (None, _) => (0, 0, 0),
+            };
+            if mesh.is_none() {
+                o.aabb_min = Vec4::splat(1.0);
+                o.aabb_max = Vec4::splat(-1.0);
+            }
+            o.draw.x = first_index;
+            o.draw.y = count;
+            o.draw.z = vertex_offset as u32;
+        }
+        self.views.clear();
+        self.views
+            .push(CullView { planes: Frustum::from_view_projection(camera).planes, params: UVec4::new(0, 1, 0, 0) });
+        let shadow_base = self.camera_buckets.len() as u32;
+        for (k, v) in shadow_views.iter().enumerate() {
+            let planes = Frustum::from_view_projection(&v.view_proj).planes;
+            self.views.push(CullView { planes, params: UVec4::new(shadow_base + k as u32, 0, 0, 0) });
+        }
+        self.upload(slot, first as u64)
+    }
+
+    /// Sorts the scene's opaque (material, mirrored) pairs into camera buckets by pipeline then
+    /// material, and writes each object's bucket into `self.objects`.
+    fn assign_buckets(&mut self, scene: &RenderScene, materials: &Materials) -> VkResult<()> {
+        self.objects.clear();
+        self.objects.resize(scene.objects.len(), CullObject::default());
+        self.bucket_of.clear();
+        let mut used: Vec<CameraBucket> = Vec::new();
+        let mut pipeline_of = Vec::new();
+        for (i, object) in scene.objects.iter().enumerate() {
+            let m = object.material.0;
+            if pipeline_of.len() <= m {
+                pipeline_of.resize(m + 1, None);
+                self.bucket_of.resize(2 * (m + 1), NO_BUCKET);
+            }
+            if pipeline_of[m].is_none() {
+                let (material, _) = materials
+                    .get(object.material)
+                    .ok_or_else(|| VkError::Other(format!("object {i} names material {m} that was never added")))?;
+                let pass = if material.blend { MeshPass::Forward } else { MeshPass::GBuffer };
+                pipeline_of[m] = Some(PipelineKey {
+                    pass,
+                    shader: material.shader,
+                    cull: material.cull,
+                    wireframe: material.wireframe,
+                });
+            }
+            let Some(pipeline) = pipeline_of[m] else { continue };
+            if pipeline.pass == MeshPass::Forward {
+                self.objects[i].draw.w = NO_BUCKET;
+                continue;
+            }
+            let mirrored = object.world.determinant() < 0.0;
+            let key = 2 * m + usize::from(mirrored);
+            if self.bucket_of[key] == NO_BUCKET {
+                self.bucket_of[key] = used.len() as u32;
+                used.push(CameraBucket { pipeline, material: object.material, mirrored });
+            }
+            self.objects[i].draw.w = self.bucket_of[key];
+        }
+        // Draw order: pipeline, then material (then winding), as the CPU's sort keys order them.
+        let mut order: Vec<usize> = (0..used.len()).collect();
+        order.sort_by_key(|&b| (used[b].pipeline.ordinal(), used[b].material.0, used[b].mirrored));
+        let mut rank = vec![0u32; used.len()];
+        for (r, &b) in order.iter().enumerate() {
+            rank[b] = r as u32;
+        }
+        self.camera_buckets = order.iter().map(|&b| used[b]).collect();
+        self.tested = 0;
+        for o in &mut self.objects {
+            if o.draw.w != NO_BUCKET {
+                o.draw.w = rank[o.draw.w as usize];
+                self.tested += 1;
+            }
+        }
+        Ok(())
+    }
+
+    fn upload(&mut self, slot: usize, commands: u64) -> VkResult<()> {
+        let device = self.device.clone();
+        let s = &mut self.slots[slot];
+        let mut grown = false;
+        grown |= fit(&device, &mut s.objects, bytemuck::cast_slice(&self.objects))?;
+        grown |= fit(&device, &mut s.views, bytemuck::cast_slice(&self.views))?;
+        grown |= fit(&device, &mut s.buckets, bytemuck::cast_slice(&self.buckets))?;
+        let command_bytes = commands * size_of::<DrawCommand>() as u64;
+        if command_bytes > s.commands.size {
+            let usage = vk::BufferUsageFlags::STORAGE_BUFFER
+                | vk::BufferUsageFlags::INDIRECT_BUFFER
+                | vk::BufferUsageFlags::TRANSFER_SRC;
+            s.commands = buffer(
+                &device,
+                &s.commands.name.clone(),
+                command_bytes.next_power_of_two(),
+                usage,
+                MemoryLocation::GpuOnly,
+            )?;
+            grown = true;
+        }
+        // Per bucket a count, then the camera's triangles.
+        let count_bytes = (self.buckets.len() as u64 + 1) * 4;
+        if count_bytes > s.counts.size {
+            let usage = vk::BufferUsageFlags::STORAGE_BUFFER
+                | vk::BufferUsageFlags::INDIRECT_BUFFER
+                | vk::BufferUsageFlags::TRANSFER_DST;
+            s.counts = buffer(
+                &device,
+                &s.counts.name.clone(),
+                count_bytes.next_power_of_two(),
+                usage,
+                MemoryLocation::GpuToCpu,
+            )?;
+            grown = true;
+        }
+        if grown {
+            write_set(&device, s);
+        }
+        Ok(())
+    }
+
+    /// Records the cull dispatch for `slot` (prepared this frame) and the barriers that make its
+    /// commands ready for the indirect draws.
+    pub fn record(&mut self, device: &Device, cmd: vk::CommandBuffer, slot: usize) {
+        let d = &device.raw;
+        let s = &mut self.slots[slot];
+        let views = self.views.len() as u32;
+        let objects = self.objects.len() as u32;
+        let count_bytes = (self.buckets.len() as u64 + 1) * 4;
+        cmd_barriers(
+            d,
+            cmd,
+            &[],
+            &[
+                buffer_barrier(s.counts.raw, BufferAccess::IndirectRead, BufferAccess::TransferDst),
+                buffer_barrier(s.commands.raw, BufferAccess::IndirectRead, BufferAccess::ComputeReadWrite),
+            ],
+        );
+        // SAFETY: `cmd` is recording outside any rendering; the range lies inside `counts`.
+        unsafe { d.cmd_fill_buffer(cmd, s.counts.raw, 0, count_bytes, 0) };
+        cmd_barriers(
+            d,
+            cmd,
+            &[],
+            &[buffer_barrier(s.counts.raw, BufferAccess::TransferDst, BufferAccess::ComputeReadWrite)],
+        );
+        if objects > 0 && views > 0 {
+            let push = [objects, self.buckets.len() as u32, 0, 0];
+            // SAFETY: the set's buffers hold this frame's data (written in `prepare`, host writes
+            // are visible at submit); the dispatch stays inside every buffer by construction.
+            unsafe {
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
+                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[s.set], &[]);
+                d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::cast_slice(&push));
+                d.cmd_dispatch(cmd, objects.div_ceil(GROUP_SIZE), views, 1);
+            }
+        }
+        cmd_barriers(
+            d,
+            cmd,
+            &[],
+            &[
+                buffer_barrier(s.counts.raw, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
+                buffer_barrier(s.commands.raw, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
+            ],
+        );
+        s.recorded = Some((self.tested, self.buckets.len(), self.camera_buckets.len()));
+    }
+
+    /// Records bucket `bucket`'s draws as one `vkCmdDrawIndexedIndirectCount` (inside a
+    /// rendering scope with the pipeline, sets and mesh pool bound).
+    pub fn draw_bucket(&self, device: &Device, cmd: vk::CommandBuffer, slot: usize, bucket: usize) {
+        let (s, Some(b)) = (&self.slots[slot], self.buckets.get(bucket)) else { return };
+        if b.capacity == 0 {
+            return;
+        }
+        let stride = size_of::<DrawCommand>() as u32;
+        // SAFETY: `cmd` is recording inside a rendering scope; the commands and count were made
+        // ready for indirect reads by `record`'s last barrier; at most `capacity` are read.
+        unsafe {
+            device.raw.cmd_draw_indexed_indirect_count(
+                cmd,
+                s.commands.raw,
+                u64::from(b.first_command) * u64::from(stride),
+                s.counts.raw,
+                bucket as u64 * 4,
+                b.capacity,
+                stride,
+            )
+        };
+    }
+
+    /// The bucket of shadow view `view` (an index into the frame's shadow views).
+    pub fn shadow_bucket(&self, view: u32) -> usize {
+        self.camera_buckets.len() + view as usize
+    }
+
+    /// Reads `slot`'s counts back once its frame's fence has signalled (`None`: that frame did
+    /// not cull on the GPU).
+    pub fn read_counters(&mut self, slot: usize) -> VkResult<Option<CullCounters>> {
+        let s = &mut self.slots[slot];
+        let Some((tested, buckets, camera)) = s.recorded else { return Ok(None) };
+        let bytes = s.counts.mapped_mut()?;
+        let counts: &[u32] = bytemuck::cast_slice(&bytes[..(buckets + 1) * 4]);
+        let drawn: u32 = counts[..camera].iter().sum();
+        let shadow_draws: u32 = counts[camera..buckets].iter().sum();
+        Ok(Some(CullCounters {
+            tested,
+            frustum_culled: tested - drawn.min(tested),
+            occlusion_culled: 0,
+            drawn,
+            triangles: u64::from(counts[buckets]),
+            shadow_draws,
+        }))
+    }
+
+    /// Forgets what `slot` recorded (its frame failed before it was submitted).
+    pub fn forget(&mut self, slot: usize) {
+        self.slots[slot].recorded = None;
+    }
+
+    /// For tests: the objects each bucket of `slot`'s last frame drew, per bucket in bucket
+    /// order (camera buckets, then shadow views), read back from the GPU's commands (waits).
+    #[doc(hidden)]
+    pub fn read_visible(&mut self, slot: usize) -> VkResult<Vec<Vec<u32>>> {
+        let device = self.device.clone();
+        let s = &mut self.slots[slot];
+        let Some((_, buckets, _)) = s.recorded else { return Ok(Vec::new()) };
+        let mut readback = buffer(
+            &device,
+            "cull readback",
+            s.commands.size,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuToCpu,
+        )?;
+        let (commands, size) = (s.commands.raw, s.commands.size);
+        crate::vk::command::submit_and_wait(&device, "cull readback", |cmd| {
+            cmd_barriers(
+                &device.raw,
+                cmd,
+                &[],
+                &[buffer_barrier(commands, BufferAccess::IndirectRead, BufferAccess::TransferSrc)],
+            );
+            // SAFETY: both buffers hold `size` bytes; the frame that wrote `commands` has finished.
+            unsafe { device.raw.cmd_copy_buffer(cmd, commands, readback.raw, &[vk::BufferCopy::default().size(size)]) };
+            cmd_barriers(
+                &device.raw,
+                cmd,
+                &[],
+                &[buffer_barrier(readback.raw, BufferAccess::TransferDst, BufferAccess::HostRead)],
+            );
+            Ok(())
+        })?;
+        let counts: Vec<u32> = bytemuck::cast_slice(&s.counts.mapped_mut()?[..buckets * 4]).to_vec();
+        let all: Vec<DrawCommand> = bytemuck::pod_collect_to_vec(readback.mapped_mut()?);
+        Ok(self.buckets[..buckets]
+            .iter()
+            .zip(counts)
+            .map(|(b, count)| {
+                let n = count.min(b.capacity) as usize;
+                let start = b.first_command as usize;
+                all[start..start + n].iter().map(|c| c.first_instance).collect()
+            })
+            .collect())
+    }
+}
+
+fn write_set(device: &Device, s: &Slot) {
+    let write = |binding, b: &Buffer| Write::StorageBuffer { binding, buffer: b.raw, range: b.size };
+    update_set(
+        device,
+        s.set,
+        &[write(0, &s.objects), write(1, &s.views), write(2, &s.buckets), write(3, &s.commands), write(4, &s.counts)],
+    );
+}
+
+/// Writes `bytes` into the host-visible storage buffer `b`, replacing it with one of the next
+/// power-of-two size first when they do not fit; true when replaced (the set must be rewritten).
+fn fit(device: &Arc<Device>, b: &mut Buffer, bytes: &[u8]) -> VkResult<bool> {
+    let grown = bytes.len() as u64 > b.size;
+    if grown {
+        let name = b.name.clone();
+        *b = buffer(
+            device,
+            &name,
+            (bytes.len() as u64).next_power_of_two(),
+            vk::BufferUsageFlags::STORAGE_BUFFER,
+            MemoryLocation::CpuToGpu,
+        )?;
+    }
+    b.write(0, bytes)?;
+    Ok(grown)
+}
