@@ -10,6 +10,7 @@ use piazza::app::viewer::{run_viewer, ViewerDesc};
 use piazza::profile::report::{ProfileReport, RunInfo, ValidationSummary};
 use piazza::profile::table::{pass_table, profile_table};
 use piazza::profile::trace::chrome_trace_with_one_off;
+use piazza::render::gpu_cull::CullingMode;
 use piazza::scene::TonemapOperator;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -120,6 +121,12 @@ struct ViewArgs {
     /// Camera to start from (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
+    /// Where frustum culling runs: gpu (the default where supported), cpu, none.
+    #[arg(long, value_name = "gpu|cpu|none")]
+    culling: Option<CullingMode>,
+    /// Draw every object (`--culling none`).
+    #[arg(long, conflicts_with = "culling")]
+    no_culling: bool,
     /// Scene time to start at, in seconds.
     #[arg(long, default_value_t = 0.0)]
     time: f64,
@@ -153,6 +160,8 @@ impl ViewArgs {
             vsync: "on".into(),
             size: (1280, 720),
             camera: None,
+            culling: None,
+            no_culling: false,
             time: 0.0,
             paused: false,
             shaders: None,
@@ -179,9 +188,13 @@ struct RenderArgs {
     /// Camera to render through (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
-    /// Draw every object, visible or not (to compare against frustum culling).
+    /// Draw every object, visible or not (to compare against frustum culling); `--culling none`.
     #[arg(long)]
     no_culling: bool,
+    /// Where frustum culling runs: gpu (compute pass and indirect draws; the default where the
+    /// device supports them, else cpu), cpu (sorted draw list), none.
+    #[arg(long, value_name = "gpu|cpu|none", conflicts_with = "no_culling")]
+    culling: Option<CullingMode>,
     /// Light every pixel with every light (to compare against light tiles; same image).
     #[arg(long)]
     no_light_culling: bool,
@@ -218,9 +231,13 @@ struct ProfileArgs {
     /// Print one JSON object on stdout instead of the table (schema: docs/performance.md).
     #[arg(long)]
     json: bool,
-    /// Draw every object, visible or not (to compare against frustum culling).
+    /// Draw every object, visible or not (to compare against frustum culling); `--culling none`.
     #[arg(long)]
     no_culling: bool,
+    /// Where frustum culling runs: gpu (compute pass and indirect draws; the default where the
+    /// device supports them, else cpu), cpu (sorted draw list), none.
+    #[arg(long, value_name = "gpu|cpu|none", conflicts_with = "no_culling")]
+    culling: Option<CullingMode>,
     /// Light every pixel with every light (to compare against light tiles; same image).
     #[arg(long)]
     no_light_culling: bool,
@@ -276,6 +293,15 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     }
 }
 
+/// `--culling` and `--no-culling` as one mode (clap rejects both together).
+fn culling_mode(culling: Option<CullingMode>, no_culling: bool) -> CullingMode {
+    if no_culling {
+        CullingMode::None
+    } else {
+        culling.unwrap_or_default()
+    }
+}
+
 fn has_display() -> bool {
     ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()))
 }
@@ -291,7 +317,8 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             size: Some(args.size),
             time: args.time,
             camera: args.camera,
-            no_culling: false,
+            no_culling: args.no_culling,
+            culling: args.culling,
             no_light_culling: false,
             scenario: None,
             env: None,
@@ -313,6 +340,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         screenshot_at: args.screenshot_at,
         screenshot_path: args.screenshot_path,
         shaders: args.shaders.or_else(piazza::shaders::reload::checkout_dir),
+        culling: culling_mode(args.culling, args.no_culling),
         ..ViewerDesc::new(args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)))
     };
     let counts = run_viewer(desc)?;
@@ -357,7 +385,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         // The timed frame follows one that compiles the shaders, so its numbers are steady ones.
         warmup_frames: 1,
         frames: 1,
-        culling: !args.no_culling,
+        culling: culling_mode(args.culling, args.no_culling),
         light_culling: !args.no_light_culling,
         overrides: args.looks.overrides()?,
         memory: false,
@@ -383,7 +411,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         gpu: global.gpu.clone(),
         warmup_frames: args.warmup,
         frames: args.frames.max(1),
-        culling: !args.no_culling,
+        culling: culling_mode(args.culling, args.no_culling),
         light_culling: !args.no_light_culling,
         overrides: args.looks.overrides()?,
         memory: args.memory,
@@ -395,7 +423,8 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene: scene.display().to_string(),
         size: [args.size.0, args.size.1],
         warmup_frames: args.warmup,
-        culling: !args.no_culling,
+        culling: !args.no_culling && args.culling != Some(CullingMode::None),
+        culling_mode: result.culling_mode.name().to_string(),
         load_ms: result.load_ms,
         setup_ms: result.setup_ms,
     };

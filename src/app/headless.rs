@@ -28,8 +28,8 @@ pub struct HeadlessDesc {
     pub warmup_frames: usize,
     /// Frames whose timings are kept (at least 1); the image is the last one.
     pub frames: usize,
-    /// Frustum culling (off only to compare against).
-    pub culling: bool,
+    /// Where frustum culling runs (`None` only to compare against).
+    pub culling: crate::render::gpu_cull::CullingMode,
     /// Light culling by screen tile (off only to compare against: the image is the same).
     pub light_culling: bool,
     pub overrides: Overrides,
@@ -51,6 +51,9 @@ pub struct HeadlessRender {
     pub load_ms: f64,
     /// Milliseconds from before the Vulkan context was created until the scene was on the GPU.
     pub setup_ms: f64,
+    /// The culling the frames ran with (`gpu` asked for on a device without indirect-count
+    /// draws runs `cpu`).
+    pub culling_mode: crate::render::gpu_cull::CullingMode,
     pub device_name: String,
     /// The instance's validation counts, alive after the instance is gone (its destruction
     /// messages are counted too).
@@ -88,12 +91,14 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     let validation = desc.validation.then(|| ctx.instance.validation_counts());
     let device_name = ctx.device.info.name.clone();
     let setup_ms;
+    let culling_mode;
     let mut memory_samples = Vec::with_capacity(if desc.memory { desc.warmup_frames + desc.frames + 2 } else { 0 });
     let (image, warmup_reports, reports, one_off_reports) = {
         let mut renderer_desc = RendererDesc::headless(desc.size.0, desc.size.1);
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
-        renderer.set_culling(desc.culling);
+        renderer.set_culling_mode(desc.culling);
+        culling_mode = renderer.culling_mode();
         renderer.set_light_culling(desc.light_culling);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
         let mut frame = gpu.frame(&scene, &assets);
@@ -129,6 +134,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         one_off_reports,
         load_ms,
         setup_ms,
+        culling_mode,
         device_name,
         validation,
         memory: memory_samples,

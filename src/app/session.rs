@@ -97,7 +97,7 @@ impl Session {
         let size = window.inner_size();
         let extent = vk::Extent2D { width: size.width.max(1), height: size.height.max(1) };
         let swapchain = Swapchain::new(&ctx.device, &surface, extent, desc.vsync, None)?;
-        let (renderer, gpu_scene) = new_renderer(&ctx, swapchain.extent, &assets, &scene)?;
+        let (renderer, gpu_scene) = new_renderer(&ctx, swapchain.extent, &assets, &scene, desc.culling)?;
         let camera = scene.camera(&assets);
         let rig =
             CameraRig::new(ControllerKind::Orbit, &camera.world, camera.camera.projection, sphere(&scene, &assets));
@@ -251,7 +251,7 @@ impl Session {
             .device
             .wait_idle()
             .map_err(anyhow::Error::from)
-            .and_then(|()| new_renderer(&self.ctx, extent, &assets, &scene));
+            .and_then(|()| new_renderer(&self.ctx, extent, &assets, &scene, self.desc.culling));
         match result {
             Ok((renderer, gpu_scene)) => {
                 self.renderer = renderer;
@@ -485,6 +485,9 @@ pub fn hud_text(report: &crate::render::FrameReport, extent: vk::Extent2D, devic
         "draws {}  culled {}  triangles {}  shadow draws {}",
         g.draws, g.culled, g.triangles, report.shadow_draws
     ));
+    if let Some(cull) = &report.gpu_cull {
+        out.push_str(&format!("\n{}", cull.summary()));
+    }
     out
 }
 
@@ -494,10 +497,12 @@ fn new_renderer(
     extent: vk::Extent2D,
     assets: &Assets,
     scene: &Scene,
+    culling: crate::render::gpu_cull::CullingMode,
 ) -> anyhow::Result<(Renderer, SceneGpu)> {
     let desc =
         RendererDesc { extent, frames_in_flight: 2, pipeline_cache: crate::vk::pipeline_cache::default_cache_path() };
     let mut renderer = Renderer::new(&ctx.device, &desc)?;
+    renderer.set_culling_mode(culling);
     let gpu_scene = SceneGpu::upload(&mut renderer, assets, scene).context("uploading the scene")?;
     Ok((renderer, gpu_scene))
 }

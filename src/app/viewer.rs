@@ -44,6 +44,8 @@ pub struct ViewerDesc {
     pub screenshot_path: Option<PathBuf>,
     /// The GLSL folder shader hot reload watches; `None`: no shader hot reload.
     pub shaders: Option<PathBuf>,
+    /// Where frustum culling runs at start (the culling toggle switches it off and back).
+    pub culling: crate::render::gpu_cull::CullingMode,
 }
 
 impl ViewerDesc {
@@ -63,6 +65,7 @@ impl ViewerDesc {
             screenshot_at: None,
             screenshot_path: None,
             shaders: crate::shaders::reload::checkout_dir(),
+            culling: crate::render::gpu_cull::CullingMode::Gpu,
         }
     }
 }

@@ -15,6 +15,8 @@ pub struct RunInfo {
     pub size: [u32; 2],
     pub warmup_frames: usize,
     pub culling: bool,
+    /// `gpu`, `cpu` or `none` (the mode the frames ran with).
+    pub culling_mode: String,
     /// Reading the scene file and every file it names (CPU only), milliseconds.
     pub load_ms: f64,
     /// Context creation, renderer creation and scene upload, milliseconds.
@@ -106,6 +108,10 @@ pub struct ProfileReport {
     pub frames: usize,
     pub warmup_frames: usize,
     pub culling: bool,
+    /// `gpu`, `cpu` or `none`.
+    pub culling_mode: String,
+    /// GPU culling's counters of the last measured frame (`null` when not culled on the GPU).
+    pub gpu_cull: Option<crate::render::gpu_cull::CullCounters>,
     pub passes: Vec<PassStats>,
     /// The sum of the top-level passes per frame.
     pub frame_median_ms: f64,
@@ -204,6 +210,8 @@ impl ProfileReport {
             frames: measured.len(),
             warmup_frames: run.warmup_frames,
             culling: run.culling,
+            culling_mode: run.culling_mode.clone(),
+            gpu_cull: measured.last().and_then(|f| f.gpu_cull),
             passes: nest(flat),
             frame_median_ms: frame.median_ms,
             frame_p95_ms: frame.p95_ms,

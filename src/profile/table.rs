@@ -32,6 +32,9 @@ pub fn pass_table(frames: &[FrameReport]) -> String {
             "gbuffer: {} draws, {} culled, {} triangles; binds: {} pipeline, {} descriptor, {} vertex buffer",
             g.draws, g.culled, g.triangles, g.pipeline_binds, g.descriptor_binds, g.vertex_buffer_binds
         );
+        if let Some(cull) = &last.gpu_cull {
+            let _ = writeln!(out, "{}", cull.summary());
+        }
     }
     out
 }
@@ -53,7 +56,15 @@ pub fn profile_table(report: &ProfileReport) -> String {
         report.device,
         report.frames,
         report.warmup_frames,
-        if report.culling { "on" } else { "off" }
+        if report.culling_mode.is_empty() {
+            if report.culling {
+                "on"
+            } else {
+                "off"
+            }
+        } else {
+            &report.culling_mode
+        }
     );
     let _ = writeln!(out, "{:<28} {:>9} {:>9} {:>9} {:>7}", "pass (GPU)", "median ms", "p95 ms", "max ms", "share");
     fn walk(out: &mut String, passes: &[PassStats], depth: usize) {
@@ -76,6 +87,9 @@ pub fn profile_table(report: &ProfileReport) -> String {
         "gbuffer: {} draws, {} culled, {} triangles; binds: {} pipeline, {} descriptor, {} vertex buffer; {} pipelines created",
         c.draws, c.culled, c.triangles, c.pipeline_binds, c.descriptor_binds, c.vertex_buffer_binds, c.pipelines_created
     );
+    if let Some(cull) = &report.gpu_cull {
+        let _ = writeln!(out, "{}", cull.summary());
+    }
     let wu = &report.warmup;
     if wu.frames > 0 {
         let _ = writeln!(

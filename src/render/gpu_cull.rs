@@ -81,7 +81,7 @@ pub struct CameraBucket {
 }
 
 /// What the cull pass found in a finished frame (read back after its fence).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct CullCounters {
     /// Objects tested against the camera (those in a camera bucket).
     pub tested: u32,
@@ -92,6 +92,16 @@ pub struct CullCounters {
     pub triangles: u64,
     /// Caster draws over every shadow view.
     pub shadow_draws: u32,
+}
+
+impl CullCounters {
+    /// One line for the profile table and the HUD.
+    pub fn summary(&self) -> String {
+        format!(
+            "gpu cull: {} tested, {} frustum-culled, {} occlusion-culled, {} drawn; {} shadow draws",
+            self.tested, self.frustum_culled, self.occlusion_culled, self.drawn, self.shadow_draws
+        )
+    }
 }
 
 /// One frame slot's buffers and the descriptor set over them.
