@@ -31,6 +31,8 @@ pub struct FramePrep {
     forward_start: usize,
     /// Frustum culling on (off only to compare against).
     pub culling: bool,
+    /// Culling asked to run on the GPU (where the device can; see `Renderer::culling_mode`).
+    pub gpu_culling: bool,
     /// Objects the frustum culler removed this frame.
     pub culled: u32,
     pub cpu_prepare_ms: f64,
@@ -55,6 +57,7 @@ impl Default for FramePrep {
             draws: Vec::new(),
             forward_start: 0,
             culling: true,
+            gpu_culling: true,
             culled: 0,
             cpu_prepare_ms: 0.0,
             shadow_plan: ShadowPlan::default(),
@@ -74,7 +77,15 @@ impl FramePrep {
 
     /// Fills the lists for `scene` at `extent`: GPU lights, per-object data, and the draws that
     /// survive frustum culling, sorted (reusing last frame's order, which is nearly right).
-    pub fn prepare(&mut self, scene: &RenderScene, gpu: &GpuScene, extent: vk::Extent2D) -> VkResult<()> {
+    /// With `gpu_culled`, the GPU draws the opaque objects and the list keeps only the blended
+    /// ones (the forward pass sorts them back to front), unless a debug overlay needs them all.
+    pub fn prepare(
+        &mut self,
+        scene: &RenderScene,
+        gpu: &GpuScene,
+        extent: vk::Extent2D,
+        gpu_culled: bool,
+    ) -> VkResult<()> {
         let started = Instant::now();
         let aspect = extent.width as f32 / extent.height.max(1) as f32;
         self.objects.clear();
@@ -103,8 +114,11 @@ impl FramePrep {
         let view_proj = scene.camera.view_projection(aspect);
         self.light_tiles.bin(&self.lights, &view_proj, extent, self.light_culling);
 
-        self.sort_draws(scene, gpu)?;
-        self.culled = (scene.objects.len() - self.visible.len()) as u32;
+        self.sort_draws(scene, gpu, gpu_culled && !scene.debug.is_active())?;
+        // With GPU culling, the opaque objects' culled count arrives with the read-back.
+        let tested_here = if gpu_culled { self.blended_candidates() } else { scene.objects.len() };
+        let kept = if gpu_culled { self.draws.len() - self.forward_start } else { self.visible.len() };
+        self.culled = tested_here.saturating_sub(kept) as u32;
         self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(())
     }
@@ -123,8 +137,13 @@ impl FramePrep {
         }
     }
 
-    /// The visible objects' draws in pipeline, material, mesh and depth order.
-    fn sort_draws(&mut self, scene: &RenderScene, gpu: &GpuScene) -> VkResult<()> {
+    fn blended_candidates(&self) -> usize {
+        self.candidates.iter().filter(|d| d.pipeline.pass == MeshPass::Forward).count()
+    }
+
+    /// The visible objects' draws in pipeline, material, mesh and depth order (only the
+    /// blended ones with `blended_only`).
+    fn sort_draws(&mut self, scene: &RenderScene, gpu: &GpuScene, blended_only: bool) -> VkResult<()> {
         let view = scene.camera.view();
         self.keys.clear();
         self.keys.resize(scene.objects.len(), None);
@@ -148,6 +167,10 @@ impl FramePrep {
                 first_index,
                 index_count,
             });
+        }
+        if blended_only {
+            let candidates = &self.candidates;
+            self.visible.retain(|&i| candidates[i as usize].pipeline.pass == MeshPass::Forward);
         }
         for &i in &self.visible {
             let draw = &self.candidates[i as usize];

@@ -4,9 +4,9 @@
 
 use super::ibl::{EnvironmentId, IblDesc, IblState};
 use super::materials::{Materials, TextureUpload};
+use super::mesh_pool::{MeshPool, PooledMesh};
 use super::scene_input::{CubeMapId, Material, MaterialId, MeshId, TextureId};
 use crate::assets::environment::EnvironmentImage;
-use crate::assets::upload::GpuMesh;
 use crate::assets::{MeshData, SamplerDesc};
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, VkError, VkResult};
@@ -15,7 +15,8 @@ use std::sync::Arc;
 
 /// Teardown: each field retires its own handles to the device.
 pub struct GpuScene {
-    pub meshes: Vec<GpuMesh>,
+    /// Every mesh, in one shared vertex and index buffer.
+    pub meshes: MeshPool,
     pub materials: Materials,
     cube_maps: Vec<Image>,
     /// HDR environments precomputed for image-based lighting.
@@ -26,7 +27,7 @@ pub struct GpuScene {
 impl GpuScene {
     pub fn new(device: &Arc<Device>) -> VkResult<GpuScene> {
         Ok(GpuScene {
-            meshes: Vec::new(),
+            meshes: MeshPool::new(device),
             materials: Materials::new(device)?,
             cube_maps: Vec::new(),
             ibl: IblState::new(device)?,
@@ -34,14 +35,19 @@ impl GpuScene {
         })
     }
 
-    /// Uploads `mesh` and returns the id draws refer to it by.
+    /// Adds `mesh` to the mesh pool and returns the id draws refer to it by. The upload waits
+    /// for [`GpuScene::flush_uploads`] or the next frame, so a scene's meshes go in one submit.
     pub fn add_mesh(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
-        self.meshes.push(GpuMesh::upload(&self.device, mesh)?);
-        Ok(MeshId(self.meshes.len() - 1))
+        self.meshes.add(mesh)
     }
 
-    pub fn mesh(&self, id: MeshId) -> Option<&GpuMesh> {
-        self.meshes.get(id.0)
+    /// Uploads every mesh added since the last flush (one staging buffer, one submit).
+    pub fn flush_uploads(&mut self) -> VkResult<()> {
+        self.meshes.flush()
+    }
+
+    pub fn mesh(&self, id: MeshId) -> Option<&PooledMesh> {
+        self.meshes.get(id)
     }
 
     pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {

@@ -7,6 +7,7 @@ use super::debug::{DebugFrame, DebugPass};
 use super::forward::ForwardPass;
 use super::frame_prep::FramePrep;
 use super::gbuffer::{GBufferPass, PassCounters};
+use super::gpu_cull::GpuCull;
 use super::gpu_scene::GpuScene;
 use super::hud::HudPass;
 use super::lighting::LightingPass;
@@ -33,6 +34,8 @@ use ash::vk;
 use std::sync::Arc;
 
 pub struct Passes {
+    /// Frustum culling on the GPU: a compute pass writing the indirect draws.
+    pub gpu_cull: GpuCull,
     pub shadow: ShadowPass,
     pub gbuffer: GBufferPass,
     pub ssao: SsaoPass,
@@ -82,6 +85,8 @@ pub struct FrameInputs<'a> {
     pub shadow_maps: &'a mut ShadowMaps,
     pub overlays: &'a mut Overlays,
     pub present: Option<&'a PresentTarget>,
+    /// Whether the opaque draws come from the GPU culler's indirect commands.
+    pub gpu_culled: bool,
 }
 
 /// What the recorded passes report back.
@@ -112,6 +117,7 @@ impl Passes {
         let mut forward = ForwardPass::new(device, frame_layout, material_layout, shadow_maps)?;
         forward.set_ibl(device, views, sampler);
         Ok(Passes {
+            gpu_cull: GpuCull::new(device, n)?,
             shadow: ShadowPass::new(device, frame_layout)?,
             gbuffer: GBufferPass::new(device, frame_layout, material_layout)?,
             ssao: SsaoPass::new(device, frame_layout, targets)?,
@@ -166,6 +172,7 @@ impl Passes {
     /// Records the frame, pass by pass, in DESIGN.md's order.
     pub fn record(&mut self, ctx: &mut PassContext, f: FrameInputs) -> VkResult<Recorded> {
         let Passes {
+            gpu_cull,
             shadow,
             gbuffer,
             ssao,
@@ -194,15 +201,24 @@ impl Passes {
             shadow_maps,
             overlays,
             present,
+            gpu_culled,
         } = f;
         let (meshes, materials) = (&gpu.meshes, &gpu.materials);
         let (opaque_draws, blended_draws) = prep.opaque_and_blended();
 
+        if gpu_culled {
+            ctx.record_pass("cull", |ctx| {
+                gpu_cull.record(ctx.device, ctx.cmd, slot);
+                Ok(())
+            })?;
+        }
+        let culled_on_gpu = gpu_culled.then_some((&*gpu_cull, slot));
         let shadow_draws = ctx.record_pass("shadow", |ctx| {
-            shadow.record(ctx, &prep.shadow_plan, shadow_maps, set, scene, &prep.boxes, meshes)
+            shadow.record(ctx, &prep.shadow_plan, shadow_maps, set, scene, &prep.boxes, meshes, culled_on_gpu)
         })?;
         let counters = ctx.record_pass("gbuffer", |ctx| {
-            gbuffer.record(ctx, targets, set, opaque_draws, meshes, materials, pipelines)
+            let opaque = if gpu_culled { &[] } else { opaque_draws };
+            gbuffer.record(ctx, targets, set, opaque, culled_on_gpu, meshes, materials, pipelines)
         })?;
         match &scene.ssao {
             Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,

@@ -9,11 +9,13 @@ use super::frame_prep::FramePrep;
 use super::frame_slots::FrameSlots;
 use super::frame_uniforms::frame_uniforms;
 use super::gbuffer::PassCounters;
+use super::gpu_cull::{CullCounters, CullingMode};
 use super::gpu_scene::GpuScene;
 use super::gpu_types::FrameUniforms;
 use super::ibl::{EnvironmentId, IblDesc, IblState, SkyBinding};
 use super::light_tiles::LightTiles;
 use super::materials::TextureUpload;
+use super::mesh_pool::{MeshPool, PooledMesh};
 use super::panel::PanelFrame;
 use super::pass::PassContext;
 use super::passes::{FrameInputs, Overlays, Passes, Recorded};
@@ -28,7 +30,6 @@ use super::shadow::plan::ShadowPlan;
 use super::split::SplitStep;
 use super::targets::Targets;
 use crate::assets::environment::EnvironmentImage;
-use crate::assets::upload::GpuMesh;
 use crate::assets::{MeshData, SamplerDesc};
 use crate::vk::error::Context as _;
 use crate::vk::pipeline_cache::PipelineCache;
@@ -74,6 +75,8 @@ pub struct FrameReport {
     /// This frame's CPU steps, from the start of `submit` to reading its timings (`None` when
     /// the frame was already reported once).
     pub cpu: Option<CpuTimeline>,
+    /// What GPU culling found, read back after the frame (`None`: culled on the CPU or not).
+    pub gpu_cull: Option<CullCounters>,
 }
 
 impl FrameReport {
@@ -155,15 +158,30 @@ impl Renderer {
         self.targets.extent
     }
 
-    /// Uploads `mesh` and returns the id draws refer to it by.
+    /// Adds `mesh` to the mesh pool and returns the id draws refer to it by. The upload waits
+    /// for [`Renderer::flush_uploads`] or the next frame, so a scene's meshes go in one submit.
     pub fn add_mesh(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
-        let id = self.scene.add_mesh(mesh)?;
-        self.passes.debug.add_mesh(mesh)?;
-        Ok(id)
+        self.scene.add_mesh(mesh)
     }
 
-    pub fn mesh(&self, id: MeshId) -> Option<&GpuMesh> {
+    /// Uploads every mesh added since the last flush (one staging buffer, one submit).
+    pub fn flush_uploads(&mut self) -> VkResult<()> {
+        self.scene.flush_uploads()
+    }
+
+    pub fn mesh(&self, id: MeshId) -> Option<&PooledMesh> {
         self.scene.mesh(id)
+    }
+
+    /// Whether the wireframe's line-list fallback has built its edge lists (not at load: only
+    /// once a frame draws it).
+    pub fn wireframe_edges_built(&self) -> bool {
+        self.passes.debug.wireframe_edges_built()
+    }
+
+    /// The shared vertex and index buffers every mesh lives in.
+    pub fn mesh_pool(&self) -> &MeshPool {
+        &self.scene.meshes
     }
 
     pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
@@ -368,6 +386,34 @@ impl Renderer {
         self.prep.culling = on;
     }
 
+    /// Where culling runs: `Gpu` (the default; falls back to `Cpu` on a device without
+    /// indirect-count draws), `Cpu`, or `None` (every object drawn).
+    pub fn set_culling_mode(&mut self, mode: CullingMode) {
+        self.prep.culling = mode != CullingMode::None;
+        self.prep.gpu_culling = mode == CullingMode::Gpu;
+    }
+
+    /// The culling the next frame uses.
+    pub fn culling_mode(&self) -> CullingMode {
+        match (self.prep.culling, self.prep.gpu_culling && self.device.features.indirect_draws) {
+            (false, _) => CullingMode::None,
+            (true, true) => CullingMode::Gpu,
+            (true, false) => CullingMode::Cpu,
+        }
+    }
+
+    /// For tests: the objects the GPU culler drew in the last frame of `slot` (0 headless), per
+    /// bucket: the camera's buckets in draw order, then each shadow view's (waits).
+    #[doc(hidden)]
+    pub fn read_gpu_visible(&mut self, slot: usize) -> VkResult<Vec<Vec<u32>>> {
+        self.passes.gpu_cull.read_visible(slot)
+    }
+
+    /// The camera buckets of the last frame GPU culling prepared.
+    pub fn gpu_camera_buckets(&self) -> usize {
+        self.passes.gpu_cull.camera_buckets().len()
+    }
+
     /// Makes the next frame fail at `point` (once), for tests of what a failed frame leaves
     /// behind: the frame after it must complete, with no hang and no validation error.
     #[doc(hidden)]
@@ -402,6 +448,7 @@ impl Renderer {
                 self.targets.forget_contents();
                 self.shadow_maps.forget_contents();
                 self.passes.forget_contents();
+                self.passes.gpu_cull.forget(slot);
                 recover(&self.device, self.slots.get_mut(slot), present, number);
                 Err(e)
             }
@@ -419,7 +466,10 @@ impl Renderer {
         mut cpu: CpuTimeline,
     ) -> VkResult<()> {
         self.fault_at(FaultPoint::Prepare)?;
-        self.prep.prepare(scene, &self.scene, self.targets.extent)?;
+        let gpu_culled = self.culling_mode() == CullingMode::Gpu;
+        self.scene.flush_uploads()?;
+        self.prep.prepare(scene, &self.scene, self.targets.extent, gpu_culled)?;
+        self.cull_on_gpu(scene, slot, gpu_culled)?;
         cpu.lap("prepare");
         self.fault_at(FaultPoint::Resources)?;
         self.sync_resources(scene)?;
@@ -454,6 +504,7 @@ impl Renderer {
             shadow_maps: &mut self.shadow_maps,
             overlays: &mut self.overlays,
             present: present.as_ref(),
+            gpu_culled,
         };
         let recorded = self.passes.record(&mut ctx, inputs)?;
         self.fault = ctx.unused_fault();
@@ -471,6 +522,20 @@ impl Renderer {
         self.slots.keep_cpu_timeline(slot, cpu);
         self.last_cpu_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(())
+    }
+
+    /// With GPU culling, writes this frame's objects, views and draw buckets into `slot`'s cull
+    /// buffers (the dispatch is recorded with the passes); otherwise forgets the slot's last.
+    fn cull_on_gpu(&mut self, scene: &RenderScene, slot: usize, gpu_culled: bool) -> VkResult<()> {
+        let cull = &mut self.passes.gpu_cull;
+        if !gpu_culled {
+            cull.forget(slot);
+            return Ok(());
+        }
+        let aspect = self.targets.extent.width as f32 / self.targets.extent.height.max(1) as f32;
+        let view_proj = scene.debug.culling_view_projection(&scene.camera, aspect);
+        let (prep, gpu) = (&self.prep, &self.scene);
+        cull.prepare(slot, scene, &prep.boxes, &gpu.meshes, &gpu.materials, &view_proj, &prep.shadow_plan.views)
     }
 
     /// Brings the resources whose size or binding depends on the scene in line with it: shadow
@@ -532,6 +597,7 @@ impl Renderer {
         }
         self.device.collect_garbage(submitted);
         self.passes.probe.collect(slot)?;
+        let gpu_cull = self.passes.gpu_cull.read_counters(slot)?;
         let passes = match &self.slots.get(slot).timestamps {
             Some(t) => t.read()?,
             None => Vec::new(),
@@ -548,7 +614,13 @@ impl Renderer {
             shadow_draws: self.recorded.shadow_draws,
             hud_upload_bytes: self.recorded.hud_upload_bytes,
             cpu,
+            gpu_cull,
         };
+        if let Some(c) = gpu_cull {
+            let g = &mut self.last_report.gbuffer;
+            (g.draws, g.culled, g.triangles) = (c.drawn, g.culled + c.frustum_culled, c.triangles);
+            self.last_report.shadow_draws = c.shadow_draws;
+        }
         Ok(())
     }
 

@@ -46,6 +46,9 @@ pub enum VkError {
     /// An id or name that was never added (`kind` says of what).
     #[error("no {kind} {id}")]
     Unknown { kind: &'static str, id: String },
+    /// More of something than a fixed capacity holds.
+    #[error("{what}: more than {limit}")]
+    Limit { what: String, limit: &'static str },
     /// A write past the end of a mapped buffer.
     #[error("{buffer}: write of {len} bytes at {offset} is out of bounds (the buffer holds {size})")]
     OutOfBounds { buffer: String, offset: usize, len: usize, size: u64 },

@@ -7,10 +7,11 @@ pub mod plan;
 pub mod views;
 
 use super::cull::{AabbSoa, Frustum};
+use super::gpu_cull::GpuCull;
+use super::mesh_pool::MeshPool;
 use super::pass::PassContext;
 use super::scene_input::{Light, LightKind, RenderScene};
 use super::vertex_layout::mesh_vertex_layout;
-use crate::assets::upload::GpuMesh;
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
@@ -41,6 +42,12 @@ pub fn gpu_shadow_params(light: &Light, filter: u32) -> Vec4 {
 struct ShadowPush {
     object: u32,
     view: u32,
+}
+
+/// Which casters a shadow view draws: the CPU-culled list, or a GPU-culled bucket.
+enum Casters<'a> {
+    Cpu(&'a [u32], &'a RenderScene),
+    Gpu((&'a GpuCull, usize)),
 }
 
 pub struct ShadowPass {
@@ -75,7 +82,8 @@ impl ShadowPass {
     }
 
     /// Renders every view of `plan` into `maps`, leaving them ready to sample; returns the
-    /// caster draws recorded.
+    /// caster draws recorded (with `gpu`, each view draws its GPU-culled bucket of that frame
+    /// slot and the count arrives with the frame's read-back: 0 here).
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
@@ -85,7 +93,8 @@ impl ShadowPass {
         frame_set: vk::DescriptorSet,
         scene: &RenderScene,
         boxes: &AabbSoa,
-        meshes: &[GpuMesh],
+        meshes: &MeshPool,
+        gpu: Option<(&GpuCull, usize)>,
     ) -> VkResult<u32> {
         let device = ctx.device;
         let (range_2d, range_cubes) = (maps.maps_2d.full_range(), maps.cube_maps.full_range());
@@ -107,12 +116,18 @@ impl ShadowPass {
                         ShadowTarget::Layer(l) => maps.layer_views[l as usize].raw,
                         ShadowTarget::CubeFace { cube, face } => maps.face_views[(cube * 6 + face) as usize].raw,
                     };
-                    let view_proj = plan.views[render.view as usize].view_proj;
-                    Frustum::from_view_projection(&view_proj).visible_indices(boxes, &mut self.visible);
+                    if gpu.is_none() {
+                        let view_proj = plan.views[render.view as usize].view_proj;
+                        Frustum::from_view_projection(&view_proj).visible_indices(boxes, &mut self.visible);
+                    }
                     let (visible, pass) = (&self.visible, &*self);
                     let record = |ctx: &mut PassContext| {
-                        pass.record_view(ctx, view, extent, frame_set, render.view, visible, scene, meshes);
-                        Ok(visible.len() as u32)
+                        let casters = match gpu {
+                            Some(cull) => Casters::Gpu(cull),
+                            None => Casters::Cpu(visible, scene),
+                        };
+                        pass.record_view(ctx, view, extent, frame_set, render.view, casters, meshes);
+                        Ok(if gpu.is_some() { 0 } else { visible.len() as u32 })
                     };
                     draws += match &render.part {
                         Some(part) => ctx.record_pass(part, record)?,
@@ -145,9 +160,8 @@ impl ShadowPass {
         extent: vk::Extent2D,
         frame_set: vk::DescriptorSet,
         view: u32,
-        visible: &[u32],
-        scene: &RenderScene,
-        meshes: &[GpuMesh],
+        casters: Casters,
+        meshes: &MeshPool,
     ) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let depth = vk::RenderingAttachmentInfo::default()
@@ -169,25 +183,32 @@ impl ShadowPass {
             d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[frame_set], &[]);
         }
         super::pass::set_viewport(ctx.device, cmd, extent);
-        let mut bound = None;
+        meshes.bind(d, cmd);
+        let (visible, scene) = match casters {
+            Casters::Gpu((cull, slot)) => {
+                let push = ShadowPush { object: 0, view };
+                // SAFETY: `cmd` is recording inside this view's rendering with the shadow pipeline bound.
+                unsafe { d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+                cull.draw_bucket(ctx.device, cmd, slot, cull.shadow_bucket(view));
+                // SAFETY: `cmd` is recording inside the rendering begun for this view.
+                unsafe { d.cmd_end_rendering(cmd) };
+                return;
+            }
+            Casters::Cpu(visible, scene) => (visible, scene),
+        };
         for &i in visible {
             let object = &scene.objects[i as usize];
-            let Some(mesh) = meshes.get(object.mesh.0) else { continue };
+            let Some(mesh) = meshes.get(object.mesh) else { continue };
             let (first, count) = match object.index_range {
                 Some((first, count)) => (first, count),
                 None => (0, mesh.index_count),
             };
             let push = ShadowPush { object: i, view };
             // SAFETY: `cmd` is recording inside this view's rendering, with the shadow pipeline and the
-            // caster's mesh buffers bound.
+            // mesh pool bound.
             unsafe {
-                if bound != Some(object.mesh) {
-                    d.cmd_bind_vertex_buffers(cmd, 0, &[mesh.vertices.raw], &[0]);
-                    d.cmd_bind_index_buffer(cmd, mesh.indices.raw, 0, vk::IndexType::UINT32);
-                    bound = Some(object.mesh);
-                }
                 d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
-                d.cmd_draw_indexed(cmd, count, 1, first, 0, 0);
+                d.cmd_draw_indexed(cmd, count, 1, mesh.first_index + first, mesh.vertex_offset, 0);
             }
         }
         // SAFETY: `cmd` is recording inside the rendering begun for this view.
