@@ -3,6 +3,7 @@
 //! cannot drift apart silently: a field added on one side only, a reordering, or padding the
 //! GLSL rules place differently fails the test naming the struct and the member.
 
+use crate::shaders::constants;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, UVec4, Vec4};
 use std::mem::{offset_of, size_of};
@@ -43,6 +44,7 @@ pub const LAYOUTS: &[GpuLayout] = &[
             fog_params,
             post,
             fog_height,
+            environment,
         ]
     ),
     gpu_layout!(GpuLight, "GpuLight", [position_range, direction_kind, radiance, cone, shadow]),
@@ -106,15 +108,15 @@ pub struct FrameUniforms {
     pub environment: Vec4,
 }
 
-pub const FOG_NONE: f32 = 0.0;
-pub const FOG_LINEAR: f32 = 1.0;
-pub const FOG_EXPONENTIAL: f32 = 2.0;
-pub const FOG_EXPONENTIAL_SQUARED: f32 = 3.0;
-
-/// Light kinds as the shader numbers them (`LIGHT_*`).
-pub const LIGHT_DIRECTIONAL: f32 = 0.0;
-pub const LIGHT_POINT: f32 = 1.0;
-pub const LIGHT_SPOT: f32 = 2.0;
+/// Fog modes and light kinds as the float fields that carry them (`fog_color.w`,
+/// `direction_kind.w`) hold them; the numbers are the shaders' (`shaders::constants`).
+pub const FOG_NONE: f32 = constants::FOG_NONE as f32;
+pub const FOG_LINEAR: f32 = constants::FOG_LINEAR as f32;
+pub const FOG_EXPONENTIAL: f32 = constants::FOG_EXPONENTIAL as f32;
+pub const FOG_EXPONENTIAL_SQUARED: f32 = constants::FOG_EXPONENTIAL_SQUARED as f32;
+pub const LIGHT_DIRECTIONAL: f32 = constants::LIGHT_DIRECTIONAL as f32;
+pub const LIGHT_POINT: f32 = constants::LIGHT_POINT as f32;
+pub const LIGHT_SPOT: f32 = constants::LIGHT_SPOT as f32;
 
 /// One light in the lights storage buffer (`GpuLight`, std430).
 #[repr(C)]
