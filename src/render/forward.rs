@@ -76,7 +76,7 @@ impl ForwardPass {
             self.set,
             &[
                 Write::SampledImage { binding: BINDING_SHADOW_MAPS, view: shadows.maps_2d.view, sampler: s },
-                Write::SampledImage { binding: BINDING_SHADOW_FACES, view: shadows.faces.raw, sampler: s },
+                Write::SampledImage { binding: BINDING_SHADOW_FACES, view: shadows.faces, sampler: s },
             ],
         );
     }

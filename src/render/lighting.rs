@@ -51,7 +51,7 @@ impl LightingPass {
         desc.color_formats = vec![HDR_FORMAT];
         let pipeline = Pipeline::graphics(device, &layout, &desc)?;
         let sampler = Sampler::nearest_clamp(device, "gbuffer nearest")?;
-        let shadow_views = (shadows.maps_2d.view, shadows.faces.raw);
+        let shadow_views = (shadows.maps_2d.view, shadows.faces);
         let pass = LightingPass { pipeline, layout, set, _pool: pool, _set_layout: set_layout, sampler, shadow_views };
         pass.resize(device, targets);
         Ok(pass)
@@ -81,7 +81,7 @@ impl LightingPass {
 
     /// Points the pass at (new) shadow maps. The device must be idle.
     pub fn set_shadow_maps(&mut self, device: &Device, shadows: &ShadowMaps) {
-        self.shadow_views = (shadows.maps_2d.view, shadows.faces.raw);
+        self.shadow_views = (shadows.maps_2d.view, shadows.faces);
         let s = self.sampler.raw;
         update_set(
             device,

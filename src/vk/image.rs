@@ -41,8 +41,21 @@ pub struct Image {
     pub layers: u32,
     pub aspect: vk::ImageAspectFlags,
     pub name: String,
+    /// Views of parts of the image ([`Image::sub_view`]), owned here so none outlives it.
+    sub_views: Vec<vk::ImageView>,
     allocation: Option<Allocation>,
     device: Arc<Device>,
+}
+
+/// Which part of an image a [`Image::sub_view`] shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SubView {
+    /// One array layer as a 2D image (a render target for one shadow view).
+    Layer(u32),
+    /// Every layer as one 2D array (a cube-map array read face by face).
+    LayersAs2dArray,
+    /// Every layer of one mip: a cube (`cube`, sampled) or a 2D array (storage).
+    Mip { mip: u32, cube: bool },
 }
 
 pub fn is_depth_format(format: vk::Format) -> bool {
@@ -95,6 +108,7 @@ impl Image {
             layers: desc.layers,
             aspect,
             name: desc.name.to_string(),
+            sub_views: Vec::new(),
             allocation: None,
             device: device.clone(),
         };
@@ -121,6 +135,41 @@ impl Image {
         Ok(image)
     }
 
+    /// A view of part of the image, owned by it: retired with the image, so it cannot outlive
+    /// it. Made once, when the image is set up (each call makes a new view).
+    pub fn sub_view(&mut self, which: SubView) -> VkResult<vk::ImageView> {
+        let range = vk::ImageSubresourceRange::default().aspect_mask(self.aspect).level_count(1);
+        let (view_type, range, label) = match which {
+            SubView::Layer(layer) if layer < self.layers => {
+                (vk::ImageViewType::TYPE_2D, range.base_array_layer(layer).layer_count(1), format!("layer {layer}"))
+            }
+            SubView::LayersAs2dArray => {
+                (vk::ImageViewType::TYPE_2D_ARRAY, range.layer_count(self.layers), "as 2D layers".to_string())
+            }
+            SubView::Mip { mip, cube } if mip < self.mip_levels => {
+                let view_type = if cube { vk::ImageViewType::CUBE } else { vk::ImageViewType::TYPE_2D_ARRAY };
+                (view_type, range.base_mip_level(mip).layer_count(self.layers), format!("mip {mip}"))
+            }
+            _ => {
+                return Err(VkError::InvalidData {
+                    what: self.name.clone(),
+                    problem: format!("no {which:?} in {} layers x {} mips", self.layers, self.mip_levels),
+                })
+            }
+        };
+        let info = vk::ImageViewCreateInfo::default()
+            .image(self.raw)
+            .view_type(view_type)
+            .format(self.format)
+            .subresource_range(range);
+        // SAFETY: the range lies inside the live image (checked above); a 2D-array view of a
+        // cube-compatible image is allowed.
+        let view = unsafe { self.device.raw.create_image_view(&info, None) }.call("vkCreateImageView")?;
+        self.device.set_name(view, &format!("{} {label}", self.name));
+        self.sub_views.push(view);
+        Ok(view)
+    }
+
     /// Every mip and layer of the image.
     pub fn full_range(&self) -> vk::ImageSubresourceRange {
         vk::ImageSubresourceRange::default()
@@ -134,6 +183,9 @@ impl Image {
 
 impl Drop for Image {
     fn drop(&mut self) {
+        for view in self.sub_views.drain(..) {
+            self.device.retire(Retired::ImageView(view));
+        }
         if self.view != vk::ImageView::null() {
             self.device.retire(Retired::ImageView(self.view));
         }
@@ -143,54 +195,6 @@ impl Drop for Image {
             // SAFETY: never bound, so never used by the GPU.
             unsafe { self.device.raw.destroy_image(self.raw, None) };
         }
-    }
-}
-
-/// An extra view of one layer of an image (a shadow-map layer or cube face to render into);
-/// one owner, destroyed through the retire queue. Must not outlive its image.
-pub struct LayerView {
-    pub raw: vk::ImageView,
-    device: Arc<Device>,
-}
-
-impl LayerView {
-    pub fn new(device: &Arc<Device>, image: &Image, layer: u32) -> VkResult<LayerView> {
-        let range = vk::ImageSubresourceRange::default()
-            .aspect_mask(image.aspect)
-            .level_count(1)
-            .base_array_layer(layer)
-            .layer_count(1);
-        let info = vk::ImageViewCreateInfo::default()
-            .image(image.raw)
-            .view_type(vk::ImageViewType::TYPE_2D)
-            .format(image.format)
-            .subresource_range(range);
-        // SAFETY: `layer` is within the image (the caller's loop bound is `image.layers`).
-        let raw = unsafe { device.raw.create_image_view(&info, None) }.call("vkCreateImageView")?;
-        device.set_name(raw, &format!("{} layer {layer}", image.name));
-        Ok(LayerView { raw, device: device.clone() })
-    }
-
-    /// Every layer of `image` as one 2D array (a cube-map array read face by face).
-    pub fn all_layers(device: &Arc<Device>, image: &Image) -> VkResult<LayerView> {
-        let range =
-            vk::ImageSubresourceRange::default().aspect_mask(image.aspect).level_count(1).layer_count(image.layers);
-        let info = vk::ImageViewCreateInfo::default()
-            .image(image.raw)
-            .view_type(vk::ImageViewType::TYPE_2D_ARRAY)
-            .format(image.format)
-            .subresource_range(range);
-        // SAFETY: the range is the image's own layers; a 2D-array view of a cube-compatible
-        // image is allowed.
-        let raw = unsafe { device.raw.create_image_view(&info, None) }.call("vkCreateImageView")?;
-        device.set_name(raw, &format!("{} as 2D layers", image.name));
-        Ok(LayerView { raw, device: device.clone() })
-    }
-}
-
-impl Drop for LayerView {
-    fn drop(&mut self) {
-        self.device.retire(Retired::ImageView(self.raw));
     }
 }
 

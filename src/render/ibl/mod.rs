@@ -254,38 +254,3 @@ impl IblState {
         read_image_level(&self.device, image, &mut access, layer, mip)
     }
 }
-
-/// A cube view of one mip of a cube image; one owner, retired on drop. Must not outlive it.
-pub struct CubeMipView {
-    pub raw: vk::ImageView,
-    device: Arc<Device>,
-}
-
-impl CubeMipView {
-    /// `layers` 6 with `cube` gives a sampled cube view; otherwise a 2D array (storage).
-    pub fn new(device: &Arc<Device>, image: &Image, mip: u32, cube: bool) -> VkResult<CubeMipView> {
-        use crate::vk::error::Context as _;
-        let range = vk::ImageSubresourceRange::default()
-            .aspect_mask(vk::ImageAspectFlags::COLOR)
-            .base_mip_level(mip)
-            .level_count(1)
-            .base_array_layer(0)
-            .layer_count(image.layers);
-        let view_type = if cube { vk::ImageViewType::CUBE } else { vk::ImageViewType::TYPE_2D_ARRAY };
-        let info = vk::ImageViewCreateInfo::default()
-            .image(image.raw)
-            .view_type(view_type)
-            .format(image.format)
-            .subresource_range(range);
-        // SAFETY: `mip` is below the image's mip count (callers loop to it).
-        let raw = unsafe { device.raw.create_image_view(&info, None) }.call("vkCreateImageView")?;
-        device.set_name(raw, &format!("{} mip {mip}", image.name));
-        Ok(CubeMipView { raw, device: device.clone() })
-    }
-}
-
-impl Drop for CubeMipView {
-    fn drop(&mut self) {
-        self.device.retire(crate::vk::deferred::Retired::ImageView(self.raw));
-    }
-}

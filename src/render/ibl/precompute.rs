@@ -3,7 +3,7 @@
 //! `ibl/prefilter`, `ibl/irradiance` and, the first time only, `ibl/dfg`.
 
 use super::{
-    CubeMipView, EnvironmentMaps, IblDesc, DFG_SAMPLES, DFG_SIZE, ENVIRONMENT_MAX_FACE, IBL_FORMAT, IRRADIANCE_FACE,
+    EnvironmentMaps, IblDesc, DFG_SAMPLES, DFG_SIZE, ENVIRONMENT_MAX_FACE, IBL_FORMAT, IRRADIANCE_FACE,
     IRRADIANCE_SOURCE_FACE, PREFILTERED_FACE, PREFILTERED_MIPS, PREFILTER_SAMPLES,
 };
 use crate::assets::environment::EnvironmentImage;
@@ -15,6 +15,7 @@ use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::command::submit_and_wait;
 use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::image::SubView;
 use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
 use crate::vk::query::TimestampQueries;
 use crate::vk::upload::upload_image;
@@ -150,11 +151,11 @@ pub fn run(
 
     let face = environment_face(image.width);
     let env_mips = face.ilog2() + 1;
-    let environment = Image::new(device, &cube_desc("environment cube", face, env_mips, storage))?;
+    let mut environment = Image::new(device, &cube_desc("environment cube", face, env_mips, storage))?;
     let pre_face = PREFILTERED_FACE.min(face);
-    let prefiltered = Image::new(device, &cube_desc("prefiltered cube", pre_face, PREFILTERED_MIPS, storage))?;
-    let irradiance = Image::new(device, &cube_desc("irradiance cube", IRRADIANCE_FACE, 1, storage))?;
-    let dfg = if with_dfg {
+    let mut prefiltered = Image::new(device, &cube_desc("prefiltered cube", pre_face, PREFILTERED_MIPS, storage))?;
+    let mut irradiance = Image::new(device, &cube_desc("irradiance cube", IRRADIANCE_FACE, 1, storage))?;
+    let mut dfg = if with_dfg {
         let extent = vk::Extent2D { width: DFG_SIZE, height: DFG_SIZE };
         Some(Image::new(device, &ImageDesc::new_2d("dfg table", extent, IBL_FORMAT, storage))?)
     } else {
@@ -162,12 +163,13 @@ pub fn run(
     };
 
     // Views: storage views of every target mip, sampled through each image's full view.
-    let env_store: Vec<CubeMipView> =
-        (0..env_mips).map(|m| CubeMipView::new(device, &environment, m, false)).collect::<VkResult<_>>()?;
-    let pre_store: Vec<CubeMipView> =
-        (0..PREFILTERED_MIPS).map(|m| CubeMipView::new(device, &prefiltered, m, false)).collect::<VkResult<_>>()?;
-    let irr_store = CubeMipView::new(device, &irradiance, 0, false)?;
-    let dfg_store = dfg.as_ref().map(|d| CubeMipView::new(device, d, 0, false)).transpose()?;
+    let store = |mip| SubView::Mip { mip, cube: false };
+    let env_store: Vec<vk::ImageView> =
+        (0..env_mips).map(|m| environment.sub_view(store(m))).collect::<VkResult<_>>()?;
+    let pre_store: Vec<vk::ImageView> =
+        (0..PREFILTERED_MIPS).map(|m| prefiltered.sub_view(store(m))).collect::<VkResult<_>>()?;
+    let irr_store = irradiance.sub_view(store(0))?;
+    let dfg_store = dfg.as_mut().map(|d| d.sub_view(store(0))).transpose()?;
 
     // Sets: the cube, each lower environment mip, each prefiltered mip, irradiance, dfg.
     let kernels = Kernels::new(device, 2 + env_mips + PREFILTERED_MIPS)?;
@@ -196,18 +198,18 @@ pub fn run(
     let sampled = |view, sampler: &Sampler| Write::SampledImage { binding: BINDING_SOURCE, view, sampler: sampler.raw };
     let target = |view| Write::StorageImage { binding: BINDING_TARGET, view };
     let s = &kernels.sets;
-    update_set(device, s[0], &[sampled(source.view, &equirect_sampler), target(env_store[0].raw)]);
+    update_set(device, s[0], &[sampled(source.view, &equirect_sampler), target(env_store[0])]);
     for m in 1..env_mips as usize {
-        update_set(device, s[m], &[sampled(env_store[m - 1].raw, &cube_sampler), target(env_store[m].raw)]);
+        update_set(device, s[m], &[sampled(env_store[m - 1], &cube_sampler), target(env_store[m])]);
     }
     let pre_set = env_mips as usize;
     for (m, view) in pre_store.iter().enumerate() {
-        update_set(device, s[pre_set + m], &[sampled(environment.view, &cube_sampler), target(view.raw)]);
+        update_set(device, s[pre_set + m], &[sampled(environment.view, &cube_sampler), target(*view)]);
     }
     let irr_set = pre_set + PREFILTERED_MIPS as usize;
-    update_set(device, s[irr_set], &[sampled(environment.view, &cube_sampler), target(irr_store.raw)]);
+    update_set(device, s[irr_set], &[sampled(environment.view, &cube_sampler), target(irr_store)]);
     if let Some(view) = &dfg_store {
-        update_set(device, s[irr_set + 1], &[sampled(environment.view, &cube_sampler), target(view.raw)]);
+        update_set(device, s[irr_set + 1], &[sampled(environment.view, &cube_sampler), target(*view)]);
     }
 
     let mut timestamps = TimestampQueries::new(device, "ibl timestamps", 16)?;

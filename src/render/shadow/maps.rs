@@ -3,7 +3,7 @@
 //! needs more layers or another size.
 
 use crate::vk::barrier::ImageAccess;
-use crate::vk::image::LayerView;
+use crate::vk::image::SubView;
 use crate::vk::{Device, Image, ImageDesc, VkResult};
 use ash::vk;
 use std::sync::Arc;
@@ -14,12 +14,12 @@ pub struct ShadowMaps {
     pub size: u32,
     pub layers_2d: u32,
     pub cubes: u32,
-    /// Layer views drop before their images (fields drop in order).
-    pub layer_views: Vec<LayerView>,
-    pub face_views: Vec<LayerView>,
+    /// A view of every layer and every cube face to render into (owned by their images).
+    pub layer_views: Vec<vk::ImageView>,
+    pub face_views: Vec<vk::ImageView>,
     /// Every cube face as a layer of one 2D array: the lighting pass reads faces by texel (a
     /// cube sampler picks the face itself and offers no texel addressing for the filter taps).
-    pub faces: LayerView,
+    pub faces: vk::ImageView,
     pub maps_2d: Image,
     pub cube_maps: Image,
     pub access_2d: ImageAccess,
@@ -38,15 +38,15 @@ impl ShadowMaps {
         let mut desc = ImageDesc::new_2d("shadow maps", extent, SHADOW_FORMAT, usage);
         desc.layers = layers_2d;
         desc.array = true;
-        let maps_2d = Image::new(device, &desc)?;
+        let mut maps_2d = Image::new(device, &desc)?;
         let mut cube_desc = ImageDesc::new_2d("shadow cubes", extent, SHADOW_FORMAT, usage);
         cube_desc.layers = cubes * 6;
         cube_desc.cube = true;
         cube_desc.array = true;
-        let cube_maps = Image::new(device, &cube_desc)?;
-        let layer_views = (0..layers_2d).map(|l| LayerView::new(device, &maps_2d, l)).collect::<VkResult<_>>()?;
-        let face_views = (0..cubes * 6).map(|l| LayerView::new(device, &cube_maps, l)).collect::<VkResult<_>>()?;
-        let faces = LayerView::all_layers(device, &cube_maps)?;
+        let mut cube_maps = Image::new(device, &cube_desc)?;
+        let layer_views = (0..layers_2d).map(|l| maps_2d.sub_view(SubView::Layer(l))).collect::<VkResult<_>>()?;
+        let face_views = (0..cubes * 6).map(|l| cube_maps.sub_view(SubView::Layer(l))).collect::<VkResult<_>>()?;
+        let faces = cube_maps.sub_view(SubView::LayersAs2dArray)?;
         Ok(ShadowMaps {
             size,
             layers_2d,

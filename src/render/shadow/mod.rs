@@ -113,8 +113,8 @@ impl ShadowPass {
                 let mut draws = 0;
                 for render in group {
                     let view = match render.target {
-                        ShadowTarget::Layer(l) => maps.layer_views[l as usize].raw,
-                        ShadowTarget::CubeFace { cube, face } => maps.face_views[(cube * 6 + face) as usize].raw,
+                        ShadowTarget::Layer(l) => maps.layer_views[l as usize],
+                        ShadowTarget::CubeFace { cube, face } => maps.face_views[(cube * 6 + face) as usize],
                     };
                     if gpu.is_none() {
                         let view_proj = plan.views[render.view as usize].view_proj;
