@@ -49,3 +49,30 @@ fn a_corrupt_pipeline_cache_file_is_discarded_and_replaced() {
     assert_eq!(check_header(&saved, &gpu.ctx.device.info), Ok(()), "the junk was replaced by a valid cache");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A pipeline keeps the layout it was made with alive: the pass's own handle to the layout may
+/// go (and the device destroy everything retired) and the pipeline still rebuilds, on a live
+/// layout, with no validation error. (With a borrowed raw handle the rebuild would name a
+/// destroyed layout.)
+#[test]
+fn a_pipeline_rebuilds_after_its_makers_layout_handle_is_gone() {
+    use piazza::render::targets::OUTPUT_FORMAT;
+    use piazza::shaders;
+    use piazza::vk::descriptor::DescriptorSetLayout;
+    use piazza::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
+    let gpu = GpuTest::new();
+    let device = &gpu.ctx.device;
+    // The HUD's interface: one sampled image in set 0, 8 bytes of push constants.
+    let sampled = (0, ash::vk::DescriptorType::COMBINED_IMAGE_SAMPLER, ash::vk::ShaderStageFlags::FRAGMENT);
+    let set_layout = DescriptorSetLayout::new(device, "kept layout set", &[sampled]).expect("set layout");
+    let layout = PipelineLayout::new(device, "short-lived layout", &[set_layout.raw], 8).expect("layout");
+    let mut desc = GraphicsPipelineDesc::new("kept layout", shaders::FULLSCREEN_VERT, shaders::HUD_FRAG);
+    desc.color_formats = vec![OUTPUT_FORMAT];
+    desc.cull_mode = ash::vk::CullModeFlags::NONE;
+    let mut pipeline = Pipeline::graphics(device, &layout, &desc).expect("pipeline");
+    drop(layout);
+    device.wait_idle().expect("idle");
+    device.collect_garbage(u64::MAX);
+    pipeline.rebuild().expect("rebuild with the kept layout");
+    gpu.assert_no_validation_errors();
+}

@@ -46,13 +46,13 @@ pub struct MeshPipelines {
     pipelines: HashMap<PipelineKey, Pipeline>,
     /// Pipelines created so far, so tests and the profiler can see a steady frame creates none.
     pub created: u64,
-    pub cache: PipelineCache,
+    pub cache: Arc<PipelineCache>,
     device: Arc<Device>,
 }
 
 impl MeshPipelines {
     pub fn new(device: &Arc<Device>, cache: PipelineCache) -> MeshPipelines {
-        MeshPipelines { pipelines: HashMap::new(), created: 0, cache, device: device.clone() }
+        MeshPipelines { pipelines: HashMap::new(), created: 0, cache: Arc::new(cache), device: device.clone() }
     }
 
     /// The pipeline for `key`, built with `describe` the first time it is asked for.
@@ -74,7 +74,7 @@ impl MeshPipelines {
         if key.wireframe && self.device.features.fill_mode_non_solid {
             desc.polygon_mode = vk::PolygonMode::LINE;
         }
-        let pipeline = Pipeline::graphics_cached(&self.device, layout, &desc, self.cache.raw)?;
+        let pipeline = Pipeline::graphics_cached(&self.device, layout, &desc, &self.cache)?;
         log::debug!("created pipeline {key:?}");
         self.created += 1;
         let raw = pipeline.raw;

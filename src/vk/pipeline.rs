@@ -3,6 +3,7 @@
 use super::deferred::Retired;
 use super::device::Device;
 use super::error::{Context, VkResult};
+use super::pipeline_cache::PipelineCache;
 use super::shader::{ShaderModule, Spirv};
 use ash::vk;
 use std::sync::Arc;
@@ -14,9 +15,18 @@ pub const PUSH_STAGES: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
         | vk::ShaderStageFlags::COMPUTE.as_raw(),
 );
 
-/// A pipeline layout; one owner.
+/// A pipeline layout, shared by the pass that made it and every pipeline built with it: clones
+/// share one handle, retired when the last of them drops, so a pipeline can always be rebuilt
+/// with the layout it was made with.
+#[derive(Clone)]
 pub struct PipelineLayout {
     pub raw: vk::PipelineLayout,
+    _owner: Arc<LayoutOwner>,
+}
+
+/// The one owner of a `VkPipelineLayout`.
+struct LayoutOwner {
+    raw: vk::PipelineLayout,
     device: Arc<Device>,
 }
 
@@ -34,11 +44,11 @@ impl PipelineLayout {
         // SAFETY: plain creation on a live device.
         let raw = unsafe { device.raw.create_pipeline_layout(&info, None) }.call("vkCreatePipelineLayout")?;
         device.set_name(raw, name);
-        Ok(PipelineLayout { raw, device: device.clone() })
+        Ok(PipelineLayout { raw, _owner: Arc::new(LayoutOwner { raw, device: device.clone() }) })
     }
 }
 
-impl Drop for PipelineLayout {
+impl Drop for LayoutOwner {
     fn drop(&mut self) {
         self.device.retire(Retired::PipelineLayout(self.raw));
     }
@@ -109,16 +119,16 @@ impl GraphicsPipelineDesc {
 pub struct Pipeline {
     pub raw: vk::Pipeline,
     desc: GraphicsPipelineDesc,
-    /// The layout it was made with. Its owner (the pass that owns this pipeline too) outlives
-    /// every rebuild; a destroyed layout is retired, not freed, until the frames using it end.
-    layout: vk::PipelineLayout,
-    cache: vk::PipelineCache,
+    /// The layout and cache it was made with, kept alive for rebuilds (shared, not borrowed).
+    layout: PipelineLayout,
+    cache: Option<Arc<PipelineCache>>,
     device: Arc<Device>,
 }
 
 impl Pipeline {
     pub fn graphics(device: &Arc<Device>, layout: &PipelineLayout, desc: &GraphicsPipelineDesc) -> VkResult<Pipeline> {
-        Pipeline::graphics_cached(device, layout, desc, vk::PipelineCache::null())
+        let raw = create_graphics(device, layout.raw, desc, vk::PipelineCache::null())?;
+        Ok(Pipeline { raw, desc: desc.clone(), layout: layout.clone(), cache: None, device: device.clone() })
     }
 
     /// Like [`Pipeline::graphics`], through a `VkPipelineCache`.
@@ -126,10 +136,11 @@ impl Pipeline {
         device: &Arc<Device>,
         layout: &PipelineLayout,
         desc: &GraphicsPipelineDesc,
-        cache: vk::PipelineCache,
+        cache: &Arc<PipelineCache>,
     ) -> VkResult<Pipeline> {
-        let raw = create_graphics(device, layout.raw, desc, cache)?;
-        Ok(Pipeline { raw, desc: desc.clone(), layout: layout.raw, cache, device: device.clone() })
+        let raw = create_graphics(device, layout.raw, desc, cache.raw)?;
+        let (layout, cache) = (layout.clone(), Some(cache.clone()));
+        Ok(Pipeline { raw, desc: desc.clone(), layout, cache, device: device.clone() })
     }
 
     pub fn name(&self) -> &str {
@@ -145,7 +156,8 @@ impl Pipeline {
     /// (`Device::shaders`). The old pipeline is retired, so frames in flight finish with it; on
     /// an error it stays in place.
     pub fn rebuild(&mut self) -> VkResult<()> {
-        let raw = create_graphics(&self.device, self.layout, &self.desc, self.cache)?;
+        let cache = self.cache.as_ref().map_or(vk::PipelineCache::null(), |c| c.raw);
+        let raw = create_graphics(&self.device, self.layout.raw, &self.desc, cache)?;
         self.device.retire(Retired::Pipeline(std::mem::replace(&mut self.raw, raw)));
         Ok(())
     }
