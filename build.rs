@@ -8,6 +8,10 @@
 #[allow(dead_code)]
 #[path = "src/shaders/compile.rs"]
 mod compile;
+// The constants compile.rs defines as GLSL macros (Rust reads the same file).
+#[allow(dead_code)]
+#[path = "src/shaders/constants.rs"]
+mod constants;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -18,6 +22,7 @@ fn main() {
     let release = std::env::var("PROFILE").as_deref() == Ok("release");
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=src/shaders/compile.rs");
+    println!("cargo:rerun-if-changed=src/shaders/constants.rs");
 
     let mut files = Vec::new();
     walk(&root, &mut files);

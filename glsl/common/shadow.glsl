@@ -34,10 +34,8 @@ layout(set = SHADOW_SET, binding = 5) uniform sampler2DArray shadow_maps;
 // Every point-light cube's six faces as layers of a 2D array (face f of cube c is layer 6c + f).
 layout(set = SHADOW_SET, binding = 6) uniform sampler2DArray shadow_faces;
 
-const float SHADOW_NEAR = 0.05; // mirrors render/shadow/views.rs (POINT_NEAR, spot near plane)
-// Widest tent (half-width, texels) a PCSS penumbra may ask for, and the blocker search's reach.
-// Point-light faces are rendered with a guard band at least this wide (views.rs, FACE_GUARD).
-const float SHADOW_MAX_KERNEL = 8.0;
+// SHADOW_NEAR (point and spot near plane), SHADOW_MAX_KERNEL (widest PCSS tent, texels) and
+// SHADOW_FACE_GUARD (the point faces' guard band) come from src/shaders/constants.rs.
 
 // Where a receiver lands in one shadow view, and the plane it lies in there.
 struct ShadowCoord {

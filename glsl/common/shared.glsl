@@ -10,8 +10,6 @@
 #define BINDING_OBJECTS 2
 #define BINDING_SHADOW_VIEWS 3
 #define BINDING_LIGHT_TILES 4
-// Side of a light tile in pixels (src/render/light_tiles.rs).
-#define LIGHT_TILE_SIZE 16u
 
 // Set 1 of mesh passes: the material.
 #define SET_MATERIAL 1
@@ -42,23 +40,8 @@ struct FrameUniforms {
     vec4 environment;       // x intensity, y cos / z sin of the rotation about +Y, w background mip (-1: own LOD)
 };
 
-#define FOG_NONE 0u
-#define FOG_LINEAR 1u
-#define FOG_EXPONENTIAL 2u
-#define FOG_EXPONENTIAL_SQUARED 3u
-
-#define TONEMAP_NONE 0u
-#define TONEMAP_REINHARD 1u
-#define TONEMAP_ACES 2u
-#define TONEMAP_AGX 3u
-#define TONEMAP_UNCHARTED2 4u
-#define TONEMAP_KHRONOS_NEUTRAL 5u
-#define TONEMAP_ACES_HILL 6u
-#define TONEMAP_ACES_HILL_EXPOSURE_BOOST 7u
-
-#define LIGHT_DIRECTIONAL 0u
-#define LIGHT_POINT 1u
-#define LIGHT_SPOT 2u
+// FOG_*, TONEMAP_*, LIGHT_* (kinds) and LIGHT_TILE_SIZE are defined by the compiler from
+// src/shaders/constants.rs, the one source Rust reads too.
 
 struct GpuLight {
     vec4 position_range;    // xyz world position, w range (point, spot)

@@ -42,17 +42,18 @@ pub fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, 
     }
 }
 
-/// The operator's number in tonemap.frag's switch.
+/// The operator's number in tonemap.frag's switch (`TONEMAP_*`, shared with the shaders).
 fn tonemap_operator(op: TonemapOperator) -> u32 {
+    use crate::shaders::constants as c;
     match op {
-        TonemapOperator::None => 0,
-        TonemapOperator::Reinhard => 1,
-        TonemapOperator::Aces => 2,
-        TonemapOperator::Agx => 3,
-        TonemapOperator::Uncharted2 => 4,
-        TonemapOperator::KhronosNeutral => 5,
-        TonemapOperator::AcesHill => 6,
-        TonemapOperator::AcesHillExposureBoost => 7,
+        TonemapOperator::None => c::TONEMAP_NONE,
+        TonemapOperator::Reinhard => c::TONEMAP_REINHARD,
+        TonemapOperator::Aces => c::TONEMAP_ACES,
+        TonemapOperator::Agx => c::TONEMAP_AGX,
+        TonemapOperator::Uncharted2 => c::TONEMAP_UNCHARTED2,
+        TonemapOperator::KhronosNeutral => c::TONEMAP_KHRONOS_NEUTRAL,
+        TonemapOperator::AcesHill => c::TONEMAP_ACES_HILL,
+        TonemapOperator::AcesHillExposureBoost => c::TONEMAP_ACES_HILL_EXPOSURE_BOOST,
     }
 }
 

@@ -14,8 +14,8 @@ use super::gpu_types::{GpuLight, LIGHT_DIRECTIONAL};
 use ash::vk;
 use glam::{Mat4, Vec3};
 
-/// Tile side in pixels (`LIGHT_TILE_SIZE` in shared.glsl).
-pub const TILE_SIZE: u32 = 16;
+/// Tile side in pixels (`LIGHT_TILE_SIZE`, shared with the shaders).
+pub const TILE_SIZE: u32 = crate::shaders::constants::LIGHT_TILE_SIZE;
 
 /// The tiles of one frame.
 #[derive(Debug, Default)]

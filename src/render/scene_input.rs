@@ -147,15 +147,8 @@ pub struct DrawObject {
 }
 
 /// What kind of light, with the parameters only that kind has.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum LightKind {
-    /// Parallel rays along the light's direction.
-    Directional,
-    /// Inverse-square falloff windowed to zero at `range`.
-    Point { range: f32 },
-    /// A point light limited to a cone; angles are half-angles from the axis, in radians.
-    Spot { range: f32, inner_angle: f32, outer_angle: f32 },
-}
+/// The scene's own light kinds (one type for both layers).
+pub use crate::scene::light::LightKind;
 
 /// A light in world space: it shines along `direction` (its local -Z).
 #[derive(Clone, Copy, Debug)]

@@ -3,12 +3,11 @@
 
 use super::materials::TextureUpload;
 use super::scene_input::{
-    CameraView, DrawObject, Light, LightKind, Material, MaterialId, MaterialMaps, MeshId, RenderScene, TextureId,
+    CameraView, DrawObject, Light, Material, MaterialId, MaterialMaps, MeshId, RenderScene, TextureId,
 };
 use super::scene_input::{CubeMapId, ShadowSettings, SsaoSettings};
 use super::Renderer;
 use crate::assets::{Assets, TextureData, TextureHandle};
-use crate::scene::light::LightKind as SceneLightKind;
 use crate::scene::Scene;
 use crate::vk::VkResult;
 
@@ -111,13 +110,7 @@ impl SceneGpu {
         let lights = scene
             .lights()
             .map(|l| Light {
-                kind: match l.light.kind {
-                    SceneLightKind::Directional => LightKind::Directional,
-                    SceneLightKind::Point { range } => LightKind::Point { range },
-                    SceneLightKind::Spot { range, inner_angle, outer_angle } => {
-                        LightKind::Spot { range, inner_angle, outer_angle }
-                    }
-                },
+                kind: l.light.kind,
                 position: l.position,
                 direction: l.direction,
                 color: l.light.color,

@@ -105,6 +105,10 @@ impl GlslCompiler {
         } else {
             o.set_generate_debug_info();
         }
+        // The constants shared with Rust: one source (constants.rs), defined in every shader.
+        for (name, value) in super::constants::GLSL_MACROS {
+            o.add_macro_definition(name, Some(&value.literal()));
+        }
         let (root, prefix) = (self.root.clone(), self.prefix.clone());
         o.set_include_callback(move |name, kind, includer, _depth| {
             let includer_rel = Path::new(includer.strip_prefix(prefix.as_str()).unwrap_or(includer));

@@ -3,6 +3,7 @@
 //! the run-time side of shader hot reload, `interface` what a module asks of its pipeline.
 
 pub mod compile;
+pub mod constants;
 pub mod interface;
 pub mod reload;
 

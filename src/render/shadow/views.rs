@@ -119,16 +119,16 @@ pub fn spot_view_proj(position: Vec3, direction: Vec3, outer_angle: f32, range: 
     let dir = direction.normalize_or(Vec3::NEG_Z);
     let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
     let fov = (2.0 * outer_angle).clamp(0.05, 3.0);
-    perspective(fov, 0.05, range.max(0.1)) * Mat4::look_at_rh(position, position + dir, up)
+    perspective(fov, POINT_NEAR, range.max(0.1)) * Mat4::look_at_rh(position, position + dir, up)
 }
 
-/// Near plane of point-light cube faces and spot-light maps.
-pub const POINT_NEAR: f32 = 0.05;
+/// Near plane of point-light cube faces and spot-light maps (`SHADOW_NEAR`, shared with the
+/// shaders).
+pub const POINT_NEAR: f32 = crate::shaders::constants::SHADOW_NEAR;
 
-/// Texels each point-light face is rendered past its 90 degrees on every side, so a filter
-/// centred on a receiver near a face's edge still reads that face's texels: at least the widest
-/// tent the shader uses (`SHADOW_MAX_KERNEL` in shadow.glsl) plus the gather's one.
-pub const FACE_GUARD: f32 = 9.0;
+/// Texels each point-light face is rendered past its 90 degrees on every side
+/// (`SHADOW_FACE_GUARD`: the shader's widest tent plus the gather's one texel).
+pub const FACE_GUARD: f32 = crate::shaders::constants::SHADOW_FACE_GUARD;
 
 /// Tangent of half a point-light face's field of view: 1 (90 degrees) widened by the guard band.
 pub fn face_half_tangent(size: u32) -> f32 {
