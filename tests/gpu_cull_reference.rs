@@ -18,17 +18,7 @@ use std::collections::BTreeSet;
 const W: u32 = 160;
 const H: u32 = 90;
 
-/// A small LCG (Knuth's MMIX constants): reproducible scenes without a dependency.
-struct Lcg(u64);
-impl Lcg {
-    fn unit(&mut self) -> f32 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (self.0 >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn range(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * self.unit()
-    }
-}
+use piazza::testing::Lcg;
 
 fn lit(camera: CameraView, objects: Vec<DrawObject>) -> RenderScene {
     RenderScene {

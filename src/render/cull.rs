@@ -387,17 +387,7 @@ mod tests {
         assert!(Frustum::from_view_projection(&at_origin.view_projection(16.0 / 9.0)).intersects(&b));
     }
 
-    /// A small LCG (Knuth's MMIX constants): deterministic data without a dependency.
-    struct Lcg(u64);
-    impl Lcg {
-        fn unit(&mut self) -> f32 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (self.0 >> 40) as f32 / (1u64 << 24) as f32
-        }
-        fn range(&mut self, lo: f32, hi: f32) -> f32 {
-            lo + (hi - lo) * self.unit()
-        }
-    }
+    use crate::testing::Lcg;
 
     fn random_boxes(n: usize, seed: u64) -> Vec<Aabb> {
         let mut rng = Lcg(seed);

@@ -283,14 +283,7 @@ mod tests {
     use super::*;
     use std::collections::{BTreeMap, BTreeSet};
 
-    /// A small LCG (Knuth's MMIX constants): deterministic data without a dependency.
-    struct Lcg(u64);
-    impl Lcg {
-        fn next(&mut self, n: u32) -> u32 {
-            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((self.0 >> 33) % u64::from(n)) as u32
-        }
-    }
+    use crate::testing::Lcg;
 
     fn ids(pass: u32, pipeline: u32, material: u32, mesh: u32) -> KeyIds {
         KeyIds { pass, pipeline, material, mesh }
@@ -303,9 +296,9 @@ mod tests {
         let mut list = DrawList::new();
         let mut all = Vec::new();
         for draw in 0..n as u32 {
-            let material = rng.next(64);
-            let id = ids(1, material % 8, material, rng.next(100));
-            let key = SortKey::opaque(id, 0.5 + rng.next(10_000) as f32 * 0.01);
+            let material = rng.below(64);
+            let id = ids(1, material % 8, material, rng.below(100));
+            let key = SortKey::opaque(id, 0.5 + rng.below(10_000) as f32 * 0.01);
             list.push(key.expect("ids fit"), draw);
             all.push(id);
         }
@@ -393,8 +386,8 @@ mod tests {
         let mut list = DrawList::new();
         let mut depths = Vec::new();
         for draw in 0..2000u32 {
-            let depth = 0.1 + rng.next(100_000) as f32 * 0.01;
-            let id = ids(2, rng.next(8), rng.next(64), rng.next(50));
+            let depth = 0.1 + rng.below(100_000) as f32 * 0.01;
+            let id = ids(2, rng.below(8), rng.below(64), rng.below(50));
             let key = if draw % 3 == 0 { SortKey::translucent(id, depth) } else { SortKey::opaque(id, depth) };
             list.push(key.expect("ids fit"), draw);
             depths.push(depth);
@@ -421,7 +414,7 @@ mod tests {
         let keys: Vec<Option<SortKey>> = (0..3200)
             .map(|d| {
                 let id = all.get(d).copied().unwrap_or(ids(1, 7, 63, 99));
-                (rng.next(10) != 0).then(|| SortKey::opaque(id, 1.0 + rng.next(5000) as f32 * 0.1).expect("fits"))
+                (rng.below(10) != 0).then(|| SortKey::opaque(id, 1.0 + rng.below(5000) as f32 * 0.1).expect("fits"))
             })
             .collect();
         list.rebuild(&keys);

@@ -5,9 +5,9 @@
 use super::ibl::{EnvironmentId, IblDesc, IblState};
 use super::materials::{Materials, TextureUpload};
 use super::mesh_pool::{MeshPool, PooledMesh};
-use super::scene_input::{CubeMapId, Material, MaterialId, MeshId, TextureId};
+use super::scene_input::{CubeMapId, MeshId};
 use crate::assets::environment::EnvironmentImage;
-use crate::assets::{MeshData, SamplerDesc};
+use crate::assets::MeshData;
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, VkError, VkResult};
 use ash::vk;
@@ -48,26 +48,6 @@ impl GpuScene {
 
     pub fn mesh(&self, id: MeshId) -> Option<&PooledMesh> {
         self.meshes.get(id)
-    }
-
-    pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
-        self.materials.add_texture(texture)
-    }
-
-    /// Uploads a texture that materials sample through `sampler` (glTF wrap and filter modes);
-    /// with `gpu_mips`, `texture` is level 0 only and the mip chain is built on the GPU.
-    pub fn add_texture_sampled(
-        &mut self,
-        texture: &TextureUpload,
-        sampler: &SamplerDesc,
-        gpu_mips: bool,
-    ) -> VkResult<TextureId> {
-        self.materials.add_texture_sampled(texture, sampler, gpu_mips)
-    }
-
-    /// Makes a material's descriptor set (once, at load: a steady frame writes none).
-    pub fn add_material(&mut self, name: &str, material: &Material) -> VkResult<MaterialId> {
-        self.materials.add_material(name, material)
     }
 
     /// Uploads a six-face cube map (each level holds the faces +X, -X, +Y, -Y, +Z, -Z back to

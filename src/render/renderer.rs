@@ -158,13 +158,14 @@ impl Renderer {
         self.targets.extent
     }
 
-    /// Adds `mesh` to the mesh pool and returns the id draws refer to it by. The upload waits
-    /// for [`Renderer::flush_uploads`] or the next frame, so a scene's meshes go in one submit.
+    // Scene resources: each forwards to `GpuScene` (see its methods for what they do).
+
+    /// [`GpuScene::add_mesh`]: queued, uploaded with the next flush or frame.
     pub fn add_mesh(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
         self.scene.add_mesh(mesh)
     }
 
-    /// Uploads every mesh added since the last flush (one staging buffer, one submit).
+    /// [`GpuScene::flush_uploads`].
     pub fn flush_uploads(&mut self) -> VkResult<()> {
         self.scene.flush_uploads()
     }
@@ -173,39 +174,26 @@ impl Renderer {
         self.scene.mesh(id)
     }
 
-    /// Whether the wireframe's line-list fallback has built its edge lists (not at load: only
-    /// once a frame draws it).
-    pub fn wireframe_edges_built(&self) -> bool {
-        self.passes.debug.wireframe_edges_built()
-    }
-
     /// The shared vertex and index buffers every mesh lives in.
     pub fn mesh_pool(&self) -> &MeshPool {
         &self.scene.meshes
     }
 
     pub fn add_texture(&mut self, texture: &TextureUpload) -> VkResult<TextureId> {
-        self.scene.add_texture(texture)
+        self.scene.materials.add_texture(texture)
     }
 
-    /// Uploads a texture that materials sample through `sampler` (glTF wrap and filter modes);
-    /// with `gpu_mips`, `texture` is level 0 only and the mip chain is built on the GPU.
-    pub fn add_texture_sampled(
-        &mut self,
-        texture: &TextureUpload,
-        sampler: &SamplerDesc,
-        gpu_mips: bool,
-    ) -> VkResult<TextureId> {
-        self.scene.add_texture_sampled(texture, sampler, gpu_mips)
+    /// [`super::materials::Materials::add_texture_sampled`].
+    pub fn add_texture_sampled(&mut self, t: &TextureUpload, s: &SamplerDesc, gpu_mips: bool) -> VkResult<TextureId> {
+        self.scene.materials.add_texture_sampled(t, s, gpu_mips)
     }
 
-    /// Uploads a six-face cube map for use as a skybox ([`GpuScene::add_cube_map`]).
+    /// [`GpuScene::add_cube_map`].
     pub fn add_cube_map(&mut self, texture: &TextureUpload) -> VkResult<CubeMapId> {
         self.scene.add_cube_map(texture)
     }
 
-    /// Precomputes an HDR environment for image-based lighting (GPU compute, waited for; its
-    /// timings are one-off reports, [`IblState::one_off_reports`]).
+    /// [`GpuScene::add_environment`].
     pub fn add_environment(&mut self, image: &EnvironmentImage, desc: &IblDesc) -> VkResult<EnvironmentId> {
         self.scene.add_environment(image, desc)
     }
@@ -220,9 +208,15 @@ impl Renderer {
         self.scene.materials.edit(id, params)
     }
 
-    /// Makes a material's descriptor set (once, at load: a steady frame writes none).
+    /// [`super::materials::Materials::add_material`]: the material's set, made once.
     pub fn add_material(&mut self, name: &str, material: &Material) -> VkResult<MaterialId> {
-        self.scene.add_material(name, material)
+        self.scene.materials.add_material(name, material)
+    }
+
+    /// Whether the wireframe's line-list fallback has built its edge lists (not at load: only
+    /// once a frame draws it).
+    pub fn wireframe_edges_built(&self) -> bool {
+        self.passes.debug.wireframe_edges_built()
     }
 
     /// Shader hot reload: makes each shader stand for its new SPIR-V and rebuilds the pipelines

@@ -5,11 +5,13 @@
 pub mod golden;
 pub mod gpu;
 pub mod pixels;
+pub mod random;
 pub mod stress;
 
 pub use golden::{assert_golden, GoldenTolerance};
 pub use gpu::{GpuTest, Rendered};
 pub use pixels::LinearImage;
+pub use random::Lcg;
 
 use std::path::{Path, PathBuf};
 
