@@ -7,13 +7,14 @@
 #define BINDING_CULL_BUCKETS 2
 #define BINDING_CULL_COMMANDS 3
 #define BINDING_CULL_COUNTS 4
+#define BINDING_CULL_MODELS 5
 #define CULL_GROUP_SIZE 64
 // An object in no camera bucket (blended: the forward pass sorts those on the CPU).
 #define CULL_NO_BUCKET 0xFFFFFFFFu
 
 struct CullObject {
-    vec4 aabb_min;          // world bounds (the CPU culler's boxes)
-    vec4 aabb_max;
+    vec4 local_center;      // the mesh's local box: centre and half extent (x < 0: empty)
+    vec4 local_extent;
     uvec4 draw;             // x first index in the mesh pool, y index count, z vertex offset (int bits), w camera bucket
 };
 

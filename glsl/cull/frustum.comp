@@ -2,6 +2,7 @@
 // cull/frustum: every object against one view's six planes (workgroup y = the view), appending
 // a draw command for each survivor to its bucket. The test is src/render/cull.rs's p-vertex
 // test written term for term (`precise`, so no fused multiply-add changes a borderline answer).
+#include "../common/shared.glsl"
 #include "../common/cull.glsl"
 
 layout(local_size_x = CULL_GROUP_SIZE) in;
@@ -10,6 +11,8 @@ layout(set = 0, binding = BINDING_CULL_VIEWS, std430) readonly buffer Views { Cu
 layout(set = 0, binding = BINDING_CULL_BUCKETS, std430) readonly buffer Buckets { CullBucket buckets[]; };
 layout(set = 0, binding = BINDING_CULL_COMMANDS, std430) writeonly buffer Commands { DrawCommand commands[]; };
 layout(set = 0, binding = BINDING_CULL_COUNTS, std430) buffer Counts { uint counts[]; };
+// The frame's per-object matrices (the frame set's objects buffer): the model matrix places the box.
+layout(set = 0, binding = BINDING_CULL_MODELS, std430) readonly buffer Models { ObjectData models[]; };
 layout(push_constant) uniform Push {
     uint object_count;
     uint bucket_count;      // counts[bucket_count] sums the camera's triangles
@@ -40,8 +43,18 @@ void main() {
         }
         bucket += o.draw.w;
     }
-    vec3 lo = o.aabb_min.xyz, hi = o.aabb_max.xyz;
-    // Empty boxes are culled; NaN bounds count as non-empty, as on the CPU.
+    if (o.local_extent.x < 0.0) {
+        return; // an empty box (or no mesh) draws nothing
+    }
+    // The world box as Aabb::transformed computes it (centre through M, extent through |M|),
+    // operation for operation, so it is the CPU culler's box to the bit.
+    mat4 m = models[i].model;
+    vec3 c = o.local_center.xyz, e = o.local_extent.xyz;
+    precise vec3 center = ((m[0].xyz * c.x + m[1].xyz * c.y) + m[2].xyz * c.z) + m[3].xyz;
+    precise vec3 extent = (abs(m[0].xyz) * e.x + abs(m[1].xyz) * e.y) + abs(m[2].xyz) * e.z;
+    precise vec3 lo = center - extent;
+    precise vec3 hi = center + extent;
+    // NaN bounds count as non-empty, as on the CPU.
     bool visible = !(lo.x > hi.x) && !(lo.y > hi.y) && !(lo.z > hi.z);
     for (int p = 0; p < 6 && visible; p++) {
         visible = !outside(view.planes[p], lo, hi);

@@ -236,6 +236,14 @@ impl AabbSoa {
         self.max_z.push(b.max.z);
     }
 
+    /// Replaces box `i` (ignored beyond the end).
+    pub fn set(&mut self, i: usize, b: &Aabb) {
+        if i < self.len() {
+            (self.min_x[i], self.min_y[i], self.min_z[i]) = (b.min.x, b.min.y, b.min.z);
+            (self.max_x[i], self.max_y[i], self.max_z[i]) = (b.max.x, b.max.y, b.max.z);
+        }
+    }
+
     pub fn get(&self, i: usize) -> Option<Aabb> {
         let (&x0, &y0, &z0) = (self.min_x.get(i)?, self.min_y.get(i)?, self.min_z.get(i)?);
         let (&x1, &y1, &z1) = (self.max_x.get(i)?, self.max_y.get(i)?, self.max_z.get(i)?);

@@ -2,6 +2,7 @@
 //! (uniforms, lights, per-object data) with the descriptor set that points at them.
 
 use super::gpu_types::{FrameUniforms, GpuLight, ObjectData, ShadowView};
+use super::object_store::SlotWrites;
 use super::present::PresentTarget;
 use crate::vk::command::{CommandPool, Fence, Semaphore};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
@@ -172,14 +173,14 @@ impl FrameResources {
         device: &Arc<Device>,
         uniforms: &FrameUniforms,
         lights: &[GpuLight],
-        objects: &[ObjectData],
+        (objects, only): (&[ObjectData], SlotWrites),
         shadow_views: &[ShadowView],
         light_tiles: &[u32],
     ) -> VkResult<()> {
         let index = self.index;
         let mut grown = false;
         grown |= fit(device, &mut self.lights, index, "lights", bytemuck::cast_slice(lights))?;
-        grown |= fit(device, &mut self.objects, index, "objects", bytemuck::cast_slice(objects))?;
+        grown |= super::gpu_cull::write_objects(device, &mut self.objects, objects, only)?;
         grown |= fit(device, &mut self.shadow_views, index, "shadow views", bytemuck::cast_slice(shadow_views))?;
         grown |= fit(device, &mut self.light_tiles, index, "light tiles", bytemuck::cast_slice(light_tiles))?;
         if grown {
@@ -210,7 +211,8 @@ impl FrameResources {
 pub struct FrameData<'a> {
     pub uniforms: &'a FrameUniforms,
     pub lights: &'a [GpuLight],
-    pub objects: &'a [ObjectData],
+    /// Every object's matrices, and which of them this slot lacks (`None`: all).
+    pub objects: (&'a [ObjectData], SlotWrites<'a>),
     pub shadow_views: &'a [ShadowView],
     /// `LightTiles::words`.
     pub light_tiles: &'a [u32],

@@ -1,26 +1,26 @@
-//! A frame's CPU preparation, before anything is recorded: per-object data, frustum culling,
-//! the sorted draw list, the shadow plan, the GPU lights and their screen tiles. The lists are
-//! kept between frames and reused (no per-frame allocation once warm).
+//! A frame's CPU preparation, before anything is recorded: frustum culling, the sorted draw
+//! list, the shadow plan, the GPU lights and their screen tiles. The lists are kept between
+//! frames and reused (no per-frame allocation once warm). Per-object data (matrices, world
+//! boxes) is kept in [`super::object_store::ObjectStore`], written only as objects change; with
+//! GPU culling only the blended objects are culled and sorted here, so the work does not grow
+//! with the opaque objects.
 
-use super::cull::{AabbSoa, Frustum};
+use super::cull::Frustum;
 use super::draw_list::{DrawList, KeyIds, SortKey};
 use super::gbuffer::MeshDraw;
 use super::gpu_scene::GpuScene;
-use super::gpu_types::{GpuLight, ObjectData, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
+use super::gpu_types::{GpuLight, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
 use super::light_tiles::LightTiles;
 use super::pipelines::{MeshPass, PipelineKey};
 use super::scene_input::{Light, LightKind, RenderScene};
 use super::shadow::plan::{plan_shadows, ShadowPlan, MAX_2D_LAYERS, MAX_POINT_SHADOWS};
-use crate::assets::Aabb;
 use crate::vk::{VkError, VkResult};
 use ash::vk;
 use glam::Vec4;
 use std::time::Instant;
 
 pub struct FramePrep {
-    pub objects: Vec<ObjectData>,
-    /// The world AABB of every object, by object index (what the culler tested).
-    pub boxes: AabbSoa,
+    /// Indices into `candidates` of the draws that survive culling.
     visible: Vec<u32>,
     keys: Vec<Option<SortKey>>,
     candidates: Vec<MeshDraw>,
@@ -48,8 +48,6 @@ pub struct FramePrep {
 impl Default for FramePrep {
     fn default() -> FramePrep {
         FramePrep {
-            objects: Vec::new(),
-            boxes: AabbSoa::default(),
             visible: Vec::new(),
             keys: Vec::new(),
             candidates: Vec::new(),
@@ -88,24 +86,29 @@ impl FramePrep {
     ) -> VkResult<()> {
         let started = Instant::now();
         let aspect = extent.width as f32 / extent.height.max(1) as f32;
-        self.objects.clear();
-        self.objects.extend(scene.objects.iter().map(|o| ObjectData::new(o.world)));
-
-        self.boxes.clear();
-        for object in &scene.objects {
-            let bounds = gpu.mesh(object.mesh).map_or(Aabb::EMPTY, |m| m.aabb);
-            self.boxes.push(&bounds.transformed(&object.world));
-        }
+        // The debug view draws boxes and counts for every object, so it takes the full path.
+        let blended_only = gpu_culled && !scene.debug.is_active();
+        let store = &gpu.objects;
+        let boxes = &store.boxes;
+        // The camera's frustum, or the one the debug view froze.
+        let frustum = Frustum::from_view_projection(&scene.debug.culling_view_projection(&scene.camera, aspect));
+        self.build_candidates(scene, gpu, blended_only)?;
         self.visible.clear();
-        if self.culling {
-            // The camera's frustum, or the one the debug view froze.
-            let view_proj = scene.debug.culling_view_projection(&scene.camera, aspect);
-            Frustum::from_view_projection(&view_proj).visible_indices(&self.boxes, &mut self.visible);
+        if blended_only {
+            let candidates = &self.candidates;
+            let visible = (0..candidates.len() as u32).filter(|&c| {
+                let object = candidates[c as usize].object as usize;
+                boxes.get(object).is_some_and(|b| frustum.intersects(&b))
+            });
+            self.visible.extend(visible);
+        } else if self.culling {
+            frustum.visible_indices(boxes, &mut self.visible);
         } else {
             self.visible.extend(0..scene.objects.len() as u32);
         }
 
-        self.plan_shadows(scene, aspect);
+        self.shadow_plan = plan_shadows(scene, aspect, &store.bounds());
+        self.report_dropped_shadows();
         let filter = scene.shadows.filter;
         self.lights.clear();
         self.lights.extend(
@@ -114,18 +117,16 @@ impl FramePrep {
         let view_proj = scene.camera.view_projection(aspect);
         self.light_tiles.bin(&self.lights, &view_proj, extent, self.light_culling);
 
-        self.sort_draws(scene, gpu, gpu_culled && !scene.debug.is_active())?;
+        self.sort_draws(scene)?;
         // With GPU culling, the opaque objects' culled count arrives with the read-back.
-        let tested_here = if gpu_culled { self.blended_candidates() } else { scene.objects.len() };
+        let tested_here = if gpu_culled { store.buckets.blended.len() } else { scene.objects.len() };
         let kept = if gpu_culled { self.draws.len() - self.forward_start } else { self.visible.len() };
         self.culled = tested_here.saturating_sub(kept) as u32;
         self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(())
     }
 
-    fn plan_shadows(&mut self, scene: &RenderScene, aspect: f32) {
-        let bounds = (0..self.boxes.len()).filter_map(|i| self.boxes.get(i)).fold(Aabb::EMPTY, |b, a| b.union(&a));
-        self.shadow_plan = plan_shadows(scene, aspect, &bounds);
+    fn report_dropped_shadows(&mut self) {
         if self.shadow_plan.dropped > 0 && !self.shadows_dropped_reported {
             log::warn!(
                 "{} shadowed light(s) beyond the limits ({} shadow-map layers, {} point-light cubes) are lit without shadows",
@@ -137,18 +138,12 @@ impl FramePrep {
         }
     }
 
-    fn blended_candidates(&self) -> usize {
-        self.candidates.iter().filter(|d| d.pipeline.pass == MeshPass::Forward).count()
-    }
-
-    /// The visible objects' draws in pipeline, material, mesh and depth order (only the
-    /// blended ones with `blended_only`).
-    fn sort_draws(&mut self, scene: &RenderScene, gpu: &GpuScene, blended_only: bool) -> VkResult<()> {
-        let view = scene.camera.view();
-        self.keys.clear();
-        self.keys.resize(scene.objects.len(), None);
+    /// Every object as a draw (`candidates[i].object == i`), or with `blended_only` just the
+    /// blended ones (the GPU culls the rest), from the store's cached bucket assignment.
+    fn build_candidates(&mut self, scene: &RenderScene, gpu: &GpuScene, blended_only: bool) -> VkResult<()> {
         self.candidates.clear();
-        for (index, object) in scene.objects.iter().enumerate() {
+        let draw = |index: usize| -> VkResult<MeshDraw> {
+            let object = &scene.objects[index];
             let (material, _) = gpu.materials.get(object.material).ok_or_else(|| VkError::Unknown {
                 kind: "material",
                 id: format!("{} (named by object {index})", object.material.0),
@@ -158,7 +153,7 @@ impl FramePrep {
             let pipeline =
                 PipelineKey { pass, shader: material.shader, cull: material.cull, wireframe: material.wireframe };
             let (first_index, index_count) = object.index_range.unwrap_or((0, 0));
-            self.candidates.push(MeshDraw {
+            Ok(MeshDraw {
                 object: index as u32,
                 mesh: object.mesh,
                 material: object.material,
@@ -166,12 +161,25 @@ impl FramePrep {
                 mirrored: object.world.determinant() < 0.0,
                 first_index,
                 index_count,
-            });
-        }
+            })
+        };
         if blended_only {
-            let candidates = &self.candidates;
-            self.visible.retain(|&i| candidates[i as usize].pipeline.pass == MeshPass::Forward);
+            for &i in &gpu.objects.buckets.blended {
+                self.candidates.push(draw(i as usize)?);
+            }
+        } else {
+            for i in 0..scene.objects.len() {
+                self.candidates.push(draw(i)?);
+            }
         }
+        Ok(())
+    }
+
+    /// The visible candidates' draws in pipeline, material, mesh and depth order.
+    fn sort_draws(&mut self, scene: &RenderScene) -> VkResult<()> {
+        let view = scene.camera.view();
+        self.keys.clear();
+        self.keys.resize(self.candidates.len(), None);
         for &i in &self.visible {
             let draw = &self.candidates[i as usize];
             let ids = KeyIds {
@@ -180,7 +188,7 @@ impl FramePrep {
                 material: draw.material.0 as u32,
                 mesh: draw.mesh.0 as u32,
             };
-            let depth = -view.transform_point3(scene.objects[i as usize].world.w_axis.truncate()).z;
+            let depth = -view.transform_point3(scene.objects[draw.object as usize].world.w_axis.truncate()).z;
             let key = if draw.pipeline.pass == MeshPass::Forward {
                 SortKey::translucent(ids, depth)
             } else {

@@ -45,6 +45,11 @@ impl FrameSlots {
         })
     }
 
+    /// How many frames may be in flight (the number of slots).
+    pub fn len(&self) -> usize {
+        self.frames.len()
+    }
+
     /// The layout of every slot's frame set (set 0 of the passes' pipelines).
     pub fn set_layout(&self) -> &DescriptorSetLayout {
         &self.layout

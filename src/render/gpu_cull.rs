@@ -6,7 +6,10 @@
 //!
 //! Buffers, one set per frame in flight (the GPU of frame N may still read slot N's commands
 //! while the CPU fills slot N+1):
-//! - objects (`CullObject`, host-written): world box, mesh-pool range, camera bucket;
+//! - objects (`CullObject`, host-written, only the objects that changed since the slot's last
+//!   frame: see object_store.rs): local box, mesh-pool range, camera bucket;
+//! - models: the frame slot's `ObjectData` buffer, whose model matrices place the boxes (the
+//!   world boxes are computed here, not on the CPU);
 //! - views (`CullView`): the camera (view 0, bucketed by object) then each shadow view;
 //! - buckets (`CullBucket`): where each bucket's commands begin and how many fit;
 //! - commands (`DrawCommand`, GPU-only): written by the shader, read by the indirect draws;
@@ -17,12 +20,11 @@
 //! the fill to the shader's atomics; the shader's writes of commands and counts to the indirect
 //! draws' reads (`DRAW_INDIRECT`).
 
-use super::cull::{AabbSoa, Frustum};
-use super::gpu_types::{CullBucket, CullObject, CullView, DrawCommand, ShadowView};
-use super::materials::Materials;
-use super::mesh_pool::MeshPool;
-use super::pipelines::{MeshPass, PipelineKey};
-use super::scene_input::{MaterialId, RenderScene};
+use super::cull::Frustum;
+use super::gpu_types::{CullBucket, CullView, DrawCommand, ShadowView};
+use super::object_store::ObjectStore;
+use super::pipelines::PipelineKey;
+use super::scene_input::MaterialId;
 use crate::shaders;
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess};
 use crate::vk::compute::ComputePipeline;
@@ -30,7 +32,7 @@ use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Wri
 use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
 use crate::vk::{Buffer, BufferDesc, Device, VkError, VkResult};
 use ash::vk;
-use glam::{Mat4, UVec4, Vec4};
+use glam::{Mat4, UVec4};
 use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
@@ -38,7 +40,7 @@ use std::sync::Arc;
 const GROUP_SIZE: u32 = 64;
 /// An object drawn by no camera bucket (`CULL_NO_BUCKET`): blended, sorted on the CPU instead.
 pub const NO_BUCKET: u32 = u32::MAX;
-const BINDINGS: [u32; 5] = [0, 1, 2, 3, 4];
+const BINDINGS: [u32; 6] = [0, 1, 2, 3, 4, 5];
 
 /// How draws are culled: on the GPU (indirect draws), on the CPU (sorted draw list), or not.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -111,6 +113,8 @@ struct Slot {
     buckets: Buffer,
     commands: Buffer,
     counts: Buffer,
+    /// The `ObjectData` buffer bound as the models (the frame slot's, which it may replace).
+    models: (vk::Buffer, u64),
     set: vk::DescriptorSet,
     /// What this slot's last recorded frame dispatched: (tested objects, buckets, camera
     /// buckets), for reading its counts back.
@@ -124,12 +128,11 @@ pub struct GpuCull {
     _pool: DescriptorPool,
     slots: Vec<Slot>,
     /// This frame's data, built by `prepare` (scratch reused across frames).
-    objects: Vec<CullObject>,
+    /// Objects this frame tests (every object of the store).
+    objects: u32,
     views: Vec<CullView>,
     buckets: Vec<CullBucket>,
     camera_buckets: Vec<CameraBucket>,
-    /// Per (material, mirrored), the camera bucket, or [`NO_BUCKET`].
-    bucket_of: Vec<u32>,
     /// Objects in some camera bucket this frame.
     tested: u32,
     device: Arc<Device>,
@@ -153,7 +156,7 @@ impl GpuCull {
             "gpu cull",
             &BINDINGS.map(|b| (b, T::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE)),
         )?;
-        let pool = DescriptorPool::new(device, "gpu cull", frames as u32, &[(T::STORAGE_BUFFER, 5 * frames as u32)])?;
+        let pool = DescriptorPool::new(device, "gpu cull", frames as u32, &[(T::STORAGE_BUFFER, 6 * frames as u32)])?;
         let layout = PipelineLayout::new(device, "gpu cull", &[set_layout.raw], 16)?;
         let pipeline = ComputePipeline::new(device, "cull/frustum", &layout, &shaders::CULL_FRUSTUM_COMP)?;
         let mut slots = Vec::new();
@@ -174,10 +177,10 @@ impl GpuCull {
                     indirect | vk::BufferUsageFlags::TRANSFER_DST,
                     MemoryLocation::GpuToCpu,
                 )?,
+                models: (vk::Buffer::null(), 0),
                 set: pool.allocate(&set_layout, &format!("gpu cull {i}"))?,
                 recorded: None,
             };
-            write_set(device, &slot);
             slots.push(slot);
         }
         Ok(GpuCull {
@@ -186,11 +189,10 @@ impl GpuCull {
             _set_layout: set_layout,
             _pool: pool,
             slots,
-            objects: Vec::new(),
+            objects: 0,
             views: Vec::new(),
             buckets: Vec::new(),
             camera_buckets: Vec::new(),
-            bucket_of: Vec::new(),
             tested: 0,
             device: device.clone(),
         })
@@ -206,60 +208,35 @@ impl GpuCull {
         &self.camera_buckets
     }
 
-    /// Builds this frame's objects, views and buckets and writes them into `slot`'s buffers:
-    /// `boxes` are the objects' world boxes, `camera` the view-projection culled against (the
-    /// camera's, or the frozen one), `shadow_views` one view each.
-    #[allow(clippy::too_many_arguments)]
+    /// Writes this frame's views and buckets into `slot`'s buffers, and the objects `store`
+    /// says the slot lacks: `camera` is the view-projection culled against (the camera's, or
+    /// the frozen one), `shadow_views` one view each, `models` the slot's `ObjectData` buffer
+    /// (the frame set's objects) whose model matrices place each object's box.
     pub fn prepare(
         &mut self,
         slot: usize,
-        scene: &RenderScene,
-        boxes: &AabbSoa,
-        meshes: &MeshPool,
-        materials: &Materials,
+        store: &ObjectStore,
+        models: &Buffer,
         camera: &Mat4,
         shadow_views: &[ShadowView],
     ) -> VkResult<()> {
-        self.assign_buckets(scene, materials)?;
-        let n = scene.objects.len();
+        let n = store.len() as u32;
+        self.objects = n;
+        self.tested = store.buckets.tested;
+        self.camera_buckets.clear();
+        self.camera_buckets.extend_from_slice(&store.buckets.camera);
         // Commands: each camera bucket has room for its objects, each shadow view for all.
         self.buckets.clear();
         let mut first = 0u32;
-        let mut sizes = vec![0u32; self.camera_buckets.len()];
-        for o in &self.objects {
-            if o.draw.w != NO_BUCKET {
-                sizes[o.draw.w as usize] += 1;
-            }
-        }
-        for &capacity in &sizes {
+        for &capacity in &store.buckets.sizes {
             self.buckets.push(CullBucket { first_command: first, capacity, ..CullBucket::default() });
             first += capacity;
         }
         for _ in shadow_views {
-            self.buckets.push(CullBucket { first_command: first, capacity: n as u32, ..CullBucket::default() });
+            self.buckets.push(CullBucket { first_command: first, capacity: n, ..CullBucket::default() });
             first = first
-                .checked_add(n as u32)
+                .checked_add(n)
                 .ok_or_else(|| VkError::Limit { what: "gpu cull".into(), limit: "2^32 draw commands" })?;
-        }
-        for (i, object) in scene.objects.iter().enumerate() {
-            let mesh = meshes.get(object.mesh);
-            let bounds = boxes.get(i).unwrap_or(crate::assets::Aabb::EMPTY);
-            let o = &mut self.objects[i];
-            o.aabb_min = bounds.min.extend(0.0);
-            o.aabb_max = bounds.max.extend(0.0);
-            let (first_index, count, vertex_offset) = match (mesh, object.index_range) {
-                (Some(m), Some((f, c))) => (m.first_index + f, c, m.vertex_offset),
-                (Some(m), None) => (m.first_index, m.index_count, m.vertex_offset),
-                // No such mesh: an empty box draws nothing, as the CPU path skips it.
-                (None, _) => (0, 0, 0),
-            };
-            if mesh.is_none() {
-                o.aabb_min = Vec4::splat(1.0);
-                o.aabb_max = Vec4::splat(-1.0);
-            }
-            o.draw.x = first_index;
-            o.draw.y = count;
-            o.draw.z = vertex_offset as u32;
         }
         self.views.clear();
         self.views
@@ -269,71 +246,17 @@ impl GpuCull {
             let planes = Frustum::from_view_projection(&v.view_proj).planes;
             self.views.push(CullView { planes, params: UVec4::new(shadow_base + k as u32, 0, 0, 0) });
         }
-        self.upload(slot, first as u64)
+        self.upload(slot, first as u64, store, models)
     }
 
-    /// Sorts the scene's opaque (material, mirrored) pairs into camera buckets by pipeline then
-    /// material, and writes each object's bucket into `self.objects`.
-    fn assign_buckets(&mut self, scene: &RenderScene, materials: &Materials) -> VkResult<()> {
-        self.objects.clear();
-        self.objects.resize(scene.objects.len(), CullObject::default());
-        self.bucket_of.clear();
-        let mut used: Vec<CameraBucket> = Vec::new();
-        let mut pipeline_of = Vec::new();
-        for (i, object) in scene.objects.iter().enumerate() {
-            let m = object.material.0;
-            if pipeline_of.len() <= m {
-                pipeline_of.resize(m + 1, None);
-                self.bucket_of.resize(2 * (m + 1), NO_BUCKET);
-            }
-            if pipeline_of[m].is_none() {
-                let (material, _) = materials
-                    .get(object.material)
-                    .ok_or_else(|| VkError::Unknown { kind: "material", id: format!("{m} (named by object {i})") })?;
-                let pass = if material.blend { MeshPass::Forward } else { MeshPass::GBuffer };
-                pipeline_of[m] = Some(PipelineKey {
-                    pass,
-                    shader: material.shader,
-                    cull: material.cull,
-                    wireframe: material.wireframe,
-                });
-            }
-            let Some(pipeline) = pipeline_of[m] else { continue };
-            if pipeline.pass == MeshPass::Forward {
-                self.objects[i].draw.w = NO_BUCKET;
-                continue;
-            }
-            let mirrored = object.world.determinant() < 0.0;
-            let key = 2 * m + usize::from(mirrored);
-            if self.bucket_of[key] == NO_BUCKET {
-                self.bucket_of[key] = used.len() as u32;
-                used.push(CameraBucket { pipeline, material: object.material, mirrored });
-            }
-            self.objects[i].draw.w = self.bucket_of[key];
-        }
-        // Draw order: pipeline, then material (then winding), as the CPU's sort keys order them.
-        let mut order: Vec<usize> = (0..used.len()).collect();
-        order.sort_by_key(|&b| (used[b].pipeline.ordinal(), used[b].material.0, used[b].mirrored));
-        let mut rank = vec![0u32; used.len()];
-        for (r, &b) in order.iter().enumerate() {
-            rank[b] = r as u32;
-        }
-        self.camera_buckets = order.iter().map(|&b| used[b]).collect();
-        self.tested = 0;
-        for o in &mut self.objects {
-            if o.draw.w != NO_BUCKET {
-                o.draw.w = rank[o.draw.w as usize];
-                self.tested += 1;
-            }
-        }
-        Ok(())
-    }
-
-    fn upload(&mut self, slot: usize, commands: u64) -> VkResult<()> {
+    fn upload(&mut self, slot: usize, commands: u64, store: &ObjectStore, models: &Buffer) -> VkResult<()> {
         let device = self.device.clone();
         let s = &mut self.slots[slot];
-        let mut grown = false;
-        grown |= fit(&device, &mut s.objects, bytemuck::cast_slice(&self.objects))?;
+        let mut grown = write_objects(&device, &mut s.objects, &store.cull, store.writes(slot))?;
+        if s.models != (models.raw, models.size) {
+            s.models = (models.raw, models.size);
+            grown = true;
+        }
         grown |= fit(&device, &mut s.views, bytemuck::cast_slice(&self.views))?;
         grown |= fit(&device, &mut s.buckets, bytemuck::cast_slice(&self.buckets))?;
         let command_bytes = commands * size_of::<DrawCommand>() as u64;
@@ -377,7 +300,7 @@ impl GpuCull {
         let d = &device.raw;
         let s = &mut self.slots[slot];
         let views = self.views.len() as u32;
-        let objects = self.objects.len() as u32;
+        let objects = self.objects;
         let count_bytes = (self.buckets.len() as u64 + 1) * 4;
         cmd_barriers(
             d,
@@ -519,11 +442,44 @@ impl GpuCull {
 
 fn write_set(device: &Device, s: &Slot) {
     let write = |binding, b: &Buffer| Write::StorageBuffer { binding, buffer: b.raw, range: b.size };
+    let (models, models_size) = s.models;
     update_set(
         device,
         s.set,
-        &[write(0, &s.objects), write(1, &s.views), write(2, &s.buckets), write(3, &s.commands), write(4, &s.counts)],
+        &[
+            write(0, &s.objects),
+            write(1, &s.views),
+            write(2, &s.buckets),
+            write(3, &s.commands),
+            write(4, &s.counts),
+            Write::StorageBuffer { binding: 5, buffer: models, range: models_size },
+        ],
     );
+}
+
+/// Writes the objects `only` lists (`None`: all) into the host-visible buffer `b`, replacing it
+/// with one of the next power-of-two size first, and then writing all, when they do not fit;
+/// true when replaced (the set must be rewritten).
+pub fn write_objects<T: bytemuck::Pod>(
+    device: &Arc<Device>,
+    b: &mut Buffer,
+    all: &[T],
+    only: Option<&[u32]>,
+) -> VkResult<bool> {
+    let bytes: &[u8] = bytemuck::cast_slice(all);
+    let Some(only) = only.filter(|_| bytes.len() as u64 <= b.size) else {
+        return fit(device, b, bytes);
+    };
+    let mapped = b.mapped_mut()?;
+    let size = size_of::<T>();
+    for &i in only {
+        let at = i as usize * size;
+        // Within `all`, so within the buffer (it holds at least `bytes`).
+        if let (Some(src), Some(dst)) = (bytes.get(at..at + size), mapped.get_mut(at..at + size)) {
+            dst.copy_from_slice(src);
+        }
+    }
+    Ok(false)
 }
 
 /// Writes `bytes` into the host-visible storage buffer `b`, replacing it with one of the next

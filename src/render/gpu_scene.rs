@@ -5,7 +5,8 @@
 use super::ibl::{EnvironmentId, IblDesc, IblState};
 use super::materials::{Materials, TextureUpload};
 use super::mesh_pool::{MeshPool, PooledMesh};
-use super::scene_input::{CubeMapId, Material, MaterialId, MeshId, TextureId};
+use super::object_store::ObjectStore;
+use super::scene_input::{CubeMapId, Material, MaterialId, MeshId, RenderScene, TextureId};
 use crate::assets::environment::EnvironmentImage;
 use crate::assets::{MeshData, SamplerDesc};
 use crate::vk::upload::upload_image;
@@ -21,6 +22,8 @@ pub struct GpuScene {
     cube_maps: Vec<Image>,
     /// HDR environments precomputed for image-based lighting.
     pub ibl: IblState,
+    /// The objects as the frame slots' buffers hold them (CPU copies and what each slot lacks).
+    pub objects: ObjectStore,
     device: Arc<Device>,
 }
 
@@ -31,6 +34,7 @@ impl GpuScene {
             materials: Materials::new(device)?,
             cube_maps: Vec::new(),
             ibl: IblState::new(device)?,
+            objects: ObjectStore::default(),
             device: device.clone(),
         })
     }
@@ -44,6 +48,12 @@ impl GpuScene {
     /// Uploads every mesh added since the last flush (one staging buffer, one submit).
     pub fn flush_uploads(&mut self) -> VkResult<()> {
         self.meshes.flush()
+    }
+
+    /// Brings the kept objects in line with `scene`'s (only what changed), for `slots` frame
+    /// slots.
+    pub fn sync_objects(&mut self, scene: &RenderScene, slots: usize) -> VkResult<()> {
+        self.objects.sync(scene, &self.meshes, &self.materials, slots)
     }
 
     pub fn mesh(&self, id: MeshId) -> Option<&PooledMesh> {

@@ -50,7 +50,7 @@ pub const LAYOUTS: &[GpuLayout] = &[
     gpu_layout!(ObjectData, "ObjectData", [model, normal_matrix]),
     gpu_layout!(MaterialUniforms, "MaterialUniforms", [albedo, emissive, params, uv_transform, uv_rotation, map_flags]),
     gpu_layout!(DrawPush, "DrawPush", [object, pad0, pad1, pad2]),
-    gpu_layout!(CullObject, "CullObject", [aabb_min, aabb_max, draw]),
+    gpu_layout!(CullObject, "CullObject", [local_center, local_extent, draw]),
     gpu_layout!(CullView, "CullView", [planes, params]),
     gpu_layout!(CullBucket, "CullBucket", [first_command, capacity, pad0, pad1]),
     gpu_layout!(DrawCommand, "DrawCommand", [index_count, instance_count, first_index, vertex_offset, first_instance]),
@@ -199,8 +199,10 @@ pub struct DrawPush {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct CullObject {
-    pub aabb_min: Vec4,
-    pub aabb_max: Vec4,
+    /// The mesh's local box: centre and half extent (negative: empty, never drawn). The cull
+    /// shader transforms it by the object's model matrix as `Aabb::transformed` does.
+    pub local_center: Vec4,
+    pub local_extent: Vec4,
     /// x first index in the mesh pool, y index count, z vertex offset (`i32` bits), w the camera
     /// bucket (`u32::MAX`: none).
     pub draw: UVec4,

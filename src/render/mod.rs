@@ -5,6 +5,7 @@ pub mod ascii_dither;
 pub mod bloom;
 pub mod cpu_timeline;
 pub mod cull;
+pub mod cull_buckets;
 pub mod debug;
 pub mod demo;
 pub mod draw_list;
@@ -23,6 +24,7 @@ pub mod light_tiles;
 pub mod lighting;
 pub mod materials;
 pub mod mesh_pool;
+pub mod object_store;
 pub mod panel;
 pub mod pass;
 pub mod passes;
@@ -47,5 +49,5 @@ pub mod vertex_layout;
 pub use readback::Pixels;
 pub use renderer::{FrameReport, Renderer, RendererDesc};
 pub use scene_input::{
-    CameraView, Cull, DrawObject, Light, LightKind, Material, MaterialId, MeshId, RenderScene, TextureId,
+    CameraView, Cull, DrawObject, Light, LightKind, Material, MaterialId, MeshId, ObjectChanges, RenderScene, TextureId,
 };

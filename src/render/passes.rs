@@ -214,7 +214,7 @@ impl Passes {
         }
         let culled_on_gpu = gpu_culled.then_some((&*gpu_cull, slot));
         let shadow_draws = ctx.record_pass("shadow", |ctx| {
-            shadow.record(ctx, &prep.shadow_plan, shadow_maps, set, scene, &prep.boxes, meshes, culled_on_gpu)
+            shadow.record(ctx, &prep.shadow_plan, shadow_maps, set, scene, &gpu.objects.boxes, meshes, culled_on_gpu)
         })?;
         let counters = ctx.record_pass("gbuffer", |ctx| {
             let opaque = if gpu_culled { &[] } else { opaque_draws };
@@ -240,7 +240,7 @@ impl Passes {
                 targets,
                 draws: &prep.draws,
                 meshes,
-                boxes: &prep.boxes,
+                boxes: &gpu.objects.boxes,
                 shadow_plan: &prep.shadow_plan,
                 shadow_maps,
             };

@@ -468,8 +468,8 @@ impl Renderer {
         self.fault_at(FaultPoint::Prepare)?;
         let gpu_culled = self.culling_mode() == CullingMode::Gpu;
         self.scene.flush_uploads()?;
+        self.scene.sync_objects(scene, self.slots.len())?; // only the objects that changed
         self.prep.prepare(scene, &self.scene, self.targets.extent, gpu_culled)?;
-        self.cull_on_gpu(scene, slot, gpu_culled)?;
         cpu.lap("prepare");
         self.fault_at(FaultPoint::Resources)?;
         self.sync_resources(scene)?;
@@ -481,11 +481,14 @@ impl Renderer {
         let data = FrameData {
             uniforms: &uniforms,
             lights: &prep.lights,
-            objects: &prep.objects,
+            objects: (&self.scene.objects.data, self.scene.objects.writes(slot)),
             shadow_views: &prep.shadow_plan.views,
             light_tiles: &prep.light_tiles.words,
         };
         let cmd = frame.begin(&device, &data)?;
+        let extent = self.targets.extent;
+        cull_on_gpu(&mut self.passes.gpu_cull, scene, &self.scene, prep, &frame.objects, slot, extent, gpu_culled)?;
+        self.scene.objects.written(slot);
         self.scene.materials.record_edits(&device.raw, cmd); // the panel's material edits, if any
         cpu.lap("upload");
 
@@ -524,20 +527,6 @@ impl Renderer {
         Ok(())
     }
 
-    /// With GPU culling, writes this frame's objects, views and draw buckets into `slot`'s cull
-    /// buffers (the dispatch is recorded with the passes); otherwise forgets the slot's last.
-    fn cull_on_gpu(&mut self, scene: &RenderScene, slot: usize, gpu_culled: bool) -> VkResult<()> {
-        let cull = &mut self.passes.gpu_cull;
-        if !gpu_culled {
-            cull.forget(slot);
-            return Ok(());
-        }
-        let aspect = self.targets.extent.width as f32 / self.targets.extent.height.max(1) as f32;
-        let view_proj = scene.debug.culling_view_projection(&scene.camera, aspect);
-        let (prep, gpu) = (&self.prep, &self.scene);
-        cull.prepare(slot, scene, &prep.boxes, &gpu.meshes, &gpu.materials, &view_proj, &prep.shadow_plan.views)
-    }
-
     /// Brings the resources whose size or binding depends on the scene in line with it: shadow
     /// maps, the AO target's resolution, the sky and the environment. Rare (a scene change)
     /// and done while the device is idle, since the sets they rewrite may be in use.
@@ -573,7 +562,7 @@ impl Renderer {
     /// The frame's uniforms, with what depends on bound resources filled in.
     fn uniforms(&self, scene: &RenderScene) -> FrameUniforms {
         let prep = &self.prep;
-        let mut uniforms = frame_uniforms(scene, self.targets.extent, prep.lights.len(), prep.objects.len());
+        let mut uniforms = frame_uniforms(scene, self.targets.extent, prep.lights.len(), self.scene.objects.len());
         uniforms.post.y = u32::from(self.bound_skybox.is_some());
         uniforms.ambient.w = self.scene.ibl.max_lod(scene.environment.as_ref());
         uniforms.environment = super::ibl::look_uniform(scene.environment.as_ref(), uniforms.ambient.w);
@@ -656,4 +645,27 @@ impl Renderer {
             .ok_or_else(|| VkError::Unknown { kind: "render target", id: format!("{name:?}") })?;
         read_target(&device, target)
     }
+}
+
+#[allow(clippy::too_many_arguments)]
+/// With GPU culling, writes this frame's views and draw buckets, and the objects the slot lacks,
+/// into `slot`'s cull buffers (the dispatch is recorded with the passes); otherwise forgets the
+/// slot's last. `models` is the slot's objects buffer, just written.
+fn cull_on_gpu(
+    cull: &mut super::gpu_cull::GpuCull,
+    scene: &RenderScene,
+    gpu: &GpuScene,
+    prep: &FramePrep,
+    models: &crate::vk::Buffer,
+    slot: usize,
+    extent: vk::Extent2D,
+    gpu_culled: bool,
+) -> VkResult<()> {
+    if !gpu_culled {
+        cull.forget(slot);
+        return Ok(());
+    }
+    let aspect = extent.width as f32 / extent.height.max(1) as f32;
+    let view_proj = scene.debug.culling_view_projection(&scene.camera, aspect);
+    cull.prepare(slot, &gpu.objects, models, &view_proj, &prep.shadow_plan.views)
 }

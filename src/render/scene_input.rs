@@ -259,6 +259,24 @@ pub struct RenderScene {
     /// cube of half-size 1 around the camera is projected with 0.1 added to clip w, which is
     /// the cube seen from 0.1 behind the camera, so the background is wider than the view.
     pub sample_viewer_sky: bool,
+    /// Which `objects` changed since an earlier frame, so the renderer writes only those
+    /// (`None`: unknown; the renderer then compares every object with what it holds).
+    pub object_changes: Option<ObjectChanges>,
+}
+
+/// What changed in a frame's objects, as the scene knows it ([`super::SceneGpu::frame`]): the
+/// objects are those of `list` at `revision`; from `base` (an earlier revision of the same
+/// list) only the objects in `moved` changed. The list never changes its length, meshes or
+/// materials under one `list` id; anything else that edits `objects` must clear
+/// [`RenderScene::object_changes`].
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct ObjectChanges {
+    pub list: u64,
+    pub revision: u64,
+    /// `None`: no earlier revision (the first frame of this list).
+    pub base: Option<u64>,
+    /// Indices into `objects`, each once.
+    pub moved: Vec<u32>,
 }
 
 /// Shadow-map parameters (`settings` in the scene file).
@@ -311,6 +329,7 @@ impl Default for RenderScene {
             debug: DebugSettings::default(),
             transparent_background: false,
             sample_viewer_sky: false,
+            object_changes: None,
         }
     }
 }

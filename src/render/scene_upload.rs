@@ -3,7 +3,8 @@
 
 use super::materials::TextureUpload;
 use super::scene_input::{
-    CameraView, DrawObject, Light, LightKind, Material, MaterialId, MaterialMaps, MeshId, RenderScene, TextureId,
+    CameraView, DrawObject, Light, LightKind, Material, MaterialId, MaterialMaps, MeshId, ObjectChanges, RenderScene,
+    TextureId,
 };
 use super::scene_input::{CubeMapId, ShadowSettings, SsaoSettings};
 use super::Renderer;
@@ -11,6 +12,8 @@ use crate::assets::{Assets, TextureData, TextureHandle};
 use crate::scene::light::LightKind as SceneLightKind;
 use crate::scene::Scene;
 use crate::vk::VkResult;
+use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 /// A decoded texture (every mip; six faces back to back for a cube map) as the renderer takes it.
 fn upload_of(t: &TextureData) -> TextureUpload<'_> {
@@ -29,7 +32,15 @@ pub struct SceneGpu {
     materials: Vec<MaterialId>,
     skybox: Option<CubeMapId>,
     environment: Option<super::ibl::EnvironmentId>,
+    /// Names this upload's object list in [`ObjectChanges`] (unique in the process).
+    list: u64,
+    /// The hierarchy revision the last [`SceneGpu::frame`] read, which the next one's changes
+    /// are relative to.
+    last_revision: Cell<Option<u64>>,
 }
+
+/// Hands out [`SceneGpu::list`] ids.
+static NEXT_LIST: AtomicU64 = AtomicU64::new(1);
 
 impl SceneGpu {
     /// The GPU material of asset material `h`.
@@ -92,14 +103,28 @@ impl SceneGpu {
             Some(map) => Some(renderer.add_environment(map, &super::ibl::IblDesc::default())?),
             None => None,
         };
-        Ok(SceneGpu { meshes, materials, skybox, environment })
+        let list = NEXT_LIST.fetch_add(1, Ordering::Relaxed);
+        Ok(SceneGpu { meshes, materials, skybox, environment, list, last_revision: Cell::new(None) })
     }
 
-    /// The frame to draw for `scene` as it stands now (advance its time first).
+    /// The frame to draw for `scene` as it stands now (advance its time first). Its
+    /// [`ObjectChanges`] list the objects whose nodes moved since the previous call's, so the
+    /// renderer writes only those.
     pub fn frame(&self, scene: &Scene, assets: &Assets) -> RenderScene {
         let camera = scene.camera(assets);
-        let objects = scene
-            .draws(assets)
+        let hierarchy = scene.hierarchy();
+        let base = self.last_revision.get();
+        let revision = hierarchy.revision();
+        let draws = scene.draws(assets);
+        let moved = match base {
+            Some(since) => {
+                (0u32..).zip(&draws).filter(|(_, d)| hierarchy.moved_since(d.node, since)).map(|(i, _)| i).collect()
+            }
+            None => Vec::new(),
+        };
+        self.last_revision.set(Some(revision));
+        let object_changes = Some(ObjectChanges { list: self.list, revision, base, moved });
+        let objects = draws
             .iter()
             .map(|d| DrawObject {
                 mesh: self.meshes[d.mesh.index()],
@@ -162,6 +187,7 @@ impl SceneGpu {
             debug: Default::default(),
             transparent_background: false,
             sample_viewer_sky: false,
+            object_changes,
         }
     }
 }

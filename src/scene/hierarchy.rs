@@ -3,6 +3,11 @@
 //!
 //! Invariant behind the dirty flags: a dirty node's descendants are all dirty. Marking therefore
 //! stops at a node that is already dirty, and cleaning a node never needs to look down.
+//!
+//! Every change bumps the hierarchy's revision and stamps the nodes it marks with it, so a
+//! reader that read every world matrix it cares about at revision `r` learns which of them
+//! moved since with [`Hierarchy::moved_since`] (a node whose marking stopped early was already
+//! dirty, so it was marked after that read, with a later stamp).
 
 use super::transform::{is_degenerate_scale, Transform};
 use glam::{Mat4, Quat, Vec3};
@@ -37,6 +42,8 @@ struct Node {
     /// Product of the local rotations from the root down (Unity's `Transform.rotation`).
     world_rotation: Cell<Quat>,
     dirty: Cell<bool>,
+    /// The revision of the last change that moved this node (its own or an ancestor's).
+    moved_at: u64,
 }
 
 /// Nodes with parents, children and local transforms. No `Rc`: ids index an arena, so cycles
@@ -46,6 +53,8 @@ pub struct Hierarchy {
     nodes: Vec<Node>,
     roots: Vec<NodeId>,
     recomputed: Cell<u64>,
+    /// Bumped by every change to a transform or a parent.
+    revision: u64,
 }
 
 impl Hierarchy {
@@ -77,7 +86,9 @@ impl Hierarchy {
             world: Cell::new(Mat4::IDENTITY),
             world_rotation: Cell::new(Quat::IDENTITY),
             dirty: Cell::new(true),
+            moved_at: self.revision + 1,
         });
+        self.revision += 1;
         match parent {
             Some(p) => self.nodes[p.index()].children.push(id),
             None => self.roots.push(id),
@@ -187,13 +198,26 @@ impl Hierarchy {
         self.world_matrix(id).determinant() < 0.0
     }
 
+    /// The revision of the last change (0: none since creation of an empty hierarchy).
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Whether `id`'s world matrix may have changed since revision `since`, for a reader that
+    /// read it (or never needed it) at that revision. Unknown ids count as moved.
+    pub fn moved_since(&self, id: NodeId, since: u64) -> bool {
+        self.nodes.get(id.index()).is_none_or(|n| n.moved_at > since)
+    }
+
     fn mark_dirty(&mut self, id: NodeId) {
+        self.revision += 1;
         let mut stack = vec![id];
         while let Some(n) = stack.pop() {
-            let node = &self.nodes[n.index()];
+            let node = &mut self.nodes[n.index()];
             if node.dirty.replace(true) && n != id {
-                continue; // already dirty, so is everything below it
+                continue; // already dirty, so is everything below it (stamped when marked)
             }
+            node.moved_at = self.revision;
             stack.extend_from_slice(&node.children);
         }
     }
