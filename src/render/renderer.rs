@@ -409,6 +409,12 @@ impl Renderer {
         self.passes.gpu_cull.read_visible(slot)
     }
 
+    /// How many objects the last frame found changed and wrote into the kept per-object data
+    /// (every object on a scene's first frame, then only those that moved).
+    pub fn objects_changed(&self) -> usize {
+        self.scene.objects.last_changed
+    }
+
     /// The camera buckets of the last frame GPU culling prepared.
     pub fn gpu_camera_buckets(&self) -> usize {
         self.passes.gpu_cull.camera_buckets().len()
