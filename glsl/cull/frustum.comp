@@ -1,5 +1,5 @@
 #version 460
-// cull/frustum: every object against one view's six planes (workgroup y = the view), appending
+// cull/frustum: every object against each view's six planes (one invocation per object), appending
 // a draw command for each survivor to its bucket. The test is src/render/cull.rs's p-vertex
 // test written term for term (`precise`, so no fused multiply-add changes a borderline answer).
 #include "../common/shared.glsl"
@@ -16,7 +16,7 @@ layout(set = 0, binding = BINDING_CULL_MODELS, std430) readonly buffer Models { 
 layout(push_constant) uniform Push {
     uint object_count;
     uint bucket_count;      // counts[bucket_count] sums the camera's triangles
-    uint pad1;
+    uint view_count;        // views[0] the camera, then the shadow views
     uint pad2;
 } push;
 
@@ -34,20 +34,13 @@ void main() {
     if (i >= push.object_count) {
         return;
     }
-    CullView view = views[gl_WorkGroupID.y];
     CullObject o = objects[i];
-    uint bucket = view.params.x;
-    if (view.params.y != 0u) {
-        if (o.draw.w == CULL_NO_BUCKET) {
-            return;
-        }
-        bucket += o.draw.w;
-    }
     if (o.local_extent.x < 0.0) {
         return; // an empty box (or no mesh) draws nothing
     }
     // The world box as Aabb::transformed computes it (centre through M, extent through |M|),
-    // operation for operation, so it is the CPU culler's box to the bit.
+    // operation for operation, so it is the CPU culler's box to the bit. Computed once per
+    // object, then tested against every view (not once per object and view).
     mat4 m = models[i].model;
     vec3 c = o.local_center.xyz, e = o.local_extent.xyz;
     precise vec3 center = ((m[0].xyz * c.x + m[1].xyz * c.y) + m[2].xyz * c.z) + m[3].xyz;
@@ -55,19 +48,30 @@ void main() {
     precise vec3 lo = center - extent;
     precise vec3 hi = center + extent;
     // NaN bounds count as non-empty, as on the CPU.
-    bool visible = !(lo.x > hi.x) && !(lo.y > hi.y) && !(lo.z > hi.z);
-    for (int p = 0; p < 6 && visible; p++) {
-        visible = !outside(view.planes[p], lo, hi);
-    }
-    if (!visible) {
+    if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) {
         return;
     }
-    uint slot = atomicAdd(counts[bucket], 1u);
-    CullBucket b = buckets[bucket];
-    if (slot < b.capacity) {
-        commands[b.first_command + slot] = DrawCommand(o.draw.y, 1u, o.draw.x, int(o.draw.z), i);
-        if (view.params.y != 0u) {
-            atomicAdd(counts[push.bucket_count], o.draw.y / 3u);
+    for (uint v = 0u; v < push.view_count; v++) {
+        CullView view = views[v];
+        bool camera = view.params.y != 0u;
+        if (camera && o.draw.w == CULL_NO_BUCKET) {
+            continue; // blended: the forward pass sorts it on the CPU
+        }
+        bool visible = true;
+        for (int p = 0; p < 6 && visible; p++) {
+            visible = !outside(view.planes[p], lo, hi);
+        }
+        if (!visible) {
+            continue;
+        }
+        uint bucket = view.params.x + (camera ? o.draw.w : 0u);
+        uint slot = atomicAdd(counts[bucket], 1u);
+        CullBucket b = buckets[bucket];
+        if (slot < b.capacity) {
+            commands[b.first_command + slot] = DrawCommand(o.draw.y, 1u, o.draw.x, int(o.draw.z), i);
+            if (camera) {
+                atomicAdd(counts[push.bucket_count], o.draw.y / 3u);
+            }
         }
     }
 }

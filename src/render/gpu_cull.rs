@@ -320,14 +320,14 @@ impl GpuCull {
             &[buffer_barrier(s.counts.raw, BufferAccess::TransferDst, BufferAccess::ComputeReadWrite)],
         );
         if objects > 0 && views > 0 {
-            let push = [objects, self.buckets.len() as u32, 0, 0];
+            let push = [objects, self.buckets.len() as u32, views, 0];
             // SAFETY: the set's buffers hold this frame's data (written in `prepare`, host writes
             // are visible at submit); the dispatch stays inside every buffer by construction.
             unsafe {
                 d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
                 d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[s.set], &[]);
                 d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::cast_slice(&push));
-                d.cmd_dispatch(cmd, objects.div_ceil(GROUP_SIZE), views, 1);
+                d.cmd_dispatch(cmd, objects.div_ceil(GROUP_SIZE), 1, 1);
             }
         }
         cmd_barriers(
