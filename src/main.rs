@@ -3,10 +3,11 @@
 
 use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand};
-use piazza::app::headless::{render_headless, HeadlessDesc, HeadlessRender};
+use piazza::app::headless::{calibrate_headless, render_headless, HeadlessDesc, HeadlessRender};
 use piazza::app::output::{free_output_path, parse_size, scene_stem, write_png};
 use piazza::app::overrides::{parse_post_arg, parse_tonemap, Overrides, PostList};
 use piazza::app::viewer::{run_viewer, ViewerDesc};
+use piazza::profile::calibration::Calibration;
 use piazza::profile::report::{ProfileReport, RunInfo, ValidationSummary};
 use piazza::profile::table::{pass_table, profile_table};
 use piazza::profile::trace::chrome_trace_with_one_off;
@@ -228,6 +229,11 @@ struct ProfileArgs {
     /// 1000, ... and the last (Linux: /proc/self/status).
     #[arg(long)]
     memory: bool,
+    /// Also time the floor passes at the same size (a null pass into each target format, a copy
+    /// of one target to another, N fetches per pixel) and state every pass as a multiple of the
+    /// copy floor. Each floor pass is timed REPEATS times (default 15) and its median kept.
+    #[arg(long, num_args = 0..=1, default_missing_value = "15", value_name = "REPEATS")]
+    calibrate: Option<usize>,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -404,6 +410,14 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
     report.validation =
         result.validation.as_ref().map(|c| ValidationSummary { errors: c.errors(), warnings: c.warnings() });
     report.memory = args.memory.then(|| piazza::profile::memory::checkpoints(&result.memory));
+    if let Some(repeats) = args.calibrate {
+        let (floors, counts) = calibrate_headless(args.size, repeats, global.gpu.clone(), global.validation)?;
+        report.calibration = Some(Calibration::new(&floors, &report.passes));
+        if let (Some(v), Some(c)) = (report.validation.as_mut(), counts) {
+            v.errors += c.errors();
+            v.warnings += c.warnings();
+        }
+    }
     if let Some(path) = &args.trace {
         let trace = chrome_trace_with_one_off(&result.device_name, &result.one_off_reports, &result.reports);
         std::fs::write(path, serde_json::to_vec(&trace)?).with_context(|| format!("writing {}", path.display()))?;

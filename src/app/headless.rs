@@ -134,3 +134,20 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         memory: memory_samples,
     })
 }
+
+/// The floor passes of `piazza profile --calibrate` at `size`, `repeats` times each, on a
+/// context of their own (after the scene's, so they do not share its warm caches), with the
+/// validation counts when the layer is on.
+pub fn calibrate_headless(
+    size: (u32, u32),
+    repeats: usize,
+    gpu: Option<String>,
+    validation: bool,
+) -> anyhow::Result<(Vec<crate::render::calibrate::CalibrationPass>, Option<Arc<ValidationCounts>>)> {
+    let ctx = Context::new(&ContextDesc { validation, gpu, surface_extensions: vec![] })?;
+    let counts = validation.then(|| ctx.instance.validation_counts());
+    let extent = ash::vk::Extent2D { width: size.0, height: size.1 };
+    let passes = crate::render::calibrate::calibrate(&ctx.device, extent, repeats).context("calibrating")?;
+    drop(ctx);
+    Ok((passes, counts))
+}

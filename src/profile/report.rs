@@ -126,6 +126,9 @@ pub struct ProfileReport {
     /// `null` unless run with `--memory`: resident memory after the upload (frame 0), frames 1,
     /// 10, 100, 1000, ... and the last frame (warm-up frames counted).
     pub memory: Option<Vec<MemorySample>>,
+    /// `null` unless run with `--calibrate`: the floor passes at the same size, and every pass
+    /// above as a multiple of the copy floor.
+    pub calibration: Option<super::calibration::Calibration>,
 }
 
 /// GPU milliseconds of a frame: its top-level spans, which follow each other.
@@ -216,6 +219,7 @@ impl ProfileReport {
             one_off: Vec::new(),
             validation: None,
             memory: None,
+            calibration: None,
         }
     }
 

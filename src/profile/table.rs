@@ -102,6 +102,9 @@ pub fn profile_table(report: &ProfileReport) -> String {
             let _ = writeln!(out, "{:<28} {:>9.1} {:>9.1}", s.frame, mib(s.rss_kib), mib(s.peak_rss_kib));
         }
     }
+    if let Some(calibration) = &report.calibration {
+        out.push_str(&calibration.table());
+    }
     out
 }
 

@@ -3,6 +3,7 @@
 pub mod ascii;
 pub mod ascii_dither;
 pub mod bloom;
+pub mod calibrate;
 pub mod cpu_timeline;
 pub mod cull;
 pub mod debug;
