@@ -34,9 +34,19 @@ vec2 map_uv(uint binding) {
     return (material.map_flags.x & (1u << (binding - 1u))) != 0u ? in_uv1 : in_uv;
 }
 
+// Whether the material has the map at `binding` (bit binding-1 of map_flags.w). An absent map
+// is not sampled at all: its neutral value is a constant here, where a sample of the bound 1x1
+// texel would still cost a filtered fetch per fragment (the branch is uniform per draw).
+bool has_map(uint binding) {
+    return (material.map_flags.w & (1u << (binding - 1u))) != 0u;
+}
+
 Surface sample_surface() {
     Surface s;
-    s.albedo = material.albedo * texture(albedo_map, map_uv(BINDING_ALBEDO_MAP));
+    s.albedo = material.albedo;
+    if (has_map(BINDING_ALBEDO_MAP)) {
+        s.albedo *= texture(albedo_map, map_uv(BINDING_ALBEDO_MAP));
+    }
     if (material.map_flags.z != 0u) {
         // Only where asked (glTF): an interpolated constant white is not exactly 1, and OBJ and
         // scene materials should stay bit-identical to before vertex colours existed.
@@ -49,7 +59,7 @@ Surface sample_surface() {
     }
     vec3 T = in_tangent.xyz - N * dot(N, in_tangent.xyz);
     float t_len = length(T);
-    if (t_len > 1e-6) {
+    if (t_len > 1e-6 && has_map(BINDING_NORMAL_MAP)) {
         T /= t_len;
         vec3 B = cross(N, T) * (in_tangent.w < 0.0 ? -1.0 : 1.0);
         vec3 m = texture(normal_map, map_uv(BINDING_NORMAL_MAP)).xyz * 2.0 - 1.0;
@@ -58,14 +68,18 @@ Surface sample_surface() {
     }
     s.normal = N;
     bool packed = material.map_flags.y != 0u;
-    vec4 r = texture(roughness_map, map_uv(BINDING_ROUGHNESS_MAP));
-    vec4 m = texture(metallic_map, map_uv(BINDING_METALLIC_MAP));
+    vec4 r = has_map(BINDING_ROUGHNESS_MAP) ? texture(roughness_map, map_uv(BINDING_ROUGHNESS_MAP)) : vec4(1.0);
+    vec4 m = has_map(BINDING_METALLIC_MAP) ? texture(metallic_map, map_uv(BINDING_METALLIC_MAP)) : vec4(1.0);
     s.roughness = material.params.x * (packed ? r.g : r.r);
     s.metallic = material.params.y * (packed ? m.b : m.r);
-    s.emissive = material.emissive.rgb * texture(emissive_map, map_uv(BINDING_EMISSIVE_MAP)).rgb;
+    s.emissive = material.emissive.rgb;
+    if (has_map(BINDING_EMISSIVE_MAP)) {
+        s.emissive *= texture(emissive_map, map_uv(BINDING_EMISSIVE_MAP)).rgb;
+    }
     // glTF's occlusion strength k: 1 + k * (texel - 1), written so that k = 1 is the texel exactly.
     float k = material.uv_rotation.z;
-    s.ao = texture(ao_map, map_uv(BINDING_AO_MAP)).r * k + (1.0 - k);
+    float ao = has_map(BINDING_AO_MAP) ? texture(ao_map, map_uv(BINDING_AO_MAP)).r : 1.0;
+    s.ao = ao * k + (1.0 - k);
     return s;
 }
 #endif

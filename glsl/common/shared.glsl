@@ -86,7 +86,7 @@ struct MaterialUniforms {
     vec4 params;            // x roughness, y metallic, z normal scale, w alpha cutoff (0: opaque)
     vec4 uv_transform;      // xy scale, zw offset
     vec4 uv_rotation;       // x cos, y sin of the UV rotation (after scale, before offset); z occlusion strength
-    uvec4 map_flags;        // x bit i: map at binding i+1 reads the second UV set; y 1: roughness in G and metallic in B (glTF); z 1: vertex colour multiplies albedo
+    uvec4 map_flags;        // x bit i: map at binding i+1 reads the second UV set; y 1: roughness in G and metallic in B (glTF); z 1: vertex colour multiplies albedo; w bit i: the material has the map at binding i+1
 };
 
 // Push constants of mesh draws.

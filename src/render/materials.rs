@@ -38,30 +38,33 @@ struct MaterialEntry {
 
 pub struct Materials {
     entries: Vec<MaterialEntry>,
-    /// Each texture with the index of its sampler in `samplers`.
-    textures: Vec<(Image, usize)>,
+    /// Each texture with how it is sampled.
+    textures: Vec<(Image, SamplerDesc)>,
     /// White (albedo, roughness, metallic, AO, emissive under its factor) and a flat normal.
     white: Image,
     flat_normal: Image,
-    /// One per distinct [`SamplerDesc`] (index 0 the default: repeat, trilinear), made on demand.
-    samplers: Vec<Sampler>,
-    sampler_index: HashMap<SamplerDesc, usize>,
+    /// One per distinct ([`SamplerDesc`], anisotropic), made on demand.
+    samplers: HashMap<(SamplerDesc, bool), Sampler>,
     pools: Vec<DescriptorPool>,
     sets_in_last_pool: u32,
     pub set_layout: DescriptorSetLayout,
     device: Arc<Device>,
 }
 
-/// The `VkSampler` for `desc`: glTF's wrap and filter modes; anisotropy where the device has it
-/// and the texture is filtered.
-fn make_sampler(device: &Arc<Device>, desc: &SamplerDesc) -> VkResult<Sampler> {
+/// The `VkSampler` for `desc`: glTF's wrap and filter modes; with `anisotropic`, anisotropy
+/// where the device has it and the texture is filtered. Only the maps whose detail shows at
+/// grazing angles ask for it (albedo, normal, emissive): llvmpipe's anisotropic path costs ~10x
+/// a trilinear sample whatever the maximum (the demo's G-buffer pass took 212-228 ms at 640x360
+/// with any maximum from 2 to 16 on all six maps, 23 ms with none), while roughness, metalness
+/// and AO filtered trilinearly change the demo by a FLIP mean of 0.005 (docs/performance.md).
+fn make_sampler(device: &Arc<Device>, desc: &SamplerDesc, anisotropic: bool) -> VkResult<Sampler> {
     let wrap = |w: Wrap| match w {
         Wrap::Repeat => vk::SamplerAddressMode::REPEAT,
         Wrap::MirroredRepeat => vk::SamplerAddressMode::MIRRORED_REPEAT,
         Wrap::ClampToEdge => vk::SamplerAddressMode::CLAMP_TO_EDGE,
     };
     let filter = |nearest: bool| if nearest { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
-    let anisotropy = device.features.sampler_anisotropy && !desc.min_nearest && !desc.no_mipmaps;
+    let anisotropy = anisotropic && device.features.sampler_anisotropy && !desc.min_nearest && !desc.no_mipmaps;
     let info = vk::SamplerCreateInfo::default()
         .mag_filter(filter(desc.mag_nearest))
         .min_filter(filter(desc.min_nearest))
@@ -72,7 +75,14 @@ fn make_sampler(device: &Arc<Device>, desc: &SamplerDesc) -> VkResult<Sampler> {
         .anisotropy_enable(anisotropy)
         .max_anisotropy(if anisotropy { device.limits.max_sampler_anisotropy.min(8.0) } else { 1.0 })
         .max_lod(if desc.no_mipmaps { 0.0 } else { vk::LOD_CLAMP_NONE });
-    Sampler::new(device, &format!("material maps {desc:?}"), &info)
+    Sampler::new(device, &format!("material maps {desc:?} anisotropic {anisotropy}"), &info)
+}
+
+/// Bit `binding - 1` set for each map the material has (`map_flags.w`): the shader samples only
+/// those, since a sample of the neutral texel still costs a filtered fetch.
+fn present_maps(m: &Material) -> u32 {
+    let maps = [m.maps.albedo, m.maps.normal, m.maps.roughness, m.maps.metallic, m.maps.ao, m.maps.emissive];
+    maps.iter().zip(MAP_BINDINGS).filter(|(id, _)| id.is_some()).map(|(_, b)| 1u32 << (b - 1)).sum()
 }
 
 fn texel_image(device: &Arc<Device>, name: &str, rgba: [u8; 4]) -> VkResult<Image> {
@@ -92,14 +102,12 @@ impl Materials {
             vec![(BINDING_MATERIAL, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::VERTEX | fragment)];
         bindings.extend(MAP_BINDINGS.iter().map(|&b| (b, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment)));
         let set_layout = DescriptorSetLayout::new(device, "material", &bindings)?;
-        let default = SamplerDesc::default();
         Ok(Materials {
             entries: Vec::new(),
             textures: Vec::new(),
             white: texel_image(device, "white texel", [255; 4])?,
             flat_normal: texel_image(device, "flat normal texel", [128, 128, 255, 255])?,
-            samplers: vec![make_sampler(device, &default)?],
-            sampler_index: HashMap::from([(default, 0)]),
+            samplers: HashMap::new(),
             pools: Vec::new(),
             sets_in_last_pool: 0,
             set_layout,
@@ -121,14 +129,7 @@ impl Materials {
         sampler: &SamplerDesc,
         gpu_mips: bool,
     ) -> VkResult<TextureId> {
-        let sampler = match self.sampler_index.get(sampler) {
-            Some(&i) => i,
-            None => {
-                self.samplers.push(make_sampler(&self.device, sampler)?);
-                self.sampler_index.insert(*sampler, self.samplers.len() - 1);
-                self.samplers.len() - 1
-            }
-        };
+        let sampler = *sampler;
         let format = if texture.srgb { vk::Format::R8G8B8A8_SRGB } else { vk::Format::R8G8B8A8_UNORM };
         let mut desc = ImageDesc::new_2d(
             texture.name,
@@ -159,7 +160,7 @@ impl Materials {
         &mut self,
         texture: &TextureUpload,
         mut desc: ImageDesc,
-        sampler: usize,
+        sampler: SamplerDesc,
     ) -> VkResult<TextureId> {
         let (w, h) = (texture.width, texture.height);
         if texture.levels[0].len() != (w * h * 4) as usize {
@@ -186,7 +187,12 @@ impl Materials {
             params: Vec4::new(m.roughness, m.metallic, m.normal_scale, m.alpha_cutoff.unwrap_or(0.0)),
             uv_transform: Vec4::new(m.uv_scale.x, m.uv_scale.y, m.uv_offset.x, m.uv_offset.y),
             uv_rotation: Vec4::new(m.uv_rotation.cos(), m.uv_rotation.sin(), m.occlusion_strength, 0.0),
-            map_flags: UVec4::new(m.uv1_maps, m.packed_metallic_roughness as u32, m.vertex_colors as u32, 0),
+            map_flags: UVec4::new(
+                m.uv1_maps,
+                m.packed_metallic_roughness as u32,
+                m.vertex_colors as u32,
+                present_maps(m),
+            ),
         };
         let buffer = upload_buffer(
             &self.device,
@@ -196,24 +202,50 @@ impl Materials {
             BufferAccess::ShaderRead,
         )?;
         let set = self.allocate_set(name)?;
-        let map = |id: Option<TextureId>, fallback: &Image| -> VkResult<(vk::ImageView, vk::Sampler)> {
+        // Albedo, normal and emissive maps filter anisotropically, the rest trilinearly.
+        let slots = [
+            (m.maps.albedo, true),
+            (m.maps.normal, true),
+            (m.maps.roughness, false),
+            (m.maps.metallic, false),
+            (m.maps.ao, false),
+            (m.maps.emissive, true),
+        ];
+        for (id, anisotropic) in slots {
+            if let Some((_, desc)) = id.and_then(|TextureId(i)| self.textures.get(i)) {
+                let key = (*desc, anisotropic);
+                if !self.samplers.contains_key(&key) {
+                    let sampler = make_sampler(&self.device, desc, anisotropic)?;
+                    self.samplers.insert(key, sampler);
+                }
+            }
+        }
+        // A missing map binds a neutral texel that the shader never samples (map_flags.w).
+        let missing = (SamplerDesc::default(), false);
+        if !self.samplers.contains_key(&missing) {
+            self.samplers.insert(missing, make_sampler(&self.device, &missing.0, false)?);
+        }
+        let map = |(id, anisotropic): (Option<TextureId>, bool),
+                   fallback: &Image|
+         -> VkResult<(vk::ImageView, vk::Sampler)> {
+            let sampler = |key| self.samplers.get(&key).map(|s| s.raw).unwrap_or_default();
             match id {
-                None => Ok((fallback.view, self.samplers[0].raw)),
+                None => Ok((fallback.view, sampler(missing))),
                 Some(TextureId(i)) => self
                     .textures
                     .get(i)
-                    .map(|(t, s)| (t.view, self.samplers[*s].raw))
+                    .map(|(t, desc)| (t.view, sampler((*desc, anisotropic))))
                     .ok_or_else(|| VkError::Other(format!("material {name}: no texture {i}"))),
             }
         };
         let views = [
-            map(m.maps.albedo, &self.white)?,
-            map(m.maps.normal, &self.flat_normal)?,
-            map(m.maps.roughness, &self.white)?,
-            map(m.maps.metallic, &self.white)?,
-            map(m.maps.ao, &self.white)?,
+            map(slots[0], &self.white)?,
+            map(slots[1], &self.flat_normal)?,
+            map(slots[2], &self.white)?,
+            map(slots[3], &self.white)?,
+            map(slots[4], &self.white)?,
             // The emissive factor multiplies the map, so no map means white.
-            map(m.maps.emissive, &self.white)?,
+            map(slots[5], &self.white)?,
         ];
         let mut writes =
             vec![Write::UniformBuffer { binding: BINDING_MATERIAL, buffer: buffer.raw, range: buffer.size }];
