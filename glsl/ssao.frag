@@ -1,7 +1,9 @@
 #version 460
 // Screen-space ambient occlusion: hemisphere samples around the G-buffer normal in view space,
 // rotated per pixel by a 4x4 ordered-dither (Bayer) pattern, with a range check so distant
-// geometry does not occlude. Runs at full or half resolution; ssao_blur.frag denoises it.
+// geometry does not occlude. Runs at full or half resolution; ssao_blur.frag denoises it from
+// what this pass writes beside the AO: the pixel's view-space z and octahedral view normal, so
+// each blur tap is one fetch instead of three (AO, depth, normal).
 #include "common/shared.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
@@ -16,9 +18,23 @@ layout(push_constant) uniform SsaoPush {
     uint scale;       // full-resolution pixels per AO pixel (1 or 2)
 } params;
 
-layout(location = 0) out float out_ao;
+// (AO, view-space z, octahedral view-space normal); z = 0 marks no surface (sky, unlit).
+layout(location = 0) out vec4 out_ao;
 
 const float BAYER4[16] = float[](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5);
+
+// The octahedral encoding of a unit vector in [-1, 1]^2 (Cigolle et al. 2014).
+vec2 octahedral(vec3 n) {
+    n /= abs(n.x) + abs(n.y) + abs(n.z);
+    vec2 folded = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    return n.z >= 0.0 ? n.xy : folded;
+}
+
+// View-space z at a reverse-Z depth: the projection's depth rows do not involve x and y.
+float view_z(float depth) {
+    vec4 v = frame.inverse_projection * vec4(0.0, 0.0, depth, 1.0);
+    return v.z / v.w;
+}
 
 vec3 view_position(ivec2 pixel, float depth) {
     vec2 uv = (vec2(pixel) + 0.5) * frame.viewport.zw;
@@ -32,7 +48,7 @@ void main() {
     float depth = texelFetch(depth_buffer, pixel, 0).r;
     vec3 world_normal = texelFetch(normal_roughness, pixel, 0).xyz;
     if (depth <= 0.0 || dot(world_normal, world_normal) < 0.25) {
-        out_ao = 1.0; // sky, or an unlit material
+        out_ao = vec4(1.0, 0.0, 0.0, 0.0); // sky, or an unlit material
         return;
     }
     vec3 P = view_position(pixel, depth);
@@ -57,10 +73,10 @@ void main() {
         if (scene_depth <= 0.0) {
             continue; // sky never occludes
         }
-        float scene_z = view_position(q, scene_depth).z;
+        float scene_z = view_z(scene_depth);
         // View space looks down -Z: a surface in front of the sample has the larger z.
         float range = smoothstep(0.0, 1.0, params.radius / abs(P.z - scene_z));
         occlusion += (scene_z >= s.z + params.bias ? 1.0 : 0.0) * range;
     }
-    out_ao = 1.0 - occlusion / float(max(n, 1u));
+    out_ao = vec4(1.0 - occlusion / float(max(n, 1u)), P.z, octahedral(N));
 }

@@ -1,7 +1,9 @@
 #version 460
-// Depth- and normal-aware (bilateral) 5x5 blur of the raw AO, at full resolution: taps across a
+// Depth- and normal-aware (bilateral) blur of the raw AO over a 4x4 window of AO pixels, the
+// size of the 4x4 Bayer pattern that rotates the SSAO kernel: the window holds each of the 16
+// rotations once, so the dither cancels exactly (a 5x5 window holds some twice). Taps across a
 // depth step or a crease get no weight, so occlusion does not bleed over silhouettes the way a
-// box blur's halos do.
+// box blur's halos do. Each tap is one fetch: ssao.frag wrote (AO, view z, octahedral normal).
 #include "common/shared.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
@@ -20,9 +22,16 @@ float view_z(float depth) {
     return v.z / v.w;
 }
 
+vec3 from_octahedral(vec2 e) {
+    vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+    if (n.z < 0.0) {
+        n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    }
+    return normalize(n);
+}
+
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
-    ivec2 size = ivec2(frame.viewport.xy);
     ivec2 ao_size = textureSize(raw_ao, 0);
     float depth = texelFetch(depth_buffer, pixel, 0).r;
     if (depth <= 0.0) {
@@ -30,25 +39,25 @@ void main() {
         return;
     }
     float z = view_z(depth);
-    vec3 n = texelFetch(normal_roughness, pixel, 0).xyz;
+    vec3 n = normalize(mat3(frame.view) * texelFetch(normal_roughness, pixel, 0).xyz);
     ivec2 centre = pixel / int(params.scale);
     float sum = 0.0;
     float weight = 0.0;
-    for (int dy = -2; dy <= 2; ++dy) {
-        for (int dx = -2; dx <= 2; ++dx) {
-            ivec2 a = clamp(centre + ivec2(dx, dy), ivec2(0), ao_size - 1);
-            ivec2 q = clamp(a * int(params.scale), ivec2(0), size - 1);
-            float dq = texelFetch(depth_buffer, q, 0).r;
-            if (dq <= 0.0) {
-                continue;
+    for (int dy = -2; dy <= 1; ++dy) {
+        for (int dx = -2; dx <= 1; ++dx) {
+            vec4 tap = texelFetch(raw_ao, clamp(centre + ivec2(dx, dy), ivec2(0), ao_size - 1), 0);
+            if (tap.y >= 0.0) {
+                continue; // no surface there
             }
-            float relative = abs(view_z(dq) - z) / max(abs(z), 1e-3);
+            float relative = abs(tap.y - z) / max(abs(z), 1e-3);
             float w_depth = exp(-relative * relative * 2500.0); // ~2% depth difference halves it
-            float w_normal = pow(max(dot(n, texelFetch(normal_roughness, q, 0).xyz), 0.0), 8.0);
-            float w = w_depth * w_normal;
-            sum += texelFetch(raw_ao, a, 0).r * w;
+            float facing = max(dot(n, from_octahedral(tap.zw)), 0.0);
+            float facing2 = facing * facing;
+            float facing4 = facing2 * facing2;
+            float w = w_depth * facing4 * facing4; // pow(facing, 8)
+            sum += tap.x * w;
             weight += w;
         }
     }
-    out_ao = weight > 1e-4 ? sum / weight : texelFetch(raw_ao, clamp(centre, ivec2(0), ao_size - 1), 0).r;
+    out_ao = weight > 1e-4 ? sum / weight : texelFetch(raw_ao, clamp(centre, ivec2(0), ao_size - 1), 0).x;
 }

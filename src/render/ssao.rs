@@ -4,7 +4,7 @@
 
 use super::pass::{record_fullscreen, PassContext};
 use super::scene_input::SsaoSettings;
-use super::targets::{Targets, AO_FORMAT};
+use super::targets::{Targets, AO_FORMAT, AO_RAW_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, BufferAccess, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
@@ -99,10 +99,10 @@ impl SsaoPass {
             PipelineLayout::new(device, "ssao layout", &[frame_layout.raw, sample_set_layout.raw], push)?;
         let blur_layout =
             PipelineLayout::new(device, "ssao blur layout", &[frame_layout.raw, blur_set_layout.raw], push)?;
-        let pipeline = |name, fragment, layout: &PipelineLayout| {
+        let pipeline = |name, fragment, layout: &PipelineLayout, format| {
             let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
             desc.cull_mode = vk::CullModeFlags::NONE;
-            desc.color_formats = vec![AO_FORMAT];
+            desc.color_formats = vec![format];
             Pipeline::graphics(device, layout, &desc)
         };
         let kernel = upload_buffer(
@@ -113,8 +113,8 @@ impl SsaoPass {
             BufferAccess::ShaderRead,
         )?;
         let pass = SsaoPass {
-            sample_pipeline: pipeline("ssao", shaders::SSAO_FRAG, &sample_layout)?,
-            blur_pipeline: pipeline("ssao blur", shaders::SSAO_BLUR_FRAG, &blur_layout)?,
+            sample_pipeline: pipeline("ssao", shaders::SSAO_FRAG, &sample_layout, AO_RAW_FORMAT)?,
+            blur_pipeline: pipeline("ssao blur", shaders::SSAO_BLUR_FRAG, &blur_layout, AO_FORMAT)?,
             sample_layout,
             blur_layout,
             sample_set,

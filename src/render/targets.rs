@@ -14,6 +14,9 @@ pub const NORMAL_ROUGHNESS_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 pub const EMISSIVE_AO_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Screen-space ambient occlusion, 1 = unoccluded.
 pub const AO_FORMAT: vk::Format = vk::Format::R8_UNORM;
+/// SSAO before its blur: AO, view-space z and the octahedral view normal, so that every blur
+/// tap is one fetch (ssao_blur.frag).
+pub const AO_RAW_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Linear HDR radiance (the lighting output, before tonemapping).
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Reverse-Z depth: 1 at the near plane, cleared to 0.
@@ -92,7 +95,7 @@ impl Targets {
             normal_roughness: Target::new(device, "normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color)?,
             emissive_ao: Target::new(device, "emissive_ao", extent, EMISSIVE_AO_FORMAT, color)?,
             depth: Target::new(device, "depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED)?,
-            ao_raw: Target::new(device, "ao_raw", ao_extent, AO_FORMAT, color)?,
+            ao_raw: Target::new(device, "ao_raw", ao_extent, AO_RAW_FORMAT, color)?,
             ao: Target::new(device, "ao", extent, AO_FORMAT, color | U::TRANSFER_DST)?,
             hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color)?,
             ldr_a: Target::new(device, "ldr_a", extent, LDR_FORMAT, color)?,
