@@ -27,14 +27,7 @@ float light_visibility(GpuLight light, vec3 P, vec3 Ng, vec3 L, float view_dista
     if (light.cone.z < 0.0) {
         return 1.0;
     }
-    uint kind = uint(light.direction_kind.w);
-    if (kind == LIGHT_DIRECTIONAL) {
-        return directional_visibility(light, P, Ng, L, view_distance);
-    }
-    if (kind == LIGHT_SPOT) {
-        return spot_visibility(light, P, Ng, L);
-    }
-    return point_visibility(light, P, Ng, L);
+    return light_shadow(light, P, Ng, L, view_distance);
 }
 
 void main() {

@@ -182,6 +182,7 @@ float view_visibility(GpuLight light, uint view_index, vec3 P, vec3 Ng, vec3 L, 
         return 1.0;
     }
     float radius = light.shadow.z;
+#ifndef PIAZZA_NO_SOFT_SHADOWS
     if (light.shadow.w > 0.0) {
         bool directional = uint(light.direction_kind.w) == LIGHT_DIRECTIONAL;
         radius = penumbra_radius(c, view_index, directional, light.shadow.w, 1.0, maps);
@@ -189,47 +190,50 @@ float view_visibility(GpuLight light, uint view_index, vec3 P, vec3 Ng, vec3 L, 
             return 1.0;
         }
     }
+#endif
     return shadow_filter(c, radius, maps);
 }
 
-// Directional light: the cascade holding the point by camera distance, blended with the next
-// over the last tenth of its range so seams do not show.
-float directional_visibility(GpuLight light, vec3 P, vec3 Ng, vec3 L, float view_distance) {
-    uint first = uint(light.cone.z);
-    uint count = uint(light.cone.w);
-    for (uint c = 0u; c < count; ++c) {
-        ShadowView view = shadow_views[first + c];
-        if (view_distance > view.params.y && c + 1u < count) {
-            continue;
+// How much of `light` reaches P (1 lit, 0 in shadow) from its shadow maps. Directional: the
+// cascade holding the point by camera distance, blended with the next over the last tenth of its
+// range so seams do not show. Spot: its one map. Point: the cube face the receiver lies towards
+// (the major axis of its direction from the light, in Vulkan's face order +X, -X, +Y, -Y, +Z,
+// -Z), read like any other perspective map. The view is chosen first and filtered by one call
+// (two in a cascade's blend band): llvmpipe runs a branch's body for a group of pixels as soon as
+// one of them takes it, so a filter call per light kind and per cascade cost each of them.
+float light_shadow(GpuLight light, vec3 P, vec3 Ng, vec3 L, float view_distance) {
+    uint kind = uint(light.direction_kind.w);
+    uint view = uint(light.cone.z);
+    if (kind == LIGHT_POINT) {
+        vec3 d = P - light.position_range.xyz;
+        vec3 a = abs(d);
+        uint face = a.x >= a.y && a.x >= a.z ? (d.x > 0.0 ? 0u : 1u)
+                  : a.y >= a.z               ? (d.y > 0.0 ? 2u : 3u)
+                                             : (d.z > 0.0 ? 4u : 5u);
+        return view_visibility(light, view + face, P, Ng, L, shadow_faces);
+    }
+    float blend = 0.0;
+    if (kind == LIGHT_DIRECTIONAL) {
+        uint count = uint(light.cone.w);
+        uint c = 0u;
+        while (c + 1u < count && view_distance > shadow_views[view + c].params.y) {
+            ++c;
         }
-        if (view_distance > view.params.y) {
+        float split = shadow_views[view + c].params.y;
+        if (view_distance > split) {
             return 1.0; // beyond the last cascade: unshadowed
         }
-        float v = view_visibility(light, first + c, P, Ng, L, shadow_maps);
-        float start = c == 0u ? 0.0 : shadow_views[first + c - 1u].params.y;
-        float band = (view.params.y - start) * 0.1;
-        float t = clamp((view_distance - (view.params.y - band)) / max(band, 1e-4), 0.0, 1.0);
-        if (t > 0.0 && c + 1u < count) {
-            v = mix(v, view_visibility(light, first + c + 1u, P, Ng, L, shadow_maps), t);
-        }
-        return v;
+        float start = c == 0u ? 0.0 : shadow_views[view + c - 1u].params.y;
+        float band = (split - start) * 0.1;
+        float t = clamp((view_distance - (split - band)) / max(band, 1e-4), 0.0, 1.0);
+        blend = c + 1u < count ? t : 0.0;
+        view += c;
     }
-    return 1.0;
-}
-
-float spot_visibility(GpuLight light, vec3 P, vec3 Ng, vec3 L) {
-    return view_visibility(light, uint(light.cone.z), P, Ng, L, shadow_maps);
-}
-
-// Point light: the cube face the receiver lies towards (the major axis of its direction from the
-// light, in Vulkan's face order +X, -X, +Y, -Y, +Z, -Z), read like any other perspective map.
-float point_visibility(GpuLight light, vec3 P, vec3 Ng, vec3 L) {
-    vec3 d = P - light.position_range.xyz;
-    vec3 a = abs(d);
-    uint face = a.x >= a.y && a.x >= a.z ? (d.x > 0.0 ? 0u : 1u)
-              : a.y >= a.z               ? (d.y > 0.0 ? 2u : 3u)
-                                         : (d.z > 0.0 ? 4u : 5u);
-    return view_visibility(light, uint(light.cone.z) + face, P, Ng, L, shadow_faces);
+    float v = view_visibility(light, view, P, Ng, L, shadow_maps);
+    if (blend > 0.0) {
+        v = mix(v, view_visibility(light, view + 1u, P, Ng, L, shadow_maps), blend);
+    }
+    return v;
 }
 
 #endif

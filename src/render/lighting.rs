@@ -1,6 +1,7 @@
 //! The deferred lighting resolve: one full-screen triangle reads the G-buffer and every light
 //! from the frame's storage buffer and writes HDR radiance.
 
+use super::gpu_types::GpuLight;
 use super::pass::{record_fullscreen, PassContext};
 use super::shadow::maps::ShadowMaps;
 use super::targets::{Targets, HDR_FORMAT};
@@ -22,6 +23,9 @@ const BINDING_IBL_FIRST: u32 = 7;
 
 pub struct LightingPass {
     pipeline: Pipeline,
+    /// The same resolve without the soft-shadow (PCSS) code, for frames where no light has it:
+    /// llvmpipe pays for a branch's body even where no pixel takes it.
+    hard_shadows: Pipeline,
     layout: PipelineLayout,
     set: vk::DescriptorSet,
     _pool: DescriptorPool,
@@ -50,16 +54,28 @@ impl LightingPass {
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![HDR_FORMAT];
         let pipeline = Pipeline::graphics(device, &layout, &desc)?;
+        desc.name = "lighting hard shadows".into();
+        desc.fragment = shaders::LIGHTING_HARD_FRAG;
+        let hard_shadows = Pipeline::graphics(device, &layout, &desc)?;
         let sampler = Sampler::nearest_clamp(device, "gbuffer nearest")?;
         let shadow_views = (shadows.maps_2d.view, shadows.faces.raw);
-        let pass = LightingPass { pipeline, layout, set, _pool: pool, _set_layout: set_layout, sampler, shadow_views };
+        let pass = LightingPass {
+            pipeline,
+            hard_shadows,
+            layout,
+            set,
+            _pool: pool,
+            _set_layout: set_layout,
+            sampler,
+            shadow_views,
+        };
         pass.resize(device, targets);
         Ok(pass)
     }
 
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
-        vec![&mut self.pipeline]
+        vec![&mut self.pipeline, &mut self.hard_shadows]
     }
 
     /// Points the pass at the (new) targets. The device must be idle.
@@ -116,7 +132,16 @@ impl LightingPass {
         };
     }
 
-    pub fn record(&self, ctx: &PassContext, targets: &mut Targets, frame_set: vk::DescriptorSet) -> VkResult<()> {
+    /// Resolves the frame's `lights` (the variant without soft shadows where none has them).
+    pub fn record(
+        &self,
+        ctx: &PassContext,
+        targets: &mut Targets,
+        frame_set: vk::DescriptorSet,
+        lights: &[GpuLight],
+    ) -> VkResult<()> {
+        let soft = lights.iter().any(|l| l.cone.z >= 0.0 && l.shadow.w > 0.0);
+        let pipeline = if soft { &self.pipeline } else { &self.hard_shadows };
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let barriers = [
             targets.albedo_metallic.transition(ImageAccess::FragmentSampled),
@@ -131,7 +156,7 @@ impl LightingPass {
             ctx,
             targets.hdr.image.view,
             targets.extent,
-            self.pipeline.raw,
+            pipeline.raw,
             self.layout.raw,
             &[frame_set, self.set],
         );

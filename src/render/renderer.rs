@@ -730,6 +730,7 @@ impl Renderer {
             gbuffer,
             ssao,
             lighting,
+            lights,
             forward,
             tonemap,
             bloom,
@@ -764,7 +765,7 @@ impl Renderer {
             Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
             None => lighting.record_neutral_ao(&ctx, targets),
         }
-        ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set))?;
+        ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set, lights))?;
         if !blended_draws.is_empty() {
             ctx.record_pass("forward", |ctx| {
                 forward.record(ctx, targets, set, blended_draws, meshes, materials, pipelines)

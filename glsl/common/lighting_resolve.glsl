@@ -1,0 +1,135 @@
+// Deferred PBR resolve: the lights reaching each screen tile against the G-buffer, then the
+// environment (image-based lighting) or, without one, a constant ambient, scaled by screen-space
+// and material AO (indirect light only, never direct light), plus emissive, into HDR. Shared by
+// lighting.frag (every shadow filter) and lighting_hard.frag (no contact-hardening soft
+// shadows: the variant a frame without `soft` lights uses, see render/lighting.rs).
+#ifndef PIAZZA_LIGHTING_RESOLVE_GLSL
+#define PIAZZA_LIGHTING_RESOLVE_GLSL
+#include "common/shared.glsl"
+#include "common/pbr.glsl"
+#include "common/lights.glsl"
+#include "common/shadow.glsl"
+#include "common/ibl.glsl"
+
+layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
+layout(set = SET_FRAME, binding = BINDING_LIGHTS, std430) readonly buffer Lights { GpuLight lights[]; };
+// Per tile [offset, count] into the light indices that follow (src/render/light_tiles.rs).
+layout(set = SET_FRAME, binding = BINDING_LIGHT_TILES, std430) readonly buffer LightTiles { uint light_tiles[]; };
+
+layout(set = 1, binding = 0) uniform sampler2D gbuffer_albedo_metallic;
+layout(set = 1, binding = 1) uniform sampler2D gbuffer_normal_roughness;
+layout(set = 1, binding = 2) uniform sampler2D gbuffer_emissive_ao;
+layout(set = 1, binding = 3) uniform sampler2D gbuffer_depth;
+layout(set = 1, binding = 4) uniform sampler2D screen_ao;
+// Bindings 5 and 6 are the shadow maps (common/shadow.glsl); then the environment.
+layout(set = 1, binding = 7) uniform samplerCube ibl_prefiltered;
+layout(set = 1, binding = 8) uniform samplerCube ibl_irradiance;
+layout(set = 1, binding = 9) uniform sampler2D ibl_dfg;
+
+layout(location = 0) in vec2 in_uv;
+layout(location = 0) out vec4 out_radiance;
+
+// How much of `light` reaches P (1 lit, 0 in shadow), from its shadow map if it has one. Ng is
+// the surface's geometric normal (the receiver plane the shadow lookup compares against).
+float light_visibility(GpuLight light, vec3 P, vec3 Ng, vec3 L, float view_distance) {
+    if (light.cone.z < 0.0) {
+        return 1.0;
+    }
+    return light_shadow(light, P, Ng, L, view_distance);
+}
+
+vec3 world_at(ivec2 pixel, float depth) {
+    vec2 uv = (vec2(pixel) + 0.5) / vec2(textureSize(gbuffer_depth, 0));
+    vec4 world = frame.inverse_view_proj * vec4(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, depth, 1.0);
+    return world.xyz / world.w;
+}
+
+// The geometric normal from the depth of the neighbours (normal maps would tilt the receiver
+// plane the shadow lookup needs): on each axis the neighbour nearer in depth, so silhouettes do
+// not bend it; the shading normal where both are off the surface.
+vec3 geometric_normal(ivec2 pixel, vec3 P, vec3 N) {
+    ivec2 last = textureSize(gbuffer_depth, 0) - 1;
+    float d = texelFetch(gbuffer_depth, pixel, 0).r;
+    vec3 axis[2];
+    for (int a = 0; a < 2; ++a) {
+        ivec2 step_a = a == 0 ? ivec2(1, 0) : ivec2(0, 1);
+        ivec2 pp = clamp(pixel + step_a, ivec2(0), last);
+        ivec2 pm = clamp(pixel - step_a, ivec2(0), last);
+        float dp = texelFetch(gbuffer_depth, pp, 0).r;
+        float dm = texelFetch(gbuffer_depth, pm, 0).r;
+        bool plus = abs(dp - d) <= abs(dm - d);
+        axis[a] = plus ? world_at(pp, dp) - P : P - world_at(pm, dm);
+        if (min(abs(dp - d), abs(dm - d)) > 0.01 * d || (plus ? pp : pm) == pixel) {
+            return N;
+        }
+    }
+    vec3 n = cross(axis[1], axis[0]);
+    if (dot(n, n) < 1e-20) {
+        return N;
+    }
+    n = normalize(n);
+    return dot(n, N) < 0.0 ? -n : n;
+}
+
+void main() {
+    ivec2 pixel = ivec2(gl_FragCoord.xy);
+    float depth = texelFetch(gbuffer_depth, pixel, 0).r;
+    if (depth <= 0.0) {
+        // Reverse-Z: nothing was drawn here (cleared to the far plane); the composite draws sky
+        // behind whatever the forward pass blends here (alpha: its coverage, 0 so far).
+        out_radiance = vec4(0.0, 0.0, 0.0, 0.0);
+        return;
+    }
+    vec4 albedo_metallic = texelFetch(gbuffer_albedo_metallic, pixel, 0);
+    vec4 normal_roughness = texelFetch(gbuffer_normal_roughness, pixel, 0);
+    vec4 emissive_ao = texelFetch(gbuffer_emissive_ao, pixel, 0);
+    float ssao = texelFetch(screen_ao, pixel, 0).r;
+    if (dot(normal_roughness.xyz, normal_roughness.xyz) < 0.25) {
+        // Unlit material (zero normal): its colour is in the emissive target.
+        out_radiance = vec4(emissive_ao.rgb, 1.0);
+        return;
+    }
+
+    // World position from depth: NDC y is up (negative-height viewport), uv's origin is top-left.
+    vec2 ndc = vec2(in_uv.x * 2.0 - 1.0, 1.0 - in_uv.y * 2.0);
+    vec4 world = frame.inverse_view_proj * vec4(ndc, depth, 1.0);
+    vec3 P = world.xyz / world.w;
+    vec3 N = normalize(normal_roughness.xyz);
+    vec3 V = normalize(frame.camera_position.xyz - P);
+    vec3 albedo = albedo_metallic.rgb;
+    float metallic = albedo_metallic.a;
+    float roughness = normal_roughness.a;
+
+    float view_distance = -(frame.view * vec4(P, 1.0)).z;
+    vec3 Ng = geometric_normal(pixel, P, N);
+    vec3 radiance = vec3(0.0);
+    // Only the lights whose range reaches this pixel's tile; the rest would add exactly zero.
+    uvec2 tile = uvec2(gl_FragCoord.xy) / LIGHT_TILE_SIZE;
+    uint tile_index = 2u * (tile.y * frame.counts.z + tile.x);
+    uint first = light_tiles[tile_index];
+    uint end = first + light_tiles[tile_index + 1u];
+    for (uint k = first; k < end; ++k) {
+        uint i = light_tiles[k];
+        vec3 L;
+        vec3 incoming;
+        light_incidence(lights[i], P, L, incoming);
+        if (dot(incoming, incoming) <= 0.0 || dot(N, L) <= 0.0) {
+            continue;
+        }
+        float visibility = light_visibility(lights[i], P, Ng, L, view_distance);
+        radiance += brdf_lit(N, V, L, albedo, roughness, metallic, incoming) * visibility;
+    }
+    float ao = emissive_ao.a * ssao;
+    vec3 indirect;
+    if (frame.ambient.w > 0.0) {
+        indirect = ibl_radiance(ibl_prefiltered, ibl_irradiance, ibl_dfg, frame.ambient.w, N, V, albedo, metallic,
+                                roughness, ao);
+    } else {
+        // No environment map: ambient is diffuse plus a specular floor of f0, so metals keep
+        // their tint in shadow instead of turning black.
+        vec3 f0 = mix(vec3(0.04), albedo, metallic);
+        indirect = frame.ambient.rgb * ((1.0 - metallic) * albedo + f0) * emissive_ao.a * ssao;
+    }
+    out_radiance = vec4(radiance + indirect + emissive_ao.rgb, 1.0);
+}
+#endif
