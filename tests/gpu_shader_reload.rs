@@ -78,7 +78,7 @@ fn an_edited_shader_rebuilds_only_its_pipelines_and_a_broken_one_changes_nothing
     // The composite's last line swaps red and blue.
     let tonemap = dir.join("post/tonemap.frag");
     let original = std::fs::read_to_string(&tonemap).unwrap();
-    let line = "    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), alpha);\n";
+    let line = "    out_color = vec4(tonemap(color * frame.exposure.x, tonemap_operator()), alpha);\n";
     assert!(original.contains(line), "the test's anchor line is in tonemap.frag");
     let swapped = original.replace(line, &format!("{line}    out_color.rgb = out_color.bgr;\n"));
     std::fs::write(&tonemap, &swapped).unwrap();

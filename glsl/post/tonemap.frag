@@ -14,6 +14,19 @@ layout(set = 1, binding = 2) uniform samplerCube skybox;
 // radiance, bloom runs on it, and the tonemap reads the result back from `hdr`.
 layout(push_constant) uniform TonemapPush { uint stage; } push;
 const uint STAGE_COMPOSITE_ONLY = 1u;
+
+// The scene's operator and fog mode as specialisation constants (render/tonemap.rs builds one
+// pipeline per pair in use): llvmpipe runs every branch a group of pixels has in its code, so
+// seven unused operators and two fog modes cost as if taken. ANY reads them from the frame.
+const uint ANY = 0xffffffffu;
+layout(constant_id = 0) const uint SPEC_OPERATOR = ANY;
+layout(constant_id = 1) const uint SPEC_FOG = ANY;
+uint tonemap_operator() {
+    return SPEC_OPERATOR == ANY ? frame.post.x : SPEC_OPERATOR;
+}
+uint fog_mode() {
+    return SPEC_FOG == ANY ? uint(frame.fog_color.w) : SPEC_FOG;
+}
 const uint STAGE_TONEMAP_ONLY = 2u;
 
 layout(location = 0) in vec2 in_uv;
@@ -51,7 +64,7 @@ vec3 sample_viewer_sky_direction(vec3 dir) {
 }
 
 float fog_amount(float distance) {
-    uint mode = uint(frame.fog_color.w);
+    uint mode = fog_mode();
     if (mode == FOG_LINEAR) {
         return clamp((distance - frame.fog_params.x) / max(frame.fog_params.y - frame.fog_params.x, 1e-4), 0.0, 1.0);
     }
@@ -83,7 +96,7 @@ float height_fog_amount(vec3 from, vec3 to) {
 void main() {
     if (push.stage == STAGE_TONEMAP_ONLY) {
         vec3 composited = texelFetch(hdr, ivec2(gl_FragCoord.xy), 0).rgb;
-        out_color = vec4(tonemap(composited * frame.exposure.x, frame.post.x), 1.0);
+        out_color = vec4(tonemap(composited * frame.exposure.x, tonemap_operator()), 1.0);
         return;
     }
     vec2 ndc = vec2(in_uv.x * 2.0 - 1.0, 1.0 - in_uv.y * 2.0);
@@ -91,7 +104,7 @@ void main() {
     vec3 color;
     // How much of the pixel is covered: 1 but where only blended surfaces are (their alpha).
     float coverage = 0.0;
-    bool has_fog = uint(frame.fog_color.w) != FOG_NONE;
+    bool has_fog = fog_mode() != FOG_NONE;
     if (depth <= 0.0) {
         // Reverse-Z: nothing drawn. The ray runs from the near plane (depth 1) to the far (0).
         vec3 dir = normalize(world_at(ndc, 0.0) - world_at(ndc, 1.0));
@@ -133,5 +146,5 @@ void main() {
     // A transparent background (Render-Fidelity scenarios) leaves alpha 0 where nothing is drawn
     // (and the coverage of blended surfaces alone).
     float alpha = (depth <= 0.0 && frame.post.z != 0u) ? coverage : 1.0;
-    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), alpha);
+    out_color = vec4(tonemap(color * frame.exposure.x, tonemap_operator()), alpha);
 }

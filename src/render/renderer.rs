@@ -772,6 +772,7 @@ impl Renderer {
             })?;
         }
         let effects: Vec<&PostEffect> = scene.post.iter().filter(|e| PostChain::supports(e)).collect();
+        tonemap.select(&device, scene)?;
         ctx.record_pass("post", |ctx| {
             let extent = targets.extent;
             // With bloom in the list: sky and fog into HDR, bloom, its result back in `hdr`.
@@ -920,7 +921,7 @@ fn gpu_light(light: &super::scene_input::Light, (shadow_index, shadow_views): (f
     }
 }
 
-fn tonemap_operator(op: TonemapOperator) -> u32 {
+pub(super) fn tonemap_operator(op: TonemapOperator) -> u32 {
     match op {
         TonemapOperator::None => 0,
         TonemapOperator::Reinhard => 1,
@@ -931,6 +932,11 @@ fn tonemap_operator(op: TonemapOperator) -> u32 {
         TonemapOperator::AcesHill => 6,
         TonemapOperator::AcesHillExposureBoost => 7,
     }
+}
+
+/// The fog's mode as the composite shader numbers it (FOG_*).
+pub(super) fn fog_mode(fog: Option<&Fog>) -> u32 {
+    fog_uniforms(fog).0.w as u32
 }
 
 /// (colour with the mode in w, parameters) of the fog, as the composite shader reads them.

@@ -3,6 +3,7 @@
 //! empty), through one full-screen triangle.
 
 use super::pass::{record_fullscreen, PassContext};
+use super::scene_input::RenderScene;
 use super::targets::{Target, Targets, HDR_FORMAT, OUTPUT_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
@@ -11,6 +12,7 @@ use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_S
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
 use ash::vk;
+use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Set 1 bindings.
@@ -29,10 +31,37 @@ pub enum TonemapStage {
     TonemapOnly = 2,
 }
 
+/// A scene's (operator, fog mode) as `post/tonemap.frag` numbers them: what a pipeline variant
+/// compiles in.
+pub type TonemapVariant = (u32, u32);
+
+/// `post/tonemap.frag`'s specialisation constants: what the frame's uniforms say instead.
+const ANY: u32 = u32::MAX;
+
+/// The LDR and HDR-composite pipelines of one variant.
+fn variant_pipelines(
+    device: &Arc<Device>,
+    layout: &PipelineLayout,
+    template: &GraphicsPipelineDesc,
+    (operator, fog): TonemapVariant,
+) -> VkResult<[Pipeline; 2]> {
+    let mut desc = template.clone();
+    desc.fragment_constants = vec![operator, fog];
+    desc.name = "tonemap".into();
+    desc.color_formats = vec![OUTPUT_FORMAT];
+    let ldr = Pipeline::graphics(device, layout, &desc)?;
+    desc.name = "tonemap composite".into();
+    desc.color_formats = vec![HDR_FORMAT];
+    Ok([ldr, Pipeline::graphics(device, layout, &desc)?])
+}
+
 pub struct TonemapPass {
-    pipeline: Pipeline,
-    /// The same shader writing HDR radiance (the composite half, for bloom).
-    composite: Pipeline,
+    /// Per variant in use: the pipeline into the LDR target, and the same shader writing HDR
+    /// radiance (the composite half, for bloom). Made on first use, kept for the pass's life.
+    variants: HashMap<TonemapVariant, [Pipeline; 2]>,
+    /// The variant [`TonemapPass::select`] chose for this frame.
+    current: TonemapVariant,
+    desc: GraphicsPipelineDesc,
     layout: PipelineLayout,
     /// Written on creation, on resize and when the skybox changes (the device idle each time).
     set: vk::DescriptorSet,
@@ -63,11 +92,9 @@ impl TonemapPass {
         let layout = PipelineLayout::new(device, "tonemap layout", &[frame_layout.raw, set_layout.raw], 4)?;
         let mut desc = GraphicsPipelineDesc::new("tonemap", shaders::FULLSCREEN_VERT, shaders::POST_TONEMAP_FRAG);
         desc.cull_mode = vk::CullModeFlags::NONE;
-        desc.color_formats = vec![OUTPUT_FORMAT];
-        let pipeline = Pipeline::graphics(device, &layout, &desc)?;
-        desc.name = "tonemap composite".into();
-        desc.color_formats = vec![HDR_FORMAT];
-        let composite = Pipeline::graphics(device, &layout, &desc)?;
+        // Made when a frame first selects them; ANY (operator and fog read from the frame) until.
+        let current = (ANY, ANY);
+        let variants = HashMap::new();
         let mut sky = ImageDesc::new_2d(
             "no skybox",
             vk::Extent2D { width: 1, height: 1 },
@@ -88,8 +115,9 @@ impl TonemapPass {
             .max_lod(vk::LOD_CLAMP_NONE);
         let skybox_view = placeholder_sky.view;
         let pass = TonemapPass {
-            pipeline,
-            composite,
+            variants,
+            current,
+            desc,
             layout,
             set,
             _pool: pool,
@@ -105,7 +133,19 @@ impl TonemapPass {
 
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
-        vec![&mut self.pipeline, &mut self.composite]
+        self.variants.values_mut().flatten().collect()
+    }
+
+    /// Chooses the pipelines for `scene`'s operator and fog mode, making them the first time
+    /// they are asked for (a scene or workbench change; steady frames make none).
+    pub fn select(&mut self, device: &Arc<Device>, scene: &RenderScene) -> VkResult<()> {
+        let key = (super::renderer::tonemap_operator(scene.tonemap), super::renderer::fog_mode(scene.fog.as_ref()));
+        if !self.variants.contains_key(&key) {
+            let pipelines = variant_pipelines(device, &self.layout, &self.desc, key)?;
+            self.variants.insert(key, pipelines);
+        }
+        self.current = key;
+        Ok(())
     }
 
     /// Points the pass at the (new) targets. The device must be idle.
@@ -154,7 +194,9 @@ impl TonemapPass {
             into.discard_to(ImageAccess::ColorAttachmentWrite),
         ];
         cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-        let pipeline = if stage == TonemapStage::CompositeOnly { &self.composite } else { &self.pipeline };
+        // `select` made the current variant before the frame's post pass.
+        let Some([ldr, composite]) = self.variants.get(&self.current) else { return };
+        let pipeline = if stage == TonemapStage::CompositeOnly { composite } else { ldr };
         let push = stage as u32;
         // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
         unsafe {

@@ -77,6 +77,8 @@ pub struct GraphicsPipelineDesc {
     pub premultiplied_alpha: bool,
     /// Front face as dynamic state (core in 1.3), so a mirroring transform can flip it per draw.
     pub dynamic_front_face: bool,
+    /// Specialisation constants of the fragment stage: `constant_id` i takes value i (32 bits).
+    pub fragment_constants: Vec<u32>,
 }
 
 impl GraphicsPipelineDesc {
@@ -100,6 +102,7 @@ impl GraphicsPipelineDesc {
             alpha_blend: false,
             premultiplied_alpha: false,
             dynamic_front_face: false,
+            fragment_constants: Vec::new(),
         }
     }
 }
@@ -159,9 +162,19 @@ fn create_graphics(
 ) -> VkResult<vk::Pipeline> {
     let vs = ShaderModule::new(device, &desc.vertex)?;
     let fs = ShaderModule::new(device, &desc.fragment)?;
+    let entries: Vec<vk::SpecializationMapEntry> = (0..desc.fragment_constants.len() as u32)
+        .map(|i| vk::SpecializationMapEntry { constant_id: i, offset: i * 4, size: 4 })
+        .collect();
+    let specialization =
+        vk::SpecializationInfo::default().map_entries(&entries).data(bytemuck::cast_slice(&desc.fragment_constants));
+    let mut fragment =
+        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fs.raw).name(c"main");
+    if !entries.is_empty() {
+        fragment = fragment.specialization_info(&specialization);
+    }
     let stages = [
         vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::VERTEX).module(vs.raw).name(c"main"),
-        vk::PipelineShaderStageCreateInfo::default().stage(vk::ShaderStageFlags::FRAGMENT).module(fs.raw).name(c"main"),
+        fragment,
     ];
     let (bindings, attributes) = match &desc.vertex_layout {
         Some(l) => (
