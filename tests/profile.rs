@@ -193,3 +193,44 @@ fn memory_report_lists_resident_and_peak_after_the_upload_and_decades_of_frames(
     let plain: Value = serde_json::from_slice(&plain.stdout).unwrap();
     assert!(plain["memory"].is_null(), "no --memory, no list: {}", plain["memory"]);
 }
+
+#[test]
+fn calibration_times_each_floor_pass_and_states_every_frame_pass_against_the_copy_floor() {
+    // 320x180: enough pixels that 25 fetches a pixel stand clear of a one-fetch copy.
+    let run = Command::new(env!("CARGO_BIN_EXE_piazza"))
+        .args(["--validation", "profile", SCENE, "--size", "320x180", "--frames", "2", "--warmup", "1"])
+        .args(["--json", "--calibrate", "5"])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "stdout:\n{stdout}\nstderr:\n{}", String::from_utf8_lossy(&run.stderr));
+    let report: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(report["validation"]["errors"], 0, "{}", report["validation"]);
+    let c = &report["calibration"];
+    assert_eq!(c["repeats"], 5, "{c}");
+    let floor = f(c, "copy_floor_ms");
+    let floors = c["floors"].as_array().unwrap();
+    let by_name = |name: &str| floors.iter().find(|p| p["name"] == name).unwrap_or_else(|| panic!("no {name}: {c}"));
+    for name in ["null/r8", "null/rgba8_srgb", "null/rgba16f", "null/d32", "null/gbuffer", "copy/rgba16f_to_rgba16f"] {
+        let p = by_name(name);
+        assert!(f(p, "median_ms") > 0.0 && f(p, "median_ms") <= f(p, "p95_ms"), "{p}");
+    }
+    let copy = by_name("copy/rgba16f_to_rgba16f");
+    assert_eq!((f(copy, "median_ms"), f(copy, "x_copy")), (floor, 1.0));
+    assert_eq!(
+        (copy["bytes_read_per_pixel"].as_u64(), copy["bytes_written_per_pixel"].as_u64()),
+        (Some(8), Some(16 / 2))
+    );
+    let g = by_name("null/gbuffer");
+    assert_eq!(g["bytes_written_per_pixel"], 24, "RGBA8 + 2 RGBA16F + D32: {g}");
+    // Measured, not assumed: 25 fetches a pixel cost several copies (about 9x here).
+    let taps = by_name("taps/25");
+    assert_eq!(taps["taps"], 25);
+    assert!(f(taps, "median_ms") > 2.0 * floor, "25 taps {} ms against a {floor} ms copy", f(taps, "median_ms"));
+    // Every frame pass, children too, against the same floor.
+    let passes = c["passes"].as_array().unwrap();
+    for name in TOP_LEVEL.iter().copied().chain(["ssao/blur", "post/tonemap"]) {
+        let p = passes.iter().find(|p| p["name"] == name).unwrap_or_else(|| panic!("no {name} in {c}"));
+        assert!((f(p, "x_copy") - f(p, "median_ms") / floor).abs() < 1e-9, "{p}");
+    }
+}
