@@ -43,28 +43,28 @@ pub struct Materials {
     /// White (albedo, roughness, metallic, AO, emissive under its factor) and a flat normal.
     white: Image,
     flat_normal: Image,
-    /// One per distinct ([`SamplerDesc`], anisotropic), made on demand.
-    samplers: HashMap<(SamplerDesc, bool), Sampler>,
+    /// One per distinct ([`SamplerDesc`], maximum anisotropy), made on demand.
+    samplers: HashMap<(SamplerDesc, u32), Sampler>,
     pools: Vec<DescriptorPool>,
     sets_in_last_pool: u32,
     pub set_layout: DescriptorSetLayout,
     device: Arc<Device>,
 }
 
-/// The `VkSampler` for `desc`: glTF's wrap and filter modes; with `anisotropic`, anisotropy
-/// where the device has it and the texture is filtered. Only the maps whose detail shows at
+/// The `VkSampler` for `desc`: glTF's wrap and filter modes; with `max_anisotropy` above 1,
+/// anisotropy up to it where the device has it and the texture is filtered. Only the maps whose detail shows at
 /// grazing angles ask for it (albedo, normal, emissive): llvmpipe's anisotropic path costs ~10x
 /// a trilinear sample whatever the maximum (the demo's G-buffer pass took 212-228 ms at 640x360
 /// with any maximum from 2 to 16 on all six maps, 23 ms with none), while roughness, metalness
 /// and AO filtered trilinearly change the demo by a FLIP mean of 0.005 (docs/performance.md).
-fn make_sampler(device: &Arc<Device>, desc: &SamplerDesc, anisotropic: bool) -> VkResult<Sampler> {
+fn make_sampler(device: &Arc<Device>, desc: &SamplerDesc, max_anisotropy: u32) -> VkResult<Sampler> {
     let wrap = |w: Wrap| match w {
         Wrap::Repeat => vk::SamplerAddressMode::REPEAT,
         Wrap::MirroredRepeat => vk::SamplerAddressMode::MIRRORED_REPEAT,
         Wrap::ClampToEdge => vk::SamplerAddressMode::CLAMP_TO_EDGE,
     };
     let filter = |nearest: bool| if nearest { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
-    let anisotropy = anisotropic && device.features.sampler_anisotropy && !desc.min_nearest && !desc.no_mipmaps;
+    let anisotropy = max_anisotropy > 1 && device.features.sampler_anisotropy && !desc.min_nearest && !desc.no_mipmaps;
     let info = vk::SamplerCreateInfo::default()
         .mag_filter(filter(desc.mag_nearest))
         .min_filter(filter(desc.min_nearest))
@@ -73,7 +73,7 @@ fn make_sampler(device: &Arc<Device>, desc: &SamplerDesc, anisotropic: bool) -> 
         .address_mode_v(wrap(desc.wrap_v))
         .address_mode_w(vk::SamplerAddressMode::REPEAT)
         .anisotropy_enable(anisotropy)
-        .max_anisotropy(if anisotropy { device.limits.max_sampler_anisotropy.min(8.0) } else { 1.0 })
+        .max_anisotropy(if anisotropy { device.limits.max_sampler_anisotropy.min(max_anisotropy as f32) } else { 1.0 })
         .max_lod(if desc.no_mipmaps { 0.0 } else { vk::LOD_CLAMP_NONE });
     Sampler::new(device, &format!("material maps {desc:?} anisotropic {anisotropy}"), &info)
 }
@@ -203,29 +203,30 @@ impl Materials {
         )?;
         let set = self.allocate_set(name)?;
         // Albedo, normal and emissive maps filter anisotropically, the rest trilinearly.
+        let (aniso, trilinear) = (m.max_anisotropy.max(1), 1);
         let slots = [
-            (m.maps.albedo, true),
-            (m.maps.normal, true),
-            (m.maps.roughness, false),
-            (m.maps.metallic, false),
-            (m.maps.ao, false),
-            (m.maps.emissive, true),
+            (m.maps.albedo, aniso),
+            (m.maps.normal, aniso),
+            (m.maps.roughness, trilinear),
+            (m.maps.metallic, trilinear),
+            (m.maps.ao, trilinear),
+            (m.maps.emissive, aniso),
         ];
-        for (id, anisotropic) in slots {
+        for (id, max_anisotropy) in slots {
             if let Some((_, desc)) = id.and_then(|TextureId(i)| self.textures.get(i)) {
-                let key = (*desc, anisotropic);
+                let key = (*desc, max_anisotropy);
                 if !self.samplers.contains_key(&key) {
-                    let sampler = make_sampler(&self.device, desc, anisotropic)?;
+                    let sampler = make_sampler(&self.device, desc, max_anisotropy)?;
                     self.samplers.insert(key, sampler);
                 }
             }
         }
         // A missing map binds a neutral texel that the shader never samples (map_flags.w).
-        let missing = (SamplerDesc::default(), false);
+        let missing = (SamplerDesc::default(), 1);
         if !self.samplers.contains_key(&missing) {
-            self.samplers.insert(missing, make_sampler(&self.device, &missing.0, false)?);
+            self.samplers.insert(missing, make_sampler(&self.device, &missing.0, missing.1)?);
         }
-        let map = |(id, anisotropic): (Option<TextureId>, bool),
+        let map = |(id, max_anisotropy): (Option<TextureId>, u32),
                    fallback: &Image|
          -> VkResult<(vk::ImageView, vk::Sampler)> {
             let sampler = |key| self.samplers.get(&key).map(|s| s.raw).unwrap_or_default();
@@ -234,7 +235,7 @@ impl Materials {
                 Some(TextureId(i)) => self
                     .textures
                     .get(i)
-                    .map(|(t, desc)| (t.view, sampler((*desc, anisotropic))))
+                    .map(|(t, desc)| (t.view, sampler((*desc, max_anisotropy))))
                     .ok_or_else(|| VkError::Other(format!("material {name}: no texture {i}"))),
             }
         };

@@ -108,6 +108,9 @@ pub struct Material {
     pub cull: Cull,
     pub wireframe: bool,
     pub shader: Shader,
+    /// The scene's `settings.max_anisotropy` for its albedo, normal and emissive maps (1: off;
+    /// the device may allow less).
+    pub max_anisotropy: u32,
 }
 
 impl Material {
@@ -132,6 +135,7 @@ impl Material {
             cull: Cull::Back,
             wireframe: false,
             shader: Shader::Pbr,
+            max_anisotropy: 16,
         }
     }
 }

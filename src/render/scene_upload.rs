@@ -74,6 +74,7 @@ impl SceneGpu {
                 cull: m.cull,
                 wireframe: m.wireframe,
                 shader: m.shader,
+                max_anisotropy: scene.settings.max_anisotropy,
             };
             materials.push(renderer.add_material(&m.name, &gpu)?);
         }
