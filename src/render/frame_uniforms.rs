@@ -43,7 +43,7 @@ pub fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, 
 }
 
 /// The operator's number in tonemap.frag's switch (`TONEMAP_*`, shared with the shaders).
-fn tonemap_operator(op: TonemapOperator) -> u32 {
+pub(super) fn tonemap_operator(op: TonemapOperator) -> u32 {
     use crate::shaders::constants as c;
     match op {
         TonemapOperator::None => c::TONEMAP_NONE,
@@ -55,6 +55,11 @@ fn tonemap_operator(op: TonemapOperator) -> u32 {
         TonemapOperator::AcesHill => c::TONEMAP_ACES_HILL,
         TonemapOperator::AcesHillExposureBoost => c::TONEMAP_ACES_HILL_EXPOSURE_BOOST,
     }
+}
+
+/// The fog's mode as the composite shader numbers it (`FOG_*`).
+pub(super) fn fog_mode(fog: Option<&Fog>) -> u32 {
+    fog_uniforms(fog).0.w as u32
 }
 
 /// (colour with the mode in w, parameters) of the fog, as the composite shader reads them.

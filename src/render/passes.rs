@@ -224,12 +224,13 @@ impl Passes {
             Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
             None => lighting.record_neutral_ao(ctx, targets),
         }
-        ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set))?;
+        ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set, &prep.lights))?;
         if !blended_draws.is_empty() {
             ctx.record_pass("forward", |ctx| {
                 forward.record(ctx, targets, set, blended_draws, meshes, materials, pipelines)
             })?;
         }
+        tonemap.select(device, scene)?; // the operator and fog variant, made on first use
         ctx.record_pass("post", |ctx| record_post(ctx, scene, set, targets, tonemap, bloom, post_chain))?;
         // Debug views and overlays, over the finished image; off unless asked for.
         if scene.debug.is_active() {
