@@ -57,6 +57,7 @@ fn a_changed_line_uploads_only_its_band_and_draws_as_a_fresh_hud() {
     edited.renderer.set_hud(Some(after.into()));
     let report = edited.renderer.render_and_wait(&edited.scene).expect("frame with the edited line");
     let panel_bytes = (4 + 8 * 15 + 4) * (4 + 8 * 4 + 4) * 4;
+    println!("one changed glyph uploads {} bytes (the whole HUD image is {})", report.hud_upload_bytes, 640 * 400 * 4);
     assert!(report.hud_upload_bytes > 0, "the change is uploaded");
     assert!(
         report.hud_upload_bytes * 4 <= panel_bytes,

@@ -105,7 +105,9 @@ fn a_hot_reload_and_a_broken_edit_pass_best_practices() {
     assert_ne!(dimmed, shader, "the anchor is in tonemap.frag");
     save(&tonemap, &dimmed);
     viewer.wait_for("shaders: recompiled", LONG);
-    save(&tonemap, &dimmed.replacen("frame.post.x), 1.0);", "frame.post.x), 1.0)", 1));
+    let broken = dimmed.replacen("tonemap_operator()), 1.0);", "tonemap_operator()), 1.0)", 1);
+    assert_ne!(broken, dimmed, "the semicolon to remove is in tonemap.frag");
+    save(&tonemap, &broken);
     viewer.wait_for("shader error", LONG);
     save(&tonemap, &shader);
     viewer.wait_for("shaders: recompiled", LONG);

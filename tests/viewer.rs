@@ -260,7 +260,7 @@ fn editing_a_shader_rebuilds_its_pipeline_and_a_syntax_error_keeps_the_image_and
     // The composite swaps red and blue: seen within a poll and a settle, one pipeline rebuilt.
     let tonemap = glsl.join("post/tonemap.frag");
     let original = std::fs::read_to_string(&tonemap).unwrap();
-    let line = "    out_color = vec4(tonemap(color * frame.exposure.x, frame.post.x), alpha);\n";
+    let line = "    out_color = vec4(tonemap(color * frame.exposure.x, tonemap_operator()), alpha);\n";
     assert!(original.contains(line), "the test's anchor line is in tonemap.frag");
     let swapped = original.replace(line, &format!("{line}    out_color.rgb = out_color.bgr;\n"));
     let edited = Instant::now();
