@@ -24,7 +24,11 @@ fn lit(camera: CameraView, objects: Vec<DrawObject>) -> RenderScene {
     RenderScene {
         camera,
         objects,
-        lights: vec![Light { shadows: true, ..Light::directional(Vec3::new(-0.4, -1.0, -0.3), Vec3::ONE, 3.0) }],
+        lights: vec![{
+            let mut sun = Light::directional(Vec3::new(-0.4, -1.0, -0.3), Vec3::ONE, 3.0);
+            sun.shadows = true;
+            sun
+        }],
         ambient: Vec3::splat(0.1),
         sky_color: Vec3::new(0.3, 0.4, 0.6),
         ..RenderScene::default()

@@ -117,17 +117,9 @@ fn floor_pixel(x: f32, z: f32) -> (u32, u32) {
 fn a_spot_light_adds_nothing_outside_its_outer_cone() {
     let gpu = GpuTest::new();
     let fill = Light::directional(Vec3::new(0.3, -1.0, 0.2), Vec3::ONE, 0.5);
-    let spot = Light {
-        kind: LightKind::Spot { range: 30.0, inner_angle: 15f32.to_radians(), outer_angle: 25f32.to_radians() },
-        position: Vec3::new(0.0, 4.0, 0.0),
-        direction: Vec3::NEG_Y,
-        color: Vec3::ONE,
-        intensity: 40.0,
-        shadows: false,
-        shadow_bias: 0.02,
-        shadow_normal_bias: 1.8,
-        soft: None,
-    };
+    let cone = LightKind::Spot { range: 30.0, inner_angle: 15f32.to_radians(), outer_angle: 25f32.to_radians() };
+    let mut spot = Light::new(cone, Vec3::new(0.0, 4.0, 0.0), Vec3::NEG_Y, Vec3::ONE, 40.0);
+    (spot.shadow_bias, spot.shadow_normal_bias) = (0.02, 1.8);
     let without = floor(&gpu, vec![fill]);
     let with = floor(&gpu, vec![fill, spot]);
     let outer_radius = 4.0 * 25f32.to_radians().tan();

@@ -24,18 +24,20 @@ fn shadowed(mut light: Light) -> Light {
 }
 
 /// A sun `elevation` degrees above the horizon, shining towards `azimuth` degrees (0: -Z).
+/// `light` with its shadows switched and its soft-shadow size set.
+fn with_shadows(mut light: Light, shadows: bool, soft: Option<SoftShadows>) -> Light {
+    (light.shadows, light.soft) = (shadows, soft);
+    light
+}
+
 fn sun(elevation: f32, azimuth: f32) -> Light {
     let (e, a) = (elevation.to_radians(), azimuth.to_radians());
     Light::directional(Vec3::new(-a.sin() * e.cos(), -e.sin(), -a.cos() * e.cos()), Vec3::ONE, 3.0)
 }
 
 fn spot(position: Vec3, target: Vec3) -> Light {
-    Light {
-        kind: LightKind::Spot { range: 30.0, inner_angle: 35f32.to_radians(), outer_angle: 45f32.to_radians() },
-        position,
-        direction: (target - position).normalize(),
-        ..Light::point(position, 30.0, Vec3::ONE, 40.0)
-    }
+    let cone = LightKind::Spot { range: 30.0, inner_angle: 35f32.to_radians(), outer_angle: 45f32.to_radians() };
+    Light::new(cone, position, (target - position).normalize(), Vec3::ONE, 40.0)
 }
 
 /// No ambient light: a pixel's radiance is then exactly its direct light times its visibility.
@@ -114,7 +116,12 @@ fn a_low_sun_leaves_a_receding_floor_free_of_acne_in_every_cascade() {
     for (elevation, azimuth) in [(20.0, 40.0), (25.0, 160.0), (22.0, -90.0)] {
         let mut vis = Visibility::render(&gpu, w, h, |r, shadows| {
             let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(600.0)))?;
-            Ok(scene(camera, vec![floor], Light { shadows, ..sun(elevation, azimuth) }, settings(512, 4, 100.0)))
+            Ok(scene(
+                camera,
+                vec![floor],
+                with_shadows(sun(elevation, azimuth), shadows, None),
+                settings(512, 4, 100.0),
+            ))
         });
         // The frame's own radiance marks the floor: the sky is black with no ambient light.
         let floor = vis.frame.linear("hdr");
@@ -235,7 +242,7 @@ fn a_shadow_edge_across_the_texels_is_a_straight_monotonic_ramp() {
         let vis = Visibility::render(&gpu, 160, 160, |r, shadows| {
             let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(40.0)))?;
             let block = object(r, "cube", box_world)?;
-            Ok(scene(camera, vec![floor, block], Light { shadows, ..light }, shadow_settings))
+            Ok(scene(camera, vec![floor, block], with_shadows(light, shadows, light.soft), shadow_settings))
         });
         let crossings = edge_crossings(&vis, &light, a, b);
         assert!(crossings.len() >= 40, "{name}: {} rows measured", crossings.len());
@@ -267,7 +274,7 @@ fn a_resting_box_has_no_light_gap_under_its_shadow() {
         let vis = Visibility::render(&gpu, 128, 128, |r, shadows| {
             let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(30.0)))?;
             let block = object(r, "cube", slab)?;
-            Ok(scene(camera, vec![floor, block], Light { shadows, ..light }, settings(512, 4, 100.0)))
+            Ok(scene(camera, vec![floor, block], with_shadows(light, shadows, light.soft), settings(512, 4, 100.0)))
         });
         assert!(vis.at_point(Vec3::new(-1.5, 0.0, 1.25)) > 0.97, "{name}: the floor beside the shadow is lit");
         for z in [-0.5, 0.0, 0.5] {
@@ -328,7 +335,7 @@ fn soft_shadows_harden_at_contact_and_widen_with_distance() {
         let vis = Visibility::render(&gpu, 320, 180, |r, shadows| {
             let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(40.0)))?;
             let post = object(r, "cube", post)?;
-            let light = Light { shadows, soft: soft.map(|d| SoftShadows { size: d.to_radians() }), ..sun(45.0, 90.0) };
+            let light = with_shadows(sun(45.0, 90.0), shadows, soft.map(|d| SoftShadows { size: d.to_radians() }));
             Ok(scene(camera, vec![floor, post], light, settings(512, 2, 10.0)))
         });
         let plan = &vis.frame.renderer.shadow_plan().views;
@@ -372,7 +379,7 @@ fn a_spot_lights_soft_shadow_widens_with_distance_from_the_caster() {
     let vis = Visibility::render(&gpu, 320, 180, |r, shadows| {
         let floor = object(r, "plane", Mat4::from_scale(Vec3::splat(40.0)))?;
         let post = object(r, "cube", post)?;
-        let light = Light { shadows, soft: Some(SoftShadows { size }), ..spot(position, target) };
+        let light = with_shadows(spot(position, target), shadows, Some(SoftShadows { size }));
         Ok(scene(camera, vec![floor, post], light, settings(512, 1, 10.0)))
     });
     let axis = (target - position).normalize();

@@ -55,17 +55,10 @@ fn lum_at(frame: &Rendered, img: &LinearImage, p: Vec3) -> f32 {
 #[test]
 fn every_light_kind_casts_away_from_itself() {
     let gpu = GpuTest::new();
-    let spot = Light {
-        kind: LightKind::Spot { range: 20.0, inner_angle: 50f32.to_radians(), outer_angle: 60f32.to_radians() },
-        position: Vec3::new(2.0, 3.0, 0.0),
-        direction: Vec3::new(-2.0, -3.0, 0.0).normalize(),
-        color: Vec3::ONE,
-        intensity: 30.0,
-        shadows: true,
-        shadow_bias: 0.02,
-        shadow_normal_bias: 1.8,
-        soft: None,
-    };
+    let cone = LightKind::Spot { range: 20.0, inner_angle: 50f32.to_radians(), outer_angle: 60f32.to_radians() };
+    let direction = Vec3::new(-2.0, -3.0, 0.0).normalize();
+    let mut spot = Light::new(cone, Vec3::new(2.0, 3.0, 0.0), direction, Vec3::ONE, 30.0);
+    (spot.shadows, spot.shadow_bias, spot.shadow_normal_bias) = (true, 0.02, 1.8);
     let lights = [
         ("directional", Light::directional(Vec3::new(-1.0, -1.0, 0.0), Vec3::ONE, 3.0)),
         ("spot", spot),

@@ -150,57 +150,55 @@ pub struct DrawObject {
     pub index_range: Option<(u32, u32)>,
 }
 
-/// What kind of light, with the parameters only that kind has.
-/// The scene's own light kinds (one type for both layers).
-pub use crate::scene::light::LightKind;
+/// The scene's own light kinds and description (one type for both layers).
+pub use crate::scene::light::{Light as LightSource, LightKind};
 
-/// A light in world space: it shines along `direction` (its local -Z).
+/// A scene light placed in the world: the scene's description of it (kind, colour, shadows:
+/// [`LightSource`], reached through `Deref`, so `light.color` reads it) and where it is and
+/// shines (its local -Z).
 #[derive(Clone, Copy, Debug)]
 pub struct Light {
-    pub kind: LightKind,
+    pub source: LightSource,
     pub position: Vec3,
     pub direction: Vec3,
-    /// Linear RGB.
-    pub color: Vec3,
-    pub intensity: f32,
-    pub shadows: bool,
-    /// Receiver offset towards the light, in texels of the shadow map read.
-    pub shadow_bias: f32,
-    /// Receiver offset along its normal, in texels, times the sine of its angle to the light.
-    pub shadow_normal_bias: f32,
-    /// Contact-hardening soft shadows from a light this size; `None`: the `shadows.filter` PCF.
-    pub soft: Option<SoftShadows>,
+}
+
+impl std::ops::Deref for Light {
+    type Target = LightSource;
+    fn deref(&self) -> &LightSource {
+        &self.source
+    }
+}
+
+impl std::ops::DerefMut for Light {
+    fn deref_mut(&mut self) -> &mut LightSource {
+        &mut self.source
+    }
 }
 
 pub use crate::scene::light::{SoftShadows, DEFAULT_SHADOW_BIAS, DEFAULT_SHADOW_NORMAL_BIAS};
 
 impl Light {
-    pub fn directional(direction: Vec3, color: Vec3, intensity: f32) -> Light {
-        Light {
-            kind: LightKind::Directional,
-            position: Vec3::ZERO,
-            direction: direction.normalize(),
+    /// An unshadowed light of `kind` with the default biases.
+    pub fn new(kind: LightKind, position: Vec3, direction: Vec3, color: Vec3, intensity: f32) -> Light {
+        let source = LightSource {
+            kind,
             color,
             intensity,
             shadows: false,
             shadow_bias: DEFAULT_SHADOW_BIAS,
             shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
             soft: None,
-        }
+        };
+        Light { source, position, direction }
+    }
+
+    pub fn directional(direction: Vec3, color: Vec3, intensity: f32) -> Light {
+        Light::new(LightKind::Directional, Vec3::ZERO, direction.normalize(), color, intensity)
     }
 
     pub fn point(position: Vec3, range: f32, color: Vec3, intensity: f32) -> Light {
-        Light {
-            kind: LightKind::Point { range },
-            position,
-            direction: -Vec3::Z,
-            color,
-            intensity,
-            shadows: false,
-            shadow_bias: DEFAULT_SHADOW_BIAS,
-            shadow_normal_bias: DEFAULT_SHADOW_NORMAL_BIAS,
-            soft: None,
-        }
+        Light::new(LightKind::Point { range }, position, -Vec3::Z, color, intensity)
     }
 }
 

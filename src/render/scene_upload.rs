@@ -132,20 +132,8 @@ impl SceneGpu {
                 index_range: Some((d.first_index, d.index_count)),
             })
             .collect();
-        let lights = scene
-            .lights()
-            .map(|l| Light {
-                kind: l.light.kind,
-                position: l.position,
-                direction: l.direction,
-                color: l.light.color,
-                intensity: l.light.intensity,
-                shadows: l.light.shadows,
-                shadow_bias: l.light.shadow_bias,
-                shadow_normal_bias: l.light.shadow_normal_bias,
-                soft: l.light.soft,
-            })
-            .collect();
+        let lights =
+            scene.lights().map(|l| Light { source: l.light, position: l.position, direction: l.direction }).collect();
         let env = &scene.environment;
         let ssao = scene.settings.ssao;
         RenderScene {
