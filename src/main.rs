@@ -228,6 +228,11 @@ struct ProfileArgs {
     /// 1000, ... and the last (Linux: /proc/self/status).
     #[arg(long)]
     memory: bool,
+    /// Draw the workbench panel over every frame, as the viewer does on F1 (sections open, a
+    /// fixed input): its GPU pass `panel` and its CPU cost (egui's layout and tessellation)
+    /// join the table and the JSON.
+    #[arg(long)]
+    panel: bool,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -362,6 +367,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         overrides: args.looks.overrides()?,
         memory: false,
         scenario: scenario.clone(),
+        panel: false,
     })?;
     let rendered = piazza::compare::RgbaImage::new(result.image.width, result.image.height, result.image.to_srgb8())
         .context("reading back the output image")?;
@@ -388,6 +394,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         overrides: args.looks.overrides()?,
         memory: args.memory,
         scenario: None,
+        panel: args.panel,
     })
     .context("profiling")?;
     let run = RunInfo {
@@ -404,6 +411,9 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
     report.validation =
         result.validation.as_ref().map(|c| ValidationSummary { errors: c.errors(), warnings: c.warnings() });
     report.memory = args.memory.then(|| piazza::profile::memory::checkpoints(&result.memory));
+    if args.panel && !report.set_panel_cpu(&result.panel_cpu_ms) {
+        anyhow::bail!("profile --panel: no frame recorded the panel pass");
+    }
     if let Some(path) = &args.trace {
         let trace = chrome_trace_with_one_off(&result.device_name, &result.one_off_reports, &result.reports);
         std::fs::write(path, serde_json::to_vec(&trace)?).with_context(|| format!("writing {}", path.display()))?;

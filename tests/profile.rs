@@ -1,4 +1,5 @@
-//! `piazza profile`, run as a user runs it: the JSON report and the Chrome trace it writes.
+//! `piazza profile`, run as a user runs it: the JSON report and the Chrome trace it writes, and
+//! `--panel`'s workbench panel, timed and drawn.
 
 use serde_json::Value;
 use std::path::PathBuf;
@@ -100,6 +101,8 @@ fn json_report_holds_every_top_level_pass_with_nested_children_and_sane_numbers(
         one_off["children"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect();
     assert_eq!(steps, ["ibl/cube", "ibl/mips", "ibl/prefilter", "ibl/irradiance", "ibl/dfg"]);
     assert!(f(one_off, "median_ms") > 0.0 && !names.contains(&"ibl"), "{one_off}");
+    // Without --panel the panel costs nothing: no pass, no CPU cost beside one.
+    assert!(!names.contains(&"panel") && passes.iter().all(|p| p.get("cpu").is_none()), "{names:?}");
 }
 
 #[test]
@@ -192,4 +195,131 @@ fn memory_report_lists_resident_and_peak_after_the_upload_and_decades_of_frames(
     let plain = profile(&["--json", "--frames", "1"]);
     let plain: Value = serde_json::from_slice(&plain.stdout).unwrap();
     assert!(plain["memory"].is_null(), "no --memory, no list: {}", plain["memory"]);
+}
+
+/// A small scene for the panel's runs: a floor and a box under a sun, at 320x180 (the panel is
+/// 260 points wide, so it needs more than the 160x90 the demo is profiled at).
+const PANEL_SCENE: &str = r#"{
+  "name": "Panel",
+  "environment": { "sky_color": [0.2, 0.3, 0.5], "ambient": { "color": [1, 1, 1], "intensity": 0.6 } },
+  "settings": { "shadow_map_size": 512, "cascades": 1 },
+  "materials": { "floor": { "albedo": [0.5, 0.25, 0.125] }, "red": { "albedo": [0.8, 0.05, 0.05] } },
+  "objects": [
+    { "name": "camera", "position": [0, 3, 6], "look_at": [0, 0, 0], "camera": { "fov": 50 } },
+    { "name": "sun", "rotation": [-50, 30, 0], "light": { "type": "directional", "intensity": 2.0, "shadows": true } },
+    { "name": "floor", "scale": [20, 1, 20], "mesh": "builtin:plane", "material": "floor" },
+    { "name": "box", "position": [-1.6, 0.5, 0], "mesh": "builtin:cube", "material": "red" }
+  ]
+}
+"#;
+
+fn panel_scene(dir: &std::path::Path) -> PathBuf {
+    let path = dir.join("panel.jsonc");
+    std::fs::write(&path, PANEL_SCENE).unwrap();
+    path
+}
+
+#[test]
+fn profile_panel_times_the_panel_as_a_pass_with_its_cpu_cost_beside_it() {
+    let dir = scratch("panel");
+    let scene = panel_scene(&dir);
+    let run = |extra: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_piazza"))
+            .arg("profile")
+            .arg(&scene)
+            .args(["--size", "320x180", "--frames", "4", "--warmup", "1", "--panel", "--validation"])
+            .args(extra)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+        stdout
+    };
+    let stdout = run(&["--json"]);
+    let report: Value = serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}:\n{stdout}"));
+    assert_eq!(report["validation"]["errors"], 0, "{}", report["validation"]);
+    let passes = report["passes"].as_array().unwrap();
+    let names: Vec<&str> = passes.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    // Drawn last, over everything, as in the viewer.
+    assert_eq!(names.last(), Some(&"panel"), "{names:?}");
+    let panel = passes.last().unwrap();
+    check_pass(panel);
+    let cpu = &panel["cpu"];
+    let (median, p95, max) = (f(cpu, "median_ms"), f(cpu, "p95_ms"), f(cpu, "max_ms"));
+    println!("panel: GPU median {:.3} ms, CPU median {median:.3} ms", f(panel, "median_ms"));
+    // egui lays out a few hundred widgets: well above nothing, well below a second.
+    assert!(median > 0.01 && median <= p95 && p95 <= max && max < 1000.0, "panel cpu {cpu}");
+    for other in &passes[..passes.len() - 1] {
+        assert!(other.get("cpu").is_none(), "only the panel has a CPU cost beside it: {other}");
+    }
+    let table = run(&[]);
+    let rows: Vec<&str> = table.lines().filter(|l| l.starts_with("panel")).collect();
+    assert!(rows.len() == 2 && rows[1].starts_with("panel (CPU)"), "{table}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn profile_panel_draws_the_panel_at_the_right_over_the_profiled_frames() {
+    use piazza::app::headless::{render_headless, HeadlessDesc};
+    let dir = scratch("panel-pixels");
+    let scene = panel_scene(&dir);
+    let (w, h) = (320u32, 180u32);
+    let render = |panel: bool| {
+        let desc = HeadlessDesc {
+            scene: scene.clone(),
+            size: (w, h),
+            time: 0.0,
+            camera: None,
+            validation: true,
+            gpu: None,
+            warmup_frames: 1,
+            frames: 2,
+            culling: true,
+            light_culling: true,
+            overrides: Default::default(),
+            memory: false,
+            scenario: None,
+            panel,
+        };
+        let result = render_headless(&desc).unwrap();
+        let errors = result.validation.as_ref().map(|c| c.errors());
+        assert_eq!(errors, Some(0), "validation errors with panel {panel}");
+        assert_eq!(result.panel_cpu_ms.len(), if panel { 2 } else { 0 });
+        let rgba = result.image.to_srgb8();
+        let name = dir.join(format!("panel-{panel}.png"));
+        image::save_buffer(&name, &rgba, w, h, image::ColorType::Rgba8).unwrap();
+        println!("wrote {}", name.display());
+        rgba
+    };
+    let (without, with) = (render(false), render(true));
+    let px = |img: &[u8], x: u32, y: u32| {
+        let i = ((y * w + x) * 4) as usize;
+        [img[i], img[i + 1], img[i + 2]]
+    };
+    // The panel is PANEL_WIDTH (260) points plus egui's margins at scale factor 1: the image
+    // left of it is untouched, and most of the panel's columns are egui's dark grey (27).
+    let panel_left = w - 268;
+    let mut changed_left = 0;
+    let (mut grey_with, mut grey_without, mut total) = (0, 0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let (a, b) = (px(&without, x, y), px(&with, x, y));
+            if x + 8 < panel_left && a != b {
+                changed_left += 1;
+            }
+            if x >= panel_left + 8 {
+                total += 1;
+                let grey = |p: [u8; 3]| p.iter().all(|&c| c.abs_diff(27) <= 3);
+                grey_with += grey(b) as u32;
+                grey_without += grey(a) as u32;
+            }
+        }
+    }
+    let share = |n: u32| n as f64 / total as f64;
+    println!("panel columns in egui grey: {:.2} with, {:.2} without", share(grey_with), share(grey_without));
+    assert_eq!(changed_left, 0, "the panel changed pixels left of it");
+    assert!(share(grey_with) > 0.4 && share(grey_without) < 0.01, "the panel is not drawn at the right");
+    if std::env::var_os("KEEP_PANEL_PNG").is_none() {
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -37,6 +37,8 @@ pub struct HeadlessDesc {
     pub memory: bool,
     /// Draw the model as this Render-Fidelity scenario frames it (camera, background).
     pub scenario: Option<crate::scene::scenario::Scenario>,
+    /// Draw the workbench panel over every frame, as the viewer does on F1 (`profile --panel`).
+    pub panel: bool,
 }
 
 pub struct HeadlessRender {
@@ -57,6 +59,9 @@ pub struct HeadlessRender {
     pub validation: Option<Arc<ValidationCounts>>,
     /// With `memory`: after the upload (frame 0), then after every frame, warm-up included.
     pub memory: Vec<MemorySample>,
+    /// With `panel`: the CPU milliseconds of each kept frame's panel (egui's layout and
+    /// tessellation), in order; empty without.
+    pub panel_cpu_ms: Vec<f64>,
 }
 
 /// Loads `path` with every file it names (CPU only), printing the scene's warnings, with the
@@ -77,7 +82,7 @@ pub fn load_scene(path: &Path, camera: Option<&str>, time: f64) -> anyhow::Resul
 pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     // The scene is read before any Vulkan work, so a bad file fails fast and names itself.
     let load = std::time::Instant::now();
-    let (scene, assets) = match &desc.scenario {
+    let (mut scene, mut assets) = match &desc.scenario {
         Some(scenario) => super::scenario::load_scene(&desc.scene, scenario, desc.time)?,
         None => load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?,
     };
@@ -89,6 +94,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     let device_name = ctx.device.info.name.clone();
     let setup_ms;
     let mut memory_samples = Vec::with_capacity(if desc.memory { desc.warmup_frames + desc.frames + 2 } else { 0 });
+    let mut panel_cpu_ms = Vec::with_capacity(if desc.panel { desc.frames } else { 0 });
     let (image, warmup_reports, reports, one_off_reports) = {
         let mut renderer_desc = RendererDesc::headless(desc.size.0, desc.size.1);
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
@@ -110,7 +116,15 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         };
         sample(0);
         let (mut warmup, mut reports) = (Vec::with_capacity(desc.warmup_frames), Vec::with_capacity(frames));
+        let mut panel = desc.panel.then(|| super::workbench::HeadlessPanel::new(desc.size));
         for n in 1..=desc.warmup_frames + frames {
+            if let Some(panel) = &mut panel {
+                let (ui, ms) = panel.run(&mut scene, &mut assets, &frame, renderer.last_report());
+                renderer.set_panel(Some(ui));
+                if n > desc.warmup_frames {
+                    panel_cpu_ms.push(ms);
+                }
+            }
             let report = renderer.render_and_wait(&frame)?;
             if n <= desc.warmup_frames {
                 warmup.push(report);
@@ -132,5 +146,6 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         device_name,
         validation,
         memory: memory_samples,
+        panel_cpu_ms,
     })
 }

@@ -119,7 +119,10 @@ impl Session {
                 None
             }
         });
-        let workbench = Workbench::new(&window);
+        let mut workbench = Workbench::new(&window);
+        if desc.input_script.is_some() {
+            workbench.use_frame_clock(); // scripted clicks and drags are timed in frames
+        }
         Ok(Session {
             workbench,
             renderer,

@@ -48,6 +48,10 @@ pub struct PassStats {
     pub stat: Stat,
     /// Median as a fraction of the frame's median GPU time (top-level passes sum to about 1).
     pub share: f64,
+    /// CPU milliseconds of the work behind the pass, where it has its own (the workbench
+    /// panel's egui layout and tessellation, `profile --panel`); absent from the JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cpu: Option<Stat>,
     pub children: Vec<PassStats>,
 }
 
@@ -128,6 +132,9 @@ pub struct ProfileReport {
     pub memory: Option<Vec<MemorySample>>,
 }
 
+/// The workbench panel's GPU pass (`render::passes`), drawn after the HUD.
+pub const PANEL_PASS: &str = "panel";
+
 /// GPU milliseconds of a frame: its top-level spans, which follow each other.
 pub fn gpu_frame_ms(frame: &FrameReport) -> f64 {
     frame.passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum()
@@ -150,7 +157,7 @@ impl ProfileReport {
                 let samples: Vec<f64> = measured.iter().filter_map(|f| f.gpu_ms(&span.name)).collect();
                 let stat = stat(&samples);
                 let share = if frame.median_ms > 0.0 { stat.median_ms / frame.median_ms } else { 0.0 };
-                (span.depth, PassStats { name: span.name.clone(), stat, share, children: Vec::new() })
+                (span.depth, PassStats { name: span.name.clone(), stat, share, cpu: None, children: Vec::new() })
             })
             .collect();
 
@@ -219,12 +226,27 @@ impl ProfileReport {
         }
     }
 
+    /// Puts the panel's CPU milliseconds per measured frame beside its GPU pass `panel`.
+    /// Returns false when no frame recorded that pass (nothing to put them beside).
+    pub fn set_panel_cpu(&mut self, samples: &[f64]) -> bool {
+        match self.passes.iter_mut().find(|p| p.name == PANEL_PASS) {
+            Some(pass) => {
+                pass.cpu = Some(stat(samples));
+                true
+            }
+            None => false,
+        }
+    }
+
     /// Adds the one-off GPU work (each report one submission, such as an IBL precompute).
     pub fn with_one_off(mut self, reports: &[FrameReport]) -> ProfileReport {
         let mut flat: Vec<(usize, PassStats)> = Vec::new();
         for span in reports.iter().flat_map(|r| &r.passes) {
             let one = Stat { median_ms: span.ms, p95_ms: span.ms, max_ms: span.ms };
-            flat.push((span.depth, PassStats { name: span.name.clone(), stat: one, share: 0.0, children: Vec::new() }));
+            flat.push((
+                span.depth,
+                PassStats { name: span.name.clone(), stat: one, share: 0.0, cpu: None, children: Vec::new() },
+            ));
         }
         self.one_off = nest(flat);
         self

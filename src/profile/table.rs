@@ -60,6 +60,9 @@ pub fn profile_table(report: &ProfileReport) -> String {
         for p in passes {
             let leaf = p.name.rsplit('/').next().unwrap_or(&p.name);
             row(out, &format!("{}{leaf}", "  ".repeat(depth)), &p.stat, Some(p.share));
+            if let Some(cpu) = &p.cpu {
+                row(out, &format!("{}{leaf} (CPU)", "  ".repeat(depth)), cpu, None);
+            }
             walk(out, &p.children, depth + 1);
         }
     }

@@ -9,6 +9,7 @@
 //! panel with the focus on its first widget, Tab and Shift+Tab move it, the arrow keys change
 //! values, Esc gives the keyboard back to the viewer (Tab switches the controller again).
 
+mod headless_panel;
 mod layout;
 mod params;
 mod passes;
@@ -17,6 +18,7 @@ mod save;
 mod scene_view;
 mod split_view;
 
+pub use headless_panel::HeadlessPanel;
 pub use layout::{layout, PanelInputs};
 pub use params::{Params, Settings};
 pub use passes::PassHistory;
@@ -50,6 +52,23 @@ pub struct WorkbenchState {
     pub focus_first: bool,
 }
 
+impl Default for WorkbenchState {
+    /// Nothing edited, probed or selected; the split off.
+    fn default() -> Self {
+        WorkbenchState {
+            params: Params::default(),
+            history: PassHistory::default(),
+            probe: Probe::default(),
+            selection: SceneSelection::default(),
+            split: AbSplit::default(),
+            saved: None,
+            just_saved: None,
+            cpu_ms: 0.0,
+            focus_first: false,
+        }
+    }
+}
+
 pub struct Workbench {
     ctx: egui::Context,
     winit: egui_winit::State,
@@ -65,8 +84,14 @@ pub struct Workbench {
     window_focused: Option<bool>,
     /// Shift as input scripts hold it (for Shift+Tab).
     script_shift: bool,
+    /// Under an input script, egui's clock: seconds of panel frames at 1/60 s each (see
+    /// [`Workbench::use_frame_clock`]); `None`: the wall clock, as egui-winit gives it.
+    frame_clock: Option<f64>,
     pub state: WorkbenchState,
 }
+
+/// egui's time step per panel frame under an input script (the scene's fixed step).
+const SCRIPT_FRAME_SECONDS: f64 = 1.0 / 60.0;
 
 impl Workbench {
     pub fn new(window: &Window) -> Workbench {
@@ -81,18 +106,19 @@ impl Workbench {
             press: None,
             script_shift: false,
             window_focused: None,
-            state: WorkbenchState {
-                params: Params::default(),
-                history: PassHistory::default(),
-                probe: Probe::default(),
-                selection: SceneSelection::default(),
-                split: AbSplit::default(),
-                saved: None,
-                just_saved: None,
-                cpu_ms: 0.0,
-                focus_first: false,
-            },
+            frame_clock: None,
+            state: WorkbenchState::default(),
         }
+    }
+
+    /// Input scripts count in frames, so egui must too: egui decides what a press and release
+    /// are (a click only if released within 0.8 s, a double click within 0.3 s, a drag once held
+    /// that long) by its clock, and on a loaded machine a few frames take seconds, so a scripted
+    /// click on a checkbox became a long press, the checkbox stayed off and the drag meant for
+    /// its split line turned the camera. With this, every panel frame advances egui by 1/60 s,
+    /// whatever the wall clock did.
+    pub fn use_frame_clock(&mut self) {
+        self.frame_clock = Some(0.0);
     }
 
     /// The renderer was replaced (scene reload): egui must send its textures again.
@@ -246,6 +272,11 @@ impl Workbench {
         let started = Instant::now();
         let mut input = self.winit.take_egui_input(window);
         input.focused = self.window_focused.unwrap_or(true);
+        if let Some(clock) = &mut self.frame_clock {
+            *clock += SCRIPT_FRAME_SECONDS;
+            input.time = Some(*clock);
+            input.predicted_dt = SCRIPT_FRAME_SECONDS as f32;
+        }
         self.state.focus_first = std::mem::take(&mut self.focus_first);
         let state = &mut self.state;
         let output = self.ctx.run(input, |ctx| body(ctx, state));
