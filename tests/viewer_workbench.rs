@@ -1,7 +1,8 @@
 //! The workbench panel (F1) in the real viewer under Xvfb, driven by input scripts, validation
 //! on: the exposure slider by keyboard, a click that selects an object and probes a floor of
-//! known albedo and normal, the A/B split against headless renders with and without SSAO, and
-//! Save writing a new file that renders as the edited viewer did.
+//! known albedo and normal, the A/B split against headless renders with and without SSAO,
+//! Save writing a new file that renders as the edited viewer did, and a selected object's
+//! material edited in the Scene section (reached by scrolling the panel with the wheel).
 
 #[path = "viewer/harness.rs"]
 // Shared with tests/viewer.rs; this file uses part of it.
@@ -295,5 +296,78 @@ fn the_panel_scales_with_the_window_scale_factor() {
     // About PANEL_WIDTH (260) points of background at scale 1, then twice that.
     assert!((240..=290).contains(&w1), "at scale 1 the panel is {w1} px wide");
     assert!(w2.abs_diff(2 * w1) <= 6, "at scale 2 it is twice as wide ({w1} -> {w2} px)");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The `material` object of a saved scene (its comment line first).
+fn saved_material(saved: &str, material: &str) -> serde_json::Value {
+    let body = saved.split_once('\n').map_or(saved, |(_, rest)| rest);
+    let root: serde_json::Value = serde_json::from_str(body).unwrap_or_else(|e| panic!("{e}:\n{saved}"));
+    root["materials"][material].clone()
+}
+
+#[test]
+fn a_selected_objects_material_edited_in_the_scene_section_changes_the_image_and_is_saved() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-material");
+    let scene = write_scene(&dir);
+    let shot = |n: &str| dir.join(n);
+    // Select box_left by clicking it. The wheel over the panel scrolls it to its end, where the
+    // Scene section shows the box's material "red": a click on the roughness slider's rail sets
+    // 0.7; the base colour button opens egui's colour picker, a click on its hue bar at two
+    // thirds turns the colour blue, a click on the box closes the picker. The wheel back up,
+    // Save (the button beside the heading), F1 hides the panel, screenshot. (Positions are
+    // egui's layout at 640x360, scale factor 1: docs/images/workbench-material.png shows it.)
+    let script = format!(
+        "@3 key f1\n@5 mouse at 205 170\n@6 mouse left down\n@7 mouse left up\n@9 screenshot {}\n\
+         @10 mouse at 500 200\n@11 wheel -40\n\
+         @21 mouse at 460 284\n@22 mouse left down\n@23 mouse left up\n\
+         @25 mouse at 497 262\n@26 mouse left down\n@27 mouse left up\n\
+         @31 mouse at 543 345\n@32 mouse left down\n@33 mouse left up\n\
+         @37 mouse at 205 170\n@38 mouse left down\n@39 mouse left up\n@42 screenshot {}\n\
+         @43 mouse at 500 200\n@44 wheel 40\n@53 mouse at 551 13\n@54 mouse left down\n@55 mouse left up\n\
+         @57 key f1\n@61 screenshot {}\n@62 quit\n",
+        shot("selected.png").display(),
+        shot("edited.png").display(),
+        shot("viewer.png").display(),
+    );
+    let log = run(&x, &dir, &scene, &script);
+    assert!(log.contains("selected: box_left"), "{log}");
+    let saved_path = dir.join("bench.edited.jsonc");
+    assert!(log.contains(&format!("saved: {}", saved_path.display())), "{log}");
+
+    // The box (left of the panel) turned from red to blue in the viewer; the floor did not change.
+    let (selected, edited) = (open_rgb(&shot("selected.png")), open_rgb(&shot("edited.png")));
+    let box_rgb = |img: &image::RgbImage| mean_rgb(img, 190, 120, 60, 65);
+    let (before, after) = (box_rgb(&selected), box_rgb(&edited));
+    println!("the box's mean sRGB: before {before:.0?}, after {after:.0?}");
+    assert!(before[0] > 2.0 * before[2], "the box should start red: {before:?}");
+    assert!(after[2] > 2.0 * after[0], "the box should be blue after the edit: {after:?}");
+    let floor_part = |img: &image::RgbImage| image::imageops::crop_imm(img, 0, 250, 300, 100).to_image();
+    let (floor_change, _) = difference(&floor_part(&selected), &floor_part(&edited), 8);
+    assert!(floor_change < 0.5, "the edit reached the floor ({floor_change:.3})");
+
+    // Save wrote the edited factors into the red material (inline in the scene) and left the
+    // floor's alone; the original is untouched.
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), SCENE, "the original is never overwritten");
+    let saved = std::fs::read_to_string(&saved_path).unwrap();
+    let red = saved_material(&saved, "red");
+    println!("saved red: {red}");
+    let roughness = red["roughness"].as_f64().unwrap_or_else(|| panic!("{saved}"));
+    assert!((roughness - 0.7).abs() < 0.05, "roughness {roughness} (was 0.4)");
+    let albedo: Vec<f64> = red["albedo"].as_array().unwrap().iter().filter_map(|v| v.as_f64()).collect();
+    assert!(albedo[2] > 0.5 && albedo[0] < 0.15 && albedo[1] < 0.15, "albedo {albedo:?} (was red)");
+    let floor = saved_material(&saved, "floor");
+    assert_eq!((floor["roughness"].as_f64(), floor["albedo"][0].as_f64()), (Some(0.7), Some(0.5)), "{saved}");
+
+    // A headless render of the saved file is what the edited viewer showed, not the original.
+    let viewer = open_rgb(&shot("viewer.png"));
+    let reloaded = headless_render(saved_path.to_str().unwrap(), SIZE, &[], &dir.join("reloaded.png"));
+    let original = headless_render(scene.to_str().unwrap(), SIZE, &[], &dir.join("original.png"));
+    let (mean, share) = difference(&viewer, &reloaded, 8);
+    println!("viewer after the edit vs the saved file: mean {mean:.4}, {:.3}% off", share * 100.0);
+    assert!(mean < 0.5 && share < 0.002, "the saved file renders as the viewer did (mean {mean:.3})");
+    let (mean_original, _) = difference(&viewer, &original, 8);
+    assert!(mean_original > 3.0, "and not as the original did ({mean_original:.3})");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -10,7 +10,7 @@
 //! @13 mouse move 40 -5 # pixels, +x right, +y down
 //! @13 mouse at 200 90  # the cursor to a window pixel (the workbench panel and probe need it)
 //! @14 mouse right up
-//! @15 wheel 2
+//! @15 wheel 2          # zooms; over the workbench panel it scrolls the panel
 //! @20 resize 320 180
 //! @30 resize 0 0       # minimised: the viewer stops drawing (frames stop counting)
 //! +2000 resize 320 180 # 2000 ms after the previous event (frames do not advance while minimised)

@@ -185,6 +185,8 @@ impl ViewerApp {
                     }
                     session.workbench.script_pointer(x, y);
                 }
+                // Over the panel the wheel scrolls it (as a real wheel does), else it zooms.
+                ScriptEvent::Wheel(steps) if session.workbench.wants_pointer() => session.workbench.script_wheel(steps),
                 ScriptEvent::Wheel(steps) => session.input.wheel(steps),
                 ScriptEvent::Resize(0, _) | ScriptEvent::Resize(_, 0) => {
                     // Xvfb has no window manager to minimise with: deliver what a minimise

@@ -235,6 +235,16 @@ impl Workbench {
         }
     }
 
+    /// A script's wheel steps (+ away from the user) over the panel, for egui: the panel
+    /// scrolls as it does under a real wheel (a line is egui's line, 40 points here).
+    pub fn script_wheel(&mut self, steps: f32) {
+        self.push_event(egui::Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Line,
+            delta: egui::vec2(0.0, steps),
+            modifiers: egui::Modifiers::NONE,
+        });
+    }
+
     /// A script's left button press or release at the pointer, for egui.
     pub fn script_button(&mut self, pressed: bool) {
         let Some((x, y)) = self.pointer else { return };
