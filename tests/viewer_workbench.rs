@@ -226,6 +226,25 @@ fn the_dragged_split_shows_ssao_on_the_left_and_off_on_the_right_like_headless_r
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A loaded machine's slow frames, made certain: the Save button's press and release straddle a
+/// 1.5 s stall of the wall clock with no frames drawn (a simulated minimise), longer than egui's
+/// 0.8 s for a click. Scripts count in frames, and so does egui under a script, so it stays a
+/// click. (With egui on the wall clock it became a long press: no save; the A/B test's checkbox
+/// failed so under load, and its drag then turned the camera.)
+#[test]
+fn a_scripted_click_stays_a_click_when_the_wall_clock_stalls_between_press_and_release() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-stall");
+    let scene = write_scene(&dir);
+    let script = "@3 key f1\n@6 mouse at 551 13\n@7 mouse left down\n@8 resize 0 0\n+1500 resize 640 360\n\
+                  @10 mouse left up\n@14 quit\n";
+    let log = run(&x, &dir, &scene, script);
+    assert!(log.contains("script: minimised"), "{log}");
+    let saved = dir.join("bench.edited.jsonc");
+    assert!(log.contains(&format!("saved: {}", saved.display())), "the click was not taken as a click:\n{log}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn save_writes_new_files_beside_the_scene_that_render_as_the_edited_viewer() {
     let x = Xvfb::start();
