@@ -319,6 +319,27 @@ mod tests {
     }
 
     #[test]
+    fn the_panels_cpu_cost_sits_beside_its_pass_and_nowhere_else() {
+        let mut with_panel = frame(1.0);
+        with_panel.passes.push(span(PANEL_PASS, 0, 3.0, 0.5));
+        let mut report = ProfileReport::new(&RunInfo::default(), &[with_panel.clone(), with_panel], &[]);
+        assert!(report.set_panel_cpu(&[0.2, 0.4]));
+        let panel = report.passes.iter().find(|p| p.name == PANEL_PASS).unwrap();
+        assert_eq!(panel.cpu.map(|s| s.max_ms), Some(0.4));
+        let json = serde_json::to_value(&report).unwrap();
+        let with_cpu: Vec<&str> = json["passes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p.get("cpu").is_some())
+            .map(|p| p["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(with_cpu, [PANEL_PASS]);
+        let mut without = ProfileReport::new(&RunInfo::default(), &[frame(1.0)], &[]);
+        assert!(!without.set_panel_cpu(&[0.2]), "no panel pass: nothing to put the cost beside");
+    }
+
+    #[test]
     fn cpu_steps_serialize_as_an_object_in_frame_order() {
         let cpu = Ordered(vec![("submit".into(), Stat::default()), ("frame".into(), Stat::default())]);
         let json = serde_json::to_string(&cpu).unwrap();
