@@ -226,6 +226,67 @@ fn the_dragged_split_shows_ssao_on_the_left_and_off_on_the_right_like_headless_r
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Keyboard only: from F1's focus on exposure, Tab walks every widget of the panel in order; the
+/// panel scrolls to each newly focused one (egui alone leaves it out of sight). Tab 35 is
+/// box_left in the Scene section's tree (Space selects it), 15 more the metallic slider of its
+/// material, whose Right arrow raises it; F1 twice and Shift+Tab walk back up to Save.
+#[test]
+fn keyboard_only_reaches_the_scene_section_edits_a_material_and_saves() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-keyboard");
+    let scene = write_scene(&dir);
+    let shot = |n: &str| dir.join(n);
+    let mut script = format!("@3 key f1\n@5 screenshot {}\n", shot("opened.png").display());
+    let mut frame = 6;
+    // `n` presses of `key`, one a frame.
+    let keys = |key: &str, n: usize, frame: &mut u32, script: &mut String| {
+        for _ in 0..n {
+            script.push_str(&format!("@{frame} key {key}\n"));
+            *frame += 1;
+        }
+    };
+    keys("tab", 35, &mut frame, &mut script);
+    frame += 2;
+    keys("space", 1, &mut frame, &mut script);
+    keys("tab", 15, &mut frame, &mut script);
+    // Pauses, as a person makes: a widget takes its keys (a slider the arrows, a button Space)
+    // from the frame after it took the focus; before that egui moves the focus with arrows too.
+    frame += 2;
+    keys("right", 40, &mut frame, &mut script);
+    frame += 3;
+    script.push_str(&format!("@{frame} screenshot {}\n", shot("edited.png").display()));
+    frame += 1;
+    // F1 twice: the panel reopens with the focus on exposure (scrolled back up to it); four
+    // Shift+Tabs walk back over the Parameters and A/B headers and the split's checkbox to Save.
+    keys("f1", 2, &mut frame, &mut script);
+    frame += 2;
+    keys("shift down", 1, &mut frame, &mut script);
+    keys("tab", 4, &mut frame, &mut script);
+    keys("shift up", 1, &mut frame, &mut script);
+    frame += 2;
+    keys("space", 1, &mut frame, &mut script);
+    script.push_str(&format!("@{} quit\n", frame + 3));
+    let log = run(&x, &dir, &scene, &script);
+    let saved_path = dir.join("bench.edited.jsonc");
+    assert!(log.contains(&format!("saved: {}", saved_path.display())), "Save was not reached by Tab:\n{log}");
+    let saved = std::fs::read_to_string(&saved_path).unwrap();
+    let metallic = saved_material(&saved, "red")["metallic"].as_f64().unwrap_or_else(|| panic!("{saved}"));
+    println!("saved red metallic {metallic:.3}");
+    assert!(metallic > 0.3 && metallic < 1.0, "40 presses of Right on the metallic slider: {metallic} (was 0)");
+
+    // The panel followed the focus down to the material (it no longer shows its top), and the
+    // box changed as metallic rose.
+    let (opened, edited) = (open_rgb(&shot("opened.png")), open_rgb(&shot("edited.png")));
+    let panel = |img: &image::RgbImage| crop(img, PANEL_LEFT, SIZE.0 - PANEL_LEFT);
+    let (scrolled, _) = difference(&panel(&opened), &panel(&edited), 8);
+    let box_part = |img: &image::RgbImage| image::imageops::crop_imm(img, 190, 120, 60, 65).to_image();
+    let (box_change, _) = difference(&box_part(&opened), &box_part(&edited), 8);
+    println!("panel changed by {scrolled:.1}, the box by {box_change:.1}");
+    assert!(scrolled > 10.0, "the panel did not scroll to the focused widget ({scrolled:.1})");
+    assert!(box_change > 3.0, "raising metallic did not change the box ({box_change:.1})");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A loaded machine's slow frames, made certain: the Save button's press and release straddle a
 /// 1.5 s stall of the wall clock with no frames drawn (a simulated minimise), longer than egui's
 /// 0.8 s for a click. Scripts count in frames, and so does egui under a script, so it stays a

@@ -62,10 +62,22 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
                 state.selection.ui(ui, inputs.scene, inputs.assets);
             });
             ui.small("F1 hides; Tab moves the focus, arrows change it, Esc hands the keys back");
+            scroll_to_newly_focused(ui);
         });
     });
     state.split.handle(ctx);
     state.probe.marker(ctx);
+}
+
+/// egui 0.30 moves the keyboard focus (Tab, Shift+Tab) to widgets scrolled out of sight without
+/// scrolling to them; keyboard-only use must see what it edits, so the panel's scroll area
+/// brings the widget that just took the focus into view (called last inside it, when every
+/// widget of this pass has its rect).
+fn scroll_to_newly_focused(ui: &egui::Ui) {
+    let Some(id) = ui.memory(|m| m.focused()) else { return };
+    if let Some(response) = ui.ctx().read_response(id).filter(|r| r.gained_focus()) {
+        response.scroll_to_me(None);
+    }
 }
 
 /// The passes' on/off switches (the same flags as the number keys).
