@@ -397,7 +397,7 @@ fn a_selected_objects_material_edited_in_the_scene_section_changes_the_image_and
     // 0.7; the base colour button opens egui's colour picker, a click on its hue bar at two
     // thirds turns the colour blue, a click on the box closes the picker. The wheel back up,
     // Save (the button beside the heading), F1 hides the panel, screenshot. (Positions are
-    // egui's layout at 640x360, scale factor 1: docs/images/workbench-material.png shows it.)
+    // egui's layout of this scene at 640x360, scale factor 1.)
     let script = format!(
         "@3 key f1\n@5 mouse at 205 170\n@6 mouse left down\n@7 mouse left up\n@9 screenshot {}\n\
          @10 mouse at 500 200\n@11 wheel -40\n\
