@@ -251,6 +251,11 @@ struct ProfileArgs {
     /// copy floor. Each floor pass is timed REPEATS times (default 15) and its median kept.
     #[arg(long, num_args = 0..=1, default_missing_value = "15", value_name = "REPEATS")]
     calibrate: Option<usize>,
+    /// Draw the workbench panel over every frame, as the viewer does on F1 (sections open, a
+    /// fixed input): its GPU pass `panel` and its CPU cost (egui's layout and tessellation)
+    /// join the table and the JSON.
+    #[arg(long)]
+    panel: bool,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -396,6 +401,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         overrides: args.looks.overrides()?,
         memory: false,
         scenario: scenario.clone(),
+        panel: false,
     })?;
     let rendered = piazza::compare::RgbaImage::new(result.image.width, result.image.height, result.image.to_srgb8())
         .context("reading back the output image")?;
@@ -422,6 +428,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         overrides: args.looks.overrides()?,
         memory: args.memory,
         scenario: None,
+        panel: args.panel,
     })
     .context("profiling")?;
     let run = RunInfo {
@@ -446,6 +453,9 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
             v.errors += c.errors();
             v.warnings += c.warnings();
         }
+    }
+    if args.panel && !report.set_panel_cpu(&result.panel_cpu_ms) {
+        anyhow::bail!("profile --panel: no frame recorded the panel pass");
     }
     if let Some(path) = &args.trace {
         let trace = chrome_trace_with_one_off(&result.device_name, &result.one_off_reports, &result.reports);

@@ -1,7 +1,8 @@
 //! The workbench panel (F1) in the real viewer under Xvfb, driven by input scripts, validation
 //! on: the exposure slider by keyboard, a click that selects an object and probes a floor of
-//! known albedo and normal, the A/B split against headless renders with and without SSAO, and
-//! Save writing a new file that renders as the edited viewer did.
+//! known albedo and normal, the A/B split against headless renders with and without SSAO,
+//! Save writing a new file that renders as the edited viewer did, and a selected object's
+//! material edited in the Scene section (reached by scrolling the panel with the wheel).
 
 #[path = "viewer/harness.rs"]
 // Shared with tests/viewer.rs; this file uses part of it.
@@ -225,6 +226,86 @@ fn the_dragged_split_shows_ssao_on_the_left_and_off_on_the_right_like_headless_r
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Keyboard only: from F1's focus on exposure, Tab walks every widget of the panel in order; the
+/// panel scrolls to each newly focused one (egui alone leaves it out of sight). Tab 35 is
+/// box_left in the Scene section's tree (Space selects it), 15 more the metallic slider of its
+/// material, whose Right arrow raises it; F1 twice and Shift+Tab walk back up to Save.
+#[test]
+fn keyboard_only_reaches_the_scene_section_edits_a_material_and_saves() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-keyboard");
+    let scene = write_scene(&dir);
+    let shot = |n: &str| dir.join(n);
+    let mut script = format!("@3 key f1\n@5 screenshot {}\n", shot("opened.png").display());
+    let mut frame = 6;
+    // `n` presses of `key`, one a frame.
+    let keys = |key: &str, n: usize, frame: &mut u32, script: &mut String| {
+        for _ in 0..n {
+            script.push_str(&format!("@{frame} key {key}\n"));
+            *frame += 1;
+        }
+    };
+    keys("tab", 35, &mut frame, &mut script);
+    frame += 2;
+    keys("space", 1, &mut frame, &mut script);
+    keys("tab", 15, &mut frame, &mut script);
+    // Pauses, as a person makes: a widget takes its keys (a slider the arrows, a button Space)
+    // from the frame after it took the focus; before that egui moves the focus with arrows too.
+    frame += 2;
+    keys("right", 40, &mut frame, &mut script);
+    frame += 3;
+    script.push_str(&format!("@{frame} screenshot {}\n", shot("edited.png").display()));
+    frame += 1;
+    // F1 twice: the panel reopens with the focus on exposure (scrolled back up to it); four
+    // Shift+Tabs walk back over the Parameters and A/B headers and the split's checkbox to Save.
+    keys("f1", 2, &mut frame, &mut script);
+    frame += 2;
+    keys("shift down", 1, &mut frame, &mut script);
+    keys("tab", 4, &mut frame, &mut script);
+    keys("shift up", 1, &mut frame, &mut script);
+    frame += 2;
+    keys("space", 1, &mut frame, &mut script);
+    script.push_str(&format!("@{} quit\n", frame + 3));
+    let log = run(&x, &dir, &scene, &script);
+    let saved_path = dir.join("bench.edited.jsonc");
+    assert!(log.contains(&format!("saved: {}", saved_path.display())), "Save was not reached by Tab:\n{log}");
+    let saved = std::fs::read_to_string(&saved_path).unwrap();
+    let metallic = saved_material(&saved, "red")["metallic"].as_f64().unwrap_or_else(|| panic!("{saved}"));
+    println!("saved red metallic {metallic:.3}");
+    assert!(metallic > 0.3 && metallic < 1.0, "40 presses of Right on the metallic slider: {metallic} (was 0)");
+
+    // The panel followed the focus down to the material (it no longer shows its top), and the
+    // box changed as metallic rose.
+    let (opened, edited) = (open_rgb(&shot("opened.png")), open_rgb(&shot("edited.png")));
+    let panel = |img: &image::RgbImage| crop(img, PANEL_LEFT, SIZE.0 - PANEL_LEFT);
+    let (scrolled, _) = difference(&panel(&opened), &panel(&edited), 8);
+    let box_part = |img: &image::RgbImage| image::imageops::crop_imm(img, 190, 120, 60, 65).to_image();
+    let (box_change, _) = difference(&box_part(&opened), &box_part(&edited), 8);
+    println!("panel changed by {scrolled:.1}, the box by {box_change:.1}");
+    assert!(scrolled > 10.0, "the panel did not scroll to the focused widget ({scrolled:.1})");
+    assert!(box_change > 3.0, "raising metallic did not change the box ({box_change:.1})");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A loaded machine's slow frames, made certain: the Save button's press and release straddle a
+/// 1.5 s stall of the wall clock with no frames drawn (a simulated minimise), longer than egui's
+/// 0.8 s for a click. Scripts count in frames, and so does egui under a script, so it stays a
+/// click. (With egui on the wall clock it became a long press: no save; the A/B test's checkbox
+/// failed so under load, and its drag then turned the camera.)
+#[test]
+fn a_scripted_click_stays_a_click_when_the_wall_clock_stalls_between_press_and_release() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-stall");
+    let scene = write_scene(&dir);
+    let script = "@3 key f1\n@6 mouse at 551 13\n@7 mouse left down\n@8 resize 0 0\n+1500 resize 640 360\n\
+                  @10 mouse left up\n@14 quit\n";
+    let log = run(&x, &dir, &scene, script);
+    assert!(log.contains("script: minimised"), "{log}");
+    let saved = dir.join("bench.edited.jsonc");
+    assert!(log.contains(&format!("saved: {}", saved.display())), "the click was not taken as a click:\n{log}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn save_writes_new_files_beside_the_scene_that_render_as_the_edited_viewer() {
     let x = Xvfb::start();
@@ -295,5 +376,78 @@ fn the_panel_scales_with_the_window_scale_factor() {
     // About PANEL_WIDTH (260) points of background at scale 1, then twice that.
     assert!((240..=290).contains(&w1), "at scale 1 the panel is {w1} px wide");
     assert!(w2.abs_diff(2 * w1) <= 6, "at scale 2 it is twice as wide ({w1} -> {w2} px)");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The `material` object of a saved scene (its comment line first).
+fn saved_material(saved: &str, material: &str) -> serde_json::Value {
+    let body = saved.split_once('\n').map_or(saved, |(_, rest)| rest);
+    let root: serde_json::Value = serde_json::from_str(body).unwrap_or_else(|e| panic!("{e}:\n{saved}"));
+    root["materials"][material].clone()
+}
+
+#[test]
+fn a_selected_objects_material_edited_in_the_scene_section_changes_the_image_and_is_saved() {
+    let x = Xvfb::start();
+    let dir = temp_dir("wb-material");
+    let scene = write_scene(&dir);
+    let shot = |n: &str| dir.join(n);
+    // Select box_left by clicking it. The wheel over the panel scrolls it to its end, where the
+    // Scene section shows the box's material "red": a click on the roughness slider's rail sets
+    // 0.7; the base colour button opens egui's colour picker, a click on its hue bar at two
+    // thirds turns the colour blue, a click on the box closes the picker. The wheel back up,
+    // Save (the button beside the heading), F1 hides the panel, screenshot. (Positions are
+    // egui's layout of this scene at 640x360, scale factor 1.)
+    let script = format!(
+        "@3 key f1\n@5 mouse at 205 170\n@6 mouse left down\n@7 mouse left up\n@9 screenshot {}\n\
+         @10 mouse at 500 200\n@11 wheel -40\n\
+         @21 mouse at 460 284\n@22 mouse left down\n@23 mouse left up\n\
+         @25 mouse at 497 262\n@26 mouse left down\n@27 mouse left up\n\
+         @31 mouse at 543 345\n@32 mouse left down\n@33 mouse left up\n\
+         @37 mouse at 205 170\n@38 mouse left down\n@39 mouse left up\n@42 screenshot {}\n\
+         @43 mouse at 500 200\n@44 wheel 40\n@53 mouse at 551 13\n@54 mouse left down\n@55 mouse left up\n\
+         @57 key f1\n@61 screenshot {}\n@62 quit\n",
+        shot("selected.png").display(),
+        shot("edited.png").display(),
+        shot("viewer.png").display(),
+    );
+    let log = run(&x, &dir, &scene, &script);
+    assert!(log.contains("selected: box_left"), "{log}");
+    let saved_path = dir.join("bench.edited.jsonc");
+    assert!(log.contains(&format!("saved: {}", saved_path.display())), "{log}");
+
+    // The box (left of the panel) turned from red to blue in the viewer; the floor did not change.
+    let (selected, edited) = (open_rgb(&shot("selected.png")), open_rgb(&shot("edited.png")));
+    let box_rgb = |img: &image::RgbImage| mean_rgb(img, 190, 120, 60, 65);
+    let (before, after) = (box_rgb(&selected), box_rgb(&edited));
+    println!("the box's mean sRGB: before {before:.0?}, after {after:.0?}");
+    assert!(before[0] > 2.0 * before[2], "the box should start red: {before:?}");
+    assert!(after[2] > 2.0 * after[0], "the box should be blue after the edit: {after:?}");
+    let floor_part = |img: &image::RgbImage| image::imageops::crop_imm(img, 0, 250, 300, 100).to_image();
+    let (floor_change, _) = difference(&floor_part(&selected), &floor_part(&edited), 8);
+    assert!(floor_change < 0.5, "the edit reached the floor ({floor_change:.3})");
+
+    // Save wrote the edited factors into the red material (inline in the scene) and left the
+    // floor's alone; the original is untouched.
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), SCENE, "the original is never overwritten");
+    let saved = std::fs::read_to_string(&saved_path).unwrap();
+    let red = saved_material(&saved, "red");
+    println!("saved red: {red}");
+    let roughness = red["roughness"].as_f64().unwrap_or_else(|| panic!("{saved}"));
+    assert!((roughness - 0.7).abs() < 0.05, "roughness {roughness} (was 0.4)");
+    let albedo: Vec<f64> = red["albedo"].as_array().unwrap().iter().filter_map(|v| v.as_f64()).collect();
+    assert!(albedo[2] > 0.5 && albedo[0] < 0.15 && albedo[1] < 0.15, "albedo {albedo:?} (was red)");
+    let floor = saved_material(&saved, "floor");
+    assert_eq!((floor["roughness"].as_f64(), floor["albedo"][0].as_f64()), (Some(0.7), Some(0.5)), "{saved}");
+
+    // A headless render of the saved file is what the edited viewer showed, not the original.
+    let viewer = open_rgb(&shot("viewer.png"));
+    let reloaded = headless_render(saved_path.to_str().unwrap(), SIZE, &[], &dir.join("reloaded.png"));
+    let original = headless_render(scene.to_str().unwrap(), SIZE, &[], &dir.join("original.png"));
+    let (mean, share) = difference(&viewer, &reloaded, 8);
+    println!("viewer after the edit vs the saved file: mean {mean:.4}, {:.3}% off", share * 100.0);
+    assert!(mean < 0.5 && share < 0.002, "the saved file renders as the viewer did (mean {mean:.3})");
+    let (mean_original, _) = difference(&viewer, &original, 8);
+    assert!(mean_original > 3.0, "and not as the original did ({mean_original:.3})");
     let _ = std::fs::remove_dir_all(&dir);
 }
