@@ -6,12 +6,27 @@
 #ifndef PIAZZA_LIGHTING_RESOLVE_GLSL
 #define PIAZZA_LIGHTING_RESOLVE_GLSL
 #include "common/shared.glsl"
+
+// What the frame has, as specialisation constants (`LightingVariant` in src/render/lighting.rs
+// makes one pipeline per set in use), so the code for what it lacks is compiled out: llvmpipe
+// runs a branch's body for a group of pixels whenever the code holds it. ANY: every kind, and
+// the environment-or-ambient choice read from the frame.
+const uint ANY = 0xffffffffu;
+// Bits 1 << kind: the kinds of the frame's lights (0-2), and of those with shadows (4-6).
+layout(constant_id = 0) const uint SPEC_LIGHT_KINDS = ANY;
+// 1: an environment lights the frame (frame.ambient.w > 0), 0: the constant ambient.
+layout(constant_id = 1) const uint SPEC_ENVIRONMENT = ANY;
+#define PIAZZA_LIGHT_KINDS (SPEC_LIGHT_KINDS & 7u)
+#define PIAZZA_SHADOWED_KINDS ((SPEC_LIGHT_KINDS >> 4u) & 7u)
 #include "common/pbr.glsl"
 #include "common/lights.glsl"
 #include "common/shadow.glsl"
 #include "common/ibl.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
+bool has_environment() {
+    return SPEC_ENVIRONMENT == ANY ? frame.ambient.w > 0.0 : SPEC_ENVIRONMENT == 1u;
+}
 layout(set = SET_FRAME, binding = BINDING_LIGHTS, std430) readonly buffer Lights { GpuLight lights[]; };
 // Per tile [offset, count] into the light indices that follow (src/render/light_tiles.rs).
 layout(set = SET_FRAME, binding = BINDING_LIGHT_TILES, std430) readonly buffer LightTiles { uint light_tiles[]; };
@@ -32,7 +47,7 @@ layout(location = 0) out vec4 out_radiance;
 // How much of `light` reaches P (1 lit, 0 in shadow), from its shadow map if it has one. Ng is
 // the surface's geometric normal (the receiver plane the shadow lookup compares against).
 float light_visibility(GpuLight light, vec3 P, vec3 Ng, vec3 L, float view_distance) {
-    if (light.cone.z < 0.0) {
+    if (PIAZZA_SHADOWED_KINDS == 0u || light.cone.z < 0.0) {
         return 1.0;
     }
     return light_shadow(light, P, Ng, L, view_distance);
@@ -108,7 +123,7 @@ void main() {
     uint tile_index = 2u * (tile.y * frame.counts.z + tile.x);
     uint first = light_tiles[tile_index];
     uint end = first + light_tiles[tile_index + 1u];
-    for (uint k = first; k < end; ++k) {
+    for (uint k = first; PIAZZA_LIGHT_KINDS != 0u && k < end; ++k) {
         uint i = light_tiles[k];
         vec3 L;
         vec3 incoming;
@@ -121,7 +136,7 @@ void main() {
     }
     float ao = emissive_ao.a * ssao;
     vec3 indirect;
-    if (frame.ambient.w > 0.0) {
+    if (has_environment()) {
         indirect = ibl_radiance(ibl_prefiltered, ibl_irradiance, ibl_dfg, frame.ambient.w, frame.environment, N, V,
                                 albedo, metallic, roughness, ao);
     } else {

@@ -5,6 +5,31 @@
 
 #include "common/shared.glsl"
 
+// The light kinds a shader can meet, as bits 1 << kind: every light's kind (PIAZZA_LIGHT_KINDS)
+// and the kinds of the lights with shadow maps (PIAZZA_SHADOWED_KINDS). lighting_resolve.glsl
+// defines them as specialisation constants from the frame's lights (src/render/lighting.rs), so
+// the code for a kind the frame lacks is compiled out: llvmpipe runs a branch's body for a group
+// of pixels whenever the code holds it, taken or not. Every kind when the includer says nothing.
+#ifndef PIAZZA_LIGHT_KINDS
+#define PIAZZA_LIGHT_KINDS 0xffffffffu
+#endif
+#ifndef PIAZZA_SHADOWED_KINDS
+#define PIAZZA_SHADOWED_KINDS 0xffffffffu
+#endif
+
+// Whether a light of kind `kind` is of kind `k`, given the kinds it can be (`kinds`, bits): a
+// constant where `kinds` is one (false when k is not among them, true when it is the only one).
+bool light_kind_is(uint kinds, uint kind, uint k) {
+    uint bit = 1u << k;
+    if ((kinds & bit) == 0u) {
+        return false;
+    }
+    if ((kinds & 7u) == bit) {
+        return true;
+    }
+    return kind == k;
+}
+
 // saturate(1 - (d/r)^4)^2 / max(d^2, 1e-4): physically 1/d^2, reaching exactly zero at r.
 float distance_attenuation(float distance_squared, float range) {
     float ratio = distance_squared / (range * range);
@@ -22,7 +47,7 @@ float spot_attenuation(vec3 to_surface, vec3 axis, float cos_inner, float cos_ou
 void light_incidence(GpuLight light, vec3 world_position, out vec3 L, out vec3 radiance) {
     uint kind = uint(light.direction_kind.w);
     vec3 axis = light.direction_kind.xyz;
-    if (kind == LIGHT_DIRECTIONAL) {
+    if (light_kind_is(PIAZZA_LIGHT_KINDS, kind, LIGHT_DIRECTIONAL)) {
         L = -axis;
         radiance = light.radiance.rgb;
         return;
@@ -31,7 +56,7 @@ void light_incidence(GpuLight light, vec3 world_position, out vec3 L, out vec3 r
     float d2 = dot(to_light, to_light);
     L = to_light * inversesqrt(max(d2, 1e-8));
     float attenuation = distance_attenuation(d2, light.position_range.w);
-    if (kind == LIGHT_SPOT) {
+    if (light_kind_is(PIAZZA_LIGHT_KINDS, kind, LIGHT_SPOT)) {
         attenuation *= spot_attenuation(-L, axis, light.cone.x, light.cone.y);
     }
     radiance = light.radiance.rgb * attenuation;

@@ -23,6 +23,7 @@
 #define PIAZZA_SHADOW_GLSL
 
 #include "common/shared.glsl"
+#include "common/lights.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_SHADOW_VIEWS, std430) readonly buffer ShadowViews { ShadowView shadow_views[]; };
 // The lighting pass reads the maps from its set 1; the forward pass defines SHADOW_SET 2 (its set
@@ -202,7 +203,7 @@ float view_visibility(GpuLight light, uint view_index, vec3 P, vec3 Ng, vec3 L, 
 float light_shadow(GpuLight light, vec3 P, vec3 Ng, vec3 L, float view_distance) {
     uint kind = uint(light.direction_kind.w);
     uint view = uint(light.cone.z);
-    if (kind == LIGHT_POINT) {
+    if (light_kind_is(PIAZZA_SHADOWED_KINDS, kind, LIGHT_POINT)) {
         vec3 d = P - light.position_range.xyz;
         vec3 a = abs(d);
         uint face = a.x >= a.y && a.x >= a.z ? (d.x > 0.0 ? 0u : 1u)
@@ -211,7 +212,7 @@ float light_shadow(GpuLight light, vec3 P, vec3 Ng, vec3 L, float view_distance)
         return view_visibility(light, view + face, P, Ng, L, shadow_faces);
     }
     float blend = 0.0;
-    if (kind == LIGHT_DIRECTIONAL) {
+    if (light_kind_is(PIAZZA_SHADOWED_KINDS, kind, LIGHT_DIRECTIONAL)) {
         uint count = uint(light.cone.w);
         uint c = 0u;
         while (c + 1u < count && view_distance > shadow_views[view + c].params.y) {

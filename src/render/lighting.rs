@@ -9,8 +9,9 @@ use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
-use crate::vk::{Device, Sampler, VkResult};
+use crate::vk::{Device, Sampler, VkError, VkResult};
 use ash::vk;
+use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Set 1 bindings: albedo+metallic, normal+roughness, emissive+AO, depth, screen-space AO,
@@ -21,11 +22,41 @@ const BINDING_SHADOW_MAPS: u32 = 5;
 const BINDING_SHADOW_FACES: u32 = 6;
 const BINDING_IBL_FIRST: u32 = 7;
 
+/// What a frame's resolve compiles in (`common/lighting_resolve.glsl`'s specialisation
+/// constants, and `lighting_hard.frag` without soft shadows): llvmpipe pays for a branch's body
+/// whenever a group of pixels meets it, taken or not, so code for what the frame lacks costs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct LightingVariant {
+    /// Some light has contact-hardening soft shadows (the PCSS blocker search).
+    soft: bool,
+    /// Bits 1 << kind: the lights' kinds (bits 0-2) and the shadowed lights' kinds (bits 4-6).
+    light_kinds: u32,
+    /// An environment lights the frame (image-based lighting), not the constant ambient.
+    environment: bool,
+}
+
+impl LightingVariant {
+    /// The variant for a frame with `lights`, lit by an environment or not.
+    pub fn of(lights: &[GpuLight], environment: bool) -> LightingVariant {
+        let mut light_kinds = 0;
+        for light in lights {
+            let bit = 1u32 << (light.direction_kind.w as u32).min(2);
+            light_kinds |= bit;
+            if light.cone.z >= 0.0 {
+                light_kinds |= bit << 4;
+            }
+        }
+        let soft = lights.iter().any(|l| l.cone.z >= 0.0 && l.shadow.w > 0.0);
+        LightingVariant { soft, light_kinds, environment }
+    }
+}
+
 pub struct LightingPass {
-    pipeline: Pipeline,
-    /// The same resolve without the soft-shadow (PCSS) code, for frames where no light has it:
-    /// llvmpipe pays for a branch's body even where no pixel takes it.
-    hard_shadows: Pipeline,
+    /// One pipeline per variant in use, made on first use and kept for the pass's life.
+    variants: HashMap<LightingVariant, Pipeline>,
+    /// The variant [`LightingPass::select`] chose for this frame.
+    current: LightingVariant,
+    desc: GraphicsPipelineDesc,
     layout: PipelineLayout,
     set: vk::DescriptorSet,
     _pool: DescriptorPool,
@@ -53,15 +84,14 @@ impl LightingPass {
         let mut desc = GraphicsPipelineDesc::new("lighting", shaders::FULLSCREEN_VERT, shaders::LIGHTING_FRAG);
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![HDR_FORMAT];
-        let pipeline = Pipeline::graphics(device, &layout, &desc)?;
-        desc.name = "lighting hard shadows".into();
-        desc.fragment = shaders::LIGHTING_HARD_FRAG;
-        let hard_shadows = Pipeline::graphics(device, &layout, &desc)?;
         let sampler = Sampler::nearest_clamp(device, "gbuffer nearest")?;
         let shadow_views = (shadows.maps_2d.view, shadows.faces);
+        // Until a frame selects its own: no lights, constant ambient.
+        let current = LightingVariant { soft: false, light_kinds: 0, environment: false };
         let pass = LightingPass {
-            pipeline,
-            hard_shadows,
+            variants: HashMap::new(),
+            current,
+            desc,
             layout,
             set,
             _pool: pool,
@@ -75,7 +105,24 @@ impl LightingPass {
 
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
-        vec![&mut self.pipeline, &mut self.hard_shadows]
+        self.variants.values_mut().collect()
+    }
+
+    /// Chooses the resolve for a frame with `lights`, lit by an environment or not, making its
+    /// pipeline the first time it is asked for (a scene change; steady frames make none).
+    pub fn select(&mut self, device: &Arc<Device>, lights: &[GpuLight], environment: bool) -> VkResult<()> {
+        let variant = LightingVariant::of(lights, environment);
+        if !self.variants.contains_key(&variant) {
+            let mut desc = self.desc.clone();
+            if !variant.soft {
+                desc.name = "lighting hard shadows".into();
+                desc.fragment = shaders::LIGHTING_HARD_FRAG;
+            }
+            desc.fragment_constants = vec![variant.light_kinds, variant.environment as u32];
+            self.variants.insert(variant, Pipeline::graphics(device, &self.layout, &desc)?);
+        }
+        self.current = variant;
+        Ok(())
     }
 
     /// Points the pass at the (new) targets. The device must be idle.
@@ -132,16 +179,11 @@ impl LightingPass {
         };
     }
 
-    /// Resolves the frame's `lights` (the variant without soft shadows where none has them).
-    pub fn record(
-        &self,
-        ctx: &PassContext,
-        targets: &mut Targets,
-        frame_set: vk::DescriptorSet,
-        lights: &[GpuLight],
-    ) -> VkResult<()> {
-        let soft = lights.iter().any(|l| l.cone.z >= 0.0 && l.shadow.w > 0.0);
-        let pipeline = if soft { &self.pipeline } else { &self.hard_shadows };
+    /// Resolves the frame's lights with the variant [`LightingPass::select`] chose.
+    pub fn record(&self, ctx: &PassContext, targets: &mut Targets, frame_set: vk::DescriptorSet) -> VkResult<()> {
+        let Some(pipeline) = self.variants.get(&self.current) else {
+            return Err(VkError::Unknown { kind: "lighting variant", id: format!("{:?}", self.current) });
+        };
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let barriers = [
             targets.albedo_metallic.transition(ImageAccess::FragmentSampled),

@@ -224,7 +224,8 @@ impl Passes {
             Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
             None => lighting.record_neutral_ao(ctx, targets),
         }
-        ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set, &prep.lights))?;
+        lighting.select(device, &prep.lights, gpu.ibl.max_lod(scene.environment.as_ref()) > 0.0)?; // made on first use
+        ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set))?;
         if !blended_draws.is_empty() {
             ctx.record_pass("forward", |ctx| {
                 forward.record(ctx, targets, set, blended_draws, meshes, materials, pipelines)
