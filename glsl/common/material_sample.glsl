@@ -37,8 +37,13 @@ vec2 map_uv(uint binding) {
 // Whether the material has the map at `binding` (bit binding-1 of map_flags.w). An absent map
 // is not sampled at all: its neutral value is a constant here, where a sample of the bound 1x1
 // texel would still cost a filtered fetch per fragment (the branch is uniform per draw).
+// The map set is also a specialisation constant (PipelineKey.maps, src/render/pipelines.rs), so
+// the code of an absent map is compiled out: llvmpipe runs a branch's body for a group of pixels
+// whenever the code holds it, taken or not. ANY reads the material's flags.
+layout(constant_id = 0) const uint SPEC_MAPS = 0xffffffffu;
 bool has_map(uint binding) {
-    return (material.map_flags.w & (1u << (binding - 1u))) != 0u;
+    uint maps = SPEC_MAPS == 0xffffffffu ? material.map_flags.w : SPEC_MAPS;
+    return (maps & (1u << (binding - 1u))) != 0u;
 }
 
 Surface sample_surface() {

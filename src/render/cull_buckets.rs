@@ -45,8 +45,7 @@ impl CullBuckets {
                     .get(object.material)
                     .ok_or_else(|| VkError::Unknown { kind: "material", id: format!("{m} (named by object {i})") })?;
                 let pass = if material.blend { MeshPass::Forward } else { MeshPass::GBuffer };
-                let key =
-                    PipelineKey { pass, shader: material.shader, cull: material.cull, wireframe: material.wireframe };
+                let key = PipelineKey::of(pass, material);
                 self.pipeline_of[m] = Some(key);
                 key
             }

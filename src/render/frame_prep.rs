@@ -150,8 +150,7 @@ impl FramePrep {
             })?;
             // Blended materials go to the forward pass; everything else to the G-buffer.
             let pass = if material.blend { MeshPass::Forward } else { MeshPass::GBuffer };
-            let pipeline =
-                PipelineKey { pass, shader: material.shader, cull: material.cull, wireframe: material.wireframe };
+            let pipeline = PipelineKey::of(pass, material);
             let (first_index, index_count) = object.index_range.unwrap_or((0, 0));
             Ok(MeshDraw {
                 object: index as u32,

@@ -117,7 +117,7 @@ fn make_sampler(device: &Arc<Device>, desc: &SamplerDesc, max_anisotropy: u32) -
 
 /// Bit `binding - 1` set for each map the material has (`map_flags.w`): the shader samples only
 /// those, since a sample of the neutral texel still costs a filtered fetch.
-fn present_maps(m: &Material) -> u32 {
+pub(super) fn present_maps(m: &Material) -> u32 {
     let maps = [m.maps.albedo, m.maps.normal, m.maps.roughness, m.maps.metallic, m.maps.ao, m.maps.emissive];
     maps.iter().zip(MAP_BINDINGS).filter(|(id, _)| id.is_some()).map(|(_, b)| 1u32 << (b - 1)).sum()
 }

@@ -1,7 +1,8 @@
 //! Mesh pipelines, one per (material shader, pass, render state), created on first use and
 //! cached for the renderer's life; a static scene creates none after its first frame.
 
-use super::scene_input::{Cull, Shader};
+use super::materials::present_maps;
+use super::scene_input::{Cull, Material, Shader};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, VkResult};
@@ -24,9 +25,27 @@ pub struct PipelineKey {
     pub shader: Shader,
     pub cull: Cull,
     pub wireframe: bool,
+    /// The maps the material has (bit `binding - 1`, `present_maps`), compiled into the
+    /// fragment shader as a specialisation constant (`common/material_sample.glsl`): llvmpipe
+    /// runs an absent map's branch for a group of pixels even where no pixel takes it.
+    pub maps: u32,
 }
 
+/// Map bits a key can carry (six maps): the ordinal keeps them in its low bits.
+const MAP_VARIANTS: u32 = 64;
+
 impl PipelineKey {
+    /// The pipeline `material` draws with in `pass`.
+    pub fn of(pass: MeshPass, material: &Material) -> PipelineKey {
+        PipelineKey {
+            pass,
+            shader: material.shader,
+            cull: material.cull,
+            wireframe: material.wireframe,
+            maps: present_maps(material) % MAP_VARIANTS,
+        }
+    }
+
     /// A small dense number for sort keys: pipelines with equal keys sort together.
     pub fn ordinal(&self) -> u32 {
         let cull = match self.cull {
@@ -38,7 +57,7 @@ impl PipelineKey {
             Shader::Pbr => 0,
             Shader::Unlit => 1,
         };
-        ((self.pass as u32 * 2 + shader) * 3 + cull) * 2 + self.wireframe as u32
+        (((self.pass as u32 * 2 + shader) * 3 + cull) * 2 + self.wireframe as u32) * MAP_VARIANTS + self.maps
     }
 }
 
@@ -66,6 +85,7 @@ impl MeshPipelines {
             return Ok(p.raw);
         }
         let mut desc = describe(&key);
+        desc.fragment_constants = vec![key.maps];
         desc.cull_mode = match key.cull {
             Cull::Back => vk::CullModeFlags::BACK,
             Cull::Front => vk::CullModeFlags::FRONT,
