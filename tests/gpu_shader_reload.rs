@@ -167,7 +167,8 @@ fn a_shared_vertex_shader_edit_rebuilds_every_pipeline_that_runs_it() {
     assert_eq!(out.changed.len(), 1, "{:?}", out.unchanged);
     let rebuilt = renderer.replace_shaders(&out.changed).unwrap();
     println!("fullscreen.vert rebuilt: {rebuilt:?}");
-    for name in ["lighting", "tonemap", "ssao", "ssao blur", "sharpen", "fxaa", "hud", "debug views"] {
+    // Lighting variants are made as frames use them: this scene's lights have no soft shadows.
+    for name in ["lighting hard shadows", "tonemap", "ssao", "ssao blur", "sharpen", "fxaa", "hud", "debug views"] {
         assert!(rebuilt.iter().any(|r| r == name), "{name} runs fullscreen.vert but was not rebuilt: {rebuilt:?}");
     }
     for name in ["shadow", "debug lines"] {
