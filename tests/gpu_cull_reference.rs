@@ -114,6 +114,8 @@ fn cpu_visible(renderer: &Renderer, scene: &RenderScene, view_proj: &Mat4) -> BT
 /// Renders `scene` culled on the GPU and checks every view's read-back set against the CPU's;
 /// returns (objects drawn for the camera, objects in the scene). Every object is opaque here.
 fn check_sets(renderer: &mut Renderer, scene: &RenderScene) -> (usize, usize) {
+    // Frustum culling's sets: occlusion culling (tests/gpu_occlusion.rs) would drop some.
+    renderer.set_occlusion(false);
     renderer.render_and_wait(scene).expect("frame");
     let report = renderer.render_and_wait(scene).expect("frame");
     let buckets = renderer.read_gpu_visible(0).expect("read back");

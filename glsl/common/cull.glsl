@@ -8,6 +8,8 @@
 #define BINDING_CULL_COMMANDS 3
 #define BINDING_CULL_COUNTS 4
 #define BINDING_CULL_MODELS 5
+// Per object, 1 where the late pass found it visible last frame (occlusion culling).
+#define BINDING_CULL_VISIBILITY 6
 #define CULL_GROUP_SIZE 64
 // An object in no camera bucket (blended: the forward pass sorts those on the CPU).
 #define CULL_NO_BUCKET 0xFFFFFFFFu
@@ -38,5 +40,28 @@ struct DrawCommand {
     int vertex_offset;
     uint first_instance;    // the object index: gl_InstanceIndex in the vertex shaders
 };
+
+// The p-vertex test of one inward plane: per axis, the box's max where the normal is >= 0, else
+// its min (src/render/cull.rs term for term: `precise`, so no fused multiply-add changes a
+// borderline answer).
+bool cull_outside(vec4 p, vec3 lo, vec3 hi) {
+    precise float x = p.x >= 0.0 ? hi.x : lo.x;
+    precise float y = p.y >= 0.0 ? hi.y : lo.y;
+    precise float z = p.z >= 0.0 ? hi.z : lo.z;
+    precise float d = p.x * x + p.y * y + p.z * z + p.w;
+    return d < 0.0;
+}
+
+// The world box as Aabb::transformed computes it (centre through M, extent through |M|),
+// operation for operation, so it is the CPU culler's box to the bit.
+void cull_world_box(mat4 m, CullObject o, out vec3 lo, out vec3 hi) {
+    vec3 c = o.local_center.xyz, e = o.local_extent.xyz;
+    precise vec3 center = ((m[0].xyz * c.x + m[1].xyz * c.y) + m[2].xyz * c.z) + m[3].xyz;
+    precise vec3 extent = (abs(m[0].xyz) * e.x + abs(m[1].xyz) * e.y) + abs(m[2].xyz) * e.z;
+    precise vec3 l = center - extent;
+    precise vec3 h = center + extent;
+    lo = l;
+    hi = h;
+}
 
 #endif

@@ -1,7 +1,7 @@
 #version 460
 // cull/frustum: every object against each view's six planes (one invocation per object), appending
-// a draw command for each survivor to its bucket. The test is src/render/cull.rs's p-vertex
-// test written term for term (`precise`, so no fused multiply-add changes a borderline answer).
+// a draw command for each survivor to its bucket (cull.glsl's p-vertex test). With occlusion
+// culling this is phase 1: the camera draws only what was visible last frame.
 #include "../common/shared.glsl"
 #include "../common/cull.glsl"
 
@@ -13,21 +13,15 @@ layout(set = 0, binding = BINDING_CULL_COMMANDS, std430) writeonly buffer Comman
 layout(set = 0, binding = BINDING_CULL_COUNTS, std430) buffer Counts { uint counts[]; };
 // The frame's per-object matrices (the frame set's objects buffer): the model matrix places the box.
 layout(set = 0, binding = BINDING_CULL_MODELS, std430) readonly buffer Models { ObjectData models[]; };
+// Occlusion culling: 1 where the object was visible last frame; only those are drawn here (the
+// late pass, cull/late.comp, tests the rest against this frame's depth pyramid).
+layout(set = 0, binding = BINDING_CULL_VISIBILITY, std430) readonly buffer Visibility { uint visible_last[]; };
 layout(push_constant) uniform Push {
     uint object_count;
     uint bucket_count;      // counts[bucket_count] sums the camera's triangles
     uint view_count;        // views[0] the camera, then the shadow views
-    uint pad2;
+    uint occlusion;         // 1: the camera draws only the objects visible last frame
 } push;
-
-bool outside(vec4 p, vec3 lo, vec3 hi) {
-    // The p-vertex: per axis, the box's max where the normal is >= 0, else its min.
-    precise float x = p.x >= 0.0 ? hi.x : lo.x;
-    precise float y = p.y >= 0.0 ? hi.y : lo.y;
-    precise float z = p.z >= 0.0 ? hi.z : lo.z;
-    precise float d = p.x * x + p.y * y + p.z * z + p.w;
-    return d < 0.0;
-}
 
 void main() {
     uint i = gl_GlobalInvocationID.x;
@@ -38,15 +32,10 @@ void main() {
     if (o.local_extent.x < 0.0) {
         return; // an empty box (or no mesh) draws nothing
     }
-    // The world box as Aabb::transformed computes it (centre through M, extent through |M|),
-    // operation for operation, so it is the CPU culler's box to the bit. Computed once per
-    // object, then tested against every view (not once per object and view).
-    mat4 m = models[i].model;
-    vec3 c = o.local_center.xyz, e = o.local_extent.xyz;
-    precise vec3 center = ((m[0].xyz * c.x + m[1].xyz * c.y) + m[2].xyz * c.z) + m[3].xyz;
-    precise vec3 extent = (abs(m[0].xyz) * e.x + abs(m[1].xyz) * e.y) + abs(m[2].xyz) * e.z;
-    precise vec3 lo = center - extent;
-    precise vec3 hi = center + extent;
+    // The world box (the CPU culler's to the bit), computed once per object, then tested
+    // against every view (not once per object and view).
+    vec3 lo, hi;
+    cull_world_box(models[i].model, o, lo, hi);
     // NaN bounds count as non-empty, as on the CPU.
     if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) {
         return;
@@ -57,9 +46,12 @@ void main() {
         if (camera && o.draw.w == CULL_NO_BUCKET) {
             continue; // blended: the forward pass sorts it on the CPU
         }
+        if (camera && push.occlusion != 0u && visible_last[i] == 0u) {
+            continue; // hidden last frame: the late pass decides
+        }
         bool visible = true;
         for (int p = 0; p < 6 && visible; p++) {
-            visible = !outside(view.planes[p], lo, hi);
+            visible = !cull_outside(view.planes[p], lo, hi);
         }
         if (!visible) {
             continue;

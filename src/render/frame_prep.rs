@@ -33,6 +33,8 @@ pub struct FramePrep {
     pub culling: bool,
     /// Culling asked to run on the GPU (where the device can; see `Renderer::culling_mode`).
     pub gpu_culling: bool,
+    /// With GPU culling, also cull what this frame's depth hides (two-phase occlusion culling).
+    pub occlusion: bool,
     /// Objects the frustum culler removed this frame.
     pub culled: u32,
     pub cpu_prepare_ms: f64,
@@ -56,6 +58,7 @@ impl Default for FramePrep {
             forward_start: 0,
             culling: true,
             gpu_culling: true,
+            occlusion: true,
             culled: 0,
             cpu_prepare_ms: 0.0,
             shadow_plan: ShadowPlan::default(),

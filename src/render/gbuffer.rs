@@ -43,6 +43,17 @@ pub struct PassCounters {
     pub vertex_buffer_binds: u32,
 }
 
+/// Which of occlusion culling's two phases a G-buffer recording draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Clears the targets and draws (with GPU culling and occlusion on: what was visible
+    /// last frame; otherwise everything that survived culling).
+    Early,
+    /// Keeps the targets and draws the GPU culler's late buckets: objects found visible
+    /// against the depth pyramid that the early phase did not draw.
+    Late,
+}
+
 pub struct GBufferPass {
     pub layout: PipelineLayout,
 }
@@ -78,7 +89,7 @@ impl GBufferPass {
     }
 
     /// Records `draws` (already culled and sorted), or with `gpu` the GPU-culled buckets of
-    /// that frame slot as indirect draws; returns what it bound.
+    /// that frame slot as indirect draws (`phase`'s); returns what it bound.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &self,
@@ -87,23 +98,29 @@ impl GBufferPass {
         frame_set: vk::DescriptorSet,
         draws: &[MeshDraw],
         gpu: Option<(&GpuCull, usize)>,
+        phase: Phase,
         meshes: &MeshPool,
         materials: &Materials,
         pipelines: &mut MeshPipelines,
     ) -> VkResult<PassCounters> {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let late = phase == Phase::Late;
+        // The late phase draws over what the early one left (and the depth the pyramid read).
+        let to =
+            |t: &mut super::targets::Target, access| if late { t.transition(access) } else { t.discard_to(access) };
         let barriers = [
-            targets.albedo_metallic.discard_to(ImageAccess::ColorAttachmentWrite),
-            targets.normal_roughness.discard_to(ImageAccess::ColorAttachmentWrite),
-            targets.emissive_ao.discard_to(ImageAccess::ColorAttachmentWrite),
-            targets.depth.discard_to(ImageAccess::DepthAttachmentWrite),
+            to(&mut targets.albedo_metallic, ImageAccess::ColorAttachmentWrite),
+            to(&mut targets.normal_roughness, ImageAccess::ColorAttachmentWrite),
+            to(&mut targets.emissive_ao, ImageAccess::ColorAttachmentWrite),
+            to(&mut targets.depth, ImageAccess::DepthAttachmentWrite),
         ];
         cmd_barriers(d, cmd, &barriers, &[]);
+        let load = if late { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::CLEAR };
         let clear = |view| {
             vk::RenderingAttachmentInfo::default()
                 .image_view(view)
                 .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-                .load_op(vk::AttachmentLoadOp::CLEAR)
+                .load_op(load)
                 .store_op(vk::AttachmentStoreOp::STORE)
                 .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: [0.0, 0.0, 0.0, 1.0] } })
         };
@@ -115,7 +132,7 @@ impl GBufferPass {
         let depth = vk::RenderingAttachmentInfo::default()
             .image_view(targets.depth.image.view)
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .load_op(load)
             .store_op(vk::AttachmentStoreOp::STORE)
             // Reverse-Z: 0 is the far plane.
             .clear_value(vk::ClearValue { depth_stencil: vk::ClearDepthStencilValue { depth: 0.0, stencil: 0 } });
@@ -132,7 +149,9 @@ impl GBufferPass {
         }
         set_viewport(ctx.device, cmd, targets.extent);
         let counters = match gpu {
-            Some((cull, slot)) => record_bucket_draws(ctx, &self.layout, cull, slot, meshes, materials, pipelines)?,
+            Some((cull, slot)) => {
+                record_bucket_draws(ctx, &self.layout, cull, slot, phase, meshes, materials, pipelines)?
+            }
             None => record_mesh_draws(ctx, &self.layout, draws, meshes, materials, pipelines, Self::describe)?,
         };
         // SAFETY: `cmd` is recording inside the rendering begun above.
@@ -198,11 +217,13 @@ pub fn record_mesh_draws(
 /// Draws each GPU-culled camera bucket of `slot` with one indirect multi-draw, binding pipeline,
 /// front face and material set only where the bucket needs another (buckets come sorted by
 /// pipeline, then material). Draw and triangle counts arrive with the frame's read-back.
+#[allow(clippy::too_many_arguments)]
 fn record_bucket_draws(
     ctx: &PassContext,
     layout: &PipelineLayout,
     cull: &GpuCull,
     slot: usize,
+    phase: Phase,
     meshes: &MeshPool,
     materials: &Materials,
     pipelines: &mut MeshPipelines,
@@ -237,7 +258,8 @@ fn record_bucket_draws(
                 counters.descriptor_binds += 1;
             }
         }
-        cull.draw_bucket(ctx.device, cmd, slot, index);
+        let bucket = if phase == Phase::Late { cull.late_bucket(index) } else { index };
+        cull.draw_bucket(ctx.device, cmd, slot, bucket);
     }
     Ok(counters)
 }

@@ -16,12 +16,25 @@
 //! - counts (host-readable): per bucket, how many commands were written, then the camera's
 //!   triangle total; zeroed each frame, read back once the frame's fence has signalled.
 //!
+//! - visibility (GPU-only, one for every slot, since frame N+1 reads what frame N wrote): per
+//!   object, 1 where occlusion culling's late pass found it visible.
+//!
 //! Barriers, in the frame's command buffer: counts from the last indirect read to the fill;
 //! the fill to the shader's atomics; the shader's writes of commands and counts to the indirect
-//! draws' reads (`DRAW_INDIRECT`).
+//! draws' reads (`DRAW_INDIRECT`); visibility from last frame's late pass to this one's reads.
+//!
+//! Occlusion culling (two-phase, the niagara / Bevy 0.16 scheme): the early dispatch draws, of
+//! the camera's objects, only those visible last frame; after the G-buffer has drawn them,
+//! `HiZ` builds the depth pyramid and the late dispatch (`record_late`, glsl/cull/late.comp)
+//! tests every object inside the frustum against it, appends those newly visible to the late
+//! buckets (one per camera bucket, after the shadow views' buckets) and rewrites every
+//! visibility bit. Its barriers: commands and counts from the early draws' indirect reads to
+//! its writes and back; visibility from the early reads to its writes. Camera only: shadow
+//! views stay frustum-only.
 
 use super::cull::Frustum;
 use super::gpu_types::{CullBucket, CullView, DrawCommand, ShadowView};
+use super::hiz::HiZ;
 use super::object_store::ObjectStore;
 use super::pipelines::PipelineKey;
 use super::scene_input::MaterialId;
@@ -40,7 +53,9 @@ use std::sync::Arc;
 const GROUP_SIZE: u32 = 64;
 /// An object drawn by no camera bucket (`CULL_NO_BUCKET`): blended, sorted on the CPU instead.
 pub const NO_BUCKET: u32 = u32::MAX;
-const BINDINGS: [u32; 6] = [0, 1, 2, 3, 4, 5];
+const BINDINGS: [u32; 7] = [0, 1, 2, 3, 4, 5, 6];
+/// The late cull's push constants: the camera's view-projection, then 8 words.
+const LATE_PUSH_BYTES: u32 = 96;
 
 /// How draws are culled: on the GPU (indirect draws), on the CPU (sorted draw list), or not.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -88,7 +103,7 @@ pub struct CullCounters {
     /// Objects tested against the camera (those in a camera bucket).
     pub tested: u32,
     pub frustum_culled: u32,
-    /// Always 0 until occlusion culling exists.
+    /// Inside the frustum but hidden behind this frame's depth (two-phase occlusion culling).
     pub occlusion_culled: u32,
     pub drawn: u32,
     pub triangles: u64,
@@ -115,15 +130,37 @@ struct Slot {
     counts: Buffer,
     /// The `ObjectData` buffer bound as the models (the frame slot's, which it may replace).
     models: (vk::Buffer, u64),
+    /// The visibility buffer bound in `set`.
+    visibility: vk::Buffer,
     set: vk::DescriptorSet,
-    /// What this slot's last recorded frame dispatched: (tested objects, buckets, camera
-    /// buckets), for reading its counts back.
-    recorded: Option<(u32, usize, usize)>,
+    /// What this slot's last recorded frame dispatched, for reading its counts back.
+    recorded: Option<Dispatched>,
+}
+
+/// What one frame's cull dispatches covered.
+#[derive(Clone, Copy)]
+struct Dispatched {
+    tested: u32,
+    /// Every bucket: camera, shadow views, then (with occlusion) the late camera buckets.
+    buckets: usize,
+    camera: usize,
+    /// The late pass ran (occlusion culling).
+    late: bool,
 }
 
 pub struct GpuCull {
     pipeline: ComputePipeline,
     layout: PipelineLayout,
+    /// Occlusion culling's phase 2 (glsl/cull/late.comp): set 0 as the early pass, set 1 the
+    /// depth pyramid.
+    late_pipeline: ComputePipeline,
+    late_layout: PipelineLayout,
+    /// Per object, visible after last frame's late pass (shared by every slot).
+    visibility: Buffer,
+    /// `visibility` is new: fill it with 1 (everything visible) before this frame reads it.
+    visibility_reset: bool,
+    /// This frame's occlusion culling: the camera's view-projection (`None`: off).
+    occlusion: Option<Mat4>,
     _set_layout: DescriptorSetLayout,
     _pool: DescriptorPool,
     slots: Vec<Slot>,
@@ -149,16 +186,21 @@ fn buffer(
 }
 
 impl GpuCull {
-    pub fn new(device: &Arc<Device>, frames: usize) -> VkResult<GpuCull> {
+    /// `pyramid_layout`: the depth pyramid's set layout (`HiZ::read_layout`), set 1 of the late cull.
+    pub fn new(device: &Arc<Device>, frames: usize, pyramid_layout: &DescriptorSetLayout) -> VkResult<GpuCull> {
         use vk::DescriptorType as T;
         let set_layout = DescriptorSetLayout::new(
             device,
             "gpu cull",
             &BINDINGS.map(|b| (b, T::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE)),
         )?;
-        let pool = DescriptorPool::new(device, "gpu cull", frames as u32, &[(T::STORAGE_BUFFER, 6 * frames as u32)])?;
+        let pool = DescriptorPool::new(device, "gpu cull", frames as u32, &[(T::STORAGE_BUFFER, 7 * frames as u32)])?;
         let layout = PipelineLayout::new(device, "gpu cull", &[set_layout.raw], 16)?;
         let pipeline = ComputePipeline::new(device, "cull/frustum", &layout, &shaders::CULL_FRUSTUM_COMP)?;
+        let late_layout =
+            PipelineLayout::new(device, "gpu cull late", &[set_layout.raw, pyramid_layout.raw], LATE_PUSH_BYTES)?;
+        let late_pipeline = ComputePipeline::new(device, "cull/late", &late_layout, &shaders::CULL_LATE_COMP)?;
+        let visibility = visibility_buffer(device, 1 << 10)?;
         let mut slots = Vec::new();
         for i in 0..frames {
             let storage = vk::BufferUsageFlags::STORAGE_BUFFER;
@@ -178,6 +220,7 @@ impl GpuCull {
                     MemoryLocation::GpuToCpu,
                 )?,
                 models: (vk::Buffer::null(), 0),
+                visibility: vk::Buffer::null(),
                 set: pool.allocate(&set_layout, &format!("gpu cull {i}"))?,
                 recorded: None,
             };
@@ -186,6 +229,11 @@ impl GpuCull {
         Ok(GpuCull {
             pipeline,
             layout,
+            late_pipeline,
+            late_layout,
+            visibility,
+            visibility_reset: true,
+            occlusion: None,
             _set_layout: set_layout,
             _pool: pool,
             slots,
@@ -208,10 +256,16 @@ impl GpuCull {
         &self.camera_buckets
     }
 
+    /// Whether this frame (as last prepared) culls occluded objects: the late passes run.
+    pub fn occlusion(&self) -> bool {
+        self.occlusion.is_some()
+    }
+
     /// Writes this frame's views and buckets into `slot`'s buffers, and the objects `store`
     /// says the slot lacks: `camera` is the view-projection culled against (the camera's, or
     /// the frozen one), `shadow_views` one view each, `models` the slot's `ObjectData` buffer
-    /// (the frame set's objects) whose model matrices place each object's box.
+    /// (the frame set's objects) whose model matrices place each object's box; `occlusion`
+    /// the view-projection that draws the depth, for occlusion culling (`None`: off).
     pub fn prepare(
         &mut self,
         slot: usize,
@@ -219,9 +273,11 @@ impl GpuCull {
         models: &Buffer,
         camera: &Mat4,
         shadow_views: &[ShadowView],
+        occlusion: Option<Mat4>,
     ) -> VkResult<()> {
         let n = store.len() as u32;
         self.objects = n;
+        self.occlusion = occlusion;
         self.tested = store.buckets.tested;
         self.camera_buckets.clear();
         self.camera_buckets.extend_from_slice(&store.buckets.camera);
@@ -238,6 +294,15 @@ impl GpuCull {
                 .checked_add(n)
                 .ok_or_else(|| VkError::Limit { what: "gpu cull".into(), limit: "2^32 draw commands" })?;
         }
+        if occlusion.is_some() {
+            // The late buckets: room for each camera bucket's objects again.
+            for &capacity in &store.buckets.sizes {
+                self.buckets.push(CullBucket { first_command: first, capacity, ..CullBucket::default() });
+                first = first
+                    .checked_add(capacity)
+                    .ok_or_else(|| VkError::Limit { what: "gpu cull".into(), limit: "2^32 draw commands" })?;
+            }
+        }
         self.views.clear();
         self.views
             .push(CullView { planes: Frustum::from_view_projection(camera).planes, params: UVec4::new(0, 1, 0, 0) });
@@ -252,7 +317,17 @@ impl GpuCull {
     fn upload(&mut self, slot: usize, commands: u64, store: &ObjectStore, models: &Buffer) -> VkResult<()> {
         let device = self.device.clone();
         let s = &mut self.slots[slot];
+        let visibility_bytes = store.len() as u64 * 4;
+        if visibility_bytes > self.visibility.size {
+            // Slots still in flight keep the old one (retired after them); new bits start visible.
+            self.visibility = visibility_buffer(&device, visibility_bytes.next_power_of_two())?;
+            self.visibility_reset = true;
+        }
         let mut grown = write_objects(&device, &mut s.objects, &store.cull, store.writes(slot))?;
+        if s.visibility != self.visibility.raw {
+            s.visibility = self.visibility.raw;
+            grown = true;
+        }
         if s.models != (models.raw, models.size) {
             s.models = (models.raw, models.size);
             grown = true;
@@ -273,8 +348,8 @@ impl GpuCull {
             )?;
             grown = true;
         }
-        // Per bucket a count, then the camera's triangles.
-        let count_bytes = (self.buckets.len() as u64 + 1) * 4;
+        // Per bucket a count, then the camera's triangles, then the occlusion-culled objects.
+        let count_bytes = (self.buckets.len() as u64 + 2) * 4;
         if count_bytes > s.counts.size {
             let usage = vk::BufferUsageFlags::STORAGE_BUFFER
                 | vk::BufferUsageFlags::INDIRECT_BUFFER
@@ -289,7 +364,7 @@ impl GpuCull {
             grown = true;
         }
         if grown {
-            write_set(&device, s);
+            write_set(&device, s, &self.visibility);
         }
         Ok(())
     }
@@ -301,7 +376,12 @@ impl GpuCull {
         let s = &mut self.slots[slot];
         let views = self.views.len() as u32;
         let objects = self.objects;
-        let count_bytes = (self.buckets.len() as u64 + 1) * 4;
+        let count_bytes = (self.buckets.len() as u64 + 2) * 4;
+        // Last frame's late pass wrote the visibility bits this dispatch reads (or, new, it
+        // is filled with 1 first).
+        let visibility = self.visibility.raw;
+        let reset = std::mem::take(&mut self.visibility_reset);
+        let visibility_to = if reset { BufferAccess::TransferDst } else { BufferAccess::ComputeReadWrite };
         cmd_barriers(
             d,
             cmd,
@@ -309,18 +389,23 @@ impl GpuCull {
             &[
                 buffer_barrier(s.counts.raw, BufferAccess::IndirectRead, BufferAccess::TransferDst),
                 buffer_barrier(s.commands.raw, BufferAccess::IndirectRead, BufferAccess::ComputeReadWrite),
+                buffer_barrier(visibility, BufferAccess::ComputeReadWrite, visibility_to),
             ],
         );
-        // SAFETY: `cmd` is recording outside any rendering; the range lies inside `counts`.
-        unsafe { d.cmd_fill_buffer(cmd, s.counts.raw, 0, count_bytes, 0) };
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[buffer_barrier(s.counts.raw, BufferAccess::TransferDst, BufferAccess::ComputeReadWrite)],
-        );
+        // SAFETY: `cmd` is recording outside any rendering; the ranges lie inside the buffers.
+        unsafe {
+            d.cmd_fill_buffer(cmd, s.counts.raw, 0, count_bytes, 0);
+            if reset {
+                d.cmd_fill_buffer(cmd, visibility, 0, vk::WHOLE_SIZE, 1);
+            }
+        }
+        let mut filled = vec![buffer_barrier(s.counts.raw, BufferAccess::TransferDst, BufferAccess::ComputeReadWrite)];
+        if reset {
+            filled.push(buffer_barrier(visibility, BufferAccess::TransferDst, BufferAccess::ComputeReadWrite));
+        }
+        cmd_barriers(d, cmd, &[], &filled);
         if objects > 0 && views > 0 {
-            let push = [objects, self.buckets.len() as u32, views, 0];
+            let push = [objects, self.buckets.len() as u32, views, u32::from(self.occlusion.is_some())];
             // SAFETY: the set's buffers hold this frame's data (written in `prepare`, host writes
             // are visible at submit); the dispatch stays inside every buffer by construction.
             unsafe {
@@ -339,7 +424,66 @@ impl GpuCull {
                 buffer_barrier(s.commands.raw, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
             ],
         );
-        s.recorded = Some((self.tested, self.buckets.len(), self.camera_buckets.len()));
+        let late = self.occlusion.is_some();
+        s.recorded = Some(Dispatched {
+            tested: self.tested,
+            buckets: self.buckets.len(),
+            camera: self.camera_buckets.len(),
+            late,
+        });
+    }
+
+    /// Records occlusion culling's phase 2 for `slot` (after the G-buffer drew phase 1 and
+    /// `hiz` built the pyramid from its depth): the late buckets' commands, ready for the
+    /// indirect draws, and the visibility bits for the next frame. Nothing without occlusion.
+    pub fn record_late(&mut self, device: &Device, cmd: vk::CommandBuffer, slot: usize, hiz: &HiZ) {
+        let Some(view_proj) = self.occlusion else { return };
+        let d = &device.raw;
+        let s = &self.slots[slot];
+        let (commands, counts, visibility) = (s.commands.raw, s.counts.raw, self.visibility.raw);
+        cmd_barriers(
+            d,
+            cmd,
+            &[],
+            &[
+                buffer_barrier(counts, BufferAccess::IndirectRead, BufferAccess::ComputeReadWrite),
+                buffer_barrier(commands, BufferAccess::IndirectRead, BufferAccess::ComputeReadWrite),
+                buffer_barrier(visibility, BufferAccess::ComputeReadWrite, BufferAccess::ComputeReadWrite),
+            ],
+        );
+        let (levels, screen) = hiz.levels();
+        let late_base = self.shadow_bucket(0) as u32 + (self.views.len() as u32 - 1);
+        let words = [self.objects, self.buckets.len() as u32, late_base, levels];
+        let size = [screen.width as f32, screen.height as f32, 0.0, 0.0];
+        let mut push = [0u8; LATE_PUSH_BYTES as usize];
+        push[..64].copy_from_slice(bytemuck::bytes_of(&view_proj.to_cols_array()));
+        push[64..80].copy_from_slice(bytemuck::bytes_of(&words));
+        push[80..].copy_from_slice(bytemuck::bytes_of(&size));
+        if self.objects > 0 {
+            // SAFETY: set 0 holds this frame's data (as for the early dispatch), set 1 the
+            // pyramid `hiz` just built (left sampled by its last barrier).
+            unsafe {
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.late_pipeline.raw);
+                let sets = [s.set, hiz.read_set()];
+                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.late_layout.raw, 0, &sets, &[]);
+                d.cmd_push_constants(cmd, self.late_layout.raw, PUSH_STAGES, 0, &push);
+                d.cmd_dispatch(cmd, self.objects.div_ceil(GROUP_SIZE), 1, 1);
+            }
+        }
+        cmd_barriers(
+            d,
+            cmd,
+            &[],
+            &[
+                buffer_barrier(counts, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
+                buffer_barrier(commands, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
+            ],
+        );
+    }
+
+    /// The late bucket of camera bucket `index` (drawn by the G-buffer's second phase).
+    pub fn late_bucket(&self, index: usize) -> usize {
+        self.shadow_bucket(0) + (self.views.len() - 1) + index
     }
 
     /// Records bucket `bucket`'s draws as one `vkCmdDrawIndexedIndirectCount` (inside a
@@ -374,15 +518,17 @@ impl GpuCull {
     /// not cull on the GPU).
     pub fn read_counters(&mut self, slot: usize) -> VkResult<Option<CullCounters>> {
         let s = &mut self.slots[slot];
-        let Some((tested, buckets, camera)) = s.recorded else { return Ok(None) };
+        let Some(Dispatched { tested, buckets, camera, late }) = s.recorded else { return Ok(None) };
         let bytes = s.counts.mapped_mut()?;
-        let counts: &[u32] = bytemuck::cast_slice(&bytes[..(buckets + 1) * 4]);
-        let drawn: u32 = counts[..camera].iter().sum();
-        let shadow_draws: u32 = counts[camera..buckets].iter().sum();
+        let counts: &[u32] = bytemuck::cast_slice(&bytes[..(buckets + 2) * 4]);
+        let shadow_end = if late { buckets - camera } else { buckets };
+        let drawn: u32 = counts[..camera].iter().chain(&counts[shadow_end..buckets]).sum();
+        let shadow_draws: u32 = counts[camera..shadow_end].iter().sum();
+        let occlusion_culled = if late { counts[buckets + 1] } else { 0 };
         Ok(Some(CullCounters {
             tested,
-            frustum_culled: tested - drawn.min(tested),
-            occlusion_culled: 0,
+            frustum_culled: tested.saturating_sub(drawn + occlusion_culled),
+            occlusion_culled,
             drawn,
             triangles: u64::from(counts[buckets]),
             shadow_draws,
@@ -395,12 +541,13 @@ impl GpuCull {
     }
 
     /// For tests: the objects each bucket of `slot`'s last frame drew, per bucket in bucket
-    /// order (camera buckets, then shadow views), read back from the GPU's commands (waits).
+    /// order (camera buckets, with their late buckets' objects after their own, then shadow
+    /// views), read back from the GPU's commands (waits).
     #[doc(hidden)]
     pub fn read_visible(&mut self, slot: usize) -> VkResult<Vec<Vec<u32>>> {
         let device = self.device.clone();
         let s = &mut self.slots[slot];
-        let Some((_, buckets, _)) = s.recorded else { return Ok(Vec::new()) };
+        let Some(Dispatched { buckets, camera, late, .. }) = s.recorded else { return Ok(Vec::new()) };
         let mut readback = buffer(
             &device,
             "cull readback",
@@ -428,7 +575,7 @@ impl GpuCull {
         })?;
         let counts: Vec<u32> = bytemuck::cast_slice(&s.counts.mapped_mut()?[..buckets * 4]).to_vec();
         let all: Vec<DrawCommand> = bytemuck::pod_collect_to_vec(readback.mapped_mut()?);
-        Ok(self.buckets[..buckets]
+        let mut per_bucket: Vec<Vec<u32>> = self.buckets[..buckets]
             .iter()
             .zip(counts)
             .map(|(b, count)| {
@@ -436,11 +583,18 @@ impl GpuCull {
                 let start = b.first_command as usize;
                 all[start..start + n].iter().map(|c| c.first_instance).collect()
             })
-            .collect())
+            .collect();
+        if late {
+            let late_buckets = per_bucket.split_off(buckets - camera);
+            for (early, late) in per_bucket.iter_mut().zip(late_buckets) {
+                early.extend(late);
+            }
+        }
+        Ok(per_bucket)
     }
 }
 
-fn write_set(device: &Device, s: &Slot) {
+fn write_set(device: &Device, s: &Slot, visibility: &Buffer) {
     let write = |binding, b: &Buffer| Write::StorageBuffer { binding, buffer: b.raw, range: b.size };
     let (models, models_size) = s.models;
     update_set(
@@ -453,6 +607,7 @@ fn write_set(device: &Device, s: &Slot) {
             write(3, &s.commands),
             write(4, &s.counts),
             Write::StorageBuffer { binding: 5, buffer: models, range: models_size },
+            write(6, visibility),
         ],
     );
 }
@@ -498,4 +653,10 @@ fn fit(device: &Arc<Device>, b: &mut Buffer, bytes: &[u8]) -> VkResult<bool> {
     }
     b.write(0, bytes)?;
     Ok(grown)
+}
+
+/// The per-object visibility bits (GPU-only; filled on the GPU before first use).
+fn visibility_buffer(device: &Arc<Device>, size: u64) -> VkResult<Buffer> {
+    let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+    buffer(device, "cull visibility", size, usage, MemoryLocation::GpuOnly)
 }

@@ -18,6 +18,7 @@ pub mod gbuffer;
 pub mod gpu_cull;
 pub mod gpu_scene;
 pub mod gpu_types;
+pub mod hiz;
 pub mod hud;
 pub mod ibl;
 pub mod light_tiles;

@@ -6,9 +6,10 @@ use super::bloom::BloomPass;
 use super::debug::{DebugFrame, DebugPass};
 use super::forward::ForwardPass;
 use super::frame_prep::FramePrep;
-use super::gbuffer::{GBufferPass, PassCounters};
+use super::gbuffer::{GBufferPass, PassCounters, Phase};
 use super::gpu_cull::GpuCull;
 use super::gpu_scene::GpuScene;
+use super::hiz::HiZ;
 use super::hud::HudPass;
 use super::lighting::LightingPass;
 use super::panel::{PanelFrame, PanelPass};
@@ -36,6 +37,8 @@ use std::sync::Arc;
 pub struct Passes {
     /// Frustum culling on the GPU: a compute pass writing the indirect draws.
     pub gpu_cull: GpuCull,
+    /// The depth pyramid occlusion culling's late pass tests against.
+    pub hiz: HiZ,
     pub shadow: ShadowPass,
     pub gbuffer: GBufferPass,
     pub ssao: SsaoPass,
@@ -116,8 +119,10 @@ impl Passes {
         lighting.set_ibl(device, views, sampler);
         let mut forward = ForwardPass::new(device, frame_layout, material_layout, shadow_maps)?;
         forward.set_ibl(device, views, sampler);
+        let hiz = HiZ::new(device, targets)?;
         Ok(Passes {
-            gpu_cull: GpuCull::new(device, n)?,
+            gpu_cull: GpuCull::new(device, n, &hiz.read_layout)?,
+            hiz,
             shadow: ShadowPass::new(device, frame_layout)?,
             gbuffer: GBufferPass::new(device, frame_layout, material_layout)?,
             ssao: SsaoPass::new(device, frame_layout, targets)?,
@@ -154,6 +159,7 @@ impl Passes {
 
     /// Repoints the passes that read screen-sized targets at new ones (the device is idle).
     pub fn resize(&mut self, device: &Device, targets: &Targets) -> VkResult<()> {
+        self.hiz.resize(targets)?;
         self.ssao.resize(device, targets);
         self.lighting.resize(device, targets);
         self.tonemap.resize(device, targets);
@@ -173,6 +179,7 @@ impl Passes {
     pub fn record(&mut self, ctx: &mut PassContext, f: FrameInputs) -> VkResult<Recorded> {
         let Passes {
             gpu_cull,
+            hiz,
             shadow,
             gbuffer,
             ssao,
@@ -218,8 +225,23 @@ impl Passes {
         })?;
         let counters = ctx.record_pass("gbuffer", |ctx| {
             let opaque = if gpu_culled { &[] } else { opaque_draws };
-            gbuffer.record(ctx, targets, set, opaque, culled_on_gpu, meshes, materials, pipelines)
+            gbuffer.record(ctx, targets, set, opaque, culled_on_gpu, Phase::Early, meshes, materials, pipelines)
         })?;
+        if gpu_culled && gpu_cull.occlusion() {
+            // Occlusion culling's phase 2: the pyramid from phase 1's depth, then the newly visible.
+            ctx.record_pass("hiz", |ctx| {
+                hiz.record(ctx.device, ctx.cmd, &mut targets.depth);
+                Ok(())
+            })?;
+            ctx.record_pass("cull/late", |ctx| {
+                gpu_cull.record_late(ctx.device, ctx.cmd, slot, hiz);
+                Ok(())
+            })?;
+            let late = Some((&*gpu_cull, slot));
+            ctx.record_pass("gbuffer/late", |ctx| {
+                gbuffer.record(ctx, targets, set, &[], late, Phase::Late, meshes, materials, pipelines)
+            })?;
+        }
         match &scene.ssao {
             Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
             None => lighting.record_neutral_ao(ctx, targets),

@@ -387,6 +387,17 @@ impl Renderer {
         self.prep.gpu_culling = mode == CullingMode::Gpu;
     }
 
+    /// Occlusion culling (two-phase, Hi-Z) on (the default, with GPU culling) or off
+    /// (`--occlusion off`, for comparison; the image is the same).
+    pub fn set_occlusion(&mut self, on: bool) {
+        self.prep.occlusion = on;
+    }
+
+    /// Whether occlusion culling is asked for (it runs only with GPU culling).
+    pub fn occlusion(&self) -> bool {
+        self.prep.occlusion
+    }
+
     /// The culling the next frame uses.
     pub fn culling_mode(&self) -> CullingMode {
         match (self.prep.culling, self.prep.gpu_culling && self.device.features.indirect_draws) {
@@ -607,7 +618,8 @@ impl Renderer {
         };
         if let Some(c) = gpu_cull {
             let g = &mut self.last_report.gbuffer;
-            (g.draws, g.culled, g.triangles) = (c.drawn, g.culled + c.frustum_culled, c.triangles);
+            let culled = c.frustum_culled + c.occlusion_culled;
+            (g.draws, g.culled, g.triangles) = (c.drawn, g.culled + culled, c.triangles);
             self.last_report.shadow_draws = c.shadow_draws;
         }
         Ok(())
@@ -667,5 +679,8 @@ fn cull_on_gpu(
     }
     let aspect = extent.width as f32 / extent.height.max(1) as f32;
     let view_proj = scene.debug.culling_view_projection(&scene.camera, aspect);
-    cull.prepare(slot, &gpu.objects, models, &view_proj, &prep.shadow_plan.views)
+    // A frozen culling camera is not the one drawing the depth: occlusion waits for the thaw.
+    let occlusion =
+        (prep.occlusion && scene.debug.frozen_culling.is_none()).then(|| scene.camera.view_projection(aspect));
+    cull.prepare(slot, &gpu.objects, models, &view_proj, &prep.shadow_plan.views, occlusion)
 }

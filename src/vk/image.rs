@@ -56,6 +56,8 @@ pub enum SubView {
     LayersAs2dArray,
     /// Every layer of one mip: a cube (`cube`, sampled) or a 2D array (storage).
     Mip { mip: u32, cube: bool },
+    /// One mip of a single-layer image as a plain 2D image (a storage target per level).
+    Mip2d(u32),
 }
 
 pub fn is_depth_format(format: vk::Format) -> bool {
@@ -149,6 +151,9 @@ impl Image {
             SubView::Mip { mip, cube } if mip < self.mip_levels => {
                 let view_type = if cube { vk::ImageViewType::CUBE } else { vk::ImageViewType::TYPE_2D_ARRAY };
                 (view_type, range.base_mip_level(mip).layer_count(self.layers), format!("mip {mip}"))
+            }
+            SubView::Mip2d(mip) if mip < self.mip_levels && self.layers == 1 => {
+                (vk::ImageViewType::TYPE_2D, range.base_mip_level(mip).layer_count(1), format!("mip {mip}"))
             }
             _ => {
                 return Err(VkError::InvalidData {
