@@ -124,6 +124,10 @@ struct ViewArgs {
     /// Where frustum culling runs: gpu (the default where supported), cpu, none.
     #[arg(long, value_name = "gpu|cpu|none")]
     culling: Option<CullingMode>,
+    /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
+    /// culling): on (the default) or off, for comparison (the image is the same).
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    occlusion: String,
     /// Draw every object (`--culling none`).
     #[arg(long, conflicts_with = "culling")]
     no_culling: bool,
@@ -161,6 +165,7 @@ impl ViewArgs {
             size: (1280, 720),
             camera: None,
             culling: None,
+            occlusion: "on".into(),
             no_culling: false,
             time: 0.0,
             paused: false,
@@ -195,6 +200,10 @@ struct RenderArgs {
     /// device supports them, else cpu), cpu (sorted draw list), none.
     #[arg(long, value_name = "gpu|cpu|none", conflicts_with = "no_culling")]
     culling: Option<CullingMode>,
+    /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
+    /// culling): on (the default) or off, for comparison (the image is the same).
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    occlusion: String,
     /// Light every pixel with every light (to compare against light tiles; same image).
     #[arg(long)]
     no_light_culling: bool,
@@ -238,6 +247,10 @@ struct ProfileArgs {
     /// device supports them, else cpu), cpu (sorted draw list), none.
     #[arg(long, value_name = "gpu|cpu|none", conflicts_with = "no_culling")]
     culling: Option<CullingMode>,
+    /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
+    /// culling): on (the default) or off, for comparison (the image is the same).
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    occlusion: String,
     /// Light every pixel with every light (to compare against light tiles; same image).
     #[arg(long)]
     no_light_culling: bool,
@@ -319,6 +332,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             camera: args.camera,
             no_culling: args.no_culling,
             culling: args.culling,
+            occlusion: args.occlusion,
             no_light_culling: false,
             scenario: None,
             env: None,
@@ -341,6 +355,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         screenshot_path: args.screenshot_path,
         shaders: args.shaders.or_else(piazza::shaders::reload::checkout_dir),
         culling: culling_mode(args.culling, args.no_culling),
+        occlusion: args.occlusion == "on",
         ..ViewerDesc::new(args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)))
     };
     let counts = run_viewer(desc)?;
@@ -386,6 +401,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         warmup_frames: 1,
         frames: 1,
         culling: culling_mode(args.culling, args.no_culling),
+        occlusion: args.occlusion == "on",
         light_culling: !args.no_light_culling,
         overrides: args.looks.overrides()?,
         memory: false,
@@ -412,6 +428,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         warmup_frames: args.warmup,
         frames: args.frames.max(1),
         culling: culling_mode(args.culling, args.no_culling),
+        occlusion: args.occlusion == "on",
         light_culling: !args.no_light_culling,
         overrides: args.looks.overrides()?,
         memory: args.memory,

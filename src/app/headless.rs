@@ -32,6 +32,8 @@ pub struct HeadlessDesc {
     pub culling: crate::render::gpu_cull::CullingMode,
     /// Light culling by screen tile (off only to compare against: the image is the same).
     pub light_culling: bool,
+    /// Occlusion culling with GPU culling (off only to compare against: the image is the same).
+    pub occlusion: bool,
     pub overrides: Overrides,
     /// Sample the process's resident memory after the upload and after every frame.
     pub memory: bool,
@@ -100,6 +102,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         renderer.set_culling_mode(desc.culling);
         culling_mode = renderer.culling_mode();
         renderer.set_light_culling(desc.light_culling);
+        renderer.set_occlusion(desc.occlusion);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
         let mut frame = gpu.frame(&scene, &assets);
         if let Some(scenario) = &desc.scenario {

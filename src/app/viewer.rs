@@ -46,6 +46,8 @@ pub struct ViewerDesc {
     pub shaders: Option<PathBuf>,
     /// Where frustum culling runs at start (the culling toggle switches it off and back).
     pub culling: crate::render::gpu_cull::CullingMode,
+    /// Occlusion culling with GPU culling (`--occlusion`; on by default).
+    pub occlusion: bool,
 }
 
 impl ViewerDesc {
@@ -66,6 +68,7 @@ impl ViewerDesc {
             screenshot_path: None,
             shaders: crate::shaders::reload::checkout_dir(),
             culling: crate::render::gpu_cull::CullingMode::Gpu,
+            occlusion: true,
         }
     }
 }

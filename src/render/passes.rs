@@ -233,12 +233,12 @@ impl Passes {
                 hiz.record(ctx.device, ctx.cmd, &mut targets.depth);
                 Ok(())
             })?;
-            ctx.record_pass("cull/late", |ctx| {
+            ctx.record_pass("cull_late", |ctx| {
                 gpu_cull.record_late(ctx.device, ctx.cmd, slot, hiz);
                 Ok(())
             })?;
             let late = Some((&*gpu_cull, slot));
-            ctx.record_pass("gbuffer/late", |ctx| {
+            ctx.record_pass("gbuffer_late", |ctx| {
                 gbuffer.record(ctx, targets, set, &[], late, Phase::Late, meshes, materials, pipelines)
             })?;
         }
