@@ -156,3 +156,50 @@ fn an_object_wholly_behind_a_wall_is_occlusion_culled() {
     assert_eq!(r.read_target("output").unwrap().bytes, with_image.bytes);
     gpu.assert_no_validation_errors();
 }
+
+/// Output pixels of the culling debug view's occlusion-culled colour (cyan) and drawn colour
+/// (yellow), in the sRGB8 output.
+fn fate_pixels(image: &piazza::render::readback::Pixels) -> (usize, usize) {
+    let px = || image.bytes.chunks_exact(4);
+    let cyan = px().filter(|p| p[0] < 80 && p[1] > 180 && p[2] > 200).count();
+    let yellow = px().filter(|p| p[0] > 200 && p[1] > 170 && p[2] < 80).count();
+    (cyan, yellow)
+}
+
+/// The culling debug view (bounds) shows both paths: on the GPU the box behind the wall is
+/// drawn in the occlusion-culled colour (the GPU's statuses, read back a frame later); on the
+/// CPU path, which has no occlusion culling, it is drawn like the others.
+#[test]
+fn the_culling_debug_view_shows_what_the_gpu_occlusion_culled() {
+    let gpu = GpuTest::new();
+    let mut found = Vec::new();
+    for mode in [CullingMode::Gpu, CullingMode::Cpu] {
+        let mut r = Renderer::new(&gpu.ctx.device, &RendererDesc::headless(W, H)).unwrap();
+        r.set_culling_mode(mode);
+        let cube = r.add_mesh(&builtin_mesh("cube").unwrap()).unwrap();
+        let grey = r.add_material("wall", &Material::plain(Vec3::splat(0.5), 0.8, 0.0)).unwrap();
+        let objects = vec![
+            boxed(cube, grey, Vec3::new(-30.0, -10.0, -0.25), Vec3::new(30.0, 12.0, 0.25)),
+            boxed(cube, grey, Vec3::new(-1.0, 0.0, -5.0), Vec3::new(1.0, 2.0, -3.0)),
+            boxed(cube, grey, Vec3::new(1.0, 0.0, 3.0), Vec3::new(2.0, 1.0, 4.0)),
+        ];
+        let mut s = scene(0.0, objects);
+        s.debug = piazza::render::debug::DebugSettings { bounds: true, on_top: true, ..Default::default() };
+        // Frame 2 finds the cube hidden (frame 1 drew it: it was new); frame 3 shows frame 2's.
+        for _ in 0..3 {
+            r.render_and_wait(&s).unwrap();
+        }
+        let image = r.read_target("output").unwrap();
+        if std::env::var_os("PIAZZA_OCCLUSION_IMAGES").is_some() {
+            let path = piazza::testing::golden::output_dir().join(format!("occlusion_debug_{}.png", mode.name()));
+            piazza::testing::golden::save(&path, W, H, &image.bytes).ok();
+        }
+        found.push(fate_pixels(&image));
+    }
+    let ((gpu_cyan, gpu_yellow), (cpu_cyan, cpu_yellow)) = (found[0], found[1]);
+    assert!(gpu_cyan > 30, "GPU: {gpu_cyan} occlusion-culled box pixels");
+    assert!(gpu_yellow > 30, "GPU: {gpu_yellow} drawn box pixels (the cube in front)");
+    assert_eq!(cpu_cyan, 0, "CPU culling occlusion-culls nothing");
+    assert!(cpu_yellow > gpu_yellow + 30, "CPU: the hidden box is drawn as drawn ({cpu_yellow} vs {gpu_yellow})");
+    gpu.assert_no_validation_errors();
+}

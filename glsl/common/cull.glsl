@@ -8,7 +8,8 @@
 #define BINDING_CULL_COMMANDS 3
 #define BINDING_CULL_COUNTS 4
 #define BINDING_CULL_MODELS 5
-// Per object, 1 where the late pass found it visible last frame (occlusion culling).
+// Per object, what last frame's camera culling found (occlusion culling's visibility words,
+// read back for the debug view): CULL_STATUS_* (src/shaders/constants.rs).
 #define BINDING_CULL_VISIBILITY 6
 #define CULL_GROUP_SIZE 64
 // An object in no camera bucket (blended: the forward pass sorts those on the CPU).

@@ -13,9 +13,10 @@ layout(set = 0, binding = BINDING_CULL_COMMANDS, std430) writeonly buffer Comman
 layout(set = 0, binding = BINDING_CULL_COUNTS, std430) buffer Counts { uint counts[]; };
 // The frame's per-object matrices (the frame set's objects buffer): the model matrix places the box.
 layout(set = 0, binding = BINDING_CULL_MODELS, std430) readonly buffer Models { ObjectData models[]; };
-// Occlusion culling: 1 where the object was visible last frame; only those are drawn here (the
-// late pass, cull/late.comp, tests the rest against this frame's depth pyramid).
-layout(set = 0, binding = BINDING_CULL_VISIBILITY, std430) readonly buffer Visibility { uint visible_last[]; };
+// Occlusion culling: CULL_STATUS_VISIBLE where the object was visible last frame; only those
+// are drawn here (the late pass, cull/late.comp, tests the rest against this frame's depth
+// pyramid). Without occlusion culling this pass writes the status (frustum only).
+layout(set = 0, binding = BINDING_CULL_VISIBILITY, std430) buffer Visibility { uint visible_last[]; };
 layout(push_constant) uniform Push {
     uint object_count;
     uint bucket_count;      // counts[bucket_count] sums the camera's triangles
@@ -46,12 +47,15 @@ void main() {
         if (camera && o.draw.w == CULL_NO_BUCKET) {
             continue; // blended: the forward pass sorts it on the CPU
         }
-        if (camera && push.occlusion != 0u && visible_last[i] == 0u) {
+        if (camera && push.occlusion != 0u && visible_last[i] != CULL_STATUS_VISIBLE) {
             continue; // hidden last frame: the late pass decides
         }
         bool visible = true;
         for (int p = 0; p < 6 && visible; p++) {
             visible = !cull_outside(view.planes[p], lo, hi);
+        }
+        if (camera && push.occlusion == 0u) {
+            visible_last[i] = visible ? CULL_STATUS_VISIBLE : CULL_STATUS_CULLED;
         }
         if (!visible) {
             continue;

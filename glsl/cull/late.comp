@@ -91,14 +91,16 @@ void main() {
     for (int p = 0; p < 6 && visible; p++) {
         visible = !cull_outside(camera.planes[p], lo, hi);
     }
-    bool drawn_early = visible_last[i] != 0u;
+    bool drawn_early = visible_last[i] == CULL_STATUS_VISIBLE;
+    uint status = visible ? CULL_STATUS_VISIBLE : CULL_STATUS_CULLED;
     if (visible && occluded(lo, hi)) {
         visible = false;
+        status = drawn_early ? CULL_STATUS_HIDDEN_NOW : CULL_STATUS_OCCLUDED;
         if (!drawn_early) {
             atomicAdd(counts[push.bucket_count + 1u], 1u);
         }
     }
-    visible_last[i] = visible ? 1u : 0u;
+    visible_last[i] = status;
     if (!visible || drawn_early) {
         return;
     }

@@ -132,6 +132,10 @@ struct Slot {
     models: (vk::Buffer, u64),
     /// The visibility buffer bound in `set`.
     visibility: vk::Buffer,
+    /// Where the debug view's copy of the visibility statuses lands (host-readable, grown as
+    /// needed), and how many objects this slot's frame copied.
+    status: Option<Buffer>,
+    status_copied: u32,
     set: vk::DescriptorSet,
     /// What this slot's last recorded frame dispatched, for reading its counts back.
     recorded: Option<Dispatched>,
@@ -161,6 +165,9 @@ pub struct GpuCull {
     visibility_reset: bool,
     /// This frame's occlusion culling: the camera's view-projection (`None`: off).
     occlusion: Option<Mat4>,
+    /// Per object, what the camera's culling found in the last finished frame that copied
+    /// it (`CULL_STATUS_*` of glsl/common/cull.glsl), for the debug view.
+    last_status: Vec<u32>,
     _set_layout: DescriptorSetLayout,
     _pool: DescriptorPool,
     slots: Vec<Slot>,
@@ -221,6 +228,8 @@ impl GpuCull {
                 )?,
                 models: (vk::Buffer::null(), 0),
                 visibility: vk::Buffer::null(),
+                status: None,
+                status_copied: 0,
                 set: pool.allocate(&set_layout, &format!("gpu cull {i}"))?,
                 recorded: None,
             };
@@ -234,6 +243,7 @@ impl GpuCull {
             visibility,
             visibility_reset: true,
             occlusion: None,
+            last_status: Vec::new(),
             _set_layout: set_layout,
             _pool: pool,
             slots,
@@ -481,6 +491,49 @@ impl GpuCull {
         );
     }
 
+    /// Copies this frame's per-object statuses (what the camera's culling found) for the debug
+    /// view, read back with the counters once the frame has finished (`last_status`).
+    pub fn record_status_copy(&mut self, device: &Device, cmd: vk::CommandBuffer, slot: usize) -> VkResult<()> {
+        let bytes = u64::from(self.objects) * 4;
+        let s = &mut self.slots[slot];
+        s.status_copied = 0;
+        if bytes == 0 {
+            return Ok(());
+        }
+        if s.status.as_ref().is_none_or(|b| b.size < bytes) {
+            let usage = vk::BufferUsageFlags::TRANSFER_DST;
+            s.status =
+                Some(buffer(&self.device, "cull status", bytes.next_power_of_two(), usage, MemoryLocation::GpuToCpu)?);
+        }
+        let (Some(status), visibility) = (&s.status, self.visibility.raw) else { return Ok(()) };
+        let d = &device.raw;
+        cmd_barriers(
+            d,
+            cmd,
+            &[],
+            &[buffer_barrier(visibility, BufferAccess::ComputeReadWrite, BufferAccess::TransferSrc)],
+        );
+        // SAFETY: both buffers hold `bytes`; the barrier above ordered the shaders' writes first.
+        unsafe { d.cmd_copy_buffer(cmd, visibility, status.raw, &[vk::BufferCopy::default().size(bytes)]) };
+        cmd_barriers(
+            d,
+            cmd,
+            &[],
+            &[
+                buffer_barrier(visibility, BufferAccess::TransferSrc, BufferAccess::ComputeReadWrite),
+                buffer_barrier(status.raw, BufferAccess::TransferDst, BufferAccess::HostRead),
+            ],
+        );
+        s.status_copied = self.objects;
+        Ok(())
+    }
+
+    /// Per object, what the camera's culling found in the last finished frame that copied its
+    /// statuses (`CULL_STATUS_*`; empty before one has).
+    pub fn last_status(&self) -> &[u32] {
+        &self.last_status
+    }
+
     /// The late bucket of camera bucket `index` (drawn by the G-buffer's second phase).
     pub fn late_bucket(&self, index: usize) -> usize {
         self.shadow_bucket(0) + (self.views.len() - 1) + index
@@ -519,6 +572,12 @@ impl GpuCull {
     pub fn read_counters(&mut self, slot: usize) -> VkResult<Option<CullCounters>> {
         let s = &mut self.slots[slot];
         let Some(Dispatched { tested, buckets, camera, late }) = s.recorded else { return Ok(None) };
+        if let (Some(status), n @ 1..) = (s.status.as_mut(), s.status_copied) {
+            let bytes = status.mapped_mut()?;
+            self.last_status.clear();
+            self.last_status.extend_from_slice(bytemuck::cast_slice(&bytes[..n as usize * 4]));
+            s.status_copied = 0;
+        }
         let bytes = s.counts.mapped_mut()?;
         let counts: &[u32] = bytemuck::cast_slice(&bytes[..(buckets + 2) * 4]);
         let shadow_end = if late { buckets - camera } else { buckets };
@@ -538,6 +597,7 @@ impl GpuCull {
     /// Forgets what `slot` recorded (its frame failed before it was submitted).
     pub fn forget(&mut self, slot: usize) {
         self.slots[slot].recorded = None;
+        self.slots[slot].status_copied = 0;
     }
 
     /// For tests: the objects each bucket of `slot`'s last frame drew, per bucket in bucket
@@ -655,8 +715,10 @@ fn fit(device: &Arc<Device>, b: &mut Buffer, bytes: &[u8]) -> VkResult<bool> {
     Ok(grown)
 }
 
-/// The per-object visibility bits (GPU-only; filled on the GPU before first use).
+/// The per-object visibility words (GPU-only; filled on the GPU before first use, copied out
+/// for the debug view).
 fn visibility_buffer(device: &Arc<Device>, size: u64) -> VkResult<Buffer> {
-    let usage = vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST;
+    let usage =
+        vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST | vk::BufferUsageFlags::TRANSFER_SRC;
     buffer(device, "cull visibility", size, usage, MemoryLocation::GpuOnly)
 }

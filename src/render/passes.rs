@@ -3,6 +3,7 @@
 //! labelled, timed span (`PassContext::record_pass`).
 
 use super::bloom::BloomPass;
+use super::debug::cull_fate::GpuFates;
 use super::debug::{DebugFrame, DebugPass};
 use super::forward::ForwardPass;
 use super::frame_prep::FramePrep;
@@ -242,6 +243,9 @@ impl Passes {
                 gbuffer.record(ctx, targets, set, &[], late, Phase::Late, meshes, materials, pipelines)
             })?;
         }
+        if gpu_culled && scene.debug.bounds {
+            ctx.record_pass("cull_status", |ctx| gpu_cull.record_status_copy(ctx.device, ctx.cmd, slot))?;
+        }
         match &scene.ssao {
             Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
             None => lighting.record_neutral_ao(ctx, targets),
@@ -265,6 +269,10 @@ impl Passes {
                 boxes: &gpu.objects.boxes,
                 shadow_plan: &prep.shadow_plan,
                 shadow_maps,
+                gpu_fates: gpu_culled.then(|| GpuFates {
+                    status: gpu_cull.last_status(),
+                    bucket_of_object: &gpu.objects.buckets.bucket_of_object,
+                }),
             };
             ctx.record_pass("debug", |ctx| debug.record(ctx, frame))?;
         }

@@ -36,6 +36,15 @@ pub const TONEMAP_KHRONOS_NEUTRAL: u32 = 5;
 pub const TONEMAP_ACES_HILL: u32 = 6;
 pub const TONEMAP_ACES_HILL_EXPOSURE_BOOST: u32 = 7;
 
+/// What the camera's GPU culling found for an object (its visibility word, glsl/cull/*.comp):
+/// outside the frustum (or not tested); drawn and visible (occlusion culling's phase 1 draws it
+/// next frame); inside the frustum but hidden and not drawn; drawn in phase 1, then found hidden
+/// (phase 2 tests it next frame).
+pub const CULL_STATUS_CULLED: u32 = 0;
+pub const CULL_STATUS_VISIBLE: u32 = 1;
+pub const CULL_STATUS_OCCLUDED: u32 = 2;
+pub const CULL_STATUS_HIDDEN_NOW: u32 = 3;
+
 /// A shared constant's value, as GLSL spells it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum GlslValue {
@@ -74,6 +83,10 @@ pub const GLSL_MACROS: &[(&str, GlslValue)] = &[
     ("TONEMAP_KHRONOS_NEUTRAL", GlslValue::Uint(TONEMAP_KHRONOS_NEUTRAL)),
     ("TONEMAP_ACES_HILL", GlslValue::Uint(TONEMAP_ACES_HILL)),
     ("TONEMAP_ACES_HILL_EXPOSURE_BOOST", GlslValue::Uint(TONEMAP_ACES_HILL_EXPOSURE_BOOST)),
+    ("CULL_STATUS_CULLED", GlslValue::Uint(CULL_STATUS_CULLED)),
+    ("CULL_STATUS_VISIBLE", GlslValue::Uint(CULL_STATUS_VISIBLE)),
+    ("CULL_STATUS_OCCLUDED", GlslValue::Uint(CULL_STATUS_OCCLUDED)),
+    ("CULL_STATUS_HIDDEN_NOW", GlslValue::Uint(CULL_STATUS_HIDDEN_NOW)),
 ];
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 //! bounds) and the wireframe draw over it. Spans: `debug/views`, `debug/wireframe`,
 //! `debug/lines`.
 
+pub mod cull_fate;
 pub mod lines;
 mod pass;
 mod views;

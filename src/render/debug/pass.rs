@@ -1,7 +1,8 @@
 //! The debug pass, recorded after post into the output: a full-screen view (if any), then the
 //! wireframe, then lines, each its own span (`debug/views`, `debug/wireframe`, `debug/lines`).
 
-use super::lines::{LineList, LineVertex, BOUNDS, CASCADE_COLORS, FRUSTUM};
+use super::cull_fate::{fate_colors, GpuFates};
+use super::lines::{LineList, LineVertex, CASCADE_COLORS, FRUSTUM};
 use super::views::{ViewPush, ViewsPass};
 use super::wireframe::WireframePass;
 use super::{DebugSettings, DebugView};
@@ -43,6 +44,8 @@ pub struct DebugFrame<'a> {
     pub boxes: &'a AabbSoa,
     pub shadow_plan: &'a ShadowPlan,
     pub shadow_maps: &'a mut ShadowMaps,
+    /// With GPU culling, what it found per object (a frame late), for the bounds' colours.
+    pub gpu_fates: Option<GpuFates<'a>>,
 }
 
 pub struct DebugPass {
@@ -106,7 +109,8 @@ impl DebugPass {
     /// Records everything `frame.scene.debug` asks for over the output.
     pub fn record(&mut self, ctx: &mut PassContext, frame: DebugFrame) -> VkResult<()> {
         let settings = &frame.scene.debug;
-        let DebugFrame { slot, scene, frame_set, targets, draws, meshes, boxes, shadow_plan, shadow_maps } = frame;
+        let DebugFrame { slot, scene, frame_set, targets, draws, meshes, boxes, shadow_plan, shadow_maps, gpu_fates } =
+            frame;
         if let Some(view) = settings.view {
             let push = view_push(settings, scene, shadow_plan, boxes);
             ctx.record_pass("views", |ctx| {
@@ -125,7 +129,7 @@ impl DebugPass {
             })?;
         }
         if settings.has_lines() {
-            self.build_lines(settings, scene, boxes, shadow_plan);
+            self.build_lines(settings, scene, boxes, shadow_plan, draws, gpu_fates);
             if self.lines.vertices.is_empty() {
                 return Ok(());
             }
@@ -151,13 +155,23 @@ impl DebugPass {
         Ok(())
     }
 
-    fn build_lines(&mut self, settings: &DebugSettings, scene: &RenderScene, boxes: &AabbSoa, plan: &ShadowPlan) {
+    fn build_lines(
+        &mut self,
+        settings: &DebugSettings,
+        scene: &RenderScene,
+        boxes: &AabbSoa,
+        plan: &ShadowPlan,
+        draws: &[MeshDraw],
+        gpu_fates: Option<GpuFates>,
+    ) {
         let lines = &mut self.lines;
         lines.clear();
         if settings.bounds {
-            for i in 0..boxes.len() {
+            // Each box in the colour of what culling did with it (cull_fate.rs).
+            let colors = fate_colors(boxes.len(), draws, gpu_fates);
+            for (i, &color) in colors.iter().enumerate() {
                 if let Some(b) = boxes.get(i) {
-                    lines.aabb(&b, BOUNDS);
+                    lines.aabb(&b, color);
                 }
             }
         }
