@@ -32,12 +32,14 @@
 //! its writes and back; visibility from the early reads to its writes. Camera only: shadow
 //! views stay frustum-only.
 
+mod occlusion;
+mod types;
+
+pub use types::{CameraBucket, CullCounters, CullingMode};
+
 use super::cull::Frustum;
 use super::gpu_types::{CullBucket, CullView, DrawCommand, ShadowView};
-use super::hiz::HiZ;
 use super::object_store::ObjectStore;
-use super::pipelines::PipelineKey;
-use super::scene_input::MaterialId;
 use crate::shaders;
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess};
 use crate::vk::compute::ComputePipeline;
@@ -47,6 +49,7 @@ use crate::vk::{Buffer, BufferDesc, Device, VkError, VkResult};
 use ash::vk;
 use glam::{Mat4, UVec4};
 use gpu_allocator::MemoryLocation;
+use occlusion::visibility_buffer;
 use std::sync::Arc;
 
 /// Objects per workgroup (`CULL_GROUP_SIZE` in glsl/common/cull.glsl).
@@ -56,70 +59,6 @@ pub const NO_BUCKET: u32 = u32::MAX;
 const BINDINGS: [u32; 7] = [0, 1, 2, 3, 4, 5, 6];
 /// The late cull's push constants: the camera's view-projection, then 8 words.
 const LATE_PUSH_BYTES: u32 = 96;
-
-/// How draws are culled: on the GPU (indirect draws), on the CPU (sorted draw list), or not.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum CullingMode {
-    #[default]
-    Gpu,
-    Cpu,
-    None,
-}
-
-impl std::str::FromStr for CullingMode {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "gpu" => Ok(CullingMode::Gpu),
-            "cpu" => Ok(CullingMode::Cpu),
-            "none" => Ok(CullingMode::None),
-            _ => Err(format!("{s:?} is not a culling mode (gpu, cpu or none)")),
-        }
-    }
-}
-
-impl CullingMode {
-    pub fn name(self) -> &'static str {
-        match self {
-            CullingMode::Gpu => "gpu",
-            CullingMode::Cpu => "cpu",
-            CullingMode::None => "none",
-        }
-    }
-}
-
-/// One camera bucket: the G-buffer draws it as one indirect multi-draw.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct CameraBucket {
-    pub pipeline: PipelineKey,
-    pub material: MaterialId,
-    /// Drawn with clockwise front faces (a mirroring transform).
-    pub mirrored: bool,
-}
-
-/// What the cull pass found in a finished frame (read back after its fence).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub struct CullCounters {
-    /// Objects tested against the camera (those in a camera bucket).
-    pub tested: u32,
-    pub frustum_culled: u32,
-    /// Inside the frustum but hidden behind this frame's depth (two-phase occlusion culling).
-    pub occlusion_culled: u32,
-    pub drawn: u32,
-    pub triangles: u64,
-    /// Caster draws over every shadow view.
-    pub shadow_draws: u32,
-}
-
-impl CullCounters {
-    /// One line for the profile table and the HUD.
-    pub fn summary(&self) -> String {
-        format!(
-            "gpu cull: {} tested, {} frustum-culled, {} occlusion-culled, {} drawn; {} shadow draws",
-            self.tested, self.frustum_culled, self.occlusion_culled, self.drawn, self.shadow_draws
-        )
-    }
-}
 
 /// One frame slot's buffers and the descriptor set over them.
 struct Slot {
@@ -443,102 +382,6 @@ impl GpuCull {
         });
     }
 
-    /// Records occlusion culling's phase 2 for `slot` (after the G-buffer drew phase 1 and
-    /// `hiz` built the pyramid from its depth): the late buckets' commands, ready for the
-    /// indirect draws, and the visibility bits for the next frame. Nothing without occlusion.
-    pub fn record_late(&mut self, device: &Device, cmd: vk::CommandBuffer, slot: usize, hiz: &HiZ) {
-        let Some(view_proj) = self.occlusion else { return };
-        let d = &device.raw;
-        let s = &self.slots[slot];
-        let (commands, counts, visibility) = (s.commands.raw, s.counts.raw, self.visibility.raw);
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[
-                buffer_barrier(counts, BufferAccess::IndirectRead, BufferAccess::ComputeReadWrite),
-                buffer_barrier(commands, BufferAccess::IndirectRead, BufferAccess::ComputeReadWrite),
-                buffer_barrier(visibility, BufferAccess::ComputeReadWrite, BufferAccess::ComputeReadWrite),
-            ],
-        );
-        let (levels, screen) = hiz.levels();
-        let late_base = self.shadow_bucket(0) as u32 + (self.views.len() as u32 - 1);
-        let words = [self.objects, self.buckets.len() as u32, late_base, levels];
-        let size = [screen.width as f32, screen.height as f32, 0.0, 0.0];
-        let mut push = [0u8; LATE_PUSH_BYTES as usize];
-        push[..64].copy_from_slice(bytemuck::bytes_of(&view_proj.to_cols_array()));
-        push[64..80].copy_from_slice(bytemuck::bytes_of(&words));
-        push[80..].copy_from_slice(bytemuck::bytes_of(&size));
-        if self.objects > 0 {
-            // SAFETY: set 0 holds this frame's data (as for the early dispatch), set 1 the
-            // pyramid `hiz` just built (left sampled by its last barrier).
-            unsafe {
-                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.late_pipeline.raw);
-                let sets = [s.set, hiz.read_set()];
-                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.late_layout.raw, 0, &sets, &[]);
-                d.cmd_push_constants(cmd, self.late_layout.raw, PUSH_STAGES, 0, &push);
-                d.cmd_dispatch(cmd, self.objects.div_ceil(GROUP_SIZE), 1, 1);
-            }
-        }
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[
-                buffer_barrier(counts, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
-                buffer_barrier(commands, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
-            ],
-        );
-    }
-
-    /// Copies this frame's per-object statuses (what the camera's culling found) for the debug
-    /// view, read back with the counters once the frame has finished (`last_status`).
-    pub fn record_status_copy(&mut self, device: &Device, cmd: vk::CommandBuffer, slot: usize) -> VkResult<()> {
-        let bytes = u64::from(self.objects) * 4;
-        let s = &mut self.slots[slot];
-        s.status_copied = 0;
-        if bytes == 0 {
-            return Ok(());
-        }
-        if s.status.as_ref().is_none_or(|b| b.size < bytes) {
-            let usage = vk::BufferUsageFlags::TRANSFER_DST;
-            s.status =
-                Some(buffer(&self.device, "cull status", bytes.next_power_of_two(), usage, MemoryLocation::GpuToCpu)?);
-        }
-        let (Some(status), visibility) = (&s.status, self.visibility.raw) else { return Ok(()) };
-        let d = &device.raw;
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[buffer_barrier(visibility, BufferAccess::ComputeReadWrite, BufferAccess::TransferSrc)],
-        );
-        // SAFETY: both buffers hold `bytes`; the barrier above ordered the shaders' writes first.
-        unsafe { d.cmd_copy_buffer(cmd, visibility, status.raw, &[vk::BufferCopy::default().size(bytes)]) };
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[
-                buffer_barrier(visibility, BufferAccess::TransferSrc, BufferAccess::ComputeReadWrite),
-                buffer_barrier(status.raw, BufferAccess::TransferDst, BufferAccess::HostRead),
-            ],
-        );
-        s.status_copied = self.objects;
-        Ok(())
-    }
-
-    /// Per object, what the camera's culling found in the last finished frame that copied its
-    /// statuses (`CULL_STATUS_*`; empty before one has).
-    pub fn last_status(&self) -> &[u32] {
-        &self.last_status
-    }
-
-    /// The late bucket of camera bucket `index` (drawn by the G-buffer's second phase).
-    pub fn late_bucket(&self, index: usize) -> usize {
-        self.shadow_bucket(0) + (self.views.len() - 1) + index
-    }
-
     /// Records bucket `bucket`'s draws as one `vkCmdDrawIndexedIndirectCount` (inside a
     /// rendering scope with the pipeline, sets and mesh pool bound).
     pub fn draw_bucket(&self, device: &Device, cmd: vk::CommandBuffer, slot: usize, bucket: usize) {
@@ -713,12 +556,4 @@ fn fit(device: &Arc<Device>, b: &mut Buffer, bytes: &[u8]) -> VkResult<bool> {
     }
     b.write(0, bytes)?;
     Ok(grown)
-}
-
-/// The per-object visibility words (GPU-only; filled on the GPU before first use, copied out
-/// for the debug view).
-fn visibility_buffer(device: &Arc<Device>, size: u64) -> VkResult<Buffer> {
-    let usage =
-        vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_DST | vk::BufferUsageFlags::TRANSFER_SRC;
-    buffer(device, "cull visibility", size, usage, MemoryLocation::GpuOnly)
 }
