@@ -316,6 +316,7 @@ fn profile_panel_draws_the_panel_at_the_right_over_the_profiled_frames() {
             warmup_frames: 1,
             frames: 2,
             culling: Default::default(),
+            occlusion: true,
             light_culling: true,
             overrides: Default::default(),
             memory: false,
