@@ -174,7 +174,7 @@ pub fn record_mesh_draws(
 ) -> VkResult<PassCounters> {
     let (d, cmd) = (&ctx.device.raw, ctx.cmd);
     let mut counters = PassCounters::default();
-    let (mut bound_pipeline, mut bound_material, mut bound_front) = (None, None, None);
+    let mut bound = Bound::default();
     if !draws.is_empty() {
         meshes.bind(d, cmd);
         counters.vertex_buffer_binds += 1;
@@ -184,28 +184,13 @@ pub fn record_mesh_draws(
             continue;
         };
         let pipeline = pipelines.get(draw.pipeline, layout, describe)?;
-        // SAFETY: `cmd` is recording inside a rendering scope; the mesh buffers and material set
-        // are owned by the renderer and retired only after the frames that used them.
+        bound.bind(ctx, layout, (pipeline, draw.mirrored, draw.material, material_set), &mut counters);
+        let push = DrawPush { object: draw.object, ..DrawPush::default() };
+        let count = if draw.index_count == 0 { mesh.index_count } else { draw.index_count };
+        // SAFETY: `cmd` is recording inside a rendering scope with a pipeline of `layout` bound;
+        // the mesh pool's buffers are bound and the range lies inside them.
         unsafe {
-            if bound_pipeline != Some(pipeline) {
-                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
-                bound_pipeline = Some(pipeline);
-                counters.pipeline_binds += 1;
-            }
-            // A mirroring transform flips the winding, so the front face flips with it.
-            let front = if draw.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
-            if bound_front != Some(front) {
-                d.cmd_set_front_face(cmd, front);
-                bound_front = Some(front);
-            }
-            if bound_material != Some(draw.material) {
-                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout.raw, 1, &[material_set], &[]);
-                bound_material = Some(draw.material);
-                counters.descriptor_binds += 1;
-            }
-            let push = DrawPush { object: draw.object, ..DrawPush::default() };
             d.cmd_push_constants(cmd, layout.raw, crate::vk::pipeline::PUSH_STAGES, 0, bytemuck::bytes_of(&push));
-            let count = if draw.index_count == 0 { mesh.index_count } else { draw.index_count };
             d.cmd_draw_indexed(cmd, count, 1, mesh.first_index + draw.first_index, mesh.vertex_offset, 0);
         }
         counters.draws += 1;
@@ -230,7 +215,7 @@ fn record_bucket_draws(
 ) -> VkResult<PassCounters> {
     let (d, cmd) = (&ctx.device.raw, ctx.cmd);
     let mut counters = PassCounters::default();
-    let (mut bound_pipeline, mut bound_material, mut bound_front) = (None, None, None);
+    let mut bound = Bound::default();
     meshes.bind(d, cmd);
     counters.vertex_buffer_binds += 1;
     // The object comes from firstInstance (`gl_InstanceIndex`); the pushed index stays 0.
@@ -238,28 +223,59 @@ fn record_bucket_draws(
     for (index, bucket) in cull.camera_buckets().iter().enumerate() {
         let Some((_, material_set)) = materials.get(bucket.material) else { continue };
         let pipeline = pipelines.get(bucket.pipeline, layout, GBufferPass::describe)?;
-        // SAFETY: `cmd` is recording inside the G-buffer's rendering; the material sets and
-        // pipelines outlive the frame (owners retire through the device).
-        unsafe {
-            if bound_pipeline != Some(pipeline) {
-                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
-                d.cmd_push_constants(cmd, layout.raw, crate::vk::pipeline::PUSH_STAGES, 0, bytemuck::bytes_of(&push));
-                bound_pipeline = Some(pipeline);
-                counters.pipeline_binds += 1;
-            }
-            let front = if bucket.mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
-            if bound_front != Some(front) {
-                d.cmd_set_front_face(cmd, front);
-                bound_front = Some(front);
-            }
-            if bound_material != Some(bucket.material) {
-                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout.raw, 1, &[material_set], &[]);
-                bound_material = Some(bucket.material);
-                counters.descriptor_binds += 1;
-            }
+        if bound.bind(ctx, layout, (pipeline, bucket.mirrored, bucket.material, material_set), &mut counters) {
+            // SAFETY: `cmd` is recording with a pipeline of `layout` bound.
+            unsafe {
+                d.cmd_push_constants(cmd, layout.raw, crate::vk::pipeline::PUSH_STAGES, 0, bytemuck::bytes_of(&push))
+            };
         }
         let bucket = if phase == Phase::Late { cull.late_bucket(index) } else { index };
         cull.draw_bucket(ctx.device, cmd, slot, bucket);
     }
     Ok(counters)
+}
+
+/// What a draw loop has bound, so that pipeline, front face and material set are each bound
+/// (and counted) only when a draw needs another.
+#[derive(Default)]
+struct Bound {
+    pipeline: Option<vk::Pipeline>,
+    front: Option<vk::FrontFace>,
+    material: Option<MaterialId>,
+}
+
+impl Bound {
+    /// Binds what differs of (pipeline, mirrored winding, material and its set); true when the
+    /// pipeline changed (push constants must then be pushed again).
+    fn bind(
+        &mut self,
+        ctx: &PassContext,
+        layout: &PipelineLayout,
+        (pipeline, mirrored, material, set): (vk::Pipeline, bool, MaterialId, vk::DescriptorSet),
+        counters: &mut PassCounters,
+    ) -> bool {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        // A mirroring transform flips the winding, so the front face flips with it.
+        let front = if mirrored { vk::FrontFace::CLOCKWISE } else { vk::FrontFace::COUNTER_CLOCKWISE };
+        let new_pipeline = self.pipeline != Some(pipeline);
+        // SAFETY: `cmd` is recording inside a rendering scope; the pipeline and the material set
+        // are owned by the renderer and retired only after the frames that used them.
+        unsafe {
+            if new_pipeline {
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+                self.pipeline = Some(pipeline);
+                counters.pipeline_binds += 1;
+            }
+            if self.front != Some(front) {
+                d.cmd_set_front_face(cmd, front);
+                self.front = Some(front);
+            }
+            if self.material != Some(material) {
+                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout.raw, 1, &[set], &[]);
+                self.material = Some(material);
+                counters.descriptor_binds += 1;
+            }
+        }
+        new_pipeline
+    }
 }
