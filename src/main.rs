@@ -455,6 +455,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         warmup_frames: args.warmup,
         culling: !args.no_culling && args.culling != Some(CullingMode::None),
         culling_mode: result.culling_mode.name().to_string(),
+        occlusion: args.occlusion == "on" && result.culling_mode == CullingMode::Gpu,
         load_ms: result.load_ms,
         setup_ms: result.setup_ms,
     };

@@ -197,6 +197,25 @@ fn memory_report_lists_resident_and_peak_after_the_upload_and_decades_of_frames(
     assert!(plain["memory"].is_null(), "no --memory, no list: {}", plain["memory"]);
 }
 
+/// The JSON says whether occlusion culling ran, and its counters agree: off, nothing is
+/// occlusion-culled and there are no late passes.
+#[test]
+fn the_json_records_whether_occlusion_culling_ran() {
+    let json = |args: &[&str]| -> Value {
+        let run = profile(&[&["--json", "--frames", "1", "--culling", "gpu"], args].concat());
+        serde_json::from_slice(&run.stdout).unwrap()
+    };
+    let (on, off) = (json(&[]), json(&["--occlusion", "off"]));
+    let late = |r: &Value| r["passes"].as_array().unwrap().iter().any(|p| p["name"] == "cull_late");
+    // lavapipe and every desktop GPU have indirect-count draws, so `--culling gpu` stays gpu.
+    assert_eq!(on["culling_mode"], "gpu");
+    assert_eq!(on["occlusion"], true);
+    assert!(late(&on), "occlusion on runs its late pass");
+    assert_eq!(off["occlusion"], false);
+    assert!(!late(&off), "occlusion off records no late pass");
+    assert_eq!(off["gpu_cull"]["occlusion_culled"].as_u64().unwrap_or(0), 0, "{}", off["gpu_cull"]);
+}
+
 #[test]
 fn calibration_times_each_floor_pass_and_states_every_frame_pass_against_the_copy_floor() {
     // 320x180: enough pixels that 25 fetches a pixel stand clear of a one-fetch copy.

@@ -17,6 +17,8 @@ pub struct RunInfo {
     pub culling: bool,
     /// `gpu`, `cpu` or `none` (the mode the frames ran with).
     pub culling_mode: String,
+    /// Whether two-phase occlusion culling ran (GPU culling with `--occlusion on`).
+    pub occlusion: bool,
     /// Reading the scene file and every file it names (CPU only), milliseconds.
     pub load_ms: f64,
     /// Context creation, renderer creation and scene upload, milliseconds.
@@ -114,6 +116,8 @@ pub struct ProfileReport {
     pub culling: bool,
     /// `gpu`, `cpu` or `none`.
     pub culling_mode: String,
+    /// Whether two-phase occlusion culling ran (GPU culling with `--occlusion on`).
+    pub occlusion: bool,
     /// GPU culling's counters of the last measured frame (`null` when not culled on the GPU).
     pub gpu_cull: Option<crate::render::gpu_cull::CullCounters>,
     pub passes: Vec<PassStats>,
@@ -221,6 +225,7 @@ impl ProfileReport {
             warmup_frames: run.warmup_frames,
             culling: run.culling,
             culling_mode: run.culling_mode.clone(),
+            occlusion: run.occlusion,
             gpu_cull: measured.last().and_then(|f| f.gpu_cull),
             passes: nest(flat),
             frame_median_ms: frame.median_ms,
