@@ -215,6 +215,11 @@ pub const BINDINGS: &[Binding] = &[
     ),
     bind(Input::Key(Key::Char('4')), Action::Toggle(Toggle::Fog), "fog off / on"),
     bind(Input::Key(Key::Char('5')), Action::Toggle(Toggle::Culling), "frustum culling off / on"),
+    bind(
+        Input::Key(Key::Char('o')),
+        Action::Toggle(Toggle::Occlusion),
+        "occlusion culling off / on (with GPU culling; the image is the same)",
+    ),
     bind(Input::Key(Key::Char('6')), Action::Toggle(Toggle::Effect(0)), "sharpen off / on (when the scene has it)"),
     bind(Input::Key(Key::Char('7')), Action::Toggle(Toggle::Effect(1)), "edges off / on (when the scene has it)"),
     bind(Input::Key(Key::Char('8')), Action::Toggle(Toggle::Effect(2)), "ASCII art off / on (when the scene has it)"),

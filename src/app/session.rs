@@ -146,7 +146,7 @@ impl Session {
             needs_resize: false,
             minimised: false,
             shots: Vec::new(),
-            toggles: Toggles::default(),
+            toggles: Toggles { occlusion: desc.occlusion, ..Toggles::default() },
             show_hud: false,
             show_help: false,
             last_frame_error: None,
@@ -204,6 +204,7 @@ impl Session {
             Action::Toggle(t) => {
                 let (name, on) = self.toggles.flip(t);
                 self.renderer.set_culling(self.toggles.culling);
+                self.renderer.set_occlusion(self.toggles.occlusion);
                 println!("{name} {}", if on { "on" } else { "off" });
             }
             Action::Quit => return false,
@@ -437,6 +438,7 @@ impl Session {
             }
         }
         self.renderer.set_culling(self.toggles.culling);
+        self.renderer.set_occlusion(self.toggles.occlusion);
         if let Some(saved) = self.workbench.state.just_saved.take() {
             // Events name absolute paths under the watched root, as the save path is.
             self.watcher.ignore(std::fs::canonicalize(&saved).unwrap_or(saved));

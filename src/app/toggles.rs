@@ -28,6 +28,8 @@ pub struct Toggles {
     pub post: bool,
     pub fog: bool,
     pub culling: bool,
+    /// Occlusion culling (with GPU culling; `--occlusion` sets where it starts).
+    pub occlusion: bool,
     /// Index into the view cycle; `None` is the shaded image.
     pub view: Option<usize>,
     pub wireframe: bool,
@@ -48,6 +50,7 @@ pub enum Toggle {
     Post,
     Fog,
     Culling,
+    Occlusion,
     Wireframe,
     Bounds,
     Axes,
@@ -77,6 +80,7 @@ impl Default for Toggles {
             post: true,
             fog: true,
             culling: true,
+            occlusion: true,
             view: None,
             wireframe: false,
             bounds: false,
@@ -97,6 +101,7 @@ impl Toggles {
             Toggle::Post => ("post effects", &mut self.post),
             Toggle::Fog => ("fog", &mut self.fog),
             Toggle::Culling => ("frustum culling", &mut self.culling),
+            Toggle::Occlusion => ("occlusion culling", &mut self.occlusion),
             Toggle::Wireframe => ("wireframe", &mut self.wireframe),
             Toggle::Bounds => ("bounds", &mut self.bounds),
             Toggle::Axes => ("axes", &mut self.axes),
@@ -155,6 +160,7 @@ impl Toggles {
             (self.post, "post"),
             (self.fog, "fog"),
             (self.culling, "culling"),
+            (self.occlusion, "occlusion"),
         ];
         let effects = self.effects.iter().copied().zip(EFFECT_NAMES);
         let off: Vec<&str> = parts.into_iter().chain(effects).filter(|(on, _)| !on).map(|(_, n)| n).collect();
@@ -206,6 +212,16 @@ mod tests {
         let mut f = frame.clone();
         t.apply(&mut f);
         assert!(f.lights[0].shadows && f.ssao.is_none() && f.post.is_empty());
+    }
+
+    #[test]
+    fn the_occlusion_toggle_flips_occlusion_culling_alone_and_the_title_says_it_is_off() {
+        let mut t = Toggles::default();
+        assert_eq!(t.flip(Toggle::Occlusion), ("occlusion culling", false));
+        assert!(t.culling && !t.occlusion);
+        assert_eq!(t.off_list(), " - off: occlusion");
+        assert_eq!(t.flip(Toggle::Occlusion), ("occlusion culling", true));
+        assert_eq!(t.off_list(), "");
     }
 
     #[test]
