@@ -8,27 +8,24 @@ use super::gbuffer::{record_mesh_draws, MeshDraw, PassCounters};
 use super::gpu_types::DrawPush;
 use super::materials::Materials;
 use super::mesh_pool::MeshPool;
-use super::pass::{set_viewport, PassContext};
-use super::pipelines::{MeshPipelines, PipelineKey};
+use super::pass::{kept_color, kept_depth, set_viewport, PassContext};
+use super::pipelines::{mesh_pipeline_desc, MeshPipelines, PipelineKey};
 use super::scene_input::Shader;
 use super::shadow::maps::ShadowMaps;
-use super::targets::{Targets, DEPTH_FORMAT, HDR_FORMAT};
-use super::vertex_layout::mesh_vertex_layout;
+use super::targets::{Targets, HDR_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
-use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout};
 use crate::vk::pipeline::{GraphicsPipelineDesc, PipelineLayout};
 use crate::vk::{Device, Sampler, VkResult};
 use ash::vk;
 use std::sync::Arc;
 
-/// Set 2 (`SHADOW_SET` in the shader): the shadow-map array and the shadow cube-map array, at
-/// the bindings shadow.glsl gives them, then the environment's prefiltered cube, irradiance
-/// cube and DFG table at the lighting pass's bindings (src/render/ibl/).
-const BINDING_SHADOW_MAPS: u32 = 5;
-const BINDING_SHADOW_FACES: u32 = 6;
-const BINDING_IBL_FIRST: u32 = 7;
-const IBL_VIEWS: u32 = 3;
+// Set 2 (`SHADOW_SET` in the shader): the shadow maps and the environment, at the lighting
+// pass's bindings (`lit_bindings`).
+use super::lit_bindings::{
+    ibl_writes, shadow_writes, BINDING_IBL_FIRST, BINDING_SHADOW_FACES, BINDING_SHADOW_MAPS, IBL_VIEWS,
+};
 
 pub struct ForwardPass {
     pub layout: PipelineLayout,
@@ -70,26 +67,13 @@ impl ForwardPass {
 
     /// Points the pass at (new) shadow maps. The device must be idle.
     pub fn set_shadow_maps(&mut self, device: &Device, shadows: &ShadowMaps) {
-        let s = self.sampler.raw;
-        update_set(
-            device,
-            self.set,
-            &[
-                Write::SampledImage { binding: BINDING_SHADOW_MAPS, view: shadows.maps_2d.view, sampler: s },
-                Write::SampledImage { binding: BINDING_SHADOW_FACES, view: shadows.faces, sampler: s },
-            ],
-        );
+        update_set(device, self.set, &shadow_writes((shadows.maps_2d.view, shadows.faces), self.sampler.raw));
     }
 
     /// Points the pass at an environment's (prefiltered, irradiance, DFG) views, sampled with
     /// `sampler`, as [`super::lighting::LightingPass::set_ibl`]. The device must be idle.
     pub fn set_ibl(&mut self, device: &Device, views: [vk::ImageView; 3], sampler: vk::Sampler) {
-        let writes: Vec<Write> = views
-            .iter()
-            .enumerate()
-            .map(|(i, &view)| Write::SampledImage { binding: BINDING_IBL_FIRST + i as u32, view, sampler })
-            .collect();
-        update_set(device, self.set, &writes);
+        update_set(device, self.set, &ibl_writes(views, sampler));
     }
 
     fn describe(key: &PipelineKey) -> GraphicsPipelineDesc {
@@ -97,15 +81,10 @@ impl ForwardPass {
             Shader::Pbr => ("forward", shaders::FORWARD_FRAG),
             Shader::Unlit => ("forward unlit", shaders::FORWARD_UNLIT_FRAG),
         };
-        let mut desc = GraphicsPipelineDesc::new(name, shaders::GBUFFER_VERT, fragment);
-        desc.vertex_layout = Some(mesh_vertex_layout(&[0, 1, 2, 3, 4, 5]));
-        desc.color_formats = vec![HDR_FORMAT];
-        desc.depth_format = Some(DEPTH_FORMAT);
-        desc.depth_test = true;
+        let mut desc = mesh_pipeline_desc(name, fragment, vec![HDR_FORMAT]);
         // Blended surfaces do not hide what is behind them, nor each other.
         desc.depth_write = false;
         desc.alpha_blend = true;
-        desc.dynamic_front_face = true;
         desc
     }
 
@@ -131,16 +110,8 @@ impl ForwardPass {
             targets.depth.transition(ImageAccess::DepthAttachmentWrite),
         ];
         cmd_barriers(d, cmd, &barriers, &[]);
-        let color = [vk::RenderingAttachmentInfo::default()
-            .image_view(targets.hdr.image.view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::LOAD)
-            .store_op(vk::AttachmentStoreOp::STORE)];
-        let depth = vk::RenderingAttachmentInfo::default()
-            .image_view(targets.depth.image.view)
-            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::LOAD)
-            .store_op(vk::AttachmentStoreOp::STORE);
+        let color = [kept_color(targets.hdr.image.view)];
+        let depth = kept_depth(targets.depth.image.view);
         let rendering = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
             .layer_count(1)

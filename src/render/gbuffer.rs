@@ -6,10 +6,9 @@ use super::gpu_types::DrawPush;
 use super::materials::Materials;
 use super::mesh_pool::MeshPool;
 use super::pass::{set_viewport, PassContext};
-use super::pipelines::{MeshPipelines, PipelineKey};
+use super::pipelines::{mesh_pipeline_desc, MeshPipelines, PipelineKey};
 use super::scene_input::{MaterialId, MeshId, Shader};
-use super::targets::{Targets, ALBEDO_METALLIC_FORMAT, DEPTH_FORMAT, EMISSIVE_AO_FORMAT, NORMAL_ROUGHNESS_FORMAT};
-use super::vertex_layout::mesh_vertex_layout;
+use super::targets::{Targets, ALBEDO_METALLIC_FORMAT, EMISSIVE_AO_FORMAT, NORMAL_ROUGHNESS_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
@@ -78,13 +77,9 @@ impl GBufferPass {
             Shader::Pbr => ("gbuffer", shaders::GBUFFER_FRAG),
             Shader::Unlit => ("gbuffer unlit", shaders::GBUFFER_UNLIT_FRAG),
         };
-        let mut desc = GraphicsPipelineDesc::new(name, shaders::GBUFFER_VERT, fragment);
-        desc.vertex_layout = Some(mesh_vertex_layout(&[0, 1, 2, 3, 4, 5]));
-        desc.color_formats = vec![ALBEDO_METALLIC_FORMAT, NORMAL_ROUGHNESS_FORMAT, EMISSIVE_AO_FORMAT];
-        desc.depth_format = Some(DEPTH_FORMAT);
-        desc.depth_test = true;
+        let formats = vec![ALBEDO_METALLIC_FORMAT, NORMAL_ROUGHNESS_FORMAT, EMISSIVE_AO_FORMAT];
+        let mut desc = mesh_pipeline_desc(name, fragment, formats);
         desc.depth_write = true;
-        desc.dynamic_front_face = true;
         desc
     }
 

@@ -4,7 +4,7 @@
 //! rows whose texels changed are uploaded: frame times change a few digits every frame, not the
 //! whole 1 MB image.
 
-use super::pass::PassContext;
+use super::pass::{kept_color, PassContext};
 use super::targets::{Target, OUTPUT_FORMAT};
 use crate::assets::font::{render_text, Cell};
 use crate::shaders;
@@ -201,11 +201,7 @@ impl HudPass {
         }
         let (w, h) = self.shown.as_ref().map_or((0, 0), |(_, w, h)| (*w, *h));
         cmd_barriers(d, cmd, &[output.transition(ImageAccess::ColorAttachmentWrite)], &[]);
-        let color = vk::RenderingAttachmentInfo::default()
-            .image_view(output.image.view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::LOAD)
-            .store_op(vk::AttachmentStoreOp::STORE);
+        let color = kept_color(output.image.view);
         let rendering = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
             .layer_count(1)

@@ -2,6 +2,7 @@
 //! from the frame's storage buffer and writes HDR radiance.
 
 use super::gpu_types::GpuLight;
+use super::lit_bindings::{ibl_writes, shadow_writes, BINDING_IBL_FIRST, IBL_VIEWS};
 use super::pass::{record_fullscreen, PassContext};
 use super::shadow::maps::ShadowMaps;
 use super::targets::{Targets, HDR_FORMAT};
@@ -17,10 +18,7 @@ use std::sync::Arc;
 /// Set 1 bindings: albedo+metallic, normal+roughness, emissive+AO, depth, screen-space AO,
 /// then the shadow-map array and the point-light cube faces as a 2D array, then the
 /// environment's prefiltered cube, irradiance cube and DFG table (src/render/ibl/).
-const INPUTS: u32 = 10;
-const BINDING_SHADOW_MAPS: u32 = 5;
-const BINDING_SHADOW_FACES: u32 = 6;
-const BINDING_IBL_FIRST: u32 = 7;
+const INPUTS: u32 = BINDING_IBL_FIRST + IBL_VIEWS;
 
 /// What a frame's resolve compiles in (`common/lighting_resolve.glsl`'s specialisation
 /// constants, and `lighting_hard.frag` without soft shadows): llvmpipe pays for a branch's body
@@ -145,26 +143,13 @@ impl LightingPass {
     /// Points the pass at (new) shadow maps. The device must be idle.
     pub fn set_shadow_maps(&mut self, device: &Device, shadows: &ShadowMaps) {
         self.shadow_views = (shadows.maps_2d.view, shadows.faces);
-        let s = self.sampler.raw;
-        update_set(
-            device,
-            self.set,
-            &[
-                Write::SampledImage { binding: BINDING_SHADOW_MAPS, view: self.shadow_views.0, sampler: s },
-                Write::SampledImage { binding: BINDING_SHADOW_FACES, view: self.shadow_views.1, sampler: s },
-            ],
-        );
+        update_set(device, self.set, &shadow_writes(self.shadow_views, self.sampler.raw));
     }
 
     /// Points the pass at an environment's (prefiltered, irradiance, DFG) views, sampled with
     /// `sampler`. The device must be idle.
     pub fn set_ibl(&mut self, device: &Device, views: [vk::ImageView; 3], sampler: vk::Sampler) {
-        let writes: Vec<Write> = views
-            .iter()
-            .enumerate()
-            .map(|(i, &view)| Write::SampledImage { binding: BINDING_IBL_FIRST + i as u32, view, sampler })
-            .collect();
-        update_set(device, self.set, &writes);
+        update_set(device, self.set, &ibl_writes(views, sampler));
     }
 
     /// With SSAO off, the AO input is cleared to 1 (unoccluded).

@@ -24,6 +24,7 @@ pub mod hud;
 pub mod ibl;
 pub mod light_tiles;
 pub mod lighting;
+pub mod lit_bindings;
 pub mod materials;
 pub mod mesh_pool;
 pub mod object_store;

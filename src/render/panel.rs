@@ -6,7 +6,7 @@
 //! Not `egui-ash-renderer`: it needs gpu-allocator 0.28 and piazza is on 0.27, and what it would
 //! bring (one pipeline, a texture map, vertex buffers) is this file.
 
-use super::pass::PassContext;
+use super::pass::{kept_color, PassContext};
 use super::targets::{Target, OUTPUT_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
@@ -152,11 +152,7 @@ impl PanelPass {
         let extent = output.image.extent;
         cmd_barriers(d, cmd, &[output.transition(ImageAccess::ColorAttachmentWrite)], &[]);
         let (Some(buffer), false) = (self.geometry[slot].as_ref(), meshes.is_empty()) else { return };
-        let color = vk::RenderingAttachmentInfo::default()
-            .image_view(output.image.view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::LOAD)
-            .store_op(vk::AttachmentStoreOp::STORE);
+        let color = kept_color(output.image.view);
         let rendering = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
             .layer_count(1)

@@ -58,6 +58,24 @@ impl<'a> PassContext<'a> {
     }
 }
 
+/// A colour attachment drawn over what it holds (load, store): overlays and later passes.
+pub fn kept_color(view: vk::ImageView) -> vk::RenderingAttachmentInfo<'static> {
+    vk::RenderingAttachmentInfo::default()
+        .image_view(view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::LOAD)
+        .store_op(vk::AttachmentStoreOp::STORE)
+}
+
+/// The scene depth, tested against as it is (load, store).
+pub fn kept_depth(view: vk::ImageView) -> vk::RenderingAttachmentInfo<'static> {
+    vk::RenderingAttachmentInfo::default()
+        .image_view(view)
+        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::LOAD)
+        .store_op(vk::AttachmentStoreOp::STORE)
+}
+
 /// The viewport piazza uses everywhere: negative height, so NDC +Y is up and row 0 is the top.
 pub fn viewport(extent: vk::Extent2D) -> vk::Viewport {
     vk::Viewport {

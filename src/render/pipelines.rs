@@ -3,8 +3,12 @@
 
 use super::materials::present_maps;
 use super::scene_input::{Cull, Material, Shader};
+use super::targets::DEPTH_FORMAT;
+use super::vertex_layout::mesh_vertex_layout;
+use crate::shaders;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
+use crate::vk::shader::Spirv;
 use crate::vk::{Device, VkResult};
 use ash::vk;
 use std::collections::HashMap;
@@ -59,6 +63,20 @@ impl PipelineKey {
         };
         (((self.pass as u32 * 2 + shader) * 3 + cull) * 2 + self.wireframe as u32) * MAP_VARIANTS + self.maps
     }
+}
+
+/// What every mesh pipeline shares: the G-buffer vertex shader and the mesh vertex layout, a
+/// depth test against the scene depth, the winding as dynamic state (mirrored objects flip it).
+/// The pass sets what differs: blending and depth writes. `MeshPipelines::get` adds the key's
+/// cull mode, fill mode and map set.
+pub fn mesh_pipeline_desc(name: &str, fragment: Spirv, color_formats: Vec<vk::Format>) -> GraphicsPipelineDesc {
+    let mut desc = GraphicsPipelineDesc::new(name, shaders::GBUFFER_VERT, fragment);
+    desc.vertex_layout = Some(mesh_vertex_layout(&[0, 1, 2, 3, 4, 5]));
+    desc.color_formats = color_formats;
+    desc.depth_format = Some(DEPTH_FORMAT);
+    desc.depth_test = true;
+    desc.dynamic_front_face = true;
+    desc
 }
 
 pub struct MeshPipelines {

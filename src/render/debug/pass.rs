@@ -9,7 +9,7 @@ use super::{DebugSettings, DebugView};
 use crate::render::cull::AabbSoa;
 use crate::render::gbuffer::MeshDraw;
 use crate::render::mesh_pool::MeshPool;
-use crate::render::pass::{set_viewport, PassContext};
+use crate::render::pass::{kept_color, kept_depth, set_viewport, PassContext};
 use crate::render::scene_input::{LightKind, RenderScene};
 use crate::render::shadow::maps::ShadowMaps;
 use crate::render::shadow::plan::ShadowPlan;
@@ -281,16 +281,8 @@ fn begin_overlay(ctx: &PassContext, targets: &mut Targets, frame_set: vk::Descri
         targets.depth.transition(ImageAccess::DepthAttachmentWrite),
     ];
     cmd_barriers(d, cmd, &barriers, &[]);
-    let color = vk::RenderingAttachmentInfo::default()
-        .image_view(targets.output.image.view)
-        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::LOAD)
-        .store_op(vk::AttachmentStoreOp::STORE);
-    let depth = vk::RenderingAttachmentInfo::default()
-        .image_view(targets.depth.image.view)
-        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::LOAD)
-        .store_op(vk::AttachmentStoreOp::STORE);
+    let color = kept_color(targets.output.image.view);
+    let depth = kept_depth(targets.depth.image.view);
     let rendering = vk::RenderingInfo::default()
         .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
         .layer_count(1)

@@ -3,7 +3,7 @@
 //! view tints it).
 
 use super::DebugView;
-use crate::render::pass::{set_viewport, PassContext};
+use crate::render::pass::{kept_color, set_viewport, PassContext};
 use crate::render::shadow::maps::ShadowMaps;
 use crate::render::targets::{Targets, OUTPUT_FORMAT};
 use crate::shaders;
@@ -157,11 +157,7 @@ impl ViewsPass {
             shadow_maps.access_cubes = ImageAccess::FragmentSampled;
         }
         cmd_barriers(d, cmd, &barriers, &[]);
-        let color = vk::RenderingAttachmentInfo::default()
-            .image_view(targets.output.image.view)
-            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-            .load_op(vk::AttachmentLoadOp::LOAD)
-            .store_op(vk::AttachmentStoreOp::STORE);
+        let color = kept_color(targets.output.image.view);
         let rendering = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
             .layer_count(1)
