@@ -43,6 +43,9 @@ layout(set = 1, binding = 9) uniform sampler2D ibl_dfg;
 
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_radiance;
+// The depth test runs before the shader (it writes no depth and discards nothing), so the sky's
+// pixels are never shaded.
+layout(early_fragment_tests) in;
 
 // How much of `light` reaches P (1 lit, 0 in shadow), from its shadow map if it has one. Ng is
 // the surface's geometric normal (the receiver plane the shadow lookup compares against).
@@ -88,13 +91,10 @@ vec3 geometric_normal(ivec2 pixel, vec3 P, vec3 N) {
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
+    // Geometry is here: the pass's depth test (src/render/pass.rs, record_fullscreen_on_geometry)
+    // rejected the sky's pixels, which stay cleared to 0 (radiance and coverage) for the composite
+    // to draw the sky behind whatever the forward pass blends there.
     float depth = texelFetch(gbuffer_depth, pixel, 0).r;
-    if (depth <= 0.0) {
-        // Reverse-Z: nothing was drawn here (cleared to the far plane); the composite draws sky
-        // behind whatever the forward pass blends here (alpha: its coverage, 0 so far).
-        out_radiance = vec4(0.0, 0.0, 0.0, 0.0);
-        return;
-    }
     vec4 albedo_metallic = texelFetch(gbuffer_albedo_metallic, pixel, 0);
     vec4 normal_roughness = texelFetch(gbuffer_normal_roughness, pixel, 0);
     vec4 emissive_ao = texelFetch(gbuffer_emissive_ao, pixel, 0);

@@ -3,9 +3,9 @@
 
 use super::gpu_types::GpuLight;
 use super::lit_bindings::{ibl_writes, shadow_writes, BINDING_IBL_FIRST, IBL_VIEWS};
-use super::pass::{record_fullscreen, PassContext};
+use super::pass::{record_fullscreen_on_geometry, PassContext};
 use super::shadow::maps::ShadowMaps;
-use super::targets::{Targets, HDR_FORMAT};
+use super::targets::{Targets, DEPTH_FORMAT, HDR_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
@@ -19,6 +19,8 @@ use std::sync::Arc;
 /// then the shadow-map array and the point-light cube faces as a 2D array, then the
 /// environment's prefiltered cube, irradiance cube and DFG table (src/render/ibl/).
 const INPUTS: u32 = BINDING_IBL_FIRST + IBL_VIEWS;
+/// The scene depth, sampled while the pass also tests against it.
+const BINDING_DEPTH: u32 = 3;
 
 /// What a frame's resolve compiles in (`common/lighting_resolve.glsl`'s specialisation
 /// constants, and `lighting_hard.frag` without soft shadows): llvmpipe pays for a branch's body
@@ -79,7 +81,10 @@ impl LightingPass {
         let pool = DescriptorPool::new(device, "lighting", 1, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, INPUTS)])?;
         let set = pool.allocate(&set_layout, "lighting inputs")?;
         let layout = PipelineLayout::new(device, "lighting layout", &[frame_layout.raw, set_layout.raw], 0)?;
-        let mut desc = GraphicsPipelineDesc::new("lighting", shaders::FULLSCREEN_VERT, shaders::LIGHTING_FRAG);
+        // Only pixels with geometry are resolved; the sky's stay cleared (radiance 0, coverage 0)
+        // for the composite to fill.
+        let mut desc = GraphicsPipelineDesc::new("lighting", shaders::FULLSCREEN_VERT, shaders::LIGHTING_FRAG)
+            .on_geometry(DEPTH_FORMAT);
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![HDR_FORMAT];
         let sampler = Sampler::nearest_clamp(device, "gbuffer nearest")?;
@@ -135,7 +140,14 @@ impl LightingPass {
         let writes: Vec<Write> = views
             .iter()
             .enumerate()
-            .map(|(i, &view)| Write::SampledImage { binding: i as u32, view, sampler: self.sampler.raw })
+            .map(|(i, &view)| {
+                let (binding, sampler) = (i as u32, self.sampler.raw);
+                if binding == BINDING_DEPTH {
+                    Write::SampledTestedDepth { binding, view, sampler }
+                } else {
+                    Write::SampledImage { binding, view, sampler }
+                }
+            })
             .collect();
         update_set(device, self.set, &writes);
     }
@@ -174,14 +186,16 @@ impl LightingPass {
             targets.albedo_metallic.transition(ImageAccess::FragmentSampled),
             targets.normal_roughness.transition(ImageAccess::FragmentSampled),
             targets.emissive_ao.transition(ImageAccess::FragmentSampled),
-            targets.depth.transition(ImageAccess::FragmentSampled),
+            targets.depth.transition(ImageAccess::DepthTestedSampled),
             targets.ao.transition(ImageAccess::FragmentSampled),
             targets.hdr.discard_to(ImageAccess::ColorAttachmentWrite),
         ];
         cmd_barriers(d, cmd, &barriers, &[]);
-        record_fullscreen(
+        record_fullscreen_on_geometry(
             ctx,
             targets.hdr.image.view,
+            [0.0; 4],
+            targets.depth.image.view,
             targets.extent,
             pipeline.raw,
             self.layout.raw,

@@ -108,7 +108,6 @@ pub fn record_fullscreen(
     layout: vk::PipelineLayout,
     sets: &[vk::DescriptorSet],
 ) {
-    let (d, cmd) = (&ctx.device.raw, ctx.cmd);
     let color = vk::RenderingAttachmentInfo::default()
         .image_view(target)
         .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
@@ -118,10 +117,60 @@ pub fn record_fullscreen(
         .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
         .layer_count(1)
         .color_attachments(std::slice::from_ref(&color));
+    draw_fullscreen(ctx, &rendering, extent, pipeline, layout, sets);
+}
+
+/// Like [`record_fullscreen`], but only where geometry was drawn: `target` is cleared to `clear`
+/// and the triangle, at the far plane, is depth-tested (read-only) against `depth`, in
+/// `ImageAccess::DepthTestedSampled`, with a pipeline whose test passes where depth is nearer
+/// than far (`GraphicsPipelineDesc::on_geometry`). The sky's pixels then run no fragment shader:
+/// the early depth test rejects them, where a branch on the sampled depth would still run the
+/// shader for them on llvmpipe (which skips a group of pixels only once its mask is empty after
+/// the depth test) and would cost a warp's worth of lanes on a GPU.
+#[allow(clippy::too_many_arguments)]
+pub fn record_fullscreen_on_geometry(
+    ctx: &PassContext,
+    target: vk::ImageView,
+    clear: [f32; 4],
+    depth: vk::ImageView,
+    extent: vk::Extent2D,
+    pipeline: vk::Pipeline,
+    layout: vk::PipelineLayout,
+    sets: &[vk::DescriptorSet],
+) {
+    let color = vk::RenderingAttachmentInfo::default()
+        .image_view(target)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::CLEAR)
+        .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })
+        .store_op(vk::AttachmentStoreOp::STORE);
+    // Read-only: loaded, never stored (STORE would count as a write of a read-only layout).
+    let depth = vk::RenderingAttachmentInfo::default()
+        .image_view(depth)
+        .image_layout(vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::LOAD)
+        .store_op(vk::AttachmentStoreOp::NONE);
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+        .layer_count(1)
+        .color_attachments(std::slice::from_ref(&color))
+        .depth_attachment(&depth);
+    draw_fullscreen(ctx, &rendering, extent, pipeline, layout, sets);
+}
+
+fn draw_fullscreen(
+    ctx: &PassContext,
+    rendering: &vk::RenderingInfo,
+    extent: vk::Extent2D,
+    pipeline: vk::Pipeline,
+    layout: vk::PipelineLayout,
+    sets: &[vk::DescriptorSet],
+) {
+    let (d, cmd) = (&ctx.device.raw, ctx.cmd);
     // SAFETY: `cmd` is recording; the caller transitioned `target` to a colour attachment and
     // every image the sets name to a readable layout.
     unsafe {
-        d.cmd_begin_rendering(cmd, &rendering);
+        d.cmd_begin_rendering(cmd, rendering);
         d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
         d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, sets, &[]);
     }

@@ -14,6 +14,9 @@ pub enum ImageAccess {
     DepthAttachmentWrite,
     /// Sampled by a fragment shader (full-screen passes, materials).
     FragmentSampled,
+    /// Depth tested without writes and sampled by the same pass's fragment shader: a full-screen
+    /// pass bounded to the pixels geometry covers (`pass::record_fullscreen_on_geometry`).
+    DepthTestedSampled,
     /// Sampled by a compute shader.
     ComputeSampled,
     /// Read and written as a storage image by a compute shader.
@@ -34,6 +37,7 @@ impl ImageAccess {
             Self::ColorAttachmentWrite => S::COLOR_ATTACHMENT_OUTPUT,
             Self::DepthAttachmentWrite => S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS,
             Self::FragmentSampled => S::FRAGMENT_SHADER,
+            Self::DepthTestedSampled => S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS | S::FRAGMENT_SHADER,
             Self::ComputeSampled | Self::ComputeStorage => S::COMPUTE_SHADER,
             Self::TransferSrc | Self::TransferDst | Self::SwapchainAcquired => S::ALL_TRANSFER,
             // The semaphore wait before present covers it; nothing runs after.
@@ -49,6 +53,7 @@ impl ImageAccess {
             Self::ColorAttachmentWrite => A::COLOR_ATTACHMENT_READ | A::COLOR_ATTACHMENT_WRITE,
             Self::DepthAttachmentWrite => A::DEPTH_STENCIL_ATTACHMENT_READ | A::DEPTH_STENCIL_ATTACHMENT_WRITE,
             Self::FragmentSampled | Self::ComputeSampled => A::SHADER_SAMPLED_READ,
+            Self::DepthTestedSampled => A::DEPTH_STENCIL_ATTACHMENT_READ | A::SHADER_SAMPLED_READ,
             Self::ComputeStorage => A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,
             Self::TransferSrc => A::TRANSFER_READ,
             Self::TransferDst => A::TRANSFER_WRITE,
@@ -62,6 +67,9 @@ impl ImageAccess {
             Self::ColorAttachmentWrite => L::COLOR_ATTACHMENT_OPTIMAL,
             Self::DepthAttachmentWrite => L::DEPTH_ATTACHMENT_OPTIMAL,
             Self::FragmentSampled | Self::ComputeSampled => L::SHADER_READ_ONLY_OPTIMAL,
+            // Core since 1.0 and valid for depth-only formats (DEPTH_READ_ONLY_OPTIMAL would need
+            // the separateDepthStencilLayouts feature).
+            Self::DepthTestedSampled => L::DEPTH_STENCIL_READ_ONLY_OPTIMAL,
             Self::ComputeStorage => L::GENERAL,
             Self::TransferSrc => L::TRANSFER_SRC_OPTIMAL,
             Self::TransferDst => L::TRANSFER_DST_OPTIMAL,
@@ -168,11 +176,12 @@ mod tests {
     use vk::AccessFlags2 as A;
     use vk::PipelineStageFlags2 as S;
 
-    const ALL: [ImageAccess; 10] = [
+    const ALL: [ImageAccess; 11] = [
         ImageAccess::Undefined,
         ImageAccess::ColorAttachmentWrite,
         ImageAccess::DepthAttachmentWrite,
         ImageAccess::FragmentSampled,
+        ImageAccess::DepthTestedSampled,
         ImageAccess::ComputeSampled,
         ImageAccess::ComputeStorage,
         ImageAccess::TransferSrc,
@@ -205,6 +214,20 @@ mod tests {
             image_barrier(vk::Image::null(), range(), ImageAccess::DepthAttachmentWrite, ImageAccess::FragmentSampled);
         assert!(b.src_stage_mask.contains(S::EARLY_FRAGMENT_TESTS | S::LATE_FRAGMENT_TESTS));
         assert!(b.src_access_mask.contains(A::DEPTH_STENCIL_ATTACHMENT_WRITE));
+    }
+
+    #[test]
+    fn a_depth_bounded_pass_waits_for_depth_writes_and_keeps_a_layout_both_uses_accept() {
+        let b = image_barrier(
+            vk::Image::null(),
+            range(),
+            ImageAccess::DepthAttachmentWrite,
+            ImageAccess::DepthTestedSampled,
+        );
+        assert!(b.dst_stage_mask.contains(S::EARLY_FRAGMENT_TESTS | S::FRAGMENT_SHADER));
+        assert!(b.dst_access_mask.contains(A::DEPTH_STENCIL_ATTACHMENT_READ | A::SHADER_SAMPLED_READ));
+        assert!(!b.dst_access_mask.intersects(A::DEPTH_STENCIL_ATTACHMENT_WRITE));
+        assert_eq!(b.new_layout, vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL);
     }
 
     #[test]

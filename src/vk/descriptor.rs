@@ -99,6 +99,13 @@ pub enum Write {
         view: vk::ImageView,
         sampler: vk::Sampler,
     },
+    /// A depth image sampled by a pass that also depth-tests against it (read-only), in
+    /// DEPTH_STENCIL_READ_ONLY_OPTIMAL when used (`ImageAccess::DepthTestedSampled`).
+    SampledTestedDepth {
+        binding: u32,
+        view: vk::ImageView,
+        sampler: vk::Sampler,
+    },
     /// A storage image, in GENERAL layout when used.
     StorageImage {
         binding: u32,
@@ -114,7 +121,9 @@ pub fn update_set(device: &Device, set: vk::DescriptorSet, writes: &[Write]) {
             Write::UniformBuffer { buffer, range, .. } | Write::StorageBuffer { buffer, range, .. } => {
                 [vk::DescriptorBufferInfo::default().buffer(buffer).offset(0).range(range)]
             }
-            Write::SampledImage { .. } | Write::StorageImage { .. } => [vk::DescriptorBufferInfo::default()],
+            Write::SampledImage { .. } | Write::SampledTestedDepth { .. } | Write::StorageImage { .. } => {
+                [vk::DescriptorBufferInfo::default()]
+            }
         })
         .collect();
     let images: Vec<[vk::DescriptorImageInfo; 1]> = writes
@@ -124,6 +133,10 @@ pub fn update_set(device: &Device, set: vk::DescriptorSet, writes: &[Write]) {
                 .image_view(view)
                 .sampler(sampler)
                 .image_layout(vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL)],
+            Write::SampledTestedDepth { view, sampler, .. } => [vk::DescriptorImageInfo::default()
+                .image_view(view)
+                .sampler(sampler)
+                .image_layout(vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL)],
             Write::StorageImage { view, .. } => {
                 [vk::DescriptorImageInfo::default().image_view(view).image_layout(vk::ImageLayout::GENERAL)]
             }
@@ -144,7 +157,7 @@ pub fn update_set(device: &Device, set: vk::DescriptorSet, writes: &[Write]) {
                     .dst_binding(binding)
                     .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
                     .buffer_info(&buffers[i]),
-                Write::SampledImage { binding, .. } => base
+                Write::SampledImage { binding, .. } | Write::SampledTestedDepth { binding, .. } => base
                     .dst_binding(binding)
                     .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
                     .image_info(&images[i]),

@@ -115,6 +115,17 @@ impl GraphicsPipelineDesc {
             fragment_constants: Vec::new(),
         }
     }
+
+    /// A full-screen pass that runs only where geometry was drawn (`pass::record_fullscreen_on_geometry`):
+    /// its triangle lies at the far plane (z 0, reverse-Z) and passes the read-only depth test
+    /// where the stored depth is nearer than that, so the sky's pixels fail it before shading.
+    pub fn on_geometry(mut self, depth_format: vk::Format) -> Self {
+        self.depth_format = Some(depth_format);
+        self.depth_test = true;
+        self.depth_write = false;
+        self.depth_compare = vk::CompareOp::LESS;
+        self
+    }
 }
 
 /// A graphics pipeline; one owner. It keeps what it was made from, so shader hot reload can
