@@ -11,6 +11,7 @@ use piazza::profile::calibration::Calibration;
 use piazza::profile::report::{ProfileReport, RunInfo, ValidationSummary};
 use piazza::profile::table::{pass_table, profile_table};
 use piazza::profile::trace::chrome_trace_with_one_off;
+use piazza::render::anisotropy::AnisotropicFilter;
 use piazza::render::gpu_cull::CullingMode;
 use piazza::scene::TonemapOperator;
 use std::path::{Path, PathBuf};
@@ -125,6 +126,10 @@ struct ViewArgs {
     /// Where frustum culling runs: gpu (the default where supported), cpu, none.
     #[arg(long, value_name = "gpu|cpu|none")]
     culling: Option<CullingMode>,
+    /// Who filters textures anisotropically: the shader (trilinear probes along the footprint)
+    /// on a CPU device such as lavapipe, the sampler on a GPU (auto), or the one named.
+    #[arg(long, default_value = "auto", value_name = "auto|sampler|shader")]
+    anisotropy: AnisotropicFilter,
     /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
     /// culling): on (the default) or off, for comparison (the image is the same).
     #[arg(long, default_value = "on", value_parser = ["on", "off"])]
@@ -167,6 +172,7 @@ impl ViewArgs {
             camera: None,
             culling: None,
             occlusion: "on".into(),
+            anisotropy: AnisotropicFilter::Auto,
             no_culling: false,
             time: 0.0,
             paused: false,
@@ -201,6 +207,10 @@ struct RenderArgs {
     /// device supports them, else cpu), cpu (sorted draw list), none.
     #[arg(long, value_name = "gpu|cpu|none", conflicts_with = "no_culling")]
     culling: Option<CullingMode>,
+    /// Who filters textures anisotropically: the shader (trilinear probes along the footprint)
+    /// on a CPU device such as lavapipe, the sampler on a GPU (auto), or the one named.
+    #[arg(long, default_value = "auto", value_name = "auto|sampler|shader")]
+    anisotropy: AnisotropicFilter,
     /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
     /// culling): on (the default) or off, for comparison (the image is the same).
     #[arg(long, default_value = "on", value_parser = ["on", "off"])]
@@ -248,6 +258,10 @@ struct ProfileArgs {
     /// device supports them, else cpu), cpu (sorted draw list), none.
     #[arg(long, value_name = "gpu|cpu|none", conflicts_with = "no_culling")]
     culling: Option<CullingMode>,
+    /// Who filters textures anisotropically: the shader (trilinear probes along the footprint)
+    /// on a CPU device such as lavapipe, the sampler on a GPU (auto), or the one named.
+    #[arg(long, default_value = "auto", value_name = "auto|sampler|shader")]
+    anisotropy: AnisotropicFilter,
     /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
     /// culling): on (the default) or off, for comparison (the image is the same).
     #[arg(long, default_value = "on", value_parser = ["on", "off"])]
@@ -344,6 +358,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             no_culling: args.no_culling,
             culling: args.culling,
             occlusion: args.occlusion,
+            anisotropy: args.anisotropy,
             no_light_culling: false,
             scenario: None,
             env: None,
@@ -367,6 +382,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         shaders: args.shaders.or_else(piazza::shaders::reload::checkout_dir),
         culling: culling_mode(args.culling, args.no_culling),
         occlusion: args.occlusion == "on",
+        anisotropic_filter: args.anisotropy,
         ..ViewerDesc::new(args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)))
     };
     let counts = run_viewer(desc)?;
@@ -414,6 +430,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: culling_mode(args.culling, args.no_culling),
         occlusion: args.occlusion == "on",
         light_culling: !args.no_light_culling,
+        anisotropic_filter: args.anisotropy,
         overrides: args.looks.overrides()?,
         memory: false,
         scenario: scenario.clone(),
@@ -442,6 +459,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: culling_mode(args.culling, args.no_culling),
         occlusion: args.occlusion == "on",
         light_culling: !args.no_light_culling,
+        anisotropic_filter: args.anisotropy,
         overrides: args.looks.overrides()?,
         memory: args.memory,
         scenario: None,
@@ -456,6 +474,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: !args.no_culling && args.culling != Some(CullingMode::None),
         culling_mode: result.culling_mode.name().to_string(),
         occlusion: args.occlusion == "on" && result.culling_mode == CullingMode::Gpu,
+        anisotropy: result.anisotropic_filter.name().to_string(),
         load_ms: result.load_ms,
         setup_ms: result.setup_ms,
     };

@@ -216,6 +216,21 @@ fn the_json_records_whether_occlusion_culling_ran() {
     assert_eq!(off["gpu_cull"]["occlusion_culled"].as_u64().unwrap_or(0), 0, "{}", off["gpu_cull"]);
 }
 
+/// The JSON names who filtered textures anisotropically: `--anisotropy` as resolved (auto is the
+/// shader on a CPU device and the sampler on a GPU), and the named one as asked.
+#[test]
+fn the_json_records_who_filtered_anisotropically() {
+    let json = |args: &[&str]| -> Value {
+        let run = profile(&[&["--json", "--frames", "1"], args].concat());
+        serde_json::from_slice(&run.stdout).unwrap()
+    };
+    let auto = json(&[]);
+    let cpu = auto["device"].as_str().unwrap_or_default().contains("llvmpipe");
+    assert_eq!(auto["anisotropy"], if cpu { "shader" } else { "sampler" }, "on {}", auto["device"]);
+    assert_eq!(json(&["--anisotropy", "sampler"])["anisotropy"], "sampler");
+    assert_eq!(json(&["--anisotropy", "shader"])["anisotropy"], "shader");
+}
+
 #[test]
 fn calibration_times_each_floor_pass_and_states_every_frame_pass_against_the_copy_floor() {
     // 320x180: enough pixels that 25 fetches a pixel stand clear of a one-fetch copy.
@@ -336,6 +351,7 @@ fn profile_panel_draws_the_panel_at_the_right_over_the_profiled_frames() {
             frames: 2,
             culling: Default::default(),
             occlusion: true,
+            anisotropic_filter: piazza::render::anisotropy::AnisotropicFilter::Auto,
             light_culling: true,
             overrides: Default::default(),
             memory: false,

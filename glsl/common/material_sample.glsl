@@ -46,11 +46,51 @@ bool has_map(uint binding) {
     return (maps & (1u << (binding - 1u))) != 0u;
 }
 
+// 1: albedo, normal and emissive maps are filtered anisotropically here, their samplers being
+// trilinear; 0: by their samplers (src/render/anisotropy.rs says which and why).
+layout(constant_id = 1) const uint SPEC_SHADER_ANISOTROPY = 0u;
+
+// The anisotropic filter of the Vulkan specification's "Texel Anisotropic Filtering", taken in
+// the shader: the pixel's footprint in texels has axes rho_x and rho_y (the UV derivatives across
+// one pixel); eta = min(rho_max / rho_min, max_probes) probes, N = ceil(eta), are spread along the
+// major axis at i / (N + 1) - 1/2 of it, each a trilinear sample at LOD log2(rho_max / eta), and
+// averaged. A face-on surface takes one probe (the trilinear sample an isotropic sampler takes),
+// a grazing one up to `max_probes`; llvmpipe runs the loop as often as the most elongated pixel
+// of each group of eight asks. The derivatives come from the caller, in uniform control flow.
+vec4 sample_anisotropic(sampler2D map, vec2 uv, vec2 uv_dx, vec2 uv_dy, uint max_probes) {
+    vec2 size = vec2(textureSize(map, 0));
+    vec2 dx = uv_dx * size;
+    vec2 dy = uv_dy * size;
+    float rho_x = length(dx);
+    float rho_y = length(dy);
+    float rho_max = max(rho_x, rho_y);
+    float rho_min = min(rho_x, rho_y);
+    float eta = rho_min > 0.0 ? min(rho_max / rho_min, float(max_probes)) : float(max_probes);
+    float probes = ceil(eta);
+    float lod = log2(max(rho_max / eta, 1e-8));
+    vec2 axis = rho_x >= rho_y ? uv_dx : uv_dy;
+    vec4 sum = vec4(0.0);
+    for (float i = 1.0; i <= probes; i += 1.0) {
+        sum += textureLod(map, uv + axis * (i / (probes + 1.0) - 0.5), lod);
+    }
+    return sum / probes;
+}
+
+// The map at `binding` sampled at the fragment: by its sampler, or anisotropically here with at
+// most `max_probes` probes (MaterialUniforms.anisotropy).
+vec4 sample_map(sampler2D map, uint binding, uint max_probes) {
+    vec2 uv = map_uv(binding);
+    if (SPEC_SHADER_ANISOTROPY == 0u) {
+        return texture(map, uv);
+    }
+    return sample_anisotropic(map, uv, dFdx(uv), dFdy(uv), max_probes);
+}
+
 Surface sample_surface() {
     Surface s;
     s.albedo = material.albedo;
     if (has_map(BINDING_ALBEDO_MAP)) {
-        s.albedo *= texture(albedo_map, map_uv(BINDING_ALBEDO_MAP));
+        s.albedo *= sample_map(albedo_map, BINDING_ALBEDO_MAP, material.anisotropy.x);
     }
     if (material.map_flags.z != 0u) {
         // Only where asked (glTF): an interpolated constant white is not exactly 1, and OBJ and
@@ -67,7 +107,7 @@ Surface sample_surface() {
     if (t_len > 1e-6 && has_map(BINDING_NORMAL_MAP)) {
         T /= t_len;
         vec3 B = cross(N, T) * (in_tangent.w < 0.0 ? -1.0 : 1.0);
-        vec3 m = texture(normal_map, map_uv(BINDING_NORMAL_MAP)).xyz * 2.0 - 1.0;
+        vec3 m = sample_map(normal_map, BINDING_NORMAL_MAP, material.anisotropy.y).xyz * 2.0 - 1.0;
         m.xy *= material.params.z;
         N = normalize(T * m.x + B * m.y + N * max(m.z, 1e-4));
     }
@@ -79,7 +119,7 @@ Surface sample_surface() {
     s.metallic = material.params.y * (packed ? m.b : m.r);
     s.emissive = material.emissive.rgb;
     if (has_map(BINDING_EMISSIVE_MAP)) {
-        s.emissive *= texture(emissive_map, map_uv(BINDING_EMISSIVE_MAP)).rgb;
+        s.emissive *= sample_map(emissive_map, BINDING_EMISSIVE_MAP, material.anisotropy.z).rgb;
     }
     // glTF's occlusion strength k: 1 + k * (texel - 1), written so that k = 1 is the texel exactly.
     float k = material.uv_rotation.z;

@@ -71,6 +71,7 @@ struct MaterialUniforms {
     vec4 uv_transform;      // xy scale, zw offset
     vec4 uv_rotation;       // x cos, y sin of the UV rotation (after scale, before offset); z occlusion strength
     uvec4 map_flags;        // x bit i: map at binding i+1 reads the second UV set; y 1: roughness in G and metallic in B (glTF); z 1: vertex colour multiplies albedo; w bit i: the material has the map at binding i+1
+    uvec4 anisotropy;       // most probes of the shader's anisotropic filter: x albedo, y normal, z emissive map
 };
 
 // Push constants of mesh draws.

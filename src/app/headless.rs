@@ -34,6 +34,8 @@ pub struct HeadlessDesc {
     pub light_culling: bool,
     /// Occlusion culling with GPU culling (off only to compare against: the image is the same).
     pub occlusion: bool,
+    /// Who filters textures anisotropically (`Auto`: the shader on a CPU device).
+    pub anisotropic_filter: crate::render::anisotropy::AnisotropicFilter,
     pub overrides: Overrides,
     /// Sample the process's resident memory after the upload and after every frame.
     pub memory: bool,
@@ -58,6 +60,8 @@ pub struct HeadlessRender {
     /// The culling the frames ran with (`gpu` asked for on a device without indirect-count
     /// draws runs `cpu`).
     pub culling_mode: crate::render::gpu_cull::CullingMode,
+    /// Who filtered textures anisotropically (resolved: `Sampler` or `Shader`).
+    pub anisotropic_filter: crate::render::anisotropy::AnisotropicFilter,
     pub device_name: String,
     /// The instance's validation counts, alive after the instance is gone (its destruction
     /// messages are counted too).
@@ -99,14 +103,17 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     let device_name = ctx.device.info.name.clone();
     let setup_ms;
     let culling_mode;
+    let anisotropic_filter;
     let mut memory_samples = Vec::with_capacity(if desc.memory { desc.warmup_frames + desc.frames + 2 } else { 0 });
     let mut panel_cpu_ms = Vec::with_capacity(if desc.panel { desc.frames } else { 0 });
     let (image, warmup_reports, reports, one_off_reports) = {
         let mut renderer_desc = RendererDesc::headless(desc.size.0, desc.size.1);
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
+        renderer_desc.anisotropic_filter = desc.anisotropic_filter;
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
         renderer.set_culling_mode(desc.culling);
         culling_mode = renderer.culling_mode();
+        anisotropic_filter = renderer.anisotropic_filter();
         renderer.set_light_culling(desc.light_culling);
         renderer.set_occlusion(desc.occlusion);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
@@ -152,6 +159,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         load_ms,
         setup_ms,
         culling_mode,
+        anisotropic_filter,
         device_name,
         validation,
         memory: memory_samples,

@@ -97,8 +97,7 @@ impl Session {
         let size = window.inner_size();
         let extent = vk::Extent2D { width: size.width.max(1), height: size.height.max(1) };
         let swapchain = Swapchain::new(&ctx.device, &surface, extent, desc.vsync, None)?;
-        let (renderer, gpu_scene) =
-            new_renderer(&ctx, swapchain.extent, &assets, &scene, desc.culling, desc.occlusion)?;
+        let (renderer, gpu_scene) = new_renderer(&ctx, swapchain.extent, &assets, &scene, desc)?;
         let camera = scene.camera(&assets);
         let rig =
             CameraRig::new(ControllerKind::Orbit, &camera.world, camera.camera.projection, sphere(&scene, &assets));
@@ -251,10 +250,12 @@ impl Session {
         // A fresh renderer rather than uploading into the old one: the old scene's meshes and
         // materials go with it instead of piling up over many reloads.
         let extent = self.renderer.extent();
-        let result =
-            self.ctx.device.wait_idle().map_err(anyhow::Error::from).and_then(|()| {
-                new_renderer(&self.ctx, extent, &assets, &scene, self.desc.culling, self.desc.occlusion)
-            });
+        let result = self
+            .ctx
+            .device
+            .wait_idle()
+            .map_err(anyhow::Error::from)
+            .and_then(|()| new_renderer(&self.ctx, extent, &assets, &scene, &self.desc));
         match result {
             Ok((renderer, gpu_scene)) => {
                 self.renderer = renderer;
@@ -511,14 +512,17 @@ fn new_renderer(
     extent: vk::Extent2D,
     assets: &Assets,
     scene: &Scene,
-    culling: crate::render::gpu_cull::CullingMode,
-    occlusion: bool,
+    viewer: &super::viewer::ViewerDesc,
 ) -> anyhow::Result<(Renderer, SceneGpu)> {
-    let desc =
-        RendererDesc { extent, frames_in_flight: 2, pipeline_cache: crate::vk::pipeline_cache::default_cache_path() };
+    let desc = RendererDesc {
+        extent,
+        frames_in_flight: 2,
+        pipeline_cache: crate::vk::pipeline_cache::default_cache_path(),
+        anisotropic_filter: viewer.anisotropic_filter,
+    };
     let mut renderer = Renderer::new(&ctx.device, &desc)?;
-    renderer.set_culling_mode(culling);
-    renderer.set_occlusion(occlusion);
+    renderer.set_culling_mode(viewer.culling);
+    renderer.set_occlusion(viewer.occlusion);
     let gpu_scene = SceneGpu::upload(&mut renderer, assets, scene).context("uploading the scene")?;
     Ok((renderer, gpu_scene))
 }

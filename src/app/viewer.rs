@@ -48,6 +48,8 @@ pub struct ViewerDesc {
     pub culling: crate::render::gpu_cull::CullingMode,
     /// Occlusion culling with GPU culling (`--occlusion`; on by default).
     pub occlusion: bool,
+    /// Who filters textures anisotropically (`--anisotropy`).
+    pub anisotropic_filter: crate::render::anisotropy::AnisotropicFilter,
 }
 
 impl ViewerDesc {
@@ -69,6 +71,7 @@ impl ViewerDesc {
             shaders: crate::shaders::reload::checkout_dir(),
             culling: crate::render::gpu_cull::CullingMode::Gpu,
             occlusion: true,
+            anisotropic_filter: crate::render::anisotropy::AnisotropicFilter::Auto,
         }
     }
 }

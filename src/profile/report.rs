@@ -19,6 +19,8 @@ pub struct RunInfo {
     pub culling_mode: String,
     /// Whether two-phase occlusion culling ran (GPU culling with `--occlusion on`).
     pub occlusion: bool,
+    /// Who filtered textures anisotropically: `sampler` or `shader` (`--anisotropy`, resolved).
+    pub anisotropy: String,
     /// Reading the scene file and every file it names (CPU only), milliseconds.
     pub load_ms: f64,
     /// Context creation, renderer creation and scene upload, milliseconds.
@@ -118,6 +120,8 @@ pub struct ProfileReport {
     pub culling_mode: String,
     /// Whether two-phase occlusion culling ran (GPU culling with `--occlusion on`).
     pub occlusion: bool,
+    /// `sampler` or `shader`: who filtered textures anisotropically.
+    pub anisotropy: String,
     /// GPU culling's counters of the last measured frame (`null` when not culled on the GPU).
     pub gpu_cull: Option<crate::render::gpu_cull::CullCounters>,
     pub passes: Vec<PassStats>,
@@ -226,6 +230,7 @@ impl ProfileReport {
             culling: run.culling,
             culling_mode: run.culling_mode.clone(),
             occlusion: run.occlusion,
+            anisotropy: run.anisotropy.clone(),
             gpu_cull: measured.last().and_then(|f| f.gpu_cull),
             passes: nest(flat),
             frame_median_ms: frame.median_ms,

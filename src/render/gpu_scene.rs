@@ -2,6 +2,7 @@
 //! materials and their textures, skybox cube maps, and the environments precomputed for
 //! image-based lighting. Frames read them; only loading (and hot reload of a scene) writes them.
 
+use super::anisotropy::AnisotropicFilter;
 use super::ibl::{EnvironmentId, IblDesc, IblState};
 use super::materials::{Materials, TextureUpload};
 use super::mesh_pool::{MeshPool, PooledMesh};
@@ -28,10 +29,11 @@ pub struct GpuScene {
 }
 
 impl GpuScene {
-    pub fn new(device: &Arc<Device>) -> VkResult<GpuScene> {
+    /// `filter`: resolved (`AnisotropicFilter::resolve`), for every material of the scene's life.
+    pub fn new(device: &Arc<Device>, filter: AnisotropicFilter) -> VkResult<GpuScene> {
         Ok(GpuScene {
             meshes: MeshPool::new(device),
-            materials: Materials::new(device)?,
+            materials: Materials::new(device, filter)?,
             cube_maps: Vec::new(),
             ibl: IblState::new(device)?,
             objects: ObjectStore::default(),

@@ -50,7 +50,11 @@ pub const LAYOUTS: &[GpuLayout] = &[
     gpu_layout!(GpuLight, "GpuLight", [position_range, direction_kind, radiance, cone, shadow]),
     gpu_layout!(ShadowView, "ShadowView", [view_proj, params]),
     gpu_layout!(ObjectData, "ObjectData", [model, normal_matrix]),
-    gpu_layout!(MaterialUniforms, "MaterialUniforms", [albedo, emissive, params, uv_transform, uv_rotation, map_flags]),
+    gpu_layout!(
+        MaterialUniforms,
+        "MaterialUniforms",
+        [albedo, emissive, params, uv_transform, uv_rotation, map_flags, anisotropy]
+    ),
     gpu_layout!(DrawPush, "DrawPush", [object, pad0, pad1, pad2]),
     gpu_layout!(CullObject, "CullObject", [local_center, local_extent, draw]),
     gpu_layout!(CullView, "CullView", [planes, params]),
@@ -185,6 +189,10 @@ pub struct MaterialUniforms {
     /// roughness is in G and metallic in B of their maps (glTF's packing), else both read R;
     /// z: 1 when the vertex colour multiplies the albedo.
     pub map_flags: UVec4,
+    /// The most probes the shader's anisotropic filter takes (`AnisotropicFilter::Shader`) for
+    /// the albedo (x), normal (y) and emissive (z) maps: the material's maximum anisotropy where
+    /// the map's sampler would filter anisotropically, else 1 (one trilinear or nearest sample).
+    pub anisotropy: UVec4,
 }
 
 /// Push constants of a mesh draw (`DrawPush`).

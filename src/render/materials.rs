@@ -3,6 +3,7 @@
 //! edited material's uniforms (the workbench panel) are rewritten in the next frame's command
 //! buffer, that material only, with no wait for the device.
 
+use super::anisotropy::AnisotropicFilter;
 use super::gpu_types::MaterialUniforms;
 use super::scene_input::{Material, MaterialId, TextureId};
 use crate::assets::mips::mip_chain;
@@ -59,8 +60,18 @@ impl MaterialParams {
     }
 }
 
-/// The uniform block of `m` (`MaterialUniforms` in shared.glsl).
-fn uniforms_of(m: &Material) -> MaterialUniforms {
+/// Whether a map sampled through `desc` is filtered anisotropically at `max_anisotropy`: it must
+/// be minified linearly through mip levels (an anisotropic footprint is a blend of texels).
+fn filters_anisotropically(desc: &SamplerDesc, max_anisotropy: u32) -> bool {
+    max_anisotropy > 1 && !desc.min_nearest && !desc.no_mipmaps
+}
+
+/// The most anisotropic probes the shader's filter may take, as the sampler's maximum: 16.
+const MAX_PROBES: u32 = 16;
+
+/// The uniform block of `m` (`MaterialUniforms` in shared.glsl); `probes` as in its
+/// `anisotropy` field.
+fn uniforms_of(m: &Material, probes: UVec4) -> MaterialUniforms {
     MaterialUniforms {
         albedo: m.albedo,
         emissive: m.emissive.extend(0.0),
@@ -68,6 +79,7 @@ fn uniforms_of(m: &Material) -> MaterialUniforms {
         uv_transform: Vec4::new(m.uv_scale.x, m.uv_scale.y, m.uv_offset.x, m.uv_offset.y),
         uv_rotation: Vec4::new(m.uv_rotation.cos(), m.uv_rotation.sin(), m.occlusion_strength, 0.0),
         map_flags: UVec4::new(m.uv1_maps, m.packed_metallic_roughness as u32, m.vertex_colors as u32, present_maps(m)),
+        anisotropy: probes,
     }
 }
 
@@ -80,6 +92,8 @@ pub struct Materials {
     flat_normal: Image,
     /// One per distinct ([`SamplerDesc`], maximum anisotropy), made on demand.
     samplers: HashMap<(SamplerDesc, u32), Sampler>,
+    /// Resolved: `Shader` makes every sampler isotropic and the material shaders probe.
+    anisotropic_filter: AnisotropicFilter,
     pools: Vec<DescriptorPool>,
     sets_in_last_pool: u32,
     /// Materials edited since the last frame recorded: their uniforms are rewritten in it.
@@ -88,20 +102,28 @@ pub struct Materials {
     device: Arc<Device>,
 }
 
-/// The `VkSampler` for `desc`: glTF's wrap and filter modes; with `max_anisotropy` above 1,
-/// anisotropy up to it where the device has it and the texture is filtered. Only the maps whose detail shows at
+/// The `VkSampler` for `desc`: glTF's wrap and filter modes; with `max_anisotropy` above 1 and
+/// `AnisotropicFilter::Sampler`, anisotropy up to it where the device has it and the texture is
+/// filtered (with `Shader` the material shaders do it). Only the maps whose detail shows at
 /// grazing angles ask for it (albedo, normal, emissive): llvmpipe's anisotropic path costs ~10x
 /// a trilinear sample whatever the maximum (the demo's G-buffer pass took 212-228 ms at 640x360
 /// with any maximum from 2 to 16 on all six maps, 23 ms with none), while roughness, metalness
 /// and AO filtered trilinearly change the demo by a FLIP mean of 0.005 (docs/performance.md).
-fn make_sampler(device: &Arc<Device>, desc: &SamplerDesc, max_anisotropy: u32) -> VkResult<Sampler> {
+fn make_sampler(
+    device: &Arc<Device>,
+    desc: &SamplerDesc,
+    max_anisotropy: u32,
+    anisotropic: AnisotropicFilter,
+) -> VkResult<Sampler> {
     let wrap = |w: Wrap| match w {
         Wrap::Repeat => vk::SamplerAddressMode::REPEAT,
         Wrap::MirroredRepeat => vk::SamplerAddressMode::MIRRORED_REPEAT,
         Wrap::ClampToEdge => vk::SamplerAddressMode::CLAMP_TO_EDGE,
     };
     let filter = |nearest: bool| if nearest { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
-    let anisotropy = max_anisotropy > 1 && device.features.sampler_anisotropy && !desc.min_nearest && !desc.no_mipmaps;
+    let anisotropy = anisotropic == AnisotropicFilter::Sampler
+        && device.features.sampler_anisotropy
+        && filters_anisotropically(desc, max_anisotropy);
     let info = vk::SamplerCreateInfo::default()
         .mag_filter(filter(desc.mag_nearest))
         .min_filter(filter(desc.min_nearest))
@@ -133,7 +155,8 @@ fn texel_image(device: &Arc<Device>, name: &str, rgba: [u8; 4]) -> VkResult<Imag
 }
 
 impl Materials {
-    pub fn new(device: &Arc<Device>) -> VkResult<Materials> {
+    /// `anisotropic_filter`: resolved (`AnisotropicFilter::resolve`).
+    pub fn new(device: &Arc<Device>, anisotropic_filter: AnisotropicFilter) -> VkResult<Materials> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let mut bindings =
             vec![(BINDING_MATERIAL, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::VERTEX | fragment)];
@@ -145,12 +168,29 @@ impl Materials {
             white: texel_image(device, "white texel", [255; 4])?,
             flat_normal: texel_image(device, "flat normal texel", [128, 128, 255, 255])?,
             samplers: HashMap::new(),
+            anisotropic_filter,
             pools: Vec::new(),
             sets_in_last_pool: 0,
             edited: Vec::new(),
             set_layout,
             device: device.clone(),
         })
+    }
+
+    /// Who filters the maps anisotropically: the mesh pipelines compile the same choice in.
+    pub fn anisotropic_filter(&self) -> AnisotropicFilter {
+        self.anisotropic_filter
+    }
+
+    /// The `anisotropy` field of `m`'s uniforms: per anisotropic map (albedo, normal,
+    /// emissive), the probes its sampler's rule allows (1 for a nearest or unmipmapped map).
+    fn probes_of(&self, m: &Material) -> UVec4 {
+        let max = m.max_anisotropy.clamp(1, MAX_PROBES);
+        let probes = |id: Option<TextureId>| match id.and_then(|TextureId(i)| self.textures.get(i)) {
+            Some((_, desc)) if filters_anisotropically(desc, max) => max,
+            _ => 1,
+        };
+        UVec4::new(probes(m.maps.albedo), probes(m.maps.normal), probes(m.maps.emissive), 0)
     }
 
     /// Uploads a texture sampled with the default sampler (repeat, trilinear).
@@ -221,7 +261,7 @@ impl Materials {
 
     /// Makes the material's uniform buffer and descriptor set, once.
     pub fn add_material(&mut self, name: &str, m: &Material) -> VkResult<MaterialId> {
-        let uniforms = uniforms_of(m);
+        let uniforms = uniforms_of(m, self.probes_of(m));
         let buffer = upload_buffer(
             &self.device,
             &format!("material {name}"),
@@ -244,7 +284,7 @@ impl Materials {
             if let Some((_, desc)) = id.and_then(|TextureId(i)| self.textures.get(i)) {
                 let key = (*desc, max_anisotropy);
                 if !self.samplers.contains_key(&key) {
-                    let sampler = make_sampler(&self.device, desc, max_anisotropy)?;
+                    let sampler = make_sampler(&self.device, desc, max_anisotropy, self.anisotropic_filter)?;
                     self.samplers.insert(key, sampler);
                 }
             }
@@ -252,7 +292,8 @@ impl Materials {
         // A missing map binds a neutral texel that the shader never samples (map_flags.w).
         let missing = (SamplerDesc::default(), 1);
         if !self.samplers.contains_key(&missing) {
-            self.samplers.insert(missing, make_sampler(&self.device, &missing.0, missing.1)?);
+            let sampler = make_sampler(&self.device, &missing.0, missing.1, self.anisotropic_filter)?;
+            self.samplers.insert(missing, sampler);
         }
         let map = |(id, max_anisotropy): (Option<TextureId>, u32),
                    fallback: &Image|
@@ -329,7 +370,7 @@ impl Materials {
     pub fn record_edits(&mut self, device: &ash::Device, cmd: vk::CommandBuffer) {
         for i in std::mem::take(&mut self.edited) {
             let Some(entry) = self.entries.get(i) else { continue };
-            let uniforms = uniforms_of(&entry.material);
+            let uniforms = uniforms_of(&entry.material, self.probes_of(&entry.material));
             let buffer = entry.uniforms.raw;
             cmd_barriers(
                 device,

@@ -1,5 +1,6 @@
 //! The frame: targets, passes, GPU structs and readback. Depends on `vk` and on plain scene data.
 
+pub mod anisotropy;
 pub mod ascii;
 pub mod ascii_dither;
 pub mod bloom;

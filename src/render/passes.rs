@@ -138,7 +138,7 @@ impl Passes {
             probe: ProbeReadback::new(device, n)?,
             split: SplitCompose::default(),
             present_draw: PresentDrawPass::new(device, targets)?,
-            pipelines: MeshPipelines::new(device, cache),
+            pipelines: MeshPipelines::new(device, cache, gpu.materials.anisotropic_filter()),
         })
     }
 

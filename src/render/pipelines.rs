@@ -1,6 +1,7 @@
 //! Mesh pipelines, one per (material shader, pass, render state), created on first use and
 //! cached for the renderer's life; a static scene creates none after its first frame.
 
+use super::anisotropy::AnisotropicFilter;
 use super::materials::present_maps;
 use super::scene_input::{Cull, Material, Shader};
 use super::targets::DEPTH_FORMAT;
@@ -81,6 +82,9 @@ pub fn mesh_pipeline_desc(name: &str, fragment: Spirv, color_formats: Vec<vk::Fo
 
 pub struct MeshPipelines {
     pipelines: HashMap<PipelineKey, Pipeline>,
+    /// Compiled into every material shader (`SPEC_SHADER_ANISOTROPY`); fixed for the
+    /// pipelines' life, like the materials' samplers it matches.
+    anisotropic_filter: AnisotropicFilter,
     /// Pipelines created so far, so tests and the profiler can see a steady frame creates none.
     pub created: u64,
     pub cache: Arc<PipelineCache>,
@@ -88,8 +92,15 @@ pub struct MeshPipelines {
 }
 
 impl MeshPipelines {
-    pub fn new(device: &Arc<Device>, cache: PipelineCache) -> MeshPipelines {
-        MeshPipelines { pipelines: HashMap::new(), created: 0, cache: Arc::new(cache), device: device.clone() }
+    /// `anisotropic_filter`: resolved, the one the materials' samplers were made for.
+    pub fn new(device: &Arc<Device>, cache: PipelineCache, anisotropic_filter: AnisotropicFilter) -> MeshPipelines {
+        MeshPipelines {
+            pipelines: HashMap::new(),
+            anisotropic_filter,
+            created: 0,
+            cache: Arc::new(cache),
+            device: device.clone(),
+        }
     }
 
     /// The pipeline for `key`, built with `describe` the first time it is asked for.
@@ -103,7 +114,7 @@ impl MeshPipelines {
             return Ok(p.raw);
         }
         let mut desc = describe(&key);
-        desc.fragment_constants = vec![key.maps];
+        desc.fragment_constants = vec![key.maps, self.anisotropic_filter.shader_constant()];
         desc.cull_mode = match key.cull {
             Cull::Back => vk::CullModeFlags::BACK,
             Cull::Front => vk::CullModeFlags::FRONT,

@@ -3,6 +3,7 @@
 //! prepare on the CPU (cull, sort, plan shadows, bin lights), bring size-dependent resources in
 //! line with the scene, upload the slot's buffers, record the passes, submit.
 
+use super::anisotropy::AnisotropicFilter;
 use super::cpu_timeline::CpuTimeline;
 use super::frame::FrameData;
 use super::frame_prep::FramePrep;
@@ -48,11 +49,18 @@ pub struct RendererDesc {
     pub frames_in_flight: usize,
     /// Where the `VkPipelineCache` is kept between runs; `None` keeps it in memory.
     pub pipeline_cache: Option<PathBuf>,
+    /// Who filters material maps anisotropically (`Auto`: the shader on a CPU device).
+    pub anisotropic_filter: AnisotropicFilter,
 }
 
 impl RendererDesc {
     pub fn headless(width: u32, height: u32) -> RendererDesc {
-        RendererDesc { extent: vk::Extent2D { width, height }, frames_in_flight: 1, pipeline_cache: None }
+        RendererDesc {
+            extent: vk::Extent2D { width, height },
+            frames_in_flight: 1,
+            pipeline_cache: None,
+            anisotropic_filter: AnisotropicFilter::Auto,
+        }
     }
 }
 
@@ -128,7 +136,7 @@ impl Renderer {
         let slots = FrameSlots::new(device, desc.frames_in_flight)?;
         let targets = Targets::new(device, desc.extent, false)?;
         let shadow_maps = ShadowMaps::new(device, 16, 1, 1)?;
-        let scene = GpuScene::new(device)?;
+        let scene = GpuScene::new(device, desc.anisotropic_filter.resolve(device))?;
         let cache = PipelineCache::new(device, desc.pipeline_cache.as_deref())?;
         let n = desc.frames_in_flight.max(1);
         let passes = Passes::new(device, slots.set_layout(), n, &targets, &shadow_maps, &scene, cache)?;
@@ -396,6 +404,11 @@ impl Renderer {
     /// Whether occlusion culling is asked for (it runs only with GPU culling).
     pub fn occlusion(&self) -> bool {
         self.prep.occlusion
+    }
+
+    /// Who filters material maps anisotropically (resolved: `Sampler` or `Shader`).
+    pub fn anisotropic_filter(&self) -> AnisotropicFilter {
+        self.scene.materials.anisotropic_filter()
     }
 
     /// The culling the next frame uses.

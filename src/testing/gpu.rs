@@ -78,8 +78,17 @@ impl GpuTest {
         height: u32,
         build: impl FnOnce(&mut Renderer) -> VkResult<RenderScene>,
     ) -> Rendered {
+        self.render_with(&RendererDesc::headless(width, height), build)
+    }
+
+    /// Like [`GpuTest::render`], with a renderer made from `desc`.
+    pub fn render_with(
+        &self,
+        desc: &RendererDesc,
+        build: impl FnOnce(&mut Renderer) -> VkResult<RenderScene>,
+    ) -> Rendered {
         let attempt = || -> VkResult<Rendered> {
-            let mut renderer = Renderer::new(&self.ctx.device, &RendererDesc::headless(width, height))?;
+            let mut renderer = Renderer::new(&self.ctx.device, desc)?;
             let scene = build(&mut renderer)?;
             renderer.render_and_wait(&scene)?;
             let report = renderer.render_and_wait(&scene)?;
