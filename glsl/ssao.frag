@@ -20,6 +20,10 @@ layout(push_constant) uniform SsaoPush {
 
 // (AO, view-space z, octahedral view-space normal); z = 0 marks no surface (sky, unlit).
 layout(location = 0) out vec4 out_ao;
+// At full resolution the pass depth-tests against the scene depth (read-only; the shader writes
+// no depth and discards nothing), so the test runs before it and the sky's pixels are never
+// shaded: they keep the target's clear value, the one written for the sky below.
+layout(early_fragment_tests) in;
 
 const float BAYER4[16] = float[](0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5);
 

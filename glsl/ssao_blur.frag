@@ -16,6 +16,10 @@ layout(push_constant) uniform BlurPush {
 } params;
 
 layout(location = 0) out float out_ao;
+// At full resolution the pass depth-tests against the scene depth (read-only; the shader writes
+// no depth and discards nothing), so the test runs before it and the sky's pixels are never
+// shaded: they keep the target's clear value, the one written for the sky below.
+layout(early_fragment_tests) in;
 
 float view_z(float depth) {
     vec4 v = frame.inverse_projection * vec4(0.0, 0.0, max(depth, 1e-7), 1.0);

@@ -57,6 +57,45 @@ fn ssao_darkens_the_inside_corner_of_a_box_on_a_floor() {
     assert!(corner < open - 0.15, "the crease ({corner}) should be darker than open floor ({open})");
 }
 
+// SSAO and the lighting resolve run only where geometry was drawn (a read-only depth test before
+// the shader); the sky's pixels keep the targets' clear values, which must be what the shaders
+// wrote there before: AO 1, and radiance 0 with coverage 0 for the composite. The half-resolution
+// sample pass, which cannot test against the full-size depth, marks the sky itself, and both
+// paths give the same occlusion.
+#[test]
+fn passes_bounded_to_geometry_leave_the_sky_unoccluded_and_unlit_at_either_resolution() {
+    let gpu = GpuTest::new();
+    let render = |half_res: bool| {
+        gpu.render(160, 120, |r| {
+            let mut scene = box_on_floor(r, true, 1.0, true)?;
+            // Looking over the floor's far edge: the top rows see sky.
+            scene.camera = CameraView::look_at(Vec3::new(0.0, 1.0, 3.0), Vec3::new(0.0, 0.9, 0.0), 60.0);
+            scene.ssao = Some(SsaoSettings { samples: 32, radius: 0.5, half_res });
+            Ok(scene)
+        })
+    };
+    let (mut full, mut half) = (render(false), render(true));
+    let (depth, ao_full, ao_half, hdr) =
+        (full.linear("depth"), full.linear("ao"), half.linear("ao"), full.linear("hdr"));
+    let sky: Vec<(u32, u32)> =
+        (0..120).flat_map(|y| (0..160).map(move |x| (x, y))).filter(|&(x, y)| depth.at(x, y).x <= 0.0).collect();
+    let ground: Vec<(u32, u32)> =
+        (0..120).flat_map(|y| (0..160).map(move |x| (x, y))).filter(|&(x, y)| depth.at(x, y).x > 0.0).collect();
+    assert!(sky.len() > 1000 && ground.len() > 1000, "{} sky and {} geometry pixels", sky.len(), ground.len());
+    for &(x, y) in &sky {
+        assert_eq!(ao_full.at(x, y).x, 1.0, "full-resolution AO of the sky at ({x}, {y})");
+        assert_eq!(ao_half.at(x, y).x, 1.0, "half-resolution AO of the sky at ({x}, {y})");
+        assert_eq!(hdr.at(x, y), Vec4::ZERO, "the resolve left the sky at ({x}, {y}) for the composite");
+    }
+    let mean = |ao: &LinearImage| ground.iter().map(|&(x, y)| ao.at(x, y).x).sum::<f32>() / ground.len() as f32;
+    let (m_full, m_half) = (mean(&ao_full), mean(&ao_half));
+    let occluded = ground.iter().filter(|&&(x, y)| ao_full.at(x, y).x < 0.9).count();
+    println!("geometry AO mean: full {m_full:.4}, half {m_half:.4}; {occluded} pixels below 0.9");
+    assert!(occluded > 50, "the box's crease is occluded");
+    assert!((m_full - m_half).abs() < 0.02, "full {m_full} against half {m_half}");
+    assert!(ground.iter().all(|&(x, y)| hdr.at(x, y).w == 1.0), "every geometry pixel was resolved");
+}
+
 #[test]
 fn ssao_never_touches_direct_light() {
     let gpu = GpuTest::new();

@@ -2,9 +2,9 @@
 //! resolution) and a bilateral blur into `ao`, which the lighting pass multiplies into ambient
 //! light only.
 
-use super::pass::{record_fullscreen, PassContext};
+use super::pass::{record_fullscreen, record_fullscreen_on_geometry, PassContext};
 use super::scene_input::SsaoSettings;
-use super::targets::{Targets, AO_FORMAT, AO_RAW_FORMAT};
+use super::targets::{Targets, AO_FORMAT, AO_RAW_FORMAT, DEPTH_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, BufferAccess, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
@@ -67,8 +67,19 @@ pub fn hemisphere_kernel(n: usize) -> Vec<Vec4> {
         .collect()
 }
 
+/// What the sample pass writes for the sky (`ssao.frag`): unoccluded, no surface (view z 0).
+const SKY_AO_RAW: [f32; 4] = [1.0, 0.0, 0.0, 0.0];
+/// What the blur writes for the sky: unoccluded.
+const SKY_AO: [f32; 4] = [1.0; 4];
+
 pub struct SsaoPass {
+    /// Full resolution: bounded to the pixels geometry covers by a read-only depth test
+    /// (`pass::record_fullscreen_on_geometry`), so the sky's pixels run no shader.
     sample_pipeline: Pipeline,
+    /// Half resolution (`ssao.half_res`): the depth is not the target's size, so every pixel
+    /// runs and the shader marks the sky's itself.
+    sample_half_pipeline: Pipeline,
+    /// Full resolution and bounded to geometry, like `sample_pipeline`.
     blur_pipeline: Pipeline,
     sample_layout: PipelineLayout,
     blur_layout: PipelineLayout,
@@ -99,8 +110,11 @@ impl SsaoPass {
             PipelineLayout::new(device, "ssao layout", &[frame_layout.raw, sample_set_layout.raw], push)?;
         let blur_layout =
             PipelineLayout::new(device, "ssao blur layout", &[frame_layout.raw, blur_set_layout.raw], push)?;
-        let pipeline = |name, fragment, layout: &PipelineLayout, format| {
+        let pipeline = |name, fragment, layout: &PipelineLayout, format, on_geometry: bool| {
             let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
+            if on_geometry {
+                desc = desc.on_geometry(DEPTH_FORMAT);
+            }
             desc.cull_mode = vk::CullModeFlags::NONE;
             desc.color_formats = vec![format];
             Pipeline::graphics(device, layout, &desc)
@@ -113,8 +127,9 @@ impl SsaoPass {
             BufferAccess::ShaderRead,
         )?;
         let pass = SsaoPass {
-            sample_pipeline: pipeline("ssao", shaders::SSAO_FRAG, &sample_layout, AO_RAW_FORMAT)?,
-            blur_pipeline: pipeline("ssao blur", shaders::SSAO_BLUR_FRAG, &blur_layout, AO_FORMAT)?,
+            sample_pipeline: pipeline("ssao", shaders::SSAO_FRAG, &sample_layout, AO_RAW_FORMAT, true)?,
+            sample_half_pipeline: pipeline("ssao half", shaders::SSAO_FRAG, &sample_layout, AO_RAW_FORMAT, false)?,
+            blur_pipeline: pipeline("ssao blur", shaders::SSAO_BLUR_FRAG, &blur_layout, AO_FORMAT, true)?,
             sample_layout,
             blur_layout,
             sample_set,
@@ -131,17 +146,23 @@ impl SsaoPass {
 
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
-        vec![&mut self.sample_pipeline, &mut self.blur_pipeline]
+        vec![&mut self.sample_pipeline, &mut self.sample_half_pipeline, &mut self.blur_pipeline]
     }
 
     /// Points the sets at the (new) targets. The device must be idle.
     pub fn resize(&self, device: &Device, t: &Targets) {
         let s = self.nearest.raw;
+        let depth = t.depth.image.view;
+        let sample_depth = if Self::samples_on_geometry(t) {
+            Write::SampledTestedDepth { binding: 0, view: depth, sampler: s }
+        } else {
+            Write::SampledImage { binding: 0, view: depth, sampler: s }
+        };
         update_set(
             device,
             self.sample_set,
             &[
-                Write::SampledImage { binding: 0, view: t.depth.image.view, sampler: s },
+                sample_depth,
                 Write::SampledImage { binding: 1, view: t.normal_roughness.image.view, sampler: s },
                 Write::UniformBuffer { binding: 2, buffer: self.kernel.raw, range: self.kernel.size },
             ],
@@ -151,13 +172,19 @@ impl SsaoPass {
             self.blur_set,
             &[
                 Write::SampledImage { binding: 0, view: t.ao_raw.image.view, sampler: s },
-                Write::SampledImage { binding: 1, view: t.depth.image.view, sampler: s },
+                Write::SampledTestedDepth { binding: 1, view: depth, sampler: s },
                 Write::SampledImage { binding: 2, view: t.normal_roughness.image.view, sampler: s },
             ],
         );
     }
 
-    /// Records `ssao/sample` and `ssao/blur`.
+    /// Whether the sample pass is at the depth's resolution, so it can test against it.
+    fn samples_on_geometry(t: &Targets) -> bool {
+        t.ao_extent == t.extent
+    }
+
+    /// Records `ssao/sample` and `ssao/blur`. Where no geometry is, the targets keep their clear
+    /// values, which are what the shaders write for the sky: AO 1 and view z 0 (no surface).
     pub fn record(
         &self,
         ctx: &mut PassContext,
@@ -172,9 +199,11 @@ impl SsaoPass {
             bias: BIAS,
             scale,
         };
+        let on_geometry = Self::samples_on_geometry(t);
         ctx.record_pass("sample", |ctx| {
+            let depth_access = if on_geometry { ImageAccess::DepthTestedSampled } else { ImageAccess::FragmentSampled };
             let barriers = [
-                t.depth.transition(ImageAccess::FragmentSampled),
+                t.depth.transition(depth_access),
                 t.normal_roughness.transition(ImageAccess::FragmentSampled),
                 t.ao_raw.discard_to(ImageAccess::ColorAttachmentWrite),
             ];
@@ -189,19 +218,23 @@ impl SsaoPass {
                     bytemuck::bytes_of(&push),
                 )
             };
-            record_fullscreen(
-                ctx,
-                t.ao_raw.image.view,
-                t.ao_extent,
-                self.sample_pipeline.raw,
-                self.sample_layout.raw,
-                &[frame_set, self.sample_set],
-            );
+            let sets = [frame_set, self.sample_set];
+            if on_geometry {
+                let (view, depth) = (t.ao_raw.image.view, t.depth.image.view);
+                let (pipeline, layout) = (self.sample_pipeline.raw, self.sample_layout.raw);
+                record_fullscreen_on_geometry(ctx, view, SKY_AO_RAW, depth, t.extent, pipeline, layout, &sets);
+            } else {
+                let (pipeline, layout) = (self.sample_half_pipeline.raw, self.sample_layout.raw);
+                record_fullscreen(ctx, t.ao_raw.image.view, t.ao_extent, pipeline, layout, &sets);
+            }
             Ok(())
         })?;
         ctx.record_pass("blur", |ctx| {
-            let barriers =
-                [t.ao_raw.transition(ImageAccess::FragmentSampled), t.ao.discard_to(ImageAccess::ColorAttachmentWrite)];
+            let barriers = [
+                t.ao_raw.transition(ImageAccess::FragmentSampled),
+                t.depth.transition(ImageAccess::DepthTestedSampled),
+                t.ao.discard_to(ImageAccess::ColorAttachmentWrite),
+            ];
             cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
             let blur = BlurPush { scale, pad: [0; 3] };
             // SAFETY: `cmd` is recording; the raw AO is readable and the AO target a colour attachment
@@ -215,12 +248,16 @@ impl SsaoPass {
                     bytemuck::bytes_of(&blur),
                 )
             };
-            record_fullscreen(
+            let (pipeline, layout) = (self.blur_pipeline.raw, self.blur_layout.raw);
+            let (view, depth) = (t.ao.image.view, t.depth.image.view);
+            record_fullscreen_on_geometry(
                 ctx,
-                t.ao.image.view,
+                view,
+                SKY_AO,
+                depth,
                 t.extent,
-                self.blur_pipeline.raw,
-                self.blur_layout.raw,
+                pipeline,
+                layout,
                 &[frame_set, self.blur_set],
             );
             Ok(())
