@@ -89,8 +89,9 @@ fn an_edited_shader_rebuilds_only_its_pipelines_and_a_broken_one_changes_nothing
     let rebuilt = renderer.replace_shaders(&out.changed).unwrap();
     assert_eq!(
         rebuilt,
-        vec!["tonemap".to_string(), "tonemap composite".to_string()],
-        "only the tonemap pass's two pipelines (LDR, and HDR for bloom) run tonemap.frag"
+        ["tonemap geometry", "tonemap sky", "tonemap composite geometry", "tonemap composite sky"].map(String::from),
+        "only the tonemap pass's four pipelines (LDR, and HDR for bloom; each for geometry's pixels and for the \
+         sky's) run tonemap.frag"
     );
     let after = output(&mut renderer, &frame);
     let d = swapped_difference(&before, &after);
@@ -168,7 +169,9 @@ fn a_shared_vertex_shader_edit_rebuilds_every_pipeline_that_runs_it() {
     let rebuilt = renderer.replace_shaders(&out.changed).unwrap();
     println!("fullscreen.vert rebuilt: {rebuilt:?}");
     // Lighting variants are made as frames use them: this scene's lights have no soft shadows.
-    for name in ["lighting hard shadows", "tonemap", "ssao", "ssao blur", "sharpen", "fxaa", "hud", "debug views"] {
+    let full_screen =
+        ["lighting hard shadows", "tonemap geometry", "tonemap sky", "ssao", "ssao blur", "sharpen", "fxaa", "hud"];
+    for name in full_screen.into_iter().chain(["debug views"]) {
         assert!(rebuilt.iter().any(|r| r == name), "{name} runs fullscreen.vert but was not rebuilt: {rebuilt:?}");
     }
     for name in ["shadow", "debug lines"] {

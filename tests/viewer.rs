@@ -269,8 +269,11 @@ fn editing_a_shader_rebuilds_its_pipeline_and_a_syntax_error_keeps_the_image_and
     let noticed = edited.elapsed();
     println!("{report} ({noticed:?} after the save)");
     assert!(
-        report.contains("rebuilt 2 pipeline(s) (tonemap, tonemap composite)"),
-        "only the tonemap pass's two pipelines (LDR, and HDR for bloom) run tonemap.frag: {report}"
+        report.contains(
+            "rebuilt 4 pipeline(s) (tonemap geometry, tonemap sky, tonemap composite geometry, tonemap composite sky)"
+        ),
+        "only the tonemap pass's four pipelines (LDR, and HDR for bloom; geometry's pixels and the sky's) run \
+         tonemap.frag: {report}"
     );
     assert!(noticed < Duration::from_secs(5), "the edit took {noticed:?} to reload");
     let (after, frame) = screenshot(&mut viewer, "swapped");

@@ -29,6 +29,17 @@ uint fog_mode() {
     return SPEC_FOG == ANY ? uint(frame.fog_color.w) : SPEC_FOG;
 }
 const uint STAGE_TONEMAP_ONLY = 2u;
+// Which pixels a pipeline runs on (src/render/tonemap.rs draws both in one pass, each depth-tested
+// against the scene depth so a pixel runs one of them): geometry's, which need no sky, or the
+// sky's, which need no fog from depth. ANY: both, by the sampled depth.
+layout(constant_id = 2) const uint SPEC_REGION = ANY;
+const uint REGION_GEOMETRY = 1u;
+const uint REGION_SKY = 2u;
+bool is_sky(float depth) {
+    return SPEC_REGION == ANY ? depth <= 0.0 : SPEC_REGION == REGION_SKY;
+}
+// The depth test runs before the shader (it writes no depth and discards nothing).
+layout(early_fragment_tests) in;
 
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 out_color;
@@ -111,7 +122,8 @@ void main() {
     // How much of the pixel is covered: 1 but where only blended surfaces are (their alpha).
     float coverage = 0.0;
     bool has_fog = fog_mode() != FOG_NONE;
-    if (depth <= 0.0) {
+    bool sky_pixel = is_sky(depth);
+    if (sky_pixel) {
         // Reverse-Z: nothing drawn. The ray runs from the near plane (depth 1) to the far (0).
         vec3 dir = normalize(world_at(ndc, 0.0) - world_at(ndc, 1.0));
         if (frame.post.w != 0u) {
@@ -151,6 +163,6 @@ void main() {
     }
     // A transparent background (Render-Fidelity scenarios) leaves alpha 0 where nothing is drawn
     // (and the coverage of blended surfaces alone).
-    float alpha = (depth <= 0.0 && frame.post.z != 0u) ? coverage : 1.0;
+    float alpha = (sky_pixel && frame.post.z != 0u) ? coverage : 1.0;
     out_color = vec4(tonemap(color * frame.exposure.x, tonemap_operator()), alpha);
 }

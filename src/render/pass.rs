@@ -108,16 +108,12 @@ pub fn record_fullscreen(
     layout: vk::PipelineLayout,
     sets: &[vk::DescriptorSet],
 ) {
-    let color = vk::RenderingAttachmentInfo::default()
-        .image_view(target)
-        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::DONT_CARE)
-        .store_op(vk::AttachmentStoreOp::STORE);
+    let color = written_color(target, vk::AttachmentLoadOp::DONT_CARE);
     let rendering = vk::RenderingInfo::default()
         .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
         .layer_count(1)
         .color_attachments(std::slice::from_ref(&color));
-    draw_fullscreen(ctx, &rendering, extent, pipeline, layout, sets);
+    draw_fullscreen(ctx, &rendering, extent, &[pipeline], layout, sets);
 }
 
 /// Like [`record_fullscreen`], but only where geometry was drawn: `target` is cleared to `clear`
@@ -138,46 +134,85 @@ pub fn record_fullscreen_on_geometry(
     layout: vk::PipelineLayout,
     sets: &[vk::DescriptorSet],
 ) {
-    let color = vk::RenderingAttachmentInfo::default()
-        .image_view(target)
-        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::CLEAR)
-        .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } })
-        .store_op(vk::AttachmentStoreOp::STORE);
-    // Read-only: loaded, never stored (STORE would count as a write of a read-only layout).
-    let depth = vk::RenderingAttachmentInfo::default()
-        .image_view(depth)
-        .image_layout(vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL)
-        .load_op(vk::AttachmentLoadOp::LOAD)
-        .store_op(vk::AttachmentStoreOp::NONE);
+    let color = written_color(target, vk::AttachmentLoadOp::CLEAR)
+        .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } });
+    let depth = read_only_depth(depth);
     let rendering = vk::RenderingInfo::default()
         .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
         .layer_count(1)
         .color_attachments(std::slice::from_ref(&color))
         .depth_attachment(&depth);
-    draw_fullscreen(ctx, &rendering, extent, pipeline, layout, sets);
+    draw_fullscreen(ctx, &rendering, extent, &[pipeline], layout, sets);
 }
 
+/// Two full-screen triangles into `target` in one rendering: `geometry` where geometry was drawn
+/// and `sky` where nothing was (pipelines made with `on_geometry` and `on_sky`), so each pixel
+/// is written by exactly one of them and runs only that one's code; depth-tested read-only
+/// against `depth` as in [`record_fullscreen_on_geometry`].
+#[allow(clippy::too_many_arguments)]
+pub fn record_fullscreen_split_by_depth(
+    ctx: &PassContext,
+    target: vk::ImageView,
+    depth: vk::ImageView,
+    extent: vk::Extent2D,
+    [geometry, sky]: [vk::Pipeline; 2],
+    layout: vk::PipelineLayout,
+    sets: &[vk::DescriptorSet],
+) {
+    let color = written_color(target, vk::AttachmentLoadOp::DONT_CARE);
+    let depth = read_only_depth(depth);
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+        .layer_count(1)
+        .color_attachments(std::slice::from_ref(&color))
+        .depth_attachment(&depth);
+    draw_fullscreen(ctx, &rendering, extent, &[geometry, sky], layout, sets);
+}
+
+/// A colour attachment every pixel of which the pass writes (`load`: DONT_CARE or CLEAR).
+fn written_color(view: vk::ImageView, load: vk::AttachmentLoadOp) -> vk::RenderingAttachmentInfo<'static> {
+    vk::RenderingAttachmentInfo::default()
+        .image_view(view)
+        .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+        .load_op(load)
+        .store_op(vk::AttachmentStoreOp::STORE)
+}
+
+/// The scene depth as a read-only attachment: loaded, never stored (STORE would count as a write
+/// of a read-only layout).
+fn read_only_depth(depth: vk::ImageView) -> vk::RenderingAttachmentInfo<'static> {
+    vk::RenderingAttachmentInfo::default()
+        .image_view(depth)
+        .image_layout(vk::ImageLayout::DEPTH_STENCIL_READ_ONLY_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::LOAD)
+        .store_op(vk::AttachmentStoreOp::NONE)
+}
+
+/// One full-screen triangle per pipeline, in order, inside one rendering, with `sets` bound.
 fn draw_fullscreen(
     ctx: &PassContext,
     rendering: &vk::RenderingInfo,
     extent: vk::Extent2D,
-    pipeline: vk::Pipeline,
+    pipelines: &[vk::Pipeline],
     layout: vk::PipelineLayout,
     sets: &[vk::DescriptorSet],
 ) {
     let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-    // SAFETY: `cmd` is recording; the caller transitioned `target` to a colour attachment and
-    // every image the sets name to a readable layout.
+    // SAFETY: `cmd` is recording; the caller transitioned the attachments to the layouts the
+    // rendering names and every image the sets name to a readable layout.
     unsafe {
         d.cmd_begin_rendering(cmd, rendering);
-        d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
         d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, sets, &[]);
     }
     set_viewport(ctx.device, cmd, extent);
-    // SAFETY: rendering was begun just above with the pipeline bound.
-    unsafe {
-        d.cmd_draw(cmd, 3, 1, 0, 0);
-        d.cmd_end_rendering(cmd);
+    for &pipeline in pipelines {
+        // SAFETY: rendering was begun above; every pipeline has `layout` and dynamic viewport
+        // and scissor (set above).
+        unsafe {
+            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+            d.cmd_draw(cmd, 3, 1, 0, 0);
+        }
     }
+    // SAFETY: ends the rendering begun above.
+    unsafe { d.cmd_end_rendering(cmd) };
 }

@@ -2,9 +2,9 @@
 //! operator, from the HDR target into the first LDR image (or the output when the post chain is
 //! empty), through one full-screen triangle.
 
-use super::pass::{record_fullscreen, PassContext};
+use super::pass::{record_fullscreen_split_by_depth, PassContext};
 use super::scene_input::RenderScene;
-use super::targets::{Target, Targets, HDR_FORMAT, OUTPUT_FORMAT};
+use super::targets::{Target, Targets, DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
@@ -38,27 +38,46 @@ pub type TonemapVariant = (u32, u32);
 /// `post/tonemap.frag`'s specialisation constants: what the frame's uniforms say instead.
 const ANY: u32 = u32::MAX;
 
-/// The LDR and HDR-composite pipelines of one variant.
-fn variant_pipelines(
-    device: &Arc<Device>,
-    layout: &PipelineLayout,
-    template: &GraphicsPipelineDesc,
-    (operator, fog): TonemapVariant,
-) -> VkResult<[Pipeline; 2]> {
-    let mut desc = template.clone();
-    desc.fragment_constants = vec![operator, fog];
-    desc.name = "tonemap".into();
-    desc.color_formats = vec![OUTPUT_FORMAT];
-    let ldr = Pipeline::graphics(device, layout, &desc)?;
-    desc.name = "tonemap composite".into();
-    desc.color_formats = vec![HDR_FORMAT];
-    Ok([ldr, Pipeline::graphics(device, layout, &desc)?])
+/// `SPEC_REGION` of `post/tonemap.frag`: the pipeline for geometry's pixels, and for the sky's.
+const REGION_GEOMETRY: u32 = 1;
+const REGION_SKY: u32 = 2;
+
+/// One variant's pipelines, each a pair drawn in one pass (`record_fullscreen_split_by_depth`):
+/// geometry's pixels (fog from depth, no sky), then the sky's (the sky and its fog, no depth
+/// fog). Per pixel llvmpipe then runs one half's code, where one shader holding both ran both.
+struct VariantPipelines {
+    /// Into the LDR target.
+    ldr: [Pipeline; 2],
+    /// The same shader writing HDR radiance (the composite half, for bloom).
+    composite: [Pipeline; 2],
+}
+
+impl VariantPipelines {
+    fn new(
+        device: &Arc<Device>,
+        layout: &PipelineLayout,
+        template: &GraphicsPipelineDesc,
+        (operator, fog): TonemapVariant,
+    ) -> VkResult<VariantPipelines> {
+        let pair = |name: &str, format| -> VkResult<[Pipeline; 2]> {
+            let mut desc = template.clone().on_geometry(DEPTH_FORMAT);
+            desc.name = format!("{name} geometry");
+            desc.color_formats = vec![format];
+            desc.fragment_constants = vec![operator, fog, REGION_GEOMETRY];
+            let geometry = Pipeline::graphics(device, layout, &desc)?;
+            let mut desc = desc.on_sky(DEPTH_FORMAT);
+            desc.name = format!("{name} sky");
+            desc.fragment_constants = vec![operator, fog, REGION_SKY];
+            Ok([geometry, Pipeline::graphics(device, layout, &desc)?])
+        };
+        Ok(VariantPipelines { ldr: pair("tonemap", OUTPUT_FORMAT)?, composite: pair("tonemap composite", HDR_FORMAT)? })
+    }
 }
 
 pub struct TonemapPass {
     /// Per variant in use: the pipeline into the LDR target, and the same shader writing HDR
     /// radiance (the composite half, for bloom). Made on first use, kept for the pass's life.
-    variants: HashMap<TonemapVariant, [Pipeline; 2]>,
+    variants: HashMap<TonemapVariant, VariantPipelines>,
     /// The variant [`TonemapPass::select`] chose for this frame.
     current: TonemapVariant,
     desc: GraphicsPipelineDesc,
@@ -133,7 +152,7 @@ impl TonemapPass {
 
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
-        self.variants.values_mut().flatten().collect()
+        self.variants.values_mut().flat_map(|v| v.ldr.iter_mut().chain(v.composite.iter_mut())).collect()
     }
 
     /// Chooses the pipelines for `scene`'s operator and fog mode, making them the first time
@@ -144,7 +163,7 @@ impl TonemapPass {
             super::frame_uniforms::fog_mode(scene.fog.as_ref()),
         );
         if !self.variants.contains_key(&key) {
-            let pipelines = variant_pipelines(device, &self.layout, &self.desc, key)?;
+            let pipelines = VariantPipelines::new(device, &self.layout, &self.desc, key)?;
             self.variants.insert(key, pipelines);
         }
         self.current = key;
@@ -158,7 +177,7 @@ impl TonemapPass {
             self.set,
             &[
                 Write::SampledImage { binding: BINDING_HDR, view: targets.hdr.image.view, sampler: self.nearest.raw },
-                Write::SampledImage {
+                Write::SampledTestedDepth {
                     binding: BINDING_DEPTH,
                     view: targets.depth.image.view,
                     sampler: self.nearest.raw,
@@ -193,18 +212,27 @@ impl TonemapPass {
     ) {
         let barriers = [
             hdr.transition(ImageAccess::FragmentSampled),
-            depth.transition(ImageAccess::FragmentSampled),
+            depth.transition(ImageAccess::DepthTestedSampled),
             into.discard_to(ImageAccess::ColorAttachmentWrite),
         ];
         cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
         // `select` made the current variant before the frame's post pass.
-        let Some([ldr, composite]) = self.variants.get(&self.current) else { return };
-        let pipeline = if stage == TonemapStage::CompositeOnly { composite } else { ldr };
+        let Some(variant) = self.variants.get(&self.current) else { return };
+        let [geometry, sky] = if stage == TonemapStage::CompositeOnly { &variant.composite } else { &variant.ldr };
         let push = stage as u32;
         // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
         unsafe {
             ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
         };
-        record_fullscreen(ctx, into.image.view, extent, pipeline.raw, self.layout.raw, &[frame_set, self.set]);
+        let (pipelines, sets) = ([geometry.raw, sky.raw], [frame_set, self.set]);
+        record_fullscreen_split_by_depth(
+            ctx,
+            into.image.view,
+            depth.image.view,
+            extent,
+            pipelines,
+            self.layout.raw,
+            &sets,
+        );
     }
 }

@@ -126,6 +126,15 @@ impl GraphicsPipelineDesc {
         self.depth_compare = vk::CompareOp::LESS;
         self
     }
+
+    /// The complement of [`GraphicsPipelineDesc::on_geometry`]: passes where nothing was drawn
+    /// (the stored depth is the far plane's 0), so a pass can run different code for the sky's
+    /// pixels and for geometry's, each pixel once (`pass::record_fullscreen_split_by_depth`).
+    pub fn on_sky(self, depth_format: vk::Format) -> Self {
+        let mut desc = self.on_geometry(depth_format);
+        desc.depth_compare = vk::CompareOp::GREATER_OR_EQUAL;
+        desc
+    }
 }
 
 /// A graphics pipeline; one owner. It keeps what it was made from, so shader hot reload can
