@@ -347,40 +347,77 @@ fn edges_outline_silhouettes_and_creases_but_not_flat_faces() {
     }
 }
 
+/// A white unlit quad tilted on a black backdrop (the only edge in view is the quad's), at
+/// `size` pixels square, with `post` after an identity tonemap.
+fn staircase(gpu: &GpuTest, size: u32, post: Vec<PostEffect>) -> piazza::testing::gpu::Rendered {
+    gpu.render(size, size, move |r| {
+        let white = object(
+            r,
+            "plane",
+            Mat4::from_rotation_z(0.3) * Mat4::from_rotation_x(90f32.to_radians()) * Mat4::from_scale(Vec3::splat(3.0)),
+            &unlit(Vec3::ONE),
+        )?;
+        let backdrop = Mat4::from_translation(Vec3::new(0.0, 0.0, -1.0))
+            * Mat4::from_rotation_x(90f32.to_radians())
+            * Mat4::from_scale(Vec3::splat(50.0));
+        let black = object(r, "plane", backdrop, &unlit(Vec3::ZERO))?;
+        Ok(RenderScene {
+            camera: CameraView::look_at(Vec3::new(1.5, 1.5, 4.0), Vec3::new(1.5, 1.5, 0.0), 40.0),
+            objects: vec![white, black],
+            tonemap: TonemapOperator::None,
+            post,
+            ..RenderScene::default()
+        })
+    })
+}
+
 #[test]
 fn fxaa_smooths_a_diagonal_staircase_and_leaves_flat_regions_alone() {
     let gpu = GpuTest::new();
-    let render = |post: Vec<PostEffect>| {
-        let mut frame = gpu.render(64, 64, move |r| {
-            let white = object(
-                r,
-                "plane",
-                Mat4::from_rotation_z(0.3)
-                    * Mat4::from_rotation_x(90f32.to_radians())
-                    * Mat4::from_scale(Vec3::splat(3.0)),
-                &unlit(Vec3::ONE),
-            )?;
-            // A black backdrop, so the only edge in view is the white quad's.
-            let backdrop = Mat4::from_translation(Vec3::new(0.0, 0.0, -1.0))
-                * Mat4::from_rotation_x(90f32.to_radians())
-                * Mat4::from_scale(Vec3::splat(50.0));
-            let black = object(r, "plane", backdrop, &unlit(Vec3::ZERO))?;
-            Ok(RenderScene {
-                camera: CameraView::look_at(Vec3::new(1.5, 1.5, 4.0), Vec3::new(1.5, 1.5, 0.0), 40.0),
-                objects: vec![white, black],
-                tonemap: TonemapOperator::None,
-                post,
-                ..RenderScene::default()
-            })
-        });
-        frame.linear("output")
-    };
-    let (aliased, smoothed) = (render(vec![]), render(vec![PostEffect::Fxaa]));
+    let (aliased, smoothed) =
+        (staircase(&gpu, 64, vec![]).linear("output"), staircase(&gpu, 64, vec![PostEffect::Fxaa]).linear("output"));
     let intermediate = |img: &LinearImage| img.texels.iter().filter(|c| c.x > 0.05 && c.x < 0.95).count();
     assert_eq!(intermediate(&aliased), 0, "without FXAA the unlit edge is a hard staircase");
     assert!(intermediate(&smoothed) > 20, "FXAA made {} intermediate pixels", intermediate(&smoothed));
     let corner = |img: &LinearImage| img.patch_mean(0, 0, 8, 8);
     assert_eq!(corner(&aliased), corner(&smoothed), "a flat region is unchanged");
+}
+
+// FXAA runs in two halves, the second only where the first marked an edge in its depth mask.
+// Against a CPU evaluation of FXAA's contrast test on the pass's input (`ldr_a`): every pixel
+// the test calls flat leaves the pass byte for byte as it came in, and the pixels it calls edges
+// are the ones that change (a margin of 10% around the threshold leaves float rounding out).
+#[test]
+fn fxaa_changes_exactly_the_pixels_its_contrast_test_calls_edges() {
+    let gpu = GpuTest::new();
+    let size = 96;
+    let mut frame = staircase(&gpu, size, vec![PostEffect::Fxaa]);
+    let (input, output) = (frame.linear("ldr_a"), frame.pixels("output"));
+    let source = frame.pixels("ldr_a");
+    let luma = |x: i32, y: i32| {
+        let c = input.at(x.clamp(0, size as i32 - 1) as u32, y.clamp(0, size as i32 - 1) as u32);
+        (0.299 * c.x + 0.587 * c.y + 0.114 * c.z).sqrt()
+    };
+    let (mut flat, mut edges, mut changed_edges) = (0, 0, 0);
+    for y in 0..size as i32 {
+        for x in 0..size as i32 {
+            let l = [luma(x, y), luma(x, y - 1), luma(x, y + 1), luma(x - 1, y), luma(x + 1, y)];
+            let (hi, lo) = (l.iter().copied().fold(0.0f32, f32::max), l.iter().copied().fold(1.0f32, f32::min));
+            let threshold = (hi * 0.125).max(0.0312);
+            let i = 4 * (y as usize * size as usize + x as usize);
+            let changed = source.bytes[i..i + 3] != output.bytes[i..i + 3];
+            if hi - lo < 0.9 * threshold {
+                flat += 1;
+                assert!(!changed, "flat pixel ({x}, {y}) changed");
+            } else if hi - lo > 1.1 * threshold {
+                edges += 1;
+                changed_edges += changed as u32;
+            }
+        }
+    }
+    println!("{flat} flat pixels unchanged; {changed_edges} of {edges} edge pixels changed");
+    assert!(flat > 5000 && edges > 50, "{flat} flat, {edges} edge pixels");
+    assert!(changed_edges * 2 > edges, "only {changed_edges} of {edges} edge pixels changed");
 }
 
 #[test]

@@ -111,7 +111,7 @@ fn an_edited_shader_rebuilds_only_its_pipelines_and_a_broken_one_changes_nothing
     assert!(out.changed.is_empty() && out.errors.is_empty(), "{:?} {:?}", out.changed, out.errors);
     let mut unchanged = out.unchanged.clone();
     unchanged.sort_unstable();
-    assert_eq!(unchanged, vec!["post/edges.frag", "post/fxaa.frag", "post/sharpen.frag"]);
+    assert_eq!(unchanged, vec!["post/edges.frag", "post/fxaa.frag", "post/fxaa_mark.frag", "post/sharpen.frag"]);
 
     // A syntax error: the message names the file and line; the old pipeline stays.
     std::fs::write(&tonemap, swapped.replace("out_color.rgb = out_color.bgr;", "out_color.rgb = out_color.bgr"))

@@ -1,11 +1,13 @@
 #version 460
-// FXAA after Lottes' FXAA 3.11 (quality path): find where local luma contrast is high, decide
-// whether the edge runs horizontally or vertically, search along it both ways for its ends, and
-// blend across it by how far this pixel is from the nearer end (plus a sub-pixel term).
-#include "common/post.glsl"
+// FXAA after Lottes' FXAA 3.11 (quality path), its second half on the edge pixels the first
+// marked (common/fxaa.glsl): decide whether the edge runs horizontally or vertically, search
+// along it both ways for its ends, and blend across it by how far this pixel is from the nearer
+// end (plus a sub-pixel term).
+#include "common/fxaa.glsl"
 
-const float EDGE_THRESHOLD = 0.125;   // relative contrast below which nothing happens
-const float EDGE_THRESHOLD_MIN = 0.0312;
+// Only marked pixels get here: the edge mask's depth test runs before the shader.
+layout(early_fragment_tests) in;
+
 const float SUBPIXEL = 0.75;
 const int SEARCH_STEPS = 10;
 const float STEP_SIZES[10] = float[](1.0, 1.0, 1.0, 1.0, 1.0, 1.5, 2.0, 2.0, 4.0, 8.0);
@@ -18,19 +20,8 @@ void main() {
     vec2 texel = frame.viewport.zw;
     vec2 uv = in_uv;
     ivec2 p = ivec2(gl_FragCoord.xy);
-    vec3 rgb = source_at(p);
-    float m = luma(rgb);
-    float n = luma(source_at(p + ivec2(0, -1)));
-    float s = luma(source_at(p + ivec2(0, 1)));
-    float w = luma(source_at(p + ivec2(-1, 0)));
-    float e = luma(source_at(p + ivec2(1, 0)));
-    float hi = max(m, max(max(n, s), max(w, e)));
-    float lo = min(m, min(min(n, s), min(w, e)));
-    float range = hi - lo;
-    if (range < max(EDGE_THRESHOLD_MIN, hi * EDGE_THRESHOLD)) {
-        out_color = vec4(rgb, 1.0); // flat: unchanged
-        return;
-    }
+    FxaaCross c = fxaa_cross(p);
+    float m = c.m, n = c.n, s = c.s, w = c.w, e = c.e, range = c.range;
     float nw = luma(source_at(p + ivec2(-1, -1)));
     float ne = luma(source_at(p + ivec2(1, -1)));
     float sw = luma(source_at(p + ivec2(-1, 1)));

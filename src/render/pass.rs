@@ -169,6 +169,37 @@ pub fn record_fullscreen_split_by_depth(
     draw_fullscreen(ctx, &rendering, extent, &[geometry, sky], layout, sets);
 }
 
+/// Two full-screen triangles into `target` in one rendering, with `mask` (a depth image) as
+/// scratch: `mark` writes every pixel of `target` and, through `gl_FragDepth`, 1 into `mask`
+/// where `marked` should run and 0 elsewhere (depth test ALWAYS, writes on); `marked` (made with
+/// `on_geometry`: it passes where the mask is above 0) then overwrites only those pixels, and
+/// the others run no fragment shader. A per-pixel branch that skips work where llvmpipe would
+/// otherwise run it for every group of pixels.
+#[allow(clippy::too_many_arguments)]
+pub fn record_fullscreen_marked(
+    ctx: &PassContext,
+    target: vk::ImageView,
+    mask: vk::ImageView,
+    extent: vk::Extent2D,
+    [mark, marked]: [vk::Pipeline; 2],
+    layout: vk::PipelineLayout,
+    sets: &[vk::DescriptorSet],
+) {
+    let color = written_color(target, vk::AttachmentLoadOp::DONT_CARE);
+    // Written whole by `mark` and needed only inside this rendering.
+    let mask = vk::RenderingAttachmentInfo::default()
+        .image_view(mask)
+        .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+        .load_op(vk::AttachmentLoadOp::DONT_CARE)
+        .store_op(vk::AttachmentStoreOp::DONT_CARE);
+    let rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+        .layer_count(1)
+        .color_attachments(std::slice::from_ref(&color))
+        .depth_attachment(&mask);
+    draw_fullscreen(ctx, &rendering, extent, &[mark, marked], layout, sets);
+}
+
 /// A colour attachment every pixel of which the pass writes (`load`: DONT_CARE or CLEAR).
 fn written_color(view: vk::ImageView, load: vk::AttachmentLoadOp) -> vk::RenderingAttachmentInfo<'static> {
     vk::RenderingAttachmentInfo::default()

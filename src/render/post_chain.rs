@@ -3,8 +3,8 @@
 //! G-buffer, the last one writing the output.
 
 use super::ascii::{AsciiPass, AsciiTargets};
-use super::pass::{record_fullscreen, PassContext};
-use super::targets::{Targets, LDR_FORMAT};
+use super::pass::{record_fullscreen, record_fullscreen_marked, PassContext};
+use super::targets::{Targets, EDGE_MASK_FORMAT, LDR_FORMAT};
 use crate::scene::PostEffect;
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
@@ -39,6 +39,9 @@ pub enum Source {
 pub struct PostChain {
     sharpen: Pipeline,
     edges: Pipeline,
+    /// FXAA's two halves, drawn in one rendering with the edge mask (`record_fullscreen_marked`):
+    /// the contrast test on every pixel, marking edges, then the search on marked pixels only.
+    fxaa_mark: Pipeline,
     fxaa: Pipeline,
     ascii: AsciiPass,
     layout: PipelineLayout,
@@ -70,18 +73,25 @@ impl PostChain {
             &[frame_layout.raw, set_layout.raw],
             std::mem::size_of::<PostPush>() as u32,
         )?;
-        let pipeline = |name: &'static str, fragment| {
+        let desc = |name: &'static str, fragment| {
             let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
             desc.cull_mode = vk::CullModeFlags::NONE;
             desc.color_formats = vec![LDR_FORMAT];
-            Pipeline::graphics(device, &layout, &desc)
+            desc
         };
+        let pipeline = |name: &'static str, fragment| Pipeline::graphics(device, &layout, &desc(name, fragment));
+        let mut mark = desc("fxaa mark", shaders::POST_FXAA_MARK_FRAG);
+        (mark.depth_format, mark.depth_test, mark.depth_write) = (Some(EDGE_MASK_FORMAT), true, true);
+        mark.depth_compare = vk::CompareOp::ALWAYS;
+        // Passes where the mask is above 0: the marked pixels.
+        let marked = desc("fxaa", shaders::POST_FXAA_FRAG).on_geometry(EDGE_MASK_FORMAT);
         let linear = Sampler::linear_clamp(device, "post linear")?;
         let ascii = AsciiPass::new(device, frame_layout, targets.extent, ascii_views(targets))?;
         let chain = PostChain {
             sharpen: pipeline("sharpen", shaders::POST_SHARPEN_FRAG)?,
             edges: pipeline("edges", shaders::POST_EDGES_FRAG)?,
-            fxaa: pipeline("fxaa", shaders::POST_FXAA_FRAG)?,
+            fxaa_mark: Pipeline::graphics(device, &layout, &mark)?,
+            fxaa: Pipeline::graphics(device, &layout, &marked)?,
             ascii,
             layout,
             sets,
@@ -96,7 +106,7 @@ impl PostChain {
 
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
-        let mut all = vec![&mut self.sharpen, &mut self.edges, &mut self.fxaa];
+        let mut all = vec![&mut self.sharpen, &mut self.edges, &mut self.fxaa_mark, &mut self.fxaa];
         all.extend(self.ascii.pipelines());
         all
     }
@@ -161,7 +171,7 @@ impl PostChain {
         last: bool,
     ) -> VkResult<()> {
         let extent = targets.extent;
-        let Targets { ldr_a, ldr_b, output, depth, normal_roughness, .. } = targets;
+        let Targets { ldr_a, ldr_b, output, depth, normal_roughness, edge_mask, .. } = targets;
         let (src, dst, index) = match (source, last) {
             (Source::A, false) => (ldr_a, ldr_b, 0),
             (Source::B, false) => (ldr_b, ldr_a, 1),
@@ -183,18 +193,29 @@ impl PostChain {
             PostEffect::Bloom { .. } => return Err(VkError::Internal("bloom is not an LDR effect".into())),
         };
         let set = self.sets[index];
-        let barriers = [
+        let fxaa = matches!(effect, PostEffect::Fxaa);
+        let mut barriers = vec![
             src.transition(ImageAccess::FragmentSampled),
             depth.transition(ImageAccess::FragmentSampled),
             normal_roughness.transition(ImageAccess::FragmentSampled),
             dst.discard_to(ImageAccess::ColorAttachmentWrite),
         ];
+        if fxaa {
+            barriers.push(edge_mask.discard_to(ImageAccess::DepthAttachmentWrite));
+        }
         cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
         // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
         unsafe {
             ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
         };
-        record_fullscreen(ctx, dst.image.view, extent, pipeline.raw, self.layout.raw, &[frame_set, set]);
+        let sets = [frame_set, set];
+        if fxaa {
+            let (view, mask) = (dst.image.view, edge_mask.image.view);
+            let pipelines = [self.fxaa_mark.raw, self.fxaa.raw];
+            record_fullscreen_marked(ctx, view, mask, extent, pipelines, self.layout.raw, &sets);
+        } else {
+            record_fullscreen(ctx, dst.image.view, extent, pipeline.raw, self.layout.raw, &sets);
+        }
         Ok(())
     }
 }

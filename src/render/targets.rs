@@ -21,6 +21,8 @@ pub const AO_RAW_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Reverse-Z depth: 1 at the near plane, cleared to 0.
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// Two values (0 and 1) in a depth format, for a depth test that picks pixels.
+pub const EDGE_MASK_FORMAT: vk::Format = vk::Format::D16_UNORM;
 /// The final image; sRGB so the hardware encodes on write and readback gives display bytes.
 pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 /// The LDR post chain ping-pongs between two images like the output.
@@ -74,6 +76,9 @@ pub struct Targets {
     pub hdr: Target,
     pub ldr_a: Target,
     pub ldr_b: Target,
+    /// FXAA's edge mask (depth 1 on edge pixels, 0 elsewhere): its second half depth-tests
+    /// against it, so only edges run the search (`post_chain.rs`).
+    pub edge_mask: Target,
     pub output: Target,
     /// The size SSAO samples at (half of `extent` with `half_res`).
     pub ao_extent: vk::Extent2D,
@@ -100,6 +105,7 @@ impl Targets {
             hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color)?,
             ldr_a: Target::new(device, "ldr_a", extent, LDR_FORMAT, color)?,
             ldr_b: Target::new(device, "ldr_b", extent, LDR_FORMAT, color)?,
+            edge_mask: Target::new(device, "edge_mask", extent, EDGE_MASK_FORMAT, U::DEPTH_STENCIL_ATTACHMENT)?,
             // Sampled by the present fallback (a draw where a blit is not allowed); TRANSFER_DST:
             // the workbench's A/B split copies the other side's columns over it.
             output: Target::new(
@@ -130,9 +136,12 @@ impl Targets {
             hdr,
             ldr_a,
             ldr_b,
+            edge_mask,
             output,
         } = self;
-        for target in [albedo_metallic, normal_roughness, emissive_ao, depth, ao_raw, ao, hdr, ldr_a, ldr_b, output] {
+        let all =
+            [albedo_metallic, normal_roughness, emissive_ao, depth, ao_raw, ao, hdr, ldr_a, ldr_b, edge_mask, output];
+        for target in all {
             target.access = ImageAccess::Undefined;
         }
     }
