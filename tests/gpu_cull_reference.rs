@@ -57,7 +57,13 @@ fn random_scene(r: &mut Renderer, seed: u64) -> VkResult<RenderScene> {
             scale.x = -scale.x;
         }
         let world = Mat4::from_scale_rotation_translation(scale, Quat::from_axis_angle(axis, rng.range(0.0, 6.0)), p);
-        objects.push(DrawObject { mesh: meshes[i % 3], world, material: materials[i % 2], index_range: None });
+        objects.push(DrawObject {
+            mesh: meshes[i % 3],
+            world,
+            material: materials[i % 2],
+            index_range: None,
+            cast_shadows: true,
+        });
     }
     let eye = Vec3::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
     let target = eye + Vec3::new(rng.range(-1.0, 1.0), rng.range(-0.5, 0.5), rng.range(-1.0, 1.0));
@@ -80,7 +86,7 @@ fn adversarial_scene(r: &mut Renderer) -> VkResult<RenderScene> {
             Quat::IDENTITY,
             (min + max) * 0.5,
         );
-        DrawObject { mesh: cube, world, material: m, index_range: None }
+        DrawObject { mesh: cube, world, material: m, index_range: None, cast_shadows: true }
     };
     let mut objects = vec![
         boxed([-1.0, -1.0, -11.0], [1.0, 1.0, -9.0]),

@@ -20,7 +20,7 @@ fn crowd(renderer: &mut Renderer) -> VkResult<RenderScene> {
             let (mesh, material) = if (i + j) % 2 == 0 { (cube, warm) } else { (sphere, cool) };
             let world =
                 Mat4::from_scale_rotation_translation(Vec3::splat(1.5), Quat::from_rotation_y((i * j) as f32), p);
-            objects.push(DrawObject { mesh, world, material, index_range: None });
+            objects.push(DrawObject { mesh, world, material, index_range: None, cast_shadows: true });
         }
     }
     // Straddling the near plane (0.1) right in front of the camera.
@@ -29,6 +29,7 @@ fn crowd(renderer: &mut Renderer) -> VkResult<RenderScene> {
         world: Mat4::from_translation(Vec3::new(0.6, 0.0, -0.1)),
         material: warm,
         index_range: None,
+        cast_shadows: true,
     });
     // A huge box with the camera inside it: seen from within (its back faces are culled), it must
     // still pass the frustum test.
@@ -37,6 +38,7 @@ fn crowd(renderer: &mut Renderer) -> VkResult<RenderScene> {
         world: Mat4::from_scale(Vec3::splat(500.0)),
         material: cool,
         index_range: None,
+        cast_shadows: true,
     });
     Ok(RenderScene {
         camera: CameraView::look_at(Vec3::new(0.2, 0.5, 0.3), Vec3::new(0.0, 0.0, -10.0), 50.0),

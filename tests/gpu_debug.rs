@@ -17,7 +17,7 @@ const H: u32 = 120;
 fn object(r: &mut Renderer, mesh: &MeshData, world: Mat4, m: &Material) -> VkResult<DrawObject> {
     let mesh = r.add_mesh(mesh)?;
     let material = r.add_material("test", m)?;
-    Ok(DrawObject { mesh, world, material, index_range: None })
+    Ok(DrawObject { mesh, world, material, index_range: None, cast_shadows: true })
 }
 
 fn builtin(name: &str) -> MeshData {

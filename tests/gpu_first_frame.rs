@@ -22,6 +22,7 @@ fn sphere_scene(renderer: &mut piazza::render::Renderer) -> piazza::vk::VkResult
             world: Mat4::from_translation(SPHERE_AT) * Mat4::from_scale(Vec3::splat(1.5)),
             material: grey,
             index_range: None,
+            cast_shadows: true,
         }],
         lights: vec![Light::directional(Vec3::new(-1.0, 0.0, 0.0), Vec3::ONE, 3.0)],
         ambient: Vec3::splat(0.02),

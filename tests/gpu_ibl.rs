@@ -22,7 +22,7 @@ fn sphere(renderer: &mut Renderer, centre: Vec3, radius: f32, material: &Materia
     let mesh = renderer.add_mesh(&builtin_mesh("sphere").unwrap())?;
     let material = renderer.add_material("test", material)?;
     let world = Mat4::from_translation(centre) * Mat4::from_scale(Vec3::splat(2.0 * radius));
-    Ok(DrawObject { mesh, world, material, index_range: None })
+    Ok(DrawObject { mesh, world, material, index_range: None, cast_shadows: true })
 }
 
 fn lit_by(id: EnvironmentId) -> Option<SceneEnvironment> {

@@ -14,7 +14,7 @@ const H: u32 = 128;
 fn object(renderer: &mut Renderer, mesh: &str, world: Mat4, material: &Material) -> VkResult<DrawObject> {
     let mesh = renderer.add_mesh(&builtin_mesh(mesh).unwrap())?;
     let material = renderer.add_material("test", material)?;
-    Ok(DrawObject { mesh, world, material, index_range: None })
+    Ok(DrawObject { mesh, world, material, index_range: None, cast_shadows: true })
 }
 
 fn scene(camera: CameraView, objects: Vec<DrawObject>, lights: Vec<Light>) -> RenderScene {

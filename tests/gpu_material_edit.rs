@@ -33,8 +33,8 @@ fn scene(r: &mut Renderer, left: &Material) -> VkResult<(RenderScene, MaterialId
     let scene = RenderScene {
         camera: CameraView::look_at(Vec3::new(0.0, 0.5, 4.0), Vec3::ZERO, 45.0),
         objects: vec![
-            DrawObject { mesh, world: at(-1.0), material: edited, index_range: None },
-            DrawObject { mesh, world: at(1.0), material: other, index_range: None },
+            DrawObject { mesh, world: at(-1.0), material: edited, index_range: None, cast_shadows: true },
+            DrawObject { mesh, world: at(1.0), material: other, index_range: None, cast_shadows: true },
         ],
         lights: vec![Light::directional(Vec3::new(-0.4, -1.0, -0.6), Vec3::ONE, 3.0)],
         ambient: Vec3::splat(0.2),

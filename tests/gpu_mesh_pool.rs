@@ -25,7 +25,7 @@ fn three(r: &mut Renderer) -> VkResult<RenderScene> {
     for (i, name) in ["cube", "sphere", "torus"].into_iter().enumerate() {
         let mesh = r.add_mesh(&builtin_mesh(name).unwrap())?;
         let world = Mat4::from_translation(Vec3::new(i as f32 * 2.0 - 2.0, 0.0, 0.0));
-        objects.push(DrawObject { mesh, world, material, index_range: None });
+        objects.push(DrawObject { mesh, world, material, index_range: None, cast_shadows: true });
     }
     Ok(scene_of(objects))
 }

@@ -18,7 +18,7 @@ const H: u32 = 90;
 /// A box from `min` to `max` (the unit cube scaled).
 fn boxed(mesh: piazza::render::MeshId, material: piazza::render::MaterialId, min: Vec3, max: Vec3) -> DrawObject {
     let world = Mat4::from_scale_rotation_translation(max - min, Quat::IDENTITY, (min + max) * 0.5);
-    DrawObject { mesh, world, material, index_range: None }
+    DrawObject { mesh, world, material, index_range: None, cast_shadows: true }
 }
 
 fn scene(camera_x: f32, objects: Vec<DrawObject>) -> RenderScene {

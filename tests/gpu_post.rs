@@ -12,7 +12,7 @@ use piazza::vk::VkResult;
 fn object(r: &mut Renderer, mesh: &str, world: Mat4, m: &Material) -> VkResult<DrawObject> {
     let mesh = r.add_mesh(&builtin_mesh(mesh).unwrap())?;
     let material = r.add_material("test", m)?;
-    Ok(DrawObject { mesh, world, material, index_range: None })
+    Ok(DrawObject { mesh, world, material, index_range: None, cast_shadows: true })
 }
 
 fn unlit(color: Vec3) -> Material {

@@ -22,7 +22,13 @@ const NEAR: f32 = 0.1; // CameraView::look_at's near plane
 fn scene(r: &mut Renderer, view: Option<DebugView>) -> VkResult<RenderScene> {
     let mesh = r.add_mesh(&builtin_mesh("plane").unwrap())?;
     let material = r.add_material("floor", &Material::plain(Vec3::splat(0.5), 0.8, 0.0))?;
-    let floor = DrawObject { mesh, world: Mat4::from_scale(Vec3::splat(120.0)), material, index_range: None };
+    let floor = DrawObject {
+        mesh,
+        world: Mat4::from_scale(Vec3::splat(120.0)),
+        material,
+        index_range: None,
+        cast_shadows: true,
+    };
     let mut sun = Light::directional(Vec3::new(-0.3, -1.0, -0.4), Vec3::ONE, 2.0);
     sun.shadows = true;
     Ok(RenderScene {

@@ -26,7 +26,7 @@ fn scene(r: &mut Renderer) -> VkResult<RenderScene> {
     let grey = r.add_material("grey", &Material::plain(Vec3::splat(0.7), 0.8, 0.0))?;
     let plane = r.add_mesh(&builtin_mesh("plane").unwrap())?;
     let cube = r.add_mesh(&builtin_mesh("cube").unwrap())?;
-    let object = |mesh, world| DrawObject { mesh, world, material: grey, index_range: None };
+    let object = |mesh, world| DrawObject { mesh, world, material: grey, index_range: None, cast_shadows: true };
     Ok(RenderScene {
         camera: CameraView::look_at(Vec3::new(0.0, 1.6, 3.0), Vec3::new(0.0, 0.3, 0.0), 50.0),
         objects: vec![

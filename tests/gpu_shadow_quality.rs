@@ -15,7 +15,7 @@ use piazza::vk::VkResult;
 fn object(r: &mut Renderer, mesh: &str, world: Mat4) -> VkResult<DrawObject> {
     let mesh = r.add_mesh(&builtin_mesh(mesh).unwrap())?;
     let material = r.add_material("grey", &Material::plain(Vec3::splat(0.7), 0.9, 0.0))?;
-    Ok(DrawObject { mesh, world, material, index_range: None })
+    Ok(DrawObject { mesh, world, material, index_range: None, cast_shadows: true })
 }
 
 fn shadowed(mut light: Light) -> Light {

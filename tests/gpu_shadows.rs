@@ -12,7 +12,7 @@ use piazza::vk::VkResult;
 fn object(r: &mut Renderer, mesh: &str, world: Mat4, m: &Material) -> VkResult<DrawObject> {
     let mesh = r.add_mesh(&builtin_mesh(mesh).unwrap())?;
     let material = r.add_material("test", m)?;
-    Ok(DrawObject { mesh, world, material, index_range: None })
+    Ok(DrawObject { mesh, world, material, index_range: None, cast_shadows: true })
 }
 
 fn grey() -> Material {
@@ -272,4 +272,86 @@ fn a_grazing_sun_leaves_open_floor_free_of_acne() {
     let variance = patch.iter().map(|v| (v - mean).powi(2)).sum::<f32>() / patch.len() as f32;
     assert!(mean > 0.05, "the patch is lit: {mean}");
     assert!(variance.sqrt() < 0.02 * mean.max(1e-3) + 1e-3, "acne: mean {mean}, std {}", variance.sqrt());
+}
+
+// Casters are drawn into shadow maps with the faces their materials draw, through their own
+// winding, or not at all with `cast_shadows` false; both culling paths, and every light kind
+// whose views differ in handedness (a point light's cube faces are rendered mirrored). A closed
+// box mirrored by a negative scale shadows the floor exactly as the plain box does (its far
+// faces never reached the map); a box that does not cast leaves the floor as lit as with no box
+// at all; a single-sided sheet whose front faces point away from the light casts nothing, and
+// the same sheet two-sided casts.
+#[test]
+fn casters_cast_with_the_faces_their_materials_draw_or_not_at_all() {
+    use piazza::render::gpu_cull::CullingMode;
+    let gpu = GpuTest::new();
+    let lights = [
+        ("directional", Light::directional(Vec3::new(-1.0, -1.0, 0.0), Vec3::ONE, 3.0)),
+        ("point", Light::point(Vec3::new(1.2, 2.5, 0.0), 20.0, Vec3::ONE, 30.0)),
+    ];
+    let box_at = |sx: f32, x: f32| {
+        Mat4::from_scale_rotation_translation(Vec3::new(sx, 2.0, 0.5), Default::default(), Vec3::new(x, 1.0, 0.0))
+    };
+    // A sheet at y = 1 over the floor, facing down (away from the light).
+    let centre = Vec3::new(0.0, 1.0, 0.0);
+    let sheet = Mat4::from_translation(centre)
+        * Mat4::from_rotation_x(180f32.to_radians())
+        * Mat4::from_scale(Vec3::splat(0.5));
+    for mode in [CullingMode::Gpu, CullingMode::Cpu] {
+        for (name, light) in lights {
+            // The second object: its world, whether it casts, and its material's culling.
+            let render = |world: Mat4, casts: bool, mesh: &str, cull: Cull| {
+                gpu.render(128, 128, |r| {
+                    r.set_culling_mode(mode);
+                    let mut scene = tall_box(r, light)?;
+                    let mut m = grey();
+                    m.cull = cull;
+                    scene.objects[1] = object(r, mesh, world, &m)?;
+                    scene.objects[1].cast_shadows = casts;
+                    Ok(scene)
+                })
+            };
+            let probe = |frame: &mut Rendered, p: Vec3| {
+                let img = frame.linear("hdr");
+                lum_at(frame, &img, p)
+            };
+            let shadow_at = Vec3::new(-0.9, 0.0, 0.0);
+            // Where the light through the sheet's centre meets the floor.
+            let hit = match light.kind {
+                LightKind::Directional => centre + light.direction / -light.direction.y * centre.y,
+                _ => light.position + (centre - light.position) * (light.position.y / (light.position.y - centre.y)),
+            };
+            // No second object near: the box far outside the light's reach and the view.
+            let mut open = render(box_at(0.5, 500.0), true, "cube", Cull::Back);
+            let (open_box, open_sheet) = (probe(&mut open, shadow_at), probe(&mut open, hit));
+            let mut plain = render(box_at(0.5, 0.0), true, "cube", Cull::Back);
+            let mut mirrored = render(box_at(-0.5, 0.0), true, "cube", Cull::Back);
+            let mut no_caster = render(box_at(0.5, 0.0), false, "cube", Cull::Back);
+            let mut single = render(sheet, true, "plane", Cull::Back);
+            let mut double = render(sheet, true, "plane", Cull::None);
+            let (shadow, uncast) = (probe(&mut plain, shadow_at), probe(&mut no_caster, shadow_at));
+            let (one_sided, two_sided) = (probe(&mut single, hit), probe(&mut double, hit));
+            let what = format!("{name}, {mode:?} culling");
+            println!(
+                "{what}: open floor {open_box:.4} / {open_sheet:.4}; box {shadow:.4}, non-caster {uncast:.4}; \
+                 sheet one-sided {one_sided:.4}, two-sided {two_sided:.4}"
+            );
+            assert!(open_box > 5.0 * shadow, "{what}: the box shadows the floor ({shadow} against {open_box})");
+            let (a, b) = (plain.linear("hdr"), mirrored.linear("hdr"));
+            let worst = a.texels.iter().zip(&b.texels).map(|(a, b)| (*a - *b).abs().max_element()).fold(0.0, f32::max);
+            assert!(worst < 1e-4, "{what}: the mirrored box changed the image by {worst}");
+            assert!(
+                (uncast - open_box).abs() < 0.02 * open_box,
+                "{what}: a non-caster shadows ({uncast} against {open_box})"
+            );
+            assert!(
+                (one_sided - open_sheet).abs() < 0.02 * open_sheet,
+                "{what}: a sheet facing away casts ({one_sided} against {open_sheet})"
+            );
+            assert!(
+                open_sheet > 5.0 * two_sided,
+                "{what}: the two-sided sheet casts ({two_sided} against {open_sheet})"
+            );
+        }
+    }
 }

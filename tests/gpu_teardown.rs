@@ -51,6 +51,7 @@ fn a_frame_of_ten_thousand_objects_and_a_thousand_lights_renders_cleanly() {
                     world: Mat4::from_translation(p),
                     material: grey,
                     index_range: None,
+                    cast_shadows: true,
                 });
             }
         }

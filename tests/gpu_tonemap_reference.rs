@@ -148,7 +148,7 @@ fn render(gpu: &GpuTest, op: TonemapOperator, inputs: &[[f64; 3]]) -> Vec<[u8; 3
                 Quat::from_rotation_x(90f32.to_radians()),
                 Vec3::new(i as f32 - (n as f32 - 1.0) / 2.0, 0.0, 0.0),
             );
-            objects.push(DrawObject { mesh: plane, world, material, index_range: None });
+            objects.push(DrawObject { mesh: plane, world, material, index_range: None, cast_shadows: true });
         }
         let camera = CameraView {
             world: Mat4::from_translation(Vec3::new(0.0, 0.0, 10.0)),

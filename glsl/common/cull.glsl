@@ -12,13 +12,13 @@
 // read back for the debug view): CULL_STATUS_* (src/shaders/constants.rs).
 #define BINDING_CULL_VISIBILITY 6
 #define CULL_GROUP_SIZE 64
-// An object in no camera bucket (blended: the forward pass sorts those on the CPU).
-#define CULL_NO_BUCKET 0xFFFFFFFFu
+// CULL_NO_BUCKET (an object in no camera bucket: blended, sorted on the CPU), CULL_BUCKET_MASK,
+// CULL_SHADOW_FACES_SHIFT and SHADOW_FACES_* come from src/shaders/constants.rs.
 
 struct CullObject {
     vec4 local_center;      // the mesh's local box: centre and half extent (x < 0: empty)
     vec4 local_extent;
-    uvec4 draw;             // x first index in the mesh pool, y index count, z vertex offset (int bits), w camera bucket
+    uvec4 draw;             // x first index in the mesh pool, y index count, z vertex offset (int bits), w camera bucket | shadow faces << CULL_SHADOW_FACES_SHIFT
 };
 
 struct CullView {

@@ -44,8 +44,13 @@ void main() {
     for (uint v = 0u; v < push.view_count; v++) {
         CullView view = views[v];
         bool camera = view.params.y != 0u;
-        if (camera && o.draw.w == CULL_NO_BUCKET) {
+        uint camera_bucket = o.draw.w & CULL_BUCKET_MASK;
+        uint faces = o.draw.w >> CULL_SHADOW_FACES_SHIFT;
+        if (camera && camera_bucket == CULL_NO_BUCKET) {
             continue; // blended: the forward pass sorts it on the CPU
+        }
+        if (!camera && faces == SHADOW_FACES_NONE) {
+            continue; // casts no shadow
         }
         if (camera && push.occlusion != 0u && visible_last[i] != CULL_STATUS_VISIBLE) {
             continue; // hidden last frame: the late pass decides
@@ -60,7 +65,8 @@ void main() {
         if (!visible) {
             continue;
         }
-        uint bucket = view.params.x + (camera ? o.draw.w : 0u);
+        // A shadow view's buckets: one per casting class, each drawn with its face culling.
+        uint bucket = view.params.x + (camera ? camera_bucket : faces - SHADOW_FACES_BOTH);
         uint slot = atomicAdd(counts[bucket], 1u);
         CullBucket b = buckets[bucket];
         if (slot < b.capacity) {

@@ -81,7 +81,8 @@ void main() {
         return;
     }
     CullObject o = objects[i];
-    if (o.local_extent.x < 0.0 || o.draw.w == CULL_NO_BUCKET) {
+    uint camera_bucket = o.draw.w & CULL_BUCKET_MASK;
+    if (o.local_extent.x < 0.0 || camera_bucket == CULL_NO_BUCKET) {
         return; // no mesh, or blended (sorted on the CPU): not the camera's to test
     }
     vec3 lo, hi;
@@ -104,7 +105,7 @@ void main() {
     if (!visible || drawn_early) {
         return;
     }
-    uint bucket = push.late_base + o.draw.w;
+    uint bucket = push.late_base + camera_bucket;
     uint slot = atomicAdd(counts[bucket], 1u);
     CullBucket b = buckets[bucket];
     if (slot < b.capacity) {

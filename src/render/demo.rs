@@ -54,6 +54,7 @@ pub fn demo_scene_at(m: &DemoMeshes, time: f32) -> RenderScene {
                 world: Mat4::from_scale(Vec3::new(12.0, 1.0, 12.0)),
                 material: m.ground,
                 index_range: None,
+                cast_shadows: true,
             },
             DrawObject {
                 mesh: m.sphere,
@@ -64,12 +65,14 @@ pub fn demo_scene_at(m: &DemoMeshes, time: f32) -> RenderScene {
                 ),
                 material: m.red,
                 index_range: None,
+                cast_shadows: true,
             },
             DrawObject {
                 mesh: m.cube,
                 world: Mat4::from_scale_rotation_translation(Vec3::splat(1.2), spin, Vec3::new(1.3, 0.6, -0.4)),
                 material: m.gold,
                 index_range: None,
+                cast_shadows: true,
             },
         ],
         // A low sun from the right and behind the camera, and a warm point light between them.

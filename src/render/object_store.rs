@@ -10,7 +10,6 @@
 
 use super::cull::AabbSoa;
 use super::cull_buckets::CullBuckets;
-use super::gpu_cull::NO_BUCKET;
 use super::gpu_types::{CullObject, ObjectData};
 use super::materials::Materials;
 use super::mesh_pool::MeshPool;
@@ -108,6 +107,8 @@ impl ObjectStore {
             let object = &scene.objects[i];
             let group = self.buckets.group_of(i, object, materials)?;
             rebucket |= self.buckets.group(i) != Some(group);
+            let faces = self.buckets.shadow_faces_of(i, object, materials)?;
+            self.buckets.set_shadow_faces(i, faces);
             self.objects[i] = *object;
             self.write_object(i, meshes);
         }
@@ -198,13 +199,12 @@ impl ObjectStore {
             (Some(m), None) => (m.first_index, m.index_count, m.vertex_offset),
             (None, _) => (0, 0, 0),
         };
-        let bucket = self.buckets.bucket_of_object.get(i).copied().unwrap_or(NO_BUCKET);
-        c.draw = UVec4::new(first_index, count, vertex_offset as u32, bucket);
+        c.draw = UVec4::new(first_index, count, vertex_offset as u32, self.buckets.draw_word(i));
     }
 
     fn apply_buckets(&mut self) {
-        for (c, &b) in self.cull.iter_mut().zip(&self.buckets.bucket_of_object) {
-            c.draw.w = b;
+        for (i, c) in self.cull.iter_mut().enumerate() {
+            c.draw.w = self.buckets.draw_word(i);
         }
     }
 }
@@ -213,6 +213,7 @@ impl ObjectStore {
 fn same(a: &DrawObject, b: &DrawObject) -> bool {
     a.mesh == b.mesh
         && a.material == b.material
+        && a.cast_shadows == b.cast_shadows
         && a.index_range == b.index_range
         && bytemuck::bytes_of(&a.world) == bytemuck::bytes_of(&b.world)
 }

@@ -222,7 +222,8 @@ impl Passes {
         }
         let culled_on_gpu = gpu_culled.then_some((&*gpu_cull, slot));
         let shadow_draws = ctx.record_pass("shadow", |ctx| {
-            shadow.record(ctx, &prep.shadow_plan, shadow_maps, set, scene, &gpu.objects.boxes, meshes, culled_on_gpu)
+            let casters = (&gpu.objects.boxes, &gpu.objects.buckets.shadow_faces[..]);
+            shadow.record(ctx, &prep.shadow_plan, shadow_maps, set, scene, casters, meshes, culled_on_gpu)
         })?;
         let counters = ctx.record_pass("gbuffer", |ctx| {
             let opaque = if gpu_culled { &[] } else { opaque_draws };

@@ -148,6 +148,8 @@ pub struct DrawObject {
     pub material: MaterialId,
     /// `(first_index, index_count)` of a submesh; `None` draws the whole mesh.
     pub index_range: Option<(u32, u32)>,
+    /// Drawn into shadow maps (the scene's `cast_shadows`), with the faces its material draws.
+    pub cast_shadows: bool,
 }
 
 /// The scene's own light kinds and description (one type for both layers).

@@ -130,6 +130,7 @@ impl SceneGpu {
                 world: d.world,
                 material: self.materials[d.material.index()],
                 index_range: Some((d.first_index, d.index_count)),
+                cast_shadows: d.cast_shadows,
             })
             .collect();
         let lights =

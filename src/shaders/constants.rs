@@ -45,6 +45,24 @@ pub const CULL_STATUS_VISIBLE: u32 = 1;
 pub const CULL_STATUS_OCCLUDED: u32 = 2;
 pub const CULL_STATUS_HIDDEN_NOW: u32 = 3;
 
+/// A `CullObject`'s `draw.w`: its camera bucket in the low bits (`CULL_NO_BUCKET`: none, the
+/// object is blended and sorted on the CPU), and from bit `CULL_SHADOW_FACES_SHIFT` how it is
+/// drawn into shadow maps (`SHADOW_FACES_*`).
+pub const CULL_BUCKET_MASK: u32 = (1 << CULL_SHADOW_FACES_SHIFT) - 1;
+pub const CULL_NO_BUCKET: u32 = CULL_BUCKET_MASK;
+pub const CULL_SHADOW_FACES_SHIFT: u32 = 30;
+
+/// How an object is drawn into shadow maps: not at all (`cast_shadows: false`), both faces (a
+/// two-sided material), or only the triangles wound counter-clockwise or clockwise on screen (the
+/// faces its material draws, after any mirroring transform). Each casting class has its own
+/// bucket in every shadow view, drawn with its face culling.
+pub const SHADOW_FACES_NONE: u32 = 0;
+pub const SHADOW_FACES_BOTH: u32 = 1;
+pub const SHADOW_FACES_CCW: u32 = 2;
+pub const SHADOW_FACES_CW: u32 = 3;
+/// Buckets per shadow view: one per casting class.
+pub const SHADOW_FACE_CLASSES: u32 = 3;
+
 /// A shared constant's value, as GLSL spells it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum GlslValue {
@@ -87,6 +105,14 @@ pub const GLSL_MACROS: &[(&str, GlslValue)] = &[
     ("CULL_STATUS_VISIBLE", GlslValue::Uint(CULL_STATUS_VISIBLE)),
     ("CULL_STATUS_OCCLUDED", GlslValue::Uint(CULL_STATUS_OCCLUDED)),
     ("CULL_STATUS_HIDDEN_NOW", GlslValue::Uint(CULL_STATUS_HIDDEN_NOW)),
+    ("CULL_BUCKET_MASK", GlslValue::Uint(CULL_BUCKET_MASK)),
+    ("CULL_NO_BUCKET", GlslValue::Uint(CULL_NO_BUCKET)),
+    ("CULL_SHADOW_FACES_SHIFT", GlslValue::Uint(CULL_SHADOW_FACES_SHIFT)),
+    ("SHADOW_FACES_NONE", GlslValue::Uint(SHADOW_FACES_NONE)),
+    ("SHADOW_FACES_BOTH", GlslValue::Uint(SHADOW_FACES_BOTH)),
+    ("SHADOW_FACES_CCW", GlslValue::Uint(SHADOW_FACES_CCW)),
+    ("SHADOW_FACES_CW", GlslValue::Uint(SHADOW_FACES_CW)),
+    ("SHADOW_FACE_CLASSES", GlslValue::Uint(SHADOW_FACE_CLASSES)),
 ];
 
 #[cfg(test)]

@@ -87,6 +87,8 @@ pub struct GraphicsPipelineDesc {
     pub premultiplied_alpha: bool,
     /// Front face as dynamic state (core in 1.3), so a mirroring transform can flip it per draw.
     pub dynamic_front_face: bool,
+    /// Cull mode as dynamic state too (core in 1.3): the shadow pass culls per caster class.
+    pub dynamic_cull_mode: bool,
     /// Specialisation constants of the fragment stage: `constant_id` i takes value i (32 bits).
     pub fragment_constants: Vec<u32>,
 }
@@ -112,6 +114,7 @@ impl GraphicsPipelineDesc {
             alpha_blend: false,
             premultiplied_alpha: false,
             dynamic_front_face: false,
+            dynamic_cull_mode: false,
             fragment_constants: Vec::new(),
         }
     }
@@ -264,6 +267,9 @@ fn create_graphics(
     let blend_attachments = vec![blend_attachment; desc.color_formats.len()];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
     let mut dynamic_states = vec![vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    if desc.dynamic_cull_mode {
+        dynamic_states.push(vk::DynamicState::CULL_MODE);
+    }
     if desc.dynamic_front_face {
         dynamic_states.push(vk::DynamicState::FRONT_FACE);
     }

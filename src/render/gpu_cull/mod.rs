@@ -41,6 +41,7 @@ use super::cull::Frustum;
 use super::gpu_types::{CullBucket, CullView, DrawCommand, ShadowView};
 use super::object_store::ObjectStore;
 use crate::shaders;
+use crate::shaders::constants::SHADOW_FACE_CLASSES;
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess};
 use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
@@ -55,7 +56,7 @@ use std::sync::Arc;
 /// Objects per workgroup (`CULL_GROUP_SIZE` in glsl/common/cull.glsl).
 const GROUP_SIZE: u32 = 64;
 /// An object drawn by no camera bucket (`CULL_NO_BUCKET`): blended, sorted on the CPU instead.
-pub const NO_BUCKET: u32 = u32::MAX;
+pub const NO_BUCKET: u32 = crate::shaders::constants::CULL_NO_BUCKET;
 const BINDINGS: [u32; 7] = [0, 1, 2, 3, 4, 5, 6];
 /// The late cull's push constants: the camera's view-projection, then 8 words.
 const LATE_PUSH_BYTES: u32 = 96;
@@ -230,7 +231,8 @@ impl GpuCull {
         self.tested = store.buckets.tested;
         self.camera_buckets.clear();
         self.camera_buckets.extend_from_slice(&store.buckets.camera);
-        // Commands: each camera bucket has room for its objects, each shadow view for all.
+        // Commands: each camera bucket has room for its objects, each shadow view's bucket of a
+        // casting class for the objects of that class.
         self.buckets.clear();
         let mut first = 0u32;
         for &capacity in &store.buckets.sizes {
@@ -238,10 +240,12 @@ impl GpuCull {
             first += capacity;
         }
         for _ in shadow_views {
-            self.buckets.push(CullBucket { first_command: first, capacity: n, ..CullBucket::default() });
-            first = first
-                .checked_add(n)
-                .ok_or_else(|| VkError::Limit { what: "gpu cull".into(), limit: "2^32 draw commands" })?;
+            for &capacity in &store.buckets.shadow_sizes {
+                self.buckets.push(CullBucket { first_command: first, capacity, ..CullBucket::default() });
+                first = first
+                    .checked_add(capacity)
+                    .ok_or_else(|| VkError::Limit { what: "gpu cull".into(), limit: "2^32 draw commands" })?;
+            }
         }
         if occlusion.is_some() {
             // The late buckets: room for each camera bucket's objects again.
@@ -255,10 +259,10 @@ impl GpuCull {
         self.views.clear();
         self.views
             .push(CullView { planes: Frustum::from_view_projection(camera).planes, params: UVec4::new(0, 1, 0, 0) });
-        let shadow_base = self.camera_buckets.len() as u32;
-        for (k, v) in shadow_views.iter().enumerate() {
-            let planes = Frustum::from_view_projection(&v.view_proj).planes;
-            self.views.push(CullView { planes, params: UVec4::new(shadow_base + k as u32, 0, 0, 0) });
+        for k in 0..shadow_views.len() {
+            let planes = Frustum::from_view_projection(&shadow_views[k].view_proj).planes;
+            let first = self.shadow_bucket(k as u32, 0) as u32;
+            self.views.push(CullView { planes, params: UVec4::new(first, 0, 0, 0) });
         }
         self.upload(slot, first as u64, store, models)
     }
@@ -405,9 +409,15 @@ impl GpuCull {
         };
     }
 
-    /// The bucket of shadow view `view` (an index into the frame's shadow views).
-    pub fn shadow_bucket(&self, view: u32) -> usize {
-        self.camera_buckets.len() + view as usize
+    /// The bucket of shadow view `view` (an index into the frame's shadow views) for the casters
+    /// of casting class `class` (`cull_buckets::class_index`: both faces, CCW, CW).
+    pub fn shadow_bucket(&self, view: u32, class: usize) -> usize {
+        self.camera_buckets.len() + view as usize * SHADOW_FACE_CLASSES as usize + class
+    }
+
+    /// The first late camera bucket (occlusion culling's phase 2), after every shadow bucket.
+    pub(super) fn late_base(&self) -> usize {
+        self.shadow_bucket(self.views.len().saturating_sub(1) as u32, 0)
     }
 
     /// Reads `slot`'s counts back once its frame's fence has signalled (`None`: that frame did
@@ -444,8 +454,8 @@ impl GpuCull {
     }
 
     /// For tests: the objects each bucket of `slot`'s last frame drew, per bucket in bucket
-    /// order (camera buckets, with their late buckets' objects after their own, then shadow
-    /// views), read back from the GPU's commands (waits).
+    /// order (camera buckets, with their late buckets' objects after their own, then each shadow
+    /// view's, its casting classes together), read back from the GPU's commands (waits).
     #[doc(hidden)]
     pub fn read_visible(&mut self, slot: usize) -> VkResult<Vec<Vec<u32>>> {
         let device = self.device.clone();
@@ -493,6 +503,9 @@ impl GpuCull {
                 early.extend(late);
             }
         }
+        // Each shadow view's casting classes as one list.
+        let shadow = per_bucket.split_off(camera);
+        per_bucket.extend(shadow.chunks(SHADOW_FACE_CLASSES as usize).map(|classes| classes.concat()));
         Ok(per_bucket)
     }
 }

@@ -31,7 +31,7 @@ impl GpuCull {
             ],
         );
         let (levels, screen) = hiz.levels();
-        let late_base = self.shadow_bucket(0) as u32 + (self.views.len() as u32 - 1);
+        let late_base = self.late_base() as u32;
         let words = [self.objects, self.buckets.len() as u32, late_base, levels];
         let size = [screen.width as f32, screen.height as f32, 0.0, 0.0];
         let mut push = [0u8; LATE_PUSH_BYTES as usize];
@@ -105,7 +105,7 @@ impl GpuCull {
 
     /// The late bucket of camera bucket `index` (drawn by the G-buffer's second phase).
     pub fn late_bucket(&self, index: usize) -> usize {
-        self.shadow_bucket(0) + (self.views.len() - 1) + index
+        self.late_base() + index
     }
 }
 

@@ -13,6 +13,7 @@ use super::pass::PassContext;
 use super::scene_input::{Light, LightKind, RenderScene};
 use super::vertex_layout::mesh_vertex_layout;
 use crate::shaders;
+use crate::shaders::constants::{SHADOW_FACES_BOTH, SHADOW_FACES_CCW, SHADOW_FACES_CW, SHADOW_FACES_NONE};
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
@@ -44,10 +45,38 @@ struct ShadowPush {
     view: u32,
 }
 
-/// Which casters a shadow view draws: the CPU-culled list, or a GPU-culled bucket.
+/// Which casters a shadow view draws: the CPU-culled list (with every object's shadow faces),
+/// or the GPU-culled buckets.
 enum Casters<'a> {
-    Cpu(&'a [u32], &'a RenderScene),
+    Cpu(&'a [u32], &'a RenderScene, &'a [u32]),
     Gpu((&'a GpuCull, usize)),
+}
+
+/// A shadow view's depth target, and whether it is rendered mirrored (a cube face: x flipped,
+/// so a face wound counter-clockwise in the world is clockwise on it).
+#[derive(Clone, Copy)]
+struct ShadowViewTarget {
+    view: vk::ImageView,
+    extent: vk::Extent2D,
+    mirrored: bool,
+}
+
+/// Sets the face culling that draws casters of class `faces` (`SHADOW_FACES_*`) into a view.
+fn set_faces(d: &ash::Device, cmd: vk::CommandBuffer, faces: u32, mirrored: bool) {
+    let ccw = faces == SHADOW_FACES_CCW;
+    let (cull, front) = match faces {
+        SHADOW_FACES_CCW | SHADOW_FACES_CW if ccw != mirrored => {
+            (vk::CullModeFlags::BACK, vk::FrontFace::COUNTER_CLOCKWISE)
+        }
+        SHADOW_FACES_CCW | SHADOW_FACES_CW => (vk::CullModeFlags::BACK, vk::FrontFace::CLOCKWISE),
+        _ => (vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE),
+    };
+    // SAFETY: `cmd` is recording with the shadow pipeline bound, whose cull mode and front face
+    // are dynamic.
+    unsafe {
+        d.cmd_set_cull_mode(cmd, cull);
+        d.cmd_set_front_face(cmd, front);
+    }
 }
 
 pub struct ShadowPass {
@@ -70,8 +99,10 @@ impl ShadowPass {
         desc.depth_format = Some(SHADOW_FORMAT);
         desc.depth_test = true;
         desc.depth_write = true;
-        // Both faces: cube faces are rendered mirrored, and thin casters close their own gaps.
-        desc.cull_mode = vk::CullModeFlags::NONE;
+        // Each caster with the faces its material draws (`cull_buckets::shadow_faces`), set per
+        // casting class: half the triangles of a closed mesh, the same map.
+        desc.dynamic_cull_mode = true;
+        desc.dynamic_front_face = true;
         let pipeline = Pipeline::graphics(device, &layout, &desc)?;
         Ok(ShadowPass { pipeline, layout, visible: Vec::new() })
     }
@@ -82,8 +113,9 @@ impl ShadowPass {
     }
 
     /// Renders every view of `plan` into `maps`, leaving them ready to sample; returns the
-    /// caster draws recorded (with `gpu`, each view draws its GPU-culled bucket of that frame
-    /// slot and the count arrives with the frame's read-back: 0 here).
+    /// caster draws recorded (with `gpu`, each view draws its GPU-culled buckets of that frame
+    /// slot and the count arrives with the frame's read-back: 0 here). `faces` is each object's
+    /// `SHADOW_FACES_*` (non-casters are skipped).
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
@@ -92,7 +124,7 @@ impl ShadowPass {
         maps: &mut ShadowMaps,
         frame_set: vk::DescriptorSet,
         scene: &RenderScene,
-        boxes: &AabbSoa,
+        (boxes, faces): (&AabbSoa, &[u32]),
         meshes: &MeshPool,
         gpu: Option<(&GpuCull, usize)>,
     ) -> VkResult<u32> {
@@ -116,17 +148,21 @@ impl ShadowPass {
                         ShadowTarget::Layer(l) => maps.layer_views[l as usize],
                         ShadowTarget::CubeFace { cube, face } => maps.face_views[(cube * 6 + face) as usize],
                     };
+                    // Cube faces are rendered with x flipped (views::point_face_view_projs).
+                    let mirrored = matches!(render.target, ShadowTarget::CubeFace { .. });
                     if gpu.is_none() {
                         let view_proj = plan.views[render.view as usize].view_proj;
                         Frustum::from_view_projection(&view_proj).visible_indices(boxes, &mut self.visible);
+                        self.visible.retain(|&i| faces.get(i as usize).is_some_and(|&f| f != SHADOW_FACES_NONE));
                     }
                     let (visible, pass) = (&self.visible, &*self);
                     let record = |ctx: &mut PassContext| {
                         let casters = match gpu {
                             Some(cull) => Casters::Gpu(cull),
-                            None => Casters::Cpu(visible, scene),
+                            None => Casters::Cpu(visible, scene, faces),
                         };
-                        pass.record_view(ctx, view, extent, frame_set, render.view, casters, meshes);
+                        let target = ShadowViewTarget { view, extent, mirrored };
+                        pass.record_view(ctx, target, frame_set, render.view, casters, meshes);
                         Ok(if gpu.is_some() { 0 } else { visible.len() as u32 })
                     };
                     draws += match &render.part {
@@ -152,20 +188,19 @@ impl ShadowPass {
         Ok(draws)
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn record_view(
         &self,
         ctx: &PassContext,
-        target: vk::ImageView,
-        extent: vk::Extent2D,
+        target: ShadowViewTarget,
         frame_set: vk::DescriptorSet,
         view: u32,
         casters: Casters,
         meshes: &MeshPool,
     ) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let extent = target.extent;
         let depth = vk::RenderingAttachmentInfo::default()
-            .image_view(target)
+            .image_view(target.view)
             .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
             .load_op(vk::AttachmentLoadOp::CLEAR)
             .store_op(vk::AttachmentStoreOp::STORE)
@@ -184,21 +219,31 @@ impl ShadowPass {
         }
         super::pass::set_viewport(ctx.device, cmd, extent);
         meshes.bind(d, cmd);
-        let (visible, scene) = match casters {
+        let visible = match casters {
             Casters::Gpu((cull, slot)) => {
                 let push = ShadowPush { object: 0, view };
                 // SAFETY: `cmd` is recording inside this view's rendering with the shadow pipeline bound.
                 unsafe { d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
-                cull.draw_bucket(ctx.device, cmd, slot, cull.shadow_bucket(view));
+                for (class, faces) in [SHADOW_FACES_BOTH, SHADOW_FACES_CCW, SHADOW_FACES_CW].into_iter().enumerate() {
+                    set_faces(d, cmd, faces, target.mirrored);
+                    cull.draw_bucket(ctx.device, cmd, slot, cull.shadow_bucket(view, class));
+                }
                 // SAFETY: `cmd` is recording inside the rendering begun for this view.
                 unsafe { d.cmd_end_rendering(cmd) };
                 return;
             }
-            Casters::Cpu(visible, scene) => (visible, scene),
+            Casters::Cpu(visible, scene, faces) => (visible, scene, faces),
         };
+        let (visible, scene, faces) = visible;
+        let mut bound = None;
         for &i in visible {
             let object = &scene.objects[i as usize];
             let Some(mesh) = meshes.get(object.mesh) else { continue };
+            let f = faces.get(i as usize).copied().unwrap_or(SHADOW_FACES_NONE);
+            if bound != Some(f) {
+                set_faces(d, cmd, f, target.mirrored);
+                bound = Some(f);
+            }
             let (first, count) = match object.index_range {
                 Some((first, count)) => (first, count),
                 None => (0, mesh.index_count),
