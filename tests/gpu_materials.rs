@@ -33,19 +33,7 @@ fn floor_scene(dir: &Path, aniso: u32) -> PathBuf {
 /// The mean luminance step between neighbouring albedo texels over a band of rows: the detail
 /// (grout lines) left in the far floor.
 fn band_detail(gpu: &GpuTest, scene: &Path, rows: std::ops::Range<u32>) -> f32 {
-    let mut assets = Assets::new();
-    let scene = Scene::load(scene, &mut assets).unwrap_or_else(|e| panic!("{e}"));
-    let mut rendered = gpu.render(320, 180, |r| {
-        let uploaded = SceneGpu::upload(r, &assets, &scene)?;
-        Ok(uploaded.frame(&scene, &assets))
-    });
-    let image = rendered.linear("albedo_metallic");
-    let l = |x: u32, y: u32| luminance(image.at(x, y));
-    let steps: Vec<f32> = rows
-        .flat_map(|y| (0..319).map(move |x| (x, y)))
-        .map(|(x, y)| (l(x + 1, y) - l(x, y)).abs() + (l(x, y + 1) - l(x, y)).abs())
-        .collect();
-    steps.iter().sum::<f32>() / steps.len() as f32
+    detail(&albedo(gpu, scene, AnisotropicFilter::Auto), rows)
 }
 
 #[test]

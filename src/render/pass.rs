@@ -109,11 +109,7 @@ pub fn record_fullscreen(
     sets: &[vk::DescriptorSet],
 ) {
     let color = written_color(target, vk::AttachmentLoadOp::DONT_CARE);
-    let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-        .layer_count(1)
-        .color_attachments(std::slice::from_ref(&color));
-    draw_fullscreen(ctx, &rendering, extent, &[pipeline], layout, sets);
+    draw_fullscreen(ctx, extent, (color, None), &[pipeline], layout, sets);
 }
 
 /// Like [`record_fullscreen`], but only where geometry was drawn: `target` is cleared to `clear`
@@ -136,13 +132,7 @@ pub fn record_fullscreen_on_geometry(
 ) {
     let color = written_color(target, vk::AttachmentLoadOp::CLEAR)
         .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } });
-    let depth = read_only_depth(depth);
-    let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-        .layer_count(1)
-        .color_attachments(std::slice::from_ref(&color))
-        .depth_attachment(&depth);
-    draw_fullscreen(ctx, &rendering, extent, &[pipeline], layout, sets);
+    draw_fullscreen(ctx, extent, (color, Some(read_only_depth(depth))), &[pipeline], layout, sets);
 }
 
 /// Two full-screen triangles into `target` in one rendering: `geometry` where geometry was drawn
@@ -160,13 +150,7 @@ pub fn record_fullscreen_split_by_depth(
     sets: &[vk::DescriptorSet],
 ) {
     let color = written_color(target, vk::AttachmentLoadOp::DONT_CARE);
-    let depth = read_only_depth(depth);
-    let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-        .layer_count(1)
-        .color_attachments(std::slice::from_ref(&color))
-        .depth_attachment(&depth);
-    draw_fullscreen(ctx, &rendering, extent, &[geometry, sky], layout, sets);
+    draw_fullscreen(ctx, extent, (color, Some(read_only_depth(depth))), &[geometry, sky], layout, sets);
 }
 
 /// Two full-screen triangles into `target` in one rendering, with `mask` (a depth image) as
@@ -192,12 +176,7 @@ pub fn record_fullscreen_marked(
         .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
         .load_op(vk::AttachmentLoadOp::DONT_CARE)
         .store_op(vk::AttachmentStoreOp::DONT_CARE);
-    let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
-        .layer_count(1)
-        .color_attachments(std::slice::from_ref(&color))
-        .depth_attachment(&mask);
-    draw_fullscreen(ctx, &rendering, extent, &[mark, marked], layout, sets);
+    draw_fullscreen(ctx, extent, (color, Some(mask)), &[mark, marked], layout, sets);
 }
 
 /// A colour attachment every pixel of which the pass writes (`load`: DONT_CARE or CLEAR).
@@ -219,20 +198,28 @@ fn read_only_depth(depth: vk::ImageView) -> vk::RenderingAttachmentInfo<'static>
         .store_op(vk::AttachmentStoreOp::NONE)
 }
 
-/// One full-screen triangle per pipeline, in order, inside one rendering, with `sets` bound.
+/// One full-screen triangle per pipeline, in order, inside one rendering of `extent` into the
+/// (colour, depth) attachments, with `sets` bound.
 fn draw_fullscreen(
     ctx: &PassContext,
-    rendering: &vk::RenderingInfo,
     extent: vk::Extent2D,
+    (color, depth): (vk::RenderingAttachmentInfo, Option<vk::RenderingAttachmentInfo>),
     pipelines: &[vk::Pipeline],
     layout: vk::PipelineLayout,
     sets: &[vk::DescriptorSet],
 ) {
+    let mut rendering = vk::RenderingInfo::default()
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
+        .layer_count(1)
+        .color_attachments(std::slice::from_ref(&color));
+    if let Some(depth) = depth.as_ref() {
+        rendering = rendering.depth_attachment(depth);
+    }
     let (d, cmd) = (&ctx.device.raw, ctx.cmd);
     // SAFETY: `cmd` is recording; the caller transitioned the attachments to the layouts the
     // rendering names and every image the sets name to a readable layout.
     unsafe {
-        d.cmd_begin_rendering(cmd, rendering);
+        d.cmd_begin_rendering(cmd, &rendering);
         d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, sets, &[]);
     }
     set_viewport(ctx.device, cmd, extent);

@@ -259,8 +259,8 @@ impl GpuCull {
         self.views.clear();
         self.views
             .push(CullView { planes: Frustum::from_view_projection(camera).planes, params: UVec4::new(0, 1, 0, 0) });
-        for k in 0..shadow_views.len() {
-            let planes = Frustum::from_view_projection(&shadow_views[k].view_proj).planes;
+        for (k, view) in shadow_views.iter().enumerate() {
+            let planes = Frustum::from_view_projection(&view.view_proj).planes;
             let first = self.shadow_bucket(k as u32, 0) as u32;
             self.views.push(CullView { planes, params: UVec4::new(first, 0, 0, 0) });
         }
