@@ -63,12 +63,15 @@ struct ShadowViewTarget {
 
 /// Sets the face culling that draws casters of class `faces` (`SHADOW_FACES_*`) into a view.
 fn set_faces(d: &ash::Device, cmd: vk::CommandBuffer, faces: u32, mirrored: bool) {
-    let ccw = faces == SHADOW_FACES_CCW;
     let (cull, front) = match faces {
-        SHADOW_FACES_CCW | SHADOW_FACES_CW if ccw != mirrored => {
-            (vk::CullModeFlags::BACK, vk::FrontFace::COUNTER_CLOCKWISE)
+        SHADOW_FACES_CCW | SHADOW_FACES_CW => {
+            // A mirrored view turns every triangle's winding over.
+            let keep_ccw = (faces == SHADOW_FACES_CCW) != mirrored;
+            (
+                vk::CullModeFlags::BACK,
+                if keep_ccw { vk::FrontFace::COUNTER_CLOCKWISE } else { vk::FrontFace::CLOCKWISE },
+            )
         }
-        SHADOW_FACES_CCW | SHADOW_FACES_CW => (vk::CullModeFlags::BACK, vk::FrontFace::CLOCKWISE),
         _ => (vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE),
     };
     // SAFETY: `cmd` is recording with the shadow pipeline bound, whose cull mode and front face
@@ -219,7 +222,7 @@ impl ShadowPass {
         }
         super::pass::set_viewport(ctx.device, cmd, extent);
         meshes.bind(d, cmd);
-        let visible = match casters {
+        let (visible, scene, faces) = match casters {
             Casters::Gpu((cull, slot)) => {
                 let push = ShadowPush { object: 0, view };
                 // SAFETY: `cmd` is recording inside this view's rendering with the shadow pipeline bound.
@@ -234,7 +237,6 @@ impl ShadowPass {
             }
             Casters::Cpu(visible, scene, faces) => (visible, scene, faces),
         };
-        let (visible, scene, faces) = visible;
         let mut bound = None;
         for &i in visible {
             let object = &scene.objects[i as usize];
