@@ -18,18 +18,13 @@ layout(constant_id = 0) const uint SPEC_LIGHT_KINDS = ANY;
 layout(constant_id = 1) const uint SPEC_ENVIRONMENT = ANY;
 #define PIAZZA_LIGHT_KINDS (SPEC_LIGHT_KINDS & 7u)
 #define PIAZZA_SHADOWED_KINDS ((SPEC_LIGHT_KINDS >> 4u) & 7u)
-#include "common/pbr.glsl"
-#include "common/lights.glsl"
-#include "common/shadow.glsl"
 #include "common/ibl.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
 bool has_environment() {
     return SPEC_ENVIRONMENT == ANY ? frame.ambient.w > 0.0 : SPEC_ENVIRONMENT == 1u;
 }
-layout(set = SET_FRAME, binding = BINDING_LIGHTS, std430) readonly buffer Lights { GpuLight lights[]; };
-// Per tile [offset, count] into the light indices that follow (src/render/light_tiles.rs).
-layout(set = SET_FRAME, binding = BINDING_LIGHT_TILES, std430) readonly buffer LightTiles { uint light_tiles[]; };
+#include "common/tile_lights.glsl"
 
 layout(set = 1, binding = 0) uniform sampler2D gbuffer_albedo_metallic;
 layout(set = 1, binding = 1) uniform sampler2D gbuffer_normal_roughness;
@@ -46,15 +41,6 @@ layout(location = 0) out vec4 out_radiance;
 // The depth test runs before the shader (it writes no depth and discards nothing), so the sky's
 // pixels are never shaded.
 layout(early_fragment_tests) in;
-
-// How much of `light` reaches P (1 lit, 0 in shadow), from its shadow map if it has one. Ng is
-// the surface's geometric normal (the receiver plane the shadow lookup compares against).
-float light_visibility(GpuLight light, vec3 P, vec3 Ng, vec3 L, float view_distance) {
-    if (PIAZZA_SHADOWED_KINDS == 0u || light.cone.z < 0.0) {
-        return 1.0;
-    }
-    return light_shadow(light, P, Ng, L, view_distance);
-}
 
 vec3 world_at(ivec2 pixel, float depth) {
     vec2 uv = (vec2(pixel) + 0.5) / vec2(textureSize(gbuffer_depth, 0));
@@ -117,23 +103,7 @@ void main() {
 
     float view_distance = -(frame.view * vec4(P, 1.0)).z;
     vec3 Ng = geometric_normal(pixel, P, N);
-    vec3 radiance = vec3(0.0);
-    // Only the lights whose range reaches this pixel's tile; the rest would add exactly zero.
-    uvec2 tile = uvec2(gl_FragCoord.xy) / LIGHT_TILE_SIZE;
-    uint tile_index = 2u * (tile.y * frame.counts.z + tile.x);
-    uint first = light_tiles[tile_index];
-    uint end = first + light_tiles[tile_index + 1u];
-    for (uint k = first; PIAZZA_LIGHT_KINDS != 0u && k < end; ++k) {
-        uint i = light_tiles[k];
-        vec3 L;
-        vec3 incoming;
-        light_incidence(lights[i], P, L, incoming);
-        if (dot(incoming, incoming) <= 0.0 || dot(N, L) <= 0.0) {
-            continue;
-        }
-        float visibility = light_visibility(lights[i], P, Ng, L, view_distance);
-        radiance += brdf_lit(N, V, L, albedo, roughness, metallic, incoming) * visibility;
-    }
+    vec3 radiance = tile_direct_light(P, N, Ng, V, albedo, roughness, metallic, view_distance);
     float ao = emissive_ao.a * ssao;
     vec3 indirect;
     if (has_environment()) {
