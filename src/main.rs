@@ -111,6 +111,42 @@ impl LookArgs {
     }
 }
 
+/// How the renderer is set up: where culling runs and who filters textures (view, render, profile).
+#[derive(Args, Clone)]
+struct RendererArgs {
+    /// Draw every object, visible or not (to compare against frustum culling); `--culling none`.
+    #[arg(long)]
+    no_culling: bool,
+    /// Where frustum culling runs: gpu (compute pass and indirect draws; the default where the
+    /// device supports them, else cpu), cpu (sorted draw list), none.
+    #[arg(long, value_name = "gpu|cpu|none", conflicts_with = "no_culling")]
+    culling: Option<CullingMode>,
+    /// Who filters textures anisotropically: the shader (trilinear probes along the footprint)
+    /// on a CPU device such as lavapipe, the sampler on a GPU (auto), or the one named.
+    #[arg(long, default_value = "auto", value_name = "auto|sampler|shader")]
+    anisotropy: AnisotropicFilter,
+    /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
+    /// culling): on (the default) or off, for comparison (the image is the same).
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    occlusion: String,
+}
+
+impl RendererArgs {
+    fn culling_mode(&self) -> CullingMode {
+        culling_mode(self.culling, self.no_culling)
+    }
+
+    fn occlusion(&self) -> bool {
+        self.occlusion == "on"
+    }
+}
+
+impl Default for RendererArgs {
+    fn default() -> RendererArgs {
+        RendererArgs { no_culling: false, culling: None, anisotropy: AnisotropicFilter::Auto, occlusion: "on".into() }
+    }
+}
+
 #[derive(Args)]
 struct ViewArgs {
     scene: Option<PathBuf>,
@@ -123,20 +159,8 @@ struct ViewArgs {
     /// Camera to start from (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
-    /// Where frustum culling runs: gpu (the default where supported), cpu, none.
-    #[arg(long, value_name = "gpu|cpu|none")]
-    culling: Option<CullingMode>,
-    /// Who filters textures anisotropically: the shader (trilinear probes along the footprint)
-    /// on a CPU device such as lavapipe, the sampler on a GPU (auto), or the one named.
-    #[arg(long, default_value = "auto", value_name = "auto|sampler|shader")]
-    anisotropy: AnisotropicFilter,
-    /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
-    /// culling): on (the default) or off, for comparison (the image is the same).
-    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
-    occlusion: String,
-    /// Draw every object (`--culling none`).
-    #[arg(long, conflicts_with = "culling")]
-    no_culling: bool,
+    #[command(flatten)]
+    renderer: RendererArgs,
     /// Scene time to start at, in seconds.
     #[arg(long, default_value_t = 0.0)]
     time: f64,
@@ -170,10 +194,7 @@ impl ViewArgs {
             vsync: "on".into(),
             size: (1280, 720),
             camera: None,
-            culling: None,
-            occlusion: "on".into(),
-            anisotropy: AnisotropicFilter::Auto,
-            no_culling: false,
+            renderer: RendererArgs::default(),
             time: 0.0,
             paused: false,
             shaders: None,
@@ -200,21 +221,8 @@ struct RenderArgs {
     /// Camera to render through (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
-    /// Draw every object, visible or not (to compare against frustum culling); `--culling none`.
-    #[arg(long)]
-    no_culling: bool,
-    /// Where frustum culling runs: gpu (compute pass and indirect draws; the default where the
-    /// device supports them, else cpu), cpu (sorted draw list), none.
-    #[arg(long, value_name = "gpu|cpu|none", conflicts_with = "no_culling")]
-    culling: Option<CullingMode>,
-    /// Who filters textures anisotropically: the shader (trilinear probes along the footprint)
-    /// on a CPU device such as lavapipe, the sampler on a GPU (auto), or the one named.
-    #[arg(long, default_value = "auto", value_name = "auto|sampler|shader")]
-    anisotropy: AnisotropicFilter,
-    /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
-    /// culling): on (the default) or off, for comparison (the image is the same).
-    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
-    occlusion: String,
+    #[command(flatten)]
+    renderer: RendererArgs,
     /// Light every pixel with every light (to compare against light tiles; same image).
     #[arg(long)]
     no_light_culling: bool,
@@ -251,21 +259,8 @@ struct ProfileArgs {
     /// Print one JSON object on stdout instead of the table (schema: docs/performance.md).
     #[arg(long)]
     json: bool,
-    /// Draw every object, visible or not (to compare against frustum culling); `--culling none`.
-    #[arg(long)]
-    no_culling: bool,
-    /// Where frustum culling runs: gpu (compute pass and indirect draws; the default where the
-    /// device supports them, else cpu), cpu (sorted draw list), none.
-    #[arg(long, value_name = "gpu|cpu|none", conflicts_with = "no_culling")]
-    culling: Option<CullingMode>,
-    /// Who filters textures anisotropically: the shader (trilinear probes along the footprint)
-    /// on a CPU device such as lavapipe, the sampler on a GPU (auto), or the one named.
-    #[arg(long, default_value = "auto", value_name = "auto|sampler|shader")]
-    anisotropy: AnisotropicFilter,
-    /// Occlusion culling (two-phase, against a depth pyramid of this frame's depth; with GPU
-    /// culling): on (the default) or off, for comparison (the image is the same).
-    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
-    occlusion: String,
+    #[command(flatten)]
+    renderer: RendererArgs,
     /// Light every pixel with every light (to compare against light tiles; same image).
     #[arg(long)]
     no_light_culling: bool,
@@ -355,10 +350,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             size: Some(args.size),
             time: args.time,
             camera: args.camera,
-            no_culling: args.no_culling,
-            culling: args.culling,
-            occlusion: args.occlusion,
-            anisotropy: args.anisotropy,
+            renderer: args.renderer,
             no_light_culling: false,
             scenario: None,
             env: None,
@@ -380,9 +372,9 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         screenshot_at: args.screenshot_at,
         screenshot_path: args.screenshot_path,
         shaders: args.shaders.or_else(piazza::shaders::reload::checkout_dir),
-        culling: culling_mode(args.culling, args.no_culling),
-        occlusion: args.occlusion == "on",
-        anisotropic_filter: args.anisotropy,
+        culling: args.renderer.culling_mode(),
+        occlusion: args.renderer.occlusion(),
+        anisotropic_filter: args.renderer.anisotropy,
         ..ViewerDesc::new(args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)))
     };
     let counts = run_viewer(desc)?;
@@ -427,10 +419,10 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         // The timed frame follows one that compiles the shaders, so its numbers are steady ones.
         warmup_frames: 1,
         frames: 1,
-        culling: culling_mode(args.culling, args.no_culling),
-        occlusion: args.occlusion == "on",
+        culling: args.renderer.culling_mode(),
+        occlusion: args.renderer.occlusion(),
         light_culling: !args.no_light_culling,
-        anisotropic_filter: args.anisotropy,
+        anisotropic_filter: args.renderer.anisotropy,
         overrides: args.looks.overrides()?,
         memory: false,
         scenario: scenario.clone(),
@@ -456,10 +448,10 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         gpu: global.gpu.clone(),
         warmup_frames: args.warmup,
         frames: args.frames.max(1),
-        culling: culling_mode(args.culling, args.no_culling),
-        occlusion: args.occlusion == "on",
+        culling: args.renderer.culling_mode(),
+        occlusion: args.renderer.occlusion(),
         light_culling: !args.no_light_culling,
-        anisotropic_filter: args.anisotropy,
+        anisotropic_filter: args.renderer.anisotropy,
         overrides: args.looks.overrides()?,
         memory: args.memory,
         scenario: None,
@@ -471,9 +463,9 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene: scene.display().to_string(),
         size: [args.size.0, args.size.1],
         warmup_frames: args.warmup,
-        culling: !args.no_culling && args.culling != Some(CullingMode::None),
+        culling: args.renderer.culling_mode() != CullingMode::None,
         culling_mode: result.culling_mode.name().to_string(),
-        occlusion: args.occlusion == "on" && result.culling_mode == CullingMode::Gpu,
+        occlusion: args.renderer.occlusion() && result.culling_mode == CullingMode::Gpu,
         anisotropy: result.anisotropic_filter.name().to_string(),
         load_ms: result.load_ms,
         setup_ms: result.setup_ms,
