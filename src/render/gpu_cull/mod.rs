@@ -287,35 +287,14 @@ impl GpuCull {
         }
         grown |= fit(&device, &mut s.views, bytemuck::cast_slice(&self.views))?;
         grown |= fit(&device, &mut s.buckets, bytemuck::cast_slice(&self.buckets))?;
+        let (storage, indirect) = (vk::BufferUsageFlags::STORAGE_BUFFER, vk::BufferUsageFlags::INDIRECT_BUFFER);
         let command_bytes = commands * size_of::<DrawCommand>() as u64;
-        if command_bytes > s.commands.size {
-            let usage = vk::BufferUsageFlags::STORAGE_BUFFER
-                | vk::BufferUsageFlags::INDIRECT_BUFFER
-                | vk::BufferUsageFlags::TRANSFER_SRC;
-            s.commands = buffer(
-                &device,
-                &s.commands.name.clone(),
-                command_bytes.next_power_of_two(),
-                usage,
-                MemoryLocation::GpuOnly,
-            )?;
-            grown = true;
-        }
+        let usage = storage | indirect | vk::BufferUsageFlags::TRANSFER_SRC;
+        grown |= reserve(&device, &mut s.commands, command_bytes, usage, MemoryLocation::GpuOnly)?;
         // Per bucket a count, then the camera's triangles, then the occlusion-culled objects.
         let count_bytes = (self.buckets.len() as u64 + 2) * 4;
-        if count_bytes > s.counts.size {
-            let usage = vk::BufferUsageFlags::STORAGE_BUFFER
-                | vk::BufferUsageFlags::INDIRECT_BUFFER
-                | vk::BufferUsageFlags::TRANSFER_DST;
-            s.counts = buffer(
-                &device,
-                &s.counts.name.clone(),
-                count_bytes.next_power_of_two(),
-                usage,
-                MemoryLocation::GpuToCpu,
-            )?;
-            grown = true;
-        }
+        let usage = storage | indirect | vk::BufferUsageFlags::TRANSFER_DST;
+        grown |= reserve(&device, &mut s.counts, count_bytes, usage, MemoryLocation::GpuToCpu)?;
         if grown {
             write_set(&device, s, &self.visibility);
         }
@@ -556,17 +535,25 @@ pub fn write_objects<T: bytemuck::Pod>(
 /// Writes `bytes` into the host-visible storage buffer `b`, replacing it with one of the next
 /// power-of-two size first when they do not fit; true when replaced (the set must be rewritten).
 fn fit(device: &Arc<Device>, b: &mut Buffer, bytes: &[u8]) -> VkResult<bool> {
-    let grown = bytes.len() as u64 > b.size;
-    if grown {
-        let name = b.name.clone();
-        *b = buffer(
-            device,
-            &name,
-            (bytes.len() as u64).next_power_of_two(),
-            vk::BufferUsageFlags::STORAGE_BUFFER,
-            MemoryLocation::CpuToGpu,
-        )?;
-    }
+    let usage = vk::BufferUsageFlags::STORAGE_BUFFER;
+    let grown = reserve(device, b, bytes.len() as u64, usage, MemoryLocation::CpuToGpu)?;
     b.write(0, bytes)?;
     Ok(grown)
+}
+
+/// Replaces `b` by a buffer of the next power of two at least `bytes` long when it is shorter
+/// (its name kept); true when it did.
+fn reserve(
+    device: &Arc<Device>,
+    b: &mut Buffer,
+    bytes: u64,
+    usage: vk::BufferUsageFlags,
+    location: MemoryLocation,
+) -> VkResult<bool> {
+    if bytes <= b.size {
+        return Ok(false);
+    }
+    let name = b.name.clone();
+    *b = buffer(device, &name, bytes.next_power_of_two(), usage, location)?;
+    Ok(true)
 }
