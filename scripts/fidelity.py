@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """Regenerates docs/fidelity.md: piazza against the Khronos glTF Sample Renderer on the
-Render-Fidelity scenarios of ../shared/testdata/gltf, beside the peers' scores.
+Render-Fidelity scenarios of tests/data/gltf, beside the peers' scores.
 
     python3 scripts/fidelity.py            # from the repository root, after cargo build --release
 
 For each scenario (scenarios/khronos-<Model>.json) it
-1. renders the reference with ../shared/refrender (the Sample Renderer in headless Chromium,
-   installed per its README into $REFRENDER, default /tmp/refrender) under the HDR we have
+1. renders the reference with tools/refrender (the Sample Renderer in headless Chromium; install
+   it once with `bash scripts/setup-refrender.sh`) under the HDR we have
    (env/aircraft_workshop_01_1k.hdr), at the generator's DPR 2, and shrinks it to the golden's
    512-px size as the thumbnails were made (Lanczos3 on premultiplied alpha); kept in $OUT/ref
    and reused (delete them to re-render: ~90 s of prefiltering plus ~1 s a scenario);
@@ -19,15 +19,15 @@ For each scenario (scenarios/khronos-<Model>.json) it
    peer_spread.json (those are against the Sample Viewer's golden under lightroom_14b.hdr,
    which we lack, so they show the spread between good renderers, not a like-for-like race).
 
-Environment: PIAZZA_GLTF_TESTDATA (default ../shared/testdata/gltf), REFRENDER, OUT (default
+Environment: PIAZZA_GLTF_TESTDATA (default tests/data/gltf), REFRENDER (default tools/refrender), OUT (default
 /tmp/piazza-fidelity), PIAZZA (default $CARGO_TARGET_DIR/release/piazza or target/release/piazza).
 """
 import json, os, re, statistics, subprocess, sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-DATA = Path(os.environ.get('PIAZZA_GLTF_TESTDATA', ROOT / '../shared/testdata/gltf')).resolve()
-REFRENDER = Path(os.environ.get('REFRENDER', '/tmp/refrender'))
+DATA = Path(os.environ.get('PIAZZA_GLTF_TESTDATA', ROOT / 'tests/data/gltf')).resolve()
+REFRENDER = Path(os.environ.get('REFRENDER', ROOT / 'tools/refrender'))
 OUT = Path(os.environ.get('OUT', '/tmp/piazza-fidelity'))
 PIAZZA = Path(os.environ.get('PIAZZA', Path(os.environ.get('CARGO_TARGET_DIR', ROOT / 'target')) / 'release/piazza'))
 ENV = DATA / 'env/aircraft_workshop_01_1k.hdr'
@@ -52,8 +52,7 @@ def render_references(todo):
     if not todo:
         return
     if not (REFRENDER / 'node_modules').is_dir():
-        sys.exit(f'fidelity: {REFRENDER} has no node_modules: install ../shared/refrender as its README says, '
-                 f'or set REFRENDER')
+        sys.exit(f'fidelity: {REFRENDER} has no node_modules: run scripts/setup-refrender.sh (or set REFRENDER)')
     jobs = [{'scenario': str(s), 'out': str(OUT / 'ref' / f'{m}.full.png'), 'env': str(ENV)} for m, s, _ in todo]
     (OUT / 'ref').mkdir(parents=True, exist_ok=True)
     (OUT / 'ref/jobs.json').write_text(json.dumps(jobs))
@@ -122,7 +121,7 @@ def write_doc(rows):
         'candidate\'s opaque pixels, both over white, RMS / 35215, dB; more negative is closer; the generator',
         'passes a scenario at <= -22 dB) and FLIP\'s mean. All images are 512 px wide, as the thumbnails are.',
         '',
-        '- **piazza vs reference**: piazza against the Sample Renderer (`../shared/refrender`, the renderer',
+        '- **piazza vs reference**: piazza against the Sample Renderer (`tools/refrender`, the renderer',
         '  behind the gltf-sample-viewer goldens) rendering the same scenario under the same HDR',
         '  (`env/aircraft_workshop_01_1k.hdr`), both with ACES_HILL_EXPOSURE_BOOST. The goals: each <= -17 dB,',
         '  median <= -22 dB.',

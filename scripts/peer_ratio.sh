@@ -1,10 +1,10 @@
 #!/bin/bash
 # The frame-time peer comparison of issue #18, side by side and alternated: pbrbasic (built by
-# ../shared/peer/build-pbrbasic.sh; PEER_BIN names the folder holding its binary) then piazza's
+# scripts/build-pbrbasic.sh; PEER_BIN names the folder holding its binary) then piazza's
 # shipped demo, both at 1280x720 on lavapipe, three rounds. Run after `cargo build --release`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-PEER_BIN="${PEER_BIN:-/tmp/perf-peer/build/bin}"
+PEER_BIN="${PEER_BIN:-/tmp/piazza-peer/build/bin}"
 PIAZZA="${CARGO_TARGET_DIR:-target}/release/piazza"
 export LP_NATIVE_VECTOR_WIDTH=256
 for r in 1 2 3; do

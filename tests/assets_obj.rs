@@ -3,6 +3,7 @@
 use glam::Vec3;
 use piazza::assets::obj::{load_obj, parse_obj, ObjError};
 use piazza::assets::{builtin_mesh, tangents::generate_tangents, MeshData, Vertex};
+use piazza::testing::data::obj_corpus;
 use std::path::{Path, PathBuf};
 
 fn data(p: &str) -> PathBuf {
@@ -137,19 +138,9 @@ fn lengyel_tangents_match_the_builtin_analytic_frames() {
     }
 }
 
-fn shared_obj_dir() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/testdata/obj");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        println!("skipped: {} is absent (conformance corpus not available)", dir.display());
-        None
-    }
-}
-
 #[test]
-fn every_shared_obj_loads_or_fails_clearly_never_panics() {
-    let Some(dir) = shared_obj_dir() else { return };
+fn every_corpus_obj_loads_or_fails_clearly_never_panics() {
+    let dir = obj_corpus();
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .flatten()
@@ -183,7 +174,7 @@ fn every_shared_obj_loads_or_fails_clearly_never_panics() {
 
 #[test]
 fn spot_model_gets_smooth_normals_and_orthonormal_tangents() {
-    let Some(dir) = shared_obj_dir() else { return };
+    let dir = obj_corpus();
     let obj = load_obj(&dir.join("spot/spot_triangulated.obj")).unwrap();
     let m = &obj.mesh;
     assert!(m.triangle_count() > 5000, "{}", m.triangle_count());

@@ -8,6 +8,7 @@ use glam::{Vec2, Vec3};
 use piazza::assets::mtl::parse_texture_spec;
 use piazza::assets::obj::{load_obj, parse_obj, ObjMesh};
 use piazza::assets::obj_conformance::{conformance_table, corpus_files};
+use piazza::testing::data::obj_corpus;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -252,20 +253,15 @@ fn utf16_files_with_a_byte_order_mark_are_decoded() {
     assert_eq!(obj.materials[0].albedo.x, 0.5);
 }
 
-fn corpus() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/testdata/obj");
-    match std::fs::canonicalize(&dir) {
-        Ok(dir) => Some(dir),
-        Err(e) => {
-            eprintln!("SKIPPED: {} is absent ({e}): the OBJ conformance corpus is not on this machine", dir.display());
-            None
-        }
-    }
+/// The OBJ corpus, canonical (the conformance table names files relative to it).
+fn corpus() -> PathBuf {
+    let dir = obj_corpus();
+    std::fs::canonicalize(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
 }
 
 #[test]
 fn the_conformance_table_in_the_docs_is_what_the_loader_does_now() {
-    let Some(dir) = corpus() else { return };
+    let dir = corpus();
     let doc = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/obj-conformance.md");
     let committed = std::fs::read_to_string(&doc).unwrap_or_default();
     let now = conformance_table(&dir);
@@ -316,7 +312,7 @@ fn polylines_and_polygons(path: &Path) -> (bool, bool) {
 #[test]
 fn files_without_polygons_or_polylines_load_exactly_as_tobj_loaded_them() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut files: Vec<PathBuf> = corpus().map(|d| corpus_files(&d)).unwrap_or_default();
+    let mut files: Vec<PathBuf> = corpus_files(&corpus());
     for sub in ["assets/meshes", "tests/data/meshes", "tests/data/bad/meshes"] {
         let mut here: Vec<PathBuf> = std::fs::read_dir(root.join(sub)).unwrap().flatten().map(|e| e.path()).collect();
         here.retain(|p| p.extension().is_some_and(|e| e == "obj"));

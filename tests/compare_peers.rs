@@ -1,27 +1,16 @@
 //! `piazza::compare` is the Render-Fidelity generator's metric: it recomputes the peers' scores
-//! in `../shared/testdata/gltf/peer_spread.json` (each peer's golden thumbnail as the candidate
+//! in `tests/data/gltf/peer_spread.json` (each peer's golden thumbnail as the candidate
 //! against the Sample Viewer's, computed there by an independent numpy implementation) from the
 //! goldens themselves, both ways (the metric is asymmetric: it counts the candidate's opaque
-//! pixels), to 0.1 dB, and FLIP's mean to 0.005. Skips loudly where the shared data is absent.
+//! pixels), to 0.1 dB, and FLIP's mean to 0.005.
 
 use piazza::compare::{compare, rf_metric, RgbaImage};
+use piazza::testing::data::gltf_data;
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const DB_TOLERANCE: f64 = 0.1;
 const FLIP_TOLERANCE: f64 = 0.005;
-
-fn testdata() -> Option<PathBuf> {
-    let dir = std::env::var_os("PIAZZA_GLTF_TESTDATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/testdata/gltf"));
-    if dir.join("peer_spread.json").is_file() {
-        Some(dir)
-    } else {
-        eprintln!("SKIPPED: {} has no peer_spread.json (the shared glTF test data is absent)", dir.display());
-        None
-    }
-}
 
 fn load(dir: &Path, model: &str, renderer: &str) -> RgbaImage {
     RgbaImage::load_png(&dir.join(format!("goldens/{model}/{renderer}.png"))).unwrap_or_else(|e| panic!("{e}"))
@@ -33,7 +22,7 @@ fn number(v: &Value, what: &str) -> f64 {
 
 #[test]
 fn render_fidelity_metric_reproduces_every_peer_score_from_the_goldens() {
-    let Some(dir) = testdata() else { return };
+    let dir = gltf_data();
     let spread: Value = serde_json::from_slice(&std::fs::read(dir.join("peer_spread.json")).unwrap()).unwrap();
     let reference = spread["reference"].as_str().unwrap();
     let mut checked = 0;
@@ -67,7 +56,7 @@ fn render_fidelity_metric_reproduces_every_peer_score_from_the_goldens() {
 
 #[test]
 fn flip_mean_reproduces_peer_scores() {
-    let Some(dir) = testdata() else { return };
+    let dir = gltf_data();
     let spread: Value = serde_json::from_slice(&std::fs::read(dir.join("peer_spread.json")).unwrap()).unwrap();
     let reference = spread["reference"].as_str().unwrap();
     for (model, peer) in

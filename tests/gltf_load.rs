@@ -11,6 +11,7 @@ use gltf_builder::*;
 use piazza::assets::gltf::{parse_gltf, AlphaMode, GltfCamera, GltfLightKind, GltfModel};
 use piazza::assets::Assets;
 use piazza::scene::Scene;
+use piazza::testing::data::gltf_data;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -485,22 +486,9 @@ fn truncated_and_corrupted_glb_bytes_are_errors_not_panics() {
     }
 }
 
-/// `../shared/testdata/gltf/models` (or `PIAZZA_GLTF_MODELS`), if present.
-fn sample_models() -> Option<PathBuf> {
-    let dir = std::env::var_os("PIAZZA_GLTF_MODELS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/testdata/gltf/models"));
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("SKIPPED: no glTF sample models at {} (set PIAZZA_GLTF_MODELS)", dir.display());
-        None
-    }
-}
-
 #[test]
-fn every_shared_sample_model_loads_with_its_textures() {
-    let Some(dir) = sample_models() else { return };
+fn every_sample_model_loads_with_its_textures() {
+    let dir = gltf_data().join("models");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .flatten()

@@ -10,6 +10,7 @@ use gltf_builder::*;
 use piazza::assets::Assets;
 use piazza::render::scene_upload::SceneGpu;
 use piazza::scene::Scene;
+use piazza::testing::data::gltf_data;
 use piazza::testing::{GpuTest, LinearImage};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -200,24 +201,20 @@ fn texture_transform_sampler_and_vertex_colour_reach_the_shader() {
     assert!(close(bottom_left, blue) && close(top_right, red), "rotated: {bottom_left} {top_right}");
 }
 
-fn sample_model(name: &str) -> Option<PathBuf> {
-    let dir = std::env::var_os("PIAZZA_GLTF_MODELS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/testdata/gltf/models"));
-    let path = ["glTF-Binary", "glTF"]
+/// The sample model `name` under `tests/data/gltf/models` (its GLB where it has one).
+fn sample_model(name: &str) -> PathBuf {
+    let dir = gltf_data().join("models").join(name);
+    ["glTF-Binary", "glTF"]
         .iter()
-        .map(|f| dir.join(name).join(f).join(format!("{name}.{}", if *f == "glTF" { "gltf" } else { "glb" })))
-        .find(|p| p.is_file());
-    if path.is_none() {
-        eprintln!("SKIPPED: sample model {name} not under {} (set PIAZZA_GLTF_MODELS)", dir.display());
-    }
-    path
+        .map(|f| dir.join(f).join(format!("{name}.{}", if *f == "glTF" { "gltf" } else { "glb" })))
+        .find(|p| p.is_file())
+        .unwrap_or_else(|| panic!("{}: no glTF-Binary/{name}.glb or glTF/{name}.gltf in the checkout", dir.display()))
 }
 
-/// Renders a shared sample model framed by `camera` (position, target) with a key light, at
+/// Renders a sample model framed by `camera` (position, target) with a key light, at
 /// 160x160; also writes it to `$PIAZZA_GLTF_SHOTS/<name>.png` when that is set (for looking).
-fn render_model(gpu: &GpuTest, name: &str, eye: [f32; 3], target: [f32; 3]) -> Option<LinearImage> {
-    let model = sample_model(name)?;
+fn render_model(gpu: &GpuTest, name: &str, eye: [f32; 3], target: [f32; 3]) -> LinearImage {
+    let model = sample_model(name);
     let dir = std::env::temp_dir().join(format!("piazza-gpu-model-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let scene = json!({
@@ -234,21 +231,19 @@ fn render_model(gpu: &GpuTest, name: &str, eye: [f32; 3], target: [f32; 3]) -> O
     if let Some(shots) = std::env::var_os("PIAZZA_GLTF_SHOTS") {
         frame.save_png("output", &Path::new(&shots).join(format!("{name}.png")));
     }
-    Some(frame.linear("hdr"))
+    frame.linear("hdr")
 }
 
 #[test]
 fn sample_models_box_textured_and_alpha_blend_render_cleanly() {
     let gpu = GpuTest::new();
-    if let Some(img) = render_model(&gpu, "Box", [1.5, 1.2, 2.0], [0.0, 0.0, 0.0]) {
-        // Box is red (baseColorFactor 0.8, 0, 0): its middle is lit red, not the fallback grey.
-        let c = img.patch_mean_around(80, 80, 4);
-        assert!(c.x > 4.0 * c.y && c.x > 4.0 * c.z && c.x > 0.05, "Box's centre is red: {c}");
-    }
-    if let Some(img) = render_model(&gpu, "BoxTextured", [1.5, 1.2, 2.0], [0.0, 0.0, 0.0]) {
-        // The Cesium logo texture: many distinct colours on the box, not one flat factor.
-        assert!(img.distinct_colors(0.02) > 20, "BoxTextured shows its texture");
-    }
+    // Box is red (baseColorFactor 0.8, 0, 0): its middle is lit red, not the fallback grey.
+    let img = render_model(&gpu, "Box", [1.5, 1.2, 2.0], [0.0, 0.0, 0.0]);
+    let c = img.patch_mean_around(80, 80, 4);
+    assert!(c.x > 4.0 * c.y && c.x > 4.0 * c.z && c.x > 0.05, "Box's centre is red: {c}");
+    // The Cesium logo texture: many distinct colours on the box, not one flat factor.
+    let img = render_model(&gpu, "BoxTextured", [1.5, 1.2, 2.0], [0.0, 0.0, 0.0]);
+    assert!(img.distinct_colors(0.02) > 20, "BoxTextured shows its texture");
     render_model(&gpu, "AlphaBlendModeTest", [0.0, 1.0, 6.0], [0.0, 1.0, 0.0]);
 }
 

@@ -522,7 +522,7 @@ fn background_shows_the_map_its_blur_or_the_sky_colour() {
     assert!(color_centre.z > color_centre.x && color_centre.x < 0.5, "color background {color_centre}");
 }
 
-/// Direct light as REFERENCES.md writes Filament's model, in f64.
+/// Direct light as docs/references.md writes Filament's model, in f64.
 fn brdf_reference(s: &Surface, l: DVec3, metallic: f64, radiance: f64) -> DVec3 {
     let roughness = s.roughness.clamp(0.089, 1.0);
     let a = roughness * roughness;

@@ -3,7 +3,7 @@
 //! 256 x 256 through [`GpuTest::for_goldens`] (validation on, lavapipe at the pinned vector
 //! width), scored against `tests/golden/scenario_BoxTextured.png` in the generator's own metric
 //! (`piazza compare`'s), and its silhouette against the official gltf-sample-viewer golden.
-//! Needs `../shared/testdata/gltf` (or `PIAZZA_GLTF_TESTDATA`); skips, saying so, without it.
+//! Reads `tests/data/gltf` (the model, its scenario, the environment and the official golden).
 //! Bless on purpose with `PIAZZA_BLESS=1`.
 //!
 //! Tolerance ([`MAX_DB`]): the stored render is piazza's own on the same driver, so a rerun
@@ -16,9 +16,10 @@ use piazza::app::scenario;
 use piazza::compare::{resize::resize_premultiplied, rf_metric, silhouette::silhouette, RgbaImage};
 use piazza::render::scene_upload::SceneGpu;
 use piazza::scene::scenario::Scenario;
+use piazza::testing::data::gltf_data;
 use piazza::testing::golden::{golden_dir, output_dir, save};
 use piazza::testing::GpuTest;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const SIZE: u32 = 256;
 const MODEL: &str = "BoxTextured";
@@ -27,13 +28,6 @@ const GOLDEN: &str = "scenario_BoxTextured";
 const MAX_DB: f64 = -35.0;
 /// The least silhouette IoU against the official golden (the goal).
 const MIN_IOU: f64 = 0.99;
-
-fn testdata() -> Option<PathBuf> {
-    let dir = std::env::var_os("PIAZZA_GLTF_TESTDATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/testdata/gltf"));
-    dir.join("env/aircraft_workshop_01_1k.hdr").is_file().then_some(dir)
-}
 
 fn render_scenario(data: &Path) -> RgbaImage {
     let model = data.join(format!("models/{MODEL}/glTF-Binary/{MODEL}.glb"));
@@ -55,10 +49,7 @@ fn render_scenario(data: &Path) -> RgbaImage {
 
 #[test]
 fn box_textured_scenario_matches_its_stored_render_in_the_generators_metric() {
-    let Some(data) = testdata() else {
-        eprintln!("SKIPPED: ../shared/testdata/gltf (or PIAZZA_GLTF_TESTDATA) is absent: no scenario to render");
-        return;
-    };
+    let data = gltf_data();
     let actual = render_scenario(&data);
     let golden_path = golden_dir().join(format!("{GOLDEN}.png"));
     if std::env::var("PIAZZA_BLESS").is_ok_and(|v| v == "1") {

@@ -47,7 +47,7 @@ fn aces_narkowicz(x: f64) -> f64 {
     ((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
 }
 
-/// Stephen Hill's RRT + ODT fit (BakingLab ACES.hlsl; REFERENCES.md gives the rows).
+/// Stephen Hill's RRT + ODT fit (BakingLab ACES.hlsl; docs/references.md gives the rows).
 fn aces_hill(c: [f64; 3]) -> [f64; 3] {
     const INPUT: [[f64; 3]; 3] =
         [[0.59719, 0.35458, 0.04823], [0.07600, 0.90834, 0.01566], [0.02840, 0.13383, 0.83777]];

@@ -1,5 +1,5 @@
 // Punctual lights: inverse-square falloff windowed to zero at the range, spot cones between the
-// inner and outer half-angles (../shared/REFERENCES.md, Filament's forms).
+// inner and outer half-angles (Filament's forms: "Physically Based Rendering in Filament", 5.2).
 #ifndef PIAZZA_LIGHTS_GLSL
 #define PIAZZA_LIGHTS_GLSL
 

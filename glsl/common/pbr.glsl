@@ -1,4 +1,4 @@
-// Cook-Torrance terms as Filament writes them (../shared/REFERENCES.md): GGX distribution,
+// Cook-Torrance terms as Filament writes them ("Physically Based Rendering in Filament", 4.4-4.7): GGX distribution,
 // height-correlated Smith visibility, Schlick Fresnel, Lambert diffuse.
 #ifndef PIAZZA_PBR_GLSL
 #define PIAZZA_PBR_GLSL

@@ -1,5 +1,5 @@
-//! The OBJ conformance table (docs/obj-conformance.md): every OBJ in the shared corpus
-//! (`../shared/testdata/obj`: tinyobjloader's models and tobj's fixtures), what piazza makes of
+//! The OBJ conformance table (docs/obj-conformance.md): every OBJ in the corpus
+//! (`tests/data/obj`: tinyobjloader's models and tobj's fixtures), what piazza makes of
 //! it beside what tinyobjloader's own tester (tests/tester.cc at b5346fa) expects. Written by
 //! `cargo run --release --bin obj-conformance`; a test regenerates it and compares.
 
@@ -133,7 +133,7 @@ pub fn describe(path: &Path, dir: &Path) -> String {
 pub fn conformance_table(dir: &Path) -> String {
     let mut s = String::from(
         "# OBJ conformance\n\n\
-         Every OBJ file in the shared corpus (`../shared/testdata/obj/`: tinyobjloader's test models, tobj's\n\
+         Every OBJ file in the corpus (`tests/data/obj/`: tinyobjloader's test models, tobj's\n\
          fixtures, Keenan Crane's spot), what piazza's loader makes of it, beside what tinyobjloader's own\n\
          tester (`tests/tester.cc` at commit b5346fa) asserts of it, and why piazza differs where it does on\n\
          purpose. Regenerate with `cargo run --release --bin obj-conformance` (it rewrites this file);\n\

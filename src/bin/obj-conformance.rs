@@ -1,6 +1,5 @@
-//! Rewrites docs/obj-conformance.md from the shared OBJ corpus:
-//! `cargo run --release --bin obj-conformance [-- CORPUS_DIR]` (default `../shared/testdata/obj`
-//! beside the repository). `tests/assets_obj_conformance.rs` checks the committed file is what
+//! Rewrites docs/obj-conformance.md from the OBJ corpus:
+//! `cargo run --release --bin obj-conformance [-- CORPUS_DIR]` (default `tests/data/obj`). `tests/assets_obj_conformance.rs` checks the committed file is what
 //! this writes.
 
 use anyhow::Context as _;
@@ -8,8 +7,8 @@ use std::path::PathBuf;
 
 fn main() -> anyhow::Result<()> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let corpus = std::env::args_os().nth(1).map(PathBuf::from).unwrap_or_else(|| root.join("../shared/testdata/obj"));
-    anyhow::ensure!(corpus.is_dir(), "{}: no such folder (the shared OBJ corpus)", corpus.display());
+    let corpus = std::env::args_os().nth(1).map(PathBuf::from).unwrap_or_else(|| root.join("tests/data/obj"));
+    anyhow::ensure!(corpus.is_dir(), "{}: no such folder (the OBJ corpus)", corpus.display());
     let corpus = std::fs::canonicalize(&corpus)?;
     let out = root.join("docs/obj-conformance.md");
     let table = piazza::assets::obj_conformance::conformance_table(&corpus);

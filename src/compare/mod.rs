@@ -1,6 +1,6 @@
 //! Image comparison, CPU only: the Khronos Render-Fidelity metric (`rf_metric`), NVIDIA's FLIP
 //! (`flip`), and the alpha-mask silhouette (`silhouette`), over 8-bit RGBA images loaded from
-//! PNG files. `piazza compare` and `scripts/fidelity.sh` are built on it.
+//! PNG files. `piazza compare` and `scripts/fidelity.py` are built on it.
 
 pub mod flip;
 pub mod resize;

@@ -2,7 +2,7 @@
 //! re-implemented: pixelmatch's YIQ colour delta between candidate and golden, both blended over
 //! white, counted only where the candidate's alpha is above 0, as an RMS ratio of the largest
 //! possible delta, in decibels. More negative is closer; the generator fails a scenario above
-//! -22 dB. (`../shared/testdata/gltf/METRIC.md`.)
+//! -22 dB. (`tests/data/gltf/METRIC.md`.)
 
 use super::{CompareError, RgbaImage};
 

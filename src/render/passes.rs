@@ -1,5 +1,5 @@
 //! The passes of a frame, each owning its pipelines and descriptor sets, and [`Passes::record`]:
-//! the frame as the list of its passes, in DESIGN.md's order. Every pass and sub-pass is a
+//! the frame as the list of its passes, in docs/architecture.md's order ("The frame"). Every pass and sub-pass is a
 //! labelled, timed span (`PassContext::record_pass`).
 
 use super::bloom::BloomPass;
@@ -176,7 +176,7 @@ impl Passes {
         self.hud.forget_contents();
     }
 
-    /// Records the frame, pass by pass, in DESIGN.md's order.
+    /// Records the frame, pass by pass, in the order docs/architecture.md gives.
     pub fn record(&mut self, ctx: &mut PassContext, f: FrameInputs) -> VkResult<Recorded> {
         let Passes {
             gpu_cull,

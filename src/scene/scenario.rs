@@ -276,7 +276,7 @@ mod tests {
 
     #[test]
     fn matches_the_sample_viewers_own_camera_for_khronos_box() {
-        // What ../shared/refrender's Sample Viewer reported for khronos-Box (theta 30, phi 60,
+        // What tools/refrender's Sample Viewer reported for khronos-Box (theta 30, phi 60,
         // radius 2.38): position [1.03057, 1.19, 1.785], znear 0.00200908, zfar 20.09077; its
         // extents are the cube around the unit box's bounding sphere (radius sqrt(3) / 2).
         let r = 3f32.sqrt() / 2.0;

@@ -2,6 +2,7 @@
 //! target, measure pixels, compare with a golden image, and fail on any validation error of the
 //! test's own Vulkan instance.
 
+pub mod data;
 pub mod golden;
 pub mod gpu;
 pub mod pixels;

@@ -87,7 +87,7 @@ pub fn temp_dir(name: &str) -> PathBuf {
 
 pub fn piazza() -> Command {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_piazza"));
-    // Pinned so viewer and headless renders rasterise alike (DESIGN.md, lavapipe facts).
+    // Pinned so viewer and headless renders rasterise alike (LP_NATIVE_VECTOR_WIDTH: llvmpipe's vector width changes its rounding).
     cmd.env("LP_NATIVE_VECTOR_WIDTH", "256").current_dir(env!("CARGO_MANIFEST_DIR"));
     cmd
 }
