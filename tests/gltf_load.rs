@@ -268,6 +268,7 @@ fn materials_carry_alpha_modes_sides_unlit_emissive_strength_and_texture_transfo
 }
 
 #[test]
+#[allow(clippy::approx_constant, reason = "a quarter turn as a glTF file writes it: 0.7071068, not the constant")]
 fn node_hierarchy_keeps_trs_matrices_and_negative_scale_in_a_scene() {
     let dir = temp_dir("hierarchy");
     let mut b = Builder::default();

@@ -32,7 +32,7 @@ fn hud_text_is_drawn_glyph_for_glyph_in_its_panel_and_nowhere_else() {
     // Outside the panel every pixel is the plain render's.
     for y in 0..90 {
         for x in 0..160 {
-            if x >= 8 && x < 8 + 6 * 8 + 8 && y >= 8 && y < 8 + 10 + 8 {
+            if (8..8 + 6 * 8 + 8).contains(&x) && (8..8 + 10 + 8).contains(&y) {
                 continue;
             }
             assert_eq!(px(&a, x, y), px(&b, x, y), "the HUD changed ({x}, {y}) outside its panel");

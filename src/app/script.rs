@@ -162,7 +162,7 @@ impl ScriptPlayer {
     pub fn next_due(&mut self, frames: u64, now: Instant) -> Option<ScriptEvent> {
         let due = match self.queue.front()?.when {
             When::Frame(n) => frames >= n,
-            When::After(d) => self.last_fired.map_or(true, |t| now >= t + d),
+            When::After(d) => self.last_fired.is_none_or(|t| now >= t + d),
         };
         if !due {
             return None;

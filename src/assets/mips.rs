@@ -52,10 +52,9 @@ fn downsample(src: &MipLevel, layers: u32, usage: TextureUsage) -> MipLevel {
                 let taps = [at(2 * x, 2 * y), at(2 * x + 1, 2 * y), at(2 * x, 2 * y + 1), at(2 * x + 1, 2 * y + 1)];
                 let mut sum = [0.0f32; 4];
                 for &t in &taps {
-                    for c in 0..4 {
+                    for (c, sum) in sum.iter_mut().enumerate() {
                         let v = src.data[t + c];
-                        sum[c] +=
-                            if usage == TextureUsage::Color && c < 3 { lut[v as usize] } else { v as f32 / 255.0 };
+                        *sum += if usage == TextureUsage::Color && c < 3 { lut[v as usize] } else { v as f32 / 255.0 };
                     }
                 }
                 let mut avg = sum.map(|s| s / 4.0);

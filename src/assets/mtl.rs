@@ -69,7 +69,7 @@ pub fn parse_texture_spec(statement: &str) -> Option<TextureSpec> {
         }
     }
     let file = file.trim().replace('\\', "/");
-    (!file.is_empty()).then(|| TextureSpec { file, ..spec })
+    (!file.is_empty()).then_some(TextureSpec { file, ..spec })
 }
 
 /// Where options trailing a file name start (the space before a known `-option`), if any.

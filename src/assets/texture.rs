@@ -117,7 +117,7 @@ pub enum TextureError {
     Empty,
     #[error(
         "is {width} x {height}: {} MiB as RGBA8, above the {} MiB a texture may take",
-        *width as u64 * *height as u64 * 4 >> 20,
+        (*width as u64 * *height as u64 * 4) >> 20,
         MAX_RGBA8_BYTES >> 20
     )]
     TooLarge { width: u32, height: u32 },

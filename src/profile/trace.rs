@@ -53,7 +53,7 @@ pub fn chrome_trace_with_one_off(device: &str, one_off: &[FrameReport], measured
     let epoch = frames.iter().find_map(|f| f.cpu.as_ref()).map(|c| c.start);
     // Calibrated only if every frame with GPU spans has its first one placed.
     let calibrated = frames.iter().any(|f| !f.passes.is_empty())
-        && frames.iter().all(|f| f.passes.first().map_or(true, |p| p.cpu_start.is_some()));
+        && frames.iter().all(|f| f.passes.first().is_none_or(|p| p.cpu_start.is_some()));
     let alignment = if calibrated { ALIGNMENT_CALIBRATED } else { ALIGNMENT_SUBMIT };
     for (index, frame) in frames.iter().enumerate() {
         let (Some(epoch), Some(cpu)) = (epoch, frame.cpu.as_ref()) else { continue };
@@ -192,7 +192,7 @@ mod tests {
             cpu: Some(cpu),
             ..Default::default()
         };
-        let trace = chrome_trace("test", &[frame.clone()]);
+        let trace = chrome_trace("test", std::slice::from_ref(&frame));
         assert_eq!(trace["otherData"]["gpu_alignment"], "calibrated");
         let events = trace["traceEvents"].as_array().unwrap();
         let gpu: Vec<&Value> = events.iter().filter(|e| e["ph"] == "X" && e["tid"] == GPU_TID).collect();

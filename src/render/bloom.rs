@@ -175,8 +175,8 @@ impl BloomPass {
                 tonemap.record(ctx, hdr, depth, &mut chain.scene, frame_set, extent, TonemapStage::CompositeOnly);
                 Ok(())
             })?;
-            for m in 0..levels {
-                ctx.record_pass(DOWN_NAMES[m], |ctx| {
+            for (m, name) in DOWN_NAMES.iter().enumerate().take(levels) {
+                ctx.record_pass(name, |ctx| {
                     let (above, rest) = chain.down.split_at_mut(m);
                     let source = above.last_mut().unwrap_or(&mut chain.scene);
                     let push = BloomPush {

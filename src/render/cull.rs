@@ -23,6 +23,11 @@
 //! "plane" with no normal. It is replaced by one every point passes ([`ALWAYS_INSIDE`]).
 //! Orthographic matrices have `row3 = (0, 0, 0, 1)` and the same extraction gives their box.
 
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(d < 0.0)` keeps a box when d is NaN; `d >= 0.0` would cull it (see `Frustum::intersects`)"
+)]
+
 use glam::{Mat4, Vec3, Vec4, Vec4Swizzles};
 
 use crate::assets::mesh::Aabb;

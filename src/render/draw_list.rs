@@ -66,6 +66,7 @@ fn field(name: &'static str, value: u32, bits: u32) -> Result<u64, KeyOverflow> 
 /// mantissa bits, so this keeps a constant relative precision (1 part in 256) over every range
 /// without knowing near or far. Depths behind the camera and NaN map to 0; +inf saturates.
 pub fn quantize_depth(view_depth: f32) -> u16 {
+    #[allow(clippy::neg_cmp_op_on_partial_ord, reason = "NaN must take this branch: `!(d > 0)` says so")]
     if !(view_depth > 0.0) {
         return 0;
     }
@@ -267,7 +268,7 @@ impl BindCounts {
         let mut counts = BindCounts::default();
         let mut previous: Option<DrawState> = None;
         for s in states {
-            let changed = |f: fn(&DrawState) -> u32| previous.map_or(true, |p| f(&p) != f(&s)) as u32;
+            let changed = |f: fn(&DrawState) -> u32| previous.is_none_or(|p| f(&p) != f(&s)) as u32;
             counts.pipelines += changed(|d| d.pipeline);
             counts.descriptor_sets += changed(|d| d.descriptor_set);
             counts.vertex_buffers += changed(|d| d.vertex_buffer);

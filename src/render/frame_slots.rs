@@ -46,6 +46,7 @@ impl FrameSlots {
     }
 
     /// How many frames may be in flight (the number of slots).
+    #[allow(clippy::len_without_is_empty, reason = "there is always at least one slot")]
     pub fn len(&self) -> usize {
         self.frames.len()
     }

@@ -49,9 +49,12 @@ pub struct ProbeSample {
     pub frame: u64,
 }
 
+/// A slot's buffer, and the pixel and frame it was filled for.
+type ProbeSlot = (Buffer, Option<((u32, u32), u64)>);
+
 pub struct ProbeReadback {
     /// Per slot: the buffer, and the pixel and frame it was filled for.
-    slots: Vec<(Buffer, Option<((u32, u32), u64)>)>,
+    slots: Vec<ProbeSlot>,
     latest: Option<ProbeSample>,
 }
 

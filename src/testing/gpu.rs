@@ -27,6 +27,7 @@ pub struct GpuTest {
 
 impl GpuTest {
     /// A validated instance and device, or a failed test saying what to install.
+    #[allow(clippy::new_without_default, reason = "creating a device that panics without one is no default")]
     pub fn new() -> GpuTest {
         match GpuTest::try_new() {
             Ok(t) => t,

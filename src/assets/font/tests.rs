@@ -43,17 +43,17 @@ fn principal_axis(index: usize, cell: Cell) -> (f64, f64) {
 
 #[test]
 fn every_glyph_bitmap_is_distinct() {
-    for a in 0..GLYPH_COUNT {
-        for b in a + 1..GLYPH_COUNT {
-            assert_ne!(GLYPHS_8[a], GLYPHS_8[b], "{} and {} are drawn the same", name(a), name(b));
+    for (a, glyph_a) in GLYPHS_8.iter().enumerate().take(GLYPH_COUNT) {
+        for (b, glyph_b) in GLYPHS_8.iter().enumerate().take(GLYPH_COUNT).skip(a + 1) {
+            assert_ne!(glyph_a, glyph_b, "{} and {} are drawn the same", name(a), name(b));
         }
     }
 }
 
 #[test]
 fn only_space_is_empty() {
-    for index in 0..GLYPH_COUNT {
-        let empty = GLYPHS_8[index] == [0; 8];
+    for (index, glyph) in GLYPHS_8.iter().enumerate().take(GLYPH_COUNT) {
+        let empty = *glyph == [0; 8];
         assert_eq!(empty, index == 0, "{} empty: {empty}", name(index));
     }
 }

@@ -61,7 +61,7 @@ pub fn parse_jsonc<T: DeserializeOwned>(file: &Path, text: &str) -> Result<(T, S
     let start = source.text.len() - source.text.trim_start().len();
     if source.text[start..].starts_with('[') {
         if let Err(e) = serde_json::from_str::<T>("[]") {
-            let message = humanize(&e.to_string().split(" at line ").next().unwrap_or_default().to_string());
+            let message = humanize(e.to_string().split(" at line ").next().unwrap_or_default());
             return Err(SceneError {
                 file: file.into(),
                 position: Some(line_col(&source.text, start)),
