@@ -53,7 +53,8 @@ void main() {
             if (tap.y >= 0.0) {
                 continue; // no surface there
             }
-            float relative = abs(tap.y - z) / max(abs(z), 1e-3);
+            // A relative difference, floored far below any view depth (a 0.1 mm model is 1e-4 away).
+            float relative = abs(tap.y - z) / max(abs(z), 1e-20);
             float w_depth = exp(-relative * relative * 2500.0); // ~2% depth difference halves it
             float facing = max(dot(n, from_octahedral(tap.zw)), 0.0);
             float facing2 = facing * facing;

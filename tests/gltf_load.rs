@@ -10,7 +10,7 @@ use glam::{Mat4, Quat, Vec3};
 use gltf_builder::*;
 use piazza::assets::gltf::{parse_gltf, AlphaMode, GltfCamera, GltfLightKind, GltfModel};
 use piazza::assets::Assets;
-use piazza::scene::Scene;
+use piazza::scene::{Scene, ScriptRegistry};
 use piazza::testing::data::gltf_data;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -265,6 +265,30 @@ fn materials_carry_alpha_modes_sides_unlit_emissive_strength_and_texture_transfo
     assert_eq!((s.wrap_u, s.wrap_v), (Wrap::ClampToEdge, Wrap::MirroredRepeat));
     assert!(s.mag_nearest && s.no_mipmaps && !s.min_nearest);
     assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+}
+
+#[test]
+fn a_mesh_with_only_points_draws_nothing_and_says_so_where_it_used_to_fail_the_upload() {
+    // A valid file (the render fuzz found it): its one mesh has no triangles, so there is nothing
+    // for the renderer to upload; the node stays as a transform, the mesh is skipped by name.
+    let mut b = Builder::default();
+    let quad = b.positions(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]]);
+    let file = b.gltf(json!({
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": quad }, "mode": 0 }] }],
+        "nodes": [{ "mesh": 0, "name": "dots" }],
+    }));
+    let dir = temp_dir("points-only");
+    let path = dir.join("points.gltf");
+    std::fs::write(&path, serde_json::to_vec(&file).unwrap()).unwrap();
+    let mut assets = Assets::new();
+    let asset = assets.load_gltf(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(asset.meshes, [None]);
+    assert_eq!(assets.meshes().count(), 0, "an empty mesh reached the manager (the renderer refuses those)");
+    assert!(assets.warnings().iter().any(|w| w.contains("meshes[0] has no triangles")), "{:?}", assets.warnings());
+    let scene = piazza::scene::model_scene::model_scene(&path, &mut Assets::new(), &ScriptRegistry::builtin())
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(scene.objects().any(|o| o.name.ends_with("/dots")), "the node is kept as an empty");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

@@ -12,11 +12,12 @@ pub const FAST_FACTOR: f32 = 4.0;
 pub const WHEEL_SPEED_STEP: f32 = 1.25;
 /// Kept short of straight up or down, where yaw stops meaning anything.
 pub const PITCH_LIMIT: f32 = 89.0 * std::f32::consts::PI / 180.0;
-const MIN_SPEED: f32 = 0.01;
-const MAX_SPEED: f32 = 10_000.0;
+/// Speeds span a micrometre-sized part to a continent: f32 positions resolve both.
+const MIN_SPEED: f32 = 1e-7;
+const MAX_SPEED: f32 = 1e7;
 
 /// The rotation of a camera with heading `yaw` (about +Y) and `pitch` (about its X), the order
-/// DESIGN.md's Euler convention uses, with no roll.
+/// the scene format's Euler convention (docs/scene-format.md) uses, with no roll.
 pub fn look_rotation(yaw: f32, pitch: f32) -> Quat {
     Quat::from_euler(EulerRot::YXZ, yaw, pitch, 0.0)
 }

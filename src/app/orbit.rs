@@ -6,7 +6,8 @@ use glam::{Mat4, Vec2, Vec3};
 
 /// Distance multiplier per wheel step towards the pivot.
 pub const ZOOM_STEP: f32 = 0.85;
-const MIN_DISTANCE: f32 = 1e-3;
+/// The nearest the camera comes to the pivot: well inside a micrometre-sized model's sphere.
+const MIN_DISTANCE: f32 = 1e-7;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Orbit {
@@ -70,7 +71,7 @@ impl Orbit {
 
 /// How far from its centre a camera with vertical field of view `fov_y` sees a whole sphere.
 pub fn framing_distance(radius: f32, fov_y: f32) -> f32 {
-    (radius.max(1e-3) / (fov_y.clamp(0.01, 3.1) * 0.5).sin()).max(MIN_DISTANCE)
+    (radius / (fov_y.clamp(0.01, 3.1) * 0.5).sin()).max(MIN_DISTANCE)
 }
 
 #[cfg(test)]

@@ -56,7 +56,7 @@ pub struct CameraRig {
 
 /// A fly speed that crosses the scene in a few seconds, whatever its scale.
 fn default_speed(sphere: SceneSphere) -> f32 {
-    (sphere.radius * 0.3).max(0.5)
+    sphere.radius * 0.3
 }
 
 impl CameraRig {
@@ -87,10 +87,10 @@ impl CameraRig {
         let eye = world.w_axis.truncate();
         let forward = super::fly::forward_of(world).normalize_or(Vec3::NEG_Z);
         let depth = (self.sphere.center - eye).dot(forward);
-        if depth > 1e-3 {
+        if depth > self.sphere.radius * 1e-3 {
             depth
         } else {
-            self.sphere.radius.max(1.0)
+            self.sphere.radius
         }
     }
 

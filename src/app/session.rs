@@ -68,12 +68,8 @@ pub struct Session {
 }
 
 fn sphere(scene: &Scene, assets: &Assets) -> SceneSphere {
-    let b = scene.bounds(assets);
-    if b.is_empty() {
-        SceneSphere { center: glam::Vec3::ZERO, radius: 1.0 }
-    } else {
-        SceneSphere { center: b.center(), radius: b.half_extent().length().max(0.01) }
-    }
+    let (center, radius) = scene.bounding_sphere(assets);
+    SceneSphere { center, radius }
 }
 
 impl Session {

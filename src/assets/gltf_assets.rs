@@ -81,8 +81,10 @@ fn decode_textures(model: &GltfModel) -> HashMap<(usize, usize), Decoded> {
 pub struct GltfAsset {
     pub file: PathBuf,
     pub nodes: Vec<GltfNode>,
-    /// By glTF mesh index.
-    pub meshes: Vec<MeshHandle>,
+    /// By glTF mesh index; `None` for a mesh with no triangles (only points or lines, which
+    /// are skipped): nothing to draw, so it is not a mesh of the manager's (the renderer
+    /// uploads every mesh it has, and refuses an empty one).
+    pub meshes: Vec<Option<MeshHandle>>,
     /// Triangles over every mesh (each mesh once), for summaries.
     pub triangles: usize,
     pub materials: usize,
@@ -127,6 +129,10 @@ impl Assets {
             .into_iter()
             .enumerate()
             .map(|(i, m)| {
+                if m.data.indices.is_empty() {
+                    self.warn(format!("{}: meshes[{i}] has no triangles: its nodes draw nothing", path.display()));
+                    return None;
+                }
                 triangles += m.data.triangle_count();
                 let materials = m
                     .materials
@@ -134,7 +140,7 @@ impl Assets {
                     .map(|mi| mi.and_then(|i| material_handles.get(i).copied()).unwrap_or(default))
                     .collect();
                 let mesh_key = PathBuf::from(format!("{}#meshes[{i}]", key.display()));
-                self.insert_mesh(mesh_key, m.data, materials)
+                Some(self.insert_mesh(mesh_key, m.data, materials))
             })
             .collect();
         GltfAsset {

@@ -14,6 +14,7 @@ use super::light_tiles::LightTiles;
 use super::pipelines::{MeshPass, PipelineKey};
 use super::scene_input::{Light, LightKind, RenderScene};
 use super::shadow::plan::{plan_shadows, ShadowPlan, MAX_2D_LAYERS, MAX_POINT_SHADOWS};
+use crate::assets::Aabb;
 use crate::vk::{VkError, VkResult};
 use ash::vk;
 use glam::Vec4;
@@ -110,7 +111,22 @@ impl FramePrep {
             self.visible.extend(0..scene.objects.len() as u32);
         }
 
-        self.shadow_plan = plan_shadows(scene, aspect, &store.bounds());
+        self.prepare_lights(scene, &store.bounds(), extent);
+        self.sort_draws(scene)?;
+        // With GPU culling, the opaque objects' culled count arrives with the read-back.
+        let tested_here = if gpu_culled { store.buckets.blended.len() } else { scene.objects.len() };
+        let kept = if gpu_culled { self.draws.len() - self.forward_start } else { self.visible.len() };
+        self.culled = tested_here.saturating_sub(kept) as u32;
+        self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
+        Ok(())
+    }
+
+    /// The lights' part of [`FramePrep::prepare`]: the shadow plan for a scene whose meshes lie
+    /// in `bounds`, the GPU lights, and which lights reach each screen tile. No Vulkan and no
+    /// GPU scene, so the property tests run it on random scenes.
+    pub fn prepare_lights(&mut self, scene: &RenderScene, bounds: &Aabb, extent: vk::Extent2D) {
+        let aspect = extent.width as f32 / extent.height.max(1) as f32;
+        self.shadow_plan = plan_shadows(scene, aspect, bounds);
         self.report_dropped_shadows();
         let filter = scene.shadows.filter;
         self.lights.clear();
@@ -119,14 +135,6 @@ impl FramePrep {
         );
         let view_proj = scene.camera.view_projection(aspect);
         self.light_tiles.bin(&self.lights, &view_proj, extent, self.light_culling);
-
-        self.sort_draws(scene)?;
-        // With GPU culling, the opaque objects' culled count arrives with the read-back.
-        let tested_here = if gpu_culled { store.buckets.blended.len() } else { scene.objects.len() };
-        let kept = if gpu_culled { self.draws.len() - self.forward_start } else { self.visible.len() };
-        self.culled = tested_here.saturating_sub(kept) as u32;
-        self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
-        Ok(())
     }
 
     fn report_dropped_shadows(&mut self) {
@@ -219,7 +227,8 @@ fn gpu_light(light: &Light, (shadow_index, shadow_views): (f32, f32), filter: u3
         LightKind::Point { range } => (LIGHT_POINT, range, Vec4::new(1.0, 1.0, shadow_index, shadow_views)),
         LightKind::Spot { range, inner_angle, outer_angle } => {
             let outer = outer_angle.clamp(0.0, std::f32::consts::FRAC_PI_2);
-            let inner = inner_angle.clamp(0.0, outer);
+            // max/min, not clamp: `outer` is NaN for a NaN angle, and clamp panics on NaN bounds.
+            let inner = inner_angle.max(0.0).min(outer);
             (LIGHT_SPOT, range, Vec4::new(inner.cos(), outer.cos(), shadow_index, shadow_views))
         }
     };

@@ -114,7 +114,8 @@ fn light_rect(light: &GpuLight, view_proj: &Mat4, extent: vk::Extent2D, full: [u
         return None;
     }
     // NDC +Y is up and pixel rows count down from the top (the negative-height viewport).
-    let (w, h) = (extent.width as f32, extent.height as f32);
+    // At least one pixel, so the clamps' upper bounds are never below their lower ones.
+    let (w, h) = (extent.width.max(1) as f32, extent.height.max(1) as f32);
     let px = |ndc_x: f32| ((ndc_x * 0.5 + 0.5) * w).clamp(0.0, w - 1.0);
     let py = |ndc_y: f32| ((0.5 - ndc_y * 0.5) * h).clamp(0.0, h - 1.0);
     let tile = |v: f32| (v as u32) / TILE_SIZE;

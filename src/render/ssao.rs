@@ -18,8 +18,11 @@ use std::sync::Arc;
 
 /// The kernel's size in the shader's uniform block.
 pub const MAX_SAMPLES: usize = 64;
-/// Depth bias (view-space units) against self-occlusion on flat surfaces.
+/// Depth bias (view-space units) against self-occlusion on flat surfaces, for a radius of 0.5
+/// and more; smaller radii get [`BIAS_PER_RADIUS`] of theirs, so a model a tenth of a
+/// millimetre across (its radius scaled to it) is occluded as a model in metres is.
 const BIAS: f32 = 0.025;
+const BIAS_PER_RADIUS: f32 = BIAS / 0.5;
 
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
@@ -195,8 +198,8 @@ impl SsaoPass {
         let scale = t.extent.width.div_ceil(t.ao_extent.width).max(1);
         let push = SamplePush {
             sample_count: settings.samples.clamp(1, MAX_SAMPLES as u32),
-            radius: settings.radius.max(1e-3),
-            bias: BIAS,
+            radius: settings.radius.max(f32::MIN_POSITIVE),
+            bias: BIAS.min(settings.radius * BIAS_PER_RADIUS),
             scale,
         };
         let on_geometry = Self::samples_on_geometry(t);

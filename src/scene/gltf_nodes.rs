@@ -30,7 +30,7 @@ pub fn scene_light(l: &GltfLight) -> Light {
         GltfLightKind::Point { range: r } => LightKind::Point { range: range(r) },
         GltfLightKind::Spot { range: r, inner_cone, outer_cone } => {
             let outer = outer_cone.clamp(1e-4, std::f32::consts::FRAC_PI_2 - 1e-4);
-            LightKind::Spot { range: range(r), inner_angle: inner_cone.clamp(0.0, outer), outer_angle: outer }
+            LightKind::Spot { range: range(r), inner_angle: inner_cone.max(0.0).min(outer), outer_angle: outer }
         }
     };
     Light {
@@ -93,8 +93,8 @@ pub fn instantiate(asset: &GltfAsset, parent: NodeId, parent_name: &str, t: Targ
         }
         let rest = Transform { position: n.translation, rotation: n.rotation, scale };
         let mut kinds: Vec<(&str, ObjectKind)> = Vec::new();
-        if let Some(m) = n.mesh.and_then(|m| asset.meshes.get(m)) {
-            kinds.push(("mesh", ObjectKind::Mesh(MeshObject { mesh: *m, material: None, cast_shadows: true })));
+        if let Some(m) = n.mesh.and_then(|m| asset.meshes.get(m).copied().flatten()) {
+            kinds.push(("mesh", ObjectKind::Mesh(MeshObject { mesh: m, material: None, cast_shadows: true })));
         }
         if let Some(c) = &n.camera {
             kinds.push(("camera", ObjectKind::Camera(scene_camera(c))));

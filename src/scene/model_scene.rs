@@ -84,8 +84,23 @@ pub fn model_scene_with(
     let mut scene = Scene::from_str(path, &text, assets, registry)?;
     // The model's warnings came before the scene was built, which only collects its own.
     scene.warnings = assets.warnings()[warnings_before..].to_vec();
+    fit_look_to_model(&mut scene, assets);
     Ok(scene)
 }
+
+/// Scales what the default look measures in world units to the model, so a part a tenth of a
+/// millimetre across and a terrain of a hundred kilometres are shadowed and shaded alike: the
+/// cascades reach as far as the framing camera sees (the back of the model's bounding sphere),
+/// and SSAO's hemisphere is a quarter of the model's radius (what 0.5 is to the demo's
+/// two-unit objects).
+fn fit_look_to_model(scene: &mut Scene, assets: &Assets) {
+    let (_, radius) = scene.bounding_sphere(assets);
+    scene.settings.shadow_distance = scene.framing_camera(assets).camera.far();
+    scene.settings.ssao.radius = radius * SSAO_RADIUS_PER_MODEL_RADIUS;
+}
+
+/// SSAO's radius for a bare model, as a fraction of the model's bounding radius.
+const SSAO_RADIUS_PER_MODEL_RADIUS: f32 = 0.25;
 
 /// The model's own error, naming it once: `a.obj:3: f: ...` or `a.obj: has no triangles ...`.
 fn model_error(path: &Path, error: AssetError) -> SceneError {

@@ -58,6 +58,10 @@ impl CameraInstance {
     }
 }
 
+/// The smallest radius a framing camera is placed for: a scene whose meshes are all one point
+/// is framed as a sphere this size (a micrometre; f32 still resolves it around the origin).
+pub const MIN_FRAMING_RADIUS: f32 = 1e-6;
+
 pub struct Scene {
     pub name: String,
     /// The scene file, as it was given to `load`.
@@ -200,17 +204,32 @@ impl Scene {
         })
     }
 
-    /// A 60-degree camera in front of and above the scene's bounds, looking at their centre,
-    /// far enough back that the bounding sphere fits the vertical field of view.
-    pub fn framing_camera(&self, assets: &Assets) -> CameraInstance {
+    /// The centre and radius of the sphere around every mesh: a unit sphere at the origin for a
+    /// scene with no mesh, or whose bounds are not finite (a vertex at 1e38 scaled up), so
+    /// what is placed from it is always finite. A point-sized scene gets a radius of
+    /// [`MIN_FRAMING_RADIUS`].
+    pub fn bounding_sphere(&self, assets: &Assets) -> (Vec3, f32) {
         let b = self.bounds(assets);
-        let (center, radius) =
-            if b.is_empty() { (Vec3::ZERO, 1.0) } else { (b.center(), b.half_extent().length().max(0.01)) };
+        let (center, radius) = (b.center(), b.half_extent().length());
+        if b.is_empty() || !center.is_finite() || !radius.is_finite() {
+            (Vec3::ZERO, 1.0)
+        } else {
+            (center, radius.max(MIN_FRAMING_RADIUS))
+        }
+    }
+
+    /// A 60-degree camera in front of and above the scene's bounds, looking at their centre,
+    /// far enough back that the bounding sphere fits the vertical field of view. Its near and
+    /// far planes are in proportion to the sphere (near at half the gap to it, far just past
+    /// its back), so a model a tenth of a millimetre across and a terrain of a hundred
+    /// kilometres both open framed.
+    pub fn framing_camera(&self, assets: &Assets) -> CameraInstance {
+        let (center, radius) = self.bounding_sphere(assets);
         let fov_y = 60f32.to_radians();
         let distance = radius / (fov_y * 0.5).sin();
         let eye = center + Vec3::new(0.0, 0.35, 1.0).normalize() * distance;
         let world = Mat4::look_at_rh(eye, center, Vec3::Y).inverse();
-        let near = (distance - radius).max(radius * 0.01).max(0.01) * 0.5;
+        let near = (distance - radius).max(radius * 0.01) * 0.5;
         let projection = Projection::Perspective { fov_y, near, far: distance + radius * 2.0 };
         CameraInstance { node: None, camera: Camera { projection }, world }
     }

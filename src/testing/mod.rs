@@ -42,3 +42,11 @@ pub fn copy_tree(from: &Path, to: &Path) -> std::io::Result<()> {
     }
     Ok(())
 }
+
+/// Writes `line` to the test process's standard error past the test harness's capture (which
+/// takes only `print!` and `eprint!`), so a count a test reports (cases run, inputs rendered)
+/// shows in `make test`'s output even when the test passes.
+pub fn report(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{line}");
+}

@@ -69,7 +69,7 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                             &scene.camera.world,
                             fov_y,
                             aspect,
-                            near.max(0.01),
+                            near,
                             settings.distance.min(far),
                             cascades as usize,
                             size,

@@ -41,6 +41,10 @@ pub struct Cascade {
 /// its frustum slice, so it does not change as the camera turns) and its centre snapped to whole
 /// texels in light space, so shadow edges do not shimmer as the camera moves. Its depth range
 /// covers `scene_bounds`, so casters behind the slice still cast.
+///
+/// Any finite input gives finite cascades: `near` is taken as at least [`MIN_NEAR`], and a
+/// `shadow_distance` at or inside the near plane (a camera far from a small scene, or a large
+/// model's grown near plane) still gets slices just past the near plane rather than far < near.
 #[allow(clippy::too_many_arguments)]
 pub fn directional_cascades(
     light_dir: Vec3,
@@ -57,6 +61,8 @@ pub fn directional_cascades(
     let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
     // Light space: rotation only, so snapping in it is snapping in whole texels.
     let light_view = Mat4::look_at_rh(Vec3::ZERO, dir, up);
+    let near = if near.is_finite() { near.max(MIN_NEAR) } else { MIN_NEAR };
+    let shadow_distance = if shadow_distance.is_finite() { shadow_distance.max(near * 1.01) } else { near * 1.01 };
     let splits = cascade_splits(near, shadow_distance, count, 0.75);
     let tan_y = (fov_y * 0.5).tan();
     let tan_x = tan_y * aspect;
@@ -69,32 +75,56 @@ pub fn directional_cascades(
             // The slice's bounding sphere, in view space: centred on the view axis at the point
             // equidistant from the near and far corners (exact for a symmetric frustum).
             let k2 = tan_x * tan_x + tan_y * tan_y;
+            // n < f (the splits grow from a positive near plane), so the clamp's bounds hold.
             let z = ((f + n) * (1.0 + k2) * 0.5).clamp(n, f);
             let far_corner = Vec3::new(tan_x * f, tan_y * f, -f);
             let centre_view = Vec3::new(0.0, 0.0, -z);
             let radius =
                 (far_corner - centre_view).length().max((Vec3::new(tan_x * n, tan_y * n, -n) - centre_view).length());
-            // A fixed radius quantised up, so tiny float changes cannot resize the cascade.
-            let radius = (radius * 16.0).ceil() / 16.0;
+            // A fixed radius quantised up, so tiny float changes cannot resize the cascade (and
+            // its texel is a short binary fraction, so snapping is exact). Snapping then moves
+            // the centre by under a texel, so the map holds the sphere to within a texel at its
+            // sides (as Bevy's and Sascha Willems' cascades do; the shader's kernel clamps).
+            let size = map_size.max(16) as f32;
             let centre_world = camera_world.transform_point3(centre_view);
-            let texel = 2.0 * radius / map_size as f32;
             let mut c = light_view.transform_point3(centre_world);
+            // At least a millionth of the centre's distance from the origin (8 of f32's ulps
+            // there), so a small cascade far from the origin still has distinct sides: f32
+            // cannot place a finer map there, and a zero-width one would divide by zero.
+            let half_width = quantise_radius(radius).max(c.abs().max_element() * 1e-6);
+            let texel = 2.0 * half_width / size;
             c.x = (c.x / texel).floor() * texel;
             c.y = (c.y / texel).floor() * texel;
             // Depth too, so a small camera move cannot nudge the depth range (and every stored
             // depth) either.
             c.z = (c.z / texel).floor() * texel;
             // Depth range: the scene's extent along the light, so every caster is inside.
-            let (d_near, d_far) = light_depth_range(&light_view, scene_bounds, c.z - radius, c.z + radius);
+            let (d_near, d_far) = light_depth_range(&light_view, scene_bounds, c.z - half_width, c.z + half_width);
             // Reverse-Z: glam maps its `near` argument to 0, so the far distance goes first.
-            let ortho = Mat4::orthographic_rh(c.x - radius, c.x + radius, c.y - radius, c.y + radius, d_far, d_near);
+            let (left, right, bottom, top) = (c.x - half_width, c.x + half_width, c.y - half_width, c.y + half_width);
+            let ortho = Mat4::orthographic_rh(left, right, bottom, top, d_far, d_near);
             Cascade { view_proj: ortho * light_view, split_far, texel_world: texel, depth_range: d_far - d_near }
         })
         .collect()
 }
 
+/// The nearest near plane a cascade starts at: a positive floor, so the logarithmic splits
+/// (`near * (far / near)^p`) stay finite for a near plane of 0.
+pub const MIN_NEAR: f32 = 1e-6;
+
+/// `radius` rounded up to a step that does not depend on tiny changes of it: 1/16 of a unit
+/// from a quarter of a unit up (what scenes in metres get), else 1/16 of the largest power of
+/// two below it, so a cascade around a model a tenth of a millimetre across keeps its texels
+/// on the model instead of growing to 1/16 of a unit.
+fn quantise_radius(radius: f32) -> f32 {
+    let radius = radius.max(f32::MIN_POSITIVE);
+    let step = if radius >= 0.25 { 1.0 / 16.0 } else { 2f32.powi(radius.log2().floor() as i32 - 4) };
+    (radius / step).ceil() * step
+}
+
 /// The distances along the light (near, far) that hold both the cascade's sphere and the whole
-/// scene, with a unit of margin each side.
+/// scene, with a margin each side: one unit, or half the range for ranges under two units (a
+/// unit would waste the depth range of a millimetre-sized model).
 fn light_depth_range(light_view: &Mat4, scene: &Aabb, sphere_zmin: f32, sphere_zmax: f32) -> (f32, f32) {
     let (mut lo, mut hi) = (sphere_zmin, sphere_zmax);
     if !scene.is_empty() {
@@ -110,8 +140,9 @@ fn light_depth_range(light_view: &Mat4, scene: &Aabb, sphere_zmin: f32, sphere_z
             hi = hi.max(z);
         }
     }
+    let margin = 1f32.min((hi - lo) * 0.5);
     // Light space looks down -Z: the largest z is nearest the light.
-    (-hi - 1.0, -lo + 1.0)
+    (-hi - margin, -lo + margin)
 }
 
 /// A spot light's perspective: the cone's full angle, out to its range.
@@ -119,7 +150,9 @@ pub fn spot_view_proj(position: Vec3, direction: Vec3, outer_angle: f32, range: 
     let dir = direction.normalize_or(Vec3::NEG_Z);
     let up = if dir.y.abs() > 0.99 { Vec3::Z } else { Vec3::Y };
     let fov = (2.0 * outer_angle).clamp(0.05, 3.0);
-    perspective(fov, POINT_NEAR, range.max(0.1)) * Mat4::look_at_rh(position, position + dir, up)
+    // look_to, not look_at(position + dir): far from the origin, position + dir rounds back to
+    // position and the direction would be lost.
+    perspective(fov, POINT_NEAR, range.max(0.1)) * Mat4::look_to_rh(position, dir, up)
 }
 
 /// Near plane of point-light cube faces and spot-light maps (`SHADOW_NEAR`, shared with the
@@ -153,7 +186,7 @@ pub fn point_face_view_projs(position: Vec3, range: f32, size: u32) -> [Mat4; 6]
     ];
     let fov = 2.0 * face_half_tangent(size).atan();
     let proj = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) * perspective(fov, POINT_NEAR, range.max(0.1));
-    faces.map(|(dir, up)| proj * Mat4::look_at_rh(position, position + dir, up))
+    faces.map(|(dir, up)| proj * Mat4::look_to_rh(position, dir, up))
 }
 
 /// The reverse-Z depth a point-light face stores for a point at major-axis distance `d`.

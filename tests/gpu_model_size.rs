@@ -1,0 +1,148 @@
+//! Bare models of any size (issue 37): the same model opened bare at sizes from a tenth of a
+//! millimetre to a hundred kilometres renders the same picture. The framing camera, its planes,
+//! the cascades' reach and SSAO's radius all follow the model's bounds, so the render is a
+//! function of the model's shape alone; the unit-sized render is the reference the others are
+//! compared with, and it is checked to have a shadow (the box's, on the slab it stands on), so
+//! agreeing with it means each size is framed and shadowed. Renders are written to
+//! `$PIAZZA_TEST_OUTPUT/model-size/` for looking.
+
+use piazza::assets::Assets;
+use piazza::render::scene_upload::SceneGpu;
+use piazza::scene::model_scene::model_scene;
+use piazza::scene::ScriptRegistry;
+use piazza::testing::data::gltf_data;
+use piazza::testing::golden::output_dir;
+use piazza::testing::{GpuTest, LinearImage};
+use std::path::{Path, PathBuf};
+
+const W: u32 = 128;
+const H: u32 = 96;
+
+/// A slab `size` across with a box on it, as OBJ text: the box shadows the slab under the
+/// default sun. Corners are written with `{:e}`, so every size keeps its digits.
+fn slab_and_box(size: f32) -> String {
+    let mut obj = String::new();
+    let mut cuboid = |min: [f32; 3], max: [f32; 3], first: usize| {
+        for i in 0..8 {
+            let pick = |axis: usize, bit: usize| if i & bit == 0 { min[axis] } else { max[axis] } * size;
+            obj += &format!("v {:e} {:e} {:e}\n", pick(0, 1), pick(1, 2), pick(2, 4));
+        }
+        for f in [[1, 3, 4, 2], [5, 6, 8, 7], [1, 2, 6, 5], [3, 7, 8, 4], [1, 5, 7, 3], [2, 4, 8, 6]] {
+            obj += &format!("f {} {} {} {}\n", f[0] + first, f[1] + first, f[2] + first, f[3] + first);
+        }
+    };
+    cuboid([-0.5, -0.04, -0.5], [0.5, 0.0, 0.5], 0);
+    cuboid([0.15, 0.0, 0.15], [0.35, 0.6, 0.35], 8);
+    obj
+}
+
+/// The Khronos Box (`tests/data/gltf`) as a glTF whose mesh node is scaled by `size`, written
+/// into `dir` beside its buffer.
+fn scaled_box(dir: &Path, size: f32) -> PathBuf {
+    let source = gltf_data().join("models/Box/glTF");
+    let mut gltf: serde_json::Value = serde_json::from_slice(&std::fs::read(source.join("Box.gltf")).unwrap()).unwrap();
+    gltf["nodes"][1]["scale"] = serde_json::json!([size, size, size]);
+    std::fs::copy(source.join("Box0.bin"), dir.join("Box0.bin")).unwrap();
+    let path = dir.join(format!("box-{size:e}.gltf"));
+    std::fs::write(&path, serde_json::to_vec(&gltf).unwrap()).unwrap();
+    path
+}
+
+/// The slab and box of `size` as an OBJ file in `dir`.
+fn slab_obj(dir: &Path, size: f32) -> PathBuf {
+    let path = dir.join(format!("slab-{size:e}.obj"));
+    std::fs::write(&path, slab_and_box(size)).unwrap();
+    path
+}
+
+/// The bare model `write` puts in a folder for `size`, rendered at W x H: its output image,
+/// and its HDR image (with shadows or without).
+fn render(gpu: &GpuTest, size: f32, shadows: bool, write: fn(&Path, f32) -> PathBuf) -> (Vec<u8>, LinearImage) {
+    let dir = std::env::temp_dir().join(format!("piazza-model-size-{}-{size:e}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = write(&dir, size);
+    let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+    let mut assets = Assets::new();
+    let scene = model_scene(&path, &mut assets, &ScriptRegistry::builtin()).unwrap_or_else(|e| panic!("{e}"));
+    let mut frame = gpu.render(W, H, |r| {
+        let uploaded = SceneGpu::upload(r, &assets, &scene)?;
+        let mut frame = uploaded.frame(&scene, &assets);
+        frame.shadows.map_size = 1024;
+        for light in &mut frame.lights {
+            light.shadows = shadows;
+        }
+        Ok(frame)
+    });
+    std::fs::remove_dir_all(&dir).ok();
+    let shots = output_dir().join("model-size");
+    std::fs::create_dir_all(&shots).unwrap();
+    frame.save_png("output", &shots.join(format!("{stem}{}.png", if shadows { "" } else { "-unshadowed" })));
+    (frame.pixels("output").to_srgb8(), frame.linear("hdr"))
+}
+
+#[test]
+fn a_model_renders_alike_from_a_tenth_of_a_millimetre_to_a_hundred_kilometres() {
+    let gpu = GpuTest::new();
+    let (unit, unit_hdr) = render(&gpu, 1.0, true, slab_obj);
+    // The reference has a shadow: pixels the shadow darkens by more than a fifth.
+    let (_, lit_hdr) = render(&gpu, 1.0, false, slab_obj);
+    let shadowed = (0..H)
+        .flat_map(|y| (0..W).map(move |x| (x, y)))
+        .filter(|&(x, y)| {
+            let (with, without) = (unit_hdr.at(x, y), lit_hdr.at(x, y));
+            with.truncate().length() < 0.8 * without.truncate().length()
+        })
+        .count();
+    let pixels = (W * H) as usize;
+    assert!(shadowed > pixels / 100, "the unit model shows no shadow: {shadowed} of {pixels} pixels darkened");
+    // And it is framed: the model covers a good part of the view, not a speck or all of it.
+    let sky = unit_hdr.at(0, 0);
+    let covered: Vec<(u32, u32)> = (0..H)
+        .flat_map(|y| (0..W).map(move |x| (x, y)))
+        .filter(|&(x, y)| (unit_hdr.at(x, y) - sky).abs().max_element() > 0.01)
+        .collect();
+    let n = covered.len();
+    assert!(n > pixels / 10 && n < pixels * 9 / 10, "the model covers {n} of {pixels} pixels");
+    let centroid = covered.iter().fold((0.0, 0.0), |(sx, sy), &(x, y)| (sx + x as f32, sy + y as f32));
+    let (cx, cy) = (centroid.0 / n as f32 / W as f32, centroid.1 / n as f32 / H as f32);
+    assert!((cx - 0.5).abs() < 0.2 && (cy - 0.5).abs() < 0.2, "the model is off centre: ({cx:.2}, {cy:.2})");
+    piazza::testing::report(&format!(
+        "model size 1: {shadowed} pixels in shadow, {n} of {pixels} covered, centred at ({cx:.2}, {cy:.2})"
+    ));
+
+    for size in [1e-4f32, 1e-2, 1e2, 1e5] {
+        let (image, _) = render(&gpu, size, true, slab_obj);
+        let differing = differing(&unit, &image);
+        piazza::testing::report(&format!(
+            "model size {size:e}: {differing} of {pixels} pixels differ from the unit model's by more than 12/255"
+        ));
+        assert!(
+            differing <= pixels / 100,
+            "size {size:e}: {differing} of {pixels} pixels differ from the unit-sized render (see {})",
+            output_dir().join("model-size").display()
+        );
+    }
+}
+
+/// The fraction of pixels of `a` and `b` (RGBA8) with a colour channel more than 12/255 apart.
+fn differing(a: &[u8], b: &[u8]) -> usize {
+    a.chunks_exact(4).zip(b.chunks_exact(4)).filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 12)).count()
+}
+
+#[test]
+fn a_gltf_box_scaled_from_a_tenth_of_a_millimetre_to_a_hundred_kilometres_renders_alike() {
+    let gpu = GpuTest::new();
+    let (unit, unit_hdr) = render(&gpu, 1.0, true, scaled_box);
+    let pixels = (W * H) as usize;
+    // Box is red (baseColorFactor 0.8, 0, 0): its centre is lit red, framed in the middle.
+    let c = unit_hdr.patch_mean_around(W / 2, H / 2, 4);
+    assert!(c.x > 4.0 * c.y && c.x > 0.05, "the unit box's centre is not lit red: {c}");
+    for size in [1e-4f32, 1e5] {
+        let (image, _) = render(&gpu, size, true, scaled_box);
+        let n = differing(&unit, &image);
+        piazza::testing::report(&format!(
+            "glTF Box scaled {size:e}: {n} of {pixels} pixels differ from the unit box's"
+        ));
+        assert!(n <= pixels / 100, "Box scaled {size:e}: {n} of {pixels} pixels differ from the unit box's render");
+    }
+}
