@@ -23,6 +23,13 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
+# A python3 on PATH that is not Debian's (pyenv, a virtual environment) does not see Debian's
+# numpy and Pillow: it gets them from PyPI.
+if ! python3 -c 'import numpy, PIL' 2>/dev/null; then
+  echo "setup-refrender: $(command -v python3) lacks numpy or Pillow; installing them with pip" >&2
+  python3 -m pip install --quiet numpy pillow
+fi
+
 cd tools/refrender
 npm ci --no-audit --no-fund
 echo "setup-refrender: ready (node tools/refrender/render.mjs; see tools/refrender/README.md)"
