@@ -146,3 +146,81 @@ fn a_gltf_box_scaled_from_a_tenth_of_a_millimetre_to_a_hundred_kilometres_render
         assert!(n <= pixels / 100, "Box scaled {size:e}: {n} of {pixels} pixels differ from the unit box's render");
     }
 }
+
+/// A floor, a box and a pillar lit only by a shadowed point light and a shadowed spot light,
+/// everything measured in world units multiplied by `s`: positions, sizes, ranges, the camera's
+/// planes and SSAO's radius; intensities by `s`^2, so the inverse-square falloff reaches each
+/// surface with the same radiance.
+fn punctual_scene(s: f32) -> String {
+    let p = |v: [f32; 3]| format!("[{:e}, {:e}, {:e}]", v[0] * s, v[1] * s, v[2] * s);
+    format!(
+        r#"{{ "environment": {{ "ambient": {{ "intensity": 0.02 }} }},
+  "settings": {{ "shadow_map_size": 512, "ssao": {{ "radius": {ssao:e} }} }},
+  "objects": [
+    {{ "name": "camera", "position": {eye}, "look_at": {target}, "camera": {{ "fov": 50, "near": {near:e}, "far": {far:e} }} }},
+    {{ "name": "point", "position": {point}, "light": {{ "type": "point", "intensity": {pi:e}, "range": {range:e}, "shadows": true }} }},
+    {{ "name": "spot", "position": {spot}, "look_at": {spot_at}, "light": {{ "type": "spot", "intensity": {si:e}, "range": {range:e}, "inner_angle": 20, "outer_angle": 35, "shadows": true }} }},
+    {{ "name": "floor", "scale": {floor}, "mesh": "builtin:plane" }},
+    {{ "name": "box", "position": {box_at}, "scale": {box_size:e}, "mesh": "builtin:cube" }},
+    {{ "name": "pillar", "position": {pillar_at}, "scale": {pillar}, "mesh": "builtin:cube" }} ] }}"#,
+        ssao = 0.5 * s,
+        eye = p([0.0, 4.0, 7.0]),
+        target = p([0.0, 0.5, 0.0]),
+        near = 0.1 * s,
+        far = 100.0 * s,
+        point = p([-1.5, 2.0, 1.0]),
+        pi = 5.0 * s * s,
+        range = 12.0 * s,
+        spot = p([2.5, 4.0, 1.5]),
+        spot_at = p([0.5, 0.0, 0.0]),
+        si = 12.0 * s * s,
+        floor = p([12.0, 1.0, 12.0]),
+        box_at = p([0.0, 0.5, 0.0]),
+        box_size = s,
+        pillar_at = p([1.2, 1.0, -0.8]),
+        pillar = p([0.4, 2.0, 0.4]),
+    )
+}
+
+#[test]
+fn point_and_spot_shadows_of_a_scene_a_thousandth_the_size_match_the_unit_scenes() {
+    let gpu = GpuTest::new();
+    let dir = std::env::temp_dir().join(format!("piazza-punctual-size-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shots = output_dir().join("model-size");
+    std::fs::create_dir_all(&shots).unwrap();
+    let render = |s: f32, shadows: bool| {
+        let path = dir.join(format!("punctual-{s:e}.jsonc"));
+        std::fs::write(&path, punctual_scene(s)).unwrap();
+        let mut assets = Assets::new();
+        let scene = piazza::scene::Scene::load(&path, &mut assets).unwrap_or_else(|e| panic!("{e}"));
+        let mut frame = gpu.render(W, H, |r| {
+            let uploaded = SceneGpu::upload(r, &assets, &scene)?;
+            let mut frame = uploaded.frame(&scene, &assets);
+            for light in &mut frame.lights {
+                light.shadows = shadows;
+            }
+            Ok(frame)
+        });
+        let name = format!("punctual-{s:e}{}.png", if shadows { "" } else { "-unshadowed" });
+        frame.save_png("output", &shots.join(name));
+        (frame.pixels("output").to_srgb8(), frame.linear("hdr"))
+    };
+    let (unit, unit_hdr) = render(1.0, true);
+    let (_, lit_hdr) = render(1.0, false);
+    let pixels = (W * H) as usize;
+    let shadowed = (0..H)
+        .flat_map(|y| (0..W).map(move |x| (x, y)))
+        .filter(|&(x, y)| unit_hdr.at(x, y).truncate().length() < 0.7 * lit_hdr.at(x, y).truncate().length())
+        .count();
+    assert!(shadowed > pixels / 100, "the unit scene shows little shadow: {shadowed} of {pixels} pixels");
+    for s in [1e-3f32, 1e-2] {
+        let (image, _) = render(s, true);
+        let n = differing(&unit, &image);
+        piazza::testing::report(&format!(
+            "point and spot shadows at scale {s:e}: {n} of {pixels} pixels differ from the unit scene's ({shadowed} in shadow there)"
+        ));
+        assert!(n <= pixels / 100, "scale {s:e}: {n} of {pixels} pixels differ from the unit scene's render");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

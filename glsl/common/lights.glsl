@@ -30,11 +30,13 @@ bool light_kind_is(uint kinds, uint kind, uint k) {
     return kind == k;
 }
 
-// saturate(1 - (d/r)^4)^2 / max(d^2, 1e-4): physically 1/d^2, reaching exactly zero at r.
+// saturate(1 - (d/r)^4)^2 / max(d^2, e^2): physically 1/d^2, reaching exactly zero at r. The
+// floor e is Filament's centimetre for ranges of a unit and more, and a hundredth of the range
+// below, so a light in a model a few millimetres across is not held at a centimetre's strength.
 float distance_attenuation(float distance_squared, float range) {
     float ratio = distance_squared / (range * range);
     float window = clamp(1.0 - ratio * ratio, 0.0, 1.0);
-    return window * window / max(distance_squared, 1e-4);
+    return window * window / max(distance_squared, 1e-4 * min(range * range, 1.0));
 }
 
 float spot_attenuation(vec3 to_surface, vec3 axis, float cos_inner, float cos_outer) {

@@ -133,8 +133,11 @@ float shadow_distance(ShadowView view, float depth) {
     if (view.params.w > 0.0) {
         return (1.0 - depth) * view.params.w;
     }
+    // A perspective view's near plane rides in -params.w (SHADOW_NEAR, or a tenth of a short
+    // light's range: views::perspective_planes).
     float far = view.params.y;
-    return SHADOW_NEAR * far / (depth * (far - SHADOW_NEAR) + SHADOW_NEAR);
+    float near = view.params.w < 0.0 ? -view.params.w : SHADOW_NEAR;
+    return near * far / (depth * (far - near) + near);
 }
 
 // PCSS: the tent half-width (texels) for this receiver, or 0 where no blocker is near (lit).
@@ -169,7 +172,8 @@ float penumbra_radius(ShadowCoord c, uint view_index, bool directional, float si
     float d_blocker = shadow_distance(view, blocker_depth / blockers);
     float d_receiver = shadow_distance(view, c.depth);
     float gap = max(d_receiver - d_blocker, 0.0);
-    float width = directional ? size * gap : size * gap / max(d_blocker, SHADOW_NEAR);
+    float near = view.params.w < 0.0 ? -view.params.w : SHADOW_NEAR;
+    float width = directional ? size * gap : size * gap / max(d_blocker, near);
     return clamp(0.5 * width / c.texel_world, base, SHADOW_MAX_KERNEL);
 }
 

@@ -56,7 +56,7 @@ struct GpuLight {
 struct ShadowView {
     mat4 view_proj;
     vec4 params;            // x texel size (world; per unit view depth if perspective), y cascade split or far plane,
-                            // z layer, w depth range in world units (orthographic) or 0 (perspective)
+                            // z layer, w depth range in world units (orthographic) or minus the near plane (perspective)
 };
 
 struct ObjectData {

@@ -146,7 +146,7 @@ pub struct ShadowView {
     pub view_proj: Mat4,
     /// x texel size (world units, orthographic; per unit of view depth, perspective), y cascade
     /// far split (camera distance) or far plane (perspective), z layer, w depth range in world
-    /// units (orthographic) or 0 (perspective).
+    /// units (orthographic) or minus the near plane (perspective; `views::perspective_planes`).
     pub params: Vec4,
 }
 

@@ -1,7 +1,9 @@
 //! Which lights cast shadows this frame, into which layers, from which views. Pure data, built
 //! each frame from the scene; the pass records it and the lighting shader reads it.
 
-use super::views::{directional_cascades, face_half_tangent, point_face_view_projs, spot_view_proj};
+use super::views::{
+    directional_cascades, face_half_tangent, perspective_planes, point_face_view_projs, spot_view_proj,
+};
 use crate::assets::Aabb;
 use crate::render::gpu_types::ShadowView;
 use crate::render::scene_input::{LightKind, RenderScene};
@@ -42,6 +44,13 @@ pub struct ShadowPlan {
     pub cubes: u32,
     /// Shadowed lights beyond the limits, drawn without shadows.
     pub dropped: u32,
+}
+
+/// A spot or point view's `ShadowView::params`: a texel's size per unit of depth, the far
+/// plane, the layer, and the near plane negated (a positive w is a cascade's depth range).
+fn perspective_params(texel_at_unit: f32, range: f32, layer: u32) -> Vec4 {
+    let (near, far) = perspective_planes(range);
+    Vec4::new(texel_at_unit, far, layer as f32, -near)
 }
 
 /// Assigns every shadow-casting light its views, in scene order, until the limits are reached.
@@ -114,7 +123,7 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                         });
                         plan.views.push(ShadowView {
                             view_proj: spot_view_proj(light.position, light.direction, outer_angle, range),
-                            params: Vec4::new(texel_at_unit, range.max(0.1), layer as f32, 0.0),
+                            params: perspective_params(texel_at_unit, range, layer),
                         });
                     } else {
                         plan.dropped += 1;
@@ -137,7 +146,7 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                             });
                             plan.views.push(ShadowView {
                                 view_proj,
-                                params: Vec4::new(texel_at_unit, range.max(0.1), (cube * 6) as f32 + face as f32, 0.0),
+                                params: perspective_params(texel_at_unit, range, cube * 6 + face as u32),
                             });
                         }
                     } else {

@@ -152,12 +152,25 @@ pub fn spot_view_proj(position: Vec3, direction: Vec3, outer_angle: f32, range: 
     let fov = (2.0 * outer_angle).clamp(0.05, 3.0);
     // look_to, not look_at(position + dir): far from the origin, position + dir rounds back to
     // position and the direction would be lost.
-    perspective(fov, POINT_NEAR, range.max(0.1)) * Mat4::look_to_rh(position, dir, up)
+    let (near, far) = perspective_planes(range);
+    perspective(fov, near, far) * Mat4::look_to_rh(position, dir, up)
 }
 
 /// Near plane of point-light cube faces and spot-light maps (`SHADOW_NEAR`, shared with the
-/// shaders).
+/// shaders), for ranges of half a unit and more.
 pub const POINT_NEAR: f32 = crate::shaders::constants::SHADOW_NEAR;
+
+/// A shorter range's near plane, as a fraction of it, so a light a few millimetres across keeps
+/// its casters in front of the near plane (a fixed 0.05 was past the whole of such a light).
+pub const NEAR_PER_RANGE: f32 = 0.1;
+
+/// The near and far planes of a spot or point light's maps for `range`: [`POINT_NEAR`] (or a
+/// tenth of the range, if smaller) to the range. The shader reads the near plane from the view
+/// (`ShadowView::params.w`, negated).
+pub fn perspective_planes(range: f32) -> (f32, f32) {
+    let range = if range.is_finite() { range.max(1e-30) } else { f32::MAX };
+    (POINT_NEAR.min(range * NEAR_PER_RANGE), range)
+}
 
 /// Texels each point-light face is rendered past its 90 degrees on every side
 /// (`SHADOW_FACE_GUARD`: the shader's widest tent plus the gather's one texel).
@@ -185,13 +198,14 @@ pub fn point_face_view_projs(position: Vec3, range: f32, size: u32) -> [Mat4; 6]
         (Vec3::NEG_Z, Vec3::Y),
     ];
     let fov = 2.0 * face_half_tangent(size).atan();
-    let proj = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) * perspective(fov, POINT_NEAR, range.max(0.1));
+    let (near, far) = perspective_planes(range);
+    let proj = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) * perspective(fov, near, far);
     faces.map(|(dir, up)| proj * Mat4::look_to_rh(position, dir, up))
 }
 
 /// The reverse-Z depth a point-light face stores for a point at major-axis distance `d`.
 pub fn point_depth(d: f32, range: f32) -> f32 {
-    let (n, f) = (POINT_NEAR, range.max(0.1));
+    let (n, f) = perspective_planes(range);
     n * (f - d) / ((f - n) * d)
 }
 
