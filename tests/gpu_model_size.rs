@@ -9,9 +9,9 @@
 use piazza::assets::Assets;
 use piazza::render::scene_upload::SceneGpu;
 use piazza::scene::model_scene::model_scene;
-use piazza::scene::ScriptRegistry;
+use piazza::scene::{Scene, ScriptRegistry};
 use piazza::testing::data::gltf_data;
-use piazza::testing::golden::output_dir;
+use piazza::testing::golden::{compare, output_dir, GoldenTolerance};
 use piazza::testing::{GpuTest, LinearImage};
 use std::path::{Path, PathBuf};
 
@@ -64,20 +64,44 @@ fn render(gpu: &GpuTest, size: f32, shadows: bool, write: fn(&Path, f32) -> Path
     let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
     let mut assets = Assets::new();
     let scene = model_scene(&path, &mut assets, &ScriptRegistry::builtin()).unwrap_or_else(|e| panic!("{e}"));
+    std::fs::remove_dir_all(&dir).ok();
+    draw(gpu, &scene, &assets, shadows, Some(1024), &stem)
+}
+
+/// `scene` rendered at W x H (its lights' shadows on or off; `map_size` overriding the scene's),
+/// written to `$PIAZZA_TEST_OUTPUT/model-size/<stem>[-unshadowed].png`: its output image and
+/// its HDR image.
+fn draw(
+    gpu: &GpuTest,
+    scene: &Scene,
+    assets: &Assets,
+    shadows: bool,
+    map_size: Option<u32>,
+    stem: &str,
+) -> (Vec<u8>, LinearImage) {
     let mut frame = gpu.render(W, H, |r| {
-        let uploaded = SceneGpu::upload(r, &assets, &scene)?;
-        let mut frame = uploaded.frame(&scene, &assets);
-        frame.shadows.map_size = 1024;
+        let uploaded = SceneGpu::upload(r, assets, scene)?;
+        let mut frame = uploaded.frame(scene, assets);
+        if let Some(size) = map_size {
+            frame.shadows.map_size = size;
+        }
         for light in &mut frame.lights {
             light.shadows = shadows;
         }
         Ok(frame)
     });
-    std::fs::remove_dir_all(&dir).ok();
     let shots = output_dir().join("model-size");
     std::fs::create_dir_all(&shots).unwrap();
     frame.save_png("output", &shots.join(format!("{stem}{}.png", if shadows { "" } else { "-unshadowed" })));
     (frame.pixels("output").to_srgb8(), frame.linear("hdr"))
+}
+
+/// Pixels whose radiance with shadows is under `ratio` of what it is without.
+fn shadowed_pixels(with: &LinearImage, without: &LinearImage, ratio: f32) -> usize {
+    (0..H)
+        .flat_map(|y| (0..W).map(move |x| (x, y)))
+        .filter(|&(x, y)| with.at(x, y).truncate().length() < ratio * without.at(x, y).truncate().length())
+        .count()
 }
 
 #[test]
@@ -86,13 +110,7 @@ fn a_model_renders_alike_from_a_tenth_of_a_millimetre_to_a_hundred_kilometres() 
     let (unit, unit_hdr) = render(&gpu, 1.0, true, slab_obj);
     // The reference has a shadow: pixels the shadow darkens by more than a fifth.
     let (_, lit_hdr) = render(&gpu, 1.0, false, slab_obj);
-    let shadowed = (0..H)
-        .flat_map(|y| (0..W).map(move |x| (x, y)))
-        .filter(|&(x, y)| {
-            let (with, without) = (unit_hdr.at(x, y), lit_hdr.at(x, y));
-            with.truncate().length() < 0.8 * without.truncate().length()
-        })
-        .count();
+    let shadowed = shadowed_pixels(&unit_hdr, &lit_hdr, 0.8);
     let pixels = (W * H) as usize;
     assert!(shadowed > pixels / 100, "the unit model shows no shadow: {shadowed} of {pixels} pixels darkened");
     // And it is framed: the model covers a good part of the view, not a speck or all of it.
@@ -124,9 +142,10 @@ fn a_model_renders_alike_from_a_tenth_of_a_millimetre_to_a_hundred_kilometres() 
     }
 }
 
-/// The fraction of pixels of `a` and `b` (RGBA8) with a colour channel more than 12/255 apart.
+/// How many pixels of `a` and `b` (RGBA8, opaque) have a channel more than 12/255 apart:
+/// `golden::compare`'s count at that tolerance.
 fn differing(a: &[u8], b: &[u8]) -> usize {
-    a.chunks_exact(4).zip(b.chunks_exact(4)).filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 12)).count()
+    compare(a, b, GoldenTolerance { channel: 12, max_differing: 0.0 }).1.differing
 }
 
 #[test]
@@ -187,32 +206,17 @@ fn point_and_spot_shadows_of_a_scene_a_thousandth_the_size_match_the_unit_scenes
     let gpu = GpuTest::new();
     let dir = std::env::temp_dir().join(format!("piazza-punctual-size-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let shots = output_dir().join("model-size");
-    std::fs::create_dir_all(&shots).unwrap();
     let render = |s: f32, shadows: bool| {
         let path = dir.join(format!("punctual-{s:e}.jsonc"));
         std::fs::write(&path, punctual_scene(s)).unwrap();
         let mut assets = Assets::new();
-        let scene = piazza::scene::Scene::load(&path, &mut assets).unwrap_or_else(|e| panic!("{e}"));
-        let mut frame = gpu.render(W, H, |r| {
-            let uploaded = SceneGpu::upload(r, &assets, &scene)?;
-            let mut frame = uploaded.frame(&scene, &assets);
-            for light in &mut frame.lights {
-                light.shadows = shadows;
-            }
-            Ok(frame)
-        });
-        let name = format!("punctual-{s:e}{}.png", if shadows { "" } else { "-unshadowed" });
-        frame.save_png("output", &shots.join(name));
-        (frame.pixels("output").to_srgb8(), frame.linear("hdr"))
+        let scene = Scene::load(&path, &mut assets).unwrap_or_else(|e| panic!("{e}"));
+        draw(&gpu, &scene, &assets, shadows, None, &format!("punctual-{s:e}"))
     };
     let (unit, unit_hdr) = render(1.0, true);
     let (_, lit_hdr) = render(1.0, false);
     let pixels = (W * H) as usize;
-    let shadowed = (0..H)
-        .flat_map(|y| (0..W).map(move |x| (x, y)))
-        .filter(|&(x, y)| unit_hdr.at(x, y).truncate().length() < 0.7 * lit_hdr.at(x, y).truncate().length())
-        .count();
+    let shadowed = shadowed_pixels(&unit_hdr, &lit_hdr, 0.7);
     assert!(shadowed > pixels / 100, "the unit scene shows little shadow: {shadowed} of {pixels} pixels");
     for s in [1e-3f32, 1e-2] {
         let (image, _) = render(s, true);

@@ -35,8 +35,9 @@ layout(set = SHADOW_SET, binding = 5) uniform sampler2DArray shadow_maps;
 // Every point-light cube's six faces as layers of a 2D array (face f of cube c is layer 6c + f).
 layout(set = SHADOW_SET, binding = 6) uniform sampler2DArray shadow_faces;
 
-// SHADOW_NEAR (point and spot near plane), SHADOW_MAX_KERNEL (widest PCSS tent, texels) and
-// SHADOW_FACE_GUARD (the point faces' guard band) come from src/shaders/constants.rs.
+// SHADOW_NEAR (point and spot near plane from half a unit of range up), SHADOW_MAX_KERNEL
+// (widest PCSS tent, texels) and SHADOW_FACE_GUARD (the point faces' guard band) come from
+// src/shaders/constants.rs.
 
 // Where a receiver lands in one shadow view, and the plane it lies in there.
 struct ShadowCoord {
@@ -127,16 +128,20 @@ float shadow_filter(ShadowCoord c, float radius, sampler2DArray maps) {
     return total > 0.0 ? lit / total : 1.0;
 }
 
+// A perspective (spot or point) view's near plane, which rides in -params.w: SHADOW_NEAR, or a
+// tenth of a short light's range (views::perspective_planes).
+float shadow_view_near(ShadowView view) {
+    return -view.params.w;
+}
+
 // Distance from the light of a stored or receiver depth (world units): along the light from the
 // view's near plane (orthographic), or the view depth (perspective, reverse-Z).
 float shadow_distance(ShadowView view, float depth) {
     if (view.params.w > 0.0) {
         return (1.0 - depth) * view.params.w;
     }
-    // A perspective view's near plane rides in -params.w (SHADOW_NEAR, or a tenth of a short
-    // light's range: views::perspective_planes).
     float far = view.params.y;
-    float near = view.params.w < 0.0 ? -view.params.w : SHADOW_NEAR;
+    float near = shadow_view_near(view);
     return near * far / (depth * (far - near) + near);
 }
 
@@ -172,8 +177,7 @@ float penumbra_radius(ShadowCoord c, uint view_index, bool directional, float si
     float d_blocker = shadow_distance(view, blocker_depth / blockers);
     float d_receiver = shadow_distance(view, c.depth);
     float gap = max(d_receiver - d_blocker, 0.0);
-    float near = view.params.w < 0.0 ? -view.params.w : SHADOW_NEAR;
-    float width = directional ? size * gap : size * gap / max(d_blocker, near);
+    float width = directional ? size * gap : size * gap / max(d_blocker, shadow_view_near(view));
     return clamp(0.5 * width / c.texel_world, base, SHADOW_MAX_KERNEL);
 }
 
