@@ -60,6 +60,7 @@ fn a_pipeline_rebuilds_after_its_makers_layout_handle_is_gone() {
     use piazza::shaders;
     use piazza::vk::descriptor::DescriptorSetLayout;
     use piazza::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
+    use piazza::vk::pipeline_cache::PipelineCache;
     let gpu = GpuTest::new();
     let device = &gpu.ctx.device;
     // The HUD's interface: one sampled image in set 0, 8 bytes of push constants.
@@ -69,7 +70,8 @@ fn a_pipeline_rebuilds_after_its_makers_layout_handle_is_gone() {
     let mut desc = GraphicsPipelineDesc::new("kept layout", shaders::FULLSCREEN_VERT, shaders::HUD_FRAG);
     desc.color_formats = vec![OUTPUT_FORMAT];
     desc.cull_mode = ash::vk::CullModeFlags::NONE;
-    let mut pipeline = Pipeline::graphics(device, &layout, &desc).expect("pipeline");
+    let cache = std::sync::Arc::new(PipelineCache::new(device, None).expect("cache"));
+    let mut pipeline = Pipeline::graphics(device, &layout, &desc, &cache).expect("pipeline");
     drop(layout);
     device.wait_idle().expect("idle");
     device.collect_garbage(u64::MAX);

@@ -9,6 +9,7 @@ use crate::render::scene_upload::SceneGpu;
 use crate::render::{FrameReport, Pixels, Renderer, RendererDesc};
 use crate::scene::Scene;
 use crate::vk::debug::ValidationCounts;
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Context, ContextDesc};
 use anyhow::Context as _;
 use std::path::{Path, PathBuf};
@@ -179,7 +180,9 @@ pub fn calibrate_headless(
     let ctx = Context::new(&ContextDesc { validation, gpu, surface_extensions: vec![] })?;
     let counts = validation.then(|| ctx.instance.validation_counts());
     let extent = ash::vk::Extent2D { width: size.0, height: size.1 };
-    let passes = crate::render::calibrate::calibrate(&ctx.device, extent, repeats).context("calibrating")?;
-    drop(ctx);
+    let cache_path = crate::vk::pipeline_cache::default_cache_path();
+    let cache = Arc::new(PipelineCache::new(&ctx.device, cache_path.as_deref())?);
+    let passes = crate::render::calibrate::calibrate(&ctx.device, &cache, extent, repeats).context("calibrating")?;
+    drop((cache, ctx));
     Ok((passes, counts))
 }

@@ -28,6 +28,7 @@ use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess, ImageAccess
 use crate::vk::buffer::{Buffer, BufferDesc};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
@@ -197,6 +198,7 @@ impl AsciiPass {
     /// `views`: the two images the effect may read (`ldr_a`, `ldr_b`), then depth and normals.
     pub fn new(
         device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
         frame_layout: &DescriptorSetLayout,
         extent: vk::Extent2D,
         views: [vk::ImageView; 4],
@@ -230,7 +232,7 @@ impl AsciiPass {
             let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
             desc.cull_mode = vk::CullModeFlags::NONE;
             desc.color_formats = vec![format];
-            Pipeline::graphics(device, &layout, &desc)
+            Pipeline::graphics(device, &layout, &desc, cache)
         };
         let [edges, cells, luma_blur] = screen_images(device, extent)?;
         let ((atlas8, ink_order8), (atlas16, ink_order16)) = (upload_atlas(device, 8)?, upload_atlas(device, 16)?);

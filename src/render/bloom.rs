@@ -16,6 +16,7 @@ use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -102,7 +103,7 @@ pub struct BloomPass {
 }
 
 impl BloomPass {
-    pub fn new(device: &Arc<Device>) -> VkResult<BloomPass> {
+    pub fn new(device: &Arc<Device>, cache: &Arc<PipelineCache>) -> VkResult<BloomPass> {
         let (fragment, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
         let set_layout = DescriptorSetLayout::new(
             device,
@@ -115,7 +116,7 @@ impl BloomPass {
             let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
             desc.cull_mode = vk::CullModeFlags::NONE;
             desc.color_formats = vec![HDR_FORMAT];
-            Pipeline::graphics(device, &layout, &desc)
+            Pipeline::graphics(device, &layout, &desc, cache)
         };
         Ok(BloomPass {
             down: pipeline("bloom down", shaders::POST_BLOOM_DOWN_FRAG)?,

@@ -14,6 +14,7 @@ use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::command::submit_and_wait;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::query::TimestampQueries;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
 use ash::vk;
@@ -72,7 +73,12 @@ struct Job {
 
 /// Runs every calibration pass `repeats` times at `extent` (each repeat one submission, the
 /// passes in a fixed order, so load that comes and goes touches them alike).
-pub fn calibrate(device: &Arc<Device>, extent: vk::Extent2D, repeats: usize) -> VkResult<Vec<CalibrationPass>> {
+pub fn calibrate(
+    device: &Arc<Device>,
+    cache: &Arc<PipelineCache>,
+    extent: vk::Extent2D,
+    repeats: usize,
+) -> VkResult<Vec<CalibrationPass>> {
     use vk::ImageUsageFlags as U;
     let color_formats = [AO_FORMAT, ALBEDO_METALLIC_FORMAT, HDR_FORMAT];
     debug_assert!(OUTPUT_FORMAT == ALBEDO_METALLIC_FORMAT && NORMAL_ROUGHNESS_FORMAT == HDR_FORMAT);
@@ -112,7 +118,7 @@ pub fn calibrate(device: &Arc<Device>, extent: vk::Extent2D, repeats: usize) -> 
     let mut pipelines: Vec<Pipeline> = Vec::new();
     let mut jobs: Vec<Job> = Vec::new();
     let mut pipeline = |desc: &GraphicsPipelineDesc, layout: &PipelineLayout| -> VkResult<vk::Pipeline> {
-        let p = Pipeline::graphics(device, layout, desc)?;
+        let p = Pipeline::graphics(device, layout, desc, cache)?;
         let raw = p.raw;
         pipelines.push(p);
         Ok(raw)

@@ -10,6 +10,7 @@ use super::object_store::ObjectStore;
 use super::scene_input::{CubeMapId, MeshId, RenderScene};
 use crate::assets::environment::EnvironmentImage;
 use crate::assets::MeshData;
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, VkError, VkResult};
 use ash::vk;
@@ -30,12 +31,12 @@ pub struct GpuScene {
 
 impl GpuScene {
     /// `filter`: resolved (`AnisotropicFilter::resolve`), for every material of the scene's life.
-    pub fn new(device: &Arc<Device>, filter: AnisotropicFilter) -> VkResult<GpuScene> {
+    pub fn new(device: &Arc<Device>, cache: &Arc<PipelineCache>, filter: AnisotropicFilter) -> VkResult<GpuScene> {
         Ok(GpuScene {
             meshes: MeshPool::new(device),
             materials: Materials::new(device, filter)?,
             cube_maps: Vec::new(),
-            ibl: IblState::new(device)?,
+            ibl: IblState::new(device, cache)?,
             objects: ObjectStore::default(),
             device: device.clone(),
         })

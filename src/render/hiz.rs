@@ -19,6 +19,7 @@ use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::image::{ImageDesc, Sampler, SubView};
 use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Image, VkResult};
 use ash::vk;
 use std::sync::Arc;
@@ -70,7 +71,7 @@ pub struct HiZ {
 }
 
 impl HiZ {
-    pub fn new(device: &Arc<Device>, targets: &Targets) -> VkResult<HiZ> {
+    pub fn new(device: &Arc<Device>, cache: &PipelineCache, targets: &Targets) -> VkResult<HiZ> {
         use vk::DescriptorType as T;
         let compute = vk::ShaderStageFlags::COMPUTE;
         let build_layout = DescriptorSetLayout::new(
@@ -84,7 +85,7 @@ impl HiZ {
         )?;
         let read_layout = DescriptorSetLayout::new(device, "hiz read", &[(0, T::COMBINED_IMAGE_SAMPLER, compute)])?;
         let layout = PipelineLayout::new(device, "hiz", &[build_layout.raw], 24)?;
-        let pipeline = ComputePipeline::new(device, "cull/hiz", &layout, &shaders::CULL_HIZ_COMP)?;
+        let pipeline = ComputePipeline::new(device, "cull/hiz", &layout, &shaders::CULL_HIZ_COMP, cache)?;
         // Nearest, and every level reachable (texelFetch picks the level; no filtering).
         let info = vk::SamplerCreateInfo::default()
             .mag_filter(vk::Filter::NEAREST)

@@ -11,6 +11,7 @@ use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Buffer, BufferDesc, Device, Image, ImageDesc, Sampler, VkResult};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -48,7 +49,7 @@ pub struct HudPass {
 }
 
 impl HudPass {
-    pub fn new(device: &Arc<Device>, frames_in_flight: usize) -> VkResult<HudPass> {
+    pub fn new(device: &Arc<Device>, cache: &Arc<PipelineCache>, frames_in_flight: usize) -> VkResult<HudPass> {
         let (f, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
         let set_layout = DescriptorSetLayout::new(device, "hud", &[(0, sampled, f)])?;
         let pool = DescriptorPool::new(device, "hud", 1, &[(sampled, 1)])?;
@@ -58,7 +59,7 @@ impl HudPass {
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![OUTPUT_FORMAT];
         desc.alpha_blend = true;
-        let pipeline = Pipeline::graphics(device, &layout, &desc)?;
+        let pipeline = Pipeline::graphics(device, &layout, &desc, cache)?;
         let extent = vk::Extent2D { width: HUD_WIDTH, height: HUD_HEIGHT };
         // sRGB like the output, so text colours pass through the blend unchanged.
         let usage = vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST;

@@ -6,13 +6,14 @@ use super::lit_bindings::{ibl_writes, shadow_writes, BINDING_IBL_FIRST, IBL_VIEW
 use super::pass::{record_fullscreen_on_geometry, PassContext};
 use super::shadow::maps::ShadowMaps;
 use super::targets::{Targets, DEPTH_FORMAT, HDR_FORMAT};
+use super::variants::Variants;
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Sampler, VkError, VkResult};
 use ash::vk;
-use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Set 1 bindings: albedo+metallic, normal+roughness, emissive+AO, depth, screen-space AO,
@@ -53,7 +54,8 @@ impl LightingVariant {
 
 pub struct LightingPass {
     /// One pipeline per variant in use, made on first use and kept for the pass's life.
-    variants: HashMap<LightingVariant, Pipeline>,
+    variants: Variants<LightingVariant, Pipeline>,
+    cache: Arc<PipelineCache>,
     /// The variant [`LightingPass::select`] chose for this frame.
     current: LightingVariant,
     desc: GraphicsPipelineDesc,
@@ -70,6 +72,7 @@ pub struct LightingPass {
 impl LightingPass {
     pub fn new(
         device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
         frame_layout: &DescriptorSetLayout,
         targets: &Targets,
         shadows: &ShadowMaps,
@@ -92,7 +95,8 @@ impl LightingPass {
         // Until a frame selects its own: no lights, constant ambient.
         let current = LightingVariant { soft: false, light_kinds: 0, environment: false };
         let pass = LightingPass {
-            variants: HashMap::new(),
+            variants: Variants::default(),
+            cache: cache.clone(),
             current,
             desc,
             layout,
@@ -108,22 +112,28 @@ impl LightingPass {
 
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
-        self.variants.values_mut().collect()
+        self.variants.all_mut().collect()
+    }
+
+    /// Resolve variants made so far.
+    pub fn variants_created(&self) -> u64 {
+        self.variants.created
     }
 
     /// Chooses the resolve for a frame with `lights`, lit by an environment or not, making its
     /// pipeline the first time it is asked for (a scene change; steady frames make none).
     pub fn select(&mut self, device: &Arc<Device>, lights: &[GpuLight], environment: bool) -> VkResult<()> {
         let variant = LightingVariant::of(lights, environment);
-        if !self.variants.contains_key(&variant) {
-            let mut desc = self.desc.clone();
+        let (template, layout, cache) = (&self.desc, &self.layout, &self.cache);
+        self.variants.get_or_make(variant, |variant| {
+            let mut desc = template.clone();
             if !variant.soft {
                 desc.name = "lighting hard shadows".into();
                 desc.fragment = shaders::LIGHTING_HARD_FRAG;
             }
             desc.fragment_constants = vec![variant.light_kinds, variant.environment as u32];
-            self.variants.insert(variant, Pipeline::graphics(device, &self.layout, &desc)?);
-        }
+            Pipeline::graphics(device, layout, &desc, cache)
+        })?;
         self.current = variant;
         Ok(())
     }

@@ -48,6 +48,7 @@ pub mod split;
 pub mod ssao;
 pub mod targets;
 pub mod tonemap;
+pub mod variants;
 pub mod vertex_layout;
 
 pub use readback::Pixels;

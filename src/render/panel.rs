@@ -12,6 +12,7 @@ use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, VertexLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Buffer, BufferDesc, Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -57,7 +58,7 @@ pub struct PanelPass {
 }
 
 impl PanelPass {
-    pub fn new(device: &Arc<Device>, frames_in_flight: usize) -> VkResult<PanelPass> {
+    pub fn new(device: &Arc<Device>, cache: &Arc<PipelineCache>, frames_in_flight: usize) -> VkResult<PanelPass> {
         let (f, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
         let set_layout = DescriptorSetLayout::new(device, "panel", &[(0, sampled, f)])?;
         let pool = DescriptorPool::new(device, "panel", MAX_TEXTURES, &[(sampled, MAX_TEXTURES)])?;
@@ -75,7 +76,7 @@ impl PanelPass {
                 (2, vk::Format::R8G8B8A8_UNORM, 16),
             ],
         });
-        let pipeline = Pipeline::graphics(device, &layout, &desc)?;
+        let pipeline = Pipeline::graphics(device, &layout, &desc, cache)?;
         let n = frames_in_flight.max(1);
         Ok(PanelPass {
             pipeline,

@@ -111,33 +111,33 @@ impl Passes {
         targets: &Targets,
         shadow_maps: &ShadowMaps,
         gpu: &GpuScene,
-        cache: PipelineCache,
+        cache: &Arc<PipelineCache>,
     ) -> VkResult<Passes> {
         let n = frames_in_flight;
         let material_layout = &gpu.materials.set_layout;
-        let mut lighting = LightingPass::new(device, frame_layout, targets, shadow_maps)?;
+        let mut lighting = LightingPass::new(device, cache, frame_layout, targets, shadow_maps)?;
         let (views, sampler) = gpu.ibl.placeholder_views();
         lighting.set_ibl(device, views, sampler);
         let mut forward = ForwardPass::new(device, frame_layout, material_layout, shadow_maps)?;
         forward.set_ibl(device, views, sampler);
-        let hiz = HiZ::new(device, targets)?;
+        let hiz = HiZ::new(device, cache, targets)?;
         Ok(Passes {
-            gpu_cull: GpuCull::new(device, n, &hiz.read_layout)?,
+            gpu_cull: GpuCull::new(device, cache, n, &hiz.read_layout)?,
             hiz,
-            shadow: ShadowPass::new(device, frame_layout)?,
+            shadow: ShadowPass::new(device, cache, frame_layout)?,
             gbuffer: GBufferPass::new(device, frame_layout, material_layout)?,
-            ssao: SsaoPass::new(device, frame_layout, targets)?,
+            ssao: SsaoPass::new(device, cache, frame_layout, targets)?,
             lighting,
             forward,
-            tonemap: TonemapPass::new(device, frame_layout, targets)?,
-            bloom: BloomPass::new(device)?,
-            post_chain: PostChain::new(device, frame_layout, targets)?,
-            debug: DebugPass::new(device, frame_layout, n)?,
-            hud: HudPass::new(device, n)?,
-            panel: PanelPass::new(device, n)?,
+            tonemap: TonemapPass::new(device, cache, frame_layout, targets)?,
+            bloom: BloomPass::new(device, cache)?,
+            post_chain: PostChain::new(device, cache, frame_layout, targets)?,
+            debug: DebugPass::new(device, cache, frame_layout, n)?,
+            hud: HudPass::new(device, cache, n)?,
+            panel: PanelPass::new(device, cache, n)?,
             probe: ProbeReadback::new(device, n)?,
             split: SplitCompose::default(),
-            present_draw: PresentDrawPass::new(device, targets)?,
+            present_draw: PresentDrawPass::new(device, cache, targets)?,
             pipelines: MeshPipelines::new(device, cache, gpu.materials.anisotropic_filter()),
         })
     }
@@ -156,6 +156,12 @@ impl Passes {
         all.extend(self.panel.pipelines());
         all.extend(self.present_draw.pipelines());
         all
+    }
+
+    /// Pipeline variants made so far: mesh pipelines, lighting resolves and tonemap operators
+    /// (a static scene makes none after its first frame).
+    pub fn pipelines_created(&self) -> u64 {
+        self.pipelines.created() + self.lighting.variants_created() + self.tonemap.variants_created()
     }
 
     /// Repoints the passes that read screen-sized targets at new ones (the device is idle).

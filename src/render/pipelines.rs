@@ -5,6 +5,7 @@ use super::anisotropy::AnisotropicFilter;
 use super::materials::present_maps;
 use super::scene_input::{Cull, Material, Shader};
 use super::targets::DEPTH_FORMAT;
+use super::variants::Variants;
 use super::vertex_layout::mesh_vertex_layout;
 use crate::shaders;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
@@ -12,7 +13,6 @@ use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::shader::Spirv;
 use crate::vk::{Device, VkResult};
 use ash::vk;
-use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Which pass a mesh pipeline draws in.
@@ -81,24 +81,25 @@ pub fn mesh_pipeline_desc(name: &str, fragment: Spirv, color_formats: Vec<vk::Fo
 }
 
 pub struct MeshPipelines {
-    pipelines: HashMap<PipelineKey, Pipeline>,
+    pipelines: Variants<PipelineKey, Pipeline>,
     /// Compiled into every material shader (`SPEC_SHADER_ANISOTROPY`); fixed for the
     /// pipelines' life, like the materials' samplers it matches.
     anisotropic_filter: AnisotropicFilter,
-    /// Pipelines created so far, so tests and the profiler can see a steady frame creates none.
-    pub created: u64,
-    pub cache: Arc<PipelineCache>,
+    cache: Arc<PipelineCache>,
     device: Arc<Device>,
 }
 
 impl MeshPipelines {
     /// `anisotropic_filter`: resolved, the one the materials' samplers were made for.
-    pub fn new(device: &Arc<Device>, cache: PipelineCache, anisotropic_filter: AnisotropicFilter) -> MeshPipelines {
+    pub fn new(
+        device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
+        anisotropic_filter: AnisotropicFilter,
+    ) -> MeshPipelines {
         MeshPipelines {
-            pipelines: HashMap::new(),
+            pipelines: Variants::default(),
             anisotropic_filter,
-            created: 0,
-            cache: Arc::new(cache),
+            cache: cache.clone(),
             device: device.clone(),
         }
     }
@@ -110,29 +111,30 @@ impl MeshPipelines {
         layout: &PipelineLayout,
         describe: impl FnOnce(&PipelineKey) -> GraphicsPipelineDesc,
     ) -> VkResult<vk::Pipeline> {
-        if let Some(p) = self.pipelines.get(&key) {
-            return Ok(p.raw);
-        }
-        let mut desc = describe(&key);
-        desc.fragment_constants = vec![key.maps, self.anisotropic_filter.shader_constant()];
-        desc.cull_mode = match key.cull {
-            Cull::Back => vk::CullModeFlags::BACK,
-            Cull::Front => vk::CullModeFlags::FRONT,
-            Cull::None => vk::CullModeFlags::NONE,
-        };
-        if key.wireframe && self.device.features.fill_mode_non_solid {
-            desc.polygon_mode = vk::PolygonMode::LINE;
-        }
-        let pipeline = Pipeline::graphics_cached(&self.device, layout, &desc, &self.cache)?;
-        log::debug!("created pipeline {key:?}");
-        self.created += 1;
-        let raw = pipeline.raw;
-        self.pipelines.insert(key, pipeline);
-        Ok(raw)
+        let (device, cache, filter) = (&self.device, &self.cache, self.anisotropic_filter);
+        let pipeline = self.pipelines.get_or_make(key, |key| {
+            let mut desc = describe(key);
+            desc.fragment_constants = vec![key.maps, filter.shader_constant()];
+            desc.cull_mode = match key.cull {
+                Cull::Back => vk::CullModeFlags::BACK,
+                Cull::Front => vk::CullModeFlags::FRONT,
+                Cull::None => vk::CullModeFlags::NONE,
+            };
+            if key.wireframe && device.features.fill_mode_non_solid {
+                desc.polygon_mode = vk::PolygonMode::LINE;
+            }
+            Pipeline::graphics(device, layout, &desc, cache)
+        })?;
+        Ok(pipeline.raw)
+    }
+
+    /// Pipelines created so far, so tests and the profiler can see a steady frame creates none.
+    pub fn created(&self) -> u64 {
+        self.pipelines.created
     }
 
     /// Every pipeline created so far, for shader hot reload to rebuild.
     pub fn all(&mut self) -> impl Iterator<Item = &mut Pipeline> {
-        self.pipelines.values_mut()
+        self.pipelines.all_mut()
     }
 }

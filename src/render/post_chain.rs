@@ -10,6 +10,7 @@ use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Sampler, VkError, VkResult};
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -54,7 +55,12 @@ pub struct PostChain {
 }
 
 impl PostChain {
-    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, targets: &Targets) -> VkResult<PostChain> {
+    pub fn new(
+        device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
+        frame_layout: &DescriptorSetLayout,
+        targets: &Targets,
+    ) -> VkResult<PostChain> {
         let (fragment, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
         let set_layout = DescriptorSetLayout::new(
             device,
@@ -79,19 +85,19 @@ impl PostChain {
             desc.color_formats = vec![LDR_FORMAT];
             desc
         };
-        let pipeline = |name: &'static str, fragment| Pipeline::graphics(device, &layout, &desc(name, fragment));
+        let pipeline = |name: &'static str, fragment| Pipeline::graphics(device, &layout, &desc(name, fragment), cache);
         let mut mark = desc("fxaa mark", shaders::POST_FXAA_MARK_FRAG);
         (mark.depth_format, mark.depth_test, mark.depth_write) = (Some(EDGE_MASK_FORMAT), true, true);
         mark.depth_compare = vk::CompareOp::ALWAYS;
         // Passes where the mask is above 0: the marked pixels.
         let marked = desc("fxaa", shaders::POST_FXAA_FRAG).on_geometry(EDGE_MASK_FORMAT);
         let linear = Sampler::linear_clamp(device, "post linear")?;
-        let ascii = AsciiPass::new(device, frame_layout, targets.extent, ascii_views(targets))?;
+        let ascii = AsciiPass::new(device, cache, frame_layout, targets.extent, ascii_views(targets))?;
         let chain = PostChain {
             sharpen: pipeline("sharpen", shaders::POST_SHARPEN_FRAG)?,
             edges: pipeline("edges", shaders::POST_EDGES_FRAG)?,
-            fxaa_mark: Pipeline::graphics(device, &layout, &mark)?,
-            fxaa: Pipeline::graphics(device, &layout, &marked)?,
+            fxaa_mark: Pipeline::graphics(device, &layout, &mark, cache)?,
+            fxaa: Pipeline::graphics(device, &layout, &marked, cache)?,
             ascii,
             layout,
             sets,

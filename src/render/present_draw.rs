@@ -9,6 +9,7 @@ use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Sampler, VkResult};
 use ash::vk;
 use std::sync::Arc;
@@ -38,11 +39,12 @@ pub struct PresentDrawPass {
     _pool: DescriptorPool,
     _set_layout: DescriptorSetLayout,
     sampler: Sampler,
+    cache: Arc<PipelineCache>,
     device: Arc<Device>,
 }
 
 impl PresentDrawPass {
-    pub fn new(device: &Arc<Device>, targets: &Targets) -> VkResult<PresentDrawPass> {
+    pub fn new(device: &Arc<Device>, cache: &Arc<PipelineCache>, targets: &Targets) -> VkResult<PresentDrawPass> {
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
         let set_layout =
             DescriptorSetLayout::new(device, "present", &[(BINDING_OUTPUT, sampled, vk::ShaderStageFlags::FRAGMENT)])?;
@@ -57,6 +59,7 @@ impl PresentDrawPass {
             _set_layout: set_layout,
             // Linear: a resize that is still catching up scales the output, as the blit does.
             sampler: Sampler::linear_clamp(device, "present")?,
+            cache: cache.clone(),
             device: device.clone(),
         };
         pass.resize(targets);
@@ -88,7 +91,7 @@ impl PresentDrawPass {
         let mut desc = GraphicsPipelineDesc::new("present", shaders::FULLSCREEN_VERT, shaders::PRESENT_FRAG);
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![format];
-        let pipeline = Pipeline::graphics(&self.device, &self.layout, &desc)?;
+        let pipeline = Pipeline::graphics(&self.device, &self.layout, &desc, &self.cache)?;
         let raw = pipeline.raw;
         self.pipelines.push((format, pipeline));
         Ok(raw)

@@ -136,10 +136,11 @@ impl Renderer {
         let slots = FrameSlots::new(device, desc.frames_in_flight)?;
         let targets = Targets::new(device, desc.extent, false)?;
         let shadow_maps = ShadowMaps::new(device, 16, 1, 1)?;
-        let scene = GpuScene::new(device, desc.anisotropic_filter.resolve(device))?;
-        let cache = PipelineCache::new(device, desc.pipeline_cache.as_deref())?;
+        // First: every pipeline, the precompute's included, is made through it.
+        let cache = Arc::new(PipelineCache::new(device, desc.pipeline_cache.as_deref())?);
+        let scene = GpuScene::new(device, &cache, desc.anisotropic_filter.resolve(device))?;
         let n = desc.frames_in_flight.max(1);
-        let passes = Passes::new(device, slots.set_layout(), n, &targets, &shadow_maps, &scene, cache)?;
+        let passes = Passes::new(device, slots.set_layout(), n, &targets, &shadow_maps, &scene, &cache)?;
         Ok(Renderer {
             slots,
             passes,
@@ -623,7 +624,7 @@ impl Renderer {
             cpu_record_ms: self.last_cpu_ms,
             cpu_prepare_ms: self.prep.cpu_prepare_ms,
             gbuffer: self.recorded.gbuffer,
-            pipelines_created: self.passes.pipelines.created,
+            pipelines_created: self.passes.pipelines_created(),
             shadow_draws: self.recorded.shadow_draws,
             hud_upload_bytes: self.recorded.hud_upload_bytes,
             cpu,

@@ -9,6 +9,7 @@ use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, BufferAccess, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_buffer;
 use crate::vk::{Buffer, Device, Sampler, VkResult};
 use ash::vk;
@@ -96,7 +97,12 @@ pub struct SsaoPass {
 }
 
 impl SsaoPass {
-    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, targets: &Targets) -> VkResult<SsaoPass> {
+    pub fn new(
+        device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
+        frame_layout: &DescriptorSetLayout,
+        targets: &Targets,
+    ) -> VkResult<SsaoPass> {
         let (f, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
         let sample_set_layout = DescriptorSetLayout::new(
             device,
@@ -120,7 +126,7 @@ impl SsaoPass {
             }
             desc.cull_mode = vk::CullModeFlags::NONE;
             desc.color_formats = vec![format];
-            Pipeline::graphics(device, layout, &desc)
+            Pipeline::graphics(device, layout, &desc, cache)
         };
         let kernel = upload_buffer(
             device,

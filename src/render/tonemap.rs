@@ -5,14 +5,15 @@
 use super::pass::{record_fullscreen_split_by_depth, PassContext};
 use super::scene_input::RenderScene;
 use super::targets::{Target, Targets, DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT};
+use super::variants::Variants;
 use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
 use ash::vk;
-use std::collections::HashMap;
 use std::sync::Arc;
 
 /// Set 1 bindings.
@@ -55,6 +56,7 @@ struct VariantPipelines {
 impl VariantPipelines {
     fn new(
         device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
         layout: &PipelineLayout,
         template: &GraphicsPipelineDesc,
         (operator, fog): TonemapVariant,
@@ -64,11 +66,11 @@ impl VariantPipelines {
             desc.name = format!("{name} geometry");
             desc.color_formats = vec![format];
             desc.fragment_constants = vec![operator, fog, REGION_GEOMETRY];
-            let geometry = Pipeline::graphics(device, layout, &desc)?;
+            let geometry = Pipeline::graphics(device, layout, &desc, cache)?;
             let mut desc = desc.on_sky(DEPTH_FORMAT);
             desc.name = format!("{name} sky");
             desc.fragment_constants = vec![operator, fog, REGION_SKY];
-            Ok([geometry, Pipeline::graphics(device, layout, &desc)?])
+            Ok([geometry, Pipeline::graphics(device, layout, &desc, cache)?])
         };
         Ok(VariantPipelines { ldr: pair("tonemap", OUTPUT_FORMAT)?, composite: pair("tonemap composite", HDR_FORMAT)? })
     }
@@ -77,7 +79,8 @@ impl VariantPipelines {
 pub struct TonemapPass {
     /// Per variant in use: the pipeline into the LDR target, and the same shader writing HDR
     /// radiance (the composite half, for bloom). Made on first use, kept for the pass's life.
-    variants: HashMap<TonemapVariant, VariantPipelines>,
+    variants: Variants<TonemapVariant, VariantPipelines>,
+    cache: Arc<PipelineCache>,
     /// The variant [`TonemapPass::select`] chose for this frame.
     current: TonemapVariant,
     desc: GraphicsPipelineDesc,
@@ -94,7 +97,12 @@ pub struct TonemapPass {
 }
 
 impl TonemapPass {
-    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, targets: &Targets) -> VkResult<TonemapPass> {
+    pub fn new(
+        device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
+        frame_layout: &DescriptorSetLayout,
+        targets: &Targets,
+    ) -> VkResult<TonemapPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
         let set_layout = DescriptorSetLayout::new(
@@ -113,7 +121,7 @@ impl TonemapPass {
         desc.cull_mode = vk::CullModeFlags::NONE;
         // Made when a frame first selects them; ANY (operator and fog read from the frame) until.
         let current = (ANY, ANY);
-        let variants = HashMap::new();
+        let variants = Variants::default();
         let mut sky = ImageDesc::new_2d(
             "no skybox",
             vk::Extent2D { width: 1, height: 1 },
@@ -135,6 +143,7 @@ impl TonemapPass {
         let skybox_view = placeholder_sky.view;
         let pass = TonemapPass {
             variants,
+            cache: cache.clone(),
             current,
             desc,
             layout,
@@ -152,7 +161,12 @@ impl TonemapPass {
 
     /// Its pipelines, for shader hot reload to rebuild.
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
-        self.variants.values_mut().flat_map(|v| v.ldr.iter_mut().chain(v.composite.iter_mut())).collect()
+        self.variants.all_mut().flat_map(|v| v.ldr.iter_mut().chain(v.composite.iter_mut())).collect()
+    }
+
+    /// Operator and fog variants made so far.
+    pub fn variants_created(&self) -> u64 {
+        self.variants.created
     }
 
     /// Chooses the pipelines for `scene`'s operator and fog mode, making them the first time
@@ -162,10 +176,8 @@ impl TonemapPass {
             super::frame_uniforms::tonemap_operator(scene.tonemap),
             super::frame_uniforms::fog_mode(scene.fog.as_ref()),
         );
-        if !self.variants.contains_key(&key) {
-            let pipelines = VariantPipelines::new(device, &self.layout, &self.desc, key)?;
-            self.variants.insert(key, pipelines);
-        }
+        let (template, layout, cache) = (&self.desc, &self.layout, &self.cache);
+        self.variants.get_or_make(key, |&key| VariantPipelines::new(device, cache, layout, template, key))?;
         self.current = key;
         Ok(())
     }

@@ -1,10 +1,11 @@
-//! Compute pipelines (the one-off IBL precompute). Not hot-reloaded: they run once per
-//! environment, and a reload re-runs nothing.
+//! Compute pipelines: GPU culling, Hi-Z and the one-off IBL precompute. Not hot-reloaded (a
+//! reload rebuilds the graphics pipelines; the precompute runs once per environment anyway).
 
 use super::deferred::Retired;
 use super::device::Device;
 use super::error::{Context, VkResult};
 use super::pipeline::PipelineLayout;
+use super::pipeline_cache::PipelineCache;
 use super::shader::{ShaderModule, Spirv};
 use ash::vk;
 use std::sync::Arc;
@@ -16,7 +17,14 @@ pub struct ComputePipeline {
 }
 
 impl ComputePipeline {
-    pub fn new(device: &Arc<Device>, name: &str, layout: &PipelineLayout, shader: &Spirv) -> VkResult<ComputePipeline> {
+    /// Creates the pipeline through `cache`, as every graphics pipeline is.
+    pub fn new(
+        device: &Arc<Device>,
+        name: &str,
+        layout: &PipelineLayout,
+        shader: &Spirv,
+        cache: &PipelineCache,
+    ) -> VkResult<ComputePipeline> {
         let module = ShaderModule::new(device, shader)?;
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
@@ -24,7 +32,7 @@ impl ComputePipeline {
             .name(c"main");
         let info = vk::ComputePipelineCreateInfo::default().stage(stage).layout(layout.raw);
         // SAFETY: every pointer in `info` borrows locals alive for the call.
-        let raw = unsafe { device.raw.create_compute_pipelines(vk::PipelineCache::null(), &[info], None) }
+        let raw = unsafe { device.raw.create_compute_pipelines(cache.raw, &[info], None) }
             .map_err(|(_, result)| result)
             .call("vkCreateComputePipelines")?[0];
         device.set_name(raw, name);

@@ -147,25 +147,21 @@ pub struct Pipeline {
     desc: GraphicsPipelineDesc,
     /// The layout and cache it was made with, kept alive for rebuilds (shared, not borrowed).
     layout: PipelineLayout,
-    cache: Option<Arc<PipelineCache>>,
+    cache: Arc<PipelineCache>,
     device: Arc<Device>,
 }
 
 impl Pipeline {
-    pub fn graphics(device: &Arc<Device>, layout: &PipelineLayout, desc: &GraphicsPipelineDesc) -> VkResult<Pipeline> {
-        let raw = create_graphics(device, layout.raw, desc, vk::PipelineCache::null())?;
-        Ok(Pipeline { raw, desc: desc.clone(), layout: layout.clone(), cache: None, device: device.clone() })
-    }
-
-    /// Like [`Pipeline::graphics`], through a `VkPipelineCache`.
-    pub fn graphics_cached(
+    /// Creates the pipeline through `cache`, the renderer's persisted `VkPipelineCache`: every
+    /// pipeline piazza makes goes through one, so a second run compiles none it has seen.
+    pub fn graphics(
         device: &Arc<Device>,
         layout: &PipelineLayout,
         desc: &GraphicsPipelineDesc,
         cache: &Arc<PipelineCache>,
     ) -> VkResult<Pipeline> {
         let raw = create_graphics(device, layout.raw, desc, cache.raw)?;
-        let (layout, cache) = (layout.clone(), Some(cache.clone()));
+        let (layout, cache) = (layout.clone(), cache.clone());
         Ok(Pipeline { raw, desc: desc.clone(), layout, cache, device: device.clone() })
     }
 
@@ -182,8 +178,7 @@ impl Pipeline {
     /// (`Device::shaders`). The old pipeline is retired, so frames in flight finish with it; on
     /// an error it stays in place.
     pub fn rebuild(&mut self) -> VkResult<()> {
-        let cache = self.cache.as_ref().map_or(vk::PipelineCache::null(), |c| c.raw);
-        let raw = create_graphics(&self.device, self.layout.raw, &self.desc, cache)?;
+        let raw = create_graphics(&self.device, self.layout.raw, &self.desc, self.cache.raw)?;
         self.device.retire(Retired::Pipeline(std::mem::replace(&mut self.raw, raw)));
         Ok(())
     }

@@ -19,6 +19,7 @@ use crate::shaders;
 use crate::vk::barrier::{cmd_barriers, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, VertexLayout};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Buffer, BufferDesc, Device, VkResult};
 use ash::vk;
 use glam::Vec4;
@@ -60,8 +61,13 @@ pub struct DebugPass {
 }
 
 impl DebugPass {
-    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, slots: usize) -> VkResult<DebugPass> {
-        let wireframe = WireframePass::new(device, frame_layout)?;
+    pub fn new(
+        device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
+        frame_layout: &DescriptorSetLayout,
+        slots: usize,
+    ) -> VkResult<DebugPass> {
+        let wireframe = WireframePass::new(device, cache, frame_layout)?;
         // One layout for lines and wireframe (same push range), so the frame set bound once
         // stays compatible across both.
         let layout = &wireframe.layout;
@@ -79,11 +85,11 @@ impl DebugPass {
             desc.color_formats = vec![OUTPUT_FORMAT];
             desc.depth_format = Some(DEPTH_FORMAT);
             desc.depth_test = depth_test;
-            Pipeline::graphics(device, layout, &desc)
+            Pipeline::graphics(device, layout, &desc, cache)
         };
         let (depth_tested, on_top) = (line_pipeline("debug lines", true)?, line_pipeline("debug lines on top", false)?);
         Ok(DebugPass {
-            views: ViewsPass::new(device, frame_layout, slots)?,
+            views: ViewsPass::new(device, cache, frame_layout, slots)?,
             wireframe,
             depth_tested,
             on_top,

@@ -12,6 +12,7 @@ use crate::vk::deferred::Retired;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::error::Context as _;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Sampler, VkResult};
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -58,7 +59,12 @@ pub struct ViewsPass {
 }
 
 impl ViewsPass {
-    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout, slots: usize) -> VkResult<ViewsPass> {
+    pub fn new(
+        device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
+        frame_layout: &DescriptorSetLayout,
+        slots: usize,
+    ) -> VkResult<ViewsPass> {
         let (fragment, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
         let bindings: Vec<_> = (0..BINDINGS).map(|b| (b, sampled, fragment)).collect();
         let set_layout = DescriptorSetLayout::new(device, "debug view inputs", &bindings)?;
@@ -76,7 +82,7 @@ impl ViewsPass {
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![OUTPUT_FORMAT];
         desc.alpha_blend = true;
-        let pipeline = Pipeline::graphics(device, &layout, &desc)?;
+        let pipeline = Pipeline::graphics(device, &layout, &desc, cache)?;
         Ok(ViewsPass {
             pipeline,
             layout,

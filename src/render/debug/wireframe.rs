@@ -12,6 +12,7 @@ use crate::shaders;
 use crate::vk::barrier::BufferAccess;
 use crate::vk::descriptor::DescriptorSetLayout;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_buffer;
 use crate::vk::{Buffer, Device, VkResult};
 use ash::vk;
@@ -49,7 +50,11 @@ pub struct WireframePass {
 }
 
 impl WireframePass {
-    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout) -> VkResult<WireframePass> {
+    pub fn new(
+        device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
+        frame_layout: &DescriptorSetLayout,
+    ) -> VkResult<WireframePass> {
         let layout = PipelineLayout::new(
             device,
             "debug wireframe layout",
@@ -69,12 +74,12 @@ impl WireframePass {
         };
         let polygon_lines = if device.features.fill_mode_non_solid {
             let desc = describe("debug wireframe", vk::PrimitiveTopology::TRIANGLE_LIST, vk::PolygonMode::LINE);
-            Some(Pipeline::graphics(device, &layout, &desc)?)
+            Some(Pipeline::graphics(device, &layout, &desc, cache)?)
         } else {
             None
         };
         let desc = describe("debug wireframe lines", vk::PrimitiveTopology::LINE_LIST, vk::PolygonMode::FILL);
-        let line_list = Pipeline::graphics(device, &layout, &desc)?;
+        let line_list = Pipeline::graphics(device, &layout, &desc, cache)?;
         Ok(WireframePass { polygon_lines, line_list, layout, edges: None, device: device.clone() })
     }
 

@@ -46,6 +46,7 @@ use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess};
 use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Buffer, BufferDesc, Device, VkError, VkResult};
 use ash::vk;
 use glam::{Mat4, UVec4};
@@ -134,7 +135,12 @@ fn buffer(
 
 impl GpuCull {
     /// `pyramid_layout`: the depth pyramid's set layout (`HiZ::read_layout`), set 1 of the late cull.
-    pub fn new(device: &Arc<Device>, frames: usize, pyramid_layout: &DescriptorSetLayout) -> VkResult<GpuCull> {
+    pub fn new(
+        device: &Arc<Device>,
+        cache: &PipelineCache,
+        frames: usize,
+        pyramid_layout: &DescriptorSetLayout,
+    ) -> VkResult<GpuCull> {
         use vk::DescriptorType as T;
         let set_layout = DescriptorSetLayout::new(
             device,
@@ -143,10 +149,10 @@ impl GpuCull {
         )?;
         let pool = DescriptorPool::new(device, "gpu cull", frames as u32, &[(T::STORAGE_BUFFER, 7 * frames as u32)])?;
         let layout = PipelineLayout::new(device, "gpu cull", &[set_layout.raw], 16)?;
-        let pipeline = ComputePipeline::new(device, "cull/frustum", &layout, &shaders::CULL_FRUSTUM_COMP)?;
+        let pipeline = ComputePipeline::new(device, "cull/frustum", &layout, &shaders::CULL_FRUSTUM_COMP, cache)?;
         let late_layout =
             PipelineLayout::new(device, "gpu cull late", &[set_layout.raw, pyramid_layout.raw], LATE_PUSH_BYTES)?;
-        let late_pipeline = ComputePipeline::new(device, "cull/late", &late_layout, &shaders::CULL_LATE_COMP)?;
+        let late_pipeline = ComputePipeline::new(device, "cull/late", &late_layout, &shaders::CULL_LATE_COMP, cache)?;
         let visibility = visibility_buffer(device, 1 << 10)?;
         let mut slots = Vec::new();
         for i in 0..frames {

@@ -14,6 +14,7 @@ use super::scene_input::CubeMapId;
 use crate::assets::environment::EnvironmentImage;
 use crate::scene::Background;
 use crate::vk::barrier::ImageAccess;
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
@@ -128,11 +129,13 @@ pub struct IblState {
     bound: Option<EnvironmentId>,
     /// One report per precompute, in order: GPU spans `ibl/...` and CPU steps.
     one_off: Vec<FrameReport>,
+    /// The precompute's kernels are made through it.
+    cache: Arc<PipelineCache>,
     device: Arc<Device>,
 }
 
 impl IblState {
-    pub fn new(device: &Arc<Device>) -> VkResult<IblState> {
+    pub fn new(device: &Arc<Device>, cache: &Arc<PipelineCache>) -> VkResult<IblState> {
         let one = vk::Extent2D { width: 1, height: 1 };
         let black = [0u8; 8];
         let mut cube = ImageDesc::new_2d("no environment", one, IBL_FORMAT, vk::ImageUsageFlags::SAMPLED);
@@ -157,6 +160,7 @@ impl IblState {
             sampler: Sampler::new(device, "ibl trilinear", &info)?,
             bound: None,
             one_off: Vec::new(),
+            cache: cache.clone(),
             device: device.clone(),
         })
     }
@@ -164,7 +168,7 @@ impl IblState {
     /// Precomputes `image` on the GPU (waiting for it) and returns its id; the timings are in
     /// [`IblState::one_off_reports`].
     pub fn add(&mut self, image: &EnvironmentImage, desc: &IblDesc) -> VkResult<EnvironmentId> {
-        let (maps, dfg, report) = precompute::run(&self.device, image, desc, self.dfg.is_none())?;
+        let (maps, dfg, report) = precompute::run(&self.device, &self.cache, image, desc, self.dfg.is_none())?;
         if let Some(dfg) = dfg {
             self.dfg = Some(dfg);
         }

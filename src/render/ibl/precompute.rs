@@ -17,6 +17,7 @@ use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::image::SubView;
 use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::query::TimestampQueries;
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
@@ -42,7 +43,7 @@ struct Kernels {
 }
 
 impl Kernels {
-    fn new(device: &Arc<Device>, sets: u32) -> VkResult<Kernels> {
+    fn new(device: &Arc<Device>, cache: &PipelineCache, sets: u32) -> VkResult<Kernels> {
         let stage = vk::ShaderStageFlags::COMPUTE;
         let set_layout = DescriptorSetLayout::new(
             device,
@@ -62,11 +63,11 @@ impl Kernels {
         let layout = PipelineLayout::new(device, "ibl precompute", &[set_layout.raw], 32)?;
         Ok(Kernels {
             sets,
-            cube: ComputePipeline::new(device, "ibl/cube", &layout, &shaders::IBL_CUBE_COMP)?,
-            downsample: ComputePipeline::new(device, "ibl/mips", &layout, &shaders::IBL_DOWNSAMPLE_COMP)?,
-            prefilter: ComputePipeline::new(device, "ibl/prefilter", &layout, &shaders::IBL_PREFILTER_COMP)?,
-            irradiance: ComputePipeline::new(device, "ibl/irradiance", &layout, &shaders::IBL_IRRADIANCE_COMP)?,
-            dfg: ComputePipeline::new(device, "ibl/dfg", &layout, &shaders::IBL_DFG_COMP)?,
+            cube: ComputePipeline::new(device, "ibl/cube", &layout, &shaders::IBL_CUBE_COMP, cache)?,
+            downsample: ComputePipeline::new(device, "ibl/mips", &layout, &shaders::IBL_DOWNSAMPLE_COMP, cache)?,
+            prefilter: ComputePipeline::new(device, "ibl/prefilter", &layout, &shaders::IBL_PREFILTER_COMP, cache)?,
+            irradiance: ComputePipeline::new(device, "ibl/irradiance", &layout, &shaders::IBL_IRRADIANCE_COMP, cache)?,
+            dfg: ComputePipeline::new(device, "ibl/dfg", &layout, &shaders::IBL_DFG_COMP, cache)?,
             layout,
             _pool: pool,
             _set_layout: set_layout,
@@ -127,6 +128,7 @@ pub fn environment_face(width: u32) -> u32 {
 /// Precomputes one environment (and the DFG table when `with_dfg`), waiting for the GPU.
 pub fn run(
     device: &Arc<Device>,
+    cache: &PipelineCache,
     image: &EnvironmentImage,
     desc: &IblDesc,
     with_dfg: bool,
@@ -172,7 +174,7 @@ pub fn run(
     let dfg_store = dfg.as_mut().map(|d| d.sub_view(store(0))).transpose()?;
 
     // Sets: the cube, each lower environment mip, each prefiltered mip, irradiance, dfg.
-    let kernels = Kernels::new(device, 2 + env_mips + PREFILTERED_MIPS)?;
+    let kernels = Kernels::new(device, cache, 2 + env_mips + PREFILTERED_MIPS)?;
     let equirect_sampler = Sampler::new(
         device,
         "ibl equirect",

@@ -17,6 +17,7 @@ use crate::shaders::constants::{SHADOW_FACES_BOTH, SHADOW_FACES_CCW, SHADOW_FACE
 use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, VkResult};
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
@@ -90,7 +91,11 @@ pub struct ShadowPass {
 }
 
 impl ShadowPass {
-    pub fn new(device: &Arc<Device>, frame_layout: &DescriptorSetLayout) -> VkResult<ShadowPass> {
+    pub fn new(
+        device: &Arc<Device>,
+        cache: &Arc<PipelineCache>,
+        frame_layout: &DescriptorSetLayout,
+    ) -> VkResult<ShadowPass> {
         let layout = PipelineLayout::new(
             device,
             "shadow layout",
@@ -106,7 +111,7 @@ impl ShadowPass {
         // casting class: half the triangles of a closed mesh, the same map.
         desc.dynamic_cull_mode = true;
         desc.dynamic_front_face = true;
-        let pipeline = Pipeline::graphics(device, &layout, &desc)?;
+        let pipeline = Pipeline::graphics(device, &layout, &desc, cache)?;
         Ok(ShadowPass { pipeline, layout, visible: Vec::new() })
     }
 
