@@ -20,6 +20,7 @@ pub mod gbuffer;
 pub mod gpu_cull;
 pub mod gpu_scene;
 pub mod gpu_types;
+pub mod graph;
 pub mod hiz;
 pub mod hud;
 pub mod ibl;

@@ -38,23 +38,35 @@ impl<'a> PassContext<'a> {
         name: &str,
         body: impl FnOnce(&mut PassContext<'a>) -> VkResult<T>,
     ) -> VkResult<T> {
+        let result = self.begin_span(name).and_then(|()| body(self));
+        self.end_span();
+        result
+    }
+
+    /// Opens the labelled, timed span `name` inside the innermost open one. It fails (with the
+    /// span open, to be closed by [`PassContext::end_span`] as every span is) where a test asked
+    /// this pass to.
+    pub fn begin_span(&mut self, name: &str) -> VkResult<()> {
         let label = CString::new(name).unwrap_or_default();
         self.device.begin_label(self.cmd, &label);
         if let Some(t) = self.timestamps.as_deref_mut() {
             t.begin(self.cmd, name);
         }
-        let result = match self.fault {
+        match self.fault {
             Some(point @ FaultPoint::Pass(pass)) if pass == name => {
                 self.fault = None;
                 Err(injected(point))
             }
-            _ => body(self),
-        };
+            _ => Ok(()),
+        }
+    }
+
+    /// Closes the innermost open span.
+    pub fn end_span(&mut self) {
         if let Some(t) = self.timestamps.as_deref_mut() {
             t.end(self.cmd);
         }
         self.device.end_label(self.cmd);
-        result
     }
 }
 

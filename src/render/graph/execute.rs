@@ -1,0 +1,104 @@
+//! Runs a frame's graph: checks it, plans its barriers, and records pass by pass, each inside
+//! the labelled, timed spans its path names. The one place outside src/vk where a frame's
+//! barriers are recorded.
+
+use super::check::{check, GraphError};
+use super::declare::{Access, Graph, Handle, ResourceId};
+use super::plan::{plan, States, Transition};
+use crate::render::pass::PassContext;
+use crate::vk::barrier::{buffer_barrier, cmd_barriers, image_barrier};
+use crate::vk::{VkError, VkResult};
+use ash::vk;
+
+/// What a frame's graph did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Executed {
+    /// Passes recorded, and the names of those culled (nothing read what they write).
+    pub recorded: usize,
+    pub culled: Vec<String>,
+    /// Image and buffer barriers recorded.
+    pub barriers: usize,
+}
+
+impl From<GraphError> for VkError {
+    fn from(e: GraphError) -> VkError {
+        VkError::InvalidData { what: "the frame graph".into(), problem: e.to_string() }
+    }
+}
+
+impl<'a, W> Graph<'a, W> {
+    /// Checks the declarations and records every kept pass into `ctx`, starting from how
+    /// `states` says each resource was last used and leaving it as the frame leaves them.
+    pub fn execute(self, ctx: &mut PassContext, states: &mut States, work: &mut W) -> VkResult<Executed> {
+        let Graph { resources, passes } = self;
+        let decls: Vec<_> = passes.iter().map(|(d, _)| d).collect();
+        let kept = check(&resources, &decls)?;
+        let before = plan(&resources, &decls, &kept, states);
+        let names: Vec<String> = decls.iter().map(|d| d.name.clone()).collect();
+        let mut executed = Executed::default();
+        let mut open: Vec<String> = Vec::new();
+        let result = (|| {
+            for (((_, record), keep), (transitions, name)) in
+                passes.into_iter().zip(&kept).zip(before.iter().zip(&names))
+            {
+                if !keep {
+                    executed.culled.push(name.clone());
+                    continue;
+                }
+                enter(ctx, &mut open, name)?;
+                executed.barriers += record_barriers(ctx, &resources, transitions);
+                record(ctx, work)?;
+                executed.recorded += 1;
+            }
+            Ok(())
+        })();
+        for _ in open.drain(..) {
+            ctx.end_span();
+        }
+        result.map(|()| executed)
+    }
+}
+
+/// Closes the open spans `path` is not under and opens the segments of `path` not yet open.
+fn enter(ctx: &mut PassContext, open: &mut Vec<String>, path: &str) -> VkResult<()> {
+    let (close, shared) = span_steps(open, path);
+    for _ in 0..close {
+        open.pop();
+        ctx.end_span();
+    }
+    for segment in path.split('/').skip(shared) {
+        open.push(segment.to_string());
+        ctx.begin_span(segment)?;
+    }
+    Ok(())
+}
+
+/// For the spans `open` (outermost first) and the next pass's `path`: how many to close, and
+/// how many of the path's segments stay open. A pass's own last segment is always opened anew,
+/// so two passes never share a leaf span.
+pub(super) fn span_steps(open: &[String], path: &str) -> (usize, usize) {
+    let segments: Vec<&str> = path.split('/').collect();
+    let shared = open.iter().zip(&segments).take_while(|(a, b)| a == *b).count().min(segments.len() - 1);
+    (open.len() - shared, shared)
+}
+
+fn record_barriers(ctx: &PassContext, resources: &[super::declare::Resource], transitions: &[Transition]) -> usize {
+    let mut images = Vec::new();
+    let mut buffers = Vec::new();
+    for t in transitions {
+        let ResourceId(r) = t.resource;
+        match (resources[r as usize].handle, t.from, t.to) {
+            (Handle::Image { raw, range, .. }, Access::Image(from), Access::Image(to)) => {
+                let barrier = image_barrier(raw, range, from, to);
+                images.push(if t.discard { barrier.old_layout(vk::ImageLayout::UNDEFINED) } else { barrier });
+            }
+            (Handle::Buffer { raw, .. }, Access::Buffer(from), Access::Buffer(to)) => {
+                buffers.push(buffer_barrier(raw, from, to));
+            }
+            // An image's state is only ever set from an image access, a buffer's from a buffer's.
+            (handle, from, to) => unreachable!("{handle:?} used as {from:?} then {to:?}"),
+        }
+    }
+    cmd_barriers(&ctx.device.raw, ctx.cmd, &images, &buffers);
+    images.len() + buffers.len()
+}

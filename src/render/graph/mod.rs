@@ -1,0 +1,22 @@
+//! The frame as a render graph. Each pass declares the resources it reads and writes and how
+//! (an `ImageAccess` or `BufferAccess`, so barrier.rs's table stays the one source of stages,
+//! masks and layouts), then gives the code that records it. The graph checks the declarations
+//! (a read of a transient nobody wrote is an error naming the pass and the resource), culls
+//! passes whose results nothing reads, records every barrier (no pass records its own) and
+//! opens each pass's labelled, timed spans. See docs/architecture.md, "The frame graph".
+//!
+//! The graph depends on no pass; passes depend on it.
+
+mod check;
+mod declare;
+mod execute;
+pub mod export;
+mod plan;
+
+pub use check::GraphError;
+pub use declare::{Access, Graph, Handle, Lifetime, Mode, PassBuilder, PassDecl, Queue, Resource, ResourceId, Use};
+pub use execute::Executed;
+pub use plan::{needs_barrier, States, Transition};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,226 @@
+use super::check::{check, GraphError};
+use super::declare::*;
+use super::execute::span_steps;
+use super::plan::{plan, States};
+use crate::vk::barrier::{BufferAccess, ImageAccess};
+use ash::vk;
+use ash::vk::Handle as _;
+
+fn image(n: u64) -> Handle {
+    let range =
+        vk::ImageSubresourceRange::default().aspect_mask(vk::ImageAspectFlags::COLOR).level_count(1).layer_count(1);
+    let extent = vk::Extent2D { width: 4, height: 2 };
+    Handle::Image { raw: vk::Image::from_raw(n), range, format: vk::Format::R16G16B16A16_SFLOAT, extent }
+}
+
+fn buffer(n: u64) -> Handle {
+    Handle::Buffer { raw: vk::Buffer::from_raw(n), size: 256 }
+}
+
+/// gbuffer writes albedo and depth; lighting reads both into hdr; tonemap reads hdr into the
+/// exported output; `unused` writes something nobody reads.
+fn deferred() -> (Graph<'static, ()>, [ResourceId; 5]) {
+    let mut g: Graph<'static, ()> = Graph::default();
+    let albedo = g.resource("albedo", Lifetime::Transient, image(1));
+    let depth = g.resource("depth", Lifetime::Transient, image(2));
+    let hdr = g.resource("hdr", Lifetime::Transient, image(3));
+    let output = g.resource("output", Lifetime::Transient, image(4));
+    let scratch = g.resource("scratch", Lifetime::Transient, image(5));
+    g.export(output);
+    g.pass("gbuffer", Queue::Graphics)
+        .write(albedo, ImageAccess::ColorAttachmentWrite)
+        .write(depth, ImageAccess::DepthAttachmentWrite)
+        .record(|_, _| Ok(()));
+    g.pass("unused", Queue::Graphics)
+        .read(albedo, ImageAccess::FragmentSampled)
+        .write(scratch, ImageAccess::ColorAttachmentWrite)
+        .record(|_, _| Ok(()));
+    g.pass("lighting", Queue::Graphics)
+        .read(albedo, ImageAccess::FragmentSampled)
+        .read(depth, ImageAccess::DepthTestedSampled)
+        .write(hdr, ImageAccess::ColorAttachmentWrite)
+        .record(|_, _| Ok(()));
+    g.pass("post/tonemap", Queue::Graphics)
+        .read(hdr, ImageAccess::FragmentSampled)
+        .read(depth, ImageAccess::DepthTestedSampled)
+        .write(output, ImageAccess::ColorAttachmentWrite)
+        .record(|_, _| Ok(()));
+    (g, [albedo, depth, hdr, output, scratch])
+}
+
+fn decls<'g>(g: &'g Graph<'static, ()>) -> Vec<&'g PassDecl> {
+    g.declarations().collect()
+}
+
+#[test]
+fn a_read_of_a_transient_nobody_wrote_names_the_pass_and_the_resource() {
+    let mut g: Graph<'static, ()> = Graph::default();
+    let ao = g.resource("ao", Lifetime::Transient, image(1));
+    let hdr = g.resource("hdr", Lifetime::Transient, image(2));
+    g.pass("lighting", Queue::Graphics)
+        .read(ao, ImageAccess::FragmentSampled)
+        .write(hdr, ImageAccess::ColorAttachmentWrite)
+        .record(|_, _| Ok(()));
+    let err = check(g.resources(), &decls(&g)).unwrap_err();
+    assert_eq!(err, GraphError::ReadBeforeWrite { pass: "lighting".into(), resource: "ao".into() });
+    assert_eq!(err.to_string(), "pass lighting reads ao, which no earlier pass of the frame writes");
+}
+
+#[test]
+fn an_imported_or_history_resource_may_be_read_before_it_is_written() {
+    let mut g: Graph<'static, ()> = Graph::default();
+    let env = g.resource("environment", Lifetime::Imported, image(1));
+    let visible = g.resource("visibility", Lifetime::History, buffer(2));
+    let out = g.resource("output", Lifetime::Transient, image(3));
+    g.export(out);
+    g.pass("cull", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_, _| Ok(()));
+    g.pass("sky", Queue::Graphics)
+        .read(env, ImageAccess::FragmentSampled)
+        .write(out, ImageAccess::ColorAttachmentWrite)
+        .record(|_, _| Ok(()));
+    assert_eq!(check(g.resources(), &decls(&g)), Ok(vec![true, true]), "history writers are kept for the next frame");
+}
+
+#[test]
+fn a_pass_whose_writes_nothing_reads_is_culled_and_the_rest_kept() {
+    let (g, _) = deferred();
+    assert_eq!(check(g.resources(), &decls(&g)), Ok(vec![true, false, true, true]));
+}
+
+#[test]
+fn side_effects_keep_a_pass_and_what_it_reads() {
+    let mut g: Graph<'static, ()> = Graph::default();
+    let a = g.resource("a", Lifetime::Transient, image(1));
+    let b = g.resource("b", Lifetime::Transient, image(2));
+    g.pass("write a", Queue::Graphics).write(a, ImageAccess::ColorAttachmentWrite).record(|_, _| Ok(()));
+    g.pass("overwrite a", Queue::Graphics).write(a, ImageAccess::ColorAttachmentWrite).record(|_, _| Ok(()));
+    g.pass("write b", Queue::Graphics).write(b, ImageAccess::ColorAttachmentWrite).record(|_, _| Ok(()));
+    g.pass("readback", Queue::Transfer).read(a, ImageAccess::TransferSrc).side_effects().record(|_, _| Ok(()));
+    // The first write of `a` is discarded by the second before anyone reads it.
+    assert_eq!(check(g.resources(), &decls(&g)), Ok(vec![false, true, false, true]));
+}
+
+#[test]
+fn two_passes_of_one_name_are_refused() {
+    let mut g: Graph<'static, ()> = Graph::default();
+    let a = g.resource("a", Lifetime::Imported, image(1));
+    for _ in 0..2 {
+        g.pass("hud", Queue::Graphics)
+            .modify(a, ImageAccess::ColorAttachmentWrite)
+            .side_effects()
+            .record(|_, _| Ok(()));
+    }
+    assert_eq!(check(g.resources(), &decls(&g)), Err(GraphError::DuplicatePass { pass: "hud".into() }));
+}
+
+#[test]
+fn barriers_follow_each_resource_from_its_last_use() {
+    let (g, [albedo, depth, hdr, output, _]) = deferred();
+    let d = decls(&g);
+    let kept = check(g.resources(), &d).unwrap();
+    let mut states = States::default();
+    let plan1 = plan(g.resources(), &d, &kept, &mut states);
+    let img = Access::Image;
+    use ImageAccess as I;
+    // First frame: every image comes from UNDEFINED; the culled pass plans nothing.
+    assert_eq!(
+        plan1[0].iter().map(|t| (t.resource, t.from, t.to, t.discard)).collect::<Vec<_>>(),
+        vec![
+            (albedo, img(I::Undefined), img(I::ColorAttachmentWrite), true),
+            (depth, img(I::Undefined), img(I::DepthAttachmentWrite), true),
+        ]
+    );
+    assert!(plan1[1].is_empty());
+    assert_eq!(
+        plan1[2].iter().map(|t| (t.resource, t.from, t.to)).collect::<Vec<_>>(),
+        vec![
+            (albedo, img(I::ColorAttachmentWrite), img(I::FragmentSampled)),
+            (depth, img(I::DepthAttachmentWrite), img(I::DepthTestedSampled)),
+            (hdr, img(I::Undefined), img(I::ColorAttachmentWrite)),
+        ]
+    );
+    // Depth stays DepthTestedSampled from lighting to tonemap: two reads, no barrier.
+    assert_eq!(plan1[3].iter().map(|t| t.resource).collect::<Vec<_>>(), vec![hdr, output]);
+    // The second frame starts from where the first left every image.
+    let plan2 = plan(g.resources(), &d, &kept, &mut states);
+    assert_eq!(plan2[0][0].from, img(I::FragmentSampled));
+    assert_eq!(plan2[0][1].from, img(I::DepthTestedSampled));
+    states.forget();
+    assert_eq!(plan(g.resources(), &d, &kept, &mut states)[0][0].from, img(I::Undefined));
+}
+
+#[test]
+fn writes_after_writes_are_ordered_and_reads_after_reads_are_not() {
+    use super::plan::needs_barrier;
+    use ImageAccess as I;
+    let img = Access::Image;
+    assert!(needs_barrier(img(I::ColorAttachmentWrite), img(I::ColorAttachmentWrite)), "two overlays in turn");
+    assert!(needs_barrier(img(I::ComputeStorage), img(I::ComputeStorage)));
+    assert!(!needs_barrier(img(I::FragmentSampled), img(I::FragmentSampled)));
+    assert!(needs_barrier(img(I::FragmentSampled), img(I::DepthTestedSampled)), "a layout change");
+    let buf = Access::Buffer;
+    assert!(!needs_barrier(buf(BufferAccess::IndirectRead), buf(BufferAccess::IndirectRead)));
+    assert!(needs_barrier(buf(BufferAccess::ComputeReadWrite), buf(BufferAccess::IndirectRead)));
+}
+
+#[test]
+fn a_buffers_first_use_needs_no_barrier_and_later_ones_do() {
+    let mut g: Graph<'static, ()> = Graph::default();
+    let commands = g.resource("commands", Lifetime::Imported, buffer(9));
+    g.pass("cull", Queue::Compute)
+        .modify_buffer(commands, BufferAccess::ComputeReadWrite)
+        .side_effects()
+        .record(|_, _| Ok(()));
+    g.pass("draw", Queue::Graphics)
+        .read_buffer(commands, BufferAccess::IndirectRead)
+        .side_effects()
+        .record(|_, _| Ok(()));
+    let d = decls(&g);
+    let kept = check(g.resources(), &d).unwrap();
+    let mut states = States::default();
+    let p = plan(g.resources(), &d, &kept, &mut states);
+    assert!(p[0].is_empty());
+    assert_eq!(
+        (p[1][0].from, p[1][0].to),
+        (Access::Buffer(BufferAccess::ComputeReadWrite), Access::Buffer(BufferAccess::IndirectRead))
+    );
+    // Next frame, the culler waits for last frame's indirect reads.
+    let p = plan(g.resources(), &d, &kept, &mut states);
+    assert_eq!(p[0][0].from, Access::Buffer(BufferAccess::IndirectRead));
+}
+
+#[test]
+fn passes_under_one_path_share_its_spans() {
+    let open = |s: &[&str]| s.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    assert_eq!(span_steps(&open(&[]), "post/bloom/down1"), (0, 0));
+    assert_eq!(span_steps(&open(&["post", "bloom", "down1"]), "post/bloom/down2"), (1, 2));
+    assert_eq!(span_steps(&open(&["post", "bloom", "mix"]), "post/tonemap"), (2, 1));
+    assert_eq!(span_steps(&open(&["post", "tonemap"]), "debug"), (2, 0));
+    assert_eq!(span_steps(&open(&["hud"]), "hud"), (1, 0), "a leaf is never shared");
+}
+
+#[test]
+fn the_json_names_reads_writes_and_history_reads() {
+    let mut g: Graph<'static, ()> = Graph::default();
+    let visible = g.resource("visibility", Lifetime::History, buffer(2));
+    g.pass("cull", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_, _| Ok(()));
+    g.pass("cull_late", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_, _| Ok(()));
+    let json = super::export::to_json(&g);
+    assert_eq!(json["passes"][0]["reads"][0], serde_json::json!({"resource": "visibility", "history": true}));
+    assert_eq!(json["passes"][1]["reads"][0], serde_json::json!("visibility"), "this frame's, once written");
+    assert_eq!(json["passes"][0]["writes"][0], serde_json::json!("visibility"));
+    assert_eq!(json["passes"][0]["queue"], "compute");
+    assert_eq!(json["imported"], serde_json::json!(["visibility"]));
+    let dot = super::export::to_dot(&g);
+    assert!(dot.contains("\"r:visibility\" -> \"p:cull\" [style=dashed];"), "{dot}");
+    assert!(dot.contains("\"r:visibility\" -> \"p:cull_late\";"), "{dot}");
+}
+
+#[test]
+fn an_images_bytes_cover_its_mips_and_layers() {
+    let Handle::Image { raw, range, format, .. } = image(1) else { unreachable!() };
+    let extent = vk::Extent2D { width: 8, height: 4 };
+    let range = range.level_count(3).layer_count(2);
+    // (8*4 + 4*2 + 2*1) texels * 8 bytes * 2 layers.
+    assert_eq!(Handle::Image { raw, range, format, extent }.bytes(), 42 * 8 * 2);
+}
