@@ -32,16 +32,8 @@ fn drawn_into(gpu: &GpuTest, renderer: &mut Renderer, format: vk::Format, encode
     let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC;
     let image = Image::new(device, &ImageDesc::new_2d("fake swapchain image", renderer.extent(), format, usage))
         .expect("image");
-    let target = DrawTarget {
-        image: image.raw,
-        view: image.view,
-        format,
-        extent: renderer.extent(),
-        encode_srgb,
-        from: ImageAccess::Undefined,
-        to: ImageAccess::TransferSrc,
-    };
-    renderer.draw_output_into(&target).expect("present draw");
+    let target = DrawTarget { image: image.raw, view: image.view, format, extent: renderer.extent(), encode_srgb };
+    renderer.draw_output_into(&target, ImageAccess::Undefined, ImageAccess::TransferSrc).expect("present draw");
     let mut access = ImageAccess::TransferSrc;
     read_image_layer(device, &image, &mut access, 0).expect("read back")
 }

@@ -18,13 +18,15 @@
 //! as exact as a workgroup reduction and keeps every barrier on the full-screen path.
 
 use super::ascii_dither::ink_thresholds;
+use super::frame_refs::FrameRefs;
+use super::graph::{Graph, Lifetime, PassBuilder, Queue, ResourceId};
 use super::pass::{record_fullscreen, PassContext};
 use super::targets::{Target, LDR_FORMAT};
 use crate::assets::font::FontAtlas;
 use crate::scene::environment::{AsciiMode, AsciiSettings, Palette};
 use crate::scene::palette::{ascii_lab, PALETTE_MAX};
 use crate::shaders;
-use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess, ImageAccess};
+use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::buffer::{Buffer, BufferDesc};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
@@ -133,16 +135,6 @@ pub fn cell_grid(extent: vk::Extent2D, cell: u32) -> vk::Extent2D {
     vk::Extent2D { width: extent.width.div_ceil(cell), height: extent.height.div_ceil(cell) }
 }
 
-/// What one ASCII pass reads and writes this frame.
-pub struct AsciiTargets<'a> {
-    pub source: &'a mut Target,
-    pub depth: &'a mut Target,
-    pub normal_roughness: &'a mut Target,
-    pub output: &'a mut Target,
-    /// 0: the set reading `ldr_a`, 1: `ldr_b`.
-    pub source_set: usize,
-}
-
 pub struct AsciiPass {
     blur_pipeline: Pipeline,
     edges_pipeline: Pipeline,
@@ -171,7 +163,7 @@ fn screen_images(device: &Arc<Device>, extent: vk::Extent2D) -> VkResult<[Target
         vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
     let target = |name: &str, extent, format| -> VkResult<Target> {
         let image = Image::new(device, &ImageDesc::new_2d(name, extent, format, usage))?;
-        Ok(Target { image, access: ImageAccess::Undefined })
+        Ok(Target::around(image))
     };
     Ok([
         target("ascii edges", extent, EDGES_FORMAT)?,
@@ -306,96 +298,77 @@ impl AsciiPass {
     }
 
     /// Forgets what its images hold (see `Targets::forget_contents`).
-    pub fn forget_contents(&mut self) {
-        self.edges.access = ImageAccess::Undefined;
-        self.cells.access = ImageAccess::Undefined;
-    }
-
-    /// Records `blur`, `edges`, `cells` and `compose` (nested in the caller's `ascii` span),
-    /// after uploading a list palette.
-    pub fn record(
-        &mut self,
-        ctx: &mut PassContext,
-        frame_set: vk::DescriptorSet,
-        settings: &AsciiSettings,
-        t: AsciiTargets,
-        extent: vk::Extent2D,
-    ) -> VkResult<()> {
-        let push = AsciiPush::new(settings);
-        let sets = [frame_set, self.sets[t.source_set]];
-        // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage, and the
-        // three pipelines share the layout, so the constants stay bound across them.
-        unsafe {
-            ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
-        };
-        self.upload_palette(ctx, &settings.palette);
-        let AsciiTargets { source, depth, normal_roughness, output, .. } = t;
-        let Self {
-            edges,
-            cells,
-            luma_blur,
-            layout,
-            blur_pipeline,
-            edges_pipeline,
-            cells_pipeline,
-            compose_pipeline,
-            ..
-        } = self;
-        ctx.record_pass("blur", |ctx| {
-            let barriers = [
-                source.transition(ImageAccess::FragmentSampled),
-                luma_blur.discard_to(ImageAccess::ColorAttachmentWrite),
-            ];
-            cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-            record_fullscreen(ctx, luma_blur.image.view, extent, blur_pipeline.raw, layout.raw, &sets);
-            Ok(())
-        })?;
-        ctx.record_pass("edges", |ctx| {
-            let barriers = [
-                luma_blur.transition(ImageAccess::FragmentSampled),
-                depth.transition(ImageAccess::FragmentSampled),
-                normal_roughness.transition(ImageAccess::FragmentSampled),
-                edges.discard_to(ImageAccess::ColorAttachmentWrite),
-            ];
-            cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-            record_fullscreen(ctx, edges.image.view, extent, edges_pipeline.raw, layout.raw, &sets);
-            Ok(())
-        })?;
-        ctx.record_pass("cells", |ctx| {
-            let barriers =
-                [edges.transition(ImageAccess::FragmentSampled), cells.discard_to(ImageAccess::ColorAttachmentWrite)];
-            cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-            let grid = cell_grid(extent, settings.cell.clamp(MIN_CELL, 64));
-            record_fullscreen(ctx, cells.image.view, grid, cells_pipeline.raw, layout.raw, &sets);
-            Ok(())
-        })?;
-        ctx.record_pass("compose", |ctx| {
-            let barriers =
-                [cells.transition(ImageAccess::FragmentSampled), output.discard_to(ImageAccess::ColorAttachmentWrite)];
-            cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-            record_fullscreen(ctx, output.image.view, extent, compose_pipeline.raw, layout.raw, &sets);
-            Ok(())
-        })
-    }
-}
-
-impl AsciiPass {
-    /// Writes a list palette into the uniform buffer, between barriers against the previous
-    /// frame's reads and for this frame's. A `levels` palette needs no buffer.
-    fn upload_palette(&self, ctx: &PassContext, palette: &Palette) {
-        let entries = palette_entries(palette);
-        if entries.is_empty() {
-            return;
+    pub fn forget_contents(&self) {
+        for image in [&self.edges, &self.cells, &self.luma_blur] {
+            image.forget_contents();
         }
-        let buffer = self.palette.raw;
-        let before = [buffer_barrier(buffer, BufferAccess::ShaderRead, BufferAccess::TransferDst)];
-        cmd_barriers(&ctx.device.raw, ctx.cmd, &[], &before);
-        // SAFETY: `cmd` is recording outside a rendering scope; the buffer has TRANSFER_DST and
-        // 2 KiB (under the 64 KiB limit, a multiple of 4); the barrier above orders it after
-        // every earlier read.
-        unsafe { ctx.device.raw.cmd_update_buffer(ctx.cmd, buffer, 0, bytemuck::cast_slice(&entries)) };
-        let after = [buffer_barrier(buffer, BufferAccess::TransferDst, BufferAccess::ShaderRead)];
-        cmd_barriers(&ctx.device.raw, ctx.cmd, &[], &after);
+    }
+
+    /// Declares `<name>/palette` (a list palette's upload), `<name>/blur`, `edges`, `cells` and
+    /// `compose`: the effect reading `source` (an id, and which of the two sets reads it) and
+    /// writing `output`.
+    pub fn add<'a>(
+        &'a self,
+        g: &mut Graph<'a>,
+        f: &FrameRefs<'a>,
+        name: &str,
+        settings: AsciiSettings,
+        (source, source_set): (ResourceId, usize),
+        (output, output_id): (&'a Target, ResourceId),
+    ) {
+        let push = AsciiPush::new(&settings);
+        let sets = [f.set, self.sets[source_set]];
+        let extent = f.targets.extent;
+        let palette = g.buffer("ascii_palette", Lifetime::Imported, &self.palette);
+        let luma_blur = self.luma_blur.add_to(g, "ascii_luma_blur");
+        let edges = self.edges.add_to(g, "ascii_edges");
+        let cells = self.cells.add_to(g, "ascii_cells");
+        let entries = palette_entries(&settings.palette);
+        if !entries.is_empty() {
+            g.pass(format!("{name}/palette"), Queue::Transfer)
+                .untimed()
+                .write_buffer(palette, BufferAccess::TransferDst)
+                .record(move |ctx| {
+                    // SAFETY: `cmd` is recording outside a rendering scope; the buffer has
+                    // TRANSFER_DST and 2 KiB (under the 64 KiB limit, a multiple of 4); the graph
+                    // ordered it after every earlier read.
+                    unsafe {
+                        ctx.device.raw.cmd_update_buffer(ctx.cmd, self.palette.raw, 0, bytemuck::cast_slice(&entries))
+                    };
+                    Ok(())
+                });
+        }
+        // Every step binds the shared set, the palette in it.
+        fn step<'g, 'a>(g: &'g mut Graph<'a>, name: &str, step: &str, palette: ResourceId) -> PassBuilder<'g, 'a> {
+            g.pass(format!("{name}/{step}"), Queue::Graphics).read_buffer(palette, BufferAccess::ShaderRead)
+        }
+        let draw = move |ctx: &PassContext, target: &Target, pipeline: &Pipeline, grid: vk::Extent2D| {
+            // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
+            unsafe {
+                ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
+            };
+            record_fullscreen(ctx, target.image.view, grid, pipeline.raw, self.layout.raw, &sets);
+            Ok(())
+        };
+        step(g, name, "blur", palette)
+            .read(source, ImageAccess::FragmentSampled)
+            .write(luma_blur, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| draw(ctx, &self.luma_blur, &self.blur_pipeline, extent));
+        step(g, name, "edges", palette)
+            .read(luma_blur, ImageAccess::FragmentSampled)
+            .read(f.ids.depth, ImageAccess::FragmentSampled)
+            .read(f.ids.normal_roughness, ImageAccess::FragmentSampled)
+            .write(edges, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| draw(ctx, &self.edges, &self.edges_pipeline, extent));
+        let grid = cell_grid(extent, settings.cell.clamp(MIN_CELL, 64));
+        step(g, name, "cells", palette)
+            .read(edges, ImageAccess::FragmentSampled)
+            .write(cells, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| draw(ctx, &self.cells, &self.cells_pipeline, grid));
+        step(g, name, "compose", palette)
+            .read(cells, ImageAccess::FragmentSampled)
+            .write(output_id, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| draw(ctx, output, &self.compose_pipeline, extent));
     }
 }
 

@@ -8,12 +8,14 @@
 //! The images are this pass's own, made on the first frame that asks for bloom (a scene without
 //! it allocates nothing and records nothing) and made again after a resize.
 
+use super::frame_refs::FrameRefs;
+use super::graph::{Graph, Queue, ResourceId};
 use super::pass::{record_fullscreen, PassContext};
-use super::targets::{Target, Targets, HDR_FORMAT};
+use super::targets::{Target, HDR_FORMAT};
 use super::tonemap::{TonemapPass, TonemapStage};
 use crate::scene::PostEffect;
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -149,77 +151,92 @@ impl BloomPass {
         self.chain = None;
     }
 
-    /// With bloom in `post`, records `bloom`: the composite half of the tonemap pass into this
-    /// pass's scene image, the chain, and the mix into `hdr`; returns the stage the tonemap
-    /// pass runs next. Without bloom records nothing and the tonemap runs whole.
-    pub fn record(
-        &mut self,
-        ctx: &mut PassContext,
-        post: &[PostEffect],
-        tonemap: &TonemapPass,
-        targets: &mut Targets,
-        frame_set: vk::DescriptorSet,
-    ) -> VkResult<TonemapStage> {
-        let Some((intensity, radius)) = bloom_of(post) else { return Ok(TonemapStage::Full) };
-        if self.chain.as_ref().is_none_or(|c| c.extent != targets.extent) {
-            self.chain = Some(self.make_chain(targets.extent)?);
+    /// Forgets what the chain's images hold (see `Targets::forget_contents`).
+    pub fn forget_contents(&self) {
+        if let Some(c) = &self.chain {
+            for t in std::iter::once(&c.scene).chain(&c.down).chain(&c.up) {
+                t.forget_contents();
+            }
         }
-        let Some(chain) = self.chain.as_mut() else { return Err(VkError::Internal("bloom chain missing".into())) };
-        let (down, up, mix, layout) = (&self.down, &self.up, &self.mix, self.layout.raw);
+    }
+
+    /// With bloom in the frame's post list, declares `post/bloom`: the composite half of the
+    /// tonemap pass into this pass's scene image, the chain down and up, and the mix into
+    /// `hdr`; returns the stage the tonemap pass runs next. Without bloom declares nothing and
+    /// the tonemap runs whole.
+    pub fn add<'a>(
+        &'a mut self,
+        g: &mut Graph<'a>,
+        f: &FrameRefs<'a>,
+        tonemap: &'a TonemapPass,
+    ) -> VkResult<TonemapStage> {
+        let Some((intensity, radius)) = bloom_of(&f.scene.post) else { return Ok(TonemapStage::Full) };
+        if self.chain.as_ref().is_none_or(|c| c.extent != f.targets.extent) {
+            self.chain = Some(self.make_chain(f.targets.extent)?);
+        }
+        let this: &'a BloomPass = self;
+        let Some(chain) = this.chain.as_ref() else { return Err(VkError::Internal("bloom chain missing".into())) };
         let levels = chain.down.len();
         let weight = 1.0 / levels as f32;
-        let karis = if self.firefly_filter { 1.0 } else { 0.0 };
-        ctx.record_pass("bloom", |ctx| {
-            let extent = targets.extent;
-            ctx.record_pass("composite", |ctx| {
-                let Targets { hdr, depth, .. } = &mut *targets;
-                tonemap.record(ctx, hdr, depth, &mut chain.scene, frame_set, extent, TonemapStage::CompositeOnly);
-                Ok(())
-            })?;
-            for (m, name) in DOWN_NAMES.iter().enumerate().take(levels) {
-                ctx.record_pass(name, |ctx| {
-                    let (above, rest) = chain.down.split_at_mut(m);
-                    let source = above.last_mut().unwrap_or(&mut chain.scene);
-                    let push = BloomPush {
-                        params0: texel(source).extend(0.0).extend(if m == 0 { karis } else { 0.0 }),
-                        params1: Vec4::ZERO,
-                    };
-                    let reads = [source.transition(ImageAccess::FragmentSampled)];
-                    draw(ctx, down, layout, chain.down_sets[m], &reads, &mut rest[0], push);
+        let karis = if this.firefly_filter { 1.0 } else { 0.0 };
+        let scene = chain.scene.add_to(g, "bloom_scene");
+        let down: Vec<ResourceId> =
+            chain.down.iter().enumerate().map(|(m, t)| t.add_to(g, &format!("bloom_down{m}"))).collect();
+        let up: Vec<ResourceId> =
+            chain.up.iter().enumerate().map(|(m, t)| t.add_to(g, &format!("bloom_up{m}"))).collect();
+        tonemap.add(g, f, "post/bloom/composite", (&chain.scene, scene), TonemapStage::CompositeOnly);
+        for (m, name) in DOWN_NAMES.iter().enumerate().take(levels) {
+            let (source, source_id) = if m == 0 { (&chain.scene, scene) } else { (&chain.down[m - 1], down[m - 1]) };
+            let push = BloomPush {
+                params0: texel(source).extend(0.0).extend(if m == 0 { karis } else { 0.0 }),
+                params1: Vec4::ZERO,
+            };
+            g.pass(format!("post/bloom/{name}"), Queue::Graphics)
+                .read(source_id, ImageAccess::FragmentSampled)
+                .write(down[m], ImageAccess::ColorAttachmentWrite)
+                .record(move |ctx| {
+                    this.draw(ctx, &this.down, chain.down_sets[m], &chain.down[m], push);
                     Ok(())
-                })?;
-            }
-            for m in (0..levels - 1).rev() {
-                ctx.record_pass(UP_NAMES[m], |ctx| {
-                    let (here, below) = chain.up.split_at_mut(m + 1);
-                    let below = if m + 1 == levels - 1 { &mut chain.down[m + 1] } else { &mut below[0] };
-                    let push = BloomPush {
-                        params0: texel(below).extend(radius).extend(0.0),
-                        params1: Vec4::new(intensity, weight, 0.0, 0.0),
-                    };
-                    let reads = [
-                        below.transition(ImageAccess::FragmentSampled),
-                        chain.down[m].transition(ImageAccess::FragmentSampled),
-                    ];
-                    draw(ctx, up, layout, chain.up_sets[m], &reads, &mut here[m], push);
+                });
+        }
+        for m in (0..levels - 1).rev() {
+            let (below, below_id) =
+                if m + 1 == levels - 1 { (&chain.down[m + 1], down[m + 1]) } else { (&chain.up[m + 1], up[m + 1]) };
+            let push = BloomPush {
+                params0: texel(below).extend(radius).extend(0.0),
+                params1: Vec4::new(intensity, weight, 0.0, 0.0),
+            };
+            g.pass(format!("post/bloom/{}", UP_NAMES[m]), Queue::Graphics)
+                .read(below_id, ImageAccess::FragmentSampled)
+                .read(down[m], ImageAccess::FragmentSampled)
+                .write(up[m], ImageAccess::ColorAttachmentWrite)
+                .record(move |ctx| {
+                    this.draw(ctx, &this.up, chain.up_sets[m], &chain.up[m], push);
                     Ok(())
-                })?;
-            }
-            ctx.record_pass("mix", |ctx| {
-                let top = &mut chain.up[0];
-                let push = BloomPush {
-                    params0: texel(top).extend(radius).extend(0.0),
-                    params1: Vec4::new(intensity, weight, 0.0, 0.0),
-                };
-                let reads = [
-                    top.transition(ImageAccess::FragmentSampled),
-                    chain.scene.transition(ImageAccess::FragmentSampled),
-                ];
-                draw(ctx, mix, layout, chain.mix_set, &reads, &mut targets.hdr, push);
+                });
+        }
+        let push = BloomPush {
+            params0: texel(&chain.up[0]).extend(radius).extend(0.0),
+            params1: Vec4::new(intensity, weight, 0.0, 0.0),
+        };
+        let hdr = &f.targets.hdr;
+        g.pass("post/bloom/mix", Queue::Graphics)
+            .read(up[0], ImageAccess::FragmentSampled)
+            .read(scene, ImageAccess::FragmentSampled)
+            .write(f.ids.hdr, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| {
+                this.draw(ctx, &this.mix, chain.mix_set, hdr, push);
                 Ok(())
-            })
-        })?;
+            });
         Ok(TonemapStage::TonemapOnly)
+    }
+
+    /// Draws one step of the chain into `output` with `pipeline`.
+    fn draw(&self, ctx: &PassContext, pipeline: &Pipeline, set: vk::DescriptorSet, output: &Target, push: BloomPush) {
+        let layout = self.layout.raw;
+        // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
+        unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, layout, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+        record_fullscreen(ctx, output.image.view, output.image.extent, pipeline.raw, layout, &[set]);
     }
 
     fn make_chain(&self, extent: vk::Extent2D) -> VkResult<Chain> {
@@ -227,7 +244,7 @@ impl BloomPass {
         let image = |name: &str, size| -> VkResult<Target> {
             let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
             let image = Image::new(device, &ImageDesc::new_2d(name, size, HDR_FORMAT, usage))?;
-            Ok(Target { image, access: ImageAccess::Undefined })
+            Ok(Target::around(image))
         };
         let sizes = level_extents(extent);
         let levels = sizes.len();
@@ -292,27 +309,6 @@ fn mirrored_linear(device: &Arc<Device>) -> VkResult<Sampler> {
 fn texel(target: &Target) -> glam::Vec2 {
     let e = target.image.extent;
     glam::Vec2::new(1.0 / e.width as f32, 1.0 / e.height as f32)
-}
-
-/// Moves what a bloom pass reads to sampled, its output to a colour attachment, and draws.
-fn draw(
-    ctx: &PassContext,
-    pipeline: &Pipeline,
-    layout: vk::PipelineLayout,
-    set: vk::DescriptorSet,
-    reads: &[vk::ImageMemoryBarrier2<'static>],
-    output: &mut Target,
-    push: BloomPush,
-) {
-    // At most two reads: a fixed array, so a frame allocates nothing here.
-    let mut barriers = [vk::ImageMemoryBarrier2::default(); 3];
-    let n = reads.len().min(2);
-    barriers[..n].copy_from_slice(&reads[..n]);
-    barriers[n] = output.discard_to(ImageAccess::ColorAttachmentWrite);
-    cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers[..=n], &[]);
-    // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
-    unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, layout, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
-    record_fullscreen(ctx, output.image.view, output.image.extent, pipeline.raw, layout, &[set]);
 }
 
 #[cfg(test)]

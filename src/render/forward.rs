@@ -4,8 +4,10 @@
 //! (`glsl/common/forward_fragment.glsl`) and blended "over" with its coverage in alpha, which
 //! the composite uses to put the sky behind blended surfaces where nothing opaque is.
 
+use super::frame_refs::FrameRefs;
 use super::gbuffer::{record_mesh_draws, MeshDraw, PassCounters};
 use super::gpu_types::DrawPush;
+use super::graph::{Graph, Queue};
 use super::materials::Materials;
 use super::mesh_pool::MeshPool;
 use super::pass::{kept_color, kept_depth, set_viewport, PassContext};
@@ -14,11 +16,12 @@ use super::scene_input::Shader;
 use super::shadow::maps::ShadowMaps;
 use super::targets::{Targets, HDR_FORMAT};
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout};
 use crate::vk::pipeline::{GraphicsPipelineDesc, PipelineLayout};
 use crate::vk::{Device, Sampler, VkResult};
 use ash::vk;
+use std::cell::RefCell;
 use std::sync::Arc;
 
 // Set 2 (`SHADOW_SET` in the shader): the shadow maps and the environment, at the lighting
@@ -88,13 +91,37 @@ impl ForwardPass {
         desc
     }
 
-    /// Draws `draws` (blended, sorted back to front) over `targets.hdr`. With no draws it
-    /// records nothing at all, so scenes without blending pay nothing.
+    /// Declares `forward`: the frame's blended draws (sorted back to front) over `hdr`. With
+    /// none it declares nothing at all, so scenes without blending pay nothing.
+    pub fn add<'a, 'p: 'a>(
+        &'a self,
+        g: &mut Graph<'a>,
+        f: &FrameRefs<'a>,
+        pipelines: &'a RefCell<&'p mut MeshPipelines>,
+    ) {
+        let blended = f.prep.opaque_and_blended().1;
+        if blended.is_empty() {
+            return;
+        }
+        let (t, targets, set) = (f.ids, f.targets, f.set);
+        let (meshes, materials) = (&f.gpu.meshes, &f.gpu.materials);
+        g.pass("forward", Queue::Graphics)
+            .modify(t.hdr, ImageAccess::ColorAttachmentWrite)
+            .modify(t.depth, ImageAccess::DepthAttachmentWrite)
+            .read(f.shadows.maps_2d, ImageAccess::FragmentSampled)
+            .read(f.shadows.cube_maps, ImageAccess::FragmentSampled)
+            .record(move |ctx| {
+                let mut pipelines = pipelines.borrow_mut();
+                self.record(ctx, targets, set, blended, meshes, materials, &mut pipelines).map(|_| ())
+            });
+    }
+
+    /// Draws `draws` (blended, sorted back to front) over `targets.hdr`.
     #[allow(clippy::too_many_arguments)]
-    pub fn record(
+    fn record(
         &self,
         ctx: &PassContext,
-        targets: &mut Targets,
+        targets: &Targets,
         frame_set: vk::DescriptorSet,
         draws: &[MeshDraw],
         meshes: &MeshPool,
@@ -105,11 +132,6 @@ impl ForwardPass {
             return Ok(PassCounters::default());
         }
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-        let barriers = [
-            targets.hdr.transition(ImageAccess::ColorAttachmentWrite),
-            targets.depth.transition(ImageAccess::DepthAttachmentWrite),
-        ];
-        cmd_barriers(d, cmd, &barriers, &[]);
         let color = [kept_color(targets.hdr.image.view)];
         let depth = kept_depth(targets.depth.image.view);
         let rendering = vk::RenderingInfo::default()

@@ -1,8 +1,10 @@
 //! The G-buffer pass: opaque geometry, sorted by pipeline, material and mesh, into albedo +
 //! metallic, normal + roughness, emissive + AO and reverse-Z depth.
 
-use super::gpu_cull::GpuCull;
+use super::frame_refs::FrameRefs;
+use super::gpu_cull::{CullIds, GpuCull};
 use super::gpu_types::DrawPush;
+use super::graph::{Graph, Queue};
 use super::materials::Materials;
 use super::mesh_pool::MeshPool;
 use super::pass::{set_viewport, PassContext};
@@ -10,11 +12,12 @@ use super::pipelines::{mesh_pipeline_desc, MeshPipelines, PipelineKey};
 use super::scene_input::{MaterialId, MeshId, Shader};
 use super::targets::{Targets, ALBEDO_METALLIC_FORMAT, EMISSIVE_AO_FORMAT, NORMAL_ROUGHNESS_FORMAT};
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
 use crate::vk::pipeline::{GraphicsPipelineDesc, PipelineLayout};
 use crate::vk::{Device, VkResult};
 use ash::vk;
+use std::cell::{Cell, RefCell};
 use std::sync::Arc;
 
 /// One draw of the pass, after culling and sorting.
@@ -83,13 +86,57 @@ impl GBufferPass {
         desc
     }
 
+    /// Declares the G-buffer's `phase`: `gbuffer` clears and draws the frame's opaque draws (or,
+    /// with GPU culling, the camera buckets of `cull`'s commands), `gbuffer_late` draws
+    /// occlusion culling's newly visible over what the early phase left. Only the early phase
+    /// reports its counters (into `counters`).
+    pub fn add<'a, 'p: 'a>(
+        &'a self,
+        g: &mut Graph<'a>,
+        f: &FrameRefs<'a>,
+        phase: Phase,
+        cull: Option<(&'a GpuCull, CullIds)>,
+        pipelines: &'a RefCell<&'p mut MeshPipelines>,
+        counters: &'a Cell<PassCounters>,
+    ) {
+        let t = f.ids;
+        let name = if phase == Phase::Late { "gbuffer_late" } else { "gbuffer" };
+        let mut pass = g.pass(name, Queue::Graphics);
+        for (id, access) in [
+            (t.albedo_metallic, ImageAccess::ColorAttachmentWrite),
+            (t.normal_roughness, ImageAccess::ColorAttachmentWrite),
+            (t.emissive_ao, ImageAccess::ColorAttachmentWrite),
+            (t.depth, ImageAccess::DepthAttachmentWrite),
+        ] {
+            // The late phase draws over what the early one left (and the depth the pyramid read).
+            pass = if phase == Phase::Late { pass.modify(id, access) } else { pass.write(id, access) };
+        }
+        if let Some((_, ids)) = cull {
+            pass = pass
+                .read_buffer(ids.commands, BufferAccess::IndirectRead)
+                .read_buffer(ids.counts, BufferAccess::IndirectRead);
+        }
+        let f = *f;
+        pass.record(move |ctx| {
+            let opaque = if cull.is_some() { &[][..] } else { f.prep.opaque_and_blended().0 };
+            let gpu = cull.map(|(c, ids)| (c, ids.slot));
+            let (meshes, materials) = (&f.gpu.meshes, &f.gpu.materials);
+            let mut pipelines = pipelines.borrow_mut();
+            let recorded = self.record(ctx, f.targets, f.set, opaque, gpu, phase, meshes, materials, &mut pipelines)?;
+            if phase == Phase::Early {
+                counters.set(recorded);
+            }
+            Ok(())
+        });
+    }
+
     /// Records `draws` (already culled and sorted), or with `gpu` the GPU-culled buckets of
     /// that frame slot as indirect draws (`phase`'s); returns what it bound.
     #[allow(clippy::too_many_arguments)]
-    pub fn record(
+    fn record(
         &self,
         ctx: &PassContext,
-        targets: &mut Targets,
+        targets: &Targets,
         frame_set: vk::DescriptorSet,
         draws: &[MeshDraw],
         gpu: Option<(&GpuCull, usize)>,
@@ -100,16 +147,6 @@ impl GBufferPass {
     ) -> VkResult<PassCounters> {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let late = phase == Phase::Late;
-        // The late phase draws over what the early one left (and the depth the pyramid read).
-        let to =
-            |t: &mut super::targets::Target, access| if late { t.transition(access) } else { t.discard_to(access) };
-        let barriers = [
-            to(&mut targets.albedo_metallic, ImageAccess::ColorAttachmentWrite),
-            to(&mut targets.normal_roughness, ImageAccess::ColorAttachmentWrite),
-            to(&mut targets.emissive_ao, ImageAccess::ColorAttachmentWrite),
-            to(&mut targets.depth, ImageAccess::DepthAttachmentWrite),
-        ];
-        cmd_barriers(d, cmd, &barriers, &[]);
         let load = if late { vk::AttachmentLoadOp::LOAD } else { vk::AttachmentLoadOp::CLEAR };
         let clear = |view| {
             vk::RenderingAttachmentInfo::default()
@@ -136,7 +173,7 @@ impl GBufferPass {
             .layer_count(1)
             .color_attachments(&colors)
             .depth_attachment(&depth);
-        // SAFETY: `cmd` is recording; attachments were transitioned above; every bound buffer
+        // SAFETY: `cmd` is recording; the graph moved the attachments to the pass's accesses; every bound buffer
         // and set outlives the frame (owners retire through the device).
         unsafe {
             d.cmd_begin_rendering(cmd, &rendering);

@@ -8,13 +8,16 @@
 //! min-reduction sampler over depth), hence an R32F chain reduced by a compute pass, one
 //! dispatch per level with a barrier between.
 //!
-//! Barriers: depth from the G-buffer's attachment write to compute sampling; the pyramid from
-//! last frame's sampling (discarded) to storage writes, storage to storage between levels, and
-//! storage to sampling for the late cull.
+//! In the frame's graph each level is a resource and each dispatch a pass (`hiz/level0`...),
+//! reading the level above as a storage image and writing its own; the late cull samples them
+//! all. The graph records the barriers between them.
 
-use super::targets::{Target, Targets};
+use super::frame_refs::FrameRefs;
+use super::graph::{Graph, ImageState, Lifetime, Queue, ResourceId};
+use super::pass::PassContext;
+use super::targets::Targets;
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::image::{ImageDesc, Sampler, SubView};
@@ -49,7 +52,8 @@ pub fn level_sizes(screen: vk::Extent2D) -> Vec<vk::Extent2D> {
 /// One screen size's pyramid, its views and sets (replaced together on resize).
 struct Pyramid {
     image: Image,
-    access: ImageAccess,
+    /// Per level, how it was last used.
+    states: Vec<ImageState>,
     levels: Vec<vk::Extent2D>,
     screen: vk::Extent2D,
     /// Per level, the set its dispatch binds.
@@ -116,39 +120,59 @@ impl HiZ {
         (self.pyramid.levels.len() as u32, self.pyramid.screen)
     }
 
-    /// Records the pyramid's build from `depth` (left by phase 1 of the G-buffer), leaving the
-    /// depth sampled by compute (phase 2 moves it back to an attachment) and the pyramid
-    /// sampled by the late cull.
-    pub fn record(&mut self, device: &Device, cmd: vk::CommandBuffer, depth: &mut Target) {
-        let d = &device.raw;
-        let p = &mut self.pyramid;
-        let range = p.image.full_range();
-        let from = std::mem::replace(&mut p.access, ImageAccess::ComputeSampled);
-        // Last frame's pyramid is not needed: discard it.
-        let discard =
-            image_barrier(p.image.raw, range, from, ImageAccess::ComputeStorage).old_layout(vk::ImageLayout::UNDEFINED);
-        cmd_barriers(d, cmd, &[depth.transition(ImageAccess::ComputeSampled), discard], &[]);
-        // SAFETY: `cmd` is recording outside any rendering; the pipeline and layout outlive it.
-        unsafe { d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw) };
-        let mut source = p.screen;
-        for (m, (&size, &set)) in p.levels.iter().zip(&p.build_sets).enumerate() {
-            if m > 0 {
-                let between =
-                    image_barrier(p.image.raw, range, ImageAccess::ComputeStorage, ImageAccess::ComputeStorage);
-                cmd_barriers(d, cmd, &[between], &[]);
-            }
-            let push = [size.width, size.height, source.width, source.height, u32::from(m == 0), 0];
-            // SAFETY: the set names this pyramid's level views and the depth target, both in the
-            // layouts the barriers above left; the dispatch covers the level (edges checked).
-            unsafe {
-                d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[set], &[]);
-                d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::cast_slice(&push));
-                d.cmd_dispatch(cmd, size.width.div_ceil(GROUP), size.height.div_ceil(GROUP), 1);
-            }
-            source = size;
+    /// Declares the pyramid's build from the depth phase 1 of the G-buffer left: one pass per
+    /// level. Returns the levels, which the late cull samples.
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, f: &FrameRefs<'a>) -> Vec<ResourceId> {
+        let p = &self.pyramid;
+        let levels: Vec<ResourceId> = (0..p.levels.len() as u32)
+            .map(|m| {
+                let range = vk::ImageSubresourceRange { base_mip_level: m, level_count: 1, ..p.image.full_range() };
+                g.image_part(&format!("hiz_level{m}"), Lifetime::Transient, &p.image, range, &p.states[m as usize])
+            })
+            .collect();
+        for m in 0..levels.len() {
+            let mut pass = g.pass(format!("hiz/level{m}"), Queue::Compute).untimed();
+            pass = if m == 0 {
+                // Level 0 reads the depth; its source binding (level 1) only has to be valid.
+                let pass = pass.read(f.ids.depth, ImageAccess::ComputeSampled);
+                match levels.get(1) {
+                    Some(&next) => pass.write(next, ImageAccess::ComputeStorage),
+                    None => pass,
+                }
+            } else {
+                pass.read(levels[m - 1], ImageAccess::ComputeStorage)
+            };
+            pass.write(levels[m], ImageAccess::ComputeStorage).record(move |ctx| {
+                self.record_level(ctx, m);
+                Ok(())
+            });
         }
-        let done = image_barrier(p.image.raw, range, ImageAccess::ComputeStorage, ImageAccess::ComputeSampled);
-        cmd_barriers(d, cmd, &[done], &[]);
+        levels
+    }
+
+    /// Records level `m`'s dispatch.
+    fn record_level(&self, ctx: &PassContext, m: usize) {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let p = &self.pyramid;
+        let size = p.levels[m];
+        let source = if m == 0 { p.screen } else { p.levels[m - 1] };
+        let push = [size.width, size.height, source.width, source.height, u32::from(m == 0), 0];
+        // SAFETY: `cmd` is recording outside any rendering; the set names this pyramid's level
+        // views and the depth target, in the layouts the pass declared; the dispatch covers the
+        // level (edges checked).
+        unsafe {
+            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
+            d.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::COMPUTE,
+                self.layout.raw,
+                0,
+                &[p.build_sets[m]],
+                &[],
+            );
+            d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::cast_slice(&push));
+            d.cmd_dispatch(cmd, size.width.div_ceil(GROUP), size.height.div_ceil(GROUP), 1);
+        }
     }
 }
 
@@ -202,7 +226,8 @@ impl Pyramid {
         }
         let read_set = pool.allocate(read_layout, "hiz read")?;
         update_set(device, read_set, &[Write::SampledImage { binding: 0, view: image.view, sampler: sampler.raw }]);
-        Ok(Pyramid { image, access: ImageAccess::Undefined, levels, screen, build_sets, read_set, _pool: pool })
+        let states = (0..n).map(|_| ImageState::default()).collect();
+        Ok(Pyramid { image, states, levels, screen, build_sets, read_set, _pool: pool })
     }
 }
 

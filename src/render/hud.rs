@@ -4,11 +4,13 @@
 //! rows whose texels changed are uploaded: frame times change a few digits every frame, not the
 //! whole 1 MB image.
 
+use super::frame_refs::FrameRefs;
+use super::graph::{Graph, Lifetime, Queue};
 use super::pass::{kept_color, PassContext};
 use super::targets::{Target, OUTPUT_FORMAT};
 use crate::assets::font::{render_text, Cell};
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -33,8 +35,7 @@ pub struct HudPass {
     _pool: DescriptorPool,
     _set_layout: DescriptorSetLayout,
     _sampler: Sampler,
-    image: Image,
-    access: ImageAccess,
+    image: Target,
     /// One staging buffer per frame in flight, refilled when the text changes.
     staging: Vec<Buffer>,
     /// The text the image holds and the panel size it was drawn at: a steady HUD costs no
@@ -87,8 +88,7 @@ impl HudPass {
             _pool: pool,
             _set_layout: set_layout,
             _sampler: sampler,
-            image,
-            access: ImageAccess::Undefined,
+            image: Target::around(image),
             shown: None,
             staging,
             held: vec![0; HUD_BYTES],
@@ -100,7 +100,7 @@ impl HudPass {
     /// Forgets what the image holds, after a frame that was recorded but never submitted (its
     /// upload never ran): the next frame uploads the text again, from `UNDEFINED`.
     pub fn forget_contents(&mut self) {
-        self.access = ImageAccess::Undefined;
+        self.image.forget_contents();
         self.shown = None;
     }
 
@@ -165,43 +165,52 @@ impl HudPass {
         Ok(((w, h), copies))
     }
 
-    /// Draws `text` over `output` at the top-left. `slot` is the frame in flight (whose fence has
-    /// signalled, so its staging buffer is free).
-    pub fn record(
-        &mut self,
-        ctx: &PassContext,
-        slot: usize,
-        text: &str,
-        output: &mut Target,
-        extent: vk::Extent2D,
-    ) -> VkResult<()> {
-        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+    /// Declares `hud/upload` (the bands of text that changed, copied into the HUD image; only
+    /// when some did) and `hud/draw` (`text` drawn over the output at the top-left). `f.slot` is the
+    /// frame in flight (whose fence has signalled, so its staging buffer is free). Returns the
+    /// bytes uploaded.
+    pub fn add<'a>(&'a mut self, g: &mut Graph<'a>, f: &FrameRefs<'a>, text: &str) -> VkResult<u64> {
+        let slot = f.slot;
         self.uploaded = 0;
+        let mut copies = Vec::new();
         if self.shown.as_ref().map(|(t, _, _)| t.as_str()) != Some(text) {
-            let ((w, h), copies) = self.stage(slot, text)?;
-            if !copies.is_empty() {
-                let range = self.image.full_range();
-                let old = std::mem::replace(&mut self.access, ImageAccess::FragmentSampled);
-                cmd_barriers(d, cmd, &[image_barrier(self.image.raw, range, old, ImageAccess::TransferDst)], &[]);
-                // SAFETY: every copy lies inside the staged bytes and the image; `cmd` is recording.
-                unsafe {
-                    d.cmd_copy_buffer_to_image(
-                        cmd,
-                        self.staging[slot].raw,
-                        self.image.raw,
-                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                        &copies,
-                    )
-                };
-                let to_sampled =
-                    image_barrier(self.image.raw, range, ImageAccess::TransferDst, ImageAccess::FragmentSampled);
-                cmd_barriers(d, cmd, &[to_sampled], &[]);
-            }
+            let ((w, h), staged) = self.stage(slot, text)?;
+            copies = staged;
             // Earlier frames' draws of the old text precede this copy in queue order.
             self.shown = Some((text.to_string(), w, h));
         }
+        let this: &'a HudPass = self;
+        let image = g.image("hud_text", Lifetime::Imported, &this.image.image, &this.image.state);
+        if !copies.is_empty() {
+            g.pass("hud/upload", Queue::Transfer).untimed().modify(image, ImageAccess::TransferDst).record(
+                move |ctx| {
+                    // SAFETY: every copy lies inside the staged bytes and the image; `cmd` is recording.
+                    unsafe {
+                        ctx.device.raw.cmd_copy_buffer_to_image(
+                            ctx.cmd,
+                            this.staging[slot].raw,
+                            this.image.image.raw,
+                            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                            &copies,
+                        )
+                    };
+                    Ok(())
+                },
+            );
+        }
+        let (output, extent) = (&f.targets.output, f.targets.extent);
+        g.pass("hud/draw", Queue::Graphics)
+            .untimed()
+            .read(image, ImageAccess::FragmentSampled)
+            .modify(f.ids.output, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| this.record(ctx, output, extent));
+        Ok(this.uploaded)
+    }
+
+    /// Draws the text the image holds over `output` at the top-left.
+    fn record(&self, ctx: &PassContext, output: &Target, extent: vk::Extent2D) -> VkResult<()> {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let (w, h) = self.shown.as_ref().map_or((0, 0), |(_, w, h)| (*w, *h));
-        cmd_barriers(d, cmd, &[output.transition(ImageAccess::ColorAttachmentWrite)], &[]);
         let color = kept_color(output.image.view);
         let rendering = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
@@ -227,7 +236,7 @@ impl HudPass {
             extent: vk::Extent2D { width: pw, height: ph },
         };
         // SAFETY: `cmd` is recording; the HUD image is readable and the output a colour attachment
-        // (barriers above); the viewport and scissor lie inside the output.
+        // (the pass's accesses); the viewport and scissor lie inside the output.
         unsafe {
             d.cmd_begin_rendering(cmd, &rendering);
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);

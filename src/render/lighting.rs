@@ -1,14 +1,16 @@
 //! The deferred lighting resolve: one full-screen triangle reads the G-buffer and every light
 //! from the frame's storage buffer and writes HDR radiance.
 
+use super::frame_refs::FrameRefs;
 use super::gpu_types::GpuLight;
+use super::graph::{Graph, Queue};
 use super::lit_bindings::{ibl_writes, shadow_writes, BINDING_IBL_FIRST, IBL_VIEWS};
 use super::pass::{record_fullscreen_on_geometry, PassContext};
 use super::shadow::maps::ShadowMaps;
 use super::targets::{Targets, DEPTH_FORMAT, HDR_FORMAT};
 use super::variants::Variants;
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -174,33 +176,42 @@ impl LightingPass {
         update_set(device, self.set, &ibl_writes(views, sampler));
     }
 
-    /// With SSAO off, the AO input is cleared to 1 (unoccluded).
-    pub fn record_neutral_ao(&self, ctx: &PassContext, targets: &mut Targets) {
-        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-        cmd_barriers(d, cmd, &[targets.ao.discard_to(ImageAccess::TransferDst)], &[]);
-        let one = vk::ClearColorValue { float32: [1.0; 4] };
-        let range = targets.ao.image.full_range();
-        // SAFETY: the image is in TRANSFER_DST_OPTIMAL (barrier above); `cmd` is recording.
-        unsafe {
-            d.cmd_clear_color_image(cmd, targets.ao.image.raw, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &one, &[range])
-        };
+    /// Declares `neutral_ao`: with SSAO off, the AO input cleared to 1 (unoccluded).
+    pub fn add_neutral_ao<'a>(&'a self, g: &mut Graph<'a>, f: &FrameRefs<'a>) {
+        let ao = &f.targets.ao.image;
+        g.pass("neutral_ao", Queue::Transfer).untimed().write(f.ids.ao, ImageAccess::TransferDst).record(move |ctx| {
+            let one = vk::ClearColorValue { float32: [1.0; 4] };
+            // SAFETY: the image is in TRANSFER_DST_OPTIMAL (the pass's access); `cmd` is recording.
+            unsafe {
+                let layout = vk::ImageLayout::TRANSFER_DST_OPTIMAL;
+                ctx.device.raw.cmd_clear_color_image(ctx.cmd, ao.raw, layout, &one, &[ao.full_range()])
+            };
+            Ok(())
+        });
+    }
+
+    /// Declares `lighting`: the frame's lights resolved from the G-buffer, AO and shadow maps
+    /// into `hdr`, with the variant [`LightingPass::select`] chose.
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, f: &FrameRefs<'a>) {
+        let t = f.ids;
+        let (targets, set) = (f.targets, f.set);
+        g.pass("lighting", Queue::Graphics)
+            .read(t.albedo_metallic, ImageAccess::FragmentSampled)
+            .read(t.normal_roughness, ImageAccess::FragmentSampled)
+            .read(t.emissive_ao, ImageAccess::FragmentSampled)
+            .read(t.depth, ImageAccess::DepthTestedSampled)
+            .read(t.ao, ImageAccess::FragmentSampled)
+            .read(f.shadows.maps_2d, ImageAccess::FragmentSampled)
+            .read(f.shadows.cube_maps, ImageAccess::FragmentSampled)
+            .write(t.hdr, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| self.record(ctx, targets, set));
     }
 
     /// Resolves the frame's lights with the variant [`LightingPass::select`] chose.
-    pub fn record(&self, ctx: &PassContext, targets: &mut Targets, frame_set: vk::DescriptorSet) -> VkResult<()> {
+    fn record(&self, ctx: &PassContext, targets: &Targets, frame_set: vk::DescriptorSet) -> VkResult<()> {
         let Some(pipeline) = self.variants.get(&self.current) else {
             return Err(VkError::Unknown { kind: "lighting variant", id: format!("{:?}", self.current) });
         };
-        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-        let barriers = [
-            targets.albedo_metallic.transition(ImageAccess::FragmentSampled),
-            targets.normal_roughness.transition(ImageAccess::FragmentSampled),
-            targets.emissive_ao.transition(ImageAccess::FragmentSampled),
-            targets.depth.transition(ImageAccess::DepthTestedSampled),
-            targets.ao.transition(ImageAccess::FragmentSampled),
-            targets.hdr.discard_to(ImageAccess::ColorAttachmentWrite),
-        ];
-        cmd_barriers(d, cmd, &barriers, &[]);
         record_fullscreen_on_geometry(
             ctx,
             targets.hdr.image.view,

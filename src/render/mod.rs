@@ -14,6 +14,7 @@ pub mod draw_list;
 pub mod forward;
 pub mod frame;
 pub mod frame_prep;
+pub mod frame_refs;
 pub mod frame_slots;
 pub mod frame_uniforms;
 pub mod gbuffer;

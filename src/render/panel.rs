@@ -6,10 +6,12 @@
 //! Not `egui-ash-renderer`: it needs gpu-allocator 0.28 and piazza is on 0.27, and what it would
 //! bring (one pipeline, a texture map, vertex buffers) is this file.
 
+use super::frame_refs::FrameRefs;
+use super::graph::{Graph, Lifetime, Queue, ResourceId};
 use super::pass::{kept_color, PassContext};
 use super::targets::{Target, OUTPUT_FORMAT};
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, VertexLayout, PUSH_STAGES};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -36,9 +38,8 @@ pub struct PanelFrame {
 }
 
 struct PanelTexture {
-    image: Image,
+    image: Target,
     set: vk::DescriptorSet,
-    access: ImageAccess,
 }
 
 /// Teardown: the textures and buffers retire their handles; the pool frees the sets.
@@ -54,6 +55,10 @@ pub struct PanelPass {
     pool: DescriptorPool,
     set_layout: DescriptorSetLayout,
     sampler: Sampler,
+    /// The frame being declared (its primitives, which the draw reads), and the textures the
+    /// last one said to free once it was drawn (freed when the next frame is declared).
+    frame: Option<PanelFrame>,
+    to_free: Vec<egui::TextureId>,
     device: Arc<Device>,
 }
 
@@ -88,6 +93,8 @@ impl PanelPass {
             pool,
             set_layout,
             sampler: Sampler::linear_clamp(device, "panel")?,
+            frame: None,
+            to_free: Vec::new(),
             device: device.clone(),
         })
     }
@@ -97,22 +104,19 @@ impl PanelPass {
         vec![&mut self.pipeline]
     }
 
-    /// Draws `frame` over `output`. `slot` is the frame in flight (its fence has signalled, so
-    /// its buffers are free to overwrite).
-    pub fn record(&mut self, ctx: &PassContext, slot: usize, frame: &PanelFrame, output: &mut Target) -> VkResult<()> {
-        self.upload_textures(ctx, slot, &frame.textures)?;
-        let meshes: Vec<(&egui::Rect, &egui::epaint::Mesh)> = frame
-            .primitives
-            .iter()
-            .filter_map(|p| match &p.primitive {
-                egui::epaint::Primitive::Mesh(m) if !m.indices.is_empty() => Some((&p.clip_rect, m)),
-                // piazza's panel paints no custom callbacks.
-                _ => None,
-            })
-            .collect();
-        let vertex_bytes: usize = meshes.iter().map(|(_, m)| m.vertices.len() * VERTEX_STRIDE as usize).sum();
-        let index_bytes: usize = meshes.iter().map(|(_, m)| m.indices.len() * 4).sum();
-        if !meshes.is_empty() {
+    /// Declares `panel/upload` (the textures `frame` creates or patches, copied in; only when
+    /// it has some) and `panel/draw` (`frame` drawn over the output). `f.slot` is the frame in flight
+    /// (its fence has signalled, so its buffers are free to overwrite).
+    pub fn add<'a>(&'a mut self, g: &mut Graph<'a>, f: &FrameRefs<'a>, frame: PanelFrame) -> VkResult<()> {
+        let slot = f.slot;
+        for id in std::mem::take(&mut self.to_free) {
+            if let Some(t) = self.textures.remove(&id) {
+                self.spare_sets.push(t.set); // its image retired with the frame that last drew it
+            }
+        }
+        let copies = self.stage_textures(slot, &frame.textures)?;
+        let (vertex_bytes, index_bytes) = mesh_bytes(&frame);
+        if vertex_bytes > 0 {
             let buffer = grown(
                 &self.device,
                 &mut self.geometry[slot],
@@ -122,7 +126,7 @@ impl PanelPass {
             )?;
             let mapped = buffer.mapped_mut()?;
             let (mut v, mut i) = (0, vertex_bytes);
-            for (_, mesh) in &meshes {
+            for (_, mesh) in meshes(&frame) {
                 let bytes: &[u8] = bytemuck::cast_slice(&mesh.vertices);
                 mapped[v..v + bytes.len()].copy_from_slice(bytes);
                 v += bytes.len();
@@ -131,12 +135,47 @@ impl PanelPass {
                 i += bytes.len();
             }
         }
-        self.draw(ctx, slot, frame.pixels_per_point, &meshes, vertex_bytes, output);
-        for id in &frame.textures.free {
-            if let Some(t) = self.textures.remove(id) {
-                self.spare_sets.push(t.set); // its image retires with this frame
+        self.to_free = frame.textures.free.clone();
+        self.frame = Some(frame);
+        let this: &'a PanelPass = self;
+        let textures: HashMap<egui::TextureId, ResourceId> = this
+            .textures
+            .iter()
+            .map(|(id, t)| {
+                (*id, g.image(&format!("panel_texture_{id:?}"), Lifetime::Imported, &t.image.image, &t.image.state))
+            })
+            .collect();
+        if !copies.is_empty() {
+            let mut upload = g.pass("panel/upload", Queue::Transfer).untimed();
+            for (id, _) in &copies {
+                upload = upload.modify(textures[id], ImageAccess::TransferDst);
             }
+            upload.record(move |ctx| {
+                let staging =
+                    this.staging[slot].as_ref().ok_or_else(|| VkError::Internal("panel staging missing".into()))?;
+                for (id, region) in &copies {
+                    let image = this.textures[id].image.image.raw;
+                    // SAFETY: the region lies inside the staging buffer and the image; `cmd` is
+                    // recording; the pass declared the image a transfer destination.
+                    unsafe {
+                        let layout = vk::ImageLayout::TRANSFER_DST_OPTIMAL;
+                        ctx.device.raw.cmd_copy_buffer_to_image(ctx.cmd, staging.raw, image, layout, &[*region])
+                    };
+                }
+                Ok(())
+            });
         }
+        let mut pass =
+            g.pass("panel/draw", Queue::Graphics).untimed().modify(f.ids.output, ImageAccess::ColorAttachmentWrite);
+        for &id in textures.values() {
+            pass = pass.read(id, ImageAccess::FragmentSampled);
+        }
+        let output = &f.targets.output;
+        pass.record(move |ctx| {
+            let Some(frame) = this.frame.as_ref() else { return Ok(()) };
+            this.draw(ctx, slot, frame.pixels_per_point, &meshes(frame), vertex_bytes, output);
+            Ok(())
+        });
         Ok(())
     }
 
@@ -147,11 +186,10 @@ impl PanelPass {
         pixels_per_point: f32,
         meshes: &[(&egui::Rect, &egui::epaint::Mesh)],
         index_offset: usize,
-        output: &mut Target,
+        output: &Target,
     ) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let extent = output.image.extent;
-        cmd_barriers(d, cmd, &[output.transition(ImageAccess::ColorAttachmentWrite)], &[]);
         let (Some(buffer), false) = (self.geometry[slot].as_ref(), meshes.is_empty()) else { return };
         let color = kept_color(output.image.view);
         let rendering = vk::RenderingInfo::default()
@@ -205,10 +243,15 @@ impl PanelPass {
         unsafe { d.cmd_end_rendering(cmd) };
     }
 
-    /// Creates, replaces or patches the textures `delta` sets, copying through `slot`'s staging.
-    fn upload_textures(&mut self, ctx: &PassContext, slot: usize, delta: &egui::TexturesDelta) -> VkResult<()> {
+    /// Creates or replaces the textures `delta` sets and stages every texel it sets in `slot`'s
+    /// staging buffer; returns the copies, by texture, for the upload pass.
+    fn stage_textures(
+        &mut self,
+        slot: usize,
+        delta: &egui::TexturesDelta,
+    ) -> VkResult<Vec<(egui::TextureId, vk::BufferImageCopy)>> {
         if delta.set.is_empty() {
-            return Ok(());
+            return Ok(Vec::new());
         }
         let pixels: Vec<Vec<egui::Color32>> = delta
             .set
@@ -239,11 +282,9 @@ impl PanelPass {
             staging.write(offset, bytemuck::cast_slice(texels))?;
             let [w, h] = image.image.size().map(|s| s as u32);
             let at = image.pos.map_or([0, 0], |p| p.map(|s| s as i32));
-            let texture = self.textures.get_mut(id).ok_or_else(|| {
-                VkError::Internal(format!("egui patched texture {id:?} before creating it (panel pass)"))
-            })?;
-            let range = texture.image.full_range();
-            let old = std::mem::replace(&mut texture.access, ImageAccess::FragmentSampled);
+            if !self.textures.contains_key(id) {
+                return Err(VkError::Internal(format!("egui patched texture {id:?} before creating it (panel pass)")));
+            }
             let region = vk::BufferImageCopy::default()
                 .buffer_offset(offset as u64)
                 .image_subresource(
@@ -251,24 +292,10 @@ impl PanelPass {
                 )
                 .image_offset(vk::Offset3D { x: at[0], y: at[1], z: 0 })
                 .image_extent(vk::Extent3D { width: w, height: h, depth: 1 });
-            copies.push((texture.image.raw, range, old, region));
+            copies.push((*id, region));
             offset += texels.len() * 4;
         }
-        let (d, cmd) = (&device.raw, ctx.cmd);
-        for (image, range, old, region) in copies {
-            cmd_barriers(d, cmd, &[image_barrier(image, range, old, ImageAccess::TransferDst)], &[]);
-            // SAFETY: the region lies inside the staging buffer and the image; `cmd` is recording.
-            unsafe {
-                d.cmd_copy_buffer_to_image(cmd, staging.raw, image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &[region])
-            };
-            cmd_barriers(
-                d,
-                cmd,
-                &[image_barrier(image, range, ImageAccess::TransferDst, ImageAccess::FragmentSampled)],
-                &[],
-            );
-        }
-        Ok(())
+        Ok(copies)
     }
 
     /// A new image for `id` (replacing any it had: egui sends a whole new atlas when it grows).
@@ -287,7 +314,7 @@ impl PanelPass {
             None => self.pool.allocate(&self.set_layout, &name)?,
         };
         update_set(device, set, &[Write::SampledImage { binding: 0, view: image.view, sampler: self.sampler.raw }]);
-        self.textures.insert(id, PanelTexture { image, set, access: ImageAccess::Undefined });
+        self.textures.insert(id, PanelTexture { image: Target::around(image), set });
         Ok(())
     }
 }
@@ -318,6 +345,26 @@ fn scissor_of(clip: &egui::Rect, pixels_per_point: f32, extent: vk::Extent2D) ->
         offset: vk::Offset2D { x: x0 as i32, y: y0 as i32 },
         extent: vk::Extent2D { width: x1 - x0, height: y1 - y0 },
     })
+}
+
+/// The frame's meshes (piazza's panel paints no custom callbacks), with their clip rectangles.
+fn meshes(frame: &PanelFrame) -> Vec<(&egui::Rect, &egui::epaint::Mesh)> {
+    frame
+        .primitives
+        .iter()
+        .filter_map(|p| match &p.primitive {
+            egui::epaint::Primitive::Mesh(m) if !m.indices.is_empty() => Some((&p.clip_rect, m)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Bytes of the frame's vertices and of its indices.
+fn mesh_bytes(frame: &PanelFrame) -> (usize, usize) {
+    let meshes = meshes(frame);
+    let vertices = meshes.iter().map(|(_, m)| m.vertices.len() * VERTEX_STRIDE as usize).sum();
+    let indices = meshes.iter().map(|(_, m)| m.indices.len() * 4).sum();
+    (vertices, indices)
 }
 
 #[cfg(test)]

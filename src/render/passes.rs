@@ -4,20 +4,22 @@
 
 use super::bloom::BloomPass;
 use super::debug::cull_fate::GpuFates;
-use super::debug::{DebugFrame, DebugPass};
+use super::debug::DebugPass;
 use super::forward::ForwardPass;
 use super::frame_prep::FramePrep;
+use super::frame_refs::FrameRefs;
 use super::gbuffer::{GBufferPass, PassCounters, Phase};
 use super::gpu_cull::GpuCull;
 use super::gpu_scene::GpuScene;
+use super::graph::Graph;
 use super::hiz::HiZ;
 use super::hud::HudPass;
 use super::lighting::LightingPass;
 use super::panel::{PanelFrame, PanelPass};
 use super::pass::PassContext;
 use super::pipelines::MeshPipelines;
-use super::post_chain::{PostChain, Source};
-use super::present::{record_present, PresentTarget};
+use super::post_chain::PostChain;
+use super::present::{add_present, PresentTarget};
 use super::present_draw::PresentDrawPass;
 use super::probe::ProbeReadback;
 use super::scene_input::RenderScene;
@@ -26,13 +28,14 @@ use super::shadow::ShadowPass;
 use super::split::{SplitCompose, SplitStep};
 use super::ssao::SsaoPass;
 use super::targets::Targets;
-use super::tonemap::{TonemapPass, TonemapStage};
+use super::tonemap::TonemapPass;
 use crate::scene::PostEffect;
 use crate::vk::descriptor::DescriptorSetLayout;
 use crate::vk::pipeline::Pipeline;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, VkResult};
 use ash::vk;
+use std::cell::{Cell, RefCell};
 use std::sync::Arc;
 
 pub struct Passes {
@@ -178,11 +181,15 @@ impl Passes {
 
     /// Forgets what the passes believe their images hold, after a frame failed mid-recording.
     pub fn forget_contents(&mut self) {
+        self.bloom.forget_contents();
         self.post_chain.forget_contents();
         self.hud.forget_contents();
     }
 
-    /// Records the frame, pass by pass, in the order docs/architecture.md gives.
+    /// Records the frame: each pass declares what it reads and writes into the frame's graph,
+    /// in the order docs/architecture.md gives, and the graph records the barriers and the
+    /// passes. What the passes make for this frame (pipeline variants, the bloom chain, debug
+    /// geometry, buffers) is made before, so the declarations only borrow.
     pub fn record(&mut self, ctx: &mut PassContext, f: FrameInputs) -> VkResult<Recorded> {
         let Passes {
             gpu_cull,
@@ -217,125 +224,80 @@ impl Passes {
             present,
             gpu_culled,
         } = f;
-        let (meshes, materials) = (&gpu.meshes, &gpu.materials);
-        let (opaque_draws, blended_draws) = prep.opaque_and_blended();
+        lighting.select(device, &prep.lights, gpu.ibl.max_lod(scene.environment.as_ref()) > 0.0)?; // made on first use
+        tonemap.select(device, scene)?; // the operator and fog variant, made on first use
+        let culling = gpu_culled.then(|| gpu_cull.begin_frame(slot, scene.debug.bounds)).transpose()?;
+        let gpu_cull: &GpuCull = gpu_cull;
+        let (targets, shadow_maps): (&Targets, &ShadowMaps) = (targets, shadow_maps);
+        // What the passes report, and the mesh pipelines two passes make variants of; declared
+        // before the graph, which borrows them.
+        let (counters, shadow_draws) = (Cell::new(PassCounters::default()), Cell::new(0));
+        let pipelines = RefCell::new(pipelines);
+        let mut g = Graph::default();
+        let (ids, shadows) = (targets.add_to(&mut g), shadow_maps.add_to(&mut g));
+        g.export(ids.output);
+        let f = FrameRefs { device, slot, number, set, scene, prep, gpu, targets, shadow_maps, ids, shadows };
+        let cull = culling.map(|c| gpu_cull.add_to(&mut g, c));
+        let culled = cull.map(|c| (gpu_cull, c));
 
-        if gpu_culled {
-            ctx.record_pass("cull", |ctx| {
-                gpu_cull.record(ctx.device, ctx.cmd, slot);
-                Ok(())
-            })?;
-        }
-        let culled_on_gpu = gpu_culled.then_some((&*gpu_cull, slot));
-        let shadow_draws = ctx.record_pass("shadow", |ctx| {
-            let casters = (&gpu.objects.boxes, &gpu.objects.buckets.shadow_faces[..]);
-            shadow.record(ctx, &prep.shadow_plan, shadow_maps, set, scene, casters, meshes, culled_on_gpu)
-        })?;
-        let counters = ctx.record_pass("gbuffer", |ctx| {
-            let opaque = if gpu_culled { &[] } else { opaque_draws };
-            gbuffer.record(ctx, targets, set, opaque, culled_on_gpu, Phase::Early, meshes, materials, pipelines)
-        })?;
-        if gpu_culled && gpu_cull.occlusion() {
+        shadow.add(&mut g, &f, culled, &shadow_draws);
+        gbuffer.add(&mut g, &f, Phase::Early, culled, &pipelines, &counters);
+        if let Some(cull) = cull.as_ref().filter(|_| gpu_cull.occlusion()) {
             // Occlusion culling's phase 2: the pyramid from phase 1's depth, then the newly visible.
-            ctx.record_pass("hiz", |ctx| {
-                hiz.record(ctx.device, ctx.cmd, &mut targets.depth);
-                Ok(())
-            })?;
-            ctx.record_pass("cull_late", |ctx| {
-                gpu_cull.record_late(ctx.device, ctx.cmd, slot, hiz);
-                Ok(())
-            })?;
-            let late = Some((&*gpu_cull, slot));
-            ctx.record_pass("gbuffer_late", |ctx| {
-                gbuffer.record(ctx, targets, set, &[], late, Phase::Late, meshes, materials, pipelines)
-            })?;
+            let hiz: &HiZ = hiz;
+            let pyramid = hiz.add(&mut g, &f);
+            gpu_cull.add_late(&mut g, cull, hiz, &pyramid);
+            gbuffer.add(&mut g, &f, Phase::Late, culled, &pipelines, &counters);
         }
-        if gpu_culled && scene.debug.bounds {
-            ctx.record_pass("cull_status", |ctx| gpu_cull.record_status_copy(ctx.device, ctx.cmd, slot))?;
+        if let Some(cull) = cull.as_ref().filter(|_| scene.debug.bounds) {
+            gpu_cull.add_status_copy(&mut g, cull);
         }
         match &scene.ssao {
-            Some(settings) => ctx.record_pass("ssao", |ctx| ssao.record(ctx, targets, set, settings))?,
-            None => lighting.record_neutral_ao(ctx, targets),
+            Some(settings) => ssao.add(&mut g, &f, settings),
+            None => lighting.add_neutral_ao(&mut g, &f),
         }
-        lighting.select(device, &prep.lights, gpu.ibl.max_lod(scene.environment.as_ref()) > 0.0)?; // made on first use
-        ctx.record_pass("lighting", |ctx| lighting.record(ctx, targets, set))?;
-        if !blended_draws.is_empty() {
-            ctx.record_pass("forward", |ctx| {
-                forward.record(ctx, targets, set, blended_draws, meshes, materials, pipelines)
-            })?;
-        }
-        tonemap.select(device, scene)?; // the operator and fog variant, made on first use
-        ctx.record_pass("post", |ctx| record_post(ctx, scene, set, targets, tonemap, bloom, post_chain))?;
-        // Debug views and overlays, over the finished image; off unless asked for.
+        lighting.add(&mut g, &f);
+        forward.add(&mut g, &f, &pipelines);
+        add_post(&mut g, &f, tonemap, bloom, post_chain)?;
         if scene.debug.is_active() {
-            let frame = DebugFrame {
-                slot,
-                scene,
-                frame_set: set,
-                targets,
-                draws: &prep.draws,
-                meshes,
-                boxes: &gpu.objects.boxes,
-                shadow_plan: &prep.shadow_plan,
-                shadow_maps,
-                gpu_fates: gpu_culled.then(|| GpuFates {
-                    status: gpu_cull.last_status(),
-                    bucket_of_object: &gpu.objects.buckets.bucket_of_object,
-                }),
-            };
-            ctx.record_pass("debug", |ctx| debug.record(ctx, frame))?;
+            let fates = gpu_culled.then(|| GpuFates {
+                status: gpu_cull.last_status(),
+                bucket_of_object: &gpu.objects.buckets.bucket_of_object,
+            });
+            debug.add(&mut g, &f, fates)?;
         }
-        if overlays.split != SplitStep::Off {
-            ctx.record_pass("split", |ctx| split.record(ctx, device, overlays.split, &mut targets.output))?;
-        }
+        split.add(&mut g, &f, device, overlays.split)?;
         if let Some(pixel) = overlays.probe_pixel {
-            ctx.record_pass("probe", |ctx| {
-                probe.record(ctx, slot, pixel, number, targets);
-                Ok(())
-            })?;
+            probe.add(&mut g, &f, pixel);
         }
-        let mut hud_upload_bytes = 0;
-        if let Some(text) = overlays.hud_text.as_deref() {
-            let extent = targets.extent;
-            ctx.record_pass("hud", |ctx| hud.record(ctx, slot, text, &mut targets.output, extent))?;
-            hud_upload_bytes = hud.uploaded_bytes();
-        }
+        let hud_upload_bytes = match overlays.hud_text.as_deref() {
+            Some(text) => hud.add(&mut g, &f, text)?,
+            None => 0,
+        };
         if let Some(ui) = overlays.panel.take() {
-            ctx.record_pass("panel", |ctx| panel.record(ctx, slot, &ui, &mut targets.output))?;
+            panel.add(&mut g, &f, ui)?;
         }
         if let Some(present) = present {
-            ctx.record_pass("present", |ctx| record_present(ctx, targets, present, present_draw))?;
+            add_present(&mut g, &f, present, present_draw)?;
         }
-        Ok(Recorded { gbuffer: counters, shadow_draws, hud_upload_bytes })
+        g.execute(ctx)?;
+        Ok(Recorded { gbuffer: counters.get(), shadow_draws: shadow_draws.get(), hud_upload_bytes })
     }
 }
 
-/// The post pass: (bloom,) tonemap with sky and fog, then the LDR chain, ping-ponging between
+/// The post passes: (bloom,) tonemap with sky and fog, then the LDR chain, ping-ponging between
 /// `ldr_a` and `ldr_b` and ending in `output`.
-fn record_post(
-    ctx: &mut PassContext,
-    scene: &RenderScene,
-    set: vk::DescriptorSet,
-    targets: &mut Targets,
-    tonemap: &TonemapPass,
-    bloom: &mut BloomPass,
-    post_chain: &mut PostChain,
+fn add_post<'a>(
+    g: &mut Graph<'a>,
+    f: &FrameRefs<'a>,
+    tonemap: &'a TonemapPass,
+    bloom: &'a mut BloomPass,
+    post_chain: &'a mut PostChain,
 ) -> VkResult<()> {
-    let effects: Vec<&PostEffect> = scene.post.iter().filter(|e| PostChain::supports(e)).collect();
-    let extent = targets.extent;
+    let effects: Vec<PostEffect> = f.scene.post.iter().filter(|e| PostChain::supports(e)).cloned().collect();
     // With bloom in the list: sky and fog into HDR, bloom, its result back in `hdr`.
-    let stage: TonemapStage = bloom.record(ctx, &scene.post, tonemap, targets, set)?;
-    ctx.record_pass("tonemap", |ctx| {
-        let Targets { hdr, depth, ldr_a, output, .. } = &mut *targets;
-        let into = if effects.is_empty() { output } else { ldr_a };
-        tonemap.record(ctx, hdr, depth, into, set, extent, stage);
-        Ok(())
-    })?;
-    for (i, effect) in effects.iter().enumerate() {
-        let source = if i % 2 == 0 { Source::A } else { Source::B };
-        ctx.record_pass(PostChain::effect_name(effect), |ctx| {
-            post_chain.record(ctx, targets, set, effect, source, i + 1 == effects.len())
-        })?;
-    }
-    Ok(())
+    let stage = bloom.add(g, f, tonemap)?;
+    let into = if effects.is_empty() { (&f.targets.output, f.ids.output) } else { (&f.targets.ldr_a, f.ids.ldr_a) };
+    tonemap.add(g, f, "post/tonemap", into, stage);
+    post_chain.add(g, f, effects)
 }

@@ -2,12 +2,14 @@
 //! triangle that reads the previous image (ping-ponging between `ldr_a` and `ldr_b`) and the
 //! G-buffer, the last one writing the output.
 
-use super::ascii::{AsciiPass, AsciiTargets};
-use super::pass::{record_fullscreen, record_fullscreen_marked, PassContext};
+use super::ascii::AsciiPass;
+use super::frame_refs::FrameRefs;
+use super::graph::{Graph, Queue};
+use super::pass::{record_fullscreen, record_fullscreen_marked};
 use super::targets::{Targets, EDGE_MASK_FORMAT, LDR_FORMAT};
 use crate::scene::PostEffect;
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -28,13 +30,6 @@ const BINDING_NORMAL: u32 = 2;
 struct PostPush {
     params0: Vec4,
     params1: Vec4,
-}
-
-/// Which image an effect reads.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Source {
-    A,
-    B,
 }
 
 pub struct PostChain {
@@ -126,7 +121,7 @@ impl PostChain {
     }
 
     /// Forgets what the effects' own images hold (see `Targets::forget_contents`).
-    pub fn forget_contents(&mut self) {
+    pub fn forget_contents(&self) {
         self.ascii.forget_contents();
     }
 
@@ -165,62 +160,68 @@ impl PostChain {
         !matches!(effect, PostEffect::Bloom { .. })
     }
 
-    /// Records `effect` reading `source` and writing `ldr_a`/`ldr_b` (the other one) or, when
-    /// `last`, the output.
-    pub fn record(
-        &mut self,
-        ctx: &mut PassContext,
-        targets: &mut Targets,
-        frame_set: vk::DescriptorSet,
-        effect: &PostEffect,
-        source: Source,
-        last: bool,
-    ) -> VkResult<()> {
-        let extent = targets.extent;
-        let Targets { ldr_a, ldr_b, output, depth, normal_roughness, edge_mask, .. } = targets;
-        let (src, dst, index) = match (source, last) {
-            (Source::A, false) => (ldr_a, ldr_b, 0),
-            (Source::B, false) => (ldr_b, ldr_a, 1),
-            (Source::A, true) => (ldr_a, output, 0),
-            (Source::B, true) => (ldr_b, output, 1),
-        };
-        let (pipeline, push) = match *effect {
-            PostEffect::Sharpen { strength } => {
-                (&self.sharpen, PostPush { params0: Vec4::new(strength, 0.0, 0.0, 0.0), params1: Vec4::ZERO })
+    /// Declares the LDR chain: `post/<effect>` for each of `effects` in turn, reading `ldr_a`
+    /// or `ldr_b` and writing the other, the last one writing the output.
+    pub fn add<'a>(&'a mut self, g: &mut Graph<'a>, f: &FrameRefs<'a>, effects: Vec<PostEffect>) -> VkResult<()> {
+        let this: &'a PostChain = self;
+        let (t, targets) = (f.ids, f.targets);
+        for (i, effect) in effects.iter().enumerate() {
+            let (last, index) = (i + 1 == effects.len(), i % 2);
+            let (src, dst) = match (index, last) {
+                (0, false) => (t.ldr_a, (&targets.ldr_b, t.ldr_b)),
+                (_, false) => (t.ldr_b, (&targets.ldr_a, t.ldr_a)),
+                (0, true) => (t.ldr_a, (&targets.output, t.output)),
+                (_, true) => (t.ldr_b, (&targets.output, t.output)),
+            };
+            // An effect listed again gets a span of its own (`post/sharpen#2`).
+            let earlier = effects[..i].iter().filter(|e| Self::effect_name(e) == Self::effect_name(effect)).count();
+            let name = match earlier {
+                0 => format!("post/{}", Self::effect_name(effect)),
+                n => format!("post/{}#{}", Self::effect_name(effect), n + 1),
+            };
+            let (pipeline, push) = match *effect {
+                PostEffect::Sharpen { strength } => {
+                    (&this.sharpen, PostPush { params0: Vec4::new(strength, 0.0, 0.0, 0.0), params1: Vec4::ZERO })
+                }
+                PostEffect::Edges { threshold, color } => {
+                    let push = PostPush { params0: Vec4::new(threshold, 0.0, 0.0, 0.0), params1: color.extend(1.0) };
+                    (&this.edges, push)
+                }
+                PostEffect::Fxaa => (&this.fxaa, PostPush { params0: Vec4::ZERO, params1: Vec4::ZERO }),
+                PostEffect::Ascii(settings) => {
+                    this.ascii.add(g, f, &name, settings, (src, index), dst);
+                    continue;
+                }
+                PostEffect::Bloom { .. } => return Err(VkError::Internal("bloom is not an LDR effect".into())),
+            };
+            let fxaa = matches!(effect, PostEffect::Fxaa);
+            let mut pass = g
+                .pass(name, Queue::Graphics)
+                .read(src, ImageAccess::FragmentSampled)
+                .read(t.depth, ImageAccess::FragmentSampled)
+                .read(t.normal_roughness, ImageAccess::FragmentSampled)
+                .write(dst.1, ImageAccess::ColorAttachmentWrite);
+            if fxaa {
+                pass = pass.write(t.edge_mask, ImageAccess::DepthAttachmentWrite);
             }
-            PostEffect::Edges { threshold, color } => {
-                (&self.edges, PostPush { params0: Vec4::new(threshold, 0.0, 0.0, 0.0), params1: color.extend(1.0) })
-            }
-            PostEffect::Fxaa => (&self.fxaa, PostPush { params0: Vec4::ZERO, params1: Vec4::ZERO }),
-            PostEffect::Ascii(settings) => {
-                let t = AsciiTargets { source: src, depth, normal_roughness, output: dst, source_set: index };
-                return self.ascii.record(ctx, frame_set, &settings, t, extent);
-            }
-            PostEffect::Bloom { .. } => return Err(VkError::Internal("bloom is not an LDR effect".into())),
-        };
-        let set = self.sets[index];
-        let fxaa = matches!(effect, PostEffect::Fxaa);
-        let mut barriers = vec![
-            src.transition(ImageAccess::FragmentSampled),
-            depth.transition(ImageAccess::FragmentSampled),
-            normal_roughness.transition(ImageAccess::FragmentSampled),
-            dst.discard_to(ImageAccess::ColorAttachmentWrite),
-        ];
-        if fxaa {
-            barriers.push(edge_mask.discard_to(ImageAccess::DepthAttachmentWrite));
-        }
-        cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-        // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
-        unsafe {
-            ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
-        };
-        let sets = [frame_set, set];
-        if fxaa {
-            let (view, mask) = (dst.image.view, edge_mask.image.view);
-            let pipelines = [self.fxaa_mark.raw, self.fxaa.raw];
-            record_fullscreen_marked(ctx, view, mask, extent, pipelines, self.layout.raw, &sets);
-        } else {
-            record_fullscreen(ctx, dst.image.view, extent, pipeline.raw, self.layout.raw, &sets);
+            let (set, frame_set, extent) = (this.sets[index], f.set, targets.extent);
+            let (dst, mask) = (dst.0, &targets.edge_mask);
+            pass.record(move |ctx| {
+                // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
+                unsafe {
+                    let bytes = bytemuck::bytes_of(&push);
+                    ctx.device.raw.cmd_push_constants(ctx.cmd, this.layout.raw, PUSH_STAGES, 0, bytes)
+                };
+                let sets = [frame_set, set];
+                if fxaa {
+                    let pipelines = [this.fxaa_mark.raw, this.fxaa.raw];
+                    let (view, mask) = (dst.image.view, mask.image.view);
+                    record_fullscreen_marked(ctx, view, mask, extent, pipelines, this.layout.raw, &sets);
+                } else {
+                    record_fullscreen(ctx, dst.image.view, extent, pipeline.raw, this.layout.raw, &sets);
+                }
+                Ok(())
+            });
         }
         Ok(())
     }

@@ -1,12 +1,15 @@
 //! Copying the finished output into a swapchain image for presentation.
 
+use super::frame_refs::FrameRefs;
+use super::graph::{Access, Graph, Handle, ImageState, Lifetime, Queue, State};
 use super::pass::PassContext;
 use super::present_draw::{DrawTarget, PresentDrawPass};
 use super::targets::Targets;
-use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::swapchain::PresentMethod;
 use crate::vk::VkResult;
 use ash::vk;
+use std::cell::Cell;
 
 /// The swapchain image a frame ends in, and the semaphore that says it is done.
 #[derive(Clone, Copy, Debug)]
@@ -22,44 +25,54 @@ pub struct PresentTarget {
     pub render_finished: vk::Semaphore,
 }
 
-/// Copies the output into the swapchain image by the target's method, leaving it for present.
-pub fn record_present(
-    ctx: &PassContext,
-    targets: &mut Targets,
-    to: &PresentTarget,
-    draw: &mut PresentDrawPass,
+/// Declares `present`: the output copied into the swapchain image by the target's method (a
+/// blit, or a draw where the swapchain allows no blit), which the frame leaves for the
+/// presentation engine.
+pub fn add_present<'a>(
+    g: &mut Graph<'a>,
+    f: &FrameRefs<'a>,
+    to: &'a PresentTarget,
+    draw: &'a mut PresentDrawPass,
 ) -> VkResult<()> {
-    match to.method {
-        PresentMethod::Blit => {
-            record_present_blit(ctx, targets, to);
-            Ok(())
-        }
-        PresentMethod::Draw { encode_srgb } => {
-            let target = DrawTarget {
-                image: to.image,
-                view: to.view,
-                format: to.format,
-                extent: to.extent,
-                encode_srgb,
-                from: ImageAccess::SwapchainAcquired,
-                to: ImageAccess::Present,
-            };
-            draw.record(ctx, targets, &target)
-        }
-    }
-}
-
-/// Blits `output` into the swapchain image (scaling if a resize is still catching up) and hands
-/// the image to the presentation engine.
-pub fn record_present_blit(ctx: &PassContext, targets: &mut Targets, to: &PresentTarget) {
-    let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+    // Just acquired: its contents are discarded, and the barrier waits for the acquire
+    // semaphore, which the frame's submit waits on at ALL_TRANSFER.
+    let state = ImageState::new(Cell::new(ImageAccess::SwapchainAcquired));
     let range =
         vk::ImageSubresourceRange::default().aspect_mask(vk::ImageAspectFlags::COLOR).level_count(1).layer_count(1);
-    let barriers = [
-        targets.output.transition(ImageAccess::TransferSrc),
-        image_barrier(to.image, range, ImageAccess::SwapchainAcquired, ImageAccess::TransferDst),
-    ];
-    cmd_barriers(d, cmd, &barriers, &[]);
+    let handle = Handle::Image { raw: to.image, range, format: to.format, extent: to.extent };
+    let swapchain = g.resource("swapchain", Lifetime::Imported, handle, State::Image(state));
+    g.export_as(swapchain, Access::Image(ImageAccess::Present));
+    let targets = f.targets;
+    match to.method {
+        PresentMethod::Blit => {
+            g.pass("present", Queue::Transfer)
+                .read(f.ids.output, ImageAccess::TransferSrc)
+                .write(swapchain, ImageAccess::TransferDst)
+                .record(move |ctx| {
+                    record_present_blit(ctx, targets, to);
+                    Ok(())
+                });
+        }
+        PresentMethod::Draw { encode_srgb } => {
+            let target =
+                DrawTarget { image: to.image, view: to.view, format: to.format, extent: to.extent, encode_srgb };
+            let pipeline = draw.pipeline(to.format)?;
+            let draw: &'a PresentDrawPass = draw;
+            g.pass("present", Queue::Graphics)
+                .read(f.ids.output, ImageAccess::FragmentSampled)
+                .write(swapchain, ImageAccess::ColorAttachmentWrite)
+                .record(move |ctx| {
+                    draw.record(ctx, pipeline, &target);
+                    Ok(())
+                });
+        }
+    }
+    Ok(())
+}
+
+/// Blits `output` into the swapchain image (scaling if a resize is still catching up).
+fn record_present_blit(ctx: &PassContext, targets: &Targets, to: &PresentTarget) {
+    let (d, cmd) = (&ctx.device.raw, ctx.cmd);
     let corner = |e: vk::Extent2D| vk::Offset3D { x: e.width as i32, y: e.height as i32, z: 1 };
     let layers = vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1);
     let blit = vk::ImageBlit::default()
@@ -80,5 +93,4 @@ pub fn record_present_blit(ctx: &PassContext, targets: &mut Targets, to: &Presen
             filter,
         )
     };
-    cmd_barriers(d, cmd, &[image_barrier(to.image, range, ImageAccess::TransferDst, ImageAccess::Present)], &[]);
 }

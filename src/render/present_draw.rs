@@ -6,7 +6,6 @@
 use super::pass::{set_viewport, PassContext};
 use super::targets::Targets;
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -25,10 +24,6 @@ pub struct DrawTarget {
     pub extent: vk::Extent2D,
     /// Whether the shader applies the sRGB curve (the image is UNORM).
     pub encode_srgb: bool,
-    /// What the image holds before (`SwapchainAcquired` for a swapchain image).
-    pub from: ImageAccess,
-    /// What it is left as (`Present` for a swapchain image).
-    pub to: ImageAccess,
 }
 
 pub struct PresentDrawPass {
@@ -84,7 +79,8 @@ impl PresentDrawPass {
         );
     }
 
-    fn pipeline(&mut self, format: vk::Format) -> VkResult<vk::Pipeline> {
+    /// The pipeline for `format`, made the first time it is asked for.
+    pub fn pipeline(&mut self, format: vk::Format) -> VkResult<vk::Pipeline> {
         if let Some((_, p)) = self.pipelines.iter().find(|(f, _)| *f == format) {
             return Ok(p.raw);
         }
@@ -97,15 +93,10 @@ impl PresentDrawPass {
         Ok(raw)
     }
 
-    /// Draws the output into `to` and leaves it as `to.to`.
-    pub fn record(&mut self, ctx: &PassContext, targets: &mut Targets, to: &DrawTarget) -> VkResult<()> {
-        let pipeline = self.pipeline(to.format)?;
+    /// Draws the output into `to` with `pipeline` (made for its format); the output is
+    /// readable and `to` a colour attachment, as the pass that records it declared.
+    pub fn record(&self, ctx: &PassContext, pipeline: vk::Pipeline, to: &DrawTarget) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-        let range =
-            vk::ImageSubresourceRange::default().aspect_mask(vk::ImageAspectFlags::COLOR).level_count(1).layer_count(1);
-        let into = image_barrier(to.image, range, to.from, ImageAccess::ColorAttachmentWrite)
-            .old_layout(vk::ImageLayout::UNDEFINED);
-        cmd_barriers(d, cmd, &[targets.output.transition(ImageAccess::FragmentSampled), into], &[]);
         let color = vk::RenderingAttachmentInfo::default()
             .image_view(to.view)
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
@@ -117,7 +108,7 @@ impl PresentDrawPass {
             .color_attachments(std::slice::from_ref(&color));
         let encode = u32::from(to.encode_srgb);
         // SAFETY: `cmd` is recording; the output is readable and `to` a colour attachment
-        // (barriers above); the pipeline was made for `to.format`.
+        // (the pass's accesses); the pipeline was made for `to.format`.
         unsafe {
             d.cmd_begin_rendering(cmd, &rendering);
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
@@ -130,7 +121,5 @@ impl PresentDrawPass {
             d.cmd_draw(cmd, 3, 1, 0, 0);
             d.cmd_end_rendering(cmd);
         }
-        cmd_barriers(d, cmd, &[image_barrier(to.image, range, ImageAccess::ColorAttachmentWrite, to.to)], &[]);
-        Ok(())
     }
 }

@@ -2,10 +2,10 @@
 //! host-visible buffer per frame slot, read a frame later when that slot's fence has signalled,
 //! so probing never stalls the frame. The viewer's workbench panel shows what it read.
 
-use super::pass::PassContext;
+use super::frame_refs::FrameRefs;
+use super::graph::{Access, Graph, Lifetime, Queue};
 use super::readback::srgb_to_linear;
-use super::targets::Targets;
-use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess, ImageAccess};
+use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::{Buffer, BufferDesc, Device, VkResult};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -74,39 +74,47 @@ impl ProbeReadback {
         Ok(ProbeReadback { slots, latest: None })
     }
 
-    /// Copies `pixel` of every probed target into `slot`'s buffer (after the frame's passes).
-    pub fn record(&mut self, ctx: &PassContext, slot: usize, pixel: (u32, u32), frame: u64, targets: &mut Targets) {
+    /// Declares `probe`: `pixel` of every probed target copied into this slot's buffer (after
+    /// the frame's passes), read by the host once the frame's fence has signalled.
+    pub fn add<'a>(&'a mut self, g: &mut Graph<'a>, f: &FrameRefs<'a>, pixel: (u32, u32)) {
+        let (targets, slot, t) = (f.targets, f.slot, f.ids);
         let extent = targets.extent;
         let (x, y) = (pixel.0.min(extent.width - 1), pixel.1.min(extent.height - 1));
-        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-        let buffer = self.slots[slot].0.raw;
-        for (name, offset) in LAYOUT {
-            let Some(target) = targets.get_mut(name) else { continue };
-            if target.access == ImageAccess::Undefined {
-                continue; // not drawn this frame (cannot happen for these; kept safe)
-            }
-            cmd_barriers(d, cmd, &[target.transition(ImageAccess::TransferSrc)], &[]);
-            let region = vk::BufferImageCopy::default()
-                .buffer_offset(offset as u64)
-                .image_subresource(
-                    vk::ImageSubresourceLayers::default().aspect_mask(target.image.aspect).layer_count(1),
-                )
-                .image_offset(vk::Offset3D { x: x as i32, y: y as i32, z: 0 })
-                .image_extent(vk::Extent3D { width: 1, height: 1, depth: 1 });
-            // SAFETY: one texel inside the image, into the slot's buffer, which the CPU reads
-            // only after this slot's fence (`collect`); `cmd` is recording.
-            unsafe {
-                d.cmd_copy_image_to_buffer(
-                    cmd,
-                    target.image.raw,
-                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    buffer,
-                    &[region],
-                )
-            };
+        self.slots[slot].1 = Some(((x, y), f.number));
+        let buffer = &self.slots[slot].0;
+        let id = g.buffer("probe", Lifetime::Imported, buffer);
+        g.export_as(id, Access::Buffer(BufferAccess::HostRead));
+        let mut pass = g.pass("probe", Queue::Transfer).write_buffer(id, BufferAccess::TransferDst).side_effects();
+        let ids = [t.albedo_metallic, t.normal_roughness, t.emissive_ao, t.depth, t.ao, t.hdr, t.output];
+        for id in ids {
+            pass = pass.read(id, ImageAccess::TransferSrc);
         }
-        cmd_barriers(d, cmd, &[], &[buffer_barrier(buffer, BufferAccess::TransferDst, BufferAccess::HostRead)]);
-        self.slots[slot].1 = Some(((x, y), frame));
+        let buffer = buffer.raw;
+        pass.record(move |ctx| {
+            let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+            for (name, offset) in LAYOUT {
+                let Some(target) = targets.get(name) else { continue };
+                let region = vk::BufferImageCopy::default()
+                    .buffer_offset(offset as u64)
+                    .image_subresource(
+                        vk::ImageSubresourceLayers::default().aspect_mask(target.image.aspect).layer_count(1),
+                    )
+                    .image_offset(vk::Offset3D { x: x as i32, y: y as i32, z: 0 })
+                    .image_extent(vk::Extent3D { width: 1, height: 1, depth: 1 });
+                // SAFETY: one texel inside the image, into the slot's buffer, which the CPU reads
+                // only after this slot's fence (`collect`); `cmd` is recording.
+                unsafe {
+                    d.cmd_copy_image_to_buffer(
+                        cmd,
+                        target.image.raw,
+                        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                        buffer,
+                        &[region],
+                    )
+                };
+            }
+            Ok(())
+        });
     }
 
     /// Reads what `slot`'s last frame copied (call once its fence has signalled).

@@ -34,8 +34,11 @@ pub fn bytes_per_texel(format: vk::Format) -> Option<usize> {
 }
 
 /// Copies `target` into host memory (one-shot submit, waits), leaving it as it was.
-pub fn read_target(device: &Arc<Device>, target: &mut Target) -> VkResult<Pixels> {
-    read_image_layer(device, &target.image, &mut target.access, 0)
+pub fn read_target(device: &Arc<Device>, target: &Target) -> VkResult<Pixels> {
+    let mut access = target.access();
+    let pixels = read_image_layer(device, &target.image, &mut access, 0);
+    target.state.set(access);
+    pixels
 }
 
 /// Copies mip 0 of `layer` of `image`, last used as `access`, into host memory and puts the image

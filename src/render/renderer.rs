@@ -32,6 +32,7 @@ use super::split::SplitStep;
 use super::targets::Targets;
 use crate::assets::environment::EnvironmentImage;
 use crate::assets::{MeshData, SamplerDesc};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::error::Context as _;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::query::SpanTiming;
@@ -642,11 +643,32 @@ impl Renderer {
     /// Draws the last frame's output into `to` as the present fallback does, and waits: for
     /// tests of that path on an image of any format, without a swapchain.
     #[doc(hidden)]
-    pub fn draw_output_into(&mut self, to: &DrawTarget) -> VkResult<()> {
+    /// `to` holds what `from` says before and is left as `leave`.
+    pub fn draw_output_into(&mut self, to: &DrawTarget, from: ImageAccess, leave: ImageAccess) -> VkResult<()> {
+        use super::graph::{Access, Graph, Handle, Lifetime, Queue, State};
         let device = self.device.clone();
-        let (targets, pass) = (&mut self.targets, &mut self.passes.present_draw);
+        let pipeline = self.passes.present_draw.pipeline(to.format)?;
+        let (output, pass) = (&self.targets.output, &self.passes.present_draw);
         crate::vk::command::submit_and_wait(&device, "present draw", |cmd| {
-            pass.record(&PassContext::new(&device, cmd, None), targets, to)
+            let mut g = Graph::default();
+            // Last frame's output: imported, what it holds is what is drawn.
+            let source = g.image("output", Lifetime::Imported, &output.image, &output.state);
+            let range = vk::ImageSubresourceRange::default()
+                .aspect_mask(vk::ImageAspectFlags::COLOR)
+                .level_count(1)
+                .layer_count(1);
+            let handle = Handle::Image { raw: to.image, range, format: to.format, extent: to.extent };
+            let state = super::graph::ImageState::new(std::cell::Cell::new(from));
+            let into = g.resource("into", Lifetime::Imported, handle, State::Image(state));
+            g.export_as(into, Access::Image(leave));
+            g.pass("present", Queue::Graphics)
+                .read(source, ImageAccess::FragmentSampled)
+                .write(into, ImageAccess::ColorAttachmentWrite)
+                .record(|ctx| {
+                    pass.record(ctx, pipeline, to);
+                    Ok(())
+                });
+            g.execute(&mut PassContext::new(&device, cmd, None)).map(|_| ())
         })
     }
 
@@ -658,8 +680,11 @@ impl Renderer {
     /// Reads back one layer of the 2D shadow-map array (cascades and spot lights).
     pub fn read_shadow_layer(&mut self, layer: u32) -> VkResult<Pixels> {
         let device = self.device.clone();
-        let maps = &mut self.shadow_maps;
-        super::readback::read_image_layer(&device, &maps.maps_2d, &mut maps.access_2d, layer)
+        let maps = &self.shadow_maps;
+        let mut access = maps.state_2d.get();
+        let pixels = super::readback::read_image_layer(&device, &maps.maps_2d, &mut access, layer);
+        maps.state_2d.set(access);
+        pixels
     }
 
     /// Reads back a target by name (see [`super::targets::TARGET_NAMES`]).
@@ -667,7 +692,7 @@ impl Renderer {
         let device = self.device.clone();
         let target = self
             .targets
-            .get_mut(name)
+            .get(name)
             .ok_or_else(|| VkError::Unknown { kind: "render target", id: format!("{name:?}") })?;
         read_target(&device, target)
     }

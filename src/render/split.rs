@@ -4,9 +4,10 @@
 //! the panel. Both are copies in queue order, so the CPU never waits; the cost is a second frame
 //! on the GPU and two image copies.
 
-use super::pass::PassContext;
+use super::frame_refs::FrameRefs;
+use super::graph::{Graph, Lifetime, Queue};
 use super::targets::{Target, OUTPUT_FORMAT};
-use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::{Device, Image, ImageDesc, VkResult};
 use ash::vk;
 use std::sync::Arc;
@@ -24,24 +25,26 @@ pub enum SplitStep {
 
 #[derive(Default)]
 pub struct SplitCompose {
-    /// The kept B image, and whether it holds a frame of its extent.
-    kept: Option<(Image, ImageAccess, bool)>,
+    /// The kept B image (a target, so the graph tracks it), and whether it holds a frame of
+    /// its extent.
+    kept: Option<(Target, bool)>,
 }
 
 impl SplitCompose {
-    /// Records `step` against `output` (after the frame's passes, before its overlays).
-    pub fn record(
-        &mut self,
-        ctx: &PassContext,
+    /// Declares `split` for `step` against the output (after the frame's passes, before its
+    /// overlays): nothing when the split is off or has nothing kept to compose.
+    pub fn add<'a>(
+        &'a mut self,
+        g: &mut Graph<'a>,
+        f: &FrameRefs<'a>,
         device: &Arc<Device>,
         step: SplitStep,
-        output: &mut Target,
     ) -> VkResult<()> {
+        let output = &f.targets.output;
         let extent = output.image.extent;
-        if self.kept.as_ref().is_some_and(|(image, _, _)| image.extent != extent) {
+        if self.kept.as_ref().is_some_and(|(kept, _)| kept.image.extent != extent) {
             self.kept = None; // a resize: the old copy retires with this frame
         }
-        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         match step {
             SplitStep::Off => {}
             SplitStep::Keep => {
@@ -51,31 +54,34 @@ impl SplitCompose {
                         | vk::ImageUsageFlags::TRANSFER_DST
                         | vk::ImageUsageFlags::SAMPLED;
                     let image = Image::new(device, &ImageDesc::new_2d("split b", extent, OUTPUT_FORMAT, usage))?;
-                    self.kept = Some((image, ImageAccess::Undefined, false));
+                    self.kept = Some((Target::around(image), false));
                 }
-                if let Some((image, access, valid)) = self.kept.as_mut() {
-                    let from = std::mem::replace(access, ImageAccess::TransferDst);
-                    let barriers = [
-                        output.transition(ImageAccess::TransferSrc),
-                        image_barrier(image.raw, image.full_range(), from, ImageAccess::TransferDst),
-                    ];
-                    cmd_barriers(d, cmd, &barriers, &[]);
-                    copy(d, cmd, output.image.raw, image.raw, 0, extent);
-                    *valid = true;
-                }
+                let Some((kept, valid)) = self.kept.as_mut() else { return Ok(()) };
+                *valid = true;
+                let kept: &'a Target = kept;
+                let id = g.image("split_b", Lifetime::Imported, &kept.image, &kept.state);
+                g.export(id);
+                g.pass("split", Queue::Transfer)
+                    .read(f.ids.output, ImageAccess::TransferSrc)
+                    .write(id, ImageAccess::TransferDst)
+                    .record(move |ctx| {
+                        copy(&ctx.device.raw, ctx.cmd, output.image.raw, kept.image.raw, 0, extent);
+                        Ok(())
+                    });
             }
             SplitStep::ComposeFrom(x) => {
-                let Some((image, access, true)) = self.kept.as_mut() else { return Ok(()) };
+                let Some((kept, true)) = self.kept.as_ref() else { return Ok(()) };
                 if x >= extent.width {
                     return Ok(());
                 }
-                let from = std::mem::replace(access, ImageAccess::TransferSrc);
-                let barriers = [
-                    output.transition(ImageAccess::TransferDst),
-                    image_barrier(image.raw, image.full_range(), from, ImageAccess::TransferSrc),
-                ];
-                cmd_barriers(d, cmd, &barriers, &[]);
-                copy(d, cmd, image.raw, output.image.raw, x, extent);
+                let id = g.image("split_b", Lifetime::Imported, &kept.image, &kept.state);
+                g.pass("split", Queue::Transfer)
+                    .read(id, ImageAccess::TransferSrc)
+                    .modify(f.ids.output, ImageAccess::TransferDst)
+                    .record(move |ctx| {
+                        copy(&ctx.device.raw, ctx.cmd, kept.image.raw, output.image.raw, x, extent);
+                        Ok(())
+                    });
             }
         }
         Ok(())

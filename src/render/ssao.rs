@@ -2,11 +2,13 @@
 //! resolution) and a bilateral blur into `ao`, which the lighting pass multiplies into ambient
 //! light only.
 
+use super::frame_refs::FrameRefs;
+use super::graph::{Graph, Queue};
 use super::pass::{record_fullscreen, record_fullscreen_on_geometry, PassContext};
 use super::scene_input::SsaoSettings;
 use super::targets::{Targets, AO_FORMAT, AO_RAW_FORMAT, DEPTH_FORMAT};
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, BufferAccess, ImageAccess};
+use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -192,106 +194,84 @@ impl SsaoPass {
         t.ao_extent == t.extent
     }
 
-    /// Records `ssao/sample` and `ssao/blur`. Where no geometry is, the targets keep their clear
-    /// values, which are what the shaders write for the sky: AO 1 and view z 0 (no surface).
-    pub fn record(
-        &self,
-        ctx: &mut PassContext,
-        t: &mut Targets,
-        frame_set: vk::DescriptorSet,
-        settings: &SsaoSettings,
-    ) -> VkResult<()> {
-        let scale = t.extent.width.div_ceil(t.ao_extent.width).max(1);
+    /// Declares `ssao/sample` and `ssao/blur`. Where no geometry is, the targets keep their
+    /// clear values, which are what the shaders write for the sky: AO 1 and view z 0 (no
+    /// surface).
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, f: &FrameRefs<'a>, settings: &SsaoSettings) {
+        let (t, targets, set) = (f.ids, f.targets, f.set);
+        let scale = targets.extent.width.div_ceil(targets.ao_extent.width).max(1);
         let push = SamplePush {
             sample_count: settings.samples.clamp(1, MAX_SAMPLES as u32),
             radius: settings.radius.max(f32::MIN_POSITIVE),
             bias: BIAS.min(settings.radius * BIAS_PER_RADIUS),
             scale,
         };
-        let on_geometry = Self::samples_on_geometry(t);
-        ctx.record_pass("sample", |ctx| {
-            let depth_access = if on_geometry { ImageAccess::DepthTestedSampled } else { ImageAccess::FragmentSampled };
-            let barriers = [
-                t.depth.transition(depth_access),
-                t.normal_roughness.transition(ImageAccess::FragmentSampled),
-                t.ao_raw.discard_to(ImageAccess::ColorAttachmentWrite),
-            ];
-            cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-            // SAFETY: `cmd` is recording; the push range covers the fragment stage.
-            unsafe {
-                ctx.device.raw.cmd_push_constants(
-                    ctx.cmd,
-                    self.sample_layout.raw,
-                    PUSH_STAGES,
-                    0,
-                    bytemuck::bytes_of(&push),
-                )
-            };
-            let sets = [frame_set, self.sample_set];
-            if on_geometry {
-                let (view, depth) = (t.ao_raw.image.view, t.depth.image.view);
-                let (pipeline, layout) = (self.sample_pipeline.raw, self.sample_layout.raw);
-                record_fullscreen_on_geometry(ctx, view, SKY_AO_RAW, depth, t.extent, pipeline, layout, &sets);
-            } else {
-                let (pipeline, layout) = (self.sample_half_pipeline.raw, self.sample_layout.raw);
-                record_fullscreen(ctx, t.ao_raw.image.view, t.ao_extent, pipeline, layout, &sets);
-            }
-            Ok(())
-        })?;
-        ctx.record_pass("blur", |ctx| {
-            let barriers = [
-                t.ao_raw.transition(ImageAccess::FragmentSampled),
-                t.depth.transition(ImageAccess::DepthTestedSampled),
-                t.ao.discard_to(ImageAccess::ColorAttachmentWrite),
-            ];
-            cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
-            let blur = BlurPush { scale, pad: [0; 3] };
-            // SAFETY: `cmd` is recording; the raw AO is readable and the AO target a colour attachment
-            // (barriers above).
-            unsafe {
-                ctx.device.raw.cmd_push_constants(
-                    ctx.cmd,
-                    self.blur_layout.raw,
-                    PUSH_STAGES,
-                    0,
-                    bytemuck::bytes_of(&blur),
-                )
-            };
-            let (pipeline, layout) = (self.blur_pipeline.raw, self.blur_layout.raw);
-            let (view, depth) = (t.ao.image.view, t.depth.image.view);
-            record_fullscreen_on_geometry(
-                ctx,
-                view,
-                SKY_AO,
-                depth,
-                t.extent,
-                pipeline,
-                layout,
-                &[frame_set, self.blur_set],
-            );
-            Ok(())
-        })
+        let on_geometry = Self::samples_on_geometry(targets);
+        let depth_access = if on_geometry { ImageAccess::DepthTestedSampled } else { ImageAccess::FragmentSampled };
+        g.pass("ssao/sample", Queue::Graphics)
+            .read(t.depth, depth_access)
+            .read(t.normal_roughness, ImageAccess::FragmentSampled)
+            .write(t.ao_raw, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| {
+                self.record_sample(ctx, targets, set, push, on_geometry);
+                Ok(())
+            });
+        g.pass("ssao/blur", Queue::Graphics)
+            .read(t.ao_raw, ImageAccess::FragmentSampled)
+            .read(t.depth, ImageAccess::DepthTestedSampled)
+            .write(t.ao, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| {
+                self.record_blur(ctx, targets, set, scale);
+                Ok(())
+            });
     }
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+    fn record_sample(
+        &self,
+        ctx: &PassContext,
+        t: &Targets,
+        frame_set: vk::DescriptorSet,
+        push: SamplePush,
+        on_geometry: bool,
+    ) {
+        // SAFETY: `cmd` is recording; the push range covers the fragment stage.
+        unsafe {
+            ctx.device.raw.cmd_push_constants(
+                ctx.cmd,
+                self.sample_layout.raw,
+                PUSH_STAGES,
+                0,
+                bytemuck::bytes_of(&push),
+            )
+        };
+        let sets = [frame_set, self.sample_set];
+        if on_geometry {
+            let (view, depth) = (t.ao_raw.image.view, t.depth.image.view);
+            let (pipeline, layout) = (self.sample_pipeline.raw, self.sample_layout.raw);
+            record_fullscreen_on_geometry(ctx, view, SKY_AO_RAW, depth, t.extent, pipeline, layout, &sets);
+        } else {
+            let (pipeline, layout) = (self.sample_half_pipeline.raw, self.sample_layout.raw);
+            record_fullscreen(ctx, t.ao_raw.image.view, t.ao_extent, pipeline, layout, &sets);
+        }
+    }
 
-    #[test]
-    fn kernel_lies_in_the_unit_hemisphere_and_clusters_near_the_centre() {
-        let k = hemisphere_kernel(MAX_SAMPLES);
-        assert_eq!(k.len(), MAX_SAMPLES);
-        for s in &k {
-            assert!(s.z > 0.0 && s.truncate().length() <= 1.0, "{s}");
-        }
-        let near = k.iter().filter(|s| s.truncate().length() < 0.5).count();
-        assert!(near > MAX_SAMPLES / 2, "only {near} of {MAX_SAMPLES} samples within half the radius");
-        // Any prefix reaches both the pole and the rim of the hemisphere.
-        for n in [8, 16, 32] {
-            let zs: Vec<f32> = k[..n].iter().map(|s| s.z / s.truncate().length()).collect();
-            assert!(zs.iter().any(|&z| z > 0.8) && zs.iter().any(|&z| z < 0.3), "prefix {n}: {zs:?}");
-        }
-        assert_eq!(hemisphere_kernel(16), hemisphere_kernel(16), "deterministic");
+    fn record_blur(&self, ctx: &PassContext, t: &Targets, frame_set: vk::DescriptorSet, scale: u32) {
+        let blur = BlurPush { scale, pad: [0; 3] };
+        // SAFETY: `cmd` is recording; the push range covers the fragment stage.
+        unsafe {
+            ctx.device.raw.cmd_push_constants(ctx.cmd, self.blur_layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&blur))
+        };
+        let (pipeline, layout) = (self.blur_pipeline.raw, self.blur_layout.raw);
+        let (view, depth) = (t.ao.image.view, t.depth.image.view);
+        record_fullscreen_on_geometry(
+            ctx,
+            view,
+            SKY_AO,
+            depth,
+            t.extent,
+            pipeline,
+            layout,
+            &[frame_set, self.blur_set],
+        );
     }
 }

@@ -1,7 +1,9 @@
 //! Screen-sized render targets, owned in one place and recreated together on resize. Each
-//! remembers how it was last used, so every transition is written as "to" only.
+//! carries how it was last used ([`ImageState`]), which the frame graph moves from access to
+//! access: no pass transitions a target itself.
 
-use crate::vk::barrier::{image_barrier, ImageAccess};
+use super::graph::{Graph, ImageState, Lifetime, ResourceId};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::{Device, Image, ImageDesc, VkResult};
 use ash::vk;
 use std::sync::Arc;
@@ -34,10 +36,31 @@ pub const TARGET_NAMES: [&str; 7] =
 
 pub struct Target {
     pub image: Image,
-    pub access: ImageAccess,
+    /// How the image was last used (`Undefined`: its contents are not kept).
+    pub state: ImageState,
 }
 
 impl Target {
+    /// A target around `image`, nothing rendered into it yet.
+    pub fn around(image: Image) -> Target {
+        Target { image, state: ImageState::default() }
+    }
+
+    /// How the image was last used.
+    pub fn access(&self) -> ImageAccess {
+        self.state.get()
+    }
+
+    /// Forgets what it holds: its next use starts from `UNDEFINED`.
+    pub fn forget_contents(&self) {
+        self.state.set(ImageAccess::Undefined);
+    }
+
+    /// Adds it to `graph` as the transient `name`.
+    pub fn add_to(&self, graph: &mut Graph, name: &str) -> ResourceId {
+        graph.image(name, Lifetime::Transient, &self.image, &self.state)
+    }
+
     fn new(
         device: &Arc<Device>,
         name: &str,
@@ -46,21 +69,7 @@ impl Target {
         usage: vk::ImageUsageFlags,
     ) -> VkResult<Target> {
         let usage = usage | vk::ImageUsageFlags::TRANSFER_SRC; // every target can be read back
-        Ok(Target {
-            image: Image::new(device, &ImageDesc::new_2d(name, extent, format, usage))?,
-            access: ImageAccess::Undefined,
-        })
-    }
-
-    /// The barrier that moves this target to `to`, remembering the new access.
-    pub fn transition(&mut self, to: ImageAccess) -> vk::ImageMemoryBarrier2<'static> {
-        let from = std::mem::replace(&mut self.access, to);
-        image_barrier(self.image.raw, self.image.full_range(), from, to)
-    }
-
-    /// Like [`Target::transition`], but the old contents are discarded (cleared next).
-    pub fn discard_to(&mut self, to: ImageAccess) -> vk::ImageMemoryBarrier2<'static> {
-        self.transition(to).old_layout(vk::ImageLayout::UNDEFINED)
+        Ok(Target::around(Image::new(device, &ImageDesc::new_2d(name, extent, format, usage))?))
     }
 }
 
@@ -142,8 +151,41 @@ impl Targets {
         let all =
             [albedo_metallic, normal_roughness, emissive_ao, depth, ao_raw, ao, hdr, ldr_a, ldr_b, edge_mask, output];
         for target in all {
-            target.access = ImageAccess::Undefined;
+            target.forget_contents();
         }
+    }
+
+    /// Adds every target to `graph` as a transient under its own name.
+    pub fn add_to(&self, graph: &mut Graph) -> TargetIds {
+        TargetIds {
+            albedo_metallic: self.albedo_metallic.add_to(graph, "albedo_metallic"),
+            normal_roughness: self.normal_roughness.add_to(graph, "normal_roughness"),
+            emissive_ao: self.emissive_ao.add_to(graph, "emissive_ao"),
+            depth: self.depth.add_to(graph, "depth"),
+            ao_raw: self.ao_raw.add_to(graph, "ao_raw"),
+            ao: self.ao.add_to(graph, "ao"),
+            hdr: self.hdr.add_to(graph, "hdr"),
+            ldr_a: self.ldr_a.add_to(graph, "ldr_a"),
+            ldr_b: self.ldr_b.add_to(graph, "ldr_b"),
+            edge_mask: self.edge_mask.add_to(graph, "edge_mask"),
+            output: self.output.add_to(graph, "output"),
+        }
+    }
+
+    pub fn get(&self, name: &str) -> Option<&Target> {
+        Some(match name {
+            "albedo_metallic" => &self.albedo_metallic,
+            "normal_roughness" => &self.normal_roughness,
+            "emissive_ao" => &self.emissive_ao,
+            "depth" => &self.depth,
+            "ao_raw" => &self.ao_raw,
+            "ao" => &self.ao,
+            "hdr" => &self.hdr,
+            "ldr_a" => &self.ldr_a,
+            "ldr_b" => &self.ldr_b,
+            "output" => &self.output,
+            _ => return None,
+        })
     }
 
     pub fn get_mut(&mut self, name: &str) -> Option<&mut Target> {
@@ -161,4 +203,20 @@ impl Targets {
             _ => return None,
         })
     }
+}
+
+/// The targets as resources of one frame's graph.
+#[derive(Clone, Copy, Debug)]
+pub struct TargetIds {
+    pub albedo_metallic: ResourceId,
+    pub normal_roughness: ResourceId,
+    pub emissive_ao: ResourceId,
+    pub depth: ResourceId,
+    pub ao_raw: ResourceId,
+    pub ao: ResourceId,
+    pub hdr: ResourceId,
+    pub ldr_a: ResourceId,
+    pub ldr_b: ResourceId,
+    pub edge_mask: ResourceId,
+    pub output: ResourceId,
 }

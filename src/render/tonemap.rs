@@ -2,12 +2,14 @@
 //! operator, from the HDR target into the first LDR image (or the output when the post chain is
 //! empty), through one full-screen triangle.
 
+use super::frame_refs::FrameRefs;
+use super::graph::{Graph, Queue, ResourceId};
 use super::pass::{record_fullscreen_split_by_depth, PassContext};
 use super::scene_input::RenderScene;
 use super::targets::{Target, Targets, DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT};
 use super::variants::Variants;
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -209,25 +211,37 @@ impl TonemapPass {
         );
     }
 
-    /// Runs `stage` from `hdr` into `into`: the first LDR image or the output, or an HDR image
-    /// for [`TonemapStage::CompositeOnly`].
-    #[allow(clippy::too_many_arguments)]
-    pub fn record(
+    /// Declares `post/tonemap` (or, for [`TonemapStage::CompositeOnly`], bloom's
+    /// `post/bloom/composite`, named by `name`): `stage` from `hdr` into `into`, the first LDR
+    /// image or the output, or an HDR image for the composite.
+    pub fn add<'a>(
+        &'a self,
+        g: &mut Graph<'a>,
+        f: &FrameRefs<'a>,
+        name: &str,
+        (into, into_id): (&'a Target, ResourceId),
+        stage: TonemapStage,
+    ) {
+        let (depth, extent, set) = (&f.targets.depth, f.targets.extent, f.set);
+        g.pass(name, Queue::Graphics)
+            .read(f.ids.hdr, ImageAccess::FragmentSampled)
+            .read(f.ids.depth, ImageAccess::DepthTestedSampled)
+            .write(into_id, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| {
+                self.record(ctx, depth, into, set, extent, stage);
+                Ok(())
+            });
+    }
+
+    fn record(
         &self,
         ctx: &PassContext,
-        hdr: &mut Target,
-        depth: &mut Target,
-        into: &mut Target,
+        depth: &Target,
+        into: &Target,
         frame_set: vk::DescriptorSet,
         extent: vk::Extent2D,
         stage: TonemapStage,
     ) {
-        let barriers = [
-            hdr.transition(ImageAccess::FragmentSampled),
-            depth.transition(ImageAccess::DepthTestedSampled),
-            into.discard_to(ImageAccess::ColorAttachmentWrite),
-        ];
-        cmd_barriers(&ctx.device.raw, ctx.cmd, &barriers, &[]);
         // `select` made the current variant before the frame's post pass.
         let Some(variant) = self.variants.get(&self.current) else { return };
         let [geometry, sky] = if stage == TonemapStage::CompositeOnly { &variant.composite } else { &variant.ldr };

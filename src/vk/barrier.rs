@@ -3,11 +3,23 @@
 //! small table, and its tests, are what keeps those right.
 
 use ash::vk;
+use std::cell::Cell;
+use std::rc::Rc;
+
+/// How an image was last used. It lives with the image's owner (a render target, the shadow
+/// maps, a pass's own image), so it carries over to the next frame and is forgotten with the
+/// image's contents; the frame graph holds a second handle to it for the frame, so the passes
+/// keep borrowing the owner while the graph moves the image from access to access.
+pub type ImageState = Rc<Cell<ImageAccess>>;
+
+/// How a buffer was last used; `None`: not since it was made (nothing to wait for).
+pub type BufferState = Rc<Cell<Option<BufferAccess>>>;
 
 /// One way a pass uses an image; it fixes the stages, the access mask and the layout.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ImageAccess {
     /// Contents are discarded (first use, or the old contents do not matter).
+    #[default]
     Undefined,
     ColorAttachmentWrite,
     /// Depth tested and written.

@@ -1,5 +1,6 @@
 //! Buffers: one owner per `VkBuffer` and its memory, destroyed through the retire queue.
 
+use super::barrier::BufferState;
 use super::deferred::Retired;
 use super::device::Device;
 use super::error::{Context, VkError, VkResult};
@@ -23,6 +24,9 @@ pub struct Buffer {
     pub raw: vk::Buffer,
     pub size: u64,
     pub name: String,
+    /// How the GPU last used it (`None`: not since it was made), kept here so a new buffer
+    /// always starts with nothing to wait for; the frame graph moves it.
+    pub state: BufferState,
     location: MemoryLocation,
     allocation: Option<Allocation>,
     device: Arc<Device>,
@@ -55,6 +59,7 @@ impl Buffer {
         // SAFETY: the memory is fresh, unbound and large enough for `requirements`.
         let bound = unsafe { device.raw.bind_buffer_memory(raw, allocation.memory(), allocation.offset()) };
         let buffer = Buffer {
+            state: BufferState::default(),
             raw,
             size: desc.size,
             name: desc.name.to_string(),

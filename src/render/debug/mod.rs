@@ -11,7 +11,7 @@ mod views;
 mod wireframe;
 
 pub use lines::{LineList, LineVertex};
-pub use pass::{DebugFrame, DebugPass};
+pub use pass::DebugPass;
 
 use crate::render::scene_input::CameraView;
 use glam::Mat4;

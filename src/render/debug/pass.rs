@@ -7,16 +7,16 @@ use super::views::{ViewPush, ViewsPass};
 use super::wireframe::WireframePass;
 use super::{DebugSettings, DebugView};
 use crate::render::cull::AabbSoa;
+use crate::render::frame_refs::FrameRefs;
 use crate::render::gbuffer::MeshDraw;
-use crate::render::mesh_pool::MeshPool;
+use crate::render::graph::{Graph, PassBuilder, Queue};
 use crate::render::pass::{kept_color, kept_depth, set_viewport, PassContext};
 use crate::render::scene_input::{LightKind, RenderScene};
-use crate::render::shadow::maps::ShadowMaps;
 use crate::render::shadow::plan::ShadowPlan;
-use crate::render::targets::{Targets, DEPTH_FORMAT, OUTPUT_FORMAT};
+use crate::render::targets::{TargetIds, Targets, DEPTH_FORMAT, OUTPUT_FORMAT};
 use crate::scene::Projection;
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, ImageAccess};
+use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::DescriptorSetLayout;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, VertexLayout};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -31,23 +31,6 @@ use std::sync::Arc;
 const INITIAL_LINE_VERTICES: usize = 4096;
 /// How far a view volume with an infinite (or very far) far plane is drawn, world units.
 const MAX_FRUSTUM_LENGTH: f32 = 1000.0;
-
-/// What the debug pass reads this frame (borrowed from the renderer while it records).
-pub struct DebugFrame<'a> {
-    pub slot: usize,
-    pub scene: &'a RenderScene,
-    pub frame_set: vk::DescriptorSet,
-    pub targets: &'a mut Targets,
-    /// The frame's culled, sorted draws (what the wireframe outlines).
-    pub draws: &'a [MeshDraw],
-    pub meshes: &'a MeshPool,
-    /// The world AABBs the culler tested, by object index.
-    pub boxes: &'a AabbSoa,
-    pub shadow_plan: &'a ShadowPlan,
-    pub shadow_maps: &'a mut ShadowMaps,
-    /// With GPU culling, what it found per object (a frame late), for the bounds' colours.
-    pub gpu_fates: Option<GpuFates<'a>>,
-}
 
 pub struct DebugPass {
     views: ViewsPass,
@@ -112,40 +95,70 @@ impl DebugPass {
         self.wireframe.has_edges()
     }
 
-    /// Records everything `frame.scene.debug` asks for over the output.
-    pub fn record(&mut self, ctx: &mut PassContext, frame: DebugFrame) -> VkResult<()> {
-        let settings = &frame.scene.debug;
-        let DebugFrame { slot, scene, frame_set, targets, draws, meshes, boxes, shadow_plan, shadow_maps, gpu_fates } =
-            frame;
-        if let Some(view) = settings.view {
-            let push = view_push(settings, scene, shadow_plan, boxes);
-            ctx.record_pass("views", |ctx| {
-                self.views.record(ctx, slot, targets, shadow_maps, frame_set, view, push);
-                Ok(())
-            })?;
-        }
+    /// Declares everything the frame's debug settings ask for over the output: `debug/views`,
+    /// `debug/wireframe`, `debug/lines` (each only when asked for). `gpu_fates`: with GPU
+    /// culling, what it found per object (a frame late), for the bounds' colours.
+    pub fn add<'a>(
+        &'a mut self,
+        g: &mut Graph<'a>,
+        f: &FrameRefs<'a>,
+        gpu_fates: Option<GpuFates<'a>>,
+    ) -> VkResult<()> {
+        let (scene, plan, boxes, draws) = (f.scene, &f.prep.shadow_plan, &f.gpu.objects.boxes, &f.prep.draws[..]);
+        let (meshes, targets, set, slot) = (&f.gpu.meshes, f.targets, f.set, f.slot);
+        let settings = &scene.debug;
         if settings.wireframe {
             self.wireframe.prepare(meshes, settings.line_list_wireframe)?;
-            ctx.record_pass("wireframe", |ctx| {
-                begin_overlay(ctx, targets, frame_set, &self.wireframe.layout);
-                self.wireframe.record(ctx, draws, meshes, settings.line_list_wireframe);
-                // SAFETY: `cmd` is recording inside the rendering the debug pass began above.
+        }
+        let mut lines = None;
+        if settings.has_lines() {
+            self.build_lines(settings, scene, boxes, plan, draws, gpu_fates);
+            if !self.lines.vertices.is_empty() {
+                let count = self.lines.vertices.len();
+                let buffer = line_buffer(&self.device, &mut self.line_buffers, slot, count)?;
+                buffer.write(0, bytemuck::cast_slice(&self.lines.vertices))?;
+                lines = Some((buffer.raw, count as u32));
+            }
+        }
+        let this: &'a DebugPass = self;
+        let t = f.ids;
+        if let Some(view) = settings.view {
+            let push = view_push(settings, scene, plan, boxes);
+            let shadow_maps = f.shadow_maps;
+            g.pass("debug/views", Queue::Graphics)
+                .read(t.albedo_metallic, ImageAccess::FragmentSampled)
+                .read(t.normal_roughness, ImageAccess::FragmentSampled)
+                .read(t.emissive_ao, ImageAccess::FragmentSampled)
+                .read(t.depth, ImageAccess::FragmentSampled)
+                .read(t.ao, ImageAccess::FragmentSampled)
+                .read(f.shadows.maps_2d, ImageAccess::FragmentSampled)
+                .read(f.shadows.cube_maps, ImageAccess::FragmentSampled)
+                .modify(t.output, ImageAccess::ColorAttachmentWrite)
+                .record(move |ctx| {
+                    this.views.record(ctx, slot, targets, shadow_maps, set, view, push);
+                    Ok(())
+                });
+        }
+        // Drawn over the output, tested against the G-buffer depth.
+        fn overlay<'g, 'a>(g: &'g mut Graph<'a>, name: &str, t: TargetIds) -> PassBuilder<'g, 'a> {
+            g.pass(name, Queue::Graphics)
+                .modify(t.output, ImageAccess::ColorAttachmentWrite)
+                .modify(t.depth, ImageAccess::DepthAttachmentWrite)
+        }
+        if settings.wireframe {
+            let line_list = settings.line_list_wireframe;
+            overlay(g, "debug/wireframe", t).record(move |ctx| {
+                begin_overlay(ctx, targets, set, &this.wireframe.layout);
+                this.wireframe.record(ctx, draws, meshes, line_list);
+                // SAFETY: `cmd` is recording inside the rendering begun above.
                 unsafe { ctx.device.raw.cmd_end_rendering(ctx.cmd) };
                 Ok(())
-            })?;
+            });
         }
-        if settings.has_lines() {
-            self.build_lines(settings, scene, boxes, shadow_plan, draws, gpu_fates);
-            if self.lines.vertices.is_empty() {
-                return Ok(());
-            }
-            let count = self.lines.vertices.len();
-            let buffer = line_buffer(&self.device, &mut self.line_buffers, slot, count)?;
-            buffer.write(0, bytemuck::cast_slice(&self.lines.vertices))?;
-            let (raw, count) = (buffer.raw, count as u32);
-            let pipeline = if settings.on_top { self.on_top.raw } else { self.depth_tested.raw };
-            ctx.record_pass("lines", |ctx| {
-                begin_overlay(ctx, targets, frame_set, &self.wireframe.layout);
+        if let Some((raw, count)) = lines {
+            let pipeline = if settings.on_top { this.on_top.raw } else { this.depth_tested.raw };
+            overlay(g, "debug/lines", t).record(move |ctx| {
+                begin_overlay(ctx, targets, set, &this.wireframe.layout);
                 // SAFETY: inside the rendering begun above; the buffer is this slot's, idle
                 // until this frame's fence (it is retired, not destroyed, if it grows).
                 unsafe {
@@ -156,7 +169,7 @@ impl DebugPass {
                     d.cmd_end_rendering(cmd);
                 }
                 Ok(())
-            })?;
+            });
         }
         Ok(())
     }
@@ -280,13 +293,8 @@ fn view_push(settings: &DebugSettings, scene: &RenderScene, plan: &ShadowPlan, b
 }
 
 /// Begins rendering over the output with the G-buffer depth to test against (not written).
-fn begin_overlay(ctx: &PassContext, targets: &mut Targets, frame_set: vk::DescriptorSet, layout: &PipelineLayout) {
+fn begin_overlay(ctx: &PassContext, targets: &Targets, frame_set: vk::DescriptorSet, layout: &PipelineLayout) {
     let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-    let barriers = [
-        targets.output.transition(ImageAccess::ColorAttachmentWrite),
-        targets.depth.transition(ImageAccess::DepthAttachmentWrite),
-    ];
-    cmd_barriers(d, cmd, &barriers, &[]);
     let color = kept_color(targets.output.image.view);
     let depth = kept_depth(targets.depth.image.view);
     let rendering = vk::RenderingInfo::default()
@@ -294,7 +302,7 @@ fn begin_overlay(ctx: &PassContext, targets: &mut Targets, frame_set: vk::Descri
         .layer_count(1)
         .color_attachments(std::slice::from_ref(&color))
         .depth_attachment(&depth);
-    // SAFETY: `cmd` is recording; both attachments were transitioned above; the frame set
+    // SAFETY: `cmd` is recording; the pass declared both attachments' accesses; the frame set
     // outlives the frame. Every debug pipeline layout starts with the frame set.
     unsafe {
         d.cmd_begin_rendering(cmd, &rendering);

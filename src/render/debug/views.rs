@@ -7,7 +7,6 @@ use crate::render::pass::{kept_color, set_viewport, PassContext};
 use crate::render::shadow::maps::ShadowMaps;
 use crate::render::targets::{Targets, OUTPUT_FORMAT};
 use crate::shaders;
-use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
 use crate::vk::deferred::Retired;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::error::Context as _;
@@ -105,8 +104,8 @@ impl ViewsPass {
         &self,
         ctx: &PassContext,
         slot: usize,
-        targets: &mut Targets,
-        shadow_maps: &mut ShadowMaps,
+        targets: &Targets,
+        shadow_maps: &ShadowMaps,
         frame_set: vk::DescriptorSet,
         view: DebugView,
         push: ViewPush,
@@ -136,41 +135,14 @@ impl ViewsPass {
                 sampled(BINDING_CUBE_FACES, faces.raw),
             ],
         );
-        let mut barriers = vec![
-            targets.albedo_metallic.transition(ImageAccess::FragmentSampled),
-            targets.normal_roughness.transition(ImageAccess::FragmentSampled),
-            targets.emissive_ao.transition(ImageAccess::FragmentSampled),
-            targets.depth.transition(ImageAccess::FragmentSampled),
-            targets.ao.transition(ImageAccess::FragmentSampled),
-            targets.output.transition(ImageAccess::ColorAttachmentWrite),
-        ];
-        if shadow_maps.access_2d != ImageAccess::FragmentSampled {
-            barriers.push(image_barrier(
-                shadow_maps.maps_2d.raw,
-                shadow_maps.maps_2d.full_range(),
-                shadow_maps.access_2d,
-                ImageAccess::FragmentSampled,
-            ));
-            shadow_maps.access_2d = ImageAccess::FragmentSampled;
-        }
-        if shadow_maps.access_cubes != ImageAccess::FragmentSampled {
-            barriers.push(image_barrier(
-                shadow_maps.cube_maps.raw,
-                shadow_maps.cube_maps.full_range(),
-                shadow_maps.access_cubes,
-                ImageAccess::FragmentSampled,
-            ));
-            shadow_maps.access_cubes = ImageAccess::FragmentSampled;
-        }
-        cmd_barriers(d, cmd, &barriers, &[]);
         let color = kept_color(targets.output.image.view);
         let rendering = vk::RenderingInfo::default()
             .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
             .layer_count(1)
             .color_attachments(std::slice::from_ref(&color));
         let push = ViewPush { mode: view.mode(), ..push };
-        // SAFETY: `cmd` is recording; every image the set names was moved to a sampled layout
-        // above and the output to a colour attachment; the set's slot finished its last frame.
+        // SAFETY: `cmd` is recording; the pass declared every image the set names sampled and the
+        // output a colour attachment; the set's slot finished its last frame.
         unsafe {
             d.cmd_begin_rendering(cmd, &rendering);
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);

@@ -19,9 +19,10 @@
 //! - visibility (GPU-only, one for every slot, since frame N+1 reads what frame N wrote): per
 //!   object, 1 where occlusion culling's late pass found it visible.
 //!
-//! Barriers, in the frame's command buffer: counts from the last indirect read to the fill;
-//! the fill to the shader's atomics; the shader's writes of commands and counts to the indirect
-//! draws' reads (`DRAW_INDIRECT`); visibility from last frame's late pass to this one's reads.
+//! The passes it declares in the frame's graph, which records their barriers: `cull/reset`
+//! (the counts zeroed, a new visibility filled), `cull/frustum` (the dispatch; the draws that
+//! follow read its commands and counts as `DRAW_INDIRECT`), and with occlusion `cull_late`;
+//! the visibility is a history resource: this frame's early pass reads last frame's.
 //!
 //! Occlusion culling (two-phase, the niagara / Bevy 0.16 scheme): the early dispatch draws, of
 //! the camera's objects, only those visible last frame; after the G-buffer has drawn them,
@@ -39,7 +40,9 @@ pub use types::{CameraBucket, CullCounters, CullingMode};
 
 use super::cull::Frustum;
 use super::gpu_types::{CullBucket, CullView, DrawCommand, ShadowView};
+use super::graph::{Graph, Lifetime, Queue, ResourceId};
 use super::object_store::ObjectStore;
+use super::pass::PassContext;
 use crate::shaders;
 use crate::shaders::constants::SHADOW_FACE_CLASSES;
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess};
@@ -80,6 +83,27 @@ struct Slot {
     set: vk::DescriptorSet,
     /// What this slot's last recorded frame dispatched, for reading its counts back.
     recorded: Option<Dispatched>,
+}
+
+/// A frame [`GpuCull::begin_frame`] started.
+#[derive(Clone, Copy, Debug)]
+pub struct CullFrame {
+    slot: usize,
+    /// The visibility is new: filled with 1 (everything visible) before it is read.
+    reset: bool,
+}
+
+/// The culler's buffers as resources of one frame's graph.
+#[derive(Clone, Copy, Debug)]
+pub struct CullIds {
+    /// The frame slot whose buffers these are.
+    pub slot: usize,
+    pub counts: ResourceId,
+    pub commands: ResourceId,
+    /// What the late pass found visible, read by the next frame's early pass.
+    pub visibility: ResourceId,
+    /// The host copy of the statuses, where the debug view asked for it.
+    pub status: Option<ResourceId>,
 }
 
 /// What one frame's cull dispatches covered.
@@ -307,41 +331,88 @@ impl GpuCull {
         Ok(())
     }
 
-    /// Records the cull dispatch for `slot` (prepared this frame) and the barriers that make its
-    /// commands ready for the indirect draws.
-    pub fn record(&mut self, device: &Device, cmd: vk::CommandBuffer, slot: usize) {
-        let d = &device.raw;
-        let s = &mut self.slots[slot];
-        let views = self.views.len() as u32;
-        let objects = self.objects;
-        let count_bytes = (self.buckets.len() as u64 + 2) * 4;
-        // Last frame's late pass wrote the visibility bits this dispatch reads (or, new, it
-        // is filled with 1 first).
-        let visibility = self.visibility.raw;
+    /// Starts `slot`'s frame (prepared with `prepare`): whether the visibility must be filled
+    /// first (it is new), and with `copy_status`, a host buffer for the per-object statuses the
+    /// culling debug view reads. What [`GpuCull::add_to`] declares.
+    pub fn begin_frame(&mut self, slot: usize, copy_status: bool) -> VkResult<CullFrame> {
         let reset = std::mem::take(&mut self.visibility_reset);
-        let visibility_to = if reset { BufferAccess::TransferDst } else { BufferAccess::ComputeReadWrite };
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[
-                buffer_barrier(s.counts.raw, BufferAccess::IndirectRead, BufferAccess::TransferDst),
-                buffer_barrier(s.commands.raw, BufferAccess::IndirectRead, BufferAccess::ComputeReadWrite),
-                buffer_barrier(visibility, BufferAccess::ComputeReadWrite, visibility_to),
-            ],
-        );
+        let bytes = u64::from(self.objects) * 4;
+        let s = &mut self.slots[slot];
+        s.status_copied = 0;
+        if copy_status && bytes > 0 && s.status.as_ref().is_none_or(|b| b.size < bytes) {
+            let usage = vk::BufferUsageFlags::TRANSFER_DST;
+            s.status =
+                Some(buffer(&self.device, "cull status", bytes.next_power_of_two(), usage, MemoryLocation::GpuToCpu)?);
+        }
+        if copy_status && bytes > 0 {
+            s.status_copied = self.objects;
+        }
+        s.recorded = Some(Dispatched {
+            tested: self.tested,
+            buckets: self.buckets.len(),
+            camera: self.camera_buckets.len(),
+            late: self.occlusion.is_some(),
+        });
+        Ok(CullFrame { slot, reset })
+    }
+
+    /// Declares `cull/reset` (the counts zeroed, a new visibility filled with 1) and
+    /// `cull/frustum` (the dispatch) for the frame `begin_frame` started; the draws that read
+    /// the commands declare [`CullIds::commands`] and [`CullIds::counts`].
+    pub fn add_to<'a>(&'a self, g: &mut Graph<'a>, frame: CullFrame) -> CullIds {
+        let CullFrame { slot, reset } = frame;
+        let s = &self.slots[slot];
+        let ids = CullIds {
+            slot,
+            counts: g.buffer("cull_counts", Lifetime::Imported, &s.counts),
+            commands: g.buffer("cull_commands", Lifetime::Imported, &s.commands),
+            visibility: g.buffer("cull_visibility", Lifetime::History, &self.visibility),
+            status: s
+                .status
+                .as_ref()
+                .filter(|_| s.status_copied > 0)
+                .map(|b| g.buffer("cull_status", Lifetime::Imported, b)),
+        };
+        let mut pass =
+            g.pass("cull/reset", Queue::Transfer).untimed().write_buffer(ids.counts, BufferAccess::TransferDst);
+        if reset {
+            pass = pass.write_buffer(ids.visibility, BufferAccess::TransferDst);
+        }
+        pass.record(move |ctx| {
+            self.record_reset(ctx, slot, reset);
+            Ok(())
+        });
+        g.pass("cull/frustum", Queue::Compute)
+            .untimed()
+            .modify_buffer(ids.counts, BufferAccess::ComputeReadWrite)
+            .write_buffer(ids.commands, BufferAccess::ComputeReadWrite)
+            .modify_buffer(ids.visibility, BufferAccess::ComputeReadWrite)
+            .record(move |ctx| {
+                self.record(ctx, slot);
+                Ok(())
+            });
+        ids
+    }
+
+    /// Zeroes `slot`'s counts and, when the visibility is new, fills it with 1.
+    fn record_reset(&self, ctx: &PassContext, slot: usize, reset: bool) {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let count_bytes = (self.buckets.len() as u64 + 2) * 4;
         // SAFETY: `cmd` is recording outside any rendering; the ranges lie inside the buffers.
         unsafe {
-            d.cmd_fill_buffer(cmd, s.counts.raw, 0, count_bytes, 0);
+            d.cmd_fill_buffer(cmd, self.slots[slot].counts.raw, 0, count_bytes, 0);
             if reset {
-                d.cmd_fill_buffer(cmd, visibility, 0, vk::WHOLE_SIZE, 1);
+                d.cmd_fill_buffer(cmd, self.visibility.raw, 0, vk::WHOLE_SIZE, 1);
             }
         }
-        let mut filled = vec![buffer_barrier(s.counts.raw, BufferAccess::TransferDst, BufferAccess::ComputeReadWrite)];
-        if reset {
-            filled.push(buffer_barrier(visibility, BufferAccess::TransferDst, BufferAccess::ComputeReadWrite));
-        }
-        cmd_barriers(d, cmd, &[], &filled);
+    }
+
+    /// Records the cull dispatch for `slot` (prepared this frame).
+    fn record(&self, ctx: &PassContext, slot: usize) {
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
+        let s = &self.slots[slot];
+        let views = self.views.len() as u32;
+        let objects = self.objects;
         if objects > 0 && views > 0 {
             let push = [objects, self.buckets.len() as u32, views, u32::from(self.occlusion.is_some())];
             // SAFETY: the set's buffers hold this frame's data (written in `prepare`, host writes
@@ -353,22 +424,6 @@ impl GpuCull {
                 d.cmd_dispatch(cmd, objects.div_ceil(GROUP_SIZE), 1, 1);
             }
         }
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[
-                buffer_barrier(s.counts.raw, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
-                buffer_barrier(s.commands.raw, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
-            ],
-        );
-        let late = self.occlusion.is_some();
-        s.recorded = Some(Dispatched {
-            tested: self.tested,
-            buckets: self.buckets.len(),
-            camera: self.camera_buckets.len(),
-            late,
-        });
     }
 
     /// Records bucket `bucket`'s draws as one `vkCmdDrawIndexedIndirectCount` (inside a

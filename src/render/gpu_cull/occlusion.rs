@@ -2,9 +2,11 @@
 //! module's docs and docs/architecture.md), and the copy of the per-object statuses that the
 //! culling debug view reads back.
 
-use super::{buffer, GpuCull, GROUP_SIZE, LATE_PUSH_BYTES};
+use super::{buffer, CullIds, GpuCull, GROUP_SIZE, LATE_PUSH_BYTES};
+use crate::render::graph::{Access, Graph, Queue, ResourceId};
 use crate::render::hiz::HiZ;
-use crate::vk::barrier::{buffer_barrier, cmd_barriers, BufferAccess};
+use crate::render::pass::PassContext;
+use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::pipeline::PUSH_STAGES;
 use crate::vk::{Buffer, Device, VkResult};
 use ash::vk;
@@ -12,24 +14,29 @@ use gpu_allocator::MemoryLocation;
 use std::sync::Arc;
 
 impl GpuCull {
-    /// Records occlusion culling's phase 2 for `slot` (after the G-buffer drew phase 1 and
-    /// `hiz` built the pyramid from its depth): the late buckets' commands, ready for the
-    /// indirect draws, and the visibility bits for the next frame. Nothing without occlusion.
-    pub fn record_late(&mut self, device: &Device, cmd: vk::CommandBuffer, slot: usize, hiz: &HiZ) {
+    /// Declares occlusion culling's phase 2, `cull_late` (after the G-buffer drew phase 1 and
+    /// `hiz` built the pyramid, `pyramid`, from its depth): the late buckets' commands and the
+    /// visibility bits for the next frame.
+    pub fn add_late<'a>(&'a self, g: &mut Graph<'a>, cull: &CullIds, hiz: &'a HiZ, pyramid: &[ResourceId]) {
+        let mut pass = g
+            .pass("cull_late", Queue::Compute)
+            .modify_buffer(cull.counts, BufferAccess::ComputeReadWrite)
+            .modify_buffer(cull.commands, BufferAccess::ComputeReadWrite)
+            .modify_buffer(cull.visibility, BufferAccess::ComputeReadWrite);
+        for &level in pyramid {
+            pass = pass.read(level, ImageAccess::ComputeSampled);
+        }
+        let slot = cull.slot;
+        pass.record(move |ctx| {
+            self.record_late(ctx, slot, hiz);
+            Ok(())
+        });
+    }
+
+    fn record_late(&self, ctx: &PassContext, slot: usize, hiz: &HiZ) {
         let Some(view_proj) = self.occlusion else { return };
-        let d = &device.raw;
+        let (d, cmd) = (&ctx.device.raw, ctx.cmd);
         let s = &self.slots[slot];
-        let (commands, counts, visibility) = (s.commands.raw, s.counts.raw, self.visibility.raw);
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[
-                buffer_barrier(counts, BufferAccess::IndirectRead, BufferAccess::ComputeReadWrite),
-                buffer_barrier(commands, BufferAccess::IndirectRead, BufferAccess::ComputeReadWrite),
-                buffer_barrier(visibility, BufferAccess::ComputeReadWrite, BufferAccess::ComputeReadWrite),
-            ],
-        );
         let (levels, screen) = hiz.levels();
         let late_base = self.late_base() as u32;
         let words = [self.objects, self.buckets.len() as u32, late_base, levels];
@@ -40,7 +47,7 @@ impl GpuCull {
         push[80..].copy_from_slice(bytemuck::bytes_of(&size));
         if self.objects > 0 {
             // SAFETY: set 0 holds this frame's data (as for the early dispatch), set 1 the
-            // pyramid `hiz` just built (left sampled by its last barrier).
+            // pyramid `hiz` just built (sampled, as the pass declared).
             unsafe {
                 d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.late_pipeline.raw);
                 let sets = [s.set, hiz.read_set()];
@@ -49,52 +56,31 @@ impl GpuCull {
                 d.cmd_dispatch(cmd, self.objects.div_ceil(GROUP_SIZE), 1, 1);
             }
         }
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[
-                buffer_barrier(counts, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
-                buffer_barrier(commands, BufferAccess::ComputeReadWrite, BufferAccess::IndirectRead),
-            ],
-        );
     }
 
-    /// Copies this frame's per-object statuses (what the camera's culling found) for the debug
-    /// view, read back with the counters once the frame has finished (`last_status`).
-    pub fn record_status_copy(&mut self, device: &Device, cmd: vk::CommandBuffer, slot: usize) -> VkResult<()> {
-        let bytes = u64::from(self.objects) * 4;
-        let s = &mut self.slots[slot];
-        s.status_copied = 0;
-        if bytes == 0 {
-            return Ok(());
-        }
-        if s.status.as_ref().is_none_or(|b| b.size < bytes) {
-            let usage = vk::BufferUsageFlags::TRANSFER_DST;
-            s.status =
-                Some(buffer(&self.device, "cull status", bytes.next_power_of_two(), usage, MemoryLocation::GpuToCpu)?);
-        }
-        let (Some(status), visibility) = (&s.status, self.visibility.raw) else { return Ok(()) };
-        let d = &device.raw;
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[buffer_barrier(visibility, BufferAccess::ComputeReadWrite, BufferAccess::TransferSrc)],
-        );
-        // SAFETY: both buffers hold `bytes`; the barrier above ordered the shaders' writes first.
-        unsafe { d.cmd_copy_buffer(cmd, visibility, status.raw, &[vk::BufferCopy::default().size(bytes)]) };
-        cmd_barriers(
-            d,
-            cmd,
-            &[],
-            &[
-                buffer_barrier(visibility, BufferAccess::TransferSrc, BufferAccess::ComputeReadWrite),
-                buffer_barrier(status.raw, BufferAccess::TransferDst, BufferAccess::HostRead),
-            ],
-        );
-        s.status_copied = self.objects;
-        Ok(())
+    /// Declares `cull_status`: this frame's per-object statuses (what the camera's culling
+    /// found) copied for the debug view, read back with the counters once the frame has
+    /// finished (`last_status`). Nothing where `begin_frame` made no status buffer.
+    pub fn add_status_copy<'a>(&'a self, g: &mut Graph<'a>, cull: &CullIds) {
+        let Some(status) = cull.status else { return };
+        g.export_as(status, Access::Buffer(BufferAccess::HostRead));
+        let slot = cull.slot;
+        g.pass("cull_status", Queue::Transfer)
+            .read_buffer(cull.visibility, BufferAccess::TransferSrc)
+            .write_buffer(status, BufferAccess::TransferDst)
+            .side_effects()
+            .record(move |ctx| {
+                let s = &self.slots[slot];
+                let bytes = u64::from(s.status_copied) * 4;
+                if let Some(status) = &s.status {
+                    // SAFETY: both buffers hold `bytes`; the graph ordered the shaders' writes first.
+                    unsafe {
+                        let copy = vk::BufferCopy::default().size(bytes);
+                        ctx.device.raw.cmd_copy_buffer(ctx.cmd, self.visibility.raw, status.raw, &[copy])
+                    };
+                }
+                Ok(())
+            });
     }
 
     /// Per object, what the camera's culling found in the last finished frame that copied its

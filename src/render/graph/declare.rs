@@ -3,6 +3,7 @@
 
 use super::super::pass::PassContext;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
+pub use crate::vk::barrier::{BufferState, ImageState};
 use crate::vk::VkResult;
 use ash::vk;
 
@@ -32,6 +33,17 @@ pub enum Handle {
 }
 
 impl Handle {
+    /// Whether both name the same object (and, for images, the same first mip and layer).
+    pub fn same(&self, other: &Handle) -> bool {
+        match (self, other) {
+            (Handle::Image { raw: a, range: ra, .. }, Handle::Image { raw: b, range: rb, .. }) => {
+                a == b && ra.base_mip_level == rb.base_mip_level && ra.base_array_layer == rb.base_array_layer
+            }
+            (Handle::Buffer { raw: a, .. }, Handle::Buffer { raw: b, .. }) => a == b,
+            _ => false,
+        }
+    }
+
     /// Bytes the resource takes on the device (an estimate for images: texel size times texels
     /// over every mip and layer of the range).
     pub fn bytes(&self) -> u64 {
@@ -65,13 +77,23 @@ fn texel_bytes(format: vk::Format) -> u64 {
 }
 
 #[derive(Clone, Debug)]
+pub enum State {
+    Image(ImageState),
+    Buffer(BufferState),
+}
+
+#[derive(Clone, Debug)]
 pub struct Resource {
     pub name: String,
     pub lifetime: Lifetime,
     pub handle: Handle,
+    pub state: State,
     /// Read after the frame (the output a readback copies, the swapchain image presented): the
     /// passes that write it are never culled.
     pub exported: bool,
+    /// How what reads it after the frame uses it (the presentation engine, the host): the
+    /// executor's last barrier moves it there.
+    pub final_access: Option<Access>,
 }
 
 /// How a pass uses a resource: the access fixes stages, access mask and layout (barrier.rs).
@@ -155,30 +177,73 @@ pub struct PassDecl {
     /// Kept whatever reads its results: it has effects outside the graph (a readback to the
     /// host, a presented image).
     pub side_effects: bool,
+    /// Recorded inside its parent's spans without one of its own: a step of a pass that is
+    /// timed as a whole (the culler's reset and dispatch, Hi-Z's levels, an upload and the
+    /// draw that reads it).
+    pub untimed: bool,
 }
 
-/// Records a pass: the command buffer context (spans already open, barriers already recorded)
-/// and the frame's work, `W` (the passes' own state, which they borrow mutably one at a time).
-pub type Record<'a, W> = Box<dyn FnOnce(&mut PassContext, &mut W) -> VkResult<()> + 'a>;
+/// Records a pass into the command buffer context, its spans open and its barriers recorded.
+pub type Record<'a> = Box<dyn FnOnce(&mut PassContext) -> VkResult<()> + 'a>;
 
-/// A frame's graph: its resources and its passes in recording order.
-pub struct Graph<'a, W> {
+/// A frame's graph: its resources and its passes in recording order. `'a`: what the passes'
+/// record closures borrow (the passes themselves, the frame's inputs).
+#[derive(Default)]
+pub struct Graph<'a> {
     pub(super) resources: Vec<Resource>,
-    pub(super) passes: Vec<(PassDecl, Record<'a, W>)>,
+    pub(super) passes: Vec<(PassDecl, Record<'a>)>,
 }
 
-impl<'a, W> Default for Graph<'a, W> {
-    fn default() -> Self {
-        Graph { resources: Vec::new(), passes: Vec::new() }
-    }
-}
-
-impl<'a, W> Graph<'a, W> {
-    /// Adds a resource; a name may be given once.
-    pub fn resource(&mut self, name: &str, lifetime: Lifetime, handle: Handle) -> ResourceId {
-        debug_assert!(self.resources.iter().all(|r| r.name != name), "resource {name} declared twice");
-        self.resources.push(Resource { name: name.to_string(), lifetime, handle, exported: false });
+impl<'a> Graph<'a> {
+    /// Adds a resource. Adding the same one again (same name and handle: an effect listed twice)
+    /// gives the id it already has.
+    pub fn resource(&mut self, name: &str, lifetime: Lifetime, handle: Handle, state: State) -> ResourceId {
+        if let Some(i) = self.resources.iter().position(|r| r.name == name && r.handle.same(&handle)) {
+            return ResourceId(i as u32);
+        }
+        debug_assert!(self.resources.iter().all(|r| r.name != name), "two resources named {name}");
+        debug_assert_eq!(matches!(handle, Handle::Image { .. }), matches!(state, State::Image(_)));
+        self.resources.push(Resource {
+            name: name.to_string(),
+            lifetime,
+            handle,
+            state,
+            exported: false,
+            final_access: None,
+        });
         ResourceId(self.resources.len() as u32 - 1)
+    }
+
+    /// Adds an image whose last use `state` keeps.
+    pub fn image(
+        &mut self,
+        name: &str,
+        lifetime: Lifetime,
+        image: &crate::vk::Image,
+        state: &ImageState,
+    ) -> ResourceId {
+        let (raw, range, format, extent) = (image.raw, image.full_range(), image.format, image.extent);
+        self.resource(name, lifetime, Handle::Image { raw, range, format, extent }, State::Image(state.clone()))
+    }
+
+    /// Adds the part `range` of an image (one level of a mip chain) whose last use `state`
+    /// keeps; the parts of one image are separate resources, each with its own state.
+    pub fn image_part(
+        &mut self,
+        name: &str,
+        lifetime: Lifetime,
+        image: &crate::vk::Image,
+        range: vk::ImageSubresourceRange,
+        state: &ImageState,
+    ) -> ResourceId {
+        let (raw, format, extent) = (image.raw, image.format, image.extent);
+        self.resource(name, lifetime, Handle::Image { raw, range, format, extent }, State::Image(state.clone()))
+    }
+
+    /// Adds a buffer (it keeps its own last use).
+    pub fn buffer(&mut self, name: &str, lifetime: Lifetime, buffer: &crate::vk::Buffer) -> ResourceId {
+        let handle = Handle::Buffer { raw: buffer.raw, size: buffer.size };
+        self.resource(name, lifetime, handle, State::Buffer(buffer.state.clone()))
     }
 
     /// Marks `id` as read after the frame, so its writers are kept.
@@ -186,9 +251,17 @@ impl<'a, W> Graph<'a, W> {
         self.resources[id.0 as usize].exported = true;
     }
 
+    /// Marks `id` as read after the frame as `access` (presented, read by the host): the frame
+    /// ends with a barrier to it.
+    pub fn export_as(&mut self, id: ResourceId, access: Access) {
+        let r = &mut self.resources[id.0 as usize];
+        r.exported = true;
+        r.final_access = Some(access);
+    }
+
     /// Starts the declaration of the pass `name`, which ends with [`PassBuilder::record`].
-    pub fn pass(&mut self, name: impl Into<String>, queue: Queue) -> PassBuilder<'_, 'a, W> {
-        let decl = PassDecl { name: name.into(), queue, uses: Vec::new(), side_effects: false };
+    pub fn pass(&mut self, name: impl Into<String>, queue: Queue) -> PassBuilder<'_, 'a> {
+        let decl = PassDecl { name: name.into(), queue, uses: Vec::new(), side_effects: false, untimed: false };
         PassBuilder { graph: self, decl }
     }
 
@@ -205,12 +278,12 @@ impl<'a, W> Graph<'a, W> {
     }
 }
 
-pub struct PassBuilder<'g, 'a, W> {
-    graph: &'g mut Graph<'a, W>,
+pub struct PassBuilder<'g, 'a> {
+    graph: &'g mut Graph<'a>,
     decl: PassDecl,
 }
 
-impl<'g, 'a, W> PassBuilder<'g, 'a, W> {
+impl<'g, 'a> PassBuilder<'g, 'a> {
     fn using(mut self, resource: ResourceId, access: Access, mode: Mode) -> Self {
         self.decl.uses.push(Use { resource, access, mode });
         self
@@ -240,6 +313,17 @@ impl<'g, 'a, W> PassBuilder<'g, 'a, W> {
         self.using(id, Access::Buffer(access), Mode::Modify)
     }
 
+    /// Writes a buffer (the parts it keeps) without reading what it held.
+    pub fn write_buffer(self, id: ResourceId, access: BufferAccess) -> Self {
+        self.using(id, Access::Buffer(access), Mode::Discard)
+    }
+
+    /// The pass opens no span of its own (its parent's time it).
+    pub fn untimed(mut self) -> Self {
+        self.decl.untimed = true;
+        self
+    }
+
     /// The pass has effects outside the graph; it is never culled.
     pub fn side_effects(mut self) -> Self {
         self.decl.side_effects = true;
@@ -247,7 +331,7 @@ impl<'g, 'a, W> PassBuilder<'g, 'a, W> {
     }
 
     /// Ends the declaration with the code that records the pass.
-    pub fn record(self, record: impl FnOnce(&mut PassContext, &mut W) -> VkResult<()> + 'a) {
+    pub fn record(self, record: impl FnOnce(&mut PassContext) -> VkResult<()> + 'a) {
         self.graph.passes.push((self.decl, Box::new(record)));
     }
 }

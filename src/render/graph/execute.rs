@@ -4,7 +4,7 @@
 
 use super::check::{check, GraphError};
 use super::declare::{Access, Graph, Handle, ResourceId};
-use super::plan::{plan, States, Transition};
+use super::plan::{plan, plan_end, Transition};
 use crate::render::pass::PassContext;
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, image_barrier};
 use crate::vk::{VkError, VkResult};
@@ -26,32 +26,35 @@ impl From<GraphError> for VkError {
     }
 }
 
-impl<'a, W> Graph<'a, W> {
-    /// Checks the declarations and records every kept pass into `ctx`, starting from how
-    /// `states` says each resource was last used and leaving it as the frame leaves them.
-    pub fn execute(self, ctx: &mut PassContext, states: &mut States, work: &mut W) -> VkResult<Executed> {
+impl Graph<'_> {
+    /// Checks the declarations and records every kept pass into `ctx`, starting from each
+    /// resource's last use and leaving its state as the frame leaves it.
+    pub fn execute(self, ctx: &mut PassContext) -> VkResult<Executed> {
         let Graph { resources, passes } = self;
         let decls: Vec<_> = passes.iter().map(|(d, _)| d).collect();
         let kept = check(&resources, &decls)?;
-        let before = plan(&resources, &decls, &kept, states);
-        let names: Vec<String> = decls.iter().map(|d| d.name.clone()).collect();
+        let before = plan(&resources, &decls, &kept);
+        let names: Vec<(String, bool)> = decls.iter().map(|d| (d.name.clone(), d.untimed)).collect();
         let mut executed = Executed::default();
         let mut open: Vec<String> = Vec::new();
         let result = (|| {
-            for (((_, record), keep), (transitions, name)) in
+            for (((_, record), keep), (transitions, (name, untimed))) in
                 passes.into_iter().zip(&kept).zip(before.iter().zip(&names))
             {
                 if !keep {
                     executed.culled.push(name.clone());
                     continue;
                 }
-                enter(ctx, &mut open, name)?;
+                enter(ctx, &mut open, name, !untimed)?;
                 executed.barriers += record_barriers(ctx, &resources, transitions);
-                record(ctx, work)?;
+                record(ctx)?;
                 executed.recorded += 1;
             }
             Ok(())
         })();
+        if result.is_ok() {
+            executed.barriers += record_barriers(ctx, &resources, &plan_end(&resources));
+        }
         for _ in open.drain(..) {
             ctx.end_span();
         }
@@ -59,14 +62,17 @@ impl<'a, W> Graph<'a, W> {
     }
 }
 
-/// Closes the open spans `path` is not under and opens the segments of `path` not yet open.
-fn enter(ctx: &mut PassContext, open: &mut Vec<String>, path: &str) -> VkResult<()> {
-    let (close, shared) = span_steps(open, path);
+/// Closes the open spans `path` is not under and opens the segments of `path` not yet open
+/// (its last one only when the pass is `timed`).
+fn enter(ctx: &mut PassContext, open: &mut Vec<String>, path: &str, timed: bool) -> VkResult<()> {
+    let (close, shared) = span_steps(open, path, timed);
     for _ in 0..close {
         open.pop();
         ctx.end_span();
     }
-    for segment in path.split('/').skip(shared) {
+    let segments: Vec<&str> = path.split('/').collect();
+    let spanned = if timed { segments.len() } else { segments.len() - 1 };
+    for segment in &segments[shared..spanned] {
         open.push(segment.to_string());
         ctx.begin_span(segment)?;
     }
@@ -74,11 +80,14 @@ fn enter(ctx: &mut PassContext, open: &mut Vec<String>, path: &str) -> VkResult<
 }
 
 /// For the spans `open` (outermost first) and the next pass's `path`: how many to close, and
-/// how many of the path's segments stay open. A pass's own last segment is always opened anew,
-/// so two passes never share a leaf span.
-pub(super) fn span_steps(open: &[String], path: &str) -> (usize, usize) {
+/// how many of the path's segments stay open. A timed pass's own last segment is always opened
+/// anew, so two passes never share a leaf span; an untimed one opens no leaf, and shares every
+/// open span its path names.
+pub(super) fn span_steps(open: &[String], path: &str, timed: bool) -> (usize, usize) {
     let segments: Vec<&str> = path.split('/').collect();
-    let shared = open.iter().zip(&segments).take_while(|(a, b)| a == *b).count().min(segments.len() - 1);
+    let spanned = if timed { segments.len() } else { segments.len() - 1 };
+    let common = open.iter().zip(&segments[..spanned]).take_while(|(a, b)| a == *b).count();
+    let shared = if timed { common.min(spanned - 1) } else { common };
     (open.len() - shared, shared)
 }
 

@@ -24,7 +24,7 @@ pub struct PassView {
 
 /// The passes in order, with their reads (a read of a history resource before this frame's
 /// first write is a history read) and writes.
-pub fn passes<W>(graph: &Graph<'_, W>) -> Vec<PassView> {
+pub fn passes(graph: &Graph) -> Vec<PassView> {
     let mut written = vec![false; graph.resources.len()];
     graph
         .declarations()
@@ -66,7 +66,7 @@ fn edge_json(e: &Edge) -> Value {
 }
 
 /// `{"passes": [...], "imported": [...], "resources": [...]}`.
-pub fn to_json<W>(graph: &Graph<'_, W>) -> Value {
+pub fn to_json(graph: &Graph) -> Value {
     let passes: Vec<Value> = passes(graph)
         .iter()
         .map(|p| {
@@ -89,7 +89,7 @@ pub fn to_json<W>(graph: &Graph<'_, W>) -> Value {
 }
 
 /// A Graphviz digraph: `dot -Tsvg` draws it.
-pub fn to_dot<W>(graph: &Graph<'_, W>) -> String {
+pub fn to_dot(graph: &Graph) -> String {
     let mut out = String::from("digraph frame {\n  rankdir=LR;\n  node [fontname=\"monospace\"];\n");
     for r in &graph.resources {
         let style = match r.lifetime {

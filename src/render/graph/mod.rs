@@ -14,9 +14,12 @@ pub mod export;
 mod plan;
 
 pub use check::GraphError;
-pub use declare::{Access, Graph, Handle, Lifetime, Mode, PassBuilder, PassDecl, Queue, Resource, ResourceId, Use};
+pub use declare::{
+    Access, BufferState, Graph, Handle, ImageState, Lifetime, Mode, PassBuilder, PassDecl, Queue, Resource, ResourceId,
+    State, Use,
+};
 pub use execute::Executed;
-pub use plan::{needs_barrier, States, Transition};
+pub use plan::{needs_barrier, Transition};
 
 #[cfg(test)]
 mod tests;

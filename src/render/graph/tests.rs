@@ -1,10 +1,12 @@
 use super::check::{check, GraphError};
 use super::declare::*;
 use super::execute::span_steps;
-use super::plan::{plan, States};
+use super::plan::plan;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 use ash::vk;
 use ash::vk::Handle as _;
+use std::cell::Cell;
+use std::rc::Rc;
 
 fn image(n: u64) -> Handle {
     let range =
@@ -13,54 +15,59 @@ fn image(n: u64) -> Handle {
     Handle::Image { raw: vk::Image::from_raw(n), range, format: vk::Format::R16G16B16A16_SFLOAT, extent }
 }
 
-fn buffer(n: u64) -> Handle {
-    Handle::Buffer { raw: vk::Buffer::from_raw(n), size: 256 }
+fn add_image(g: &mut Graph<'static>, name: &str, lifetime: Lifetime, n: u64) -> ResourceId {
+    g.resource(name, lifetime, image(n), State::Image(Rc::new(Cell::new(ImageAccess::Undefined))))
+}
+
+fn add_buffer(g: &mut Graph<'static>, name: &str, lifetime: Lifetime, n: u64) -> ResourceId {
+    let handle = Handle::Buffer { raw: vk::Buffer::from_raw(n), size: 256 };
+    g.resource(name, lifetime, handle, State::Buffer(Rc::new(Cell::new(None))))
 }
 
 /// gbuffer writes albedo and depth; lighting reads both into hdr; tonemap reads hdr into the
 /// exported output; `unused` writes something nobody reads.
-fn deferred() -> (Graph<'static, ()>, [ResourceId; 5]) {
-    let mut g: Graph<'static, ()> = Graph::default();
-    let albedo = g.resource("albedo", Lifetime::Transient, image(1));
-    let depth = g.resource("depth", Lifetime::Transient, image(2));
-    let hdr = g.resource("hdr", Lifetime::Transient, image(3));
-    let output = g.resource("output", Lifetime::Transient, image(4));
-    let scratch = g.resource("scratch", Lifetime::Transient, image(5));
+fn deferred() -> (Graph<'static>, [ResourceId; 5]) {
+    let mut g: Graph<'static> = Graph::default();
+    let albedo = add_image(&mut g, "albedo", Lifetime::Transient, 1);
+    let depth = add_image(&mut g, "depth", Lifetime::Transient, 2);
+    let hdr = add_image(&mut g, "hdr", Lifetime::Transient, 3);
+    let output = add_image(&mut g, "output", Lifetime::Transient, 4);
+    let scratch = add_image(&mut g, "scratch", Lifetime::Transient, 5);
     g.export(output);
     g.pass("gbuffer", Queue::Graphics)
         .write(albedo, ImageAccess::ColorAttachmentWrite)
         .write(depth, ImageAccess::DepthAttachmentWrite)
-        .record(|_, _| Ok(()));
+        .record(|_| Ok(()));
     g.pass("unused", Queue::Graphics)
         .read(albedo, ImageAccess::FragmentSampled)
         .write(scratch, ImageAccess::ColorAttachmentWrite)
-        .record(|_, _| Ok(()));
+        .record(|_| Ok(()));
     g.pass("lighting", Queue::Graphics)
         .read(albedo, ImageAccess::FragmentSampled)
         .read(depth, ImageAccess::DepthTestedSampled)
         .write(hdr, ImageAccess::ColorAttachmentWrite)
-        .record(|_, _| Ok(()));
+        .record(|_| Ok(()));
     g.pass("post/tonemap", Queue::Graphics)
         .read(hdr, ImageAccess::FragmentSampled)
         .read(depth, ImageAccess::DepthTestedSampled)
         .write(output, ImageAccess::ColorAttachmentWrite)
-        .record(|_, _| Ok(()));
+        .record(|_| Ok(()));
     (g, [albedo, depth, hdr, output, scratch])
 }
 
-fn decls<'g>(g: &'g Graph<'static, ()>) -> Vec<&'g PassDecl> {
+fn decls<'g>(g: &'g Graph<'static>) -> Vec<&'g PassDecl> {
     g.declarations().collect()
 }
 
 #[test]
 fn a_read_of_a_transient_nobody_wrote_names_the_pass_and_the_resource() {
-    let mut g: Graph<'static, ()> = Graph::default();
-    let ao = g.resource("ao", Lifetime::Transient, image(1));
-    let hdr = g.resource("hdr", Lifetime::Transient, image(2));
+    let mut g: Graph<'static> = Graph::default();
+    let ao = add_image(&mut g, "ao", Lifetime::Transient, 1);
+    let hdr = add_image(&mut g, "hdr", Lifetime::Transient, 2);
     g.pass("lighting", Queue::Graphics)
         .read(ao, ImageAccess::FragmentSampled)
         .write(hdr, ImageAccess::ColorAttachmentWrite)
-        .record(|_, _| Ok(()));
+        .record(|_| Ok(()));
     let err = check(g.resources(), &decls(&g)).unwrap_err();
     assert_eq!(err, GraphError::ReadBeforeWrite { pass: "lighting".into(), resource: "ao".into() });
     assert_eq!(err.to_string(), "pass lighting reads ao, which no earlier pass of the frame writes");
@@ -68,16 +75,16 @@ fn a_read_of_a_transient_nobody_wrote_names_the_pass_and_the_resource() {
 
 #[test]
 fn an_imported_or_history_resource_may_be_read_before_it_is_written() {
-    let mut g: Graph<'static, ()> = Graph::default();
-    let env = g.resource("environment", Lifetime::Imported, image(1));
-    let visible = g.resource("visibility", Lifetime::History, buffer(2));
-    let out = g.resource("output", Lifetime::Transient, image(3));
+    let mut g: Graph<'static> = Graph::default();
+    let env = add_image(&mut g, "environment", Lifetime::Imported, 1);
+    let visible = add_buffer(&mut g, "visibility", Lifetime::History, 2);
+    let out = add_image(&mut g, "output", Lifetime::Transient, 3);
     g.export(out);
-    g.pass("cull", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_, _| Ok(()));
+    g.pass("cull", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_| Ok(()));
     g.pass("sky", Queue::Graphics)
         .read(env, ImageAccess::FragmentSampled)
         .write(out, ImageAccess::ColorAttachmentWrite)
-        .record(|_, _| Ok(()));
+        .record(|_| Ok(()));
     assert_eq!(check(g.resources(), &decls(&g)), Ok(vec![true, true]), "history writers are kept for the next frame");
 }
 
@@ -89,26 +96,23 @@ fn a_pass_whose_writes_nothing_reads_is_culled_and_the_rest_kept() {
 
 #[test]
 fn side_effects_keep_a_pass_and_what_it_reads() {
-    let mut g: Graph<'static, ()> = Graph::default();
-    let a = g.resource("a", Lifetime::Transient, image(1));
-    let b = g.resource("b", Lifetime::Transient, image(2));
-    g.pass("write a", Queue::Graphics).write(a, ImageAccess::ColorAttachmentWrite).record(|_, _| Ok(()));
-    g.pass("overwrite a", Queue::Graphics).write(a, ImageAccess::ColorAttachmentWrite).record(|_, _| Ok(()));
-    g.pass("write b", Queue::Graphics).write(b, ImageAccess::ColorAttachmentWrite).record(|_, _| Ok(()));
-    g.pass("readback", Queue::Transfer).read(a, ImageAccess::TransferSrc).side_effects().record(|_, _| Ok(()));
+    let mut g: Graph<'static> = Graph::default();
+    let a = add_image(&mut g, "a", Lifetime::Transient, 1);
+    let b = add_image(&mut g, "b", Lifetime::Transient, 2);
+    g.pass("write a", Queue::Graphics).write(a, ImageAccess::ColorAttachmentWrite).record(|_| Ok(()));
+    g.pass("overwrite a", Queue::Graphics).write(a, ImageAccess::ColorAttachmentWrite).record(|_| Ok(()));
+    g.pass("write b", Queue::Graphics).write(b, ImageAccess::ColorAttachmentWrite).record(|_| Ok(()));
+    g.pass("readback", Queue::Transfer).read(a, ImageAccess::TransferSrc).side_effects().record(|_| Ok(()));
     // The first write of `a` is discarded by the second before anyone reads it.
     assert_eq!(check(g.resources(), &decls(&g)), Ok(vec![false, true, false, true]));
 }
 
 #[test]
 fn two_passes_of_one_name_are_refused() {
-    let mut g: Graph<'static, ()> = Graph::default();
-    let a = g.resource("a", Lifetime::Imported, image(1));
+    let mut g: Graph<'static> = Graph::default();
+    let a = add_image(&mut g, "a", Lifetime::Imported, 1);
     for _ in 0..2 {
-        g.pass("hud", Queue::Graphics)
-            .modify(a, ImageAccess::ColorAttachmentWrite)
-            .side_effects()
-            .record(|_, _| Ok(()));
+        g.pass("hud", Queue::Graphics).modify(a, ImageAccess::ColorAttachmentWrite).side_effects().record(|_| Ok(()));
     }
     assert_eq!(check(g.resources(), &decls(&g)), Err(GraphError::DuplicatePass { pass: "hud".into() }));
 }
@@ -118,8 +122,7 @@ fn barriers_follow_each_resource_from_its_last_use() {
     let (g, [albedo, depth, hdr, output, _]) = deferred();
     let d = decls(&g);
     let kept = check(g.resources(), &d).unwrap();
-    let mut states = States::default();
-    let plan1 = plan(g.resources(), &d, &kept, &mut states);
+    let plan1 = plan(g.resources(), &d, &kept);
     let img = Access::Image;
     use ImageAccess as I;
     // First frame: every image comes from UNDEFINED; the culled pass plans nothing.
@@ -142,11 +145,13 @@ fn barriers_follow_each_resource_from_its_last_use() {
     // Depth stays DepthTestedSampled from lighting to tonemap: two reads, no barrier.
     assert_eq!(plan1[3].iter().map(|t| t.resource).collect::<Vec<_>>(), vec![hdr, output]);
     // The second frame starts from where the first left every image.
-    let plan2 = plan(g.resources(), &d, &kept, &mut states);
+    let plan2 = plan(g.resources(), &d, &kept);
     assert_eq!(plan2[0][0].from, img(I::FragmentSampled));
     assert_eq!(plan2[0][1].from, img(I::DepthTestedSampled));
-    states.forget();
-    assert_eq!(plan(g.resources(), &d, &kept, &mut states)[0][0].from, img(I::Undefined));
+    // Forgotten (a frame recorded but never submitted): from UNDEFINED again.
+    let State::Image(albedo_state) = &g.resources()[0].state else { unreachable!() };
+    albedo_state.set(I::Undefined);
+    assert_eq!(plan(g.resources(), &d, &kept)[0][0].from, img(I::Undefined));
 }
 
 #[test]
@@ -165,46 +170,47 @@ fn writes_after_writes_are_ordered_and_reads_after_reads_are_not() {
 
 #[test]
 fn a_buffers_first_use_needs_no_barrier_and_later_ones_do() {
-    let mut g: Graph<'static, ()> = Graph::default();
-    let commands = g.resource("commands", Lifetime::Imported, buffer(9));
+    let mut g: Graph<'static> = Graph::default();
+    let commands = add_buffer(&mut g, "commands", Lifetime::Imported, 9);
     g.pass("cull", Queue::Compute)
         .modify_buffer(commands, BufferAccess::ComputeReadWrite)
         .side_effects()
-        .record(|_, _| Ok(()));
-    g.pass("draw", Queue::Graphics)
-        .read_buffer(commands, BufferAccess::IndirectRead)
-        .side_effects()
-        .record(|_, _| Ok(()));
+        .record(|_| Ok(()));
+    g.pass("draw", Queue::Graphics).read_buffer(commands, BufferAccess::IndirectRead).side_effects().record(|_| Ok(()));
     let d = decls(&g);
     let kept = check(g.resources(), &d).unwrap();
-    let mut states = States::default();
-    let p = plan(g.resources(), &d, &kept, &mut states);
+    let p = plan(g.resources(), &d, &kept);
     assert!(p[0].is_empty());
     assert_eq!(
         (p[1][0].from, p[1][0].to),
         (Access::Buffer(BufferAccess::ComputeReadWrite), Access::Buffer(BufferAccess::IndirectRead))
     );
     // Next frame, the culler waits for last frame's indirect reads.
-    let p = plan(g.resources(), &d, &kept, &mut states);
+    let p = plan(g.resources(), &d, &kept);
     assert_eq!(p[0][0].from, Access::Buffer(BufferAccess::IndirectRead));
 }
 
 #[test]
 fn passes_under_one_path_share_its_spans() {
     let open = |s: &[&str]| s.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-    assert_eq!(span_steps(&open(&[]), "post/bloom/down1"), (0, 0));
-    assert_eq!(span_steps(&open(&["post", "bloom", "down1"]), "post/bloom/down2"), (1, 2));
-    assert_eq!(span_steps(&open(&["post", "bloom", "mix"]), "post/tonemap"), (2, 1));
-    assert_eq!(span_steps(&open(&["post", "tonemap"]), "debug"), (2, 0));
-    assert_eq!(span_steps(&open(&["hud"]), "hud"), (1, 0), "a leaf is never shared");
+    assert_eq!(span_steps(&open(&[]), "post/bloom/down1", true), (0, 0));
+    assert_eq!(span_steps(&open(&["post", "bloom", "down1"]), "post/bloom/down2", true), (1, 2));
+    assert_eq!(span_steps(&open(&["post", "bloom", "mix"]), "post/tonemap", true), (2, 1));
+    assert_eq!(span_steps(&open(&["post", "tonemap"]), "debug", true), (2, 0));
+    assert_eq!(span_steps(&open(&["hud"]), "hud", true), (1, 0), "a leaf is never shared");
+    // Untimed steps open their parents only, and share them.
+    assert_eq!(span_steps(&open(&["gbuffer"]), "hiz/level0", false), (1, 0));
+    assert_eq!(span_steps(&open(&["hiz"]), "hiz/level1", false), (0, 1));
+    assert_eq!(span_steps(&open(&["hiz"]), "cull_late", true), (1, 0));
+    assert_eq!(span_steps(&open(&["lighting"]), "neutral_ao", false), (1, 0), "no span at all");
 }
 
 #[test]
 fn the_json_names_reads_writes_and_history_reads() {
-    let mut g: Graph<'static, ()> = Graph::default();
-    let visible = g.resource("visibility", Lifetime::History, buffer(2));
-    g.pass("cull", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_, _| Ok(()));
-    g.pass("cull_late", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_, _| Ok(()));
+    let mut g: Graph<'static> = Graph::default();
+    let visible = add_buffer(&mut g, "visibility", Lifetime::History, 2);
+    g.pass("cull", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_| Ok(()));
+    g.pass("cull_late", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_| Ok(()));
     let json = super::export::to_json(&g);
     assert_eq!(json["passes"][0]["reads"][0], serde_json::json!({"resource": "visibility", "history": true}));
     assert_eq!(json["passes"][1]["reads"][0], serde_json::json!("visibility"), "this frame's, once written");

@@ -2,6 +2,7 @@
 //! lights), D32 with reverse-Z, plus a view of every layer to render into. Recreated when a scene
 //! needs more layers or another size.
 
+use crate::render::graph::{Graph, ImageState, Lifetime, ResourceId};
 use crate::vk::barrier::ImageAccess;
 use crate::vk::image::SubView;
 use crate::vk::{Device, Image, ImageDesc, VkResult};
@@ -22,8 +23,16 @@ pub struct ShadowMaps {
     pub faces: vk::ImageView,
     pub maps_2d: Image,
     pub cube_maps: Image,
-    pub access_2d: ImageAccess,
-    pub access_cubes: ImageAccess,
+    /// How each array was last used (moved by the frame graph).
+    pub state_2d: ImageState,
+    pub state_cubes: ImageState,
+}
+
+/// The two arrays as resources of a frame's graph.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadowIds {
+    pub maps_2d: ResourceId,
+    pub cube_maps: ResourceId,
 }
 
 impl ShadowMaps {
@@ -56,15 +65,23 @@ impl ShadowMaps {
             faces,
             maps_2d,
             cube_maps,
-            access_2d: ImageAccess::Undefined,
-            access_cubes: ImageAccess::Undefined,
+            state_2d: ImageState::default(),
+            state_cubes: ImageState::default(),
         })
     }
 
     /// Forgets what the maps hold (see [`crate::render::targets::Targets::forget_contents`]).
     pub fn forget_contents(&mut self) {
-        self.access_2d = ImageAccess::Undefined;
-        self.access_cubes = ImageAccess::Undefined;
+        self.state_2d.set(ImageAccess::Undefined);
+        self.state_cubes.set(ImageAccess::Undefined);
+    }
+
+    /// Adds both arrays to `graph`: transients, since the shadow pass writes them every frame.
+    pub fn add_to(&self, graph: &mut Graph) -> ShadowIds {
+        ShadowIds {
+            maps_2d: graph.image("shadow_maps", Lifetime::Transient, &self.maps_2d, &self.state_2d),
+            cube_maps: graph.image("shadow_cubes", Lifetime::Transient, &self.cube_maps, &self.state_cubes),
+        }
     }
 
     /// Whether these maps can hold a plan needing `layers_2d` layers and `cubes` cubes at `size`.

@@ -7,14 +7,16 @@ pub mod plan;
 pub mod views;
 
 use super::cull::{AabbSoa, Frustum};
-use super::gpu_cull::GpuCull;
+use super::frame_refs::FrameRefs;
+use super::gpu_cull::{CullIds, GpuCull};
+use super::graph::{Graph, Queue};
 use super::mesh_pool::MeshPool;
 use super::pass::PassContext;
 use super::scene_input::{Light, LightKind, RenderScene};
 use super::vertex_layout::mesh_vertex_layout;
 use crate::shaders;
 use crate::shaders::constants::{SHADOW_FACES_BOTH, SHADOW_FACES_CCW, SHADOW_FACES_CW, SHADOW_FACES_NONE};
-use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
 use crate::vk::pipeline_cache::PipelineCache;
@@ -24,6 +26,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 use maps::{ShadowMaps, SHADOW_FORMAT};
 use plan::{ShadowPlan, ShadowTarget};
+use std::cell::Cell;
 use std::sync::Arc;
 
 /// A light's shadow settings as the lighting shader reads them (`GpuLight::shadow`): depth and
@@ -124,27 +127,58 @@ impl ShadowPass {
     /// caster draws recorded (with `gpu`, each view draws its GPU-culled buckets of that frame
     /// slot and the count arrives with the frame's read-back: 0 here). `faces` is each object's
     /// `SHADOW_FACES_*` (non-casters are skipped).
+    /// Declares `shadow`: every view of the frame's plan rendered into the shadow maps (which
+    /// it discards first), `draws` set to the caster draws it recorded (with GPU culling, each
+    /// view draws its buckets of `cull`'s commands and the count arrives with the frame's
+    /// read-back: 0 here).
+    pub fn add<'a>(
+        &'a mut self,
+        g: &mut Graph<'a>,
+        f: &FrameRefs<'a>,
+        cull: Option<(&'a GpuCull, CullIds)>,
+        draws: &'a Cell<u32>,
+    ) {
+        let mut pass = g
+            .pass("shadow", Queue::Graphics)
+            .write(f.shadows.maps_2d, ImageAccess::DepthAttachmentWrite)
+            .write(f.shadows.cube_maps, ImageAccess::DepthAttachmentWrite);
+        if let Some((_, ids)) = cull {
+            pass = pass
+                .read_buffer(ids.commands, BufferAccess::IndirectRead)
+                .read_buffer(ids.counts, BufferAccess::IndirectRead);
+        }
+        let f = *f;
+        pass.record(move |ctx| {
+            let casters = (&f.gpu.objects.boxes, &f.gpu.objects.buckets.shadow_faces[..]);
+            let gpu = cull.map(|(c, ids)| (c, ids.slot));
+            draws.set(self.record(
+                ctx,
+                &f.prep.shadow_plan,
+                f.shadow_maps,
+                f.set,
+                f.scene,
+                casters,
+                &f.gpu.meshes,
+                gpu,
+            )?);
+            Ok(())
+        });
+    }
+
+    /// Renders every view of `plan` into `maps`; returns the caster draws recorded. `faces` is
+    /// each object's `SHADOW_FACES_*` (non-casters are skipped).
     #[allow(clippy::too_many_arguments)]
-    pub fn record(
+    fn record(
         &mut self,
         ctx: &mut PassContext,
         plan: &ShadowPlan,
-        maps: &mut ShadowMaps,
+        maps: &ShadowMaps,
         frame_set: vk::DescriptorSet,
         scene: &RenderScene,
         (boxes, faces): (&AabbSoa, &[u32]),
         meshes: &MeshPool,
         gpu: Option<(&GpuCull, usize)>,
     ) -> VkResult<u32> {
-        let device = ctx.device;
-        let (range_2d, range_cubes) = (maps.maps_2d.full_range(), maps.cube_maps.full_range());
-        let to_write = [
-            image_barrier(maps.maps_2d.raw, range_2d, maps.access_2d, ImageAccess::DepthAttachmentWrite)
-                .old_layout(vk::ImageLayout::UNDEFINED),
-            image_barrier(maps.cube_maps.raw, range_cubes, maps.access_cubes, ImageAccess::DepthAttachmentWrite)
-                .old_layout(vk::ImageLayout::UNDEFINED),
-        ];
-        cmd_barriers(&device.raw, ctx.cmd, &to_write, &[]);
         let mut draws = 0;
         let extent = vk::Extent2D { width: maps.size, height: maps.size };
         // One span per light, its cascades or cube faces nested inside.
@@ -181,18 +215,6 @@ impl ShadowPass {
                 Ok(draws)
             })?;
         }
-        let to_read = [
-            image_barrier(maps.maps_2d.raw, range_2d, ImageAccess::DepthAttachmentWrite, ImageAccess::FragmentSampled),
-            image_barrier(
-                maps.cube_maps.raw,
-                range_cubes,
-                ImageAccess::DepthAttachmentWrite,
-                ImageAccess::FragmentSampled,
-            ),
-        ];
-        cmd_barriers(&device.raw, ctx.cmd, &to_read, &[]);
-        maps.access_2d = ImageAccess::FragmentSampled;
-        maps.access_cubes = ImageAccess::FragmentSampled;
         Ok(draws)
     }
 
