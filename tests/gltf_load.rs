@@ -482,7 +482,8 @@ fn malformed_files_are_errors_naming_the_json_path() {
     expect_error(&f, &["nodes[0]", "reached twice"]);
 
     let e = parse_gltf(b"{ not json", Path::new("test.gltf")).unwrap_err().to_string();
-    assert!(e.starts_with("test.gltf: line 1, column"), "{e}");
+    assert!(e.starts_with("test.gltf: not JSON: ") && e.contains("at line 1 column"), "{e}");
+    assert!(e.ends_with("(INVALID_JSON)"), "{e}");
     let e = piazza::assets::gltf::load_gltf(Path::new("/nonexistent/x.glb")).unwrap_err().to_string();
     assert!(e.starts_with("/nonexistent/x.glb: cannot read"), "{e}");
 }

@@ -5,6 +5,7 @@
 use super::gltf::{load_gltf, AlphaMode, GltfError, GltfMaterial, GltfModel, GltfNode, ImageSource, TextureRef};
 use super::manager::{canonical, Assets, MaterialHandle, MeshHandle};
 use super::material::{Cull, Material, Shader, TextureHandle};
+use super::texture::TextureError;
 use super::texture::{texture_level0_from_bytes, TextureUsage};
 use glam::Vec2;
 use std::collections::HashMap;
@@ -13,8 +14,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 /// A texture decoded for one usage: the texture, whether it is greyscale, a note for a warning;
-/// or why it could not be decoded.
-type Decoded = Result<(super::texture::TextureData, bool, Option<String>), String>;
+/// or why it could not be decoded, with the glTF-Validator's code for that where one maps.
+type Decoded = Result<(super::texture::TextureData, bool, Option<String>), (String, Option<&'static str>)>;
 
 fn slot(usage: TextureUsage) -> usize {
     match usage {
@@ -24,24 +25,49 @@ fn slot(usage: TextureUsage) -> usize {
     }
 }
 
-/// Decodes texture `index` of `model` for `usage` (level 0 only but for normal maps: the GPU
-/// builds the other mips).
-fn decode(model: &GltfModel, index: usize, usage: TextureUsage) -> Decoded {
-    let Some(t) = model.textures.get(index) else { return Err(format!("no textures[{index}]")) };
-    match &t.image {
-        ImageSource::Bytes(bytes) => {
-            texture_level0_from_bytes(bytes, Path::new(&t.name), usage).map_err(|e| e.to_string())
-        }
-        ImageSource::File(file) => std::fs::read(file)
-            .map_err(|e| format!("cannot read {}: {e}", file.display()))
-            .and_then(|b| texture_level0_from_bytes(&b, file, usage).map_err(|e| e.to_string())),
+/// The validator's code for a texture that cannot be read or decoded.
+fn image_code(e: &TextureError) -> &'static str {
+    match e {
+        TextureError::Io(_) => "IO_ERROR",
+        TextureError::Decode(image::ImageError::Unsupported(_)) => "IMAGE_UNRECOGNIZED_FORMAT",
+        _ => "IMAGE_DATA_INVALID",
     }
 }
 
+/// Decodes `image` for `usage` (level 0 only but for normal maps: the GPU builds the other mips);
+/// `name` names an embedded image in messages.
+fn decode_image(image: &ImageSource, name: &str, usage: TextureUsage) -> Decoded {
+    let decoded = match image {
+        ImageSource::Bytes(bytes) => texture_level0_from_bytes(bytes, Path::new(name), usage),
+        ImageSource::File(file) => match std::fs::read(file) {
+            Ok(b) => texture_level0_from_bytes(&b, file, usage),
+            Err(e) => return Err((format!("cannot read {}: {e}", file.display()), Some("IO_ERROR"))),
+        },
+        ImageSource::Unreadable { reason, code } => return Err((reason.clone(), *code)),
+    };
+    decoded.map_err(|e| (e.to_string(), Some(image_code(&e))))
+}
+
+/// Decodes texture `index` of `model` for `usage`.
+fn decode(model: &GltfModel, index: usize, usage: TextureUsage) -> Decoded {
+    let Some(t) = model.textures.get(index) else { return Err((format!("no textures[{index}]"), None)) };
+    decode_image(&t.image, &t.name, usage)
+}
+
+/// A job for the decoding threads: a texture for a usage, or an image no material uses,
+/// decoded only to check it (the validator checks every image; a broken one is worth a warning
+/// even when nothing draws it yet).
+#[derive(Clone, Copy, PartialEq)]
+enum Job {
+    Texture(usize, TextureUsage),
+    UnusedImage(usize),
+}
+
 /// Every (texture, usage) the materials use, decoded on all cores at once: image decoding is
-/// most of a textured glTF's load time, and the images are independent.
-fn decode_textures(model: &GltfModel) -> HashMap<(usize, usize), Decoded> {
-    let mut wanted: Vec<(usize, TextureUsage)> = Vec::new();
+/// most of a textured glTF's load time, and the images are independent. Images no material
+/// uses are decoded too, and each that fails gives a warning.
+fn decode_textures(model: &GltfModel, warnings: &mut Vec<String>) -> HashMap<(usize, usize), Decoded> {
+    let mut wanted: Vec<Job> = Vec::new();
     for m in &model.materials {
         let uses = [
             (m.base_color_texture, TextureUsage::Color),
@@ -52,27 +78,55 @@ fn decode_textures(model: &GltfModel) -> HashMap<(usize, usize), Decoded> {
         ];
         for (r, usage) in uses {
             if let Some(r) = r.filter(|r| r.texture < model.textures.len()) {
-                if !wanted.contains(&(r.texture, usage)) {
-                    wanted.push((r.texture, usage));
+                if !wanted.contains(&Job::Texture(r.texture, usage)) {
+                    wanted.push(Job::Texture(r.texture, usage));
                 }
             }
         }
     }
+    let used: Vec<usize> = wanted
+        .iter()
+        .filter_map(|j| match j {
+            Job::Texture(t, _) => model.textures[*t].image_index,
+            Job::UnusedImage(_) => None,
+        })
+        .collect();
+    wanted.extend((0..model.images.len()).filter(|i| !used.contains(i)).map(Job::UnusedImage));
     let next = AtomicUsize::new(0);
     let out = Mutex::new(HashMap::new());
+    let unused_failures = Mutex::new(Vec::new());
     let workers = std::thread::available_parallelism().map_or(1, |n| n.get()).min(wanted.len());
     std::thread::scope(|s| {
         for _ in 0..workers {
             s.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(&(texture, usage)) = wanted.get(i) else { break };
-                let d = decode(model, texture, usage);
-                if let Ok(mut map) = out.lock() {
-                    map.insert((texture, slot(usage)), d);
+                let Some(&job) = wanted.get(i) else { break };
+                match job {
+                    Job::Texture(texture, usage) => {
+                        let d = decode(model, texture, usage);
+                        if let Ok(mut map) = out.lock() {
+                            map.insert((texture, slot(usage)), d);
+                        }
+                    }
+                    Job::UnusedImage(image) => {
+                        let im = &model.images[image];
+                        if let Err(e) = decode_image(&im.source, &im.name, TextureUsage::Color) {
+                            if let Ok(mut list) = unused_failures.lock() {
+                                list.push((image, e));
+                            }
+                        }
+                    }
                 }
             });
         }
     });
+    let mut failures = unused_failures.into_inner().unwrap_or_default();
+    failures.sort_by_key(|(i, _)| *i);
+    for (i, (e, code)) in failures {
+        let im = &model.images[i];
+        let code = code.map_or_else(String::new, |c| format!(" ({c})"));
+        warnings.push(format!("{}: {}: {e}; no material uses it{code}", im.name, im.json_path));
+    }
     out.into_inner().unwrap_or_default()
 }
 
@@ -117,7 +171,11 @@ impl Assets {
             self.warn(w.clone());
         }
         let mut textures: Vec<[Option<TextureHandle>; 3]> = vec![[None; 3]; model.textures.len()];
-        let mut decoded = decode_textures(&model);
+        let mut image_warnings = Vec::new();
+        let mut decoded = decode_textures(&model, &mut image_warnings);
+        for w in image_warnings {
+            self.warn(w);
+        }
         let mut material_handles = Vec::with_capacity(model.materials.len());
         for m in &model.materials {
             material_handles.push(self.gltf_material(key, &model, m, &mut textures, &mut decoded));
@@ -178,9 +236,10 @@ impl Assets {
                 texture.sampler = t.sampler;
                 self.insert_texture_data(texture, grey)
             }
-            Err(e) => {
+            Err((e, code)) => {
                 let fallback = self.fallback(usage);
-                self.warn(format!("{}: {}: {e}; using a fallback texture", t.name, t.json_path));
+                let code = code.map_or_else(String::new, |c| format!(" ({c})"));
+                self.warn(format!("{}: {}: {e}; using a fallback texture{code}", t.name, t.json_path));
                 fallback
             }
         };

@@ -75,6 +75,12 @@ pub fn view_bytes<'b>(at: At, view: &gltf::buffer::View, buffers: &'b [Vec<u8>])
     let data = buffers.get(buffer.index()).ok_or_else(|| {
         at.err(format!("bufferViews[{}].buffer", view.index()), format!("no buffers[{}] loaded", buffer.index()))
     })?;
+    if data.is_empty() && view.length() > 0 && matches!(buffer.source(), gltf::buffer::Source::Bin) {
+        return Err(at.err(
+            format!("bufferViews[{}]", view.index()),
+            format!("buffers[{}] has no data (no uri, and not the GLB's BIN chunk)", buffer.index()),
+        ));
+    }
     let end = view.offset().checked_add(view.length());
     match end {
         Some(end) if end <= data.len() => Ok(&data[view.offset()..end]),
@@ -101,9 +107,14 @@ fn check_span(count: usize, offset: usize, stride: usize, elem: usize, len: usiz
 }
 
 /// Reads `accessor` (with its sparse substitutions) as floats. `path` is the JSON path of the
-/// reference being read, for messages; the accessor's own index is added to it.
+/// reference being read, for messages; the accessor's own index is added to it (empty: the
+/// accessor is named alone).
 pub fn read_floats(at: At, path: &str, accessor: &Accessor, buffers: &[Vec<u8>]) -> Result<Floats, GltfError> {
-    let here = format!("{path} (accessors[{}])", accessor.index());
+    let here = if path.is_empty() {
+        format!("accessors[{}]", accessor.index())
+    } else {
+        format!("{path} (accessors[{}])", accessor.index())
+    };
     let ty = accessor.data_type();
     let components = accessor.dimensions().multiplicity();
     let csize = ty.size();
@@ -128,7 +139,9 @@ pub fn read_floats(at: At, path: &str, accessor: &Accessor, buffers: &[Vec<u8>])
         let bytes = view_bytes(at, &view, buffers)?;
         let stride = view.stride().unwrap_or(column_stride * columns);
         if stride < packed_elem {
-            return Err(at.err(here, format!("byteStride {stride} is smaller than one element ({packed_elem} bytes)")));
+            return Err(at
+                .err(here, format!("byteStride {stride} is smaller than one element ({packed_elem} bytes)"))
+                .with_code("ACCESSOR_SMALL_BYTESTRIDE"));
         }
         if check_span(count, accessor.offset(), stride, packed_elem, bytes.len()).is_none() {
             return Err(at.err(
@@ -139,7 +152,8 @@ pub fn read_floats(at: At, path: &str, accessor: &Accessor, buffers: &[Vec<u8>])
                     view.index(),
                     bytes.len()
                 ),
-            ));
+            )
+            .with_code("ACCESSOR_TOO_LONG"));
         }
         for k in 0..count {
             let base = accessor.offset() + k * stride;
@@ -226,4 +240,42 @@ pub fn read_indices(at: At, path: &str, accessor: &Accessor, buffers: &[Vec<u8>]
     }
     let floats = read_floats(at, path, accessor, buffers)?;
     Ok(floats.data.iter().map(|&v| v as u32).collect())
+}
+
+/// Reads every accessor no mesh primitive reads (animation and skin data, unused ones), as the
+/// validator does, and returns a warning for each that is broken (past its view, NaN or
+/// infinite floats): nothing piazza draws reads them, so they do not stop the load, but the
+/// file is broken. Accessors of an unknown type (a warning of the validator's) are skipped.
+pub fn check_unread(at: At, doc: &gltf::Document, buffers: &[Vec<u8>]) -> Vec<String> {
+    use gltf::json::validation::Checked;
+    let mut read = vec![false; doc.accessors().len()];
+    for mesh in doc.meshes() {
+        for prim in mesh.primitives() {
+            for a in prim.attributes().map(|(_, a)| a).chain(prim.indices()) {
+                read[a.index()] = true;
+            }
+        }
+    }
+    let json = doc.as_json();
+    let mut warnings = Vec::new();
+    for accessor in doc.accessors().filter(|a| !read[a.index()]) {
+        let j = &json.accessors[accessor.index()];
+        if matches!(j.type_, Checked::Invalid) || matches!(j.component_type, Checked::Invalid) {
+            continue;
+        }
+        let path = format!("accessors[{}]", accessor.index());
+        let warning = match read_floats(at, "", &accessor, buffers) {
+            Err(e) => format!("{}: {}", at.0.display(), e.detail()),
+            Ok(f) => match f.data.iter().position(|v| !v.is_finite()) {
+                Some(i) => at.warning(
+                    &path,
+                    format_args!("element {} is not a finite number", i / f.components.max(1)),
+                    "ACCESSOR_INVALID_FLOAT",
+                ),
+                None => continue,
+            },
+        };
+        warnings.push(format!("{warning}; nothing piazza draws reads it"));
+    }
+    warnings
 }

@@ -11,9 +11,9 @@ pub fn decode_data_uri(at: At, path: &str, uri: &str) -> Option<Result<Vec<u8>, 
     Some(match rest.split_once(',') {
         Some((meta, data)) if meta.ends_with(";base64") => base64::engine::general_purpose::STANDARD
             .decode(data.trim_end())
-            .map_err(|e| at.err(path, format!("bad base64 in data URI: {e}"))),
+            .map_err(|e| at.err(path, format!("bad base64 in data URI: {e}")).with_code("INVALID_URI")),
         Some((_, data)) => Ok(percent_decode(data).into_bytes()),
-        None => Err(at.err(path, "expected a data URI of the form data:<mime>;base64,<data>")),
+        None => Err(at.err(path, "expected a data URI of the form data:<mime>;base64,<data>").with_code("INVALID_URI")),
     })
 }
 
@@ -37,15 +37,21 @@ pub fn percent_decode(s: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
-/// The file a relative URI names, beside `gltf_file`. Absolute URIs with a scheme are refused.
+/// The file a relative URI names, beside `gltf_file`. Absolute URIs with a scheme are refused:
+/// piazza reads files beside the glTF, not the network.
 pub fn uri_file(at: At, path: &str, gltf_file: &Path, uri: &str) -> Result<PathBuf, GltfError> {
     if uri.contains("://") {
-        return Err(at.err(path, format!("expected a relative file URI or a data URI, found \"{uri}\"")));
+        return Err(at.err(
+            path,
+            format!("\"{uri}\" is an absolute URI; piazza reads no network, only files beside the glTF and data URIs"),
+        ));
     }
     Ok(gltf_file.parent().unwrap_or(Path::new("")).join(percent_decode(uri)))
 }
 
-/// Every buffer's bytes, in order, each checked to hold its declared `byteLength`.
+/// Every buffer's bytes, in order, each checked to hold its declared `byteLength`. A buffer with
+/// no `uri` other than a GLB's first has no bytes here (a placeholder an extension may fill): an
+/// empty buffer, so reading a view of it is an error naming the view.
 pub fn load_buffers(
     at: At,
     doc: &gltf::Document,
@@ -57,22 +63,28 @@ pub fn load_buffers(
     for buffer in doc.buffers() {
         let path = format!("buffers[{}]", buffer.index());
         let data = match buffer.source() {
-            gltf::buffer::Source::Bin => blob
-                .take()
-                .ok_or_else(|| at.err(&path, "refers to the GLB binary chunk, which this file does not have"))?,
+            gltf::buffer::Source::Bin => match blob.take().filter(|_| buffer.index() == 0) {
+                Some(bin) => bin,
+                None => {
+                    out.push(Vec::new());
+                    continue;
+                }
+            },
             gltf::buffer::Source::Uri(uri) => match decode_data_uri(at, &format!("{path}.uri"), uri) {
                 Some(decoded) => decoded?,
                 None => {
                     let file = uri_file(at, &format!("{path}.uri"), gltf_file, uri)?;
-                    std::fs::read(&file)
-                        .map_err(|e| at.err(format!("{path}.uri"), format!("cannot read {}: {e}", file.display())))?
+                    std::fs::read(&file).map_err(|e| {
+                        at.err(format!("{path}.uri"), format!("cannot read {}: {e}", file.display()))
+                            .with_code("IO_ERROR")
+                    })?
                 }
             },
         };
         if data.len() < buffer.length() {
-            return Err(
-                at.err(path, format!("byteLength is {} but only {} bytes are there", buffer.length(), data.len()))
-            );
+            return Err(at
+                .err(path, format!("byteLength is {} but only {} bytes are there", buffer.length(), data.len()))
+                .with_code("BUFFER_BYTE_LENGTH_MISMATCH"));
         }
         out.push(data);
     }

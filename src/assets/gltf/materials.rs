@@ -15,10 +15,28 @@ pub enum ImageSource {
     /// Embedded (a GLB buffer view or a data URI).
     Bytes(Arc<[u8]>),
     File(PathBuf),
+    /// No image piazza can read: why, and the validator's issue code where one maps. The
+    /// material gets a fallback texture and a warning.
+    Unreadable {
+        reason: String,
+        code: Option<&'static str>,
+    },
+}
+
+/// One of the file's images, for the check of images no material uses.
+#[derive(Clone, Debug)]
+pub struct GltfImage {
+    /// The image's file, or `file.gltf#images[i]`.
+    pub name: String,
+    /// `images[i]`.
+    pub json_path: String,
+    pub source: ImageSource,
 }
 
 #[derive(Clone, Debug)]
 pub struct GltfTexture {
+    /// Its `source`: an index into the model's images (`None`: it has none).
+    pub image_index: Option<usize>,
     /// `file.gltf#textures[i]` (or the image's file), for messages and debug names.
     pub name: String,
     /// The JSON path of the image, for messages.
@@ -143,44 +161,64 @@ fn sampler(s: &gltf::texture::Sampler) -> SamplerDesc {
     }
 }
 
-/// Every texture's image source and sampler. Embedded images are sliced out of their buffer
-/// view (checked); files are only named here and read when a material needs them.
+/// Every image's source and every texture's (image and sampler). Embedded images are sliced
+/// out of their buffer view (checked); files are only named here and read when a material
+/// needs them. An image piazza cannot read (a malformed data URI, a texture with no `source`
+/// because an extension it lacks names the image) is `Unreadable`, for a fallback and a warning.
 pub fn textures(
     at: At,
     doc: &gltf::Document,
     buffers: &[Vec<u8>],
     gltf_file: &Path,
-) -> Result<Vec<GltfTexture>, GltfError> {
-    let mut images: Vec<ImageSource> = Vec::new();
+) -> Result<(Vec<GltfImage>, Vec<GltfTexture>), GltfError> {
+    let mut images: Vec<GltfImage> = Vec::new();
     for image in doc.images() {
         let path = format!("images[{}]", image.index());
-        images.push(match image.source() {
-            gltf::image::Source::View { view, .. } => {
-                let bytes = super::accessor::view_bytes(at, &view, buffers)?;
-                ImageSource::Bytes(bytes.into())
-            }
-            gltf::image::Source::Uri { uri, .. } => match decode_data_uri(at, &format!("{path}.uri"), uri) {
-                Some(bytes) => ImageSource::Bytes(bytes?.into()),
-                None => ImageSource::File(uri_file(at, &format!("{path}.uri"), gltf_file, uri)?),
+        let embedded = format!("{}#{path}", gltf_file.display());
+        let (name, source) = match image.source() {
+            // A view past its buffer was refused before (BUFFER_VIEW_TOO_LONG): what fails here is
+            // a view of a buffer with no data (a placeholder), which leaves the image unreadable.
+            gltf::image::Source::View { view, .. } => match super::accessor::view_bytes(at, &view, buffers) {
+                Ok(bytes) => (embedded, ImageSource::Bytes(bytes.into())),
+                Err(e) => (embedded, ImageSource::Unreadable { reason: e.detail(), code: None }),
             },
-        });
+            gltf::image::Source::Uri { uri, .. } => match decode_data_uri(at, &format!("{path}.uri"), uri) {
+                Some(Ok(bytes)) => (embedded, ImageSource::Bytes(bytes.into())),
+                Some(Err(e)) => (embedded, ImageSource::Unreadable { reason: e.message, code: Some("INVALID_URI") }),
+                None => {
+                    let file = uri_file(at, &format!("{path}.uri"), gltf_file, uri)?;
+                    (file.display().to_string(), ImageSource::File(file))
+                }
+            },
+        };
+        images.push(GltfImage { name, json_path: path, source });
     }
-    Ok(doc
+    let textures = doc
         .textures()
         .map(|t| {
-            let image = t.source().index();
-            let name = match &images[image] {
-                ImageSource::File(f) => f.display().to_string(),
-                ImageSource::Bytes(_) => format!("{}#images[{image}]", gltf_file.display()),
+            let here = format!("textures[{}]", t.index());
+            let image = t.source().map(|i| i.index()).and_then(|i| images.get(i).map(|image| (i, image)));
+            let (name, json_path, source) = match image {
+                Some((i, image)) => (image.name.clone(), format!("{here}.source (images[{i}])"), image.source.clone()),
+                None => (
+                    format!("{}#{here}", gltf_file.display()),
+                    here,
+                    ImageSource::Unreadable {
+                        reason: "has no source: its image is only in an extension piazza does not support".into(),
+                        code: None,
+                    },
+                ),
             };
             GltfTexture {
+                image_index: image.map(|(i, _)| i),
                 name,
-                json_path: format!("textures[{}].source (images[{image}])", t.index()),
-                image: images[image].clone(),
+                json_path,
+                image: source,
                 sampler: sampler(&t.sampler()),
             }
         })
-        .collect())
+        .collect();
+    Ok((images, textures))
 }
 
 fn texture_ref(info: Option<gltf::texture::Info>) -> Option<TextureRef> {

@@ -50,6 +50,18 @@ fn finite(at: At, path: &str, f: &Floats) -> Result<(), GltfError> {
     }
 }
 
+/// The buffer with no data (no uri in a .gltf, or a GLB's placeholder beyond the first) that
+/// one of the primitive's accessors reads, if any: the file is valid (an extension may provide
+/// the data), but piazza has nothing to read.
+fn placeholder_buffer(prim: &gltf::Primitive, buffers: &[Vec<u8>]) -> Option<usize> {
+    let accessors = prim.attributes().map(|(_, a)| a).chain(prim.indices());
+    accessors.filter_map(|a| a.view()).find_map(|v| {
+        let b = v.buffer();
+        let empty = buffers.get(b.index()).is_some_and(Vec::is_empty);
+        (empty && v.length() > 0 && matches!(b.source(), gltf::buffer::Source::Bin)).then_some(b.index())
+    })
+}
+
 /// Reads one primitive's attribute, checking its element count and that it is finite.
 fn attribute(
     at: At,
@@ -90,6 +102,13 @@ pub fn mesh(
             warnings.push(format!("{}: {path}: has no POSITION; skipped", at.0.display()));
             continue;
         };
+        if let Some(b) = placeholder_buffer(&prim, buffers) {
+            warnings.push(format!(
+                "{}: {path}: reads buffers[{b}], which has no data (no uri, and not the GLB's BIN chunk); skipped",
+                at.0.display()
+            ));
+            continue;
+        }
         let pos_path = format!("{path}.attributes.POSITION");
         let positions = read_floats(at, &pos_path, &pos_accessor, buffers)?;
         if positions.components != 3 {

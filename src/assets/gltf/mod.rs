@@ -4,20 +4,24 @@
 //! and KHR_lights_punctual lights. No Vulkan, no scene types: `scene` turns the nodes into
 //! objects and the manager turns the rest into handles.
 //!
-//! Parsing is the `gltf` crate's (JSON, GLB chunks, index validation); reading accessors is
-//! ours (`accessor.rs`), so every byte range is checked and every error names its JSON path.
+//! The GLB container is read here (`glb.rs`), the JSON made lenient where the `gltf` crate's
+//! types are stricter than the spec (`lenient.rs`), then typed and index-checked by the crate;
+//! reading accessors is ours (`accessor.rs`), so every byte range is checked and every error
+//! names its JSON path and, where one maps, the Khronos validator's issue code.
 
 pub mod accessor;
 pub mod buffers;
 pub mod error;
 pub mod geometry;
+pub mod glb;
+pub mod lenient;
 pub mod materials;
 pub mod meshes;
 pub mod nodes;
 pub mod precheck;
 
 pub use error::GltfError;
-pub use materials::{AlphaMode, GltfMaterial, GltfTexture, ImageSource, TextureRef, UvTransform};
+pub use materials::{AlphaMode, GltfImage, GltfMaterial, GltfTexture, ImageSource, TextureRef, UvTransform};
 pub use meshes::GltfMesh;
 pub use nodes::{GltfCamera, GltfLight, GltfLightKind, GltfNode};
 
@@ -39,6 +43,8 @@ pub struct GltfModel {
     pub meshes: Vec<GltfMesh>,
     pub materials: Vec<GltfMaterial>,
     pub textures: Vec<GltfTexture>,
+    /// Every image, those no texture a material uses included (they are checked too).
+    pub images: Vec<GltfImage>,
     /// The scene's nodes, parents before their children.
     pub nodes: Vec<GltfNode>,
     /// Things worth a warning that did not stop the load (each once).
@@ -55,8 +61,8 @@ pub fn load_gltf(path: &Path) -> Result<GltfModel, GltfError> {
 /// URIs are resolved from.
 pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     let at = At(path);
-    let gltf::Gltf { document, blob } = parse_document(at, bytes)?;
     let mut warnings = Vec::new();
+    let (document, blob) = parse_document(at, bytes, &mut warnings)?;
     let unsupported: Vec<&str> = document.extensions_used().filter(|e| !SUPPORTED_EXTENSIONS.contains(e)).collect();
     if !unsupported.is_empty() {
         warnings.push(format!(
@@ -66,11 +72,8 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
             if unsupported.len() == 1 { "it" } else { "them" }
         ));
     }
-    if document.animations().next().is_some() || document.skins().next().is_some() {
-        warnings.push(format!("{}: animations and skins are not played; drawn in the rest pose", path.display()));
-    }
     let buffers = buffers::load_buffers(at, &document, blob, path)?;
-    let textures = materials::textures(at, &document, &buffers, path)?;
+    let (images, textures) = materials::textures(at, &document, &buffers, path)?;
     let materials: Vec<GltfMaterial> =
         document.materials().map(|m| materials::material(at, &m, &mut warnings)).collect();
     let normal_map_uv =
@@ -79,15 +82,37 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     for mesh in document.meshes() {
         meshes.push(meshes::mesh(at, &mesh, &buffers, &normal_map_uv, &mut warnings)?);
     }
+    warnings.extend(accessor::check_unread(at, &document, &buffers));
     let nodes = nodes::scene_nodes(at, &document, &mut warnings)?;
-    Ok(GltfModel { meshes, materials, textures, nodes, warnings })
+    Ok(GltfModel { meshes, materials, textures, images, nodes, warnings })
 }
 
-/// The document, with `extensionsRequired` checked against what piazza supports (the crate's
-/// own list lacks KHR_mesh_quantization, so its check is done here and skipped there).
-fn parse_document(at: At, bytes: &[u8]) -> Result<gltf::Gltf, GltfError> {
-    let raw = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| crate_error(at, e))?;
-    let mut json = raw.document.into_json();
+/// The document and the GLB's BIN chunk. The JSON goes through piazza's lenient pass
+/// (`lenient.rs`) before the crate's typed deserialisation, and the crate's validation through
+/// `tolerated` (faults piazza handles itself where it reads the object); `extensionsRequired`
+/// is checked against what piazza supports (the crate's own list lacks KHR_mesh_quantization,
+/// so its check is done here and skipped there).
+fn parse_document(
+    at: At,
+    bytes: &[u8],
+    warnings: &mut Vec<String>,
+) -> Result<(gltf::Document, Option<Vec<u8>>), GltfError> {
+    let (json_bytes, bin) = if glb::is_glb(bytes) {
+        let g = glb::split(at, bytes, warnings)?;
+        (g.json, g.bin.map(<[u8]>::to_vec))
+    } else {
+        (bytes, None)
+    };
+    let mut value: serde_json::Value = serde_json::from_slice(json_bytes)
+        .map_err(|e| at.err("", format!("not JSON: {e}")).with_code("INVALID_JSON"))?;
+    let dropped = lenient::normalise(&mut value);
+    if dropped.animations + dropped.skins > 0 {
+        warnings.push(format!("{}: animations and skins are not played; drawn in the rest pose", at.0.display()));
+    }
+    let mut json: gltf::json::Root = serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        at.err(if path == "." { String::new() } else { path }, e.into_inner().to_string())
+    })?;
     for (i, ext) in json.extensions_required.iter().enumerate() {
         if !SUPPORTED_EXTENSIONS.contains(&ext.as_str()) {
             return Err(at.err(
@@ -101,21 +126,57 @@ fn parse_document(at: At, bytes: &[u8]) -> Result<gltf::Gltf, GltfError> {
     }
     json.extensions_required.clear();
     precheck::precheck(at, &json)?;
-    let document = gltf::Document::from_json(json).map_err(|e| crate_error(at, e))?;
-    Ok(gltf::Gltf { document, blob: raw.blob })
+    validate(at, &json)?;
+    precheck::data_layout(at, &json, glb::is_glb(bytes), bin.as_deref(), warnings)?;
+    Ok((gltf::Document::from_json_without_validation(json), bin))
 }
 
-fn crate_error(at: At, e: gltf::Error) -> GltfError {
-    match e {
-        gltf::Error::Validation(errors) => match errors.first() {
-            Some((path, first)) => {
-                let more = if errors.len() > 1 { format!(" (and {} more)", errors.len() - 1) } else { String::new() };
-                at.err(path.to_string(), format!("{first}{more}"))
-            }
-            None => at.err("", "invalid glTF"),
-        },
-        gltf::Error::Deserialize(e) => at.err("", format!("line {}, column {}: {e}", e.line(), e.column())),
-        gltf::Error::Binary(e) => at.err("", format!("not a valid GLB: {e}")),
-        other => at.err("", other.to_string()),
+/// A fault of the crate's validation that piazza handles where it reads the object, so a valid
+/// file that has it loads: an accessor without a bufferView is zeros (spec 3.6.2.3; sparse
+/// accessors build on them); a primitive without POSITION is skipped with a warning (the spec
+/// allows it: an extension may provide the positions); an unknown accessor or light `type` (the validator's
+/// VALUE_NOT_IN_LIST, a warning) is refused by the mesh that reads the accessor, and the light
+/// is left out with a warning.
+fn tolerated(path: &str, error: &gltf::json::validation::Error) -> bool {
+    use gltf::json::validation::Error;
+    let accessor = path.starts_with("accessors[") && path.matches('.').count() == 1;
+    let light = path.starts_with("extensions.") && path.contains(".lights[") && path.ends_with("].type");
+    match error {
+        Error::Missing => {
+            (accessor && path.ends_with(".bufferView"))
+                || (path.starts_with("meshes[") && path.ends_with(".attributes[\"POSITION\"]"))
+        }
+        Error::Invalid => (accessor && (path.ends_with(".type") || path.ends_with(".componentType"))) || light,
+        _ => false,
     }
+}
+
+/// The crate's validation (indices in range, required properties, enums), less what piazza
+/// tolerates; the crate's accessors `unwrap` on what it would have refused, so nothing else
+/// may pass.
+fn validate(at: At, json: &gltf::json::Root) -> Result<(), GltfError> {
+    use gltf::json::validation::Validate;
+    let mut errors = Vec::new();
+    json.validate(json, gltf::json::Path::new, &mut |path, error| {
+        let path = path().to_string();
+        if !tolerated(&path, &error) {
+            errors.push((path, error));
+        }
+    });
+    crate_error_list(at, errors)
+}
+
+/// The first of the crate's validation errors (and how many more), with the validator's code
+/// for its kind.
+fn crate_error_list(at: At, errors: Vec<(String, gltf::json::validation::Error)>) -> Result<(), GltfError> {
+    use gltf::json::validation::Error;
+    let Some((path, first)) = errors.first() else { return Ok(()) };
+    let more = if errors.len() > 1 { format!(" (and {} more)", errors.len() - 1) } else { String::new() };
+    let err = at.err(path.clone(), format!("{first}{more}"));
+    Err(match first {
+        Error::IndexOutOfBounds => err.with_code("UNRESOLVED_REFERENCE"),
+        Error::Missing => err.with_code("UNDEFINED_PROPERTY"),
+        Error::Invalid => err.with_code("VALUE_NOT_IN_LIST"),
+        _ => err,
+    })
 }

@@ -94,6 +94,26 @@ fn light(l: gltf::khr_lights_punctual::Light) -> GltfLight {
     GltfLight { kind, color: Vec3::from(l.color()), intensity: l.intensity() }
 }
 
+/// The light, unless its `type` is not one KHR_lights_punctual defines (the validator's
+/// VALUE_NOT_IN_LIST, a warning: a later version's light); then a warning and no light.
+fn known_light(
+    at: At,
+    doc: &gltf::Document,
+    l: gltf::khr_lights_punctual::Light,
+    warnings: &mut Vec<String>,
+) -> Option<GltfLight> {
+    let json = doc.as_json().extensions.as_ref()?.khr_lights_punctual.as_ref()?.lights.get(l.index())?;
+    if matches!(json.type_, gltf::json::validation::Checked::Invalid) {
+        let path = format!("extensions.KHR_lights_punctual.lights[{}].type", l.index());
+        let warning = at.warning(&path, "is not a light type piazza knows; the light is left out", "VALUE_NOT_IN_LIST");
+        if !warnings.contains(&warning) {
+            warnings.push(warning);
+        }
+        return None;
+    }
+    Some(light(l))
+}
+
 /// The nodes of the default scene (else `scenes[0]`; with no scenes at all, every node no other
 /// node lists as a child), depth first. A node reached twice (a cycle, or two parents) is an
 /// error: glTF node trees are disjoint.
@@ -135,7 +155,7 @@ pub fn scene_nodes(at: At, doc: &gltf::Document, warnings: &mut Vec<String>) -> 
             scale,
             mesh: node.mesh().map(|m| m.index()),
             camera: node.camera().map(camera),
-            light: node.light().map(light),
+            light: node.light().and_then(|l| known_light(at, doc, l, warnings)),
         });
         let children: Vec<gltf::Node> = node.children().collect();
         stack.extend(children.into_iter().rev().map(|c| (c, Some(me))));

@@ -1,6 +1,8 @@
-//! Checks on the raw JSON that gltf 1.4.1's validation leaves to `unwrap`s in its accessors
-//! (found by fuzzing: each would panic on a file that parses), done before the document is
-//! built so each is an error naming its JSON path instead.
+//! Checks on the raw JSON before the document is built: what gltf 1.4.1's validation leaves to
+//! `unwrap`s in its accessors (found by fuzzing: each would panic on a file that parses), and
+//! the data layout rules of the Khronos validator whose breach changes what piazza would read
+//! (a view past its buffer, a stride out of range), each an error naming its JSON path and the
+//! validator's code.
 
 use super::error::{At, GltfError};
 use gltf::json::validation::Checked;
@@ -16,6 +18,29 @@ pub fn precheck(at: At, json: &gltf::json::Root) -> Result<(), GltfError> {
                     format!("meshes[{m}].primitives[{p}].attributes.POSITION"),
                     format!("names accessors[{}], but there are {}", index.value(), json.accessors.len()),
                 ));
+            }
+        }
+    }
+    // The accessors a mesh reads go through Accessor::data_type and ::dimensions, which unwrap;
+    // an unknown type elsewhere (the validator's VALUE_NOT_IN_LIST, a warning) is tolerated.
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let path = format!("meshes[{m}].primitives[{p}]");
+            let attributes = prim.attributes.iter().map(|(semantic, i)| {
+                let name = match semantic {
+                    Checked::Valid(s) => s.to_string(),
+                    Checked::Invalid => "?".to_string(),
+                };
+                (format!("{path}.attributes.{name}"), i.value())
+            });
+            let indices = prim.indices.iter().map(|i| (format!("{path}.indices"), i.value()));
+            for (here, i) in attributes.chain(indices) {
+                let Some(a) = json.accessors.get(i) else { continue }; // validation reports it
+                if matches!(a.type_, Checked::Invalid) || matches!(a.component_type, Checked::Invalid) {
+                    return Err(at
+                        .err(here, format!("accessors[{i}] has an unknown type or componentType"))
+                        .with_code("VALUE_NOT_IN_LIST"));
+                }
             }
         }
     }
@@ -47,6 +72,84 @@ pub fn precheck(at: At, json: &gltf::json::Root) -> Result<(), GltfError> {
                     at.err(format!("extensions.KHR_lights_punctual.lights[{i}]"), "a spot light needs \"spot\"")
                 );
             }
+        }
+    }
+    Ok(())
+}
+
+/// The validator's buffer and view layout rules whose breach changes what piazza
+/// would read, over every object (not only those a mesh reads, as the validator does: a file
+/// that breaks them is broken). `glb` is whether the file is a GLB, and `bin` its BIN chunk.
+pub fn data_layout(
+    at: At,
+    json: &gltf::json::Root,
+    glb: bool,
+    bin: Option<&[u8]>,
+    warnings: &mut Vec<String>,
+) -> Result<(), GltfError> {
+    for (i, buffer) in json.buffers.iter().enumerate() {
+        if buffer.uri.is_some() || i != 0 || !glb {
+            continue;
+        }
+        let length = buffer.byte_length.0;
+        match bin {
+            None => {
+                return Err(at
+                    .err(format!("buffers[{i}]"), "has no uri and the GLB has no BIN chunk to hold it")
+                    .with_code("BUFFER_MISSING_GLB_DATA"))
+            }
+            Some(bin) if (bin.len() as u64) < length => {
+                return Err(at
+                    .err(
+                        format!("buffers[{i}].byteLength"),
+                        format!("is {length}, the GLB's BIN chunk {} bytes", bin.len()),
+                    )
+                    .with_code("BUFFER_GLB_CHUNK_TOO_SMALL"))
+            }
+            Some(bin) if bin.len() as u64 > length + 3 => warnings.push(at.warning(
+                &format!("buffers[{i}].byteLength"),
+                format_args!("is {length}, the GLB's BIN chunk {} bytes; the rest is not read", bin.len()),
+                "BUFFER_GLB_CHUNK_TOO_BIG",
+            )),
+            Some(_) => {}
+        }
+    }
+    for (i, view) in json.buffer_views.iter().enumerate() {
+        let path = format!("bufferViews[{i}]");
+        let Some(buffer) = json.buffers.get(view.buffer.value()) else { continue }; // validation reports it
+        let (offset, length) = (view.byte_offset.map_or(0, |o| o.0), view.byte_length.0);
+        if offset.checked_add(length).is_none_or(|end| end > buffer.byte_length.0) {
+            return Err(at
+                .err(
+                    path,
+                    format!(
+                        "bytes {offset}..{} lie past the end of buffers[{}] ({} bytes)",
+                        offset.saturating_add(length),
+                        view.buffer.value(),
+                        buffer.byte_length.0
+                    ),
+                )
+                .with_code("BUFFER_VIEW_TOO_LONG"));
+        }
+        let Some(stride) = view.byte_stride.map(|s| s.0 as u64) else { continue };
+        let stride_err = |message: String, code| Err(at.err(format!("{path}.byteStride"), message).with_code(code));
+        if !(4..=252).contains(&stride) {
+            return stride_err(format!("{stride} is outside 4..=252"), "VALUE_NOT_IN_RANGE");
+        }
+        if stride % 4 != 0 {
+            return stride_err(format!("{stride} is not a multiple of 4"), "VALUE_MULTIPLE_OF");
+        }
+        if stride > length {
+            return stride_err(
+                format!("{stride} is more than the view's {length} bytes"),
+                "BUFFER_VIEW_TOO_BIG_BYTE_STRIDE",
+            );
+        }
+        if view.target == Some(Checked::Valid(gltf::json::buffer::Target::ElementArrayBuffer)) {
+            return stride_err(
+                "is set on a view of indices (target 34963), whose elements are packed".into(),
+                "BUFFER_VIEW_INVALID_BYTE_STRIDE",
+            );
         }
     }
     Ok(())
