@@ -479,6 +479,9 @@ fn malformed_files_are_errors_naming_the_json_path() {
 
     let mut f = good.clone();
     f["nodes"] = json!([{ "mesh": 0, "children": [0] }]);
+    expect_error(&f, &["nodes[0]", "its own ancestor", "(NODE_LOOP)"]);
+    let mut f = good.clone();
+    f["scenes"] = json!([{ "nodes": [0, 0] }]);
     expect_error(&f, &["nodes[0]", "reached twice"]);
 
     let e = parse_gltf(b"{ not json", Path::new("test.gltf")).unwrap_err().to_string();

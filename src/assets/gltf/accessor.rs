@@ -264,7 +264,9 @@ pub fn check_unread(at: At, doc: &gltf::Document, buffers: &[Vec<u8>]) -> Vec<St
             continue;
         }
         let path = format!("accessors[{}]", accessor.index());
+        let no_data = accessor.view().is_some_and(|v| buffers.get(v.buffer().index()).is_some_and(Vec::is_empty));
         let warning = match read_floats(at, "", &accessor, buffers) {
+            Err(_) if no_data => continue, // a placeholder buffer: nothing to check
             Err(e) => format!("{}: {}", at.0.display(), e.detail()),
             Ok(f) => match f.data.iter().position(|v| !v.is_finite()) {
                 Some(i) => at.warning(

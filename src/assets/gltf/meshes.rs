@@ -140,7 +140,17 @@ pub fn mesh(
         let tangents = attribute(at, &prim, &path, Semantic::Tangents, count, buffers)?;
         let uv0 = attribute(at, &prim, &path, Semantic::TexCoords(0), count, buffers)?;
         let uv1 = attribute(at, &prim, &path, Semantic::TexCoords(1), count, buffers)?;
-        let colors = attribute(at, &prim, &path, Semantic::Colors(0), count, buffers)?;
+        let mut colors = attribute(at, &prim, &path, Semantic::Colors(0), count, buffers)?;
+        if let Some(c) = colors.as_mut() {
+            if let Some(i) = c.data.iter().position(|v| !(0.0..=1.0).contains(v)) {
+                warnings.push(at.warning(
+                    &format!("{path}.attributes.COLOR_0"),
+                    format_args!("element {} is outside 0..1; clamped", i / c.components.max(1)),
+                    "ACCESSOR_NON_CLAMPED",
+                ));
+                c.data.iter_mut().for_each(|v| *v = v.clamp(0.0, 1.0));
+            }
+        }
         let mut local: Vec<Vertex> = (0..count)
             .map(|i| {
                 let mut v = Vertex { position: positions.get(i), ..Vertex::default() };

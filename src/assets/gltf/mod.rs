@@ -11,6 +11,7 @@
 
 pub mod accessor;
 pub mod buffers;
+pub mod checks;
 pub mod error;
 pub mod geometry;
 pub mod glb;
@@ -125,9 +126,12 @@ fn parse_document(
         }
     }
     json.extensions_required.clear();
+    checks::refusals(at, &json)?;
     precheck::precheck(at, &json)?;
     validate(at, &json)?;
+    checks::warnings(at, &json, warnings);
     precheck::data_layout(at, &json, glb::is_glb(bytes), bin.as_deref(), warnings)?;
+    precheck::accessor_layout(at, &json, warnings)?;
     Ok((gltf::Document::from_json_without_validation(json), bin))
 }
 

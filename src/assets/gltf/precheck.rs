@@ -154,3 +154,112 @@ pub fn data_layout(
     }
     Ok(())
 }
+
+/// Size in bytes of one component, for an accessor whose componentType is known.
+fn component_size(a: &gltf::json::Accessor) -> Option<u64> {
+    use gltf::json::accessor::ComponentType as C;
+    match &a.component_type {
+        Checked::Valid(gltf::json::accessor::GenericComponentType(c)) => Some(match c {
+            C::I8 | C::U8 => 1,
+            C::I16 | C::U16 => 2,
+            C::U32 | C::F32 => 4,
+        }),
+        Checked::Invalid => None,
+    }
+}
+
+/// The JSON path an error about accessor `i` is named by: the first mesh attribute or index
+/// reference to it (what a user is looking at), else the accessor alone.
+fn accessor_user(json: &gltf::json::Root, i: usize) -> String {
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            for (semantic, a) in &prim.attributes {
+                if let (Checked::Valid(s), true) = (semantic, a.value() == i) {
+                    return format!("meshes[{m}].primitives[{p}].attributes.{} (accessors[{i}])", s.to_string());
+                }
+            }
+            if prim.indices.is_some_and(|a| a.value() == i) {
+                return format!("meshes[{m}].primitives[{p}].indices (accessors[{i}])");
+            }
+        }
+    }
+    format!("accessors[{i}]")
+}
+
+/// The validator's accessor layout rules, from the JSON alone (they hold whether or not the
+/// buffer's bytes are at hand): elements inside their view, a stride no smaller than an element,
+/// a sparse count within the count, and packed indices are refusals; offsets that are not a
+/// multiple of the component size are read as written, with a warning.
+pub fn accessor_layout(at: At, json: &gltf::json::Root, warnings: &mut Vec<String>) -> Result<(), GltfError> {
+    let is_indices: Vec<bool> = (0..json.accessors.len())
+        .map(|i| json.meshes.iter().flat_map(|m| &m.primitives).any(|p| p.indices.is_some_and(|a| a.value() == i)))
+        .collect();
+    for (i, a) in json.accessors.iter().enumerate() {
+        let (Some(size), Checked::Valid(ty)) = (component_size(a), &a.type_) else { continue };
+        let count = a.count.0;
+        if let Some(sparse) = &a.sparse {
+            if sparse.count.0 > count {
+                return Err(at
+                    .err(
+                        format!("accessors[{i}].sparse.count"),
+                        format!("is {}, above the accessor's count {count}", sparse.count.0),
+                    )
+                    .with_code("ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE"));
+            }
+        }
+        let Some(view) = a.buffer_view.and_then(|v| json.buffer_views.get(v.value()).map(|view| (v.value(), view)))
+        else {
+            continue;
+        };
+        let (v, view) = view;
+        // Matrix columns start on 4-byte boundaries (spec 3.6.2.4), which pads 1- and 2-byte ones.
+        let (columns, rows) = match ty {
+            gltf::json::accessor::Type::Mat2 => (2, 2),
+            gltf::json::accessor::Type::Mat3 => (3, 3),
+            gltf::json::accessor::Type::Mat4 => (4, 4),
+            other => (1, other.multiplicity() as u64),
+        };
+        let column = if columns > 1 { (rows * size).next_multiple_of(4) } else { rows * size };
+        let elem = column * (columns - 1) + rows * size;
+        let offset = a.byte_offset.map_or(0, |o| o.0);
+        let here = || accessor_user(json, i);
+        if is_indices[i] && view.byte_stride.is_some() {
+            return Err(at
+                .err(
+                    here(),
+                    format!("reads indices through bufferViews[{v}], which has a byteStride (indices are packed)"),
+                )
+                .with_code("MESH_PRIMITIVE_INDICES_ACCESSOR_WITH_BYTESTRIDE"));
+        }
+        let stride = view.byte_stride.map_or(column * columns, |s| s.0 as u64);
+        if stride < elem {
+            return Err(at
+                .err(
+                    here(),
+                    format!("byteStride {stride} of bufferViews[{v}] is smaller than one element ({elem} bytes)"),
+                )
+                .with_code("ACCESSOR_SMALL_BYTESTRIDE"));
+        }
+        let end = (count > 0).then(|| stride.checked_mul(count - 1)?.checked_add(offset)?.checked_add(elem)).flatten();
+        if count > 0 && end.is_none_or(|end| end > view.byte_length.0) {
+            return Err(at
+                .err(
+                    here(),
+                    format!(
+                        "{count} elements of {elem} bytes from byte {offset} lie past the end of bufferViews[{v}] ({} bytes)",
+                        view.byte_length.0
+                    ),
+                )
+                .with_code("ACCESSOR_TOO_LONG"));
+        }
+        let view_offset = view.byte_offset.map_or(0, |o| o.0);
+        if offset % size != 0 || (view_offset + offset) % size != 0 {
+            warnings.push(at.warning(
+                &format!("accessors[{i}].byteOffset"),
+                format_args!("{offset} (+ the view's {view_offset}) is not a multiple of the component size {size}; read as written"),
+                if offset % size != 0 { "ACCESSOR_OFFSET_ALIGNMENT" } else { "ACCESSOR_TOTAL_OFFSET_ALIGNMENT" },
+            ));
+        }
+    }
+    Ok(())
+}
