@@ -30,6 +30,7 @@ fn image_code(e: &TextureError) -> &'static str {
     match e {
         TextureError::Io(_) => "IO_ERROR",
         TextureError::Decode(image::ImageError::Unsupported(_)) => "IMAGE_UNRECOGNIZED_FORMAT",
+        TextureError::Decode(d) if d.to_string().contains("end of file") => "IMAGE_UNEXPECTED_EOS",
         _ => "IMAGE_DATA_INVALID",
     }
 }

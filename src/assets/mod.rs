@@ -7,6 +7,7 @@ pub mod font;
 pub mod gen;
 pub mod gltf;
 pub mod gltf_assets;
+pub mod gltf_conformance;
 pub mod handle;
 pub mod manager;
 pub mod material;

@@ -112,7 +112,19 @@ fn parse_document(
     }
     let mut json: gltf::json::Root = serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
-        at.err(if path == "." { String::new() } else { path }, e.into_inner().to_string())
+        let message = e.into_inner().to_string();
+        let code = if message.starts_with("missing field") {
+            Some("UNDEFINED_PROPERTY")
+        } else if message.starts_with("invalid type") {
+            Some("TYPE_MISMATCH")
+        } else {
+            None
+        };
+        let err = at.err(if path == "." { "top level".to_string() } else { path }, message);
+        match code {
+            Some(c) => err.with_code(c),
+            None => err,
+        }
     })?;
     for (i, ext) in json.extensions_required.iter().enumerate() {
         if !SUPPORTED_EXTENSIONS.contains(&ext.as_str()) {
