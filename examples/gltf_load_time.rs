@@ -25,6 +25,7 @@ fn main() {
         let bytes = match &tex.image {
             piazza::assets::gltf::ImageSource::Bytes(b) => b.to_vec(),
             piazza::assets::gltf::ImageSource::File(f) => std::fs::read(f).unwrap_or_default(),
+            piazza::assets::gltf::ImageSource::Unreadable { .. } => continue,
         };
         let d = Instant::now();
         let Ok((w, h, px, _)) = piazza::assets::texture::decode_rgba8(&bytes, std::path::Path::new(&tex.name)) else {

@@ -114,7 +114,7 @@ pub fn warnings(at: At, json: &Root, warnings: &mut Vec<String>) {
     }
     for (i, m) in json.materials.iter().enumerate() {
         let strength = m.extensions.as_ref().and_then(|e| e.emissive_strength.as_ref()).map(|s| s.emissive_strength.0);
-        if let Some(s) = strength.filter(|s| !(*s >= 0.0)) {
+        if let Some(s) = strength.filter(|s| *s < 0.0 || s.is_nan()) {
             warnings.push(at.warning(
                 &format!("materials[{i}].extensions.KHR_materials_emissive_strength.emissiveStrength"),
                 format_args!("is {s}, below 0; no emission"),
