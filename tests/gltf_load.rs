@@ -479,10 +479,14 @@ fn malformed_files_are_errors_naming_the_json_path() {
 
     let mut f = good.clone();
     f["nodes"] = json!([{ "mesh": 0, "children": [0] }]);
+    expect_error(&f, &["nodes[0]", "its own ancestor", "(NODE_LOOP)"]);
+    let mut f = good.clone();
+    f["scenes"] = json!([{ "nodes": [0, 0] }]);
     expect_error(&f, &["nodes[0]", "reached twice"]);
 
     let e = parse_gltf(b"{ not json", Path::new("test.gltf")).unwrap_err().to_string();
-    assert!(e.starts_with("test.gltf: line 1, column"), "{e}");
+    assert!(e.starts_with("test.gltf: not JSON: ") && e.contains("at line 1 column"), "{e}");
+    assert!(e.ends_with("(INVALID_JSON)"), "{e}");
     let e = piazza::assets::gltf::load_gltf(Path::new("/nonexistent/x.glb")).unwrap_err().to_string();
     assert!(e.starts_with("/nonexistent/x.glb: cannot read"), "{e}");
 }
