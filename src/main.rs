@@ -56,6 +56,9 @@ enum Command {
     Check { scene: Option<PathBuf> },
     /// List the Vulkan devices.
     Devices,
+    /// Print the frame's render graph for a scene: its passes, what each reads and writes, and
+    /// the resources (text; `--json`, or `--dot` for Graphviz).
+    Graph(GraphArgs),
     /// Score a render against a golden: the Render-Fidelity metric (dB) and FLIP's mean.
     Compare(CompareArgs),
 }
@@ -322,6 +325,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Profile(args)) => profile(args, &global),
         Some(Command::Check { scene }) => check(&scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE))),
         Some(Command::Devices) => devices(&global),
+        Some(Command::Graph(args)) => graph(&args, &global),
         Some(Command::Compare(args)) => compare(&args),
     }
 }
@@ -427,6 +431,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         memory: false,
         scenario: scenario.clone(),
         panel: false,
+        describe_graph: false,
     })?;
     let rendered = piazza::compare::RgbaImage::new(result.image.width, result.image.height, result.image.to_srgb8())
         .context("reading back the output image")?;
@@ -456,6 +461,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         memory: args.memory,
         scenario: None,
         panel: args.panel,
+        describe_graph: false,
     })
     .context("profiling")?;
     let run = RunInfo {
@@ -510,6 +516,83 @@ fn validation_exit(result: &HeadlessRender) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+#[derive(Args)]
+struct GraphArgs {
+    /// Scene or model file (default: the demo).
+    scene: Option<PathBuf>,
+    /// The frame's size (the transients' sizes follow it).
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    size: (u32, u32),
+    /// `{"passes": [{"name", "queue", "reads", "writes"}], "imported": [...], "resources": [...]}`.
+    #[arg(long, conflicts_with = "dot")]
+    json: bool,
+    /// A Graphviz digraph (`piazza graph --dot | dot -Tsvg > frame.svg`).
+    #[arg(long)]
+    dot: bool,
+    #[command(flatten)]
+    renderer: RendererArgs,
+    #[command(flatten)]
+    looks: LookArgs,
+}
+
+/// Renders two frames of the scene and prints the second's graph: a steady frame's (the first
+/// also fills new buffers and uploads what the scene starts with).
+fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
+    let scene = args.scene.clone().unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
+    let result = render_headless(&HeadlessDesc {
+        scene,
+        size: args.size,
+        time: 0.0,
+        camera: None,
+        validation: global.validation,
+        gpu: global.gpu.clone(),
+        warmup_frames: 1,
+        frames: 1,
+        culling: args.renderer.culling_mode(),
+        occlusion: args.renderer.occlusion(),
+        light_culling: true,
+        anisotropic_filter: args.renderer.anisotropy,
+        overrides: args.looks.overrides()?,
+        memory: false,
+        scenario: None,
+        panel: false,
+        describe_graph: true,
+    })?;
+    let view = result.graph.as_ref().context("the frame recorded no graph")?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&view.to_json())?);
+    } else if args.dot {
+        print!("{}", view.to_dot());
+    } else {
+        print!("{}", view.to_text());
+        if let Some(report) = result.reports.last() {
+            let g = &report.graph;
+            let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+            println!(
+                "{} passes ({} culled), {} resources, {} barriers; transients {:.1} MiB, {:.1} MiB if aliased",
+                g.passes,
+                g.culled,
+                g.resources,
+                g.barriers,
+                mib(g.transient_bytes),
+                mib(g.aliased_bytes)
+            );
+        }
+    }
+    // stdout holds the graph alone (JSON or DOT a tool reads); the validation line goes beside.
+    Ok(match &result.validation {
+        Some(counts) => {
+            eprintln!("validation: {} errors, {} warnings", counts.errors(), counts.warnings());
+            if counts.errors() > 0 {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+        None => ExitCode::SUCCESS,
+    })
 }
 
 fn check(scene: &Path) -> anyhow::Result<ExitCode> {

@@ -41,6 +41,7 @@ fn desc(scene: &Path) -> HeadlessDesc {
         memory: false,
         scenario: None,
         panel: false,
+        describe_graph: false,
     }
 }
 

@@ -357,6 +357,7 @@ fn profile_panel_draws_the_panel_at_the_right_over_the_profiled_frames() {
             memory: false,
             scenario: None,
             panel,
+            describe_graph: false,
         };
         let result = render_headless(&desc).unwrap();
         let errors = result.validation.as_ref().map(|c| c.errors());

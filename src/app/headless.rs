@@ -44,6 +44,8 @@ pub struct HeadlessDesc {
     pub scenario: Option<crate::scene::scenario::Scenario>,
     /// Draw the workbench panel over every frame, as the viewer does on F1 (`profile --panel`).
     pub panel: bool,
+    /// Keep the last frame's graph (`piazza graph`).
+    pub describe_graph: bool,
 }
 
 pub struct HeadlessRender {
@@ -72,6 +74,8 @@ pub struct HeadlessRender {
     /// With `panel`: the CPU milliseconds of each kept frame's panel (egui's layout and
     /// tessellation), in order; empty without.
     pub panel_cpu_ms: Vec<f64>,
+    /// With `describe_graph`: the last frame's graph.
+    pub graph: Option<crate::render::graph::GraphView>,
 }
 
 /// Loads `path` with every file it names (CPU only), printing the scene's warnings, with the
@@ -107,6 +111,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     let anisotropic_filter;
     let mut memory_samples = Vec::with_capacity(if desc.memory { desc.warmup_frames + desc.frames + 2 } else { 0 });
     let mut panel_cpu_ms = Vec::with_capacity(if desc.panel { desc.frames } else { 0 });
+    let graph;
     let (image, warmup_reports, reports, one_off_reports) = {
         let mut renderer_desc = RendererDesc::headless(desc.size.0, desc.size.1);
         renderer_desc.pipeline_cache = crate::vk::pipeline_cache::default_cache_path();
@@ -117,6 +122,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         anisotropic_filter = renderer.anisotropic_filter();
         renderer.set_light_culling(desc.light_culling);
         renderer.set_occlusion(desc.occlusion);
+        renderer.describe_graph(desc.describe_graph);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
         let mut frame = gpu.frame(&scene, &assets);
         if let Some(scenario) = &desc.scenario {
@@ -149,6 +155,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
             }
             sample(n);
         }
+        graph = renderer.graph_view().cloned();
         (renderer.read_target("output")?, warmup, reports, renderer.ibl().one_off_reports().to_vec())
     };
     drop(ctx);
@@ -165,6 +172,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         validation,
         memory: memory_samples,
         panel_cpu_ms,
+        graph,
     })
 }
 

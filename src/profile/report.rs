@@ -101,6 +101,23 @@ pub struct Warmup {
     pub gpu_ratio: f64,
 }
 
+/// The frame graph of the last measured frame, and its CPU cost over the measured frames.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct GraphReport {
+    pub passes: usize,
+    /// Passes culled (nothing read what they write).
+    pub culled: usize,
+    pub resources: usize,
+    pub barriers: usize,
+    /// The transients' memory, each alone, and in the aliasing plan (not yet applied).
+    pub transient_bytes: u64,
+    pub aliased_bytes: u64,
+    /// Declaring the passes (with what they make for the frame), and checking, culling and
+    /// planning the graph; the passes' own recording is not counted.
+    pub declare_ms: Stat,
+    pub plan_ms: Stat,
+}
+
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct ValidationSummary {
     pub errors: u32,
@@ -133,6 +150,7 @@ pub struct ProfileReport {
     pub cpu: Ordered,
     /// From the last measured frame (a static scene draws the same every frame).
     pub counters: Counters,
+    pub graph: GraphReport,
     pub warmup: Warmup,
     pub load_ms: f64,
     pub setup_ms: f64,
@@ -155,6 +173,22 @@ pub const PANEL_PASS: &str = "panel";
 /// GPU milliseconds of a frame: its top-level spans, which follow each other.
 pub fn gpu_frame_ms(frame: &FrameReport) -> f64 {
     frame.passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum()
+}
+
+fn graph_report(measured: &[FrameReport]) -> GraphReport {
+    let Some(last) = measured.last().map(|f| f.graph) else { return GraphReport::default() };
+    let declare: Vec<f64> = measured.iter().map(|f| f.graph.declare_ms).collect();
+    let plan: Vec<f64> = measured.iter().map(|f| f.graph.plan_ms).collect();
+    GraphReport {
+        passes: last.passes,
+        culled: last.culled,
+        resources: last.resources,
+        barriers: last.barriers,
+        transient_bytes: last.transient_bytes,
+        aliased_bytes: last.aliased_bytes,
+        declare_ms: stat(&declare),
+        plan_ms: stat(&plan),
+    }
 }
 
 fn wall_ms(frame: &FrameReport) -> Option<f64> {
@@ -238,6 +272,7 @@ impl ProfileReport {
             frame_max_ms: frame.max_ms,
             cpu: Ordered(cpu),
             counters,
+            graph: graph_report(measured),
             warmup,
             load_ms: run.load_ms,
             setup_ms: run.setup_ms,

@@ -93,6 +93,21 @@ pub fn profile_table(report: &ProfileReport) -> String {
     if let Some(cull) = &report.gpu_cull {
         let _ = writeln!(out, "{}", cull.summary());
     }
+    let g = &report.graph;
+    let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+    let _ = writeln!(
+        out,
+        "graph: {} passes ({} culled), {} resources, {} barriers; transients {:.1} MiB, {:.1} MiB if aliased; \
+         declared in {:.3} ms, planned in {:.3} ms (CPU medians)",
+        g.passes,
+        g.culled,
+        g.resources,
+        g.barriers,
+        mib(g.transient_bytes),
+        mib(g.aliased_bytes),
+        g.declare_ms.median_ms,
+        g.plan_ms.median_ms
+    );
     let wu = &report.warmup;
     if wu.frames > 0 {
         let _ = writeln!(

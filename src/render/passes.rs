@@ -11,7 +11,7 @@ use super::frame_refs::FrameRefs;
 use super::gbuffer::{GBufferPass, PassCounters, Phase};
 use super::gpu_cull::GpuCull;
 use super::gpu_scene::GpuScene;
-use super::graph::Graph;
+use super::graph::{Graph, GraphView};
 use super::hiz::HiZ;
 use super::hud::HudPass;
 use super::lighting::LightingPass;
@@ -63,6 +63,28 @@ pub struct Passes {
     pub present_draw: PresentDrawPass,
     /// The G-buffer's and forward pass's pipelines, one per material variant.
     pub pipelines: MeshPipelines,
+    /// Keep a description of each frame's graph (`piazza graph`, the workbench's graph view).
+    pub describe_graph: bool,
+    /// The last recorded frame's graph, when `describe_graph` is on.
+    pub last_graph: Option<GraphView>,
+}
+
+/// What a frame's graph cost on the CPU and planned.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GraphStats {
+    /// Passes declared, and of those culled.
+    pub passes: usize,
+    pub culled: usize,
+    pub resources: usize,
+    /// Image and buffer barriers the graph recorded.
+    pub barriers: usize,
+    /// The transients' memory, each alone, and as the aliasing plan would share it.
+    pub transient_bytes: u64,
+    pub aliased_bytes: u64,
+    /// CPU milliseconds declaring the passes (with what they make for the frame), and checking,
+    /// culling and planning the graph; recording the passes themselves is not counted.
+    pub declare_ms: f64,
+    pub plan_ms: f64,
 }
 
 /// What is drawn over a frame's output, set by the viewer between frames.
@@ -104,6 +126,7 @@ pub struct Recorded {
     pub shadow_draws: u32,
     /// Bytes the HUD uploaded (only the bands of text that changed).
     pub hud_upload_bytes: u64,
+    pub graph: GraphStats,
 }
 
 impl Passes {
@@ -142,6 +165,8 @@ impl Passes {
             split: SplitCompose::default(),
             present_draw: PresentDrawPass::new(device, cache, targets)?,
             pipelines: MeshPipelines::new(device, cache, gpu.materials.anisotropic_filter()),
+            describe_graph: false,
+            last_graph: None,
         })
     }
 
@@ -209,6 +234,8 @@ impl Passes {
             split,
             present_draw,
             pipelines,
+            describe_graph,
+            last_graph,
         } = self;
         let FrameInputs {
             device,
@@ -224,6 +251,7 @@ impl Passes {
             present,
             gpu_culled,
         } = f;
+        let declaring = std::time::Instant::now();
         lighting.select(device, &prep.lights, gpu.ibl.max_lod(scene.environment.as_ref()) > 0.0)?; // made on first use
         tonemap.select(device, scene)?; // the operator and fog variant, made on first use
         let culling = gpu_culled.then(|| gpu_cull.begin_frame(slot, scene.debug.bounds)).transpose()?;
@@ -280,8 +308,21 @@ impl Passes {
         if let Some(present) = present {
             add_present(&mut g, &f, present, present_draw)?;
         }
-        g.execute(ctx)?;
-        Ok(Recorded { gbuffer: counters.get(), shadow_draws: shadow_draws.get(), hud_upload_bytes })
+        let passes = g.declarations().count();
+        *last_graph = describe_graph.then(|| GraphView::of(&g));
+        let declare_ms = declaring.elapsed().as_secs_f64() * 1e3;
+        let executed = g.execute(ctx)?;
+        let graph = GraphStats {
+            passes,
+            culled: executed.culled.len(),
+            resources: executed.resources,
+            barriers: executed.barriers,
+            transient_bytes: executed.aliasing.transient_bytes,
+            aliased_bytes: executed.aliasing.aliased_bytes,
+            declare_ms,
+            plan_ms: executed.plan_ms,
+        };
+        Ok(Recorded { gbuffer: counters.get(), shadow_draws: shadow_draws.get(), hud_upload_bytes, graph })
     }
 }
 

@@ -13,13 +13,14 @@ use super::gbuffer::PassCounters;
 use super::gpu_cull::{CullCounters, CullingMode};
 use super::gpu_scene::GpuScene;
 use super::gpu_types::FrameUniforms;
+use super::graph::GraphView;
 use super::ibl::{EnvironmentId, IblDesc, IblState, SkyBinding};
 use super::light_tiles::LightTiles;
 use super::materials::TextureUpload;
 use super::mesh_pool::{MeshPool, PooledMesh};
 use super::panel::PanelFrame;
 use super::pass::PassContext;
-use super::passes::{FrameInputs, Overlays, Passes, Recorded};
+use super::passes::{FrameInputs, GraphStats, Overlays, Passes, Recorded};
 use super::present::PresentTarget;
 use super::present_draw::DrawTarget;
 use super::probe::ProbeSample;
@@ -81,6 +82,8 @@ pub struct FrameReport {
     pub shadow_draws: u32,
     /// Bytes the HUD uploaded this frame: only the bands of text that changed (0 when steady).
     pub hud_upload_bytes: u64,
+    /// The frame graph's size and CPU cost.
+    pub graph: GraphStats,
     /// This frame's CPU steps, from the start of `submit` to reading its timings (`None` when
     /// the frame was already reported once).
     pub cpu: Option<CpuTimeline>,
@@ -628,6 +631,7 @@ impl Renderer {
             pipelines_created: self.passes.pipelines_created(),
             shadow_draws: self.recorded.shadow_draws,
             hud_upload_bytes: self.recorded.hud_upload_bytes,
+            graph: self.recorded.graph,
             cpu,
             gpu_cull,
         };
@@ -670,6 +674,17 @@ impl Renderer {
                 });
             g.execute(&mut PassContext::new(&device, cmd, None)).map(|_| ())
         })
+    }
+
+    /// Keeps a description of every frame's graph from the next frame on (`piazza graph`, the
+    /// workbench): the passes, what each reads and writes, the resources.
+    pub fn describe_graph(&mut self, on: bool) {
+        self.passes.describe_graph = on;
+    }
+
+    /// The last recorded frame's graph, when [`Renderer::describe_graph`] is on.
+    pub fn graph_view(&self) -> Option<&GraphView> {
+        self.passes.last_graph.as_ref()
     }
 
     /// The shadow views of the last frame (cascades, spot lights, cube faces).

@@ -2,6 +2,7 @@
 //! the labelled, timed spans its path names. The one place outside src/vk where a frame's
 //! barriers are recorded.
 
+use super::alias::{self, AliasingPlan};
 use super::check::{check, GraphError};
 use super::declare::{Access, Graph, Handle, ResourceId};
 use super::plan::{plan, plan_end, Transition};
@@ -16,8 +17,13 @@ pub struct Executed {
     /// Passes recorded, and the names of those culled (nothing read what they write).
     pub recorded: usize,
     pub culled: Vec<String>,
-    /// Image and buffer barriers recorded.
+    /// Resources declared, and image and buffer barriers recorded.
+    pub resources: usize,
     pub barriers: usize,
+    /// The transients' memory, alone and as aliasing would share it.
+    pub aliasing: AliasingPlan,
+    /// CPU time of checking, culling and planning (the passes' own recording not counted).
+    pub plan_ms: f64,
 }
 
 impl From<GraphError> for VkError {
@@ -32,20 +38,24 @@ impl Graph<'_> {
     pub fn execute(self, ctx: &mut PassContext) -> VkResult<Executed> {
         let Graph { resources, passes } = self;
         let decls: Vec<_> = passes.iter().map(|(d, _)| d).collect();
+        let planning = std::time::Instant::now();
         let kept = check(&resources, &decls)?;
+        let aliasing = alias::plan(&resources, &decls, &kept);
         let before = plan(&resources, &decls, &kept);
-        let names: Vec<(String, bool)> = decls.iter().map(|d| (d.name.clone(), d.untimed)).collect();
-        let mut executed = Executed::default();
+        let mut executed = Executed {
+            resources: resources.len(),
+            aliasing,
+            plan_ms: planning.elapsed().as_secs_f64() * 1e3,
+            ..Executed::default()
+        };
         let mut open: Vec<String> = Vec::new();
         let result = (|| {
-            for (((_, record), keep), (transitions, (name, untimed))) in
-                passes.into_iter().zip(&kept).zip(before.iter().zip(&names))
-            {
+            for (((decl, record), keep), transitions) in passes.into_iter().zip(&kept).zip(&before) {
                 if !keep {
-                    executed.culled.push(name.clone());
+                    executed.culled.push(decl.name);
                     continue;
                 }
-                enter(ctx, &mut open, name, !untimed)?;
+                enter(ctx, &mut open, &decl.name, !decl.untimed)?;
                 executed.barriers += record_barriers(ctx, &resources, transitions);
                 record(ctx)?;
                 executed.recorded += 1;

@@ -7,18 +7,21 @@
 //!
 //! The graph depends on no pass; passes depend on it.
 
+mod alias;
 mod check;
 mod declare;
 mod execute;
 pub mod export;
 mod plan;
 
+pub use alias::AliasingPlan;
 pub use check::GraphError;
 pub use declare::{
     Access, BufferState, Graph, Handle, ImageState, Lifetime, Mode, PassBuilder, PassDecl, Queue, Resource, ResourceId,
     State, Use,
 };
 pub use execute::Executed;
+pub use export::GraphView;
 pub use plan::{needs_barrier, Transition};
 
 #[cfg(test)]

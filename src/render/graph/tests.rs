@@ -211,13 +211,14 @@ fn the_json_names_reads_writes_and_history_reads() {
     let visible = add_buffer(&mut g, "visibility", Lifetime::History, 2);
     g.pass("cull", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_| Ok(()));
     g.pass("cull_late", Queue::Compute).modify_buffer(visible, BufferAccess::ComputeReadWrite).record(|_| Ok(()));
-    let json = super::export::to_json(&g);
+    let view = super::export::GraphView::of(&g);
+    let json = view.to_json();
     assert_eq!(json["passes"][0]["reads"][0], serde_json::json!({"resource": "visibility", "history": true}));
     assert_eq!(json["passes"][1]["reads"][0], serde_json::json!("visibility"), "this frame's, once written");
     assert_eq!(json["passes"][0]["writes"][0], serde_json::json!("visibility"));
     assert_eq!(json["passes"][0]["queue"], "compute");
     assert_eq!(json["imported"], serde_json::json!(["visibility"]));
-    let dot = super::export::to_dot(&g);
+    let dot = view.to_dot();
     assert!(dot.contains("\"r:visibility\" -> \"p:cull\" [style=dashed];"), "{dot}");
     assert!(dot.contains("\"r:visibility\" -> \"p:cull_late\";"), "{dot}");
 }
@@ -229,4 +230,18 @@ fn an_images_bytes_cover_its_mips_and_layers() {
     let range = range.level_count(3).layer_count(2);
     // (8*4 + 4*2 + 2*1) texels * 8 bytes * 2 layers.
     assert_eq!(Handle::Image { raw, range, format, extent }.bytes(), 42 * 8 * 2);
+}
+
+#[test]
+fn transients_whose_lifetimes_do_not_overlap_share_memory_in_the_plan() {
+    let (g, _) = deferred();
+    let d = decls(&g);
+    let kept = check(g.resources(), &d).unwrap();
+    let plan = super::alias::plan(g.resources(), &d, &kept);
+    // Each test image is 4x2 RGBA16F: 64 bytes. albedo and depth live in passes 0-2, hdr 2-3,
+    // output 3-end; scratch is only used by the culled pass, so it takes nothing.
+    assert_eq!(plan.transient_bytes, 4 * 64);
+    // albedo lives 0..=2, depth 0..=3 (tonemap reads it), hdr 2..=3, output 3..=end: albedo and
+    // output can share a heap; nothing else can.
+    assert_eq!((plan.heaps, plan.aliased_bytes), (3, 3 * 64));
 }
