@@ -156,7 +156,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
             sample(n);
         }
         graph = renderer.graph_view().cloned();
-        (renderer.read_target("output")?, warmup, reports, renderer.ibl().one_off_reports().to_vec())
+        (renderer.read_target("output")?, warmup, reports, renderer.one_off_reports())
     };
     drop(ctx);
     Ok(HeadlessRender {

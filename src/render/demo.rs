@@ -1,9 +1,9 @@
 //! The built-in first scene: a lit sphere and a turning cube on a ground plane under a low sun.
 //! It stands in for the scene file wherever one is not given (and for tests of the first frame).
 
-use super::scene_input::{CameraView, DrawObject, Light, Material, MaterialId, MeshId, RenderScene};
-use super::Renderer;
 use crate::assets::builtin_mesh;
+use crate::render::scene_input::{CameraView, DrawObject, Light, Material, MaterialId, MeshId, RenderScene};
+use crate::render::Renderer;
 use crate::vk::{VkError, VkResult};
 use glam::{Mat4, Quat, Vec3};
 

@@ -1,57 +1,31 @@
-//! The frame: targets, passes, GPU structs and readback. Depends on `vk` and on plain scene data.
+//! The frame: a graph of passes (graph/, passes/) over resources (resources/), fed by the CPU's
+//! preparation (prep/), driven by the renderer. Depends on `vk` and on plain scene data.
+//!
+//! The modules of the three folders are re-exported here under their old names
+//! (`render::targets`, `render::ssao`, ...), so paths outside the renderer stay short.
 
-pub mod anisotropy;
-pub mod ascii;
-pub mod ascii_dither;
-pub mod bloom;
-pub mod calibrate;
 pub mod cpu_timeline;
-pub mod cull;
-pub mod cull_buckets;
-pub mod debug;
 pub mod demo;
-pub mod draw_list;
-pub mod forward;
-pub mod frame;
-pub mod frame_prep;
-pub mod frame_refs;
-pub mod frame_slots;
-pub mod frame_uniforms;
-pub mod gbuffer;
-pub mod gpu_cull;
-pub mod gpu_scene;
-pub mod gpu_types;
+pub mod fault;
 pub mod graph;
-pub mod hiz;
-pub mod hud;
-pub mod ibl;
-pub mod light_tiles;
-pub mod lighting;
-pub mod lit_bindings;
-pub mod materials;
-pub mod mesh_pool;
-pub mod object_store;
-pub mod panel;
-pub mod pass;
 pub mod passes;
-pub mod pipelines;
-pub mod post_chain;
-pub mod present;
-pub mod present_draw;
-pub mod probe;
-pub mod probe_lighting;
-pub mod readback;
+pub mod prep;
 pub mod recovery;
 pub mod renderer;
-pub mod scene_input;
-pub mod scene_upload;
-pub mod shadow;
-pub mod split;
-pub mod ssao;
-pub mod targets;
-pub mod tonemap;
-pub mod variants;
-pub mod vertex_layout;
+pub mod resources;
+
+pub use passes::{
+    ascii, ascii_dither, bloom, calibrate, debug, forward, gbuffer, gpu_cull, hiz, hud, lighting, panel, pass,
+    post_chain, present, present_draw, probe, shadow, split, ssao, tonemap,
+};
+pub use prep::{
+    cull, cull_buckets, debug_settings, draw_list, frame_prep, frame_refs, frame_uniforms, gpu_types, light_tiles,
+    probe_lighting, scene_input, scene_upload, shadow_plan, shadow_views,
+};
+pub use resources::{
+    anisotropy, frame, frame_slots, gpu_scene, grow, ibl, lit_bindings, materials, mesh_pool, object_store, pipelines,
+    readback, targets, variants, vertex_layout,
+};
 
 pub use readback::Pixels;
 pub use renderer::{FrameReport, Renderer, RendererDesc};

@@ -10,54 +10,18 @@
 //! black and hands it to presentation (so the caller may present as usual), and signals the
 //! slot's fence.
 
-use super::frame::FrameResources;
-use super::present::PresentTarget;
-use crate::vk::barrier::{cmd_barriers, image_barrier, ImageAccess};
+use crate::render::frame::FrameResources;
+use crate::render::graph::{Access, Graph, Handle, ImageState, Lifetime, Queue, State};
+use crate::render::pass::PassContext;
+use crate::render::present::PresentTarget;
+use crate::vk::barrier::ImageAccess;
 use crate::vk::command::{Fence, Semaphore};
 use crate::vk::error::Context as _;
 use crate::vk::{Device, VkResult};
 use ash::vk;
 use std::sync::Arc;
 
-/// The points of a frame where a test can make it fail ([`super::Renderer::inject_fault`]), in
-/// the order the frame reaches them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FaultPoint {
-    /// Culling, sorting and light binning.
-    Prepare,
-    /// Reallocating shadow maps, targets or the skybox binding for a changed scene.
-    Resources,
-    /// Writing the frame's uniform and storage buffers.
-    Upload,
-    /// Inside the pass of this name (a top-level pass such as `"lighting"`), after its debug
-    /// label and timestamp span have opened.
-    Pass(&'static str),
-    /// Just before `vkQueueSubmit2`, after the command buffer has ended.
-    Submit,
-}
-
-/// The top-level passes a [`FaultPoint::Pass`] can name.
-pub const FAULT_PASSES: [&str; 8] = ["shadow", "gbuffer", "ssao", "lighting", "post", "debug", "hud", "present"];
-
-impl FaultPoint {
-    /// `prepare`, `resources`, `upload`, `submit`, or `pass NAME` (one of [`FAULT_PASSES`]).
-    pub fn parse(text: &str) -> Option<FaultPoint> {
-        let words: Vec<&str> = text.split_whitespace().collect();
-        Some(match words.as_slice() {
-            ["prepare"] => FaultPoint::Prepare,
-            ["resources"] => FaultPoint::Resources,
-            ["upload"] => FaultPoint::Upload,
-            ["submit"] => FaultPoint::Submit,
-            ["pass", name] => FaultPoint::Pass(FAULT_PASSES.iter().copied().find(|p| p == name)?),
-            _ => return None,
-        })
-    }
-}
-
-/// The error a fault injection produces.
-pub fn injected(point: FaultPoint) -> crate::vk::VkError {
-    crate::vk::VkError::InjectedFault(format!("{point:?}"))
-}
+pub use crate::render::fault::{injected, FaultPoint, FAULT_PASSES};
 
 /// Submits the recovery batch for `frame` (see the module comment). If even that fails, the
 /// fence and semaphore are replaced by fresh ones (the fence signalled), so nothing waits on a
@@ -91,18 +55,29 @@ fn submit_recovery(device: &Arc<Device>, frame: &mut FrameResources, present: Op
         t.reset(cmd);
     }
     if let Some(to) = &present {
+        // A graph of one pass: the acquired image cleared to black and handed to presentation.
         let range =
             vk::ImageSubresourceRange::default().aspect_mask(vk::ImageAspectFlags::COLOR).level_count(1).layer_count(1);
-        cmd_barriers(
-            d,
-            cmd,
-            &[image_barrier(to.image, range, ImageAccess::SwapchainAcquired, ImageAccess::TransferDst)],
-            &[],
-        );
-        let black = vk::ClearColorValue { float32: [0.0, 0.0, 0.0, 1.0] };
-        // SAFETY: the image was just transitioned to TRANSFER_DST_OPTIMAL; `cmd` is recording.
-        unsafe { d.cmd_clear_color_image(cmd, to.image, vk::ImageLayout::TRANSFER_DST_OPTIMAL, &black, &[range]) };
-        cmd_barriers(d, cmd, &[image_barrier(to.image, range, ImageAccess::TransferDst, ImageAccess::Present)], &[]);
+        let mut g = Graph::default();
+        let handle = Handle::Image { raw: to.image, range, format: to.format, extent: to.extent };
+        let state = ImageState::new(std::cell::Cell::new(ImageAccess::SwapchainAcquired));
+        let swapchain = g.resource("swapchain", Lifetime::Imported, handle, State::Image(state));
+        g.export_as(swapchain, Access::Image(ImageAccess::Present));
+        g.pass("recovery", Queue::Transfer).write(swapchain, ImageAccess::TransferDst).record(|ctx| {
+            let black = vk::ClearColorValue { float32: [0.0, 0.0, 0.0, 1.0] };
+            // SAFETY: the pass declared the image a transfer destination; `cmd` is recording.
+            unsafe {
+                ctx.device.raw.cmd_clear_color_image(
+                    ctx.cmd,
+                    to.image,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &black,
+                    &[range],
+                )
+            };
+            Ok(())
+        });
+        g.execute(&mut PassContext::new(device, cmd, None))?;
     }
     // SAFETY: `cmd` is recording.
     unsafe { d.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;

@@ -3,36 +3,36 @@
 //! prepare on the CPU (cull, sort, plan shadows, bin lights), bring size-dependent resources in
 //! line with the scene, upload the slot's buffers, record the passes, submit.
 
-use super::anisotropy::AnisotropicFilter;
-use super::cpu_timeline::CpuTimeline;
-use super::frame::FrameData;
-use super::frame_prep::FramePrep;
-use super::frame_slots::FrameSlots;
-use super::frame_uniforms::frame_uniforms;
-use super::gbuffer::PassCounters;
-use super::gpu_cull::{CullCounters, CullingMode};
-use super::gpu_scene::GpuScene;
-use super::gpu_types::FrameUniforms;
-use super::graph::GraphView;
-use super::ibl::{EnvironmentId, IblDesc, IblState, SkyBinding};
-use super::light_tiles::LightTiles;
-use super::materials::TextureUpload;
-use super::mesh_pool::{MeshPool, PooledMesh};
-use super::panel::PanelFrame;
-use super::pass::PassContext;
-use super::passes::{FrameInputs, GraphStats, Overlays, Passes, Recorded};
-use super::present::PresentTarget;
-use super::present_draw::DrawTarget;
-use super::probe::ProbeSample;
-use super::readback::{read_target, Pixels};
-use super::recovery::{injected, recover, FaultPoint};
-use super::scene_input::{CubeMapId, Material, MaterialId, MeshId, RenderScene, TextureId};
-use super::shadow::maps::ShadowMaps;
-use super::shadow::plan::ShadowPlan;
-use super::split::SplitStep;
-use super::targets::Targets;
 use crate::assets::environment::EnvironmentImage;
 use crate::assets::{MeshData, SamplerDesc};
+use crate::render::anisotropy::AnisotropicFilter;
+use crate::render::cpu_timeline::CpuTimeline;
+use crate::render::frame::FrameData;
+use crate::render::frame_prep::FramePrep;
+use crate::render::frame_slots::FrameSlots;
+use crate::render::frame_uniforms::frame_uniforms;
+use crate::render::gbuffer::PassCounters;
+use crate::render::gpu_cull::{CullCounters, CullingMode};
+use crate::render::gpu_scene::GpuScene;
+use crate::render::gpu_types::FrameUniforms;
+use crate::render::graph::GraphView;
+use crate::render::ibl::{EnvironmentId, IblDesc, IblState, SkyBinding};
+use crate::render::light_tiles::LightTiles;
+use crate::render::materials::TextureUpload;
+use crate::render::mesh_pool::{MeshPool, PooledMesh};
+use crate::render::panel::PanelFrame;
+use crate::render::pass::PassContext;
+use crate::render::passes::{FrameInputs, GraphStats, Overlays, Passes, Recorded};
+use crate::render::present::PresentTarget;
+use crate::render::present_draw::DrawTarget;
+use crate::render::probe::ProbeSample;
+use crate::render::readback::{read_target, Pixels};
+use crate::render::recovery::{injected, recover, FaultPoint};
+use crate::render::scene_input::{CubeMapId, Material, MaterialId, MeshId, RenderScene, TextureId};
+use crate::render::shadow::maps::ShadowMaps;
+use crate::render::shadow::plan::ShadowPlan;
+use crate::render::split::SplitStep;
+use crate::render::targets::Targets;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::error::Context as _;
 use crate::vk::pipeline_cache::PipelineCache;
@@ -196,7 +196,7 @@ impl Renderer {
         self.scene.materials.add_texture(texture)
     }
 
-    /// [`super::materials::Materials::add_texture_sampled`].
+    /// [`crate::render::materials::Materials::add_texture_sampled`].
     pub fn add_texture_sampled(&mut self, t: &TextureUpload, s: &SamplerDesc, gpu_mips: bool) -> VkResult<TextureId> {
         self.scene.materials.add_texture_sampled(t, s, gpu_mips)
     }
@@ -217,11 +217,11 @@ impl Renderer {
     }
 
     /// Changes a material's factors from the next frame on (its uniforms only, no wait).
-    pub fn edit_material(&mut self, id: MaterialId, params: &super::materials::MaterialParams) -> VkResult<()> {
+    pub fn edit_material(&mut self, id: MaterialId, params: &crate::render::materials::MaterialParams) -> VkResult<()> {
         self.scene.materials.edit(id, params)
     }
 
-    /// [`super::materials::Materials::add_material`]: the material's set, made once.
+    /// [`crate::render::materials::Materials::add_material`]: the material's set, made once.
     pub fn add_material(&mut self, name: &str, material: &Material) -> VkResult<MaterialId> {
         self.scene.materials.add_material(name, material)
     }
@@ -377,9 +377,13 @@ impl Renderer {
 
     /// What the lighting pass chose at `pixel` for a surface at `view_depth` in the last frame
     /// prepared: its tile's lights and each shadowed sun's cascade (the probe shows them).
-    pub fn probe_lighting(&self, pixel: (u32, u32), view_depth: f32) -> Option<super::probe_lighting::ProbeLighting> {
+    pub fn probe_lighting(
+        &self,
+        pixel: (u32, u32),
+        view_depth: f32,
+    ) -> Option<crate::render::probe_lighting::ProbeLighting> {
         let prep = &self.prep;
-        super::probe_lighting::probe_lighting(
+        crate::render::probe_lighting::probe_lighting(
             &prep.light_tiles,
             &prep.lights,
             &prep.shadow_plan.views,
@@ -518,11 +522,11 @@ impl Renderer {
         let extent = self.targets.extent;
         cull_on_gpu(&mut self.passes.gpu_cull, scene, &self.scene, prep, &frame.objects, slot, extent, gpu_culled)?;
         self.scene.objects.written(slot);
-        self.scene.materials.record_edits(&device.raw, cmd); // the panel's material edits, if any
         cpu.lap("upload");
 
         let frame_set = frame.set;
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
+        self.scene.materials.record_edits(&mut ctx)?; // the panel's material edits, if any
         ctx.fail_in_pass(self.fault.take());
         let inputs = FrameInputs {
             device: &device,
@@ -584,8 +588,11 @@ impl Renderer {
             self.passes.tonemap.set_skybox(&self.device, view);
             self.bound_skybox = sky;
         }
-        let Passes { lighting, forward, .. } = &mut self.passes;
-        self.scene.ibl.bind(lighting, forward, scene.environment.as_ref())
+        if let Some((views, sampler)) = self.scene.ibl.rebind(scene.environment.as_ref())? {
+            self.passes.lighting.set_ibl(&self.device, views, sampler);
+            self.passes.forward.set_ibl(&self.device, views, sampler);
+        }
+        Ok(())
     }
 
     /// The frame's uniforms, with what depends on bound resources filled in.
@@ -594,7 +601,7 @@ impl Renderer {
         let mut uniforms = frame_uniforms(scene, self.targets.extent, prep.lights.len(), self.scene.objects.len());
         uniforms.post.y = u32::from(self.bound_skybox.is_some());
         uniforms.ambient.w = self.scene.ibl.max_lod(scene.environment.as_ref());
-        uniforms.environment = super::ibl::look_uniform(scene.environment.as_ref(), uniforms.ambient.w);
+        uniforms.environment = crate::render::ibl::look_uniform(scene.environment.as_ref(), uniforms.ambient.w);
         uniforms.counts.z = prep.light_tiles.tiles_x;
         uniforms
     }
@@ -649,7 +656,7 @@ impl Renderer {
     #[doc(hidden)]
     /// `to` holds what `from` says before and is left as `leave`.
     pub fn draw_output_into(&mut self, to: &DrawTarget, from: ImageAccess, leave: ImageAccess) -> VkResult<()> {
-        use super::graph::{Access, Graph, Handle, Lifetime, Queue, State};
+        use crate::render::graph::{Access, Graph, Handle, Lifetime, Queue, State};
         let device = self.device.clone();
         let pipeline = self.passes.present_draw.pipeline(to.format)?;
         let (output, pass) = (&self.targets.output, &self.passes.present_draw);
@@ -662,7 +669,7 @@ impl Renderer {
                 .level_count(1)
                 .layer_count(1);
             let handle = Handle::Image { raw: to.image, range, format: to.format, extent: to.extent };
-            let state = super::graph::ImageState::new(std::cell::Cell::new(from));
+            let state = crate::render::graph::ImageState::new(std::cell::Cell::new(from));
             let into = g.resource("into", Lifetime::Imported, handle, State::Image(state));
             g.export_as(into, Access::Image(leave));
             g.pass("present", Queue::Graphics)
@@ -674,6 +681,14 @@ impl Renderer {
                 });
             g.execute(&mut PassContext::new(&device, cmd, None)).map(|_| ())
         })
+    }
+
+    /// The GPU work done once at upload (each IBL precompute), one report per submission.
+    pub fn one_off_reports(&self) -> Vec<FrameReport> {
+        let one_off = self.scene.ibl.one_off_reports().iter();
+        one_off
+            .map(|r| FrameReport { passes: r.passes.clone(), cpu: r.cpu.clone(), ..FrameReport::default() })
+            .collect()
     }
 
     /// Keeps a description of every frame's graph from the next frame on (`piazza graph`, the
@@ -697,12 +712,12 @@ impl Renderer {
         let device = self.device.clone();
         let maps = &self.shadow_maps;
         let mut access = maps.state_2d.get();
-        let pixels = super::readback::read_image_layer(&device, &maps.maps_2d, &mut access, layer);
+        let pixels = crate::render::readback::read_image_layer(&device, &maps.maps_2d, &mut access, layer);
         maps.state_2d.set(access);
         pixels
     }
 
-    /// Reads back a target by name (see [`super::targets::TARGET_NAMES`]).
+    /// Reads back a target by name (see [`crate::render::targets::TARGET_NAMES`]).
     pub fn read_target(&mut self, name: &str) -> VkResult<Pixels> {
         let device = self.device.clone();
         let target = self
@@ -718,7 +733,7 @@ impl Renderer {
 /// into `slot`'s cull buffers (the dispatch is recorded with the passes); otherwise forgets the
 /// slot's last. `models` is the slot's objects buffer, just written.
 fn cull_on_gpu(
-    cull: &mut super::gpu_cull::GpuCull,
+    cull: &mut crate::render::gpu_cull::GpuCull,
     scene: &RenderScene,
     gpu: &GpuScene,
     prep: &FramePrep,

@@ -50,6 +50,7 @@ pub fn upload_buffer(
         cmd_barriers(&device.raw, cmd, &[], &[buffer_barrier(buffer.raw, BufferAccess::TransferDst, ready_for)]);
         Ok(())
     })?;
+    buffer.state.set(Some(ready_for)); // what a later transfer into it must wait for
     Ok(buffer)
 }
 

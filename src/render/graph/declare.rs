@@ -1,7 +1,7 @@
 //! What a frame's passes declare: the resources they use, how, and the code that records them.
 //! The frame is still a list, read top to bottom; each entry now says what it reads and writes.
 
-use super::super::pass::PassContext;
+use super::context::PassContext;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 pub use crate::vk::barrier::{BufferState, ImageState};
 use crate::vk::VkResult;

@@ -4,9 +4,9 @@
 
 use super::alias::{self, AliasingPlan};
 use super::check::{check, GraphError};
+use super::context::PassContext;
 use super::declare::{Access, Graph, Handle, ResourceId};
 use super::plan::{plan, plan_end, Transition};
-use crate::render::pass::PassContext;
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, image_barrier};
 use crate::vk::{VkError, VkResult};
 use ash::vk;
@@ -69,6 +69,14 @@ impl Graph<'_> {
             ctx.end_span();
         }
         result.map(|()| executed)
+    }
+}
+
+impl Graph<'_> {
+    /// Records the graph into a command buffer of its own, submits it and waits: the one-off
+    /// work outside a frame (uploads, readbacks) goes through the same checks and barriers.
+    pub fn submit_and_wait(self, device: &std::sync::Arc<crate::vk::Device>, what: &str) -> VkResult<Executed> {
+        crate::vk::command::submit_and_wait(device, what, |cmd| self.execute(&mut PassContext::new(device, cmd, None)))
     }
 }
 

@@ -9,6 +9,7 @@
 
 mod alias;
 mod check;
+mod context;
 mod declare;
 mod execute;
 pub mod export;
@@ -16,6 +17,7 @@ mod plan;
 
 pub use alias::AliasingPlan;
 pub use check::GraphError;
+pub use context::PassContext;
 pub use declare::{
     Access, BufferState, Graph, Handle, ImageState, Lifetime, Mode, PassBuilder, PassDecl, Queue, Resource, ResourceId,
     State, Use,

@@ -1,0 +1,342 @@
+//! HDR bloom before tonemapping, after Jimenez 2014 ("Next Generation Post Processing in Call of
+//! Duty: Advanced Warfare"): the composited image (sky and fog included) is downsampled through
+//! a chain of half-size levels with a 13-tap filter (Karis' average on the first step against
+//! fireflies), summed back up with a 3x3 tent at each level, and mixed into the image as
+//! `mix(image, bloom, intensity)`. Each level is its own timed pass (`bloom/down0`, ...,
+//! `bloom/up0`, `bloom/mix`); the result is left in `hdr` for the tonemap.
+//!
+//! The images are this pass's own, made on the first frame that asks for bloom (a scene without
+//! it allocates nothing and records nothing) and made again after a resize.
+
+use crate::render::frame_refs::FrameRefs;
+use crate::render::graph::{Graph, Queue, ResourceId};
+use crate::render::pass::{record_fullscreen, PassContext};
+use crate::render::targets::{Target, HDR_FORMAT};
+use crate::render::tonemap::{TonemapPass, TonemapStage};
+use crate::scene::PostEffect;
+use crate::shaders;
+use crate::vk::barrier::ImageAccess;
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline_cache::PipelineCache;
+use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
+use ash::vk;
+use bytemuck::{Pod, Zeroable};
+use glam::Vec4;
+use std::sync::Arc;
+
+/// Set 0 bindings (`common/bloom.glsl`).
+const BINDING_SOURCE: u32 = 0;
+const BINDING_DETAIL: u32 = 1;
+/// Jimenez uses 5-8 levels; fewer leave the glow too tight, more add little past the screen.
+pub const MIN_LEVELS: u32 = 5;
+pub const MAX_LEVELS: u32 = 8;
+/// The chain stops once the smallest level's short side would drop below about this (pixels).
+const SMALLEST_SIDE: u32 = 8;
+/// Span names, one per level (no per-frame formatting).
+const DOWN_NAMES: [&str; MAX_LEVELS as usize] =
+    ["down0", "down1", "down2", "down3", "down4", "down5", "down6", "down7"];
+const UP_NAMES: [&str; MAX_LEVELS as usize] = ["up0", "up1", "up2", "up3", "up4", "up5", "up6", "up7"];
+
+/// The bloom settings of a post list (its one bloom effect), if it has one.
+pub fn bloom_of(post: &[PostEffect]) -> Option<(f32, f32)> {
+    post.iter().find_map(|e| match *e {
+        PostEffect::Bloom { intensity, radius } => Some((intensity, radius)),
+        _ => None,
+    })
+}
+
+/// How many levels the chain has for a target of `extent`: until the short side is about
+/// [`SMALLEST_SIDE`] pixels, within [`MIN_LEVELS`]..=[`MAX_LEVELS`] (720 lines: 6 levels).
+pub fn level_count(extent: vk::Extent2D) -> u32 {
+    let short = extent.width.min(extent.height).max(1);
+    (short / SMALLEST_SIDE).max(1).ilog2().clamp(MIN_LEVELS, MAX_LEVELS)
+}
+
+/// The size of each level: half the one above, rounded up (level 0 is half the target).
+pub fn level_extents(extent: vk::Extent2D) -> Vec<vk::Extent2D> {
+    let mut size = extent;
+    (0..level_count(extent))
+        .map(|_| {
+            size = vk::Extent2D { width: size.width.div_ceil(2).max(1), height: size.height.div_ceil(2).max(1) };
+            size
+        })
+        .collect()
+}
+
+/// Push constants of every bloom pass (`common/bloom.glsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+struct BloomPush {
+    /// xy one texel of the source in uv, z the tent radius in those texels, w Karis (0/1).
+    params0: Vec4,
+    /// x intensity, y 1 / levels.
+    params1: Vec4,
+}
+
+/// The images and descriptor sets for one target size.
+struct Chain {
+    extent: vk::Extent2D,
+    /// The composited image (sky and fog in), full size: bloom's input and the mix's base.
+    scene: Target,
+    /// Level m downsampled, m = 0 (half size) ..
+    down: Vec<Target>,
+    /// Level m summed with every level below it; the smallest level has none (its sum is itself).
+    up: Vec<Target>,
+    /// Set of `down[m]` (reading the level above), of `up[m]` (the level below) and of the mix.
+    down_sets: Vec<vk::DescriptorSet>,
+    up_sets: Vec<vk::DescriptorSet>,
+    mix_set: vk::DescriptorSet,
+    _pool: DescriptorPool,
+}
+
+pub struct BloomPass {
+    down: Pipeline,
+    up: Pipeline,
+    mix: Pipeline,
+    layout: PipelineLayout,
+    set_layout: DescriptorSetLayout,
+    linear: Sampler,
+    /// `None` until a frame asks for bloom, and after a resize.
+    chain: Option<Chain>,
+    /// Karis' average on the first downsample (on unless turned off to compare).
+    firefly_filter: bool,
+    device: Arc<Device>,
+}
+
+impl BloomPass {
+    pub fn new(device: &Arc<Device>, cache: &Arc<PipelineCache>) -> VkResult<BloomPass> {
+        let (fragment, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
+        let set_layout = DescriptorSetLayout::new(
+            device,
+            "bloom inputs",
+            &[(BINDING_SOURCE, sampled, fragment), (BINDING_DETAIL, sampled, fragment)],
+        )?;
+        let layout =
+            PipelineLayout::new(device, "bloom layout", &[set_layout.raw], std::mem::size_of::<BloomPush>() as u32)?;
+        let pipeline = |name: &str, fragment| {
+            let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
+            desc.cull_mode = vk::CullModeFlags::NONE;
+            desc.color_formats = vec![HDR_FORMAT];
+            Pipeline::graphics(device, &layout, &desc, cache)
+        };
+        Ok(BloomPass {
+            down: pipeline("bloom down", shaders::POST_BLOOM_DOWN_FRAG)?,
+            up: pipeline("bloom up", shaders::POST_BLOOM_UP_FRAG)?,
+            mix: pipeline("bloom mix", shaders::POST_BLOOM_MIX_FRAG)?,
+            layout,
+            set_layout,
+            linear: mirrored_linear(device)?,
+            chain: None,
+            firefly_filter: true,
+            device: device.clone(),
+        })
+    }
+
+    /// Its pipelines, for shader hot reload to rebuild.
+    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        vec![&mut self.down, &mut self.up, &mut self.mix]
+    }
+
+    /// Karis' average on the first downsample on (the default) or off. Off, the chain is
+    /// linear and keeps the image's energy exactly, but one very bright pixel lights a wide
+    /// blob; on, it removes energy where one 4x4 box outshines its neighbours: for comparisons.
+    pub fn set_firefly_filter(&mut self, on: bool) {
+        self.firefly_filter = on;
+    }
+
+    /// Drops the images of the old size (retired until the frames using them end); the next
+    /// frame with bloom makes them at the new size.
+    pub fn resize(&mut self) {
+        self.chain = None;
+    }
+
+    /// Forgets what the chain's images hold (see `Targets::forget_contents`).
+    pub fn forget_contents(&self) {
+        if let Some(c) = &self.chain {
+            for t in std::iter::once(&c.scene).chain(&c.down).chain(&c.up) {
+                t.forget_contents();
+            }
+        }
+    }
+
+    /// With bloom in the frame's post list, declares `post/bloom`: the composite half of the
+    /// tonemap pass into this pass's scene image, the chain down and up, and the mix into
+    /// `hdr`; returns the stage the tonemap pass runs next. Without bloom declares nothing and
+    /// the tonemap runs whole.
+    pub fn add<'a>(
+        &'a mut self,
+        g: &mut Graph<'a>,
+        f: &FrameRefs<'a>,
+        tonemap: &'a TonemapPass,
+    ) -> VkResult<TonemapStage> {
+        let Some((intensity, radius)) = bloom_of(&f.scene.post) else { return Ok(TonemapStage::Full) };
+        if self.chain.as_ref().is_none_or(|c| c.extent != f.targets.extent) {
+            self.chain = Some(self.make_chain(f.targets.extent)?);
+        }
+        let this: &'a BloomPass = self;
+        let Some(chain) = this.chain.as_ref() else { return Err(VkError::Internal("bloom chain missing".into())) };
+        let levels = chain.down.len();
+        let weight = 1.0 / levels as f32;
+        let karis = if this.firefly_filter { 1.0 } else { 0.0 };
+        let scene = chain.scene.add_to(g, "bloom_scene");
+        let down: Vec<ResourceId> =
+            chain.down.iter().enumerate().map(|(m, t)| t.add_to(g, &format!("bloom_down{m}"))).collect();
+        let up: Vec<ResourceId> =
+            chain.up.iter().enumerate().map(|(m, t)| t.add_to(g, &format!("bloom_up{m}"))).collect();
+        tonemap.add(g, f, "post/bloom/composite", (&chain.scene, scene), TonemapStage::CompositeOnly);
+        for (m, name) in DOWN_NAMES.iter().enumerate().take(levels) {
+            let (source, source_id) = if m == 0 { (&chain.scene, scene) } else { (&chain.down[m - 1], down[m - 1]) };
+            let push = BloomPush {
+                params0: texel(source).extend(0.0).extend(if m == 0 { karis } else { 0.0 }),
+                params1: Vec4::ZERO,
+            };
+            g.pass(format!("post/bloom/{name}"), Queue::Graphics)
+                .read(source_id, ImageAccess::FragmentSampled)
+                .write(down[m], ImageAccess::ColorAttachmentWrite)
+                .record(move |ctx| {
+                    this.draw(ctx, &this.down, chain.down_sets[m], &chain.down[m], push);
+                    Ok(())
+                });
+        }
+        for m in (0..levels - 1).rev() {
+            let (below, below_id) =
+                if m + 1 == levels - 1 { (&chain.down[m + 1], down[m + 1]) } else { (&chain.up[m + 1], up[m + 1]) };
+            let push = BloomPush {
+                params0: texel(below).extend(radius).extend(0.0),
+                params1: Vec4::new(intensity, weight, 0.0, 0.0),
+            };
+            g.pass(format!("post/bloom/{}", UP_NAMES[m]), Queue::Graphics)
+                .read(below_id, ImageAccess::FragmentSampled)
+                .read(down[m], ImageAccess::FragmentSampled)
+                .write(up[m], ImageAccess::ColorAttachmentWrite)
+                .record(move |ctx| {
+                    this.draw(ctx, &this.up, chain.up_sets[m], &chain.up[m], push);
+                    Ok(())
+                });
+        }
+        let push = BloomPush {
+            params0: texel(&chain.up[0]).extend(radius).extend(0.0),
+            params1: Vec4::new(intensity, weight, 0.0, 0.0),
+        };
+        let hdr = &f.targets.hdr;
+        g.pass("post/bloom/mix", Queue::Graphics)
+            .read(up[0], ImageAccess::FragmentSampled)
+            .read(scene, ImageAccess::FragmentSampled)
+            .write(f.ids.hdr, ImageAccess::ColorAttachmentWrite)
+            .record(move |ctx| {
+                this.draw(ctx, &this.mix, chain.mix_set, hdr, push);
+                Ok(())
+            });
+        Ok(TonemapStage::TonemapOnly)
+    }
+
+    /// Draws one step of the chain into `output` with `pipeline`.
+    fn draw(&self, ctx: &PassContext, pipeline: &Pipeline, set: vk::DescriptorSet, output: &Target, push: BloomPush) {
+        let layout = self.layout.raw;
+        // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
+        unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, layout, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+        record_fullscreen(ctx, output.image.view, output.image.extent, pipeline.raw, layout, &[set]);
+    }
+
+    fn make_chain(&self, extent: vk::Extent2D) -> VkResult<Chain> {
+        let device = &self.device;
+        let image = |name: &str, size| -> VkResult<Target> {
+            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+            let image = Image::new(device, &ImageDesc::new_2d(name, size, HDR_FORMAT, usage))?;
+            Ok(Target::around(image))
+        };
+        let sizes = level_extents(extent);
+        let levels = sizes.len();
+        let scene = image("bloom scene", extent)?;
+        let down = sizes
+            .iter()
+            .enumerate()
+            .map(|(m, &s)| image(&format!("bloom down{m}"), s))
+            .collect::<VkResult<Vec<_>>>()?;
+        let up = sizes[..levels - 1]
+            .iter()
+            .enumerate()
+            .map(|(m, &s)| image(&format!("bloom up{m}"), s))
+            .collect::<VkResult<Vec<_>>>()?;
+        let sets = 2 * levels as u32;
+        let pool =
+            DescriptorPool::new(device, "bloom", sets, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2 * sets)])?;
+        let write = |name: &str, source: &Target, detail: &Target| -> VkResult<vk::DescriptorSet> {
+            let set = pool.allocate(&self.set_layout, name)?;
+            let sampler = self.linear.raw;
+            update_set(
+                device,
+                set,
+                &[
+                    Write::SampledImage { binding: BINDING_SOURCE, view: source.image.view, sampler },
+                    Write::SampledImage { binding: BINDING_DETAIL, view: detail.image.view, sampler },
+                ],
+            );
+            Ok(set)
+        };
+        let down_sets = (0..levels)
+            .map(|m| write(&format!("bloom down{m}"), if m == 0 { &scene } else { &down[m - 1] }, &scene))
+            .collect::<VkResult<Vec<_>>>()?;
+        let up_sets = (0..levels - 1)
+            .map(|m| {
+                let below = if m + 1 == levels - 1 { &down[m + 1] } else { &up[m + 1] };
+                write(&format!("bloom up{m}"), below, &down[m])
+            })
+            .collect::<VkResult<Vec<_>>>()?;
+        let mix_set = write("bloom mix", &up[0], &scene)?;
+        Ok(Chain { extent, scene, down, up, down_sets, up_sets, mix_set, _pool: pool })
+    }
+}
+
+/// Bilinear, mirrored at the edges: a blur reflected at the image's edge keeps all its energy
+/// where clamping loses what blurs off screen (2.5% of a centred disc on a 128 x 64 image in a
+/// CPU model of this chain; mirrored keeps it exactly while every level halves evenly).
+fn mirrored_linear(device: &Arc<Device>) -> VkResult<Sampler> {
+    let mirror = vk::SamplerAddressMode::MIRRORED_REPEAT;
+    let info = vk::SamplerCreateInfo::default()
+        .mag_filter(vk::Filter::LINEAR)
+        .min_filter(vk::Filter::LINEAR)
+        .mipmap_mode(vk::SamplerMipmapMode::NEAREST)
+        .address_mode_u(mirror)
+        .address_mode_v(mirror)
+        .address_mode_w(mirror)
+        .max_lod(0.0);
+    Sampler::new(device, "bloom mirrored linear", &info)
+}
+
+/// One texel of `target` in uv.
+fn texel(target: &Target) -> glam::Vec2 {
+    let e = target.image.extent;
+    glam::Vec2::new(1.0 / e.width as f32, 1.0 / e.height as f32)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn extent(width: u32, height: u32) -> vk::Extent2D {
+        vk::Extent2D { width, height }
+    }
+
+    #[test]
+    fn the_chain_has_five_to_eight_levels_sized_from_the_target() {
+        assert_eq!(level_count(extent(1280, 720)), 6);
+        assert_eq!(level_count(extent(1920, 1080)), 7);
+        assert_eq!(level_count(extent(3840, 2160)), 8);
+        assert_eq!(level_count(extent(7680, 4320)), 8);
+        assert_eq!(level_count(extent(320, 180)), 5);
+        assert_eq!(level_count(extent(1, 1)), 5);
+        let sizes = level_extents(extent(320, 180));
+        assert_eq!(sizes[0], extent(160, 90));
+        assert_eq!(sizes[2], extent(40, 23));
+        assert_eq!(sizes[4], extent(10, 6));
+    }
+
+    #[test]
+    fn the_post_list_s_bloom_is_found_wherever_it_is_listed() {
+        let bloom = PostEffect::Bloom { intensity: 0.1, radius: 2.0 };
+        assert_eq!(bloom_of(&[PostEffect::Fxaa, bloom]), Some((0.1, 2.0)));
+        assert_eq!(bloom_of(&[PostEffect::Fxaa]), None);
+    }
+}

@@ -1,0 +1,366 @@
+//! The passes of a frame, each owning its pipelines and descriptor sets, and [`Passes::record`]:
+//! the frame as the list of its passes, in docs/architecture.md's order ("The frame"). Every pass and sub-pass is a
+//! labelled, timed span (`PassContext::record_pass`).
+
+pub mod ascii;
+pub mod ascii_dither;
+pub mod bloom;
+pub mod calibrate;
+pub mod debug;
+pub mod forward;
+pub mod gbuffer;
+pub mod gpu_cull;
+pub mod hiz;
+pub mod hud;
+pub mod lighting;
+pub mod panel;
+pub mod pass;
+pub mod post_chain;
+pub mod present;
+pub mod present_draw;
+pub mod probe;
+pub mod shadow;
+pub mod split;
+pub mod ssao;
+pub mod tonemap;
+
+use crate::render::bloom::BloomPass;
+use crate::render::debug::cull_fate::GpuFates;
+use crate::render::debug::DebugPass;
+use crate::render::forward::ForwardPass;
+use crate::render::frame_prep::FramePrep;
+use crate::render::frame_refs::FrameRefs;
+use crate::render::gbuffer::{GBufferPass, PassCounters, Phase};
+use crate::render::gpu_cull::GpuCull;
+use crate::render::gpu_scene::GpuScene;
+use crate::render::graph::{Graph, GraphView};
+use crate::render::hiz::HiZ;
+use crate::render::hud::HudPass;
+use crate::render::lighting::LightingPass;
+use crate::render::panel::{PanelFrame, PanelPass};
+use crate::render::pass::PassContext;
+use crate::render::pipelines::MeshPipelines;
+use crate::render::post_chain::PostChain;
+use crate::render::present::{add_present, PresentTarget};
+use crate::render::present_draw::PresentDrawPass;
+use crate::render::probe::ProbeReadback;
+use crate::render::scene_input::RenderScene;
+use crate::render::shadow::maps::ShadowMaps;
+use crate::render::shadow::ShadowPass;
+use crate::render::split::{SplitCompose, SplitStep};
+use crate::render::ssao::SsaoPass;
+use crate::render::targets::Targets;
+use crate::render::tonemap::TonemapPass;
+use crate::scene::PostEffect;
+use crate::vk::descriptor::DescriptorSetLayout;
+use crate::vk::pipeline::Pipeline;
+use crate::vk::pipeline_cache::PipelineCache;
+use crate::vk::{Device, VkResult};
+use ash::vk;
+use std::cell::{Cell, RefCell};
+use std::sync::Arc;
+
+pub struct Passes {
+    /// Frustum culling on the GPU: a compute pass writing the indirect draws.
+    pub gpu_cull: GpuCull,
+    /// The depth pyramid occlusion culling's late pass tests against.
+    pub hiz: HiZ,
+    pub shadow: ShadowPass,
+    pub gbuffer: GBufferPass,
+    pub ssao: SsaoPass,
+    pub lighting: LightingPass,
+    pub forward: ForwardPass,
+    pub tonemap: TonemapPass,
+    pub bloom: BloomPass,
+    pub post_chain: PostChain,
+    pub debug: DebugPass,
+    pub hud: HudPass,
+    /// The workbench panel (egui), drawn after the HUD.
+    pub panel: PanelPass,
+    /// The pixel probe's per-slot readback.
+    pub probe: ProbeReadback,
+    /// The workbench's A/B split.
+    pub split: SplitCompose,
+    /// Presents by drawing where the swapchain does not allow a blit.
+    pub present_draw: PresentDrawPass,
+    /// The G-buffer's and forward pass's pipelines, one per material variant.
+    pub pipelines: MeshPipelines,
+    /// Keep a description of each frame's graph (`piazza graph`, the workbench's graph view).
+    pub describe_graph: bool,
+    /// The last recorded frame's graph, when `describe_graph` is on.
+    pub last_graph: Option<GraphView>,
+}
+
+/// What a frame's graph cost on the CPU and planned.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GraphStats {
+    /// Passes declared, and of those culled.
+    pub passes: usize,
+    pub culled: usize,
+    pub resources: usize,
+    /// Image and buffer barriers the graph recorded.
+    pub barriers: usize,
+    /// The transients' memory, each alone, and as the aliasing plan would share it.
+    pub transient_bytes: u64,
+    pub aliased_bytes: u64,
+    /// CPU milliseconds declaring the passes (with what they make for the frame), and checking,
+    /// culling and planning the graph; recording the passes themselves is not counted.
+    pub declare_ms: f64,
+    pub plan_ms: f64,
+}
+
+/// What is drawn over a frame's output, set by the viewer between frames.
+#[derive(Default)]
+pub struct Overlays {
+    /// Text the HUD pass draws over the output (`None`: no HUD).
+    pub hud_text: Option<String>,
+    /// The workbench panel's next frame (`None`: hidden, no pass recorded).
+    pub panel: Option<PanelFrame>,
+    /// Which pixel the probe reads back (`None`: no probe pass).
+    pub probe_pixel: Option<(u32, u32)>,
+    /// What this frame keeps or composes for the A/B split.
+    pub split: SplitStep,
+}
+
+/// Everything one frame's recording reads and writes, besides the passes themselves.
+pub struct FrameInputs<'a> {
+    pub device: &'a Arc<Device>,
+    pub slot: usize,
+    /// The device frame number (for the probe's readback).
+    pub number: u64,
+    pub frame_set: vk::DescriptorSet,
+    pub scene: &'a RenderScene,
+    pub prep: &'a FramePrep,
+    pub gpu: &'a GpuScene,
+    pub targets: &'a mut Targets,
+    pub shadow_maps: &'a mut ShadowMaps,
+    pub overlays: &'a mut Overlays,
+    pub present: Option<&'a PresentTarget>,
+    /// Whether the opaque draws come from the GPU culler's indirect commands.
+    pub gpu_culled: bool,
+}
+
+/// What the recorded passes report back.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Recorded {
+    pub gbuffer: PassCounters,
+    /// Shadow caster draws, over every shadow view.
+    pub shadow_draws: u32,
+    /// Bytes the HUD uploaded (only the bands of text that changed).
+    pub hud_upload_bytes: u64,
+    pub graph: GraphStats,
+}
+
+impl Passes {
+    pub fn new(
+        device: &Arc<Device>,
+        frame_layout: &DescriptorSetLayout,
+        frames_in_flight: usize,
+        targets: &Targets,
+        shadow_maps: &ShadowMaps,
+        gpu: &GpuScene,
+        cache: &Arc<PipelineCache>,
+    ) -> VkResult<Passes> {
+        let n = frames_in_flight;
+        let material_layout = &gpu.materials.set_layout;
+        let mut lighting = LightingPass::new(device, cache, frame_layout, targets, shadow_maps)?;
+        let (views, sampler) = gpu.ibl.placeholder_views();
+        lighting.set_ibl(device, views, sampler);
+        let mut forward = ForwardPass::new(device, frame_layout, material_layout, shadow_maps)?;
+        forward.set_ibl(device, views, sampler);
+        let hiz = HiZ::new(device, cache, targets)?;
+        Ok(Passes {
+            gpu_cull: GpuCull::new(device, cache, n, &hiz.read_layout)?,
+            hiz,
+            shadow: ShadowPass::new(device, cache, frame_layout)?,
+            gbuffer: GBufferPass::new(device, frame_layout, material_layout)?,
+            ssao: SsaoPass::new(device, cache, frame_layout, targets)?,
+            lighting,
+            forward,
+            tonemap: TonemapPass::new(device, cache, frame_layout, targets)?,
+            bloom: BloomPass::new(device, cache)?,
+            post_chain: PostChain::new(device, cache, frame_layout, targets)?,
+            debug: DebugPass::new(device, cache, frame_layout, n)?,
+            hud: HudPass::new(device, cache, n)?,
+            panel: PanelPass::new(device, cache, n)?,
+            probe: ProbeReadback::new(device, n)?,
+            split: SplitCompose::default(),
+            present_draw: PresentDrawPass::new(device, cache, targets)?,
+            pipelines: MeshPipelines::new(device, cache, gpu.materials.anisotropic_filter()),
+            describe_graph: false,
+            last_graph: None,
+        })
+    }
+
+    /// Every pipeline of every pass (for shader hot reload).
+    pub fn all_pipelines(&mut self) -> Vec<&mut Pipeline> {
+        let mut all: Vec<&mut Pipeline> = self.pipelines.all().collect();
+        all.extend(self.shadow.pipelines());
+        all.extend(self.ssao.pipelines());
+        all.extend(self.lighting.pipelines());
+        all.extend(self.tonemap.pipelines());
+        all.extend(self.bloom.pipelines());
+        all.extend(self.post_chain.pipelines());
+        all.extend(self.debug.pipelines());
+        all.extend(self.hud.pipelines());
+        all.extend(self.panel.pipelines());
+        all.extend(self.present_draw.pipelines());
+        all
+    }
+
+    /// Pipeline variants made so far: mesh pipelines, lighting resolves and tonemap operators
+    /// (a static scene makes none after its first frame).
+    pub fn pipelines_created(&self) -> u64 {
+        self.pipelines.created() + self.lighting.variants_created() + self.tonemap.variants_created()
+    }
+
+    /// Repoints the passes that read screen-sized targets at new ones (the device is idle).
+    pub fn resize(&mut self, device: &Device, targets: &Targets) -> VkResult<()> {
+        self.hiz.resize(targets)?;
+        self.ssao.resize(device, targets);
+        self.lighting.resize(device, targets);
+        self.tonemap.resize(device, targets);
+        self.bloom.resize();
+        self.post_chain.resize(device, targets)?;
+        self.present_draw.resize(targets);
+        Ok(())
+    }
+
+    /// Forgets what the passes believe their images hold, after a frame failed mid-recording.
+    pub fn forget_contents(&mut self) {
+        self.bloom.forget_contents();
+        self.post_chain.forget_contents();
+        self.hud.forget_contents();
+    }
+
+    /// Records the frame: each pass declares what it reads and writes into the frame's graph,
+    /// in the order docs/architecture.md gives, and the graph records the barriers and the
+    /// passes. What the passes make for this frame (pipeline variants, the bloom chain, debug
+    /// geometry, buffers) is made before, so the declarations only borrow.
+    pub fn record(&mut self, ctx: &mut PassContext, f: FrameInputs) -> VkResult<Recorded> {
+        let Passes {
+            gpu_cull,
+            hiz,
+            shadow,
+            gbuffer,
+            ssao,
+            lighting,
+            forward,
+            tonemap,
+            bloom,
+            post_chain,
+            debug,
+            hud,
+            panel,
+            probe,
+            split,
+            present_draw,
+            pipelines,
+            describe_graph,
+            last_graph,
+        } = self;
+        let FrameInputs {
+            device,
+            slot,
+            number,
+            frame_set: set,
+            scene,
+            prep,
+            gpu,
+            targets,
+            shadow_maps,
+            overlays,
+            present,
+            gpu_culled,
+        } = f;
+        let declaring = std::time::Instant::now();
+        lighting.select(device, &prep.lights, gpu.ibl.max_lod(scene.environment.as_ref()) > 0.0)?; // made on first use
+        tonemap.select(device, scene)?; // the operator and fog variant, made on first use
+        let culling = gpu_culled.then(|| gpu_cull.begin_frame(slot, scene.debug.bounds)).transpose()?;
+        let gpu_cull: &GpuCull = gpu_cull;
+        let (targets, shadow_maps): (&Targets, &ShadowMaps) = (targets, shadow_maps);
+        // What the passes report, and the mesh pipelines two passes make variants of; declared
+        // before the graph, which borrows them.
+        let (counters, shadow_draws) = (Cell::new(PassCounters::default()), Cell::new(0));
+        let pipelines = RefCell::new(pipelines);
+        let mut g = Graph::default();
+        let (ids, shadows) = (targets.add_to(&mut g), shadow_maps.add_to(&mut g));
+        g.export(ids.output);
+        let f = FrameRefs { device, slot, number, set, scene, prep, gpu, targets, shadow_maps, ids, shadows };
+        let cull = culling.map(|c| gpu_cull.add_to(&mut g, c));
+        let culled = cull.map(|c| (gpu_cull, c));
+
+        shadow.add(&mut g, &f, culled, &shadow_draws);
+        gbuffer.add(&mut g, &f, Phase::Early, culled, &pipelines, &counters);
+        if let Some(cull) = cull.as_ref().filter(|_| gpu_cull.occlusion()) {
+            // Occlusion culling's phase 2: the pyramid from phase 1's depth, then the newly visible.
+            let hiz: &HiZ = hiz;
+            let pyramid = hiz.add(&mut g, &f);
+            gpu_cull.add_late(&mut g, cull, hiz, &pyramid);
+            gbuffer.add(&mut g, &f, Phase::Late, culled, &pipelines, &counters);
+        }
+        if let Some(cull) = cull.as_ref().filter(|_| scene.debug.bounds) {
+            gpu_cull.add_status_copy(&mut g, cull);
+        }
+        match &scene.ssao {
+            Some(settings) => ssao.add(&mut g, &f, settings),
+            None => lighting.add_neutral_ao(&mut g, &f),
+        }
+        lighting.add(&mut g, &f);
+        forward.add(&mut g, &f, &pipelines);
+        add_post(&mut g, &f, tonemap, bloom, post_chain)?;
+        if scene.debug.is_active() {
+            let fates = gpu_culled.then(|| GpuFates {
+                status: gpu_cull.last_status(),
+                bucket_of_object: &gpu.objects.buckets.bucket_of_object,
+            });
+            debug.add(&mut g, &f, fates)?;
+        }
+        split.add(&mut g, &f, device, overlays.split)?;
+        if let Some(pixel) = overlays.probe_pixel {
+            probe.add(&mut g, &f, pixel);
+        }
+        let hud_upload_bytes = match overlays.hud_text.as_deref() {
+            Some(text) => hud.add(&mut g, &f, text)?,
+            None => 0,
+        };
+        if let Some(ui) = overlays.panel.take() {
+            panel.add(&mut g, &f, ui)?;
+        }
+        if let Some(present) = present {
+            add_present(&mut g, &f, present, present_draw)?;
+        }
+        let passes = g.declarations().count();
+        *last_graph = describe_graph.then(|| GraphView::of(&g));
+        let declare_ms = declaring.elapsed().as_secs_f64() * 1e3;
+        let executed = g.execute(ctx)?;
+        let graph = GraphStats {
+            passes,
+            culled: executed.culled.len(),
+            resources: executed.resources,
+            barriers: executed.barriers,
+            transient_bytes: executed.aliasing.transient_bytes,
+            aliased_bytes: executed.aliasing.aliased_bytes,
+            declare_ms,
+            plan_ms: executed.plan_ms,
+        };
+        Ok(Recorded { gbuffer: counters.get(), shadow_draws: shadow_draws.get(), hud_upload_bytes, graph })
+    }
+}
+
+/// The post passes: (bloom,) tonemap with sky and fog, then the LDR chain, ping-ponging between
+/// `ldr_a` and `ldr_b` and ending in `output`.
+fn add_post<'a>(
+    g: &mut Graph<'a>,
+    f: &FrameRefs<'a>,
+    tonemap: &'a TonemapPass,
+    bloom: &'a mut BloomPass,
+    post_chain: &'a mut PostChain,
+) -> VkResult<()> {
+    let effects: Vec<PostEffect> = f.scene.post.iter().filter(|e| PostChain::supports(e)).cloned().collect();
+    // With bloom in the list: sky and fog into HDR, bloom, its result back in `hdr`.
+    let stage = bloom.add(g, f, tonemap)?;
+    let into = if effects.is_empty() { (&f.targets.output, f.ids.output) } else { (&f.targets.ldr_a, f.ids.ldr_a) };
+    tonemap.add(g, f, "post/tonemap", into, stage);
+    post_chain.add(g, f, effects)
+}

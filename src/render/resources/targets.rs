@@ -1,0 +1,222 @@
+//! Screen-sized render targets, owned in one place and recreated together on resize. Each
+//! carries how it was last used ([`ImageState`]), which the frame graph moves from access to
+//! access: no pass transitions a target itself.
+
+use crate::render::graph::{Graph, ImageState, Lifetime, ResourceId};
+use crate::vk::barrier::ImageAccess;
+use crate::vk::{Device, Image, ImageDesc, VkResult};
+use ash::vk;
+use std::sync::Arc;
+
+/// Albedo (sRGB-encoded for precision where the eye needs it) and metallic in alpha (linear).
+pub const ALBEDO_METALLIC_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+/// World-space normal (xyz) and perceptual roughness (a).
+pub const NORMAL_ROUGHNESS_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// Emissive radiance (rgb, HDR) and material AO (a).
+pub const EMISSIVE_AO_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// Screen-space ambient occlusion, 1 = unoccluded.
+pub const AO_FORMAT: vk::Format = vk::Format::R8_UNORM;
+/// SSAO before its blur: AO, view-space z and the octahedral view normal, so that every blur
+/// tap is one fetch (ssao_blur.frag).
+pub const AO_RAW_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// Linear HDR radiance (the lighting output, before tonemapping).
+pub const HDR_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// Reverse-Z depth: 1 at the near plane, cleared to 0.
+pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
+/// Two values (0 and 1) in a depth format, for a depth test that picks pixels.
+pub const EDGE_MASK_FORMAT: vk::Format = vk::Format::D16_UNORM;
+/// The final image; sRGB so the hardware encodes on write and readback gives display bytes.
+pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+/// The LDR post chain ping-pongs between two images like the output.
+pub const LDR_FORMAT: vk::Format = OUTPUT_FORMAT;
+
+/// The names tests and debug views use to ask for a target.
+pub const TARGET_NAMES: [&str; 7] =
+    ["albedo_metallic", "normal_roughness", "emissive_ao", "depth", "ao", "hdr", "output"];
+
+pub struct Target {
+    pub image: Image,
+    /// How the image was last used (`Undefined`: its contents are not kept).
+    pub state: ImageState,
+}
+
+impl Target {
+    /// A target around `image`, nothing rendered into it yet.
+    pub fn around(image: Image) -> Target {
+        Target { image, state: ImageState::default() }
+    }
+
+    /// How the image was last used.
+    pub fn access(&self) -> ImageAccess {
+        self.state.get()
+    }
+
+    /// Forgets what it holds: its next use starts from `UNDEFINED`.
+    pub fn forget_contents(&self) {
+        self.state.set(ImageAccess::Undefined);
+    }
+
+    /// Adds it to `graph` as the transient `name`.
+    pub fn add_to(&self, graph: &mut Graph, name: &str) -> ResourceId {
+        graph.image(name, Lifetime::Transient, &self.image, &self.state)
+    }
+
+    fn new(
+        device: &Arc<Device>,
+        name: &str,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+    ) -> VkResult<Target> {
+        let usage = usage | vk::ImageUsageFlags::TRANSFER_SRC; // every target can be read back
+        Ok(Target::around(Image::new(device, &ImageDesc::new_2d(name, extent, format, usage))?))
+    }
+}
+
+pub struct Targets {
+    pub extent: vk::Extent2D,
+    pub albedo_metallic: Target,
+    pub normal_roughness: Target,
+    pub emissive_ao: Target,
+    pub depth: Target,
+    /// SSAO before its blur (full or half resolution).
+    pub ao_raw: Target,
+    pub ao: Target,
+    pub hdr: Target,
+    pub ldr_a: Target,
+    pub ldr_b: Target,
+    /// FXAA's edge mask (depth 1 on edge pixels, 0 elsewhere): its second half depth-tests
+    /// against it, so only edges run the search (`post_chain.rs`).
+    pub edge_mask: Target,
+    pub output: Target,
+    /// The size SSAO samples at (half of `extent` with `half_res`).
+    pub ao_extent: vk::Extent2D,
+}
+
+impl Targets {
+    /// `ao_half_res`: SSAO samples at half the resolution (its blur brings it back to full).
+    pub fn new(device: &Arc<Device>, extent: vk::Extent2D, ao_half_res: bool) -> VkResult<Targets> {
+        use vk::ImageUsageFlags as U;
+        let color = U::COLOR_ATTACHMENT | U::SAMPLED;
+        let ao_extent = if ao_half_res {
+            vk::Extent2D { width: extent.width.div_ceil(2), height: extent.height.div_ceil(2) }
+        } else {
+            extent
+        };
+        Ok(Targets {
+            extent,
+            albedo_metallic: Target::new(device, "albedo_metallic", extent, ALBEDO_METALLIC_FORMAT, color)?,
+            normal_roughness: Target::new(device, "normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color)?,
+            emissive_ao: Target::new(device, "emissive_ao", extent, EMISSIVE_AO_FORMAT, color)?,
+            depth: Target::new(device, "depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED)?,
+            ao_raw: Target::new(device, "ao_raw", ao_extent, AO_RAW_FORMAT, color)?,
+            ao: Target::new(device, "ao", extent, AO_FORMAT, color | U::TRANSFER_DST)?,
+            hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color)?,
+            ldr_a: Target::new(device, "ldr_a", extent, LDR_FORMAT, color)?,
+            ldr_b: Target::new(device, "ldr_b", extent, LDR_FORMAT, color)?,
+            edge_mask: Target::new(device, "edge_mask", extent, EDGE_MASK_FORMAT, U::DEPTH_STENCIL_ATTACHMENT)?,
+            // Sampled by the present fallback (a draw where a blit is not allowed); TRANSFER_DST:
+            // the workbench's A/B split copies the other side's columns over it.
+            output: Target::new(
+                device,
+                "output",
+                extent,
+                OUTPUT_FORMAT,
+                U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
+            )?,
+            ao_extent,
+        })
+    }
+
+    /// Forgets what every target holds: after a frame whose commands were recorded but never
+    /// submitted, the layouts tracked on the CPU no longer match the images, so the next use
+    /// of each must start from `UNDEFINED` (always a valid old layout).
+    pub fn forget_contents(&mut self) {
+        // Every field named (no `..`), so a new target cannot be left out.
+        let Targets {
+            extent: _,
+            ao_extent: _,
+            albedo_metallic,
+            normal_roughness,
+            emissive_ao,
+            depth,
+            ao_raw,
+            ao,
+            hdr,
+            ldr_a,
+            ldr_b,
+            edge_mask,
+            output,
+        } = self;
+        let all =
+            [albedo_metallic, normal_roughness, emissive_ao, depth, ao_raw, ao, hdr, ldr_a, ldr_b, edge_mask, output];
+        for target in all {
+            target.forget_contents();
+        }
+    }
+
+    /// Adds every target to `graph` as a transient under its own name.
+    pub fn add_to(&self, graph: &mut Graph) -> TargetIds {
+        TargetIds {
+            albedo_metallic: self.albedo_metallic.add_to(graph, "albedo_metallic"),
+            normal_roughness: self.normal_roughness.add_to(graph, "normal_roughness"),
+            emissive_ao: self.emissive_ao.add_to(graph, "emissive_ao"),
+            depth: self.depth.add_to(graph, "depth"),
+            ao_raw: self.ao_raw.add_to(graph, "ao_raw"),
+            ao: self.ao.add_to(graph, "ao"),
+            hdr: self.hdr.add_to(graph, "hdr"),
+            ldr_a: self.ldr_a.add_to(graph, "ldr_a"),
+            ldr_b: self.ldr_b.add_to(graph, "ldr_b"),
+            edge_mask: self.edge_mask.add_to(graph, "edge_mask"),
+            output: self.output.add_to(graph, "output"),
+        }
+    }
+
+    pub fn get(&self, name: &str) -> Option<&Target> {
+        Some(match name {
+            "albedo_metallic" => &self.albedo_metallic,
+            "normal_roughness" => &self.normal_roughness,
+            "emissive_ao" => &self.emissive_ao,
+            "depth" => &self.depth,
+            "ao_raw" => &self.ao_raw,
+            "ao" => &self.ao,
+            "hdr" => &self.hdr,
+            "ldr_a" => &self.ldr_a,
+            "ldr_b" => &self.ldr_b,
+            "output" => &self.output,
+            _ => return None,
+        })
+    }
+
+    pub fn get_mut(&mut self, name: &str) -> Option<&mut Target> {
+        Some(match name {
+            "albedo_metallic" => &mut self.albedo_metallic,
+            "normal_roughness" => &mut self.normal_roughness,
+            "emissive_ao" => &mut self.emissive_ao,
+            "depth" => &mut self.depth,
+            "ao_raw" => &mut self.ao_raw,
+            "ao" => &mut self.ao,
+            "hdr" => &mut self.hdr,
+            "ldr_a" => &mut self.ldr_a,
+            "ldr_b" => &mut self.ldr_b,
+            "output" => &mut self.output,
+            _ => return None,
+        })
+    }
+}
+
+/// The targets as resources of one frame's graph.
+#[derive(Clone, Copy, Debug)]
+pub struct TargetIds {
+    pub albedo_metallic: ResourceId,
+    pub normal_roughness: ResourceId,
+    pub emissive_ao: ResourceId,
+    pub depth: ResourceId,
+    pub ao_raw: ResourceId,
+    pub ao: ResourceId,
+    pub hdr: ResourceId,
+    pub ldr_a: ResourceId,
+    pub ldr_b: ResourceId,
+    pub edge_mask: ResourceId,
+    pub output: ResourceId,
+}
