@@ -382,17 +382,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         ..ViewerDesc::new(args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)))
     };
     let counts = run_viewer(desc)?;
-    Ok(match counts {
-        Some(counts) => {
-            println!("validation: {} errors, {} warnings", counts.errors(), counts.warnings());
-            if counts.errors() > 0 {
-                ExitCode::FAILURE
-            } else {
-                ExitCode::SUCCESS
-            }
-        }
-        None => ExitCode::SUCCESS,
-    })
+    Ok(validation_summary(counts.as_deref(), false))
 }
 
 fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
@@ -509,8 +499,19 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
 
 /// Prints the validation summary when the layer was on; non-zero exit on any error.
 fn validation_exit(result: &HeadlessRender) -> ExitCode {
-    let Some(counts) = &result.validation else { return ExitCode::SUCCESS };
-    println!("validation: {} errors, {} warnings", counts.errors(), counts.warnings());
+    validation_summary(result.validation.as_deref(), false)
+}
+
+/// Prints `validation: N errors, M warnings` (to stderr where stdout holds data a tool reads)
+/// when the layer was on; the exit code fails on any error.
+fn validation_summary(counts: Option<&piazza::vk::debug::ValidationCounts>, to_stderr: bool) -> ExitCode {
+    let Some(counts) = counts else { return ExitCode::SUCCESS };
+    let line = format!("validation: {} errors, {} warnings", counts.errors(), counts.warnings());
+    if to_stderr {
+        eprintln!("{line}");
+    } else {
+        println!("{line}");
+    }
     if counts.errors() > 0 {
         ExitCode::FAILURE
     } else {
@@ -568,31 +569,11 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
     } else {
         print!("{}", view.to_text());
         if let Some(report) = result.reports.last() {
-            let g = &report.graph;
-            let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
-            println!(
-                "{} passes ({} culled), {} resources, {} barriers; transients {:.1} MiB, {:.1} MiB if aliased",
-                g.passes,
-                g.culled,
-                g.resources,
-                g.barriers,
-                mib(g.transient_bytes),
-                mib(g.aliased_bytes)
-            );
+            println!("{}", report.graph.summary());
         }
     }
     // stdout holds the graph alone (JSON or DOT a tool reads); the validation line goes beside.
-    Ok(match &result.validation {
-        Some(counts) => {
-            eprintln!("validation: {} errors, {} warnings", counts.errors(), counts.warnings());
-            if counts.errors() > 0 {
-                ExitCode::FAILURE
-            } else {
-                ExitCode::SUCCESS
-            }
-        }
-        None => ExitCode::SUCCESS,
-    })
+    Ok(validation_summary(result.validation.as_deref(), true))
 }
 
 fn check(scene: &Path) -> anyhow::Result<ExitCode> {

@@ -227,8 +227,9 @@ fn the_dragged_split_shows_ssao_on_the_left_and_off_on_the_right_like_headless_r
 }
 
 /// Keyboard only: from F1's focus on exposure, Tab walks every widget of the panel in order; the
-/// panel scrolls to each newly focused one (egui alone leaves it out of sight). Tab 35 is
-/// box_left in the Scene section's tree (Space selects it), 15 more the metallic slider of its
+/// panel scrolls to each newly focused one (egui alone leaves it out of sight). Tab 36 is
+/// box_left in the Scene section's tree (Space selects it; the Frame graph section's header,
+/// between Passes and Probe, is one of the 36), 15 more the metallic slider of its
 /// material, whose Right arrow raises it; F1 twice and Shift+Tab walk back up to Save.
 #[test]
 fn keyboard_only_reaches_the_scene_section_edits_a_material_and_saves() {
@@ -245,7 +246,7 @@ fn keyboard_only_reaches_the_scene_section_edits_a_material_and_saves() {
             *frame += 1;
         }
     };
-    keys("tab", 35, &mut frame, &mut script);
+    keys("tab", 36, &mut frame, &mut script);
     frame += 2;
     keys("space", 1, &mut frame, &mut script);
     keys("tab", 15, &mut frame, &mut script);

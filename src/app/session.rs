@@ -400,6 +400,8 @@ impl Session {
         frame: &crate::render::RenderScene,
         now: Instant,
     ) -> Option<crate::render::panel::PanelFrame> {
+        // The panel's Frame graph section shows each frame's graph while the panel is open.
+        self.renderer.describe_graph(self.workbench.visible);
         if !self.workbench.visible {
             self.renderer.set_probe(None);
             return None;
@@ -424,6 +426,8 @@ impl Session {
             toggles: &mut self.toggles,
             settings: Settings::read(frame),
             now,
+            graph: self.renderer.graph_view(),
+            graph_stats: self.renderer.last_report().graph,
         };
         let panel = self.workbench.run(&self.window, |ctx, state| workbench::layout(ctx, state, &mut inputs));
         for h in self.workbench.state.selection.take_changed_materials() {

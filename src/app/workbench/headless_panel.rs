@@ -58,8 +58,15 @@ impl HeadlessPanel {
             focused: true,
             ..Default::default()
         };
-        let mut inputs =
-            PanelInputs { scene, assets, toggles: &mut self.toggles, settings: Settings::read(frame), now: started };
+        let mut inputs = PanelInputs {
+            scene,
+            assets,
+            toggles: &mut self.toggles,
+            settings: Settings::read(frame),
+            now: started,
+            graph: None,
+            graph_stats: last.graph,
+        };
         let state = &mut self.state;
         let output = self.ctx.run(input, |ctx| layout(ctx, state, &mut inputs));
         let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);

@@ -16,6 +16,9 @@ pub struct PanelInputs<'a> {
     /// This frame's parameters as the scene file made them (before the panel's edits).
     pub settings: Settings,
     pub now: Instant,
+    /// The last frame's graph (kept while the panel shows), and its size and cost.
+    pub graph: Option<&'a crate::render::graph::GraphView>,
+    pub graph_stats: crate::render::passes::GraphStats,
 }
 
 /// Lays out the whole panel.
@@ -56,6 +59,9 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
             egui::CollapsingHeader::new("Passes").default_open(true).show(ui, |ui| {
                 switches(ui, inputs.toggles);
                 state.history.ui(ui, inputs.now, state.cpu_ms);
+            });
+            egui::CollapsingHeader::new("Frame graph").default_open(false).show(ui, |ui| {
+                super::graph_view::ui(ui, inputs.graph, &inputs.graph_stats);
             });
             egui::CollapsingHeader::new("Probe").default_open(true).show(ui, |ui| state.probe.ui(ui));
             egui::CollapsingHeader::new("Scene").default_open(true).show(ui, |ui| {

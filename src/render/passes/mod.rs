@@ -151,6 +151,22 @@ pub struct Recorded {
     pub graph: GraphStats,
 }
 
+impl GraphStats {
+    /// `22 passes (0 culled), 26 resources, 71 barriers; transients 188.5 MiB, 176.4 MiB if aliased`.
+    pub fn summary(&self) -> String {
+        let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
+        format!(
+            "{} passes ({} culled), {} resources, {} barriers; transients {:.1} MiB, {:.1} MiB if aliased",
+            self.passes,
+            self.culled,
+            self.resources,
+            self.barriers,
+            mib(self.transient_bytes),
+            mib(self.aliased_bytes)
+        )
+    }
+}
+
 impl Passes {
     pub fn new(
         device: &Arc<Device>,

@@ -1,0 +1,40 @@
+//! The Frame graph section: the last frame's passes in order, what each reads and writes (a
+//! read of last frame's contents marked), and the resources with their lifetimes and sizes, as
+//! `piazza graph` prints them.
+
+use crate::render::graph::GraphView;
+use crate::render::passes::GraphStats;
+
+/// The section's body; `view` is `None` until a frame was recorded with the panel open.
+pub fn ui(ui: &mut egui::Ui, view: Option<&GraphView>, stats: &GraphStats) {
+    let Some(view) = view else {
+        ui.small("(the next frame's graph)");
+        return;
+    };
+    ui.small(stats.summary());
+    for pass in &view.passes {
+        let names = |edges: &[crate::render::graph::export::Edge]| -> String {
+            let list: Vec<String> = edges
+                .iter()
+                .map(|e| if e.history { format!("{} (last frame)", e.resource) } else { e.resource.clone() })
+                .collect();
+            if list.is_empty() {
+                "-".into()
+            } else {
+                list.join(", ")
+            }
+        };
+        ui.label(egui::RichText::new(format!("{}  ({})", pass.name, pass.queue)).monospace().small());
+        ui.small(format!("    reads {}", names(&pass.reads)));
+        ui.small(format!("    writes {}", names(&pass.writes)));
+    }
+    ui.separator();
+    egui::Grid::new("graph resources").num_columns(3).striped(true).show(ui, |ui| {
+        for r in &view.resources {
+            ui.label(egui::RichText::new(&r.name).monospace().small());
+            ui.small(r.lifetime);
+            ui.small(format!("{} KiB", r.bytes.div_ceil(1024)));
+            ui.end_row();
+        }
+    });
+}
