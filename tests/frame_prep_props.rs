@@ -268,7 +268,7 @@ fn check(case: &Case, counts: &mut Counts) -> Result<(), TestCaseError> {
                 let radius = view.params.x * case.shadows.map_size.max(16) as f32 * 0.5;
                 let reach = scene.camera.position().length() + split_far * (1.0 + tan_x + tan_y);
                 // Snapping to whole texels moves the map by under a texel (2 / size in NDC) on
-                // each axis, so the slice is held to within that (src/render/shadow/views.rs).
+                // each axis, so the slice is held to within that (src/render/prep/shadow_views.rs).
                 let snap = 2.0 / case.shadows.map_size.max(16) as f32;
                 let tolerance = 1e-3 + 16.0 * f32::EPSILON * reach / radius;
                 if tolerance < 0.05 {

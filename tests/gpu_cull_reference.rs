@@ -1,4 +1,4 @@
-//! GPU culling against the CPU culler (src/render/cull.rs, itself checked against brute force):
+//! GPU culling against the CPU culler (src/render/prep/cull.rs, itself checked against brute force):
 //! the objects the compute pass drew, read back from its indirect commands, are exactly the
 //! ones the CPU keeps, for the camera and for every shadow view, on random scenes, adversarial
 //! boxes and the shipped culling ring; and the images are the same either way.

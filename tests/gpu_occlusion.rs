@@ -1,4 +1,4 @@
-//! Two-phase occlusion culling (src/render/hiz.rs, glsl/cull/late.comp) never removes a visible
+//! Two-phase occlusion culling (src/render/passes/hiz.rs, glsl/cull/late.comp) never removes a visible
 //! object: behind a wall with a one-pixel slit, pillars seen only through the slit, with a
 //! camera sliding sideways so each frame's last-frame visibility is wrong, draw the same image
 //! with occlusion culling as without; and an object wholly behind a wall is occlusion-culled.

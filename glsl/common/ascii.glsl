@@ -1,4 +1,4 @@
-// Inputs shared by the ASCII effect's three passes (src/render/ascii.rs): one set layout, one
+// Inputs shared by the ASCII effect's three passes (src/render/passes/ascii.rs): one set layout, one
 // push-constant block. Each shader declares only the bindings it reads.
 #ifndef PIAZZA_ASCII_GLSL
 #define PIAZZA_ASCII_GLSL

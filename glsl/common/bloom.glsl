@@ -1,4 +1,4 @@
-// Inputs of the bloom passes (src/render/bloom.rs): the level to filter (`source`, bilinear,
+// Inputs of the bloom passes (src/render/passes/bloom.rs): the level to filter (`source`, bilinear,
 // clamped at the edges), the image at the output's own size (`detail`: the level being built
 // up, or the scene for the final mix), and the parameters.
 #ifndef PIAZZA_BLOOM_GLSL

@@ -1,4 +1,4 @@
-// GPU culling's buffers (src/render/gpu_cull.rs; Rust mirrors in src/render/gpu_types.rs).
+// GPU culling's buffers (src/render/gpu_cull.rs; Rust mirrors in src/render/prep/gpu_types.rs).
 #ifndef PIAZZA_CULL_GLSL
 #define PIAZZA_CULL_GLSL
 
@@ -22,7 +22,7 @@ struct CullObject {
 };
 
 struct CullView {
-    vec4 planes[6];         // src/render/cull.rs's Frustum, inward unit normals
+    vec4 planes[6];         // src/render/prep/cull.rs's Frustum, inward unit normals
     uvec4 params;           // x first bucket, y 1: add the object's camera bucket (0: one bucket for all)
 };
 
@@ -43,7 +43,7 @@ struct DrawCommand {
 };
 
 // The p-vertex test of one inward plane: per axis, the box's max where the normal is >= 0, else
-// its min (src/render/cull.rs term for term: `precise`, so no fused multiply-add changes a
+// its min (src/render/prep/cull.rs term for term: `precise`, so no fused multiply-add changes a
 // borderline answer).
 bool cull_outside(vec4 p, vec3 lo, vec3 hi) {
     precise float x = p.x >= 0.0 ? hi.x : lo.x;

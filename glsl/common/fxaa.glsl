@@ -1,4 +1,4 @@
-// FXAA after Lottes' FXAA 3.11 (quality path), in two halves (src/render/post_chain.rs): the
+// FXAA after Lottes' FXAA 3.11 (quality path), in two halves (src/render/passes/post_chain.rs): the
 // local-contrast test that finds edge pixels (post/fxaa_mark.frag runs it on every pixel and
 // marks the edges in a depth mask) and the edge search and blend (post/fxaa.frag, run only on
 // marked pixels: the mask's depth test rejects the rest before shading, which is how llvmpipe

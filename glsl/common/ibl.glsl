@@ -1,7 +1,7 @@
 // Image-based lighting, split sum (Karis 2013) with Fdez-Aguera's 2019 multiple-scattering
 // compensation and Lagarde's specular occlusion; one function for every pass that shades with
 // the environment (deferred lighting now, a forward pass for transparency later). The caller
-// passes its three samplers (src/render/ibl/) and the prefiltered cube's last mip: mip m holds
+// passes its three samplers (src/render/resources/ibl/) and the prefiltered cube's last mip: mip m holds
 // perceptual roughness m / max_lod.
 #ifndef PIAZZA_IBL_GLSL
 #define PIAZZA_IBL_GLSL

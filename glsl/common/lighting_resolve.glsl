@@ -2,12 +2,12 @@
 // environment (image-based lighting) or, without one, a constant ambient, scaled by screen-space
 // and material AO (indirect light only, never direct light), plus emissive, into HDR. Shared by
 // lighting.frag (every shadow filter) and lighting_hard.frag (no contact-hardening soft
-// shadows: the variant a frame without `soft` lights uses, see render/lighting.rs).
+// shadows: the variant a frame without `soft` lights uses, see render/passes/lighting.rs).
 #ifndef PIAZZA_LIGHTING_RESOLVE_GLSL
 #define PIAZZA_LIGHTING_RESOLVE_GLSL
 #include "common/shared.glsl"
 
-// What the frame has, as specialisation constants (`LightingVariant` in src/render/lighting.rs
+// What the frame has, as specialisation constants (`LightingVariant` in src/render/passes/lighting.rs
 // makes one pipeline per set in use), so the code for what it lacks is compiled out: llvmpipe
 // runs a branch's body for a group of pixels whenever the code holds it. ANY: every kind, and
 // the environment-or-ambient choice read from the frame.
@@ -77,7 +77,7 @@ vec3 geometric_normal(ivec2 pixel, vec3 P, vec3 N) {
 
 void main() {
     ivec2 pixel = ivec2(gl_FragCoord.xy);
-    // Geometry is here: the pass's depth test (src/render/pass.rs, record_fullscreen_on_geometry)
+    // Geometry is here: the pass's depth test (src/render/passes/pass.rs, record_fullscreen_on_geometry)
     // rejected the sky's pixels, which stay cleared to 0 (radiance and coverage) for the composite
     // to draw the sky behind whatever the forward pass blends there.
     float depth = texelFetch(gbuffer_depth, pixel, 0).r;

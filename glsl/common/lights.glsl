@@ -7,7 +7,7 @@
 
 // The light kinds a shader can meet, as bits 1 << kind: every light's kind (PIAZZA_LIGHT_KINDS)
 // and the kinds of the lights with shadow maps (PIAZZA_SHADOWED_KINDS). lighting_resolve.glsl
-// defines them as specialisation constants from the frame's lights (src/render/lighting.rs), so
+// defines them as specialisation constants from the frame's lights (src/render/passes/lighting.rs), so
 // the code for a kind the frame lacks is compiled out: llvmpipe runs a branch's body for a group
 // of pixels whenever the code holds it, taken or not. Every kind when the includer says nothing.
 #ifndef PIAZZA_LIGHT_KINDS

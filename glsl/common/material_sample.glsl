@@ -37,7 +37,7 @@ vec2 map_uv(uint binding) {
 // Whether the material has the map at `binding` (bit binding-1 of map_flags.w). An absent map
 // is not sampled at all: its neutral value is a constant here, where a sample of the bound 1x1
 // texel would still cost a filtered fetch per fragment (the branch is uniform per draw).
-// The map set is also a specialisation constant (PipelineKey.maps, src/render/pipelines.rs), so
+// The map set is also a specialisation constant (PipelineKey.maps, src/render/resources/pipelines.rs), so
 // the code of an absent map is compiled out: llvmpipe runs a branch's body for a group of pixels
 // whenever the code holds it, taken or not. ANY reads the material's flags.
 layout(constant_id = 0) const uint SPEC_MAPS = 0xffffffffu;
@@ -47,7 +47,7 @@ bool has_map(uint binding) {
 }
 
 // 1: albedo, normal and emissive maps are filtered anisotropically here, their samplers being
-// trilinear; 0: by their samplers (src/render/anisotropy.rs says which and why).
+// trilinear; 0: by their samplers (src/render/resources/anisotropy.rs says which and why).
 layout(constant_id = 1) const uint SPEC_SHADER_ANISOTROPY = 0u;
 
 // The anisotropic filter of the Vulkan specification's "Texel Anisotropic Filtering", taken in

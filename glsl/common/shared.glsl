@@ -1,4 +1,4 @@
-// Layouts shared with Rust (src/render/gpu_types.rs mirrors every struct here, with size and
+// Layouts shared with Rust (src/render/prep/gpu_types.rs mirrors every struct here, with size and
 // offset asserts). Binding numbers are named once, here.
 #ifndef PIAZZA_SHARED_GLSL
 #define PIAZZA_SHARED_GLSL

@@ -9,7 +9,7 @@
 #include "common/shadow.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_LIGHTS, std430) readonly buffer Lights { GpuLight lights[]; };
-// Per tile [offset, count] into the light indices that follow (src/render/light_tiles.rs).
+// Per tile [offset, count] into the light indices that follow (src/render/prep/light_tiles.rs).
 layout(set = SET_FRAME, binding = BINDING_LIGHT_TILES, std430) readonly buffer LightTiles { uint light_tiles[]; };
 
 // How much of `light` reaches P (1 lit, 0 in shadow), from its shadow map if it has one. Ng is

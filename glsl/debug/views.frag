@@ -17,7 +17,7 @@ layout(set = 1, binding = 4) uniform sampler2D ao;
 layout(set = 1, binding = 5) uniform sampler2DArray shadow_maps;
 layout(set = 1, binding = 6) uniform sampler2DArray cube_faces;  // every cube's six faces
 
-// Modes: DebugView's order (src/render/debug/mod.rs).
+// Modes: DebugView's order (src/render/passes/debug/mod.rs).
 #define VIEW_ALBEDO 0u
 #define VIEW_NORMAL 1u
 #define VIEW_ROUGHNESS 2u

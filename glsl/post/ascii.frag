@@ -3,7 +3,7 @@
 // 16 px atlas with nearest sampling (a partial cell at the right or bottom is the top-left part
 // of a full one: clipped, never stretched). Paper pixels take the paper colour; ink pixels one of
 // the cell's two palette entries, the high one where the cell's share exceeds the texel's place
-// in its glyph's ink order (src/render/ascii_dither.rs), so that share of the ink, spread in
+// in its glyph's ink order (src/render/passes/ascii_dither.rs), so that share of the ink, spread in
 // Bayer order, takes it. Every pixel is a palette colour.
 #include "common/ascii_palette.glsl"
 

@@ -11,12 +11,12 @@ layout(set = 1, binding = 0) uniform sampler2D hdr;
 layout(set = 1, binding = 1) uniform sampler2D depth_buffer;
 layout(set = 1, binding = 2) uniform samplerCube skybox;
 
-// Which part runs (`TonemapStage` in src/render/tonemap.rs): with bloom the composite writes HDR
+// Which part runs (`TonemapStage` in src/render/passes/tonemap.rs): with bloom the composite writes HDR
 // radiance, bloom runs on it, and the tonemap reads the result back from `hdr`.
 layout(push_constant) uniform TonemapPush { uint stage; } push;
 const uint STAGE_COMPOSITE_ONLY = 1u;
 
-// The scene's operator and fog mode as specialisation constants (render/tonemap.rs builds one
+// The scene's operator and fog mode as specialisation constants (render/passes/tonemap.rs builds one
 // pipeline per pair in use): llvmpipe runs every branch a group of pixels has in its code, so
 // seven unused operators and two fog modes cost as if taken. ANY reads them from the frame.
 const uint ANY = 0xffffffffu;
@@ -29,7 +29,7 @@ uint fog_mode() {
     return SPEC_FOG == ANY ? uint(frame.fog_color.w) : SPEC_FOG;
 }
 const uint STAGE_TONEMAP_ONLY = 2u;
-// Which pixels a pipeline runs on (src/render/tonemap.rs draws both in one pass, each depth-tested
+// Which pixels a pipeline runs on (src/render/passes/tonemap.rs draws both in one pass, each depth-tested
 // against the scene depth so a pixel runs one of them): geometry's, which need no sky, or the
 // sky's, which need no fog from depth. ANY: both, by the sampled depth.
 layout(constant_id = 2) const uint SPEC_REGION = ANY;

@@ -1,6 +1,6 @@
 //! CPU-side mesh data: the one vertex layout every pass reads, indices and submeshes.
 //!
-//! No Vulkan here: meshes are built, loaded and checked anywhere; `render/mesh_pool.rs` moves them to the GPU.
+//! No Vulkan here: meshes are built, loaded and checked anywhere; `render/resources/mesh_pool.rs` moves them to the GPU.
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};

@@ -20,7 +20,7 @@ use std::sync::Arc;
 
 /// Set 1 bindings: albedo+metallic, normal+roughness, emissive+AO, depth, screen-space AO,
 /// then the shadow-map array and the point-light cube faces as a 2D array, then the
-/// environment's prefiltered cube, irradiance cube and DFG table (src/render/ibl/).
+/// environment's prefiltered cube, irradiance cube and DFG table (src/render/resources/ibl/).
 const INPUTS: u32 = BINDING_IBL_FIRST + IBL_VIEWS;
 /// The scene depth, sampled while the pass also tests against it.
 const BINDING_DEPTH: u32 = 3;

@@ -1,6 +1,6 @@
 //! The bindings the lighting resolve and the forward pass both read, at the same numbers in
 //! their sets: the shadow maps where shadow.glsl puts them, then the environment's prefiltered
-//! cube, irradiance cube and DFG table (src/render/ibl/). One place writes them for both.
+//! cube, irradiance cube and DFG table (src/render/resources/ibl/). One place writes them for both.
 
 use crate::vk::descriptor::Write;
 use ash::vk;

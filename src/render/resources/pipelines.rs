@@ -19,7 +19,7 @@ use std::sync::Arc;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum MeshPass {
     GBuffer,
-    /// Blended surfaces, after lighting (render/forward.rs).
+    /// Blended surfaces, after lighting (render/passes/forward.rs).
     Forward,
 }
 
