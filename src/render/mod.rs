@@ -1,8 +1,9 @@
 //! The frame: a graph of passes (graph/, passes/) over resources (resources/), fed by the CPU's
 //! preparation (prep/), driven by the renderer. Depends on `vk` and on plain scene data.
 //!
-//! The modules of the three folders are re-exported here under their old names
-//! (`render::targets`, `render::ssao`, ...), so paths outside the renderer stay short.
+//! The modules of the three folders are re-exported here under their short names
+//! (`render::targets`, `render::ssao`, ...): publicly where code outside the renderer (the app,
+//! the profiler, tests, benches) uses them, within the crate otherwise.
 
 pub mod cpu_timeline;
 pub mod demo;
@@ -14,18 +15,14 @@ pub mod recovery;
 pub mod renderer;
 pub mod resources;
 
-pub use passes::{
-    ascii, ascii_dither, bloom, calibrate, debug, forward, gbuffer, gpu_cull, hiz, hud, lighting, panel, pass,
-    post_chain, present, present_draw, probe, shadow, split, ssao, tonemap,
-};
+pub(crate) use passes::{ascii, ascii_dither, forward, gbuffer, hiz, hud, lighting, pass, post_chain, tonemap};
+pub use passes::{bloom, calibrate, debug, gpu_cull, panel, present, present_draw, probe, shadow, split, ssao};
 pub use prep::{
-    cull, cull_buckets, debug_settings, draw_list, frame_prep, frame_refs, frame_uniforms, gpu_types, light_tiles,
-    probe_lighting, scene_input, scene_upload, shadow_plan, shadow_views,
+    cull, draw_list, frame_prep, gpu_types, probe_lighting, scene_input, scene_upload, shadow_plan, shadow_views,
 };
-pub use resources::{
-    anisotropy, frame, frame_slots, gpu_scene, grow, ibl, lit_bindings, materials, mesh_pool, object_store, pipelines,
-    readback, targets, variants, vertex_layout,
-};
+pub(crate) use prep::{cull_buckets, frame_refs, frame_uniforms, light_tiles};
+pub use resources::{anisotropy, ibl, materials, mesh_pool, pipelines, readback, targets};
+pub(crate) use resources::{frame, frame_slots, gpu_scene, grow, lit_bindings, object_store, variants, vertex_layout};
 
 pub use readback::Pixels;
 pub use renderer::{FrameReport, Renderer, RendererDesc};

@@ -2,27 +2,27 @@
 //! the frame as the list of its passes, in docs/architecture.md's order ("The frame"). Every pass and sub-pass is a
 //! labelled, timed span (`PassContext::record_pass`).
 
-pub mod ascii;
-pub mod ascii_dither;
+pub(crate) mod ascii;
+pub(crate) mod ascii_dither;
 pub mod bloom;
 pub mod calibrate;
 pub mod debug;
-pub mod forward;
-pub mod gbuffer;
+pub(crate) mod forward;
+pub(crate) mod gbuffer;
 pub mod gpu_cull;
-pub mod hiz;
-pub mod hud;
-pub mod lighting;
+pub(crate) mod hiz;
+pub(crate) mod hud;
+pub(crate) mod lighting;
 pub mod panel;
-pub mod pass;
-pub mod post_chain;
+pub(crate) mod pass;
+pub(crate) mod post_chain;
 pub mod present;
 pub mod present_draw;
 pub mod probe;
 pub mod shadow;
 pub mod split;
 pub mod ssao;
-pub mod tonemap;
+pub(crate) mod tonemap;
 
 use crate::render::bloom::BloomPass;
 use crate::render::debug::cull_fate::GpuFates;

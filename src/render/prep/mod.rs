@@ -3,14 +3,14 @@
 //! they fill, and what the passes' declarations borrow (frame_refs).
 
 pub mod cull;
-pub mod cull_buckets;
-pub mod debug_settings;
+pub(crate) mod cull_buckets;
+pub(crate) mod debug_settings;
 pub mod draw_list;
 pub mod frame_prep;
-pub mod frame_refs;
-pub mod frame_uniforms;
+pub(crate) mod frame_refs;
+pub(crate) mod frame_uniforms;
 pub mod gpu_types;
-pub mod light_tiles;
+pub(crate) mod light_tiles;
 pub mod probe_lighting;
 pub mod scene_input;
 pub mod scene_upload;

@@ -3,17 +3,17 @@
 //! reading images back. Made at load or on resize; no pass here.
 
 pub mod anisotropy;
-pub mod frame;
-pub mod frame_slots;
-pub mod gpu_scene;
-pub mod grow;
+pub(crate) mod frame;
+pub(crate) mod frame_slots;
+pub(crate) mod gpu_scene;
+pub(crate) mod grow;
 pub mod ibl;
-pub mod lit_bindings;
+pub(crate) mod lit_bindings;
 pub mod materials;
 pub mod mesh_pool;
-pub mod object_store;
+pub(crate) mod object_store;
 pub mod pipelines;
 pub mod readback;
 pub mod targets;
-pub mod variants;
-pub mod vertex_layout;
+pub(crate) mod variants;
+pub(crate) mod vertex_layout;
