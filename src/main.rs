@@ -52,6 +52,9 @@ enum Command {
     Render(RenderArgs),
     /// Render many frames headless and print per-pass timing statistics.
     Profile(ProfileArgs),
+    /// Compare two `profile --json` reports: each pass's median and p95 before and after, the
+    /// change, and whether it is beyond the run-to-run spread; fails on a regression.
+    ProfileDiff(ProfileDiffArgs),
     /// Load a scene and every file it names without a GPU; report problems.
     Check { scene: Option<PathBuf> },
     /// List the Vulkan devices.
@@ -326,6 +329,7 @@ fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Some(Command::Check { scene }) => check(&scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE))),
         Some(Command::Devices) => devices(&global),
         Some(Command::Graph(args)) => graph(&args, &global),
+        Some(Command::ProfileDiff(args)) => profile_diff(&args),
         Some(Command::Compare(args)) => compare(&args),
     }
 }
@@ -516,6 +520,34 @@ fn validation_summary(counts: Option<&piazza::vk::debug::ValidationCounts>, to_s
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS
+    }
+}
+
+#[derive(Args)]
+struct ProfileDiffArgs {
+    /// The report before (`piazza profile --json > base.json`).
+    base: PathBuf,
+    /// The report after.
+    new: PathBuf,
+    /// A pass slower by more than this many percent, and by more than the spread, is a
+    /// regression: the exit status is then 1.
+    #[arg(long, default_value_t = 5.0, value_name = "PCT")]
+    threshold: f64,
+}
+
+fn profile_diff(args: &ProfileDiffArgs) -> anyhow::Result<ExitCode> {
+    use piazza::profile::diff::{diff, load, table};
+    let (base, new) = (load(&args.base)?, load(&args.new)?);
+    let (base_name, new_name) = (args.base.display().to_string(), args.new.display().to_string());
+    let deltas = diff((&base_name, &base), (&new_name, &new))?;
+    print!("{}", table(&deltas, args.threshold));
+    let regressed: Vec<&str> = deltas.iter().filter(|d| d.regressed(args.threshold)).map(|d| d.name.as_str()).collect();
+    if regressed.is_empty() {
+        println!("no pass is more than {}% slower beyond the spread", args.threshold);
+        Ok(ExitCode::SUCCESS)
+    } else {
+        println!("regressed past {}%: {}", args.threshold, regressed.join(", "));
+        Ok(ExitCode::FAILURE)
     }
 }
 

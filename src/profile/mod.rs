@@ -1,6 +1,7 @@
 //! GPU and CPU timings: statistics and the per-pass table `piazza render` and `profile` print.
 
 pub mod calibration;
+pub mod diff;
 pub mod memory;
 pub mod report;
 pub mod stats;
