@@ -363,3 +363,42 @@ fn a_failed_frame_in_the_window_is_reported_and_the_next_frames_draw_the_scene()
     assert!(mean < 0.5 && share < 0.002, "after the failures: mean {mean:.3}, {:.3}% of pixels off", share * 100.0);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A model dropped on the window opens in its place, framed as a headless render frames it; a
+/// file that does not load keeps the scene on screen and says why.
+#[test]
+fn a_dropped_model_opens_in_place_of_the_scene_and_a_broken_one_keeps_it() {
+    let x = Xvfb::start();
+    let dir = temp_dir("drop");
+    let model = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/gltf/models/BoxTextured/glTF/BoxTextured.gltf");
+    assert!(model.is_file(), "the test model is missing: {}", model.display());
+    let broken = dir.join("broken.gltf");
+    std::fs::write(&broken, "{\"asset\": {\"version\": \"2.0\"},, }").unwrap();
+    let (before, opened, kept) = (dir.join("before.png"), dir.join("opened.png"), dir.join("kept.png"));
+    let mut viewer =
+        Viewer::start(&x, &[SCENE, "--validation", "--size", "320x180", "--paused", "--input-script", "-"]);
+    viewer.send(&format!("@3 screenshot {}", before.display()));
+    viewer.wait_for("screenshot: wrote", LONG);
+    viewer.send(&format!("+0 drop {}", model.display()));
+    viewer.wait_for(&format!("opened {}", model.display()), LONG);
+    viewer.send(&format!("+200 screenshot {}", opened.display()));
+    viewer.wait_for(&format!("wrote {}", opened.display()), LONG);
+    viewer.send(&format!("+0 drop {}", broken.display()));
+    viewer.wait_for("open failed, keeping", LONG);
+    viewer.send(&format!("+200 screenshot {}", kept.display()));
+    viewer.wait_for(&format!("wrote {}", kept.display()), LONG);
+    viewer.send("+0 quit");
+    let (ok, log) = viewer.finish(LONG);
+    assert!(ok && log.contains("validation: 0 errors"), "{log}");
+    assert!(log.contains(&format!("open failed, keeping {}", model.display())), "{log}");
+    assert!(log.contains("broken.gltf"), "the error names the broken file:\n{log}");
+    let headless = headless_render(model.to_str().unwrap(), (320, 180), &[], &dir.join("headless.png"));
+    let (mean, share) = difference(&open_rgb(&opened), &headless, 8);
+    assert!(mean < 0.5 && share < 0.002, "the dropped model against its headless render: mean {mean:.3}, {share:.4}");
+    let (changed, _) = difference(&open_rgb(&before), &open_rgb(&opened), 8);
+    assert!(changed > 5.0, "the scene was replaced (mean difference {changed:.2})");
+    let (same, _) = difference(&open_rgb(&opened), &open_rgb(&kept), 8);
+    assert!(same < 0.5, "the broken drop kept the model on screen ({same:.3})");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,6 +1,6 @@
 //! Input scripts (`view --input-script FILE`, or `-` for stdin): timed keys, mouse, resizes
 //! (including a simulated 0x0 minimise, which Xvfb cannot do without a window manager),
-//! screenshots and quit, so tests can drive the real viewer. One event per line:
+//! screenshots, dropped files and quit, so tests can drive the real viewer. One event per line:
 //!
 //! ```text
 //! # comments and blank lines are skipped
@@ -16,7 +16,8 @@
 //! +2000 resize 320 180 # 2000 ms after the previous event (frames do not advance while minimised)
 //! @40 screenshot /tmp/shot.png
 //! @40 fault pass lighting  # the next frame fails there (prepare, resources, upload, submit, pass NAME)
-//! @41 quit
+//! @41 drop /tmp/model.glb  # as if the file were dropped on the window: it opens
+//! @42 quit
 //! ```
 //!
 //! Events fire in order, each no earlier than its time and never before the one above it.
@@ -55,6 +56,8 @@ pub enum ScriptEvent {
     Screenshot(PathBuf),
     /// The next frame fails at this point (fault injection, for tests of recovery).
     Fault(FaultPoint),
+    /// A file dropped on the window (`drop PATH`): it opens in place of the scene.
+    Drop(PathBuf),
     Quit,
 }
 
@@ -135,8 +138,16 @@ pub fn parse_line(raw: &str) -> Result<Option<ScriptLine>, String> {
                 )
             })?)
         }
+        ["drop", ..] => {
+            // As for screenshots, the path is the rest of the line.
+            let path = rest["drop".len()..].trim();
+            if path.is_empty() {
+                return Err("expected `drop PATH`".into());
+            }
+            ScriptEvent::Drop(PathBuf::from(path))
+        }
         ["quit"] => ScriptEvent::Quit,
-        _ => return Err(format!("unknown event {rest:?} (key, mouse, wheel, resize, screenshot, fault, quit)")),
+        _ => return Err(format!("unknown event {rest:?} (key, mouse, wheel, resize, screenshot, fault, drop, quit)")),
     };
     Ok(Some(ScriptLine { when, event }))
 }

@@ -23,6 +23,7 @@ use crate::vk::{Context, ContextDesc, VkError, VkResult};
 use anyhow::Context as _;
 use ash::vk;
 use raw_window_handle::{HasDisplayHandle, HasWindowHandle};
+use std::path::Path;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 use winit::event_loop::ActiveEventLoop;
@@ -269,6 +270,46 @@ impl Session {
             }
             Err(e) => eprintln!("reload failed, keeping the previous scene: {e:#}"),
         }
+    }
+
+    /// Opens `path`, a scene file or a bare model (.gltf, .glb, .obj), in place of the current
+    /// scene, as a file dropped on the window does: its own camera, a fresh renderer, its files
+    /// watched from now on. A file that does not load keeps the current scene and says why.
+    pub fn open(&mut self, path: &Path) {
+        let started = Instant::now();
+        let keeping = |e: &anyhow::Error| eprintln!("open failed, keeping {}: {e:#}", self.desc.scene.display());
+        let (scene, assets) = match load_scene(path, None, 0.0) {
+            Ok(loaded) => loaded,
+            Err(e) => return keeping(&e),
+        };
+        let extent = self.renderer.extent();
+        let result = self
+            .ctx
+            .device
+            .wait_idle()
+            .map_err(anyhow::Error::from)
+            .and_then(|()| new_renderer(&self.ctx, extent, &assets, &scene, &self.desc));
+        let (renderer, gpu_scene) = match result {
+            Ok(made) => made,
+            Err(e) => return keeping(&e),
+        };
+        self.renderer = renderer;
+        self.gpu_scene = gpu_scene;
+        self.workbench.renderer_replaced(&self.window);
+        let camera = scene.camera(&assets);
+        self.rig.set_sphere(sphere(&scene, &assets));
+        self.rig.reset_to(&camera.world, camera.camera.projection);
+        self.watcher = Watcher::for_scene(path);
+        self.desc.scene = path.to_path_buf();
+        self.scene = scene;
+        self.assets = assets;
+        self.window.set_title(&self.title());
+        println!(
+            "opened {} in {:.0} ms (frame {})",
+            path.display(),
+            started.elapsed().as_secs_f64() * 1e3,
+            self.frames
+        );
     }
 
     /// Reloads the scene or recompiles shaders when a watched file changed (between frames).

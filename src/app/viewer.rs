@@ -213,6 +213,7 @@ impl ViewerApp {
                 }
                 ScriptEvent::Screenshot(path) => session.request_screenshot(ShotTarget::Path(path)),
                 ScriptEvent::Fault(point) => session.inject_fault(point),
+                ScriptEvent::Drop(path) => session.open(&path),
                 ScriptEvent::Quit => self.quit(event_loop),
             }
         }
@@ -279,6 +280,8 @@ impl ApplicationHandler<ScriptArrived> for ViewerApp {
                 MouseScrollDelta::PixelDelta(p) => p.y as f32 / PIXELS_PER_WHEEL_STEP,
             }),
             WindowEvent::Resized(size) => session.resized(size.width, size.height),
+            // A scene or model file dropped on the window opens in place of the scene.
+            WindowEvent::DroppedFile(path) => session.open(&path),
             WindowEvent::RedrawRequested => {
                 if session.minimised {
                     return; // nothing to draw into; no redraw is requested until it returns
