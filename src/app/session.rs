@@ -244,32 +244,31 @@ impl Session {
         if let Some(name) = self.scene.active_camera_node().map(|n| self.scene.object(n).name.clone()) {
             let _ = scene.set_active_camera(&name);
         }
-        // A fresh renderer rather than uploading into the old one: the old scene's meshes and
-        // materials go with it instead of piling up over many reloads.
-        let extent = self.renderer.extent();
-        let result = self
-            .ctx
-            .device
-            .wait_idle()
-            .map_err(anyhow::Error::from)
-            .and_then(|()| new_renderer(&self.ctx, extent, &assets, &scene, &self.desc));
-        match result {
-            Ok((renderer, gpu_scene)) => {
-                self.renderer = renderer;
-                self.gpu_scene = gpu_scene;
-                self.workbench.renderer_replaced(&self.window);
-                self.rig.set_sphere(sphere(&scene, &assets));
-                self.scene = scene;
-                self.assets = assets;
-                println!(
-                    "reloaded {} in {:.0} ms (frame {})",
-                    self.desc.scene.display(),
-                    started.elapsed().as_secs_f64() * 1e3,
-                    self.frames
-                );
-            }
+        match self.replace_scene(scene, assets) {
+            Ok(()) => println!(
+                "reloaded {} in {:.0} ms (frame {})",
+                self.desc.scene.display(),
+                started.elapsed().as_secs_f64() * 1e3,
+                self.frames
+            ),
             Err(e) => eprintln!("reload failed, keeping the previous scene: {e:#}"),
         }
+    }
+
+    /// Puts `scene` on screen in place of the current one, with a fresh renderer rather than
+    /// uploading into the old one: the old scene's meshes and materials go with it instead of
+    /// piling up over many reloads. On an error the current scene stays.
+    fn replace_scene(&mut self, scene: Scene, assets: Assets) -> anyhow::Result<()> {
+        let extent = self.renderer.extent();
+        self.ctx.device.wait_idle()?;
+        let (renderer, gpu_scene) = new_renderer(&self.ctx, extent, &assets, &scene, &self.desc)?;
+        self.renderer = renderer;
+        self.gpu_scene = gpu_scene;
+        self.workbench.renderer_replaced(&self.window);
+        self.rig.set_sphere(sphere(&scene, &assets));
+        self.scene = scene;
+        self.assets = assets;
+        Ok(())
     }
 
     /// Opens `path`, a scene file or a bare model (.gltf, .glb, .obj), in place of the current
@@ -277,32 +276,19 @@ impl Session {
     /// watched from now on. A file that does not load keeps the current scene and says why.
     pub fn open(&mut self, path: &Path) {
         let started = Instant::now();
-        let keeping = |e: &anyhow::Error| eprintln!("open failed, keeping {}: {e:#}", self.desc.scene.display());
+        let current = self.desc.scene.clone();
+        let keeping = |e: &anyhow::Error| eprintln!("open failed, keeping {}: {e:#}", current.display());
         let (scene, assets) = match load_scene(path, None, 0.0) {
             Ok(loaded) => loaded,
             Err(e) => return keeping(&e),
         };
-        let extent = self.renderer.extent();
-        let result = self
-            .ctx
-            .device
-            .wait_idle()
-            .map_err(anyhow::Error::from)
-            .and_then(|()| new_renderer(&self.ctx, extent, &assets, &scene, &self.desc));
-        let (renderer, gpu_scene) = match result {
-            Ok(made) => made,
-            Err(e) => return keeping(&e),
-        };
-        self.renderer = renderer;
-        self.gpu_scene = gpu_scene;
-        self.workbench.renderer_replaced(&self.window);
         let camera = scene.camera(&assets);
-        self.rig.set_sphere(sphere(&scene, &assets));
+        if let Err(e) = self.replace_scene(scene, assets) {
+            return keeping(&e);
+        }
         self.rig.reset_to(&camera.world, camera.camera.projection);
         self.watcher = Watcher::for_scene(path);
         self.desc.scene = path.to_path_buf();
-        self.scene = scene;
-        self.assets = assets;
         self.window.set_title(&self.title());
         println!(
             "opened {} in {:.0} ms (frame {})",

@@ -2,6 +2,7 @@
 //! read of last frame's contents marked), and the resources with their lifetimes and sizes, as
 //! `piazza graph` prints them.
 
+use crate::render::graph::export::edge_list;
 use crate::render::graph::GraphView;
 use crate::render::passes::GraphStats;
 
@@ -13,17 +14,7 @@ pub fn ui(ui: &mut egui::Ui, view: Option<&GraphView>, stats: &GraphStats) {
     };
     ui.small(stats.summary());
     for pass in &view.passes {
-        let names = |edges: &[crate::render::graph::export::Edge]| -> String {
-            let list: Vec<String> = edges
-                .iter()
-                .map(|e| if e.history { format!("{} (last frame)", e.resource) } else { e.resource.clone() })
-                .collect();
-            if list.is_empty() {
-                "-".into()
-            } else {
-                list.join(", ")
-            }
-        };
+        let names = edge_list;
         ui.label(egui::RichText::new(format!("{}  ({})", pass.name, pass.queue)).monospace().small());
         ui.small(format!("    reads {}", names(&pass.reads)));
         ui.small(format!("    writes {}", names(&pass.writes)));

@@ -272,10 +272,6 @@ impl<'a> Graph<'a> {
     pub fn declarations(&self) -> impl Iterator<Item = &PassDecl> {
         self.passes.iter().map(|(d, _)| d)
     }
-
-    pub fn resource_named(&self, name: &str) -> Option<ResourceId> {
-        self.resources.iter().position(|r| r.name == name).map(|i| ResourceId(i as u32))
-    }
 }
 
 pub struct PassBuilder<'g, 'a> {

@@ -129,17 +129,7 @@ impl GraphView {
 
     /// One line per pass: its queue, what it reads and what it writes.
     pub fn to_text(&self) -> String {
-        let names = |edges: &[Edge]| -> String {
-            let list: Vec<String> = edges
-                .iter()
-                .map(|e| if e.history { format!("{} (last frame)", e.resource) } else { e.resource.clone() })
-                .collect();
-            if list.is_empty() {
-                "-".into()
-            } else {
-                list.join(", ")
-            }
-        };
+        let names = edge_list;
         let mut out = String::new();
         for p in &self.passes {
             out += &format!(
@@ -162,6 +152,19 @@ impl GraphView {
             );
         }
         out
+    }
+}
+
+/// `a, b (last frame)`: the resources of `edges`, a history read marked; `-` for none.
+pub fn edge_list(edges: &[Edge]) -> String {
+    let list: Vec<String> = edges
+        .iter()
+        .map(|e| if e.history { format!("{} (last frame)", e.resource) } else { e.resource.clone() })
+        .collect();
+    if list.is_empty() {
+        "-".into()
+    } else {
+        list.join(", ")
     }
 }
 
