@@ -21,6 +21,10 @@ layout(location = 2) out vec2 out_uv;
 layout(location = 3) out vec2 out_uv1;
 layout(location = 4) out vec4 out_color;
 layout(location = 5) out vec3 out_world_position;
+// Motion: this frame's clip position without the jitter, and last frame's (its camera, its
+// model matrix), divided per pixel by the G-buffer's fragment stage.
+layout(location = 6) out vec4 out_clip_now;
+layout(location = 7) out vec4 out_clip_before;
 
 // Scale, then rotate, then offset (KHR_texture_transform's order; rotation 0 for OBJ materials).
 // The rotation turns the UVs counter-clockwise in the image (v points down), which is
@@ -50,4 +54,6 @@ void main() {
     vec4 world = object.model * vec4(in_position, 1.0);
     out_world_position = world.xyz;
     gl_Position = frame.view_proj * world;
+    out_clip_now = vec4(gl_Position.xy - frame.temporal.xy * gl_Position.w, gl_Position.zw);
+    out_clip_before = frame.previous_view_proj * (object.previous_model * vec4(in_position, 1.0));
 }

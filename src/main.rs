@@ -135,6 +135,10 @@ struct RendererArgs {
     /// culling): on (the default) or off, for comparison (the image is the same).
     #[arg(long, default_value = "on", value_parser = ["on", "off"])]
     occlusion: String,
+    /// Shadow maps re-rendered only when their light, view or a caster in them changed: on (the
+    /// default) or off, for comparison (the image is the same).
+    #[arg(long, default_value = "on", value_parser = ["on", "off"])]
+    shadow_cache: String,
 }
 
 impl RendererArgs {
@@ -145,11 +149,21 @@ impl RendererArgs {
     fn occlusion(&self) -> bool {
         self.occlusion == "on"
     }
+
+    fn shadow_cache(&self) -> bool {
+        self.shadow_cache == "on"
+    }
 }
 
 impl Default for RendererArgs {
     fn default() -> RendererArgs {
-        RendererArgs { no_culling: false, culling: None, anisotropy: AnisotropicFilter::Auto, occlusion: "on".into() }
+        RendererArgs {
+            no_culling: false,
+            culling: None,
+            anisotropy: AnisotropicFilter::Auto,
+            occlusion: "on".into(),
+            shadow_cache: "on".into(),
+        }
     }
 }
 
@@ -382,6 +396,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         shaders: args.shaders.or_else(piazza::shaders::reload::checkout_dir),
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
+        shadow_cache: args.renderer.shadow_cache(),
         anisotropic_filter: args.renderer.anisotropy,
         ..ViewerDesc::new(args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)))
     };
@@ -419,6 +434,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         frames: 1,
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
+        shadow_cache: args.renderer.shadow_cache(),
         light_culling: !args.no_light_culling,
         anisotropic_filter: args.renderer.anisotropy,
         overrides: args.looks.overrides()?,
@@ -449,6 +465,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         frames: args.frames.max(1),
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
+        shadow_cache: args.renderer.shadow_cache(),
         light_culling: !args.no_light_culling,
         anisotropic_filter: args.renderer.anisotropy,
         overrides: args.looks.overrides()?,
@@ -585,6 +602,7 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         frames: 1,
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
+        shadow_cache: args.renderer.shadow_cache(),
         light_culling: true,
         anisotropic_filter: args.renderer.anisotropy,
         overrides: args.looks.overrides()?,

@@ -55,6 +55,10 @@ fn renders_the_same_after_each_fault(frames_in_flight: usize) {
     let gpu = GpuTest::new();
     let desc = RendererDesc { frames_in_flight, ..RendererDesc::headless(W, H) };
     let mut renderer = Renderer::new(&gpu.ctx.device, &desc).expect("renderer");
+    // Every pass must be recorded every frame for each fault point to be reached: the shadow
+    // cache would leave the shadow pass out of a still frame (tests/gpu_shadow_cache.rs checks
+    // the cache's own recovery from a failed frame).
+    renderer.set_shadow_cache(false);
     let frame = scene(&mut renderer);
     // The HUD pass is recorded only with text to draw.
     renderer.set_hud(Some("recovery".into()));

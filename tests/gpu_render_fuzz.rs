@@ -36,6 +36,7 @@ fn desc(scene: &Path) -> HeadlessDesc {
         culling: Default::default(),
         light_culling: true,
         occlusion: true,
+        shadow_cache: true,
         anisotropic_filter: Default::default(),
         overrides: Default::default(),
         memory: false,

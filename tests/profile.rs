@@ -351,6 +351,7 @@ fn profile_panel_draws_the_panel_at_the_right_over_the_profiled_frames() {
             frames: 2,
             culling: Default::default(),
             occlusion: true,
+            shadow_cache: true,
             anisotropic_filter: piazza::render::anisotropy::AnisotropicFilter::Auto,
             light_culling: true,
             overrides: Default::default(),

@@ -8,12 +8,19 @@
 layout(location = 0) out vec4 out_albedo_metallic;
 layout(location = 1) out vec4 out_normal_roughness;
 layout(location = 2) out vec4 out_emissive_ao;
+// Screen motion since the frame before, in UV units (where this pixel was: uv - velocity).
+layout(location = 3) out vec2 out_velocity;
+
+layout(location = 6) in vec4 in_clip_now;
+layout(location = 7) in vec4 in_clip_before;
 
 void main() {
     Surface s = sample_surface();
     if (material.params.w > 0.0 && s.albedo.a < material.params.w) {
         discard;
     }
+    // NDC spans 2 per screen; UV 1 (both with y down in Vulkan).
+    out_velocity = 0.5 * (in_clip_now.xy / in_clip_now.w - in_clip_before.xy / in_clip_before.w);
 #ifdef UNLIT
     out_albedo_metallic = vec4(s.albedo.rgb, 0.0);
     out_normal_roughness = vec4(0.0);

@@ -38,6 +38,8 @@ struct FrameUniforms {
     uvec4 post;             // x tonemap operator (TONEMAP_*), y skybox bound (0/1), z transparent background (0/1), w unused
     vec4 fog_height;        // height fog: x base height, y falloff, z density, w 1 when on
     vec4 environment;       // x intensity, y cos / z sin of the rotation about +Y, w background mip (-1: own LOD)
+    mat4 previous_view_proj; // last frame's view-projection without its jitter (this frame's with no history)
+    vec4 temporal;          // xy this frame's sub-pixel jitter in NDC (in view_proj), z texture LOD bias, w unused
 };
 
 // FOG_*, TONEMAP_*, LIGHT_* (kinds) and LIGHT_TILE_SIZE are defined by the compiler from
@@ -62,6 +64,7 @@ struct ShadowView {
 struct ObjectData {
     mat4 model;
     mat4 normal_matrix;     // inverse transpose of the model's upper 3x3, in a mat4 for layout
+    mat4 previous_model;    // last frame's model matrix (the same when the object did not move)
 };
 
 struct MaterialUniforms {

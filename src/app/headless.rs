@@ -35,6 +35,9 @@ pub struct HeadlessDesc {
     pub light_culling: bool,
     /// Occlusion culling with GPU culling (off only to compare against: the image is the same).
     pub occlusion: bool,
+    /// Keep shadow maps whose view and casters did not change (off only to compare against: the
+    /// image is the same).
+    pub shadow_cache: bool,
     /// Who filters textures anisotropically (`Auto`: the shader on a CPU device).
     pub anisotropic_filter: crate::render::anisotropy::AnisotropicFilter,
     pub overrides: Overrides,
@@ -122,6 +125,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         anisotropic_filter = renderer.anisotropic_filter();
         renderer.set_light_culling(desc.light_culling);
         renderer.set_occlusion(desc.occlusion);
+        renderer.set_shadow_cache(desc.shadow_cache);
         renderer.describe_graph(desc.describe_graph);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
         let mut frame = gpu.frame(&scene, &assets);

@@ -550,6 +550,7 @@ fn new_renderer(
     let mut renderer = Renderer::new(&ctx.device, &desc)?;
     renderer.set_culling_mode(viewer.culling);
     renderer.set_occlusion(viewer.occlusion);
+    renderer.set_shadow_cache(viewer.shadow_cache);
     let gpu_scene = SceneGpu::upload(&mut renderer, assets, scene).context("uploading the scene")?;
     Ok((renderer, gpu_scene))
 }

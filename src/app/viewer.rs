@@ -48,6 +48,8 @@ pub struct ViewerDesc {
     pub culling: crate::render::gpu_cull::CullingMode,
     /// Occlusion culling with GPU culling (`--occlusion`; on by default).
     pub occlusion: bool,
+    /// Shadow maps kept while their view and casters stay still (`--shadow-cache`; on by default).
+    pub shadow_cache: bool,
     /// Who filters textures anisotropically (`--anisotropy`).
     pub anisotropic_filter: crate::render::anisotropy::AnisotropicFilter,
 }
@@ -71,6 +73,7 @@ impl ViewerDesc {
             shaders: crate::shaders::reload::checkout_dir(),
             culling: crate::render::gpu_cull::CullingMode::Gpu,
             occlusion: true,
+            shadow_cache: true,
             anisotropic_filter: crate::render::anisotropy::AnisotropicFilter::Auto,
         }
     }

@@ -118,6 +118,14 @@ pub struct GraphReport {
     pub plan_ms: Stat,
 }
 
+/// What the shadow cache did over the measured frames: views rendered, and kept from an
+/// earlier frame (a still scene under a still camera renders none after its first frame).
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct ShadowCacheReport {
+    pub rendered: u64,
+    pub kept: u64,
+}
+
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct ValidationSummary {
     pub errors: u32,
@@ -151,6 +159,7 @@ pub struct ProfileReport {
     /// From the last measured frame (a static scene draws the same every frame).
     pub counters: Counters,
     pub graph: GraphReport,
+    pub shadow_cache: ShadowCacheReport,
     pub warmup: Warmup,
     pub load_ms: f64,
     pub setup_ms: f64,
@@ -273,6 +282,10 @@ impl ProfileReport {
             cpu: Ordered(cpu),
             counters,
             graph: graph_report(measured),
+            shadow_cache: ShadowCacheReport {
+                rendered: measured.iter().map(|f| u64::from(f.shadow_views.rendered)).sum(),
+                kept: measured.iter().map(|f| u64::from(f.shadow_views.kept)).sum(),
+            },
             warmup,
             load_ms: run.load_ms,
             setup_ms: run.setup_ms,

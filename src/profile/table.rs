@@ -93,6 +93,9 @@ pub fn profile_table(report: &ProfileReport) -> String {
     if let Some(cull) = &report.gpu_cull {
         let _ = writeln!(out, "{}", cull.summary());
     }
+    let s = &report.shadow_cache;
+    let _ =
+        writeln!(out, "shadow cache: {} views rendered, {} kept, over {} frames", s.rendered, s.kept, report.frames);
     let g = &report.graph;
     let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
     let _ = writeln!(

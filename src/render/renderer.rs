@@ -29,6 +29,7 @@ use crate::render::probe::ProbeSample;
 use crate::render::readback::{read_target, Pixels};
 use crate::render::recovery::{injected, recover, FaultPoint};
 use crate::render::scene_input::{CubeMapId, Material, MaterialId, MeshId, RenderScene, TextureId};
+use crate::render::shadow::cache::CacheOutcome;
 use crate::render::shadow::maps::ShadowMaps;
 use crate::render::shadow::plan::ShadowPlan;
 use crate::render::split::SplitStep;
@@ -80,6 +81,8 @@ pub struct FrameReport {
     pub pipelines_created: u64,
     /// Shadow caster draws, over every shadow view.
     pub shadow_draws: u32,
+    /// Shadow views rendered this frame, and kept from an earlier one by the shadow cache.
+    pub shadow_views: CacheOutcome,
     /// Bytes the HUD uploaded this frame: only the bands of text that changed (0 when steady).
     pub hud_upload_bytes: u64,
     /// The frame graph's size and CPU cost.
@@ -410,6 +413,12 @@ impl Renderer {
         self.prep.occlusion = on;
     }
 
+    /// Keeps shadow maps whose view and casters did not change since they were rendered (on by
+    /// default; off renders every view every frame, the same image).
+    pub fn set_shadow_cache(&mut self, on: bool) {
+        self.passes.shadow.cache.disabled = !on;
+    }
+
     /// Whether occlusion culling is asked for (it runs only with GPU culling).
     pub fn occlusion(&self) -> bool {
         self.prep.occlusion
@@ -637,6 +646,7 @@ impl Renderer {
             gbuffer: self.recorded.gbuffer,
             pipelines_created: self.passes.pipelines_created(),
             shadow_draws: self.recorded.shadow_draws,
+            shadow_views: self.recorded.shadow_views,
             hud_upload_bytes: self.recorded.hud_upload_bytes,
             graph: self.recorded.graph,
             cpu,

@@ -10,7 +10,9 @@ use crate::render::mesh_pool::MeshPool;
 use crate::render::pass::{set_viewport, PassContext};
 use crate::render::pipelines::{mesh_pipeline_desc, MeshPipelines, PipelineKey};
 use crate::render::scene_input::{MaterialId, Shader};
-use crate::render::targets::{Targets, ALBEDO_METALLIC_FORMAT, EMISSIVE_AO_FORMAT, NORMAL_ROUGHNESS_FORMAT};
+use crate::render::targets::{
+    Targets, ALBEDO_METALLIC_FORMAT, EMISSIVE_AO_FORMAT, NORMAL_ROUGHNESS_FORMAT, VELOCITY_FORMAT,
+};
 use crate::shaders;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
@@ -68,7 +70,7 @@ impl GBufferPass {
             Shader::Pbr => ("gbuffer", shaders::GBUFFER_FRAG),
             Shader::Unlit => ("gbuffer unlit", shaders::GBUFFER_UNLIT_FRAG),
         };
-        let formats = vec![ALBEDO_METALLIC_FORMAT, NORMAL_ROUGHNESS_FORMAT, EMISSIVE_AO_FORMAT];
+        let formats = vec![ALBEDO_METALLIC_FORMAT, NORMAL_ROUGHNESS_FORMAT, EMISSIVE_AO_FORMAT, VELOCITY_FORMAT];
         let mut desc = mesh_pipeline_desc(name, fragment, formats);
         desc.depth_write = true;
         desc
@@ -94,6 +96,7 @@ impl GBufferPass {
             (t.albedo_metallic, ImageAccess::ColorAttachmentWrite),
             (t.normal_roughness, ImageAccess::ColorAttachmentWrite),
             (t.emissive_ao, ImageAccess::ColorAttachmentWrite),
+            (t.velocity, ImageAccess::ColorAttachmentWrite),
             (t.depth, ImageAccess::DepthAttachmentWrite),
         ] {
             // The late phase draws over what the early one left (and the depth the pyramid read).
@@ -148,6 +151,7 @@ impl GBufferPass {
             clear(targets.albedo_metallic.image.view),
             clear(targets.normal_roughness.image.view),
             clear(targets.emissive_ao.image.view),
+            clear(targets.velocity.image.view),
         ];
         let depth = vk::RenderingAttachmentInfo::default()
             .image_view(targets.depth.image.view)

@@ -45,6 +45,7 @@ use crate::render::present::{add_present, PresentTarget};
 use crate::render::present_draw::PresentDrawPass;
 use crate::render::probe::ProbeReadback;
 use crate::render::scene_input::RenderScene;
+use crate::render::shadow::cache::CacheOutcome;
 use crate::render::shadow::maps::ShadowMaps;
 use crate::render::shadow::ShadowPass;
 use crate::render::split::{SplitCompose, SplitStep};
@@ -149,6 +150,8 @@ pub struct Recorded {
     /// Bytes the HUD uploaded (only the bands of text that changed).
     pub hud_upload_bytes: u64,
     pub graph: GraphStats,
+    /// Shadow views rendered, and kept from an earlier frame by the shadow cache.
+    pub shadow_views: CacheOutcome,
 }
 
 impl GraphStats {
@@ -306,7 +309,7 @@ impl Passes {
         let cull = culling.map(|c| gpu_cull.add_to(&mut g, c));
         let culled = cull.map(|c| (gpu_cull, c));
 
-        shadow.add(&mut g, &f, culled, &shadow_draws);
+        let shadow_views = shadow.add(&mut g, &f, culled, &shadow_draws);
         gbuffer.add(&mut g, &f, Phase::Early, culled, &pipelines, &counters);
         if let Some(cull) = cull.as_ref().filter(|_| gpu_cull.occlusion()) {
             // Occlusion culling's phase 2: the pyramid from phase 1's depth, then the newly visible.
@@ -360,7 +363,13 @@ impl Passes {
             declare_ms,
             plan_ms: executed.plan_ms,
         };
-        Ok(Recorded { gbuffer: counters.get(), shadow_draws: shadow_draws.get(), hud_upload_bytes, graph })
+        Ok(Recorded {
+            gbuffer: counters.get(),
+            shadow_draws: shadow_draws.get(),
+            hud_upload_bytes,
+            graph,
+            shadow_views,
+        })
     }
 }
 

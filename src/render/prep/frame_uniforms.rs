@@ -39,6 +39,8 @@ pub fn frame_uniforms(scene: &RenderScene, extent: vk::Extent2D, lights: usize, 
             .and_then(|f| f.height)
             .map_or(Vec4::ZERO, |h| Vec4::new(h.base, h.falloff.max(1e-4), h.density, 1.0)),
         environment: crate::render::ibl::look_uniform(None, 0.0),
+        previous_view_proj: view_proj,
+        temporal: Vec4::ZERO,
     }
 }
 

@@ -45,11 +45,13 @@ pub const LAYOUTS: &[GpuLayout] = &[
             post,
             fog_height,
             environment,
+            previous_view_proj,
+            temporal,
         ]
     ),
     gpu_layout!(GpuLight, "GpuLight", [position_range, direction_kind, radiance, cone, shadow]),
     gpu_layout!(ShadowView, "ShadowView", [view_proj, params]),
-    gpu_layout!(ObjectData, "ObjectData", [model, normal_matrix]),
+    gpu_layout!(ObjectData, "ObjectData", [model, normal_matrix, previous_model]),
     gpu_layout!(
         MaterialUniforms,
         "MaterialUniforms",
@@ -110,6 +112,12 @@ pub struct FrameUniforms {
     /// The environment as looked up (applied live, not baked): x intensity, y cos and z sin of
     /// its rotation about +Y, w the background's prefiltered mip (-1: the bound cube's own LOD).
     pub environment: Vec4,
+    /// The frame before's view-projection, without its jitter (this frame's when there is no
+    /// history): where a point was on screen last frame.
+    pub previous_view_proj: Mat4,
+    /// Temporal anti-aliasing: xy this frame's sub-pixel jitter in NDC (already in
+    /// `view_proj`), z the texture LOD bias that goes with it, w unused.
+    pub temporal: Vec4,
 }
 
 /// Fog modes and light kinds as the float fields that carry them (`fog_color.w`,
@@ -158,16 +166,25 @@ pub struct ObjectData {
     /// Inverse transpose of the upper 3x3; `[3][3]` holds the sign of the determinant, which
     /// flips tangent handedness under mirroring.
     pub normal_matrix: Mat4,
+    /// The model matrix of the frame before (the same when the object did not move): motion
+    /// vectors are this frame's clip position against last frame's.
+    pub previous_model: Mat4,
 }
 
 impl ObjectData {
+    /// An object at `model` that did not move since the frame before.
     pub fn new(model: Mat4) -> ObjectData {
+        ObjectData::moved(model, model)
+    }
+
+    /// An object at `model` that was at `previous` the frame before.
+    pub fn moved(model: Mat4, previous: Mat4) -> ObjectData {
         let m3 = glam::Mat3::from_mat4(model);
         let sign = if m3.determinant() < 0.0 { -1.0 } else { 1.0 };
         let inv_t = m3.inverse().transpose();
         let mut normal_matrix = Mat4::from_mat3(inv_t);
         normal_matrix.w_axis.w = sign;
-        ObjectData { model, normal_matrix }
+        ObjectData { model, normal_matrix, previous_model: previous }
     }
 }
 

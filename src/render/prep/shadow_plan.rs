@@ -16,7 +16,7 @@ pub const MAX_2D_LAYERS: u32 = 16;
 pub const MAX_POINT_SHADOWS: u32 = 4;
 
 /// Where one shadow render goes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ShadowTarget {
     Layer(u32),
     CubeFace { cube: u32, face: u32 },

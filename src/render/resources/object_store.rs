@@ -48,6 +48,16 @@ pub struct ObjectStore {
     changed: Vec<u32>,
     /// Objects written into the CPU copies by the last `sync` (for profiling and tests).
     pub last_changed: usize,
+    /// The world boxes, before and after, of every object the last `sync` changed (what the
+    /// shadow cache tests its views against).
+    moved: Vec<Aabb>,
+    /// Moves when a `sync` changes more than it lists in `moved`: a new object list, new buckets.
+    epoch: u64,
+    /// Objects whose matrix the last `sync` changed: their `previous_model` is last frame's,
+    /// and the next frame they do not move in must write it again (the object stopped).
+    in_motion: Vec<u32>,
+    /// Scratch, one flag per object: listed in this frame's `changed`.
+    flagged: Vec<bool>,
 }
 
 impl ObjectStore {
@@ -64,6 +74,16 @@ impl ObjectStore {
         self.objects.is_empty()
     }
 
+    /// The world boxes, old and new, of the objects the last `sync` changed.
+    pub fn moved(&self) -> &[Aabb] {
+        &self.moved
+    }
+
+    /// Moves whenever the objects changed in a way `moved` does not list.
+    pub fn epoch(&self) -> u64 {
+        self.epoch
+    }
+
     /// Brings the CPU copies in line with `scene.objects` and notes, for each of `slots` frame
     /// slots, what its buffers now lack.
     pub fn sync(
@@ -78,17 +98,20 @@ impl ObjectStore {
         }
         let n = scene.objects.len();
         let known = scene.object_changes.as_ref().map(|c| (c.list, c.revision));
+        self.moved.clear();
         if n != self.objects.len() {
             self.replace_all(scene, meshes, materials)?;
             self.last_changed = n;
             self.synced = known;
             return Ok(());
         }
+        self.changed.clear();
         if known.is_some() && known == self.synced {
+            // Nothing changed; objects that moved the frame before still stop moving.
             self.last_changed = 0;
+            self.settle(n, false);
             return Ok(());
         }
-        self.changed.clear();
         match &scene.object_changes {
             Some(ObjectChanges { list, base: Some(base), moved, .. }) if self.synced == Some((*list, *base)) => {
                 self.changed.extend(moved.iter().copied().filter(|&i| (i as usize) < n));
@@ -109,24 +132,56 @@ impl ObjectStore {
             rebucket |= self.buckets.group(i) != Some(group);
             let faces = self.buckets.shadow_faces_of(i, object, materials)?;
             self.buckets.set_shadow_faces(i, faces);
-            self.objects[i] = *object;
+            let previous = std::mem::replace(&mut self.objects[i], *object).world;
+            let before = self.boxes.get(i);
             self.write_object(i, meshes);
-        }
-        if rebucket {
-            self.buckets.rebuild(&self.objects, materials)?;
-            self.apply_buckets();
-            self.pending.iter_mut().for_each(|p| *p = Pending::All);
-        } else {
-            for p in &mut self.pending {
-                mark(p, &changed, n);
-            }
+            self.data[i].previous_model = previous;
+            self.moved.extend(before.into_iter().chain(self.boxes.get(i)).filter(|b| !b.is_empty()));
         }
         if !changed.is_empty() {
             self.bounds = Some(union(&self.boxes));
         }
         self.changed = changed;
         self.synced = known;
+        self.settle(n, rebucket);
+        if rebucket {
+            self.buckets.rebuild(&self.objects, materials)?;
+            self.apply_buckets();
+            self.pending.iter_mut().for_each(|p| *p = Pending::All);
+        }
         Ok(())
+    }
+
+    /// Ends a sync whose changed objects are in `self.changed`: objects that moved the frame
+    /// before and not in this one have stopped (their `previous_model` becomes their model),
+    /// the frame slots learn what to write, and the objects in motion are remembered. With
+    /// `all_pending` every slot writes every object anyway.
+    fn settle(&mut self, n: usize, all_pending: bool) {
+        self.flagged.resize(n, false);
+        for &i in &self.changed {
+            self.flagged[i as usize] = true;
+        }
+        let mut stopped = std::mem::take(&mut self.in_motion);
+        stopped.retain(|&i| (i as usize) < n && !self.flagged[i as usize]);
+        for &i in &stopped {
+            let d = &mut self.data[i as usize];
+            d.previous_model = d.model;
+        }
+        if !all_pending {
+            for p in &mut self.pending {
+                mark(p, &self.changed, n);
+                mark(p, &stopped, n);
+            }
+        }
+        for &i in &self.changed {
+            self.flagged[i as usize] = false;
+        }
+        let data = &self.data;
+        self.in_motion.clear();
+        self.in_motion.extend(self.changed.iter().copied().filter(|&i| {
+            let d = &data[i as usize];
+            d.previous_model != d.model
+        }));
     }
 
     /// What slot `slot` must write this frame.
@@ -176,6 +231,8 @@ impl ObjectStore {
         self.apply_buckets();
         self.bounds = Some(union(&self.boxes));
         self.pending.iter_mut().for_each(|p| *p = Pending::All);
+        // A new list has no frame before to move from.
+        self.in_motion.clear();
         Ok(())
     }
 
@@ -203,6 +260,7 @@ impl ObjectStore {
     }
 
     fn apply_buckets(&mut self) {
+        self.epoch += 1;
         for (i, c) in self.cull.iter_mut().enumerate() {
             c.draw.w = self.buckets.draw_word(i);
         }

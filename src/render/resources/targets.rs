@@ -14,6 +14,9 @@ pub const ALBEDO_METALLIC_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 pub const NORMAL_ROUGHNESS_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Emissive radiance (rgb, HDR) and material AO (a).
 pub const EMISSIVE_AO_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
+/// Screen motion since the last frame, in UV units (`gbuffer_fragment.glsl`): what TAA
+/// reprojects its history by.
+pub const VELOCITY_FORMAT: vk::Format = vk::Format::R16G16_SFLOAT;
 /// Screen-space ambient occlusion, 1 = unoccluded.
 pub const AO_FORMAT: vk::Format = vk::Format::R8_UNORM;
 /// SSAO before its blur: AO, view-space z and the octahedral view normal, so that every blur
@@ -31,8 +34,8 @@ pub const OUTPUT_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
 pub const LDR_FORMAT: vk::Format = OUTPUT_FORMAT;
 
 /// The names tests and debug views use to ask for a target.
-pub const TARGET_NAMES: [&str; 7] =
-    ["albedo_metallic", "normal_roughness", "emissive_ao", "depth", "ao", "hdr", "output"];
+pub const TARGET_NAMES: [&str; 8] =
+    ["albedo_metallic", "normal_roughness", "emissive_ao", "velocity", "depth", "ao", "hdr", "output"];
 
 pub struct Target {
     pub image: Image,
@@ -78,6 +81,7 @@ pub struct Targets {
     pub albedo_metallic: Target,
     pub normal_roughness: Target,
     pub emissive_ao: Target,
+    pub velocity: Target,
     pub depth: Target,
     /// SSAO before its blur (full or half resolution).
     pub ao_raw: Target,
@@ -108,6 +112,7 @@ impl Targets {
             albedo_metallic: Target::new(device, "albedo_metallic", extent, ALBEDO_METALLIC_FORMAT, color)?,
             normal_roughness: Target::new(device, "normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color)?,
             emissive_ao: Target::new(device, "emissive_ao", extent, EMISSIVE_AO_FORMAT, color)?,
+            velocity: Target::new(device, "velocity", extent, VELOCITY_FORMAT, color)?,
             depth: Target::new(device, "depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED)?,
             ao_raw: Target::new(device, "ao_raw", ao_extent, AO_RAW_FORMAT, color)?,
             ao: Target::new(device, "ao", extent, AO_FORMAT, color | U::TRANSFER_DST)?,
@@ -139,6 +144,7 @@ impl Targets {
             albedo_metallic,
             normal_roughness,
             emissive_ao,
+            velocity,
             depth,
             ao_raw,
             ao,
@@ -148,8 +154,20 @@ impl Targets {
             edge_mask,
             output,
         } = self;
-        let all =
-            [albedo_metallic, normal_roughness, emissive_ao, depth, ao_raw, ao, hdr, ldr_a, ldr_b, edge_mask, output];
+        let all = [
+            albedo_metallic,
+            normal_roughness,
+            emissive_ao,
+            velocity,
+            depth,
+            ao_raw,
+            ao,
+            hdr,
+            ldr_a,
+            ldr_b,
+            edge_mask,
+            output,
+        ];
         for target in all {
             target.forget_contents();
         }
@@ -161,6 +179,7 @@ impl Targets {
             albedo_metallic: self.albedo_metallic.add_to(graph, "albedo_metallic"),
             normal_roughness: self.normal_roughness.add_to(graph, "normal_roughness"),
             emissive_ao: self.emissive_ao.add_to(graph, "emissive_ao"),
+            velocity: self.velocity.add_to(graph, "velocity"),
             depth: self.depth.add_to(graph, "depth"),
             ao_raw: self.ao_raw.add_to(graph, "ao_raw"),
             ao: self.ao.add_to(graph, "ao"),
@@ -177,6 +196,7 @@ impl Targets {
             "albedo_metallic" => &self.albedo_metallic,
             "normal_roughness" => &self.normal_roughness,
             "emissive_ao" => &self.emissive_ao,
+            "velocity" => &self.velocity,
             "depth" => &self.depth,
             "ao_raw" => &self.ao_raw,
             "ao" => &self.ao,
@@ -193,6 +213,7 @@ impl Targets {
             "albedo_metallic" => &mut self.albedo_metallic,
             "normal_roughness" => &mut self.normal_roughness,
             "emissive_ao" => &mut self.emissive_ao,
+            "velocity" => &mut self.velocity,
             "depth" => &mut self.depth,
             "ao_raw" => &mut self.ao_raw,
             "ao" => &mut self.ao,
@@ -211,6 +232,7 @@ pub struct TargetIds {
     pub albedo_metallic: ResourceId,
     pub normal_roughness: ResourceId,
     pub emissive_ao: ResourceId,
+    pub velocity: ResourceId,
     pub depth: ResourceId,
     pub ao_raw: ResourceId,
     pub ao: ResourceId,

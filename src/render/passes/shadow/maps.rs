@@ -76,12 +76,19 @@ impl ShadowMaps {
         self.state_cubes.set(ImageAccess::Undefined);
     }
 
-    /// Adds both arrays to `graph`: transients, since the shadow pass writes them every frame.
+    /// Adds both arrays to `graph`: history, since a map the shadow cache keeps is read in a
+    /// later frame than the one that rendered it.
     pub fn add_to(&self, graph: &mut Graph) -> ShadowIds {
         ShadowIds {
-            maps_2d: graph.image("shadow_maps", Lifetime::Transient, &self.maps_2d, &self.state_2d),
-            cube_maps: graph.image("shadow_cubes", Lifetime::Transient, &self.cube_maps, &self.state_cubes),
+            maps_2d: graph.image("shadow_maps", Lifetime::History, &self.maps_2d, &self.state_2d),
+            cube_maps: graph.image("shadow_cubes", Lifetime::History, &self.cube_maps, &self.state_cubes),
         }
+    }
+
+    /// Whether the 2D array's and the cube array's contents are lost (never rendered, or
+    /// forgotten after a failed frame).
+    pub fn lost(&self) -> (bool, bool) {
+        (self.state_2d.get() == ImageAccess::Undefined, self.state_cubes.get() == ImageAccess::Undefined)
     }
 
     /// Whether these maps can hold a plan needing `layers_2d` layers and `cubes` cubes at `size`.

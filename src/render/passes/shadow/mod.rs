@@ -2,6 +2,7 @@
 //! depth-only before the G-buffer, each view drawing only the casters inside its own frustum
 //! (not the camera's: an object outside the view still casts into it).
 
+pub mod cache;
 pub mod maps;
 
 pub use crate::render::prep::shadow_plan::gpu_shadow_params;
@@ -24,6 +25,7 @@ use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, VkResult};
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
+use cache::{CacheOutcome, CasterState, ShadowCache};
 use maps::{ShadowMaps, SHADOW_FORMAT};
 use plan::{ShadowPlan, ShadowTarget};
 use std::cell::Cell;
@@ -78,6 +80,8 @@ pub struct ShadowPass {
     layout: PipelineLayout,
     /// Scratch list of casters visible to one view.
     visible: Vec<u32>,
+    /// Which maps still hold what a render would write.
+    pub cache: ShadowCache,
 }
 
 impl ShadowPass {
@@ -102,33 +106,46 @@ impl ShadowPass {
         desc.dynamic_cull_mode = true;
         desc.dynamic_front_face = true;
         let pipeline = Pipeline::graphics(device, &layout, &desc, cache)?;
-        Ok(ShadowPass { pipeline, layout, visible: Vec::new() })
+        Ok(ShadowPass { pipeline, layout, visible: Vec::new(), cache: ShadowCache::default() })
     }
 
-    /// Its pipelines, for shader hot reload to rebuild.
+    /// Its pipelines, for shader hot reload to rebuild (which may change what a render writes:
+    /// the cached maps are forgotten).
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+        self.cache.invalidate();
         vec![&mut self.pipeline]
     }
 
-    /// Renders every view of `plan` into `maps`, leaving them ready to sample; returns the
-    /// caster draws recorded (with `gpu`, each view draws its GPU-culled buckets of that frame
-    /// slot and the count arrives with the frame's read-back: 0 here). `faces` is each object's
-    /// `SHADOW_FACES_*` (non-casters are skipped).
-    /// Declares `shadow`: every view of the frame's plan rendered into the shadow maps (which
-    /// it discards first), `draws` set to the caster draws it recorded (with GPU culling, each
+    /// Declares `shadow`: the views of the frame's plan whose maps the cache cannot keep, rendered
+    /// into the shadow maps, `draws` set to the caster draws it recorded (with GPU culling, each
     /// view draws its buckets of `cull`'s commands and the count arrives with the frame's
-    /// read-back: 0 here).
+    /// read-back: 0 here). An array every one of whose views is rendered is discarded first; one
+    /// that keeps some is modified. No view to render: no pass (the maps are read as they are).
     pub fn add<'a>(
         &'a mut self,
         g: &mut Graph<'a>,
         f: &FrameRefs<'a>,
         cull: Option<(&'a GpuCull, CullIds)>,
         draws: &'a Cell<u32>,
-    ) {
-        let mut pass = g
-            .pass("shadow", Queue::Graphics)
-            .write(f.shadows.maps_2d, ImageAccess::DepthAttachmentWrite)
-            .write(f.shadows.cube_maps, ImageAccess::DepthAttachmentWrite);
+    ) -> CacheOutcome {
+        let plan = &f.prep.shadow_plan;
+        let (lost_2d, lost_cubes) = f.shadow_maps.lost();
+        let casters = CasterState { moved: f.gpu.objects.moved(), epoch: f.gpu.objects.epoch() };
+        let selected = self.cache.select(plan, &casters, lost_2d, lost_cubes);
+        let outcome = ShadowCache::outcome(&selected);
+        if outcome.rendered == 0 {
+            return outcome;
+        }
+        let is_layer = |t: &ShadowTarget| matches!(t, ShadowTarget::Layer(_));
+        let keeps =
+            |layers: bool| plan.renders.iter().zip(&selected).any(|(r, &s)| !s && is_layer(&r.target) == layers);
+        let mut pass = g.pass("shadow", Queue::Graphics);
+        for (id, keeps) in [(f.shadows.maps_2d, keeps(true)), (f.shadows.cube_maps, keeps(false))] {
+            pass = match keeps {
+                true => pass.modify(id, ImageAccess::DepthAttachmentWrite),
+                false => pass.write(id, ImageAccess::DepthAttachmentWrite),
+            };
+        }
         if let Some((_, ids)) = cull {
             pass = pass
                 .read_buffer(ids.commands, BufferAccess::IndirectRead)
@@ -138,41 +155,32 @@ impl ShadowPass {
         pass.record(move |ctx| {
             let casters = (&f.gpu.objects.boxes, &f.gpu.objects.buckets.shadow_faces[..]);
             let gpu = cull.map(|(c, ids)| (c, ids.slot));
-            draws.set(self.record(
-                ctx,
-                &f.prep.shadow_plan,
-                f.shadow_maps,
-                f.set,
-                f.scene,
-                casters,
-                &f.gpu.meshes,
-                gpu,
-            )?);
+            let scene = (f.set, f.scene, casters, &f.gpu.meshes);
+            draws.set(self.record(ctx, &f.prep.shadow_plan, &selected, f.shadow_maps, scene, gpu)?);
             Ok(())
         });
+        outcome
     }
 
-    /// Renders every view of `plan` into `maps`; returns the caster draws recorded. `faces` is
-    /// each object's `SHADOW_FACES_*` (non-casters are skipped).
-    #[allow(clippy::too_many_arguments)]
+    /// Renders the views of `plan` that `selected` marks into `maps`; returns the caster draws
+    /// recorded. `faces` is each object's `SHADOW_FACES_*` (non-casters are skipped).
     fn record(
         &mut self,
         ctx: &mut PassContext,
         plan: &ShadowPlan,
+        selected: &[bool],
         maps: &ShadowMaps,
-        frame_set: vk::DescriptorSet,
-        scene: &RenderScene,
-        (boxes, faces): (&AabbSoa, &[u32]),
-        meshes: &MeshPool,
+        (frame_set, scene, (boxes, faces), meshes): (vk::DescriptorSet, &RenderScene, (&AabbSoa, &[u32]), &MeshPool),
         gpu: Option<(&GpuCull, usize)>,
     ) -> VkResult<u32> {
         let mut draws = 0;
         let extent = vk::Extent2D { width: maps.size, height: maps.size };
-        // One span per light, its cascades or cube faces nested inside.
-        for group in plan.renders.chunk_by(|a, b| a.light == b.light) {
+        let renders: Vec<_> = plan.renders.iter().zip(selected).filter(|(_, &s)| s).map(|(r, _)| r).collect();
+        // One span per light with a view to render, its cascades or cube faces nested inside.
+        for group in renders.chunk_by(|a, b| a.light == b.light) {
             draws += ctx.record_pass(&group[0].light, |ctx| {
                 let mut draws = 0;
-                for render in group {
+                for &render in group {
                     let view = match render.target {
                         ShadowTarget::Layer(l) => maps.layer_views[l as usize],
                         ShadowTarget::CubeFace { cube, face } => maps.face_views[(cube * 6 + face) as usize],

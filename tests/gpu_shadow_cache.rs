@@ -1,0 +1,111 @@
+//! Cached shadow maps (`render::shadow::cache`): a shadow view is re-rendered only when its view
+//! or a caster inside it changed, and the image is always the one re-rendering every view every
+//! frame draws, byte for byte: on a still scene, with a caster moving inside some views and not
+//! others, with the camera moving (the cascades follow it, the spot and point maps do not), and
+//! after a failed frame.
+
+use piazza::app::headless::load_scene;
+use piazza::render::gpu_cull::CullingMode;
+use piazza::render::scene_upload::SceneGpu;
+use piazza::render::shadow::cache::CacheOutcome;
+use piazza::render::{Renderer, RendererDesc};
+use piazza::scene::Scene;
+use piazza::testing::GpuTest;
+use std::path::PathBuf;
+
+const W: u32 = 160;
+const H: u32 = 90;
+
+/// A sun with two cascades, a spot light aimed at the left of the floor, a point light on the
+/// right, a still crate in the spot's cone, and a spinning cube in the middle, lit by the sun
+/// and the lamp but outside the spot's cone. 2 cascades + 1 spot + 6 cube faces = 9 views.
+const SCENE: &str = r#"{"name": "shadow-cache", "settings": {"shadow_map_size": 256, "cascades": 2},
+  "materials": {"grey": {"albedo": [0.6, 0.6, 0.6]}, "red": {"albedo": [0.8, 0.2, 0.1]}},
+  "objects": [
+    {"name": "camera", "position": [0, 5, 10], "look_at": [0, 0, 0], "camera": {"fov": 55}},
+    {"name": "sun", "rotation": [-50, 30, 0], "light": {"type": "directional", "intensity": 2.0, "shadows": true}},
+    {"name": "spot", "position": [-6, 5, 0], "look_at": [-6, 0, 0],
+     "light": {"type": "spot", "intensity": 80, "range": 10, "inner_angle": 15, "outer_angle": 20, "shadows": true}},
+    {"name": "lamp", "position": [4, 2, 0], "light": {"type": "point", "intensity": 10, "range": 8, "shadows": true}},
+    {"name": "floor", "position": [0, -0.05, 0], "scale": [20, 0.1, 20], "mesh": "builtin:cube", "material": "grey"},
+    {"name": "crate", "position": [-6, 0.5, 0], "mesh": "builtin:cube", "material": "grey"},
+    {"name": "spinner", "position": [1, 1, 0], "mesh": "builtin:cube", "material": "red", "behaviours": [{"spin": {"speed": 90}}]}
+  ]}"#;
+
+fn scene_path() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("piazza-shadow-cache-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("shadow-cache.jsonc");
+    std::fs::write(&path, SCENE).unwrap();
+    path
+}
+
+fn renderer(gpu: &GpuTest, cache: bool) -> Renderer {
+    let mut r =
+        Renderer::new(&gpu.ctx.device, &RendererDesc { frames_in_flight: 2, ..RendererDesc::headless(W, H) }).unwrap();
+    r.set_culling_mode(CullingMode::Gpu);
+    r.set_shadow_cache(cache);
+    r
+}
+
+/// Renders `scene` with a cached and an uncached renderer, checks they draw the same, and
+/// returns what the cache did.
+fn frame(
+    (cached, cached_gpu): &mut (Renderer, SceneGpu),
+    (fresh, fresh_gpu): &mut (Renderer, SceneGpu),
+    scene: &Scene,
+    assets: &piazza::assets::Assets,
+    what: &str,
+) -> CacheOutcome {
+    let outcome = cached.render_and_wait(&cached_gpu.frame(scene, assets)).unwrap().shadow_views;
+    let every = fresh.render_and_wait(&fresh_gpu.frame(scene, assets)).unwrap().shadow_views;
+    assert_eq!(every.kept, 0, "{what}: the uncached renderer kept a map");
+    assert_eq!(every.rendered, outcome.rendered + outcome.kept, "{what}: the two planned different views");
+    let (a, b) = (cached.read_target("output").unwrap(), fresh.read_target("output").unwrap());
+    assert!(a.bytes == b.bytes, "{what}: the cached maps drew another image than re-rendered ones");
+    outcome
+}
+
+#[test]
+fn shadow_views_rerender_only_when_their_view_or_a_caster_in_them_changed_and_the_image_is_the_same() {
+    let gpu = GpuTest::new();
+    let (mut scene, assets) = load_scene(&scene_path(), None, 0.0).unwrap();
+    let mut cached = renderer(&gpu, true);
+    let cached_gpu = SceneGpu::upload(&mut cached, &assets, &scene).unwrap();
+    let mut fresh = renderer(&gpu, false);
+    let fresh_gpu = SceneGpu::upload(&mut fresh, &assets, &scene).unwrap();
+    let (mut c, mut f) = ((cached, cached_gpu), (fresh, fresh_gpu));
+    let views = 9;
+
+    let first = frame(&mut c, &mut f, &scene, &assets, "first frame");
+    assert_eq!(first, CacheOutcome { rendered: views, kept: 0 }, "the first frame renders every view");
+    for n in 0..2 {
+        let still = frame(&mut c, &mut f, &scene, &assets, "still frame");
+        assert_eq!(still, CacheOutcome { rendered: 0, kept: views }, "still frame {n} re-rendered a map");
+    }
+
+    // The spinner turns: it is in both cascades and in the lamp's faces, not in the spot's cone.
+    scene.advance_to(0.25);
+    let spun = frame(&mut c, &mut f, &scene, &assets, "spinning caster");
+    // Rendered: the two cascades and the lamp's -x face (the spinner is 3 m to the lamp's -x);
+    // kept: the spot's map and the lamp's five other faces.
+    assert_eq!(spun, CacheOutcome { rendered: 3, kept: 6 }, "views touched by the spinner, and only those");
+    let spot = piazza::render::shadow::plan::ShadowTarget::Layer(2);
+    assert!(
+        c.0.shadow_plan().renders.iter().any(|r| r.target == spot && r.light == "light1"),
+        "the spot's map is layer 2 (after the sun's two cascades): {:?}",
+        c.0.shadow_plan().renders
+    );
+
+    // The camera moves: the cascades follow it, the spot's and the lamp's views do not.
+    let camera = scene.find("camera").expect("the scene has a camera");
+    scene.hierarchy_mut().set_local_position(camera, glam::Vec3::new(1.0, 5.0, 10.0));
+    let moved = frame(&mut c, &mut f, &scene, &assets, "moved camera");
+    assert_eq!(moved, CacheOutcome { rendered: 2, kept: views - 2 }, "only the two cascades follow the camera");
+
+    // A failed frame leaves the maps' contents unknown: the next frame renders every view.
+    c.0.inject_fault(piazza::render::recovery::FaultPoint::Submit);
+    assert!(c.0.render_and_wait(&c.1.frame(&scene, &assets)).is_err(), "the injected fault failed the frame");
+    let after = frame(&mut c, &mut f, &scene, &assets, "after a failed frame");
+    assert_eq!(after, CacheOutcome { rendered: views, kept: 0 }, "a failed frame's maps were trusted");
+}
