@@ -12,7 +12,7 @@ For each scenario (scenarios/khronos-<Model>.json) it
    and reused (delete them to re-render: ~90 s of prefiltering plus ~1 s a scenario);
 2. renders piazza at the golden's size, supersampled 3x (1536 px, what the generator
    screenshots, shrunk the same way), with the same environment: `piazza render MODEL
-   --scenario S --env HDR --size WxH --supersample 3`;
+   --scenario S --env HDR --size WxH --supersample 3 --resolve lanczos`;
 3. scores piazza against the reference with `piazza compare` (Render-Fidelity dB, FLIP mean),
    and its silhouette against the gltf-sample-viewer golden (alpha IoU, lighting-independent);
 4. writes docs/fidelity.md with those beside Filament's, model-viewer's and Cycles' scores from
@@ -89,7 +89,7 @@ def main():
         w, h = png_size(golden)
         mine = OUT / 'piazza' / f'{model}.png'
         run = subprocess.run([str(PIAZZA), 'render', str(DATA / sc['pack_model']), '--scenario', str(scenario),
-                              '--env', str(ENV), '--size', f'{w}x{h}', '--supersample', str(SUPERSAMPLE),
+                              '--env', str(ENV), '--size', f'{w}x{h}', '--supersample', str(SUPERSAMPLE), '--resolve', 'lanczos',
                               '--validation', '-o', str(mine)], capture_output=True, text=True)
         errors = re.search(r'validation: (\d+) errors', run.stdout)
         row = {'model': model, 'rendered': run.returncode == 0, 'validation_errors': errors and int(errors.group(1)),

@@ -90,11 +90,15 @@ struct LookArgs {
     /// Turn screen-space ambient occlusion off (for comparison).
     #[arg(long)]
     no_ssao: bool,
-    /// Debug view: albedo, normal, roughness, metallic, depth, ao, emissive, shadow, cascades
-    /// (one full-screen view), or the overlays wireframe, bounds, axes, lights (repeat the flag,
-    /// or separate with commas, to combine them).
+    /// Debug view: albedo, normal, roughness, metallic, depth, ao, emissive, shadow, cascades,
+    /// light_tiles, velocity (one full-screen view), or the overlays wireframe, bounds, axes,
+    /// lights (repeat the flag, or separate with commas, to combine them).
     #[arg(long, value_name = "VIEW", value_parser = parse_debug_view_name)]
     debug_view: Vec<String>,
+    /// Anti-aliasing: taa (temporal, jittered frames against a history), fxaa (in the post
+    /// chain), or none; replaces the scene's `anti_aliasing` setting and its post list's fxaa.
+    #[arg(long, value_name = "taa|fxaa|none")]
+    aa: Option<piazza::scene::AntiAliasing>,
 }
 
 /// One `--debug-view` value, checked name by name (combinations are checked in `overrides`).
@@ -113,7 +117,13 @@ impl LookArgs {
                     .map_err(|e| anyhow::anyhow!("--debug-view: {e}"))?,
             )
         };
-        Ok(Overrides { post: self.post.clone().map(|p| p.0), tonemap: self.tonemap, no_ssao: self.no_ssao, debug })
+        Ok(Overrides {
+            post: self.post.clone().map(|p| p.0),
+            tonemap: self.tonemap,
+            no_ssao: self.no_ssao,
+            debug,
+            anti_aliasing: self.aa,
+        })
     }
 }
 
@@ -139,6 +149,40 @@ struct RendererArgs {
     /// default) or off, for comparison (the image is the same).
     #[arg(long, default_value = "on", value_parser = ["on", "off"])]
     shadow_cache: String,
+    /// Render at this fraction of the output size per axis (0.25..1), upscaled by TAA to the
+    /// output: every pass before TAA shades fewer pixels; the post chain, HUD and panel after it
+    /// run at the output size. Needs TAA (`--aa taa`); ignored with FXAA or none.
+    #[arg(long, default_value_t = 1.0, value_name = "0.25..1", value_parser = parse_render_scale)]
+    render_scale: f32,
+}
+
+/// `--aa` of `view`: an anti-aliasing, or `scene` (`None`: the scene's own).
+#[derive(Clone, Copy, Debug)]
+struct ViewAntiAliasing(Option<piazza::scene::AntiAliasing>);
+
+fn parse_view_aa(text: &str) -> Result<ViewAntiAliasing, String> {
+    match text {
+        "scene" => Ok(ViewAntiAliasing(None)),
+        other => other.parse().map(|aa| ViewAntiAliasing(Some(aa))),
+    }
+}
+
+fn parse_target_fps(text: &str) -> Result<f64, String> {
+    let fps: f64 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    if fps.is_finite() && (0.0..=1000.0).contains(&fps) {
+        Ok(fps)
+    } else {
+        Err(format!("{fps} is outside 0..1000 (0 turns dynamic resolution off)"))
+    }
+}
+
+fn parse_render_scale(text: &str) -> Result<f32, String> {
+    let scale: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    if (piazza::render::MIN_RENDER_SCALE..=1.0).contains(&scale) {
+        Ok(scale)
+    } else {
+        Err(format!("{scale} is outside {}..1", piazza::render::MIN_RENDER_SCALE))
+    }
 }
 
 impl RendererArgs {
@@ -163,6 +207,7 @@ impl Default for RendererArgs {
             anisotropy: AnisotropicFilter::Auto,
             occlusion: "on".into(),
             shadow_cache: "on".into(),
+            render_scale: 1.0,
         }
     }
 }
@@ -187,6 +232,16 @@ struct ViewArgs {
     /// Start with scene time paused (P resumes).
     #[arg(long)]
     paused: bool,
+    /// Anti-aliasing: taa (the default: jittered frames against a history, which also
+    /// upscales), fxaa (in the post chain), none, or scene (as the scene file says, which is
+    /// what `render` draws).
+    #[arg(long, default_value = "taa", value_name = "taa|fxaa|none|scene", value_parser = parse_view_aa)]
+    aa: ViewAntiAliasing,
+    /// Dynamic resolution: the render scale follows the GPU's frame times to hold N frames a
+    /// second (with TAA), back to 1 on a still view; 0 turns it off. Default: 15 on a CPU device
+    /// such as lavapipe, off on a GPU.
+    #[arg(long, value_name = "N", value_parser = parse_target_fps)]
+    target_fps: Option<f64>,
     /// GLSL folder to watch for shader hot reload (default: the glsl/ folder of the checkout
     /// piazza was built from, when it exists).
     #[arg(long, value_name = "DIR")]
@@ -217,6 +272,8 @@ impl ViewArgs {
             renderer: RendererArgs::default(),
             time: 0.0,
             paused: false,
+            aa: ViewAntiAliasing(Some(piazza::scene::AntiAliasing::Taa)),
+            target_fps: None,
             shaders: None,
             exit_after_frames: None,
             input_script: None,
@@ -254,10 +311,15 @@ struct RenderArgs {
     /// `lightroom_14b.hdr`, which is not shipped).
     #[arg(long, value_name = "HDR", requires = "scenario")]
     env: Option<PathBuf>,
-    /// Render this many times larger and shrink the image (Lanczos3 on premultiplied alpha, as
-    /// the Render-Fidelity thumbnails were made): anti-aliased edges and coverage in alpha.
+    /// Render this many times larger and shrink the image (see `--resolve`): anti-aliased edges
+    /// and coverage in alpha.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=4), value_name = "N")]
     supersample: u32,
+    /// How `--supersample` shrinks: box (each pixel the mean of its N x N samples in linear
+    /// light, the reference anti-aliasing is measured against) or lanczos (Lanczos3 on sRGB
+    /// values, as the Render-Fidelity thumbnails were made; what scripts/fidelity.py uses).
+    #[arg(long, default_value = "box", value_parser = ["box", "lanczos"])]
+    resolve: String,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -377,6 +439,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             scenario: None,
             env: None,
             supersample: 1,
+            resolve: "box".into(),
             looks: LookArgs::default(),
         };
         return render(render_args, global);
@@ -397,6 +460,9 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
         shadow_cache: args.renderer.shadow_cache(),
+        render_scale: args.renderer.render_scale,
+        anti_aliasing: args.aa.0,
+        target_fps: args.target_fps,
         anisotropic_filter: args.renderer.anisotropy,
         ..ViewerDesc::new(args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE)))
     };
@@ -435,6 +501,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
         shadow_cache: args.renderer.shadow_cache(),
+        render_scale: args.renderer.render_scale,
         light_culling: !args.no_light_culling,
         anisotropic_filter: args.renderer.anisotropy,
         overrides: args.looks.overrides()?,
@@ -445,7 +512,10 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
     })?;
     let rendered = piazza::compare::RgbaImage::new(result.image.width, result.image.height, result.image.to_srgb8())
         .context("reading back the output image")?;
-    let image = piazza::compare::resize::resize_premultiplied(&rendered, size.0, size.1);
+    let image = match args.resolve.as_str() {
+        "lanczos" => piazza::compare::resize::resize_premultiplied(&rendered, size.0, size.1),
+        _ => piazza::compare::resize::box_resolve_linear(&rendered, ss),
+    };
     write_png(&output, image.width, image.height, &image.data)?;
     println!("wrote {} ({}x{}) on {}", output.display(), image.width, image.height, result.device_name);
     print!("{}", pass_table(&result.reports));
@@ -466,6 +536,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
         shadow_cache: args.renderer.shadow_cache(),
+        render_scale: args.renderer.render_scale,
         light_culling: !args.no_light_culling,
         anisotropic_filter: args.renderer.anisotropy,
         overrides: args.looks.overrides()?,
@@ -603,6 +674,7 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
         shadow_cache: args.renderer.shadow_cache(),
+        render_scale: args.renderer.render_scale,
         light_culling: true,
         anisotropic_filter: args.renderer.anisotropy,
         overrides: args.looks.overrides()?,

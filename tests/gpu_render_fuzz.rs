@@ -37,6 +37,7 @@ fn desc(scene: &Path) -> HeadlessDesc {
         light_culling: true,
         occlusion: true,
         shadow_cache: true,
+        render_scale: 1.0,
         anisotropic_filter: Default::default(),
         overrides: Default::default(),
         memory: false,

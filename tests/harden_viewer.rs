@@ -61,8 +61,16 @@ fn the_demo_through_resizes_a_minimise_overlays_and_a_reload_passes_best_practic
     );
     let script_path = dir.join("script.txt");
     std::fs::write(&script_path, script).unwrap();
-    let args =
-        ["scenes/piazza.jsonc", "--validation", "--size", "320x180", "--input-script", script_path.to_str().unwrap()];
+    let args = [
+        "scenes/piazza.jsonc",
+        "--validation",
+        "--aa",
+        "taa",
+        "--size",
+        "320x180",
+        "--input-script",
+        script_path.to_str().unwrap(),
+    ];
     let mut viewer = Viewer::start_with_env(&x, &args, &[BEST_PRACTICES]);
     viewer.wait_for("script: minimised", LONG);
     viewer.wait_for("reloaded", LONG);

@@ -352,6 +352,7 @@ fn profile_panel_draws_the_panel_at_the_right_over_the_profiled_frames() {
             culling: Default::default(),
             occlusion: true,
             shadow_cache: true,
+            render_scale: 1.0,
             anisotropic_filter: piazza::render::anisotropy::AnisotropicFilter::Auto,
             light_culling: true,
             overrides: Default::default(),

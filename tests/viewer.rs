@@ -402,3 +402,39 @@ fn a_dropped_model_opens_in_place_of_the_scene_and_a_broken_one_keeps_it() {
     assert!(same < 0.5, "the broken drop kept the model on screen ({same:.3})");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The scale dynamic resolution ended at, from the line the viewer prints when it closes.
+fn final_scale(log: &str) -> f32 {
+    let line = log.lines().find(|l| l.starts_with("dynamic resolution: scale")).unwrap_or_else(|| {
+        panic!("the viewer did not say where dynamic resolution ended:\n{log}");
+    });
+    line["dynamic resolution: scale ".len()..].split_whitespace().next().unwrap().parse().unwrap()
+}
+
+/// The viewer's defaults (TAA, dynamic resolution): while the camera moves the render scale drops
+/// to hold a frame rate this machine cannot reach at full resolution, and once the view is still
+/// (time paused, the camera let go) it climbs back to 1.
+#[test]
+fn dynamic_resolution_drops_while_the_camera_moves_and_climbs_back_to_full_on_a_still_view() {
+    let x = Xvfb::start();
+    let dir = temp_dir("dynamic-resolution");
+    // Orbiting the camera frame after frame from frame 2 to 40, then letting go at 40.
+    let drag: String = (3..40).map(|f| format!("@{f} mouse move 6 0\n")).collect();
+    let run = |quit_at: u32| {
+        let script = dir.join(format!("script-{quit_at}.txt"));
+        std::fs::write(&script, format!("@2 mouse left down\n{drag}@40 mouse left up\n@{quit_at} quit\n")).unwrap();
+        let args = [SCENE, "--validation", "--aa", "taa", "--target-fps", "60", "--paused", "--size", "320x180"];
+        let viewer = Viewer::start(&x, &[&args[..], &["--input-script", script.to_str().unwrap()]].concat());
+        let (ok, log) = viewer.finish(LONG);
+        assert!(ok && log.contains("validation: 0 errors"), "the viewer failed or had validation errors:\n{log}");
+        log
+    };
+    // 60 frames a second is out of lavapipe's reach at 320x180 even for this small frame.
+    let moving = final_scale(&run(39));
+    assert!(moving < 0.8, "while the camera moved the scale stayed at {moving}");
+    let log = run(140);
+    let still = final_scale(&log);
+    assert_eq!(still, 1.0, "a still view stayed at scale {still}:\n{log}");
+    assert!(log.contains("the view still"), "{log}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -8,7 +8,6 @@
 #include "common/material_sample.glsl"
 #include "common/ibl.glsl"
 
-layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
 #include "common/tile_lights.glsl"
 
 // After the shadow maps (bindings 5 and 6), the environment, as the lighting pass binds it.

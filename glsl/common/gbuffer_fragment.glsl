@@ -19,8 +19,8 @@ void main() {
     if (material.params.w > 0.0 && s.albedo.a < material.params.w) {
         discard;
     }
-    // NDC spans 2 per screen; UV 1 (both with y down in Vulkan).
-    out_velocity = 0.5 * (in_clip_now.xy / in_clip_now.w - in_clip_before.xy / in_clip_before.w);
+    // NDC spans 2 per screen, UV 1; NDC +y is up (the viewport's negative height), UV +v down.
+    out_velocity = vec2(0.5, -0.5) * (in_clip_now.xy / in_clip_now.w - in_clip_before.xy / in_clip_before.w);
 #ifdef UNLIT
     out_albedo_metallic = vec4(s.albedo.rgb, 0.0);
     out_normal_roughness = vec4(0.0);

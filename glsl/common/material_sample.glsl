@@ -5,6 +5,8 @@
 #define PIAZZA_MATERIAL_SAMPLE_GLSL
 #include "common/shared.glsl"
 
+// Its `temporal.z` is the texture LOD bias that goes with TAA's jitter (0 without TAA).
+layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
 layout(set = SET_MATERIAL, binding = BINDING_MATERIAL) uniform Material { MaterialUniforms material; };
 layout(set = SET_MATERIAL, binding = BINDING_ALBEDO_MAP) uniform sampler2D albedo_map;
 layout(set = SET_MATERIAL, binding = BINDING_NORMAL_MAP) uniform sampler2D normal_map;
@@ -67,7 +69,7 @@ vec4 sample_anisotropic(sampler2D map, vec2 uv, vec2 uv_dx, vec2 uv_dy, uint max
     float rho_min = min(rho_x, rho_y);
     float eta = rho_min > 0.0 ? min(rho_max / rho_min, float(max_probes)) : float(max_probes);
     float probes = ceil(eta);
-    float lod = log2(max(rho_max / eta, 1e-8));
+    float lod = log2(max(rho_max / eta, 1e-8)) + frame.temporal.z;
     vec2 axis = rho_x >= rho_y ? uv_dx : uv_dy;
     vec4 sum = vec4(0.0);
     for (float i = 1.0; i <= probes; i += 1.0) {
@@ -81,7 +83,7 @@ vec4 sample_anisotropic(sampler2D map, vec2 uv, vec2 uv_dx, vec2 uv_dy, uint max
 vec4 sample_map(sampler2D map, uint binding, uint max_probes) {
     vec2 uv = map_uv(binding);
     if (SPEC_SHADER_ANISOTROPY == 0u) {
-        return texture(map, uv);
+        return texture(map, uv, frame.temporal.z);
     }
     return sample_anisotropic(map, uv, dFdx(uv), dFdy(uv), max_probes);
 }
@@ -113,8 +115,8 @@ Surface sample_surface() {
     }
     s.normal = N;
     bool packed = material.map_flags.y != 0u;
-    vec4 r = has_map(BINDING_ROUGHNESS_MAP) ? texture(roughness_map, map_uv(BINDING_ROUGHNESS_MAP)) : vec4(1.0);
-    vec4 m = has_map(BINDING_METALLIC_MAP) ? texture(metallic_map, map_uv(BINDING_METALLIC_MAP)) : vec4(1.0);
+    vec4 r = has_map(BINDING_ROUGHNESS_MAP) ? texture(roughness_map, map_uv(BINDING_ROUGHNESS_MAP), frame.temporal.z) : vec4(1.0);
+    vec4 m = has_map(BINDING_METALLIC_MAP) ? texture(metallic_map, map_uv(BINDING_METALLIC_MAP), frame.temporal.z) : vec4(1.0);
     s.roughness = material.params.x * (packed ? r.g : r.r);
     s.metallic = material.params.y * (packed ? m.b : m.r);
     s.emissive = material.emissive.rgb;
@@ -123,7 +125,7 @@ Surface sample_surface() {
     }
     // glTF's occlusion strength k: 1 + k * (texel - 1), written so that k = 1 is the texel exactly.
     float k = material.uv_rotation.z;
-    float ao = has_map(BINDING_AO_MAP) ? texture(ao_map, map_uv(BINDING_AO_MAP)).r : 1.0;
+    float ao = has_map(BINDING_AO_MAP) ? texture(ao_map, map_uv(BINDING_AO_MAP), frame.temporal.z).r : 1.0;
     s.ao = ao * k + (1.0 - k);
     return s;
 }

@@ -16,6 +16,7 @@ layout(set = 1, binding = 3) uniform sampler2D depth_buffer;
 layout(set = 1, binding = 4) uniform sampler2D ao;
 layout(set = 1, binding = 5) uniform sampler2DArray shadow_maps;
 layout(set = 1, binding = 6) uniform sampler2DArray cube_faces;  // every cube's six faces
+layout(set = 1, binding = 7) uniform sampler2D velocity;          // UV units a frame
 
 // Modes: DebugView's order (src/render/passes/debug/mod.rs).
 #define VIEW_ALBEDO 0u
@@ -28,6 +29,7 @@ layout(set = 1, binding = 6) uniform sampler2DArray cube_faces;  // every cube's
 #define VIEW_SHADOW 7u
 #define VIEW_CASCADES 8u
 #define VIEW_LIGHT_TILES 9u
+#define VIEW_VELOCITY 10u
 
 layout(push_constant) uniform Push {
     uint mode;
@@ -133,6 +135,9 @@ void main() {
         uvec2 in_tile = uvec2(gl_FragCoord.xy) % LIGHT_TILE_SIZE;
         bool edge = in_tile.x == 0u || in_tile.y == 0u;
         out_color = count == 0u ? vec4(0.0, 0.0, 0.0, edge ? 0.3 : 0.0) : vec4(edge ? heat * 0.5 : heat, 0.45);
+    } else if (view.mode == VIEW_VELOCITY) {
+        vec2 pixels = texelFetch(velocity, pixel, 0).xy * frame.viewport.xy * vec2(1.0, -1.0);
+        out_color = data(vec3(clamp(0.5 + pixels / 16.0, 0.0, 1.0), 0.5));
     } else {
         out_color = vec4(1.0, 0.0, 1.0, 1.0);
     }

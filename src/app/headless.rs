@@ -7,7 +7,7 @@ use crate::assets::Assets;
 use crate::profile::memory::{self, MemorySample};
 use crate::render::scene_upload::SceneGpu;
 use crate::render::{FrameReport, Pixels, Renderer, RendererDesc};
-use crate::scene::Scene;
+use crate::scene::{AntiAliasing, Scene};
 use crate::vk::debug::ValidationCounts;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Context, ContextDesc};
@@ -38,6 +38,8 @@ pub struct HeadlessDesc {
     /// Keep shadow maps whose view and casters did not change (off only to compare against: the
     /// image is the same).
     pub shadow_cache: bool,
+    /// The render size as a fraction of the output size (with TAA; 1 = native).
+    pub render_scale: f32,
     /// Who filters textures anisotropically (`Auto`: the shader on a CPU device).
     pub anisotropic_filter: crate::render::anisotropy::AnisotropicFilter,
     pub overrides: Overrides,
@@ -81,6 +83,19 @@ pub struct HeadlessRender {
     pub graph: Option<crate::render::graph::GraphView>,
 }
 
+/// Frames rendered before the one a TAA `render` keeps at the output resolution, 1/60 s apart:
+/// two cycles of the 16-phase jitter, as many samples as a still view's history holds
+/// (`MAX_STILL_HISTORY_WEIGHT`), so a still image has settled and a moving one's history is as
+/// the viewer's would be. Below it, see [`taa_lead_in_frames`].
+pub const TAA_LEAD_IN_FRAMES: usize = 32;
+
+/// The lead-in at `render_scale`: an output pixel takes a sample of its own in about
+/// `render_scale^2` of the frames, so as many samples take that many times more frames.
+pub fn taa_lead_in_frames(render_scale: f32) -> usize {
+    let share = render_scale.clamp(crate::render::MIN_RENDER_SCALE, 1.0).powi(2);
+    (TAA_LEAD_IN_FRAMES as f32 / share).ceil() as usize
+}
+
 /// Loads `path` with every file it names (CPU only), printing the scene's warnings, with the
 /// camera chosen and the time advanced.
 pub fn load_scene(path: &Path, camera: Option<&str>, time: f64) -> anyhow::Result<(Scene, Assets)> {
@@ -100,9 +115,15 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     // The scene is read before any Vulkan work, so a bad file fails fast and names itself.
     let load = std::time::Instant::now();
     let (mut scene, mut assets) = match &desc.scenario {
-        Some(scenario) => super::scenario::load_scene(&desc.scene, scenario, desc.time)?,
-        None => load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?,
+        Some(scenario) => super::scenario::load_scene(&desc.scene, scenario, 0.0)?,
+        None => load_scene(&desc.scene, desc.camera.as_deref(), 0.0)?,
     };
+    // With TAA the image is what the viewer shows at `time`: the frames before it, 1/60 s
+    // apart, are rendered first, so the history holds them.
+    let taa = desc.overrides.anti_aliasing.or(scene.settings.anti_aliasing) == Some(AntiAliasing::Taa);
+    let lead_in = if taa { taa_lead_in_frames(desc.render_scale) } else { 0 };
+    let time_of_lead_in = |k: usize| (desc.time - (lead_in - k) as f64 / 60.0).max(0.0);
+    scene.advance_to(if lead_in > 0 { time_of_lead_in(0) } else { desc.time });
     let load_ms = load.elapsed().as_secs_f64() * 1e3;
     let setup = std::time::Instant::now();
     let ctx =
@@ -126,13 +147,18 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         renderer.set_light_culling(desc.light_culling);
         renderer.set_occlusion(desc.occlusion);
         renderer.set_shadow_cache(desc.shadow_cache);
+        renderer.set_render_scale(desc.render_scale);
         renderer.describe_graph(desc.describe_graph);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
-        let mut frame = gpu.frame(&scene, &assets);
-        if let Some(scenario) = &desc.scenario {
-            super::scenario::apply(scenario, &scene, &assets, desc.size, &mut frame);
-        }
-        desc.overrides.apply(&mut frame);
+        let frame_of = |scene: &Scene, assets: &Assets| {
+            let mut frame = gpu.frame(scene, assets);
+            if let Some(scenario) = &desc.scenario {
+                super::scenario::apply(scenario, scene, assets, desc.size, &mut frame);
+            }
+            desc.overrides.apply(&mut frame);
+            frame
+        };
+        let mut frame = frame_of(&scene, &assets);
         setup_ms = setup.elapsed().as_secs_f64() * 1e3;
         let frames = desc.frames.max(1);
         let mut sample = |n: usize| {
@@ -143,7 +169,15 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         sample(0);
         let (mut warmup, mut reports) = (Vec::with_capacity(desc.warmup_frames), Vec::with_capacity(frames));
         let mut panel = desc.panel.then(|| super::workbench::HeadlessPanel::new(desc.size));
-        for n in 1..=desc.warmup_frames + frames {
+        for n in 1..=desc.warmup_frames + lead_in + frames {
+            let lead_in_frame = n.checked_sub(desc.warmup_frames + 1).filter(|&k| k < lead_in);
+            if let Some(k) = lead_in_frame {
+                scene.advance_to(time_of_lead_in(k));
+                frame = frame_of(&scene, &assets);
+            } else if n == desc.warmup_frames + lead_in + 1 && lead_in > 0 {
+                scene.advance_to(desc.time);
+                frame = frame_of(&scene, &assets);
+            }
             if let Some(panel) = &mut panel {
                 let (ui, ms) = panel.run(&mut scene, &mut assets, &frame, renderer.last_report());
                 renderer.set_panel(Some(ui));
@@ -152,7 +186,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
                 }
             }
             let report = renderer.render_and_wait(&frame)?;
-            if n <= desc.warmup_frames {
+            if n <= desc.warmup_frames + lead_in {
                 warmup.push(report);
             } else {
                 reports.push(report);

@@ -2,6 +2,7 @@
 //! camera controllers, the key map, screenshots, scene and shader hot reload, input scripts for tests).
 
 pub mod clock;
+pub mod dynamic_resolution;
 pub mod fly;
 pub mod headless;
 pub mod input;

@@ -6,7 +6,7 @@ use crate::render::RenderScene;
 use crate::scene::environment::{
     AsciiSettings, DEFAULT_BLOOM_INTENSITY, DEFAULT_BLOOM_RADIUS, DEFAULT_EDGE_THRESHOLD, DEFAULT_SHARPEN,
 };
-use crate::scene::{PostEffect, TonemapOperator};
+use crate::scene::{AntiAliasing, PostEffect, TonemapOperator};
 use glam::Vec3;
 
 /// What the command line changes about every frame of a scene.
@@ -19,6 +19,8 @@ pub struct Overrides {
     pub no_ssao: bool,
     /// `--debug-view` (repeatable): replaces the frame's debug settings when any is given.
     pub debug: Option<DebugSettings>,
+    /// `--aa taa|fxaa|none`: after `post` (so `--post sharpen --aa fxaa` is sharpen, then FXAA).
+    pub anti_aliasing: Option<AntiAliasing>,
 }
 
 impl Overrides {
@@ -34,6 +36,9 @@ impl Overrides {
         }
         if let Some(debug) = &self.debug {
             frame.debug = debug.clone();
+        }
+        if let Some(aa) = self.anti_aliasing {
+            frame.set_anti_aliasing(aa);
         }
     }
 }
@@ -111,7 +116,7 @@ mod tests {
     fn overrides_replace_only_what_they_name() {
         let mut frame = RenderScene { post: vec![PostEffect::Fxaa], ..RenderScene::default() };
         frame.ssao = Some(Default::default());
-        Overrides { post: None, tonemap: Some(TonemapOperator::Agx), no_ssao: true, debug: None }.apply(&mut frame);
+        Overrides { tonemap: Some(TonemapOperator::Agx), no_ssao: true, ..Overrides::default() }.apply(&mut frame);
         assert_eq!(frame.post, vec![PostEffect::Fxaa]);
         assert_eq!(frame.tonemap, TonemapOperator::Agx);
         assert!(frame.ssao.is_none());

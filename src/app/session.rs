@@ -2,6 +2,7 @@
 //! frame loop; what each action does. `viewer.rs` turns window events into calls here.
 
 use super::clock::SceneClock;
+use super::dynamic_resolution::DynamicResolution;
 use super::headless::load_scene;
 use super::input::InputState;
 use super::keymap::{help_text, Action};
@@ -66,6 +67,10 @@ pub struct Session {
     last_frame_error: Option<String>,
     /// The egui panel (F1); no Vulkan of its own (the renderer's `panel` pass draws it).
     pub workbench: Workbench,
+    /// The render scale's controller (`--target-fps`), when dynamic resolution is on.
+    dynamic_resolution: Option<DynamicResolution>,
+    /// What the last frame showed, to tell a still view from a moving one.
+    last_view: Option<(glam::Mat4, Vec<crate::render::Light>)>,
 }
 
 fn sphere(scene: &Scene, assets: &Assets) -> SceneSphere {
@@ -120,6 +125,7 @@ impl Session {
         if desc.input_script.is_some() {
             workbench.use_frame_clock(); // scripted clicks and drags are timed in frames
         }
+        let dynamic_resolution = dynamic_resolution(desc, &ctx.device.info);
         Ok(Session {
             workbench,
             renderer,
@@ -146,6 +152,8 @@ impl Session {
             show_hud: false,
             show_help: false,
             last_frame_error: None,
+            dynamic_resolution,
+            last_view: None,
         })
     }
 
@@ -226,6 +234,8 @@ impl Session {
         }
         let camera = self.scene.camera(&self.assets);
         self.rig.reset_to(&camera.world, camera.camera.projection);
+        // A jump to another viewpoint: last frame's pixels are no history for this one.
+        self.renderer.cut();
         println!("camera: {name}");
     }
 
@@ -335,9 +345,13 @@ impl Session {
         frame.camera = self.rig.view();
         let panel = self.run_panel(&frame, now);
         self.workbench.state.params.apply(&mut frame);
+        if let Some(aa) = self.desc.anti_aliasing {
+            frame.set_anti_aliasing(aa);
+        }
         self.toggles.apply(&mut frame);
         let aspect = extent.width as f32 / extent.height.max(1) as f32;
         let view_proj = frame.camera.view_projection(aspect);
+        self.follow_frame_rate(&frame, view_proj);
         let split = self.workbench.state.split.frames(&mut frame, view_proj, extent.width);
         if let Some((side_b, _)) = &split {
             self.renderer.render_split_side(side_b)?;
@@ -357,6 +371,14 @@ impl Session {
                 }
                 if self.workbench.visible {
                     text.push_str(&format!("\npanel CPU {:.2} ms", self.workbench.state.cpu_ms));
+                }
+                if let Some(control) = &self.dynamic_resolution {
+                    let why = if control.refining() { ", still view: refining" } else { "" };
+                    text.push_str(&format!(
+                        "\ndynamic resolution: {:.0} fps target, scale {:.2}{why}",
+                        1e3 / control.budget_ms(),
+                        control.scale()
+                    ));
                 }
                 text
             })
@@ -420,6 +442,32 @@ impl Session {
         Ok(())
     }
 
+    /// Where dynamic resolution ended (printed when the viewer closes): `None` when it is off.
+    pub fn dynamic_resolution_summary(&self) -> Option<String> {
+        let control = self.dynamic_resolution.as_ref()?;
+        let still = if control.refining() { ", the view still" } else { "" };
+        Some(format!(
+            "dynamic resolution: scale {:.2} after {} frames (target {:.0} fps{still})",
+            control.scale(),
+            self.frames,
+            1e3 / control.budget_ms()
+        ))
+    }
+
+    /// Dynamic resolution: the scale for the frame about to be drawn, from the last finished
+    /// frame's GPU time and whether anything on screen moves.
+    fn follow_frame_rate(&mut self, frame: &crate::render::RenderScene, view_proj: glam::Mat4) {
+        let Some(control) = self.dynamic_resolution.as_mut() else { return };
+        let objects_moved = frame.object_changes.as_ref().is_none_or(|c| c.base.is_none() || !c.moved.is_empty());
+        let moving = objects_moved
+            || self.last_view.as_ref().is_none_or(|(last, lights)| *last != view_proj || *lights != frame.lights);
+        self.last_view = Some((view_proj, frame.lights.clone()));
+        let report = self.renderer.last_report();
+        let gpu_ms: f64 = report.passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum();
+        let scale = control.update(gpu_ms, report.render_scale, moving);
+        self.renderer.set_render_scale(scale);
+    }
+
     /// One frame of the workbench panel (`None` while hidden: no egui, no probe readback): its
     /// history and probe take the renderer's latest results, then egui lays it out.
     fn run_panel(
@@ -455,6 +503,8 @@ impl Session {
             now,
             graph: self.renderer.graph_view(),
             graph_stats: self.renderer.last_report().graph,
+            render_scale: self.renderer.last_report().render_scale,
+            dynamic_resolution: self.dynamic_resolution.as_mut(),
         };
         let panel = self.workbench.run(&self.window, |ctx, state| workbench::layout(ctx, state, &mut inputs));
         for h in self.workbench.state.selection.take_changed_materials() {
@@ -508,6 +558,16 @@ impl Session {
 }
 
 /// The HUD's lines: frame times, per-pass GPU times, counters, resolution and device.
+/// The controller `desc` asks for on `device`: its `--target-fps`, or the CPU device default.
+fn dynamic_resolution(desc: &ViewerDesc, device: &crate::vk::physical::DeviceInfo) -> Option<DynamicResolution> {
+    let fps = desc.target_fps.or_else(|| {
+        (device.kind == vk::PhysicalDeviceType::CPU).then_some(super::dynamic_resolution::CPU_DEVICE_TARGET_FPS)
+    })?;
+    // Only TAA renders below the output size; the scene's own choice is known per frame, so
+    // `--aa scene` leaves it off.
+    (fps > 0.0 && desc.anti_aliasing == Some(crate::scene::AntiAliasing::Taa)).then(|| DynamicResolution::new(fps))
+}
+
 pub fn hud_text(report: &crate::render::FrameReport, extent: vk::Extent2D, device: &str, dt: f32) -> String {
     let gpu: f64 = report.passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum();
     let mut out = format!(
@@ -518,6 +578,15 @@ pub fn hud_text(report: &crate::render::FrameReport, extent: vk::Extent2D, devic
         1.0 / dt.max(1e-6),
         report.cpu_record_ms
     );
+    if report.render_scale < 1.0 {
+        let scaled = |n: u32| (n as f32 * report.render_scale).round() as u32;
+        out.push_str(&format!(
+            "render {}x{} (scale {:.2}), TAA upscales\n",
+            scaled(extent.width),
+            scaled(extent.height),
+            report.render_scale
+        ));
+    }
     for p in report.passes.iter().filter(|p| p.depth <= 1) {
         let leaf = p.name.rsplit('/').next().unwrap_or(&p.name);
         out.push_str(&format!("{}{leaf:<12} {:>8.3} ms\n", "  ".repeat(p.depth), p.ms));
@@ -551,6 +620,7 @@ fn new_renderer(
     renderer.set_culling_mode(viewer.culling);
     renderer.set_occlusion(viewer.occlusion);
     renderer.set_shadow_cache(viewer.shadow_cache);
+    renderer.set_render_scale(viewer.render_scale);
     let gpu_scene = SceneGpu::upload(&mut renderer, assets, scene).context("uploading the scene")?;
     Ok((renderer, gpu_scene))
 }

@@ -7,7 +7,7 @@ use crate::render::RenderScene;
 use crate::scene::PostEffect;
 
 /// The full-screen debug views V cycles through, after the shaded image.
-const VIEW_CYCLE: [DebugView; 10] = [
+const VIEW_CYCLE: [DebugView; 11] = [
     DebugView::Albedo,
     DebugView::Normal,
     DebugView::Roughness,
@@ -18,6 +18,7 @@ const VIEW_CYCLE: [DebugView; 10] = [
     DebugView::Shadow,
     DebugView::Cascades,
     DebugView::LightTiles,
+    DebugView::Velocity,
 ];
 
 /// Which parts of the frame are on. All on by default (as the scene file says).
@@ -184,6 +185,7 @@ fn view_name(v: DebugView) -> &'static str {
         DebugView::Shadow => "shadow",
         DebugView::Cascades => "cascades",
         DebugView::LightTiles => "light_tiles",
+        DebugView::Velocity => "velocity",
     }
 }
 
@@ -227,11 +229,12 @@ mod tests {
     #[test]
     fn the_view_cycle_visits_every_view_and_returns_to_the_shaded_image() {
         let mut t = Toggles::default();
-        let names: Vec<&str> = (0..11).map(|_| t.cycle_view()).collect();
+        let names: Vec<&str> = (0..12).map(|_| t.cycle_view()).collect();
         assert_eq!(names.first(), Some(&"albedo"));
         assert_eq!(names[8], "cascades");
         assert_eq!(names[9], "light_tiles");
-        assert_eq!(names[10], "shaded");
+        assert_eq!(names[10], "velocity");
+        assert_eq!(names[11], "shaded");
         t.flip(Toggle::Bounds);
         let mut f = RenderScene::default();
         t.apply(&mut f);

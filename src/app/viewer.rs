@@ -50,6 +50,16 @@ pub struct ViewerDesc {
     pub occlusion: bool,
     /// Shadow maps kept while their view and casters stay still (`--shadow-cache`; on by default).
     pub shadow_cache: bool,
+    /// The render size as a fraction of the output size (with TAA; 1 = native); where dynamic
+    /// resolution is on, the scale it starts from.
+    pub render_scale: f32,
+    /// How the viewer anti-aliases (`--aa`; TAA by default, over the scene's FXAA); `None`: as
+    /// the scene file says (`--aa scene`, what `render` draws).
+    pub anti_aliasing: Option<crate::scene::AntiAliasing>,
+    /// Dynamic resolution's frame rate (`--target-fps`): `None` picks one for the device (a CPU
+    /// device such as lavapipe gets [`super::dynamic_resolution::CPU_DEVICE_TARGET_FPS`], a GPU
+    /// none); `Some(0.0)` turns it off.
+    pub target_fps: Option<f64>,
     /// Who filters textures anisotropically (`--anisotropy`).
     pub anisotropic_filter: crate::render::anisotropy::AnisotropicFilter,
 }
@@ -74,6 +84,9 @@ impl ViewerDesc {
             culling: crate::render::gpu_cull::CullingMode::Gpu,
             occlusion: true,
             shadow_cache: true,
+            render_scale: 1.0,
+            anti_aliasing: Some(crate::scene::AntiAliasing::Taa),
+            target_fps: None,
             anisotropic_filter: crate::render::anisotropy::AnisotropicFilter::Auto,
         }
     }
@@ -142,6 +155,9 @@ impl ViewerApp {
     }
 
     fn quit(&mut self, event_loop: &ActiveEventLoop) {
+        if let Some(line) = self.session.as_ref().and_then(|s| s.dynamic_resolution_summary()) {
+            println!("{line}");
+        }
         self.session = None;
         event_loop.exit();
     }

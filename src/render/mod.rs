@@ -15,7 +15,7 @@ pub mod recovery;
 pub mod renderer;
 pub mod resources;
 
-pub(crate) use passes::{ascii, ascii_dither, forward, gbuffer, hiz, hud, lighting, pass, post_chain, tonemap};
+pub(crate) use passes::{ascii, ascii_dither, forward, gbuffer, hiz, hud, lighting, pass, post_chain, taa, tonemap};
 pub use passes::{bloom, calibrate, debug, gpu_cull, panel, present, present_draw, probe, shadow, split, ssao};
 pub use prep::{
     cull, draw_list, frame_prep, gpu_types, probe_lighting, scene_input, scene_upload, shadow_plan, shadow_views,
@@ -25,7 +25,7 @@ pub use resources::{anisotropy, ibl, materials, mesh_pool, pipelines, readback, 
 pub(crate) use resources::{frame, frame_slots, gpu_scene, grow, lit_bindings, object_store, variants, vertex_layout};
 
 pub use readback::Pixels;
-pub use renderer::{FrameReport, Renderer, RendererDesc};
+pub use renderer::{FrameReport, Renderer, RendererDesc, MIN_RENDER_SCALE};
 pub use scene_input::{
     CameraView, Cull, DrawObject, Light, LightKind, Material, MaterialId, MeshId, ObjectChanges, RenderScene, TextureId,
 };

@@ -23,6 +23,7 @@ use crate::render::mesh_pool::{MeshPool, PooledMesh};
 use crate::render::panel::PanelFrame;
 use crate::render::pass::PassContext;
 use crate::render::passes::{FrameInputs, GraphStats, Overlays, Passes, Recorded};
+use crate::render::prep::jitter::{jitter_ndc, jitter_pixels, TemporalState};
 use crate::render::present::PresentTarget;
 use crate::render::present_draw::DrawTarget;
 use crate::render::probe::ProbeSample;
@@ -87,6 +88,9 @@ pub struct FrameReport {
     pub hud_upload_bytes: u64,
     /// The frame graph's size and CPU cost.
     pub graph: GraphStats,
+    /// The render scale the frame was rendered at ([`Renderer::set_render_scale`]; 1 when it
+    /// rendered at the output size).
+    pub render_scale: f32,
     /// This frame's CPU steps, from the start of `submit` to reading its timings (`None` when
     /// the frame was already reported once).
     pub cpu: Option<CpuTimeline>,
@@ -100,6 +104,15 @@ impl FrameReport {
         self.passes.iter().find(|p| p.name == name).map(|p| p.ms)
     }
 }
+
+/// Texture LOD bias with TAA: the jittered frames average into a finer footprint than one
+/// frame's, so textures are sampled a level sharper (FLIP against a 4x-supersampled render of
+/// the demo at 640x360, `--post none`: 0.0289 at -0.5, 0.0275 at -1, 0.0273 at -1.5; at render
+/// scale 0.5, 0.0396, 0.0390 and 0.0391: past a level nothing more is gained).
+const TAA_LOD_BIAS: f32 = -1.0;
+
+/// The lowest render scale (`--render-scale`): a sixteenth of the output's pixels.
+pub const MIN_RENDER_SCALE: f32 = 0.25;
 
 /// Teardown: fields drop in declaration order, every owner retiring its handles to the device,
 /// which destroys them when it is dropped last.
@@ -122,8 +135,14 @@ pub struct Renderer {
     bound_skybox: Option<SkyBinding>,
     /// The CPU side of the frame: culled, sorted draws, lights, shadow views.
     prep: FramePrep,
+    /// The jitter's phase and the last frame's camera (motion vectors, TAA).
+    temporal: TemporalState,
+    /// The render resolution as a fraction of the output's, per axis, on frames with TAA.
+    render_scale: f32,
     /// What the frame in flight recorded, reported when it finishes.
     recorded: Recorded,
+    /// The render scale each frame slot's last frame was rendered at (1 at the output size).
+    slot_scales: Vec<f32>,
     last_cpu_ms: f64,
     /// Timings of the most recently completed frame.
     last_report: FrameReport,
@@ -141,7 +160,7 @@ impl Renderer {
             });
         }
         let slots = FrameSlots::new(device, desc.frames_in_flight)?;
-        let targets = Targets::new(device, desc.extent, false)?;
+        let targets = Targets::new(device, desc.extent, desc.extent, false)?;
         let shadow_maps = ShadowMaps::new(device, 16, 1, 1)?;
         // First: every pipeline, the precompute's included, is made through it.
         let cache = Arc::new(PipelineCache::new(device, desc.pipeline_cache.as_deref())?);
@@ -158,7 +177,10 @@ impl Renderer {
             shadow_maps,
             bound_skybox: None,
             prep: FramePrep::default(),
+            temporal: TemporalState::default(),
+            render_scale: 1.0,
             recorded: Recorded::default(),
+            slot_scales: vec![1.0; n],
             last_cpu_ms: 0.0,
             last_report: FrameReport::default(),
             fault: None,
@@ -170,8 +192,44 @@ impl Renderer {
         &self.device
     }
 
+    /// The output's size: what the frame is presented or read back at.
+    #[allow(
+        clippy::misnamed_getters,
+        reason = "the renderer's size is its output's; `targets.extent` is the render size"
+    )]
     pub fn extent(&self) -> vk::Extent2D {
+        self.targets.output_extent
+    }
+
+    /// The size the frame is rendered at before TAA upscales it to [`Renderer::extent`].
+    pub fn render_extent(&self) -> vk::Extent2D {
         self.targets.extent
+    }
+
+    /// Renders at `scale` (0.25..=1, per axis) of the output and lets TAA upscale, on frames
+    /// with TAA and no effect that reads the G-buffer per output pixel (ASCII, edges, a debug
+    /// view); other frames render at the output size.
+    pub fn set_render_scale(&mut self, scale: f32) {
+        self.render_scale = if scale.is_finite() { scale.clamp(MIN_RENDER_SCALE, 1.0) } else { 1.0 };
+    }
+
+    pub fn render_scale(&self) -> f32 {
+        self.render_scale
+    }
+
+    /// The render size `scene` asks for at the output size.
+    fn render_extent_for(&self, scene: &RenderScene) -> vk::Extent2D {
+        let output = self.targets.output_extent;
+        let per_pixel_gbuffer = scene.debug.is_active()
+            || scene
+                .post
+                .iter()
+                .any(|e| matches!(e, crate::scene::PostEffect::Ascii(_) | crate::scene::PostEffect::Edges { .. }));
+        if !scene.taa || per_pixel_gbuffer || self.render_scale >= 1.0 {
+            return output;
+        }
+        let scaled = |n: u32| ((n as f32 * self.render_scale).round() as u32).clamp(1, n);
+        vk::Extent2D { width: scaled(output.width), height: scaled(output.height) }
     }
 
     // Scene resources: each forwards to `GpuScene` (see its methods for what they do).
@@ -267,17 +325,26 @@ impl Renderer {
 
     /// Recreates every screen-sized target at `extent`, together, and repoints the passes.
     pub fn resize(&mut self, extent: vk::Extent2D) -> VkResult<()> {
-        if extent == self.targets.extent {
+        if extent == self.targets.output_extent {
             return Ok(());
         }
-        self.recreate_targets(extent, self.ao_half_res)
+        // Rendered at the output size until the next frame says otherwise.
+        self.temporal.reset();
+        self.recreate_targets(extent, extent, self.ao_half_res)
     }
 
-    fn recreate_targets(&mut self, extent: vk::Extent2D, ao_half_res: bool) -> VkResult<()> {
+    fn recreate_targets(&mut self, extent: vk::Extent2D, output: vk::Extent2D, ao_half_res: bool) -> VkResult<()> {
         self.device.wait_idle()?;
-        self.targets = Targets::new(&self.device, extent, ao_half_res)?;
+        self.targets = Targets::new(&self.device, extent, output, ao_half_res)?;
         self.ao_half_res = ao_half_res;
         self.passes.resize(&self.device, &self.targets)
+    }
+
+    /// The view cut (a new scene, another camera, a jump): the next frame has no frame before
+    /// it, so TAA starts its history again and motion vectors are the objects' own.
+    pub fn cut(&mut self) {
+        self.temporal.reset();
+        self.passes.taa.reset();
     }
 
     /// Renders one frame and waits for it: the headless path (PNG output, tests, profiling).
@@ -508,6 +575,15 @@ impl Renderer {
         mut cpu: CpuTimeline,
     ) -> VkResult<()> {
         self.fault_at(FaultPoint::Prepare)?;
+        let render_extent = self.render_extent_for(scene);
+        if render_extent != self.targets.extent {
+            // Another render scale (dynamic resolution, TAA turned on or off): the targets before
+            // TAA are made again; its history, at the output size, is kept.
+            self.recreate_targets(render_extent, self.targets.output_extent, self.ao_half_res)?;
+        }
+        if let Some(scale) = self.slot_scales.get_mut(slot) {
+            *scale = if render_extent == self.targets.output_extent { 1.0 } else { self.render_scale };
+        }
         let gpu_culled = self.culling_mode() == CullingMode::Gpu;
         self.scene.flush_uploads()?;
         self.scene.sync_objects(scene, self.slots.len())?; // only the objects that changed
@@ -516,7 +592,10 @@ impl Renderer {
         self.fault_at(FaultPoint::Resources)?;
         self.sync_resources(scene)?;
         self.fault_at(FaultPoint::Upload)?;
-        let uniforms = self.uniforms(scene);
+        let (uniforms, unjittered) = self.uniforms(scene);
+        let lights: &[u8] = bytemuck::cast_slice(&self.prep.lights);
+        self.passes.taa.set_still(self.temporal.lights_unchanged(lights));
+        self.temporal.advance(unjittered, lights);
         let device = self.device.clone();
         let prep = &self.prep;
         let frame = self.slots.get_mut(slot);
@@ -584,7 +663,7 @@ impl Renderer {
         }
         let half_res = scene.ssao.is_some_and(|s| s.half_res);
         if half_res != self.ao_half_res {
-            self.recreate_targets(self.targets.extent, half_res)?;
+            self.recreate_targets(self.targets.extent, self.targets.output_extent, half_res)?;
         }
         let sky = IblState::sky(scene.environment.as_ref(), scene.skybox);
         if sky != self.bound_skybox {
@@ -605,14 +684,31 @@ impl Renderer {
     }
 
     /// The frame's uniforms, with what depends on bound resources filled in.
-    fn uniforms(&self, scene: &RenderScene) -> FrameUniforms {
+    /// The frame's uniforms, and its view-projection before the jitter (the next frame's
+    /// "previous").
+    fn uniforms(&self, scene: &RenderScene) -> (FrameUniforms, glam::Mat4) {
         let prep = &self.prep;
         let mut uniforms = frame_uniforms(scene, self.targets.extent, prep.lights.len(), self.scene.objects.len());
+        let unjittered = uniforms.view_proj;
+        uniforms.previous_view_proj = self.temporal.previous_view_proj.unwrap_or(unjittered);
+        if scene.taa {
+            let size = glam::Vec2::new(self.targets.extent.width as f32, self.targets.extent.height as f32);
+            let (ndc, offset) = jitter_ndc(jitter_pixels(self.temporal.frame), size);
+            uniforms.view_proj = offset * uniforms.view_proj;
+            uniforms.inverse_view_proj = uniforms.view_proj.inverse();
+            uniforms.projection = offset * uniforms.projection;
+            uniforms.inverse_projection = uniforms.projection.inverse();
+            uniforms.temporal.x = ndc.x;
+            uniforms.temporal.y = ndc.y;
+            // Rendering below the output size, textures are sampled as finely as the output needs.
+            let scale = self.targets.extent.width as f32 / self.targets.output_extent.width.max(1) as f32;
+            uniforms.temporal.z = TAA_LOD_BIAS + scale.log2();
+        }
         uniforms.post.y = u32::from(self.bound_skybox.is_some());
         uniforms.ambient.w = self.scene.ibl.max_lod(scene.environment.as_ref());
         uniforms.environment = crate::render::ibl::look_uniform(scene.environment.as_ref(), uniforms.ambient.w);
         uniforms.counts.z = prep.light_tiles.tiles_x;
-        uniforms
+        (uniforms, unjittered)
     }
 
     /// Waits for the last submission from `slot` (if any), frees what it retired and reads its
@@ -649,6 +745,7 @@ impl Renderer {
             shadow_views: self.recorded.shadow_views,
             hud_upload_bytes: self.recorded.hud_upload_bytes,
             graph: self.recorded.graph,
+            render_scale: self.slot_scales.get(slot).copied().unwrap_or(1.0),
             cpu,
             gpu_cull,
         };

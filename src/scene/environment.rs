@@ -129,6 +129,39 @@ impl Default for Tonemap {
     }
 }
 
+/// How the frame is anti-aliased: `"anti_aliasing"` in a scene's settings, `--aa`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AntiAliasing {
+    /// Temporal: jittered frames blended into a history (`render::passes::taa`).
+    Taa,
+    /// FXAA in the post chain, where the post list puts it (appended when it has none).
+    Fxaa,
+    None,
+}
+
+impl AntiAliasing {
+    pub fn name(self) -> &'static str {
+        match self {
+            AntiAliasing::Taa => "taa",
+            AntiAliasing::Fxaa => "fxaa",
+            AntiAliasing::None => "none",
+        }
+    }
+}
+
+impl std::str::FromStr for AntiAliasing {
+    type Err = String;
+    fn from_str(s: &str) -> Result<AntiAliasing, String> {
+        match s {
+            "taa" => Ok(AntiAliasing::Taa),
+            "fxaa" => Ok(AntiAliasing::Fxaa),
+            "none" => Ok(AntiAliasing::None),
+            other => Err(format!("expected taa, fxaa or none, found {other:?}")),
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PostEffectName {
@@ -248,6 +281,8 @@ pub struct Settings {
     pub ssao: Ssao,
     /// Upper limit for anisotropic filtering (1 disables it; the device may allow less).
     pub max_anisotropy: u32,
+    /// `None`: as the post list says (FXAA where it lists `fxaa`).
+    pub anti_aliasing: Option<AntiAliasing>,
 }
 
 impl Default for Settings {
@@ -259,6 +294,7 @@ impl Default for Settings {
             shadow_distance: 100.0,
             ssao: Ssao { enabled: true, samples: 16, radius: 0.5, half_res: false },
             max_anisotropy: 16,
+            anti_aliasing: None,
         }
     }
 }

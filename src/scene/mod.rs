@@ -25,7 +25,8 @@ pub use behaviour::Behaviour;
 pub use camera::{Camera, Projection};
 pub use check::{check_scene, CheckReport};
 pub use environment::{
-    Background, Environment, Fog, FogMode, HeightFog, PostEffect, Settings, Ssao, Tonemap, TonemapOperator,
+    AntiAliasing, Background, Environment, Fog, FogMode, HeightFog, PostEffect, Settings, Ssao, Tonemap,
+    TonemapOperator,
 };
 pub use file::{parse_material_str, SceneError};
 pub use hierarchy::{Hierarchy, HierarchyError, NodeId};

@@ -107,12 +107,19 @@ impl Viewer {
     }
 
     /// [`Viewer::start`] with extra environment variables (a validation-layer setting, say).
+    ///
+    /// The viewer's own defaults (TAA, and on lavapipe dynamic resolution) make a frame depend
+    /// on the frames before it and on the machine's speed; these tests compare frames with
+    /// headless renders, so they ask for the frame as `render` draws it (the scene's own
+    /// anti-aliasing, full resolution) unless they name `--aa` themselves.
     pub fn start_with_env(x: &Xvfb, args: &[&str], env: &[(&str, &str)]) -> Viewer {
+        let as_rendered: &[&str] = if args.contains(&"--aa") { &[] } else { &["--aa", "scene", "--target-fps", "0"] };
         let mut child = piazza()
             .envs(env.iter().copied())
             .env("DISPLAY", &x.display)
             .env_remove("WAYLAND_DISPLAY")
             .arg("view")
+            .args(as_rendered)
             .args(args)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())

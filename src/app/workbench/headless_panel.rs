@@ -66,6 +66,8 @@ impl HeadlessPanel {
             now: started,
             graph: None,
             graph_stats: last.graph,
+            render_scale: last.render_scale,
+            dynamic_resolution: None,
         };
         let state = &mut self.state;
         let output = self.ctx.run(input, |ctx| layout(ctx, state, &mut inputs));

@@ -19,6 +19,10 @@ pub struct PanelInputs<'a> {
     /// The last frame's graph (kept while the panel shows), and its size and cost.
     pub graph: Option<&'a crate::render::graph::GraphView>,
     pub graph_stats: crate::render::passes::GraphStats,
+    /// The render scale the last finished frame used (1: the output size).
+    pub render_scale: f32,
+    /// The viewer's dynamic resolution, when on: its target frame rate is edited here.
+    pub dynamic_resolution: Option<&'a mut crate::app::dynamic_resolution::DynamicResolution>,
 }
 
 /// Lays out the whole panel.
@@ -58,6 +62,7 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
             });
             egui::CollapsingHeader::new("Passes").default_open(true).show(ui, |ui| {
                 switches(ui, inputs.toggles);
+                resolution(ui, inputs.render_scale, inputs.dynamic_resolution.as_deref_mut());
                 state.history.ui(ui, inputs.now, state.cpu_ms);
             });
             egui::CollapsingHeader::new("Frame graph").default_open(false).show(ui, |ui| {
@@ -83,6 +88,27 @@ fn scroll_to_newly_focused(ui: &egui::Ui) {
     let Some(id) = ui.memory(|m| m.focused()) else { return };
     if let Some(response) = ui.ctx().read_response(id).filter(|r| r.gained_focus()) {
         response.scroll_to_me(None);
+    }
+}
+
+/// The render scale, and dynamic resolution's target frame rate when it is on.
+fn resolution(
+    ui: &mut egui::Ui,
+    render_scale: f32,
+    control: Option<&mut crate::app::dynamic_resolution::DynamicResolution>,
+) {
+    ui.label(format!("render scale {render_scale:.2} per axis ({:.0}% of the pixels)", render_scale.powi(2) * 100.0));
+    let Some(control) = control else {
+        ui.small("dynamic resolution off (--target-fps N turns it on, with TAA)");
+        return;
+    };
+    let mut fps = 1e3 / control.budget_ms();
+    let slider = ui.add(egui::Slider::new(&mut fps, 5.0..=120.0).text("target fps").integer());
+    if slider.changed() {
+        control.set_target_fps(fps);
+    }
+    if control.refining() {
+        ui.small("still view: climbing back to full resolution");
     }
 }
 

@@ -318,7 +318,7 @@ impl AsciiPass {
     ) {
         let push = AsciiPush::new(&settings);
         let sets = [f.set, self.sets[source_set]];
-        let extent = f.targets.extent;
+        let extent = f.targets.output_extent;
         let palette = g.buffer("ascii_palette", Lifetime::Imported, &self.palette);
         let luma_blur = self.luma_blur.add_to(g, "ascii_luma_blur");
         let edges = self.edges.add_to(g, "ascii_edges");

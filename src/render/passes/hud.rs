@@ -198,7 +198,7 @@ impl HudPass {
                 },
             );
         }
-        let (output, extent) = (&f.targets.output, f.targets.extent);
+        let (output, extent) = (&f.targets.output, f.targets.output_extent);
         g.pass("hud/draw", Queue::Graphics)
             .untimed()
             .read(image, ImageAccess::FragmentSampled)

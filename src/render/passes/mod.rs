@@ -22,6 +22,7 @@ pub mod probe;
 pub mod shadow;
 pub mod split;
 pub mod ssao;
+pub(crate) mod taa;
 pub(crate) mod tonemap;
 
 use crate::render::bloom::BloomPass;
@@ -50,6 +51,7 @@ use crate::render::shadow::maps::ShadowMaps;
 use crate::render::shadow::ShadowPass;
 use crate::render::split::{SplitCompose, SplitStep};
 use crate::render::ssao::SsaoPass;
+use crate::render::taa::TaaPass;
 use crate::render::targets::Targets;
 use crate::render::tonemap::TonemapPass;
 use crate::scene::PostEffect;
@@ -72,6 +74,8 @@ pub struct Passes {
     pub lighting: LightingPass,
     pub forward: ForwardPass,
     pub tonemap: TonemapPass,
+    /// Temporal anti-aliasing (with a scene's `taa`), between the tonemap and the LDR chain.
+    pub taa: TaaPass,
     pub bloom: BloomPass,
     pub post_chain: PostChain,
     pub debug: DebugPass,
@@ -197,6 +201,7 @@ impl Passes {
             lighting,
             forward,
             tonemap: TonemapPass::new(device, cache, frame_layout, targets)?,
+            taa: TaaPass::new(device, cache, frame_layout)?,
             bloom: BloomPass::new(device, cache)?,
             post_chain: PostChain::new(device, cache, frame_layout, targets)?,
             debug: DebugPass::new(device, cache, frame_layout, n)?,
@@ -218,6 +223,7 @@ impl Passes {
         all.extend(self.ssao.pipelines());
         all.extend(self.lighting.pipelines());
         all.extend(self.tonemap.pipelines());
+        all.extend(self.taa.pipelines());
         all.extend(self.bloom.pipelines());
         all.extend(self.post_chain.pipelines());
         all.extend(self.debug.pipelines());
@@ -239,6 +245,7 @@ impl Passes {
         self.ssao.resize(device, targets);
         self.lighting.resize(device, targets);
         self.tonemap.resize(device, targets);
+        self.taa.resize(device, targets);
         self.bloom.resize();
         self.post_chain.resize(device, targets)?;
         self.present_draw.resize(targets);
@@ -248,6 +255,7 @@ impl Passes {
     /// Forgets what the passes believe their images hold, after a frame failed mid-recording.
     pub fn forget_contents(&mut self) {
         self.bloom.forget_contents();
+        self.taa.forget_contents();
         self.post_chain.forget_contents();
         self.hud.forget_contents();
     }
@@ -266,6 +274,7 @@ impl Passes {
             lighting,
             forward,
             tonemap,
+            taa,
             bloom,
             post_chain,
             debug,
@@ -327,7 +336,7 @@ impl Passes {
         }
         lighting.add(&mut g, &f);
         forward.add(&mut g, &f, &pipelines);
-        add_post(&mut g, &f, tonemap, bloom, post_chain)?;
+        add_post(&mut g, &f, tonemap, taa, bloom, post_chain)?;
         if scene.debug.is_active() {
             let fates = gpu_culled.then(|| GpuFates {
                 status: gpu_cull.last_status(),
@@ -373,12 +382,13 @@ impl Passes {
     }
 }
 
-/// The post passes: (bloom,) tonemap with sky and fog, then the LDR chain, ping-ponging between
-/// `ldr_a` and `ldr_b` and ending in `output`.
+/// The post passes: (bloom,) tonemap with sky and fog, (TAA,) then the LDR chain, ping-ponging
+/// between `ldr_a` and `ldr_b` and ending in `output`.
 fn add_post<'a>(
     g: &mut Graph<'a>,
     f: &FrameRefs<'a>,
     tonemap: &'a TonemapPass,
+    taa: &'a mut TaaPass,
     bloom: &'a mut BloomPass,
     post_chain: &'a mut PostChain,
 ) -> VkResult<()> {
@@ -386,6 +396,11 @@ fn add_post<'a>(
     // With bloom in the list: sky and fog into HDR, bloom, its result back in `hdr`.
     let stage = bloom.add(g, f, tonemap)?;
     let into = if effects.is_empty() { (&f.targets.output, f.ids.output) } else { (&f.targets.ldr_a, f.ids.ldr_a) };
-    tonemap.add(g, f, "post/tonemap", into, stage);
+    if f.scene.taa {
+        tonemap.add(g, f, "post/tonemap", (&f.targets.taa_input, f.ids.taa_input), stage);
+        taa.add(g, f, into)?;
+    } else {
+        tonemap.add(g, f, "post/tonemap", into, stage);
+    }
     post_chain.add(g, f, effects)
 }

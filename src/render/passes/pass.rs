@@ -58,7 +58,21 @@ pub fn record_fullscreen(
     sets: &[vk::DescriptorSet],
 ) {
     let color = written_color(target, vk::AttachmentLoadOp::DONT_CARE);
-    draw_fullscreen(ctx, extent, (color, None), &[pipeline], layout, sets);
+    draw_fullscreen(ctx, extent, (&[color], None), &[pipeline], layout, sets);
+}
+
+/// Like [`record_fullscreen`], into several targets at once (the fragment shader's outputs in
+/// the order of `targets`).
+pub fn record_fullscreen_into(
+    ctx: &PassContext,
+    targets: &[vk::ImageView],
+    extent: vk::Extent2D,
+    pipeline: vk::Pipeline,
+    layout: vk::PipelineLayout,
+    sets: &[vk::DescriptorSet],
+) {
+    let colors: Vec<_> = targets.iter().map(|&t| written_color(t, vk::AttachmentLoadOp::DONT_CARE)).collect();
+    draw_fullscreen(ctx, extent, (&colors, None), &[pipeline], layout, sets);
 }
 
 /// Like [`record_fullscreen`], but only where geometry was drawn: `target` is cleared to `clear`
@@ -81,7 +95,7 @@ pub fn record_fullscreen_on_geometry(
 ) {
     let color = written_color(target, vk::AttachmentLoadOp::CLEAR)
         .clear_value(vk::ClearValue { color: vk::ClearColorValue { float32: clear } });
-    draw_fullscreen(ctx, extent, (color, Some(read_only_depth(depth))), &[pipeline], layout, sets);
+    draw_fullscreen(ctx, extent, (&[color], Some(read_only_depth(depth))), &[pipeline], layout, sets);
 }
 
 /// Two full-screen triangles into `target` in one rendering: `geometry` where geometry was drawn
@@ -99,7 +113,7 @@ pub fn record_fullscreen_split_by_depth(
     sets: &[vk::DescriptorSet],
 ) {
     let color = written_color(target, vk::AttachmentLoadOp::DONT_CARE);
-    draw_fullscreen(ctx, extent, (color, Some(read_only_depth(depth))), &[geometry, sky], layout, sets);
+    draw_fullscreen(ctx, extent, (&[color], Some(read_only_depth(depth))), &[geometry, sky], layout, sets);
 }
 
 /// Two full-screen triangles into `target` in one rendering, with `mask` (a depth image) as
@@ -125,7 +139,7 @@ pub fn record_fullscreen_marked(
         .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
         .load_op(vk::AttachmentLoadOp::DONT_CARE)
         .store_op(vk::AttachmentStoreOp::DONT_CARE);
-    draw_fullscreen(ctx, extent, (color, Some(mask)), &[mark, marked], layout, sets);
+    draw_fullscreen(ctx, extent, (&[color], Some(mask)), &[mark, marked], layout, sets);
 }
 
 /// A colour attachment every pixel of which the pass writes (`load`: DONT_CARE or CLEAR).
@@ -148,11 +162,11 @@ fn read_only_depth(depth: vk::ImageView) -> vk::RenderingAttachmentInfo<'static>
 }
 
 /// One full-screen triangle per pipeline, in order, inside one rendering of `extent` into the
-/// (colour, depth) attachments, with `sets` bound.
+/// (colours, depth) attachments, with `sets` bound.
 fn draw_fullscreen(
     ctx: &PassContext,
     extent: vk::Extent2D,
-    (color, depth): (vk::RenderingAttachmentInfo, Option<vk::RenderingAttachmentInfo>),
+    (colors, depth): (&[vk::RenderingAttachmentInfo], Option<vk::RenderingAttachmentInfo>),
     pipelines: &[vk::Pipeline],
     layout: vk::PipelineLayout,
     sets: &[vk::DescriptorSet],
@@ -160,7 +174,7 @@ fn draw_fullscreen(
     let mut rendering = vk::RenderingInfo::default()
         .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent })
         .layer_count(1)
-        .color_attachments(std::slice::from_ref(&color));
+        .color_attachments(colors);
     if let Some(depth) = depth.as_ref() {
         rendering = rendering.depth_attachment(depth);
     }

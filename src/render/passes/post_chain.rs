@@ -87,7 +87,7 @@ impl PostChain {
         // Passes where the mask is above 0: the marked pixels.
         let marked = desc("fxaa", shaders::POST_FXAA_FRAG).on_geometry(EDGE_MASK_FORMAT);
         let linear = Sampler::linear_clamp(device, "post linear")?;
-        let ascii = AsciiPass::new(device, cache, frame_layout, targets.extent, ascii_views(targets))?;
+        let ascii = AsciiPass::new(device, cache, frame_layout, targets.output_extent, ascii_views(targets))?;
         let chain = PostChain {
             sharpen: pipeline("sharpen", shaders::POST_SHARPEN_FRAG)?,
             edges: pipeline("edges", shaders::POST_EDGES_FRAG)?,
@@ -115,7 +115,7 @@ impl PostChain {
     /// Points the sets at the (new) targets and resizes the ASCII effect's own images. The
     /// device must be idle.
     pub fn resize(&mut self, device: &Device, t: &Targets) -> VkResult<()> {
-        self.ascii.resize(t.extent, ascii_views(t))?;
+        self.ascii.resize(t.output_extent, ascii_views(t))?;
         self.write_sets(device, t);
         Ok(())
     }
@@ -204,7 +204,7 @@ impl PostChain {
             if fxaa {
                 pass = pass.write(t.edge_mask, ImageAccess::DepthAttachmentWrite);
             }
-            let (set, frame_set, extent) = (this.sets[index], f.set, targets.extent);
+            let (set, frame_set, extent) = (this.sets[index], f.set, targets.output_extent);
             let (dst, mask) = (dst.0, &targets.edge_mask);
             pass.record(move |ctx| {
                 // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.

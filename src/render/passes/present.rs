@@ -65,10 +65,10 @@ fn record_present_blit(ctx: &PassContext, targets: &Targets, to: &PresentTarget)
     let layers = vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).layer_count(1);
     let blit = vk::ImageBlit::default()
         .src_subresource(layers)
-        .src_offsets([vk::Offset3D::default(), corner(targets.extent)])
+        .src_offsets([vk::Offset3D::default(), corner(targets.output_extent)])
         .dst_subresource(layers)
         .dst_offsets([vk::Offset3D::default(), corner(to.extent)]);
-    let filter = if targets.extent == to.extent { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
+    let filter = if targets.output_extent == to.extent { vk::Filter::NEAREST } else { vk::Filter::LINEAR };
     // SAFETY: both images are in the layouts set just above; `cmd` is recording.
     unsafe {
         d.cmd_blit_image(

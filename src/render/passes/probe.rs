@@ -78,7 +78,7 @@ impl ProbeReadback {
     /// the frame's passes), read by the host once the frame's fence has signalled.
     pub fn add<'a>(&'a mut self, g: &mut Graph<'a>, f: &FrameRefs<'a>, pixel: (u32, u32)) {
         let (targets, slot, t) = (f.targets, f.slot, f.ids);
-        let extent = targets.extent;
+        let extent = targets.output_extent;
         let (x, y) = (pixel.0.min(extent.width - 1), pixel.1.min(extent.height - 1));
         self.slots[slot].1 = Some(((x, y), f.number));
         let buffer = &self.slots[slot].0;
@@ -90,6 +90,16 @@ impl ProbeReadback {
             pass = pass.read(id, ImageAccess::TransferSrc);
         }
         let buffer = buffer.raw;
+        // The output pixel's texel in each target: the targets before TAA may be rendered at a
+        // smaller size (`--render-scale`).
+        let at = move |size: vk::Extent2D| {
+            let scaled = |p: u32, from: u32, to: u32| ((p as u64 * to as u64 / from.max(1) as u64) as u32).min(to - 1);
+            vk::Offset3D {
+                x: scaled(x, extent.width, size.width) as i32,
+                y: scaled(y, extent.height, size.height) as i32,
+                z: 0,
+            }
+        };
         pass.record(move |ctx| {
             let (d, cmd) = (&ctx.device.raw, ctx.cmd);
             for (name, offset) in LAYOUT {
@@ -99,7 +109,7 @@ impl ProbeReadback {
                     .image_subresource(
                         vk::ImageSubresourceLayers::default().aspect_mask(target.image.aspect).layer_count(1),
                     )
-                    .image_offset(vk::Offset3D { x: x as i32, y: y as i32, z: 0 })
+                    .image_offset(at(target.image.extent))
                     .image_extent(vk::Extent3D { width: 1, height: 1, depth: 1 });
                 // SAFETY: one texel inside the image, into the slot's buffer, which the CPU reads
                 // only after this slot's fence (`collect`); `cmd` is recording.

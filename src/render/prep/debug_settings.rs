@@ -29,6 +29,9 @@ pub enum DebugView {
     /// The shaded image tinted by how many lights each 16 x 16 tile loops over (blue 1, green
     /// 4, yellow 8, red 16 or more; untinted: none), tile edges marked.
     LightTiles,
+    /// Screen motion since the frame before (the G-buffer's velocity, what TAA reprojects by):
+    /// mid grey still, red for rightward and green for upward, full at 8 pixels a frame.
+    Velocity,
 }
 
 impl DebugView {
@@ -64,7 +67,7 @@ pub struct DebugSettings {
 }
 
 /// The names `--debug-view` takes, in the order `--help` lists them.
-pub const DEBUG_VIEW_NAMES: [&str; 14] = [
+pub const DEBUG_VIEW_NAMES: [&str; 15] = [
     "albedo",
     "normal",
     "roughness",
@@ -75,6 +78,7 @@ pub const DEBUG_VIEW_NAMES: [&str; 14] = [
     "shadow",
     "cascades",
     "light_tiles",
+    "velocity",
     "wireframe",
     "bounds",
     "axes",
@@ -127,6 +131,7 @@ impl DebugSettings {
             "shadow" => DebugView::Shadow,
             "cascades" => DebugView::Cascades,
             "light_tiles" => DebugView::LightTiles,
+            "velocity" => DebugView::Velocity,
             other => {
                 return Err(format!("expected one of {}, found {other:?}", DEBUG_VIEW_NAMES.join(", ")));
             }

@@ -10,6 +10,7 @@ pub mod frame_prep;
 pub(crate) mod frame_refs;
 pub(crate) mod frame_uniforms;
 pub mod gpu_types;
+pub mod jitter;
 pub(crate) mod light_tiles;
 pub mod probe_lighting;
 pub mod scene_input;

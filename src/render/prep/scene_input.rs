@@ -159,7 +159,7 @@ pub use crate::scene::light::{Light as LightSource, LightKind};
 /// A scene light placed in the world: the scene's description of it (kind, colour, shadows:
 /// [`LightSource`], reached through `Deref`, so `light.color` reads it) and where it is and
 /// shines (its local -Z).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
     pub source: LightSource,
     pub position: Vec3,
@@ -245,6 +245,9 @@ pub struct RenderScene {
     pub tonemap: TonemapOperator,
     /// The LDR post chain, in order.
     pub post: Vec<PostEffect>,
+    /// Temporal anti-aliasing (and upscaling): jittered frames resolved against a history
+    /// after tonemapping, before the LDR post chain. See [`RenderScene::set_anti_aliasing`].
+    pub taa: bool,
     /// `None`: SSAO off (ambient is not occluded).
     pub ssao: Option<SsaoSettings>,
     pub shadows: ShadowSettings,
@@ -307,6 +310,32 @@ impl Default for CameraView {
     }
 }
 
+impl RenderScene {
+    /// Anti-aliases the frame with `aa`: TAA on or off, and FXAA taken out of the post list or
+    /// kept in it (appended when the list has none).
+    pub fn set_anti_aliasing(&mut self, aa: crate::scene::AntiAliasing) {
+        use crate::scene::AntiAliasing;
+        self.taa = aa == AntiAliasing::Taa;
+        if aa == AntiAliasing::Fxaa {
+            if !self.post.contains(&PostEffect::Fxaa) {
+                self.post.push(PostEffect::Fxaa);
+            }
+        } else {
+            self.post.retain(|e| *e != PostEffect::Fxaa);
+        }
+    }
+
+    /// How the frame is anti-aliased now.
+    pub fn anti_aliasing(&self) -> crate::scene::AntiAliasing {
+        use crate::scene::AntiAliasing;
+        match (self.taa, self.post.contains(&PostEffect::Fxaa)) {
+            (true, _) => AntiAliasing::Taa,
+            (false, true) => AntiAliasing::Fxaa,
+            (false, false) => AntiAliasing::None,
+        }
+    }
+}
+
 impl Default for RenderScene {
     /// Nothing to draw, no light, ACES at exposure 1, no fog, no post effects, SSAO off.
     fn default() -> Self {
@@ -322,6 +351,7 @@ impl Default for RenderScene {
             exposure: 1.0,
             tonemap: TonemapOperator::Aces,
             post: Vec::new(),
+            taa: false,
             ssao: None,
             shadows: ShadowSettings::default(),
             debug: DebugSettings::default(),

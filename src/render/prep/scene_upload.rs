@@ -137,7 +137,7 @@ impl SceneGpu {
             scene.lights().map(|l| Light { source: l.light, position: l.position, direction: l.direction }).collect();
         let env = &scene.environment;
         let ssao = scene.settings.ssao;
-        RenderScene {
+        let mut frame = RenderScene {
             camera: CameraView { world: camera.world, projection: camera.camera.projection },
             objects,
             lights,
@@ -170,6 +170,11 @@ impl SceneGpu {
             transparent_background: false,
             sample_viewer_sky: false,
             object_changes,
+            taa: false,
+        };
+        if let Some(aa) = scene.settings.anti_aliasing {
+            frame.set_anti_aliasing(aa);
         }
+        frame
     }
 }

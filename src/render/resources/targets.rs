@@ -61,7 +61,12 @@ impl Target {
 
     /// Adds it to `graph` as the transient `name`.
     pub fn add_to(&self, graph: &mut Graph, name: &str) -> ResourceId {
-        graph.image(name, Lifetime::Transient, &self.image, &self.state)
+        self.add_as(graph, name, Lifetime::Transient)
+    }
+
+    /// Adds it to `graph` as `name`, with its lifetime.
+    pub fn add_as(&self, graph: &mut Graph, name: &str, lifetime: Lifetime) -> ResourceId {
+        graph.image(name, lifetime, &self.image, &self.state)
     }
 
     fn new(
@@ -77,7 +82,11 @@ impl Target {
 }
 
 pub struct Targets {
+    /// The render resolution: every target before TAA (the G-buffer, lighting, tonemapping).
     pub extent: vk::Extent2D,
+    /// The output resolution: TAA's result and everything after it (the LDR chain, the HUD,
+    /// the panel, the output). The same as `extent` unless TAA upscales.
+    pub output_extent: vk::Extent2D,
     pub albedo_metallic: Target,
     pub normal_roughness: Target,
     pub emissive_ao: Target,
@@ -87,6 +96,9 @@ pub struct Targets {
     pub ao_raw: Target,
     pub ao: Target,
     pub hdr: Target,
+    /// The tonemapped frame at the render resolution, which TAA resolves into `ldr_a` (or the
+    /// output) at the output resolution.
+    pub taa_input: Target,
     pub ldr_a: Target,
     pub ldr_b: Target,
     /// FXAA's edge mask (depth 1 on edge pixels, 0 elsewhere): its second half depth-tests
@@ -98,8 +110,15 @@ pub struct Targets {
 }
 
 impl Targets {
-    /// `ao_half_res`: SSAO samples at half the resolution (its blur brings it back to full).
-    pub fn new(device: &Arc<Device>, extent: vk::Extent2D, ao_half_res: bool) -> VkResult<Targets> {
+    /// Targets rendering at `extent` into an output of `output_extent` (the same without
+    /// upscaling). `ao_half_res`: SSAO samples at half the resolution (its blur brings it back
+    /// to full).
+    pub fn new(
+        device: &Arc<Device>,
+        extent: vk::Extent2D,
+        output_extent: vk::Extent2D,
+        ao_half_res: bool,
+    ) -> VkResult<Targets> {
         use vk::ImageUsageFlags as U;
         let color = U::COLOR_ATTACHMENT | U::SAMPLED;
         let ao_extent = if ao_half_res {
@@ -109,6 +128,7 @@ impl Targets {
         };
         Ok(Targets {
             extent,
+            output_extent,
             albedo_metallic: Target::new(device, "albedo_metallic", extent, ALBEDO_METALLIC_FORMAT, color)?,
             normal_roughness: Target::new(device, "normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color)?,
             emissive_ao: Target::new(device, "emissive_ao", extent, EMISSIVE_AO_FORMAT, color)?,
@@ -117,15 +137,16 @@ impl Targets {
             ao_raw: Target::new(device, "ao_raw", ao_extent, AO_RAW_FORMAT, color)?,
             ao: Target::new(device, "ao", extent, AO_FORMAT, color | U::TRANSFER_DST)?,
             hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color)?,
-            ldr_a: Target::new(device, "ldr_a", extent, LDR_FORMAT, color)?,
-            ldr_b: Target::new(device, "ldr_b", extent, LDR_FORMAT, color)?,
-            edge_mask: Target::new(device, "edge_mask", extent, EDGE_MASK_FORMAT, U::DEPTH_STENCIL_ATTACHMENT)?,
+            taa_input: Target::new(device, "taa_input", extent, LDR_FORMAT, color)?,
+            ldr_a: Target::new(device, "ldr_a", output_extent, LDR_FORMAT, color)?,
+            ldr_b: Target::new(device, "ldr_b", output_extent, LDR_FORMAT, color)?,
+            edge_mask: Target::new(device, "edge_mask", output_extent, EDGE_MASK_FORMAT, U::DEPTH_STENCIL_ATTACHMENT)?,
             // Sampled by the present fallback (a draw where a blit is not allowed); TRANSFER_DST:
             // the workbench's A/B split copies the other side's columns over it.
             output: Target::new(
                 device,
                 "output",
-                extent,
+                output_extent,
                 OUTPUT_FORMAT,
                 U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
             )?,
@@ -140,6 +161,7 @@ impl Targets {
         // Every field named (no `..`), so a new target cannot be left out.
         let Targets {
             extent: _,
+            output_extent: _,
             ao_extent: _,
             albedo_metallic,
             normal_roughness,
@@ -149,6 +171,7 @@ impl Targets {
             ao_raw,
             ao,
             hdr,
+            taa_input,
             ldr_a,
             ldr_b,
             edge_mask,
@@ -163,6 +186,7 @@ impl Targets {
             ao_raw,
             ao,
             hdr,
+            taa_input,
             ldr_a,
             ldr_b,
             edge_mask,
@@ -184,6 +208,7 @@ impl Targets {
             ao_raw: self.ao_raw.add_to(graph, "ao_raw"),
             ao: self.ao.add_to(graph, "ao"),
             hdr: self.hdr.add_to(graph, "hdr"),
+            taa_input: self.taa_input.add_to(graph, "taa_input"),
             ldr_a: self.ldr_a.add_to(graph, "ldr_a"),
             ldr_b: self.ldr_b.add_to(graph, "ldr_b"),
             edge_mask: self.edge_mask.add_to(graph, "edge_mask"),
@@ -237,6 +262,7 @@ pub struct TargetIds {
     pub ao_raw: ResourceId,
     pub ao: ResourceId,
     pub hdr: ResourceId,
+    pub taa_input: ResourceId,
     pub ldr_a: ResourceId,
     pub ldr_b: ResourceId,
     pub edge_mask: ResourceId,

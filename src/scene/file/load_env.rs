@@ -256,6 +256,7 @@ pub fn settings(src: &Source, raw: Option<&RawSettings>) -> Result<Settings, Sce
         s.shadow_filter = check(&["shadow_filter"], v, v <= 4, "a PCF radius from 0 (hard) to 4 texels")?;
     }
     s.shadow_distance = r.shadow_distance.map_or(s.shadow_distance, |d| d.0);
+    s.anti_aliasing = r.anti_aliasing.or(s.anti_aliasing);
     if let Some(v) = r.max_anisotropy {
         s.max_anisotropy = check(&["max_anisotropy"], v, (1..=16).contains(&v), "1 to 16")?;
     }

@@ -134,6 +134,7 @@ pub struct RawSettings {
     pub shadow_distance: Option<Positive>,
     pub ssao: Option<RawSsao>,
     pub max_anisotropy: Option<u32>,
+    pub anti_aliasing: Option<crate::scene::environment::AntiAliasing>,
 }
 
 #[derive(Deserialize)]

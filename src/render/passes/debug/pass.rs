@@ -131,6 +131,7 @@ impl DebugPass {
                 .read(t.emissive_ao, ImageAccess::FragmentSampled)
                 .read(t.depth, ImageAccess::FragmentSampled)
                 .read(t.ao, ImageAccess::FragmentSampled)
+                .read(t.velocity, ImageAccess::FragmentSampled)
                 .read(f.shadows.maps_2d, ImageAccess::FragmentSampled)
                 .read(f.shadows.cube_maps, ImageAccess::FragmentSampled)
                 .modify(t.output, ImageAccess::ColorAttachmentWrite)
@@ -298,7 +299,7 @@ fn begin_overlay(ctx: &PassContext, targets: &Targets, frame_set: vk::Descriptor
     let color = kept_color(targets.output.image.view);
     let depth = kept_depth(targets.depth.image.view);
     let rendering = vk::RenderingInfo::default()
-        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
+        .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.output_extent })
         .layer_count(1)
         .color_attachments(std::slice::from_ref(&color))
         .depth_attachment(&depth);
@@ -308,5 +309,5 @@ fn begin_overlay(ctx: &PassContext, targets: &Targets, frame_set: vk::Descriptor
         d.cmd_begin_rendering(cmd, &rendering);
         d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout.raw, 0, &[frame_set], &[]);
     }
-    set_viewport(ctx.device, cmd, targets.extent);
+    set_viewport(ctx.device, cmd, targets.output_extent);
 }

@@ -26,7 +26,8 @@ const BINDING_DEPTH: u32 = 3;
 const BINDING_AO: u32 = 4;
 const BINDING_SHADOW_MAPS: u32 = 5;
 const BINDING_CUBE_FACES: u32 = 6;
-const BINDINGS: u32 = 7;
+const BINDING_VELOCITY: u32 = 7;
+const BINDINGS: u32 = 8;
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
@@ -133,11 +134,12 @@ impl ViewsPass {
                 sampled(BINDING_AO, targets.ao.image.view),
                 sampled(BINDING_SHADOW_MAPS, shadow_maps.maps_2d.view),
                 sampled(BINDING_CUBE_FACES, faces.raw),
+                sampled(BINDING_VELOCITY, targets.velocity.image.view),
             ],
         );
         let color = kept_color(targets.output.image.view);
         let rendering = vk::RenderingInfo::default()
-            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.extent })
+            .render_area(vk::Rect2D { offset: vk::Offset2D::default(), extent: targets.output_extent })
             .layer_count(1)
             .color_attachments(std::slice::from_ref(&color));
         let push = ViewPush { mode: view.mode(), ..push };
@@ -156,7 +158,7 @@ impl ViewsPass {
             );
             d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
         }
-        set_viewport(ctx.device, cmd, targets.extent);
+        set_viewport(ctx.device, cmd, targets.output_extent);
         // SAFETY: `cmd` is recording; every image the set names was made readable above and the
         // output a colour attachment.
         unsafe {
