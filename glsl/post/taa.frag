@@ -71,8 +71,9 @@ float luma(vec3 c) {
 }
 
 // Catmull-Rom of the history at `uv`: the 4x4 taps' weights folded into 5 bilinear fetches
-// (the four corner taps, whose weights are smallest, dropped and the rest renormalised).
-vec3 history_catmull_rom(vec2 uv, vec2 size) {
+// (the four corner taps, whose weights are smallest, dropped and the rest renormalised); in
+// alpha, the history's weight there, bilinear.
+vec4 history_catmull_rom(vec2 uv, vec2 size) {
     vec2 position = uv * size;
     vec2 centre = floor(position - 0.5) + 0.5;
     vec2 f = position - centre;
@@ -95,11 +96,16 @@ vec3 history_catmull_rom(vec2 uv, vec2 size) {
     // texels around the point (what bilinear would blend), it stays sharp without ringing.
     ivec2 corner = ivec2(centre - 0.5);
     ivec2 last = ivec2(size) - 1;
-    vec3 a = texelFetch(history_image, clamp(corner, ivec2(0), last), 0).rgb;
-    vec3 b = texelFetch(history_image, clamp(corner + ivec2(1, 0), ivec2(0), last), 0).rgb;
-    vec3 c = texelFetch(history_image, clamp(corner + ivec2(0, 1), ivec2(0), last), 0).rgb;
-    vec3 d = texelFetch(history_image, clamp(corner + ivec2(1, 1), ivec2(0), last), 0).rgb;
-    return clamp(sum / weight, min(min(a, b), min(c, d)), max(max(a, b), max(c, d)));
+    vec4 a = texelFetch(history_image, clamp(corner, ivec2(0), last), 0);
+    vec4 b = texelFetch(history_image, clamp(corner + ivec2(1, 0), ivec2(0), last), 0);
+    vec4 c = texelFetch(history_image, clamp(corner + ivec2(0, 1), ivec2(0), last), 0);
+    vec4 d = texelFetch(history_image, clamp(corner + ivec2(1, 1), ivec2(0), last), 0);
+    vec3 lo = min(min(a.rgb, b.rgb), min(c.rgb, d.rgb));
+    vec3 hi = max(max(a.rgb, b.rgb), max(c.rgb, d.rgb));
+    // The four texels are the bilinear footprint and `f` its fraction: the weight without a
+    // sixth fetch.
+    float history_weight = mix(mix(a.a, b.a, f.x), mix(c.a, d.a, f.x), f.y);
+    return vec4(clamp(sum / weight, lo, hi), history_weight);
 }
 
 // `h` moved towards the box's centre until it is inside the box (INSIDE's clip, not a clamp,
@@ -124,25 +130,28 @@ void main() {
     ivec2 nearest = ivec2(floor(q + 0.5));
     ivec2 last = ivec2(in_size) - 1;
 
+    // The neighbourhood: the texel and its four edge neighbours (a plus; the full 3x3 costs
+    // twice the fetches, on a CPU device most of this pass's time, for no measured gain).
+    const ivec2 PLUS[5] = ivec2[5](ivec2(0, 0), ivec2(-1, 0), ivec2(1, 0), ivec2(0, -1), ivec2(0, 1));
     vec3 m1 = vec3(0.0), m2 = vec3(0.0);
     float closest = -1.0;
     ivec2 closest_at = nearest;
-    for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-            ivec2 p = clamp(nearest + ivec2(dx, dy), ivec2(0), last);
-            vec3 c = to_ycocg(texelFetch(current_image, p, 0).rgb);
-            m1 += c;
-            m2 += c * c;
-            float d = texelFetch(depth_image, p, 0).r; // reverse-Z: the largest is the nearest
-            if (d > closest) {
-                closest = d;
-                closest_at = p;
-            }
+    vec3 current = vec3(0.0);
+    for (int i = 0; i < 5; ++i) {
+        ivec2 p = clamp(nearest + PLUS[i], ivec2(0), last);
+        vec3 rgb = texelFetch(current_image, p, 0).rgb;
+        current = i == 0 ? rgb : current;
+        vec3 c = to_ycocg(rgb);
+        m1 += c;
+        m2 += c * c;
+        float d = texelFetch(depth_image, p, 0).r; // reverse-Z: the largest is the nearest
+        if (d > closest) {
+            closest = d;
+            closest_at = p;
         }
     }
-    vec3 mean = m1 / 9.0;
-    vec3 sigma = sqrt(max(m2 / 9.0 - mean * mean, vec3(0.0)));
-    vec3 current = texelFetch(current_image, clamp(nearest, ivec2(0), last), 0).rgb;
+    vec3 mean = m1 / 5.0;
+    vec3 sigma = sqrt(max(m2 / 5.0 - mean * mean, vec3(0.0)));
 
     vec2 velocity;
     if (closest > 0.0) {
@@ -172,8 +181,9 @@ void main() {
         out_color = vec4(c, 1.0);
         return;
     }
-    vec3 history = history_catmull_rom(before_uv, out_size);
-    float history_weight = texture(history_image, before_uv).a * HISTORY_WEIGHT_SCALE;
+    vec4 fetched = history_catmull_rom(before_uv, out_size);
+    vec3 history = fetched.rgb;
+    float history_weight = fetched.a * HISTORY_WEIGHT_SCALE;
     vec2 previous_motion = texelFetch(motion_history, ivec2(clamp(before_uv * out_size, vec2(0.0), out_size - 1.0)), 0).xy;
     float disagreement = length((velocity - previous_motion) * out_size);
     float trust = push.mode.x * (1.0 - smoothstep(TRUSTED_DISAGREEMENT, CLIPPED_DISAGREEMENT, disagreement));
