@@ -100,6 +100,11 @@ pub fn directional_cascades(
             c.z = (c.z / texel).floor() * texel;
             // Depth range: the scene's extent along the light, so every caster is inside.
             let (d_near, d_far) = light_depth_range(&light_view, scene_bounds, c.z - half_width, c.z + half_width);
+            // Widened to a grid of an eighth of the cascade's width, so a caster that moves a
+            // little (the scene's bounds with it) does not change the view, and the shadow cache
+            // keeps every cascade it does not touch.
+            let step = half_width / 8.0;
+            let (d_near, d_far) = ((d_near / step).floor() * step, (d_far / step).ceil() * step);
             // Reverse-Z: glam maps its `near` argument to 0, so the far distance goes first.
             let (left, right, bottom, top) = (c.x - half_width, c.x + half_width, c.y - half_width, c.y + half_width);
             let ortho = Mat4::orthographic_rh(left, right, bottom, top, d_far, d_near);
