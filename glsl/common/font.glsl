@@ -14,6 +14,8 @@ const uint FONT_EDGE_VERTICAL = 92u;   // |
 const uint FONT_EDGE_HORIZONTAL = 13u; // -
 const uint FONT_EDGE_RISING = 15u;     // /  (45 degrees, y up)
 const uint FONT_EDGE_FALLING = 60u;    // \  (135 degrees, y up)
+// Their ink as a fraction of the 8x8 cell, in that order (|, -, /, \).
+const float FONT_EDGE_INK[4] = float[](8.0 / 64.0, 5.0 / 64.0, 7.0 / 64.0, 7.0 / 64.0);
 
 // Fill ramp by measured ink, and that ink as a fraction of the cell.
 const uint FONT_FILL_RAMP_LEN = 11u;

@@ -18,7 +18,7 @@ mod tests;
 
 pub use atlas::{glyph_cell, glyph_uv, FontAtlas, ATLAS_COLUMNS, ATLAS_ROWS};
 pub use preview::write_previews;
-pub use ramp::{ramp_glyph, FILL_RAMP, FILL_RAMP_INK};
+pub use ramp::{dithered_ramp_glyph, ramp_glyph, BAYER4, FILL_RAMP, FILL_RAMP_INK};
 pub use scale::{ink16, scale2x, GLYPHS_16};
 pub use table::{
     glyph_index, ink8, ink_count8, ASCII_COUNT, ASCII_FIRST, ASCII_LAST, BLOCK, EXTRA_NAMES, GLYPHS_8, GLYPH_COUNT,
@@ -34,6 +34,11 @@ pub const EDGE_HORIZONTAL: usize = '-' as usize - ASCII_FIRST as usize;
 pub const EDGE_RISING: usize = '/' as usize - ASCII_FIRST as usize;
 /// `\`: an edge falling to the right (135° with y up).
 pub const EDGE_FALLING: usize = '\\' as usize - ASCII_FIRST as usize;
+/// The four edge glyphs in the effect's direction-code order (`|`, `-`, `/`, `\`).
+pub const EDGE_GLYPHS: [usize; 4] = [EDGE_VERTICAL, EDGE_HORIZONTAL, EDGE_RISING, EDGE_FALLING];
+/// Their ink at 8x8, in pixels out of 64: what an edge cell's two colours mix by.
+pub const EDGE_INK: [u32; 4] =
+    [ink_count8(EDGE_VERTICAL), ink_count8(EDGE_HORIZONTAL), ink_count8(EDGE_RISING), ink_count8(EDGE_FALLING)];
 
 /// The two cell sizes the font is drawn at.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

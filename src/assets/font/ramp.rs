@@ -52,3 +52,28 @@ pub fn ramp_glyph(coverage: f32) -> usize {
     }
     best
 }
+
+/// The 4x4 Bayer matrix (0..16), row by row: the threshold order over a 4x4 tile of cells.
+pub const BAYER4: [u8; 16] = [0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5];
+
+/// The ramp glyph for cell (`cx`, `cy`) that draws `coverage` (clamped to 0..=1): of the two
+/// ramp glyphs whose ink brackets it, the denser where the coverage's place between them
+/// exceeds the cell's 4x4 Bayer threshold. Over a 4x4 tile of cells of one coverage the ink
+/// averages to it (to 1/16 of a ramp step), and a coverage that drifts slowly across a region
+/// shifts the share of the denser glyph with it: the nearest glyph alone would hold one
+/// pattern across the region and change it along a contour. `fill_glyph` in
+/// `glsl/post/ascii_cells.frag` is the same.
+pub fn dithered_ramp_glyph(coverage: f32, cx: u32, cy: u32) -> usize {
+    let target = coverage.clamp(0.0, 1.0) * 64.0;
+    let mut k = 0;
+    while k + 2 < FILL_RAMP.len() && FILL_RAMP_INK[k + 1] as f32 <= target {
+        k += 1;
+    }
+    let (lo, hi) = (FILL_RAMP_INK[k] as f32, FILL_RAMP_INK[k + 1] as f32);
+    let threshold = (BAYER4[((cy % 4) * 4 + cx % 4) as usize] as f32 + 0.5) / 16.0;
+    if (target - lo) / (hi - lo) > threshold {
+        FILL_RAMP[k + 1]
+    } else {
+        FILL_RAMP[k]
+    }
+}

@@ -253,6 +253,7 @@ fn glsl_font_constants_match_rust_and_compile() {
     let glsl = std::fs::read_to_string(path).expect("glsl/common/font.glsl");
     let ramp: Vec<String> = FILL_RAMP.iter().map(|g| format!("{g}u")).collect();
     let ink: Vec<String> = FILL_RAMP_INK.iter().map(|i| format!("{i}.0 / 64.0")).collect();
+    let edge_ink: Vec<String> = EDGE_INK.iter().map(|i| format!("{i}.0 / 64.0")).collect();
     let expected = [
         format!("FONT_ATLAS_COLUMNS = {ATLAS_COLUMNS}u;"),
         format!("FONT_ATLAS_ROWS = {ATLAS_ROWS}u;"),
@@ -263,6 +264,7 @@ fn glsl_font_constants_match_rust_and_compile() {
         format!("FONT_EDGE_FALLING = {EDGE_FALLING}u;"),
         format!("FONT_FILL_RAMP_LEN = {}u;", FILL_RAMP.len()),
         format!("uint[]({})", ramp.join(", ")),
+        format!("FONT_EDGE_INK[4] = float[]({});", edge_ink.join(", ")),
     ];
     let flat = glsl.split_whitespace().collect::<Vec<_>>().join(" ");
     for line in expected.iter().chain(std::iter::once(&ink.join(", "))) {
@@ -285,4 +287,21 @@ fn glsl_font_constants_match_rust_and_compile() {
 fn write_preview_images() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/images");
     write_previews(&dir).expect("preview images written");
+}
+
+#[test]
+fn a_dithered_coverage_averages_to_itself_over_a_4x4_tile_of_cells() {
+    let ink_of = |glyph: usize| ink_count8(glyph) as f32 / 64.0;
+    for step in 0..=200 {
+        let coverage = step as f32 / 200.0;
+        let glyphs: Vec<usize> = (0..16).map(|i| dithered_ramp_glyph(coverage, i % 4, i / 4)).collect();
+        let mean = glyphs.iter().map(|&g| ink_of(g)).sum::<f32>() / 16.0;
+        // A ramp step is at most 9/64; the tile resolves a sixteenth of it.
+        assert!((mean - coverage).abs() <= 9.0 / 64.0 / 32.0 + 1e-6, "coverage {coverage}: tile mean {mean}");
+        let distinct: std::collections::BTreeSet<_> = glyphs.iter().collect();
+        assert!(distinct.len() <= 2, "coverage {coverage}: one tile mixes {distinct:?}");
+    }
+    assert_eq!(dithered_ramp_glyph(0.0, 3, 1), 0);
+    assert_eq!(dithered_ramp_glyph(2.0, 0, 0), BLOCK);
+    assert_eq!(dithered_ramp_glyph(f32::NAN, 0, 0), 0, "no panic and no ink for a NaN coverage");
 }
