@@ -4,7 +4,7 @@
 //! (`glsl/common/ascii_palette.glsl`) do the same per cell; this is their reference and what the
 //! renderer uses to pick the paper colour.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use serde::Deserialize;
 
 /// The most colours a palette given as a list may hold (the GPU array's length).
@@ -21,6 +21,17 @@ pub const CHROMA_WEIGHT: f32 = 3.0;
 /// What a pair's squared length costs next to its squared miss of the colour: a small
 /// preference for neighbours over a long pair across the palette that passes as near.
 pub const PAIR_LENGTH_WEIGHT: f32 = 0.05;
+
+/// The same for `color` mode's pairs ([`Palette::tone_split`]), where a pair's miss is only its
+/// hue (the mix makes the lightness): enough to choose the nearer of greys that all mix to a
+/// grey, and small beside a hue's miss (at 0.05 a light grey of `levels` 2 took red dots on
+/// white over black ones).
+pub const TONE_PAIR_LENGTH_WEIGHT: f32 = 0.01;
+
+/// What the partner's own difference of hue and chroma from the colour costs in `color` mode:
+/// its dots are seen as well as the mix, so a grey takes greys (a light grey of `levels` 2
+/// would otherwise take red dots on white, whose mix is as grey as black dots on white).
+pub const TONE_PAIR_HUE_WEIGHT: f32 = 0.05;
 
 /// A palette known by name (sRGB hex values as the machines and the PICO-8 defined them).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -129,6 +140,88 @@ impl Palette {
         let b = bracket(&labs, ascii_lab(linear));
         Bracket { low: ids[b.low], high: ids[b.high], high_share: b.high_share }
     }
+
+    /// How `color` mode draws a cell of colour `linear`: two entries, the darker as paper, and
+    /// the share of the cell the brighter must cover for their mix to have the colour's
+    /// luminance ([`ink_coverage`]). One is the candidate nearest the colour in [`ascii_lab`]
+    /// space (the first of equals); the other, of the candidates on the colour's other side in
+    /// luminance, the one whose mix with it at the colour's lightness misses the colour least,
+    /// plus [`TONE_PAIR_LENGTH_WEIGHT`] x the pair's squared length (the mix taken along the pair's
+    /// segment in that space at the colour's L). Lightness comes from the mix, so the pair is
+    /// chosen for hue: a warm grey pairs with a paler grey, not with an orange of its own
+    /// luminance. One entry alone where it is within 1% of the colour's luminance or nothing
+    /// lies beyond. `palette_tone_split` in `glsl/common/ascii_palette.glsl` is the same.
+    pub fn tone_split(&self, linear: Vec3) -> ToneSplit {
+        let colors = self.colors();
+        let ids: Vec<usize> = match self {
+            Palette::Levels(n) => levels_candidates(*n, linear),
+            _ => (0..colors.len()).collect(),
+        };
+        let labs: Vec<Vec3> = ids.iter().map(|&i| ascii_lab(colors[i])).collect();
+        let target = ascii_lab(linear);
+        let mut nearest = 0;
+        for (k, lab) in labs.iter().enumerate() {
+            if lab.distance_squared(target) < labs[nearest].distance_squared(target) {
+                nearest = k;
+            }
+        }
+        let (keep, kept) = (ids[nearest], labs[nearest]);
+        let (y, kept_y) = (luminance(linear), luminance(colors[keep]));
+        let (mut paper, mut ink) = (keep, keep);
+        if (y - kept_y).abs() > 0.01 * y + 1e-4 {
+            let darker = y < kept_y;
+            let mut best = f32::INFINITY;
+            for (&id, &lab) in ids.iter().zip(&labs) {
+                let other_y = luminance(colors[id]);
+                if (darker && other_y >= y) || (!darker && other_y <= y) {
+                    continue;
+                }
+                let span = lab - kept;
+                let s = if span.x.abs() > 1e-6 { ((target.x - kept.x) / span.x).clamp(0.0, 1.0) } else { 0.0 };
+                let hue = Vec2::new(lab.y - target.y, lab.z - target.z);
+                let cost = (target - (kept + s * span)).length_squared()
+                    + TONE_PAIR_LENGTH_WEIGHT * span.length_squared()
+                    + TONE_PAIR_HUE_WEIGHT * hue.length_squared();
+                if cost < best {
+                    best = cost;
+                    (paper, ink) = if darker { (id, keep) } else { (keep, id) };
+                }
+            }
+        }
+        ToneSplit { paper, ink, coverage: ink_coverage(colors[paper], colors[ink], linear) }
+    }
+}
+
+/// A cell drawn in two palette colours: `ink` (the brighter) on `paper`, the ink covering
+/// `coverage` of the cell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ToneSplit {
+    pub paper: usize,
+    pub ink: usize,
+    pub coverage: f32,
+}
+
+/// Rec. 709 luminance of linear RGB.
+pub fn luminance(c: Vec3) -> f32 {
+    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// The share of a cell that `ink` must cover on `paper` for the cell, seen from a distance,
+/// to have `target`'s luminance: light adds linearly, so `paper + c (ink - paper)` in linear
+/// light, solved for `c` (0..=1). Where the two have (nearly) one luminance, the tone is
+/// theirs whatever `c` is, and `c` is where `target` projects onto their segment in linear RGB,
+/// for its hue. `ink_coverage` in `glsl/post/ascii_cells.frag` is the same.
+pub fn ink_coverage(paper: Vec3, ink: Vec3, target: Vec3) -> f32 {
+    let rise = luminance(ink) - luminance(paper);
+    let e = ink - paper;
+    let c = if rise.abs() > 1e-3 {
+        (luminance(target) - luminance(paper)) / rise
+    } else if e.length_squared() > 0.0 {
+        (target - paper).dot(e) / e.length_squared()
+    } else {
+        0.0
+    };
+    c.clamp(0.0, 1.0)
 }
 
 fn levels_colors(n: u32) -> Vec<Vec3> {
@@ -321,6 +414,49 @@ mod tests {
         // An entry itself: that entry alone.
         let b = bracket(&labs, labs[12]);
         assert_eq!((b.low, b.high, b.high_share), (12, 12, 0.0));
+    }
+
+    #[test]
+    fn a_tone_split_mixes_back_to_the_colours_luminance_in_linear_light() {
+        let p = Palette::Levels(6);
+        let colors = p.colors();
+        // Halfway in linear light between two greys: half the cell inked, not the sRGB middle.
+        let at = |v: f32| colors[p.nearest(Vec3::splat(v)) as usize];
+        let (dark, light) = (at(0.133), at(0.319));
+        let split = p.tone_split((dark + light) * 0.5);
+        assert_eq!((colors[split.paper], colors[split.ink]), (dark, light), "{split:?}");
+        assert!((split.coverage - 0.5).abs() < 1e-3, "{split:?}");
+        let mut state = 3;
+        for _ in 0..500 {
+            let c = Vec3::new(lcg(&mut state), lcg(&mut state), lcg(&mut state));
+            let s = p.tone_split(c);
+            let (paper, ink) = (colors[s.paper], colors[s.ink]);
+            assert!(luminance(paper) <= luminance(ink), "{c}: paper {paper} is brighter than ink {ink}");
+            assert!((0.0..=1.0).contains(&s.coverage), "{c}: {s:?}");
+            // Every colour is drawn at its own luminance (to the tolerance a pair is kept by).
+            let (mix, y) = (luminance(paper + s.coverage * (ink - paper)), luminance(c));
+            assert!((mix - y).abs() <= 0.01 * y + 1e-4, "{c}: {s:?} mixes to {mix}, not {y}");
+        }
+    }
+
+    #[test]
+    fn a_grey_is_drawn_in_greys_and_a_warm_grey_in_greys_not_in_an_orange() {
+        for n in 2..=16 {
+            let p = Palette::Levels(n);
+            let colors = p.colors();
+            let is_grey = |i: usize| colors[i].x == colors[i].y && colors[i].y == colors[i].z;
+            for k in 0..=200 {
+                let s = p.tone_split(Vec3::splat(srgb_decode(k as f32 / 200.0)));
+                assert!(is_grey(s.paper) && is_grey(s.ink), "levels {n}, grey {k}/200: {s:?}");
+            }
+        }
+        // The demo's floor, a warm grey: its two colours mix back to it, hue and all.
+        let p = Palette::Levels(6);
+        let colors = p.colors();
+        let floor = Vec3::new(164.0, 154.0, 142.0).map(|v| srgb_decode(v / 255.0));
+        let s = p.tone_split(floor);
+        let mix = colors[s.paper] + s.coverage * (colors[s.ink] - colors[s.paper]);
+        assert!(mix.distance(floor) < 0.05 * floor.length(), "the floor {floor} mixes to {mix}: {s:?}");
     }
 
     #[test]
