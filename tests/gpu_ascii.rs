@@ -120,39 +120,53 @@ fn cell_colours(p: &Pixels, cell: u32, cx: u32, cy: u32) -> Vec<[u8; 3]> {
 }
 
 #[test]
-fn colour_mode_draws_each_cells_classic_glyph_in_palette_colours_on_the_paper() {
+fn colour_mode_draws_each_cell_as_a_glyph_in_two_palette_colours_and_edges_as_classic_does() {
     let gpu = GpuTest::new();
     let palette = Palette::Levels(4);
     let settings = AsciiSettings { palette, mode: AsciiMode::Color, ..AsciiSettings::default() };
     let mut frame = gpu.render(160, 120, |r| Ok(ascii_scene(box_on_floor(r)?, settings)));
     let colour = frame.pixels("output");
-    // The glyph is chosen from luma and edges alone, so a classic render shows the same glyphs.
+    // Edges come from the G-buffer and luma alone, so a classic render shows the same edge
+    // glyphs; colour mode's fill glyphs follow its own pair (the ink that keeps the tone).
     let mut frame = gpu.render(160, 120, |r| Ok(ascii_scene(box_on_floor(r)?, classic(8))));
     let glyphs = read_glyphs(&frame.pixels("output"), 8);
     let entries = palette_bytes(&palette);
-    let paper = [0u8; 3];
-    let (mut two_inks, mut glyphs_seen) = (0, std::collections::BTreeSet::new());
+    let (mut two_colours, mut edges, mut glyphs_seen) = (0, 0, std::collections::BTreeSet::new());
     for cy in 0..120 / 8 {
         for cx in 0..160 / 8 {
-            let glyph = glyphs[cy as usize][cx as usize].unwrap_or_else(|| panic!("cell ({cx}, {cy}): no glyph"));
-            glyphs_seen.insert(glyph);
             let colours = cell_colours(&colour, 8, cx, cy);
             for c in &colours {
                 assert!(entry_of(&entries, *c).is_some(), "cell ({cx}, {cy}): {c:?} is not a palette colour");
             }
-            let inks: Vec<_> = colours.iter().filter(|&&c| c != paper).collect();
-            assert!(inks.len() <= 2, "cell ({cx}, {cy}) has ink in {} colours: {colours:?}", inks.len());
-            two_inks += (inks.len() == 2) as u32;
-            for y in 0..8 {
-                for x in 0..8 {
-                    let ink = font::ink(glyph, Cell::Px8, x, y);
-                    let c = rgb(&colour, cx * 8 + x, cy * 8 + y);
-                    assert!(ink || c == paper, "cell ({cx}, {cy}) pixel ({x}, {y}) is {c:?} off glyph {glyph}'s ink");
-                }
+            assert!(colours.len() <= 2, "cell ({cx}, {cy}) is drawn in {} colours: {colours:?}", colours.len());
+            let classic_glyph =
+                glyphs[cy as usize][cx as usize].unwrap_or_else(|| panic!("cell ({cx}, {cy}): no glyph"));
+            if colours.len() < 2 {
+                continue;
+            }
+            two_colours += 1;
+            // The paper is the darker colour, but an edge glyph may be drawn dark on light.
+            let shows = |glyph: usize, inverted: bool| {
+                (0..8).all(|y| {
+                    (0..8).all(|x| {
+                        let ink = rgb(&colour, cx * 8 + x, cy * 8 + y) == colours[0];
+                        font::ink(glyph, Cell::Px8, x, y) == (ink != inverted)
+                    })
+                })
+            };
+            let glyph = (0..GLYPH_COUNT).find(|&g| shows(g, false) || shows(g, true));
+            let glyph = glyph.unwrap_or_else(|| panic!("cell ({cx}, {cy}) in {colours:?} shows no glyph"));
+            glyphs_seen.insert(glyph);
+            if font::EDGE_GLYPHS.contains(&classic_glyph) {
+                assert_eq!(glyph, classic_glyph, "cell ({cx}, {cy}): classic draws edge glyph {classic_glyph}");
+                edges += 1;
+            } else {
+                assert!(FILL_RAMP.contains(&glyph), "cell ({cx}, {cy}): glyph {glyph} is not a fill glyph");
             }
         }
     }
-    assert!(two_inks > 50, "only {two_inks} cells split their ink between two palette colours");
+    assert!(two_colours > 50, "only {two_colours} cells are drawn in two palette colours");
+    assert!(edges > 10, "only {edges} edge cells were drawn in colour");
     assert!(glyphs_seen.len() >= 4, "a lit box on a floor uses several glyphs, found {glyphs_seen:?}");
 }
 
@@ -222,32 +236,37 @@ fn a_flat_wall_is_drawn_with_the_same_palette_pair_in_every_cell() {
         Ok(ascii_scene(RenderScene { camera, objects: vec![wall], ..RenderScene::default() }, settings))
     });
     let p = frame.pixels("output");
-    // The reference: the CPU bracket of the colour the effect read (its 8-bit source, `ldr_a`).
+    // The reference: the CPU tone split of the colour the effect read (its 8-bit source, `ldr_a`).
     let source = frame.pixels("ldr_a");
     let stored = rgb(&source, 80, 48);
     assert!((0..160).all(|x| (0..96).all(|y| rgb(&source, x, y) == stored)), "the wall is one flat colour");
-    let expected = palette.bracket(Vec3::from(stored.map(|v| srgb_decode(v as f32 / 255.0))));
-    assert_ne!(expected.low, expected.high, "the wall colour lies between palette entries");
+    let linear = Vec3::from(stored.map(|v| srgb_decode(v as f32 / 255.0)));
+    let expected = palette.tone_split(linear);
+    assert_ne!(expected.paper, expected.ink, "the wall colour lies between palette entries");
     let entries = palette_bytes(&palette);
-    let (mut high, mut ink) = (0, 0);
+    // Colour mode's paper is the pair's darker colour (no longer the background's black): a
+    // cell is its two colours, so every cell's colours are the pair's, the paper in each.
+    let mut ink = 0;
     for cy in 0..96 / 8 {
         for cx in 0..160 / 8 {
             let colours = cell_colours(&p, 8, cx, cy);
-            let mut inks: Vec<usize> =
-                colours.iter().filter(|&&c| c != [0; 3]).filter_map(|&c| entry_of(&entries, c)).collect();
-            inks.sort();
-            assert_eq!(inks, vec![expected.low, expected.high], "cell ({cx}, {cy}): {colours:?}");
-            for i in 0..64 {
-                match entry_of(&entries, rgb(&p, cx * 8 + i % 8, cy * 8 + i / 8)) {
-                    Some(e) if e == expected.high => (high, ink) = (high + 1, ink + 1),
-                    Some(e) if e == expected.low => ink += 1,
-                    _ => {}
-                }
-            }
+            let mut used: Vec<usize> = colours.iter().filter_map(|&c| entry_of(&entries, c)).collect();
+            used.sort();
+            assert_eq!(used.len(), colours.len(), "cell ({cx}, {cy}): {colours:?} are not all palette colours");
+            assert!(used.contains(&expected.paper), "cell ({cx}, {cy}) has no paper: {colours:?}, {expected:?}");
+            assert!(
+                used.iter().all(|&e| e == expected.paper || e == expected.ink),
+                "cell ({cx}, {cy}): {colours:?} are not the pair {expected:?}"
+            );
+            ink += (0..64)
+                .filter(|i| entry_of(&entries, rgb(&p, cx * 8 + i % 8, cy * 8 + i / 8)) == Some(expected.ink))
+                .count();
         }
     }
-    let share = high as f32 / ink as f32;
-    assert!((share - expected.high_share).abs() < 0.05, "the ink is {share} high, the bracket says {expected:?}");
+    // The ink covers what mixes the pair to the wall's luminance (the glyphs dithered in 4x4
+    // cell tiles, so the wall's 240 cells hold it to a fraction of a ramp step).
+    let share = ink as f32 / (160.0 * 96.0);
+    assert!((share - expected.coverage).abs() < 0.02, "the ink covers {share}, the split says {expected:?}");
 }
 
 #[test]

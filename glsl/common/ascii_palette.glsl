@@ -11,6 +11,9 @@
 #define ASCII_CHROMA_WEIGHT 3.0
 #define ASCII_PAIR_LENGTH_WEIGHT 0.05
 #define ASCII_PAIR_NEAREST 8u
+// TONE_PAIR_LENGTH_WEIGHT and TONE_PAIR_HUE_WEIGHT in src/scene/palette.rs.
+#define ASCII_TONE_PAIR_LENGTH_WEIGHT 0.01
+#define ASCII_TONE_PAIR_HUE_WEIGHT 0.05
 
 struct AsciiPaletteEntry {
     vec4 color; // linear rgb
@@ -134,6 +137,78 @@ uvec2 palette_bracket(vec3 linear, out float high_share) {
         }
     }
     return uvec2(entries[pair.x].w + 0.5, entries[pair.y].w + 0.5);
+}
+
+float luminance(vec3 c) {
+    return dot(c, vec3(0.2126, 0.7152, 0.0722));
+}
+
+// The share of the cell `ink` must cover on `paper` to give `target`'s luminance in linear
+// light (or, for two colours of one luminance, where it projects between them). `ink_coverage`
+// in src/scene/palette.rs.
+float ink_coverage(vec3 paper, vec3 ink, vec3 target) {
+    float rise = luminance(ink) - luminance(paper);
+    vec3 e = ink - paper;
+    float c = 0.0;
+    if (abs(rise) > 1e-3) {
+        c = (luminance(target) - luminance(paper)) / rise;
+    } else if (dot(e, e) > 0.0) {
+        c = dot(target - paper, e) / dot(e, e);
+    }
+    return clamp(c, 0.0, 1.0);
+}
+
+// `color` mode's two entries for a cell of colour `linear`: paper (x, the darker) and ink (y),
+// and the share of the cell the ink covers to give the colour's luminance. One entry is the
+// candidate nearest the colour; the other, of the candidates on the colour's other side in
+// luminance, the one whose mix with it at the colour's lightness misses the colour least (the
+// mix taken along the pair's segment in OKLab at the colour's L, so no cube roots beyond the
+// candidates'), plus small costs on the pair's length and on the partner's own hue difference.
+// Lightness comes from the mix, so the pair is chosen for hue. `Palette::tone_split` in
+// src/scene/palette.rs.
+uvec2 palette_tone_split(vec3 linear, out float coverage) {
+    vec3 target = ascii_lab(linear);
+    float y = luminance(linear);
+    Candidates c = palette_candidates(linear);
+    vec4 entries[ASCII_PALETTE_MAX];
+    uint nearest = 0u;
+    float nearest_distance = 1e30;
+    for (uint i = 0u; i < c.count; ++i) {
+        entries[i] = candidate(c, i);
+        vec3 d = target - entries[i].xyz;
+        if (dot(d, d) < nearest_distance) {
+            nearest_distance = dot(d, d);
+            nearest = i;
+        }
+    }
+    uint keep = uint(entries[nearest].w + 0.5);
+    float kept_y = luminance(palette_color(keep));
+    uvec2 pair = uvec2(keep);
+    float tolerance = 0.01 * y + 1e-4;
+    if (abs(y - kept_y) > tolerance) {
+        bool darker = y < kept_y;
+        vec3 kept = entries[nearest].xyz;
+        float best = 1e30;
+        for (uint i = 0u; i < c.count; ++i) {
+            uint index = uint(entries[i].w + 0.5);
+            float other_y = luminance(palette_color(index));
+            if (darker ? other_y >= y : other_y <= y) {
+                continue;
+            }
+            vec3 span = entries[i].xyz - kept;
+            float s = abs(span.x) > 1e-6 ? clamp((target.x - kept.x) / span.x, 0.0, 1.0) : 0.0;
+            vec3 miss = target - (kept + s * span);
+            vec2 hue = entries[i].yz - target.yz;
+            float cost = dot(miss, miss) + ASCII_TONE_PAIR_LENGTH_WEIGHT * dot(span, span) +
+                         ASCII_TONE_PAIR_HUE_WEIGHT * dot(hue, hue);
+            if (cost < best) {
+                best = cost;
+                pair = darker ? uvec2(index, keep) : uvec2(keep, index);
+            }
+        }
+    }
+    coverage = ink_coverage(palette_color(pair.x), palette_color(pair.y), linear);
+    return pair;
 }
 
 #endif

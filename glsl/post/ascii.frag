@@ -1,10 +1,11 @@
 #version 460
 // ASCII pass 3 (post/ascii/compose): every pixel shows its cell's glyph, scaled from the 8 or
 // 16 px atlas with nearest sampling (a partial cell at the right or bottom is the top-left part
-// of a full one: clipped, never stretched). Paper pixels take the paper colour; ink pixels one of
-// the cell's two palette entries, the high one where the cell's share exceeds the texel's place
-// in its glyph's ink order (src/render/passes/ascii_dither.rs), so that share of the ink, spread in
-// Bayer order, takes it. Every pixel is a palette colour.
+// of a full one: clipped, never stretched). Ink pixels take one of the cell's two palette
+// entries, the second where the cell's share exceeds the texel's place in its glyph's ink order
+// (src/render/passes/ascii_dither.rs), so that share of the ink, spread in Bayer order, takes it;
+// paper pixels the first entry in `color` mode (its share is all of the ink: a cell is its two
+// colours) and the paper colour in `classic` mode. Every pixel is a palette colour.
 #include "common/ascii_palette.glsl"
 
 layout(set = 1, binding = ASCII_BINDING_CELLS) uniform usampler2D cells;
@@ -26,7 +27,7 @@ void main() {
     ivec2 texel = ivec2(glyph_origin(c.x, atlas_cell)) + local * int(atlas_cell) / cell;
     float mask = atlas_cell == 16u ? texelFetch(atlas16, texel, 0).r : texelFetch(atlas8, texel, 0).r;
 
-    uint index = uint(ascii.palette_info.z + 0.5);
+    uint index = ascii.foreground_mode.w == ASCII_MODE_CLASSIC ? uint(ascii.palette_info.z + 0.5) : c.y;
     if (mask > 0.5) {
         float order = atlas_cell == 16u ? texelFetch(ink_order16, texel, 0).r : texelFetch(ink_order8, texel, 0).r;
         index = float(c.w) / 65535.0 > order ? c.z : c.y;

@@ -4,11 +4,14 @@
 //! 2. `edges`: per pixel, an edge code (none, `|`, `-`, `/`, `\`) from the G-buffer depth and
 //!    normals and the DoG (its vertical half here), into a full-size R8 image;
 //! 3. `cells`: one fragment per cell averages every pixel of it (colour, luma, depth fade),
-//!    counts the edge votes and brackets its colour with two palette entries (OKLab), writing
-//!    the glyph, the pair and the share into a small RGBA16_UINT image;
-//! 4. `compose`: each pixel draws its cell's glyph from the font atlas: ink split between the
-//!    pair by each glyph's own ink order (`ascii_dither.rs`), paper the palette's nearest to
-//!    the background.
+//!    counts the edge votes and picks its glyph and colours into a small RGBA16_UINT image:
+//!    in `color` mode two palette entries, paper and ink, and the glyph whose ink mixes them to
+//!    the cell's luminance (fill glyphs dithered over 4x4 cells, so a slow drift of tone shifts
+//!    the mix instead of moving a contour); in `classic` mode the foreground's two bracketing
+//!    entries (OKLab) and the high one's share;
+//! 4. `compose`: each pixel draws its cell's glyph from the font atlas: in `color` mode ink and
+//!    paper in the cell's two colours; in `classic` mode the ink split between the pair by each
+//!    glyph's own ink order (`ascii_dither.rs`), paper the palette's nearest to the background.
 //!
 //! A list palette lives in a 2 KiB uniform buffer rewritten with `vkCmdUpdateBuffer` each frame
 //! it is used (one copy, fenced by barriers, instead of one per frame in flight); a `levels`
@@ -54,8 +57,9 @@ const BINDING_INK_ORDER_16: u32 = 10;
 
 /// Per-pixel edge codes (code / 4 in UNORM).
 pub const EDGES_FORMAT: vk::Format = vk::Format::R8_UNORM;
-/// Per cell: glyph index, the two palette indices (low first; a 16-level cube has 4096) and the
-/// high one's share of the ink in 1/65535.
+/// Per cell: glyph index, two palette indices (a 16-level cube has 4096) and the second's share
+/// of the ink in 1/65535: paper, ink and all of it in `color` mode; the foreground's low and
+/// high entries and the high one's share in `classic` mode.
 pub const CELLS_FORMAT: vk::Format = vk::Format::R16G16B16A16_UINT;
 /// Per pixel: luma blurred along x by the two Gaussians.
 pub const BLUR_FORMAT: vk::Format = vk::Format::R32G32_SFLOAT;
