@@ -376,7 +376,7 @@ fn a_luminance_ramp_maps_to_glyphs_of_increasing_ink() {
     // Seven unlit strips, each four cells wide, filling an orthographic view; perceptual luma
     // rises 0 to 0.9 (linear value = luma^2 for a grey).
     let lumas = [0.0f32, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9];
-    let (width, strip) = (7 * 32, 32.0);
+    let width = 7 * 32;
     let mut frame = gpu.render(width, 64, |r| {
         let mut objects = Vec::new();
         for (i, l) in lumas.iter().enumerate() {
@@ -392,12 +392,33 @@ fn a_luminance_ramp_maps_to_glyphs_of_increasing_ink() {
     });
     let p = frame.pixels("output");
     let glyphs = read_glyphs(&p, 8);
+    // A strip's level is drawn as a mix of the two ramp glyphs around it, dithered over 4x4
+    // cells (font::dithered_ramp_glyph), so one cell's glyph says only on which side of its
+    // threshold the level falls; the strip's mean ink is what follows the level. Its two
+    // middle columns (away from the edges between strips) hold 8 of the 16 thresholds, each
+    // twice, which resolves a level to a tenth of a ramp step.
     let mut inks = Vec::new();
     for (i, l) in lumas.iter().enumerate() {
-        let cx = ((i as f32 + 0.5) * strip / 8.0) as usize;
-        let g = glyphs[4][cx].unwrap_or_else(|| panic!("strip {i}: no glyph"));
-        let step = FILL_RAMP.iter().position(|&r| r == g).unwrap_or_else(|| panic!("strip {i} (luma {l}): glyph {g}"));
-        inks.push(FILL_RAMP_INK[step]);
+        let cells: Vec<usize> = (0..glyphs.len())
+            .flat_map(|cy| [4 * i + 1, 4 * i + 2].map(|cx| (cx, cy)))
+            .map(|(cx, cy)| glyphs[cy][cx].unwrap_or_else(|| panic!("strip {i}: cell ({cx}, {cy}) has no glyph")))
+            .collect();
+        let mut steps: Vec<usize> = cells
+            .iter()
+            .map(|&g| {
+                FILL_RAMP.iter().position(|&r| r == g).unwrap_or_else(|| panic!("strip {i} (luma {l}): glyph {g}"))
+            })
+            .collect();
+        let ink = steps.iter().map(|&s| FILL_RAMP_INK[s] as f32 / 64.0).sum::<f32>() / steps.len() as f32;
+        steps.sort();
+        steps.dedup();
+        assert!(
+            steps.len() <= 2 && steps.windows(2).all(|w| w[1] == w[0] + 1),
+            "strip {i} (luma {l}) mixes ramp steps {steps:?}, not two neighbours"
+        );
+        // A ramp step is at most 9/64 of the cell; the 8-bit source moves the level by ~0.003.
+        assert!((ink - l).abs() <= 0.02, "strip {i} (luma {l}): its glyphs' mean ink is {ink}");
+        inks.push(ink);
     }
     for w in inks.windows(2) {
         assert!(w[1] > w[0], "ink rises strictly with luminance: {inks:?} for {lumas:?}");
