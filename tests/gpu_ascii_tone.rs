@@ -122,14 +122,16 @@ fn headless(scene: &str, time: f64, post: Vec<PostEffect>) -> Pixels {
 
 #[test]
 fn the_demo_and_the_shipped_scenes_keep_their_tone_in_two_colours_per_cell() {
-    // `piazza render SCENE --post none` against `--post ascii` (the effect at its defaults).
-    for (scene, time) in [("piazza.jsonc", 12.0), ("post.jsonc", 0.0), ("ascii.jsonc", 0.0)] {
-        let reference = headless(scene, time, vec![]);
-        let ascii = headless(scene, time, vec![PostEffect::Ascii(AsciiSettings::default())]);
+    // `piazza render SCENE --post none` against `--post ascii` (the effect at its defaults); the
+    // demo at its first frame and at the gallery's (--time 12).
+    for (file, time) in [("piazza.jsonc", 0.0), ("piazza.jsonc", 12.0), ("post.jsonc", 0.0), ("ascii.jsonc", 0.0)] {
+        let reference = headless(file, time, vec![]);
+        let ascii = headless(file, time, vec![PostEffect::Ascii(AsciiSettings::default())]);
+        let scene = format!("{file} at {time} s");
         let t = tone(&LinearImage::from(&reference), &LinearImage::from(&ascii));
         assert!(t.within >= 0.95, "{scene}: {:.1}% of blocks keep their tone to 10%: {t:?}", t.within * 100.0);
         assert!(t.worst <= 0.25, "{scene}: a block is off by {:.0}%: {t:?}", t.worst * 100.0);
-        let edges = assert_two_colours_per_cell(scene, &ascii);
+        let edges = assert_two_colours_per_cell(&scene, &ascii);
         assert!(edges >= 20, "{scene}: only {edges} edge cells, too few to say edge glyphs keep two colours");
     }
 }
