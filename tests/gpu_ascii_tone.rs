@@ -107,6 +107,7 @@ fn headless(scene: &str, time: f64, post: Vec<PostEffect>) -> Pixels {
         light_culling: true,
         occlusion: true,
         shadow_cache: true,
+        render_scale: 1.0,
         anisotropic_filter: Default::default(),
         overrides: piazza::app::overrides::Overrides { post: Some(post), ..Default::default() },
         memory: false,
