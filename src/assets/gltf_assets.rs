@@ -2,7 +2,10 @@
 //! (each file once, each texture once per usage), and its node tree comes back for the scene
 //! to turn into objects.
 
-use super::gltf::{load_gltf, AlphaMode, GltfError, GltfMaterial, GltfModel, GltfNode, ImageSource, TextureRef};
+use super::gltf::{
+    load_gltf, AlphaMode, GltfAnimation, GltfError, GltfMaterial, GltfModel, GltfNode, GltfSkin, ImageSource,
+    MeshDeform, TextureRef,
+};
 use super::manager::{canonical, Assets, MaterialHandle, MeshHandle};
 use super::material::{Cull, Material, Shader, TextureHandle};
 use super::texture::TextureError;
@@ -140,6 +143,10 @@ pub struct GltfAsset {
     /// are skipped): nothing to draw, so it is not a mesh of the manager's (the renderer
     /// uploads every mesh it has, and refuses an empty one).
     pub meshes: Vec<Option<MeshHandle>>,
+    /// By glTF mesh index: its skin influences and morph targets, if it has any.
+    pub deforms: Vec<Option<Arc<MeshDeform>>>,
+    pub animations: Vec<GltfAnimation>,
+    pub skins: Vec<GltfSkin>,
     /// Triangles over every mesh (each mesh once), for summaries.
     pub triangles: usize,
     pub materials: usize,
@@ -183,6 +190,7 @@ impl Assets {
         }
         let default = self.gltf_material(key, &model, &GltfMaterial::default_material(), &mut textures, &mut decoded);
         let mut triangles = 0;
+        let deforms = model.meshes.iter().map(|m| m.deform.clone().map(Arc::new)).collect();
         let meshes = model
             .meshes
             .into_iter()
@@ -206,9 +214,31 @@ impl Assets {
             file: path.to_path_buf(),
             nodes: model.nodes,
             meshes,
+            deforms,
+            animations: model.animations,
+            skins: model.skins,
             triangles,
             materials: material_handles.len(),
             textures: textures.iter().filter(|t| t.iter().any(Option::is_some)).count(),
+        }
+    }
+
+    /// A copy of mesh `h` (same vertices, indices and materials) that one deformed object
+    /// writes its skinned or morphed vertices into, its bounds `aabb` (grown to cover the
+    /// animation); `key` names it uniquely (the object).
+    pub fn deformed_copy(&mut self, h: MeshHandle, key: &str, aabb: crate::assets::Aabb) -> MeshHandle {
+        let mut data = self.mesh(h).clone();
+        data.name = format!("{} (deformed: {key})", data.name);
+        data.aabb = aabb;
+        let materials = self.mesh_materials[h.index()].clone();
+        self.insert_mesh(PathBuf::from(format!("{}#deformed:{key}", data.name)), data, materials)
+    }
+
+    /// Replaces mesh `h`'s bounds (a deformed copy's, grown to cover its animation; before
+    /// the renderer uploads it).
+    pub fn set_mesh_bounds(&mut self, h: MeshHandle, aabb: crate::assets::Aabb) {
+        if let Some(m) = self.meshes.get_mut(h.index()) {
+            m.aabb = aabb;
         }
     }
 

@@ -39,9 +39,9 @@ fn obj_message(path: &Path, source: &ObjError) -> String {
 
 /// Every mesh, texture and material a scene uses, in CPU memory.
 pub struct Assets {
-    meshes: Vec<MeshData>,
+    pub(super) meshes: Vec<MeshData>,
     /// Per mesh: its MTL materials, indexed by `Submesh::material`.
-    mesh_materials: Vec<Vec<MaterialHandle>>,
+    pub(super) mesh_materials: Vec<Vec<MaterialHandle>>,
     mesh_keys: HashMap<PathBuf, MeshHandle>,
     textures: Vec<TextureData>,
     /// Per texture: whether it is greyscale (how a height map posing as a normal map shows).

@@ -76,4 +76,19 @@ pub fn gltf(data: &[u8]) {
     let Ok(model) = crate::assets::gltf::parse_gltf(data, &path) else { return };
     let _ = model.nodes.iter().filter_map(|n| n.light.as_ref()).map(crate::scene::gltf_nodes::scene_light).count();
     let _ = model.nodes.iter().filter_map(|n| n.camera.as_ref()).map(crate::scene::gltf_nodes::scene_camera).count();
+    // Every channel sampled before, inside and after its range; every deformed mesh morphed and
+    // skinned with identity joints (what loaded was checked, so none of this may panic).
+    let mut value = Vec::new();
+    for c in model.animations.iter().flat_map(|a| &a.channels) {
+        value.resize(c.keyframes.components, 0.0);
+        let (first, last) = c.keyframes.range();
+        for t in [first - 1.0, first, (first + last) * 0.5, last, last + 1.0] {
+            crate::scene::animation::sample::sample(&c.keyframes, t, c.keyframes.components == 4, &mut value);
+        }
+    }
+    for (mesh, deform) in model.meshes.iter().filter_map(|m| Some((m, m.deform.as_ref()?))) {
+        let joints = vec![glam::Mat4::IDENTITY; deform.max_joint.map_or(0, |j| j as usize + 1)];
+        let weights = vec![1.0; deform.targets.len()];
+        let _ = crate::scene::animation::deform::deform_vertices(&mesh.data.vertices, deform, &weights, &joints);
+    }
 }

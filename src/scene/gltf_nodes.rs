@@ -69,11 +69,22 @@ pub struct Target<'a> {
     pub warnings: &'a mut Vec<String>,
 }
 
-/// Adds `asset`'s nodes as descendants of `parent` (named `parent_name`); returns how many
-/// objects it added. A node with a mesh and a camera or light gets the camera or light as a
-/// child object (`node/camera`, `node/light`), since a piazza object is one kind.
-pub fn instantiate(asset: &GltfAsset, parent: NodeId, parent_name: &str, t: Target) -> usize {
+/// What [`instantiate`] added.
+pub struct Instantiated {
+    /// Objects added.
+    pub added: usize,
+    /// By index in the file's `nodes`: the scene node made for it (`None`: not in the scene).
+    pub nodes: Vec<Option<NodeId>>,
+}
+
+/// Adds `asset`'s nodes as descendants of `parent` (named `parent_name`). A node with a mesh
+/// and a camera or light gets the camera or light as a child object (`node/camera`,
+/// `node/light`), since a piazza object is one kind; the node's own object (its mesh, if it
+/// has one) is at the node it names.
+pub fn instantiate(asset: &GltfAsset, parent: NodeId, parent_name: &str, t: Target) -> Instantiated {
     let before = t.objects.len();
+    let files = asset.nodes.iter().map(|n| n.index + 1).max().unwrap_or(0);
+    let mut by_file: Vec<Option<NodeId>> = vec![None; files];
     let mut nodes: Vec<NodeId> = Vec::with_capacity(asset.nodes.len());
     let mut names: Vec<String> = Vec::with_capacity(asset.nodes.len());
     for n in &asset.nodes {
@@ -112,6 +123,7 @@ pub fn instantiate(asset: &GltfAsset, parent: NodeId, parent_name: &str, t: Targ
             continue;
         };
         push(t.objects, t.by_name, name.clone(), node, kind, rest);
+        by_file[n.index] = Some(node);
         for (what, kind) in kinds {
             if let Ok(extra) = t.hierarchy.add(Some(node), Transform::IDENTITY) {
                 push(t.objects, t.by_name, format!("{name}/{what}"), extra, kind, Transform::IDENTITY);
@@ -120,7 +132,7 @@ pub fn instantiate(asset: &GltfAsset, parent: NodeId, parent_name: &str, t: Targ
         nodes.push(node);
         names.push(name);
     }
-    t.objects.len() - before
+    Instantiated { added: t.objects.len() - before, nodes: by_file }
 }
 
 fn push(

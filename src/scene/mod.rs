@@ -1,6 +1,7 @@
 //! Scenes: the transform hierarchy, objects, cameras, lights, behaviours, scripts and the scene
 //! file format. No Vulkan.
 
+pub mod animation;
 pub mod behaviour;
 pub mod camera;
 pub mod check;

@@ -1,6 +1,7 @@
 //! A loaded scene: the hierarchy, its objects and the scene-wide sections, with the views the
 //! renderer needs (draws, lights, cameras with world matrices) and fixed-step time.
 
+use super::animation::{ClipChoice, GltfAnimator};
 use super::behaviour::apply_behaviours;
 use super::camera::{Camera, Projection};
 use super::clock::{time_at, STEP};
@@ -29,6 +30,18 @@ pub struct Draw {
     /// The world matrix mirrors (negative determinant): front faces wind clockwise.
     pub flips_winding: bool,
     pub cast_shadows: bool,
+}
+
+/// One deformed mesh object's inputs for a frame ([`Scene::deforms`]).
+#[derive(Clone, Debug)]
+pub struct DeformDraw<'a> {
+    /// The copy the object draws, which the deform pass writes.
+    pub target: MeshHandle,
+    /// The rest mesh it is deformed from.
+    pub source: MeshHandle,
+    pub deform: &'a std::sync::Arc<crate::assets::gltf::MeshDeform>,
+    pub weights: &'a [f32],
+    pub joints: Vec<Mat4>,
 }
 
 /// A light with where it is and where it points (its local -Z) in world space.
@@ -70,6 +83,8 @@ pub struct Scene {
     /// Indexed by node: objects and nodes are created together.
     pub(crate) objects: Vec<Object>,
     pub(crate) by_name: HashMap<String, NodeId>,
+    /// The glTF objects' animations (clips, skins, morph targets), applied before behaviours.
+    pub(crate) animators: Vec<GltfAnimator>,
     pub environment: Environment,
     /// The loaded skybox cube map (or its fallback), when the environment names one.
     pub skybox: Option<TextureHandle>,
@@ -199,7 +214,9 @@ impl Scene {
     /// World bounds of every mesh object.
     pub fn bounds(&self, assets: &Assets) -> Aabb {
         self.objects.iter().fold(Aabb::EMPTY, |b, o| match &o.kind {
-            ObjectKind::Mesh(m) => b.union(&assets.mesh(m.mesh).aabb.transformed(&self.world_matrix(o.node))),
+            ObjectKind::Mesh(m) => {
+                b.union(&assets.mesh(self.rest_mesh(m.mesh)).aabb.transformed(&self.world_matrix(o.node)))
+            }
             _ => b,
         })
     }
@@ -264,7 +281,77 @@ impl Scene {
         }
     }
 
+    /// Every glTF object's animation (the viewer's controls, `check`).
+    pub fn animators(&self) -> &[GltfAnimator] {
+        &self.animators
+    }
+
+    pub fn animators_mut(&mut self) -> &mut [GltfAnimator] {
+        &mut self.animators
+    }
+
+    /// Plays `choice` (`all`, `none`, a clip name or index) on every glTF object: the
+    /// `--animation` option. A name or index no animated glTF has is an error listing theirs.
+    pub fn choose_clips(&mut self, choice: &str) -> Result<(), String> {
+        let mut errors = Vec::new();
+        let mut chosen = 0;
+        for a in &mut self.animators {
+            match ClipChoice::parse(choice, a.clips()) {
+                Ok(c) => {
+                    a.playback.clips = c;
+                    chosen += 1;
+                }
+                Err(e) => errors.push(format!("{}: {e}", a.object)),
+            }
+        }
+        if chosen == 0 && !errors.is_empty() {
+            return Err(errors.join("; "));
+        }
+        self.apply_behaviours();
+        Ok(())
+    }
+
+    /// Sets every glTF object's animation to time `t` seconds (the viewer's scrub; a paused
+    /// animation stays there) and poses it.
+    pub fn seek_animation(&mut self, t: f64) {
+        let now = self.time();
+        for a in &mut self.animators {
+            a.playback.seek(t, now);
+        }
+        self.apply_behaviours();
+    }
+
+    /// The mesh whose rest shape a mesh object draws: a deformed copy's source, else itself
+    /// (framing uses the rest pose's bounds, as the glTF Sample Viewer does).
+    fn rest_mesh(&self, mesh: MeshHandle) -> MeshHandle {
+        let deformed = self.animators.iter().flat_map(|a| &a.deformed);
+        deformed.clone().find(|d| d.target == mesh).map_or(mesh, |d| d.source)
+    }
+
+    /// Per deformed mesh object, what the renderer's deform pass needs this frame: its mesh
+    /// copy, the rest mesh, the deform data, the morph weights and the joint matrices (in the
+    /// mesh node's space; empty when not skinned).
+    pub fn deforms(&self) -> Vec<DeformDraw<'_>> {
+        let mut out = Vec::new();
+        for a in &self.animators {
+            for d in &a.deformed {
+                out.push(DeformDraw {
+                    target: d.target,
+                    source: d.source,
+                    deform: &d.deform,
+                    weights: &d.weights,
+                    joints: a.joints(&self.hierarchy, d),
+                });
+            }
+        }
+        out
+    }
+
     pub(crate) fn apply_behaviours(&mut self) {
+        let t = self.time();
+        for a in &mut self.animators {
+            a.apply(&mut self.hierarchy, t);
+        }
         let driven: Vec<_> = self
             .objects
             .iter()

@@ -85,6 +85,26 @@ pub fn weld(corners: Vec<Vertex>) -> (Vec<Vertex>, Vec<u32>) {
     (vertices, indices)
 }
 
+/// [`weld`] for a primitive whose vertices carry more than the [`Vertex`] (skin influences,
+/// morph deltas): corners merge only when they also came from the same source vertex
+/// (`sources[i]` is corner i's), and each welded vertex's source comes back beside it.
+pub fn weld_sources(corners: Vec<Vertex>, sources: &[u32]) -> (Vec<Vertex>, Vec<u32>, Vec<u32>) {
+    let mut seen: HashMap<([u32; 18], u32), u32> = HashMap::with_capacity(corners.len());
+    let mut vertices = Vec::with_capacity(corners.len() / 2);
+    let mut out_sources = Vec::with_capacity(corners.len() / 2);
+    let mut indices = Vec::with_capacity(corners.len());
+    for (v, &src) in corners.into_iter().zip(sources) {
+        let key: [u32; 18] = bytemuck::cast(v);
+        let i = *seen.entry((key, src)).or_insert_with(|| {
+            vertices.push(v);
+            out_sources.push(src);
+            (vertices.len() - 1) as u32
+        });
+        indices.push(i);
+    }
+    (vertices, indices, out_sources)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

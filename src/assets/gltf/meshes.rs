@@ -4,8 +4,9 @@
 //! file has none.
 
 use super::accessor::{read_floats, read_indices, Floats};
+use super::deform::{self, MeshDeform};
 use super::error::{At, GltfError};
-use super::geometry::{deindex, flat_normals, mikktspace_tangents, weld};
+use super::geometry::{deindex, flat_normals, mikktspace_tangents, weld, weld_sources};
 use crate::assets::{Aabb, MeshData, Submesh, Vertex};
 use glam::Vec3;
 use gltf::mesh::{Mode, Semantic};
@@ -17,6 +18,8 @@ pub struct GltfMesh {
     pub materials: Vec<Option<usize>>,
     /// Point and line primitives left out.
     pub skipped_primitives: usize,
+    /// Skin influences and morph targets, per vertex of `data` (`None`: the mesh has neither).
+    pub deform: Option<MeshDeform>,
 }
 
 /// Triangle-list indices from `mode`'s topology (spec 3.7.2.1's strip and fan orderings), or
@@ -96,6 +99,8 @@ pub fn mesh(
     let mut submeshes = Vec::new();
     let mut materials = Vec::new();
     let mut skipped = 0;
+    let mut deform_data: Option<MeshDeform> = None;
+    let targets = mesh.primitives().map(|p| p.morph_targets().len()).max().unwrap_or(0);
     for prim in mesh.primitives() {
         let path = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
         let Some(pos_accessor) = prim.get(&Semantic::Positions) else {
@@ -176,6 +181,17 @@ pub fn mesh(
             .collect();
         let material = prim.material().index();
         let tangent_uv = normal_map_uv(material).filter(|&uv1_set| if uv1_set { uv1.is_some() } else { uv0.is_some() });
+        let prim_deform = deform::primitive(at, &prim, &path, count, buffers)?;
+        let deformed = prim_deform.influences.is_some() || !prim_deform.targets.is_empty();
+        if prim_deform.targets.len() != targets && targets > 0 {
+            return Err(at
+                .err(
+                    format!("{path}.targets"),
+                    format!("has {} morph targets where another primitive has {targets}", prim_deform.targets.len()),
+                )
+                .with_code("MESH_PRIMITIVES_UNEQUAL_TARGETS_COUNT"));
+        }
+        let mut sources: Vec<u32> = (0..count as u32).collect();
         let mut list = list;
         if normals.is_none() || (tangents.is_none() && tangent_uv.is_some()) {
             let mut corners = deindex(&local, &list);
@@ -188,7 +204,15 @@ pub fn mesh(
                         .push(format!("{}: {path}: MikkTSpace found no tangents; no normal mapping", at.0.display()));
                 }
             }
-            (local, list) = weld(corners);
+            if deformed {
+                (local, list, sources) = weld_sources(corners, &list);
+            } else {
+                (local, list) = weld(corners);
+            }
+        }
+        if deformed || deform_data.is_some() {
+            let d = deform_data.get_or_insert_with(MeshDeform::default);
+            deform::append(d, &prim_deform, &sources, vertices.len(), targets);
         }
         let base = vertices.len() as u32;
         submeshes.push(Submesh {
@@ -214,7 +238,30 @@ pub fn mesh(
         mesh.name().map_or_else(|| format!("meshes[{}]", mesh.index()), str::to_string)
     );
     let aabb = Aabb::from_points(vertices.iter().map(|v| Vec3::from(v.position)));
-    Ok(GltfMesh { data: MeshData { name, vertices, indices, submeshes, aabb }, materials, skipped_primitives: skipped })
+    if let Some(d) = deform_data.as_mut() {
+        pad_to(d, vertices.len());
+        let weights = mesh.weights().unwrap_or(&[]);
+        d.default_weights = (0..targets).map(|t| weights.get(t).copied().unwrap_or(0.0)).collect();
+        d.max_joint = d.influences.as_ref().and_then(|inf| inf.iter().flat_map(|v| v.joints).max());
+    }
+    Ok(GltfMesh {
+        data: MeshData { name, vertices, indices, submeshes, aabb },
+        materials,
+        skipped_primitives: skipped,
+        deform: deform_data,
+    })
+}
+
+/// Rows for vertices of primitives that came after the last deformed one (all zero).
+fn pad_to(d: &mut MeshDeform, n: usize) {
+    if let Some(inf) = d.influences.as_mut() {
+        inf.resize(n, deform::Influences::default());
+    }
+    for t in &mut d.targets {
+        t.positions.resize(n, [0.0; 3]);
+        t.normals.resize(n, [0.0; 3]);
+        t.tangents.resize(n, [0.0; 3]);
+    }
 }
 
 #[cfg(test)]

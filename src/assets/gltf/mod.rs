@@ -10,8 +10,10 @@
 //! names its JSON path and, where one maps, the Khronos validator's issue code.
 
 pub mod accessor;
+pub mod animation;
 pub mod buffers;
 pub mod checks;
+pub mod deform;
 pub mod error;
 pub mod geometry;
 pub mod glb;
@@ -21,6 +23,8 @@ pub mod meshes;
 pub mod nodes;
 pub mod precheck;
 
+pub use animation::{AnimatedProperty, GltfAnimation, GltfChannel, GltfSkin, Interpolation, Keyframes};
+pub use deform::{Influences, MeshDeform, MorphTarget};
 pub use error::GltfError;
 pub use materials::{AlphaMode, GltfImage, GltfMaterial, GltfTexture, ImageSource, TextureRef, UvTransform};
 pub use meshes::GltfMesh;
@@ -48,6 +52,8 @@ pub struct GltfModel {
     pub images: Vec<GltfImage>,
     /// The scene's nodes, parents before their children.
     pub nodes: Vec<GltfNode>,
+    pub animations: Vec<GltfAnimation>,
+    pub skins: Vec<GltfSkin>,
     /// Things worth a warning that did not stop the load (each once).
     pub warnings: Vec<String>,
 }
@@ -63,7 +69,7 @@ pub fn load_gltf(path: &Path) -> Result<GltfModel, GltfError> {
 pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     let at = At(path);
     let mut warnings = Vec::new();
-    let (document, blob) = parse_document(at, bytes, &mut warnings)?;
+    let (document, blob, channel_indices) = parse_document(at, bytes, &mut warnings)?;
     let unsupported: Vec<&str> = document.extensions_used().filter(|e| !SUPPORTED_EXTENSIONS.contains(e)).collect();
     if !unsupported.is_empty() {
         warnings.push(format!(
@@ -85,19 +91,64 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     }
     warnings.extend(accessor::check_unread(at, &document, &buffers));
     let nodes = nodes::scene_nodes(at, &document, &mut warnings)?;
-    Ok(GltfModel { meshes, materials, textures, images, nodes, warnings })
+    let morph_targets = |n: usize| {
+        let mesh = document.nodes().nth(n)?.mesh()?;
+        Some(meshes.get(mesh.index())?.deform.as_ref().map_or(0, |d| d.targets.len()))
+    };
+    let animations = animation::animations(at, &document, &buffers, &channel_indices, &morph_targets, &mut warnings)?;
+    let skins = animation::skins(at, &document, &buffers)?;
+    check_skinned_nodes(at, &document, &meshes, &skins, &mut warnings)?;
+    Ok(GltfModel { meshes, materials, textures, images, nodes, animations, skins, warnings })
 }
+
+/// Each node that has a skin and a mesh: every joint index its mesh's vertices use lies inside
+/// the skin (the validator's ACCESSOR_JOINTS_INDEX_OOB); a skin on a mesh without joints is
+/// a warning and drawn unskinned.
+fn check_skinned_nodes(
+    at: At,
+    doc: &gltf::Document,
+    meshes: &[GltfMesh],
+    skins: &[GltfSkin],
+    warnings: &mut Vec<String>,
+) -> Result<(), GltfError> {
+    for node in doc.nodes() {
+        let (Some(skin), Some(mesh)) = (node.skin(), node.mesh()) else { continue };
+        let Some(m) = meshes.get(mesh.index()) else { continue };
+        let joints = skins.get(skin.index()).map_or(0, |s| s.joints.len());
+        match m.deform.as_ref().and_then(|d| d.max_joint) {
+            Some(max) if max as usize >= joints => {
+                return Err(at
+                    .err(
+                        format!("meshes[{}].primitives", mesh.index()),
+                        format!(
+                            "joint index {max} is past skins[{}]'s {joints} joints (nodes[{}] skins it)",
+                            skin.index(),
+                            node.index()
+                        ),
+                    )
+                    .with_code("ACCESSOR_JOINTS_INDEX_OOB"))
+            }
+            Some(_) => {}
+            None => warnings.push(at.warning(
+                &format!("nodes[{}].skin", node.index()),
+                format_args!("meshes[{}] has no JOINTS_0; drawn unskinned", mesh.index()),
+                "NODE_SKIN_NO_JOINTS",
+            )),
+        }
+    }
+    Ok(())
+}
+
+/// The typed document, the GLB's BIN chunk, and per animation the file's index of each
+/// channel kept (`lenient::Dropped::channel_indices`).
+type Parsed = (gltf::Document, Option<Vec<u8>>, Vec<Vec<usize>>);
 
 /// The document and the GLB's BIN chunk. The JSON goes through piazza's lenient pass
 /// (`lenient.rs`) before the crate's typed deserialisation, and the crate's validation through
 /// `tolerated` (faults piazza handles itself where it reads the object); `extensionsRequired`
 /// is checked against what piazza supports (the crate's own list lacks KHR_mesh_quantization,
 /// so its check is done here and skipped there).
-fn parse_document(
-    at: At,
-    bytes: &[u8],
-    warnings: &mut Vec<String>,
-) -> Result<(gltf::Document, Option<Vec<u8>>), GltfError> {
+fn parse_document(at: At, bytes: &[u8], warnings: &mut Vec<String>) -> Result<Parsed, GltfError> {
     let (json_bytes, bin) = if glb::is_glb(bytes) {
         let g = glb::split(at, bytes, warnings)?;
         (g.json, g.bin.map(<[u8]>::to_vec))
@@ -107,8 +158,8 @@ fn parse_document(
     let mut value: serde_json::Value = serde_json::from_slice(json_bytes)
         .map_err(|e| at.err("", format!("not JSON: {e}")).with_code("INVALID_JSON"))?;
     let dropped = lenient::normalise(&mut value);
-    if dropped.animations + dropped.skins > 0 {
-        warnings.push(format!("{}: animations and skins are not played; drawn in the rest pose", at.0.display()));
+    for (path, why) in &dropped.channels {
+        warnings.push(format!("{}: {path}: {why}", at.0.display()));
     }
     let mut json: gltf::json::Root = serde_path_to_error::deserialize(value).map_err(|e| {
         let path = e.path().to_string();
@@ -144,7 +195,7 @@ fn parse_document(
     checks::warnings(at, &json, warnings);
     precheck::data_layout(at, &json, glb::is_glb(bytes), bin.as_deref(), warnings)?;
     precheck::accessor_layout(at, &json, warnings)?;
-    Ok((gltf::Document::from_json_without_validation(json), bin))
+    Ok((gltf::Document::from_json_without_validation(json), bin, dropped.channel_indices))
 }
 
 /// A fault of the crate's validation that piazza handles where it reads the object, so a valid

@@ -45,6 +45,10 @@ pub struct GltfNode {
     pub mesh: Option<usize>,
     pub camera: Option<GltfCamera>,
     pub light: Option<GltfLight>,
+    /// Index into the model's skins.
+    pub skin: Option<usize>,
+    /// The node's own default morph weights (they override its mesh's).
+    pub weights: Option<Vec<f32>>,
 }
 
 fn transform(at: At, node: &gltf::Node) -> Result<(Vec3, Quat, Vec3), GltfError> {
@@ -156,6 +160,8 @@ pub fn scene_nodes(at: At, doc: &gltf::Document, warnings: &mut Vec<String>) -> 
             mesh: node.mesh().map(|m| m.index()),
             camera: node.camera().map(camera),
             light: node.light().and_then(|l| known_light(at, doc, l, warnings)),
+            skin: node.skin().map(|s| s.index()),
+            weights: node.weights().map(<[f32]>::to_vec),
         });
         let children: Vec<gltf::Node> = node.children().collect();
         stack.extend(children.into_iter().rev().map(|c| (c, Some(me))));

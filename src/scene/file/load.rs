@@ -86,6 +86,7 @@ fn build(mut raw: RawScene, src: Source, assets: &mut Assets, registry: &ScriptR
         hierarchy: built.hierarchy,
         objects: built.objects,
         by_name: built.by_name,
+        animators: built.animators,
         environment,
         skybox,
         environment_map,
@@ -100,6 +101,9 @@ fn build(mut raw: RawScene, src: Source, assets: &mut Assets, registry: &ScriptR
         started: false,
         warnings,
     };
+    for a in &mut scene.animators {
+        crate::scene::animation::grow_bounds(a, &mut scene.hierarchy, assets);
+    }
     scene.apply_behaviours();
     Ok(scene)
 }

@@ -27,6 +27,8 @@ pub struct Built {
     pub hierarchy: Hierarchy,
     pub objects: Vec<Object>,
     pub by_name: HashMap<String, NodeId>,
+    /// One per glTF object with animations, skins or morph targets.
+    pub animators: Vec<crate::scene::animation::GltfAnimator>,
 }
 
 pub struct ObjectBuilder<'a> {
@@ -67,7 +69,8 @@ impl<'a> ObjectBuilder<'a> {
     }
 
     pub fn build(mut self, roots: Vec<RawObject>) -> Result<Built, SceneError> {
-        let mut out = Built { hierarchy: Hierarchy::new(), objects: Vec::new(), by_name: HashMap::new() };
+        let mut out =
+            Built { hierarchy: Hierarchy::new(), objects: Vec::new(), by_name: HashMap::new(), animators: Vec::new() };
         let mut first_seen: HashMap<String, usize> = HashMap::new();
         let mut stack: Vec<(RawObject, Option<usize>, usize)> =
             roots.into_iter().enumerate().rev().map(|(slot, o)| (o, None, slot)).collect();
@@ -118,7 +121,9 @@ impl<'a> ObjectBuilder<'a> {
             let rest = *out.hierarchy.local(node);
             out.objects.push(Object { name: name.clone(), node, kind, rest, behaviours });
             if let Some(file) = &raw.gltf {
-                self.add_gltf(i, file, node, &name, &mut out)?;
+                self.add_gltf(i, file, node, &name, raw.animation.as_ref(), &mut out)?;
+            } else if raw.animation.is_some() {
+                return Err(self.error_key(i, &["animation"], "animation needs a gltf on the same object"));
             }
         }
         for (i, b, target) in std::mem::take(&mut self.targets) {
@@ -202,7 +207,15 @@ impl<'a> ObjectBuilder<'a> {
 
     /// Loads the glTF `file` (relative to the scene file) and adds its nodes under object `i`.
     /// They get origins like file objects so object indices and origins stay in step.
-    fn add_gltf(&mut self, i: usize, file: &str, node: NodeId, name: &str, out: &mut Built) -> Result<(), SceneError> {
+    fn add_gltf(
+        &mut self,
+        i: usize,
+        file: &str,
+        node: NodeId,
+        name: &str,
+        animation: Option<&super::raw::RawAnimation>,
+        out: &mut Built,
+    ) -> Result<(), SceneError> {
         let dir = self.src.file.parent().unwrap_or(Path::new("")).to_path_buf();
         let path = crate::assets::paths::resolve(&dir, file);
         let asset = self.assets.load_gltf(&path).map_err(|e| self.error(i, &["gltf"], e.to_string()))?;
@@ -213,12 +226,49 @@ impl<'a> ObjectBuilder<'a> {
             by_name: &mut out.by_name,
             warnings: &mut warnings,
         };
-        let added = crate::scene::gltf_nodes::instantiate(&asset, node, name, target);
+        let made = crate::scene::gltf_nodes::instantiate(&asset, node, name, target);
+        let playback = match animation {
+            None => None,
+            Some(a) => Some(self.playback(i, a, &asset)?),
+        };
         for w in warnings {
             self.assets.warn(w);
         }
-        self.origins.extend((0..added).map(|slot| Origin { parent: Some(i), slot }));
+        self.origins.extend((0..made.added).map(|slot| Origin { parent: Some(i), slot }));
+        if let Some(mut a) = crate::scene::animation::animator(&asset, name, made.nodes, &mut out.objects, self.assets)
+        {
+            if let Some(p) = playback {
+                a.playback = p;
+            }
+            out.animators.push(a);
+        }
         Ok(())
+    }
+
+    /// A glTF object's `animation`: the clip (checked against the file's), speed and looping.
+    fn playback(
+        &self,
+        i: usize,
+        a: &super::raw::RawAnimation,
+        asset: &crate::assets::GltfAsset,
+    ) -> Result<crate::scene::animation::Playback, SceneError> {
+        use super::raw::RawClip;
+        use crate::scene::animation::{ClipChoice, Playback};
+        let clips = &asset.animations;
+        let clip = match &a.clip {
+            None => ClipChoice::All,
+            Some(RawClip::Name(n)) => {
+                ClipChoice::parse(n, clips).map_err(|e| self.error(i, &["animation", "clip"], e))?
+            }
+            Some(RawClip::Index(k)) => {
+                ClipChoice::parse(&k.to_string(), clips).map_err(|e| self.error(i, &["animation", "clip"], e))?
+            }
+        };
+        let speed = a.speed.unwrap_or(1.0);
+        if !speed.is_finite() {
+            return Err(self.error(i, &["animation", "speed"], format!("expected a finite number, found {speed}")));
+        }
+        Ok(Playback::new(clip, speed, a.looping.unwrap_or(false)))
     }
 
     fn light(&self, i: usize, l: &RawLight) -> Result<Light, SceneError> {

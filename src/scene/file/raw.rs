@@ -28,7 +28,10 @@ pub struct RawScene {
 }
 
 #[derive(Deserialize, Default)]
-#[serde(deny_unknown_fields, expecting = "an object (with name, position, mesh, gltf, light, camera, children...)")]
+#[serde(
+    deny_unknown_fields,
+    expecting = "an object (with name, position, mesh, gltf, animation, light, camera, children...)"
+)]
 pub struct RawObject {
     pub name: Option<String>,
     pub position: Option<V3>,
@@ -38,6 +41,8 @@ pub struct RawObject {
     pub mesh: Option<String>,
     /// A glTF file whose default scene becomes this object's children.
     pub gltf: Option<String>,
+    /// How the glTF's clips play (only with `gltf`).
+    pub animation: Option<RawAnimation>,
     pub material: Option<String>,
     pub cast_shadows: Option<bool>,
     pub light: Option<RawLight>,
@@ -57,6 +62,25 @@ impl Drop for RawObject {
             stack.append(&mut o.children);
         }
     }
+}
+
+/// `"animation": { "clip": "Walk", "speed": 1.5, "loop": true }` on a glTF object; `clip` is a
+/// name, an index, `"all"` (the default) or `"none"`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, expecting = "an animation (an object with clip, speed, loop)")]
+pub struct RawAnimation {
+    pub clip: Option<RawClip>,
+    pub speed: Option<f32>,
+    #[serde(rename = "loop")]
+    pub looping: Option<bool>,
+}
+
+/// A clip by name or index.
+#[derive(Deserialize)]
+#[serde(untagged, expecting = "a clip name or index")]
+pub enum RawClip {
+    Index(usize),
+    Name(String),
 }
 
 #[derive(Deserialize)]
