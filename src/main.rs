@@ -224,6 +224,10 @@ struct RenderArgs {
     /// Scene time in seconds (advanced in fixed 1/60 s steps, so it is reproducible).
     #[arg(long, default_value_t = 0.0)]
     time: f64,
+    /// Which glTF animation clips play: all (the default), none (the rest pose), a clip's name
+    /// or its index.
+    #[arg(long, value_name = "NAME|INDEX|all|none")]
+    animation: Option<String>,
     /// Camera to render through (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
@@ -357,6 +361,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             output: None,
             size: Some(args.size),
             time: args.time,
+            animation: None,
             camera: args.camera,
             renderer: args.renderer,
             no_light_culling: false,
@@ -411,6 +416,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene: scene_path.clone(),
         size: (size.0 * ss, size.1 * ss),
         time: args.time,
+        animation: args.animation.clone(),
         camera: args.camera.clone(),
         validation: global.validation,
         gpu: global.gpu.clone(),
@@ -442,6 +448,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene: scene.clone(),
         size: args.size,
         time: 0.0,
+        animation: None,
         camera: None,
         validation: global.validation,
         gpu: global.gpu.clone(),
@@ -578,6 +585,7 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene,
         size: args.size,
         time: 0.0,
+        animation: None,
         camera: None,
         validation: global.validation,
         gpu: global.gpu.clone(),

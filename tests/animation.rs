@@ -465,3 +465,17 @@ fn channels_without_a_node_are_dropped_with_a_warning_and_the_rest_play() {
     assert_eq!(model.animations[0].channels.len(), 1);
     assert!(model.warnings.iter().any(|w| w.contains("animations[0].channels[0]")), "{:?}", model.warnings);
 }
+
+#[test]
+fn check_lists_clips_durations_skins_joints_and_morph_targets() {
+    let r = piazza::scene::check_scene(&data_file("gltf-ext/models/MorphStressTest/glTF/MorphStressTest.gltf"));
+    assert!(r.is_ok(), "{:?}", r.errors);
+    assert!(r.summary.contains("3 clips") && r.summary.contains("clip 1 \"TheWave\": 1.967 s"), "{}", r.summary);
+    assert!(r.summary.contains("8 morph targets"), "{}", r.summary);
+    let r = piazza::scene::check_scene(&data_file("gltf-ext/models/RiggedSimple/glTF/RiggedSimple.gltf"));
+    assert!(
+        r.summary.contains("skin 0 \"Armature\": 2 joints") && r.summary.contains("skinned by skin 0"),
+        "{}",
+        r.summary
+    );
+}

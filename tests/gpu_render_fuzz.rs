@@ -28,6 +28,7 @@ fn desc(scene: &Path) -> HeadlessDesc {
         scene: scene.to_path_buf(),
         size: SIZE,
         time: 0.0,
+        animation: None,
         camera: None,
         validation: true,
         gpu: std::env::var("PIAZZA_GPU").ok(),

@@ -344,6 +344,7 @@ fn profile_panel_draws_the_panel_at_the_right_over_the_profiled_frames() {
             scene: scene.clone(),
             size: (w, h),
             time: 0.0,
+            animation: None,
             camera: None,
             validation: true,
             gpu: None,

@@ -21,6 +21,8 @@ pub struct HeadlessDesc {
     pub size: (u32, u32),
     /// Scene time in seconds (advanced in fixed 1/60 s steps).
     pub time: f64,
+    /// Which glTF clips play (`all`, `none`, a name or an index; `None`: as the scene says).
+    pub animation: Option<String>,
     pub camera: Option<String>,
     pub validation: bool,
     pub gpu: Option<String>,
@@ -100,6 +102,9 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         Some(scenario) => super::scenario::load_scene(&desc.scene, scenario, desc.time)?,
         None => load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?,
     };
+    if let Some(choice) = &desc.animation {
+        scene.choose_clips(choice).map_err(|e| anyhow::anyhow!("--animation {choice}: {e}"))?;
+    }
     let load_ms = load.elapsed().as_secs_f64() * 1e3;
     let setup = std::time::Instant::now();
     let ctx =

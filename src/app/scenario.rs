@@ -73,8 +73,10 @@ fn light_with_environment(scene: &mut Scene, hdr: &Path) -> anyhow::Result<()> {
 /// bounding sphere, all of them together. (The viewer does this per primitive; piazza's mesh
 /// bounds cover all of a mesh's primitives.) Only the near and far planes depend on it.
 pub fn scene_bounds(scene: &Scene, assets: &Assets) -> Aabb {
+    // The rest pose, as the Sample Viewer frames a model before any animation plays: rest
+    // transforms, and a deformed mesh's undeformed bounds.
     scene.draws(assets).iter().fold(Aabb::EMPTY, |b, d| {
-        let world = assets.mesh(d.mesh).aabb.transformed(&d.world);
+        let world = assets.mesh(scene.rest_mesh(d.mesh)).aabb.transformed(&scene.rest_world(d.node));
         if world.is_empty() {
             return b;
         }

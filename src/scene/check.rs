@@ -38,6 +38,14 @@ pub fn check_scene(path: &Path) -> CheckReport {
     CheckReport { summary: summarise(&scene, &assets), warnings: assets.warnings().to_vec(), errors: Vec::new() }
 }
 
+fn plural(n: usize) -> &'static str {
+    if n == 1 {
+        ""
+    } else {
+        "s"
+    }
+}
+
 /// The human summary of a loaded scene.
 pub fn summarise(scene: &Scene, assets: &Assets) -> String {
     let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
@@ -79,6 +87,32 @@ pub fn summarise(scene: &Scene, assets: &Assets) -> String {
         None => "none (one framing the scene is made)".to_string(),
     };
     let _ = writeln!(s, "  camera:    {camera}");
+    for a in scene.animators() {
+        let _ = writeln!(
+            s,
+            "  animation: \"{}\": {} clip{}, {} skin{}, {} deformed mesh{} (playing {:?}{})",
+            a.object,
+            a.clips().len(),
+            plural(a.clips().len()),
+            a.asset.skins.len(),
+            plural(a.asset.skins.len()),
+            a.deformed.len(),
+            if a.deformed.len() == 1 { "" } else { "es" },
+            a.playback.clips,
+            if a.playback.looping { ", looping" } else { "" }
+        );
+        for (i, c) in a.clips().iter().enumerate() {
+            let _ = writeln!(s, "    clip {i} \"{}\": {:.3} s, {} channels", c.name, c.duration(), c.channels.len());
+        }
+        for (i, k) in a.asset.skins.iter().enumerate() {
+            let _ = writeln!(s, "    skin {i} \"{}\": {} joints", k.name, k.joints.len());
+        }
+        for d in &a.deformed {
+            let skin = d.skin.map_or_else(String::new, |k| format!(", skinned by skin {k}"));
+            let name = &scene.object(d.node).name;
+            let _ = writeln!(s, "    mesh \"{name}\": {} morph targets{skin}", d.deform.targets.len());
+        }
+    }
     let _ = write!(
         s,
         "  post:      {}",

@@ -323,9 +323,21 @@ impl Scene {
 
     /// The mesh whose rest shape a mesh object draws: a deformed copy's source, else itself
     /// (framing uses the rest pose's bounds, as the glTF Sample Viewer does).
-    fn rest_mesh(&self, mesh: MeshHandle) -> MeshHandle {
+    pub fn rest_mesh(&self, mesh: MeshHandle) -> MeshHandle {
         let deformed = self.animators.iter().flat_map(|a| &a.deformed);
         deformed.clone().find(|d| d.target == mesh).map_or(mesh, |d| d.source)
+    }
+
+    /// `node`'s world matrix in the rest pose: the objects' rest transforms (as the file gave
+    /// them, before any animation or behaviour) multiplied down from the root.
+    pub fn rest_world(&self, node: NodeId) -> Mat4 {
+        let mut m = Mat4::IDENTITY;
+        let mut cur = Some(node);
+        while let Some(n) = cur {
+            m = self.objects[n.index()].rest.matrix() * m;
+            cur = self.hierarchy.parent(n);
+        }
+        m
     }
 
     /// Per deformed mesh object, what the renderer's deform pass needs this frame: its mesh
