@@ -15,7 +15,7 @@ pub mod recovery;
 pub mod renderer;
 pub mod resources;
 
-pub(crate) use passes::{ascii, ascii_dither, forward, gbuffer, hiz, hud, lighting, pass, post_chain, tonemap};
+pub(crate) use passes::{ascii, ascii_dither, deform, forward, gbuffer, hiz, hud, lighting, pass, post_chain, tonemap};
 pub use passes::{bloom, calibrate, debug, gpu_cull, panel, present, present_draw, probe, shadow, split, ssao};
 pub use prep::{
     cull, draw_list, frame_prep, gpu_types, probe_lighting, scene_input, scene_upload, shadow_plan, shadow_views,

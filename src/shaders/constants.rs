@@ -12,6 +12,15 @@ pub const SHADOW_MAX_KERNEL: f32 = 8.0;
 /// plus the gather's one texel.
 pub const SHADOW_FACE_GUARD: f32 = SHADOW_MAX_KERNEL + 1.0;
 
+/// The deform pass's data layout (src/render/passes/deform.rs, glsl/deform.comp), in 32-bit
+/// words: per vertex of influences (four of joints, two u16 each, then eight weights), per
+/// vertex per morph target (position, normal and tangent deltas), per joint in the frame's
+/// data (the skin matrix, then the normal matrix as a mat4); and the workgroup size.
+pub const DEFORM_INFLUENCE_WORDS: u32 = 12;
+pub const DEFORM_TARGET_WORDS: u32 = 9;
+pub const DEFORM_JOINT_WORDS: u32 = 32;
+pub const DEFORM_GROUP: u32 = 64;
+
 /// Light-tile side in pixels.
 pub const LIGHT_TILE_SIZE: u32 = 16;
 
@@ -86,6 +95,10 @@ pub const GLSL_MACROS: &[(&str, GlslValue)] = &[
     ("SHADOW_MAX_KERNEL", GlslValue::Float(SHADOW_MAX_KERNEL)),
     ("SHADOW_FACE_GUARD", GlslValue::Float(SHADOW_FACE_GUARD)),
     ("LIGHT_TILE_SIZE", GlslValue::Uint(LIGHT_TILE_SIZE)),
+    ("DEFORM_INFLUENCE_WORDS", GlslValue::Uint(DEFORM_INFLUENCE_WORDS)),
+    ("DEFORM_TARGET_WORDS", GlslValue::Uint(DEFORM_TARGET_WORDS)),
+    ("DEFORM_JOINT_WORDS", GlslValue::Uint(DEFORM_JOINT_WORDS)),
+    ("DEFORM_GROUP", GlslValue::Uint(DEFORM_GROUP)),
     ("LIGHT_DIRECTIONAL", GlslValue::Uint(LIGHT_DIRECTIONAL)),
     ("LIGHT_POINT", GlslValue::Uint(LIGHT_POINT)),
     ("LIGHT_SPOT", GlslValue::Uint(LIGHT_SPOT)),

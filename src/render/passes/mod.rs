@@ -7,6 +7,7 @@ pub(crate) mod ascii_dither;
 pub mod bloom;
 pub mod calibrate;
 pub mod debug;
+pub(crate) mod deform;
 pub(crate) mod forward;
 pub(crate) mod gbuffer;
 pub mod gpu_cull;
@@ -27,6 +28,7 @@ pub(crate) mod tonemap;
 use crate::render::bloom::BloomPass;
 use crate::render::debug::cull_fate::GpuFates;
 use crate::render::debug::DebugPass;
+use crate::render::deform::DeformPass;
 use crate::render::forward::ForwardPass;
 use crate::render::frame_prep::FramePrep;
 use crate::render::frame_refs::FrameRefs;
@@ -61,6 +63,8 @@ use std::cell::{Cell, RefCell};
 use std::sync::Arc;
 
 pub struct Passes {
+    /// Morph targets and skins, into each deformed object's mesh copy.
+    pub deform: DeformPass,
     /// Frustum culling on the GPU: a compute pass writing the indirect draws.
     pub gpu_cull: GpuCull,
     /// The depth pyramid occlusion culling's late pass tests against.
@@ -186,6 +190,7 @@ impl Passes {
         forward.set_ibl(device, views, sampler);
         let hiz = HiZ::new(device, cache, targets)?;
         Ok(Passes {
+            deform: DeformPass::new(device, cache, n)?,
             gpu_cull: GpuCull::new(device, cache, n, &hiz.read_layout)?,
             hiz,
             shadow: ShadowPass::new(device, cache, frame_layout)?,
@@ -255,6 +260,7 @@ impl Passes {
     /// geometry, buffers) is made before, so the declarations only borrow.
     pub fn record(&mut self, ctx: &mut PassContext, f: FrameInputs) -> VkResult<Recorded> {
         let Passes {
+            deform,
             gpu_cull,
             hiz,
             shadow,
@@ -292,6 +298,7 @@ impl Passes {
         let declaring = std::time::Instant::now();
         lighting.select(device, &prep.lights, gpu.ibl.max_lod(scene.environment.as_ref()) > 0.0)?; // made on first use
         tonemap.select(device, scene)?; // the operator and fog variant, made on first use
+        deform.prepare(slot, scene, &gpu.meshes)?; // joint matrices and weights into the slot's buffer
         let culling = gpu_culled.then(|| gpu_cull.begin_frame(slot, scene.debug.bounds)).transpose()?;
         let gpu_cull: &GpuCull = gpu_cull;
         let (targets, shadow_maps): (&Targets, &ShadowMaps) = (targets, shadow_maps);
@@ -303,6 +310,8 @@ impl Passes {
         let (ids, shadows) = (targets.add_to(&mut g), shadow_maps.add_to(&mut g));
         g.export(ids.output);
         let f = FrameRefs { device, slot, number, set, scene, prep, gpu, targets, shadow_maps, ids, shadows };
+        let deform: &DeformPass = deform;
+        deform.add(&mut g, &f); // skinned and morphed vertices, before anything draws them
         let cull = culling.map(|c| gpu_cull.add_to(&mut g, c));
         let culled = cull.map(|c| (gpu_cull, c));
 

@@ -260,6 +260,20 @@ pub struct RenderScene {
     /// Which `objects` changed since an earlier frame, so the renderer writes only those
     /// (`None`: unknown; the renderer then compares every object with what it holds).
     pub object_changes: Option<ObjectChanges>,
+    /// The meshes the deform pass morphs and skins this frame.
+    pub deforms: Vec<DeformJob>,
+}
+
+/// One deformed mesh object's frame (`render::deform`): its copy `target` of rest mesh
+/// `source`, rewritten from it with these morph weights and joint matrices (in the mesh node's
+/// space; empty when not skinned).
+#[derive(Clone, Debug)]
+pub struct DeformJob {
+    pub source: MeshId,
+    pub target: MeshId,
+    pub data: std::sync::Arc<crate::assets::gltf::MeshDeform>,
+    pub weights: Vec<f32>,
+    pub joints: Vec<Mat4>,
 }
 
 /// What changed in a frame's objects, as the scene knows it ([`crate::render::SceneGpu::frame`]): the
@@ -328,6 +342,7 @@ impl Default for RenderScene {
             transparent_background: false,
             sample_viewer_sky: false,
             object_changes: None,
+            deforms: Vec::new(),
         }
     }
 }

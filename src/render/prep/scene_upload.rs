@@ -4,7 +4,8 @@
 use crate::assets::{Assets, TextureData, TextureHandle};
 use crate::render::materials::TextureUpload;
 use crate::render::scene_input::{
-    CameraView, DrawObject, Light, Material, MaterialId, MaterialMaps, MeshId, ObjectChanges, RenderScene, TextureId,
+    CameraView, DeformJob, DrawObject, Light, Material, MaterialId, MaterialMaps, MeshId, ObjectChanges, RenderScene,
+    TextureId,
 };
 use crate::render::scene_input::{CubeMapId, ShadowSettings, SsaoSettings};
 use crate::render::Renderer;
@@ -170,6 +171,17 @@ impl SceneGpu {
             transparent_background: false,
             sample_viewer_sky: false,
             object_changes,
+            deforms: scene
+                .deforms()
+                .into_iter()
+                .map(|d| DeformJob {
+                    source: self.meshes[d.source.index()],
+                    target: self.meshes[d.target.index()],
+                    data: d.deform.clone(),
+                    weights: d.weights.to_vec(),
+                    joints: d.joints,
+                })
+                .collect(),
         }
     }
 }

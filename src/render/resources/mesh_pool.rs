@@ -28,6 +28,7 @@ pub struct PooledMesh {
     pub index_count: u32,
     /// Added to each of its indices: where its first vertex lies in the pool.
     pub vertex_offset: i32,
+    pub vertex_count: u32,
     pub aabb: Aabb,
     pub name: String,
 }
@@ -83,6 +84,7 @@ impl MeshPool {
             first_index,
             index_count,
             vertex_offset,
+            vertex_count: mesh.vertices.len() as u32,
             aabb: mesh.aabb,
             name: mesh.name.clone(),
         });
@@ -116,6 +118,45 @@ impl MeshPool {
         Some((self.vertices.as_ref()?.raw, self.indices.as_ref()?.raw))
     }
 
+    /// The vertex buffer, once something was flushed (the deform pass writes into it).
+    pub fn vertex_buffer(&self) -> Option<&Buffer> {
+        self.vertices.as_ref()
+    }
+
+    /// For tests: mesh `id`'s vertices as the GPU holds them now (waits; copies through a
+    /// host-visible buffer).
+    #[doc(hidden)]
+    pub fn read_vertices(&self, id: MeshId) -> VkResult<Vec<Vertex>> {
+        let (Some(m), Some(vertices)) = (self.get(id), self.vertices.as_ref()) else { return Ok(Vec::new()) };
+        let size = m.vertex_count as u64 * size_of::<Vertex>() as u64;
+        let offset = m.vertex_offset as u64 * size_of::<Vertex>() as u64;
+        let mut readback = Buffer::new(
+            &self.device,
+            &BufferDesc {
+                name: "mesh pool readback",
+                size,
+                usage: vk::BufferUsageFlags::TRANSFER_DST,
+                location: MemoryLocation::GpuToCpu,
+            },
+        )?;
+        let mut g = Graph::default();
+        let from = g.buffer("mesh pool vertices", Lifetime::Imported, vertices);
+        let into = g.buffer("mesh pool readback", Lifetime::Imported, &readback);
+        g.export_as(into, Access::Buffer(BufferAccess::HostRead));
+        let (src, dst) = (vertices.raw, readback.raw);
+        g.pass("mesh pool readback", Queue::Transfer)
+            .read_buffer(from, BufferAccess::TransferSrc)
+            .write_buffer(into, BufferAccess::TransferDst)
+            .record(move |ctx| {
+                // SAFETY: the range lies inside the pool (the mesh's own) and the readback holds it.
+                let copy = vk::BufferCopy::default().src_offset(offset).size(size);
+                unsafe { ctx.device.raw.cmd_copy_buffer(ctx.cmd, src, dst, &[copy]) };
+                Ok(())
+            });
+        g.submit_and_wait(&self.device, "mesh pool readback")?;
+        Ok(bytemuck::pod_collect_to_vec(readback.mapped_mut()?))
+    }
+
     /// Binds the pool's buffers as vertex binding 0 and the index buffer (no-op while empty).
     pub fn bind(&self, device: &ash::Device, cmd: vk::CommandBuffer) {
         if let Some((vertices, indices)) = self.buffers() {
@@ -144,7 +185,8 @@ impl MeshPool {
             &self.vertices,
             need.0 * vertex_size,
             "mesh pool vertices",
-            vk::BufferUsageFlags::VERTEX_BUFFER,
+            // Storage too: the deform pass writes deformed meshes' copies in place.
+            vk::BufferUsageFlags::VERTEX_BUFFER | vk::BufferUsageFlags::STORAGE_BUFFER,
         )?;
         let grow_indices =
             grown(&device, &self.indices, need.1 * 4, "mesh pool indices", vk::BufferUsageFlags::INDEX_BUFFER)?;
