@@ -228,6 +228,10 @@ struct RenderArgs {
     /// or its index.
     #[arg(long, value_name = "NAME|INDEX|all|none")]
     animation: Option<String>,
+    /// Loop each clip at its duration, as the glTF Sample Viewer plays them (default: each
+    /// channel holds its last keyframe once it ends).
+    #[arg(long = "loop")]
+    looping: bool,
     /// Camera to render through (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
@@ -362,6 +366,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             size: Some(args.size),
             time: args.time,
             animation: None,
+            looping: false,
             camera: args.camera,
             renderer: args.renderer,
             no_light_culling: false,
@@ -417,6 +422,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         size: (size.0 * ss, size.1 * ss),
         time: args.time,
         animation: args.animation.clone(),
+        looping: args.looping,
         camera: args.camera.clone(),
         validation: global.validation,
         gpu: global.gpu.clone(),
@@ -449,6 +455,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         size: args.size,
         time: 0.0,
         animation: None,
+        looping: false,
         camera: None,
         validation: global.validation,
         gpu: global.gpu.clone(),
@@ -586,6 +593,7 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         size: args.size,
         time: 0.0,
         animation: None,
+        looping: false,
         camera: None,
         validation: global.validation,
         gpu: global.gpu.clone(),

@@ -250,6 +250,50 @@ fn one_clip_by_name_or_index_leaves_the_others_at_rest_and_loops_when_asked() {
     assert!(e.contains("objects[0].animation.clip") && e.contains("no clip \"jump\""), "{e}");
 }
 
+#[test]
+fn the_viewers_controls_pause_change_speed_scrub_and_cycle_clips() {
+    use piazza::scene::animation::controls::{apply, AnimationCommand as C};
+    use piazza::scene::animation::ClipChoice;
+    let dir = temp_dir("controls");
+    let mut b = Builder::default();
+    let file = write(&dir, "controls.gltf", &every_path_model(&mut b));
+    let (mut scene, _a) = scene_of(&file, Some(json!({ "clip": "move" }))).unwrap();
+    let n = scene.find("m/n").unwrap();
+    let x = |s: &Scene| s.hierarchy().local(n).position.x;
+    scene.advance_to(0.5); // move: x = 2t on the first second
+    assert!((x(&scene) - 1.0).abs() < 1e-5);
+    assert_eq!(apply(&mut scene, C::TogglePlay).as_deref(), Some("animation paused"));
+    scene.advance_to(0.75);
+    assert!((x(&scene) - 1.0).abs() < 1e-5, "paused: the pose holds while scene time goes on");
+    apply(&mut scene, C::Scrub(1)); // 0.6 s of animation
+    assert!((x(&scene) - 1.2).abs() < 1e-5, "{}", x(&scene));
+    apply(&mut scene, C::Scrub(-10)); // never before 0
+    assert!(x(&scene).abs() < 1e-5, "{}", x(&scene));
+    apply(&mut scene, C::Scrub(3)); // 0.3 s
+    assert_eq!(apply(&mut scene, C::TogglePlay).as_deref(), Some("animation playing"));
+    assert_eq!(apply(&mut scene, C::Slower).as_deref(), Some("animation speed 0.5x"));
+    scene.advance_to(1.15); // 0.4 s of scene time at half speed: 0.5 s of animation
+    assert!((x(&scene) - 1.0).abs() < 1e-4, "playing on from where it was, at half speed: {}", x(&scene));
+    for _ in 0..10 {
+        apply(&mut scene, C::Faster);
+    }
+    assert_eq!(scene.animators()[0].playback.speed, 16.0, "speed stops at 16x");
+    // Clips: move (0) -> 1 -> 2 -> 3 -> none -> all -> 0.
+    let mut seen = vec![scene.animators()[0].playback.clips];
+    for _ in 0..6 {
+        apply(&mut scene, C::NextClip);
+        seen.push(scene.animators()[0].playback.clips);
+    }
+    use ClipChoice::*;
+    assert_eq!(seen, [One(0), One(1), One(2), One(3), None, All, One(0)]);
+    // A scene without animation says so rather than doing nothing silently.
+    let plain = dir.join("plain.scene.json");
+    std::fs::write(&plain, r#"{ "objects": [{ "name": "c", "mesh": "builtin:cube" }] }"#).unwrap();
+    let mut assets = Assets::new();
+    let mut still = Scene::load_with(&plain, &mut assets, &ScriptRegistry::builtin()).unwrap();
+    assert_eq!(apply(&mut still, C::TogglePlay), Option::None);
+}
+
 /// Reads float accessor `i` of a Khronos sample file (tightly packed, as these are).
 fn floats(root: &Value, bin: &[u8], i: usize) -> Vec<f32> {
     let a = &root["accessors"][i];

@@ -29,6 +29,7 @@ fn desc(scene: &Path) -> HeadlessDesc {
         size: SIZE,
         time: 0.0,
         animation: None,
+        looping: false,
         camera: None,
         validation: true,
         gpu: std::env::var("PIAZZA_GPU").ok(),

@@ -345,6 +345,7 @@ fn profile_panel_draws_the_panel_at_the_right_over_the_profiled_frames() {
             size: (w, h),
             time: 0.0,
             animation: None,
+            looping: false,
             camera: None,
             validation: true,
             gpu: None,

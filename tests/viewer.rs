@@ -402,3 +402,47 @@ fn a_dropped_model_opens_in_place_of_the_scene_and_a_broken_one_keeps_it() {
     assert!(same < 0.5, "the broken drop kept the model on screen ({same:.3})");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The animation keys in the window: `.` and `,` pause and scrub a glTF's clips, `m` goes
+/// through the clip choices (all, the one clip, none), each screenshot the pose a headless
+/// render at that animation time shows (scene time stays paused, so only the keys move it).
+#[test]
+fn the_animation_keys_scrub_and_choose_clips_like_render_time_and_animation() {
+    let x = Xvfb::start();
+    let dir = temp_dir("animation-keys");
+    let model = piazza::testing::data::data_file("gltf-ext/models/SimpleSkin/glTF/SimpleSkin.gltf");
+    let model = model.to_str().unwrap();
+    let shot = |name: &str| dir.join(format!("{name}.png"));
+    let mut script = String::new();
+    // 12 steps forward (1.2 s), a screenshot, 6 back (0.6 s), a screenshot; then `m` twice:
+    // one clip, then none (the rest pose).
+    for frame in 3..15 {
+        script += &format!("@{frame} key .\n");
+    }
+    script += &format!("@17 screenshot {}\n", shot("t1.2").display());
+    for frame in 18..24 {
+        script += &format!("@{frame} key ,\n");
+    }
+    script += &format!("@26 screenshot {}\n", shot("t0.6").display());
+    script += &format!("@27 key m\n@28 key m\n@30 screenshot {}\n@31 quit\n", shot("rest").display());
+    std::fs::write(dir.join("script.txt"), script).unwrap();
+    let script_path = dir.join("script.txt");
+    let args = [model, "--validation", "--size", "160x120", "--paused", "--input-script", script_path.to_str().unwrap()];
+    let viewer = Viewer::start(&x, &args);
+    let (ok, log) = viewer.finish(LONG);
+    assert!(ok && log.contains("validation: 0 errors"), "the viewer failed or had validation errors:\n{log}");
+    assert!(log.contains("animation paused at 1.20 s") && log.contains("animation paused at 0.60 s"), "{log}");
+    assert!(log.contains("no clip (rest pose)"), "the second m chooses no clip:\n{log}");
+    let cases = [("t1.2", &["--time", "1.2"][..]), ("t0.6", &["--time", "0.6"][..]), ("rest", &["--animation", "none"][..])];
+    for (name, extra) in cases {
+        let headless = headless_render(model, (160, 120), extra, &dir.join(format!("{name}.headless.png")));
+        let (mean, share) = difference(&open_rgb(&shot(name)), &headless, 8);
+        println!("animation {name}: mean {mean:.4}, {:.3}% of pixels off by > 8", share * 100.0);
+        assert!(mean < 0.5 && share < 0.005, "{name}: the viewer does not show that pose (mean {mean:.3})");
+    }
+    // The poses differ from each other, so the comparisons above could fail.
+    let (moved, _) = difference(&open_rgb(&shot("t1.2")), &open_rgb(&shot("rest")), 8);
+    let (stepped, _) = difference(&open_rgb(&shot("t1.2")), &open_rgb(&shot("t0.6")), 8);
+    assert!(moved > 2.0 && stepped > 1.0, "the poses look alike: 1.2 s vs rest {moved:.2}, vs 0.6 s {stepped:.2}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

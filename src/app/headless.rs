@@ -23,6 +23,9 @@ pub struct HeadlessDesc {
     pub time: f64,
     /// Which glTF clips play (`all`, `none`, a name or an index; `None`: as the scene says).
     pub animation: Option<String>,
+    /// Each clip wraps at its duration (the glTF Sample Viewer's playback) instead of holding
+    /// its last keyframe.
+    pub looping: bool,
     pub camera: Option<String>,
     pub validation: bool,
     pub gpu: Option<String>,
@@ -104,6 +107,9 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     };
     if let Some(choice) = &desc.animation {
         scene.choose_clips(choice).map_err(|e| anyhow::anyhow!("--animation {choice}: {e}"))?;
+    }
+    if desc.looping {
+        scene.set_animation_looping(true);
     }
     let load_ms = load.elapsed().as_secs_f64() * 1e3;
     let setup = std::time::Instant::now();

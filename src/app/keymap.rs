@@ -6,6 +6,7 @@
 //! tests and the camera maths stay free of winit types.
 
 use super::toggles::Toggle;
+use crate::scene::animation::controls::AnimationCommand;
 
 /// A key the viewer reacts to, independent of the windowing library.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -156,6 +157,8 @@ pub enum Action {
     CycleDebugView,
     /// Keep culling against the camera as it is now, while the camera moves on.
     FreezeCulling,
+    /// glTF animation: play / pause, speed, scrub, clip.
+    Animation(AnimationCommand),
 }
 
 impl Action {
@@ -204,6 +207,24 @@ pub const BINDINGS: &[Binding] = &[
     bind(Input::Key(Key::Char('c')), Action::CycleCamera, "next camera of the scene"),
     bind(Input::Key(Key::Char('f')), Action::FrameScene, "frame the whole scene"),
     bind(Input::Key(Key::Char('p')), Action::PauseTime, "pause or resume scene time"),
+    bind(Input::Key(Key::Space), Action::Animation(AnimationCommand::TogglePlay), "glTF animation: pause / play"),
+    bind(Input::Key(Key::Char(']')), Action::Animation(AnimationCommand::Faster), "glTF animation: twice as fast"),
+    bind(Input::Key(Key::Char('[')), Action::Animation(AnimationCommand::Slower), "glTF animation: half as fast"),
+    bind(
+        Input::Key(Key::Char('.')),
+        Action::Animation(AnimationCommand::Scrub(1)),
+        "glTF animation: pause and step 0.1 s forward",
+    ),
+    bind(
+        Input::Key(Key::Char(',')),
+        Action::Animation(AnimationCommand::Scrub(-1)),
+        "glTF animation: pause and step 0.1 s back",
+    ),
+    bind(
+        Input::Key(Key::Char('m')),
+        Action::Animation(AnimationCommand::NextClip),
+        "glTF animation: next clip (all, each clip, none)",
+    ),
     bind(Input::Key(Key::Char('r')), Action::Reload, "reload the scene and its materials"),
     bind(Input::Key(Key::F(12)), Action::Screenshot, "save a screenshot (piazza-YYYYMMDD-HHMMSS.png here)"),
     bind(Input::Key(Key::Char('1')), Action::Toggle(Toggle::Ssao), "SSAO off / on"),

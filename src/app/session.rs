@@ -203,6 +203,10 @@ impl Session {
                 self.renderer.set_occlusion(self.toggles.occlusion);
                 println!("{name} {}", if on { "on" } else { "off" });
             }
+            Action::Animation(cmd) => match crate::scene::animation::controls::apply(&mut self.scene, cmd) {
+                Some(done) => println!("{done}"),
+                None => println!("animation: {} has no animated glTF", self.scene.name),
+            },
             Action::Quit => return false,
             // Held keys and drags reach the camera through `InputState`, not here.
             _ => {}

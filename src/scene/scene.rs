@@ -311,6 +311,14 @@ impl Scene {
         Ok(())
     }
 
+    /// Loops (or stops looping) every glTF object's clips, and poses them again.
+    pub fn set_animation_looping(&mut self, looping: bool) {
+        for a in &mut self.animators {
+            a.playback.looping = looping;
+        }
+        self.apply_behaviours();
+    }
+
     /// Sets every glTF object's animation to time `t` seconds (the viewer's scrub; a paused
     /// animation stays there) and poses it.
     pub fn seek_animation(&mut self, t: f64) {

@@ -204,11 +204,13 @@ pub fn cpu_seconds(pid: u32) -> f64 {
     ticks / 100.0
 }
 
-/// Renders `scene` headless at `size` (time 0) through `piazza render` with `extra` arguments,
-/// returning the image.
+/// Renders `scene` headless at `size` (time 0 unless `extra` gives `--time`) through `piazza
+/// render` with `extra` arguments, returning the image.
 pub fn headless_render(scene: &str, size: (u32, u32), extra: &[&str], out: &Path) -> image::RgbImage {
+    let time: &[&str] = if extra.contains(&"--time") { &[] } else { &["--time", "0"] };
     let run = piazza()
-        .args(["render", scene, "--validation", "--time", "0", "--size", &format!("{}x{}", size.0, size.1)])
+        .args(["render", scene, "--validation", "--size", &format!("{}x{}", size.0, size.1)])
+        .args(time)
         .args(extra)
         .arg("-o")
         .arg(out)

@@ -64,6 +64,11 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
                 super::graph_view::ui(ui, inputs.graph, &inputs.graph_stats);
             });
             egui::CollapsingHeader::new("Probe").default_open(true).show(ui, |ui| state.probe.ui(ui));
+            if !inputs.scene.animators().is_empty() {
+                egui::CollapsingHeader::new("Animation").default_open(true).show(ui, |ui| {
+                    super::animation_view::ui(ui, inputs.scene);
+                });
+            }
             egui::CollapsingHeader::new("Scene").default_open(true).show(ui, |ui| {
                 state.selection.ui(ui, inputs.scene, inputs.assets);
             });

@@ -9,6 +9,7 @@
 //! panel with the focus on its first widget, Tab and Shift+Tab move it, the arrow keys change
 //! values, Esc gives the keyboard back to the viewer (Tab switches the controller again).
 
+mod animation_view;
 mod graph_view;
 mod headless_panel;
 mod layout;

@@ -2,7 +2,9 @@
 //! on its nodes (`player`), and morphing and skinning on the CPU (`deform`, the reference for
 //! the renderer's deform pass and the source of a deformed mesh's bounds). The clips, skins
 //! and morph targets come from the glTF loader (`assets::gltf::animation`, `deform`), checked.
+//! `controls` is what the viewer's keys and panel do to them.
 
+pub mod controls;
 pub mod deform;
 pub mod player;
 pub mod sample;
