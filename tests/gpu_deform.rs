@@ -231,14 +231,27 @@ fn sample_model_matches_the_cpu(model: &str, time: f64, skinned: bool) -> f32 {
     worst
 }
 
+// Three times per model, spread over its clips (SimpleSkin's 5.5 s clip bends one way, then
+// the other; RiggedSimple's is 2.08 s; AnimatedMorphCube's two weights run over 4.2 s;
+// MorphStressTest's three clips end at 2.0, 6.4 and 9.4 s, each at weight 0: without looping
+// its pose at 7 s is the rest pose).
+
 #[test]
 fn skinned_sample_models_match_cpu_skinning() {
-    sample_model_matches_the_cpu("SimpleSkin", 1.25, true);
-    sample_model_matches_the_cpu("RiggedSimple", 1.0, true);
+    for t in [0.75, 1.25, 3.75] {
+        sample_model_matches_the_cpu("SimpleSkin", t, true);
+    }
+    for t in [0.5, 1.0, 1.6] {
+        sample_model_matches_the_cpu("RiggedSimple", t, true);
+    }
 }
 
 #[test]
 fn morphed_sample_models_match_cpu_morphing() {
-    sample_model_matches_the_cpu("AnimatedMorphCube", 2.0, false);
-    sample_model_matches_the_cpu("MorphStressTest", 3.5, false);
+    for t in [1.0, 2.0, 3.2] {
+        sample_model_matches_the_cpu("AnimatedMorphCube", t, false);
+    }
+    for t in [1.0, 3.5, 5.0] {
+        sample_model_matches_the_cpu("MorphStressTest", t, false);
+    }
 }
