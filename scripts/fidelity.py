@@ -19,6 +19,14 @@ For each scenario (scenarios/khronos-<Model>.json) it
    peer_spread.json (those are against the Sample Viewer's golden under lightroom_14b.hdr,
    which we lack, so they show the spread between good renderers, not a like-for-like race).
 
+    python3 scripts/fidelity.py --animation   # the animated models' poses (issue 32)
+
+With --animation it scores the animated models of tests/data/gltf-ext at rest and at three
+times each (ANIMATION_POSES) against the Sample Renderer rendering the same pose (refrender's
+--time, all clips playing; the rest pose is its render without --time and piazza's with
+--animation none), 512 px wide, same HDR, and rewrites only the animation section of
+docs/fidelity.md (between its two markers; a plain run keeps it). References in $OUT/anim/ref.
+
 Environment: PIAZZA_GLTF_TESTDATA (default tests/data/gltf), REFRENDER (default tools/refrender), OUT (default
 /tmp/piazza-fidelity), PIAZZA (default $CARGO_TARGET_DIR/release/piazza or target/release/piazza).
 """
@@ -105,6 +113,124 @@ def main():
     write_doc(rows)
 
 
+ANIM_DATA = ROOT / 'tests/data/gltf-ext'
+# Per model, the times (seconds) scored besides the rest pose (None), spread over its clips:
+# all clips play at once, as the Sample Viewer plays them.
+ANIMATION_POSES = {
+    'BoxAnimated': [0.1, 0.3, 3.6],          # one 3.71 s clip; 0.6 to 3.2 s the inner box is out of frame
+    'InterpolationTest': [0.4, 0.9, 1.4],    # 9 clips of ~1.7 s: STEP, LINEAR, CUBICSPLINE T/R/S
+    'SimpleSkin': [0.75, 1.25, 3.75],        # one 5.5 s clip bending one joint each way (rest at 2.5 s)
+    'RiggedSimple': [0.5, 1.0, 1.6],         # one 2.08 s clip, skin with a Z-up root
+    'AnimatedMorphCube': [1.0, 2.0, 3.2],    # two targets' weights over 4.2 s
+    'MorphStressTest': [1.0, 3.5, 7.0],      # 8 targets, three clips of 9.4, 2.0 and 6.4 s
+}
+ANIM_BEGIN = '<!-- animation: written by scripts/fidelity.py --animation -->'
+ANIM_END = '<!-- animation: end -->'
+
+
+def pose_name(model, t):
+    return f'{model}.rest' if t is None else f'{model}.t{t:g}'
+
+
+def animation_main():
+    if not PIAZZA.is_file():
+        sys.exit(f'fidelity: {PIAZZA} is missing: cargo build --release first (or set PIAZZA)')
+    poses = []
+    for model, times in ANIMATION_POSES.items():
+        scenario = ANIM_DATA / 'scenarios' / f'khronos-{model}.json'
+        sc = json.loads(scenario.read_text())
+        w = 512
+        h = round(512 * sc['dimensions']['height'] / sc['dimensions']['width'])
+        poses += [(model, t, scenario, sc, (w, h)) for t in [None] + times]
+    ref = OUT / 'anim/ref'
+    todo = [p for p in poses if not (ref / f'{pose_name(p[0], p[1])}.png').is_file()]
+    if todo:
+        if not (REFRENDER / 'node_modules').is_dir():
+            sys.exit(f'fidelity: {REFRENDER} has no node_modules: run scripts/setup-refrender.sh (or set REFRENDER)')
+        ref.mkdir(parents=True, exist_ok=True)
+        jobs = [dict({'scenario': str(s), 'out': str(ref / f'{pose_name(m, t)}.full.png'), 'env': str(ENV)},
+                     **({} if t is None else {'time': t})) for m, t, s, _, _ in todo]
+        (ref / 'jobs.json').write_text(json.dumps(jobs))
+        subprocess.run(['node', 'render.mjs', '--batch', str(ref / 'jobs.json'), '--pack', str(ANIM_DATA)],
+                       cwd=REFRENDER, check=True)
+        from PIL import Image
+        for m, t, _, _, size in todo:
+            full = Image.open(ref / f'{pose_name(m, t)}.full.png').convert('RGBA')
+            full.convert('RGBa').resize(size, Image.LANCZOS).convert('RGBA').save(ref / f'{pose_name(m, t)}.png')
+    mine_dir = OUT / 'anim/piazza'
+    mine_dir.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for model, t, scenario, sc, (w, h) in poses:
+        mine = mine_dir / f'{pose_name(model, t)}.png'
+        # --loop: the Sample Renderer wraps each clip at its own duration (t % duration, then
+        # each channel clamped to its range), so a clip that ended starts again.
+        when = ['--animation', 'none'] if t is None else ['--time', str(t), '--loop']
+        run = subprocess.run([str(PIAZZA), 'render', str(ANIM_DATA / sc['pack_model']), '--scenario', str(scenario),
+                              '--env', str(ENV), '--size', f'{w}x{h}', '--supersample', str(SUPERSAMPLE),
+                              '--validation', '-o', str(mine)] + when, capture_output=True, text=True)
+        errors = re.search(r'validation: (\d+) errors', run.stdout)
+        row = {'model': model, 'time': t, 'rendered': run.returncode == 0,
+               'validation_errors': errors and int(errors.group(1)),
+               'error': run.stderr.strip().splitlines()[-1] if run.returncode != 0 and run.stderr.strip() else ''}
+        if row['rendered']:
+            row['vs_ref'] = compare(mine, ref / f'{pose_name(model, t)}.png')
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    (OUT / 'anim/results.json').write_text(json.dumps(rows, indent=1))
+    write_animation_doc(rows)
+
+
+def write_animation_doc(rows):
+    lines = [
+        ANIM_BEGIN,
+        '## Animation: poses against the Sample Renderer (issue 32)',
+        '',
+        'Regenerate: `python3 scripts/fidelity.py --animation` (about 6 minutes, 5 of them the',
+        'references\' first render). Each animated model of `tests/data/gltf-ext` at rest and at three times',
+        'spread over its clips, all clips playing at once: piazza `render --time T --loop` against',
+        '`tools/refrender --time T` (the Sample Renderer\'s own animation code, which wraps each clip at its',
+        'own duration and clamps each channel to its range: piazza\'s `--loop`), same scenario and HDR, 512 px',
+        'wide. Rest: refrender without `--time`, piazza with `--animation none`. IoU: the two alpha masks',
+        '(alpha > 0.5). Goals: every pose <= -25 dB, IoU >= 0.99.',
+        '',
+        '| model | time s | piazza vs ref dB | FLIP | IoU vs ref |',
+        '| --- | ---: | ---: | ---: | ---: |',
+    ]
+    for r in rows:
+        v = r.get('vs_ref')
+        when = 'rest' if r['time'] is None else f"{r['time']:g}"
+        db = fmt(v and v['dB']) if r['rendered'] else f"not rendered ({r['error'][:60]})"
+        lines.append(f"| {r['model']} | {when} | {db} | {fmt(v and v['flip'], '.3f')} | {fmt(v and v['iou'], '.4f')} |")
+    scored = [r['vs_ref'] for r in rows if r.get('vs_ref')]
+    errors = sum(r['validation_errors'] or 0 for r in rows)
+    if scored:
+        worst, lowest = max(s['dB'] for s in scored), min(s['iou'] for s in scored)
+        whole = len(scored) == len(rows)
+        def verdict(ok):
+            return 'met' if ok else '**missed**'
+        lines += [
+            '', f'{len(scored)} of {len(rows)} poses rendered; median {statistics.median(s["dB"] for s in scored):.2f} dB.',
+            '', '| goal | result | |', '| --- | --- | --- |',
+            f'| every pose <= -25 dB | worst {worst:.2f} dB | {verdict(worst <= -25 and whole)} |',
+            f'| every IoU >= 0.99 | lowest {lowest:.4f} | {verdict(lowest >= 0.99 and whole)} |',
+            f'| zero validation errors | {errors} | {verdict(errors == 0)} |',
+        ]
+    lines.append(ANIM_END)
+    doc = ROOT / 'docs/fidelity.md'
+    text = doc.read_text()
+    block = '\n'.join(lines)
+    if ANIM_BEGIN in text and ANIM_END in text:
+        before, rest = text.split(ANIM_BEGIN, 1)
+        text = before + block + rest.split(ANIM_END, 1)[1]
+    else:
+        # First run: the section goes right after the findings marker, ahead of the findings.
+        marker = '<!-- findings: kept by scripts/fidelity.py -->'
+        head, tail = text.split(marker, 1)
+        text = head + marker + '\n\n' + block + '\n' + tail
+    doc.write_text(text)
+    print(f'wrote {doc}')
+
+
 def fmt(v, spec='.2f'):
     return '—' if v is None else format(v, spec)
 
@@ -164,4 +290,4 @@ def write_doc(rows):
 
 
 if __name__ == '__main__':
-    main()
+    animation_main() if sys.argv[1:] == ['--animation'] else main()
