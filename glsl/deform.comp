@@ -5,7 +5,7 @@
 
 layout(local_size_x = DEFORM_GROUP) in;
 
-// The mesh pool's vertices: 18 floats each (position, normal, uv, tangent, uv1, colour).
+// The mesh pool's vertices: VERTEX_FLOATS each (position, normal, uv, tangent, uv1, colour).
 layout(set = 0, binding = 0, std430) buffer Pool { float v[]; } pool;
 // Per rest mesh: influences (4 words of joints, two u16 each, then 8 weights), morph deltas.
 layout(set = 0, binding = 1, std430) readonly buffer Rest { uint w[]; } rest;
@@ -22,9 +22,10 @@ layout(push_constant) uniform Push {
     uint joints;
     uint joint_count;
     uint weights;
+    uint history;     // pool vertex of last frame's positions (0xffffffff: none kept)
+    uint fresh;       // 1: the copy does not hold last frame's pose (its first frame)
 } pc;
 
-const uint VERTEX_FLOATS = 18;
 const uint NONE = 0xffffffffu;
 
 float rest_f(uint i) { return uintBitsToFloat(rest.w[i]); }
@@ -82,6 +83,16 @@ void main() {
     }
     n = unit_or_zero(n);
     t = unit_or_zero(t);
+    if (pc.history != NONE) {
+        // Motion vectors: the copy holds last frame's pose until the writes below, so it moves
+        // to the history first. On a first frame it holds the rest pose: this frame's stands in
+        // (no motion from deforming rather than a jump from rest).
+        uint h = (pc.history + i) * VERTEX_FLOATS;
+        vec3 before = pc.fresh != 0u ? p : vec3(pool.v[d], pool.v[d + 1], pool.v[d + 2]);
+        pool.v[h] = before.x;
+        pool.v[h + 1] = before.y;
+        pool.v[h + 2] = before.z;
+    }
     pool.v[d] = p.x;
     pool.v[d + 1] = p.y;
     pool.v[d + 2] = p.z;

@@ -7,6 +7,9 @@ layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameU
 layout(set = SET_FRAME, binding = BINDING_OBJECTS, std430) readonly buffer Objects { ObjectData objects[]; };
 layout(set = SET_MATERIAL, binding = BINDING_MATERIAL) uniform Material { MaterialUniforms material; };
 layout(push_constant) uniform Push { DrawPush draw; };
+// The mesh pool's vertices (VERTEX_FLOATS each, position first): a deformed mesh's copy keeps
+// each vertex's position of the frame before `object.motion.x` vertices after it.
+layout(set = SET_FRAME, binding = BINDING_VERTICES, std430) readonly buffer Vertices { float vertex_floats[]; };
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
@@ -55,5 +58,11 @@ void main() {
     out_world_position = world.xyz;
     gl_Position = frame.view_proj * world;
     out_clip_now = vec4(gl_Position.xy - frame.temporal.xy * gl_Position.w, gl_Position.zw);
-    out_clip_before = frame.previous_view_proj * (object.previous_model * vec4(in_position, 1.0));
+    // gl_VertexIndex includes the draw's vertex offset: it is the vertex's index in the pool.
+    vec3 before = in_position;
+    if (object.motion.x != 0u) {
+        uint at = (uint(gl_VertexIndex) + object.motion.x) * VERTEX_FLOATS;
+        before = vec3(vertex_floats[at], vertex_floats[at + 1], vertex_floats[at + 2]);
+    }
+    out_clip_before = frame.previous_view_proj * (object.previous_model * vec4(before, 1.0));
 }

@@ -10,6 +10,7 @@
 #define BINDING_OBJECTS 2
 #define BINDING_SHADOW_VIEWS 3
 #define BINDING_LIGHT_TILES 4
+#define BINDING_VERTICES 5
 
 // Set 1 of mesh passes: the material.
 #define SET_MATERIAL 1
@@ -65,6 +66,7 @@ struct ObjectData {
     mat4 model;
     mat4 normal_matrix;     // inverse transpose of the model's upper 3x3, in a mat4 for layout
     mat4 previous_model;    // last frame's model matrix (the same when the object did not move)
+    uvec4 motion;           // x: pool vertices from each vertex to its position of the frame before (a deformed mesh's; 0: its own), yzw unused
 };
 
 struct MaterialUniforms {

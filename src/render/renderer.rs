@@ -181,6 +181,11 @@ impl Renderer {
         self.scene.add_mesh(mesh)
     }
 
+    /// [`GpuScene::add_deformable_mesh`]: a deformed object's copy of its mesh.
+    pub fn add_deformable_mesh(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
+        self.scene.add_deformable_mesh(mesh)
+    }
+
     /// [`GpuScene::flush_uploads`].
     pub fn flush_uploads(&mut self) -> VkResult<()> {
         self.scene.flush_uploads()
@@ -526,6 +531,7 @@ impl Renderer {
             objects: (&self.scene.objects.data, self.scene.objects.writes(slot)),
             shadow_views: &prep.shadow_plan.views,
             light_tiles: &prep.light_tiles.words,
+            vertices: self.scene.meshes.vertex_buffer().map_or(vk::Buffer::null(), |b| b.raw),
         };
         let cmd = frame.begin(&device, &data)?;
         let extent = self.targets.extent;

@@ -20,6 +20,9 @@ pub const DEFORM_INFLUENCE_WORDS: u32 = 12;
 pub const DEFORM_TARGET_WORDS: u32 = 9;
 pub const DEFORM_JOINT_WORDS: u32 = 32;
 pub const DEFORM_GROUP: u32 = 64;
+/// 32-bit words per vertex in the mesh pool (`assets::Vertex`: position, normal, uv, tangent,
+/// uv1, colour), as the deform pass and the G-buffer's vertex stage index it.
+pub const VERTEX_FLOATS: u32 = 18;
 
 /// Light-tile side in pixels.
 pub const LIGHT_TILE_SIZE: u32 = 16;
@@ -99,6 +102,7 @@ pub const GLSL_MACROS: &[(&str, GlslValue)] = &[
     ("DEFORM_TARGET_WORDS", GlslValue::Uint(DEFORM_TARGET_WORDS)),
     ("DEFORM_JOINT_WORDS", GlslValue::Uint(DEFORM_JOINT_WORDS)),
     ("DEFORM_GROUP", GlslValue::Uint(DEFORM_GROUP)),
+    ("VERTEX_FLOATS", GlslValue::Uint(VERTEX_FLOATS)),
     ("LIGHT_DIRECTIONAL", GlslValue::Uint(LIGHT_DIRECTIONAL)),
     ("LIGHT_POINT", GlslValue::Uint(LIGHT_POINT)),
     ("LIGHT_SPOT", GlslValue::Uint(LIGHT_SPOT)),

@@ -97,6 +97,9 @@ pub enum BufferAccess {
     TransferSrc,
     /// Vertex and index fetch.
     VertexInput,
+    /// Vertex and index fetch, and storage reads in vertex shaders: the mesh pool, where the
+    /// G-buffer reads deformed meshes' positions of the frame before.
+    VertexInputAndStorage,
     /// Uniform or storage reads in vertex, fragment or compute shaders.
     ShaderRead,
     HostRead,
@@ -112,6 +115,7 @@ impl BufferAccess {
         match self {
             Self::TransferDst | Self::TransferSrc => S::ALL_TRANSFER,
             Self::VertexInput => S::VERTEX_INPUT,
+            Self::VertexInputAndStorage => S::VERTEX_INPUT | S::VERTEX_SHADER,
             Self::ShaderRead => S::VERTEX_SHADER | S::FRAGMENT_SHADER | S::COMPUTE_SHADER,
             Self::HostRead => S::HOST,
             Self::ComputeReadWrite => S::COMPUTE_SHADER,
@@ -125,6 +129,7 @@ impl BufferAccess {
             Self::TransferDst => A::TRANSFER_WRITE,
             Self::TransferSrc => A::TRANSFER_READ,
             Self::VertexInput => A::VERTEX_ATTRIBUTE_READ | A::INDEX_READ,
+            Self::VertexInputAndStorage => A::VERTEX_ATTRIBUTE_READ | A::INDEX_READ | A::SHADER_STORAGE_READ,
             Self::ShaderRead => A::UNIFORM_READ | A::SHADER_STORAGE_READ,
             Self::HostRead => A::HOST_READ,
             Self::ComputeReadWrite => A::SHADER_STORAGE_READ | A::SHADER_STORAGE_WRITE,

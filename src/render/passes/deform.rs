@@ -9,10 +9,11 @@
 //! host-visible buffer; per frame slot, the frame's joint matrices (skin and normal matrix,
 //! 32 words a joint) and morph weights. One dispatch per object, its offsets pushed.
 //!
-//! Previous-frame positions (motion vectors): the copy is rewritten in place, so last frame's
-//! positions are gone once this pass runs. Keeping them is one more copy per deformed mesh
-//! in the pool (`DeformJob::target` then `previous`), filled by a transfer of the copy before
-//! this pass; not done yet, as nothing reads it.
+//! Last frame's positions (motion vectors): each copy has room for them right after its own
+//! vertices in the pool (`PooledMesh::history`); the shader moves a vertex's old position
+//! there before writing the new one, and the G-buffer's vertex stage reads it back
+//! (`ObjectData::motion`). A copy not deformed the frame before (its first frame) writes its
+//! new position there too: no motion, rather than a jump from the rest pose.
 
 use crate::render::frame_refs::FrameRefs;
 use crate::render::graph::{Graph, Lifetime, Queue};
@@ -57,7 +58,11 @@ struct Push {
     joints: u32,
     joint_count: u32,
     weights: u32,
-    _pad: [u32; 3],
+    /// Pool vertex index of the copy's last-frame positions (`NONE`: none kept), and 1 when
+    /// the copy does not hold last frame's pose.
+    history: u32,
+    fresh: u32,
+    _pad: u32,
 }
 
 /// Where a rest mesh's data lies in the static buffer (word offsets).
@@ -85,6 +90,10 @@ pub struct DeformPass {
     /// Words already written to `statics`.
     static_written: usize,
     placed: HashMap<MeshId, Placed>,
+    /// Per copy, the frame (`frames`) it was last deformed in.
+    deformed_in: HashMap<MeshId, u64>,
+    /// Frames prepared so far.
+    frames: u64,
     slots: Vec<Slot>,
     _pool: DescriptorPool,
     device: Arc<Device>,
@@ -131,6 +140,8 @@ impl DeformPass {
             static_words: Vec::new(),
             static_written: 0,
             placed: HashMap::new(),
+            deformed_in: HashMap::new(),
+            frames: 0,
             slots,
             _pool: pool,
             device: device.clone(),
@@ -176,6 +187,7 @@ impl DeformPass {
     pub fn prepare(&mut self, slot: usize, scene: &RenderScene, pool: &MeshPool) -> VkResult<()> {
         let mut frame: Vec<u32> = Vec::new();
         let mut dispatches = Vec::new();
+        self.frames += 1;
         for job in &scene.deforms {
             let (Some(source), Some(target)) = (pool.get(job.source), pool.get(job.target)) else { continue };
             let vertices = source.vertex_count.min(target.vertex_count);
@@ -192,6 +204,8 @@ impl DeformPass {
             let weights = frame.len() as u32;
             frame.extend(job.weights.iter().map(|w| w.to_bits()));
             let skinned = !job.joints.is_empty() && placed.influences != NONE;
+            let history = if target.history > 0 { target.vertex_offset as u32 + target.history } else { NONE };
+            let fresh = self.deformed_in.insert(job.target, self.frames) != Some(self.frames - 1);
             dispatches.push(Push {
                 source: source.vertex_offset as u32,
                 target: target.vertex_offset as u32,
@@ -202,7 +216,9 @@ impl DeformPass {
                 joints,
                 joint_count: job.joints.len() as u32,
                 weights,
-                _pad: [0; 3],
+                history,
+                fresh: fresh as u32,
+                _pad: 0,
             });
         }
         if dispatches.is_empty() {
@@ -251,7 +267,8 @@ impl DeformPass {
     }
 
     /// Declares `deform` (the dispatches, writing the pool's vertices) and `deform/publish`,
-    /// which reads them as vertex input: the draws that follow do not declare the pool, so
+    /// which reads them as vertex input (and the G-buffer's vertex stage last frame's
+    /// positions as storage): the draws that follow do not declare the pool, so
     /// this is where the graph places the compute-to-vertex-input barrier (and, next frame,
     /// the vertex-input-to-compute one before the pool is written again).
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, f: &FrameRefs<'a>) {
@@ -263,7 +280,7 @@ impl DeformPass {
             Ok(())
         });
         g.pass("deform/publish", Queue::Compute)
-            .read_buffer(pool, BufferAccess::VertexInput)
+            .read_buffer(pool, BufferAccess::VertexInputAndStorage)
             .side_effects()
             .untimed()
             .record(|_| Ok(()));

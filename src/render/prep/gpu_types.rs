@@ -51,7 +51,7 @@ pub const LAYOUTS: &[GpuLayout] = &[
     ),
     gpu_layout!(GpuLight, "GpuLight", [position_range, direction_kind, radiance, cone, shadow]),
     gpu_layout!(ShadowView, "ShadowView", [view_proj, params]),
-    gpu_layout!(ObjectData, "ObjectData", [model, normal_matrix, previous_model]),
+    gpu_layout!(ObjectData, "ObjectData", [model, normal_matrix, previous_model, motion]),
     gpu_layout!(
         MaterialUniforms,
         "MaterialUniforms",
@@ -169,6 +169,10 @@ pub struct ObjectData {
     /// The model matrix of the frame before (the same when the object did not move): motion
     /// vectors are this frame's clip position against last frame's.
     pub previous_model: Mat4,
+    /// x: how many pool vertices past each vertex its position of the frame before lies (a
+    /// deformed mesh's copy keeps them there, `PooledMesh::history`); 0: the vertices do not
+    /// change. y, z, w unused.
+    pub motion: UVec4,
 }
 
 impl ObjectData {
@@ -184,7 +188,7 @@ impl ObjectData {
         let inv_t = m3.inverse().transpose();
         let mut normal_matrix = Mat4::from_mat3(inv_t);
         normal_matrix.w_axis.w = sign;
-        ObjectData { model, normal_matrix, previous_model: previous }
+        ObjectData { model, normal_matrix, previous_model: previous, motion: UVec4::ZERO }
     }
 }
 

@@ -59,7 +59,12 @@ impl SceneGpu {
             debug_assert_eq!(handle.index(), textures.len());
             textures.push(id);
         }
-        let meshes = assets.meshes().map(|(_, m)| renderer.add_mesh(m)).collect::<VkResult<Vec<_>>>()?;
+        // The deform pass's copies keep last frame's positions too (motion vectors).
+        let deformed: Vec<_> = scene.deforms().iter().map(|d| d.target).collect();
+        let meshes = assets
+            .meshes()
+            .map(|(h, m)| if deformed.contains(&h) { renderer.add_deformable_mesh(m) } else { renderer.add_mesh(m) })
+            .collect::<VkResult<Vec<_>>>()?;
         renderer.flush_uploads()?;
         let texture = |h: Option<TextureHandle>| h.and_then(|h| textures.get(h.index()).copied().flatten());
         let mut materials = Vec::new();

@@ -41,8 +41,10 @@ pub const BINDING_LIGHTS: u32 = 1;
 pub const BINDING_OBJECTS: u32 = 2;
 pub const BINDING_SHADOW_VIEWS: u32 = 3;
 pub const BINDING_LIGHT_TILES: u32 = 4;
+pub const BINDING_VERTICES: u32 = 5;
 
-/// The frame set's layout: uniforms, lights, objects, shadow views and light tiles.
+/// The frame set's layout: uniforms, lights, objects, shadow views, light tiles, and the mesh
+/// pool's vertices (the G-buffer's vertex stage reads deformed meshes' last positions there).
 pub fn frame_set_layout(device: &Arc<Device>) -> VkResult<DescriptorSetLayout> {
     use vk::ShaderStageFlags as S;
     DescriptorSetLayout::new(
@@ -54,6 +56,7 @@ pub fn frame_set_layout(device: &Arc<Device>) -> VkResult<DescriptorSetLayout> {
             (BINDING_OBJECTS, vk::DescriptorType::STORAGE_BUFFER, S::VERTEX),
             (BINDING_SHADOW_VIEWS, vk::DescriptorType::STORAGE_BUFFER, S::VERTEX | S::FRAGMENT),
             (BINDING_LIGHT_TILES, vk::DescriptorType::STORAGE_BUFFER, S::FRAGMENT),
+            (BINDING_VERTICES, vk::DescriptorType::STORAGE_BUFFER, S::VERTEX),
         ],
     )
 }
@@ -73,6 +76,9 @@ pub struct FrameResources {
     /// `LightTiles::words`: per-tile offsets and counts, then light indices.
     pub light_tiles: Buffer,
     pub set: vk::DescriptorSet,
+    /// The mesh pool's vertex buffer the set names (null: none yet; the objects buffer stands
+    /// in, read by no draw as there is no mesh).
+    vertices: vk::Buffer,
     pub timestamps: Option<TimestampQueries>,
     /// The device frame number last submitted from this slot (0: never).
     pub submitted: u64,
@@ -146,6 +152,7 @@ impl FrameResources {
             )?,
             light_tiles: mapped(device, &format!("frame {index} light tiles"), INITIAL_TILE_WORDS * 4, storage)?,
             set: descriptors.allocate(layout, &format!("frame {index}"))?,
+            vertices: vk::Buffer::null(),
             timestamps: TimestampQueries::new(device, &format!("frame {index} timestamps"), SPANS_PER_FRAME)?,
             submitted: 0,
         };
@@ -175,6 +182,11 @@ impl FrameResources {
                     buffer: self.light_tiles.raw,
                     range: self.light_tiles.size,
                 },
+                Write::StorageBuffer {
+                    binding: BINDING_VERTICES,
+                    buffer: if self.vertices == vk::Buffer::null() { self.objects.raw } else { self.vertices },
+                    range: vk::WHOLE_SIZE,
+                },
             ],
         );
     }
@@ -190,9 +202,12 @@ impl FrameResources {
         (objects, only): (&[ObjectData], SlotWrites),
         shadow_views: &[ShadowView],
         light_tiles: &[u32],
+        vertices: vk::Buffer,
     ) -> VkResult<()> {
         let index = self.index;
-        let mut grown = false;
+        // A new pool buffer (it grew) is named again, as a grown buffer of the slot's own is.
+        let mut grown = vertices != self.vertices;
+        self.vertices = vertices;
         grown |= fit(device, &mut self.lights, index, "lights", bytemuck::cast_slice(lights))?;
         grown |= crate::render::grow::write_objects(device, &mut self.objects, objects, only)?;
         grown |= fit(device, &mut self.shadow_views, index, "shadow views", bytemuck::cast_slice(shadow_views))?;
@@ -210,7 +225,7 @@ impl FrameResources {
         // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
         unsafe { device.raw.reset_command_pool(self.pool.raw, vk::CommandPoolResetFlags::empty()) }
             .call("vkResetCommandPool")?;
-        self.upload(device, data.uniforms, data.lights, data.objects, data.shadow_views, data.light_tiles)?;
+        self.upload(device, data.uniforms, data.lights, data.objects, data.shadow_views, data.light_tiles, data.vertices)?;
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         // SAFETY: the pool was just reset, so `cmd` is in the initial state.
         unsafe { device.raw.begin_command_buffer(self.cmd, &begin) }.call("vkBeginCommandBuffer")?;
@@ -230,6 +245,8 @@ pub struct FrameData<'a> {
     pub shadow_views: &'a [ShadowView],
     /// `LightTiles::words`.
     pub light_tiles: &'a [u32],
+    /// The mesh pool's vertex buffer (null: no mesh yet).
+    pub vertices: vk::Buffer,
 }
 
 /// Writes `bytes` into the storage buffer `buffer`, first replacing it with one of the next

@@ -48,6 +48,12 @@ impl GpuScene {
         self.meshes.add(mesh)
     }
 
+    /// A mesh the deform pass rewrites each frame, with room for last frame's positions
+    /// ([`MeshPool::add_deformable`]).
+    pub fn add_deformable_mesh(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
+        self.meshes.add_deformable(mesh)
+    }
+
     /// Uploads every mesh added since the last flush (one staging buffer, one submit).
     pub fn flush_uploads(&mut self) -> VkResult<()> {
         self.meshes.flush()

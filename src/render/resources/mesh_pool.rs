@@ -29,6 +29,10 @@ pub struct PooledMesh {
     /// Added to each of its indices: where its first vertex lies in the pool.
     pub vertex_offset: i32,
     pub vertex_count: u32,
+    /// A deformed mesh's copy keeps last frame's positions right after its own vertices (for
+    /// motion vectors): vertex `i`'s is at pool vertex `vertex_offset + i + history`. 0: the
+    /// mesh does not change, its positions are last frame's.
+    pub history: u32,
     pub aabb: Aabb,
     pub name: String,
 }
@@ -67,6 +71,16 @@ impl MeshPool {
 
     /// Queues `mesh` for the next flush and returns its id.
     pub fn add(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
+        self.add_with_history(mesh, false)
+    }
+
+    /// Adds a mesh the deform pass rewrites every frame, with room after its vertices for
+    /// their positions of the frame before ([`PooledMesh::history`]), which start as its own.
+    pub fn add_deformable(&mut self, mesh: &MeshData) -> VkResult<MeshId> {
+        self.add_with_history(mesh, true)
+    }
+
+    fn add_with_history(&mut self, mesh: &MeshData, history: bool) -> VkResult<MeshId> {
         if mesh.vertices.is_empty() || mesh.indices.is_empty() {
             return Err(VkError::InvalidData { what: mesh.name.clone(), problem: "mesh has no triangles".into() });
         }
@@ -78,6 +92,9 @@ impl MeshPool {
             return Err(VkError::Limit { what: format!("{}: the mesh pool", mesh.name), limit: "2^31 vertices" });
         };
         self.pending_vertices.extend_from_slice(&mesh.vertices);
+        if history {
+            self.pending_vertices.extend_from_slice(&mesh.vertices);
+        }
         self.pending_indices.extend_from_slice(&mesh.indices);
         self.cpu_indices.extend_from_slice(&mesh.indices);
         self.meshes.push(PooledMesh {
@@ -85,6 +102,7 @@ impl MeshPool {
             index_count,
             vertex_offset,
             vertex_count: mesh.vertices.len() as u32,
+            history: if history { mesh.vertices.len() as u32 } else { 0 },
             aabb: mesh.aabb,
             name: mesh.name.clone(),
         });

@@ -241,6 +241,7 @@ impl ObjectStore {
         let object = &self.objects[i];
         self.data[i] = ObjectData::new(object.world);
         let mesh = meshes.get(object.mesh);
+        self.data[i].motion.x = mesh.map_or(0, |m| m.history);
         let local = mesh.map_or(Aabb::EMPTY, |m| m.aabb);
         self.boxes.set(i, &local.transformed(&object.world));
         let c = &mut self.cull[i];

@@ -27,6 +27,7 @@ pub fn bytes_per_texel(format: vk::Format) -> Option<usize> {
         | vk::Format::B8G8R8A8_UNORM => Some(4),
         vk::Format::D32_SFLOAT | vk::Format::R32_SFLOAT => Some(4),
         vk::Format::R8_UNORM => Some(1),
+        vk::Format::R16G16_SFLOAT => Some(4),
         vk::Format::R16G16B16A16_SFLOAT => Some(8),
         vk::Format::R32G32B32A32_SFLOAT => Some(16),
         _ => None,
@@ -140,6 +141,15 @@ impl Pixels {
                 .bytes
                 .chunks_exact(4)
                 .map(|c| [f32::from_le_bytes([c[0], c[1], c[2], c[3]]), 0.0, 0.0, 1.0])
+                .collect(),
+            // The velocity target: motion in r and g.
+            vk::Format::R16G16_SFLOAT => self
+                .bytes
+                .chunks_exact(4)
+                .map(|c| {
+                    let half = |i: usize| half::f16::from_le_bytes([c[2 * i], c[2 * i + 1]]).to_f32();
+                    [half(0), half(1), 0.0, 1.0]
+                })
                 .collect(),
             vk::Format::R16G16B16A16_SFLOAT => self
                 .bytes

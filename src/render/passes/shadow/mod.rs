@@ -130,7 +130,8 @@ impl ShadowPass {
     ) -> CacheOutcome {
         let plan = &f.prep.shadow_plan;
         let (lost_2d, lost_cubes) = f.shadow_maps.lost();
-        let casters = CasterState { moved: f.gpu.objects.moved(), epoch: f.gpu.objects.epoch() };
+        let moved = moved_casters(f);
+        let casters = CasterState { moved: &moved, epoch: f.gpu.objects.epoch() };
         let selected = self.cache.select(plan, &casters, lost_2d, lost_cubes);
         let outcome = ShadowCache::outcome(&selected);
         if outcome.rendered == 0 {
@@ -283,4 +284,17 @@ impl ShadowPass {
         // SAFETY: `cmd` is recording inside the rendering begun for this view.
         unsafe { d.cmd_end_rendering(cmd) };
     }
+}
+
+/// The world boxes of this frame's moving casters: those the object store saw move, and every
+/// object drawing a mesh the deform pass rewrites this frame, whose shape changes in place
+/// (its box covers every pose).
+fn moved_casters(f: &FrameRefs) -> Vec<crate::assets::Aabb> {
+    let mut moved = f.gpu.objects.moved().to_vec();
+    if !f.scene.deforms.is_empty() {
+        let deformed = |mesh| f.scene.deforms.iter().any(|d| d.target == mesh);
+        let objects = f.scene.objects.iter().enumerate().filter(|(_, o)| deformed(o.mesh));
+        moved.extend(objects.filter_map(|(i, _)| f.gpu.objects.boxes.get(i)).filter(|b| !b.is_empty()));
+    }
+    moved
 }
