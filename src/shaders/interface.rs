@@ -198,7 +198,7 @@ mod tests {
         assert_eq!(frame.block_bytes, Some(std::mem::size_of::<crate::render::gpu_types::FrameUniforms>()));
         assert_eq!(tonemap.outputs, BTreeSet::from([0]));
         let gbuffer = Interface::of(shaders::GBUFFER_FRAG.words).unwrap();
-        assert_eq!(gbuffer.outputs, BTreeSet::from([0, 1, 2]), "albedo, normal, emissive");
+        assert_eq!(gbuffer.outputs, BTreeSet::from([0, 1, 2, 3]), "albedo, normal, emissive, velocity");
         let vertex = Interface::of(shaders::GBUFFER_VERT.words).unwrap();
         assert_eq!(vertex.push_constant_bytes, Some(std::mem::size_of::<crate::render::gpu_types::DrawPush>()));
         let fullscreen = Interface::of(shaders::FULLSCREEN_VERT.words).unwrap();
