@@ -6,7 +6,6 @@
 //! (the joint matrices the deform pass uploads).
 
 #[path = "../tests/gltf_builder/mod.rs"]
-#[allow(dead_code)]
 mod gltf_builder;
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -39,13 +38,16 @@ fn model(skinned: bool) -> Value {
             })
             .collect();
         // CUBICSPLINE: in-tangent, value, out-tangent per key.
-        let s: Vec<f32> = times.iter().flat_map(|&s| [[0.1f32; 3], [1.0 + 0.05 * (s + phase).cos(); 3], [0.1; 3]].concat()).collect();
+        let s: Vec<f32> =
+            times.iter().flat_map(|&s| [[0.1f32; 3], [1.0 + 0.05 * (s + phase).cos(); 3], [0.1; 3]].concat()).collect();
         let (t, r, s) = (
             b.accessor(&f32s(&t), FLOAT, KEYS, "VEC3", false),
             b.accessor(&f32s(&r), FLOAT, KEYS, "VEC4", false),
             b.accessor(&f32s(&s), FLOAT, 3 * KEYS, "VEC3", false),
         );
-        for (output, path, interpolation) in [(t, "translation", "LINEAR"), (r, "rotation", "LINEAR"), (s, "scale", "CUBICSPLINE")] {
+        for (output, path, interpolation) in
+            [(t, "translation", "LINEAR"), (r, "rotation", "LINEAR"), (s, "scale", "CUBICSPLINE")]
+        {
             channels.push(json!({ "sampler": samplers.len(), "target": { "node": i, "path": path } }));
             samplers.push(json!({ "input": input, "output": output, "interpolation": interpolation }));
         }

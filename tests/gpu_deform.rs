@@ -23,9 +23,12 @@ use std::path::Path;
 /// The largest relative error allowed: of the deformed positions' bounds, and of unit vectors.
 const TOLERANCE: f32 = 1e-4;
 
+/// One deformed object as read back: GPU vertices, rest vertices, morph weights, joints.
+type Deformed = (Vec<Vertex>, Vec<Vertex>, Vec<f32>, Vec<Mat4>);
+
 /// Renders `scene` once and reads back each deformed mesh's copy, with the CPU's view of it:
 /// (GPU vertices, rest vertices, the frame's deform inputs) per deformed object.
-fn deformed_on_gpu(scene: &Scene, assets: &Assets) -> Vec<(Vec<Vertex>, Vec<Vertex>, Vec<f32>, Vec<Mat4>)> {
+fn deformed_on_gpu(scene: &Scene, assets: &Assets) -> Vec<Deformed> {
     let gpu = GpuTest::new();
     let rendered = gpu.render(64, 64, |r| Ok(SceneGpu::upload(r, assets, scene)?.frame(scene, assets)));
     let draws = scene.deforms();

@@ -56,10 +56,15 @@ fn expected_velocity(now: &[Vec3], before: &[Vec3], indices: &[u32], vp: Mat4, m
             for x in lo.x as u32..=hi.x as u32 {
                 let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
                 // Screen-space barycentrics, and each edge's distance in pixels.
-                let b = [(s[2] - s[1]).perp_dot(p - s[1]), (s[0] - s[2]).perp_dot(p - s[2]), (s[1] - s[0]).perp_dot(p - s[0])]
-                    .map(|e| e / area);
+                let b = [
+                    (s[2] - s[1]).perp_dot(p - s[1]),
+                    (s[0] - s[2]).perp_dot(p - s[2]),
+                    (s[1] - s[0]).perp_dot(p - s[0]),
+                ]
+                .map(|e| e / area);
                 let edges = [(s[1], s[2]), (s[2], s[0]), (s[0], s[1])];
-                let inside = (0..3).all(|i| b[i] >= 0.0 && b[i] * area.abs() / (edges[i].1 - edges[i].0).length() >= margin);
+                let inside =
+                    (0..3).all(|i| b[i] >= 0.0 && b[i] * area.abs() / (edges[i].1 - edges[i].0).length() >= margin);
                 if !inside {
                     continue;
                 }
@@ -89,8 +94,9 @@ fn a_skinned_models_velocity_is_its_cpu_skinned_motion_between_frames() {
     let model = data_file("gltf-ext/models/SimpleSkin/glTF/SimpleSkin.gltf");
     let text = serde_json::json!({ "objects": [{ "name": "m", "gltf": model }] }).to_string();
     let mut assets = Assets::new();
-    let mut scene = Scene::from_str(&model.with_extension("scene.json"), &text, &mut assets, &ScriptRegistry::builtin())
-        .unwrap_or_else(|e| panic!("{e}"));
+    let mut scene =
+        Scene::from_str(&model.with_extension("scene.json"), &text, &mut assets, &ScriptRegistry::builtin())
+            .unwrap_or_else(|e| panic!("{e}"));
     scene.advance_to(BEFORE);
 
     let gpu = GpuTest::new();

@@ -427,13 +427,15 @@ fn the_animation_keys_scrub_and_choose_clips_like_render_time_and_animation() {
     script += &format!("@27 key m\n@28 key m\n@30 screenshot {}\n@31 quit\n", shot("rest").display());
     std::fs::write(dir.join("script.txt"), script).unwrap();
     let script_path = dir.join("script.txt");
-    let args = [model, "--validation", "--size", "160x120", "--paused", "--input-script", script_path.to_str().unwrap()];
+    let args =
+        [model, "--validation", "--size", "160x120", "--paused", "--input-script", script_path.to_str().unwrap()];
     let viewer = Viewer::start(&x, &args);
     let (ok, log) = viewer.finish(LONG);
     assert!(ok && log.contains("validation: 0 errors"), "the viewer failed or had validation errors:\n{log}");
     assert!(log.contains("animation paused at 1.20 s") && log.contains("animation paused at 0.60 s"), "{log}");
     assert!(log.contains("no clip (rest pose)"), "the second m chooses no clip:\n{log}");
-    let cases = [("t1.2", &["--time", "1.2"][..]), ("t0.6", &["--time", "0.6"][..]), ("rest", &["--animation", "none"][..])];
+    let cases =
+        [("t1.2", &["--time", "1.2"][..]), ("t0.6", &["--time", "0.6"][..]), ("rest", &["--animation", "none"][..])];
     for (name, extra) in cases {
         let headless = headless_render(model, (160, 120), extra, &dir.join(format!("{name}.headless.png")));
         let (mean, share) = difference(&open_rgb(&shot(name)), &headless, 8);

@@ -105,7 +105,8 @@ mod tests {
     /// Clicks the widget labelled `label` (as a person does: move, press, release).
     fn click(ctx: &egui::Context, scene: &mut Scene, label: &str) {
         let drawn = frame(ctx, scene, Vec::new());
-        let at = drawn.iter().find(|(t, _)| t == label).unwrap_or_else(|| panic!("no {label:?} in {drawn:?}")).1.center();
+        let at =
+            drawn.iter().find(|(t, _)| t == label).unwrap_or_else(|| panic!("no {label:?} in {drawn:?}")).1.center();
         let button = |pressed| Event::PointerButton {
             pos: at,
             button: egui::PointerButton::Primary,

@@ -194,16 +194,8 @@ impl FrameResources {
     /// Writes this frame's uniforms, lights, objects, shadow views and light tiles, growing the
     /// buffers if the scene needs more room. Only called once the slot's fence has signalled, so
     /// the set is not in use.
-    fn upload(
-        &mut self,
-        device: &Arc<Device>,
-        uniforms: &FrameUniforms,
-        lights: &[GpuLight],
-        (objects, only): (&[ObjectData], SlotWrites),
-        shadow_views: &[ShadowView],
-        light_tiles: &[u32],
-        vertices: vk::Buffer,
-    ) -> VkResult<()> {
+    fn upload(&mut self, device: &Arc<Device>, data: &FrameData) -> VkResult<()> {
+        let FrameData { uniforms, lights, objects: (objects, only), shadow_views, light_tiles, vertices } = *data;
         let index = self.index;
         // A new pool buffer (it grew) is named again, as a grown buffer of the slot's own is.
         let mut grown = vertices != self.vertices;
@@ -225,7 +217,7 @@ impl FrameResources {
         // SAFETY: the slot's fence has signalled, so its command buffer is no longer in use.
         unsafe { device.raw.reset_command_pool(self.pool.raw, vk::CommandPoolResetFlags::empty()) }
             .call("vkResetCommandPool")?;
-        self.upload(device, data.uniforms, data.lights, data.objects, data.shadow_views, data.light_tiles, data.vertices)?;
+        self.upload(device, data)?;
         let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         // SAFETY: the pool was just reset, so `cmd` is in the initial state.
         unsafe { device.raw.begin_command_buffer(self.cmd, &begin) }.call("vkBeginCommandBuffer")?;
