@@ -295,6 +295,14 @@ struct RenderArgs {
     /// Scene time in seconds (advanced in fixed 1/60 s steps, so it is reproducible).
     #[arg(long, default_value_t = 0.0)]
     time: f64,
+    /// Which glTF animation clips play: all (the default), none (the rest pose), a clip's name
+    /// or its index.
+    #[arg(long, value_name = "NAME|INDEX|all|none")]
+    animation: Option<String>,
+    /// Loop each clip at its duration, as the glTF Sample Viewer plays them (default: each
+    /// channel holds its last keyframe once it ends).
+    #[arg(long = "loop")]
+    looping: bool,
     /// Camera to render through (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
@@ -433,6 +441,8 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             output: None,
             size: Some(args.size),
             time: args.time,
+            animation: None,
+            looping: false,
             camera: args.camera,
             renderer: args.renderer,
             no_light_culling: false,
@@ -492,6 +502,8 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene: scene_path.clone(),
         size: (size.0 * ss, size.1 * ss),
         time: args.time,
+        animation: args.animation.clone(),
+        looping: args.looping,
         camera: args.camera.clone(),
         validation: global.validation,
         gpu: global.gpu.clone(),
@@ -528,6 +540,8 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene: scene.clone(),
         size: args.size,
         time: 0.0,
+        animation: None,
+        looping: false,
         camera: None,
         validation: global.validation,
         gpu: global.gpu.clone(),
@@ -666,6 +680,8 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene,
         size: args.size,
         time: 0.0,
+        animation: None,
+        looping: false,
         camera: None,
         validation: global.validation,
         gpu: global.gpu.clone(),

@@ -108,6 +108,8 @@ fn headless(scene: &str, time: f64, post: Vec<PostEffect>) -> Pixels {
         occlusion: true,
         shadow_cache: true,
         render_scale: 1.0,
+        animation: None,
+        looping: false,
         anisotropic_filter: Default::default(),
         overrides: piazza::app::overrides::Overrides { post: Some(post), ..Default::default() },
         memory: false,

@@ -28,6 +28,8 @@ fn desc(scene: &Path) -> HeadlessDesc {
         scene: scene.to_path_buf(),
         size: SIZE,
         time: 0.0,
+        animation: None,
+        looping: false,
         camera: None,
         validation: true,
         gpu: std::env::var("PIAZZA_GPU").ok(),

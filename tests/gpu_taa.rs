@@ -48,6 +48,8 @@ fn render(path: &Path, size: (u32, u32), aa: AntiAliasing, time: f64, render_sca
         occlusion: true,
         shadow_cache: true,
         render_scale,
+        animation: None,
+        looping: false,
         anisotropic_filter: Default::default(),
         overrides: Overrides { post: Some(Vec::new()), anti_aliasing: Some(aa), ..Overrides::default() },
         memory: false,

@@ -21,6 +21,11 @@ pub struct HeadlessDesc {
     pub size: (u32, u32),
     /// Scene time in seconds (advanced in fixed 1/60 s steps).
     pub time: f64,
+    /// Which glTF clips play (`all`, `none`, a name or an index; `None`: as the scene says).
+    pub animation: Option<String>,
+    /// Each clip wraps at its duration (the glTF Sample Viewer's playback) instead of holding
+    /// its last keyframe.
+    pub looping: bool,
     pub camera: Option<String>,
     pub validation: bool,
     pub gpu: Option<String>,
@@ -118,6 +123,12 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         Some(scenario) => super::scenario::load_scene(&desc.scene, scenario, 0.0)?,
         None => load_scene(&desc.scene, desc.camera.as_deref(), 0.0)?,
     };
+    if let Some(choice) = &desc.animation {
+        scene.choose_clips(choice).map_err(|e| anyhow::anyhow!("--animation {choice}: {e}"))?;
+    }
+    if desc.looping {
+        scene.set_animation_looping(true);
+    }
     // With TAA the image is what the viewer shows at `time`: the frames before it, 1/60 s
     // apart, are rendered first, so the history holds them.
     let taa = desc.overrides.anti_aliasing.or(scene.settings.anti_aliasing) == Some(AntiAliasing::Taa);

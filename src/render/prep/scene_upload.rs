@@ -4,7 +4,8 @@
 use crate::assets::{Assets, TextureData, TextureHandle};
 use crate::render::materials::TextureUpload;
 use crate::render::scene_input::{
-    CameraView, DrawObject, Light, Material, MaterialId, MaterialMaps, MeshId, ObjectChanges, RenderScene, TextureId,
+    CameraView, DeformJob, DrawObject, Light, Material, MaterialId, MaterialMaps, MeshId, ObjectChanges, RenderScene,
+    TextureId,
 };
 use crate::render::scene_input::{CubeMapId, ShadowSettings, SsaoSettings};
 use crate::render::Renderer;
@@ -58,7 +59,12 @@ impl SceneGpu {
             debug_assert_eq!(handle.index(), textures.len());
             textures.push(id);
         }
-        let meshes = assets.meshes().map(|(_, m)| renderer.add_mesh(m)).collect::<VkResult<Vec<_>>>()?;
+        // The deform pass's copies keep last frame's positions too (motion vectors).
+        let deformed: Vec<_> = scene.deforms().iter().map(|d| d.target).collect();
+        let meshes = assets
+            .meshes()
+            .map(|(h, m)| if deformed.contains(&h) { renderer.add_deformable_mesh(m) } else { renderer.add_mesh(m) })
+            .collect::<VkResult<Vec<_>>>()?;
         renderer.flush_uploads()?;
         let texture = |h: Option<TextureHandle>| h.and_then(|h| textures.get(h.index()).copied().flatten());
         let mut materials = Vec::new();
@@ -171,6 +177,17 @@ impl SceneGpu {
             sample_viewer_sky: false,
             object_changes,
             taa: false,
+            deforms: scene
+                .deforms()
+                .into_iter()
+                .map(|d| DeformJob {
+                    source: self.meshes[d.source.index()],
+                    target: self.meshes[d.target.index()],
+                    data: d.deform.clone(),
+                    weights: d.weights.to_vec(),
+                    joints: d.joints,
+                })
+                .collect(),
         };
         if let Some(aa) = scene.settings.anti_aliasing {
             frame.set_anti_aliasing(aa);
