@@ -73,7 +73,8 @@ fn expected_velocity(now: &[Vec3], before: &[Vec3], indices: &[u32], vp: Mat4, m
                 let lerp = |c: &[Vec4; 3]| (0..3).map(|i| c[i] * persp[i]).fold(Vec4::ZERO, |a, v| a + v) / sum;
                 let (n, bf) = (lerp(&c_now), lerp(&c_before));
                 let depth = n.z / n.w; // reverse-Z: larger is nearer
-                let v = 0.5 * (n.xy() / n.w - bf.xy() / bf.w);
+                                       // In UV units, as the G-buffer writes it: NDC spans 2, +y up; UV spans 1, +v down.
+                let v = Vec2::new(0.5, -0.5) * (n.xy() / n.w - bf.xy() / bf.w);
                 let slot = &mut out[(y * SIZE.0 + x) as usize];
                 if slot.is_none_or(|(d, _)| depth > d) {
                     *slot = Some((depth, v));

@@ -85,7 +85,9 @@ fn every_shipped_scene_has_a_graph_whose_edges_name_its_resources() {
 #[test]
 fn the_demo_reads_last_frames_visibility_and_the_dot_dashes_it() {
     let demo = repo().join("scenes/piazza.jsonc");
-    let json: Value = serde_json::from_str(&graph(&demo, &["--json"])).unwrap();
+    // The graph is the second frame's; with the shadow cache on it keeps every map of the first
+    // (nothing moved) and has no shadow pass, so the order is read with the cache off.
+    let json: Value = serde_json::from_str(&graph(&demo, &["--json", "--shadow-cache", "off"])).unwrap();
     let passes = json["passes"].as_array().unwrap();
     let names: Vec<&str> = passes.iter().map(|p| p["name"].as_str().unwrap()).collect();
     // GPU culling's early pass reads what last frame's late pass wrote; the late pass reads the
@@ -104,7 +106,7 @@ fn the_demo_reads_last_frames_visibility_and_the_dot_dashes_it() {
     assert!(order("shadow") < order("gbuffer") && order("gbuffer") < order("hiz/level0"));
     assert!(order("gbuffer_late") < order("lighting") && order("lighting") < order("post/tonemap"));
 
-    let dot = graph(&demo, &["--dot"]);
+    let dot = graph(&demo, &["--dot", "--shadow-cache", "off"]);
     assert!(dot.starts_with("digraph frame {") && dot.trim_end().ends_with('}'), "{dot}");
     assert!(dot.contains("\"r:cull_visibility\" -> \"p:cull/frustum\" [style=dashed];"), "{dot}");
     assert!(dot.contains("\"p:lighting\" -> \"r:hdr\";"), "{dot}");

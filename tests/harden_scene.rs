@@ -22,7 +22,7 @@ fn check(text: &str, expected: &str) {
 #[test]
 fn syntax_errors_trailing_commas_and_unterminated_comments() {
     check("{ \"objects\": [ {} ], }", "scenes/a.jsonc:1:22: trailing comma");
-    check("{ \"objects\": [ 1, ] }", "scenes/a.jsonc:1:16: objects[0]: expected an object (with name, position, mesh, gltf, light, camera, children...), found 1");
+    check("{ \"objects\": [ 1, ] }", "scenes/a.jsonc:1:16: objects[0]: expected an object (with name, position, mesh, gltf, animation, light, camera, children...), found 1");
     check("{ \"name\": \"a\" /* open", "scenes/a.jsonc:1:15: unterminated block comment (/* without */)");
     check(
         "{ \"name\": \"a\", /* x */ \"objects\": [ /* open ] }",
