@@ -109,3 +109,39 @@ fn shadow_views_rerender_only_when_their_view_or_a_caster_in_them_changed_and_th
     let after = frame(&mut c, &mut f, &scene, &assets, "after a failed frame");
     assert_eq!(after, CacheOutcome { rendered: views, kept: 0 }, "a failed frame's maps were trusted");
 }
+
+/// The one exception to bit for bit: a sun turned by less than half a cascade texel's worth keeps
+/// its cascades (sampled with the views they were rendered with), and one turned further renders
+/// them again. The kept frame is within a texel's shift of re-rendering every map.
+#[test]
+fn a_sun_that_turns_a_little_keeps_its_cascades_and_one_that_turns_further_renders_them() {
+    let gpu = GpuTest::new();
+    let (scene, assets) = load_scene(&scene_path(), None, 0.0).unwrap();
+    let mut cached = renderer(&gpu, true);
+    let cached_gpu = SceneGpu::upload(&mut cached, &assets, &scene).unwrap();
+    let mut fresh = renderer(&gpu, false);
+    let fresh_gpu = SceneGpu::upload(&mut fresh, &assets, &scene).unwrap();
+    let base = cached_gpu.frame(&scene, &assets);
+    let sun = base.lights.iter().position(|l| matches!(l.kind, piazza::render::LightKind::Directional)).unwrap();
+    let turned = |degrees: f32| {
+        let mut frame = base.clone();
+        let turn = glam::Quat::from_rotation_y(degrees.to_radians());
+        frame.lights[sun].direction = turn * frame.lights[sun].direction;
+        frame
+    };
+    for _ in 0..2 {
+        cached.render_and_wait(&base).unwrap();
+    }
+    // 0.002 degrees: the sun's two cascades drift by a fraction of a texel.
+    let kept = cached.render_and_wait(&turned(0.002)).unwrap().shadow_views;
+    assert_eq!(kept, CacheOutcome { rendered: 0, kept: 9 }, "a hundredth of a texel's turn re-rendered a map");
+    fresh.render_and_wait(&fresh_gpu.frame(&scene, &assets)).unwrap();
+    fresh.render_and_wait(&turned(0.002)).unwrap();
+    let (a, b) = (cached.read_target("output").unwrap(), fresh.read_target("output").unwrap());
+    let off = a.bytes.iter().zip(&b.bytes).filter(|(x, y)| x.abs_diff(**y) > 8).count();
+    assert!(off * 1000 < a.bytes.len(), "the kept maps drew {off} channel values off by more than 8");
+    // Two degrees: well past half a texel; both cascades render, the spot and lamp keep theirs.
+    let rendered = cached.render_and_wait(&turned(2.0)).unwrap().shadow_views;
+    assert_eq!(rendered, CacheOutcome { rendered: 2, kept: 7 }, "a two-degree turn kept a cascade");
+    gpu.assert_no_validation_errors();
+}

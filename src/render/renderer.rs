@@ -596,6 +596,8 @@ impl Renderer {
         cpu.lap("prepare");
         self.fault_at(FaultPoint::Resources)?;
         self.sync_resources(scene)?;
+        // Before the plan's views are uploaded: a kept cascade is sampled with its map's view.
+        self.passes.shadow.select(&mut self.prep.shadow_plan, scene, &self.scene.objects, &self.shadow_maps);
         self.fault_at(FaultPoint::Upload)?;
         let (uniforms, unjittered) = self.uniforms(scene);
         let lights: &[u8] = bytemuck::cast_slice(&self.prep.lights);

@@ -13,6 +13,7 @@ use crate::render::frame_refs::FrameRefs;
 use crate::render::gpu_cull::{CullIds, GpuCull};
 use crate::render::graph::{Graph, Queue};
 use crate::render::mesh_pool::MeshPool;
+use crate::render::object_store::ObjectStore;
 use crate::render::pass::PassContext;
 use crate::render::scene_input::RenderScene;
 use crate::render::vertex_layout::mesh_vertex_layout;
@@ -82,6 +83,8 @@ pub struct ShadowPass {
     visible: Vec<u32>,
     /// Which maps still hold what a render would write.
     pub cache: ShadowCache,
+    /// This frame's renders the cache could not keep ([`ShadowPass::select`]), by render index.
+    selected: Vec<bool>,
 }
 
 impl ShadowPass {
@@ -106,7 +109,7 @@ impl ShadowPass {
         desc.dynamic_cull_mode = true;
         desc.dynamic_front_face = true;
         let pipeline = Pipeline::graphics(device, &layout, &desc, cache)?;
-        Ok(ShadowPass { pipeline, layout, visible: Vec::new(), cache: ShadowCache::default() })
+        Ok(ShadowPass { pipeline, layout, visible: Vec::new(), cache: ShadowCache::default(), selected: Vec::new() })
     }
 
     /// Its pipelines, for shader hot reload to rebuild (which may change what a render writes:
@@ -114,6 +117,15 @@ impl ShadowPass {
     pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
         self.cache.invalidate();
         vec![&mut self.pipeline]
+    }
+
+    /// Chooses the frame's renders the cache cannot keep, before the plan's views are uploaded:
+    /// a cascade kept across a small drift is sampled with its map's view, written into `plan`
+    /// here (see [`ShadowCache::select`]). Called once a frame, before [`ShadowPass::add`].
+    pub fn select(&mut self, plan: &mut ShadowPlan, scene: &RenderScene, store: &ObjectStore, maps: &ShadowMaps) {
+        let moved = moved_casters(scene, store);
+        let casters = CasterState { moved: &moved, epoch: store.epoch() };
+        self.selected = self.cache.select(plan, &casters, maps.lost(), maps.size);
     }
 
     /// Declares `shadow`: the views of the frame's plan whose maps the cache cannot keep, rendered
@@ -129,10 +141,8 @@ impl ShadowPass {
         draws: &'a Cell<u32>,
     ) -> CacheOutcome {
         let plan = &f.prep.shadow_plan;
-        let (lost_2d, lost_cubes) = f.shadow_maps.lost();
-        let moved = moved_casters(f);
-        let casters = CasterState { moved: &moved, epoch: f.gpu.objects.epoch() };
-        let selected = self.cache.select(plan, &casters, lost_2d, lost_cubes);
+        let selected = std::mem::take(&mut self.selected);
+        debug_assert_eq!(selected.len(), plan.renders.len(), "ShadowPass::select runs before add");
         let outcome = ShadowCache::outcome(&selected);
         if outcome.rendered == 0 {
             return outcome;
@@ -289,12 +299,12 @@ impl ShadowPass {
 /// The world boxes of this frame's moving casters: those the object store saw move, and every
 /// object drawing a mesh the deform pass rewrites this frame, whose shape changes in place
 /// (its box covers every pose).
-fn moved_casters(f: &FrameRefs) -> Vec<crate::assets::Aabb> {
-    let mut moved = f.gpu.objects.moved().to_vec();
-    if !f.scene.deforms.is_empty() {
-        let deformed = |mesh| f.scene.deforms.iter().any(|d| d.target == mesh);
-        let objects = f.scene.objects.iter().enumerate().filter(|(_, o)| deformed(o.mesh));
-        moved.extend(objects.filter_map(|(i, _)| f.gpu.objects.boxes.get(i)).filter(|b| !b.is_empty()));
+fn moved_casters(scene: &RenderScene, store: &ObjectStore) -> Vec<crate::assets::Aabb> {
+    let mut moved = store.moved().to_vec();
+    if !scene.deforms.is_empty() {
+        let deformed = |mesh| scene.deforms.iter().any(|d| d.target == mesh);
+        let objects = scene.objects.iter().enumerate().filter(|(_, o)| deformed(o.mesh));
+        moved.extend(objects.filter_map(|(i, _)| store.boxes.get(i)).filter(|b| !b.is_empty()));
     }
     moved
 }
