@@ -484,3 +484,17 @@ fn the_animation_keys_scrub_and_choose_clips_like_render_time_and_animation() {
     assert!(moved > 2.0 && stepped > 1.0, "the poses look alike: 1.2 s vs rest {moved:.2}, vs 0.6 s {stepped:.2}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A skin that plays is motion on screen though no object moves: dynamic resolution keeps to
+/// its budget instead of refining as for a still view.
+#[test]
+fn a_playing_skin_counts_as_motion_for_dynamic_resolution() {
+    let x = Xvfb::start();
+    let model = piazza::testing::data::data_file("gltf-ext/models/SimpleSkin/glTF/SimpleSkin.gltf");
+    let args = [model.to_str().unwrap(), "--validation", "--aa", "taa", "--target-fps", "1000", "--size", "160x120"];
+    let viewer = Viewer::start(&x, &[&args[..], &["--max-frames", "60"]].concat());
+    let (ok, log) = viewer.finish(LONG);
+    assert!(ok && log.contains("validation: 0 errors"), "the viewer failed or had validation errors:\n{log}");
+    let scale = final_scale(&log);
+    assert!(scale < 0.5 && !log.contains("the view still"), "a playing skin was taken for a still view:\n{log}");
+}

@@ -70,7 +70,16 @@ pub struct Session {
     /// The render scale's controller (`--target-fps`), when dynamic resolution is on.
     dynamic_resolution: Option<DynamicResolution>,
     /// What the last frame showed, to tell a still view from a moving one.
-    last_view: Option<(glam::Mat4, Vec<crate::render::Light>)>,
+    last_view: Option<LastView>,
+}
+
+/// What dynamic resolution compares a frame with to tell whether anything on screen moved
+/// (objects say so themselves, through the frame's object changes).
+struct LastView {
+    view_proj: glam::Mat4,
+    lights: Vec<crate::render::Light>,
+    /// Each deformed mesh's morph weights and joint matrices.
+    poses: Vec<(Vec<f32>, Vec<glam::Mat4>)>,
 }
 
 fn sphere(scene: &Scene, assets: &Assets) -> SceneSphere {
@@ -463,9 +472,21 @@ impl Session {
     fn follow_frame_rate(&mut self, frame: &crate::render::RenderScene, view_proj: glam::Mat4) {
         let Some(control) = self.dynamic_resolution.as_mut() else { return };
         let objects_moved = frame.object_changes.as_ref().is_none_or(|c| c.base.is_none() || !c.moved.is_empty());
+        // A skin or morph changes shape in place: its object does not move, its pose does.
+        let poses: Vec<(&[f32], &[glam::Mat4])> =
+            frame.deforms.iter().map(|d| (&d.weights[..], &d.joints[..])).collect();
         let moving = objects_moved
-            || self.last_view.as_ref().is_none_or(|(last, lights)| *last != view_proj || *lights != frame.lights);
-        self.last_view = Some((view_proj, frame.lights.clone()));
+            || self.last_view.as_ref().is_none_or(|last| {
+                last.view_proj != view_proj
+                    || last.lights != frame.lights
+                    || last.poses.len() != poses.len()
+                    || last.poses.iter().zip(&poses).any(|((w, j), (w2, j2))| w != w2 || j != j2)
+            });
+        self.last_view = Some(LastView {
+            view_proj,
+            lights: frame.lights.clone(),
+            poses: poses.iter().map(|(w, j)| (w.to_vec(), j.to_vec())).collect(),
+        });
         let report = self.renderer.last_report();
         let gpu_ms: f64 = report.passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum();
         let scale = control.update(gpu_ms, report.render_scale, moving);
