@@ -95,27 +95,9 @@ fn assert_two_colours_per_cell(name: &str, p: &Pixels) -> usize {
 fn headless(scene: &str, time: f64, post: Vec<PostEffect>) -> Pixels {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(scene);
     let desc = HeadlessDesc {
-        scene: path,
-        size: (640, 360),
         time,
-        camera: None,
-        validation: true,
-        gpu: std::env::var("PIAZZA_GPU").ok(),
-        warmup_frames: 1,
-        frames: 1,
-        culling: Default::default(),
-        light_culling: true,
-        occlusion: true,
-        shadow_cache: true,
-        render_scale: 1.0,
-        animation: None,
-        looping: false,
-        anisotropic_filter: Default::default(),
         overrides: piazza::app::overrides::Overrides { post: Some(post), ..Default::default() },
-        memory: false,
-        scenario: None,
-        panel: false,
-        describe_graph: false,
+        ..HeadlessDesc::new(path, (640, 360))
     };
     let render = render_headless(&desc).unwrap_or_else(|e| panic!("{scene}: {e:#}"));
     let counts = render.validation.expect("validation was on");

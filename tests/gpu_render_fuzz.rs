@@ -24,29 +24,7 @@ enum Outcome {
 }
 
 fn desc(scene: &Path) -> HeadlessDesc {
-    HeadlessDesc {
-        scene: scene.to_path_buf(),
-        size: SIZE,
-        time: 0.0,
-        animation: None,
-        looping: false,
-        camera: None,
-        validation: true,
-        gpu: std::env::var("PIAZZA_GPU").ok(),
-        warmup_frames: 1,
-        frames: 1,
-        culling: Default::default(),
-        light_culling: true,
-        occlusion: true,
-        shadow_cache: true,
-        render_scale: 1.0,
-        anisotropic_filter: Default::default(),
-        overrides: Default::default(),
-        memory: false,
-        scenario: None,
-        panel: false,
-        describe_graph: false,
-    }
+    HeadlessDesc::new(scene, SIZE)
 }
 
 /// Loads and renders `path` as `piazza render` does; `Err` is the failure to report.

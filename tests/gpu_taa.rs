@@ -35,27 +35,10 @@ fn scene(name: &str) -> PathBuf {
 /// `piazza render SCENE --post none --aa AA --time T [--render-scale S]`, at `size`.
 fn render(path: &Path, size: (u32, u32), aa: AntiAliasing, time: f64, render_scale: f32) -> RgbaImage {
     let desc = HeadlessDesc {
-        scene: path.to_path_buf(),
-        size,
         time,
-        camera: None,
-        validation: true,
-        gpu: std::env::var("PIAZZA_GPU").ok(),
-        warmup_frames: 1,
-        frames: 1,
-        culling: Default::default(),
-        light_culling: true,
-        occlusion: true,
-        shadow_cache: true,
         render_scale,
-        animation: None,
-        looping: false,
-        anisotropic_filter: Default::default(),
         overrides: Overrides { post: Some(Vec::new()), anti_aliasing: Some(aa), ..Overrides::default() },
-        memory: false,
-        scenario: None,
-        panel: false,
-        describe_graph: false,
+        ..HeadlessDesc::new(path, size)
     };
     let result = render_headless(&desc).unwrap_or_else(|e| panic!("rendering {}: {e:#}", path.display()));
     let counts = result.validation.as_ref().expect("validation was asked for");

@@ -340,29 +340,7 @@ fn profile_panel_draws_the_panel_at_the_right_over_the_profiled_frames() {
     let scene = panel_scene(&dir);
     let (w, h) = (320u32, 180u32);
     let render = |panel: bool| {
-        let desc = HeadlessDesc {
-            scene: scene.clone(),
-            size: (w, h),
-            time: 0.0,
-            animation: None,
-            looping: false,
-            camera: None,
-            validation: true,
-            gpu: None,
-            warmup_frames: 1,
-            frames: 2,
-            culling: Default::default(),
-            occlusion: true,
-            shadow_cache: true,
-            render_scale: 1.0,
-            anisotropic_filter: piazza::render::anisotropy::AnisotropicFilter::Auto,
-            light_culling: true,
-            overrides: Default::default(),
-            memory: false,
-            scenario: None,
-            panel,
-            describe_graph: false,
-        };
+        let desc = HeadlessDesc { gpu: None, frames: 2, panel, ..HeadlessDesc::new(scene.clone(), (w, h)) };
         let result = render_headless(&desc).unwrap();
         let errors = result.validation.as_ref().map(|c| c.errors());
         assert_eq!(errors, Some(0), "validation errors with panel {panel}");

@@ -87,7 +87,7 @@ impl DynamicResolution {
         self.still_frames = if moving { 0 } else { self.still_frames.saturating_add(1) };
         if moving && self.refining() {
             // Back to what the budget affords; what a still view measured says nothing of it.
-            self.set(self.budget_scale);
+            self.settle_at(self.budget_scale);
             return self.scale;
         }
         if (rendered_at - self.scale).abs() < 1e-4 && gpu_ms.is_finite() && gpu_ms > 0.0 {
@@ -102,14 +102,12 @@ impl DynamicResolution {
         }
         if self.still_frames >= STILL_FRAMES {
             if self.scale < 1.0 && self.samples.len() >= SETTLE_FRAMES {
-                let budget_scale = self.budget_scale;
-                self.set(self.scale + SCALE_STEP);
-                self.budget_scale = budget_scale;
+                self.move_to(self.scale + SCALE_STEP); // the budget's scale stays
             }
             return self.scale;
         }
         if let Some(next) = self.judge() {
-            self.set(next);
+            self.settle_at(next);
         }
         self.scale
     }
@@ -135,14 +133,20 @@ impl DynamicResolution {
         (next > self.scale + 1e-4).then_some(next)
     }
 
-    fn set(&mut self, scale: f32) {
+    /// Renders at `scale` from the next frame, judging it afresh.
+    fn move_to(&mut self, scale: f32) {
         let scale = scale.clamp(MIN_RENDER_SCALE, 1.0);
         if (scale - self.scale).abs() > 1e-4 {
             self.samples.clear();
             self.settling = SETTLE_FRAMES;
         }
         self.scale = scale;
-        self.budget_scale = scale;
+    }
+
+    /// [`Self::move_to`] a scale the budget asked for.
+    fn settle_at(&mut self, scale: f32) {
+        self.move_to(scale);
+        self.budget_scale = self.scale;
     }
 }
 

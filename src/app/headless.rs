@@ -58,6 +58,36 @@ pub struct HeadlessDesc {
     pub describe_graph: bool,
 }
 
+impl HeadlessDesc {
+    /// `piazza --validation render SCENE --size WxH` with every other option at its default:
+    /// time 0, one warm-up frame and one kept, the device `PIAZZA_GPU` names (else the default).
+    pub fn new(scene: impl Into<PathBuf>, size: (u32, u32)) -> HeadlessDesc {
+        HeadlessDesc {
+            scene: scene.into(),
+            size,
+            time: 0.0,
+            animation: None,
+            looping: false,
+            camera: None,
+            validation: true,
+            gpu: std::env::var("PIAZZA_GPU").ok(),
+            warmup_frames: 1,
+            frames: 1,
+            culling: Default::default(),
+            light_culling: true,
+            occlusion: true,
+            shadow_cache: true,
+            render_scale: 1.0,
+            anisotropic_filter: Default::default(),
+            overrides: Overrides::default(),
+            memory: false,
+            scenario: None,
+            panel: false,
+            describe_graph: false,
+        }
+    }
+}
+
 pub struct HeadlessRender {
     pub image: Pixels,
     /// The kept frames, in order.
