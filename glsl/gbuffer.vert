@@ -28,6 +28,10 @@ layout(location = 5) out vec3 out_world_position;
 // model matrix), divided per pixel by the G-buffer's fragment stage.
 layout(location = 6) out vec4 out_clip_now;
 layout(location = 7) out vec4 out_clip_before;
+// The model matrix's scale per axis, for the layered forward shader (a volume's thickness is in
+// the mesh's units). The layered pass shades over the G-buffer's own depth (depth test
+// GREATER_OR_EQUAL), relying on every mesh pipeline running this same stage on the same inputs.
+layout(location = 8) flat out vec3 out_model_scale;
 
 // Scale, then rotate, then offset (KHR_texture_transform's order; rotation 0 for OBJ materials).
 // The rotation turns the UVs counter-clockwise in the image (v points down), which is
@@ -46,6 +50,7 @@ vec2 transform_uv(vec2 uv) {
 void main() {
     // CPU-recorded draws push the object; GPU-culled ones pass it as firstInstance (push 0).
     ObjectData object = objects[draw.object + gl_InstanceIndex];
+    out_model_scale = vec3(length(object.model[0].xyz), length(object.model[1].xyz), length(object.model[2].xyz));
     mat3 normal_matrix = mat3(object.normal_matrix);
     out_normal = normal_matrix * in_normal;
     // Tangents transform with the model matrix (they lie in the surface); w keeps handedness,

@@ -21,6 +21,10 @@
 #define BINDING_METALLIC_MAP 4
 #define BINDING_AO_MAP 5
 #define BINDING_EMISSIVE_MAP 6
+// The PBR extensions' maps (assets::material_layers::LayerMap order), bound by every material
+// (neutral texels where absent) and read only by the layered forward shader.
+#define BINDING_LAYER_FIRST 7
+#define LAYER_MAPS 12
 
 struct FrameUniforms {
     mat4 view_proj;
@@ -77,6 +81,15 @@ struct MaterialUniforms {
     vec4 uv_rotation;       // x cos, y sin of the UV rotation (after scale, before offset); z occlusion strength
     uvec4 map_flags;        // x bit i: map at binding i+1 reads the second UV set; y 1: roughness in G and metallic in B (glTF); z 1: vertex colour multiplies albedo; w bit i: the material has the map at binding i+1
     uvec4 anisotropy;       // most probes of the shader's anisotropic filter: x albedo, y normal, z emissive map
+    // glTF PBR extensions (assets/material_layers.rs); read by the layered forward shader only.
+    vec4 clearcoat;         // x factor, y roughness, z normal map scale, w ior (the base's, for the coat's F0)
+    vec4 sheen;             // rgb colour, a roughness
+    vec4 specular;          // rgb F0 colour factor, a factor
+    vec4 transmission;      // x factor, y thickness, z attenuation distance (0: none), w dispersion
+    vec4 attenuation;       // rgb attenuation colour, w ior
+    vec4 iridescence;       // x factor, y film ior, z thickness minimum nm, w maximum nm
+    vec4 anisotropy_layer;  // x cos, y sin of the direction's rotation, z strength
+    uvec4 layers;           // x extension bits (LAYER_*), y bit i: layer map i present, z bit i: layer map i reads the second UV set
 };
 
 // Push constants of mesh draws.

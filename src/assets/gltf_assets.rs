@@ -9,6 +9,7 @@ use super::gltf::{
 use super::manager::{canonical, Assets, MaterialHandle, MeshHandle};
 use super::material::{Cull, Material, Shader, TextureHandle};
 use super::texture::TextureError;
+use super::material_layers::LayerMap;
 use super::texture::{texture_level0_from_bytes, TextureUsage};
 use glam::Vec2;
 use std::collections::HashMap;
@@ -19,6 +20,17 @@ use std::sync::{Arc, Mutex};
 /// A texture decoded for one usage: the texture, whether it is greyscale, a note for a warning;
 /// or why it could not be decoded, with the glTF-Validator's code for that where one maps.
 type Decoded = Result<(super::texture::TextureData, bool, Option<String>), (String, Option<&'static str>)>;
+
+/// How a layer map's texels are decoded: colour (sRGB), a normal map, or linear data.
+fn layer_usage(which: LayerMap) -> TextureUsage {
+    if which.is_color() {
+        TextureUsage::Color
+    } else if which.is_normal() {
+        TextureUsage::Normal
+    } else {
+        TextureUsage::Data
+    }
+}
 
 fn slot(usage: TextureUsage) -> usize {
     match usage {
@@ -80,7 +92,8 @@ fn decode_textures(model: &GltfModel, warnings: &mut Vec<String>) -> HashMap<(us
             (m.occlusion_texture, TextureUsage::Data),
             (m.emissive_texture, TextureUsage::Color),
         ];
-        for (r, usage) in uses {
+        let layer_uses = LayerMap::ALL.map(|w| (m.layers.map(w), layer_usage(w)));
+        for (r, usage) in uses.into_iter().chain(layer_uses) {
             if let Some(r) = r.filter(|r| r.texture < model.textures.len()) {
                 if !wanted.contains(&Job::Texture(r.texture, usage)) {
                     wanted.push(Job::Texture(r.texture, usage));
@@ -307,6 +320,16 @@ impl Assets {
         out.vertex_colors = true;
         out.emissive = m.emissive;
         out.emissive_map = self.gltf_texture(model, m.emissive_texture, TextureUsage::Color, cache, decoded);
+        out.layers.factors = m.layers.factors;
+        for which in LayerMap::ALL {
+            out.layers.maps[which.index()] =
+                self.gltf_texture(model, m.layers.map(which), layer_usage(which), cache, decoded);
+        }
+        out.layer_uv1_maps = LayerMap::ALL
+            .iter()
+            .filter(|w| m.layers.map(**w).is_some_and(|r| r.tex_coord == 1))
+            .map(|w| 1u32 << w.index())
+            .sum();
         let bit = |r: Option<TextureRef>, b: u32| if r.is_some_and(|r| r.tex_coord == 1) { b } else { 0 };
         out.uv1_maps = bit(m.base_color_texture, UV1_ALBEDO)
             | bit(m.normal_texture, UV1_NORMAL)
@@ -314,7 +337,14 @@ impl Assets {
             | bit(m.occlusion_texture, UV1_AO)
             | bit(m.emissive_texture, UV1_EMISSIVE);
         // piazza has one UV transform per material: the base colour's, else the first map's.
-        let transforms: Vec<_> = m.texture_refs().iter().filter_map(|(_, r)| r.and_then(|r| r.transform)).collect();
+        let layer_refs = LayerMap::ALL.map(|w| m.layers.map(w));
+        let transforms: Vec<_> = m
+            .texture_refs()
+            .iter()
+            .map(|(_, r)| *r)
+            .chain(layer_refs)
+            .filter_map(|r| r.and_then(|r| r.transform))
+            .collect();
         if let Some(t) = transforms.first() {
             out.uv_scale = t.scale;
             out.uv_offset = t.offset;

@@ -2,6 +2,7 @@
 //! gets ([`Material`], with texture handles).
 
 use super::handle::Handle;
+use super::material_layers::MaterialLayers;
 use super::texture::TextureData;
 use glam::{Vec2, Vec3, Vec4};
 use serde::{Deserialize, Serialize};
@@ -127,6 +128,11 @@ pub struct Material {
     pub blend: bool,
     pub cull: Cull,
     pub wireframe: bool,
+    /// glTF's PBR extensions: clearcoat, sheen, specular, transmission, ... (none for OBJ and
+    /// scene materials).
+    pub layers: MaterialLayers<TextureHandle>,
+    /// Bit `i`: layer map `i` (`LayerMap::index`) reads the second UV set.
+    pub layer_uv1_maps: u32,
 }
 
 impl Material {
@@ -162,6 +168,8 @@ impl Material {
             blend: false,
             cull: desc.cull,
             wireframe: desc.wireframe,
+            layers: MaterialLayers::default(),
+            layer_uv1_maps: 0,
         }
     }
 }

@@ -11,6 +11,7 @@ pub mod gltf_conformance;
 pub mod handle;
 pub mod manager;
 pub mod material;
+pub mod material_layers;
 pub mod mesh;
 pub mod mesh_cache;
 pub mod mips;

@@ -16,14 +16,14 @@ pub mod renderer;
 pub mod resources;
 
 pub(crate) use passes::{
-    ascii, ascii_dither, deform, forward, gbuffer, hiz, hud, lighting, pass, post_chain, taa, tonemap,
+    ascii, ascii_dither, deform, forward, gbuffer, hiz, hud, lighting, pass, post_chain, taa, tonemap, transmission,
 };
 pub use passes::{bloom, calibrate, debug, gpu_cull, panel, present, present_draw, probe, shadow, split, ssao};
 pub use prep::{
     cull, draw_list, frame_prep, gpu_types, probe_lighting, scene_input, scene_upload, shadow_plan, shadow_views,
 };
 pub(crate) use prep::{cull_buckets, frame_refs, frame_uniforms, light_tiles};
-pub use resources::{anisotropy, ibl, materials, mesh_pool, pipelines, readback, targets};
+pub use resources::{anisotropy, ibl, materials, mesh_pool, pipelines, readback, sheen_lut, targets};
 pub(crate) use resources::{frame, frame_slots, gpu_scene, grow, lit_bindings, object_store, variants, vertex_layout};
 
 pub use readback::Pixels;

@@ -4,6 +4,8 @@
 
 use super::buffers::{decode_data_uri, uri_file};
 use super::error::{At, GltfError};
+use super::material_layers::LayerReader;
+use crate::assets::material_layers::MaterialLayers;
 use crate::assets::{SamplerDesc, Wrap};
 use glam::{Vec2, Vec3, Vec4};
 use std::path::{Path, PathBuf};
@@ -97,6 +99,8 @@ pub struct GltfMaterial {
     pub alpha: AlphaMode,
     pub double_sided: bool,
     pub unlit: bool,
+    /// The PBR extensions (clearcoat, sheen, ... : `material_layers`).
+    pub layers: MaterialLayers<TextureRef>,
 }
 
 impl GltfMaterial {
@@ -118,6 +122,7 @@ impl GltfMaterial {
             alpha: AlphaMode::Opaque,
             double_sided: false,
             unlit: false,
+            layers: MaterialLayers::default(),
         }
     }
 
@@ -238,7 +243,8 @@ fn texture_ref(info: Option<gltf::texture::Info>) -> Option<TextureRef> {
 
 /// A material's factors and texture references. Values the spec bounds are clamped to their
 /// range (a validator would flag them; drawing them clamped is the kinder failure).
-pub fn material(at: At, m: &gltf::Material, warnings: &mut Vec<String>) -> GltfMaterial {
+/// `textures`: how many the file has (an extension's texture index past them is dropped).
+pub fn material(at: At, m: &gltf::Material, textures: usize, warnings: &mut Vec<String>) -> GltfMaterial {
     let index = m.index().unwrap_or(0);
     let pbr = m.pbr_metallic_roughness();
     let finite4 = |v: [f32; 4]| Vec4::from(v.map(|c| if c.is_finite() { c } else { 1.0 }));
@@ -266,6 +272,7 @@ pub fn material(at: At, m: &gltf::Material, warnings: &mut Vec<String>) -> GltfM
         },
         double_sided: m.double_sided(),
         unlit: m.unlit(),
+        layers: LayerReader::new(at, format!("materials[{index}]"), textures, warnings).read(m.extensions()),
     };
     // normalTexture and occlusionTexture are their own info types with the same fields.
     out.normal_texture =

@@ -18,6 +18,7 @@ pub mod error;
 pub mod geometry;
 pub mod glb;
 pub mod lenient;
+pub mod material_layers;
 pub mod materials;
 pub mod meshes;
 pub mod nodes;
@@ -36,8 +37,17 @@ use std::path::Path;
 /// Extensions piazza implements; a file whose `extensionsRequired` names another is refused.
 pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
+    "KHR_materials_anisotropy",
+    "KHR_materials_clearcoat",
+    "KHR_materials_dispersion",
     "KHR_materials_emissive_strength",
+    "KHR_materials_ior",
+    "KHR_materials_iridescence",
+    "KHR_materials_sheen",
+    "KHR_materials_specular",
+    "KHR_materials_transmission",
     "KHR_materials_unlit",
+    "KHR_materials_volume",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
 ];
@@ -82,7 +92,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     let buffers = buffers::load_buffers(at, &document, blob, path)?;
     let (images, textures) = materials::textures(at, &document, &buffers, path)?;
     let materials: Vec<GltfMaterial> =
-        document.materials().map(|m| materials::material(at, &m, &mut warnings)).collect();
+        document.materials().map(|m| materials::material(at, &m, document.textures().len(), &mut warnings)).collect();
     let normal_map_uv =
         |m: Option<usize>| m.and_then(|m| materials.get(m)).and_then(|m| m.normal_texture).map(|t| t.tex_coord == 1);
     let mut meshes = Vec::new();

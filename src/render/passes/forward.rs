@@ -1,9 +1,18 @@
-//! The forward pass: blended (glTF BLEND) surfaces drawn back to front over the lit HDR image,
-//! after the lighting resolve, depth-tested against the opaque depth but not writing it. Each
-//! fragment is shaded with the lighting pass's lights, tiles, shadows and ambient
-//! (`glsl/common/forward_fragment.glsl`) and blended "over" with its coverage in alpha, which
-//! the composite uses to put the sky behind blended surfaces where nothing opaque is.
+//! The forward passes, after the lighting resolve, over the lit HDR image:
+//! - `forward/layered`: materials with glTF's PBR extensions (clearcoat, sheen, ...), which the
+//!   G-buffer drew as their base, shaded again with every layer over their own depth (depth
+//!   test GREATER_OR_EQUAL against the G-buffer's, which the same vertex stage wrote), so
+//!   SSAO, motion vectors and occlusion culling see them as any opaque surface;
+//! - `transmission/*` (only in frames with a transmissive surface): the opaque scene so far,
+//!   copied with a mip chain (`transmission.rs`);
+//! - `forward`: blended (glTF BLEND) and transmissive surfaces, back to front, depth-tested
+//!   against the opaque depth but not writing it.
+//! Each fragment is shaded with the lighting pass's lights, tiles, shadows and ambient
+//! (`glsl/common/forward_fragment.glsl`, or `glsl/forward_layered.frag` with layers) and
+//! blended "over" with its coverage in alpha, which the composite uses to put the sky behind
+//! blended surfaces where nothing opaque is.
 
+use crate::assets::material_layers::bits;
 use crate::render::frame_refs::FrameRefs;
 use crate::render::gbuffer::{record_mesh_draws, MeshDraw, PassCounters};
 use crate::render::gpu_types::DrawPush;
@@ -13,13 +22,16 @@ use crate::render::mesh_pool::MeshPool;
 use crate::render::pass::{kept_color, kept_depth, set_viewport, PassContext};
 use crate::render::pipelines::{mesh_pipeline_desc, MeshPipelines, PipelineKey};
 use crate::render::scene_input::Shader;
+use crate::render::sheen_lut::{sheen_lut_texels, SHEEN_LUT_SIZE};
 use crate::render::shadow::maps::ShadowMaps;
 use crate::render::targets::{Targets, HDR_FORMAT};
+use crate::render::transmission::TransmissionSource;
 use crate::shaders;
 use crate::vk::barrier::ImageAccess;
-use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout};
+use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, PipelineLayout};
-use crate::vk::{Device, Sampler, VkResult};
+use crate::vk::upload::upload_image;
+use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
 use ash::vk;
 use std::cell::RefCell;
 use std::sync::Arc;
@@ -30,6 +42,10 @@ use crate::render::lit_bindings::{
     ibl_writes, shadow_writes, BINDING_IBL_FIRST, BINDING_SHADOW_FACES, BINDING_SHADOW_MAPS, IBL_VIEWS,
 };
 
+/// Set 2's bindings after the environment's: the sheen albedo table and the transmission source.
+const BINDING_SHEEN_LUT: u32 = 10;
+const BINDING_TRANSMISSION: u32 = 11;
+
 pub struct ForwardPass {
     pub layout: PipelineLayout,
     set: vk::DescriptorSet,
@@ -37,6 +53,10 @@ pub struct ForwardPass {
     _set_layout: DescriptorSetLayout,
     /// Nearest: depth formats are not linearly filterable on lavapipe; PCF is in the shader.
     sampler: Sampler,
+    /// Trilinear, clamped: the sheen table and the transmission source's chain.
+    linear: Sampler,
+    sheen_lut: Image,
+    transmission: TransmissionSource,
 }
 
 impl ForwardPass {
@@ -45,12 +65,14 @@ impl ForwardPass {
         frame_layout: &DescriptorSetLayout,
         material_layout: &DescriptorSetLayout,
         shadows: &ShadowMaps,
+        targets: &Targets,
     ) -> VkResult<ForwardPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
         let bindings: Vec<_> = [BINDING_SHADOW_MAPS, BINDING_SHADOW_FACES]
             .into_iter()
             .chain(BINDING_IBL_FIRST..BINDING_IBL_FIRST + IBL_VIEWS)
+            .chain([BINDING_SHEEN_LUT, BINDING_TRANSMISSION])
             .map(|b| (b, sampled, fragment))
             .collect();
         let set_layout = DescriptorSetLayout::new(device, "forward shadow maps and environment", &bindings)?;
@@ -63,9 +85,51 @@ impl ForwardPass {
             std::mem::size_of::<DrawPush>() as u32,
         )?;
         let sampler = Sampler::nearest_clamp(device, "forward shadow nearest")?;
-        let mut pass = ForwardPass { layout, set, _pool: pool, _set_layout: set_layout, sampler };
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(vk::LOD_CLAMP_NONE);
+        let linear = Sampler::new(device, "forward trilinear clamp", &info)?;
+        let size = vk::Extent2D { width: SHEEN_LUT_SIZE, height: SHEEN_LUT_SIZE };
+        let lut = ImageDesc::new_2d("sheen albedo", size, vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::SAMPLED);
+        let sheen_lut = upload_image(device, &lut, &[vec![&sheen_lut_texels()[..]]])?;
+        let transmission = TransmissionSource::new(device, targets.extent)?;
+        let mut pass = ForwardPass {
+            layout,
+            set,
+            _pool: pool,
+            _set_layout: set_layout,
+            sampler,
+            linear,
+            sheen_lut,
+            transmission,
+        };
         pass.set_shadow_maps(device, shadows);
+        pass.write_layer_views(device);
         Ok(pass)
+    }
+
+    fn write_layer_views(&self, device: &Device) {
+        let writes = [
+            Write::SampledImage { binding: BINDING_SHEEN_LUT, view: self.sheen_lut.view, sampler: self.linear.raw },
+            Write::SampledImage {
+                binding: BINDING_TRANSMISSION,
+                view: self.transmission.image.view,
+                sampler: self.linear.raw,
+            },
+        ];
+        update_set(device, self.set, &writes);
+    }
+
+    /// A transmission source at the targets' new size. The device must be idle.
+    pub fn resize(&mut self, device: &Arc<Device>, targets: &Targets) -> VkResult<()> {
+        self.transmission = TransmissionSource::new(device, targets.extent)?;
+        self.write_layer_views(device);
+        Ok(())
     }
 
     /// Points the pass at (new) shadow maps. The device must be idle.
@@ -81,6 +145,7 @@ impl ForwardPass {
 
     fn describe(key: &PipelineKey) -> GraphicsPipelineDesc {
         let (name, fragment) = match key.shader {
+            Shader::Pbr if key.layers != 0 => ("forward layered", shaders::FORWARD_LAYERED_FRAG),
             Shader::Pbr => ("forward", shaders::FORWARD_FRAG),
             Shader::Unlit => ("forward unlit", shaders::FORWARD_UNLIT_FRAG),
         };
@@ -91,29 +156,46 @@ impl ForwardPass {
         desc
     }
 
-    /// Declares `forward`: the frame's blended draws (sorted back to front) over `hdr`. With
-    /// none it declares nothing at all, so scenes without blending pay nothing.
+    /// Declares `forward/layered` (the layered materials' draws), the transmission source
+    /// when a forward draw transmits, and `forward` (the blended and transmissive draws, back
+    /// to front) over `hdr`. A frame without such draws declares none of them, so scenes
+    /// without layers or blending pay nothing.
     pub fn add<'a, 'p: 'a>(
         &'a self,
         g: &mut Graph<'a>,
         f: &FrameRefs<'a>,
         pipelines: &'a RefCell<&'p mut MeshPipelines>,
     ) {
-        let blended = f.prep.opaque_and_blended().1;
-        if blended.is_empty() {
-            return;
-        }
-        let (t, targets, set) = (f.ids, f.targets, f.set);
-        let (meshes, materials) = (&f.gpu.meshes, &f.gpu.materials);
-        g.pass("forward", Queue::Graphics)
-            .modify(t.hdr, ImageAccess::ColorAttachmentWrite)
-            .modify(t.depth, ImageAccess::DepthAttachmentWrite)
-            .read(f.shadows.maps_2d, ImageAccess::FragmentSampled)
-            .read(f.shadows.cube_maps, ImageAccess::FragmentSampled)
-            .record(move |ctx| {
+        let (layered, blended) = (f.prep.layered(), f.prep.opaque_and_blended().1);
+        let transmits = blended.iter().any(|d| d.pipeline.layers & bits::TRANSMISSION != 0);
+        // The layered shader binds the source whether or not it samples it: the first frame
+        // that draws with it moves the chain out of its undefined layout.
+        let any_layers = layered.iter().chain(blended).any(|d| d.pipeline.layers != 0);
+        let source = if transmits {
+            Some(self.transmission.add(g, f.ids.hdr, f.targets.hdr.image.raw, f.targets.extent))
+        } else {
+            any_layers.then(|| self.transmission.levels(g))
+        };
+        for (name, draws) in [("forward/layered", layered), ("forward", blended)] {
+            if draws.is_empty() {
+                continue;
+            }
+            let (t, targets, set) = (f.ids, f.targets, f.set);
+            let (meshes, materials) = (&f.gpu.meshes, &f.gpu.materials);
+            let mut pass = g
+                .pass(name, Queue::Graphics)
+                .modify(t.hdr, ImageAccess::ColorAttachmentWrite)
+                .modify(t.depth, ImageAccess::DepthAttachmentWrite)
+                .read(f.shadows.maps_2d, ImageAccess::FragmentSampled)
+                .read(f.shadows.cube_maps, ImageAccess::FragmentSampled);
+            for &level in source.iter().flatten() {
+                pass = pass.read(level, ImageAccess::FragmentSampled);
+            }
+            pass.record(move |ctx| {
                 let mut pipelines = pipelines.borrow_mut();
-                self.record(ctx, targets, set, blended, meshes, materials, &mut pipelines).map(|_| ())
+                self.record(ctx, targets, set, draws, meshes, materials, &mut pipelines).map(|_| ())
             });
+        }
     }
 
     /// Draws `draws` (blended, sorted back to front) over `targets.hdr`.

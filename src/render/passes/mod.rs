@@ -9,6 +9,7 @@ pub mod calibrate;
 pub mod debug;
 pub(crate) mod deform;
 pub(crate) mod forward;
+pub(crate) mod transmission;
 pub(crate) mod gbuffer;
 pub mod gpu_cull;
 pub(crate) mod hiz;
@@ -193,7 +194,7 @@ impl Passes {
         let mut lighting = LightingPass::new(device, cache, frame_layout, targets, shadow_maps)?;
         let (views, sampler) = gpu.ibl.placeholder_views();
         lighting.set_ibl(device, views, sampler);
-        let mut forward = ForwardPass::new(device, frame_layout, material_layout, shadow_maps)?;
+        let mut forward = ForwardPass::new(device, frame_layout, material_layout, shadow_maps, targets)?;
         forward.set_ibl(device, views, sampler);
         let hiz = HiZ::new(device, cache, targets)?;
         Ok(Passes {
@@ -245,10 +246,11 @@ impl Passes {
     }
 
     /// Repoints the passes that read screen-sized targets at new ones (the device is idle).
-    pub fn resize(&mut self, device: &Device, targets: &Targets) -> VkResult<()> {
+    pub fn resize(&mut self, device: &Arc<Device>, targets: &Targets) -> VkResult<()> {
         self.hiz.resize(targets)?;
         self.ssao.resize(device, targets);
         self.lighting.resize(device, targets);
+        self.forward.resize(device, targets)?;
         self.tonemap.resize(device, targets);
         self.taa.resize(device, targets);
         self.bloom.resize();

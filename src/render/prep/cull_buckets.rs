@@ -6,7 +6,7 @@
 
 use crate::assets::Cull;
 use crate::render::materials::Materials;
-use crate::render::pipelines::{MeshPass, PipelineKey};
+use crate::render::pipelines::{layered_also, MeshPass, PipelineKey};
 use crate::render::scene_input::{DrawObject, MaterialId};
 use crate::shaders::constants::{
     CULL_SHADOW_FACES_SHIFT, SHADOW_FACES_BOTH, SHADOW_FACES_CCW, SHADOW_FACES_CW, SHADOW_FACES_NONE,
@@ -59,6 +59,9 @@ pub struct CullBuckets {
     pub sizes: Vec<u32>,
     /// The objects the forward pass draws (blended materials), sorted on the CPU instead.
     pub blended: Vec<u32>,
+    /// The objects in camera buckets that the layered pass shades again (extension layers):
+    /// it draws them from the CPU's list.
+    pub layered: Vec<u32>,
     /// Objects in some camera bucket.
     pub tested: u32,
     /// Per object, how it is drawn into shadow maps (`SHADOW_FACES_*`).
@@ -116,8 +119,7 @@ impl CullBuckets {
                 let (material, _) = materials
                     .get(object.material)
                     .ok_or_else(|| VkError::Unknown { kind: "material", id: format!("{m} (named by object {i})") })?;
-                let pass = if material.blend { MeshPass::Forward } else { MeshPass::GBuffer };
-                let key = PipelineKey::of(pass, material);
+                let key = PipelineKey::of(MeshPass::of(material), material);
                 self.pipeline_of[m] = Some(key);
                 key
             }
@@ -165,6 +167,12 @@ impl CullBuckets {
         }
         self.sizes = vec![0; camera.len()];
         self.blended.clear();
+        self.layered.clear();
+        for (i, o) in objects.iter().enumerate() {
+            if materials.get(o.material).is_some_and(|(m, _)| layered_also(m)) {
+                self.layered.push(i as u32);
+            }
+        }
         self.bucket_of_object.clear();
         for (i, &g) in self.groups.iter().enumerate() {
             let b = if g == NO_BUCKET { NO_BUCKET } else { rank[g as usize] };

@@ -12,7 +12,7 @@ use crate::render::draw_list::{DrawList, KeyIds, SortKey};
 use crate::render::gpu_scene::GpuScene;
 use crate::render::gpu_types::{GpuLight, LIGHT_DIRECTIONAL, LIGHT_POINT, LIGHT_SPOT};
 use crate::render::light_tiles::LightTiles;
-use crate::render::pipelines::{MeshPass, PipelineKey};
+use crate::render::pipelines::{layered_also, MeshPass, PipelineKey};
 use crate::render::scene_input::{Light, LightKind, RenderScene};
 use crate::render::shadow_plan::{gpu_shadow_params, plan_shadows, ShadowPlan, MAX_2D_LAYERS, MAX_POINT_SHADOWS};
 use crate::vk::{VkError, VkResult};
@@ -26,8 +26,11 @@ pub struct FramePrep {
     keys: Vec<Option<SortKey>>,
     candidates: Vec<MeshDraw>,
     draw_list: DrawList,
-    /// The visible draws, sorted: the G-buffer's first, then the forward pass's.
+    /// The visible draws, sorted: the G-buffer's first, then the layered pass's, then the
+    /// forward pass's.
     pub draws: Vec<MeshDraw>,
+    /// Where the layered pass's draws begin in `draws`.
+    layered_start: usize,
     /// Where the forward pass's (blended, back-to-front) draws begin in `draws`.
     forward_start: usize,
     /// Frustum culling on (off only to compare against).
@@ -56,6 +59,7 @@ impl Default for FramePrep {
             candidates: Vec::new(),
             draw_list: DrawList::new(),
             draws: Vec::new(),
+            layered_start: 0,
             forward_start: 0,
             culling: true,
             gpu_culling: true,
@@ -74,7 +78,12 @@ impl Default for FramePrep {
 impl FramePrep {
     /// The G-buffer's draws and the forward pass's (blended, back to front).
     pub fn opaque_and_blended(&self) -> (&[MeshDraw], &[MeshDraw]) {
-        self.draws.split_at(self.forward_start)
+        (&self.draws[..self.layered_start], &self.draws[self.forward_start..])
+    }
+
+    /// The layered pass's draws: G-buffer materials with extension layers, shaded again.
+    pub fn layered(&self) -> &[MeshDraw] {
+        &self.draws[self.layered_start..self.forward_start]
     }
 
     /// Fills the lists for `scene` at `extent`: GPU lights, per-object data, and the draws that
@@ -105,17 +114,25 @@ impl FramePrep {
                 boxes.get(object).is_some_and(|b| frustum.intersects(&b))
             });
             self.visible.extend(visible);
-        } else if self.culling {
-            frustum.visible_indices(boxes, &mut self.visible);
         } else {
-            self.visible.extend(0..scene.objects.len() as u32);
+            if self.culling {
+                frustum.visible_indices(boxes, &mut self.visible);
+            } else {
+                self.visible.extend(0..scene.objects.len() as u32);
+            }
+            self.add_visible_layered(scene.objects.len());
         }
 
         self.prepare_lights(scene, &store.bounds(), extent);
         self.sort_draws(scene)?;
         // With GPU culling, the opaque objects' culled count arrives with the read-back.
         let tested_here = if gpu_culled { store.buckets.blended.len() } else { scene.objects.len() };
-        let kept = if gpu_culled { self.draws.len() - self.forward_start } else { self.visible.len() };
+        let objects = scene.objects.len() as u32;
+        let kept = if gpu_culled {
+            self.draws.len() - self.forward_start
+        } else {
+            self.visible.iter().filter(|&&c| c < objects).count()
+        };
         self.culled = tested_here.saturating_sub(kept) as u32;
         self.cpu_prepare_ms = started.elapsed().as_secs_f64() * 1e3;
         Ok(())
@@ -149,21 +166,41 @@ impl FramePrep {
         }
     }
 
-    /// Every object as a draw (`candidates[i].object == i`), or with `blended_only` just the
-    /// blended ones (the GPU culls the rest), from the store's cached bucket assignment.
+    /// The layered draws (candidates from `objects` on) of the visible objects (candidates
+    /// below `objects`, one per object).
+    fn add_visible_layered(&mut self, objects: usize) {
+        if self.candidates.len() == objects {
+            return;
+        }
+        let mut visible = vec![false; objects];
+        for &c in &self.visible {
+            visible[c as usize] = true;
+        }
+        let layered = (objects..self.candidates.len()).filter(|&c| visible[self.candidates[c].object as usize]);
+        self.visible.extend(layered.map(|c| c as u32));
+    }
+
+    /// Every object as a draw (`candidates[i].object == i`) followed by the layered pass's draw
+    /// of each object with extension layers, or with `blended_only` just the blended and
+    /// layered ones (the GPU culls the rest), from the store's cached bucket assignment.
     fn build_candidates(&mut self, scene: &RenderScene, gpu: &GpuScene, blended_only: bool) -> VkResult<()> {
         self.candidates.clear();
-        let draw = |index: usize| -> VkResult<MeshDraw> {
+        let draw = |index: usize, layered: bool| -> VkResult<Option<MeshDraw>> {
             let object = &scene.objects[index];
             let (material, _) = gpu.materials.get(object.material).ok_or_else(|| VkError::Unknown {
                 kind: "material",
                 id: format!("{} (named by object {index})", object.material.0),
             })?;
-            // Blended materials go to the forward pass; everything else to the G-buffer.
-            let pass = if material.blend { MeshPass::Forward } else { MeshPass::GBuffer };
+            // Blended and transmissive materials go to the forward pass; everything else to the
+            // G-buffer, and those with extension layers to the layered pass as well.
+            let pass = match layered {
+                false => MeshPass::of(material),
+                true if layered_also(material) => MeshPass::Layered,
+                true => return Ok(None),
+            };
             let pipeline = PipelineKey::of(pass, material);
             let (first_index, index_count) = object.index_range.unwrap_or((0, 0));
-            Ok(MeshDraw {
+            Ok(Some(MeshDraw {
                 object: index as u32,
                 mesh: object.mesh,
                 material: object.material,
@@ -171,16 +208,21 @@ impl FramePrep {
                 mirrored: object.world.determinant() < 0.0,
                 first_index,
                 index_count,
-            })
+            }))
         };
+        let buckets = &gpu.objects.buckets;
         if blended_only {
-            for &i in &gpu.objects.buckets.blended {
-                self.candidates.push(draw(i as usize)?);
+            for &i in &buckets.blended {
+                self.candidates.extend(draw(i as usize, false)?);
             }
         } else {
             for i in 0..scene.objects.len() {
-                self.candidates.push(draw(i)?);
+                self.candidates.extend(draw(i, false)?);
             }
+        }
+        // The store lists the objects with layers (a scene without any pays nothing here).
+        for &i in &buckets.layered {
+            self.candidates.extend(draw(i as usize, true)?);
         }
         Ok(())
     }
@@ -212,9 +254,10 @@ impl FramePrep {
         self.draw_list.rebuild(&self.keys);
         self.draws.clear();
         self.draws.extend(self.draw_list.entries().iter().map(|e| self.candidates[e.draw as usize]));
-        // The forward pass sorts after the G-buffer's, so its draws are the list's tail.
-        self.forward_start =
-            self.draws.iter().position(|d| d.pipeline.pass == MeshPass::Forward).unwrap_or(self.draws.len());
+        // The passes sort in their order, so the layered and forward draws are the list's tail.
+        let start = |pass: MeshPass| self.draws.iter().position(|d| d.pipeline.pass >= pass).unwrap_or(self.draws.len());
+        self.layered_start = start(MeshPass::Layered);
+        self.forward_start = start(MeshPass::Forward);
         Ok(())
     }
 }

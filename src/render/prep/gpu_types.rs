@@ -55,7 +55,23 @@ pub const LAYOUTS: &[GpuLayout] = &[
     gpu_layout!(
         MaterialUniforms,
         "MaterialUniforms",
-        [albedo, emissive, params, uv_transform, uv_rotation, map_flags, anisotropy]
+        [
+            albedo,
+            emissive,
+            params,
+            uv_transform,
+            uv_rotation,
+            map_flags,
+            anisotropy,
+            clearcoat,
+            sheen,
+            specular,
+            transmission,
+            attenuation,
+            iridescence,
+            anisotropy_layer,
+            layers
+        ]
     ),
     gpu_layout!(DrawPush, "DrawPush", [object, pad0, pad1, pad2]),
     gpu_layout!(CullObject, "CullObject", [local_center, local_extent, draw]),
@@ -214,6 +230,24 @@ pub struct MaterialUniforms {
     /// the albedo (x), normal (y) and emissive (z) maps: the material's maximum anisotropy where
     /// the map's sampler would filter anisotropically, else 1 (one trilinear or nearest sample).
     pub anisotropy: UVec4,
+    /// The glTF PBR extensions (`assets::material_layers`), read by the layered forward shader:
+    /// x factor, y roughness, z normal map scale, w the base's IOR (the coat's F0).
+    pub clearcoat: Vec4,
+    /// rgb colour, a roughness.
+    pub sheen: Vec4,
+    /// rgb F0 colour factor, a factor.
+    pub specular: Vec4,
+    /// x factor, y thickness, z attenuation distance (0: no absorption), w dispersion.
+    pub transmission: Vec4,
+    /// rgb attenuation colour, w IOR.
+    pub attenuation: Vec4,
+    /// x factor, y film IOR, z minimum and w maximum thickness in nanometres.
+    pub iridescence: Vec4,
+    /// x cos and y sin of the direction's rotation, z strength.
+    pub anisotropy_layer: Vec4,
+    /// x extension bits (`material_layers::bits`), y layer maps present, z layer maps reading
+    /// the second UV set.
+    pub layers: UVec4,
 }
 
 /// Push constants of a mesh draw (`DrawPush`).

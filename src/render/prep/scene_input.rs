@@ -1,6 +1,7 @@
 //! What a frame draws, as plain data: the scene module (or a test) fills it, the renderer reads
 //! it. No handles but mesh ids from [`Renderer::add_mesh`](crate::render::Renderer::add_mesh).
 
+use crate::assets::material_layers::MaterialLayers;
 use crate::render::prep::debug_settings::DebugSettings;
 use crate::scene::camera::{Camera, Projection};
 use crate::scene::Background;
@@ -112,6 +113,11 @@ pub struct Material {
     /// The scene's `settings.max_anisotropy` for its albedo, normal and emissive maps (1: off;
     /// the device may allow less).
     pub max_anisotropy: u32,
+    /// glTF's PBR extensions; a material with any is shaded again by the layered forward pass
+    /// (`render/passes/forward.rs`), or only there when it transmits.
+    pub layers: MaterialLayers<TextureId>,
+    /// Bit `i`: layer map `i` reads the second UV set.
+    pub layer_uv1_maps: u32,
 }
 
 impl Material {
@@ -137,6 +143,8 @@ impl Material {
             wireframe: false,
             shader: Shader::Pbr,
             max_anisotropy: 16,
+            layers: MaterialLayers::default(),
+            layer_uv1_maps: 0,
         }
     }
 }

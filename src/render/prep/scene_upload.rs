@@ -96,6 +96,8 @@ impl SceneGpu {
                 wireframe: m.wireframe,
                 shader: m.shader,
                 max_anisotropy: scene.settings.max_anisotropy,
+                layers: m.layers.map_maps(|h| texture(Some(h))),
+                layer_uv1_maps: m.layer_uv1_maps,
             };
             materials.push(renderer.add_material(&m.name, &gpu)?);
         }

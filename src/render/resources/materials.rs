@@ -3,6 +3,7 @@
 //! edited material's uniforms (the workbench panel) are rewritten in the next frame's command
 //! buffer, that material only, with no wait for the device.
 
+use crate::assets::material_layers::{LayerMap, LAYER_MAPS};
 use crate::assets::mips::mip_chain;
 use crate::assets::{SamplerDesc, TextureUsage, Wrap};
 use crate::render::anisotropy::AnisotropicFilter;
@@ -22,6 +23,8 @@ use std::sync::Arc;
 /// Bindings of the material set (`BINDING_*` in shared.glsl).
 const BINDING_MATERIAL: u32 = 0;
 const MAP_BINDINGS: [u32; 6] = [1, 2, 3, 4, 5, 6];
+/// The layer maps' first binding (`BINDING_LAYER_FIRST`), one per `LayerMap` after it.
+const BINDING_LAYER_FIRST: u32 = 7;
 /// Sets per descriptor pool; another pool is made when one fills.
 const SETS_PER_POOL: u32 = 64;
 
@@ -74,7 +77,34 @@ const MAX_PROBES: u32 = 16;
 /// The uniform block of `m` (`MaterialUniforms` in shared.glsl); `probes` as in its
 /// `anisotropy` field.
 fn uniforms_of(m: &Material, probes: UVec4) -> MaterialUniforms {
+    let f = &m.layers.factors;
+    let ior = f.ior.unwrap_or(1.5);
+    let clearcoat = f.clearcoat.map_or(Vec4::ZERO, |c| Vec4::new(c.factor, c.roughness, c.normal_scale, ior));
+    let sheen = f.sheen.map_or(Vec4::ZERO, |s| s.color.extend(s.roughness));
+    let specular = f.specular.map_or(Vec4::new(1.0, 1.0, 1.0, 1.0), |s| s.color.extend(s.factor));
+    let volume = f.volume.filter(|_| f.transmits());
+    // An infinite attenuation distance absorbs nothing: 0 tells the shader so.
+    let distance = volume.map_or(0.0, |v| if v.attenuation_distance.is_finite() { v.attenuation_distance } else { 0.0 });
+    let transmission = Vec4::new(
+        f.transmission.unwrap_or(0.0),
+        volume.map_or(0.0, |v| v.thickness),
+        distance,
+        f.dispersion.unwrap_or(0.0),
+    );
+    let attenuation = volume.map_or(Vec3::ONE, |v| v.attenuation_color).extend(ior);
+    let iridescence =
+        f.iridescence.map_or(Vec4::ZERO, |i| Vec4::new(i.factor, i.ior, i.thickness_min, i.thickness_max));
+    let anisotropy_layer =
+        f.anisotropy.map_or(Vec4::ZERO, |a| Vec4::new(a.rotation.cos(), a.rotation.sin(), a.strength, 0.0));
     MaterialUniforms {
+        clearcoat,
+        sheen,
+        specular,
+        transmission,
+        attenuation,
+        iridescence,
+        anisotropy_layer,
+        layers: UVec4::new(f.bits(), m.layers.present_maps(), m.layer_uv1_maps, m.blend as u32),
         albedo: m.albedo,
         emissive: m.emissive.extend(0.0),
         params: Vec4::new(m.roughness, m.metallic, m.normal_scale, m.alpha_cutoff.unwrap_or(0.0)),
@@ -163,6 +193,9 @@ impl Materials {
         let mut bindings =
             vec![(BINDING_MATERIAL, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::VERTEX | fragment)];
         bindings.extend(MAP_BINDINGS.iter().map(|&b| (b, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment)));
+        bindings.extend(
+            (0..LAYER_MAPS as u32).map(|i| (BINDING_LAYER_FIRST + i, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment)),
+        );
         let set_layout = DescriptorSetLayout::new(device, "material", &bindings)?;
         Ok(Materials {
             entries: Vec::new(),
@@ -282,7 +315,9 @@ impl Materials {
             (m.maps.ao, trilinear),
             (m.maps.emissive, aniso),
         ];
-        for (id, max_anisotropy) in slots {
+        // Layer maps filter trilinearly: they are rare, and only the layered pass reads them.
+        let layer_slots = m.layers.maps.map(|id| (id, trilinear));
+        for (id, max_anisotropy) in slots.into_iter().chain(layer_slots) {
             if let Some((_, desc)) = id.and_then(|TextureId(i)| self.textures.get(i)) {
                 let key = (*desc, max_anisotropy);
                 if !self.samplers.contains_key(&key) {
@@ -326,6 +361,11 @@ impl Materials {
             view,
             sampler,
         }));
+        for (i, (slot, which)) in layer_slots.into_iter().zip(LayerMap::ALL).enumerate() {
+            let fallback = if which.is_normal() { &self.flat_normal } else { &self.white };
+            let (view, sampler) = map(slot, fallback)?;
+            writes.push(Write::SampledImage { binding: BINDING_LAYER_FIRST + i as u32, view, sampler });
+        }
         update_set(&self.device, set, &writes);
         self.entries.push(MaterialEntry { set, material: *m, uniforms: buffer });
         Ok(MaterialId(self.entries.len() - 1))
@@ -340,7 +380,7 @@ impl Materials {
                 n,
                 &[
                     (vk::DescriptorType::UNIFORM_BUFFER, n),
-                    (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, n * MAP_BINDINGS.len() as u32),
+                    (vk::DescriptorType::COMBINED_IMAGE_SAMPLER, n * (MAP_BINDINGS.len() + LAYER_MAPS) as u32),
                 ],
             )?;
             self.pools.push(pool);

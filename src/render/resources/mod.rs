@@ -14,6 +14,7 @@ pub mod mesh_pool;
 pub(crate) mod object_store;
 pub mod pipelines;
 pub mod readback;
+pub mod sheen_lut;
 pub mod targets;
 pub(crate) mod variants;
 pub(crate) mod vertex_layout;

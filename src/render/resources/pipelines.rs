@@ -19,8 +19,31 @@ use std::sync::Arc;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum MeshPass {
     GBuffer,
-    /// Blended surfaces, after lighting (render/passes/forward.rs).
+    /// Materials with glTF extension layers (clearcoat, sheen, ...), drawn into the G-buffer
+    /// as their base and shaded again after lighting over their own depth
+    /// (render/passes/forward.rs).
+    Layered,
+    /// Blended and transmissive surfaces, after lighting (render/passes/forward.rs).
     Forward,
+}
+
+impl MeshPass {
+    /// The pass that draws `material` first: blended and transmissive surfaces go to the
+    /// forward pass only (a transmissive one samples the opaque scene behind it, so it must not
+    /// be in the G-buffer); everything else to the G-buffer.
+    pub fn of(material: &Material) -> MeshPass {
+        if material.blend || material.layers.factors.transmits() {
+            MeshPass::Forward
+        } else {
+            MeshPass::GBuffer
+        }
+    }
+}
+
+/// Whether `material` is also drawn by the layered pass: it has extension layers and is in
+/// the G-buffer (the forward pass shades blended and transmissive layered materials itself).
+pub fn layered_also(material: &Material) -> bool {
+    material.layers.any() && MeshPass::of(material) == MeshPass::GBuffer
 }
 
 /// Everything that makes two mesh pipelines differ.
@@ -34,6 +57,9 @@ pub struct PipelineKey {
     /// fragment shader as a specialisation constant (`common/material_sample.glsl`): llvmpipe
     /// runs an absent map's branch for a group of pixels even where no pixel takes it.
     pub maps: u32,
+    /// The material's extension bits (`material_layers::bits`) in the passes that shade them
+    /// (0 in the G-buffer, which draws the base only): `SPEC_LAYERS` of the layered shader.
+    pub layers: u32,
 }
 
 /// Map bits a key can carry (six maps): the ordinal keeps them in its low bits.
@@ -48,6 +74,7 @@ impl PipelineKey {
             cull: material.cull,
             wireframe: material.wireframe,
             maps: present_maps(material) % MAP_VARIANTS,
+            layers: if pass == MeshPass::GBuffer { 0 } else { material.layers.factors.bits() },
         }
     }
 
@@ -62,7 +89,10 @@ impl PipelineKey {
             Shader::Pbr => 0,
             Shader::Unlit => 1,
         };
-        (((self.pass as u32 * 2 + shader) * 3 + cull) * 2 + self.wireframe as u32) * MAP_VARIANTS + self.maps
+        // The pass has its own field in the sort key; layered keys share an ordinal whatever
+        // their extension set (they sort together, at worst a rebind more) to stay in its bits.
+        let layered = u32::from(self.layers != 0);
+        (((layered * 2 + shader) * 3 + cull) * 2 + self.wireframe as u32) * MAP_VARIANTS + self.maps
     }
 }
 
@@ -114,7 +144,7 @@ impl MeshPipelines {
         let (device, cache, filter) = (&self.device, &self.cache, self.anisotropic_filter);
         let pipeline = self.pipelines.get_or_make(key, |key| {
             let mut desc = describe(key);
-            desc.fragment_constants = vec![key.maps, filter.shader_constant()];
+            desc.fragment_constants = vec![key.maps, filter.shader_constant(), key.layers];
             desc.cull_mode = match key.cull {
                 Cull::Back => vk::CullModeFlags::BACK,
                 Cull::Front => vk::CullModeFlags::FRONT,

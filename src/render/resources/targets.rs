@@ -136,7 +136,8 @@ impl Targets {
             depth: Target::new(device, "depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED)?,
             ao_raw: Target::new(device, "ao_raw", ao_extent, AO_RAW_FORMAT, color)?,
             ao: Target::new(device, "ao", extent, AO_FORMAT, color | U::TRANSFER_DST)?,
-            hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color)?,
+            // TRANSFER_SRC: the transmission source copies it (render/passes/transmission.rs).
+            hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color | U::TRANSFER_SRC)?,
             taa_input: Target::new(device, "taa_input", extent, LDR_FORMAT, color)?,
             ldr_a: Target::new(device, "ldr_a", output_extent, LDR_FORMAT, color)?,
             ldr_b: Target::new(device, "ldr_b", output_extent, LDR_FORMAT, color)?,

@@ -66,6 +66,7 @@ mod tests {
                 cull: Cull::Back,
                 wireframe: false,
                 maps: 0,
+                layers: 0,
             },
             mirrored: false,
             first_index: 0,
