@@ -20,6 +20,7 @@ For each scenario (scenarios/khronos-<Model>.json) it
    which we lack, so they show the spread between good renderers, not a like-for-like race).
 
     python3 scripts/fidelity.py --animation   # the animated models' poses (issue 32)
+    python3 scripts/fidelity.py --materials   # the PBR-extension models (issue 33)
 
 With --animation it scores the animated models of tests/data/gltf-ext at rest and at three
 times each (ANIMATION_POSES) against the Sample Renderer rendering the same pose (refrender's
@@ -289,5 +290,110 @@ def write_doc(rows):
     print(f'wrote {doc}')
 
 
+MATERIAL_MODELS = ['ClearCoatTest', 'SheenCloth', 'SpecularTest', 'TransmissionTest', 'TransmissionRoughnessTest',
+                   'AttenuationTest', 'IridescenceSuzanne', 'AnisotropyStrengthTest', 'MaterialsVariantsShoe']
+MAT_PEERS = ['filament', 'model-viewer', 'blender-cycles']
+MAT_BEGIN = '<!-- materials: written by scripts/fidelity.py --materials -->'
+MAT_END = '<!-- materials: end -->'
+
+
+def materials_main():
+    """The PBR-extension models of tests/data/gltf-ext against the Sample Renderer (issue 33)."""
+    if not PIAZZA.is_file():
+        sys.exit(f'fidelity: {PIAZZA} is missing: cargo build --release first (or set PIAZZA)')
+    ref = OUT / 'materials/ref'
+    todo = [m for m in MATERIAL_MODELS if not (ref / f'{m}.png').is_file()]
+    scenario = lambda m: ANIM_DATA / 'scenarios' / f'khronos-{m}.json'
+    golden = lambda m, who='gltf-sample-viewer': ANIM_DATA / 'goldens' / m / f'{who}.png'
+    if todo:
+        if not (REFRENDER / 'node_modules').is_dir():
+            sys.exit(f'fidelity: {REFRENDER} has no node_modules: run scripts/setup-refrender.sh (or set REFRENDER)')
+        ref.mkdir(parents=True, exist_ok=True)
+        jobs = [{'scenario': str(scenario(m)), 'out': str(ref / f'{m}.full.png'), 'env': str(ENV)} for m in todo]
+        (ref / 'jobs.json').write_text(json.dumps(jobs))
+        subprocess.run(['node', 'render.mjs', '--batch', str(ref / 'jobs.json'), '--pack', str(ANIM_DATA)],
+                       cwd=REFRENDER, check=True)
+        from PIL import Image
+        for m in todo:
+            full = Image.open(ref / f'{m}.full.png').convert('RGBA')
+            full.convert('RGBa').resize(png_size(golden(m)), Image.LANCZOS).convert('RGBA').save(ref / f'{m}.png')
+    mine_dir = OUT / 'materials/piazza'
+    mine_dir.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for model in MATERIAL_MODELS:
+        sc = json.loads(scenario(model).read_text())
+        w, h = png_size(golden(model))
+        mine = mine_dir / f'{model}.png'
+        run = subprocess.run([str(PIAZZA), 'render', str(ANIM_DATA / sc['pack_model']), '--scenario', str(scenario(model)),
+                              '--env', str(ENV), '--size', f'{w}x{h}', '--supersample', str(SUPERSAMPLE),
+                              '--resolve', 'lanczos', '--validation', '-o', str(mine)], capture_output=True, text=True)
+        errors = re.search(r'validation: (\d+) errors', run.stdout)
+        row = {'model': model, 'rendered': run.returncode == 0, 'validation_errors': errors and int(errors.group(1)),
+               'error': run.stderr.strip().splitlines()[-1] if run.returncode != 0 and run.stderr.strip() else ''}
+        if row['rendered']:
+            row['vs_ref'] = compare(mine, ref / f'{model}.png')
+            row['vs_golden'] = compare(mine, golden(model))
+        row['ref_vs_golden'] = compare(ref / f'{model}.png', golden(model))
+        row['peers'] = {p: (compare(golden(model, p), golden(model)) or {}).get('dB') if golden(model, p).is_file() else None
+                        for p in MAT_PEERS}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+    (OUT / 'materials/results.json').write_text(json.dumps(rows, indent=1))
+    write_materials_doc(rows)
+
+
+def write_materials_doc(rows):
+    lines = [
+        MAT_BEGIN,
+        '## PBR extensions: the material models against the Sample Renderer (issue 33)',
+        '',
+        'Regenerate: `python3 scripts/fidelity.py --materials` (about 3 minutes, plus ~2.5 for the references\'',
+        'first render). The nine models of `tests/data/gltf-ext` that exercise KHR_materials_clearcoat, sheen,',
+        'specular, transmission, ior, volume, iridescence, anisotropy and variants (default variant), rendered',
+        'as the table above renders the core models: same scenario and HDR as `tools/refrender`, 512 px wide,',
+        'piazza supersampled 3x. IoU against the Sample Viewer\'s golden. Peers: Filament, model-viewer and',
+        'Cycles goldens against the Sample Viewer\'s golden (their own HDR, as above). Goals: each <= -22 dB,',
+        'median <= -27 dB, IoU >= 0.99.',
+        '',
+        '| model | piazza vs ref dB | FLIP | IoU vs golden | ref vs golden dB | Filament dB | model-viewer dB | Cycles dB |',
+        '| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |',
+    ]
+    for r in rows:
+        v, g, rg = r.get('vs_ref'), r.get('vs_golden'), r.get('ref_vs_golden')
+        db = fmt(v and v['dB']) if r['rendered'] else f"not rendered ({r['error'][:60]})"
+        peers = ' | '.join(fmt(r['peers'][p]) for p in MAT_PEERS)
+        lines.append(f"| {r['model']} | {db} | {fmt(v and v['flip'], '.3f')} | {fmt(g and g['iou'], '.4f')} | "
+                     f"{fmt(rg and rg['dB'])} | {peers} |")
+    scored = [r for r in rows if r.get('vs_ref')]
+    errors = sum(r['validation_errors'] or 0 for r in rows)
+    if scored:
+        dbs = [r['vs_ref']['dB'] for r in scored]
+        ious = [r['vs_golden']['iou'] for r in scored]
+        whole = len(scored) == len(rows)
+        def verdict(ok):
+            return 'met' if ok else '**missed**'
+        median = statistics.median(dbs)
+        lines += [
+            '', f'{len(scored)} of {len(rows)} models rendered; median {median:.2f} dB, worst {max(dbs):.2f} dB.',
+            '', '| goal | result | |', '| --- | --- | --- |',
+            f'| every model <= -22 dB | worst {max(dbs):.2f} dB | {verdict(max(dbs) <= -22 and whole)} |',
+            f'| median <= -27 dB | {median:.2f} dB | {verdict(median <= -27 and whole)} |',
+            f'| every IoU >= 0.99 | lowest {min(ious):.4f} | {verdict(min(ious) >= 0.99 and whole)} |',
+            f'| zero validation errors | {errors} | {verdict(errors == 0)} |',
+        ]
+    lines.append(MAT_END)
+    doc = ROOT / 'docs/fidelity.md'
+    text = doc.read_text()
+    block = '\n'.join(lines)
+    if MAT_BEGIN in text and MAT_END in text:
+        before, rest = text.split(MAT_BEGIN, 1)
+        text = before + block + rest.split(MAT_END, 1)[1]
+    else:
+        text = text.replace(ANIM_BEGIN, block + '\n\n' + ANIM_BEGIN, 1)
+    doc.write_text(text)
+    print(f'wrote {doc}')
+
+
 if __name__ == '__main__':
-    animation_main() if sys.argv[1:] == ['--animation'] else main()
+    modes = {'--animation': animation_main, '--materials': materials_main}
+    modes.get(sys.argv[1] if sys.argv[1:] else '', main)()
