@@ -19,6 +19,8 @@ layout(set = SHADOW_SET, binding = 9) uniform sampler2D ibl_dfg;
 layout(set = SHADOW_SET, binding = 10) uniform sampler2D sheen_albedo_lut;
 // The opaque scene behind, with a mip chain a rough transmission samples blurred.
 layout(set = SHADOW_SET, binding = 11) uniform sampler2D transmission_source;
+// The composite's sky: the skybox or the environment's background (post/tonemap.frag's `skybox`).
+layout(set = SHADOW_SET, binding = 12) uniform samplerCube sky_cube;
 
 // The layer maps, one binding each (LayerMap order).
 layout(set = SET_MATERIAL, binding = BINDING_LAYER_FIRST + 0) uniform sampler2D clearcoat_map;
@@ -254,15 +256,16 @@ vec3 transmission_ray(vec3 n, vec3 v, float thickness, float ior) {
 }
 
 // What lies behind everything along `dir` where the transmission source is empty: nothing for a
-// transparent background, else the environment as the composite draws it (at its blur level),
-// or the constant sky colour without a map.
+// transparent background, else the sky as the composite draws it (post/tonemap.frag's `sky`,
+// without its gradient's horizon: a plain sky colour stands for it).
 vec3 background(vec3 dir) {
     if (frame.post.z != 0u) {
         return vec3(0.0);
     }
-    if (frame.post.y != 0u && frame.ambient.w > 0.0) {
+    if (frame.post.y != 0u) {
         vec4 look = frame.environment;
-        return look.x * textureLod(ibl_prefiltered, environment_direction(look, dir), max(look.w, 0.0)).rgb;
+        vec3 d = environment_direction(look, dir);
+        return look.x * (look.w >= 0.0 ? textureLod(sky_cube, d, look.w).rgb : texture(sky_cube, d).rgb);
     }
     return frame.sky_color.rgb;
 }
@@ -289,9 +292,14 @@ vec3 volume_refraction(vec3 n, vec3 v, vec3 P, Layered m) {
         vec4 clip = frame.view_proj * vec4(P + ray, 1.0);
         // NDC +y is up (the viewport's negative height), UV +v down.
         vec2 uv = vec2(0.5, -0.5) * clip.xy / clip.w + 0.5;
+        // A ray leaving the screen reads its edge, as a sample of a screen-sized image does.
+        uv = clamp(uv, 0.0, 1.0);
         vec4 behind = textureLod(transmission_source, uv, levels * ior_roughness(m.roughness, iors[i]));
-        // The source holds the opaque scene before the composite adds the sky (alpha: coverage).
-        vec3 sampled = behind.rgb + background(normalize(P + ray - frame.camera_position.xyz)) * (1.0 - behind.a);
+        // The source holds the opaque scene before the composite adds the sky (alpha: coverage):
+        // the sky behind is the one seen through that point of the screen.
+        vec4 far = frame.inverse_view_proj * vec4(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.5, 1.0);
+        vec3 sky_dir = normalize(far.xyz / far.w - frame.camera_position.xyz);
+        vec3 sampled = behind.rgb + background(sky_dir) * (1.0 - behind.a);
         transmitted[i] = has_layer(LAYER_DISPERSION) ? sampled[i] : sampled.r;
         if (!has_layer(LAYER_DISPERSION)) {
             transmitted = sampled;

@@ -148,9 +148,10 @@ vec3 eval_iridescence(float outside_ior, float film_ior, float cos_theta1, float
     return max(intensity, vec3(0.0));
 }
 
-// A colour mix per channel: each channel of `t` blends its own channel of a and b.
-vec3 rgb_mix(vec3 a, vec3 b, vec3 t) {
-    return (1.0 - t) * a + t * b;
+// A layer of per-channel weight `t` over `base`: the base is dimmed by the strongest channel
+// (energy the layer takes from every channel at once), the layer added per channel.
+vec3 rgb_mix(vec3 base, vec3 layer, vec3 t) {
+    return (1.0 - max3(t)) * base + t * layer;
 }
 
 // KHR_materials_volume: what is left of `radiance` after `distance` through the medium.

@@ -682,6 +682,7 @@ impl Renderer {
                 None => None,
             };
             self.passes.tonemap.set_skybox(&self.device, view);
+            self.passes.forward.set_sky(&self.device, view);
             self.bound_skybox = sky;
         }
         if let Some((views, sampler)) = self.scene.ibl.rebind(scene.environment.as_ref())? {

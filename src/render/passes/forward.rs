@@ -45,6 +45,9 @@ use crate::render::lit_bindings::{
 /// Set 2's bindings after the environment's: the sheen albedo table and the transmission source.
 const BINDING_SHEEN_LUT: u32 = 10;
 const BINDING_TRANSMISSION: u32 = 11;
+/// The sky the composite draws (skybox or environment background), which a transmissive surface
+/// sees where the opaque scene is empty.
+const BINDING_SKY: u32 = 12;
 
 pub struct ForwardPass {
     pub layout: PipelineLayout,
@@ -57,6 +60,8 @@ pub struct ForwardPass {
     linear: Sampler,
     sheen_lut: Image,
     transmission: TransmissionSource,
+    /// A cube bound where no sky is (never read then: `FrameUniforms.post.y` says so).
+    placeholder_sky: vk::ImageView,
 }
 
 impl ForwardPass {
@@ -66,13 +71,14 @@ impl ForwardPass {
         material_layout: &DescriptorSetLayout,
         shadows: &ShadowMaps,
         targets: &Targets,
+        placeholder_sky: vk::ImageView,
     ) -> VkResult<ForwardPass> {
         let fragment = vk::ShaderStageFlags::FRAGMENT;
         let sampled = vk::DescriptorType::COMBINED_IMAGE_SAMPLER;
         let bindings: Vec<_> = [BINDING_SHADOW_MAPS, BINDING_SHADOW_FACES]
             .into_iter()
             .chain(BINDING_IBL_FIRST..BINDING_IBL_FIRST + IBL_VIEWS)
-            .chain([BINDING_SHEEN_LUT, BINDING_TRANSMISSION])
+            .chain([BINDING_SHEEN_LUT, BINDING_TRANSMISSION, BINDING_SKY])
             .map(|b| (b, sampled, fragment))
             .collect();
         let set_layout = DescriptorSetLayout::new(device, "forward shadow maps and environment", &bindings)?;
@@ -107,10 +113,19 @@ impl ForwardPass {
             linear,
             sheen_lut,
             transmission,
+            placeholder_sky,
         };
         pass.set_shadow_maps(device, shadows);
         pass.write_layer_views(device);
+        pass.set_sky(device, None);
         Ok(pass)
+    }
+
+    /// Binds the composite's sky (a cube view), or the placeholder for `None`, as
+    /// [`crate::render::tonemap::TonemapPass::set_skybox`]. The device must be idle.
+    pub fn set_sky(&mut self, device: &Device, sky: Option<vk::ImageView>) {
+        let view = sky.unwrap_or(self.placeholder_sky);
+        update_set(device, self.set, &[Write::SampledImage { binding: BINDING_SKY, view, sampler: self.linear.raw }]);
     }
 
     fn write_layer_views(&self, device: &Device) {

@@ -194,7 +194,7 @@ impl Passes {
         let mut lighting = LightingPass::new(device, cache, frame_layout, targets, shadow_maps)?;
         let (views, sampler) = gpu.ibl.placeholder_views();
         lighting.set_ibl(device, views, sampler);
-        let mut forward = ForwardPass::new(device, frame_layout, material_layout, shadow_maps, targets)?;
+        let mut forward = ForwardPass::new(device, frame_layout, material_layout, shadow_maps, targets, views[0])?;
         forward.set_ibl(device, views, sampler);
         let hiz = HiZ::new(device, cache, targets)?;
         Ok(Passes {
