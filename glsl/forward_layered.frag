@@ -230,8 +230,16 @@ vec3 environment_specular(vec3 r, float roughness) {
                : frame.ambient.rgb;
 }
 
+// The split sum's DFG terms (F0 scale, bias): the table baked with the environment, or without
+// one (the constant ambient; no table is bound then) Karis' analytic fit of it ("Physically
+// Based Shading on Mobile", 2014).
 vec2 dfg(float NoV, float roughness) {
-    return textureLod(ibl_dfg, clamp(vec2(NoV, roughness), 0.0, 1.0), 0.0).rg;
+    if (frame.ambient.w > 0.0) {
+        return textureLod(ibl_dfg, clamp(vec2(NoV, roughness), 0.0, 1.0), 0.0).rg;
+    }
+    vec4 r = roughness * vec4(-1.0, -0.0275, -0.572, 0.022) + vec4(1.0, 0.0425, 1.04, -0.04);
+    float a004 = min(r.x * r.x, exp2(-9.28 * NoV)) * r.x + r.y;
+    return vec2(-1.04, 1.04) * a004 + r.zw;
 }
 
 // The split sum's Fresnel with multiple scattering (the Sample Renderer's getIBLGGXFresnel).
@@ -242,7 +250,7 @@ vec3 ibl_ggx_fresnel(float NoV, float roughness, vec3 f0, float specular_weight)
     vec3 fss_ess = specular_weight * (k_s * ab.x + ab.y);
     float ems = 1.0 - (ab.x + ab.y);
     vec3 f_avg = specular_weight * (f0 + (1.0 - f0) / 21.0);
-    vec3 fms_ems = ems * fss_ess * f_avg / (1.0 - f_avg * ems);
+    vec3 fms_ems = ems * fss_ess * f_avg / max(1.0 - f_avg * ems, vec3(1e-4));
     return fss_ess + fms_ems;
 }
 
