@@ -395,6 +395,37 @@ fn an_unsupported_required_extension_is_refused_by_name_and_an_used_one_warned_a
     assert!(e.contains("test.gltf: extensionsRequired[0]: requires extension KHR_draco_mesh_compression"), "{e}");
 }
 
+#[test]
+fn the_pbr_extensions_piazza_shades_load_when_required_and_one_it_lacks_is_refused_by_name() {
+    let implemented = [
+        "KHR_materials_clearcoat",
+        "KHR_materials_sheen",
+        "KHR_materials_specular",
+        "KHR_materials_ior",
+        "KHR_materials_transmission",
+        "KHR_materials_volume",
+        "KHR_materials_iridescence",
+        "KHR_materials_anisotropy",
+        "KHR_materials_dispersion",
+    ];
+    let mut b = Builder::default();
+    let material = json!({ "extensions": { "KHR_materials_clearcoat": { "clearcoatFactor": 0.5 },
+                                           "KHR_materials_ior": { "ior": 1.7 } } });
+    let mut file = triangle_file(&mut b, json!({}), material);
+    file["extensionsUsed"] = json!(implemented);
+    file["extensionsRequired"] = json!(implemented);
+    let m = parse(&file).unwrap_or_else(|e| panic!("{e}"));
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    let layers = m.materials.last().expect("the file's material").layers.factors;
+    assert_eq!(layers.clearcoat.map(|c| c.factor), Some(0.5));
+    assert_eq!(layers.ior, Some(1.7));
+    // Diffuse transmission (a thin translucent leaf) is not shaded yet.
+    file["extensionsUsed"] = json!(["KHR_materials_diffuse_transmission"]);
+    file["extensionsRequired"] = json!(["KHR_materials_diffuse_transmission"]);
+    let e = parse(&file).unwrap_err();
+    assert!(e.contains("extensionsRequired[0]: requires extension KHR_materials_diffuse_transmission"), "{e}");
+}
+
 /// A malformed variant of a good file and the words its error must contain.
 fn expect_error(file: &Value, words: &[&str]) {
     let e = parse(file).expect_err("a malformed file must not load");

@@ -61,6 +61,25 @@ fn white_hdr(path: &std::path::Path, w: u32, h: u32) {
 /// Renders the quads (`(material, z, scale)` each, a mesh per quad) with the camera at +3 Z
 /// looking down -Z, lit by `light` and the scene objects `extra`; returns the HDR target.
 fn render(name: &str, materials: &[Value], quads: &[(usize, f32, f32)], light: Light, extra: &str) -> LinearImage {
+    let nodes: Vec<Value> = quads
+        .iter()
+        .enumerate()
+        .map(|(i, (_, z, s))| json!({ "mesh": i, "translation": [0, 0, z], "scale": [s, s, 1] }))
+        .collect();
+    let mut frame = render_nodes(name, materials, quads, &nodes, light, extra);
+    frame.linear("hdr")
+}
+
+/// As [`render`] with the quads placed by `nodes` (one per quad, `mesh` i for quad i); returns
+/// the frame (its `project` maps world points to pixels).
+fn render_nodes(
+    name: &str,
+    materials: &[Value],
+    quads: &[(usize, f32, f32)],
+    nodes: &[Value],
+    light: Light,
+    extra: &str,
+) -> piazza::testing::Rendered {
     let mut b = Builder::default();
     let prim = quad(&mut b);
     let used: Vec<&str> = materials
@@ -71,11 +90,6 @@ fn render(name: &str, materials: &[Value], quads: &[(usize, f32, f32)], light: L
     let meshes: Vec<Value> = quads
         .iter()
         .map(|(m, _, _)| json!({ "primitives": [{ "attributes": prim["attributes"], "indices": prim["indices"], "material": m }] }))
-        .collect();
-    let nodes: Vec<Value> = quads
-        .iter()
-        .enumerate()
-        .map(|(i, (_, z, s))| json!({ "mesh": i, "translation": [0, 0, z], "scale": [s, s, 1] }))
         .collect();
     let file = b.gltf(json!({
         "extensionsUsed": used,
@@ -101,12 +115,12 @@ fn render(name: &str, materials: &[Value], quads: &[(usize, f32, f32)], light: L
     let mut assets = Assets::new();
     let scene = Scene::load(&dir.join("scene.json"), &mut assets).unwrap_or_else(|e| panic!("{e}"));
     let gpu = GpuTest::new();
-    let mut frame = gpu.render(SIZE, SIZE, |r| {
+    let frame = gpu.render(SIZE, SIZE, |r| {
         let uploaded = SceneGpu::upload(r, &assets, &scene)?;
         Ok(uploaded.frame(&scene, &assets))
     });
     std::fs::remove_dir_all(&dir).ok();
-    frame.linear("hdr")
+    frame
 }
 
 /// The radiance at the image centre (where the view is along the quad's normal).
@@ -321,4 +335,94 @@ fn anisotropy_stretches_the_highlight_along_its_direction_and_turns_with_it() {
     let off = |a: f32, target: f32| ((a - target + 90.0).rem_euclid(180.0) - 90.0).abs();
     assert!(off(angle_x, 0.0) < 10.0, "stretched along the tangent (+x): major axis at {angle_x} degrees");
     assert!(off(angle_y, 90.0) < 10.0, "turned a quarter turn with the rotation: major axis at {angle_y} degrees");
+}
+
+/// GLSL's `refract`.
+fn refract(i: Vec3, n: Vec3, eta: f32) -> Vec3 {
+    let d = n.dot(i);
+    let k = 1.0 - eta * eta * (1.0 - d * d);
+    if k < 0.0 {
+        Vec3::ZERO
+    } else {
+        eta * i - (eta * d + k.sqrt()) * n
+    }
+}
+
+/// Where, along the image's middle row, `channel` of `hdr` falls from bright (left) to dark.
+fn falling_edge(hdr: &LinearImage, channel: usize) -> Option<f32> {
+    let row = SIZE / 2;
+    let value = |x: u32| hdr.patch_mean(x, row - 1, 1, 3)[channel];
+    (1..SIZE).find_map(|x| {
+        let (a, b) = (value(x - 1), value(x));
+        (a >= 0.5 && b < 0.5).then(|| (x - 1) as f32 + (a - 0.5) / (a - b) + 0.5)
+    })
+}
+
+#[test]
+fn dispersion_splits_a_refracted_edge_by_the_specs_per_channel_indices() {
+    // A white-to-black wall edge at x = 0 seen through a tilted slab: each channel refracts
+    // with its own index, ior -+ (ior - 1) 0.025 dispersion (KHR_materials_dispersion), so the
+    // edge lands at a different place in red and in blue.
+    let (ior, dispersion, thickness, tilt) = (1.5f32, 5.0f32, 3.0f32, 40f32.to_radians());
+    let unlit = |c: f32| {
+        json!({ "pbrMetallicRoughness": { "baseColorFactor": [c, c, c, 1] }, "extensions": { "KHR_materials_unlit": {} } })
+    };
+    let slab = material(
+        [1.0; 3],
+        0.0,
+        0.0,
+        json!({ "KHR_materials_transmission": { "transmissionFactor": 1.0 },
+                "KHR_materials_volume": { "thicknessFactor": thickness },
+                "KHR_materials_ior": { "ior": ior },
+                "KHR_materials_dispersion": { "dispersion": dispersion } }),
+    );
+    let half = tilt / 2.0;
+    let nodes = [
+        json!({ "mesh": 0, "translation": [-2, 0, -2], "scale": [2, 2, 1] }),
+        json!({ "mesh": 1, "translation": [2, 0, -2], "scale": [2, 2, 1] }),
+        json!({ "mesh": 2, "rotation": [0, half.sin(), 0, half.cos()] }),
+    ];
+    let mut frame = render_nodes(
+        "dispersion",
+        &[unlit(1.0), unlit(0.0), slab],
+        &[(0, 0.0, 1.0), (1, 0.0, 1.0), (2, 0.0, 1.0)],
+        &nodes,
+        Light::Dark,
+        "",
+    );
+    let hdr = frame.linear("hdr");
+    // The CPU's prediction: along the slab's middle line P(s), the exit point of the refracted
+    // ray for an index, projected; the edge is where that lands on the wall's edge.
+    let camera = Vec3::new(0.0, 0.0, 3.0);
+    let normal = Vec3::new(tilt.sin(), 0.0, tilt.cos());
+    let along = Vec3::new(tilt.cos(), 0.0, -tilt.sin());
+    let wall_edge = frame.project(Vec3::new(0.0, 0.0, -2.0)).0;
+    let predicted = |channel_ior: f32| {
+        let exit_x = |s: f32| {
+            let p = along * s;
+            let v = (camera - p).normalize();
+            frame.project(p + refract(-v, normal, 1.0 / channel_ior).normalize() * thickness).0
+        };
+        // Bisect s over the slab for the exit landing on the edge (exit_x grows with s).
+        let (mut lo, mut hi) = (-1.0f32, 1.0f32);
+        for _ in 0..40 {
+            let mid = (lo + hi) / 2.0;
+            if exit_x(mid) < wall_edge {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        frame.project(along * lo).0
+    };
+    let spread = (ior - 1.0) * 0.025 * dispersion;
+    let (expect_red, expect_blue) = (predicted(ior - spread), predicted(ior + spread));
+    let red = falling_edge(&hdr, 0).expect("the red channel's edge");
+    let blue = falling_edge(&hdr, 2).expect("the blue channel's edge");
+    piazza::testing::report(&format!(
+        "dispersion: edge at red {red:.1} px, blue {blue:.1} px; predicted {expect_red:.1}, {expect_blue:.1}"
+    ));
+    assert!((expect_red - expect_blue).abs() > 4.0, "the scene must split the edge visibly");
+    assert!((red - expect_red).abs() < 1.0, "red edge at {red:.2} px, the spec's formula puts it at {expect_red:.2}");
+    assert!((blue - expect_blue).abs() < 1.0, "blue edge at {blue:.2} px, the spec's formula puts it at {expect_blue:.2}");
 }
