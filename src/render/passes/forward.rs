@@ -165,8 +165,9 @@ impl ForwardPass {
             Shader::Unlit => ("forward unlit", shaders::FORWARD_UNLIT_FRAG),
         };
         let mut desc = mesh_pipeline_desc(name, fragment, vec![HDR_FORMAT]);
-        // Blended surfaces do not hide what is behind them, nor each other.
-        desc.depth_write = false;
+        // Blended surfaces do not hide what is behind them, nor each other; a transmissive one
+        // does (its own far side, what is drawn after it), as the Sample Renderer draws it.
+        desc.depth_write = key.layers & bits::TRANSMISSION != 0;
         desc.alpha_blend = true;
         desc
     }
