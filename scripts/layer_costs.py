@@ -103,7 +103,7 @@ def main():
             # A name with children is their group (its own time too, when it is also a pass).
             if 'forward/layered' in flat and 'forward' in flat:
                 own = flat['forward'] - flat['forward/layered']
-                flat['forward'] = own if own > 1e-3 else None
+                flat['forward'] = own if own > 1.0 else None
             rows.append((name, [flat.get(p) for p in SHADING_PASSES], mips, report['frame_median_ms']))
     print(f'| material ({size}, quad filling the frame) | ' + ' | '.join(f'`{p}` ms' for p in SHADING_PASSES)
           + ' | `transmission/mip*` ms | layered ns/pixel | frame ms |')
