@@ -180,6 +180,18 @@ fn specular_colour_sets_the_dielectric_f0() {
     );
 }
 
+#[test]
+fn the_index_of_refraction_sets_the_dielectric_f0() {
+    for ior in [1.33f32, 2.0, 2.42] {
+        let measured = one_quad(&format!("ior{ior}"), material([0.0; 3], 0.0, 0.0, json!({ "KHR_materials_ior": { "ior": ior } })));
+        let f0 = ((ior - 1.0) / (ior + 1.0)).powi(2);
+        assert!(
+            (measured - Vec3::splat(f0)).abs().max_element() < 0.003,
+            "ior {ior}: a black mirror reflects {measured}, F0 = ((n - 1) / (n + 1))^2 = {f0}"
+        );
+    }
+}
+
 /// Belcour and Barla's thin-film Fresnel (KHR_materials_iridescence's reference form),
 /// evaluated on the CPU independently of the shader.
 fn thin_film(film_ior: f32, cos1: f32, thickness: f32, base_f0: Vec3) -> Vec3 {
