@@ -27,8 +27,9 @@ fn with_maps(maps: u32) -> Material {
 
 #[test]
 fn every_map_set_and_render_state_has_its_own_ordinal_within_the_sort_key() {
-    let mut seen = HashSet::new();
-    for pass in [MeshPass::GBuffer, MeshPass::Forward] {
+    // The pass has a field of its own in the sort key, so ordinals are unique within a pass.
+    for pass in [MeshPass::GBuffer, MeshPass::Layered, MeshPass::Forward] {
+        let mut seen = HashSet::new();
         for shader in [Shader::Pbr, Shader::Unlit] {
             for cull in [Cull::Back, Cull::Front, Cull::None] {
                 for wireframe in [false, true] {
@@ -44,6 +45,6 @@ fn every_map_set_and_render_state_has_its_own_ordinal_within_the_sort_key() {
                 }
             }
         }
+        assert_eq!(seen.len(), 2 * 3 * 2 * 64, "{pass:?}");
     }
-    assert_eq!(seen.len(), 2 * 2 * 3 * 2 * 64);
 }

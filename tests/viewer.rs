@@ -491,10 +491,18 @@ fn the_animation_keys_scrub_and_choose_clips_like_render_time_and_animation() {
 fn a_playing_skin_counts_as_motion_for_dynamic_resolution() {
     let x = Xvfb::start();
     let model = piazza::testing::data::data_file("gltf-ext/models/SimpleSkin/glTF/SimpleSkin.gltf");
-    let args = [model.to_str().unwrap(), "--validation", "--aa", "taa", "--target-fps", "1000", "--size", "160x120"];
+    // Looping: the clip lasts 5.5 s, which 60 frames on a loaded machine can outlast, and a
+    // finished clip is a still pose.
+    let dir = std::env::temp_dir().join(format!("piazza-viewer-skin-motion-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("skin.json");
+    let json = serde_json::json!({ "objects": [{ "name": "skin", "gltf": model, "animation": { "loop": true } }] });
+    std::fs::write(&scene, json.to_string()).unwrap();
+    let args = [scene.to_str().unwrap(), "--validation", "--aa", "taa", "--target-fps", "1000", "--size", "160x120"];
     let viewer = Viewer::start(&x, &[&args[..], &["--max-frames", "60"]].concat());
     let (ok, log) = viewer.finish(LONG);
     assert!(ok && log.contains("validation: 0 errors"), "the viewer failed or had validation errors:\n{log}");
     let scale = final_scale(&log);
+    let _ = std::fs::remove_dir_all(&dir);
     assert!(scale < 0.5 && !log.contains("the view still"), "a playing skin was taken for a still view:\n{log}");
 }
