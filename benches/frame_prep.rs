@@ -38,7 +38,7 @@ fn bench_frame_prep(c: &mut Criterion) {
     // the GPU frame is vertex work that culling can remove.
     println!("culling comparison scene: {}", common::write_ring_scene(1000, "sphere").display());
     let (scene, assets) = load_scene(&path, None, 0.0).expect("loading the generated scene");
-    let ctx = Context::new(&ContextDesc { validation: false, gpu: None, surface_extensions: vec![] });
+    let ctx = Context::new(&ContextDesc { validation: false, gpu: None, surface_extensions: vec![], max_api: None });
     match ctx {
         Ok(ctx) => {
             // A tiny target: the GPU side is not what is measured, only waited for.

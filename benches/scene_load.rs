@@ -19,7 +19,7 @@ fn bench_scene_load(c: &mut Criterion) {
     group.sample_size(10).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_millis(500));
     group.bench_function("piazza/json_to_cpu", |b| b.iter(|| load_scene(&path, None, 0.0).expect("loading")));
 
-    match Context::new(&ContextDesc { validation: false, gpu: None, surface_extensions: vec![] }) {
+    match Context::new(&ContextDesc { validation: false, gpu: None, surface_extensions: vec![], max_api: None }) {
         Ok(ctx) => {
             let (scene, assets) = load_scene(&path, None, 0.0).expect("loading");
             let fresh = || Renderer::new(&ctx.device, &RendererDesc::headless(320, 180)).expect("renderer");

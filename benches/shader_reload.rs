@@ -31,7 +31,7 @@ fn bench_shader_reload(c: &mut Criterion) {
             b.iter(|| black_box(compiler.compile(Path::new(spirv.name)).expect("compiles")))
         });
     }
-    match Context::new(&ContextDesc { validation: false, gpu: None, surface_extensions: vec![] }) {
+    match Context::new(&ContextDesc { validation: false, gpu: None, surface_extensions: vec![], max_api: None }) {
         Ok(ctx) => {
             let mut renderer = Renderer::new(&ctx.device, &RendererDesc::headless(64, 36)).expect("renderer");
             for spirv in [shaders::POST_TONEMAP_FRAG, shaders::FULLSCREEN_VERT] {

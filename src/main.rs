@@ -756,6 +756,7 @@ fn devices(global: &Global) -> anyhow::Result<ExitCode> {
     let instance = piazza::vk::Instance::new(&piazza::vk::InstanceDesc {
         validation: global.validation,
         surface_extensions: vec![],
+        max_api: None,
     })?;
     let devices = piazza::vk::physical::list_devices(&instance)?;
     if devices.is_empty() {

@@ -4,6 +4,9 @@
 #ifndef PIAZZA_GBUFFER_FRAGMENT_GLSL
 #define PIAZZA_GBUFFER_FRAGMENT_GLSL
 #include "common/material_sample.glsl"
+// `demote`, not `discard`: the shaders target SPIR-V 1.5 (Vulkan 1.2), where `discard` would
+// end the invocation (OpKill); a demoted one stays a helper, as `discard` is on SPIR-V 1.6.
+#extension GL_EXT_demote_to_helper_invocation : require
 
 layout(location = 0) out vec4 out_albedo_metallic;
 layout(location = 1) out vec4 out_normal_roughness;
@@ -17,7 +20,7 @@ layout(location = 7) in vec4 in_clip_before;
 void main() {
     Surface s = sample_surface();
     if (material.params.w > 0.0 && s.albedo.a < material.params.w) {
-        discard;
+        demote;
     }
     // NDC spans 2 per screen, UV 1; NDC +y is up (the viewport's negative height), UV +v down.
     out_velocity = vec2(0.5, -0.5) * (in_clip_now.xy / in_clip_now.w - in_clip_before.xy / in_clip_before.w);

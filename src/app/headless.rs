@@ -167,8 +167,12 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     scene.advance_to(if lead_in > 0 { time_of_lead_in(0) } else { desc.time });
     let load_ms = load.elapsed().as_secs_f64() * 1e3;
     let setup = std::time::Instant::now();
-    let ctx =
-        Context::new(&ContextDesc { validation: desc.validation, gpu: desc.gpu.clone(), surface_extensions: vec![] })?;
+    let ctx = Context::new(&ContextDesc {
+        validation: desc.validation,
+        gpu: desc.gpu.clone(),
+        surface_extensions: vec![],
+        max_api: None,
+    })?;
     let validation = desc.validation.then(|| ctx.instance.validation_counts());
     let device_name = ctx.device.info.name.clone();
     let setup_ms;
@@ -264,7 +268,7 @@ pub fn calibrate_headless(
     gpu: Option<String>,
     validation: bool,
 ) -> anyhow::Result<(Vec<crate::render::calibrate::CalibrationPass>, Option<Arc<ValidationCounts>>)> {
-    let ctx = Context::new(&ContextDesc { validation, gpu, surface_extensions: vec![] })?;
+    let ctx = Context::new(&ContextDesc { validation, gpu, surface_extensions: vec![], max_api: None })?;
     let counts = validation.then(|| ctx.instance.validation_counts());
     let extent = ash::vk::Extent2D { width: size.0, height: size.1 };
     let cache_path = crate::vk::pipeline_cache::default_cache_path();

@@ -101,8 +101,12 @@ impl Session {
             // SAFETY: ash-window returns pointers to static extension-name strings.
             .map(|&p| unsafe { std::ffi::CStr::from_ptr(p) })
             .collect();
-        let ctx =
-            Context::new(&ContextDesc { validation: desc.validation, gpu: desc.gpu.clone(), surface_extensions })?;
+        let ctx = Context::new(&ContextDesc {
+            validation: desc.validation,
+            gpu: desc.gpu.clone(),
+            surface_extensions,
+            max_api: None,
+        })?;
         let handle = window.window_handle().context("window handle")?.as_raw();
         let surface = Surface::new(&ctx.instance, display, handle)?;
         let size = window.inner_size();

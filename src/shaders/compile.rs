@@ -97,7 +97,9 @@ impl GlslCompiler {
 
     fn options(&self) -> Result<shaderc::CompileOptions<'static>, String> {
         let mut o = shaderc::CompileOptions::new().map_err(|e| format!("shaderc: could not create options: {e}"))?;
-        o.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_3 as u32);
+        // Vulkan 1.2 (SPIR-V 1.5): a 1.2 device (RenderDoc 1.24's view of lavapipe) rejects
+        // SPIR-V 1.6, and nothing here needs it; `demote` comes from its extension instead.
+        o.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_2 as u32);
         o.set_source_language(shaderc::SourceLanguage::GLSL);
         o.set_warnings_as_errors();
         if self.optimise {

@@ -60,9 +60,22 @@ impl GpuTest {
         }
     }
 
+    /// Like [`GpuTest::new`], using the device at Vulkan `max_api` at most: `API_VERSION_1_2`
+    /// runs the 1.3 parts through their extensions on a 1.3 driver.
+    pub fn at_api(max_api: u32) -> GpuTest {
+        match GpuTest::on_device(std::env::var("PIAZZA_GPU").ok(), Some(max_api)) {
+            Ok(t) => t,
+            Err(e) => panic!("GPU tests need a Vulkan device and the Khronos validation layer:\n{e}"),
+        }
+    }
+
     fn on(gpu: Option<String>) -> VkResult<GpuTest> {
+        GpuTest::on_device(gpu, None)
+    }
+
+    fn on_device(gpu: Option<String>, max_api: Option<u32>) -> VkResult<GpuTest> {
         let lock = GPU.lock().unwrap_or_else(|e| e.into_inner());
-        let ctx = Context::new(&ContextDesc { validation: true, gpu, surface_extensions: vec![] })?;
+        let ctx = Context::new(&ContextDesc { validation: true, gpu, surface_extensions: vec![], max_api })?;
         let counts = ctx.instance.validation_counts();
         Ok(GpuTest { ctx: ManuallyDrop::new(ctx), counts, expected_errors: 0, _lock: lock })
     }

@@ -14,6 +14,8 @@ pub struct ContextDesc {
     pub gpu: Option<String>,
     /// Surface extensions for a window; empty for headless.
     pub surface_extensions: Vec<&'static CStr>,
+    /// The highest Vulkan version to use (see [`InstanceDesc::max_api`]).
+    pub max_api: Option<u32>,
 }
 
 pub struct Context {
@@ -26,6 +28,7 @@ impl Context {
         let instance = Instance::new(&InstanceDesc {
             validation: desc.validation,
             surface_extensions: desc.surface_extensions.clone(),
+            max_api: desc.max_api,
         })?;
         let devices = list_devices(&instance)?;
         let info = choose_device(&devices, desc.gpu.as_deref())?;

@@ -6,33 +6,18 @@
 
 use super::deferred::{self, RetireQueue, Retired};
 use super::error::{Context, VkError, VkResult};
+use super::features::{EnabledFeatures, Features};
 use super::instance::Instance;
 use super::physical::DeviceInfo;
+use super::promoted;
 use super::shader::ShaderLibrary;
+use super::support::ApiRoute;
 use ash::vk;
 use gpu_allocator::vulkan::{Allocator, AllocatorCreateDesc};
 use std::ffi::CStr;
 use std::mem::ManuallyDrop;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
-
-/// Optional features piazza turns on where the device has them; each `false` has a fallback.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Features {
-    /// Wireframe through polygon mode LINE; without it the debug view draws line lists.
-    pub fill_mode_non_solid: bool,
-    /// Shadow casters behind a cascade's near plane still cast; without it cascades are padded.
-    pub depth_clamp: bool,
-    /// Point-light shadows in one cube-map array; without it fewer point lights cast shadows.
-    pub image_cube_array: bool,
-    /// Anisotropic texture filtering; without it trilinear.
-    pub sampler_anisotropy: bool,
-    /// Debug lines wider than one pixel; without it one pixel.
-    pub wide_lines: bool,
-    /// GPU-driven draws: multiDrawIndirect, drawIndirectFirstInstance and drawIndirectCount
-    /// together; without them culling runs on the CPU.
-    pub indirect_draws: bool,
-}
 
 /// How to create a [`Device`].
 #[derive(Clone, Debug, Default)]
@@ -46,6 +31,8 @@ pub struct Device {
     pub info: DeviceInfo,
     pub queue: vk::Queue,
     pub queue_family: u32,
+    /// Where its Vulkan 1.3 commands come from (`raw` is loaded for it: callers need not ask).
+    pub route: ApiRoute,
     pub features: Features,
     pub limits: vk::PhysicalDeviceLimits,
     pub debug_utils: Option<ash::ext::debug_utils::Device>,
@@ -69,49 +56,26 @@ impl Device {
             .graphics_queue_family
             .ok_or_else(|| VkError::NoDevice(format!(" ({} has no graphics queue)", info.name)))?;
 
-        let mut have13 = vk::PhysicalDeviceVulkan13Features::default();
-        let mut have12 = vk::PhysicalDeviceVulkan12Features::default();
-        let mut have = vk::PhysicalDeviceFeatures2::default().push_next(&mut have13).push_next(&mut have12);
-        // SAFETY: `pd` belongs to `instance`; the chain borrows locals.
-        unsafe { instance.raw.get_physical_device_features2(pd, &mut have) };
-        let have = have.features;
-        // `discard` compiles to OpDemoteToHelperInvocation for SPIR-V 1.6 (Vulkan 1.3 shaders).
-        if have13.dynamic_rendering == vk::FALSE
-            || have13.synchronization2 == vk::FALSE
-            || have13.shader_demote_to_helper_invocation == vk::FALSE
-        {
-            return Err(VkError::NoDevice(format!(
-                " ({} lacks dynamic rendering, synchronization2 or shaderDemoteToHelperInvocation)",
-                info.name
-            )));
-        }
-        let features = Features {
-            fill_mode_non_solid: have.fill_mode_non_solid == vk::TRUE,
-            depth_clamp: have.depth_clamp == vk::TRUE,
-            image_cube_array: have.image_cube_array == vk::TRUE,
-            sampler_anisotropy: have.sampler_anisotropy == vk::TRUE,
-            wide_lines: have.wide_lines == vk::TRUE,
-            indirect_draws: have.multi_draw_indirect == vk::TRUE
-                && have.draw_indirect_first_instance == vk::TRUE
-                && have12.draw_indirect_count == vk::TRUE,
+        let missing = info.missing();
+        let Some(route) = info.route().filter(|_| missing.is_empty()) else {
+            return Err(VkError::Unsupported {
+                device: info.name.clone(),
+                lacks: format!("lacks {} (piazza needs Vulkan 1.3, or 1.2 with those extensions)", missing.join(", ")),
+            });
         };
-        let core = vk::PhysicalDeviceFeatures::default()
-            .fill_mode_non_solid(features.fill_mode_non_solid)
-            .depth_clamp(features.depth_clamp)
-            .image_cube_array(features.image_cube_array)
-            .sampler_anisotropy(features.sampler_anisotropy)
-            .wide_lines(features.wide_lines)
-            .multi_draw_indirect(features.indirect_draws)
-            .draw_indirect_first_instance(features.indirect_draws);
-        let mut want12 = vk::PhysicalDeviceVulkan12Features::default().draw_indirect_count(features.indirect_draws);
-        let mut want13 = vk::PhysicalDeviceVulkan13Features::default()
-            .dynamic_rendering(true)
-            .synchronization2(true)
-            .shader_demote_to_helper_invocation(true)
-            // Relaxed interface matching: full-screen passes share one vertex shader whose uv
-            // output not every fragment shader reads.
-            .maintenance4(have13.maintenance4 == vk::TRUE);
-        let mut extensions: Vec<*const std::ffi::c_char> = Vec::new();
+        let mut have12 = vk::PhysicalDeviceVulkan12Features::default();
+        let mut have = vk::PhysicalDeviceFeatures2::default().push_next(&mut have12);
+        // SAFETY: `pd` belongs to `instance`; the chain borrows locals (1.2 core structs).
+        unsafe { instance.raw.get_physical_device_features2(pd, &mut have) };
+        let features = Features::offered(&have.features, &have12);
+        for fallback in features.fallbacks() {
+            log::warn!("{}: {fallback}", info.name);
+        }
+        if !info.offered.maintenance4 {
+            log::warn!("{}: no maintenance4: shader interfaces matched strictly", info.name);
+        }
+        let mut enabled = EnabledFeatures::new(route, &info.offered, &features);
+        let mut extensions: Vec<*const std::ffi::c_char> = enabled.extensions.iter().map(|e| e.as_ptr()).collect();
         if desc.swapchain {
             extensions.push(ash::khr::swapchain::NAME.as_ptr());
         }
@@ -123,14 +87,14 @@ impl Device {
         let priorities = [1.0];
         let queue_info =
             vk::DeviceQueueCreateInfo::default().queue_family_index(queue_family).queue_priorities(&priorities);
-        let create = vk::DeviceCreateInfo::default()
-            .queue_create_infos(std::slice::from_ref(&queue_info))
-            .enabled_extension_names(&extensions)
-            .enabled_features(&core)
-            .push_next(&mut want13)
-            .push_next(&mut want12);
+        let create = enabled.chain(
+            vk::DeviceCreateInfo::default()
+                .queue_create_infos(std::slice::from_ref(&queue_info))
+                .enabled_extension_names(&extensions),
+        );
         // SAFETY: the create-info borrows locals that outlive the call.
-        let raw = unsafe { instance.raw.create_device(pd, &create, None) }.call("vkCreateDevice")?;
+        let created = unsafe { instance.raw.create_device(pd, &create, None) }.call("vkCreateDevice")?;
+        let raw = promoted::load_device(&instance.raw, created.handle(), route);
         let queue = unsafe { raw.get_device_queue(queue_family, 0) };
         let limits = unsafe { instance.raw.get_physical_device_properties(pd) }.limits;
         let debug_utils =
@@ -155,12 +119,13 @@ impl Device {
                 return Err(VkError::Alloc { name: "the memory allocator".into(), source: e });
             }
         };
-        log::info!("device: {} ({}), features: {features:?}", info.name, info.driver_info);
+        log::info!("device: {} ({}), {route:?}, features: {features:?}", info.name, info.driver_info);
         let device = Device {
             raw,
             info,
             queue,
             queue_family,
+            route,
             features,
             limits,
             debug_utils,

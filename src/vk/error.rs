@@ -16,7 +16,9 @@ pub enum VkError {
     )]
     ValidationLayerMissing,
     #[error(
-        "no Vulkan 1.3 device with a graphics queue was found{0}\n\
+        "no usable Vulkan device was found (piazza needs Vulkan 1.3, or 1.2 with \
+         VK_KHR_dynamic_rendering, VK_KHR_synchronization2, VK_EXT_shader_demote_to_helper_invocation \
+         and VK_EXT_extended_dynamic_state, and a graphics queue){0}\n\
          on a machine without a GPU install Mesa's CPU driver: Debian/Ubuntu \
          `apt-get install mesa-vulkan-drivers` (or run scripts/setup.sh)"
     )]

@@ -17,6 +17,28 @@ pub struct InstanceDesc {
     pub validation: bool,
     /// Extensions a window surface needs (from `ash_window::enumerate_required_extensions`).
     pub surface_extensions: Vec<&'static CStr>,
+    /// The highest Vulkan version to use (`vk::API_VERSION_1_2` takes the extension route on a
+    /// 1.3 device too); `None`: `PIAZZA_VULKAN_API` if set, else 1.3.
+    pub max_api: Option<u32>,
+}
+
+/// The variable that caps the Vulkan version piazza uses (`1.2` or `1.3`), to run the 1.2 route
+/// on a 1.3 driver.
+pub const API_CAP_VARIABLE: &str = "PIAZZA_VULKAN_API";
+
+/// The cap `PIAZZA_VULKAN_API` asks for, if set; an error naming it if it is not 1.2 or 1.3.
+pub fn api_cap_from_env() -> VkResult<Option<u32>> {
+    match std::env::var(API_CAP_VARIABLE) {
+        Err(_) => Ok(None),
+        Ok(v) => match v.trim() {
+            "1.2" => Ok(Some(vk::API_VERSION_1_2)),
+            "1.3" => Ok(Some(vk::API_VERSION_1_3)),
+            other => Err(VkError::InvalidData {
+                what: API_CAP_VARIABLE.into(),
+                problem: format!("{other:?} is not a Vulkan version piazza runs at (1.2 or 1.3)"),
+            }),
+        },
+    }
 }
 
 /// Owns the loader entry, the `VkInstance` and its debug messenger.
@@ -30,6 +52,8 @@ pub struct Instance {
     messenger: vk::DebugUtilsMessengerEXT,
     counts: Arc<ValidationCounts>,
     validation: bool,
+    /// The version asked for in `VkApplicationInfo`: the most any device is used at.
+    pub api_version: u32,
 }
 
 impl Instance {
@@ -48,13 +72,19 @@ impl Instance {
         let has_debug_utils = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
         // SAFETY: a global query on a loaded entry point.
         let api = unsafe { entry.try_enumerate_instance_version() }.call("vkEnumerateInstanceVersion")?;
-        let api = api.unwrap_or(vk::API_VERSION_1_0);
-        if api < vk::API_VERSION_1_3 {
+        let loader = api.unwrap_or(vk::API_VERSION_1_0);
+        if loader < vk::API_VERSION_1_2 {
             return Err(VkError::NoDevice(format!(
-                " (the Vulkan loader is version {}, piazza needs 1.3)",
-                version_string(api)
+                " (the Vulkan loader is version {}, piazza needs 1.2 or later)",
+                version_string(loader)
             )));
         }
+        let cap = match desc.max_api {
+            Some(cap) => Some(cap),
+            None => api_cap_from_env()?,
+        };
+        // 1.3 is the newest piazza is written against; a device newer still is used as 1.3.
+        let api_version = loader.min(vk::API_VERSION_1_3).min(cap.unwrap_or(u32::MAX));
 
         let mut ext_names: Vec<*const c_char> = desc.surface_extensions.iter().map(|e| e.as_ptr()).collect();
         if has_debug_utils || desc.validation {
@@ -68,10 +98,8 @@ impl Instance {
         }
 
         let counts = Arc::new(ValidationCounts::default());
-        let app = vk::ApplicationInfo::default()
-            .application_name(c"piazza")
-            .engine_name(c"piazza")
-            .api_version(vk::API_VERSION_1_3);
+        let app =
+            vk::ApplicationInfo::default().application_name(c"piazza").engine_name(c"piazza").api_version(api_version);
         let sync_validation = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
         let mut features = vk::ValidationFeaturesEXT::default().enabled_validation_features(&sync_validation);
         let mut messenger_ci = messenger_info(&counts);
@@ -107,7 +135,7 @@ impl Instance {
             }
             _ => vk::DebugUtilsMessengerEXT::null(),
         };
-        Ok(Arc::new(Instance { entry, raw, debug_utils, messenger, counts, validation: desc.validation }))
+        Ok(Arc::new(Instance { entry, raw, debug_utils, messenger, counts, validation: desc.validation, api_version }))
     }
 
     /// Errors and warnings the validation layer has reported on this instance so far.

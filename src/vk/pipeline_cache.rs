@@ -107,6 +107,7 @@ mod tests {
             name: "test".into(),
             kind: vk::PhysicalDeviceType::CPU,
             api_version: vk::API_VERSION_1_3,
+            offered: Default::default(),
             driver_name: String::new(),
             driver_info: String::new(),
             graphics_queue_family: Some(0),

@@ -83,7 +83,7 @@ impl ShaderModule {
     pub fn new(device: &Arc<Device>, spirv: &Spirv) -> VkResult<ShaderModule> {
         let words = device.shaders.current(spirv);
         let info = vk::ShaderModuleCreateInfo::default().code(&words);
-        // SAFETY: shaderc produced valid SPIR-V for Vulkan 1.3, in build.rs or at hot reload.
+        // SAFETY: shaderc produced valid SPIR-V 1.5 (Vulkan 1.2), in build.rs or at hot reload.
         let raw = unsafe { device.raw.create_shader_module(&info, None) }.call("vkCreateShaderModule")?;
         device.set_name(raw, spirv.name);
         Ok(ShaderModule { raw, name: spirv.name, device: device.clone() })
