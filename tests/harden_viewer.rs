@@ -20,6 +20,7 @@ const BEST_PRACTICES: (&str, &str) = ("VK_LAYER_ENABLES", "VK_VALIDATION_FEATURE
 const REVIEWED: &[&str] = &[
     "UNASSIGNED-BestPractices-ImageBarrierAccessLayout",
     "UNASSIGNED-BestPractices-vkCreateInstance-specialuse-extension-debugging",
+    "UNASSIGNED-BestPractices-SpirvDeprecated_WorkgroupSize",
 ];
 
 /// `[WARN  vulkan] VALIDATION [id] text` lines of `log`, counted by id.
