@@ -4,7 +4,8 @@
 # Build: cmake, ninja, g++, python3 (the shaderc crate builds glslang from source; Debian's
 # libshaderc is unusable from Rust). Run: the Vulkan loader, Mesa's lavapipe, the Khronos
 # validation layers, Xvfb and the X libraries winit loads at run time (dlopen, so not link errors).
-# Tests: ImageMagick's `import`, with which the viewer tests capture the Xvfb screen.
+# Tests: ImageMagick's `import`, with which the viewer tests capture the Xvfb screen; RenderDoc's
+# command line and Python module, with which tests/renderdoc_capture.rs captures and replays.
 set -euo pipefail
 
 packages=(
@@ -12,6 +13,7 @@ packages=(
   cmake ninja-build g++ python3 pkg-config
   xvfb xauth libxkbcommon-x11-0 libxcursor1 libxi6 libxrandr2 libx11-xcb1
   imagemagick
+  renderdoccmd python3-renderdoc
 )
 
 if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
@@ -22,6 +24,7 @@ setup: this is not a Debian-like system, so nothing was installed. piazza needs:
   - cmake, ninja, a C++ compiler and python3 (to build shaderc from source)
   - for the viewer under a virtual display: Xvfb, libxkbcommon-x11, libXcursor, libXi, libXrandr
   - for the viewer tests: ImageMagick (its `import` captures the virtual screen)
+  - for the capture tests (optional): RenderDoc's renderdoccmd and its Python module
 Debian package names: ${packages[*]}
 MSG
   exit 1

@@ -328,6 +328,10 @@ struct RenderArgs {
     /// values, as the Render-Fidelity thumbnails were made; what scripts/fidelity.py uses).
     #[arg(long, default_value = "box", value_parser = ["box", "lanczos"])]
     resolve: String,
+    /// Capture the rendered frame with RenderDoc and print the capture's path (run under
+    /// RenderDoc: `renderdoccmd capture -w -d . piazza render SCENE --capture`).
+    #[arg(long)]
+    capture: bool,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -368,6 +372,10 @@ struct ProfileArgs {
     /// join the table and the JSON.
     #[arg(long)]
     panel: bool,
+    /// Capture measured frame N (1 = the first after the warm-up) with RenderDoc and print the
+    /// capture's path (run under RenderDoc: `renderdoccmd capture -w -d . piazza profile ...`).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    capture: Option<u64>,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -450,6 +458,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             env: None,
             supersample: 1,
             resolve: "box".into(),
+            capture: false,
             looks: LookArgs::default(),
         };
         return render(render_args, global);
@@ -521,6 +530,8 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scenario: scenario.clone(),
         panel: false,
         describe_graph: false,
+        // The kept frame is the one written to the PNG.
+        capture_frame: args.capture.then_some(1),
     })?;
     let rendered = piazza::compare::RgbaImage::new(result.image.width, result.image.height, result.image.to_srgb8())
         .context("reading back the output image")?;
@@ -531,11 +542,22 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
     write_png(&output, image.width, image.height, &image.data)?;
     println!("wrote {} ({}x{}) on {}", output.display(), image.width, image.height, result.device_name);
     print!("{}", pass_table(&result.reports));
+    print_capture(&result);
     Ok(validation_exit(&result))
+}
+
+/// The path of the RenderDoc capture was written (stderr: profile's stdout may be JSON).
+fn print_capture(result: &HeadlessRender) {
+    if let Some(path) = &result.capture {
+        eprintln!("piazza: wrote RenderDoc capture {}", path.display());
+    }
 }
 
 fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
     let scene = args.scene.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
+    if let Some(n) = args.capture.filter(|&n| n as usize > args.frames.max(1)) {
+        anyhow::bail!("--capture {n}: the profile measures {} frames (--frames)", args.frames.max(1));
+    }
     let result = render_headless(&HeadlessDesc {
         scene: scene.clone(),
         size: args.size,
@@ -558,8 +580,10 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scenario: None,
         panel: args.panel,
         describe_graph: false,
+        capture_frame: args.capture.map(|n| n as usize),
     })
     .context("profiling")?;
+    print_capture(&result);
     let run = RunInfo {
         device: result.device_name.clone(),
         scene: scene.display().to_string(),
@@ -698,6 +722,7 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scenario: None,
         panel: false,
         describe_graph: true,
+        capture_frame: None,
     })?;
     let view = result.graph.as_ref().context("the frame recorded no graph")?;
     if args.json {

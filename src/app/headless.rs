@@ -1,6 +1,7 @@
 //! Headless rendering: a scene file at a size and time, to pixels, with per-pass GPU timings.
 //! What `piazza render`, `piazza profile` and `view` on a machine without a display run.
 
+use super::capture::FrameCapture;
 use super::overrides::Overrides;
 use crate::assets::mesh_cache::MeshCache;
 use crate::assets::Assets;
@@ -56,6 +57,9 @@ pub struct HeadlessDesc {
     pub panel: bool,
     /// Keep the last frame's graph (`piazza graph`).
     pub describe_graph: bool,
+    /// Capture this kept frame (1 = the first after the warm-up) with RenderDoc; an error, before
+    /// any work, where piazza is not running under RenderDoc.
+    pub capture_frame: Option<usize>,
 }
 
 impl HeadlessDesc {
@@ -84,6 +88,7 @@ impl HeadlessDesc {
             scenario: None,
             panel: false,
             describe_graph: false,
+            capture_frame: None,
         }
     }
 }
@@ -116,6 +121,8 @@ pub struct HeadlessRender {
     pub panel_cpu_ms: Vec<f64>,
     /// With `describe_graph`: the last frame's graph.
     pub graph: Option<crate::render::graph::GraphView>,
+    /// With `capture_frame`: the RenderDoc capture file written.
+    pub capture: Option<PathBuf>,
 }
 
 /// Frames rendered before the one a TAA `render` keeps at the output resolution, 1/60 s apart:
@@ -147,6 +154,8 @@ pub fn load_scene(path: &Path, camera: Option<&str>, time: f64) -> anyhow::Resul
 }
 
 pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
+    let mut capturer = desc.capture_frame.map(|_| FrameCapture::connect()).transpose().context("--capture")?;
+    let mut capture = None;
     // The scene is read before any Vulkan work, so a bad file fails fast and names itself.
     let load = std::time::Instant::now();
     let (mut scene, mut assets) = match &desc.scenario {
@@ -230,7 +239,21 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
                     panel_cpu_ms.push(ms);
                 }
             }
-            let report = renderer.render_and_wait(&frame)?;
+            let kept = n.checked_sub(desc.warmup_frames + lead_in).filter(|&k| k > 0);
+            let capturing = capturer.as_mut().filter(|_| kept.is_some() && kept == desc.capture_frame);
+            let report = match capturing {
+                Some(capturer) => {
+                    // The captured frame draws its shadow maps, kept ones too, so the capture
+                    // holds all the frame's work (the image is the same: the cache only skips).
+                    renderer.set_shadow_cache(false);
+                    capturer.begin();
+                    let report = renderer.render_and_wait(&frame);
+                    capture = Some(capturer.end(&format!("frame {}", kept.unwrap_or(0)))?);
+                    renderer.set_shadow_cache(desc.shadow_cache);
+                    report?
+                }
+                None => renderer.render_and_wait(&frame)?,
+            };
             if n <= desc.warmup_frames + lead_in {
                 warmup.push(report);
             } else {
@@ -256,6 +279,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         memory: memory_samples,
         panel_cpu_ms,
         graph,
+        capture,
     })
 }
 

@@ -111,9 +111,9 @@ mod tests {
     #[test]
     fn a_press_triggers_once_and_repeats_do_not() {
         let mut input = InputState::default();
-        assert_eq!(input.key(Key::F(12), true, false), Some(Action::Screenshot));
-        assert_eq!(input.key(Key::F(12), true, true), None);
-        assert_eq!(input.key(Key::F(12), false, false), None);
+        assert_eq!(input.key(Key::F(11), true, false), Some(Action::Screenshot));
+        assert_eq!(input.key(Key::F(11), true, true), None);
+        assert_eq!(input.key(Key::F(11), false, false), None);
     }
 
     #[test]

@@ -146,6 +146,8 @@ pub enum Action {
     PauseTime,
     Reload,
     Screenshot,
+    /// A RenderDoc capture of the next frame (under RenderDoc).
+    CaptureFrame,
     Help,
     Hud,
     /// The workbench panel (egui) on / off.
@@ -226,7 +228,12 @@ pub const BINDINGS: &[Binding] = &[
         "glTF animation: next clip (all, each clip, none)",
     ),
     bind(Input::Key(Key::Char('r')), Action::Reload, "reload the scene and its materials"),
-    bind(Input::Key(Key::F(12)), Action::Screenshot, "save a screenshot (piazza-YYYYMMDD-HHMMSS.png here)"),
+    bind(Input::Key(Key::F(11)), Action::Screenshot, "save a screenshot (piazza-YYYYMMDD-HHMMSS.png here)"),
+    bind(
+        Input::Key(Key::F(12)),
+        Action::CaptureFrame,
+        "RenderDoc: capture the next frame (run under `renderdoccmd capture -w -d . piazza`)",
+    ),
     bind(Input::Key(Key::Char('1')), Action::Toggle(Toggle::Ssao), "SSAO off / on"),
     bind(Input::Key(Key::Char('2')), Action::Toggle(Toggle::Shadows), "shadows off / on"),
     bind(

@@ -1,6 +1,7 @@
 //! The program around the renderer: headless rendering to files and the viewer (window loop,
 //! camera controllers, the key map, screenshots, scene and shader hot reload, input scripts for tests).
 
+pub mod capture;
 pub mod clock;
 pub mod dynamic_resolution;
 pub mod fly;

@@ -15,6 +15,7 @@
 //! @30 resize 0 0       # minimised: the viewer stops drawing (frames stop counting)
 //! +2000 resize 320 180 # 2000 ms after the previous event (frames do not advance while minimised)
 //! @40 screenshot /tmp/shot.png
+//! @40 capture          # a RenderDoc capture of the next frame (under RenderDoc, as F12)
 //! @40 fault pass lighting  # the next frame fails there (prepare, resources, upload, submit, pass NAME)
 //! @41 drop /tmp/model.glb  # as if the file were dropped on the window: it opens
 //! @42 quit
@@ -54,6 +55,8 @@ pub enum ScriptEvent {
     /// 0 in either dimension is a simulated minimise.
     Resize(u32, u32),
     Screenshot(PathBuf),
+    /// A RenderDoc capture of the next frame (as F12; under RenderDoc).
+    Capture,
     /// The next frame fails at this point (fault injection, for tests of recovery).
     Fault(FaultPoint),
     /// A file dropped on the window (`drop PATH`): it opens in place of the scene.
@@ -146,8 +149,13 @@ pub fn parse_line(raw: &str) -> Result<Option<ScriptLine>, String> {
             }
             ScriptEvent::Drop(PathBuf::from(path))
         }
+        ["capture"] => ScriptEvent::Capture,
         ["quit"] => ScriptEvent::Quit,
-        _ => return Err(format!("unknown event {rest:?} (key, mouse, wheel, resize, screenshot, fault, drop, quit)")),
+        _ => {
+            return Err(format!(
+                "unknown event {rest:?} (key, mouse, wheel, resize, screenshot, capture, fault, drop, quit)"
+            ))
+        }
     };
     Ok(Some(ScriptLine { when, event }))
 }
@@ -198,7 +206,7 @@ mod tests {
     #[test]
     fn every_event_kind_parses() {
         let text = "# a test\n\n@1 key c\n@2 key w down # held\n@3 mouse right down\n@3 mouse move 4 -2.5\n\
-                    +10 wheel -1\n@4 resize 0 0\n@5 screenshot /tmp/a b.png\n@5 fault pass lighting\n@6 quit\n";
+                    +10 wheel -1\n@4 resize 0 0\n@5 screenshot /tmp/a b.png\n@5 fault pass lighting\n@5 capture\n@6 quit\n";
         let lines = parse_script(text, "t").unwrap();
         let events: Vec<_> = lines.iter().map(|l| l.event.clone()).collect();
         assert_eq!(
@@ -212,6 +220,7 @@ mod tests {
                 ScriptEvent::Resize(0, 0),
                 ScriptEvent::Screenshot(PathBuf::from("/tmp/a b.png")),
                 ScriptEvent::Fault(FaultPoint::Pass("lighting")),
+                ScriptEvent::Capture,
                 ScriptEvent::Quit,
             ]
         );

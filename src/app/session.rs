@@ -1,6 +1,7 @@
 //! The viewer's state once the window exists: the Vulkan objects, the scene, the camera and the
 //! frame loop; what each action does. `viewer.rs` turns window events into calls here.
 
+use super::capture::NextFrameCapture;
 use super::clock::SceneClock;
 use super::dynamic_resolution::DynamicResolution;
 use super::headless::load_scene;
@@ -59,6 +60,8 @@ pub struct Session {
     pub minimised: bool,
     /// Screenshots to write after the next presented frame.
     shots: Vec<ShotTarget>,
+    /// RenderDoc captures of the next frame (F12), where piazza runs under RenderDoc.
+    capture: NextFrameCapture,
     /// Parts of the frame the number keys turned off.
     toggles: Toggles,
     show_hud: bool,
@@ -161,6 +164,7 @@ impl Session {
             needs_resize: false,
             minimised: false,
             shots: Vec::new(),
+            capture: NextFrameCapture::new(),
             toggles: Toggles { occlusion: desc.occlusion, ..Toggles::default() },
             show_hud: false,
             show_help: false,
@@ -178,6 +182,11 @@ impl Session {
 
     pub fn request_screenshot(&mut self, target: ShotTarget) {
         self.shots.push(target);
+    }
+
+    /// A RenderDoc capture of the next frame (F12, or an input script's `capture`).
+    pub fn request_capture(&mut self) {
+        self.capture.request();
     }
 
     /// Makes the next frame fail at `point` (input scripts' `fault`, for tests of recovery).
@@ -200,6 +209,7 @@ impl Session {
             }
             Action::Reload => self.reload(),
             Action::Screenshot => self.shots.push(ShotTarget::Timestamped(default_dir())),
+            Action::CaptureFrame => self.capture.request(),
             Action::Help => {
                 self.show_help = !self.show_help;
                 if self.show_help {
@@ -414,6 +424,8 @@ impl Session {
             self.needs_resize = true;
             return Ok(());
         };
+        // From here the frame reaches its present, where a capture begun now ends.
+        self.capture.begin_frame();
         let target = PresentTarget {
             image: swapchain.images[index as usize],
             view: swapchain.views[index as usize],
@@ -436,10 +448,12 @@ impl Session {
                 self.last_frame_error = Some(message);
             }
         }
-        if !swapchain.present(index)? {
+        let presented = swapchain.present(index);
+        self.frames += 1;
+        self.capture.end_frame(self.frames);
+        if !presented? {
             self.needs_resize = true;
         }
-        self.frames += 1;
         if self.desc.screenshot_at == Some(self.frames) {
             let target =
                 self.desc.screenshot_path.clone().map_or(ShotTarget::Timestamped(default_dir()), ShotTarget::Path);

@@ -231,6 +231,7 @@ impl ViewerApp {
                     let _ = session.window.request_inner_size(winit::dpi::PhysicalSize::new(w, h));
                 }
                 ScriptEvent::Screenshot(path) => session.request_screenshot(ShotTarget::Path(path)),
+                ScriptEvent::Capture => session.request_capture(),
                 ScriptEvent::Fault(point) => session.inject_fault(point),
                 ScriptEvent::Drop(path) => session.open(&path),
                 ScriptEvent::Quit => self.quit(event_loop),
@@ -356,6 +357,7 @@ fn key_of(key: &WinitKey) -> Option<Key> {
             NamedKey::ArrowDown => Some(Key::Down),
             NamedKey::F1 => Some(Key::F(1)),
             NamedKey::F5 => Some(Key::F(5)),
+            NamedKey::F11 => Some(Key::F(11)),
             NamedKey::F12 => Some(Key::F(12)),
             _ => None,
         },
