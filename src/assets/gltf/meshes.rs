@@ -16,6 +16,8 @@ use gltf::mesh::{Mode, Semantic};
 pub struct GltfMesh {
     pub data: MeshData,
     pub materials: Vec<Option<usize>>,
+    /// Per submesh, the index of the primitive it was made from (skipped primitives leave gaps).
+    pub primitives: Vec<usize>,
     /// Point and line primitives left out.
     pub skipped_primitives: usize,
     /// Skin influences and morph targets, per vertex of `data` (`None`: the mesh has neither).
@@ -85,19 +87,21 @@ fn attribute(
     Ok(Some(f))
 }
 
-/// Builds the mesh; `normal_map_uv(material)` is `Some(uses TEXCOORD_1)` when a primitive's
-/// material has a normal map, which is when missing tangents are generated.
+/// Builds the mesh; `normal_map_uv(mesh, primitive)` is `Some(uses TEXCOORD_1)` when a material the
+/// primitive may be drawn with (its own, or a variant's) has a normal map, which is when missing
+/// tangents are generated.
 pub fn mesh(
     at: At,
     mesh: &gltf::Mesh,
     buffers: &[Vec<u8>],
-    normal_map_uv: &dyn Fn(Option<usize>) -> Option<bool>,
+    normal_map_uv: &dyn Fn(&gltf::Mesh, &gltf::Primitive) -> Option<bool>,
     warnings: &mut Vec<String>,
 ) -> Result<GltfMesh, GltfError> {
     let mut vertices: Vec<Vertex> = Vec::new();
     let mut indices: Vec<u32> = Vec::new();
     let mut submeshes = Vec::new();
     let mut materials = Vec::new();
+    let mut primitives = Vec::new();
     let mut skipped = 0;
     let mut deform_data: Option<MeshDeform> = None;
     let targets = mesh.primitives().map(|p| p.morph_targets().len()).max().unwrap_or(0);
@@ -180,7 +184,8 @@ pub fn mesh(
             })
             .collect();
         let material = prim.material().index();
-        let tangent_uv = normal_map_uv(material).filter(|&uv1_set| if uv1_set { uv1.is_some() } else { uv0.is_some() });
+        let tangent_uv =
+            normal_map_uv(mesh, &prim).filter(|&uv1_set| if uv1_set { uv1.is_some() } else { uv0.is_some() });
         let prim_deform = deform::primitive(at, &prim, &path, count, buffers)?;
         let deformed = prim_deform.influences.is_some() || !prim_deform.targets.is_empty();
         if prim_deform.targets.len() != targets && targets > 0 {
@@ -221,6 +226,7 @@ pub fn mesh(
             material: Some(materials.len()),
         });
         materials.push(material);
+        primitives.push(prim.index());
         indices.extend(list.iter().map(|i| i + base));
         vertices.extend(local);
     }
@@ -247,6 +253,7 @@ pub fn mesh(
     Ok(GltfMesh {
         data: MeshData { name, vertices, indices, submeshes, aabb },
         materials,
+        primitives,
         skipped_primitives: skipped,
         deform: deform_data,
     })

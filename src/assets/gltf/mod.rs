@@ -22,6 +22,7 @@ pub mod materials;
 pub mod meshes;
 pub mod nodes;
 pub mod precheck;
+pub mod variants;
 
 pub use animation::{AnimatedProperty, GltfAnimation, GltfChannel, GltfSkin, Interpolation, Keyframes};
 pub use deform::{Influences, MeshDeform, MorphTarget};
@@ -29,6 +30,7 @@ pub use error::GltfError;
 pub use materials::{AlphaMode, GltfImage, GltfMaterial, GltfTexture, ImageSource, TextureRef, UvTransform};
 pub use meshes::GltfMesh;
 pub use nodes::{GltfCamera, GltfLight, GltfLightKind, GltfNode};
+pub use variants::{GltfVariants, PrimitiveVariants};
 
 use error::At;
 use std::path::Path;
@@ -38,6 +40,7 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_materials_emissive_strength",
     "KHR_materials_unlit",
+    "KHR_materials_variants",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
 ];
@@ -54,6 +57,9 @@ pub struct GltfModel {
     pub nodes: Vec<GltfNode>,
     pub animations: Vec<GltfAnimation>,
     pub skins: Vec<GltfSkin>,
+    /// KHR_materials_variants: the variants' names and which material each primitive takes
+    /// under them.
+    pub variants: GltfVariants,
     /// Things worth a warning that did not stop the load (each once).
     pub warnings: Vec<String>,
 }
@@ -83,8 +89,12 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     let (images, textures) = materials::textures(at, &document, &buffers, path)?;
     let materials: Vec<GltfMaterial> =
         document.materials().map(|m| materials::material(at, &m, &mut warnings)).collect();
-    let normal_map_uv =
-        |m: Option<usize>| m.and_then(|m| materials.get(m)).and_then(|m| m.normal_texture).map(|t| t.tex_coord == 1);
+    let variants = GltfVariants::read(at, &document, &mut warnings);
+    let normal_map_uv = |mesh: &gltf::Mesh, prim: &gltf::Primitive| {
+        let mapped = variants.primitive(mesh.index(), prim.index()).materials();
+        let normal_uv = |m: usize| materials.get(m).and_then(|m| m.normal_texture).map(|t| t.tex_coord == 1);
+        prim.material().index().into_iter().chain(mapped).find_map(normal_uv)
+    };
     let mut meshes = Vec::new();
     for mesh in document.meshes() {
         meshes.push(meshes::mesh(at, &mesh, &buffers, &normal_map_uv, &mut warnings)?);
@@ -98,7 +108,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     let animations = animation::animations(at, &document, &buffers, &channel_indices, &morph_targets, &mut warnings)?;
     let skins = animation::skins(at, &document, &buffers)?;
     check_skinned_nodes(at, &document, &meshes, &skins, &mut warnings)?;
-    Ok(GltfModel { meshes, materials, textures, images, nodes, animations, skins, warnings })
+    Ok(GltfModel { meshes, materials, textures, images, nodes, animations, skins, variants, warnings })
 }
 
 /// Each node that has a skin and a mesh: every joint index its mesh's vertices use lies inside
