@@ -224,6 +224,10 @@ struct ViewArgs {
     /// Camera to start from (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
+    /// KHR_materials_variants variant to start with (the workbench panel's Variants menu
+    /// switches it live).
+    #[arg(long, value_name = "NAME")]
+    variant: Option<String>,
     #[command(flatten)]
     renderer: RendererArgs,
     /// Scene time to start at, in seconds.
@@ -269,6 +273,7 @@ impl ViewArgs {
             vsync: "on".into(),
             size: (1280, 720),
             camera: None,
+            variant: None,
             renderer: RendererArgs::default(),
             time: 0.0,
             paused: false,
@@ -303,6 +308,10 @@ struct RenderArgs {
     /// channel holds its last keyframe once it ends).
     #[arg(long = "loop")]
     looping: bool,
+    /// Draw every glTF that has KHR_materials_variants with this variant (`piazza check MODEL`
+    /// lists them; `default`: each primitive's own material, the default).
+    #[arg(long, value_name = "NAME")]
+    variant: Option<String>,
     /// Camera to render through (default: the scene's first).
     #[arg(long)]
     camera: Option<String>,
@@ -443,6 +452,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
             time: args.time,
             animation: None,
             looping: false,
+            variant: args.variant,
             camera: args.camera,
             renderer: args.renderer,
             no_light_culling: false,
@@ -460,6 +470,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         vsync: args.vsync == "on",
         size: args.size,
         camera: args.camera,
+        variant: args.variant,
         time: args.time,
         paused: args.paused,
         max_frames: args.exit_after_frames,
@@ -504,6 +515,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         time: args.time,
         animation: args.animation.clone(),
         looping: args.looping,
+        variant: args.variant.clone(),
         camera: args.camera.clone(),
         validation: global.validation,
         gpu: global.gpu.clone(),
@@ -542,6 +554,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         time: 0.0,
         animation: None,
         looping: false,
+        variant: None,
         camera: None,
         validation: global.validation,
         gpu: global.gpu.clone(),
@@ -682,6 +695,7 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         time: 0.0,
         animation: None,
         looping: false,
+        variant: None,
         camera: None,
         validation: global.validation,
         gpu: global.gpu.clone(),

@@ -26,6 +26,9 @@ pub struct HeadlessDesc {
     /// Each clip wraps at its duration (the glTF Sample Viewer's playback) instead of holding
     /// its last keyframe.
     pub looping: bool,
+    /// The KHR_materials_variants variant every glTF that has it is drawn with (`--variant`;
+    /// `None`: as the scene says).
+    pub variant: Option<String>,
     pub camera: Option<String>,
     pub validation: bool,
     pub gpu: Option<String>,
@@ -68,6 +71,7 @@ impl HeadlessDesc {
             time: 0.0,
             animation: None,
             looping: false,
+            variant: None,
             camera: None,
             validation: true,
             gpu: std::env::var("PIAZZA_GPU").ok(),
@@ -158,6 +162,9 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
     }
     if desc.looping {
         scene.set_animation_looping(true);
+    }
+    if let Some(name) = &desc.variant {
+        scene.choose_variant(name).map_err(|e| anyhow::anyhow!("--variant {name}: {e}"))?;
     }
     // With TAA the image is what the viewer shows at `time`: the frames before it, 1/60 s
     // apart, are rendered first, so the history holds them.

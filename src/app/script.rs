@@ -17,6 +17,7 @@
 //! @40 screenshot /tmp/shot.png
 //! @40 fault pass lighting  # the next frame fails there (prepare, resources, upload, submit, pass NAME)
 //! @41 drop /tmp/model.glb  # as if the file were dropped on the window: it opens
+//! @41 variant beach    # KHR_materials_variants: as the panel's Variants menu picks (`default`)
 //! @42 quit
 //! ```
 //!
@@ -58,6 +59,9 @@ pub enum ScriptEvent {
     Fault(FaultPoint),
     /// A file dropped on the window (`drop PATH`): it opens in place of the scene.
     Drop(PathBuf),
+    /// Every glTF that has this KHR_materials_variants variant draws with it (`variant NAME`;
+    /// `default`: their own materials).
+    Variant(String),
     Quit,
 }
 
@@ -146,8 +150,20 @@ pub fn parse_line(raw: &str) -> Result<Option<ScriptLine>, String> {
             }
             ScriptEvent::Drop(PathBuf::from(path))
         }
+        ["variant", ..] => {
+            // A variant's name may hold spaces: it is the rest of the line.
+            let name = rest["variant".len()..].trim();
+            if name.is_empty() {
+                return Err("expected `variant NAME`".into());
+            }
+            ScriptEvent::Variant(name.to_string())
+        }
         ["quit"] => ScriptEvent::Quit,
-        _ => return Err(format!("unknown event {rest:?} (key, mouse, wheel, resize, screenshot, fault, drop, quit)")),
+        _ => {
+            return Err(format!(
+                "unknown event {rest:?} (key, mouse, wheel, resize, screenshot, fault, drop, variant, quit)"
+            ))
+        }
     };
     Ok(Some(ScriptLine { when, event }))
 }
@@ -198,7 +214,8 @@ mod tests {
     #[test]
     fn every_event_kind_parses() {
         let text = "# a test\n\n@1 key c\n@2 key w down # held\n@3 mouse right down\n@3 mouse move 4 -2.5\n\
-                    +10 wheel -1\n@4 resize 0 0\n@5 screenshot /tmp/a b.png\n@5 fault pass lighting\n@6 quit\n";
+                    +10 wheel -1\n@4 resize 0 0\n@5 screenshot /tmp/a b.png\n@5 fault pass lighting\n\
+                    @6 variant street wear\n@6 quit\n";
         let lines = parse_script(text, "t").unwrap();
         let events: Vec<_> = lines.iter().map(|l| l.event.clone()).collect();
         assert_eq!(
@@ -212,6 +229,7 @@ mod tests {
                 ScriptEvent::Resize(0, 0),
                 ScriptEvent::Screenshot(PathBuf::from("/tmp/a b.png")),
                 ScriptEvent::Fault(FaultPoint::Pass("lighting")),
+                ScriptEvent::Variant("street wear".into()),
                 ScriptEvent::Quit,
             ]
         );
@@ -226,6 +244,7 @@ mod tests {
         assert!(parse_script("1 key c", "s").is_err());
         assert!(parse_script("@1 key nosuchkey", "s").is_err());
         assert!(parse_script("@1 screenshot", "s").is_err());
+        assert!(parse_script("@1 variant", "s").unwrap_err().contains("variant NAME"));
         assert!(parse_script("@1 fault pass nosuchpass", "s").unwrap_err().contains("lighting"));
     }
 

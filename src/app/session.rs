@@ -71,6 +71,9 @@ pub struct Session {
     dynamic_resolution: Option<DynamicResolution>,
     /// What the last frame showed, to tell a still view from a moving one.
     last_view: Option<LastView>,
+    /// The scene's variant revision the renderer's object list was last built at: a variant
+    /// switch changes draws' materials, which the frame's object changes do not say.
+    drawn_variants: u64,
 }
 
 /// What dynamic resolution compares a frame with to tell whether anything on screen moved
@@ -89,7 +92,10 @@ fn sphere(scene: &Scene, assets: &Assets) -> SceneSphere {
 
 impl Session {
     pub fn new(event_loop: &ActiveEventLoop, desc: &ViewerDesc) -> anyhow::Result<Session> {
-        let (scene, assets) = load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?;
+        let (mut scene, assets) = load_scene(&desc.scene, desc.camera.as_deref(), desc.time)?;
+        if let Some(name) = &desc.variant {
+            scene.choose_variant(name).map_err(|e| anyhow::anyhow!("--variant {name}: {e}"))?;
+        }
         let attributes = Window::default_attributes()
             .with_title(format!("{} - piazza", scene.name))
             .with_inner_size(winit::dpi::PhysicalSize::new(desc.size.0, desc.size.1));
@@ -110,6 +116,7 @@ impl Session {
         let swapchain = Swapchain::new(&ctx.device, &surface, extent, desc.vsync, None)?;
         let (renderer, gpu_scene) = new_renderer(&ctx, swapchain.extent, &assets, &scene, desc)?;
         let camera = scene.camera(&assets);
+        let drawn_variants = scene.variant_revision();
         let rig =
             CameraRig::new(ControllerKind::Orbit, &camera.world, camera.camera.projection, sphere(&scene, &assets));
         let now = Instant::now();
@@ -163,6 +170,7 @@ impl Session {
             last_frame_error: None,
             dynamic_resolution,
             last_view: None,
+            drawn_variants,
         })
     }
 
@@ -231,6 +239,20 @@ impl Session {
         true
     }
 
+    /// Draws every glTF that has the variant `name` with it (`default`: their own materials),
+    /// saying what changed (the input script's `variant NAME`); a name none has is reported and
+    /// changes nothing.
+    pub fn choose_variant(&mut self, name: &str) {
+        match self.scene.choose_variant(name) {
+            Ok(()) => {
+                let models: Vec<String> =
+                    self.scene.variant_models().iter().map(|m| format!("{}: {}", m.object, m.active_name())).collect();
+                println!("variant: {}", models.join(", "));
+            }
+            Err(e) => eprintln!("variant: {e}"),
+        }
+    }
+
     /// Jumps to the scene's next camera (in file order, wrapping around).
     fn cycle_camera(&mut self) {
         let nodes: Vec<_> = self.scene.cameras().filter_map(|c| c.node).collect();
@@ -267,6 +289,8 @@ impl Session {
         if let Some(name) = self.scene.active_camera_node().map(|n| self.scene.object(n).name.clone()) {
             let _ = scene.set_active_camera(&name);
         }
+        // And the variants chosen, where the new scene's models still have them.
+        scene.keep_variants_of(&self.scene);
         match self.replace_scene(scene, assets) {
             Ok(()) => println!(
                 "reloaded {} in {:.0} ms (frame {})",
@@ -355,6 +379,13 @@ impl Session {
         self.rig.update(&self.input.take_frame(dt, extent.height as f32));
         self.scene.advance_to(self.clock.seconds(now));
         let mut frame = self.gpu_scene.frame(&self.scene, &self.assets);
+        if self.scene.variant_revision() != self.drawn_variants {
+            // Other materials on the same objects: the renderer compares every object, and
+            // the old look is no history for the new one.
+            frame.object_changes = None;
+            self.renderer.cut();
+            self.drawn_variants = self.scene.variant_revision();
+        }
         frame.camera = self.rig.view();
         let panel = self.run_panel(&frame, now);
         self.workbench.state.params.apply(&mut frame);

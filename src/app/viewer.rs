@@ -30,6 +30,8 @@ pub struct ViewerDesc {
     pub size: (u32, u32),
     /// Camera to start from (default: the scene's first).
     pub camera: Option<String>,
+    /// KHR_materials_variants variant to start with (`--variant`; `None`: as the scene says).
+    pub variant: Option<String>,
     /// Scene time to start at, seconds.
     pub time: f64,
     /// Start with scene time paused.
@@ -74,6 +76,7 @@ impl ViewerDesc {
             vsync: true,
             size: (1280, 720),
             camera: None,
+            variant: None,
             time: 0.0,
             paused: false,
             max_frames: None,
@@ -233,6 +236,7 @@ impl ViewerApp {
                 ScriptEvent::Screenshot(path) => session.request_screenshot(ShotTarget::Path(path)),
                 ScriptEvent::Fault(point) => session.inject_fault(point),
                 ScriptEvent::Drop(path) => session.open(&path),
+                ScriptEvent::Variant(name) => session.choose_variant(&name),
                 ScriptEvent::Quit => self.quit(event_loop),
             }
         }

@@ -8,6 +8,7 @@ use super::gltf::{
 };
 use super::manager::{canonical, Assets, MaterialHandle, MeshHandle};
 use super::material::{Cull, Material, Shader, TextureHandle};
+use super::material_variants::{MeshVariants, VariantSummary};
 use super::texture::TextureError;
 use super::texture::{texture_level0_from_bytes, TextureUsage};
 use glam::Vec2;
@@ -147,6 +148,9 @@ pub struct GltfAsset {
     pub deforms: Vec<Option<Arc<MeshDeform>>>,
     pub animations: Vec<GltfAnimation>,
     pub skins: Vec<GltfSkin>,
+    /// KHR_materials_variants: the file's variants, by index (what a mesh object's `variant`
+    /// indexes), with what each changes.
+    pub variants: Vec<VariantSummary>,
     /// Triangles over every mesh (each mesh once), for summaries.
     pub triangles: usize,
     pub materials: usize,
@@ -191,6 +195,10 @@ impl Assets {
         let default = self.gltf_material(key, &model, &GltfMaterial::default_material(), &mut textures, &mut decoded);
         let mut triangles = 0;
         let deforms = model.meshes.iter().map(|m| m.deform.clone().map(Arc::new)).collect();
+        let variants = VariantSummary::of_model(&model);
+        let mut variant_tables: Vec<Option<MeshVariants>> = (0..model.meshes.len())
+            .map(|i| MeshVariants::of_mesh(&model, i, |m| material_handles.get(m).copied()))
+            .collect();
         let meshes = model
             .meshes
             .into_iter()
@@ -207,7 +215,11 @@ impl Assets {
                     .map(|mi| mi.and_then(|i| material_handles.get(i).copied()).unwrap_or(default))
                     .collect();
                 let mesh_key = PathBuf::from(format!("{}#meshes[{i}]", key.display()));
-                Some(self.insert_mesh(mesh_key, m.data, materials))
+                let handle = self.insert_mesh(mesh_key, m.data, materials);
+                if let Some(table) = variant_tables.get_mut(i).and_then(Option::take) {
+                    self.set_mesh_variants(handle, table);
+                }
+                Some(handle)
             })
             .collect();
         GltfAsset {
@@ -217,6 +229,7 @@ impl Assets {
             deforms,
             animations: model.animations,
             skins: model.skins,
+            variants,
             triangles,
             materials: material_handles.len(),
             textures: textures.iter().filter(|t| t.iter().any(Option::is_some)).count(),
@@ -231,7 +244,9 @@ impl Assets {
         data.name = format!("{} (deformed: {key})", data.name);
         data.aabb = aabb;
         let materials = self.mesh_materials[h.index()].clone();
-        self.insert_mesh(PathBuf::from(format!("{}#deformed:{key}", data.name)), data, materials)
+        let copy = self.insert_mesh(PathBuf::from(format!("{}#deformed:{key}", data.name)), data, materials);
+        self.copy_mesh_variants(h, copy);
+        copy
     }
 
     /// Replaces mesh `h`'s bounds (a deformed copy's, grown to cover its animation; before

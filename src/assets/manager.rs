@@ -42,6 +42,9 @@ pub struct Assets {
     pub(super) meshes: Vec<MeshData>,
     /// Per mesh: its MTL materials, indexed by `Submesh::material`.
     pub(super) mesh_materials: Vec<Vec<MaterialHandle>>,
+    /// By mesh index, for glTF meshes whose primitives KHR_materials_variants maps: their
+    /// materials under each variant (`material_variants.rs`).
+    pub(super) mesh_variants: HashMap<usize, super::material_variants::MeshVariants>,
     mesh_keys: HashMap<PathBuf, MeshHandle>,
     textures: Vec<TextureData>,
     /// Per texture: whether it is greyscale (how a height map posing as a normal map shows).
@@ -77,6 +80,7 @@ impl Assets {
         Assets {
             meshes: Vec::new(),
             mesh_materials: Vec::new(),
+            mesh_variants: HashMap::new(),
             mesh_keys: HashMap::new(),
             textures: Vec::new(),
             texture_grey: Vec::new(),

@@ -113,6 +113,26 @@ pub fn summarise(scene: &Scene, assets: &Assets) -> String {
             let _ = writeln!(s, "    mesh \"{name}\": {} morph targets{skin}", d.deform.targets.len());
         }
     }
+    for m in scene.variant_models() {
+        let _ = writeln!(
+            s,
+            "  variants:  \"{}\": {} variant{} (KHR_materials_variants; drawn: {})",
+            m.object,
+            m.variants.len(),
+            plural(m.variants.len()),
+            m.active_name()
+        );
+        for (i, v) in m.variants.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "    variant {i} \"{}\": changes {} of the {} primitive{} it maps",
+                v.name,
+                v.changed,
+                v.mapped,
+                plural(v.mapped)
+            );
+        }
+    }
     let _ = write!(
         s,
         "  post:      {}",

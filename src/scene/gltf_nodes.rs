@@ -105,7 +105,10 @@ pub fn instantiate(asset: &GltfAsset, parent: NodeId, parent_name: &str, t: Targ
         let rest = Transform { position: n.translation, rotation: n.rotation, scale };
         let mut kinds: Vec<(&str, ObjectKind)> = Vec::new();
         if let Some(m) = n.mesh.and_then(|m| asset.meshes.get(m).copied().flatten()) {
-            kinds.push(("mesh", ObjectKind::Mesh(MeshObject { mesh: m, material: None, cast_shadows: true })));
+            kinds.push((
+                "mesh",
+                ObjectKind::Mesh(MeshObject { mesh: m, material: None, cast_shadows: true, variant: None }),
+            ));
         }
         if let Some(c) = &n.camera {
             kinds.push(("camera", ObjectKind::Camera(scene_camera(c))));

@@ -21,6 +21,7 @@ pub mod scenario;
 pub mod scene;
 pub mod script;
 pub mod transform;
+pub mod variants;
 
 pub use behaviour::Behaviour;
 pub use camera::{Camera, Projection};
@@ -37,3 +38,4 @@ pub use object::{MeshObject, Object, ObjectKind};
 pub use scene::{CameraInstance, Draw, LightInstance, Scene};
 pub use script::{SceneScript, ScriptRegistry};
 pub use transform::{euler_degrees_from_quat, look_rotation, quat_from_euler_degrees, Transform};
+pub use variants::{ModelVariants, DEFAULT_VARIANT};

@@ -23,6 +23,10 @@ pub struct MeshObject {
     /// the default material.
     pub material: Option<MaterialHandle>,
     pub cast_shadows: bool,
+    /// The KHR_materials_variants variant of its glTF that the submeshes are drawn with (an
+    /// index into the file's variants; `None`: each primitive's own material). Unused with
+    /// `material`.
+    pub variant: Option<usize>,
 }
 
 #[derive(Clone, Debug)]

@@ -85,6 +85,10 @@ pub struct Scene {
     pub(crate) by_name: HashMap<String, NodeId>,
     /// The glTF objects' animations (clips, skins, morph targets), applied before behaviours.
     pub(crate) animators: Vec<GltfAnimator>,
+    /// The glTF objects whose files have KHR_materials_variants variants (`variants.rs`).
+    pub(crate) variant_models: Vec<super::variants::ModelVariants>,
+    /// Bumped by every variant change (`Scene::variant_revision`).
+    pub(crate) variant_revision: u64,
     pub environment: Environment,
     /// The loaded skybox cube map (or its fallback), when the environment names one.
     pub skybox: Option<TextureHandle>,
@@ -135,7 +139,8 @@ impl Scene {
         self.hierarchy.world_matrix(node)
     }
 
-    /// Every submesh of every mesh object, with resolved materials.
+    /// Every submesh of every mesh object, with resolved materials (an object's own, else the
+    /// submesh's under the object's variant, else the submesh's own, else the default).
     pub fn draws(&self, assets: &Assets) -> Vec<Draw> {
         let mut out = Vec::new();
         for o in &self.objects {
@@ -143,8 +148,10 @@ impl Scene {
             let world = self.hierarchy.world_matrix(o.node);
             let flips = world.determinant() < 0.0;
             for (i, s) in assets.mesh(m.mesh).submeshes.iter().enumerate() {
-                let material =
-                    m.material.or_else(|| assets.submesh_material(m.mesh, i)).unwrap_or(assets.default_material());
+                let material = m
+                    .material
+                    .or_else(|| assets.submesh_material_in(m.mesh, i, m.variant))
+                    .unwrap_or(assets.default_material());
                 out.push(Draw {
                     node: o.node,
                     world,

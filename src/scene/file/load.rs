@@ -87,6 +87,8 @@ fn build(mut raw: RawScene, src: Source, assets: &mut Assets, registry: &ScriptR
         objects: built.objects,
         by_name: built.by_name,
         animators: built.animators,
+        variant_models: built.variant_models,
+        variant_revision: 0,
         environment,
         skybox,
         environment_map,

@@ -13,6 +13,7 @@ use crate::scene::light::*;
 use crate::scene::light::{DEFAULT_SHADOW_BIAS, DEFAULT_SHADOW_NORMAL_BIAS};
 use crate::scene::object::{MeshObject, Object, ObjectKind};
 use crate::scene::transform::Transform;
+use crate::scene::variants::{ModelVariants, DEFAULT_VARIANT};
 use glam::Vec3;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
@@ -29,6 +30,8 @@ pub struct Built {
     pub by_name: HashMap<String, NodeId>,
     /// One per glTF object with animations, skins or morph targets.
     pub animators: Vec<crate::scene::animation::GltfAnimator>,
+    /// One per glTF object whose file has KHR_materials_variants variants.
+    pub variant_models: Vec<ModelVariants>,
 }
 
 pub struct ObjectBuilder<'a> {
@@ -69,8 +72,13 @@ impl<'a> ObjectBuilder<'a> {
     }
 
     pub fn build(mut self, roots: Vec<RawObject>) -> Result<Built, SceneError> {
-        let mut out =
-            Built { hierarchy: Hierarchy::new(), objects: Vec::new(), by_name: HashMap::new(), animators: Vec::new() };
+        let mut out = Built {
+            hierarchy: Hierarchy::new(),
+            objects: Vec::new(),
+            by_name: HashMap::new(),
+            animators: Vec::new(),
+            variant_models: Vec::new(),
+        };
         let mut first_seen: HashMap<String, usize> = HashMap::new();
         let mut stack: Vec<(RawObject, Option<usize>, usize)> =
             roots.into_iter().enumerate().rev().map(|(slot, o)| (o, None, slot)).collect();
@@ -121,9 +129,11 @@ impl<'a> ObjectBuilder<'a> {
             let rest = *out.hierarchy.local(node);
             out.objects.push(Object { name: name.clone(), node, kind, rest, behaviours });
             if let Some(file) = &raw.gltf {
-                self.add_gltf(i, file, node, &name, raw.animation.as_ref(), &mut out)?;
+                self.add_gltf(i, file, node, &name, raw.animation.as_ref(), raw.variant.as_deref(), &mut out)?;
             } else if raw.animation.is_some() {
                 return Err(self.error_key(i, &["animation"], "animation needs a gltf on the same object"));
+            } else if raw.variant.is_some() {
+                return Err(self.error_key(i, &["variant"], "variant needs a gltf on the same object"));
             }
         }
         for (i, b, target) in std::mem::take(&mut self.targets) {
@@ -194,6 +204,7 @@ impl<'a> ObjectBuilder<'a> {
                 mesh: handle,
                 material,
                 cast_shadows: raw.cast_shadows.unwrap_or(true),
+                variant: None,
             }));
         }
         if let Some(l) = &raw.light {
@@ -205,8 +216,10 @@ impl<'a> ObjectBuilder<'a> {
         Ok(ObjectKind::Empty)
     }
 
-    /// Loads the glTF `file` (relative to the scene file) and adds its nodes under object `i`.
-    /// They get origins like file objects so object indices and origins stay in step.
+    /// Loads the glTF `file` (relative to the scene file) and adds its nodes under object `i`,
+    /// drawn with its KHR_materials_variants variant `variant` if one is named. They get
+    /// origins like file objects so object indices and origins stay in step.
+    #[allow(clippy::too_many_arguments)]
     fn add_gltf(
         &mut self,
         i: usize,
@@ -214,12 +227,14 @@ impl<'a> ObjectBuilder<'a> {
         node: NodeId,
         name: &str,
         animation: Option<&super::raw::RawAnimation>,
+        variant: Option<&str>,
         out: &mut Built,
     ) -> Result<(), SceneError> {
         let dir = self.src.file.parent().unwrap_or(Path::new("")).to_path_buf();
         let path = crate::assets::paths::resolve(&dir, file);
         let asset = self.assets.load_gltf(&path).map_err(|e| self.error(i, &["gltf"], e.to_string()))?;
         let mut warnings = Vec::new();
+        let first_added = out.objects.len();
         let target = crate::scene::gltf_nodes::Target {
             hierarchy: &mut out.hierarchy,
             objects: &mut out.objects,
@@ -227,6 +242,7 @@ impl<'a> ObjectBuilder<'a> {
             warnings: &mut warnings,
         };
         let made = crate::scene::gltf_nodes::instantiate(&asset, node, name, target);
+        self.add_variants(i, &asset, &path, name, variant, first_added, out)?;
         let playback = match animation {
             None => None,
             Some(a) => Some(self.playback(i, a, &asset)?),
@@ -242,6 +258,52 @@ impl<'a> ObjectBuilder<'a> {
             }
             out.animators.push(a);
         }
+        Ok(())
+    }
+
+    /// Registers the variants of the glTF just added as `out.objects[first_added..]` (under
+    /// object `i`, named `name`), drawn with `variant` if the file names one.
+    #[allow(clippy::too_many_arguments)]
+    fn add_variants(
+        &self,
+        i: usize,
+        asset: &crate::assets::GltfAsset,
+        file: &Path,
+        name: &str,
+        variant: Option<&str>,
+        first_added: usize,
+        out: &mut Built,
+    ) -> Result<(), SceneError> {
+        if asset.variants.is_empty() {
+            return match variant {
+                Some(_) => Err(self.error(
+                    i,
+                    &["variant"],
+                    format!(
+                        "expected a glTF with KHR_materials_variants variants, found {} (it has none)",
+                        file.display()
+                    ),
+                )),
+                None => Ok(()),
+            };
+        }
+        let added = &out.objects[first_added..];
+        let meshes = added.iter().filter(|o| matches!(o.kind, ObjectKind::Mesh(_))).map(|o| o.node).collect();
+        let mut model = ModelVariants {
+            object: name.to_string(),
+            file: file.to_path_buf(),
+            variants: asset.variants.clone(),
+            meshes,
+            active: None,
+        };
+        if let Some(v) = variant {
+            let chosen = model.parse(v).map_err(|_| {
+                let names = model.names().join(", ");
+                self.error(i, &["variant"], format!("expected one of {names} (or {DEFAULT_VARIANT}), found \"{v}\""))
+            })?;
+            model.apply(&mut out.objects, chosen);
+        }
+        out.variant_models.push(model);
         Ok(())
     }
 

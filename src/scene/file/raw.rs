@@ -43,6 +43,8 @@ pub struct RawObject {
     pub gltf: Option<String>,
     /// How the glTF's clips play (only with `gltf`).
     pub animation: Option<RawAnimation>,
+    /// The glTF's KHR_materials_variants variant to draw (only with `gltf`).
+    pub variant: Option<String>,
     pub material: Option<String>,
     pub cast_shadows: Option<bool>,
     pub light: Option<RawLight>,
