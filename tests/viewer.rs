@@ -498,3 +498,56 @@ fn a_playing_skin_counts_as_motion_for_dynamic_resolution() {
     let scale = final_scale(&log);
     assert!(scale < 0.5 && !log.contains("the view still"), "a playing skin was taken for a still view:\n{log}");
 }
+
+/// KHR_materials_variants in the window: started with `--variant beach`, then the input
+/// script's `variant` switches live (no reload); each screenshot is what a headless render
+/// with that `--variant` shows, and a name the shoe lacks is reported and changes nothing.
+#[test]
+fn the_variant_command_switches_the_shoe_live_like_render_variant() {
+    let x = Xvfb::start();
+    let dir = temp_dir("variants");
+    let model =
+        piazza::testing::data::data_file("gltf-ext/models/MaterialsVariantsShoe/glTF/MaterialsVariantsShoe.gltf");
+    let model = model.to_str().unwrap();
+    let shot = |name: &str| dir.join(format!("{name}.png"));
+    let script = format!(
+        "@3 screenshot {}\n@4 variant street\n@7 screenshot {}\n@8 variant sunset\n@9 variant default\n\
+         @12 screenshot {}\n@13 quit\n",
+        shot("beach").display(),
+        shot("street").display(),
+        shot("default").display()
+    );
+    let script_path = dir.join("script.txt");
+    std::fs::write(&script_path, script).unwrap();
+    let args = [
+        model,
+        "--validation",
+        "--size",
+        "160x120",
+        "--paused",
+        "--variant",
+        "beach",
+        "--input-script",
+        script_path.to_str().unwrap(),
+    ];
+    let (ok, log) = Viewer::start(&x, &args).finish(LONG);
+    assert!(ok && log.contains("validation: 0 errors"), "the viewer failed or had validation errors:\n{log}");
+    assert!(log.contains("variant: MaterialsVariantsShoe: street"), "{log}");
+    assert!(log.contains("has no variant \"sunset\""), "an unknown name is reported:\n{log}");
+    assert!(!log.contains("reloaded"), "a switch reloads nothing:\n{log}");
+    for name in ["beach", "street", "default"] {
+        let headless =
+            headless_render(model, (160, 120), &["--variant", name], &dir.join(format!("{name}.headless.png")));
+        let (mean, share) = difference(&open_rgb(&shot(name)), &headless, 8);
+        println!("variant {name}: mean {mean:.4}, {:.3}% of pixels off by > 8", share * 100.0);
+        assert!(mean < 0.5 && share < 0.005, "{name}: the viewer does not show that variant (mean {mean:.3})");
+    }
+    // The variants differ on screen, so the comparisons above could fail.
+    let (beach_street, _) = difference(&open_rgb(&shot("beach")), &open_rgb(&shot("street")), 8);
+    let (street_default, _) = difference(&open_rgb(&shot("street")), &open_rgb(&shot("default")), 8);
+    assert!(
+        beach_street > 2.0 && street_default > 2.0,
+        "the variants look alike: beach vs street {beach_street:.2}, street vs default {street_default:.2}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

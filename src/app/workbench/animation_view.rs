@@ -70,67 +70,21 @@ fn animator(ui: &mut egui::Ui, a: &mut GltfAnimator, now: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assets::Assets;
-    use crate::scene::ScriptRegistry;
-    use egui::{Event, Pos2, Rect};
-
-    fn box_animated() -> Scene {
-        let model = crate::testing::data::data_file("gltf-ext/models/BoxAnimated/glTF/BoxAnimated.gltf");
-        let text = serde_json::json!({ "objects": [{ "name": "box", "gltf": model }] }).to_string();
-        let file = model.with_extension("scene.json");
-        Scene::from_str(&file, &text, &mut Assets::new(), &ScriptRegistry::builtin()).unwrap_or_else(|e| panic!("{e}"))
-    }
-
-    /// Every text the frame drew, with where.
-    fn texts(shape: &egui::Shape, out: &mut Vec<(String, Rect)>) {
-        match shape {
-            egui::Shape::Text(t) => out.push((t.galley.text().to_string(), t.galley.rect.translate(t.pos.to_vec2()))),
-            egui::Shape::Vec(v) => v.iter().for_each(|s| texts(s, out)),
-            _ => {}
-        }
-    }
-
-    /// One frame of the section with `events`; returns the texts it drew.
-    fn frame(ctx: &egui::Context, scene: &mut Scene, events: Vec<Event>) -> Vec<(String, Rect)> {
-        let screen = Rect::from_min_size(Pos2::ZERO, egui::vec2(400.0, 600.0));
-        let input = egui::RawInput { screen_rect: Some(screen), events, ..Default::default() };
-        let output = ctx.run(input, |ctx| {
-            egui::CentralPanel::default().show(ctx, |u| ui(u, scene));
-        });
-        let mut out = Vec::new();
-        output.shapes.iter().for_each(|c| texts(&c.shape, &mut out));
-        out
-    }
-
-    /// Clicks the widget labelled `label` (as a person does: move, press, release).
-    fn click(ctx: &egui::Context, scene: &mut Scene, label: &str) {
-        let drawn = frame(ctx, scene, Vec::new());
-        let at =
-            drawn.iter().find(|(t, _)| t == label).unwrap_or_else(|| panic!("no {label:?} in {drawn:?}")).1.center();
-        let button = |pressed| Event::PointerButton {
-            pos: at,
-            button: egui::PointerButton::Primary,
-            pressed,
-            modifiers: Default::default(),
-        };
-        frame(ctx, scene, vec![Event::PointerMoved(at)]);
-        frame(ctx, scene, vec![button(true)]);
-        frame(ctx, scene, vec![button(false)]);
-    }
+    use crate::app::workbench::test_ui::{click, frame, gltf_scene};
 
     #[test]
     fn the_sections_pause_button_and_loop_box_change_the_objects_playback() {
-        let mut scene = box_animated();
+        let mut scene = gltf_scene("box", "gltf-ext/models/BoxAnimated/glTF/BoxAnimated.gltf");
         let ctx = egui::Context::default();
-        let drawn = frame(&ctx, &mut scene, Vec::new());
+        let drawn = frame(&ctx, &mut scene, ui);
         for label in ["box", "pause", "loop", "speed", "all clips"] {
             assert!(drawn.iter().any(|(t, _)| t == label), "{label:?} missing from {drawn:?}");
         }
         assert!(!scene.animators()[0].playback.paused());
-        click(&ctx, &mut scene, "pause");
+        click(&ctx, &mut scene, ui, "pause");
         assert!(scene.animators()[0].playback.paused(), "the pause button pauses the object's clips");
-        assert!(frame(&ctx, &mut scene, Vec::new()).iter().any(|(t, _)| t == "play"), "and becomes play");
-        click(&ctx, &mut scene, "loop");
+        assert!(frame(&ctx, &mut scene, ui).iter().any(|(t, _)| t == "play"), "and becomes play");
+        click(&ctx, &mut scene, ui, "loop");
         assert!(scene.animators()[0].playback.looping, "the loop box loops them");
     }
 }

@@ -74,6 +74,11 @@ pub fn layout(ctx: &egui::Context, state: &mut WorkbenchState, inputs: &mut Pane
                     super::animation_view::ui(ui, inputs.scene);
                 });
             }
+            if !inputs.scene.variant_models().is_empty() {
+                egui::CollapsingHeader::new("Variants").default_open(true).show(ui, |ui| {
+                    super::variants_view::ui(ui, inputs.scene);
+                });
+            }
             egui::CollapsingHeader::new("Scene").default_open(true).show(ui, |ui| {
                 state.selection.ui(ui, inputs.scene, inputs.assets);
             });

@@ -19,6 +19,9 @@ mod probe_view;
 mod save;
 mod scene_view;
 mod split_view;
+#[cfg(test)]
+mod test_ui;
+mod variants_view;
 
 pub use headless_panel::HeadlessPanel;
 pub use layout::{layout, PanelInputs};
