@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// Validator error codes whose fault changes what piazza would read: a file that has one must
 /// be refused, or load with a warning naming that code (`tests/gltf_conformance.rs` holds the
 /// loader to this). The validator's other errors are about what piazza does not read
-/// (animations, skins, variants, morph targets), about the JSON's form where the meaning is
+/// (animations, skins, morph targets), about the JSON's form where the meaning is
 /// plain (EMPTY_ENTITY, min/max, UNDECLARED_EXTENSION), or are refused by the crate's
 /// validation where they matter (UNRESOLVED_REFERENCE, TYPE_MISMATCH).
 pub const DATA_CODES: &[&str] = &[
@@ -47,6 +47,7 @@ pub const DATA_CODES: &[&str] = &[
     "INVALID_JSON",
     "IO_ERROR",
     "KHR_LIGHTS_PUNCTUAL_LIGHT_SPOT_ANGLES",
+    "KHR_MATERIALS_VARIANTS_NON_UNIQUE_VARIANT",
     "MESH_PRIMITIVE_INDICES_ACCESSOR_WITH_BYTESTRIDE",
     "MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT",
     "NODE_LOOP",

@@ -46,8 +46,9 @@ pub struct GltfVariants {
 impl GltfVariants {
     /// Reads and checks the extension (a file without it has no variants).
     pub fn read(at: At, doc: &gltf::Document, warnings: &mut Vec<String>) -> GltfVariants {
-        let names = variant_names(at, doc, warnings);
-        let mappings = mappings(at, doc, names.len(), doc.materials().len(), warnings);
+        let root = doc.extension_value(EXTENSION);
+        let names = root.map_or_else(Vec::new, |ext| variant_names(at, ext, warnings));
+        let mappings = mappings(at, doc, root.is_some(), names.len(), doc.materials().len(), warnings);
         GltfVariants { names, mappings }
     }
 
@@ -63,11 +64,10 @@ impl GltfVariants {
     }
 }
 
-/// The variants' names, by index. A variant without a string `name` is called `variants[i]`
-/// (its index still counts: mappings refer to it); two variants of the same name are a warning
-/// (choosing by name takes the first).
-fn variant_names(at: At, doc: &gltf::Document, warnings: &mut Vec<String>) -> Vec<String> {
-    let Some(ext) = doc.extension_value(EXTENSION) else { return Vec::new() };
+/// The variants' names, by index, from the root's extension object `ext`. A variant without a
+/// string `name` is called `variants[i]` (its index still counts: mappings refer to it); two
+/// variants of the same name are a warning (choosing by name takes the first).
+fn variant_names(at: At, ext: &Value, warnings: &mut Vec<String>) -> Vec<String> {
     let here = format!("extensions.{EXTENSION}");
     let Some(list) = ext.get("variants") else {
         warnings.push(at.warning(&here, "has no variants; none are offered", "UNDEFINED_PROPERTY"));
@@ -77,6 +77,9 @@ fn variant_names(at: At, doc: &gltf::Document, warnings: &mut Vec<String>) -> Ve
         warnings.push(at.warning(&format!("{here}.variants"), "is not an array; no variants", "TYPE_MISMATCH"));
         return Vec::new();
     };
+    if list.is_empty() {
+        warnings.push(at.warning(&format!("{here}.variants"), "is empty; no variants", "EMPTY_ENTITY"));
+    }
     let mut names: Vec<String> = Vec::with_capacity(list.len());
     for (i, v) in list.iter().enumerate() {
         let name = match v.get("name") {
@@ -105,28 +108,39 @@ fn variant_names(at: At, doc: &gltf::Document, warnings: &mut Vec<String>) -> Ve
 }
 
 /// Every primitive's mappings, checked against `variants` and `materials` (the counts in the
-/// file). A primitive without the extension has none.
+/// file); `declared`: the root has the extension, which the primitives' depend on. A primitive
+/// without the extension has none; on a mesh (not its primitives) the extension is misplaced.
 fn mappings(
     at: At,
     doc: &gltf::Document,
+    declared: bool,
     variants: usize,
     materials: usize,
     warnings: &mut Vec<String>,
 ) -> Vec<Vec<PrimitiveVariants>> {
-    doc.meshes()
-        .map(|mesh| {
-            mesh.primitives()
-                .map(|prim| match prim.extension_value(EXTENSION) {
-                    None => PrimitiveVariants::default(),
-                    Some(ext) => {
-                        let here =
-                            format!("meshes[{}].primitives[{}].extensions.{EXTENSION}", mesh.index(), prim.index());
-                        primitive(at, &here, ext, variants, materials, warnings)
-                    }
-                })
-                .collect()
-        })
-        .collect()
+    let mut out = Vec::with_capacity(doc.meshes().len());
+    for mesh in doc.meshes() {
+        if mesh.extension_value(EXTENSION).is_some() {
+            let here = format!("meshes[{}].extensions.{EXTENSION}", mesh.index());
+            let message = "belongs on the mesh's primitives; ignored";
+            warnings.push(at.warning(&here, message, "UNEXPECTED_EXTENSION_OBJECT"));
+        }
+        let mut primitives = Vec::with_capacity(mesh.primitives().len());
+        for prim in mesh.primitives() {
+            let here = format!("meshes[{}].primitives[{}].extensions.{EXTENSION}", mesh.index(), prim.index());
+            primitives.push(match prim.extension_value(EXTENSION) {
+                None => PrimitiveVariants::default(),
+                Some(_) if !declared => {
+                    let message = format!("needs extensions.{EXTENSION} (the variants), which the file lacks; ignored");
+                    warnings.push(at.warning(&here, message, "UNSATISFIED_DEPENDENCY"));
+                    PrimitiveVariants::default()
+                }
+                Some(ext) => primitive(at, &here, ext, variants, materials, warnings),
+            });
+        }
+        out.push(primitives);
+    }
+    out
 }
 
 /// One primitive's extension object `ext` (at JSON path `here`).
@@ -150,6 +164,9 @@ fn primitive(
             return out;
         }
     };
+    if list.is_empty() {
+        warnings.push(at.warning(&format!("{here}.mappings"), "is empty", "EMPTY_ENTITY"));
+    }
     for (k, mapping) in list.iter().enumerate() {
         let path = format!("{here}.mappings[{k}]");
         let Some((material, listed)) = mapping_of(at, &path, mapping, variants, materials, warnings) else {
@@ -203,9 +220,7 @@ fn mapping_of(
     };
     let list = match mapping.get("variants") {
         None => return ignore("", "has no variants".into(), "UNDEFINED_PROPERTY"),
-        Some(Value::Array(list)) if list.is_empty() => {
-            return ignore("variants", "is empty".into(), "ARRAY_LENGTH_OUT_OF_RANGE")
-        }
+        Some(Value::Array(list)) if list.is_empty() => return ignore("variants", "is empty".into(), "EMPTY_ENTITY"),
         Some(Value::Array(list)) => list,
         Some(_) => return ignore("variants", "is not an array".into(), "TYPE_MISMATCH"),
     };
@@ -333,6 +348,9 @@ mod tests {
         let cases: Vec<(Value, Value, &str)> = vec![
             (json!({}), Value::Null, "extensions.KHR_materials_variants: has no variants"),
             (json!({ "variants": 3 }), Value::Null, "variants: is not an array"),
+            (json!({ "variants": [] }), Value::Null, "variants: is empty; no variants (EMPTY_ENTITY)"),
+            (Value::Null, json!({ "mappings": [] }), "needs extensions.KHR_materials_variants (the variants)"),
+            (three_variants(), json!({ "mappings": [] }), "mappings: is empty (EMPTY_ENTITY)"),
             (three_variants(), json!({}), "KHR_materials_variants: has no mappings"),
             (three_variants(), json!({ "mappings": {} }), "mappings: is not an array"),
             (three_variants(), json!({ "mappings": [{ "variants": [0] }] }), "mappings[0]: has no material"),
