@@ -39,8 +39,8 @@ fn line_and_column_stay_exact_after_multi_line_block_comments() {
 fn unknown_field_points_at_its_key_and_lists_the_fields() {
     check(
         "{ \"objects\": [ { \"colour\": 1 } ] }",
-        "scenes/a.jsonc:1:18: objects[0].colour: expected one of name, position, rotation, scale, look_at, mesh, gltf, animation, material, \
-         cast_shadows, light, camera, behaviours, children, found unknown field \"colour\"",
+        "scenes/a.jsonc:1:18: objects[0].colour: expected one of name, position, rotation, scale, look_at, mesh, gltf, animation, variant, \
+         material, cast_shadows, light, camera, behaviours, children, found unknown field \"colour\"",
     );
     check("{ \"nmae\": \"x\" }", "scenes/a.jsonc:1:3: nmae: expected one of name, environment, tonemap, post, settings, materials, script, objects, found unknown field \"nmae\"");
 }
