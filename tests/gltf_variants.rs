@@ -244,3 +244,14 @@ fn the_command_line_refuses_a_variant_the_model_lacks_naming_its_variants() {
     assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
     assert!(stdout.contains("variant 1 \"beach\": changes 1 of the 1 primitive it maps"), "{stdout}");
 }
+
+#[test]
+fn a_reloaded_scene_keeps_the_variant_chosen_by_name() {
+    let mut before = Scene::load(&data_file(SHOE), &mut Assets::new()).unwrap();
+    before.choose_variant("street").unwrap();
+    let mut assets = Assets::new();
+    let mut after = Scene::load(&data_file(SHOE), &mut assets).unwrap();
+    after.keep_variants_of(&before);
+    assert_eq!(after.variant_models()[0].active_name(), "street");
+    assert_eq!(base_colour_maps(&after, &assets), ["diffuseStreet.jpg"]);
+}
