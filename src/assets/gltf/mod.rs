@@ -23,6 +23,7 @@ pub mod materials;
 pub mod meshes;
 pub mod nodes;
 pub mod precheck;
+pub mod variants;
 
 pub use animation::{AnimatedProperty, GltfAnimation, GltfChannel, GltfSkin, Interpolation, Keyframes};
 pub use deform::{Influences, MeshDeform, MorphTarget};
@@ -30,6 +31,7 @@ pub use error::GltfError;
 pub use materials::{AlphaMode, GltfImage, GltfMaterial, GltfTexture, ImageSource, TextureRef, UvTransform};
 pub use meshes::GltfMesh;
 pub use nodes::{GltfCamera, GltfLight, GltfLightKind, GltfNode};
+pub use variants::{GltfVariants, PrimitiveVariants};
 
 use error::At;
 use std::path::Path;
@@ -47,6 +49,7 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_specular",
     "KHR_materials_transmission",
     "KHR_materials_unlit",
+    "KHR_materials_variants",
     "KHR_materials_volume",
     "KHR_mesh_quantization",
     "KHR_texture_transform",
@@ -64,6 +67,9 @@ pub struct GltfModel {
     pub nodes: Vec<GltfNode>,
     pub animations: Vec<GltfAnimation>,
     pub skins: Vec<GltfSkin>,
+    /// KHR_materials_variants: the variants' names and which material each primitive takes
+    /// under them.
+    pub variants: GltfVariants,
     /// Things worth a warning that did not stop the load (each once).
     pub warnings: Vec<String>,
 }
@@ -93,8 +99,12 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     let (images, textures) = materials::textures(at, &document, &buffers, path)?;
     let materials: Vec<GltfMaterial> =
         document.materials().map(|m| materials::material(at, &m, document.textures().len(), &mut warnings)).collect();
-    let normal_map_uv =
-        |m: Option<usize>| m.and_then(|m| materials.get(m)).and_then(|m| m.normal_texture).map(|t| t.tex_coord == 1);
+    let variants = GltfVariants::read(at, &document, &mut warnings);
+    let normal_map_uv = |mesh: &gltf::Mesh, prim: &gltf::Primitive| {
+        let mapped = variants.primitive(mesh.index(), prim.index()).materials();
+        let normal_uv = |m: usize| materials.get(m).and_then(|m| m.normal_texture).map(|t| t.tex_coord == 1);
+        prim.material().index().into_iter().chain(mapped).find_map(normal_uv)
+    };
     let mut meshes = Vec::new();
     for mesh in document.meshes() {
         meshes.push(meshes::mesh(at, &mesh, &buffers, &normal_map_uv, &mut warnings)?);
@@ -108,7 +118,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     let animations = animation::animations(at, &document, &buffers, &channel_indices, &morph_targets, &mut warnings)?;
     let skins = animation::skins(at, &document, &buffers)?;
     check_skinned_nodes(at, &document, &meshes, &skins, &mut warnings)?;
-    Ok(GltfModel { meshes, materials, textures, images, nodes, animations, skins, warnings })
+    Ok(GltfModel { meshes, materials, textures, images, nodes, animations, skins, variants, warnings })
 }
 
 /// Each node that has a skin and a mesh: every joint index its mesh's vertices use lies inside
