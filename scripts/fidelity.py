@@ -292,6 +292,8 @@ def write_doc(rows):
 
 MATERIAL_MODELS = ['ClearCoatTest', 'SheenCloth', 'SpecularTest', 'TransmissionTest', 'TransmissionRoughnessTest',
                    'AttenuationTest', 'IridescenceSuzanne', 'AnisotropyStrengthTest', 'MaterialsVariantsShoe']
+# Scored under a KHR_materials_variants variant too (the goldens show the default).
+MATERIAL_VARIANTS = [('MaterialsVariantsShoe', 'beach'), ('MaterialsVariantsShoe', 'street')]
 MAT_PEERS = ['filament', 'model-viewer', 'blender-cycles']
 MAT_BEGIN = '<!-- materials: written by scripts/fidelity.py --materials -->'
 MAT_END = '<!-- materials: end -->'
@@ -302,40 +304,46 @@ def materials_main():
     if not PIAZZA.is_file():
         sys.exit(f'fidelity: {PIAZZA} is missing: cargo build --release first (or set PIAZZA)')
     ref = OUT / 'materials/ref'
-    todo = [m for m in MATERIAL_MODELS if not (ref / f'{m}.png').is_file()]
+    cases = [(m, None) for m in MATERIAL_MODELS] + MATERIAL_VARIANTS
+    name = lambda m, v: m if v is None else f'{m}.{v}'
+    todo = [(m, v) for m, v in cases if not (ref / f'{name(m, v)}.png').is_file()]
     scenario = lambda m: ANIM_DATA / 'scenarios' / f'khronos-{m}.json'
     golden = lambda m, who='gltf-sample-viewer': ANIM_DATA / 'goldens' / m / f'{who}.png'
     if todo:
         if not (REFRENDER / 'node_modules').is_dir():
             sys.exit(f'fidelity: {REFRENDER} has no node_modules: run scripts/setup-refrender.sh (or set REFRENDER)')
         ref.mkdir(parents=True, exist_ok=True)
-        jobs = [{'scenario': str(scenario(m)), 'out': str(ref / f'{m}.full.png'), 'env': str(ENV)} for m in todo]
+        jobs = [dict({'scenario': str(scenario(m)), 'out': str(ref / f'{name(m, v)}.full.png'), 'env': str(ENV)},
+                     **({} if v is None else {'variant': v})) for m, v in todo]
         (ref / 'jobs.json').write_text(json.dumps(jobs))
         subprocess.run(['node', 'render.mjs', '--batch', str(ref / 'jobs.json'), '--pack', str(ANIM_DATA)],
                        cwd=REFRENDER, check=True)
         from PIL import Image
-        for m in todo:
-            full = Image.open(ref / f'{m}.full.png').convert('RGBA')
-            full.convert('RGBa').resize(png_size(golden(m)), Image.LANCZOS).convert('RGBA').save(ref / f'{m}.png')
+        for m, v in todo:
+            full = Image.open(ref / f'{name(m, v)}.full.png').convert('RGBA')
+            full.convert('RGBa').resize(png_size(golden(m)), Image.LANCZOS).convert('RGBA').save(ref / f'{name(m, v)}.png')
     mine_dir = OUT / 'materials/piazza'
     mine_dir.mkdir(parents=True, exist_ok=True)
     rows = []
-    for model in MATERIAL_MODELS:
+    for model, variant in cases:
         sc = json.loads(scenario(model).read_text())
         w, h = png_size(golden(model))
-        mine = mine_dir / f'{model}.png'
+        mine = mine_dir / f'{name(model, variant)}.png'
         run = subprocess.run([str(PIAZZA), 'render', str(ANIM_DATA / sc['pack_model']), '--scenario', str(scenario(model)),
                               '--env', str(ENV), '--size', f'{w}x{h}', '--supersample', str(SUPERSAMPLE),
-                              '--resolve', 'lanczos', '--validation', '-o', str(mine)], capture_output=True, text=True)
+                              '--resolve', 'lanczos', '--validation', '-o', str(mine)]
+                             + ([] if variant is None else ['--variant', variant]), capture_output=True, text=True)
         errors = re.search(r'validation: (\d+) errors', run.stdout)
-        row = {'model': model, 'rendered': run.returncode == 0, 'validation_errors': errors and int(errors.group(1)),
+        row = {'model': model if variant is None else f'{model} ({variant})', 'rendered': run.returncode == 0,
+               'validation_errors': errors and int(errors.group(1)),
                'error': run.stderr.strip().splitlines()[-1] if run.returncode != 0 and run.stderr.strip() else ''}
         if row['rendered']:
-            row['vs_ref'] = compare(mine, ref / f'{model}.png')
+            row['vs_ref'] = compare(mine, ref / f'{name(model, variant)}.png')
             row['vs_golden'] = compare(mine, golden(model))
-        row['ref_vs_golden'] = compare(ref / f'{model}.png', golden(model))
-        row['peers'] = {p: (compare(golden(model, p), golden(model)) or {}).get('dB') if golden(model, p).is_file() else None
-                        for p in MAT_PEERS}
+        # The goldens show the default variant: the peers' scores are for it only.
+        row['ref_vs_golden'] = compare(ref / f'{name(model, variant)}.png', golden(model)) if variant is None else None
+        row['peers'] = {p: (compare(golden(model, p), golden(model)) or {}).get('dB')
+                        if variant is None and golden(model, p).is_file() else None for p in MAT_PEERS}
         rows.append(row)
         print(json.dumps(row), flush=True)
     (OUT / 'materials/results.json').write_text(json.dumps(rows, indent=1))
@@ -349,7 +357,8 @@ def write_materials_doc(rows):
         '',
         'Regenerate: `python3 scripts/fidelity.py --materials` (about 3 minutes, plus ~2.5 for the references\'',
         'first render). The nine models of `tests/data/gltf-ext` that exercise KHR_materials_clearcoat, sheen,',
-        'specular, transmission, ior, volume, iridescence, anisotropy and variants (default variant), rendered',
+        'specular, transmission, ior, volume, iridescence, anisotropy and variants (the shoe under its default,',
+        'beach and street variants: `render --variant`, refrender `--variant`), rendered',
         'as the table above renders the core models: same scenario and HDR as `tools/refrender`, 512 px wide,',
         'piazza supersampled 3x. IoU against the Sample Viewer\'s golden. Peers: Filament, model-viewer and',
         'Cycles goldens against the Sample Viewer\'s golden (their own HDR, as above). Goals: each <= -22 dB,',
@@ -374,7 +383,7 @@ def write_materials_doc(rows):
             return 'met' if ok else '**missed**'
         median = statistics.median(dbs)
         lines += [
-            '', f'{len(scored)} of {len(rows)} models rendered; median {median:.2f} dB, worst {max(dbs):.2f} dB.',
+            '', f'{len(scored)} of {len(rows)} renders (nine models, two more variants) scored; median {median:.2f} dB, worst {max(dbs):.2f} dB.',
             '', '| goal | result | |', '| --- | --- | --- |',
             f'| every model <= -22 dB | worst {max(dbs):.2f} dB | {verdict(max(dbs) <= -22 and whole)} |',
             f'| median <= -27 dB | {median:.2f} dB | {verdict(median <= -27 and whole)} |',
