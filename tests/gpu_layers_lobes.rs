@@ -183,7 +183,10 @@ fn specular_colour_sets_the_dielectric_f0() {
 #[test]
 fn the_index_of_refraction_sets_the_dielectric_f0() {
     for ior in [1.33f32, 2.0, 2.42] {
-        let measured = one_quad(&format!("ior{ior}"), material([0.0; 3], 0.0, 0.0, json!({ "KHR_materials_ior": { "ior": ior } })));
+        let measured = one_quad(
+            &format!("ior{ior}"),
+            material([0.0; 3], 0.0, 0.0, json!({ "KHR_materials_ior": { "ior": ior } })),
+        );
         let f0 = ((ior - 1.0) / (ior + 1.0)).powi(2);
         assert!(
             (measured - Vec3::splat(f0)).abs().max_element() < 0.003,
@@ -198,10 +201,11 @@ fn thin_film(film_ior: f32, cos1: f32, thickness: f32, base_f0: Vec3) -> Vec3 {
     use std::f32::consts::PI;
     let sq = |x: f32| x * x;
     let outside = 1.0f32;
-    let ior2 = outside + (film_ior - outside) * {
-        let t = (thickness / 0.03).clamp(0.0, 1.0);
-        t * t * (3.0 - 2.0 * t)
-    };
+    let ior2 = outside
+        + (film_ior - outside) * {
+            let t = (thickness / 0.03).clamp(0.0, 1.0);
+            t * t * (3.0 - 2.0 * t)
+        };
     let cos2 = (1.0 - sq(outside / ior2) * (1.0 - cos1 * cos1)).sqrt();
     let r0 = sq((ior2 - outside) / (ior2 + outside));
     let r12 = r0 + (1.0 - r0) * (1.0 - cos1).powi(5);
@@ -230,10 +234,14 @@ fn thin_film(film_ior: f32, cos1: f32, thickness: f32, base_f0: Vec3) -> Vec3 {
             let (phase, shift) = (phase as f64, shift as f64);
             let mut xyz = [0.0f64; 3];
             for k in 0..3 {
-                xyz[k] = val[k] * (2.0 * std::f64::consts::PI * var[k]).sqrt() * (pos[k] * phase + shift).cos()
+                xyz[k] = val[k]
+                    * (2.0 * std::f64::consts::PI * var[k]).sqrt()
+                    * (pos[k] * phase + shift).cos()
                     * (-phase * phase * var[k]).exp();
             }
-            xyz[0] += 9.7470e-14 * (2.0 * std::f64::consts::PI * 4.5282e9f64).sqrt() * (2.2399e6 * phase + shift).cos()
+            xyz[0] += 9.7470e-14
+                * (2.0 * std::f64::consts::PI * 4.5282e9f64).sqrt()
+                * (2.2399e6 * phase + shift).cos()
                 * (-4.5282e9 * phase * phase).exp();
             let xyz = xyz.map(|v| v / 1.0685e-7);
             let rgb = [
@@ -329,7 +337,8 @@ fn highlight_shape(hdr: &LinearImage) -> (f32, f32) {
 #[test]
 fn anisotropy_stretches_the_highlight_along_its_direction_and_turns_with_it() {
     // A point light at the camera: the isotropic highlight is a disc at the centre.
-    let light = r#", { "name": "bulb", "position": [0, 0, 3], "light": { "type": "point", "intensity": 20, "range": 10 } }"#;
+    let light =
+        r#", { "name": "bulb", "position": [0, 0, 3], "light": { "type": "point", "intensity": 20, "range": 10 } }"#;
     let shape = |name: &str, ext: Value| {
         let hdr = render(name, &[material([1.0; 3], 1.0, 0.2, ext)], &[(0, 0.0, 1.0)], Light::Dark, light);
         highlight_shape(&hdr)
@@ -376,9 +385,7 @@ fn dispersion_splits_a_refracted_edge_by_the_specs_per_channel_indices() {
     // with its own index, ior -+ (ior - 1) 0.025 dispersion (KHR_materials_dispersion), so the
     // edge lands at a different place in red and in blue.
     let (ior, dispersion, thickness, tilt) = (1.5f32, 5.0f32, 3.0f32, 40f32.to_radians());
-    let unlit = |c: f32| {
-        json!({ "pbrMetallicRoughness": { "baseColorFactor": [c, c, c, 1] }, "extensions": { "KHR_materials_unlit": {} } })
-    };
+    let unlit = |c: f32| json!({ "pbrMetallicRoughness": { "baseColorFactor": [c, c, c, 1] }, "extensions": { "KHR_materials_unlit": {} } });
     let slab = material(
         [1.0; 3],
         0.0,
@@ -436,5 +443,8 @@ fn dispersion_splits_a_refracted_edge_by_the_specs_per_channel_indices() {
     ));
     assert!((expect_red - expect_blue).abs() > 4.0, "the scene must split the edge visibly");
     assert!((red - expect_red).abs() < 1.0, "red edge at {red:.2} px, the spec's formula puts it at {expect_red:.2}");
-    assert!((blue - expect_blue).abs() < 1.0, "blue edge at {blue:.2} px, the spec's formula puts it at {expect_blue:.2}");
+    assert!(
+        (blue - expect_blue).abs() < 1.0,
+        "blue edge at {blue:.2} px, the spec's formula puts it at {expect_blue:.2}"
+    );
 }

@@ -8,9 +8,9 @@ use super::gltf::{
 };
 use super::manager::{canonical, Assets, MaterialHandle, MeshHandle};
 use super::material::{Cull, Material, Shader, TextureHandle};
+use super::material_layers::LayerMap;
 use super::material_variants::{MeshVariants, VariantSummary};
 use super::texture::TextureError;
-use super::material_layers::LayerMap;
 use super::texture::{texture_level0_from_bytes, TextureUsage};
 use glam::Vec2;
 use std::collections::HashMap;

@@ -62,7 +62,8 @@ impl<'a> LayerReader<'a> {
     fn color(&mut self, ext: &str, obj: &Map<String, Value>, key: &str, default: Vec3, max: f32) -> Vec3 {
         let Some(v) = obj.get(key) else { return default };
         let parsed = v.as_array().filter(|a| a.len() == 3).and_then(|a| {
-            let c: Option<Vec<f32>> = a.iter().map(|c| c.as_f64().filter(|x| x.is_finite()).map(|x| x as f32)).collect();
+            let c: Option<Vec<f32>> =
+                a.iter().map(|c| c.as_f64().filter(|x| x.is_finite()).map(|x| x as f32)).collect();
             c.map(|c| Vec3::new(c[0], c[1], c[2]))
         });
         match parsed {

@@ -9,7 +9,6 @@ pub mod calibrate;
 pub mod debug;
 pub(crate) mod deform;
 pub(crate) mod forward;
-pub(crate) mod transmission;
 pub(crate) mod gbuffer;
 pub mod gpu_cull;
 pub(crate) mod hiz;
@@ -26,6 +25,7 @@ pub mod split;
 pub mod ssao;
 pub(crate) mod taa;
 pub(crate) mod tonemap;
+pub(crate) mod transmission;
 
 use crate::render::bloom::BloomPass;
 use crate::render::debug::cull_fate::GpuFates;

@@ -60,10 +60,8 @@ impl TransmissionSource {
                 Ok(())
             });
         for mip in 1..levels.len() {
-            let size = |m: usize| vk::Extent2D {
-                width: (extent.width >> m).max(1),
-                height: (extent.height >> m).max(1),
-            };
+            let size =
+                |m: usize| vk::Extent2D { width: (extent.width >> m).max(1), height: (extent.height >> m).max(1) };
             let (from, to) = (size(mip - 1), size(mip));
             g.pass(format!("transmission/mip{mip}"), Queue::Transfer)
                 .read(levels[mip - 1], ImageAccess::TransferSrc)
@@ -79,7 +77,12 @@ impl TransmissionSource {
 }
 
 /// A linear blit of one level of `from` onto one level of `to` (whole levels).
-fn blit(device: &Device, cmd: vk::CommandBuffer, from: (vk::Image, u32, vk::Extent2D), to: (vk::Image, u32, vk::Extent2D)) {
+fn blit(
+    device: &Device,
+    cmd: vk::CommandBuffer,
+    from: (vk::Image, u32, vk::Extent2D),
+    to: (vk::Image, u32, vk::Extent2D),
+) {
     let corner = |e: vk::Extent2D| vk::Offset3D { x: e.width as i32, y: e.height as i32, z: 1 };
     let layers = |mip: u32| {
         vk::ImageSubresourceLayers::default().aspect_mask(vk::ImageAspectFlags::COLOR).mip_level(mip).layer_count(1)

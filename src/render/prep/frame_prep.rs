@@ -255,7 +255,8 @@ impl FramePrep {
         self.draws.clear();
         self.draws.extend(self.draw_list.entries().iter().map(|e| self.candidates[e.draw as usize]));
         // The passes sort in their order, so the layered and forward draws are the list's tail.
-        let start = |pass: MeshPass| self.draws.iter().position(|d| d.pipeline.pass >= pass).unwrap_or(self.draws.len());
+        let start =
+            |pass: MeshPass| self.draws.iter().position(|d| d.pipeline.pass >= pass).unwrap_or(self.draws.len());
         self.layered_start = start(MeshPass::Layered);
         self.forward_start = start(MeshPass::Forward);
         Ok(())

@@ -84,7 +84,8 @@ fn uniforms_of(m: &Material, probes: UVec4) -> MaterialUniforms {
     let specular = f.specular.map_or(Vec4::new(1.0, 1.0, 1.0, 1.0), |s| s.color.extend(s.factor));
     let volume = f.volume.filter(|_| f.transmits());
     // An infinite attenuation distance absorbs nothing: 0 tells the shader so.
-    let distance = volume.map_or(0.0, |v| if v.attenuation_distance.is_finite() { v.attenuation_distance } else { 0.0 });
+    let distance =
+        volume.map_or(0.0, |v| if v.attenuation_distance.is_finite() { v.attenuation_distance } else { 0.0 });
     let transmission = Vec4::new(
         f.transmission.unwrap_or(0.0),
         volume.map_or(0.0, |v| v.thickness),
@@ -194,7 +195,8 @@ impl Materials {
             vec![(BINDING_MATERIAL, vk::DescriptorType::UNIFORM_BUFFER, vk::ShaderStageFlags::VERTEX | fragment)];
         bindings.extend(MAP_BINDINGS.iter().map(|&b| (b, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment)));
         bindings.extend(
-            (0..LAYER_MAPS as u32).map(|i| (BINDING_LAYER_FIRST + i, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment)),
+            (0..LAYER_MAPS as u32)
+                .map(|i| (BINDING_LAYER_FIRST + i, vk::DescriptorType::COMBINED_IMAGE_SAMPLER, fragment)),
         );
         let set_layout = DescriptorSetLayout::new(device, "material", &bindings)?;
         Ok(Materials {
