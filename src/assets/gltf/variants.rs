@@ -360,7 +360,7 @@ mod tests {
             (three_variants(), json!({ "mappings": [{ "material": 0, "variants": [-1] }] }), "-1 is not an index"),
         ];
         for (root, mapping, expected) in cases {
-            let (v, warnings) = read(root.clone(), &[mapping.clone()], 1);
+            let (v, warnings) = read(root.clone(), std::slice::from_ref(&mapping), 1);
             assert!(v.mappings.iter().flatten().all(|p| p.mappings.is_empty()), "{root} {mapping}");
             assert!(
                 warnings.len() == 1 && warnings[0].contains(expected),

@@ -6,7 +6,8 @@
 //! - `transmission/*` (only in frames with a transmissive surface): the opaque scene so far,
 //!   copied with a mip chain (`transmission.rs`);
 //! - `forward`: blended (glTF BLEND) and transmissive surfaces, back to front, depth-tested
-//!   against the opaque depth but not writing it.
+//!   against the opaque depth (a transmissive one writing it).
+//!
 //! Each fragment is shaded with the lighting pass's lights, tiles, shadows and ambient
 //! (`glsl/common/forward_fragment.glsl`, or `glsl/forward_layered.frag` with layers) and
 //! blended "over" with its coverage in alpha, which the composite uses to put the sky behind
