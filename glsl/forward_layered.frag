@@ -289,7 +289,10 @@ vec3 volume_refraction(vec3 n, vec3 v, vec3 P, Layered m) {
     }
     vec3 transmitted;
     float ray_length = 0.0;
-    float levels = log2(float(textureSize(transmission_source, 0).x));
+    // The blur as a share of the screen, whatever its resolution: the Sample Renderer samples
+    // a 1024-wide copy at log2(1024) x roughness, so level `lod` of a copy `width` wide
+    // blurs as much at lod + log2(width / 1024).
+    float size_bias = log2(float(textureSize(transmission_source, 0).x) / 1024.0);
     for (int i = 0; i < 3; ++i) {
         if (i > 0 && !has_layer(LAYER_DISPERSION)) {
             transmitted[i] = transmitted[0];
@@ -302,7 +305,8 @@ vec3 volume_refraction(vec3 n, vec3 v, vec3 P, Layered m) {
         vec2 uv = vec2(0.5, -0.5) * clip.xy / clip.w + 0.5;
         // A ray leaving the screen reads its edge, as a sample of a screen-sized image does.
         uv = clamp(uv, 0.0, 1.0);
-        vec4 behind = textureLod(transmission_source, uv, levels * ior_roughness(m.roughness, iors[i]));
+        float lod = max(size_bias + 10.0 * ior_roughness(m.roughness, iors[i]), 0.0);
+        vec4 behind = textureLod(transmission_source, uv, lod);
         // The source holds the opaque scene before the composite adds the sky (alpha: coverage):
         // the sky behind is the one seen through that point of the screen.
         vec4 far = frame.inverse_view_proj * vec4(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.5, 1.0);
