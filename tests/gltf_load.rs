@@ -228,6 +228,26 @@ fn missing_tangents_under_a_normal_map_come_from_mikktspace() {
 }
 
 #[test]
+fn a_clearcoat_normal_map_or_an_anisotropy_map_alone_gets_mikktspace_tangents_too() {
+    for extension in [
+        json!({ "KHR_materials_clearcoat": { "clearcoatFactor": 1.0, "clearcoatNormalTexture": { "index": 0 } } }),
+        json!({ "KHR_materials_anisotropy": { "anisotropyStrength": 0.5, "anisotropyTexture": { "index": 0 } } }),
+    ] {
+        let mut b = Builder::default();
+        let n = b.accessor(&f32s(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]), FLOAT, 3, "VEC3", false);
+        let uv = b.accessor(&f32s(&[0.0, 1.0, 1.0, 1.0, 0.0, 0.0]), FLOAT, 3, "VEC2", false);
+        let mut file =
+            triangle_file(&mut b, json!({ "NORMAL": n, "TEXCOORD_0": uv }), json!({ "extensions": extension }));
+        file["textures"] = json!([{ "source": 0 }]);
+        file["images"] = json!([{ "uri": "map.png" }]);
+        let m = parse(&file).unwrap();
+        for v in &m.meshes[0].data.vertices {
+            assert!((Vec3::from_slice(&v.tangent[..3]) - Vec3::X).length() < 1e-4, "{extension}: {:?}", v.tangent);
+        }
+    }
+}
+
+#[test]
 fn materials_carry_alpha_modes_sides_unlit_emissive_strength_and_texture_transforms() {
     let mut b = Builder::default();
     let mut file = triangle_file(&mut b, json!({}), json!({}));

@@ -33,6 +33,7 @@ pub use meshes::GltfMesh;
 pub use nodes::{GltfCamera, GltfLight, GltfLightKind, GltfNode};
 pub use variants::{GltfVariants, PrimitiveVariants};
 
+use crate::assets::material_layers::LayerMap;
 use error::At;
 use std::path::Path;
 
@@ -102,7 +103,13 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, GltfError> {
     let variants = GltfVariants::read(at, &document, &mut warnings);
     let normal_map_uv = |mesh: &gltf::Mesh, prim: &gltf::Primitive| {
         let mapped = variants.primitive(mesh.index(), prim.index()).materials();
-        let normal_uv = |m: usize| materials.get(m).and_then(|m| m.normal_texture).map(|t| t.tex_coord == 1);
+        // A tangent frame is needed by a normal map, and by the layers' maps in tangent space
+        // (a clearcoat normal map, an anisotropy direction map): the first such map's UV set.
+        let normal_uv = |m: usize| {
+            let m = materials.get(m)?;
+            let layered = [LayerMap::ClearcoatNormal, LayerMap::Anisotropy].map(|w| m.layers.map(w));
+            std::iter::once(m.normal_texture).chain(layered).flatten().next().map(|t| t.tex_coord == 1)
+        };
         prim.material().index().into_iter().chain(mapped).find_map(normal_uv)
     };
     let mut meshes = Vec::new();
