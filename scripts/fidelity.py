@@ -207,8 +207,6 @@ def write_animation_doc(rows):
     if scored:
         worst, lowest = max(s['dB'] for s in scored), min(s['iou'] for s in scored)
         whole = len(scored) == len(rows)
-        def verdict(ok):
-            return 'met' if ok else '**missed**'
         lines += [
             '', f'{len(scored)} of {len(rows)} poses rendered; median {statistics.median(s["dB"] for s in scored):.2f} dB.',
             '', '| goal | result | |', '| --- | --- | --- |',
@@ -217,17 +215,29 @@ def write_animation_doc(rows):
             f'| zero validation errors | {errors} | {verdict(errors == 0)} |',
         ]
     lines.append(ANIM_END)
-    doc = ROOT / 'docs/fidelity.md'
-    text = doc.read_text()
-    block = '\n'.join(lines)
-    if ANIM_BEGIN in text and ANIM_END in text:
-        before, rest = text.split(ANIM_BEGIN, 1)
-        text = before + block + rest.split(ANIM_END, 1)[1]
-    else:
+
+    def after_findings_marker(text, block):
         # First run: the section goes right after the findings marker, ahead of the findings.
         marker = '<!-- findings: kept by scripts/fidelity.py -->'
         head, tail = text.split(marker, 1)
-        text = head + marker + '\n\n' + block + '\n' + tail
+        return head + marker + '\n\n' + block + '\n' + tail
+    write_section(ANIM_BEGIN, ANIM_END, '\n'.join(lines), after_findings_marker)
+
+
+def verdict(ok):
+    return 'met' if ok else '**missed**'
+
+
+def write_section(begin, end, block, first_time):
+    """Replaces docs/fidelity.md's text between `begin` and `end` with `block`; where the
+    markers are not there yet, `first_time(text, block)` places it."""
+    doc = ROOT / 'docs/fidelity.md'
+    text = doc.read_text()
+    if begin in text and end in text:
+        before, rest = text.split(begin, 1)
+        text = before + block + rest.split(end, 1)[1]
+    else:
+        text = first_time(text, block)
     doc.write_text(text)
     print(f'wrote {doc}')
 
@@ -272,8 +282,6 @@ def write_doc(rows):
     ious = [r['vs_golden']['iou'] for r in rows if r.get('vs_golden')]
     errors = sum(r['validation_errors'] or 0 for r in rows)
     if scored and ious:
-        def verdict(ok):
-            return 'met' if ok else '**missed**'
         lines += [
             '| goal | result | |',
             '| --- | --- | --- |',
@@ -379,8 +387,6 @@ def write_materials_doc(rows):
         dbs = [r['vs_ref']['dB'] for r in scored]
         ious = [r['vs_golden']['iou'] for r in scored]
         whole = len(scored) == len(rows)
-        def verdict(ok):
-            return 'met' if ok else '**missed**'
         median = statistics.median(dbs)
         lines += [
             '', f'{len(scored)} of {len(rows)} renders (nine models, two more variants) scored; median {median:.2f} dB, worst {max(dbs):.2f} dB.',
@@ -391,16 +397,8 @@ def write_materials_doc(rows):
             f'| zero validation errors | {errors} | {verdict(errors == 0)} |',
         ]
     lines.append(MAT_END)
-    doc = ROOT / 'docs/fidelity.md'
-    text = doc.read_text()
-    block = '\n'.join(lines)
-    if MAT_BEGIN in text and MAT_END in text:
-        before, rest = text.split(MAT_BEGIN, 1)
-        text = before + block + rest.split(MAT_END, 1)[1]
-    else:
-        text = text.replace(ANIM_BEGIN, block + '\n\n' + ANIM_BEGIN, 1)
-    doc.write_text(text)
-    print(f'wrote {doc}')
+    # First run: ahead of the animation section.
+    write_section(MAT_BEGIN, MAT_END, '\n'.join(lines), lambda text, block: text.replace(ANIM_BEGIN, block + '\n\n' + ANIM_BEGIN, 1))
 
 
 if __name__ == '__main__':

@@ -10,12 +10,11 @@
 //! writing the same weights) has ended and the Sample Renderer starts it again (`--loop`).
 
 use piazza::app::scenario;
-use piazza::compare::{resize::resize_premultiplied, rf_metric, silhouette::silhouette, RgbaImage};
-use piazza::render::scene_upload::SceneGpu;
+use piazza::compare::{rf_metric, silhouette::silhouette, RgbaImage};
 use piazza::scene::scenario::Scenario;
 use piazza::testing::data::data_file;
 use piazza::testing::golden::{output_dir, save};
-use piazza::testing::GpuTest;
+use piazza::testing::{render_scenario, GpuTest};
 
 /// The most (least negative) score against the reference that passes.
 const MAX_DB: f64 = -25.0;
@@ -29,7 +28,6 @@ const SUPERSAMPLE: u32 = 3;
 /// `model` at `time` (`None`: the rest pose, no clip playing) framed by its scenario, lit by the
 /// fidelity table's HDR, at `width` x `height` (rendered [`SUPERSAMPLE`] times larger).
 fn render_pose(model: &str, time: Option<f64>, width: u32, height: u32) -> RgbaImage {
-    let (width, height, shown) = (width * SUPERSAMPLE, height * SUPERSAMPLE, (width, height));
     let mut scenario = Scenario::load(&data_file(format!("gltf-ext/scenarios/khronos-{model}.json")))
         .unwrap_or_else(|e| panic!("{e}"));
     scenario.lighting = Some(data_file("gltf/env/aircraft_workshop_01_1k.hdr"));
@@ -40,16 +38,7 @@ fn render_pose(model: &str, time: Option<f64>, width: u32, height: u32) -> RgbaI
         Some(_) => scene.set_animation_looping(true),
         None => scene.choose_clips("none").unwrap_or_else(|e| panic!("{e}")),
     }
-    let gpu = GpuTest::for_goldens();
-    let mut frame = gpu.render(width, height, |renderer| {
-        let uploaded = SceneGpu::upload(renderer, &assets, &scene)?;
-        let mut frame = uploaded.frame(&scene, &assets);
-        scenario::apply(&scenario, &scene, &assets, (width, height), &mut frame);
-        Ok(frame)
-    });
-    let pixels = frame.pixels("output");
-    let big = RgbaImage::new(pixels.width, pixels.height, pixels.to_srgb8()).expect("a whole RGBA image");
-    resize_premultiplied(&big, shown.0, shown.1)
+    render_scenario(&GpuTest::for_goldens(), &scenario, &scene, &assets, (width, height), SUPERSAMPLE)
 }
 
 fn pose_matches_the_sample_renderer(model: &str, time: f64) {

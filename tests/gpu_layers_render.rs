@@ -7,12 +7,11 @@
 
 use piazza::app::scenario;
 use piazza::assets::material_layers::MaterialLayers;
-use piazza::compare::{resize::resize_premultiplied, rf_metric, silhouette::silhouette, RgbaImage};
-use piazza::render::scene_upload::SceneGpu;
+use piazza::compare::{rf_metric, silhouette::silhouette, RgbaImage};
 use piazza::scene::scenario::Scenario;
 use piazza::testing::data::data_file;
 use piazza::testing::golden::{output_dir, save};
-use piazza::testing::GpuTest;
+use piazza::testing::{render_scenario, GpuTest};
 
 /// Rendered this many times larger and shrunk as the reference was (Lanczos3, premultiplied).
 const SUPERSAMPLE: u32 = 2;
@@ -22,7 +21,6 @@ const MIN_IOU: f64 = 0.95;
 
 /// `model` framed by its scenario at the reference's size; `strip` drops every material's layers.
 fn render(model: &str, width: u32, height: u32, strip: bool) -> RgbaImage {
-    let (big_w, big_h) = (width * SUPERSAMPLE, height * SUPERSAMPLE);
     let scenario_path = data_file(format!("gltf-ext/scenarios/khronos-{model}.json"));
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&scenario_path).expect("the scenario")).expect("scenario JSON");
@@ -36,16 +34,7 @@ fn render(model: &str, width: u32, height: u32, strip: bool) -> RgbaImage {
             assets.material_mut(h).layers = MaterialLayers::default();
         }
     }
-    let gpu = GpuTest::new();
-    let mut frame = gpu.render(big_w, big_h, |renderer| {
-        let uploaded = SceneGpu::upload(renderer, &assets, &scene)?;
-        let mut frame = uploaded.frame(&scene, &assets);
-        scenario::apply(&scenario, &scene, &assets, (big_w, big_h), &mut frame);
-        Ok(frame)
-    });
-    let pixels = frame.pixels("output");
-    let big = RgbaImage::new(pixels.width, pixels.height, pixels.to_srgb8()).expect("a whole RGBA image");
-    resize_premultiplied(&big, width, height)
+    render_scenario(&GpuTest::new(), &scenario, &scene, &assets, (width, height), SUPERSAMPLE)
 }
 
 /// Renders `model`, scores it against the reference (at most `max_db`) and checks the stripped

@@ -7,12 +7,11 @@
 //! variants must differ from each other where their materials do.
 
 use piazza::app::scenario;
-use piazza::compare::{resize::resize_premultiplied, rf_metric, RgbaImage};
-use piazza::render::scene_upload::SceneGpu;
+use piazza::compare::{rf_metric, RgbaImage};
 use piazza::scene::scenario::Scenario;
 use piazza::testing::data::data_file;
 use piazza::testing::golden::{output_dir, save};
-use piazza::testing::GpuTest;
+use piazza::testing::{render_scenario, GpuTest};
 
 const VARIANTS: [&str; 3] = ["midnight", "beach", "street"];
 /// The most (least negative) score against the variant's own reference that passes. Measured
@@ -28,23 +27,13 @@ const SUPERSAMPLE: u32 = 3;
 /// The shoe under `variant` (`default`: its own materials) framed by its scenario, lit by the
 /// fidelity table's HDR, at `width` x `height`.
 fn render_variant(variant: &str, width: u32, height: u32) -> RgbaImage {
-    let (big_w, big_h) = (width * SUPERSAMPLE, height * SUPERSAMPLE);
     let mut scenario = Scenario::load(&data_file("gltf-ext/scenarios/khronos-MaterialsVariantsShoe.json"))
         .unwrap_or_else(|e| panic!("{e}"));
     scenario.lighting = Some(data_file("gltf/env/aircraft_workshop_01_1k.hdr"));
     let path = data_file("gltf-ext/models/MaterialsVariantsShoe/glTF/MaterialsVariantsShoe.gltf");
     let (mut scene, assets) = scenario::load_scene(&path, &scenario, 0.0).unwrap_or_else(|e| panic!("{e:#}"));
     scene.choose_variant(variant).unwrap_or_else(|e| panic!("{e}"));
-    let gpu = GpuTest::for_goldens();
-    let mut frame = gpu.render(big_w, big_h, |renderer| {
-        let uploaded = SceneGpu::upload(renderer, &assets, &scene)?;
-        let mut frame = uploaded.frame(&scene, &assets);
-        scenario::apply(&scenario, &scene, &assets, (big_w, big_h), &mut frame);
-        Ok(frame)
-    });
-    let pixels = frame.pixels("output");
-    let big = RgbaImage::new(pixels.width, pixels.height, pixels.to_srgb8()).expect("a whole RGBA image");
-    resize_premultiplied(&big, width, height)
+    render_scenario(&GpuTest::for_goldens(), &scenario, &scene, &assets, (width, height), SUPERSAMPLE)
 }
 
 fn reference(variant: &str) -> RgbaImage {

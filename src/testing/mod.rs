@@ -7,12 +7,14 @@ pub mod golden;
 pub mod gpu;
 pub mod pixels;
 pub mod random;
+pub mod scenario;
 pub mod stress;
 
 pub use golden::{assert_golden, GoldenTolerance};
 pub use gpu::{GpuTest, Rendered};
 pub use pixels::LinearImage;
 pub use random::Lcg;
+pub use scenario::render_scenario;
 
 use std::path::{Path, PathBuf};
 

@@ -232,6 +232,20 @@ impl Sampler {
 }
 
 impl Sampler {
+    /// Trilinear through every mip, clamped to the edge: for lookup tables and mip chains read
+    /// by coordinate (an environment's cubes, the sheen table, a transmission source).
+    pub fn trilinear_clamp(device: &Arc<Device>, name: &str) -> VkResult<Sampler> {
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(vk::Filter::LINEAR)
+            .min_filter(vk::Filter::LINEAR)
+            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
+            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
+            .max_lod(vk::LOD_CLAMP_NONE);
+        Sampler::new(device, name, &info)
+    }
+
     /// Nearest, clamped to the edge, mip 0: for targets read texel for texel, and for depth
     /// (no depth format is linearly filterable on lavapipe).
     pub fn nearest_clamp(device: &Arc<Device>, name: &str) -> VkResult<Sampler> {

@@ -92,18 +92,10 @@ impl ForwardPass {
             std::mem::size_of::<DrawPush>() as u32,
         )?;
         let sampler = Sampler::nearest_clamp(device, "forward shadow nearest")?;
-        let info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::LINEAR)
-            .min_filter(vk::Filter::LINEAR)
-            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(vk::LOD_CLAMP_NONE);
-        let linear = Sampler::new(device, "forward trilinear clamp", &info)?;
+        let linear = Sampler::trilinear_clamp(device, "forward trilinear clamp")?;
         let size = vk::Extent2D { width: SHEEN_LUT_SIZE, height: SHEEN_LUT_SIZE };
         let lut = ImageDesc::new_2d("sheen albedo", size, vk::Format::R8G8B8A8_UNORM, vk::ImageUsageFlags::SAMPLED);
-        let sheen_lut = upload_image(device, &lut, &[vec![&sheen_lut_texels()[..]]])?;
+        let sheen_lut = upload_image(device, &lut, &[vec![sheen_lut_texels()]])?;
         let transmission = TransmissionSource::new(device, targets.extent)?;
         let mut pass = ForwardPass {
             layout,

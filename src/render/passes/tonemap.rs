@@ -134,14 +134,6 @@ impl TonemapPass {
         sky.cube = true;
         let black = [0u8, 0, 0, 255];
         let placeholder_sky = upload_image(device, &sky, &[vec![&black[..]; 6]])?;
-        let linear_info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::LINEAR)
-            .min_filter(vk::Filter::LINEAR)
-            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(vk::LOD_CLAMP_NONE);
         let skybox_view = placeholder_sky.view;
         let pass = TonemapPass {
             variants,
@@ -152,7 +144,7 @@ impl TonemapPass {
             set,
             _pool: pool,
             _set_layout: set_layout,
-            linear: Sampler::new(device, "tonemap linear", &linear_info)?,
+            linear: Sampler::trilinear_clamp(device, "tonemap linear")?,
             nearest: Sampler::nearest_clamp(device, "tonemap nearest")?,
             placeholder_sky,
             skybox_view,

@@ -62,7 +62,13 @@ pub fn sheen_albedo(n_dot_v: f32, sheen_roughness: f32) -> f32 {
 }
 
 /// The table's RGBA8 texels, row by row (rows: roughness; columns: cos theta_v), E in red.
-pub fn sheen_lut_texels() -> Vec<u8> {
+/// Integrated once per process (~0.1 s on the build machine) and shared by every renderer.
+pub fn sheen_lut_texels() -> &'static [u8] {
+    static TEXELS: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    TEXELS.get_or_init(integrate_table)
+}
+
+fn integrate_table() -> Vec<u8> {
     let n = SHEEN_LUT_SIZE;
     let mut texels = Vec::with_capacity((n * n * 4) as usize);
     for row in 0..n {

@@ -124,20 +124,12 @@ impl IblState {
         let placeholder_cube = upload_image(device, &cube, &[vec![&black[..]; 6]])?;
         let lut = ImageDesc::new_2d("no dfg table", one, IBL_FORMAT, vk::ImageUsageFlags::SAMPLED);
         let placeholder_dfg = upload_image(device, &lut, &[vec![&black[..]]])?;
-        let info = vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::LINEAR)
-            .min_filter(vk::Filter::LINEAR)
-            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(vk::LOD_CLAMP_NONE);
         Ok(IblState {
             maps: Vec::new(),
             dfg: None,
             placeholder_cube,
             placeholder_dfg,
-            sampler: Sampler::new(device, "ibl trilinear", &info)?,
+            sampler: Sampler::trilinear_clamp(device, "ibl trilinear")?,
             bound: None,
             one_off: Vec::new(),
             cache: cache.clone(),
