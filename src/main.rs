@@ -385,6 +385,11 @@ struct ProfileArgs {
     /// capture's path (run under RenderDoc: `renderdoccmd capture -w -d . piazza profile ...`).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     capture: Option<u64>,
+    /// Add each pass's pipeline statistics (vertex-shader, clipping primitives, fragment-shader
+    /// and compute-shader invocations; medians over the measured frames) to the table, the JSON
+    /// (`pipeline`) and the trace (args.pipeline). The queries cost some GPU time of their own.
+    #[arg(long)]
+    stats: bool,
     #[command(flatten)]
     looks: LookArgs,
 }
@@ -544,6 +549,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         describe_graph: false,
         // The kept frame is the one written to the PNG.
         capture_frame: args.capture.then_some(1),
+        pipeline_stats: false,
     })?;
     let rendered = piazza::compare::RgbaImage::new(result.image.width, result.image.height, result.image.to_srgb8())
         .context("reading back the output image")?;
@@ -594,6 +600,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         panel: args.panel,
         describe_graph: false,
         capture_frame: args.capture.map(|n| n as usize),
+        pipeline_stats: args.stats,
     })
     .context("profiling")?;
     print_capture(&result);
@@ -737,6 +744,7 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         panel: false,
         describe_graph: true,
         capture_frame: None,
+        pipeline_stats: false,
     })?;
     let view = result.graph.as_ref().context("the frame recorded no graph")?;
     if args.json {

@@ -66,7 +66,7 @@ fn a_pipeline_rebuilds_after_its_makers_layout_handle_is_gone() {
     // The HUD's interface: one sampled image in set 0, 8 bytes of push constants.
     let sampled = (0, ash::vk::DescriptorType::COMBINED_IMAGE_SAMPLER, ash::vk::ShaderStageFlags::FRAGMENT);
     let set_layout = DescriptorSetLayout::new(device, "kept layout set", &[sampled]).expect("set layout");
-    let layout = PipelineLayout::new(device, "short-lived layout", &[set_layout.raw], 8).expect("layout");
+    let layout = PipelineLayout::graphics(device, "short-lived layout", &[set_layout.raw], 8).expect("layout");
     let mut desc = GraphicsPipelineDesc::new("kept layout", shaders::FULLSCREEN_VERT, shaders::HUD_FRAG);
     desc.color_formats = vec![OUTPUT_FORMAT];
     desc.cull_mode = ash::vk::CullModeFlags::NONE;

@@ -63,6 +63,9 @@ pub struct HeadlessDesc {
     /// Capture this kept frame (1 = the first after the warm-up) with RenderDoc; an error, before
     /// any work, where piazza is not running under RenderDoc.
     pub capture_frame: Option<usize>,
+    /// Count each top-level pass's pipeline statistics (`profile --stats`); an error where the
+    /// device cannot.
+    pub pipeline_stats: bool,
 }
 
 impl HeadlessDesc {
@@ -93,6 +96,7 @@ impl HeadlessDesc {
             panel: false,
             describe_graph: false,
             capture_frame: None,
+            pipeline_stats: false,
         }
     }
 }
@@ -203,6 +207,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         renderer_desc.anisotropic_filter = desc.anisotropic_filter;
         let mut renderer = Renderer::new(&ctx.device, &renderer_desc)?;
         renderer.set_culling_mode(desc.culling);
+        renderer.set_pipeline_stats(desc.pipeline_stats).context("--stats")?;
         culling_mode = renderer.culling_mode();
         anisotropic_filter = renderer.anisotropic_filter();
         renderer.set_light_culling(desc.light_culling);

@@ -122,8 +122,22 @@ mod tests {
         };
         let measured = [floor("null/r8", vec![1.0, 1.0, 1.0]), floor(COPY_FLOOR, vec![2.0, 9.0, 2.0])];
         let stat = |ms| Stat { median_ms: ms, p95_ms: ms, max_ms: ms };
-        let child = PassStats { name: "post/fxaa".into(), stat: stat(3.0), share: 0.5, children: vec![], cpu: None };
-        let frame = [PassStats { name: "post".into(), stat: stat(6.0), share: 1.0, children: vec![child], cpu: None }];
+        let child = PassStats {
+            name: "post/fxaa".into(),
+            stat: stat(3.0),
+            share: 0.5,
+            children: vec![],
+            cpu: None,
+            pipeline: None,
+        };
+        let frame = [PassStats {
+            name: "post".into(),
+            stat: stat(6.0),
+            share: 1.0,
+            children: vec![child],
+            cpu: None,
+            pipeline: None,
+        }];
         let c = Calibration::new(&measured, &frame);
         assert_eq!(c.copy_floor_ms, 2.0);
         assert_eq!(c.repeats, 3);

@@ -5,6 +5,7 @@
 use super::memory::MemorySample;
 use super::stats::{summarize, Summary};
 use crate::render::FrameReport;
+use crate::vk::pipeline_stats::PipelineCounts;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
 /// What was profiled, and how.
@@ -58,6 +59,11 @@ pub struct PassStats {
     /// panel's egui layout and tessellation, `profile --panel`); absent from the JSON otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cpu: Option<Stat>,
+    /// With `--stats`: the pass's vertex-shader, clipping (primitives), fragment-shader and
+    /// compute-shader invocations, its children's included, each the median over the measured
+    /// frames; absent from the JSON otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pipeline: Option<PipelineCounts>,
     pub children: Vec<PassStats>,
 }
 
@@ -217,7 +223,11 @@ impl ProfileReport {
                 let samples: Vec<f64> = measured.iter().filter_map(|f| f.gpu_ms(&span.name)).collect();
                 let stat = stat(&samples);
                 let share = if frame.median_ms > 0.0 { stat.median_ms / frame.median_ms } else { 0.0 };
-                (span.depth, PassStats { name: span.name.clone(), stat, share, cpu: None, children: Vec::new() })
+                let pipeline = median_counts(measured, &span.name);
+                (
+                    span.depth,
+                    PassStats { name: span.name.clone(), stat, share, cpu: None, pipeline, children: Vec::new() },
+                )
             })
             .collect();
 
@@ -315,7 +325,14 @@ impl ProfileReport {
             let one = Stat { median_ms: span.ms, p95_ms: span.ms, max_ms: span.ms };
             flat.push((
                 span.depth,
-                PassStats { name: span.name.clone(), stat: one, share: 0.0, cpu: None, children: Vec::new() },
+                PassStats {
+                    name: span.name.clone(),
+                    stat: one,
+                    share: 0.0,
+                    cpu: None,
+                    pipeline: None,
+                    children: Vec::new(),
+                },
             ));
         }
         self.one_off = nest(flat);
@@ -346,6 +363,27 @@ fn nest(flat: Vec<(usize, PassStats)>) -> Vec<PassStats> {
         close(&mut open, &mut roots);
     }
     roots
+}
+
+/// Each pipeline counter of pass `name`, the median over the frames that counted it (`None`
+/// where none did: statistics off, or not on this device).
+fn median_counts(frames: &[FrameReport], name: &str) -> Option<PipelineCounts> {
+    let counted: Vec<PipelineCounts> =
+        frames.iter().filter_map(|f| f.pipeline_stats.iter().find(|c| c.name == name)).map(|c| c.counts).collect();
+    if counted.is_empty() {
+        return None;
+    }
+    let median = |counter: fn(&PipelineCounts) -> u64| {
+        let mut v: Vec<u64> = counted.iter().map(counter).collect();
+        v.sort_unstable();
+        v[v.len() / 2]
+    };
+    Some(PipelineCounts {
+        vertices: median(|c| c.vertices),
+        primitives: median(|c| c.primitives),
+        fragments: median(|c| c.fragments),
+        compute: median(|c| c.compute),
+    })
 }
 
 #[cfg(test)]

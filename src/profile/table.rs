@@ -3,6 +3,7 @@
 use super::report::{PassStats, ProfileReport, Stat};
 use super::stats::summarize;
 use crate::render::FrameReport;
+use crate::vk::pipeline_stats::PipelineCounts;
 use std::fmt::Write as _;
 
 /// A table of every pass over `frames`: median, p95 and max GPU milliseconds and the share of
@@ -39,6 +40,15 @@ pub fn pass_table(frames: &[FrameReport]) -> String {
     out
 }
 
+/// The columns `profile --stats` adds to each pass's row.
+const STATS_HEADING: &str = "   vertices primitives  fragments    compute";
+
+/// Puts a pass's pipeline statistics on the end of the row just written.
+fn counts(out: &mut String, c: &PipelineCounts) {
+    out.pop();
+    let _ = writeln!(out, " {:>10} {:>10} {:>10} {:>10}", c.vertices, c.primitives, c.fragments, c.compute);
+}
+
 /// One row: label, median, p95, max and (for GPU passes) the share of the frame.
 fn row(out: &mut String, label: &str, s: &Stat, share: Option<f64>) {
     let share = share.map_or(String::new(), |x| format!("{:>6.1}%", 100.0 * x));
@@ -66,11 +76,16 @@ pub fn profile_table(report: &ProfileReport) -> String {
             &report.culling_mode
         }
     );
-    let _ = writeln!(out, "{:<28} {:>9} {:>9} {:>9} {:>7}", "pass (GPU)", "median ms", "p95 ms", "max ms", "share");
+    let stats = report.passes.iter().any(|p| p.pipeline.is_some());
+    let _ = write!(out, "{:<28} {:>9} {:>9} {:>9} {:>7}", "pass (GPU)", "median ms", "p95 ms", "max ms", "share");
+    let _ = writeln!(out, "{}", if stats { STATS_HEADING } else { "" });
     fn walk(out: &mut String, passes: &[PassStats], depth: usize) {
         for p in passes {
             let leaf = p.name.rsplit('/').next().unwrap_or(&p.name);
             row(out, &format!("{}{leaf}", "  ".repeat(depth)), &p.stat, Some(p.share));
+            if let Some(c) = &p.pipeline {
+                counts(out, c);
+            }
             if let Some(cpu) = &p.cpu {
                 row(out, &format!("{}{leaf} (CPU)", "  ".repeat(depth)), cpu, None);
             }
@@ -80,6 +95,13 @@ pub fn profile_table(report: &ProfileReport) -> String {
     walk(&mut out, &report.passes, 0);
     let frame = Stat { median_ms: report.frame_median_ms, p95_ms: report.frame_p95_ms, max_ms: report.frame_max_ms };
     row(&mut out, "frame", &frame, Some(1.0));
+    if stats {
+        let mut total = PipelineCounts::default();
+        for c in report.passes.iter().filter_map(|p| p.pipeline.as_ref()) {
+            total += c;
+        }
+        counts(&mut out, &total);
+    }
     let _ = writeln!(out, "{:<28} {:>9} {:>9} {:>9}", "step (CPU)", "median ms", "p95 ms", "max ms");
     for (name, stat) in &report.cpu.0 {
         row(&mut out, name, stat, None);

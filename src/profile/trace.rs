@@ -85,7 +85,11 @@ pub fn chrome_trace_with_one_off(device: &str, one_off: &[FrameReport], measured
         let args = tagged(json!({ "alignment": alignment }));
         events.push(complete(&name, "gpu", GPU_TID, gpu_origin, gpu_end.unwrap_or(gpu_origin), args));
         for pass in &frame.passes {
-            let args = tagged(json!({ "depth": pass.depth, "alignment": alignment }));
+            let mut args = tagged(json!({ "depth": pass.depth, "alignment": alignment }));
+            // `--stats`: the pass's pipeline statistics, beside its time.
+            if let Some(c) = frame.pipeline_stats.iter().find(|c| c.name == pass.name) {
+                args["pipeline"] = json!(c.counts);
+            }
             events.push(complete(
                 &pass.name,
                 "gpu",

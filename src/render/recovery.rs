@@ -54,6 +54,9 @@ fn submit_recovery(device: &Arc<Device>, frame: &mut FrameResources, present: Op
         // No spans: the failed frame reports no timings.
         t.reset(cmd);
     }
+    if let Some(q) = frame.pipeline_stats.as_mut() {
+        q.reset(cmd);
+    }
     if let Some(to) = &present {
         // A graph of one pass: the acquired image cleared to black and handed to presentation.
         let range =

@@ -96,6 +96,9 @@ pub struct FrameReport {
     pub cpu: Option<CpuTimeline>,
     /// What GPU culling found, read back after the frame (`None`: culled on the CPU or not).
     pub gpu_cull: Option<CullCounters>,
+    /// Each span's pipeline statistics, its children's included, as the timings name them (empty
+    /// unless `set_pipeline_stats(true)`).
+    pub pipeline_stats: Vec<crate::vk::pipeline_stats::PassCounts>,
 }
 
 impl FrameReport {
@@ -148,6 +151,8 @@ pub struct Renderer {
     last_report: FrameReport,
     /// Where the next frame fails, when a test asked for it (`inject_fault`).
     fault: Option<FaultPoint>,
+    /// Whether frames count pipeline statistics (`set_pipeline_stats`).
+    pipeline_stats: bool,
     device: Arc<Device>,
 }
 
@@ -184,6 +189,7 @@ impl Renderer {
             last_cpu_ms: 0.0,
             last_report: FrameReport::default(),
             fault: None,
+            pipeline_stats: false,
             device: device.clone(),
         })
     }
@@ -485,6 +491,19 @@ impl Renderer {
         self.prep.occlusion = on;
     }
 
+    /// Counts each pass's vertex, primitive, fragment and compute invocations
+    /// (`profile --stats`); an error naming the feature where the device has no such queries.
+    pub fn set_pipeline_stats(&mut self, on: bool) -> VkResult<()> {
+        if on && !self.device.features.pipeline_statistics {
+            return Err(VkError::Unsupported {
+                device: self.device.info.name.clone(),
+                lacks: "lacks pipelineStatisticsQuery, which --stats needs".into(),
+            });
+        }
+        self.pipeline_stats = on;
+        Ok(())
+    }
+
     /// Keeps shadow maps whose view and casters did not change since they were rendered (on by
     /// default; off renders every view every frame, the same image).
     pub fn set_shadow_cache(&mut self, on: bool) {
@@ -621,7 +640,8 @@ impl Renderer {
         cpu.lap("upload");
 
         let frame_set = frame.set;
-        let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut());
+        let stats = frame.pipeline_stats.as_mut().filter(|_| self.pipeline_stats);
+        let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut()).with_pipeline_stats(stats);
         self.scene.materials.record_edits(&mut ctx)?; // the panel's material edits, if any
         ctx.fail_in_pass(self.fault.take());
         let inputs = FrameInputs {
@@ -741,6 +761,10 @@ impl Renderer {
             Some(t) => t.read()?,
             None => Vec::new(),
         };
+        let pipeline_stats = match &self.slots.get(slot).pipeline_stats {
+            Some(q) => q.read()?,
+            None => Vec::new(),
+        };
         if let Some(cpu) = cpu.as_mut() {
             cpu.lap("timings");
         }
@@ -757,6 +781,7 @@ impl Renderer {
             render_scale: self.slot_scales.get(slot).copied().unwrap_or(1.0),
             cpu,
             gpu_cull,
+            pipeline_stats,
         };
         if let Some(c) = gpu_cull {
             let g = &mut self.last_report.gbuffer;

@@ -25,6 +25,7 @@ impl ComputePipeline {
         shader: &Spirv,
         cache: &PipelineCache,
     ) -> VkResult<ComputePipeline> {
+        debug_assert_eq!(layout.push_stages, super::pipeline::COMPUTE_PUSH_STAGES, "{name}: a graphics layout");
         let module = ShaderModule::new(device, shader)?;
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)

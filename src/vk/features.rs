@@ -22,6 +22,8 @@ pub struct Features {
     /// GPU-driven draws: multiDrawIndirect, drawIndirectFirstInstance and drawIndirectCount
     /// together; without them culling runs on the CPU.
     pub indirect_draws: bool,
+    /// Pipeline-statistics queries (`profile --stats`); without them it says so and is refused.
+    pub pipeline_statistics: bool,
 }
 
 impl Features {
@@ -36,6 +38,7 @@ impl Features {
             indirect_draws: have.multi_draw_indirect == vk::TRUE
                 && have.draw_indirect_first_instance == vk::TRUE
                 && have12.draw_indirect_count == vk::TRUE,
+            pipeline_statistics: have.pipeline_statistics_query == vk::TRUE,
         }
     }
 
@@ -52,6 +55,7 @@ impl Features {
                 self.indirect_draws,
                 "no multiDrawIndirect/drawIndirectFirstInstance/drawIndirectCount: culling on the CPU (same frame)",
             ),
+            (self.pipeline_statistics, "no pipelineStatisticsQuery: `profile --stats` unavailable"),
         ]
         .into_iter()
         .filter(|(on, _)| !on)
@@ -86,7 +90,8 @@ impl EnabledFeatures {
             .sampler_anisotropy(features.sampler_anisotropy)
             .wide_lines(features.wide_lines)
             .multi_draw_indirect(features.indirect_draws)
-            .draw_indirect_first_instance(features.indirect_draws);
+            .draw_indirect_first_instance(features.indirect_draws)
+            .pipeline_statistics_query(features.pipeline_statistics);
         let v12 = vk::PhysicalDeviceVulkan12Features::default()
             .draw_indirect_count(features.indirect_draws)
             .separate_depth_stencil_layouts(true);
@@ -147,11 +152,12 @@ mod tests {
             sampler_anisotropy: true,
             wide_lines: true,
             indirect_draws: true,
+            pipeline_statistics: true,
         };
         assert!(all.fallbacks().is_empty());
         let no_indirect = Features { indirect_draws: false, ..all };
         assert_eq!(no_indirect.fallbacks().len(), 1);
         assert!(no_indirect.fallbacks()[0].contains("culling on the CPU"), "{:?}", no_indirect.fallbacks());
-        assert_eq!(Features::default().fallbacks().len(), 6);
+        assert_eq!(Features::default().fallbacks().len(), 7);
     }
 }

@@ -20,6 +20,7 @@ pub mod instance;
 pub mod physical;
 pub mod pipeline;
 pub mod pipeline_cache;
+pub mod pipeline_stats;
 pub mod promoted;
 pub mod query;
 pub mod shader;

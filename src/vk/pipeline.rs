@@ -8,12 +8,12 @@ use super::shader::{ShaderModule, Spirv};
 use ash::vk;
 use std::sync::Arc;
 
-/// The stages every push-constant range covers (one range per layout).
-pub const PUSH_STAGES: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
-    vk::ShaderStageFlags::VERTEX.as_raw()
-        | vk::ShaderStageFlags::FRAGMENT.as_raw()
-        | vk::ShaderStageFlags::COMPUTE.as_raw(),
-);
+/// The stages a graphics layout's push-constant range covers (one range per layout).
+pub const GRAPHICS_PUSH_STAGES: vk::ShaderStageFlags =
+    vk::ShaderStageFlags::from_raw(vk::ShaderStageFlags::VERTEX.as_raw() | vk::ShaderStageFlags::FRAGMENT.as_raw());
+
+/// The stage a compute layout's push-constant range covers.
+pub const COMPUTE_PUSH_STAGES: vk::ShaderStageFlags = vk::ShaderStageFlags::COMPUTE;
 
 /// A pipeline layout, shared by the pass that made it and every pipeline built with it: clones
 /// share one handle, retired when the last of them drops, so a pipeline can always be rebuilt
@@ -21,6 +21,12 @@ pub const PUSH_STAGES: vk::ShaderStageFlags = vk::ShaderStageFlags::from_raw(
 #[derive(Clone)]
 pub struct PipelineLayout {
     pub raw: vk::PipelineLayout,
+    /// The stages its push constants reach: `vkCmdPushConstants` names exactly these. Only the
+    /// stages of its own kind of pipeline, because lavapipe (Mesa 22.3) marks every stage a push
+    /// names as needing its state re-emitted, and re-emits it at the next query's begin, reading
+    /// the bound pipeline of that kind: with a compute stage pushed before any compute pipeline
+    /// was bound it dereferences null (`profile --stats`' queries crashed it so).
+    pub push_stages: vk::ShaderStageFlags,
     _owner: Arc<LayoutOwner>,
 }
 
@@ -31,20 +37,41 @@ struct LayoutOwner {
 }
 
 impl PipelineLayout {
-    /// `push_constant_bytes` are visible to the vertex and fragment stages (lavapipe allows 128).
-    pub fn new(
+    /// A layout for graphics pipelines: `push_constant_bytes` (lavapipe allows 128) are visible
+    /// to the vertex and fragment stages.
+    pub fn graphics(
         device: &Arc<Device>,
         name: &str,
         set_layouts: &[vk::DescriptorSetLayout],
         push_constant_bytes: u32,
     ) -> VkResult<PipelineLayout> {
-        let range = vk::PushConstantRange::default().stage_flags(PUSH_STAGES).offset(0).size(push_constant_bytes);
+        PipelineLayout::new(device, name, set_layouts, push_constant_bytes, GRAPHICS_PUSH_STAGES)
+    }
+
+    /// A layout for compute pipelines: `push_constant_bytes` are visible to the compute stage.
+    pub fn compute(
+        device: &Arc<Device>,
+        name: &str,
+        set_layouts: &[vk::DescriptorSetLayout],
+        push_constant_bytes: u32,
+    ) -> VkResult<PipelineLayout> {
+        PipelineLayout::new(device, name, set_layouts, push_constant_bytes, COMPUTE_PUSH_STAGES)
+    }
+
+    fn new(
+        device: &Arc<Device>,
+        name: &str,
+        set_layouts: &[vk::DescriptorSetLayout],
+        push_constant_bytes: u32,
+        push_stages: vk::ShaderStageFlags,
+    ) -> VkResult<PipelineLayout> {
+        let range = vk::PushConstantRange::default().stage_flags(push_stages).offset(0).size(push_constant_bytes);
         let ranges = if push_constant_bytes > 0 { std::slice::from_ref(&range) } else { &[] };
         let info = vk::PipelineLayoutCreateInfo::default().set_layouts(set_layouts).push_constant_ranges(ranges);
         // SAFETY: plain creation on a live device.
         let raw = unsafe { device.raw.create_pipeline_layout(&info, None) }.call("vkCreatePipelineLayout")?;
         device.set_name(raw, name);
-        Ok(PipelineLayout { raw, _owner: Arc::new(LayoutOwner { raw, device: device.clone() }) })
+        Ok(PipelineLayout { raw, push_stages, _owner: Arc::new(LayoutOwner { raw, device: device.clone() }) })
     }
 }
 
@@ -160,6 +187,7 @@ impl Pipeline {
         desc: &GraphicsPipelineDesc,
         cache: &Arc<PipelineCache>,
     ) -> VkResult<Pipeline> {
+        debug_assert_eq!(layout.push_stages, GRAPHICS_PUSH_STAGES, "{}: a compute layout", desc.name);
         let raw = create_graphics(device, layout.raw, desc, cache.raw)?;
         let (layout, cache) = (layout.clone(), cache.clone());
         Ok(Pipeline { raw, desc: desc.clone(), layout, cache, device: device.clone() })

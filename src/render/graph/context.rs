@@ -4,6 +4,7 @@
 //! list of passes.
 
 use crate::render::fault::{injected, FaultPoint};
+use crate::vk::pipeline_stats::PipelineStatsQueries;
 use crate::vk::query::TimestampQueries;
 use crate::vk::{Device, VkResult};
 use ash::vk;
@@ -14,13 +15,21 @@ pub struct PassContext<'a> {
     pub cmd: vk::CommandBuffer,
     pub device: &'a Device,
     timestamps: Option<&'a mut TimestampQueries>,
+    /// Each span's pipeline statistics (`profile --stats`), where asked for.
+    pipeline_stats: Option<&'a mut PipelineStatsQueries>,
     /// A pass a test asked to fail (`Renderer::inject_fault`).
     fault: Option<FaultPoint>,
 }
 
 impl<'a> PassContext<'a> {
     pub fn new(device: &'a Device, cmd: vk::CommandBuffer, timestamps: Option<&'a mut TimestampQueries>) -> Self {
-        PassContext { cmd, device, timestamps, fault: None }
+        PassContext { cmd, device, timestamps, pipeline_stats: None, fault: None }
+    }
+
+    /// Counts each span's pipeline statistics into `queries` (reset for this frame).
+    pub fn with_pipeline_stats(mut self, queries: Option<&'a mut PipelineStatsQueries>) -> Self {
+        self.pipeline_stats = queries;
+        self
     }
 
     /// Makes the pass `FaultPoint::Pass(name)` fail once its label and span are open (other
@@ -54,6 +63,9 @@ impl<'a> PassContext<'a> {
         if let Some(t) = self.timestamps.as_deref_mut() {
             t.begin(self.cmd, name);
         }
+        if let Some(q) = self.pipeline_stats.as_deref_mut() {
+            q.begin(self.cmd, name);
+        }
         match self.fault {
             Some(point @ FaultPoint::Pass(pass)) if pass == name => {
                 self.fault = None;
@@ -67,6 +79,9 @@ impl<'a> PassContext<'a> {
     pub fn end_span(&mut self) {
         if let Some(t) = self.timestamps.as_deref_mut() {
             t.end(self.cmd);
+        }
+        if let Some(q) = self.pipeline_stats.as_deref_mut() {
+            q.end(self.cmd);
         }
         self.device.end_label(self.cmd);
     }

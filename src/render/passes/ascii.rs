@@ -32,7 +32,7 @@ use crate::shaders;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::buffer::{Buffer, BufferDesc};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
@@ -218,7 +218,7 @@ impl AsciiPass {
         let set_layout = DescriptorSetLayout::new(device, "ascii inputs", &bindings)?;
         let pool = DescriptorPool::new(device, "ascii", 2, &[(sampled, 2 * images.len() as u32), (uniform, 2)])?;
         let sets = [pool.allocate(&set_layout, "ascii reads ldr_a")?, pool.allocate(&set_layout, "ascii reads ldr_b")?];
-        let layout = PipelineLayout::new(
+        let layout = PipelineLayout::graphics(
             device,
             "ascii layout",
             &[frame_layout.raw, set_layout.raw],
@@ -349,7 +349,13 @@ impl AsciiPass {
         let draw = move |ctx: &PassContext, target: &Target, pipeline: &Pipeline, grid: vk::Extent2D| {
             // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
             unsafe {
-                ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
+                ctx.device.raw.cmd_push_constants(
+                    ctx.cmd,
+                    self.layout.raw,
+                    self.layout.push_stages,
+                    0,
+                    bytemuck::bytes_of(&push),
+                )
             };
             record_fullscreen(ctx, target.image.view, grid, pipeline.raw, self.layout.raw, &sets);
             Ok(())

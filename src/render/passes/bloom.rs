@@ -17,7 +17,7 @@ use crate::scene::PostEffect;
 use crate::shaders;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
@@ -112,8 +112,12 @@ impl BloomPass {
             "bloom inputs",
             &[(BINDING_SOURCE, sampled, fragment), (BINDING_DETAIL, sampled, fragment)],
         )?;
-        let layout =
-            PipelineLayout::new(device, "bloom layout", &[set_layout.raw], std::mem::size_of::<BloomPush>() as u32)?;
+        let layout = PipelineLayout::graphics(
+            device,
+            "bloom layout",
+            &[set_layout.raw],
+            std::mem::size_of::<BloomPush>() as u32,
+        )?;
         let pipeline = |name: &str, fragment| {
             let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
             desc.cull_mode = vk::CullModeFlags::NONE;
@@ -235,7 +239,9 @@ impl BloomPass {
     fn draw(&self, ctx: &PassContext, pipeline: &Pipeline, set: vk::DescriptorSet, output: &Target, push: BloomPush) {
         let layout = self.layout.raw;
         // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
-        unsafe { ctx.device.raw.cmd_push_constants(ctx.cmd, layout, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+        unsafe {
+            ctx.device.raw.cmd_push_constants(ctx.cmd, layout, self.layout.push_stages, 0, bytemuck::bytes_of(&push))
+        };
         record_fullscreen(ctx, output.image.view, output.image.extent, pipeline.raw, layout, &[set]);
     }
 

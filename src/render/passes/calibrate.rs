@@ -14,7 +14,7 @@ use crate::shaders;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::command::submit_and_wait;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, GRAPHICS_PUSH_STAGES};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::query::TimestampQueries;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
@@ -113,8 +113,8 @@ pub fn calibrate(
     let set = pool.allocate(&set_layout, "calibrate source")?;
     let sampler = Sampler::nearest_clamp(device, "calibrate nearest")?;
     update_set(device, set, &[Write::SampledImage { binding: 0, view: images[0].view, sampler: sampler.raw }]);
-    let null_layout = PipelineLayout::new(device, "calibrate null layout", &[], 0)?;
-    let taps_layout = PipelineLayout::new(device, "calibrate taps layout", &[set_layout.raw], 4)?;
+    let null_layout = PipelineLayout::graphics(device, "calibrate null layout", &[], 0)?;
+    let taps_layout = PipelineLayout::graphics(device, "calibrate taps layout", &[set_layout.raw], 4)?;
 
     let mut pipelines: Vec<Pipeline> = Vec::new();
     let mut jobs: Vec<Job> = Vec::new();
@@ -284,7 +284,7 @@ fn draw(
         d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
         if !sets.is_empty() {
             d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, layout, 0, sets, &[]);
-            d.cmd_push_constants(cmd, layout, PUSH_STAGES, 0, &taps.to_ne_bytes());
+            d.cmd_push_constants(cmd, layout, GRAPHICS_PUSH_STAGES, 0, &taps.to_ne_bytes());
         }
     }
     set_viewport(ctx.device, cmd, extent);

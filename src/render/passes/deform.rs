@@ -24,7 +24,7 @@ use crate::shaders;
 use crate::vk::barrier::BufferAccess;
 use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::PipelineLayout;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Buffer, BufferDesc, Device, VkResult};
 use ash::vk;
@@ -118,7 +118,7 @@ impl DeformPass {
                 (BINDING_FRAME, T::STORAGE_BUFFER, compute),
             ],
         )?;
-        let layout = PipelineLayout::new(device, "deform", &[set_layout.raw], size_of::<Push>() as u32)?;
+        let layout = PipelineLayout::compute(device, "deform", &[set_layout.raw], size_of::<Push>() as u32)?;
         let pipeline = ComputePipeline::new(device, "deform", &layout, &shaders::DEFORM_COMP, cache)?;
         let n = frames_in_flight as u32;
         let pool = DescriptorPool::new(device, "deform", n, &[(T::STORAGE_BUFFER, 3 * n)])?;
@@ -295,7 +295,7 @@ impl DeformPass {
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
             d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[s.set], &[]);
             for p in &s.dispatches {
-                d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(p));
+                d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::bytes_of(p));
                 d.cmd_dispatch(cmd, p.vertices.div_ceil(DEFORM_GROUP), 1, 1);
             }
         }

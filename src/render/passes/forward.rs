@@ -85,7 +85,7 @@ impl ForwardPass {
         let set_layout = DescriptorSetLayout::new(device, "forward shadow maps and environment", &bindings)?;
         let pool = DescriptorPool::new(device, "forward", 1, &[(sampled, bindings.len() as u32)])?;
         let set = pool.allocate(&set_layout, "forward shadow maps and environment")?;
-        let layout = PipelineLayout::new(
+        let layout = PipelineLayout::graphics(
             device,
             "forward layout",
             &[frame_layout.raw, material_layout.raw, set_layout.raw],

@@ -56,7 +56,7 @@ impl GBufferPass {
         frame_layout: &DescriptorSetLayout,
         material_layout: &DescriptorSetLayout,
     ) -> VkResult<Self> {
-        let layout = PipelineLayout::new(
+        let layout = PipelineLayout::graphics(
             device,
             "gbuffer layout",
             &[frame_layout.raw, material_layout.raw],
@@ -214,7 +214,7 @@ pub fn record_mesh_draws(
         // SAFETY: `cmd` is recording inside a rendering scope with a pipeline of `layout` bound;
         // the mesh pool's buffers are bound and the range lies inside them.
         unsafe {
-            d.cmd_push_constants(cmd, layout.raw, crate::vk::pipeline::PUSH_STAGES, 0, bytemuck::bytes_of(&push));
+            d.cmd_push_constants(cmd, layout.raw, layout.push_stages, 0, bytemuck::bytes_of(&push));
             d.cmd_draw_indexed(cmd, count, 1, mesh.first_index + draw.first_index, mesh.vertex_offset, 0);
         }
         counters.draws += 1;
@@ -249,9 +249,7 @@ fn record_bucket_draws(
         let pipeline = pipelines.get(bucket.pipeline, layout, GBufferPass::describe)?;
         if bound.bind(ctx, layout, (pipeline, bucket.mirrored, bucket.material, material_set), &mut counters) {
             // SAFETY: `cmd` is recording with a pipeline of `layout` bound.
-            unsafe {
-                d.cmd_push_constants(cmd, layout.raw, crate::vk::pipeline::PUSH_STAGES, 0, bytemuck::bytes_of(&push))
-            };
+            unsafe { d.cmd_push_constants(cmd, layout.raw, layout.push_stages, 0, bytemuck::bytes_of(&push)) };
         }
         let bucket = if phase == Phase::Late { cull.late_bucket(index) } else { index };
         cull.draw_bucket(ctx.device, cmd, slot, bucket);

@@ -21,7 +21,7 @@ use crate::vk::barrier::ImageAccess;
 use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::image::{ImageDesc, Sampler, SubView};
-use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::PipelineLayout;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Image, VkResult};
 use ash::vk;
@@ -88,7 +88,7 @@ impl HiZ {
             ],
         )?;
         let read_layout = DescriptorSetLayout::new(device, "hiz read", &[(0, T::COMBINED_IMAGE_SAMPLER, compute)])?;
-        let layout = PipelineLayout::new(device, "hiz", &[build_layout.raw], 24)?;
+        let layout = PipelineLayout::compute(device, "hiz", &[build_layout.raw], 24)?;
         let pipeline = ComputePipeline::new(device, "cull/hiz", &layout, &shaders::CULL_HIZ_COMP, cache)?;
         // Nearest, and every level reachable (texelFetch picks the level; no filtering).
         let info = vk::SamplerCreateInfo::default()
@@ -170,7 +170,7 @@ impl HiZ {
                 &[p.build_sets[m]],
                 &[],
             );
-            d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::cast_slice(&push));
+            d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::cast_slice(&push));
             d.cmd_dispatch(cmd, size.width.div_ceil(GROUP), size.height.div_ceil(GROUP), 1);
         }
     }

@@ -12,7 +12,7 @@ use crate::render::targets::{Target, OUTPUT_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Buffer, BufferDesc, Device, Image, ImageDesc, Sampler, VkResult};
 use ash::vk;
@@ -55,7 +55,7 @@ impl HudPass {
         let set_layout = DescriptorSetLayout::new(device, "hud", &[(0, sampled, f)])?;
         let pool = DescriptorPool::new(device, "hud", 1, &[(sampled, 1)])?;
         let set = pool.allocate(&set_layout, "hud")?;
-        let layout = PipelineLayout::new(device, "hud layout", &[set_layout.raw], 8)?;
+        let layout = PipelineLayout::graphics(device, "hud layout", &[set_layout.raw], 8)?;
         let mut desc = GraphicsPipelineDesc::new("hud", shaders::FULLSCREEN_VERT, shaders::HUD_FRAG);
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![OUTPUT_FORMAT];
@@ -244,7 +244,7 @@ impl HudPass {
             d.cmd_set_viewport(cmd, 0, &[viewport]);
             d.cmd_set_scissor(cmd, 0, &[scissor]);
             let origin = [MARGIN, MARGIN];
-            d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&origin));
+            d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::bytes_of(&origin));
             d.cmd_draw(cmd, 3, 1, 0, 0);
             d.cmd_end_rendering(cmd);
         }

@@ -85,7 +85,7 @@ impl LightingPass {
         let set_layout = DescriptorSetLayout::new(device, "lighting inputs", &bindings)?;
         let pool = DescriptorPool::new(device, "lighting", 1, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, INPUTS)])?;
         let set = pool.allocate(&set_layout, "lighting inputs")?;
-        let layout = PipelineLayout::new(device, "lighting layout", &[frame_layout.raw, set_layout.raw], 0)?;
+        let layout = PipelineLayout::graphics(device, "lighting layout", &[frame_layout.raw, set_layout.raw], 0)?;
         // Only pixels with geometry are resolved; the sky's stay cleared (radiance 0, coverage 0)
         // for the composite to fill.
         let mut desc = GraphicsPipelineDesc::new("lighting", shaders::FULLSCREEN_VERT, shaders::LIGHTING_FRAG)

@@ -13,7 +13,7 @@ use crate::render::targets::{Target, OUTPUT_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, VertexLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, VertexLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Buffer, BufferDesc, Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
@@ -67,7 +67,7 @@ impl PanelPass {
         let (f, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
         let set_layout = DescriptorSetLayout::new(device, "panel", &[(0, sampled, f)])?;
         let pool = DescriptorPool::new(device, "panel", MAX_TEXTURES, &[(sampled, MAX_TEXTURES)])?;
-        let layout = PipelineLayout::new(device, "panel layout", &[set_layout.raw], 8)?;
+        let layout = PipelineLayout::graphics(device, "panel layout", &[set_layout.raw], 8)?;
         let mut desc = GraphicsPipelineDesc::new("panel", shaders::PANEL_VERT, shaders::PANEL_FRAG);
         desc.cull_mode = vk::CullModeFlags::NONE;
         desc.color_formats = vec![OUTPUT_FORMAT];
@@ -213,7 +213,7 @@ impl PanelPass {
             d.cmd_begin_rendering(cmd, &rendering);
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.raw);
             d.cmd_set_viewport(cmd, 0, &[viewport]);
-            d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&screen_points));
+            d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::bytes_of(&screen_points));
             d.cmd_bind_vertex_buffers(cmd, 0, &[buffer.raw], &[0]);
             d.cmd_bind_index_buffer(cmd, buffer.raw, index_offset as u64, vk::IndexType::UINT32);
         }

@@ -11,7 +11,7 @@ use crate::scene::PostEffect;
 use crate::shaders;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Sampler, VkError, VkResult};
 use ash::vk;
@@ -68,7 +68,7 @@ impl PostChain {
         )?;
         let pool = DescriptorPool::new(device, "post", 2, &[(sampled, 6)])?;
         let sets = [pool.allocate(&set_layout, "post reads ldr_a")?, pool.allocate(&set_layout, "post reads ldr_b")?];
-        let layout = PipelineLayout::new(
+        let layout = PipelineLayout::graphics(
             device,
             "post layout",
             &[frame_layout.raw, set_layout.raw],
@@ -210,7 +210,7 @@ impl PostChain {
                 // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
                 unsafe {
                     let bytes = bytemuck::bytes_of(&push);
-                    ctx.device.raw.cmd_push_constants(ctx.cmd, this.layout.raw, PUSH_STAGES, 0, bytes)
+                    ctx.device.raw.cmd_push_constants(ctx.cmd, this.layout.raw, this.layout.push_stages, 0, bytes)
                 };
                 let sets = [frame_set, set];
                 if fxaa {

@@ -7,7 +7,7 @@ use crate::render::pass::{set_viewport, PassContext};
 use crate::render::targets::Targets;
 use crate::shaders;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Sampler, VkResult};
 use ash::vk;
@@ -45,7 +45,7 @@ impl PresentDrawPass {
             DescriptorSetLayout::new(device, "present", &[(BINDING_OUTPUT, sampled, vk::ShaderStageFlags::FRAGMENT)])?;
         let pool = DescriptorPool::new(device, "present", 1, &[(sampled, 1)])?;
         let set = pool.allocate(&set_layout, "present")?;
-        let layout = PipelineLayout::new(device, "present layout", &[set_layout.raw], 4)?;
+        let layout = PipelineLayout::graphics(device, "present layout", &[set_layout.raw], 4)?;
         let pass = PresentDrawPass {
             pipelines: Vec::new(),
             layout,
@@ -113,7 +113,7 @@ impl PresentDrawPass {
             d.cmd_begin_rendering(cmd, &rendering);
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
             d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::GRAPHICS, self.layout.raw, 0, &[self.set], &[]);
-            d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&encode));
+            d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::bytes_of(&encode));
         }
         set_viewport(ctx.device, cmd, to.extent);
         // SAFETY: as above; rendering begun just before.

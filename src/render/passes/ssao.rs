@@ -10,7 +10,7 @@ use crate::render::targets::{Targets, AO_FORMAT, AO_RAW_FORMAT, DEPTH_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_buffer;
 use crate::vk::{Buffer, Device, Sampler, VkResult};
@@ -118,9 +118,9 @@ impl SsaoPass {
         let blur_set = pool.allocate(&blur_set_layout, "ssao blur inputs")?;
         let push = std::mem::size_of::<SamplePush>() as u32;
         let sample_layout =
-            PipelineLayout::new(device, "ssao layout", &[frame_layout.raw, sample_set_layout.raw], push)?;
+            PipelineLayout::graphics(device, "ssao layout", &[frame_layout.raw, sample_set_layout.raw], push)?;
         let blur_layout =
-            PipelineLayout::new(device, "ssao blur layout", &[frame_layout.raw, blur_set_layout.raw], push)?;
+            PipelineLayout::graphics(device, "ssao blur layout", &[frame_layout.raw, blur_set_layout.raw], push)?;
         let pipeline = |name, fragment, layout: &PipelineLayout, format, on_geometry: bool| {
             let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
             if on_geometry {
@@ -239,7 +239,7 @@ impl SsaoPass {
             ctx.device.raw.cmd_push_constants(
                 ctx.cmd,
                 self.sample_layout.raw,
-                PUSH_STAGES,
+                self.sample_layout.push_stages,
                 0,
                 bytemuck::bytes_of(&push),
             )
@@ -259,7 +259,13 @@ impl SsaoPass {
         let blur = BlurPush { scale, pad: [0; 3] };
         // SAFETY: `cmd` is recording; the push range covers the fragment stage.
         unsafe {
-            ctx.device.raw.cmd_push_constants(ctx.cmd, self.blur_layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&blur))
+            ctx.device.raw.cmd_push_constants(
+                ctx.cmd,
+                self.blur_layout.raw,
+                self.blur_layout.push_stages,
+                0,
+                bytemuck::bytes_of(&blur),
+            )
         };
         let (pipeline, layout) = (self.blur_pipeline.raw, self.blur_layout.raw);
         let (view, depth) = (t.ao.image.view, t.depth.image.view);

@@ -14,7 +14,7 @@ use crate::render::targets::{Target, Targets, LDR_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
 use ash::vk;
@@ -107,7 +107,7 @@ impl TaaPass {
         let pool = DescriptorPool::new(device, "taa", 2, &[(sampled, 10)])?;
         let sets =
             [pool.allocate(&set_layout, "taa writes history 0")?, pool.allocate(&set_layout, "taa writes history 1")?];
-        let layout = PipelineLayout::new(
+        let layout = PipelineLayout::graphics(
             device,
             "taa layout",
             &[frame_layout.raw, set_layout.raw],
@@ -254,7 +254,7 @@ impl TaaPass {
                 // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
                 unsafe {
                     let bytes = bytemuck::bytes_of(&push);
-                    ctx.device.raw.cmd_push_constants(ctx.cmd, this.layout.raw, PUSH_STAGES, 0, bytes)
+                    ctx.device.raw.cmd_push_constants(ctx.cmd, this.layout.raw, this.layout.push_stages, 0, bytes)
                 };
                 let views = [target.image.view, motion.image.view, into.image.view];
                 record_fullscreen_into(ctx, &views, extent, this.pipeline.raw, this.layout.raw, &[frame_set, set]);

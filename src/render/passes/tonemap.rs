@@ -11,7 +11,7 @@ use crate::render::variants::Variants;
 use crate::shaders;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_image;
 use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
@@ -118,7 +118,7 @@ impl TonemapPass {
         )?;
         let pool = DescriptorPool::new(device, "tonemap", 1, &[(sampled, 3)])?;
         let set = pool.allocate(&set_layout, "tonemap inputs")?;
-        let layout = PipelineLayout::new(device, "tonemap layout", &[frame_layout.raw, set_layout.raw], 4)?;
+        let layout = PipelineLayout::graphics(device, "tonemap layout", &[frame_layout.raw, set_layout.raw], 4)?;
         let mut desc = GraphicsPipelineDesc::new("tonemap", shaders::FULLSCREEN_VERT, shaders::POST_TONEMAP_FRAG);
         desc.cull_mode = vk::CullModeFlags::NONE;
         // Made when a frame first selects them; ANY (operator and fog read from the frame) until.
@@ -240,7 +240,13 @@ impl TonemapPass {
         let push = stage as u32;
         // SAFETY: `cmd` is recording; the layout's push range covers the fragment stage.
         unsafe {
-            ctx.device.raw.cmd_push_constants(ctx.cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push))
+            ctx.device.raw.cmd_push_constants(
+                ctx.cmd,
+                self.layout.raw,
+                self.layout.push_stages,
+                0,
+                bytemuck::bytes_of(&push),
+            )
         };
         let (pipelines, sets) = ([geometry.raw, sky.raw], [frame_set, self.set]);
         record_fullscreen_split_by_depth(

@@ -6,6 +6,7 @@ use crate::render::object_store::SlotWrites;
 use crate::vk::command::{CommandPool, Fence, Semaphore};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::error::Context as _;
+use crate::vk::pipeline_stats::PipelineStatsQueries;
 use crate::vk::query::TimestampQueries;
 use crate::vk::swapchain::PresentMethod;
 use crate::vk::{Buffer, BufferDesc, Device, VkResult};
@@ -80,6 +81,9 @@ pub struct FrameResources {
     /// in, read by no draw as there is no mesh).
     vertices: vk::Buffer,
     pub timestamps: Option<TimestampQueries>,
+    /// Each span's pipeline statistics, where the device counts them (`None`: it cannot); the
+    /// renderer begins them only when asked (`Renderer::set_pipeline_stats`).
+    pub pipeline_stats: Option<PipelineStatsQueries>,
     /// The device frame number last submitted from this slot (0: never).
     pub submitted: u64,
 }
@@ -154,6 +158,11 @@ impl FrameResources {
             set: descriptors.allocate(layout, &format!("frame {index}"))?,
             vertices: vk::Buffer::null(),
             timestamps: TimestampQueries::new(device, &format!("frame {index} timestamps"), SPANS_PER_FRAME)?,
+            pipeline_stats: PipelineStatsQueries::new(
+                device,
+                &format!("frame {index} pipeline statistics"),
+                SPANS_PER_FRAME,
+            )?,
             submitted: 0,
         };
         frame.write_set(device);
@@ -223,6 +232,9 @@ impl FrameResources {
         unsafe { device.raw.begin_command_buffer(self.cmd, &begin) }.call("vkBeginCommandBuffer")?;
         if let Some(t) = self.timestamps.as_mut() {
             t.reset(self.cmd);
+        }
+        if let Some(q) = self.pipeline_stats.as_mut() {
+            q.reset(self.cmd);
         }
         Ok(self.cmd)
     }

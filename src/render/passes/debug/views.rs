@@ -10,7 +10,7 @@ use crate::shaders;
 use crate::vk::deferred::Retired;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::error::Context as _;
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, Sampler, VkResult};
 use ash::vk;
@@ -72,7 +72,7 @@ impl ViewsPass {
         let sets = (0..slots)
             .map(|i| pool.allocate(&set_layout, &format!("debug view inputs {i}")))
             .collect::<VkResult<Vec<_>>>()?;
-        let layout = PipelineLayout::new(
+        let layout = PipelineLayout::graphics(
             device,
             "debug views layout",
             &[frame_layout.raw, set_layout.raw],
@@ -156,7 +156,7 @@ impl ViewsPass {
                 &[frame_set, set],
                 &[],
             );
-            d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
+            d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::bytes_of(&push));
         }
         set_viewport(ctx.device, cmd, targets.output_extent);
         // SAFETY: `cmd` is recording; every image the set names was made readable above and the

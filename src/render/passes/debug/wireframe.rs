@@ -11,7 +11,7 @@ use crate::render::vertex_layout::mesh_vertex_layout;
 use crate::shaders;
 use crate::vk::barrier::BufferAccess;
 use crate::vk::descriptor::DescriptorSetLayout;
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_buffer;
 use crate::vk::{Buffer, Device, VkResult};
@@ -55,7 +55,7 @@ impl WireframePass {
         cache: &Arc<PipelineCache>,
         frame_layout: &DescriptorSetLayout,
     ) -> VkResult<WireframePass> {
-        let layout = PipelineLayout::new(
+        let layout = PipelineLayout::graphics(
             device,
             "debug wireframe layout",
             &[frame_layout.raw],
@@ -148,7 +148,7 @@ impl WireframePass {
             // SAFETY: `cmd` is recording inside the wireframe's rendering, with its pipeline and the
             // pool's buffers bound.
             unsafe {
-                d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
+                d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::bytes_of(&push));
                 d.cmd_draw_indexed(cmd, count, 1, first, mesh.vertex_offset, 0);
             }
         }

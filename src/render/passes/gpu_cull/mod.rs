@@ -50,7 +50,7 @@ use crate::shaders::constants::SHADOW_FACE_CLASSES;
 use crate::vk::barrier::BufferAccess;
 use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::PipelineLayout;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Buffer, BufferDesc, Device, VkError, VkResult};
 use ash::vk;
@@ -173,10 +173,10 @@ impl GpuCull {
             &BINDINGS.map(|b| (b, T::STORAGE_BUFFER, vk::ShaderStageFlags::COMPUTE)),
         )?;
         let pool = DescriptorPool::new(device, "gpu cull", frames as u32, &[(T::STORAGE_BUFFER, 7 * frames as u32)])?;
-        let layout = PipelineLayout::new(device, "gpu cull", &[set_layout.raw], 16)?;
+        let layout = PipelineLayout::compute(device, "gpu cull", &[set_layout.raw], 16)?;
         let pipeline = ComputePipeline::new(device, "cull/frustum", &layout, &shaders::CULL_FRUSTUM_COMP, cache)?;
         let late_layout =
-            PipelineLayout::new(device, "gpu cull late", &[set_layout.raw, pyramid_layout.raw], LATE_PUSH_BYTES)?;
+            PipelineLayout::compute(device, "gpu cull late", &[set_layout.raw, pyramid_layout.raw], LATE_PUSH_BYTES)?;
         let late_pipeline = ComputePipeline::new(device, "cull/late", &late_layout, &shaders::CULL_LATE_COMP, cache)?;
         let visibility = visibility_buffer(device, 1 << 10)?;
         let mut slots = Vec::new();
@@ -421,7 +421,7 @@ impl GpuCull {
             unsafe {
                 d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.pipeline.raw);
                 d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[s.set], &[]);
-                d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::cast_slice(&push));
+                d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::cast_slice(&push));
                 d.cmd_dispatch(cmd, objects.div_ceil(GROUP_SIZE), 1, 1);
             }
         }

@@ -7,7 +7,6 @@ use crate::render::graph::{Access, Graph, Queue, ResourceId};
 use crate::render::hiz::HiZ;
 use crate::render::pass::PassContext;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
-use crate::vk::pipeline::PUSH_STAGES;
 use crate::vk::{Buffer, Device, VkResult};
 use ash::vk;
 use gpu_allocator::MemoryLocation;
@@ -52,7 +51,7 @@ impl GpuCull {
                 d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, self.late_pipeline.raw);
                 let sets = [s.set, hiz.read_set()];
                 d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.late_layout.raw, 0, &sets, &[]);
-                d.cmd_push_constants(cmd, self.late_layout.raw, PUSH_STAGES, 0, &push);
+                d.cmd_push_constants(cmd, self.late_layout.raw, self.late_layout.push_stages, 0, &push);
                 d.cmd_dispatch(cmd, self.objects.div_ceil(GROUP_SIZE), 1, 1);
             }
         }

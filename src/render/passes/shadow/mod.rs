@@ -21,7 +21,7 @@ use crate::shaders;
 use crate::shaders::constants::{SHADOW_FACES_BOTH, SHADOW_FACES_CCW, SHADOW_FACES_CW, SHADOW_FACES_NONE};
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::descriptor::DescriptorSetLayout;
-use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, VkResult};
 use ash::vk;
@@ -93,7 +93,7 @@ impl ShadowPass {
         cache: &Arc<PipelineCache>,
         frame_layout: &DescriptorSetLayout,
     ) -> VkResult<ShadowPass> {
-        let layout = PipelineLayout::new(
+        let layout = PipelineLayout::graphics(
             device,
             "shadow layout",
             &[frame_layout.raw],
@@ -259,7 +259,9 @@ impl ShadowPass {
             Casters::Gpu((cull, slot)) => {
                 let push = ShadowPush { object: 0, view };
                 // SAFETY: `cmd` is recording inside this view's rendering with the shadow pipeline bound.
-                unsafe { d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push)) };
+                unsafe {
+                    d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::bytes_of(&push))
+                };
                 for (class, faces) in [SHADOW_FACES_BOTH, SHADOW_FACES_CCW, SHADOW_FACES_CW].into_iter().enumerate() {
                     set_faces(d, cmd, faces, target.mirrored);
                     cull.draw_bucket(ctx.device, cmd, slot, cull.shadow_bucket(view, class));
@@ -287,7 +289,7 @@ impl ShadowPass {
             // SAFETY: `cmd` is recording inside this view's rendering, with the shadow pipeline and the
             // mesh pool bound.
             unsafe {
-                d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::bytes_of(&push));
+                d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::bytes_of(&push));
                 d.cmd_draw_indexed(cmd, count, 1, mesh.first_index + first, mesh.vertex_offset, 0);
             }
         }

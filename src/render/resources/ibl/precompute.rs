@@ -15,7 +15,7 @@ use crate::vk::command::submit_and_wait;
 use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::image::SubView;
-use crate::vk::pipeline::{PipelineLayout, PUSH_STAGES};
+use crate::vk::pipeline::PipelineLayout;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::query::TimestampQueries;
 use crate::vk::upload::upload_image;
@@ -59,7 +59,7 @@ impl Kernels {
             &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, sets), (vk::DescriptorType::STORAGE_IMAGE, sets)],
         )?;
         let sets = (0..sets).map(|i| pool.allocate(&set_layout, &format!("ibl set {i}"))).collect::<VkResult<_>>()?;
-        let layout = PipelineLayout::new(device, "ibl precompute", &[set_layout.raw], 32)?;
+        let layout = PipelineLayout::compute(device, "ibl precompute", &[set_layout.raw], 32)?;
         Ok(Kernels {
             sets,
             cube: ComputePipeline::new(device, "ibl/cube", &layout, &shaders::IBL_CUBE_COMP, cache)?,
@@ -89,7 +89,7 @@ impl Kernels {
         unsafe {
             d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.raw);
             d.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, self.layout.raw, 0, &[self.sets[set]], &[]);
-            d.cmd_push_constants(cmd, self.layout.raw, PUSH_STAGES, 0, bytemuck::cast_slice(push));
+            d.cmd_push_constants(cmd, self.layout.raw, self.layout.push_stages, 0, bytemuck::cast_slice(push));
             d.cmd_dispatch(cmd, groups, groups, layers);
         }
     }
