@@ -149,6 +149,13 @@ struct RendererArgs {
     /// default) or off, for comparison (the image is the same).
     #[arg(long, default_value = "on", value_parser = ["on", "off"])]
     shadow_cache: String,
+    /// At most N shadow cascades re-rendered a frame because the light turned or a caster in
+    /// them moved; the others keep their map (sampled with the view it was rendered with, so
+    /// the shadow lags by at most 4 frames). `all` (the default for render and profile)
+    /// re-renders every one; the viewer's default is 1 on a CPU device such as lavapipe, all
+    /// on a GPU.
+    #[arg(long, value_name = "N|all", value_parser = parse_shadow_budget)]
+    shadow_budget: Option<ShadowBudget>,
     /// Render at this fraction of the output size per axis (0.25..1), upscaled by TAA to the
     /// output: every pass before TAA shades fewer pixels; the post chain, HUD and panel after it
     /// run at the output size. Needs TAA (`--aa taa`); ignored with FXAA or none.
@@ -176,6 +183,29 @@ fn parse_target_fps(text: &str) -> Result<f64, String> {
     }
 }
 
+/// `--shadow-budget`: a number of cascades a frame, or every due one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct ShadowBudget(Option<u32>);
+
+fn parse_shadow_budget(text: &str) -> Result<ShadowBudget, String> {
+    match text {
+        "all" => Ok(ShadowBudget(None)),
+        n => n
+            .parse()
+            .map(|n| ShadowBudget(Some(n)))
+            .map_err(|_| format!("`{n}` is neither a count of cascades nor `all`")),
+    }
+}
+
+fn parse_time_step(text: &str) -> Result<f64, String> {
+    let step: f64 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    if step.is_finite() && step > 0.0 && step <= 60.0 {
+        Ok(step)
+    } else {
+        Err(format!("{step} is outside (0, 60] seconds"))
+    }
+}
+
 fn parse_render_scale(text: &str) -> Result<f32, String> {
     let scale: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
     if (piazza::render::MIN_RENDER_SCALE..=1.0).contains(&scale) {
@@ -197,6 +227,15 @@ impl RendererArgs {
     fn shadow_cache(&self) -> bool {
         self.shadow_cache == "on"
     }
+
+    fn viewer_shadow_budget(&self) -> piazza::app::viewer::ShadowBudget {
+        use piazza::app::viewer::ShadowBudget as B;
+        match self.shadow_budget {
+            None => B::DeviceDefault,
+            Some(ShadowBudget(None)) => B::All,
+            Some(ShadowBudget(Some(n))) => B::Cascades(n),
+        }
+    }
 }
 
 impl Default for RendererArgs {
@@ -207,6 +246,7 @@ impl Default for RendererArgs {
             anisotropy: AnisotropicFilter::Auto,
             occlusion: "on".into(),
             shadow_cache: "on".into(),
+            shadow_budget: None,
             render_scale: 1.0,
         }
     }
@@ -351,6 +391,11 @@ struct ProfileArgs {
     /// Frames measured after the warm-up frames.
     #[arg(long, default_value_t = 120)]
     frames: usize,
+    /// Advance the scene's clock by SECONDS between measured frames (from 0), so its script,
+    /// animations and lights move as in the viewer (which steps by its frame time); without it
+    /// every frame shows time 0.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_time_step)]
+    time_step: Option<f64>,
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
     size: (u32, u32),
     /// Frames rendered and discarded first (the first includes shader compilation).
@@ -495,6 +540,7 @@ fn view(args: ViewArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
         shadow_cache: args.renderer.shadow_cache(),
+        shadow_budget: args.renderer.viewer_shadow_budget(),
         render_scale: args.renderer.render_scale,
         anti_aliasing: args.aa.0,
         target_fps: args.target_fps,
@@ -527,6 +573,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene: scene_path.clone(),
         size: (size.0 * ss, size.1 * ss),
         time: args.time,
+        time_step: None,
         animation: args.animation.clone(),
         looping: args.looping,
         variant: args.variant.clone(),
@@ -539,6 +586,7 @@ fn render(args: RenderArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
         shadow_cache: args.renderer.shadow_cache(),
+        shadow_budget: args.renderer.shadow_budget.and_then(|b| b.0),
         render_scale: args.renderer.render_scale,
         light_culling: !args.no_light_culling,
         anisotropic_filter: args.renderer.anisotropy,
@@ -580,6 +628,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene: scene.clone(),
         size: args.size,
         time: 0.0,
+        time_step: args.time_step,
         animation: None,
         looping: false,
         variant: None,
@@ -591,6 +640,7 @@ fn profile(args: ProfileArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
         shadow_cache: args.renderer.shadow_cache(),
+        shadow_budget: args.renderer.shadow_budget.and_then(|b| b.0),
         render_scale: args.renderer.render_scale,
         light_culling: !args.no_light_culling,
         anisotropic_filter: args.renderer.anisotropy,
@@ -724,6 +774,7 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         scene,
         size: args.size,
         time: 0.0,
+        time_step: None,
         animation: None,
         looping: false,
         variant: None,
@@ -735,6 +786,7 @@ fn graph(args: &GraphArgs, global: &Global) -> anyhow::Result<ExitCode> {
         culling: args.renderer.culling_mode(),
         occlusion: args.renderer.occlusion(),
         shadow_cache: args.renderer.shadow_cache(),
+        shadow_budget: args.renderer.shadow_budget.and_then(|b| b.0),
         render_scale: args.renderer.render_scale,
         light_culling: true,
         anisotropic_filter: args.renderer.anisotropy,

@@ -78,10 +78,10 @@ fn shadow_views_rerender_only_when_their_view_or_a_caster_in_them_changed_and_th
     let views = 9;
 
     let first = frame(&mut c, &mut f, &scene, &assets, "first frame");
-    assert_eq!(first, CacheOutcome { rendered: views, kept: 0 }, "the first frame renders every view");
+    assert_eq!(first, CacheOutcome { rendered: views, kept: 0, deferred: 0 }, "the first frame renders every view");
     for n in 0..2 {
         let still = frame(&mut c, &mut f, &scene, &assets, "still frame");
-        assert_eq!(still, CacheOutcome { rendered: 0, kept: views }, "still frame {n} re-rendered a map");
+        assert_eq!(still, CacheOutcome { rendered: 0, kept: views, deferred: 0 }, "still frame {n} re-rendered a map");
     }
 
     // The spinner turns: it is in both cascades and in the lamp's faces, not in the spot's cone.
@@ -89,7 +89,11 @@ fn shadow_views_rerender_only_when_their_view_or_a_caster_in_them_changed_and_th
     let spun = frame(&mut c, &mut f, &scene, &assets, "spinning caster");
     // Rendered: the two cascades and the lamp's -x face (the spinner is 3 m to the lamp's -x);
     // kept: the spot's map and the lamp's five other faces.
-    assert_eq!(spun, CacheOutcome { rendered: 3, kept: 6 }, "views touched by the spinner, and only those");
+    assert_eq!(
+        spun,
+        CacheOutcome { rendered: 3, kept: 6, deferred: 0 },
+        "views touched by the spinner, and only those"
+    );
     let spot = piazza::render::shadow::plan::ShadowTarget::Layer(2);
     assert!(
         c.0.shadow_plan().renders.iter().any(|r| r.target == spot && r.light == "light1"),
@@ -101,13 +105,17 @@ fn shadow_views_rerender_only_when_their_view_or_a_caster_in_them_changed_and_th
     let camera = scene.find("camera").expect("the scene has a camera");
     scene.hierarchy_mut().set_local_position(camera, glam::Vec3::new(1.0, 5.0, 10.0));
     let moved = frame(&mut c, &mut f, &scene, &assets, "moved camera");
-    assert_eq!(moved, CacheOutcome { rendered: 2, kept: views - 2 }, "only the two cascades follow the camera");
+    assert_eq!(
+        moved,
+        CacheOutcome { rendered: 2, kept: views - 2, deferred: 0 },
+        "only the two cascades follow the camera"
+    );
 
     // A failed frame leaves the maps' contents unknown: the next frame renders every view.
     c.0.inject_fault(piazza::render::recovery::FaultPoint::Submit);
     assert!(c.0.render_and_wait(&c.1.frame(&scene, &assets)).is_err(), "the injected fault failed the frame");
     let after = frame(&mut c, &mut f, &scene, &assets, "after a failed frame");
-    assert_eq!(after, CacheOutcome { rendered: views, kept: 0 }, "a failed frame's maps were trusted");
+    assert_eq!(after, CacheOutcome { rendered: views, kept: 0, deferred: 0 }, "a failed frame's maps were trusted");
 }
 
 /// The one exception to bit for bit: a sun turned by less than half a cascade texel's worth keeps
@@ -134,7 +142,11 @@ fn a_sun_that_turns_a_little_keeps_its_cascades_and_one_that_turns_further_rende
     }
     // 0.002 degrees: the sun's two cascades drift by a fraction of a texel.
     let kept = cached.render_and_wait(&turned(0.002)).unwrap().shadow_views;
-    assert_eq!(kept, CacheOutcome { rendered: 0, kept: 9 }, "a hundredth of a texel's turn re-rendered a map");
+    assert_eq!(
+        kept,
+        CacheOutcome { rendered: 0, kept: 9, deferred: 0 },
+        "a hundredth of a texel's turn re-rendered a map"
+    );
     fresh.render_and_wait(&fresh_gpu.frame(&scene, &assets)).unwrap();
     fresh.render_and_wait(&turned(0.002)).unwrap();
     let (a, b) = (cached.read_target("output").unwrap(), fresh.read_target("output").unwrap());
@@ -142,6 +154,73 @@ fn a_sun_that_turns_a_little_keeps_its_cascades_and_one_that_turns_further_rende
     assert!(off * 1000 < a.bytes.len(), "the kept maps drew {off} channel values off by more than 8");
     // Two degrees: well past half a texel; both cascades render, the spot and lamp keep theirs.
     let rendered = cached.render_and_wait(&turned(2.0)).unwrap().shadow_views;
-    assert_eq!(rendered, CacheOutcome { rendered: 2, kept: 7 }, "a two-degree turn kept a cascade");
+    assert_eq!(rendered, CacheOutcome { rendered: 2, kept: 7, deferred: 0 }, "a two-degree turn kept a cascade");
+    gpu.assert_no_validation_errors();
+}
+
+/// A refresh budget (`Renderer::set_shadow_budget`): of the cascades a turning sun makes due, at
+/// most N render a frame, the longest-waiting first; the others are sampled with their maps'
+/// views until their turn (the frame is then close to re-rendering every map, and once every
+/// cascade has had its turn, identical). A camera move that uncovers a cascade renders it
+/// whatever the budget, and no cascade waits more than `MAX_AGE` frames.
+#[test]
+fn a_refresh_budget_spreads_due_cascades_over_frames_and_never_leaves_one_uncovered_or_too_old() {
+    use piazza::render::shadow::cache::MAX_AGE;
+    let gpu = GpuTest::new();
+    let (mut scene, assets) = load_scene(&scene_path(), None, 0.0).unwrap();
+    let mut cached = renderer(&gpu, true);
+    cached.set_shadow_budget(Some(1));
+    let cached_gpu = SceneGpu::upload(&mut cached, &assets, &scene).unwrap();
+    let mut fresh = renderer(&gpu, false);
+    // Uploaded in the same order, so the cached renderer's frames name the same objects here.
+    let _fresh_gpu = SceneGpu::upload(&mut fresh, &assets, &scene).unwrap();
+    let base = cached_gpu.frame(&scene, &assets);
+    let sun = base.lights.iter().position(|l| matches!(l.kind, piazza::render::LightKind::Directional)).unwrap();
+    let turned = |frame: &piazza::render::scene_input::RenderScene, degrees: f32| {
+        let mut frame = frame.clone();
+        frame.lights[sun].direction = glam::Quat::from_rotation_y(degrees.to_radians()) * frame.lights[sun].direction;
+        frame
+    };
+    let outcome = |o: (u32, u32, u32)| CacheOutcome { rendered: o.0, kept: o.1, deferred: o.2 };
+    let differs = |a: &piazza::render::readback::Pixels, b: &piazza::render::readback::Pixels| {
+        a.bytes.iter().zip(&b.bytes).filter(|(x, y)| x.abs_diff(**y) > 8).count()
+    };
+    for _ in 0..2 {
+        cached.render_and_wait(&base).unwrap();
+    }
+
+    // A two-degree turn makes both cascades due: the nearer renders, the farther waits.
+    let sun_2 = turned(&base, 2.0);
+    let first = cached.render_and_wait(&sun_2).unwrap().shadow_views;
+    assert_eq!(first, outcome((1, 8, 1)), "budget 1: one cascade renders, the other waits");
+    fresh.render_and_wait(&sun_2).unwrap();
+    let (a, b) = (cached.read_target("output").unwrap(), fresh.read_target("output").unwrap());
+    // The waiting cascade is the far one: it lags two degrees, over part of the floor at most.
+    let off = differs(&a, &b);
+    assert!(off * 20 < a.bytes.len(), "the waiting cascade changed {off} of {} channel values", a.bytes.len());
+    // Next frame it has its turn, and the picture is the re-rendered one exactly.
+    let second = cached.render_and_wait(&sun_2).unwrap().shadow_views;
+    assert_eq!(second, outcome((1, 8, 0)), "the waiting cascade renders next");
+    fresh.render_and_wait(&sun_2).unwrap();
+    let (a, b) = (cached.read_target("output").unwrap(), fresh.read_target("output").unwrap());
+    assert_eq!(differs(&a, &b), 0, "every cascade had its turn, yet the image differs");
+
+    // The camera moves far: neither cascade's map covers its slice any more, so both render.
+    let camera = scene.find("camera").expect("the scene has a camera");
+    scene.hierarchy_mut().set_local_position(camera, glam::Vec3::new(8.0, 5.0, 2.0));
+    let moved = turned(&cached_gpu.frame(&scene, &assets), 4.0);
+    let uncovered = cached.render_and_wait(&moved).unwrap().shadow_views;
+    assert_eq!(uncovered, outcome((2, 7, 0)), "an uncovered cascade waited for the budget");
+
+    // Budget 0: due cascades wait, but never past MAX_AGE frames.
+    cached.set_shadow_budget(Some(0));
+    let mut degrees = 4.0;
+    for n in 1..=MAX_AGE {
+        degrees += 2.0;
+        let waited = cached.render_and_wait(&turned(&moved, degrees - 4.0)).unwrap().shadow_views;
+        assert_eq!(waited, outcome((0, 9, 2)), "frame {n} of a budget of 0 rendered a cascade");
+    }
+    let overdue = cached.render_and_wait(&turned(&moved, degrees - 2.0)).unwrap().shadow_views;
+    assert_eq!(overdue, outcome((2, 7, 0)), "cascades waited past MAX_AGE");
     gpu.assert_no_validation_errors();
 }

@@ -22,6 +22,9 @@ pub struct HeadlessDesc {
     pub size: (u32, u32),
     /// Scene time in seconds (advanced in fixed 1/60 s steps).
     pub time: f64,
+    /// Seconds the scene clock moves between the kept frames (`profile --time-step`): the
+    /// script, animations and lights move as in the viewer. `None`: every kept frame at `time`.
+    pub time_step: Option<f64>,
     /// Which glTF clips play (`all`, `none`, a name or an index; `None`: as the scene says).
     pub animation: Option<String>,
     /// Each clip wraps at its duration (the glTF Sample Viewer's playback) instead of holding
@@ -47,6 +50,9 @@ pub struct HeadlessDesc {
     /// Keep shadow maps whose view and casters did not change (off only to compare against: the
     /// image is the same).
     pub shadow_cache: bool,
+    /// At most this many due shadow cascades re-rendered a frame (`None`: all, the default; see
+    /// `Renderer::set_shadow_budget`).
+    pub shadow_budget: Option<u32>,
     /// The render size as a fraction of the output size (with TAA; 1 = native).
     pub render_scale: f32,
     /// Who filters textures anisotropically (`Auto`: the shader on a CPU device).
@@ -76,6 +82,7 @@ impl HeadlessDesc {
             scene: scene.into(),
             size,
             time: 0.0,
+            time_step: None,
             animation: None,
             looping: false,
             variant: None,
@@ -88,6 +95,7 @@ impl HeadlessDesc {
             light_culling: true,
             occlusion: true,
             shadow_cache: true,
+            shadow_budget: None,
             render_scale: 1.0,
             anisotropic_filter: Default::default(),
             overrides: Overrides::default(),
@@ -213,6 +221,7 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
         renderer.set_light_culling(desc.light_culling);
         renderer.set_occlusion(desc.occlusion);
         renderer.set_shadow_cache(desc.shadow_cache);
+        renderer.set_shadow_budget(desc.shadow_budget);
         renderer.set_render_scale(desc.render_scale);
         renderer.describe_graph(desc.describe_graph);
         let gpu = SceneGpu::upload(&mut renderer, &assets, &scene).context("uploading the scene")?;
@@ -242,6 +251,10 @@ pub fn render_headless(desc: &HeadlessDesc) -> anyhow::Result<HeadlessRender> {
                 frame = frame_of(&scene, &assets);
             } else if n == desc.warmup_frames + lead_in + 1 && lead_in > 0 {
                 scene.advance_to(desc.time);
+                frame = frame_of(&scene, &assets);
+            } else if let Some(step) = desc.time_step.filter(|_| n > desc.warmup_frames + lead_in + 1) {
+                let k = n - (desc.warmup_frames + lead_in + 1);
+                scene.advance_to(desc.time + k as f64 * step);
                 frame = frame_of(&scene, &assets);
             }
             if let Some(panel) = &mut panel {

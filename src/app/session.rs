@@ -11,7 +11,7 @@ use super::rig::{CameraRig, ControllerKind, SceneSphere};
 use super::screenshot::{default_dir, take_screenshot, ShotTarget};
 use super::shader_watch::ShaderWatch;
 use super::toggles::Toggles;
-use super::viewer::ViewerDesc;
+use super::viewer::{ShadowBudget, ViewerDesc};
 use super::watch::Watcher;
 use super::workbench::{self, PanelInputs, Settings, Workbench};
 use crate::assets::Assets;
@@ -631,7 +631,11 @@ impl Session {
     }
 }
 
-/// The HUD's lines: frame times, per-pass GPU times, counters, resolution and device.
+/// Cascades a frame the viewer re-renders on a CPU device when their light turns or a caster in
+/// them moves: the demo's sinking sun turns every cascade every frame, and lavapipe spends a
+/// third of the frame re-rendering them (docs/performance.md, issue 31).
+pub const CPU_DEVICE_SHADOW_BUDGET: u32 = 1;
+
 /// The controller `desc` asks for on `device`: its `--target-fps`, or the CPU device default.
 fn dynamic_resolution(desc: &ViewerDesc, device: &crate::vk::physical::DeviceInfo) -> Option<DynamicResolution> {
     let fps = desc.target_fps.or_else(|| {
@@ -642,6 +646,7 @@ fn dynamic_resolution(desc: &ViewerDesc, device: &crate::vk::physical::DeviceInf
     (fps > 0.0 && desc.anti_aliasing == Some(crate::scene::AntiAliasing::Taa)).then(|| DynamicResolution::new(fps))
 }
 
+/// The HUD's lines: frame times, per-pass GPU times, counters, resolution and device.
 pub fn hud_text(report: &crate::render::FrameReport, extent: vk::Extent2D, device: &str, dt: f32) -> String {
     let gpu: f64 = report.passes.iter().filter(|p| p.depth == 0).map(|p| p.ms).sum();
     let mut out = format!(
@@ -694,6 +699,13 @@ fn new_renderer(
     renderer.set_culling_mode(viewer.culling);
     renderer.set_occlusion(viewer.occlusion);
     renderer.set_shadow_cache(viewer.shadow_cache);
+    renderer.set_shadow_budget(match viewer.shadow_budget {
+        ShadowBudget::DeviceDefault => {
+            (ctx.device.info.kind == vk::PhysicalDeviceType::CPU).then_some(CPU_DEVICE_SHADOW_BUDGET)
+        }
+        ShadowBudget::All => None,
+        ShadowBudget::Cascades(n) => Some(n),
+    });
     renderer.set_render_scale(viewer.render_scale);
     let gpu_scene = SceneGpu::upload(&mut renderer, assets, scene).context("uploading the scene")?;
     Ok((renderer, gpu_scene))

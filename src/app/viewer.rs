@@ -20,6 +20,17 @@ use winit::window::WindowId;
 /// Pixels of a touchpad's scroll that count as one wheel step.
 const PIXELS_PER_WHEEL_STEP: f32 = 40.0;
 
+/// How many due shadow cascades the viewer re-renders a frame (`--shadow-budget`; see
+/// `Renderer::set_shadow_budget`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShadowBudget {
+    /// [`CPU_DEVICE_SHADOW_BUDGET`](super::session::CPU_DEVICE_SHADOW_BUDGET) on a CPU device,
+    /// every one on a GPU.
+    DeviceDefault,
+    All,
+    Cascades(u32),
+}
+
 #[derive(Clone, Debug)]
 pub struct ViewerDesc {
     pub scene: PathBuf,
@@ -52,6 +63,8 @@ pub struct ViewerDesc {
     pub occlusion: bool,
     /// Shadow maps kept while their view and casters stay still (`--shadow-cache`; on by default).
     pub shadow_cache: bool,
+    /// Due shadow cascades re-rendered a frame (`--shadow-budget`).
+    pub shadow_budget: ShadowBudget,
     /// The render size as a fraction of the output size (with TAA; 1 = native); where dynamic
     /// resolution is on, the scale it starts from.
     pub render_scale: f32,
@@ -87,6 +100,7 @@ impl ViewerDesc {
             culling: crate::render::gpu_cull::CullingMode::Gpu,
             occlusion: true,
             shadow_cache: true,
+            shadow_budget: ShadowBudget::DeviceDefault,
             render_scale: 1.0,
             anti_aliasing: Some(crate::scene::AntiAliasing::Taa),
             target_fps: None,

@@ -130,6 +130,8 @@ pub struct GraphReport {
 pub struct ShadowCacheReport {
     pub rendered: u64,
     pub kept: u64,
+    /// Of `kept`: cascades that were due and waited for `--shadow-budget`.
+    pub deferred: u64,
 }
 
 #[derive(Clone, Debug, Default, serde::Serialize)]
@@ -295,6 +297,7 @@ impl ProfileReport {
             shadow_cache: ShadowCacheReport {
                 rendered: measured.iter().map(|f| u64::from(f.shadow_views.rendered)).sum(),
                 kept: measured.iter().map(|f| u64::from(f.shadow_views.kept)).sum(),
+                deferred: measured.iter().map(|f| u64::from(f.shadow_views.deferred)).sum(),
             },
             warmup,
             load_ms: run.load_ms,

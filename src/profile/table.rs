@@ -116,8 +116,11 @@ pub fn profile_table(report: &ProfileReport) -> String {
         let _ = writeln!(out, "{}", cull.summary());
     }
     let s = &report.shadow_cache;
-    let _ =
-        writeln!(out, "shadow cache: {} views rendered, {} kept, over {} frames", s.rendered, s.kept, report.frames);
+    let _ = writeln!(
+        out,
+        "shadow cache: {} views rendered, {} kept ({} of them waiting for the refresh budget), over {} frames",
+        s.rendered, s.kept, s.deferred, report.frames
+    );
     let g = &report.graph;
     let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
     let _ = writeln!(

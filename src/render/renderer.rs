@@ -510,6 +510,14 @@ impl Renderer {
         self.passes.shadow.cache.disabled = !on;
     }
 
+    /// At most `budget` cascades re-rendered a frame because their light turned or a caster in
+    /// them moved, the rest sampled with their kept map's view for up to
+    /// [`MAX_AGE`](crate::render::shadow::cache::MAX_AGE) frames (`None`: every due cascade,
+    /// the default). See `render::shadow::cache`.
+    pub fn set_shadow_budget(&mut self, budget: Option<u32>) {
+        self.passes.shadow.cache.budget = budget;
+    }
+
     /// Whether occlusion culling is asked for (it runs only with GPU culling).
     pub fn occlusion(&self) -> bool {
         self.prep.occlusion

@@ -8,7 +8,7 @@ use crate::render::prep::shadow_views::{
 };
 use crate::render::scene_input::{Light, LightKind, RenderScene};
 use crate::scene::Projection;
-use glam::Vec4;
+use glam::{Vec3, Vec4};
 
 /// Layers of the 2D shadow-map array: cascades of directional lights and spot lights share it.
 pub const MAX_2D_LAYERS: u32 = 16;
@@ -32,6 +32,9 @@ pub struct ShadowRender {
     pub light: String,
     /// The render's own span inside the light's (`cascade0`, `face3`); `None` for a spot light.
     pub part: Option<String>,
+    /// The corners of a cascade's slice of the view (world space), which its map must cover;
+    /// `None` for spot and point lights.
+    pub slice: Option<[Vec3; 8]>,
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -93,6 +96,7 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                                 target: ShadowTarget::Layer(layer),
                                 light: format!("light{i}"),
                                 part: Some(format!("cascade{c}")),
+                                slice: Some(cascade.slice),
                             });
                             plan.views.push(ShadowView {
                                 view_proj: cascade.view_proj,
@@ -120,6 +124,7 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                             target: ShadowTarget::Layer(layer),
                             light: format!("light{i}"),
                             part: None,
+                            slice: None,
                         });
                         plan.views.push(ShadowView {
                             view_proj: spot_view_proj(light.position, light.direction, outer_angle, range),
@@ -143,6 +148,7 @@ pub fn plan_shadows(scene: &RenderScene, aspect: f32, scene_bounds: &Aabb) -> Sh
                                 target: ShadowTarget::CubeFace { cube, face: face as u32 },
                                 light: format!("light{i}"),
                                 part: Some(format!("face{face}")),
+                                slice: None,
                             });
                             plan.views.push(ShadowView {
                                 view_proj,

@@ -33,6 +33,9 @@ pub struct Cascade {
     pub texel_world: f32,
     /// World distance along the light from depth 1 to depth 0 (PCSS turns depths into distances).
     pub depth_range: f32,
+    /// The corners of the view's slice (world space): what the cascade must cover for every
+    /// receiver the lighting pass looks up in it.
+    pub slice: [Vec3; 8],
 }
 
 /// The cascades of a directional light shining along `light_dir`, for a camera whose
@@ -108,7 +111,18 @@ pub fn directional_cascades(
             // Reverse-Z: glam maps its `near` argument to 0, so the far distance goes first.
             let (left, right, bottom, top) = (c.x - half_width, c.x + half_width, c.y - half_width, c.y + half_width);
             let ortho = Mat4::orthographic_rh(left, right, bottom, top, d_far, d_near);
-            Cascade { view_proj: ortho * light_view, split_far, texel_world: texel, depth_range: d_far - d_near }
+            Cascade {
+                view_proj: ortho * light_view,
+                split_far,
+                texel_world: texel,
+                depth_range: d_far - d_near,
+                slice: std::array::from_fn(|i| {
+                    let d = if i & 4 == 0 { n } else { f };
+                    let sx = if i & 1 == 0 { -1.0 } else { 1.0 };
+                    let sy = if i & 2 == 0 { -1.0 } else { 1.0 };
+                    camera_world.transform_point3(Vec3::new(sx * tan_x * d, sy * tan_y * d, -d))
+                }),
+            }
         })
         .collect()
 }

@@ -16,6 +16,18 @@
 //! under half a texel. The cascade re-renders once the drift reaches half a texel. Cascades
 //! only: their views move in whole texels as the camera moves, so a camera move always
 //! re-renders, and a spot or point light's map is re-rendered on any change.
+//!
+//! A refresh budget (`--shadow-budget N`, the viewer's default on a CPU device) goes further,
+//! as engines do for their far cascades: at most N cascades a frame are re-rendered because
+//! their light turned or a caster in them moved, the longest-waiting first; the others keep their
+//! map and are sampled with its view, as above, so map and lookup still agree and the shadow
+//! lags by a few frames. A kept map must still cover its slice of the view (the part of the
+//! view the lighting pass looks up in it, with a margin for the filter kernel; a camera move
+//! uncovers it at last) and have waited at most [`MAX_AGE`] frames; otherwise it is re-rendered
+//! whatever the budget. While the light stays still, a kept map under a moving camera is no
+//! approximation at all: it holds the same static casters at the same resolution, on a grid
+//! a whole number of texels away. Without a budget (`render`, `profile`,
+//! GPUs) every due cascade is re-rendered and the picture is as described above.
 
 use super::plan::{ShadowPlan, ShadowRender, ShadowTarget};
 use crate::assets::Aabb;
@@ -27,12 +39,18 @@ use std::collections::HashMap;
 /// the map, and along the light in texel widths of depth), before the map is rendered again.
 pub const MAX_DRIFT_TEXELS: f32 = 0.5;
 
+/// The most frames a cascade's map is kept past its refresh under a budget.
+pub const MAX_AGE: u32 = 4;
+
 /// What one frame's shadow views do.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CacheOutcome {
     /// Views rendered this frame, and views whose map was kept from an earlier frame.
     pub rendered: u32,
     pub kept: u32,
+    /// Of `kept`: cascades that were due (turned past half a texel, or a caster moved in them)
+    /// and waited for the refresh budget.
+    pub deferred: u32,
 }
 
 /// The caster state a frame's maps were rendered against.
@@ -47,9 +65,49 @@ pub struct CasterState<'a> {
 pub struct ShadowCache {
     /// Off: every view is rendered every frame (`--shadow-cache off`, for comparison).
     pub disabled: bool,
-    /// The view each layer or face holds: the one it was rendered with.
-    held: HashMap<ShadowTarget, Mat4>,
+    /// At most this many due cascades re-rendered a frame (`None`: all of them).
+    pub budget: Option<u32>,
+    /// What each layer or face holds.
+    held: HashMap<ShadowTarget, Held>,
     epoch: Option<u64>,
+    /// Due cascades the last `select` kept for the budget.
+    deferred: u32,
+}
+
+/// A map's view (the one it was rendered with) and how many frames it has been kept while due.
+#[derive(Clone, Copy, Debug)]
+struct Held {
+    view_proj: Mat4,
+    waited: u32,
+}
+
+/// What the cache decides for one render before the budget is applied.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Verdict {
+    /// The map holds what a render would write (or within half a texel): keep it.
+    Keep(Mat4),
+    /// A cascade whose refresh may wait for the budget: its map still covers the slice.
+    Due {
+        held: Mat4,
+        waited: u32,
+    },
+    Render,
+}
+
+/// Texels a kept cascade must hold beyond its slice of the view: the shadow filter's reach.
+pub const COVER_MARGIN_TEXELS: f32 = 8.0;
+
+/// Whether every corner of `slice` lies inside the box of the held cascade view, across the
+/// light, at least [`COVER_MARGIN_TEXELS`] from its sides (`size`: the map's texels per side).
+/// Not along the light: a cascade's depth range spans the scene's casters, not the slice (whose
+/// corners may lie in empty sky), and is widened to a grid an eighth of the cascade wide, so a
+/// light turned for a few frames still spans them.
+fn covers(held: &Held, slice: &[Vec3; 8], size: u32) -> bool {
+    let limit = 1.0 - 2.0 * COVER_MARGIN_TEXELS / size.max(1) as f32;
+    slice.iter().all(|&corner| {
+        let c = held.view_proj.project_point3(corner);
+        c.x.abs() <= limit && c.y.abs() <= limit
+    })
 }
 
 /// The most a world point inside `now`'s box moves between `now`'s and `held`'s view, in texels
@@ -104,30 +162,42 @@ impl ShadowCache {
         if lost_cubes {
             self.held.retain(|t, _| !matches!(t, ShadowTarget::CubeFace { .. }));
         }
-        let mut selected = Vec::with_capacity(plan.renders.len());
-        for render in &plan.renders {
-            let view = &mut plan.views[render.view as usize];
-            let kept_view = match self.held.get(&render.target) {
-                _ if self.disabled => None,
-                Some(held) if *held == view.view_proj => Some(*held),
-                Some(held) if is_cascade(render) => {
-                    let (texel_world, depth_range) = (view.params.x, view.params.w);
-                    let drift = drift_texels(held, &view.view_proj, size as f32, texel_world, depth_range);
-                    (drift < MAX_DRIFT_TEXELS).then_some(*held)
-                }
+        let verdicts: Vec<Verdict> = plan.renders.iter().map(|r| self.verdict(plan, r, casters, size)).collect();
+        // The budget: forced cascade renders count against it, then the longest-waiting due ones.
+        let forced =
+            plan.renders.iter().zip(&verdicts).filter(|(r, v)| is_cascade(r) && **v == Verdict::Render).count();
+        let left = self.budget.map_or(usize::MAX, |b| (b as usize).saturating_sub(forced));
+        let mut due: Vec<(usize, u32)> = (verdicts.iter().enumerate())
+            .filter_map(|(i, v)| match v {
+                Verdict::Due { waited, .. } => Some((i, *waited)),
                 _ => None,
-            };
-            let touched = |view_proj: &Mat4| {
-                let frustum = Frustum::from_view_projection(view_proj);
-                casters.moved.iter().any(|b| frustum.intersects(b))
-            };
-            match kept_view {
-                Some(held) if !touched(&held) => {
+            })
+            .collect();
+        // Stable: among equals, the nearer cascade first.
+        due.sort_by_key(|&(_, waited)| std::cmp::Reverse(waited));
+        let mut refreshed = vec![false; verdicts.len()];
+        for &(i, _) in due.iter().take(left) {
+            refreshed[i] = true;
+        }
+        let mut selected = Vec::with_capacity(plan.renders.len());
+        self.deferred = 0;
+        for (i, (render, verdict)) in plan.renders.iter().zip(verdicts).enumerate() {
+            let view = &mut plan.views[render.view as usize];
+            match verdict {
+                Verdict::Keep(held) => {
                     view.view_proj = held;
                     selected.push(false);
                 }
+                Verdict::Due { held, waited } if !refreshed[i] => {
+                    view.view_proj = held;
+                    if let Some(h) = self.held.get_mut(&render.target) {
+                        h.waited = waited + 1;
+                    }
+                    self.deferred += 1;
+                    selected.push(false);
+                }
                 _ => {
-                    self.held.insert(render.target, view.view_proj);
+                    self.held.insert(render.target, Held { view_proj: view.view_proj, waited: 0 });
                     selected.push(true);
                 }
             }
@@ -135,10 +205,39 @@ impl ShadowCache {
         selected
     }
 
-    /// How many of `selected` render and how many keep their map.
-    pub fn outcome(selected: &[bool]) -> CacheOutcome {
+    /// Whether `render`'s map can be kept as it is, may wait for the budget, or must be drawn.
+    fn verdict(&self, plan: &ShadowPlan, render: &ShadowRender, casters: &CasterState, size: u32) -> Verdict {
+        let view = &plan.views[render.view as usize];
+        let Some(held) = self.held.get(&render.target).filter(|_| !self.disabled) else { return Verdict::Render };
+        let touched = |view_proj: &Mat4| {
+            let frustum = Frustum::from_view_projection(view_proj);
+            casters.moved.iter().any(|b| frustum.intersects(b))
+        };
+        let same = held.view_proj == view.view_proj;
+        let close = same || {
+            is_cascade(render) && {
+                let (texel_world, depth_range) = (view.params.x, view.params.w);
+                drift_texels(&held.view_proj, &view.view_proj, size as f32, texel_world, depth_range) < MAX_DRIFT_TEXELS
+            }
+        };
+        if close && !touched(&held.view_proj) {
+            return Verdict::Keep(held.view_proj);
+        }
+        let may_wait = self.budget.is_some()
+            && held.waited < MAX_AGE
+            && render.slice.as_ref().is_some_and(|slice| is_cascade(render) && covers(held, slice, size));
+        if may_wait {
+            Verdict::Due { held: held.view_proj, waited: held.waited }
+        } else {
+            Verdict::Render
+        }
+    }
+
+    /// How many of `selected` render and how many keep their map (and of those, how many
+    /// waited for the budget in the last `select`).
+    pub fn outcome(&self, selected: &[bool]) -> CacheOutcome {
         let rendered = selected.iter().filter(|&&r| r).count() as u32;
-        CacheOutcome { rendered, kept: selected.len() as u32 - rendered }
+        CacheOutcome { rendered, kept: selected.len() as u32 - rendered, deferred: self.deferred }
     }
 }
 

@@ -143,7 +143,7 @@ impl ShadowPass {
         let plan = &f.prep.shadow_plan;
         let selected = std::mem::take(&mut self.selected);
         debug_assert_eq!(selected.len(), plan.renders.len(), "ShadowPass::select runs before add");
-        let outcome = ShadowCache::outcome(&selected);
+        let outcome = self.cache.outcome(&selected);
         if outcome.rendered == 0 {
             return outcome;
         }
