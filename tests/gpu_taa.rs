@@ -176,14 +176,20 @@ fn rising_edge(img: &RgbaImage, y: u32, dark: f32, bright: f32) -> Option<f32> {
     })
 }
 
-/// The block moving right by `speed` units a frame; the TAA frame after `frames` of them and the
-/// supersampled reference of the same last frame.
-fn moving_block_frames(gpu: &GpuTest, speed: f32, frames: usize) -> (RgbaImage, RgbaImage) {
+/// The block moving right by `speed` units a frame; the TAA frame after `frames` of them
+/// (rendered at `render_scale` of the output per axis) and the supersampled reference of the same
+/// last frame.
+fn moving_block_frames(gpu: &GpuTest, speed: f32, frames: usize, render_scale: f32) -> (RgbaImage, RgbaImage) {
     let mut taa = renderer(gpu, W, H);
+    taa.set_render_scale(render_scale);
     let (scene, _gpu_scene) = moving_block(&mut taa);
     let start = -1.5;
     for k in 0..frames {
-        taa.render_and_wait(&scene.at(start + speed * k as f32, true)).unwrap();
+        let report = taa.render_and_wait(&scene.at(start + speed * k as f32, true)).unwrap();
+        // Upscaling sums each input texel's neighbourhood up first; at the native size TAA
+        // fetches it itself.
+        let summarised = report.passes.iter().any(|p| p.name == "post/taa_neighbourhood");
+        assert_eq!(summarised, render_scale < 1.0, "post/taa_neighbourhood at render scale {render_scale}");
     }
     let last_x = start + speed * (frames - 1) as f32;
     let candidate = output(&mut taa);
@@ -197,9 +203,25 @@ fn moving_block_frames(gpu: &GpuTest, speed: f32, frames: usize) -> (RgbaImage, 
 
 #[test]
 fn a_moving_objects_edges_land_where_the_reference_puts_them_and_what_it_uncovers_shows_no_trace_of_it() {
+    moving_edges_and_uncovered_wall(1.0, 0.5, 0.05);
+}
+
+/// The same, upscaled from half the resolution per axis: the neighbourhood and the velocity that
+/// reprojects the history are then the input texel's (summed up by `post/taa_neighbourhood`),
+/// shared by the 2x2 output pixels that take their sample from it, so the edge may stand up to
+/// half an input texel (an output pixel) off. Measured: 0.95 px, FLIP 0.0076, the same as when
+/// the output pass fetched the neighbourhood itself.
+#[test]
+fn upscaled_from_half_the_resolution_a_moving_objects_edges_still_land_where_the_reference_puts_them() {
+    moving_edges_and_uncovered_wall(0.5, 1.0, 0.02);
+}
+
+/// The moving block's trailing edge within `max_edge_px` of the reference's, the wall it uncovered
+/// free of it, and the frame within `max_flip` of the reference.
+fn moving_edges_and_uncovered_wall(render_scale: f32, max_edge_px: f32, max_flip: f32) {
     let gpu = GpuTest::new();
     // 0.06 units a frame is about 1.3 pixels at this distance: the history must move with it.
-    let (candidate, reference) = moving_block_frames(&gpu, 0.06, 40);
+    let (candidate, reference) = moving_block_frames(&gpu, 0.06, 40, render_scale);
     let y = H / 2;
     let row: Vec<f32> = (0..W).map(|x| luma(reference.pixel(x, y))).collect();
     let dark = row.iter().copied().fold(f32::MAX, f32::min);
@@ -207,8 +229,10 @@ fn a_moving_objects_edges_land_where_the_reference_puts_them_and_what_it_uncover
     assert!(bright - dark > 0.3, "the block does not stand out from the wall: {dark} vs {bright}");
     let want = rising_edge(&reference, y, dark, bright).expect("the reference has the block's left edge");
     let got = rising_edge(&candidate, y, dark, bright).expect("TAA's frame has the block's left edge");
-    piazza::testing::report(&format!("moving block: left edge at {got:.2} px, reference {want:.2} px"));
-    assert!((got - want).abs() <= 0.5, "the trailing edge is at {got:.2} px, the reference's at {want:.2}");
+    piazza::testing::report(&format!(
+        "moving block at render scale {render_scale}: left edge at {got:.2} px, reference {want:.2} px"
+    ));
+    assert!((got - want).abs() <= max_edge_px, "the trailing edge is at {got:.2} px, the reference's at {want:.2}");
     // The wall the block uncovered in its last ten frames (left of its edge): the wall's
     // luminance, as the reference has it there, not a smear of the block.
     let (from, to) = ((want - 14.0).max(0.0) as u32, (want - 1.5) as u32);
@@ -223,7 +247,8 @@ fn a_moving_objects_edges_land_where_the_reference_puts_them_and_what_it_uncover
     }
     // And the whole frame is near the reference (the block's leading edge included).
     let error = flip(&candidate, &reference);
-    assert!(error < 0.05, "FLIP {error:.4} against the reference");
+    piazza::testing::report(&format!("moving block at render scale {render_scale}: FLIP {error:.4}"));
+    assert!(error < max_flip, "FLIP {error:.4} against the reference");
 }
 
 /// The fraction of the output's pixels redder than they are blue: the dark wall and the
