@@ -293,11 +293,9 @@ vec3 volume_refraction(vec3 n, vec3 v, vec3 P, Layered m) {
     // a 1024-wide copy at log2(1024) x roughness, so level `lod` of a copy `width` wide
     // blurs as much at lod + log2(width / 1024).
     float size_bias = log2(float(textureSize(transmission_source, 0).x) / 1024.0);
-    for (int i = 0; i < 3; ++i) {
-        if (i > 0 && !has_layer(LAYER_DISPERSION)) {
-            transmitted[i] = transmitted[0];
-            continue;
-        }
+    // Without dispersion one sample serves all three channels (the first iteration writes them).
+    int samples = has_layer(LAYER_DISPERSION) ? 3 : 1;
+    for (int i = 0; i < samples; ++i) {
         vec3 ray = transmission_ray(n, v, m.thickness, iors[i]);
         ray_length = length(ray);
         vec4 clip = frame.view_proj * vec4(P + ray, 1.0);
@@ -312,8 +310,9 @@ vec3 volume_refraction(vec3 n, vec3 v, vec3 P, Layered m) {
         vec4 far = frame.inverse_view_proj * vec4(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.5, 1.0);
         vec3 sky_dir = normalize(far.xyz / far.w - frame.camera_position.xyz);
         vec3 sampled = behind.rgb + background(sky_dir) * (1.0 - behind.a);
-        transmitted[i] = has_layer(LAYER_DISPERSION) ? sampled[i] : sampled.r;
-        if (!has_layer(LAYER_DISPERSION)) {
+        if (has_layer(LAYER_DISPERSION)) {
+            transmitted[i] = sampled[i];
+        } else {
             transmitted = sampled;
         }
     }

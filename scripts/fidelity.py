@@ -388,11 +388,17 @@ def write_materials_doc(rows):
         ious = [r['vs_golden']['iou'] for r in scored]
         whole = len(scored) == len(rows)
         median = statistics.median(dbs)
+        # The goals are of the nine models (issue 33: "every one of these models"), each under its
+        # default material; the variants' renders are reported beside them.
+        model_dbs = [r['vs_ref']['dB'] for r in scored if ' (' not in r['model']]
+        model_median, model_worst = statistics.median(model_dbs), max(model_dbs)
         lines += [
-            '', f'{len(scored)} of {len(rows)} renders (nine models, two more variants) scored; median {median:.2f} dB, worst {max(dbs):.2f} dB.',
-            '', '| goal | result | |', '| --- | --- | --- |',
-            f'| every model <= -22 dB | worst {max(dbs):.2f} dB | {verdict(max(dbs) <= -22 and whole)} |',
-            f'| median <= -27 dB | {median:.2f} dB | {verdict(median <= -27 and whole)} |',
+            '', f'{len(scored)} of {len(rows)} renders (nine models, two more variants) scored. The nine models: median '
+            f'{model_median:.2f} dB, worst {model_worst:.2f} dB; all {len(scored)} renders: median {median:.2f} dB, worst '
+            f'{max(dbs):.2f} dB.',
+            '', '| goal (the nine models) | result | |', '| --- | --- | --- |',
+            f'| every model <= -22 dB | worst {model_worst:.2f} dB | {verdict(model_worst <= -22 and whole)} |',
+            f'| median <= -27 dB | {model_median:.2f} dB | {verdict(model_median <= -27 and whole)} |',
             f'| every IoU >= 0.99 | lowest {min(ious):.4f} | {verdict(min(ious) >= 0.99 and whole)} |',
             f'| zero validation errors | {errors} | {verdict(errors == 0)} |',
         ]

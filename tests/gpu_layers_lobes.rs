@@ -302,6 +302,30 @@ fn a_slab_dims_what_is_behind_it_by_beer_lambert() {
     assert!((r / b - 0.25).abs() < 0.01, "the absorption's ratio is exact: {measured}");
 }
 
+#[test]
+fn a_clear_slab_passes_each_colour_of_what_is_behind_it() {
+    // A coloured emissive wall behind a clear slab (no absorption): each channel comes through
+    // by itself (a refraction sample once spread its red to all three: the wall turned grey).
+    let colour = Vec3::new(1.0, 0.5, 0.25);
+    let wall = json!({ "pbrMetallicRoughness": { "baseColorFactor": [colour.x, colour.y, colour.z, 1] },
+                       "extensions": { "KHR_materials_unlit": {} } });
+    let slab = material(
+        [1.0; 3],
+        0.0,
+        0.0,
+        json!({ "KHR_materials_transmission": { "transmissionFactor": 1.0 },
+                "KHR_materials_volume": { "thicknessFactor": 1.0 } }),
+    );
+    let hdr = render("clear-slab", &[wall, slab], &[(0, -2.0, 4.0), (1, 0.0, 1.0)], Light::WhiteFurnace, "");
+    let measured = centre(&hdr);
+    // As through the absorbing slab: 1 - F kept twice, F of the white environment reflected.
+    let expected = colour * (1.0 - 0.04) * (1.0 - 0.04) + Vec3::splat(0.04);
+    assert!(
+        (measured - expected).abs().max_element() < 0.01,
+        "through the clear slab {measured}, the wall's colour says {expected}"
+    );
+}
+
 /// The luminance-weighted spread of the highlight: (major / minor axis, major axis angle in
 /// degrees from +x in the image, counter-clockwise with y up).
 fn highlight_shape(hdr: &LinearImage) -> (f32, f32) {
