@@ -7,6 +7,7 @@
 // over the one below with its Fresnel, for the environment and for each tile light.
 #define SHADOW_SET 2
 #include "common/material_sample.glsl"
+#include "common/sample_viewer_sky.glsl"
 #include "common/ibl.glsl"
 #include "common/tile_lights.glsl"
 #include "common/layered_brdf.glsl"
@@ -269,6 +270,9 @@ vec3 transmission_ray(vec3 n, vec3 v, float thickness, float ior) {
 vec3 background(vec3 dir) {
     if (frame.post.z != 0u) {
         return vec3(0.0);
+    }
+    if (frame.post.w != 0u) {
+        dir = sample_viewer_sky_direction(dir);
     }
     if (frame.post.y != 0u) {
         vec4 look = frame.environment;

@@ -113,9 +113,9 @@ const BOUNDS: [(f64, f64); 8] = [
     (-19.5, 0.35), // ClearCoatTest: -20.56 dB, stripped -19.81
     (-20.8, 1.0),  // SheenCloth: -21.83, stripped -19.70
     (-22.3, 3.4),  // SpecularTest: -23.31, stripped -16.53
-    (-25.2, 4.7),  // TransmissionTest: -26.26, stripped -16.68
-    (-23.3, 3.6),  // TransmissionRoughnessTest: -24.38, stripped -17.01
-    (-22.8, 6.0),  // AttenuationTest: -23.81, stripped -11.43
-    (-17.8, 2.9),  // IridescenceSuzanne: -18.87, stripped -13.05
+    (-25.8, 4.7),  // TransmissionTest: -26.88, stripped -16.68
+    (-24.7, 3.6),  // TransmissionRoughnessTest: -25.77, stripped -17.01
+    (-23.5, 6.0),  // AttenuationTest: -24.50, stripped -11.43
+    (-25.3, 2.9),  // IridescenceSuzanne: -26.31, stripped -13.05
     (-22.1, 3.5),  // AnisotropyStrengthTest: -23.14, stripped -15.97
 ];

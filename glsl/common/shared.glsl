@@ -40,7 +40,7 @@ struct FrameUniforms {
     mat4 inverse_projection;
     vec4 fog_color;         // rgb linear, w mode (FOG_*)
     vec4 fog_params;        // x start, y end (linear), z density (exponential), w unused
-    uvec4 post;             // x tonemap operator (TONEMAP_*), y skybox bound (0/1), z transparent background (0/1), w unused
+    uvec4 post;             // x tonemap operator (TONEMAP_*), y skybox bound (0/1), z transparent background (0/1), w the Sample Viewer's sky projection (0/1)
     vec4 fog_height;        // height fog: x base height, y falloff, z density, w 1 when on
     vec4 environment;       // x intensity, y cos / z sin of the rotation about +Y, w background mip (-1: own LOD)
     mat4 previous_view_proj; // last frame's view-projection without its jitter (this frame's with no history)

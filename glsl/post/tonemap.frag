@@ -7,6 +7,7 @@
 #include "common/ibl.glsl"
 
 layout(set = SET_FRAME, binding = BINDING_FRAME_UNIFORMS) uniform Frame { FrameUniforms frame; };
+#include "common/sample_viewer_sky.glsl"
 layout(set = 1, binding = 0) uniform sampler2D hdr;
 layout(set = 1, binding = 1) uniform sampler2D depth_buffer;
 layout(set = 1, binding = 2) uniform samplerCube skybox;
@@ -63,21 +64,6 @@ vec3 sky(vec3 dir) {
     vec3 horizon = mix(zenith, vec3(1.0), 0.35);
     float up = dir.y;
     return up >= 0.0 ? mix(horizon, zenith, sqrt(up)) : mix(horizon, zenith * 0.4, sqrt(-up));
-}
-
-// The glTF Sample Viewer's background (cubemap.vert): a cube of half-size 1 around the camera,
-// its view-projection's translation column replaced by (0, 0, 0, 0.1), so clip w = -z + 0.1.
-// A pixel then sees the cube from 0.1 behind the camera along its own ray direction, and the
-// cube map is read at the point hit (perspective-correct interpolation of the corner
-// directions finds exactly that point).
-vec3 sample_viewer_sky_direction(vec3 dir) {
-    // The camera's backward axis in world space: the view matrix's third row.
-    vec3 back = vec3(frame.view[0][2], frame.view[1][2], frame.view[2][2]);
-    vec3 origin = 0.1 * back;
-    vec3 safe = mix(dir, vec3(1e-8), lessThan(abs(dir), vec3(1e-8)));
-    vec3 to_wall = (sign(safe) - origin) / safe;
-    float t = min(to_wall.x, min(to_wall.y, to_wall.z));
-    return origin + t * dir;
 }
 
 float fog_amount(float distance) {
