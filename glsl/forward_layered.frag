@@ -22,6 +22,9 @@ layout(set = SHADOW_SET, binding = 10) uniform sampler2D sheen_albedo_lut;
 layout(set = SHADOW_SET, binding = 11) uniform sampler2D transmission_source;
 // The composite's sky: the skybox or the environment's background (post/tonemap.frag's `skybox`).
 layout(set = SHADOW_SET, binding = 12) uniform samplerCube sky_cube;
+// The environment prefiltered with the Charlie distribution (mip m: sheen roughness m / last),
+// what the sheen lobe reflects, as the Sample Renderer's u_CharlieEnvSampler.
+layout(set = SHADOW_SET, binding = 13) uniform samplerCube ibl_sheen;
 
 // The layer maps, one binding each (LayerMap order).
 layout(set = SET_MATERIAL, binding = BINDING_LAYER_FIRST + 0) uniform sampler2D clearcoat_map;
@@ -255,6 +258,14 @@ vec3 ibl_ggx_fresnel(float NoV, float roughness, vec3 f0, float specular_weight)
     return fss_ess + fms_ems;
 }
 
+// The sheen lobe's environment along `r`: the Charlie-prefiltered cube at the sheen roughness.
+vec3 environment_sheen(vec3 r, float roughness) {
+    vec4 look = frame.environment;
+    return frame.ambient.w > 0.0
+               ? look.x * textureLod(ibl_sheen, environment_direction(look, r), roughness * frame.ambient.w).rgb
+               : frame.ambient.rgb;
+}
+
 float sheen_albedo(float NoV, float roughness) {
     return textureLod(sheen_albedo_lut, vec2(NoV, roughness), 0.0).r;
 }
@@ -354,7 +365,7 @@ vec3 shade_environment(vec3 n, vec3 v, vec3 P, Layered m, vec3 irid_dielectric, 
     }
     vec3 color = mix(dielectric, metal, m.metallic);
     if (has_layer(LAYER_SHEEN)) {
-        vec3 sheen = environment_specular(reflect(-v, n), m.sheen_roughness) * m.sheen_color *
+        vec3 sheen = environment_sheen(reflect(-v, n), m.sheen_roughness) * m.sheen_color *
                      sheen_albedo(NoV, m.sheen_roughness);
         color = sheen + color * (1.0 - max3(m.sheen_color) * sheen_albedo(NoV, m.sheen_roughness));
     }

@@ -237,6 +237,73 @@ fn prefiltered_and_irradiance_cubes_match_cpu_integrals_of_the_same_lobes() {
     assert!(worst <= 0.04, "GGX mips: worst error {worst:.4} of the mean radiance:\n{report}");
 }
 
+/// The Charlie sheen distribution (Estevez & Kulla 2017) at `a` = perceptual roughness squared.
+fn d_charlie(noh: f64, a: f64) -> f64 {
+    let inv = 1.0 / a.max(1e-6);
+    (2.0 + inv) * (1.0 - noh * noh).max(0.0).powf(0.5 * inv) / (2.0 * PI)
+}
+
+#[test]
+fn the_sheen_cube_matches_a_cpu_integral_of_the_charlie_lobe() {
+    // The Sample Renderer's sheen environment: the map convolved with Charlie around N = V = R,
+    // mip m at sheen roughness m / (mips - 1), sampled with density D(h) cos(h) as its filter
+    // draws half vectors (so the estimator converges to NoL D weights, as for GGX above).
+    // Charlie puts most half vectors near the horizon, whose reflections fall below it, so of
+    // the 128 samples only a few count at low roughness: the estimate is noisy (up to ~0.1 of
+    // the mean radiance), but far nearer the Charlie integral than the GGX cube of the same
+    // roughness, which the sheen lobe read before.
+    let gpu = GpuTest::new();
+    let map = EnvironmentImage::from_fn("smooth", 256, 128, smooth_radiance);
+    let (frame, id) = environment(&gpu, map.clone(), IblDesc::default());
+    let ibl = frame.renderer.ibl();
+    let scale = weighted_mean(&map, |_| 1.0).element_sum() / 3.0;
+    let (mut worst, mut ggx_mean, mut charlie_mean, mut n) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let mut report = Vec::new();
+    for face in 0..6u32 {
+        // Roughness 0: every half vector the distribution draws is at the horizon, none reflects
+        // above it, and the filter writes black, as the Sample Renderer's does.
+        let p = ibl.read(id, IblImage::Sheen { face, mip: 0 }).unwrap();
+        let mirror = texels(&p).iter().map(|t| t.truncate().abs().max_element()).fold(0.0f32, f32::max);
+        assert_eq!(mirror, 0.0, "face {face}: the sheen cube's roughness-0 mip is not black");
+        for mip in [2, 3, 5] {
+            let p = ibl.read(id, IblImage::Sheen { face, mip }).unwrap();
+            let ggx = texels(&ibl.read(id, IblImage::Prefiltered { face, mip }).unwrap());
+            let cube = texels(&p);
+            let roughness = f64::from(mip) / f64::from(PREFILTERED_MIPS - 1);
+            for (x, y) in [(p.width / 4, p.height / 3), (p.width / 2, p.height / 2), (p.width - 1, 0)] {
+                let s = (x as f32 + 0.5) / p.width as f32;
+                let t = (y as f32 + 0.5) / p.height as f32;
+                let dir = cube_face_direction(face as usize, s, t).normalize().as_dvec3();
+                let expected = weighted_mean(&map, |l| {
+                    let nol = dir.dot(l);
+                    if nol <= 0.0 {
+                        return 0.0;
+                    }
+                    nol * d_charlie(dir.dot((dir + l).normalize()), roughness * roughness)
+                });
+                let i = (y * p.width + x) as usize;
+                let got = cube[i].truncate().as_dvec3();
+                let err = (got - expected).abs().max_element() / scale;
+                worst = worst.max(err);
+                charlie_mean += err;
+                ggx_mean += (ggx[i].truncate().as_dvec3() - expected).abs().max_element() / scale;
+                n += 1.0;
+                report.push(format!("face {face} mip {mip} ({x},{y}): {got:.3} vs {expected:.3}"));
+            }
+        }
+    }
+    let (charlie_mean, ggx_mean) = (charlie_mean / n, ggx_mean / n);
+    eprintln!(
+        "sheen (Charlie) mips: worst error {worst:.4} of the mean, mean {charlie_mean:.4}; the GGX cube's mean {ggx_mean:.4}"
+    );
+    let report = report.join("\n");
+    assert!(worst <= 0.15, "Charlie mips: worst error {worst:.4} of the mean radiance:\n{report}");
+    assert!(
+        charlie_mean * 2.0 <= ggx_mean,
+        "the sheen cube ({charlie_mean:.4}) is not nearer Charlie than GGX is ({ggx_mean:.4})"
+    );
+}
+
 // ---- Shading ----------------------------------------------------------------------------
 
 /// Per-pixel inputs the lighting pass read, and where the pixel is.

@@ -135,8 +135,8 @@ fn one_quad(name: &str, m: Value) -> Vec3 {
 #[test]
 fn sheen_in_a_white_furnace_reflects_its_directional_albedo() {
     // No base (black, and specular 0: no dielectric reflection), so all that returns is sheen.
-    // Its environment term reads the GGX-prefiltered cube at the sheen roughness (of a uniform
-    // map: 1) times E, where the Sample Renderer prefilters a Charlie cube: equal here.
+    // Its environment term reads the Charlie-prefiltered cube at the sheen roughness (of a
+    // uniform map: 1) times E.
     for roughness in [0.3f32, 0.6, 1.0] {
         let ext = json!({ "KHR_materials_sheen": { "sheenColorFactor": [1, 1, 1], "sheenRoughnessFactor": roughness },
                           "KHR_materials_specular": { "specularFactor": 0.0 } });

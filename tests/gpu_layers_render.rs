@@ -111,7 +111,7 @@ fn anisotropy_matches_the_sample_renderer() {
 /// a thin highlight over the base, so it moves the score least: 0.75 dB measured).
 const BOUNDS: [(f64, f64); 8] = [
     (-19.5, 0.35), // ClearCoatTest: -20.56 dB, stripped -19.81
-    (-20.8, 1.0),  // SheenCloth: -21.83, stripped -19.70
+    (-21.4, 1.0),  // SheenCloth: -22.45 (with the Charlie cube; -21.83 with GGX's), stripped -19.70
     (-22.3, 3.4),  // SpecularTest: -23.31, stripped -16.53
     (-25.8, 4.7),  // TransmissionTest: -26.88, stripped -16.68
     (-24.7, 3.6),  // TransmissionRoughnessTest: -25.77, stripped -17.01

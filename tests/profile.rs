@@ -99,7 +99,7 @@ fn json_report_holds_every_top_level_pass_with_nested_children_and_sane_numbers(
     assert_eq!(one_off["name"], "ibl", "{}", report["one_off"]);
     let steps: Vec<&str> =
         one_off["children"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect();
-    assert_eq!(steps, ["ibl/cube", "ibl/mips", "ibl/prefilter", "ibl/irradiance", "ibl/dfg"]);
+    assert_eq!(steps, ["ibl/cube", "ibl/mips", "ibl/prefilter", "ibl/sheen", "ibl/irradiance", "ibl/dfg"]);
     assert!(f(one_off, "median_ms") > 0.0 && !names.contains(&"ibl"), "{one_off}");
     // Without --panel the panel costs nothing: no pass, no CPU cost beside one.
     assert!(!names.contains(&"panel") && passes.iter().all(|p| p.get("cpu").is_none()), "{names:?}");

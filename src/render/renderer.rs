@@ -713,9 +713,9 @@ impl Renderer {
             self.passes.forward.set_sky(&self.device, view);
             self.bound_skybox = sky;
         }
-        if let Some((views, sampler)) = self.scene.ibl.rebind(scene.environment.as_ref())? {
-            self.passes.lighting.set_ibl(&self.device, views, sampler);
-            self.passes.forward.set_ibl(&self.device, views, sampler);
+        if let Some(views) = self.scene.ibl.rebind(scene.environment.as_ref())? {
+            self.passes.lighting.set_ibl(&self.device, views.split_sum, views.sampler);
+            self.passes.forward.set_ibl(&self.device, &views);
         }
         Ok(())
     }

@@ -18,6 +18,7 @@ use crate::render::frame_refs::FrameRefs;
 use crate::render::gbuffer::{record_mesh_draws, MeshDraw, PassCounters};
 use crate::render::gpu_types::DrawPush;
 use crate::render::graph::{Graph, Queue};
+use crate::render::ibl::IblViews;
 use crate::render::materials::Materials;
 use crate::render::mesh_pool::MeshPool;
 use crate::render::pass::{kept_color, kept_depth, set_viewport, PassContext};
@@ -49,6 +50,8 @@ const BINDING_TRANSMISSION: u32 = 11;
 /// The sky the composite draws (skybox or environment background), which a transmissive surface
 /// sees where the opaque scene is empty.
 const BINDING_SKY: u32 = 12;
+/// The environment's Charlie-prefiltered cube, which the sheen lobe reflects.
+const BINDING_SHEEN_ENVIRONMENT: u32 = 13;
 
 pub struct ForwardPass {
     pub layout: PipelineLayout,
@@ -79,7 +82,7 @@ impl ForwardPass {
         let bindings: Vec<_> = [BINDING_SHADOW_MAPS, BINDING_SHADOW_FACES]
             .into_iter()
             .chain(BINDING_IBL_FIRST..BINDING_IBL_FIRST + IBL_VIEWS)
-            .chain([BINDING_SHEEN_LUT, BINDING_TRANSMISSION, BINDING_SKY])
+            .chain([BINDING_SHEEN_LUT, BINDING_TRANSMISSION, BINDING_SKY, BINDING_SHEEN_ENVIRONMENT])
             .map(|b| (b, sampled, fragment))
             .collect();
         let set_layout = DescriptorSetLayout::new(device, "forward shadow maps and environment", &bindings)?;
@@ -145,10 +148,14 @@ impl ForwardPass {
         update_set(device, self.set, &shadow_writes((shadows.maps_2d.view, shadows.faces), self.sampler.raw));
     }
 
-    /// Points the pass at an environment's (prefiltered, irradiance, DFG) views, sampled with
-    /// `sampler`, as [`crate::render::lighting::LightingPass::set_ibl`]. The device must be idle.
-    pub fn set_ibl(&mut self, device: &Device, views: [vk::ImageView; 3], sampler: vk::Sampler) {
-        update_set(device, self.set, &ibl_writes(views, sampler));
+    /// Points the pass at an environment's views (the split-sum terms, as
+    /// [`crate::render::lighting::LightingPass::set_ibl`], and the sheen cube). The device must
+    /// be idle.
+    pub fn set_ibl(&mut self, device: &Device, views: &IblViews) {
+        update_set(device, self.set, &ibl_writes(views.split_sum, views.sampler));
+        let sheen =
+            Write::SampledImage { binding: BINDING_SHEEN_ENVIRONMENT, view: views.sheen, sampler: views.sampler };
+        update_set(device, self.set, &[sheen]);
     }
 
     fn describe(key: &PipelineKey) -> GraphicsPipelineDesc {

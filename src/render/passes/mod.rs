@@ -192,10 +192,11 @@ impl Passes {
         let n = frames_in_flight;
         let material_layout = &gpu.materials.set_layout;
         let mut lighting = LightingPass::new(device, cache, frame_layout, targets, shadow_maps)?;
-        let (views, sampler) = gpu.ibl.placeholder_views();
-        lighting.set_ibl(device, views, sampler);
-        let mut forward = ForwardPass::new(device, frame_layout, material_layout, shadow_maps, targets, views[0])?;
-        forward.set_ibl(device, views, sampler);
+        let views = gpu.ibl.placeholder_views();
+        lighting.set_ibl(device, views.split_sum, views.sampler);
+        let mut forward =
+            ForwardPass::new(device, frame_layout, material_layout, shadow_maps, targets, views.split_sum[0])?;
+        forward.set_ibl(device, &views);
         let hiz = HiZ::new(device, cache, targets)?;
         Ok(Passes {
             deform: DeformPass::new(device, cache, n)?,

@@ -1,6 +1,7 @@
 //! Image-based lighting: each HDR environment the scene names becomes, once, on the GPU
-//! (`precompute.rs`), a mipmapped environment cube, a GGX-prefiltered specular cube, an
-//! irradiance cube and (shared by all) the split-sum DFG table; this module owns those images,
+//! (`precompute.rs`), a mipmapped environment cube, a GGX-prefiltered specular cube, a
+//! Charlie-prefiltered cube for the sheen lobe, an irradiance cube and (shared by all) the
+//! split-sum DFG table; this module owns those images,
 //! binds them to the lighting pass and the sky, and keeps the precompute's timings, which
 //! `profile` reports as one-off work (they never fall into a warm-up frame).
 
@@ -78,6 +79,7 @@ pub enum SkyBinding {
 pub enum IblImage {
     Environment { face: u32, mip: u32 },
     Prefiltered { face: u32, mip: u32 },
+    Sheen { face: u32, mip: u32 },
     Irradiance { face: u32 },
     Dfg,
 }
@@ -86,7 +88,20 @@ pub enum IblImage {
 pub struct EnvironmentMaps {
     pub environment: Image,
     pub prefiltered: Image,
+    /// Prefiltered with the Charlie distribution, mip m at sheen roughness m / (mips - 1), as
+    /// the glTF Sample Renderer filters its sheen environment.
+    pub sheen: Image,
     pub irradiance: Image,
+}
+
+/// What shading samples of an environment (or of the placeholders).
+#[derive(Clone, Copy, Debug)]
+pub struct IblViews {
+    /// (prefiltered, irradiance, DFG): the split-sum terms every lit pass reads.
+    pub split_sum: [vk::ImageView; 3],
+    /// The Charlie-prefiltered cube the sheen lobe reads (the forward pass's layered materials).
+    pub sheen: vk::ImageView,
+    pub sampler: vk::Sampler,
 }
 
 /// Every environment loaded, the shared DFG table, and the placeholders bound when a frame has
@@ -163,36 +178,37 @@ impl IblState {
         environment.and_then(|e| self.maps.get(e.id.0)).map_or(0.0, |m| (m.prefiltered.mip_levels - 1) as f32)
     }
 
-    /// The placeholder views: (prefiltered, irradiance, dfg) for a frame with no environment.
-    pub fn placeholder_views(&self) -> ([vk::ImageView; 3], vk::Sampler) {
+    /// The placeholder views, for a frame with no environment.
+    pub fn placeholder_views(&self) -> IblViews {
         let cube = self.placeholder_cube.view;
-        ([cube, cube, self.placeholder_dfg.view], self.sampler.raw)
+        IblViews { split_sum: [cube, cube, self.placeholder_dfg.view], sheen: cube, sampler: self.sampler.raw }
     }
 
-    /// The views (prefiltered, irradiance, DFG) and sampler the lighting and forward passes
-    /// must be pointed at for `environment`, when they are not already; `None` when nothing
-    /// changes. It waits for the device when it changes (a scene change, not a per-frame cost),
-    /// so the caller may rewrite the passes' sets at once.
-    pub fn rebind(
-        &mut self,
-        environment: Option<&SceneEnvironment>,
-    ) -> VkResult<Option<([vk::ImageView; 3], vk::Sampler)>> {
+    /// The views and sampler the lighting and forward passes must be pointed at for
+    /// `environment`, when they are not already; `None` when nothing changes. It waits for the
+    /// device when it changes (a scene change, not a per-frame cost), so the caller may rewrite
+    /// the passes' sets at once.
+    pub fn rebind(&mut self, environment: Option<&SceneEnvironment>) -> VkResult<Option<IblViews>> {
         let wanted = environment.map(|e| e.id);
         if wanted == self.bound {
             return Ok(None);
         }
         let views = match wanted {
-            None => self.placeholder_views().0,
+            None => self.placeholder_views(),
             Some(id) => {
                 let maps = self.maps(id)?;
                 let dfg =
                     self.dfg.as_ref().ok_or_else(|| VkError::Internal("the DFG table was never computed".into()))?;
-                [maps.prefiltered.view, maps.irradiance.view, dfg.view]
+                IblViews {
+                    split_sum: [maps.prefiltered.view, maps.irradiance.view, dfg.view],
+                    sheen: maps.sheen.view,
+                    sampler: self.sampler.raw,
+                }
             }
         };
         self.device.wait_idle()?;
         self.bound = wanted;
-        Ok(Some((views, self.sampler.raw)))
+        Ok(Some(views))
     }
 
     /// What the sky shows: the environment's background when there is one (`skybox` then
@@ -221,6 +237,7 @@ impl IblState {
         let (image, layer, mip) = match which {
             IblImage::Environment { face, mip } => (&maps.environment, face, mip),
             IblImage::Prefiltered { face, mip } => (&maps.prefiltered, face, mip),
+            IblImage::Sheen { face, mip } => (&maps.sheen, face, mip),
             IblImage::Irradiance { face } => (&maps.irradiance, face, 0),
             IblImage::Dfg => (self.dfg.as_ref().ok_or_else(|| VkError::Internal("no DFG table".into()))?, 0, 0),
         };

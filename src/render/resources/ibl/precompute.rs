@@ -1,6 +1,6 @@
 //! The one-off IBL compute passes, recorded into one command buffer under the timed pass `ibl`:
 //! `ibl/cube` (equirectangular to cube), `ibl/mips` (the cube's mip chain, 2 x 2 means),
-//! `ibl/prefilter`, `ibl/irradiance` and, the first time only, `ibl/dfg`.
+//! `ibl/prefilter` (GGX), `ibl/sheen` (Charlie), `ibl/irradiance` and, the first time only, `ibl/dfg`.
 
 use super::{
     EnvironmentMaps, IblDesc, DFG_SAMPLES, DFG_SIZE, ENVIRONMENT_MAX_FACE, IBL_FORMAT, IRRADIANCE_FACE,
@@ -95,6 +95,10 @@ impl Kernels {
     }
 }
 
+/// `ibl/prefilter`'s `distribution`: GGX for the specular cube, Charlie for the sheen cube.
+const DISTRIBUTION_GGX: u32 = 0;
+const DISTRIBUTION_CHARLIE: u32 = 1;
+
 fn cube_desc(name: &str, size: u32, mips: u32, usage: vk::ImageUsageFlags) -> ImageDesc<'_> {
     let mut desc = ImageDesc::new_2d(name, vk::Extent2D { width: size, height: size }, IBL_FORMAT, usage);
     desc.mip_levels = mips;
@@ -155,6 +159,7 @@ pub fn run(
     let mut environment = Image::new(device, &cube_desc("environment cube", face, env_mips, storage))?;
     let pre_face = PREFILTERED_FACE.min(face);
     let mut prefiltered = Image::new(device, &cube_desc("prefiltered cube", pre_face, PREFILTERED_MIPS, storage))?;
+    let mut sheen = Image::new(device, &cube_desc("sheen cube", pre_face, PREFILTERED_MIPS, storage))?;
     let mut irradiance = Image::new(device, &cube_desc("irradiance cube", IRRADIANCE_FACE, 1, storage))?;
     let mut dfg = if with_dfg {
         let extent = vk::Extent2D { width: DFG_SIZE, height: DFG_SIZE };
@@ -169,11 +174,13 @@ pub fn run(
         (0..env_mips).map(|m| environment.sub_view(store(m))).collect::<VkResult<_>>()?;
     let pre_store: Vec<vk::ImageView> =
         (0..PREFILTERED_MIPS).map(|m| prefiltered.sub_view(store(m))).collect::<VkResult<_>>()?;
+    let sheen_store: Vec<vk::ImageView> =
+        (0..PREFILTERED_MIPS).map(|m| sheen.sub_view(store(m))).collect::<VkResult<_>>()?;
     let irr_store = irradiance.sub_view(store(0))?;
     let dfg_store = dfg.as_mut().map(|d| d.sub_view(store(0))).transpose()?;
 
-    // Sets: the cube, each lower environment mip, each prefiltered mip, irradiance, dfg.
-    let kernels = Kernels::new(device, cache, 2 + env_mips + PREFILTERED_MIPS)?;
+    // Sets: the cube, each lower environment mip, each prefiltered and sheen mip, irradiance, dfg.
+    let kernels = Kernels::new(device, cache, 2 + env_mips + 2 * PREFILTERED_MIPS)?;
     let equirect_sampler = Sampler::new(
         device,
         "ibl equirect",
@@ -207,7 +214,11 @@ pub fn run(
     for (m, view) in pre_store.iter().enumerate() {
         update_set(device, s[pre_set + m], &[sampled(environment.view, &cube_sampler), target(*view)]);
     }
-    let irr_set = pre_set + PREFILTERED_MIPS as usize;
+    let sheen_set = pre_set + PREFILTERED_MIPS as usize;
+    for (m, view) in sheen_store.iter().enumerate() {
+        update_set(device, s[sheen_set + m], &[sampled(environment.view, &cube_sampler), target(*view)]);
+    }
+    let irr_set = sheen_set + PREFILTERED_MIPS as usize;
     update_set(device, s[irr_set], &[sampled(environment.view, &cube_sampler), target(irr_store)]);
     if let Some(view) = &dfg_store {
         update_set(device, s[irr_set + 1], &[sampled(environment.view, &cube_sampler), target(*view)]);
@@ -263,29 +274,30 @@ pub fn run(
                 barrier(ctx, &environment, last, ImageAccess::ComputeStorage, ImageAccess::ComputeSampled);
                 Ok(())
             })?;
-            ctx.record_pass("prefilter", |ctx| {
-                barrier(ctx, &prefiltered, full(&prefiltered), ImageAccess::Undefined, ImageAccess::ComputeStorage);
-                for m in 0..PREFILTERED_MIPS {
-                    let size = (pre_face >> m).max(1);
-                    let roughness = m as f32 / (PREFILTERED_MIPS - 1) as f32;
-                    let push = [
-                        size,
-                        PREFILTER_SAMPLES,
-                        roughness.to_bits(),
-                        (face as f32).to_bits(),
-                        ((env_mips - 1) as f32).to_bits(),
-                    ];
-                    kernels.dispatch(ctx, &kernels.prefilter, pre_set + m as usize, &push, size, 6);
-                }
-                barrier(
-                    ctx,
-                    &prefiltered,
-                    full(&prefiltered),
-                    ImageAccess::ComputeStorage,
-                    ImageAccess::FragmentSampled,
-                );
-                Ok(())
-            })?;
+            // The GGX cube, then the Charlie one the sheen lobe reads: the same kernel.
+            for (name, cube, first_set, distribution) in [
+                ("prefilter", &prefiltered, pre_set, DISTRIBUTION_GGX),
+                ("sheen", &sheen, sheen_set, DISTRIBUTION_CHARLIE),
+            ] {
+                ctx.record_pass(name, |ctx| {
+                    barrier(ctx, cube, full(cube), ImageAccess::Undefined, ImageAccess::ComputeStorage);
+                    for m in 0..PREFILTERED_MIPS {
+                        let size = (pre_face >> m).max(1);
+                        let roughness = m as f32 / (PREFILTERED_MIPS - 1) as f32;
+                        let push = [
+                            size,
+                            PREFILTER_SAMPLES,
+                            roughness.to_bits(),
+                            (face as f32).to_bits(),
+                            ((env_mips - 1) as f32).to_bits(),
+                            distribution,
+                        ];
+                        kernels.dispatch(ctx, &kernels.prefilter, first_set + m as usize, &push, size, 6);
+                    }
+                    barrier(ctx, cube, full(cube), ImageAccess::ComputeStorage, ImageAccess::FragmentSampled);
+                    Ok(())
+                })?;
+            }
             ctx.record_pass("irradiance", |ctx| {
                 barrier(ctx, &irradiance, full(&irradiance), ImageAccess::Undefined, ImageAccess::ComputeStorage);
                 let lod = (face / IRRADIANCE_SOURCE_FACE).ilog2() as f32;
@@ -315,6 +327,6 @@ pub fn run(
     };
     cpu.lap("timings");
     let report = super::OneOffReport { passes, cpu: Some(cpu) };
-    let maps = EnvironmentMaps { environment, prefiltered, irradiance };
+    let maps = EnvironmentMaps { environment, prefiltered, sheen, irradiance };
     Ok((maps, dfg, report))
 }
