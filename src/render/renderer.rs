@@ -648,7 +648,10 @@ impl Renderer {
         cpu.lap("upload");
 
         let frame_set = frame.set;
-        let stats = frame.pipeline_stats.as_mut().filter(|_| self.pipeline_stats);
+        let mut stats = frame.pipeline_stats.as_mut().filter(|_| self.pipeline_stats);
+        if let Some(q) = stats.as_deref_mut() {
+            q.reset(cmd); // outside rendering, before the frame's first pass
+        }
         let mut ctx = PassContext::new(&device, cmd, frame.timestamps.as_mut()).with_pipeline_stats(stats);
         self.scene.materials.record_edits(&mut ctx)?; // the panel's material edits, if any
         ctx.fail_in_pass(self.fault.take());
@@ -769,7 +772,8 @@ impl Renderer {
             Some(t) => t.read()?,
             None => Vec::new(),
         };
-        let pipeline_stats = match &self.slots.get(slot).pipeline_stats {
+        // Only while counting: a pool keeps the spans of the last frame that counted.
+        let pipeline_stats = match self.slots.get(slot).pipeline_stats.as_ref().filter(|_| self.pipeline_stats) {
             Some(q) => q.read()?,
             None => Vec::new(),
         };

@@ -152,10 +152,10 @@ impl ForwardPass {
     /// [`crate::render::lighting::LightingPass::set_ibl`], and the sheen cube). The device must
     /// be idle.
     pub fn set_ibl(&mut self, device: &Device, views: &IblViews) {
-        update_set(device, self.set, &ibl_writes(views.split_sum, views.sampler));
+        let [prefiltered, irradiance, dfg] = ibl_writes(views.split_sum, views.sampler);
         let sheen =
             Write::SampledImage { binding: BINDING_SHEEN_ENVIRONMENT, view: views.sheen, sampler: views.sampler };
-        update_set(device, self.set, &[sheen]);
+        update_set(device, self.set, &[prefiltered, irradiance, dfg, sheen]);
     }
 
     fn describe(key: &PipelineKey) -> GraphicsPipelineDesc {

@@ -82,7 +82,8 @@ pub struct FrameResources {
     vertices: vk::Buffer,
     pub timestamps: Option<TimestampQueries>,
     /// Each span's pipeline statistics, where the device counts them (`None`: it cannot); the
-    /// renderer begins them only when asked (`Renderer::set_pipeline_stats`).
+    /// renderer resets and begins them only when asked (`Renderer::set_pipeline_stats`), so a
+    /// frame without `--stats` records no query command.
     pub pipeline_stats: Option<PipelineStatsQueries>,
     /// The device frame number last submitted from this slot (0: never).
     pub submitted: u64,
@@ -232,9 +233,6 @@ impl FrameResources {
         unsafe { device.raw.begin_command_buffer(self.cmd, &begin) }.call("vkBeginCommandBuffer")?;
         if let Some(t) = self.timestamps.as_mut() {
             t.reset(self.cmd);
-        }
-        if let Some(q) = self.pipeline_stats.as_mut() {
-            q.reset(self.cmd);
         }
         Ok(self.cmd)
     }

@@ -191,18 +191,7 @@ pub fn run(
             .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
             .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE),
     )?;
-    let cube_sampler = Sampler::new(
-        device,
-        "ibl source",
-        &vk::SamplerCreateInfo::default()
-            .mag_filter(vk::Filter::LINEAR)
-            .min_filter(vk::Filter::LINEAR)
-            .mipmap_mode(vk::SamplerMipmapMode::LINEAR)
-            .address_mode_u(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_v(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
-            .max_lod(vk::LOD_CLAMP_NONE),
-    )?;
+    let cube_sampler = Sampler::trilinear_clamp(device, "ibl source")?;
     let sampled = |view, sampler: &Sampler| Write::SampledImage { binding: BINDING_SOURCE, view, sampler: sampler.raw };
     let target = |view| Write::StorageImage { binding: BINDING_TARGET, view };
     let s = &kernels.sets;
