@@ -216,6 +216,27 @@ fn the_json_records_whether_occlusion_culling_ran() {
     assert_eq!(off["gpu_cull"]["occlusion_culled"].as_u64().unwrap_or(0), 0, "{}", off["gpu_cull"]);
 }
 
+/// `--time-step` moves the scene's clock between measured frames: the demo's script sinks the sun
+/// and swings the camera, so its cascades are re-rendered, where at a fixed time the shadow cache
+/// keeps every map after the warm-up; and `--shadow-budget 1` holds all but one due cascade a
+/// frame (the demo has one shadowed light, four cascades).
+#[test]
+fn time_step_moves_the_scene_and_the_shadow_budget_holds_cascades_back() {
+    let shadows = |args: &[&str]| -> Value {
+        let run = profile(&[&["--json", "--frames", "4"], args].concat());
+        let report: Value = serde_json::from_slice(&run.stdout).unwrap();
+        report["shadow_cache"].clone()
+    };
+    let still = shadows(&[]);
+    assert_eq!(still["rendered"], 0, "a still demo re-rendered shadow maps: {still}");
+    let moving = shadows(&["--time-step", "0.1"]);
+    let rendered = moving["rendered"].as_u64().unwrap();
+    assert!(rendered >= 8, "the moving demo re-rendered only {rendered} shadow views in 4 frames: {moving}");
+    let budget = shadows(&["--time-step", "0.1", "--shadow-budget", "1"]);
+    assert!(budget["rendered"].as_u64().unwrap() < rendered, "the budget rendered as many: {budget} vs {moving}");
+    assert!(budget["deferred"].as_u64().unwrap() > 0, "no cascade waited for the budget: {budget}");
+}
+
 /// The JSON names who filtered textures anisotropically: `--anisotropy` as resolved (auto is the
 /// shader on a CPU device and the sampler on a GPU), and the named one as asked.
 #[test]
