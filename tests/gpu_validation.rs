@@ -60,6 +60,7 @@ fn the_same_copies_with_a_barrier_are_clean() {
             &device.raw,
             cmd,
             &[],
+            &[],
             &[buffer_barrier(dst.raw, BufferAccess::TransferDst, BufferAccess::TransferDst)],
         );
         unsafe { device.raw.cmd_copy_buffer(cmd, src.raw, dst.raw, &[region]) };

@@ -134,3 +134,56 @@ fn the_ascii_and_debug_scenes_show_their_passes_steps() {
         assert!(names.contains(&pass), "no {pass} in {names:?}");
     }
 }
+
+/// The first and last pass (by position) that reads or writes each resource; an exported one
+/// lives to the end of the frame.
+fn lives(json: &Value) -> std::collections::HashMap<String, (usize, usize)> {
+    let passes = json["passes"].as_array().unwrap();
+    let mut lives = std::collections::HashMap::new();
+    for (i, pass) in passes.iter().enumerate() {
+        for edge in pass["reads"].as_array().unwrap().iter().chain(pass["writes"].as_array().unwrap()) {
+            let life = lives.entry(edge_name(edge).0.to_string()).or_insert((i, i));
+            life.1 = i;
+        }
+    }
+    for r in json["resources"].as_array().unwrap() {
+        if let (Some(life), true) = (lives.get_mut(r["name"].as_str().unwrap()), r["exported"] == true) {
+            life.1 = passes.len();
+        }
+    }
+    lives
+}
+
+#[test]
+fn transients_that_share_memory_are_never_in_use_at_once_in_any_shipped_scene() {
+    let mut shared = 0;
+    for scene in shipped_scenes() {
+        let json: Value = serde_json::from_str(&graph(&scene, &["--json"])).unwrap();
+        let lives = lives(&json);
+        let mut blocks: std::collections::BTreeMap<u64, Vec<(&str, (usize, usize))>> = Default::default();
+        for r in json["resources"].as_array().unwrap() {
+            let name = r["name"].as_str().unwrap();
+            match (r["memory_block"].as_u64(), lives.get(name)) {
+                (Some(block), Some(&life)) => blocks.entry(block).or_default().push((name, life)),
+                (Some(_), None) => {} // not used this frame: it may share with anything
+                (None, _) => {}
+            }
+            if r["memory_block"].as_u64().is_some() {
+                assert_eq!(r["lifetime"], "transient", "{}: only transients share memory: {r}", scene.display());
+            }
+        }
+        for (block, members) in &blocks {
+            for (i, &(a, la)) in members.iter().enumerate() {
+                for &(b, lb) in &members[i + 1..] {
+                    assert!(
+                        la.1 < lb.0 || lb.1 < la.0,
+                        "{}: {a} {la:?} and {b} {lb:?} share block {block}",
+                        scene.display()
+                    );
+                }
+            }
+            shared += usize::from(members.len() > 1);
+        }
+    }
+    assert!(shared > 0, "some shipped scene has two targets used in one block, one after the other");
+}

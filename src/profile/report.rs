@@ -115,9 +115,11 @@ pub struct GraphReport {
     pub culled: usize,
     pub resources: usize,
     pub barriers: usize,
-    /// The transients' memory, each alone, and in the aliasing plan (not yet applied).
+    /// The transients' memory: each alone; as the frame binds them (the targets' shared blocks
+    /// counted once); and if every transient were aliased as the plan says.
     pub transient_bytes: u64,
     pub aliased_bytes: u64,
+    pub planned_bytes: u64,
     /// Declaring the passes (with what they make for the frame), and checking, culling and
     /// planning the graph; the passes' own recording is not counted.
     pub declare_ms: Stat,
@@ -203,6 +205,7 @@ fn graph_report(measured: &[FrameReport]) -> GraphReport {
         barriers: last.barriers,
         transient_bytes: last.transient_bytes,
         aliased_bytes: last.aliased_bytes,
+        planned_bytes: last.planned_bytes,
         declare_ms: stat(&declare),
         plan_ms: stat(&plan),
     }

@@ -125,14 +125,15 @@ pub fn profile_table(report: &ProfileReport) -> String {
     let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
     let _ = writeln!(
         out,
-        "graph: {} passes ({} culled), {} resources, {} barriers; transients {:.1} MiB, {:.1} MiB if aliased; \
-         declared in {:.3} ms, planned in {:.3} ms (CPU medians)",
+        "graph: {} passes ({} culled), {} resources, {} barriers; transients {:.1} MiB alone, {:.1} MiB aliased \
+         ({:.1} MiB planned); declared in {:.3} ms, planned in {:.3} ms (CPU medians)",
         g.passes,
         g.culled,
         g.resources,
         g.barriers,
         mib(g.transient_bytes),
         mib(g.aliased_bytes),
+        mib(g.planned_bytes),
         g.declare_ms.median_ms,
         g.plan_ms.median_ms
     );

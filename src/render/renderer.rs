@@ -165,7 +165,7 @@ impl Renderer {
             });
         }
         let slots = FrameSlots::new(device, desc.frames_in_flight)?;
-        let targets = Targets::new(device, desc.extent, desc.extent, false)?;
+        let targets = Targets::new(device, desc.extent, desc.extent, false, None)?;
         let shadow_maps = ShadowMaps::new(device, 16, 1, 1)?;
         // First: every pipeline, the precompute's included, is made through it.
         let cache = Arc::new(PipelineCache::new(device, desc.pipeline_cache.as_deref())?);
@@ -346,7 +346,10 @@ impl Renderer {
 
     fn recreate_targets(&mut self, extent: vk::Extent2D, output: vk::Extent2D, ao_half_res: bool) -> VkResult<()> {
         self.device.wait_idle()?;
-        self.targets = Targets::new(&self.device, extent, output, ao_half_res)?;
+        // Shared as the last frame's passes allowed (the frame's shape does not change with its size).
+        let mut targets = Targets::new(&self.device, extent, output, ao_half_res, self.targets.lives.as_ref())?;
+        targets.kept = std::mem::take(&mut self.targets.kept);
+        self.targets = targets;
         self.ao_half_res = ao_half_res;
         self.passes.resize(&self.device, &self.targets)
     }
@@ -871,13 +874,38 @@ impl Renderer {
     }
 
     /// Reads back a target by name (see [`crate::render::targets::TARGET_NAMES`]).
+    /// Reads back what the last frame left in the target `name`. A target that shares memory
+    /// with one used after it (later in the frame, or a target the frame did not use at all)
+    /// no longer holds it: that is an error (ask for it with [`Renderer::keep_target`] before
+    /// rendering).
     pub fn read_target(&mut self, name: &str) -> VkResult<Pixels> {
         let device = self.device.clone();
         let target = self
             .targets
             .get(name)
             .ok_or_else(|| VkError::Unknown { kind: "render target", id: format!("{name:?}") })?;
+        if !target.holds_last_frame() {
+            return Err(VkError::InvalidData {
+                what: format!("render target {name}"),
+                problem: "it no longer holds the last frame's contents: another target shares its \
+                          memory and was used after it (Renderer::keep_target before rendering \
+                          keeps it)"
+                    .into(),
+            });
+        }
         read_target(&device, target)
+    }
+
+    /// Keeps the target `name` readable after each frame ([`Renderer::read_target`]): the frame
+    /// graph treats it as read after the frame, so no later pass's target shares its memory.
+    pub fn keep_target(&mut self, name: &str) -> VkResult<()> {
+        if self.targets.get(name).is_none() {
+            return Err(VkError::Unknown { kind: "render target", id: format!("{name:?}") });
+        }
+        if !self.targets.kept.iter().any(|k| k == name) {
+            self.targets.kept.push(name.to_string());
+        }
+        Ok(())
     }
 }
 

@@ -2,6 +2,7 @@
 //! failure on any validation error that the test did not expect.
 
 use super::pixels::LinearImage;
+use crate::render::targets::TARGET_NAMES;
 use crate::render::{FrameReport, Pixels, RenderScene, Renderer, RendererDesc};
 use crate::vk::debug::ValidationCounts;
 use crate::vk::{Context, ContextDesc, VkResult};
@@ -103,6 +104,12 @@ impl GpuTest {
     ) -> Rendered {
         let attempt = || -> VkResult<Rendered> {
             let mut renderer = Renderer::new(&self.ctx.device, desc)?;
+            // Tests read targets back after the frame, so these are kept (no later pass's
+            // target shares their memory); the rest still share theirs. tests/gpu_aliasing.rs
+            // renders with nothing kept.
+            for name in TARGET_NAMES.iter().chain(&["ldr_a"]) {
+                renderer.keep_target(name)?;
+            }
             let scene = build(&mut renderer)?;
             renderer.render_and_wait(&scene)?;
             let report = renderer.render_and_wait(&scene)?;

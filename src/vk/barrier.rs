@@ -172,17 +172,21 @@ pub fn buffer_barrier(buffer: vk::Buffer, from: BufferAccess, to: BufferAccess) 
         .size(vk::WHOLE_SIZE)
 }
 
-/// Records one `vkCmdPipelineBarrier2` with all of `images` and `buffers`.
+/// Records one `vkCmdPipelineBarrier2` with all of `memory`, `images` and `buffers`.
 pub fn cmd_barriers(
     device: &ash::Device,
     cmd: vk::CommandBuffer,
+    memory: &[vk::MemoryBarrier2],
     images: &[vk::ImageMemoryBarrier2],
     buffers: &[vk::BufferMemoryBarrier2],
 ) {
-    if images.is_empty() && buffers.is_empty() {
+    if memory.is_empty() && images.is_empty() && buffers.is_empty() {
         return;
     }
-    let dependency = vk::DependencyInfo::default().image_memory_barriers(images).buffer_memory_barriers(buffers);
+    let dependency = vk::DependencyInfo::default()
+        .memory_barriers(memory)
+        .image_memory_barriers(images)
+        .buffer_memory_barriers(buffers);
     // SAFETY: `cmd` is recording; the barriers name live handles.
     unsafe { device.cmd_pipeline_barrier2(cmd, &dependency) };
 }

@@ -9,6 +9,11 @@ use gpu_allocator::vulkan::{Allocation, Allocator};
 pub enum Retired {
     Buffer(vk::Buffer, Allocation),
     Image(vk::Image, Allocation),
+    /// An image bound to memory it shares with others ([`super::memory::SharedMemory`]), which
+    /// is retired on its own once no image holds it.
+    SharedImage(vk::Image),
+    /// Memory several images were bound to.
+    Memory(Allocation),
     ImageView(vk::ImageView),
     Sampler(vk::Sampler),
     ShaderModule(vk::ShaderModule),
@@ -70,6 +75,8 @@ pub unsafe fn destroy(device: &ash::Device, allocator: &mut Allocator, handle: R
                 device.destroy_image(i, None);
                 free(allocator, a);
             }
+            Retired::SharedImage(i) => device.destroy_image(i, None),
+            Retired::Memory(a) => free(allocator, a),
             Retired::ImageView(v) => device.destroy_image_view(v, None),
             Retired::Sampler(s) => device.destroy_sampler(s, None),
             Retired::ShaderModule(m) => device.destroy_shader_module(m, None),

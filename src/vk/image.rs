@@ -3,6 +3,7 @@
 use super::deferred::Retired;
 use super::device::Device;
 use super::error::{Context, VkError, VkResult};
+use super::memory::SharedMemory;
 use ash::vk;
 use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
 use gpu_allocator::MemoryLocation;
@@ -43,7 +44,7 @@ pub struct Image {
     pub name: String,
     /// Views of parts of the image ([`Image::sub_view`]), owned here so none outlives it.
     sub_views: Vec<vk::ImageView>,
-    allocation: Option<Allocation>,
+    memory: Memory,
     device: Arc<Device>,
 }
 
@@ -67,8 +68,31 @@ pub fn is_depth_format(format: vk::Format) -> bool {
     )
 }
 
+/// What an [`Image`]'s memory is.
+enum Memory {
+    /// Its own allocation.
+    Own(Allocation),
+    /// Memory it shares with images whose uses never overlap its own (aliasing).
+    Shared(Arc<SharedMemory>),
+    /// Not bound yet.
+    Unbound,
+}
+
+/// An image made but not yet bound to memory: its requirements decide which memory it can share.
+pub struct UnboundImage {
+    image: Image,
+    view_type: vk::ImageViewType,
+    pub requirements: vk::MemoryRequirements,
+}
+
 impl Image {
     pub fn new(device: &Arc<Device>, desc: &ImageDesc) -> VkResult<Image> {
+        Image::unbound(device, desc)?.bind_own()
+    }
+
+    /// Creates the image without memory; [`UnboundImage::bind_own`] or
+    /// [`UnboundImage::bind_shared`] binds it and makes its view.
+    pub fn unbound(device: &Arc<Device>, desc: &ImageDesc) -> VkResult<UnboundImage> {
         let aspect =
             if is_depth_format(desc.format) { vk::ImageAspectFlags::DEPTH } else { vk::ImageAspectFlags::COLOR };
         let flags = if desc.cube { vk::ImageCreateFlags::CUBE_COMPATIBLE } else { vk::ImageCreateFlags::empty() };
@@ -85,23 +109,15 @@ impl Image {
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: plain creation on a live device.
         let raw = unsafe { device.raw.create_image(&info, None) }.call("vkCreateImage")?;
+        // SAFETY: `raw` is a live image of this device.
         let requirements = unsafe { device.raw.get_image_memory_requirements(raw) };
-        let allocation = device.allocator().allocate(&AllocationCreateDesc {
-            name: desc.name,
-            requirements,
-            location: MemoryLocation::GpuOnly,
-            linear: false,
-            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-        });
-        let allocation = match allocation {
-            Ok(a) => a,
-            Err(source) => {
-                // SAFETY: the image was never bound or used; it is destroyed once, here.
-                unsafe { device.raw.destroy_image(raw, None) };
-                return Err(VkError::Alloc { name: desc.name.to_string(), source });
-            }
+        let view_type = match (desc.cube, desc.layers, desc.array) {
+            (true, 6, false) => vk::ImageViewType::CUBE,
+            (true, _, _) => vk::ImageViewType::CUBE_ARRAY,
+            (false, 1, false) => vk::ImageViewType::TYPE_2D,
+            (false, _, _) => vk::ImageViewType::TYPE_2D_ARRAY,
         };
-        let mut image = Image {
+        let image = Image {
             raw,
             view: vk::ImageView::null(),
             format: desc.format,
@@ -111,30 +127,11 @@ impl Image {
             aspect,
             name: desc.name.to_string(),
             sub_views: Vec::new(),
-            allocation: None,
+            memory: Memory::Unbound,
             device: device.clone(),
         };
-        // SAFETY: fresh memory, large enough for `requirements`.
-        let bound = unsafe { device.raw.bind_image_memory(raw, allocation.memory(), allocation.offset()) };
-        image.allocation = Some(allocation);
-        bound.call("vkBindImageMemory")?;
-
-        let view_type = match (desc.cube, desc.layers, desc.array) {
-            (true, 6, false) => vk::ImageViewType::CUBE,
-            (true, _, _) => vk::ImageViewType::CUBE_ARRAY,
-            (false, 1, false) => vk::ImageViewType::TYPE_2D,
-            (false, _, _) => vk::ImageViewType::TYPE_2D_ARRAY,
-        };
-        let view_info = vk::ImageViewCreateInfo::default()
-            .image(raw)
-            .view_type(view_type)
-            .format(desc.format)
-            .subresource_range(image.full_range());
-        // SAFETY: the image is live and bound to memory; the view covers its whole range.
-        image.view = unsafe { device.raw.create_image_view(&view_info, None) }.call("vkCreateImageView")?;
         device.set_name(raw, desc.name);
-        device.set_name(image.view, &format!("{} view", desc.name));
-        Ok(image)
+        Ok(UnboundImage { image, view_type, requirements })
     }
 
     /// A view of part of the image, owned by it: retired with the image, so it cannot outlive
@@ -186,6 +183,65 @@ impl Image {
     }
 }
 
+impl UnboundImage {
+    /// Binds the image to memory of its own.
+    pub fn bind_own(mut self) -> VkResult<Image> {
+        let device = self.image.device.clone();
+        let allocation = device
+            .allocator()
+            .allocate(&AllocationCreateDesc {
+                name: &self.image.name,
+                requirements: self.requirements,
+                location: MemoryLocation::GpuOnly,
+                linear: false,
+                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+            })
+            .map_err(|source| VkError::Alloc { name: self.image.name.clone(), source })?;
+        // SAFETY: fresh memory, large enough for `requirements`; the image was never bound.
+        let bound = unsafe { device.raw.bind_image_memory(self.image.raw, allocation.memory(), allocation.offset()) };
+        self.image.memory = Memory::Own(allocation);
+        bound.call("vkBindImageMemory")?;
+        self.finish()
+    }
+
+    /// Binds the image to `memory`, which other images share: the caller makes sure no two of
+    /// them are in use at once, and that each use starts from `UNDEFINED` (the frame graph's
+    /// aliasing).
+    pub fn bind_shared(mut self, memory: &Arc<SharedMemory>) -> VkResult<Image> {
+        let fits = memory.requirements.size >= self.requirements.size
+            && memory.requirements.alignment % self.requirements.alignment.max(1) == 0
+            && memory.requirements.memory_type_bits & self.requirements.memory_type_bits != 0;
+        if !fits {
+            return Err(VkError::InvalidData {
+                what: self.image.name.clone(),
+                problem: format!("does not fit shared memory made for {:?}", memory.requirements),
+            });
+        }
+        let (raw_memory, offset) = memory.binding();
+        let device = self.image.device.clone();
+        // SAFETY: the memory is live (held through the `Arc` below), large and aligned enough
+        // and of a type the image accepts (checked above); the image was never bound.
+        let bound = unsafe { device.raw.bind_image_memory(self.image.raw, raw_memory, offset) };
+        self.image.memory = Memory::Shared(memory.clone());
+        bound.call("vkBindImageMemory")?;
+        self.finish()
+    }
+
+    /// Makes the view of every mip and layer.
+    fn finish(self) -> VkResult<Image> {
+        let UnboundImage { mut image, view_type, .. } = self;
+        let view_info = vk::ImageViewCreateInfo::default()
+            .image(image.raw)
+            .view_type(view_type)
+            .format(image.format)
+            .subresource_range(image.full_range());
+        // SAFETY: the image is live and bound to memory; the view covers its whole range.
+        image.view = unsafe { image.device.raw.create_image_view(&view_info, None) }.call("vkCreateImageView")?;
+        image.device.set_name(image.view, &format!("{} view", image.name));
+        Ok(image)
+    }
+}
+
 impl Drop for Image {
     fn drop(&mut self) {
         for view in self.sub_views.drain(..) {
@@ -194,11 +250,12 @@ impl Drop for Image {
         if self.view != vk::ImageView::null() {
             self.device.retire(Retired::ImageView(self.view));
         }
-        if let Some(allocation) = self.allocation.take() {
-            self.device.retire(Retired::Image(self.raw, allocation));
-        } else {
+        match std::mem::replace(&mut self.memory, Memory::Unbound) {
+            Memory::Own(allocation) => self.device.retire(Retired::Image(self.raw, allocation)),
+            // Retired before the memory (dropped after this), so destroyed first.
+            Memory::Shared(_memory) => self.device.retire(Retired::SharedImage(self.raw)),
             // SAFETY: never bound, so never used by the GPU.
-            unsafe { self.device.raw.destroy_image(self.raw, None) };
+            Memory::Unbound => unsafe { self.device.raw.destroy_image(self.raw, None) },
         }
     }
 }

@@ -47,7 +47,7 @@ pub fn upload_buffer(
         let region = vk::BufferCopy::default().size(bytes.len() as u64);
         // SAFETY: both buffers are live and large enough; `cmd` is recording.
         unsafe { device.raw.cmd_copy_buffer(cmd, staging.raw, buffer.raw, &[region]) };
-        cmd_barriers(&device.raw, cmd, &[], &[buffer_barrier(buffer.raw, BufferAccess::TransferDst, ready_for)]);
+        cmd_barriers(&device.raw, cmd, &[], &[], &[buffer_barrier(buffer.raw, BufferAccess::TransferDst, ready_for)]);
         Ok(())
     })?;
     buffer.state.set(Some(ready_for)); // what a later transfer into it must wait for
@@ -95,6 +95,7 @@ pub fn upload_image(device: &Arc<Device>, desc: &ImageDesc, levels: &[Vec<&[u8]>
         cmd_barriers(
             &device.raw,
             cmd,
+            &[],
             &[image_barrier(image.raw, range, ImageAccess::Undefined, ImageAccess::TransferDst)],
             &[],
         );
@@ -111,6 +112,7 @@ pub fn upload_image(device: &Arc<Device>, desc: &ImageDesc, levels: &[Vec<&[u8]>
         cmd_barriers(
             &device.raw,
             cmd,
+            &[],
             &[image_barrier(image.raw, range, ImageAccess::TransferDst, ImageAccess::FragmentSampled)],
             &[],
         );
@@ -154,7 +156,13 @@ pub fn upload_image_mipmapped(device: &Arc<Device>, desc: &ImageDesc, level0: &[
     submit_and_wait(device, &format!("upload {} (GPU mips)", desc.name), |cmd| {
         let d = &device.raw;
         let full = image.full_range();
-        cmd_barriers(d, cmd, &[image_barrier(image.raw, full, ImageAccess::Undefined, ImageAccess::TransferDst)], &[]);
+        cmd_barriers(
+            d,
+            cmd,
+            &[],
+            &[image_barrier(image.raw, full, ImageAccess::Undefined, ImageAccess::TransferDst)],
+            &[],
+        );
         let copy = vk::BufferImageCopy::default().image_subresource(layers(0)).image_extent(vk::Extent3D {
             width: desc.extent.width,
             height: desc.extent.height,
@@ -166,7 +174,7 @@ pub fn upload_image_mipmapped(device: &Arc<Device>, desc: &ImageDesc, level0: &[
         };
         for mip in 1..desc.mip_levels {
             let src = image_barrier(image.raw, level(mip - 1), ImageAccess::TransferDst, ImageAccess::TransferSrc);
-            cmd_barriers(d, cmd, &[src], &[]);
+            cmd_barriers(d, cmd, &[], &[src], &[]);
             let blit = vk::ImageBlit::default()
                 .src_subresource(layers(mip - 1))
                 .src_offsets([vk::Offset3D::default(), corner(mip - 1)])
@@ -192,7 +200,7 @@ pub fn upload_image_mipmapped(device: &Arc<Device>, desc: &ImageDesc, level0: &[
             let above = image.full_range().base_mip_level(0).level_count(last);
             to_sampled.push(image_barrier(image.raw, above, ImageAccess::TransferSrc, ImageAccess::FragmentSampled));
         }
-        cmd_barriers(d, cmd, &to_sampled, &[]);
+        cmd_barriers(d, cmd, &[], &to_sampled, &[]);
         Ok(())
     })?;
     Ok(image)

@@ -1,6 +1,6 @@
 //! The Frame graph section: the last frame's passes in order, what each reads and writes (a
-//! read of last frame's contents marked), and the resources with their lifetimes and sizes, as
-//! `piazza graph` prints them.
+//! read of last frame's contents marked), and the resources with their lifetimes, sizes and the
+//! block of memory they share, as `piazza graph` prints them.
 
 use crate::render::graph::export::edge_list;
 use crate::render::graph::GraphView;
@@ -20,11 +20,12 @@ pub fn ui(ui: &mut egui::Ui, view: Option<&GraphView>, stats: &GraphStats) {
         ui.small(format!("    writes {}", names(&pass.writes)));
     }
     ui.separator();
-    egui::Grid::new("graph resources").num_columns(3).striped(true).show(ui, |ui| {
+    egui::Grid::new("graph resources").num_columns(4).striped(true).show(ui, |ui| {
         for r in &view.resources {
             ui.label(egui::RichText::new(&r.name).monospace().small());
             ui.small(r.lifetime);
             ui.small(format!("{} KiB", r.bytes.div_ceil(1024)));
+            ui.small(r.memory_block.map_or(String::new(), |b| format!("block {b}")));
             ui.end_row();
         }
     });

@@ -3,21 +3,29 @@
 //! pass that uses it to the last; largest first, each goes into the first heap with no live
 //! resource during its lifetime, and a heap is as large as its largest resource.
 //!
-//! A plan, not yet applied: piazza's transients each own their memory today. The plan ignores
-//! memory types and alignment, which a real aliasing allocator must match.
+//! The plan is over every transient of the frame; `aliased_bytes` is what the frame's transients
+//! take as they are bound (the screen-sized targets share memory as `transient.rs` planned
+//! them; a pass's own transients, such as the bloom chain, still own theirs). Sizes are
+//! `Handle::bytes`'s estimates, so the three figures compare.
 
 use super::declare::{Lifetime, PassDecl, Resource};
 
-/// Bytes the transients take, each alone, and in the heaps of the plan.
+/// Bytes the transients take: each alone, as they are bound now, and in the heaps of the plan.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct AliasingPlan {
     pub transient_bytes: u64,
+    /// As bound: each block of shared memory once (as large as its largest image), every other
+    /// transient alone.
     pub aliased_bytes: u64,
+    /// If every transient were aliased as the plan says.
+    pub planned_bytes: u64,
     pub heaps: usize,
 }
 
 pub fn plan(resources: &[Resource], passes: &[&PassDecl], kept: &[bool]) -> AliasingPlan {
     let mut lives: Vec<(u64, usize, usize)> = Vec::new(); // (bytes, first, last)
+    let mut alone = 0;
+    let mut blocks: std::collections::BTreeMap<u32, u64> = Default::default();
     for (r, resource) in resources.iter().enumerate() {
         if resource.lifetime != Lifetime::Transient {
             continue;
@@ -32,6 +40,13 @@ pub fn plan(resources: &[Resource], passes: &[&PassDecl], kept: &[bool]) -> Alia
             // Exported: read after the frame, so alive to its end.
             let last = if resource.exported { passes.len() } else { last };
             lives.push((resource.handle.bytes(), first, last));
+            match &resource.alias {
+                Some(slot) => {
+                    let block = blocks.entry(slot.heap).or_default();
+                    *block = (*block).max(resource.handle.bytes());
+                }
+                None => alone += resource.handle.bytes(),
+            }
         }
     }
     lives.sort_by_key(|l| std::cmp::Reverse(l.0));
@@ -48,7 +63,8 @@ pub fn plan(resources: &[Resource], passes: &[&PassDecl], kept: &[bool]) -> Alia
     }
     AliasingPlan {
         transient_bytes: lives.iter().map(|l| l.0).sum(),
-        aliased_bytes: heaps.iter().map(|h| h.0).sum(),
+        aliased_bytes: alone + blocks.values().sum::<u64>(),
+        planned_bytes: heaps.iter().map(|h| h.0).sum(),
         heaps: heaps.len(),
     }
 }

@@ -12,6 +12,9 @@ pub enum GraphError {
     ReadBeforeWrite { pass: String, resource: String },
     /// Two passes have the same name, so their timings could not be told apart.
     DuplicatePass { pass: String },
+    /// Two transients bound to the same memory are both in use at once in this frame: they were
+    /// made for a frame whose passes used them apart (`transient.rs`).
+    AliasOverlap { first: String, second: String },
 }
 
 impl fmt::Display for GraphError {
@@ -21,6 +24,9 @@ impl fmt::Display for GraphError {
                 write!(f, "pass {pass} reads {resource}, which no earlier pass of the frame writes")
             }
             GraphError::DuplicatePass { pass } => write!(f, "two passes are named {pass}"),
+            GraphError::AliasOverlap { first, second } => {
+                write!(f, "{first} and {second} share memory but are both in use in this frame")
+            }
         }
     }
 }

@@ -2,6 +2,7 @@
 //! The frame is still a list, read top to bottom; each entry now says what it reads and writes.
 
 use super::context::PassContext;
+use super::transient::AliasSlot;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 pub use crate::vk::barrier::{BufferState, ImageState};
 use crate::vk::VkResult;
@@ -94,6 +95,8 @@ pub struct Resource {
     /// How what reads it after the frame uses it (the presentation engine, the host): the
     /// executor's last barrier moves it there.
     pub final_access: Option<Access>,
+    /// The memory it shares with other transients, if any (`transient.rs`).
+    pub alias: Option<AliasSlot>,
 }
 
 /// How a pass uses a resource: the access fixes stages, access mask and layout (barrier.rs).
@@ -210,6 +213,7 @@ impl<'a> Graph<'a> {
             state,
             exported: false,
             final_access: None,
+            alias: None,
         });
         ResourceId(self.resources.len() as u32 - 1)
     }
@@ -224,6 +228,20 @@ impl<'a> Graph<'a> {
     ) -> ResourceId {
         let (raw, range, format, extent) = (image.raw, image.full_range(), image.format, image.extent);
         self.resource(name, lifetime, Handle::Image { raw, range, format, extent }, State::Image(state.clone()))
+    }
+
+    /// Adds a transient image the graph made ([`super::transient::make_transients`]), with the
+    /// memory it shares, if any.
+    pub fn transient_image(
+        &mut self,
+        name: &str,
+        image: &crate::vk::Image,
+        state: &ImageState,
+        alias: Option<&AliasSlot>,
+    ) -> ResourceId {
+        let id = self.image(name, Lifetime::Transient, image, state);
+        self.resources[id.0 as usize].alias = alias.cloned();
+        id
     }
 
     /// Adds the part `range` of an image (one level of a mip chain) whose last use `state`

@@ -7,6 +7,7 @@ use super::check::{check, GraphError};
 use super::context::PassContext;
 use super::declare::{Access, Graph, Handle, ResourceId};
 use super::plan::{plan, plan_end, Transition};
+use super::transient::{self, FrameLives};
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, image_barrier};
 use crate::vk::{VkError, VkResult};
 use ash::vk;
@@ -40,6 +41,10 @@ impl Graph<'_> {
         let decls: Vec<_> = passes.iter().map(|(d, _)| d).collect();
         let planning = std::time::Instant::now();
         let kept = check(&resources, &decls)?;
+        let lives = transient::lives(&resources, &decls, &kept);
+        if let Some((first, second)) = transient::overlapping(&resources, &lives) {
+            return Err(GraphError::AliasOverlap { first, second }.into());
+        }
         let aliasing = alias::plan(&resources, &decls, &kept);
         let before = plan(&resources, &decls, &kept);
         let mut executed = Executed {
@@ -73,6 +78,18 @@ impl Graph<'_> {
 }
 
 impl Graph<'_> {
+    /// The lives of the frame's transients (checked and culled as `execute` will).
+    pub fn lives(&self) -> Result<FrameLives, GraphError> {
+        let decls: Vec<_> = self.declarations().collect();
+        let kept = check(&self.resources, &decls)?;
+        Ok(transient::lives(&self.resources, &decls, &kept))
+    }
+
+    /// Two transients that share memory and are both in use during `lives`, if any.
+    pub fn overlapping(&self, lives: &FrameLives) -> Option<(String, String)> {
+        transient::overlapping(&self.resources, lives)
+    }
+
     /// Records the graph into a command buffer of its own, submits it and waits: the one-off
     /// work outside a frame (uploads, readbacks) goes through the same checks and barriers.
     pub fn submit_and_wait(self, device: &std::sync::Arc<crate::vk::Device>, what: &str) -> VkResult<Executed> {
@@ -112,7 +129,20 @@ pub(super) fn span_steps(open: &[String], path: &str, timed: bool) -> (usize, us
 fn record_barriers(ctx: &PassContext, resources: &[super::declare::Resource], transitions: &[Transition]) -> usize {
     let mut images = Vec::new();
     let mut buffers = Vec::new();
+    let mut memory = Vec::new();
     for t in transitions {
+        if t.hand_over {
+            // The image before it in the memory is another image: an image barrier's scopes
+            // cover only its own, so the wait on that one's last use is a memory barrier.
+            let (from, to) = (stages_and_access(t.from), stages_and_access(t.to));
+            memory.push(
+                vk::MemoryBarrier2::default()
+                    .src_stage_mask(from.0)
+                    .src_access_mask(from.1)
+                    .dst_stage_mask(to.0)
+                    .dst_access_mask(to.1),
+            );
+        }
         let ResourceId(r) = t.resource;
         match (resources[r as usize].handle, t.from, t.to) {
             (Handle::Image { raw, range, .. }, Access::Image(from), Access::Image(to)) => {
@@ -126,6 +156,13 @@ fn record_barriers(ctx: &PassContext, resources: &[super::declare::Resource], tr
             (handle, from, to) => unreachable!("{handle:?} used as {from:?} then {to:?}"),
         }
     }
-    cmd_barriers(&ctx.device.raw, ctx.cmd, &images, &buffers);
+    cmd_barriers(&ctx.device.raw, ctx.cmd, &memory, &images, &buffers);
     images.len() + buffers.len()
+}
+
+fn stages_and_access(access: Access) -> (vk::PipelineStageFlags2, vk::AccessFlags2) {
+    match access {
+        Access::Image(a) => (a.stages(), a.access()),
+        Access::Buffer(a) => (a.stages(), a.access()),
+    }
 }

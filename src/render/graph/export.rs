@@ -1,5 +1,5 @@
 //! The graph as data, for `piazza graph` and the workbench: JSON (passes with what they read
-//! and write, resources with their lifetimes and sizes) and Graphviz DOT (passes as boxes,
+//! and write, resources with their lifetimes, sizes and the block of memory they share) and Graphviz DOT (passes as boxes,
 //! resources as ellipses, reads of last frame's contents dashed).
 
 use super::declare::{Graph, Lifetime, Resource};
@@ -29,6 +29,8 @@ pub struct ResourceView {
     pub lifetime: &'static str,
     pub bytes: u64,
     pub exported: bool,
+    /// The block of memory it shares with other transients (their uses never overlap), if any.
+    pub memory_block: Option<u32>,
 }
 
 /// A frame's graph as data: what `piazza graph` prints and the workbench shows.
@@ -72,6 +74,7 @@ impl GraphView {
                 lifetime: lifetime(r),
                 bytes: r.handle.bytes(),
                 exported: r.exported,
+                memory_block: r.alias.as_ref().map(|a| a.heap),
             })
             .collect();
         GraphView { passes, resources }
@@ -96,7 +99,15 @@ impl GraphView {
         let resources: Vec<Value> = self
             .resources
             .iter()
-            .map(|r| json!({"name": r.name, "lifetime": r.lifetime, "bytes": r.bytes, "exported": r.exported}))
+            .map(|r| {
+                json!({
+                    "name": r.name,
+                    "lifetime": r.lifetime,
+                    "bytes": r.bytes,
+                    "exported": r.exported,
+                    "memory_block": r.memory_block,
+                })
+            })
             .collect();
         json!({"passes": passes, "imported": imported, "resources": resources})
     }
@@ -107,8 +118,9 @@ impl GraphView {
         let mut out = String::from("digraph frame {\n  rankdir=LR;\n  node [fontname=\"monospace\"];\n");
         for r in &self.resources {
             let style = if r.lifetime == "transient" { "" } else { ", style=filled, fillcolor=\"#e8e8e8\"" };
+            let block = r.memory_block.map_or(String::new(), |b| format!(", block {b}"));
             out += &format!(
-                "  \"r:{0}\" [label=\"{0}\\n{1}, {2}\", shape=ellipse{style}];\n",
+                "  \"r:{0}\" [label=\"{0}\\n{1}, {2}{block}\", shape=ellipse{style}];\n",
                 r.name,
                 r.lifetime,
                 size(r.bytes)
@@ -144,11 +156,12 @@ impl GraphView {
         out += "resources:\n";
         for r in &self.resources {
             out += &format!(
-                "  {:<24} {:<9} {:>10}{}\n",
+                "  {:<24} {:<9} {:>10}{}{}\n",
                 r.name,
                 r.lifetime,
                 size(r.bytes),
-                if r.exported { "  exported" } else { "" }
+                if r.exported { "  exported" } else { "" },
+                r.memory_block.map_or(String::new(), |b| format!("  memory block {b}"))
             );
         }
         out

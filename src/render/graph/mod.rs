@@ -14,6 +14,7 @@ mod declare;
 mod execute;
 pub mod export;
 mod plan;
+pub mod transient;
 
 pub use alias::AliasingPlan;
 pub use check::GraphError;
@@ -25,6 +26,7 @@ pub use declare::{
 pub use execute::Executed;
 pub use export::GraphView;
 pub use plan::{needs_barrier, Transition};
+pub use transient::{make_transients, AliasSlot, FrameLives, Transient};
 
 #[cfg(test)]
 mod tests;

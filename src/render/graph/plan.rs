@@ -3,16 +3,20 @@
 //! turns each [`Transition`] into a sync2 barrier with barrier.rs's table, the one source of
 //! stages, access masks and layouts.
 
-use super::declare::{Access, Mode, PassDecl, Resource, ResourceId, State, Use};
+use super::declare::{Access, Handle, Mode, PassDecl, Resource, ResourceId, State, Use};
+use super::transient::HeapUse;
 
 /// One dependency to record before a pass: `resource` goes from `from` to `to`; `discard`: its
-/// old contents are not kept (old layout `UNDEFINED`).
+/// old contents are not kept (old layout `UNDEFINED`); `hand_over`: `from` was another image's
+/// use of the memory `resource` shares (its first use in the frame), so the dependency is also
+/// a memory barrier.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Transition {
     pub resource: ResourceId,
     pub from: Access,
     pub to: Access,
     pub discard: bool,
+    pub hand_over: bool,
 }
 
 /// Whether going from `from` to `to` needs a barrier: always, unless both only read with the
@@ -23,7 +27,12 @@ pub fn needs_barrier(from: Access, to: Access) -> bool {
 
 /// The transitions before each kept pass, moving every resource's state as the passes will.
 pub fn plan(resources: &[Resource], passes: &[&PassDecl], kept: &[bool]) -> Vec<Vec<Transition>> {
-    passes.iter().zip(kept).map(|(pass, &kept)| if kept { plan_pass(resources, pass) } else { Vec::new() }).collect()
+    let mut used = vec![false; resources.len()];
+    passes
+        .iter()
+        .zip(kept)
+        .map(|(pass, &kept)| if kept { plan_uses(resources, &pass.uses, &mut used) } else { Vec::new() })
+        .collect()
 }
 
 /// The barriers after the last pass: every exported resource with a final access, to it.
@@ -35,27 +44,43 @@ pub fn plan_end(resources: &[Resource]) -> Vec<Transition> {
             r.final_access.map(|access| Use { resource: ResourceId(i as u32), access, mode: Mode::Read })
         })
         .collect();
-    plan_uses(resources, &ends)
+    plan_uses(resources, &ends, &mut vec![true; resources.len()])
 }
 
-fn plan_pass(resources: &[Resource], pass: &PassDecl) -> Vec<Transition> {
-    plan_uses(resources, &pass.uses)
-}
-
-fn plan_uses(resources: &[Resource], uses: &[Use]) -> Vec<Transition> {
+/// The transitions before `uses`; `used`: which resources the frame used before them.
+fn plan_uses(resources: &[Resource], uses: &[Use], used: &mut [bool]) -> Vec<Transition> {
     let mut before = Vec::new();
     for u in uses {
-        let discard = u.mode == Mode::Discard;
-        let from = match (&resources[u.resource.0 as usize].state, u.access) {
-            (State::Image(state), Access::Image(to)) => Some(Access::Image(state.replace(to))),
+        let r = u.resource.0 as usize;
+        let resource = &resources[r];
+        // A transient's first use in the frame discards (check.rs), so it may follow whichever
+        // image of its block of memory was used last.
+        let hand_over = resource.alias.is_some() && !std::mem::replace(&mut used[r], true);
+        let discard = u.mode == Mode::Discard || hand_over;
+        let from = match (&resource.state, u.access) {
+            (State::Image(state), Access::Image(to)) => {
+                let own = state.replace(to);
+                let from = match (&resource.alias, resource.handle) {
+                    (Some(slot), Handle::Image { raw, .. }) => {
+                        let last = slot.last_use.replace(HeapUse { access: to, image: raw });
+                        if hand_over {
+                            last.access
+                        } else {
+                            own
+                        }
+                    }
+                    _ => own,
+                };
+                Some(Access::Image(from))
+            }
             (State::Buffer(state), Access::Buffer(to)) => state.replace(Some(to)).map(Access::Buffer),
             // Graph::resource pairs an image's handle with an image's state.
             (_, access) => unreachable!("{} used as {access:?}", resources[u.resource.0 as usize].name),
         };
         // A buffer not used since it was made has nothing to wait for.
         let Some(from) = from else { continue };
-        if needs_barrier(from, u.access) {
-            before.push(Transition { resource: u.resource, from, to: u.access, discard });
+        if hand_over || needs_barrier(from, u.access) {
+            before.push(Transition { resource: u.resource, from, to: u.access, discard, hand_over });
         }
     }
     before

@@ -243,5 +243,82 @@ fn transients_whose_lifetimes_do_not_overlap_share_memory_in_the_plan() {
     assert_eq!(plan.transient_bytes, 4 * 64);
     // albedo lives 0..=2, depth 0..=3 (tonemap reads it), hdr 2..=3, output 3..=end: albedo and
     // output can share a heap; nothing else can.
-    assert_eq!((plan.heaps, plan.aliased_bytes), (3, 3 * 64));
+    assert_eq!((plan.heaps, plan.planned_bytes), (3, 3 * 64));
+    // None of them is bound to shared memory: as bound, each takes its own.
+    assert_eq!(plan.aliased_bytes, 4 * 64);
+}
+
+fn requirement(size: u64, types: u32) -> vk::MemoryRequirements {
+    vk::MemoryRequirements { size, alignment: 256, memory_type_bits: types }
+}
+
+#[test]
+fn images_share_a_block_only_when_their_lives_and_memory_types_allow() {
+    use super::transient::plan_heaps;
+    // a lives in passes 0-2, b 3-5, c 1-4 (overlapping both), d is never used, e accepts
+    // another memory type, f lives alone.
+    let reqs = [
+        requirement(100, 0b01),
+        requirement(80, 0b11),
+        requirement(90, 0b01),
+        requirement(10, 0b01),
+        requirement(50, 0b10),
+        requirement(70, 0b01),
+    ];
+    let lives = [Some((0, 2)), Some((3, 5)), Some((1, 4)), None, Some((0, 0)), Some((1, 4))];
+    let heaps = plan_heaps(&reqs, &lives);
+    // Largest first: a opens block 0; c overlaps a, opens another; b joins a; f overlaps both a
+    // (1-4 vs 0-2) and c; d (unused) joins a's block; e's type matches none but b's, which is
+    // in a's block (types narrowed to 0b01), so it stays alone.
+    assert_eq!(heaps[0], heaps[1]);
+    assert_eq!(heaps[0], heaps[3]);
+    assert_ne!(heaps[0], heaps[2]);
+    assert_eq!(heaps[0], Some(0), "blocks numbered by their first image");
+    assert_eq!(heaps[2], None, "c shares with nobody: its own memory");
+    assert_eq!((heaps[4], heaps[5]), (None, None));
+}
+
+/// `deferred()`'s albedo and hdr bound to one block (albedo lives in gbuffer-lighting, hdr in
+/// lighting-tonemap: they meet in lighting) or, with `apart`, albedo with output (0-2, 3-end).
+fn aliased(apart: bool) -> (Graph<'static>, [ResourceId; 5], super::transient::AliasSlot) {
+    let (mut g, ids) = deferred();
+    let slot = super::transient::AliasSlot { heap: 0, last_use: Rc::new(Cell::default()) };
+    let other = if apart { ids[3] } else { ids[2] };
+    for id in [ids[0], other] {
+        g.resources[id.0 as usize].alias = Some(slot.clone());
+    }
+    (g, ids, slot)
+}
+
+#[test]
+fn transients_sharing_memory_and_used_at_once_are_an_overlap() {
+    let (g, _, _) = aliased(false);
+    let lives = g.lives().unwrap();
+    assert_eq!(lives.get("albedo"), Some((0, 2)));
+    assert_eq!(lives.get("scratch"), None, "only the culled pass uses it");
+    assert_eq!(g.overlapping(&lives), Some(("albedo".to_string(), "hdr".to_string())));
+    let (g, _, _) = aliased(true);
+    assert_eq!(g.overlapping(&g.lives().unwrap()), None);
+}
+
+#[test]
+fn an_image_sharing_memory_starts_each_frame_after_the_last_use_of_its_block() {
+    let (g, [albedo, _, _, output, _], slot) = aliased(true);
+    let d = decls(&g);
+    let kept = check(g.resources(), &d).unwrap();
+    let img = Access::Image;
+    use ImageAccess as I;
+    let frame1 = plan(g.resources(), &d, &kept);
+    // output's first use follows albedo's last (lighting's read), though output itself was
+    // never used: a hand-over, from UNDEFINED, with a memory barrier.
+    let to_output = frame1[3].iter().find(|t| t.resource == output).unwrap();
+    assert_eq!((to_output.from, to_output.discard, to_output.hand_over), (img(I::FragmentSampled), true, true));
+    assert_eq!(slot.last_use.get().access, I::ColorAttachmentWrite);
+    // The next frame's albedo follows the output's last use, not its own.
+    let frame2 = plan(g.resources(), &d, &kept);
+    let to_albedo = frame2[0].iter().find(|t| t.resource == albedo).unwrap();
+    assert_eq!((to_albedo.from, to_albedo.hand_over), (img(I::ColorAttachmentWrite), true));
+    // Its later uses in the frame follow its own, as any image's.
+    let in_lighting = frame2[2].iter().find(|t| t.resource == albedo).unwrap();
+    assert_eq!((in_lighting.from, in_lighting.hand_over), (img(I::ColorAttachmentWrite), false));
 }

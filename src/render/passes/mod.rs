@@ -35,9 +35,9 @@ use crate::render::forward::ForwardPass;
 use crate::render::frame_prep::FramePrep;
 use crate::render::frame_refs::FrameRefs;
 use crate::render::gbuffer::{GBufferPass, PassCounters, Phase};
-use crate::render::gpu_cull::GpuCull;
+use crate::render::gpu_cull::{CullFrame, GpuCull};
 use crate::render::gpu_scene::GpuScene;
-use crate::render::graph::{Graph, GraphView};
+use crate::render::graph::{FrameLives, Graph, GraphView};
 use crate::render::hiz::HiZ;
 use crate::render::hud::HudPass;
 use crate::render::lighting::LightingPass;
@@ -110,9 +110,11 @@ pub struct GraphStats {
     pub resources: usize,
     /// Image and buffer barriers the graph recorded.
     pub barriers: usize,
-    /// The transients' memory, each alone, and as the aliasing plan would share it.
+    /// The transients' memory: each alone, as bound (the targets' shared blocks once), and as
+    /// the aliasing plan would share every transient.
     pub transient_bytes: u64,
     pub aliased_bytes: u64,
+    pub planned_bytes: u64,
     /// CPU milliseconds declaring the passes (with what they make for the frame), and checking,
     /// culling and planning the graph; recording the passes themselves is not counted.
     pub declare_ms: f64,
@@ -164,17 +166,20 @@ pub struct Recorded {
 }
 
 impl GraphStats {
-    /// `22 passes (0 culled), 26 resources, 71 barriers; transients 188.5 MiB, 176.4 MiB if aliased`.
+    /// `22 passes (0 culled), 29 resources, 72 barriers; transients 54.5 MiB alone, 36.2 MiB
+    /// aliased (31.7 MiB planned)`.
     pub fn summary(&self) -> String {
         let mib = |b: u64| b as f64 / (1u64 << 20) as f64;
         format!(
-            "{} passes ({} culled), {} resources, {} barriers; transients {:.1} MiB, {:.1} MiB if aliased",
+            "{} passes ({} culled), {} resources, {} barriers; transients {:.1} MiB alone, {:.1} MiB aliased \
+             ({:.1} MiB planned)",
             self.passes,
             self.culled,
             self.resources,
             self.barriers,
             mib(self.transient_bytes),
-            mib(self.aliased_bytes)
+            mib(self.aliased_bytes),
+            mib(self.planned_bytes)
         )
     }
 }
@@ -273,6 +278,38 @@ impl Passes {
     /// passes. What the passes make for this frame (pipeline variants, the bloom chain, debug
     /// geometry, buffers) is made before, so the declarations only borrow.
     pub fn record(&mut self, ctx: &mut PassContext, f: FrameInputs) -> VkResult<Recorded> {
+        let declaring = std::time::Instant::now();
+        let FrameInputs { device, slot, scene, prep, gpu, gpu_culled, .. } = f;
+        self.lighting.select(device, &prep.lights, gpu.ibl.max_lod(scene.environment.as_ref()) > 0.0)?; // made on first use
+        self.tonemap.select(device, scene)?; // the operator and fog variant, made on first use
+        self.deform.prepare(slot, scene, &gpu.meshes)?; // joint matrices and weights into the slot's buffer
+        let culling = gpu_culled.then(|| self.gpu_cull.begin_frame(slot, scene.debug.bounds)).transpose()?;
+        let mut f = f;
+        let taa = self.taa.frame_state();
+        loop {
+            let lives = match self.declare_and_record(ctx, &mut f, culling, declaring)? {
+                Declared::Recorded(recorded) => return Ok(recorded),
+                Declared::Replan(lives) => lives,
+            };
+            // The targets share memory as another frame's passes used them: made again for
+            // this frame's (a frame of another shape: a debug view, another post chain), while
+            // nothing of the frame is recorded yet. Rare, so the device is waited for.
+            device.wait_idle()?;
+            *f.targets = f.targets.remade_for(device, &lives)?;
+            self.resize(device, f.targets)?;
+            self.taa.restore_frame_state(taa);
+        }
+    }
+
+    /// Declares the frame's passes and, if its targets' memory is shared as this frame allows,
+    /// records them; otherwise records nothing and gives back the lives to make them for.
+    fn declare_and_record(
+        &mut self,
+        ctx: &mut PassContext,
+        f: &mut FrameInputs,
+        culling: Option<CullFrame>,
+        declaring: std::time::Instant,
+    ) -> VkResult<Declared> {
         let Passes {
             deform,
             gpu_cull,
@@ -304,17 +341,12 @@ impl Passes {
             scene,
             prep,
             gpu,
-            targets,
-            shadow_maps,
-            overlays,
+            ref targets,
+            ref shadow_maps,
+            ref mut overlays,
             present,
             gpu_culled,
-        } = f;
-        let declaring = std::time::Instant::now();
-        lighting.select(device, &prep.lights, gpu.ibl.max_lod(scene.environment.as_ref()) > 0.0)?; // made on first use
-        tonemap.select(device, scene)?; // the operator and fog variant, made on first use
-        deform.prepare(slot, scene, &gpu.meshes)?; // joint matrices and weights into the slot's buffer
-        let culling = gpu_culled.then(|| gpu_cull.begin_frame(slot, scene.debug.bounds)).transpose()?;
+        } = *f;
         let gpu_cull: &GpuCull = gpu_cull;
         let (targets, shadow_maps): (&Targets, &ShadowMaps) = (targets, shadow_maps);
         // What the passes report, and the mesh pipelines two passes make variants of; declared
@@ -360,6 +392,12 @@ impl Passes {
         if let Some(pixel) = overlays.probe_pixel {
             probe.add(&mut g, &f, pixel);
         }
+        // Every reader of the targets is declared (the HUD and the panel only draw over the
+        // output): do the targets share memory as this frame's passes allow?
+        let lives = g.lives()?;
+        if targets.unplanned() || g.overlapping(&lives).is_some() {
+            return Ok(Declared::Replan(lives));
+        }
         let hud_upload_bytes = match overlays.hud_text.as_deref() {
             Some(text) => hud.add(&mut g, &f, text)?,
             None => 0,
@@ -381,17 +419,25 @@ impl Passes {
             barriers: executed.barriers,
             transient_bytes: executed.aliasing.transient_bytes,
             aliased_bytes: executed.aliasing.aliased_bytes,
+            planned_bytes: executed.aliasing.planned_bytes,
             declare_ms,
             plan_ms: executed.plan_ms,
         };
-        Ok(Recorded {
+        Ok(Declared::Recorded(Recorded {
             gbuffer: counters.get(),
             shadow_draws: shadow_draws.get(),
             hud_upload_bytes,
             graph,
             shadow_views,
-        })
+        }))
     }
+}
+
+/// What declaring a frame came to.
+enum Declared {
+    Recorded(Recorded),
+    /// The targets must be made again for these lives before the frame is recorded.
+    Replan(FrameLives),
 }
 
 /// The post passes: (bloom,) tonemap with sky and fog, (TAA,) then the LDR chain, ping-ponging

@@ -193,6 +193,18 @@ impl TaaPass {
         self.still = still;
     }
 
+    /// Which history the next frame reads and whether it holds anything: what declaring a
+    /// frame moves on, kept to be put back if the frame is declared again.
+    pub fn frame_state(&self) -> (usize, bool) {
+        (self.next, self.valid)
+    }
+
+    /// Puts back what [`TaaPass::frame_state`] gave, before the frame is declared again.
+    pub fn restore_frame_state(&mut self, (next, valid): (usize, bool)) {
+        self.next = next;
+        self.valid = valid && self.history.is_some();
+    }
+
     /// Whether the next frame blends into a history.
     pub fn has_history(&self) -> bool {
         self.valid

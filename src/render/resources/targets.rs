@@ -1,10 +1,11 @@
-//! Screen-sized render targets, owned in one place and recreated together on resize. Each
-//! carries how it was last used ([`ImageState`]), which the frame graph moves from access to
-//! access: no pass transitions a target itself.
+//! Screen-sized render targets, owned in one place and recreated together on resize. The frame
+//! graph makes them ([`make_transients`]), binding those whose uses in a frame never overlap to
+//! shared memory. Each carries how it was last used ([`ImageState`]), which the frame graph
+//! moves from access to access: no pass transitions a target itself.
 
-use crate::render::graph::{Graph, ImageState, Lifetime, ResourceId};
+use crate::render::graph::{make_transients, AliasSlot, FrameLives, Graph, ImageState, Lifetime, ResourceId};
 use crate::vk::barrier::ImageAccess;
-use crate::vk::{Device, Image, ImageDesc, VkResult};
+use crate::vk::{Device, Image, ImageDesc, VkError, VkResult};
 use ash::vk;
 use std::sync::Arc;
 
@@ -41,12 +42,14 @@ pub struct Target {
     pub image: Image,
     /// How the image was last used (`Undefined`: its contents are not kept).
     pub state: ImageState,
+    /// The memory it shares with other targets, if any.
+    pub alias: Option<AliasSlot>,
 }
 
 impl Target {
     /// A target around `image`, nothing rendered into it yet.
     pub fn around(image: Image) -> Target {
-        Target { image, state: ImageState::default() }
+        Target { image, state: ImageState::default(), alias: None }
     }
 
     /// How the image was last used.
@@ -57,27 +60,25 @@ impl Target {
     /// Forgets what it holds: its next use starts from `UNDEFINED`.
     pub fn forget_contents(&self) {
         self.state.set(ImageAccess::Undefined);
+        if let Some(slot) = &self.alias {
+            slot.last_use.set(Default::default());
+        }
     }
 
     /// Adds it to `graph` as the transient `name`.
     pub fn add_to(&self, graph: &mut Graph, name: &str) -> ResourceId {
-        self.add_as(graph, name, Lifetime::Transient)
+        graph.transient_image(name, &self.image, &self.state, self.alias.as_ref())
+    }
+
+    /// Whether what the last frame left in it is still there: not when it shares memory with a
+    /// target another pass used after it.
+    pub fn holds_last_frame(&self) -> bool {
+        self.alias.as_ref().is_none_or(|slot| slot.last_use.get().image == self.image.raw)
     }
 
     /// Adds it to `graph` as `name`, with its lifetime.
     pub fn add_as(&self, graph: &mut Graph, name: &str, lifetime: Lifetime) -> ResourceId {
         graph.image(name, lifetime, &self.image, &self.state)
-    }
-
-    fn new(
-        device: &Arc<Device>,
-        name: &str,
-        extent: vk::Extent2D,
-        format: vk::Format,
-        usage: vk::ImageUsageFlags,
-    ) -> VkResult<Target> {
-        let usage = usage | vk::ImageUsageFlags::TRANSFER_SRC; // every target can be read back
-        Ok(Target::around(Image::new(device, &ImageDesc::new_2d(name, extent, format, usage))?))
     }
 }
 
@@ -107,6 +108,13 @@ pub struct Targets {
     pub output: Target,
     /// The size SSAO samples at (half of `extent` with `half_res`).
     pub ao_extent: vk::Extent2D,
+    /// The frame lives the targets were made for (`None`: each owns its memory), and the bytes
+    /// their memory takes.
+    pub lives: Option<FrameLives>,
+    pub bytes: u64,
+    /// Targets read after the frame (`Renderer::keep_target`): exported, so none shares memory
+    /// with a later pass's.
+    pub kept: Vec<String>,
 }
 
 impl Targets {
@@ -118,6 +126,7 @@ impl Targets {
         extent: vk::Extent2D,
         output_extent: vk::Extent2D,
         ao_half_res: bool,
+        lives: Option<&FrameLives>,
     ) -> VkResult<Targets> {
         use vk::ImageUsageFlags as U;
         let color = U::COLOR_ATTACHMENT | U::SAMPLED;
@@ -126,33 +135,67 @@ impl Targets {
         } else {
             extent
         };
+        let descs: Vec<ImageDesc> = [
+            ("albedo_metallic", extent, ALBEDO_METALLIC_FORMAT, color),
+            ("normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color),
+            ("emissive_ao", extent, EMISSIVE_AO_FORMAT, color),
+            ("velocity", extent, VELOCITY_FORMAT, color),
+            ("depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED),
+            ("ao_raw", ao_extent, AO_RAW_FORMAT, color),
+            ("ao", extent, AO_FORMAT, color | U::TRANSFER_DST),
+            // TRANSFER_SRC: the transmission source copies it (render/passes/transmission.rs).
+            ("hdr", extent, HDR_FORMAT, color | U::TRANSFER_SRC),
+            ("taa_input", extent, LDR_FORMAT, color),
+            ("ldr_a", output_extent, LDR_FORMAT, color),
+            ("ldr_b", output_extent, LDR_FORMAT, color),
+            ("edge_mask", output_extent, EDGE_MASK_FORMAT, U::DEPTH_STENCIL_ATTACHMENT),
+            // Sampled by the present fallback (a draw where a blit is not allowed); TRANSFER_DST:
+            // the workbench's A/B split copies the other side's columns over it.
+            ("output", output_extent, OUTPUT_FORMAT, U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST),
+        ]
+        .into_iter()
+        // Every target can be read back.
+        .map(|(name, extent, format, usage)| ImageDesc::new_2d(name, extent, format, usage | U::TRANSFER_SRC))
+        .collect();
+        let (made, bytes) = make_transients(device, &descs, lives)?;
+        let mut made =
+            made.into_iter().map(|t| Target { image: t.image, state: ImageState::default(), alias: t.alias });
+        let mut next = || made.next().ok_or_else(|| VkError::Internal("a target was not made".into()));
         Ok(Targets {
             extent,
             output_extent,
-            albedo_metallic: Target::new(device, "albedo_metallic", extent, ALBEDO_METALLIC_FORMAT, color)?,
-            normal_roughness: Target::new(device, "normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color)?,
-            emissive_ao: Target::new(device, "emissive_ao", extent, EMISSIVE_AO_FORMAT, color)?,
-            velocity: Target::new(device, "velocity", extent, VELOCITY_FORMAT, color)?,
-            depth: Target::new(device, "depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED)?,
-            ao_raw: Target::new(device, "ao_raw", ao_extent, AO_RAW_FORMAT, color)?,
-            ao: Target::new(device, "ao", extent, AO_FORMAT, color | U::TRANSFER_DST)?,
-            // TRANSFER_SRC: the transmission source copies it (render/passes/transmission.rs).
-            hdr: Target::new(device, "hdr", extent, HDR_FORMAT, color | U::TRANSFER_SRC)?,
-            taa_input: Target::new(device, "taa_input", extent, LDR_FORMAT, color)?,
-            ldr_a: Target::new(device, "ldr_a", output_extent, LDR_FORMAT, color)?,
-            ldr_b: Target::new(device, "ldr_b", output_extent, LDR_FORMAT, color)?,
-            edge_mask: Target::new(device, "edge_mask", output_extent, EDGE_MASK_FORMAT, U::DEPTH_STENCIL_ATTACHMENT)?,
-            // Sampled by the present fallback (a draw where a blit is not allowed); TRANSFER_DST:
-            // the workbench's A/B split copies the other side's columns over it.
-            output: Target::new(
-                device,
-                "output",
-                output_extent,
-                OUTPUT_FORMAT,
-                U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST,
-            )?,
+            albedo_metallic: next()?,
+            normal_roughness: next()?,
+            emissive_ao: next()?,
+            velocity: next()?,
+            depth: next()?,
+            ao_raw: next()?,
+            ao: next()?,
+            hdr: next()?,
+            taa_input: next()?,
+            ldr_a: next()?,
+            ldr_b: next()?,
+            edge_mask: next()?,
+            output: next()?,
             ao_extent,
+            lives: lives.cloned(),
+            bytes,
+            kept: Vec::new(),
         })
+    }
+
+    /// The same targets made again for `lives` (the device is idle): what they hold is lost.
+    pub fn remade_for(&self, device: &Arc<Device>, lives: &FrameLives) -> VkResult<Targets> {
+        let ao_half_res = self.ao_extent != self.extent;
+        let mut targets = Targets::new(device, self.extent, self.output_extent, ao_half_res, Some(lives))?;
+        targets.kept = self.kept.clone();
+        Ok(targets)
+    }
+
+    /// Whether they were made without a frame's lives (each alone): the first frame makes them
+    /// again to share memory.
+    pub fn unplanned(&self) -> bool {
+        self.lives.is_none()
     }
 
     /// Forgets what every target holds: after a frame whose commands were recorded but never
@@ -164,6 +207,9 @@ impl Targets {
             extent: _,
             output_extent: _,
             ao_extent: _,
+            lives: _,
+            bytes: _,
+            kept: _,
             albedo_metallic,
             normal_roughness,
             emissive_ao,
@@ -198,9 +244,10 @@ impl Targets {
         }
     }
 
-    /// Adds every target to `graph` as a transient under its own name.
+    /// Adds every target to `graph` as a transient under its own name; those kept for reading
+    /// after the frame are exported.
     pub fn add_to(&self, graph: &mut Graph) -> TargetIds {
-        TargetIds {
+        let ids = TargetIds {
             albedo_metallic: self.albedo_metallic.add_to(graph, "albedo_metallic"),
             normal_roughness: self.normal_roughness.add_to(graph, "normal_roughness"),
             emissive_ao: self.emissive_ao.add_to(graph, "emissive_ao"),
@@ -214,7 +261,13 @@ impl Targets {
             ldr_b: self.ldr_b.add_to(graph, "ldr_b"),
             edge_mask: self.edge_mask.add_to(graph, "edge_mask"),
             output: self.output.add_to(graph, "output"),
+        };
+        for name in &self.kept {
+            if let Some(id) = ids.get(name) {
+                graph.export(id);
+            }
         }
+        ids
     }
 
     pub fn get(&self, name: &str) -> Option<&Target> {
@@ -268,4 +321,25 @@ pub struct TargetIds {
     pub ldr_b: ResourceId,
     pub edge_mask: ResourceId,
     pub output: ResourceId,
+}
+
+impl TargetIds {
+    fn get(&self, name: &str) -> Option<ResourceId> {
+        Some(match name {
+            "albedo_metallic" => self.albedo_metallic,
+            "normal_roughness" => self.normal_roughness,
+            "emissive_ao" => self.emissive_ao,
+            "velocity" => self.velocity,
+            "depth" => self.depth,
+            "ao_raw" => self.ao_raw,
+            "ao" => self.ao,
+            "hdr" => self.hdr,
+            "taa_input" => self.taa_input,
+            "ldr_a" => self.ldr_a,
+            "ldr_b" => self.ldr_b,
+            "edge_mask" => self.edge_mask,
+            "output" => self.output,
+            _ => return None,
+        })
+    }
 }

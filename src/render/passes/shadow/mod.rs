@@ -141,7 +141,8 @@ impl ShadowPass {
         draws: &'a Cell<u32>,
     ) -> CacheOutcome {
         let plan = &f.prep.shadow_plan;
-        let selected = std::mem::take(&mut self.selected);
+        // Cloned, not taken: a frame may be declared twice (its targets made again in between).
+        let selected = self.selected.clone();
         debug_assert_eq!(selected.len(), plan.renders.len(), "ShadowPass::select runs before add");
         let outcome = self.cache.outcome(&selected);
         if outcome.rendered == 0 {

@@ -117,7 +117,7 @@ fn mip_range(image: &Image, mip: u32, count: u32) -> vk::ImageSubresourceRange {
 }
 
 fn barrier(ctx: &PassContext, image: &Image, range: vk::ImageSubresourceRange, from: ImageAccess, to: ImageAccess) {
-    cmd_barriers(&ctx.device.raw, ctx.cmd, &[image_barrier(image.raw, range, from, to)], &[]);
+    cmd_barriers(&ctx.device.raw, ctx.cmd, &[], &[image_barrier(image.raw, range, from, to)], &[]);
 }
 
 /// The smallest environment face: the prefiltered cube's six mips need 32 texels.

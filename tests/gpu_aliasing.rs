@@ -1,0 +1,100 @@
+//! The frame graph's aliasing on a real device: the screen-sized targets whose uses in a frame
+//! never overlap share memory, and that changes no pixel; a frame of another shape (a debug
+//! view) makes the targets again for its own lives; a target whose memory a later pass reused
+//! is refused on read-back, until it is kept.
+
+use piazza::render::debug::DebugView;
+use piazza::render::demo::{demo_scene_at, upload_demo_meshes};
+use piazza::render::targets::TARGET_NAMES;
+use piazza::render::{RenderScene, Renderer, RendererDesc};
+use piazza::testing::GpuTest;
+
+const SIZE: (u32, u32) = (160, 96);
+
+/// A renderer of the demo's first frame, with `kept` targets kept for reading back.
+fn demo(gpu: &GpuTest, kept: &[&str]) -> (Renderer, RenderScene) {
+    let mut renderer = Renderer::new(&gpu.ctx.device, &RendererDesc::headless(SIZE.0, SIZE.1)).unwrap();
+    for name in kept {
+        renderer.keep_target(name).unwrap();
+    }
+    let meshes = upload_demo_meshes(&mut renderer).unwrap();
+    (renderer, demo_scene_at(&meshes, 0.0))
+}
+
+/// Every target tests read, kept: none of them shares memory with a later pass's.
+fn all_kept() -> Vec<&'static str> {
+    TARGET_NAMES.iter().copied().chain(["ldr_a", "ldr_b"]).collect()
+}
+
+fn output(renderer: &mut Renderer, scene: &RenderScene) -> Vec<u8> {
+    renderer.render_and_wait(scene).unwrap();
+    renderer.read_target("output").unwrap().bytes
+}
+
+#[test]
+fn targets_that_share_memory_draw_the_same_frame_as_targets_that_do_not() {
+    let gpu = GpuTest::new();
+    let (mut shared, scene) = demo(&gpu, &[]);
+    let (mut apart, _) = demo(&gpu, &all_kept());
+    let report = shared.render_and_wait(&scene).unwrap();
+    let g = report.graph;
+    println!(
+        "demo at {}x{}: transients {} bytes alone, {} as bound, {} planned",
+        SIZE.0, SIZE.1, g.transient_bytes, g.aliased_bytes, g.planned_bytes
+    );
+    assert!(
+        g.aliased_bytes < g.transient_bytes,
+        "some targets share memory: {} bytes as bound of {}",
+        g.aliased_bytes,
+        g.transient_bytes
+    );
+    let kept = apart.render_and_wait(&scene).unwrap().graph;
+    assert!(kept.aliased_bytes > g.aliased_bytes, "keeping every target leaves less to share");
+    // Two frames each: the second starts from the first's last uses of each block.
+    for _ in 0..2 {
+        assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "the same bytes");
+    }
+    gpu.assert_no_validation_errors();
+}
+
+#[test]
+fn a_frame_of_another_shape_makes_the_targets_again_and_draws_as_before() {
+    let gpu = GpuTest::new();
+    let (mut shared, mut scene) = demo(&gpu, &[]);
+    let (mut apart, _) = demo(&gpu, &all_kept());
+    shared.render_and_wait(&scene).unwrap();
+    // Each view reads G-buffer targets after the post chain, which the plain frame's plan let
+    // the post chain's images share.
+    for view in [DebugView::Albedo, DebugView::Normal, DebugView::Depth, DebugView::Ao, DebugView::Velocity] {
+        scene.debug.view = Some(view);
+        assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "{view:?}");
+    }
+    scene.debug.view = None;
+    assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "back to the plain frame");
+    gpu.assert_no_validation_errors();
+}
+
+#[test]
+fn a_target_whose_memory_a_later_pass_reused_is_refused_until_it_is_kept() {
+    let gpu = GpuTest::new();
+    let (mut shared, scene) = demo(&gpu, &[]);
+    shared.render_and_wait(&scene).unwrap();
+    shared.render_and_wait(&scene).unwrap();
+    // The targets the demo's frame writes (its post chain is empty: `ldr_a` and `ldr_b` are not).
+    let refused: Vec<&str> = TARGET_NAMES.into_iter().filter(|name| shared.read_target(name).is_err()).collect();
+    assert!(!refused.is_empty(), "the demo's plan lets some target's memory be reused later in the frame");
+    let error = shared.read_target(refused[0]).unwrap_err().to_string();
+    assert!(error.contains(refused[0]) && error.contains("keep_target"), "{error}");
+    let (mut apart, _) = demo(&gpu, &all_kept());
+    apart.render_and_wait(&scene).unwrap();
+    for name in &refused {
+        shared.keep_target(name).unwrap();
+    }
+    shared.render_and_wait(&scene).unwrap();
+    for name in &refused {
+        let (a, b) = (shared.read_target(name).unwrap(), apart.read_target(name).unwrap());
+        assert!(a.bytes == b.bytes, "{name} kept reads what an unshared one holds");
+    }
+    println!("refused until kept: {refused:?}");
+    gpu.assert_no_validation_errors();
+}
