@@ -135,9 +135,12 @@ fn the_ascii_and_debug_scenes_show_their_passes_steps() {
     }
 }
 
+/// The first and last pass (by position) that use a resource.
+type Life = (usize, usize);
+
 /// The first and last pass (by position) that reads or writes each resource; an exported one
 /// lives to the end of the frame.
-fn lives(json: &Value) -> std::collections::HashMap<String, (usize, usize)> {
+fn lives(json: &Value) -> std::collections::HashMap<String, Life> {
     let passes = json["passes"].as_array().unwrap();
     let mut lives = std::collections::HashMap::new();
     for (i, pass) in passes.iter().enumerate() {
@@ -160,7 +163,7 @@ fn transients_that_share_memory_are_never_in_use_at_once_in_any_shipped_scene() 
     for scene in shipped_scenes() {
         let json: Value = serde_json::from_str(&graph(&scene, &["--json"])).unwrap();
         let lives = lives(&json);
-        let mut blocks: std::collections::BTreeMap<u64, Vec<(&str, (usize, usize))>> = Default::default();
+        let mut blocks: std::collections::BTreeMap<u64, Vec<(&str, Life)>> = Default::default();
         for r in json["resources"].as_array().unwrap() {
             let name = r["name"].as_str().unwrap();
             match (r["memory_block"].as_u64(), lives.get(name)) {

@@ -120,6 +120,9 @@ pub struct GraphReport {
     pub transient_bytes: u64,
     pub aliased_bytes: u64,
     pub planned_bytes: u64,
+    /// The screen-sized targets' device memory as bound (sharing blocks), and each alone.
+    pub target_bytes: u64,
+    pub target_bytes_alone: u64,
     /// Declaring the passes (with what they make for the frame), and checking, culling and
     /// planning the graph; the passes' own recording is not counted.
     pub declare_ms: Stat,
@@ -206,6 +209,8 @@ fn graph_report(measured: &[FrameReport]) -> GraphReport {
         transient_bytes: last.transient_bytes,
         aliased_bytes: last.aliased_bytes,
         planned_bytes: last.planned_bytes,
+        target_bytes: last.target_memory.bound,
+        target_bytes_alone: last.target_memory.alone,
         declare_ms: stat(&declare),
         plan_ms: stat(&plan),
     }

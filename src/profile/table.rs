@@ -137,6 +137,12 @@ pub fn profile_table(report: &ProfileReport) -> String {
         g.declare_ms.median_ms,
         g.plan_ms.median_ms
     );
+    let _ = writeln!(
+        out,
+        "targets' device memory: {:.1} MiB sharing blocks, {:.1} MiB each alone",
+        mib(g.target_bytes),
+        mib(g.target_bytes_alone)
+    );
     let wu = &report.warmup;
     if wu.frames > 0 {
         let _ = writeln!(

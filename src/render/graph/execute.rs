@@ -41,8 +41,8 @@ impl Graph<'_> {
         let decls: Vec<_> = passes.iter().map(|(d, _)| d).collect();
         let planning = std::time::Instant::now();
         let kept = check(&resources, &decls)?;
-        let lives = transient::lives(&resources, &decls, &kept);
-        if let Some((first, second)) = transient::overlapping(&resources, &lives) {
+        let spans = transient::spans(&resources, &decls, &kept);
+        if let Some((first, second)) = transient::overlapping(&resources, &spans) {
             return Err(GraphError::AliasOverlap { first, second }.into());
         }
         let aliasing = alias::plan(&resources, &decls, &kept);
@@ -78,16 +78,22 @@ impl Graph<'_> {
 }
 
 impl Graph<'_> {
-    /// The lives of the frame's transients (checked and culled as `execute` will).
+    /// The lives of the frame's transients (checked and culled as `execute` will), if the
+    /// transients must be made for them: `unplanned` (made without lives, each alone), or two of
+    /// one block of shared memory in use at once in this frame. `None`: record as they are.
+    pub fn transients_to_remake(&self, unplanned: bool) -> Result<Option<FrameLives>, GraphError> {
+        let decls: Vec<_> = self.declarations().collect();
+        let kept = check(&self.resources, &decls)?;
+        let spans = transient::spans(&self.resources, &decls, &kept);
+        let remake = unplanned || transient::overlapping(&self.resources, &spans).is_some();
+        Ok(remake.then(|| transient::lives(&self.resources, &spans)))
+    }
+
+    /// The lives of the frame's transients.
     pub fn lives(&self) -> Result<FrameLives, GraphError> {
         let decls: Vec<_> = self.declarations().collect();
         let kept = check(&self.resources, &decls)?;
-        Ok(transient::lives(&self.resources, &decls, &kept))
-    }
-
-    /// Two transients that share memory and are both in use during `lives`, if any.
-    pub fn overlapping(&self, lives: &FrameLives) -> Option<(String, String)> {
-        transient::overlapping(&self.resources, lives)
+        Ok(transient::lives(&self.resources, &transient::spans(&self.resources, &decls, &kept)))
     }
 
     /// Records the graph into a command buffer of its own, submits it and waits: the one-off

@@ -26,7 +26,7 @@ pub use declare::{
 pub use execute::Executed;
 pub use export::GraphView;
 pub use plan::{needs_barrier, Transition};
-pub use transient::{make_transients, AliasSlot, FrameLives, Transient};
+pub use transient::{make_transients, AliasSlot, FrameLives, Transient, TransientMemory};
 
 #[cfg(test)]
 mod tests;

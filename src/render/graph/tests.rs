@@ -295,10 +295,15 @@ fn transients_sharing_memory_and_used_at_once_are_an_overlap() {
     let (g, _, _) = aliased(false);
     let lives = g.lives().unwrap();
     assert_eq!(lives.get("albedo"), Some((0, 2)));
+    assert_eq!(lives.get("output"), Some((3, 4)), "exported: to the frame's end");
     assert_eq!(lives.get("scratch"), None, "only the culled pass uses it");
-    assert_eq!(g.overlapping(&lives), Some(("albedo".to_string(), "hdr".to_string())));
+    assert_eq!(g.transients_to_remake(false).unwrap(), Some(lives.clone()), "albedo and hdr meet in lighting");
+    let d = decls(&g);
+    let spans = super::transient::spans(g.resources(), &d, &check(g.resources(), &d).unwrap());
+    assert_eq!(super::transient::overlapping(g.resources(), &spans), Some(("albedo".into(), "hdr".into())));
     let (g, _, _) = aliased(true);
-    assert_eq!(g.overlapping(&g.lives().unwrap()), None);
+    assert_eq!(g.transients_to_remake(false).unwrap(), None);
+    assert_eq!(g.transients_to_remake(true).unwrap(), Some(g.lives().unwrap()), "made alone: made for its lives");
 }
 
 #[test]

@@ -46,35 +46,42 @@ impl FrameLives {
     }
 }
 
-/// Each transient's life among the kept passes; one read after the frame (exported) lives to its
-/// end. A transient no kept pass uses has none.
-pub(super) fn lives(resources: &[Resource], passes: &[&PassDecl], kept: &[bool]) -> FrameLives {
-    let mut lives = BTreeMap::new();
-    for (r, resource) in resources.iter().enumerate() {
-        if resource.lifetime != Lifetime::Transient {
-            continue;
-        }
-        let mut uses = passes
-            .iter()
-            .enumerate()
-            .filter(|&(i, p)| kept[i] && p.uses.iter().any(|u| u.resource.0 as usize == r))
-            .map(|(i, _)| i);
-        if let Some(first) = uses.next() {
-            let last = uses.next_back().unwrap_or(first);
-            let last = if resource.exported { passes.len() } else { last };
-            lives.insert(resource.name.clone(), (first, last));
+/// Each resource's life among the kept passes (by index; `None`: no kept pass uses it); one
+/// read after the frame (exported) lives to its end. One walk over the uses: it runs twice a
+/// frame, before recording and in the executor.
+pub(super) fn spans(resources: &[Resource], passes: &[&PassDecl], kept: &[bool]) -> Vec<Option<Life>> {
+    let mut spans: Vec<Option<Life>> = vec![None; resources.len()];
+    for (i, pass) in passes.iter().enumerate().filter(|&(i, _)| kept[i]) {
+        for u in &pass.uses {
+            let span = &mut spans[u.resource.0 as usize];
+            *span = Some(span.map_or((i, i), |(first, _)| (first, i)));
         }
     }
+    for (span, r) in spans.iter_mut().zip(resources) {
+        if let (Some(span), true) = (span.as_mut(), r.exported) {
+            span.1 = passes.len();
+        }
+    }
+    spans
+}
+
+/// The transients' lives by name, from [`spans`]: what their owner makes them again for.
+pub(super) fn lives(resources: &[Resource], spans: &[Option<Life>]) -> FrameLives {
+    let lives = resources
+        .iter()
+        .zip(spans)
+        .filter(|(r, _)| r.lifetime == Lifetime::Transient)
+        .filter_map(|(r, span)| Some((r.name.clone(), (*span)?)))
+        .collect();
     FrameLives { lives }
 }
 
 /// Two images of one block that this frame uses at once, if any: the block's images must be
 /// made again from this frame's lives.
-pub(super) fn overlapping(resources: &[Resource], lives: &FrameLives) -> Option<(String, String)> {
-    let aliased: Vec<(&Resource, u32, Life)> =
-        resources.iter().filter_map(|r| Some((r, r.alias.as_ref()?.heap, lives.get(&r.name)?))).collect();
-    for (i, &(a, heap, life)) in aliased.iter().enumerate() {
-        if let Some(&(b, _, _)) = aliased[i + 1..].iter().find(|&&(_, h, l)| h == heap && overlap(life, l)) {
+pub(super) fn overlapping(resources: &[Resource], spans: &[Option<Life>]) -> Option<(String, String)> {
+    let aliased = || resources.iter().zip(spans).filter_map(|(r, span)| Some((r, r.alias.as_ref()?.heap, (*span)?)));
+    for (i, (a, heap, life)) in aliased().enumerate() {
+        if let Some((b, _, _)) = aliased().skip(i + 1).find(|&(_, h, l)| h == heap && overlap(life, l)) {
             return Some((a.name.clone(), b.name.clone()));
         }
     }
@@ -144,13 +151,20 @@ pub struct Transient {
     pub alias: Option<AliasSlot>,
 }
 
+/// Device memory some transients take: as bound, and each alone.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TransientMemory {
+    pub bound: u64,
+    pub alone: u64,
+}
+
 /// Makes `descs` for the frame, aliased as `lives` allow (each alone without lives: the first
-/// frame, before any was declared). Returns them in order, and the bytes their memory takes.
+/// frame, before any was declared). Returns them in order, and the memory they take.
 pub fn make_transients(
     device: &Arc<Device>,
     descs: &[ImageDesc],
     lives: Option<&FrameLives>,
-) -> VkResult<(Vec<Transient>, u64)> {
+) -> VkResult<(Vec<Transient>, TransientMemory)> {
     let unbound = descs.iter().map(|d| Image::unbound(device, d)).collect::<VkResult<Vec<_>>>()?;
     let requirements: Vec<_> = unbound.iter().map(|u| u.requirements).collect();
     let heaps = match lives {
@@ -186,5 +200,5 @@ pub fn make_transients(
             }
         });
     }
-    Ok((made, bytes))
+    Ok((made, TransientMemory { bound: bytes, alone: requirements.iter().map(|r| r.size).sum() }))
 }

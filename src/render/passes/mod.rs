@@ -37,7 +37,7 @@ use crate::render::frame_refs::FrameRefs;
 use crate::render::gbuffer::{GBufferPass, PassCounters, Phase};
 use crate::render::gpu_cull::{CullFrame, GpuCull};
 use crate::render::gpu_scene::GpuScene;
-use crate::render::graph::{FrameLives, Graph, GraphView};
+use crate::render::graph::{FrameLives, Graph, GraphView, TransientMemory};
 use crate::render::hiz::HiZ;
 use crate::render::hud::HudPass;
 use crate::render::lighting::LightingPass;
@@ -115,6 +115,9 @@ pub struct GraphStats {
     pub transient_bytes: u64,
     pub aliased_bytes: u64,
     pub planned_bytes: u64,
+    /// The screen-sized targets' device memory as bound, and each alone (what the driver asks
+    /// for, alignment included).
+    pub target_memory: TransientMemory,
     /// CPU milliseconds declaring the passes (with what they make for the frame), and checking,
     /// culling and planning the graph; recording the passes themselves is not counted.
     pub declare_ms: f64,
@@ -394,8 +397,7 @@ impl Passes {
         }
         // Every reader of the targets is declared (the HUD and the panel only draw over the
         // output): do the targets share memory as this frame's passes allow?
-        let lives = g.lives()?;
-        if targets.unplanned() || g.overlapping(&lives).is_some() {
+        if let Some(lives) = g.transients_to_remake(targets.unplanned())? {
             return Ok(Declared::Replan(lives));
         }
         let hud_upload_bytes = match overlays.hud_text.as_deref() {
@@ -420,6 +422,7 @@ impl Passes {
             transient_bytes: executed.aliasing.transient_bytes,
             aliased_bytes: executed.aliasing.aliased_bytes,
             planned_bytes: executed.aliasing.planned_bytes,
+            target_memory: targets.memory,
             declare_ms,
             plan_ms: executed.plan_ms,
         };

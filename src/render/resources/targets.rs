@@ -3,7 +3,9 @@
 //! shared memory. Each carries how it was last used ([`ImageState`]), which the frame graph
 //! moves from access to access: no pass transitions a target itself.
 
-use crate::render::graph::{make_transients, AliasSlot, FrameLives, Graph, ImageState, Lifetime, ResourceId};
+use crate::render::graph::{
+    make_transients, AliasSlot, FrameLives, Graph, ImageState, Lifetime, ResourceId, TransientMemory,
+};
 use crate::vk::barrier::ImageAccess;
 use crate::vk::{Device, Image, ImageDesc, VkError, VkResult};
 use ash::vk;
@@ -108,10 +110,10 @@ pub struct Targets {
     pub output: Target,
     /// The size SSAO samples at (half of `extent` with `half_res`).
     pub ao_extent: vk::Extent2D,
-    /// The frame lives the targets were made for (`None`: each owns its memory), and the bytes
-    /// their memory takes.
+    /// The frame lives the targets were made for (`None`: each owns its memory), and the device
+    /// memory they take.
     pub lives: Option<FrameLives>,
-    pub bytes: u64,
+    pub memory: TransientMemory,
     /// Targets read after the frame (`Renderer::keep_target`): exported, so none shares memory
     /// with a later pass's.
     pub kept: Vec<String>,
@@ -157,7 +159,7 @@ impl Targets {
         // Every target can be read back.
         .map(|(name, extent, format, usage)| ImageDesc::new_2d(name, extent, format, usage | U::TRANSFER_SRC))
         .collect();
-        let (made, bytes) = make_transients(device, &descs, lives)?;
+        let (made, memory) = make_transients(device, &descs, lives)?;
         let mut made =
             made.into_iter().map(|t| Target { image: t.image, state: ImageState::default(), alias: t.alias });
         let mut next = || made.next().ok_or_else(|| VkError::Internal("a target was not made".into()));
@@ -179,7 +181,7 @@ impl Targets {
             output: next()?,
             ao_extent,
             lives: lives.cloned(),
-            bytes,
+            memory,
             kept: Vec::new(),
         })
     }
@@ -208,7 +210,7 @@ impl Targets {
             output_extent: _,
             ao_extent: _,
             lives: _,
-            bytes: _,
+            memory: _,
             kept: _,
             albedo_metallic,
             normal_roughness,
