@@ -20,12 +20,12 @@ pub fn ui(ui: &mut egui::Ui, view: Option<&GraphView>, stats: &GraphStats) {
         ui.small(format!("    writes {}", names(&pass.writes)));
     }
     ui.separator();
-    egui::Grid::new("graph resources").num_columns(4).striped(true).show(ui, |ui| {
+    egui::Grid::new("graph resources").num_columns(3).striped(true).show(ui, |ui| {
         for r in &view.resources {
             ui.label(egui::RichText::new(&r.name).monospace().small());
-            ui.small(r.lifetime);
+            // A transient sharing memory says with which block (the panel is narrow).
+            ui.small(r.memory_block.map_or(r.lifetime.to_string(), |b| format!("{}, block {b}", r.lifetime)));
             ui.small(format!("{} KiB", r.bytes.div_ceil(1024)));
-            ui.small(r.memory_block.map_or(String::new(), |b| format!("block {b}")));
             ui.end_row();
         }
     });
