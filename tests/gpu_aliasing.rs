@@ -75,6 +75,26 @@ fn a_frame_of_another_shape_makes_the_targets_again_and_draws_as_before() {
 }
 
 #[test]
+fn turning_taa_on_and_off_and_changing_the_render_scale_keep_the_frame_as_without_sharing() {
+    let gpu = GpuTest::new();
+    let (mut shared, mut scene) = demo(&gpu, &[]);
+    let (mut apart, _) = demo(&gpu, &all_kept());
+    shared.render_and_wait(&scene).unwrap();
+    apart.render_and_wait(&scene).unwrap();
+    // TAA reads the velocity and its input after the tonemap; at a render scale below 1 the
+    // targets are made again at another size, from the lives the frame before had.
+    scene.taa = true;
+    for scale in [1.0, 0.5, 0.5, 1.0] {
+        shared.set_render_scale(scale);
+        apart.set_render_scale(scale);
+        assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "TAA at {scale}");
+    }
+    scene.taa = false;
+    assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "TAA off again");
+    gpu.assert_no_validation_errors();
+}
+
+#[test]
 fn a_target_whose_memory_a_later_pass_reused_is_refused_until_it_is_kept() {
     let gpu = GpuTest::new();
     let (mut shared, scene) = demo(&gpu, &[]);
