@@ -6,6 +6,7 @@
 
 use glam::{Mat4, Vec3};
 use piazza::assets::builtin_mesh;
+use piazza::render::scene_input::SsaoSettings;
 use piazza::render::{CameraView, DrawObject, Light, Material, Pixels, RenderScene, Renderer, RendererDesc};
 use piazza::scene::TonemapOperator;
 use piazza::shaders::reload::ShaderSources;
@@ -155,7 +156,10 @@ fn a_shared_vertex_shader_edit_rebuilds_every_pipeline_that_runs_it() {
     let sources = ShaderSources::new(&dir).unwrap();
     let device = gpu.ctx.device.clone();
     let mut renderer = Renderer::new(&device, &RendererDesc::headless(64, 48)).unwrap();
-    let frame = scene(&mut renderer).unwrap();
+    let mut frame = scene(&mut renderer).unwrap();
+    // With SSAO, which is made at the first frame that asks for it (passes::registry): its
+    // pipelines are rebuilt like every other pass's.
+    frame.ssao = Some(SsaoSettings { samples: 8, radius: 0.5, half_res: false });
     let before = output(&mut renderer, &frame);
     // A real code change with the same picture: clip coordinates scaled, w with them.
     let path = dir.join("fullscreen.vert");

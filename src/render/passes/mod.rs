@@ -20,6 +20,7 @@ pub(crate) mod post_chain;
 pub mod present;
 pub mod present_draw;
 pub mod probe;
+pub mod registry;
 pub mod shadow;
 pub mod split;
 pub mod ssao;
@@ -63,6 +64,7 @@ use crate::vk::pipeline::Pipeline;
 use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::{Device, VkResult};
 use ash::vk;
+use registry::{PassRegistry, PassSetup};
 use std::cell::{Cell, RefCell};
 use std::sync::Arc;
 
@@ -75,7 +77,6 @@ pub struct Passes {
     pub hiz: HiZ,
     pub shadow: ShadowPass,
     pub gbuffer: GBufferPass,
-    pub ssao: SsaoPass,
     pub lighting: LightingPass,
     pub forward: ForwardPass,
     pub tonemap: TonemapPass,
@@ -95,6 +96,10 @@ pub struct Passes {
     pub present_draw: PresentDrawPass,
     /// The G-buffer's and forward pass's pipelines, one per material variant.
     pub pipelines: MeshPipelines,
+    /// The passes made on first use (SSAO), and what they are made from.
+    pub registry: PassRegistry,
+    cache: Arc<PipelineCache>,
+    frame_layout: vk::DescriptorSetLayout,
     /// Keep a description of each frame's graph (`piazza graph`, the workbench's graph view).
     pub describe_graph: bool,
     /// The last recorded frame's graph, when `describe_graph` is on.
@@ -212,7 +217,6 @@ impl Passes {
             hiz,
             shadow: ShadowPass::new(device, cache, frame_layout)?,
             gbuffer: GBufferPass::new(device, frame_layout, material_layout)?,
-            ssao: SsaoPass::new(device, cache, frame_layout, targets)?,
             lighting,
             forward,
             tonemap: TonemapPass::new(device, cache, frame_layout, targets)?,
@@ -226,6 +230,9 @@ impl Passes {
             split: SplitCompose::default(),
             present_draw: PresentDrawPass::new(device, cache, targets)?,
             pipelines: MeshPipelines::new(device, cache, gpu.materials.anisotropic_filter()),
+            registry: PassRegistry::default(),
+            cache: cache.clone(),
+            frame_layout: frame_layout.raw,
             describe_graph: false,
             last_graph: None,
         })
@@ -235,7 +242,7 @@ impl Passes {
     pub fn all_pipelines(&mut self) -> Vec<&mut Pipeline> {
         let mut all: Vec<&mut Pipeline> = self.pipelines.all().collect();
         all.extend(self.shadow.pipelines());
-        all.extend(self.ssao.pipelines());
+        all.extend(self.registry.iter_mut().flat_map(|p| p.pipelines()));
         all.extend(self.lighting.pipelines());
         all.extend(self.tonemap.pipelines());
         all.extend(self.taa.pipelines());
@@ -257,7 +264,9 @@ impl Passes {
     /// Repoints the passes that read screen-sized targets at new ones (the device is idle).
     pub fn resize(&mut self, device: &Arc<Device>, targets: &Targets) -> VkResult<()> {
         self.hiz.resize(targets)?;
-        self.ssao.resize(device, targets);
+        for pass in self.registry.iter_mut() {
+            pass.resize(device, targets)?;
+        }
         self.lighting.resize(device, targets);
         self.forward.resize(device, targets)?;
         self.tonemap.resize(device, targets);
@@ -270,6 +279,7 @@ impl Passes {
 
     /// Forgets what the passes believe their images hold, after a frame failed mid-recording.
     pub fn forget_contents(&mut self) {
+        self.registry.iter_mut().for_each(|p| p.forget_contents());
         self.bloom.forget_contents();
         self.taa.forget_contents();
         self.post_chain.forget_contents();
@@ -290,16 +300,24 @@ impl Passes {
         let mut f = f;
         let taa = self.taa.frame_state();
         loop {
-            let lives = match self.declare_and_record(ctx, &mut f, culling, declaring)? {
+            match self.declare_and_record(ctx, &mut f, culling, declaring)? {
                 Declared::Recorded(recorded) => return Ok(recorded),
-                Declared::Replan(lives) => lives,
-            };
-            // The targets share memory as another frame's passes used them: made again for
-            // this frame's (a frame of another shape: a debug view, another post chain), while
-            // nothing of the frame is recorded yet. Rare, so the device is waited for.
-            device.wait_idle()?;
-            *f.targets = f.targets.remade_for(device, &lives)?;
-            self.resize(device, f.targets)?;
+                Declared::MakePasses => {
+                    // Passes asked for the first time, made while nothing of the frame is recorded.
+                    let setup =
+                        PassSetup { device, cache: &self.cache, frame_layout: self.frame_layout, targets: f.targets };
+                    self.registry.make_wanted(&setup)?;
+                }
+                Declared::Replan(lives) => {
+                    // The targets share memory as another frame's passes used them: made again
+                    // for this frame's (a frame of another shape: a debug view, another post
+                    // chain), while nothing of the frame is recorded yet. Rare, so the device is
+                    // waited for.
+                    device.wait_idle()?;
+                    *f.targets = f.targets.remade_for(device, &lives)?;
+                    self.resize(device, f.targets)?;
+                }
+            }
             self.taa.restore_frame_state(taa);
         }
     }
@@ -319,7 +337,6 @@ impl Passes {
             hiz,
             shadow,
             gbuffer,
-            ssao,
             lighting,
             forward,
             tonemap,
@@ -333,9 +350,13 @@ impl Passes {
             split,
             present_draw,
             pipelines,
+            registry,
+            cache: _,
+            frame_layout: _,
             describe_graph,
             last_graph,
         } = self;
+        let registry: &PassRegistry = registry;
         let FrameInputs {
             device,
             slot,
@@ -378,7 +399,7 @@ impl Passes {
             gpu_cull.add_status_copy(&mut g, cull);
         }
         match &scene.ssao {
-            Some(settings) => ssao.add(&mut g, &f, settings),
+            Some(settings) => registry.with::<SsaoPass>(|ssao| ssao.add(&mut g, &f, settings)),
             None => lighting.add_neutral_ao(&mut g, &f),
         }
         lighting.add(&mut g, &f);
@@ -394,6 +415,9 @@ impl Passes {
         split.add(&mut g, &f, device, overlays.split)?;
         if let Some(pixel) = overlays.probe_pixel {
             probe.add(&mut g, &f, pixel);
+        }
+        if registry.wants_more() {
+            return Ok(Declared::MakePasses);
         }
         // Every reader of the targets is declared (the HUD and the panel only draw over the
         // output): do the targets share memory as this frame's passes allow?
@@ -439,6 +463,8 @@ impl Passes {
 /// What declaring a frame came to.
 enum Declared {
     Recorded(Recorded),
+    /// A pass was asked for that is not made yet: made before the frame is declared again.
+    MakePasses,
     /// The targets must be made again for these lives before the frame is recorded.
     Replan(FrameLives),
 }

@@ -5,13 +5,13 @@
 use crate::render::frame_refs::FrameRefs;
 use crate::render::graph::{Graph, Queue};
 use crate::render::pass::{record_fullscreen, record_fullscreen_on_geometry, PassContext};
+use crate::render::passes::registry::{FramePass, MakePass, PassSetup};
 use crate::render::scene_input::SsaoSettings;
 use crate::render::targets::{Targets, AO_FORMAT, AO_RAW_FORMAT, DEPTH_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
-use crate::vk::pipeline_cache::PipelineCache;
 use crate::vk::upload::upload_buffer;
 use crate::vk::{Buffer, Device, Sampler, VkResult};
 use ash::vk;
@@ -98,13 +98,10 @@ pub struct SsaoPass {
     nearest: Sampler,
 }
 
-impl SsaoPass {
-    pub fn new(
-        device: &Arc<Device>,
-        cache: &Arc<PipelineCache>,
-        frame_layout: &DescriptorSetLayout,
-        targets: &Targets,
-    ) -> VkResult<SsaoPass> {
+impl MakePass for SsaoPass {
+    /// Made the first frame that asks for SSAO (`Passes::record`).
+    fn make(setup: &PassSetup) -> VkResult<SsaoPass> {
+        let PassSetup { device, cache, frame_layout, targets } = *setup;
         let (f, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
         let sample_set_layout = DescriptorSetLayout::new(
             device,
@@ -118,9 +115,9 @@ impl SsaoPass {
         let blur_set = pool.allocate(&blur_set_layout, "ssao blur inputs")?;
         let push = std::mem::size_of::<SamplePush>() as u32;
         let sample_layout =
-            PipelineLayout::graphics(device, "ssao layout", &[frame_layout.raw, sample_set_layout.raw], push)?;
+            PipelineLayout::graphics(device, "ssao layout", &[frame_layout, sample_set_layout.raw], push)?;
         let blur_layout =
-            PipelineLayout::graphics(device, "ssao blur layout", &[frame_layout.raw, blur_set_layout.raw], push)?;
+            PipelineLayout::graphics(device, "ssao blur layout", &[frame_layout, blur_set_layout.raw], push)?;
         let pipeline = |name, fragment, layout: &PipelineLayout, format, on_geometry: bool| {
             let mut desc = GraphicsPipelineDesc::new(name, shaders::FULLSCREEN_VERT, fragment);
             if on_geometry {
@@ -151,17 +148,25 @@ impl SsaoPass {
             kernel,
             nearest: Sampler::nearest_clamp(device, "ssao nearest")?,
         };
-        pass.resize(device, targets);
+        pass.point_at(device, targets);
         Ok(pass)
     }
+}
 
-    /// Its pipelines, for shader hot reload to rebuild.
-    pub fn pipelines(&mut self) -> Vec<&mut Pipeline> {
+impl FramePass for SsaoPass {
+    fn pipelines(&mut self) -> Vec<&mut Pipeline> {
         vec![&mut self.sample_pipeline, &mut self.sample_half_pipeline, &mut self.blur_pipeline]
     }
 
+    fn resize(&mut self, device: &Arc<Device>, targets: &Targets) -> VkResult<()> {
+        self.point_at(device, targets);
+        Ok(())
+    }
+}
+
+impl SsaoPass {
     /// Points the sets at the (new) targets. The device must be idle.
-    pub fn resize(&self, device: &Device, t: &Targets) {
+    fn point_at(&self, device: &Device, t: &Targets) {
         let s = self.nearest.raw;
         let depth = t.depth.image.view;
         let sample_depth = if Self::samples_on_geometry(t) {
