@@ -110,6 +110,7 @@ pub struct Targets {
     pub output: Target,
     /// The size SSAO samples at (half of `extent` with `half_res`).
     pub ao_extent: vk::Extent2D,
+    pub ao_half_res: bool,
     /// The frame lives the targets were made for (`None`: each owns its memory), and the device
     /// memory they take.
     pub lives: Option<FrameLives>,
@@ -180,6 +181,7 @@ impl Targets {
             edge_mask: next()?,
             output: next()?,
             ao_extent,
+            ao_half_res,
             lives: lives.cloned(),
             memory,
             kept: Vec::new(),
@@ -188,8 +190,7 @@ impl Targets {
 
     /// The same targets made again for `lives` (the device is idle): what they hold is lost.
     pub fn remade_for(&self, device: &Arc<Device>, lives: &FrameLives) -> VkResult<Targets> {
-        let ao_half_res = self.ao_extent != self.extent;
-        let mut targets = Targets::new(device, self.extent, self.output_extent, ao_half_res, Some(lives))?;
+        let mut targets = Targets::new(device, self.extent, self.output_extent, self.ao_half_res, Some(lives))?;
         targets.kept = self.kept.clone();
         Ok(targets)
     }
@@ -209,6 +210,7 @@ impl Targets {
             extent: _,
             output_extent: _,
             ao_extent: _,
+            ao_half_res: _,
             lives: _,
             memory: _,
             kept: _,
