@@ -99,6 +99,7 @@ pub struct Passes {
     /// The passes made on first use (SSAO), and what they are made from.
     pub registry: PassRegistry,
     cache: Arc<PipelineCache>,
+    /// The frame's set layout (its owner, the renderer's frame slots, outlives the passes).
     frame_layout: vk::DescriptorSetLayout,
     /// Keep a description of each frame's graph (`piazza graph`, the workbench's graph view).
     pub describe_graph: bool,
@@ -290,6 +291,12 @@ impl Passes {
     /// in the order docs/architecture.md gives, and the graph records the barriers and the
     /// passes. What the passes make for this frame (pipeline variants, the bloom chain, debug
     /// geometry, buffers) is made before, so the declarations only borrow.
+    ///
+    /// A frame may be declared more than once before it is recorded (a pass asked for the first
+    /// time is made, or the targets are made again for the frame's lives), so a declaration must
+    /// leave its pass as it found it, or be put back here (TAA's history index): the shadow pass
+    /// copies its selection rather than taking it. The HUD and the panel, which consume what
+    /// they draw, are declared after the last point that can send the frame round again.
     pub fn record(&mut self, ctx: &mut PassContext, f: FrameInputs) -> VkResult<Recorded> {
         let declaring = std::time::Instant::now();
         let FrameInputs { device, slot, scene, prep, gpu, gpu_culled, .. } = f;
