@@ -240,8 +240,16 @@ impl<'a> Graph<'a> {
         alias: Option<&AliasSlot>,
     ) -> ResourceId {
         let id = self.image(name, Lifetime::Transient, image, state);
-        self.resources[id.0 as usize].alias = alias.cloned();
+        if let Some(slot) = alias {
+            self.set_alias(id, slot.clone());
+        }
         id
+    }
+
+    /// Binds `id` to a block of shared memory, as [`Graph::transient_image`] does for an image
+    /// the graph made (for a frame described without a device: benches/frame_graph.rs).
+    pub fn set_alias(&mut self, id: ResourceId, slot: AliasSlot) {
+        self.resources[id.0 as usize].alias = Some(slot);
     }
 
     /// Adds the part `range` of an image (one level of a mip chain) whose last use `state`
