@@ -31,6 +31,11 @@ fn output(renderer: &mut Renderer, scene: &RenderScene) -> Vec<u8> {
     renderer.read_target("output").unwrap().bytes
 }
 
+/// Renders `scene` with both renderers and asserts they draw the same bytes.
+fn assert_same_frame(shared: &mut Renderer, apart: &mut Renderer, scene: &RenderScene, what: &str) {
+    assert!(output(shared, scene) == output(apart, scene), "{what}: the same bytes shared or not");
+}
+
 #[test]
 fn targets_that_share_memory_draw_the_same_frame_as_targets_that_do_not() {
     let gpu = GpuTest::new();
@@ -52,7 +57,7 @@ fn targets_that_share_memory_draw_the_same_frame_as_targets_that_do_not() {
     assert!(kept.aliased_bytes > g.aliased_bytes, "keeping every target leaves less to share");
     // Two frames each: the second starts from the first's last uses of each block.
     for _ in 0..2 {
-        assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "the same bytes");
+        assert_same_frame(&mut shared, &mut apart, &scene, "the demo");
     }
     gpu.assert_no_validation_errors();
 }
@@ -67,10 +72,10 @@ fn a_frame_of_another_shape_makes_the_targets_again_and_draws_as_before() {
     // the post chain's images share.
     for view in [DebugView::Albedo, DebugView::Normal, DebugView::Depth, DebugView::Ao, DebugView::Velocity] {
         scene.debug.view = Some(view);
-        assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "{view:?}");
+        assert_same_frame(&mut shared, &mut apart, &scene, &format!("{view:?}"));
     }
     scene.debug.view = None;
-    assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "back to the plain frame");
+    assert_same_frame(&mut shared, &mut apart, &scene, "back to the plain frame");
     gpu.assert_no_validation_errors();
 }
 
@@ -87,10 +92,10 @@ fn turning_taa_on_and_off_and_changing_the_render_scale_keep_the_frame_as_withou
     for scale in [1.0, 0.5, 0.5, 1.0] {
         shared.set_render_scale(scale);
         apart.set_render_scale(scale);
-        assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "TAA at {scale}");
+        assert_same_frame(&mut shared, &mut apart, &scene, &format!("TAA at {scale}"));
     }
     scene.taa = false;
-    assert_eq!(output(&mut shared, &scene), output(&mut apart, &scene), "TAA off again");
+    assert_same_frame(&mut shared, &mut apart, &scene, "TAA off again");
     gpu.assert_no_validation_errors();
 }
 

@@ -873,8 +873,8 @@ impl Renderer {
         pixels
     }
 
-    /// Reads back a target by name (see [`crate::render::targets::TARGET_NAMES`]).
-    /// Reads back what the last frame left in the target `name`. A target that shares memory
+    /// Reads back what the last frame left in the target `name` (see
+    /// [`crate::render::targets::TARGET_NAMES`]). A target that shares memory
     /// with one used after it (later in the frame, or a target the frame did not use at all)
     /// no longer holds it: that is an error (ask for it with [`Renderer::keep_target`] before
     /// rendering).

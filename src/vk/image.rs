@@ -3,10 +3,9 @@
 use super::deferred::Retired;
 use super::device::Device;
 use super::error::{Context, VkError, VkResult};
-use super::memory::SharedMemory;
+use super::memory::{allocate_gpu_only, SharedMemory};
 use ash::vk;
-use gpu_allocator::vulkan::{Allocation, AllocationCreateDesc, AllocationScheme};
-use gpu_allocator::MemoryLocation;
+use gpu_allocator::vulkan::Allocation;
 use std::sync::Arc;
 
 /// How to create an [`Image`]: 2D, 2D array or cube (array).
@@ -187,16 +186,7 @@ impl UnboundImage {
     /// Binds the image to memory of its own.
     pub fn bind_own(mut self) -> VkResult<Image> {
         let device = self.image.device.clone();
-        let allocation = device
-            .allocator()
-            .allocate(&AllocationCreateDesc {
-                name: &self.image.name,
-                requirements: self.requirements,
-                location: MemoryLocation::GpuOnly,
-                linear: false,
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-            .map_err(|source| VkError::Alloc { name: self.image.name.clone(), source })?;
+        let allocation = allocate_gpu_only(&device, &self.image.name, self.requirements)?;
         // SAFETY: fresh memory, large enough for `requirements`; the image was never bound.
         let bound = unsafe { device.raw.bind_image_memory(self.image.raw, allocation.memory(), allocation.offset()) };
         self.image.memory = Memory::Own(allocation);

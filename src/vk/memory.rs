@@ -22,18 +22,7 @@ impl SharedMemory {
     /// Device-local memory meeting `requirements` (the largest size and alignment of the images
     /// to be bound to it, the memory types all of them accept).
     pub fn new(device: &Arc<Device>, name: &str, requirements: vk::MemoryRequirements) -> VkResult<Arc<SharedMemory>> {
-        let allocation = device
-            .allocator()
-            .allocate(&AllocationCreateDesc {
-                name,
-                requirements,
-                location: MemoryLocation::GpuOnly,
-                linear: false,
-                // Its own block: aliased images are bound at its offset 0, and nothing else
-                // sits next to them.
-                allocation_scheme: AllocationScheme::GpuAllocatorManaged,
-            })
-            .map_err(|source| VkError::Alloc { name: name.to_string(), source })?;
+        let allocation = allocate_gpu_only(device, name, requirements)?;
         Ok(Arc::new(SharedMemory { allocation: Some(allocation), requirements, device: device.clone() }))
     }
 
@@ -46,6 +35,25 @@ impl SharedMemory {
             None => (vk::DeviceMemory::null(), 0),
         }
     }
+}
+
+/// Device-local memory for `requirements`, sub-allocated by gpu-allocator: what an image of its
+/// own and a block of shared memory are both bound to (at the allocation's offset).
+pub(super) fn allocate_gpu_only(
+    device: &Device,
+    name: &str,
+    requirements: vk::MemoryRequirements,
+) -> VkResult<Allocation> {
+    device
+        .allocator()
+        .allocate(&AllocationCreateDesc {
+            name,
+            requirements,
+            location: MemoryLocation::GpuOnly,
+            linear: false,
+            allocation_scheme: AllocationScheme::GpuAllocatorManaged,
+        })
+        .map_err(|source| VkError::Alloc { name: name.to_string(), source })
 }
 
 impl Drop for SharedMemory {

@@ -8,7 +8,10 @@
 //! them; a pass's own transients, such as the bloom chain, still own theirs). Sizes are
 //! `Handle::bytes`'s estimates, so the three figures compare.
 
-use super::declare::{Lifetime, PassDecl, Resource};
+use super::declare::{Lifetime, Resource};
+use super::transient::{plan_heaps, Life};
+use ash::vk;
+use std::collections::BTreeMap;
 
 /// Bytes the transients take: each alone, as they are bound now, and in the heaps of the plan.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -22,49 +25,48 @@ pub struct AliasingPlan {
     pub heaps: usize,
 }
 
-pub fn plan(resources: &[Resource], passes: &[&PassDecl], kept: &[bool]) -> AliasingPlan {
-    let mut lives: Vec<(u64, usize, usize)> = Vec::new(); // (bytes, first, last)
+/// The figures for the frame whose resources used the kept passes over `spans`
+/// (`transient::spans`).
+pub fn plan(resources: &[Resource], spans: &[Option<Life>]) -> AliasingPlan {
+    let used: Vec<(&Resource, Life)> = resources
+        .iter()
+        .zip(spans)
+        .filter(|(r, _)| r.lifetime == Lifetime::Transient)
+        .filter_map(|(r, span)| Some((r, (*span)?)))
+        .collect();
+    // As bound: each block of shared memory once, as large as its largest image.
     let mut alone = 0;
-    let mut blocks: std::collections::BTreeMap<u32, u64> = Default::default();
-    for (r, resource) in resources.iter().enumerate() {
-        if resource.lifetime != Lifetime::Transient {
-            continue;
-        }
-        let uses: Vec<usize> = passes
-            .iter()
-            .enumerate()
-            .filter(|&(i, p)| kept[i] && p.uses.iter().any(|u| u.resource.0 as usize == r))
-            .map(|(i, _)| i)
-            .collect();
-        if let (Some(&first), Some(&last)) = (uses.first(), uses.last()) {
-            // Exported: read after the frame, so alive to its end.
-            let last = if resource.exported { passes.len() } else { last };
-            lives.push((resource.handle.bytes(), first, last));
-            match &resource.alias {
-                Some(slot) => {
-                    let block = blocks.entry(slot.heap).or_default();
-                    *block = (*block).max(resource.handle.bytes());
-                }
-                None => alone += resource.handle.bytes(),
+    let mut blocks: BTreeMap<u32, u64> = BTreeMap::new();
+    for (r, _) in &used {
+        match &r.alias {
+            Some(slot) => {
+                let block = blocks.entry(slot.heap).or_default();
+                *block = (*block).max(r.handle.bytes());
             }
+            None => alone += r.handle.bytes(),
         }
     }
-    lives.sort_by_key(|l| std::cmp::Reverse(l.0));
-    let mut heaps: Vec<(u64, Vec<(usize, usize)>)> = Vec::new();
-    for (bytes, first, last) in lives.iter().copied() {
-        let free = heaps.iter_mut().find(|(_, spans)| spans.iter().all(|&(f, l)| last < f || first > l));
-        match free {
-            Some((size, spans)) => {
-                *size = (*size).max(bytes);
-                spans.push((first, last));
+    // Planned: the targets' own first fit (`plan_heaps`) over every transient, memory types
+    // and alignment aside.
+    let requirements: Vec<vk::MemoryRequirements> = used
+        .iter()
+        .map(|(r, _)| vk::MemoryRequirements { size: r.handle.bytes(), alignment: 1, memory_type_bits: !0 })
+        .collect();
+    let lives: Vec<Option<Life>> = used.iter().map(|&(_, life)| Some(life)).collect();
+    let (mut planned_alone, mut planned_blocks) = (Vec::new(), BTreeMap::<usize, u64>::new());
+    for (heap, r) in plan_heaps(&requirements, &lives).into_iter().zip(&requirements) {
+        match heap {
+            Some(h) => {
+                let block = planned_blocks.entry(h).or_default();
+                *block = (*block).max(r.size);
             }
-            None => heaps.push((bytes, vec![(first, last)])),
+            None => planned_alone.push(r.size),
         }
     }
     AliasingPlan {
-        transient_bytes: lives.iter().map(|l| l.0).sum(),
+        transient_bytes: requirements.iter().map(|r| r.size).sum(),
         aliased_bytes: alone + blocks.values().sum::<u64>(),
-        planned_bytes: heaps.iter().map(|h| h.0).sum(),
-        heaps: heaps.len(),
+        planned_bytes: planned_alone.iter().sum::<u64>() + planned_blocks.values().sum::<u64>(),
+        heaps: planned_alone.len() + planned_blocks.len(),
     }
 }

@@ -45,7 +45,7 @@ impl Graph<'_> {
         if let Some((first, second)) = transient::overlapping(&resources, &spans) {
             return Err(GraphError::AliasOverlap { first, second }.into());
         }
-        let aliasing = alias::plan(&resources, &decls, &kept);
+        let aliasing = alias::plan(&resources, &spans);
         let before = plan(&resources, &decls, &kept);
         let mut executed = Executed {
             resources: resources.len(),
@@ -82,18 +82,21 @@ impl Graph<'_> {
     /// transients must be made for them: `unplanned` (made without lives, each alone), or two of
     /// one block of shared memory in use at once in this frame. `None`: record as they are.
     pub fn transients_to_remake(&self, unplanned: bool) -> Result<Option<FrameLives>, GraphError> {
-        let decls: Vec<_> = self.declarations().collect();
-        let kept = check(&self.resources, &decls)?;
-        let spans = transient::spans(&self.resources, &decls, &kept);
+        let spans = self.spans()?;
         let remake = unplanned || transient::overlapping(&self.resources, &spans).is_some();
         Ok(remake.then(|| transient::lives(&self.resources, &spans)))
     }
 
     /// The lives of the frame's transients.
     pub fn lives(&self) -> Result<FrameLives, GraphError> {
+        Ok(transient::lives(&self.resources, &self.spans()?))
+    }
+
+    /// Each resource's life among the passes `execute` will keep.
+    fn spans(&self) -> Result<Vec<Option<transient::Life>>, GraphError> {
         let decls: Vec<_> = self.declarations().collect();
         let kept = check(&self.resources, &decls)?;
-        Ok(transient::lives(&self.resources, &transient::spans(&self.resources, &decls, &kept)))
+        Ok(transient::spans(&self.resources, &decls, &kept))
     }
 
     /// Records the graph into a command buffer of its own, submits it and waits: the one-off

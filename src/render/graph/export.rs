@@ -1,6 +1,6 @@
 //! The graph as data, for `piazza graph` and the workbench: JSON (passes with what they read
-//! and write, resources with their lifetimes, sizes and the block of memory they share) and Graphviz DOT (passes as boxes,
-//! resources as ellipses, reads of last frame's contents dashed).
+//! and write, resources with their lifetimes, sizes and the block of memory they share) and
+//! Graphviz DOT (passes as boxes, resources as ellipses, reads of last frame's contents dashed).
 
 use super::declare::{Graph, Lifetime, Resource};
 use serde_json::{json, Value};

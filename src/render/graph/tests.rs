@@ -237,7 +237,7 @@ fn transients_whose_lifetimes_do_not_overlap_share_memory_in_the_plan() {
     let (g, _) = deferred();
     let d = decls(&g);
     let kept = check(g.resources(), &d).unwrap();
-    let plan = super::alias::plan(g.resources(), &d, &kept);
+    let plan = super::alias::plan(g.resources(), &super::transient::spans(g.resources(), &d, &kept));
     // Each test image is 4x2 RGBA16F: 64 bytes. albedo and depth live in passes 0-2, hdr 2-3,
     // output 3-end; scratch is only used by the culled pass, so it takes nothing.
     assert_eq!(plan.transient_bytes, 4 * 64);

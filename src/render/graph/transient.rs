@@ -36,14 +36,6 @@ impl FrameLives {
     pub fn get(&self, name: &str) -> Option<Life> {
         self.lives.get(name).copied()
     }
-
-    pub fn len(&self) -> usize {
-        self.lives.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.lives.is_empty()
-    }
 }
 
 /// Each resource's life among the kept passes (by index; `None`: no kept pass uses it); one

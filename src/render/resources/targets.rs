@@ -251,27 +251,28 @@ impl Targets {
     /// Adds every target to `graph` as a transient under its own name; those kept for reading
     /// after the frame are exported.
     pub fn add_to(&self, graph: &mut Graph) -> TargetIds {
-        let ids = TargetIds {
-            albedo_metallic: self.albedo_metallic.add_to(graph, "albedo_metallic"),
-            normal_roughness: self.normal_roughness.add_to(graph, "normal_roughness"),
-            emissive_ao: self.emissive_ao.add_to(graph, "emissive_ao"),
-            velocity: self.velocity.add_to(graph, "velocity"),
-            depth: self.depth.add_to(graph, "depth"),
-            ao_raw: self.ao_raw.add_to(graph, "ao_raw"),
-            ao: self.ao.add_to(graph, "ao"),
-            hdr: self.hdr.add_to(graph, "hdr"),
-            taa_input: self.taa_input.add_to(graph, "taa_input"),
-            ldr_a: self.ldr_a.add_to(graph, "ldr_a"),
-            ldr_b: self.ldr_b.add_to(graph, "ldr_b"),
-            edge_mask: self.edge_mask.add_to(graph, "edge_mask"),
-            output: self.output.add_to(graph, "output"),
-        };
-        for name in &self.kept {
-            if let Some(id) = ids.get(name) {
+        let mut add = |target: &Target, name: &str| {
+            let id = target.add_to(graph, name);
+            if self.kept.iter().any(|k| k == name) {
                 graph.export(id);
             }
+            id
+        };
+        TargetIds {
+            albedo_metallic: add(&self.albedo_metallic, "albedo_metallic"),
+            normal_roughness: add(&self.normal_roughness, "normal_roughness"),
+            emissive_ao: add(&self.emissive_ao, "emissive_ao"),
+            velocity: add(&self.velocity, "velocity"),
+            depth: add(&self.depth, "depth"),
+            ao_raw: add(&self.ao_raw, "ao_raw"),
+            ao: add(&self.ao, "ao"),
+            hdr: add(&self.hdr, "hdr"),
+            taa_input: add(&self.taa_input, "taa_input"),
+            ldr_a: add(&self.ldr_a, "ldr_a"),
+            ldr_b: add(&self.ldr_b, "ldr_b"),
+            edge_mask: add(&self.edge_mask, "edge_mask"),
+            output: add(&self.output, "output"),
         }
-        ids
     }
 
     pub fn get(&self, name: &str) -> Option<&Target> {
@@ -325,25 +326,4 @@ pub struct TargetIds {
     pub ldr_b: ResourceId,
     pub edge_mask: ResourceId,
     pub output: ResourceId,
-}
-
-impl TargetIds {
-    fn get(&self, name: &str) -> Option<ResourceId> {
-        Some(match name {
-            "albedo_metallic" => self.albedo_metallic,
-            "normal_roughness" => self.normal_roughness,
-            "emissive_ao" => self.emissive_ao,
-            "velocity" => self.velocity,
-            "depth" => self.depth,
-            "ao_raw" => self.ao_raw,
-            "ao" => self.ao,
-            "hdr" => self.hdr,
-            "taa_input" => self.taa_input,
-            "ldr_a" => self.ldr_a,
-            "ldr_b" => self.ldr_b,
-            "edge_mask" => self.edge_mask,
-            "output" => self.output,
-            _ => return None,
-        })
-    }
 }
