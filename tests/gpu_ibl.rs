@@ -9,7 +9,7 @@ use piazza::assets::builtin_mesh;
 use piazza::assets::environment::{cube_face_direction, EnvironmentImage};
 use piazza::render::ibl::{EnvironmentId, IblDesc, IblImage, SceneEnvironment, DFG_SIZE, PREFILTERED_MIPS};
 use piazza::render::materials::TextureUpload;
-use piazza::render::{CameraView, DrawObject, Light, Material, RenderScene, Renderer};
+use piazza::render::{CameraView, DrawObject, Light, Material, Pixels, RenderScene, Renderer};
 use piazza::scene::{Background, TonemapOperator};
 use piazza::testing::GpuTest;
 use piazza::vk::VkResult;
@@ -175,6 +175,13 @@ fn weighted_mean(map: &EnvironmentImage, weight: impl Fn(DVec3) -> f64) -> DVec3
     sum / total
 }
 
+/// The direction through the centre of texel (x, y) of `face` of the cube face image `p`.
+fn texel_direction(face: u32, p: &Pixels, x: u32, y: u32) -> DVec3 {
+    let s = (x as f32 + 0.5) / p.width as f32;
+    let t = (y as f32 + 0.5) / p.height as f32;
+    cube_face_direction(face as usize, s, t).normalize().as_dvec3()
+}
+
 #[test]
 fn prefiltered_and_irradiance_cubes_match_cpu_integrals_of_the_same_lobes() {
     let gpu = GpuTest::new();
@@ -194,9 +201,7 @@ fn prefiltered_and_irradiance_cubes_match_cpu_integrals_of_the_same_lobes() {
             let roughness = f64::from(mip) / f64::from(PREFILTERED_MIPS - 1);
             let a = roughness * roughness;
             for (x, y) in [(p.width / 4, p.height / 3), (p.width / 2, p.height / 2), (p.width - 1, 0)] {
-                let s = (x as f32 + 0.5) / p.width as f32;
-                let t = (y as f32 + 0.5) / p.height as f32;
-                let n = cube_face_direction(face as usize, s, t).normalize().as_dvec3();
+                let n = texel_direction(face, &p, x, y);
                 let expected = if mip == 0 {
                     smooth_radiance(n.as_vec3()).as_dvec3()
                 } else {
@@ -222,9 +227,7 @@ fn prefiltered_and_irradiance_cubes_match_cpu_integrals_of_the_same_lobes() {
         let p = ibl.read(id, IblImage::Irradiance { face }).unwrap();
         let cube = texels(&p);
         for (x, y) in [(3, 5), (p.width / 2, p.height / 2), (p.width - 2, p.height - 1)] {
-            let s = (x as f32 + 0.5) / p.width as f32;
-            let t = (y as f32 + 0.5) / p.height as f32;
-            let n = cube_face_direction(face as usize, s, t).normalize().as_dvec3();
+            let n = texel_direction(face, &p, x, y);
             let expected = weighted_mean(&map, |l| n.dot(l).max(0.0));
             let got = cube[(y * p.width + x) as usize].truncate().as_dvec3();
             worst_exact = worst_exact.max((got - expected).abs().max_element() / scale);
@@ -271,9 +274,7 @@ fn the_sheen_cube_matches_a_cpu_integral_of_the_charlie_lobe() {
             let cube = texels(&p);
             let roughness = f64::from(mip) / f64::from(PREFILTERED_MIPS - 1);
             for (x, y) in [(p.width / 4, p.height / 3), (p.width / 2, p.height / 2), (p.width - 1, 0)] {
-                let s = (x as f32 + 0.5) / p.width as f32;
-                let t = (y as f32 + 0.5) / p.height as f32;
-                let dir = cube_face_direction(face as usize, s, t).normalize().as_dvec3();
+                let dir = texel_direction(face, &p, x, y);
                 let expected = weighted_mean(&map, |l| {
                     let nol = dir.dot(l);
                     if nol <= 0.0 {
