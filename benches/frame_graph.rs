@@ -18,8 +18,9 @@ use std::hint::black_box;
 use std::rc::Rc;
 use std::time::Duration;
 
+/// Names are leaked once as the shape is read, as a frame's are literals.
 struct ResourceShape {
-    name: String,
+    name: &'static str,
     lifetime: Lifetime,
     image: bool,
     block: Option<u32>,
@@ -28,7 +29,7 @@ struct ResourceShape {
 
 /// A pass: its name, queue and uses (resource, reads, writes).
 struct PassShape {
-    name: String,
+    name: &'static str,
     queue: Queue,
     uses: Vec<(String, bool, bool)>,
 }
@@ -55,7 +56,7 @@ fn shape() -> Shape {
             // The culler's buffers are the graph's only buffers in the demo.
             let image = !r["name"].as_str().unwrap_or("").starts_with("cull_");
             let block = r["memory_block"].as_u64().map(|b| b as u32);
-            let name = r["name"].as_str().unwrap_or("").to_string();
+            let name = leak(r["name"].as_str().unwrap_or(""));
             ResourceShape { name, lifetime, image, block, exported: r["exported"] == true }
         })
         .collect();
@@ -75,7 +76,7 @@ fn shape() -> Shape {
             let mut uses: Vec<(String, bool, bool)> =
                 reads.iter().map(|r| (r.clone(), true, writes.contains(r))).collect();
             uses.extend(writes.iter().filter(|w| !reads.contains(w)).map(|w| (w.clone(), false, true)));
-            PassShape { name: p["name"].as_str().unwrap_or("").to_string(), queue, uses }
+            PassShape { name: leak(p["name"].as_str().unwrap_or("")), queue, uses }
         })
         .collect();
     Shape { resources, passes }
@@ -90,7 +91,7 @@ fn declare(shape: &Shape, blocks: &[AliasSlot]) -> Graph<'static> {
     let extent = vk::Extent2D { width: 1280, height: 720 };
     let mut ids: HashMap<&str, ResourceId> = HashMap::new();
     for (i, r) in shape.resources.iter().enumerate() {
-        let (name, lifetime) = (&r.name, &r.lifetime);
+        let (name, lifetime) = (r.name, &r.lifetime);
         let id = if r.image {
             let raw = vk::Image::from_raw(i as u64 + 1);
             let handle = Handle::Image { raw, range, format: vk::Format::R16G16B16A16_SFLOAT, extent };
@@ -110,7 +111,7 @@ fn declare(shape: &Shape, blocks: &[AliasSlot]) -> Graph<'static> {
         ids.insert(name, id);
     }
     for p in &shape.passes {
-        let mut pass = g.pass(p.name.clone(), p.queue);
+        let mut pass = g.pass(p.name, p.queue);
         for (resource, reads, writes) in &p.uses {
             let id = ids[resource.as_str()];
             let image = shape.resources[id_index(&shape.resources, resource)].image;
@@ -126,6 +127,10 @@ fn declare(shape: &Shape, blocks: &[AliasSlot]) -> Graph<'static> {
         pass.record(|_| Ok(()));
     }
     g
+}
+
+fn leak(name: &str) -> &'static str {
+    Box::leak(name.to_string().into_boxed_str())
 }
 
 fn id_index(resources: &[ResourceShape], name: &str) -> usize {

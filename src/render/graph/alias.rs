@@ -25,15 +25,44 @@ pub struct AliasingPlan {
     pub heaps: usize,
 }
 
-/// The figures for the frame whose resources used the kept passes over `spans`
-/// (`transient::spans`).
-pub fn plan(resources: &[Resource], spans: &[Option<Life>]) -> AliasingPlan {
-    let used: Vec<(&Resource, Life)> = resources
+/// The last frame's figures and what they were planned from: a frame whose transients have the
+/// same sizes, lives and blocks has the same figures, so a steady view plans them once (they
+/// are a report: planning them took a fifth of the frame graph's CPU time on lavapipe).
+#[derive(Clone, Debug, Default)]
+pub struct AliasingFigures {
+    planned_from: Vec<(u64, Life, Option<u32>)>,
+    plan: AliasingPlan,
+}
+
+impl AliasingFigures {
+    /// The figures for the frame whose resources used the kept passes over `spans`, planned
+    /// again if they differ from the last frame's.
+    pub fn of(&mut self, resources: &[Resource], spans: &[Option<Life>]) -> AliasingPlan {
+        let from = used(resources, spans).map(|(r, life)| (r.handle.bytes(), life, r.alias.as_ref().map(|s| s.heap)));
+        if !self.planned_from.iter().copied().eq(from.clone()) {
+            self.planned_from = from.collect();
+            self.plan = plan(resources, spans);
+        }
+        self.plan
+    }
+}
+
+/// The transients some kept pass uses, with their lives.
+fn used<'r>(
+    resources: &'r [Resource],
+    spans: &'r [Option<Life>],
+) -> impl Iterator<Item = (&'r Resource, Life)> + Clone {
+    resources
         .iter()
         .zip(spans)
         .filter(|(r, _)| r.lifetime == Lifetime::Transient)
         .filter_map(|(r, span)| Some((r, (*span)?)))
-        .collect();
+}
+
+/// The figures for the frame whose resources used the kept passes over `spans`
+/// (`transient::spans`).
+pub fn plan(resources: &[Resource], spans: &[Option<Life>]) -> AliasingPlan {
+    let used: Vec<(&Resource, Life)> = used(resources, spans).collect();
     // As bound: each block of shared memory once, as large as its largest image.
     let mut alone = 0;
     let mut blocks: BTreeMap<u32, u64> = BTreeMap::new();

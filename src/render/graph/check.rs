@@ -38,14 +38,14 @@ pub fn check(resources: &[Resource], passes: &[&PassDecl]) -> Result<Vec<bool>, 
     let mut written = vec![false; resources.len()];
     for (i, pass) in passes.iter().enumerate() {
         if passes[..i].iter().any(|p| p.name == pass.name) {
-            return Err(GraphError::DuplicatePass { pass: pass.name.clone() });
+            return Err(GraphError::DuplicatePass { pass: pass.name.to_string() });
         }
         for u in &pass.uses {
             let r = u.resource.0 as usize;
             if u.reads() && !written[r] && resources[r].lifetime == Lifetime::Transient {
                 return Err(GraphError::ReadBeforeWrite {
-                    pass: pass.name.clone(),
-                    resource: resources[r].name.clone(),
+                    pass: pass.name.to_string(),
+                    resource: resources[r].name.to_string(),
                 });
             }
         }

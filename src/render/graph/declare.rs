@@ -2,11 +2,17 @@
 //! The frame is still a list, read top to bottom; each entry now says what it reads and writes.
 
 use super::context::PassContext;
+use super::reuse::{relabel, GraphReuse};
 use super::transient::AliasSlot;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 pub use crate::vk::barrier::{BufferState, ImageState};
 use crate::vk::VkResult;
 use ash::vk;
+use std::borrow::Cow;
+
+/// A pass's or a resource's name: most are literals, kept without an allocation each frame;
+/// those made from a number or a label (`hiz_level3`, `post/ascii#1/edges`) own theirs.
+pub type Name = Cow<'static, str>;
 
 /// A resource of one frame's graph (an index into [`Graph::resources`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -85,7 +91,7 @@ pub enum State {
 
 #[derive(Clone, Debug)]
 pub struct Resource {
-    pub name: String,
+    pub name: Name,
     pub lifetime: Lifetime,
     pub handle: Handle,
     pub state: State,
@@ -174,7 +180,7 @@ impl Queue {
 /// labelled, timed span per segment, so consecutive passes under `post/` share the `post` span.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PassDecl {
-    pub name: String,
+    pub name: Name,
     pub queue: Queue,
     pub uses: Vec<Use>,
     /// Kept whatever reads its results: it has effects outside the graph (a readback to the
@@ -198,16 +204,25 @@ pub struct Graph<'a> {
 }
 
 impl<'a> Graph<'a> {
+    /// A graph in the lists the last frame's left in `reuse` ([`Graph::execute_reusing`] gives
+    /// them back), so that declaring a frame allocates none of them again.
+    pub fn reusing(reuse: &mut GraphReuse) -> Graph<'a> {
+        let resources = std::mem::take(&mut reuse.resources);
+        Graph { resources, passes: relabel(std::mem::take(&mut reuse.passes)) }
+    }
+
     /// Adds a resource. Adding the same one again (same name and handle: an effect listed twice)
     /// gives the id it already has.
-    pub fn resource(&mut self, name: &str, lifetime: Lifetime, handle: Handle, state: State) -> ResourceId {
-        if let Some(i) = self.resources.iter().position(|r| r.name == name && r.handle.same(&handle)) {
+    pub fn resource(&mut self, name: impl Into<Name>, lifetime: Lifetime, handle: Handle, state: State) -> ResourceId {
+        let name = name.into();
+        // The handle first: comparing it reads the resource itself, a name reads another line.
+        if let Some(i) = self.resources.iter().position(|r| r.handle.same(&handle) && r.name == name) {
             return ResourceId(i as u32);
         }
         debug_assert!(self.resources.iter().all(|r| r.name != name), "two resources named {name}");
         debug_assert_eq!(matches!(handle, Handle::Image { .. }), matches!(state, State::Image(_)));
         self.resources.push(Resource {
-            name: name.to_string(),
+            name,
             lifetime,
             handle,
             state,
@@ -221,7 +236,7 @@ impl<'a> Graph<'a> {
     /// Adds an image whose last use `state` keeps.
     pub fn image(
         &mut self,
-        name: &str,
+        name: impl Into<Name>,
         lifetime: Lifetime,
         image: &crate::vk::Image,
         state: &ImageState,
@@ -234,7 +249,7 @@ impl<'a> Graph<'a> {
     /// memory it shares, if any.
     pub fn transient_image(
         &mut self,
-        name: &str,
+        name: impl Into<Name>,
         image: &crate::vk::Image,
         state: &ImageState,
         alias: Option<&AliasSlot>,
@@ -256,7 +271,7 @@ impl<'a> Graph<'a> {
     /// keeps; the parts of one image are separate resources, each with its own state.
     pub fn image_part(
         &mut self,
-        name: &str,
+        name: impl Into<Name>,
         lifetime: Lifetime,
         image: &crate::vk::Image,
         range: vk::ImageSubresourceRange,
@@ -267,7 +282,7 @@ impl<'a> Graph<'a> {
     }
 
     /// Adds a buffer (it keeps its own last use).
-    pub fn buffer(&mut self, name: &str, lifetime: Lifetime, buffer: &crate::vk::Buffer) -> ResourceId {
+    pub fn buffer(&mut self, name: impl Into<Name>, lifetime: Lifetime, buffer: &crate::vk::Buffer) -> ResourceId {
         let handle = Handle::Buffer { raw: buffer.raw, size: buffer.size };
         self.resource(name, lifetime, handle, State::Buffer(buffer.state.clone()))
     }
@@ -286,7 +301,7 @@ impl<'a> Graph<'a> {
     }
 
     /// Starts the declaration of the pass `name`, which ends with [`PassBuilder::record`].
-    pub fn pass(&mut self, name: impl Into<String>, queue: Queue) -> PassBuilder<'_, 'a> {
+    pub fn pass(&mut self, name: impl Into<Name>, queue: Queue) -> PassBuilder<'_, 'a> {
         let decl = PassDecl { name: name.into(), queue, uses: Vec::new(), side_effects: false, untimed: false };
         PassBuilder { graph: self, decl }
     }

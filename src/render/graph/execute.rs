@@ -2,11 +2,12 @@
 //! the labelled, timed spans its path names. The one place outside src/vk where a frame's
 //! barriers are recorded.
 
-use super::alias::{self, AliasingPlan};
+use super::alias::{AliasingFigures, AliasingPlan};
 use super::check::{check, GraphError};
 use super::context::PassContext;
-use super::declare::{Access, Graph, Handle, ResourceId};
+use super::declare::{Access, Graph, Handle, PassDecl, Record, Resource, ResourceId};
 use super::plan::{plan, plan_end, Transition};
+use super::reuse::{relabel, GraphReuse};
 use super::transient::{self, FrameLives};
 use crate::vk::barrier::{buffer_barrier, cmd_barriers, image_barrier};
 use crate::vk::{VkError, VkResult};
@@ -37,44 +38,64 @@ impl Graph<'_> {
     /// Checks the declarations and records every kept pass into `ctx`, starting from each
     /// resource's last use and leaving its state as the frame leaves it.
     pub fn execute(self, ctx: &mut PassContext) -> VkResult<Executed> {
-        let Graph { resources, passes } = self;
-        let decls: Vec<_> = passes.iter().map(|(d, _)| d).collect();
-        let planning = std::time::Instant::now();
-        let kept = check(&resources, &decls)?;
-        let spans = transient::spans(&resources, &decls, &kept);
-        if let Some((first, second)) = transient::overlapping(&resources, &spans) {
-            return Err(GraphError::AliasOverlap { first, second }.into());
-        }
-        let aliasing = alias::plan(&resources, &spans);
-        let before = plan(&resources, &decls, &kept);
-        let mut executed = Executed {
-            resources: resources.len(),
-            aliasing,
-            plan_ms: planning.elapsed().as_secs_f64() * 1e3,
-            ..Executed::default()
-        };
-        let mut open: Vec<String> = Vec::new();
-        let result = (|| {
-            for (((decl, record), keep), transitions) in passes.into_iter().zip(&kept).zip(&before) {
-                if !keep {
-                    executed.culled.push(decl.name);
-                    continue;
-                }
-                enter(ctx, &mut open, &decl.name, !decl.untimed)?;
-                executed.barriers += record_barriers(ctx, &resources, transitions);
-                record(ctx)?;
-                executed.recorded += 1;
-            }
-            Ok(())
-        })();
-        if result.is_ok() {
-            executed.barriers += record_barriers(ctx, &resources, &plan_end(&resources));
-        }
-        for _ in open.drain(..) {
-            ctx.end_span();
-        }
-        result.map(|()| executed)
+        self.execute_reusing(ctx, &mut GraphReuse::default())
     }
+
+    /// [`Graph::execute`], the aliasing figures planned only if they differ from the last
+    /// frame's in `reuse`; gives the graph's lists back to `reuse`, emptied, for the next frame.
+    pub fn execute_reusing(self, ctx: &mut PassContext, reuse: &mut GraphReuse) -> VkResult<Executed> {
+        let Graph { mut resources, mut passes } = self;
+        let executed = execute(&resources, &mut passes, ctx, &mut reuse.figures);
+        resources.clear();
+        reuse.resources = resources;
+        reuse.passes = relabel(passes);
+        executed
+    }
+}
+
+/// Checks `passes` and records every kept one, leaving `passes` empty.
+fn execute(
+    resources: &[Resource],
+    passes: &mut Vec<(PassDecl, Record)>,
+    ctx: &mut PassContext,
+    figures: &mut AliasingFigures,
+) -> VkResult<Executed> {
+    let decls: Vec<_> = passes.iter().map(|(d, _)| d).collect();
+    let planning = std::time::Instant::now();
+    let kept = check(resources, &decls)?;
+    let spans = transient::spans(resources, &decls, &kept);
+    if let Some((first, second)) = transient::overlapping(resources, &spans) {
+        return Err(GraphError::AliasOverlap { first, second }.into());
+    }
+    let aliasing = figures.of(resources, &spans);
+    let before = plan(resources, &decls, &kept);
+    let mut executed = Executed {
+        resources: resources.len(),
+        aliasing,
+        plan_ms: planning.elapsed().as_secs_f64() * 1e3,
+        ..Executed::default()
+    };
+    let mut open: Vec<String> = Vec::new();
+    let result = (|| {
+        for (i, ((decl, record), keep)) in passes.drain(..).zip(&kept).enumerate() {
+            if !keep {
+                executed.culled.push(decl.name.into_owned());
+                continue;
+            }
+            enter(ctx, &mut open, &decl.name, !decl.untimed)?;
+            executed.barriers += record_barriers(ctx, resources, &before[i]);
+            record(ctx)?;
+            executed.recorded += 1;
+        }
+        Ok(())
+    })();
+    if result.is_ok() {
+        executed.barriers += record_barriers(ctx, resources, &plan_end(resources));
+    }
+    for _ in open.drain(..) {
+        ctx.end_span();
+    }
+    result.map(|()| executed)
 }
 
 impl Graph<'_> {

@@ -48,10 +48,11 @@ impl GraphView {
         let passes = graph
             .declarations()
             .map(|d| {
-                let mut view = PassView { name: d.name.clone(), queue: d.queue.name(), reads: vec![], writes: vec![] };
+                let mut view =
+                    PassView { name: d.name.to_string(), queue: d.queue.name(), reads: vec![], writes: vec![] };
                 for u in &d.uses {
                     let r = u.resource.0 as usize;
-                    let resource = graph.resources[r].name.clone();
+                    let resource = graph.resources[r].name.to_string();
                     if u.reads() {
                         let history = graph.resources[r].lifetime == Lifetime::History && !written[r];
                         view.reads.push(Edge { resource: resource.clone(), history });
@@ -70,7 +71,7 @@ impl GraphView {
             .resources
             .iter()
             .map(|r| ResourceView {
-                name: r.name.clone(),
+                name: r.name.to_string(),
                 lifetime: lifetime(r),
                 bytes: r.handle.bytes(),
                 exported: r.exported,

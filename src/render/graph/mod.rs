@@ -14,18 +14,20 @@ mod declare;
 mod execute;
 pub mod export;
 mod plan;
+mod reuse;
 pub mod transient;
 
 pub use alias::AliasingPlan;
 pub use check::GraphError;
 pub use context::PassContext;
 pub use declare::{
-    Access, BufferState, Graph, Handle, ImageState, Lifetime, Mode, PassBuilder, PassDecl, Queue, Resource, ResourceId,
-    State, Use,
+    Access, BufferState, Graph, Handle, ImageState, Lifetime, Mode, Name, PassBuilder, PassDecl, Queue, Resource,
+    ResourceId, State, Use,
 };
 pub use execute::Executed;
 pub use export::GraphView;
 pub use plan::{needs_barrier, Transition};
+pub use reuse::GraphReuse;
 pub use transient::{make_transients, AliasSlot, FrameLives, Transient, TransientMemory};
 
 #[cfg(test)]

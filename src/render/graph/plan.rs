@@ -25,14 +25,34 @@ pub fn needs_barrier(from: Access, to: Access) -> bool {
     from != to || from.writes() || to.writes()
 }
 
-/// The transitions before each kept pass, moving every resource's state as the passes will.
-pub fn plan(resources: &[Resource], passes: &[&PassDecl], kept: &[bool]) -> Vec<Vec<Transition>> {
+/// The transitions before each pass (`planned[i]`: pass `i`'s), in one list.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Planned {
+    transitions: Vec<Transition>,
+    /// Where each pass's transitions start in `transitions`, and where the last one's end.
+    starts: Vec<usize>,
+}
+
+impl std::ops::Index<usize> for Planned {
+    type Output = [Transition];
+
+    fn index(&self, pass: usize) -> &[Transition] {
+        &self.transitions[self.starts[pass]..self.starts[pass + 1]]
+    }
+}
+
+/// The transitions before each kept pass (none before a culled one), moving every resource's
+/// state as the passes will.
+pub fn plan(resources: &[Resource], passes: &[&PassDecl], kept: &[bool]) -> Planned {
     let mut used = vec![false; resources.len()];
-    passes
-        .iter()
-        .zip(kept)
-        .map(|(pass, &kept)| if kept { plan_uses(resources, &pass.uses, &mut used) } else { Vec::new() })
-        .collect()
+    let mut planned = Planned { transitions: Vec::with_capacity(4 * passes.len()), starts: vec![0] };
+    for (pass, &kept) in passes.iter().zip(kept) {
+        if kept {
+            plan_uses(resources, &pass.uses, &mut used, &mut planned.transitions);
+        }
+        planned.starts.push(planned.transitions.len());
+    }
+    planned
 }
 
 /// The barriers after the last pass: every exported resource with a final access, to it.
@@ -44,12 +64,14 @@ pub fn plan_end(resources: &[Resource]) -> Vec<Transition> {
             r.final_access.map(|access| Use { resource: ResourceId(i as u32), access, mode: Mode::Read })
         })
         .collect();
-    plan_uses(resources, &ends, &mut vec![true; resources.len()])
+    let mut transitions = Vec::new();
+    plan_uses(resources, &ends, &mut vec![true; resources.len()], &mut transitions);
+    transitions
 }
 
-/// The transitions before `uses`; `used`: which resources the frame used before them.
-fn plan_uses(resources: &[Resource], uses: &[Use], used: &mut [bool]) -> Vec<Transition> {
-    let mut before = Vec::new();
+/// Adds the transitions before `uses` to `before`; `used`: which resources the frame used
+/// before them.
+fn plan_uses(resources: &[Resource], uses: &[Use], used: &mut [bool], before: &mut Vec<Transition>) {
     for u in uses {
         let r = u.resource.0 as usize;
         let resource = &resources[r];
@@ -83,5 +105,4 @@ fn plan_uses(resources: &[Resource], uses: &[Use], used: &mut [bool]) -> Vec<Tra
             before.push(Transition { resource: u.resource, from, to: u.access, discard, hand_over });
         }
     }
-    before
 }

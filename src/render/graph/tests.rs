@@ -15,11 +15,11 @@ fn image(n: u64) -> Handle {
     Handle::Image { raw: vk::Image::from_raw(n), range, format: vk::Format::R16G16B16A16_SFLOAT, extent }
 }
 
-fn add_image(g: &mut Graph<'static>, name: &str, lifetime: Lifetime, n: u64) -> ResourceId {
+fn add_image(g: &mut Graph<'static>, name: &'static str, lifetime: Lifetime, n: u64) -> ResourceId {
     g.resource(name, lifetime, image(n), State::Image(Rc::new(Cell::new(ImageAccess::Undefined))))
 }
 
-fn add_buffer(g: &mut Graph<'static>, name: &str, lifetime: Lifetime, n: u64) -> ResourceId {
+fn add_buffer(g: &mut Graph<'static>, name: &'static str, lifetime: Lifetime, n: u64) -> ResourceId {
     let handle = Handle::Buffer { raw: vk::Buffer::from_raw(n), size: 256 };
     g.resource(name, lifetime, handle, State::Buffer(Rc::new(Cell::new(None))))
 }

@@ -63,7 +63,7 @@ pub(super) fn lives(resources: &[Resource], spans: &[Option<Life>]) -> FrameLive
         .iter()
         .zip(spans)
         .filter(|(r, _)| r.lifetime == Lifetime::Transient)
-        .filter_map(|(r, span)| Some((r.name.clone(), (*span)?)))
+        .filter_map(|(r, span)| Some((r.name.to_string(), (*span)?)))
         .collect();
     FrameLives { lives }
 }
@@ -74,7 +74,7 @@ pub(super) fn overlapping(resources: &[Resource], spans: &[Option<Life>]) -> Opt
     let aliased = || resources.iter().zip(spans).filter_map(|(r, span)| Some((r, r.alias.as_ref()?.heap, (*span)?)));
     for (i, (a, heap, life)) in aliased().enumerate() {
         if let Some((b, _, _)) = aliased().skip(i + 1).find(|&(_, h, l)| h == heap && overlap(life, l)) {
-            return Some((a.name.clone(), b.name.clone()));
+            return Some((a.name.to_string(), b.name.to_string()));
         }
     }
     None

@@ -33,10 +33,39 @@ pub const MIN_LEVELS: u32 = 5;
 pub const MAX_LEVELS: u32 = 8;
 /// The chain stops once the smallest level's short side would drop below about this (pixels).
 const SMALLEST_SIDE: u32 = 8;
-/// Span names, one per level (no per-frame formatting).
-const DOWN_NAMES: [&str; MAX_LEVELS as usize] =
-    ["down0", "down1", "down2", "down3", "down4", "down5", "down6", "down7"];
-const UP_NAMES: [&str; MAX_LEVELS as usize] = ["up0", "up1", "up2", "up3", "up4", "up5", "up6", "up7"];
+/// Pass and resource names, one per level (no per-frame formatting).
+const DOWN_PASSES: [&str; MAX_LEVELS as usize] = [
+    "post/bloom/down0",
+    "post/bloom/down1",
+    "post/bloom/down2",
+    "post/bloom/down3",
+    "post/bloom/down4",
+    "post/bloom/down5",
+    "post/bloom/down6",
+    "post/bloom/down7",
+];
+const UP_PASSES: [&str; MAX_LEVELS as usize] = [
+    "post/bloom/up0",
+    "post/bloom/up1",
+    "post/bloom/up2",
+    "post/bloom/up3",
+    "post/bloom/up4",
+    "post/bloom/up5",
+    "post/bloom/up6",
+    "post/bloom/up7",
+];
+const DOWN_IMAGES: [&str; MAX_LEVELS as usize] = [
+    "bloom_down0",
+    "bloom_down1",
+    "bloom_down2",
+    "bloom_down3",
+    "bloom_down4",
+    "bloom_down5",
+    "bloom_down6",
+    "bloom_down7",
+];
+const UP_IMAGES: [&str; MAX_LEVELS as usize] =
+    ["bloom_up0", "bloom_up1", "bloom_up2", "bloom_up3", "bloom_up4", "bloom_up5", "bloom_up6", "bloom_up7"];
 
 /// The bloom settings of a post list (its one bloom effect), if it has one.
 pub fn bloom_of(post: &[PostEffect]) -> Option<(f32, f32)> {
@@ -184,18 +213,16 @@ impl BloomPass {
         let weight = 1.0 / levels as f32;
         let karis = if this.firefly_filter { 1.0 } else { 0.0 };
         let scene = chain.scene.add_to(g, "bloom_scene");
-        let down: Vec<ResourceId> =
-            chain.down.iter().enumerate().map(|(m, t)| t.add_to(g, &format!("bloom_down{m}"))).collect();
-        let up: Vec<ResourceId> =
-            chain.up.iter().enumerate().map(|(m, t)| t.add_to(g, &format!("bloom_up{m}"))).collect();
+        let down: Vec<ResourceId> = chain.down.iter().zip(DOWN_IMAGES).map(|(t, name)| t.add_to(g, name)).collect();
+        let up: Vec<ResourceId> = chain.up.iter().zip(UP_IMAGES).map(|(t, name)| t.add_to(g, name)).collect();
         tonemap.add(g, f, "post/bloom/composite", (&chain.scene, scene), TonemapStage::CompositeOnly);
-        for (m, name) in DOWN_NAMES.iter().enumerate().take(levels) {
+        for (m, name) in DOWN_PASSES.into_iter().enumerate().take(levels) {
             let (source, source_id) = if m == 0 { (&chain.scene, scene) } else { (&chain.down[m - 1], down[m - 1]) };
             let push = BloomPush {
                 params0: texel(source).extend(0.0).extend(if m == 0 { karis } else { 0.0 }),
                 params1: Vec4::ZERO,
             };
-            g.pass(format!("post/bloom/{name}"), Queue::Graphics)
+            g.pass(name, Queue::Graphics)
                 .read(source_id, ImageAccess::FragmentSampled)
                 .write(down[m], ImageAccess::ColorAttachmentWrite)
                 .record(move |ctx| {
@@ -210,7 +237,7 @@ impl BloomPass {
                 params0: texel(below).extend(radius).extend(0.0),
                 params1: Vec4::new(intensity, weight, 0.0, 0.0),
             };
-            g.pass(format!("post/bloom/{}", UP_NAMES[m]), Queue::Graphics)
+            g.pass(UP_PASSES[m], Queue::Graphics)
                 .read(below_id, ImageAccess::FragmentSampled)
                 .read(down[m], ImageAccess::FragmentSampled)
                 .write(up[m], ImageAccess::ColorAttachmentWrite)

@@ -203,7 +203,7 @@ pub fn calibrate(
                 .iter()
                 .zip(&states)
                 .enumerate()
-                .map(|(i, (image, state))| g.image(&format!("calibrate {i}"), Lifetime::Imported, image, state))
+                .map(|(i, (image, state))| g.image(format!("calibrate {i}"), Lifetime::Imported, image, state))
                 .collect();
             let images = &images;
             if repeat == 0 {

@@ -13,7 +13,7 @@
 //! all. The graph records the barriers between them.
 
 use crate::render::frame_refs::FrameRefs;
-use crate::render::graph::{Graph, ImageState, Lifetime, Queue, ResourceId};
+use crate::render::graph::{Graph, ImageState, Lifetime, Name, Queue, ResourceId};
 use crate::render::pass::PassContext;
 use crate::render::targets::Targets;
 use crate::shaders;
@@ -32,6 +32,48 @@ pub const PYRAMID_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 /// Texels per workgroup side (`local_size` in glsl/cull/hiz.comp).
 const GROUP: u32 = 8;
 /// The build set's bindings: the depth target, the level above, the level written.
+/// Pass and resource names, one per level (no per-frame formatting): enough for a 32768-pixel
+/// screen, past Vulkan's largest image; a larger count would be named as it comes.
+const LEVEL_PASSES: [&str; 15] = [
+    "hiz/level0",
+    "hiz/level1",
+    "hiz/level2",
+    "hiz/level3",
+    "hiz/level4",
+    "hiz/level5",
+    "hiz/level6",
+    "hiz/level7",
+    "hiz/level8",
+    "hiz/level9",
+    "hiz/level10",
+    "hiz/level11",
+    "hiz/level12",
+    "hiz/level13",
+    "hiz/level14",
+];
+const LEVEL_IMAGES: [&str; 15] = [
+    "hiz_level0",
+    "hiz_level1",
+    "hiz_level2",
+    "hiz_level3",
+    "hiz_level4",
+    "hiz_level5",
+    "hiz_level6",
+    "hiz_level7",
+    "hiz_level8",
+    "hiz_level9",
+    "hiz_level10",
+    "hiz_level11",
+    "hiz_level12",
+    "hiz_level13",
+    "hiz_level14",
+];
+
+/// Level `m`'s name from `table`, or made from `prefix` past its end.
+fn level_name(table: &'static [&'static str], prefix: &str, m: usize) -> Name {
+    table.get(m).map_or_else(|| format!("{prefix}{m}").into(), |&name| name.into())
+}
+
 const BINDING_DEPTH: u32 = 0;
 const BINDING_SOURCE: u32 = 1;
 const BINDING_LEVEL: u32 = 2;
@@ -127,11 +169,12 @@ impl HiZ {
         let levels: Vec<ResourceId> = (0..p.levels.len() as u32)
             .map(|m| {
                 let range = vk::ImageSubresourceRange { base_mip_level: m, level_count: 1, ..p.image.full_range() };
-                g.image_part(&format!("hiz_level{m}"), Lifetime::Transient, &p.image, range, &p.states[m as usize])
+                let name = level_name(&LEVEL_IMAGES, "hiz_level", m as usize);
+                g.image_part(name, Lifetime::Transient, &p.image, range, &p.states[m as usize])
             })
             .collect();
         for m in 0..levels.len() {
-            let mut pass = g.pass(format!("hiz/level{m}"), Queue::Compute).untimed();
+            let mut pass = g.pass(level_name(&LEVEL_PASSES, "hiz/level", m), Queue::Compute).untimed();
             pass = if m == 0 {
                 // Level 0 reads the depth; its source binding (level 1) only has to be valid.
                 let pass = pass.read(f.ids.depth, ImageAccess::ComputeSampled);

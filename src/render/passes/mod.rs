@@ -38,7 +38,7 @@ use crate::render::frame_refs::FrameRefs;
 use crate::render::gbuffer::{GBufferPass, PassCounters, Phase};
 use crate::render::gpu_cull::{CullFrame, GpuCull};
 use crate::render::gpu_scene::GpuScene;
-use crate::render::graph::{FrameLives, Graph, GraphView, TransientMemory};
+use crate::render::graph::{FrameLives, Graph, GraphReuse, GraphView, TransientMemory};
 use crate::render::hiz::HiZ;
 use crate::render::hud::HudPass;
 use crate::render::lighting::LightingPass;
@@ -105,6 +105,8 @@ pub struct Passes {
     pub describe_graph: bool,
     /// The last recorded frame's graph, when `describe_graph` is on.
     pub last_graph: Option<GraphView>,
+    /// What the last frame's graph left for the next: its lists' memory, its aliasing figures.
+    graph_reuse: GraphReuse,
 }
 
 /// What a frame's graph cost on the CPU and planned.
@@ -236,6 +238,7 @@ impl Passes {
             frame_layout: frame_layout.raw,
             describe_graph: false,
             last_graph: None,
+            graph_reuse: GraphReuse::default(),
         })
     }
 
@@ -362,6 +365,7 @@ impl Passes {
             frame_layout: _,
             describe_graph,
             last_graph,
+            graph_reuse,
         } = self;
         let registry: &PassRegistry = registry;
         let FrameInputs {
@@ -384,7 +388,7 @@ impl Passes {
         // before the graph, which borrows them.
         let (counters, shadow_draws) = (Cell::new(PassCounters::default()), Cell::new(0));
         let pipelines = RefCell::new(pipelines);
-        let mut g = Graph::default();
+        let mut g = Graph::reusing(graph_reuse);
         let (ids, shadows) = (targets.add_to(&mut g), shadow_maps.add_to(&mut g));
         g.export(ids.output);
         let f = FrameRefs { device, slot, number, set, scene, prep, gpu, targets, shadow_maps, ids, shadows };
@@ -444,7 +448,7 @@ impl Passes {
         let passes = g.declarations().count();
         *last_graph = describe_graph.then(|| GraphView::of(&g));
         let declare_ms = declaring.elapsed().as_secs_f64() * 1e3;
-        let executed = g.execute(ctx)?;
+        let executed = g.execute_reusing(ctx, graph_reuse)?;
         let graph = GraphStats {
             passes,
             culled: executed.culled.len(),

@@ -142,7 +142,7 @@ impl PanelPass {
             .textures
             .iter()
             .map(|(id, t)| {
-                (*id, g.image(&format!("panel_texture_{id:?}"), Lifetime::Imported, &t.image.image, &t.image.state))
+                (*id, g.image(format!("panel_texture_{id:?}"), Lifetime::Imported, &t.image.image, &t.image.state))
             })
             .collect();
         if !copies.is_empty() {

@@ -210,7 +210,7 @@ impl TonemapPass {
         &'a self,
         g: &mut Graph<'a>,
         f: &FrameRefs<'a>,
-        name: &str,
+        name: &'static str,
         (into, into_id): (&'a Target, ResourceId),
         stage: TonemapStage,
     ) {

@@ -426,7 +426,7 @@ impl Materials {
         let ids: Vec<ResourceId> = edited
             .iter()
             .filter_map(|&i| self.entries.get(i).map(|e| (i, e)))
-            .map(|(i, e)| g.buffer(&format!("material {i} uniforms"), Lifetime::Imported, &e.uniforms))
+            .map(|(i, e)| g.buffer(format!("material {i} uniforms"), Lifetime::Imported, &e.uniforms))
             .collect();
         for &id in &ids {
             g.export_as(id, Access::Buffer(BufferAccess::ShaderRead));

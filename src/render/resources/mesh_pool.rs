@@ -240,7 +240,7 @@ impl MeshPool {
             .into_iter()
             .filter_map(|(new, old_buffer, bytes)| match (new, old_buffer) {
                 (Some(_), Some(old_buffer)) if bytes > 0 => {
-                    Some(g.buffer(&format!("{} (old)", old_buffer.name), Lifetime::Imported, old_buffer))
+                    Some(g.buffer(format!("{} (old)", old_buffer.name), Lifetime::Imported, old_buffer))
                 }
                 _ => None,
             })

@@ -4,7 +4,7 @@
 //! moves from access to access: no pass transitions a target itself.
 
 use crate::render::graph::{
-    make_transients, AliasSlot, FrameLives, Graph, ImageState, Lifetime, ResourceId, TransientMemory,
+    make_transients, AliasSlot, FrameLives, Graph, ImageState, Lifetime, Name, ResourceId, TransientMemory,
 };
 use crate::vk::barrier::ImageAccess;
 use crate::vk::{Device, Image, ImageDesc, VkError, VkResult};
@@ -68,7 +68,7 @@ impl Target {
     }
 
     /// Adds it to `graph` as the transient `name`.
-    pub fn add_to(&self, graph: &mut Graph, name: &str) -> ResourceId {
+    pub fn add_to(&self, graph: &mut Graph, name: impl Into<Name>) -> ResourceId {
         graph.transient_image(name, &self.image, &self.state, self.alias.as_ref())
     }
 
@@ -79,7 +79,7 @@ impl Target {
     }
 
     /// Adds it to `graph` as `name`, with its lifetime.
-    pub fn add_as(&self, graph: &mut Graph, name: &str, lifetime: Lifetime) -> ResourceId {
+    pub fn add_as(&self, graph: &mut Graph, name: impl Into<Name>, lifetime: Lifetime) -> ResourceId {
         graph.image(name, lifetime, &self.image, &self.state)
     }
 }
@@ -251,7 +251,7 @@ impl Targets {
     /// Adds every target to `graph` as a transient under its own name; those kept for reading
     /// after the frame are exported.
     pub fn add_to(&self, graph: &mut Graph) -> TargetIds {
-        let mut add = |target: &Target, name: &str| {
+        let mut add = |target: &Target, name: &'static str| {
             let id = target.add_to(graph, name);
             if self.kept.iter().any(|k| k == name) {
                 graph.export(id);

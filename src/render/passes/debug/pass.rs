@@ -141,7 +141,7 @@ impl DebugPass {
                 });
         }
         // Drawn over the output, tested against the G-buffer depth.
-        fn overlay<'g, 'a>(g: &'g mut Graph<'a>, name: &str, t: TargetIds) -> PassBuilder<'g, 'a> {
+        fn overlay<'g, 'a>(g: &'g mut Graph<'a>, name: &'static str, t: TargetIds) -> PassBuilder<'g, 'a> {
             g.pass(name, Queue::Graphics)
                 .modify(t.output, ImageAccess::ColorAttachmentWrite)
                 .modify(t.depth, ImageAccess::DepthAttachmentWrite)
