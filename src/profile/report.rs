@@ -120,7 +120,7 @@ pub struct GraphReport {
     pub transient_bytes: u64,
     pub aliased_bytes: u64,
     pub planned_bytes: u64,
-    /// The screen-sized targets' device memory as bound (sharing blocks), and each alone.
+    /// The targets' and the passes' images' device memory as bound (sharing blocks), and each alone.
     pub target_bytes: u64,
     pub target_bytes_alone: u64,
     /// Declaring the passes (with what they make for the frame), and checking, culling and

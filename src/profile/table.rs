@@ -139,7 +139,7 @@ pub fn profile_table(report: &ProfileReport) -> String {
     );
     let _ = writeln!(
         out,
-        "targets' device memory: {:.1} MiB sharing blocks, {:.1} MiB each alone",
+        "targets' and passes' images' device memory: {:.1} MiB sharing blocks, {:.1} MiB each alone",
         mib(g.target_bytes),
         mib(g.target_bytes_alone)
     );

@@ -165,7 +165,7 @@ impl Renderer {
             });
         }
         let slots = FrameSlots::new(device, desc.frames_in_flight)?;
-        let targets = Targets::new(device, desc.extent, desc.extent, false, None)?;
+        let targets = Targets::new(device, desc.extent, desc.extent, false, &[], None)?;
         let shadow_maps = ShadowMaps::new(device, 16, 1, 1)?;
         // First: every pipeline, the precompute's included, is made through it.
         let cache = Arc::new(PipelineCache::new(device, desc.pipeline_cache.as_deref())?);
@@ -347,8 +347,12 @@ impl Renderer {
     fn recreate_targets(&mut self, extent: vk::Extent2D, output: vk::Extent2D, ao_half_res: bool) -> VkResult<()> {
         self.device.wait_idle()?;
         // Shared as the last frame's passes allowed (the frame's shape does not change with its size).
-        let mut targets = Targets::new(&self.device, extent, output, ao_half_res, self.targets.lives.as_ref())?;
+        // With the images the last frame's passes asked for, at the new sizes.
+        let pass_images = self.passes.pass_images_at(extent, output);
+        let lives = self.targets.lives.as_ref().filter(|_| self.targets.share_memory);
+        let mut targets = Targets::new(&self.device, extent, output, ao_half_res, &pass_images, lives)?;
         targets.kept = std::mem::take(&mut self.targets.kept);
+        targets.share_memory = self.targets.share_memory;
         self.targets = targets;
         self.ao_half_res = ao_half_res;
         self.passes.resize(&self.device, &self.targets)
@@ -894,6 +898,19 @@ impl Renderer {
             });
         }
         read_target(&device, target)
+    }
+
+    /// Whether the frame's transients (the targets and the passes' images) share memory where
+    /// their lives allow: on by default; off, each owns its memory, for comparing a frame drawn
+    /// with and without sharing (the targets are made again, the device waited for).
+    pub fn set_memory_sharing(&mut self, on: bool) -> VkResult<()> {
+        if self.targets.share_memory == on {
+            return Ok(());
+        }
+        self.targets.share_memory = on;
+        self.targets.lives = None;
+        let (extent, output) = (self.targets.extent, self.targets.output_extent);
+        self.recreate_targets(extent, output, self.ao_half_res)
     }
 
     /// Keeps the target `name` readable after each frame ([`Renderer::read_target`]): the frame

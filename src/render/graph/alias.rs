@@ -4,8 +4,8 @@
 //! resource during its lifetime, and a heap is as large as its largest resource.
 //!
 //! The plan is over every transient of the frame; `aliased_bytes` is what the frame's transients
-//! take as they are bound (the screen-sized targets share memory as `transient.rs` planned
-//! them; a pass's own transients, such as the bloom chain, still own theirs). Sizes are
+//! take as they are bound (the targets and the passes' images made with them share memory as
+//! `transient.rs` planned them; Hi-Z's pyramid, a pass's own, still owns its). Sizes are
 //! `Handle::bytes`'s estimates, so the three figures compare.
 
 use super::declare::{Lifetime, Resource};

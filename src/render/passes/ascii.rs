@@ -25,7 +25,7 @@ use crate::render::ascii_dither::ink_thresholds;
 use crate::render::frame_refs::FrameRefs;
 use crate::render::graph::{Graph, Lifetime, PassBuilder, Queue, ResourceId};
 use crate::render::pass::{record_fullscreen, PassContext};
-use crate::render::targets::{Target, LDR_FORMAT};
+use crate::render::targets::{PassImage, Target, Targets, LDR_FORMAT};
 use crate::scene::environment::{AsciiMode, AsciiSettings, Palette};
 use crate::scene::palette::{ascii_lab, PALETTE_MAX};
 use crate::shaders;
@@ -146,9 +146,6 @@ pub struct AsciiPass {
     compose_pipeline: Pipeline,
     layout: PipelineLayout,
     sets: [vk::DescriptorSet; 2],
-    edges: Target,
-    cells: Target,
-    luma_blur: Target,
     palette: Buffer,
     _atlas8: Image,
     _atlas16: Image,
@@ -161,20 +158,9 @@ pub struct AsciiPass {
     device: Arc<Device>,
 }
 
-/// The effect's own screen-sized images: edges, cells, luma blur.
-fn screen_images(device: &Arc<Device>, extent: vk::Extent2D) -> VkResult<[Target; 3]> {
-    let usage =
-        vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
-    let target = |name: &str, extent, format| -> VkResult<Target> {
-        let image = Image::new(device, &ImageDesc::new_2d(name, extent, format, usage))?;
-        Ok(Target::around(image))
-    };
-    Ok([
-        target("ascii edges", extent, EDGES_FORMAT)?,
-        target("ascii cells", cell_grid(extent, MIN_CELL), CELLS_FORMAT)?,
-        target("ascii luma blur", extent, BLUR_FORMAT)?,
-    ])
-}
+/// The effect's screen-sized images, in the order [`AsciiPass::images`] asks for them: edges,
+/// cells, luma blur. The frame's, made with the targets.
+const SCREEN_IMAGES: [&str; 3] = ["ascii_edges", "ascii_cells", "ascii_luma_blur"];
 
 /// The `cell` px atlas (R8 ink) and its ink order (R32F thresholds).
 fn upload_atlas(device: &Arc<Device>, cell: u32) -> VkResult<(Image, Image)> {
@@ -196,7 +182,7 @@ impl AsciiPass {
         device: &Arc<Device>,
         cache: &Arc<PipelineCache>,
         frame_layout: &DescriptorSetLayout,
-        extent: vk::Extent2D,
+        targets: &Targets,
         views: [vk::ImageView; 4],
     ) -> VkResult<AsciiPass> {
         let (fragment, sampled) = (vk::ShaderStageFlags::FRAGMENT, vk::DescriptorType::COMBINED_IMAGE_SAMPLER);
@@ -230,7 +216,6 @@ impl AsciiPass {
             desc.color_formats = vec![format];
             Pipeline::graphics(device, &layout, &desc, cache)
         };
-        let [edges, cells, luma_blur] = screen_images(device, extent)?;
         let ((atlas8, ink_order8), (atlas16, ink_order16)) = (upload_atlas(device, 8)?, upload_atlas(device, 16)?);
         let palette = Buffer::new(
             device,
@@ -248,9 +233,6 @@ impl AsciiPass {
             compose_pipeline: pipeline("ascii compose", shaders::POST_ASCII_FRAG, LDR_FORMAT)?,
             layout,
             sets,
-            edges,
-            cells,
-            luma_blur,
             palette,
             _atlas8: atlas8,
             _atlas16: atlas16,
@@ -261,7 +243,7 @@ impl AsciiPass {
             nearest: Sampler::nearest_clamp(device, "ascii nearest")?,
             device: device.clone(),
         };
-        pass.write_sets(views);
+        pass.write_sets(targets, views);
         Ok(pass)
     }
 
@@ -270,7 +252,10 @@ impl AsciiPass {
         vec![&mut self.blur_pipeline, &mut self.edges_pipeline, &mut self.cells_pipeline, &mut self.compose_pipeline]
     }
 
-    fn write_sets(&self, [ldr_a, ldr_b, depth, normal]: [vk::ImageView; 4]) {
+    /// Points the sets at `views` and the effect's images `targets` hold; without them (no
+    /// frame asks for the effect) the sets are left as they are, never bound.
+    fn write_sets(&self, targets: &Targets, [ldr_a, ldr_b, depth, normal]: [vk::ImageView; 4]) {
+        let Some([edges, cells, luma_blur]) = targets.pass_images(SCREEN_IMAGES[0], 3) else { return };
         let s = self.nearest.raw;
         for (set, source) in self.sets.iter().zip([ldr_a, ldr_b]) {
             update_set(
@@ -280,11 +265,11 @@ impl AsciiPass {
                     Write::SampledImage { binding: BINDING_SOURCE, view: source, sampler: s },
                     Write::SampledImage { binding: BINDING_DEPTH, view: depth, sampler: s },
                     Write::SampledImage { binding: BINDING_NORMAL, view: normal, sampler: s },
-                    Write::SampledImage { binding: BINDING_EDGES, view: self.edges.image.view, sampler: s },
-                    Write::SampledImage { binding: BINDING_CELLS, view: self.cells.image.view, sampler: s },
+                    Write::SampledImage { binding: BINDING_EDGES, view: edges.image.view, sampler: s },
+                    Write::SampledImage { binding: BINDING_CELLS, view: cells.image.view, sampler: s },
                     Write::SampledImage { binding: BINDING_ATLAS_8, view: self._atlas8.view, sampler: s },
                     Write::SampledImage { binding: BINDING_ATLAS_16, view: self._atlas16.view, sampler: s },
-                    Write::SampledImage { binding: BINDING_LUMA_BLUR, view: self.luma_blur.image.view, sampler: s },
+                    Write::SampledImage { binding: BINDING_LUMA_BLUR, view: luma_blur.image.view, sampler: s },
                     Write::SampledImage { binding: BINDING_INK_ORDER_8, view: self._ink_order8.view, sampler: s },
                     Write::SampledImage { binding: BINDING_INK_ORDER_16, view: self._ink_order16.view, sampler: s },
                     Write::UniformBuffer { binding: BINDING_PALETTE, buffer: self.palette.raw, range: PALETTE_BYTES },
@@ -293,19 +278,22 @@ impl AsciiPass {
         }
     }
 
-    /// Recreates the effect's own images at `extent` and repoints the sets. The device must be
-    /// idle.
-    pub fn resize(&mut self, extent: vk::Extent2D, views: [vk::ImageView; 4]) -> VkResult<()> {
-        [self.edges, self.cells, self.luma_blur] = screen_images(&self.device, extent)?;
-        self.write_sets(views);
-        Ok(())
+    /// The images a frame with the effect asks for beside the targets, at the output size
+    /// `extent`.
+    pub fn images(extent: vk::Extent2D, out: &mut Vec<PassImage>) {
+        let usage =
+            vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
+        let [edges, cells, luma_blur] = SCREEN_IMAGES;
+        out.extend([
+            PassImage { name: edges, extent, format: EDGES_FORMAT, usage },
+            PassImage { name: cells, extent: cell_grid(extent, MIN_CELL), format: CELLS_FORMAT, usage },
+            PassImage { name: luma_blur, extent, format: BLUR_FORMAT, usage },
+        ]);
     }
 
-    /// Forgets what its images hold (see `Targets::forget_contents`).
-    pub fn forget_contents(&self) {
-        for image in [&self.edges, &self.cells, &self.luma_blur] {
-            image.forget_contents();
-        }
+    /// Repoints the sets at new targets. The device must be idle.
+    pub fn resize(&mut self, targets: &Targets, views: [vk::ImageView; 4]) {
+        self.write_sets(targets, views);
     }
 
     /// Declares `<name>/palette` (a list palette's upload), `<name>/blur`, `edges`, `cells` and
@@ -319,14 +307,20 @@ impl AsciiPass {
         settings: AsciiSettings,
         (source, source_set): (ResourceId, usize),
         (output, output_id): (&'a Target, ResourceId),
-    ) {
+    ) -> VkResult<()> {
+        let images = f.targets.pass_images(SCREEN_IMAGES[0], 3);
+        let [edges_image, cells_image, luma_blur_image] =
+            images.ok_or_else(|| VkError::Internal("the frame's memory holds no ASCII images".into()))?
+        else {
+            unreachable!("three images asked for")
+        };
         let push = AsciiPush::new(&settings);
         let sets = [f.set, self.sets[source_set]];
         let extent = f.targets.output_extent;
         let palette = g.buffer("ascii_palette", Lifetime::Imported, &self.palette);
-        let luma_blur = self.luma_blur.add_to(g, "ascii_luma_blur");
-        let edges = self.edges.add_to(g, "ascii_edges");
-        let cells = self.cells.add_to(g, "ascii_cells");
+        let luma_blur = luma_blur_image.add_to(g, SCREEN_IMAGES[2]);
+        let edges = edges_image.add_to(g, SCREEN_IMAGES[0]);
+        let cells = cells_image.add_to(g, SCREEN_IMAGES[1]);
         let entries = palette_entries(&settings.palette);
         if !entries.is_empty() {
             g.pass(format!("{name}/palette"), Queue::Transfer)
@@ -363,22 +357,29 @@ impl AsciiPass {
         step(g, name, "blur", palette)
             .read(source, ImageAccess::FragmentSampled)
             .write(luma_blur, ImageAccess::ColorAttachmentWrite)
-            .record(move |ctx| draw(ctx, &self.luma_blur, &self.blur_pipeline, extent));
+            .record(move |ctx| draw(ctx, luma_blur_image, &self.blur_pipeline, extent));
+        // Every image a step's shader samples is declared (the edges and the cells sample the
+        // source, the cells the depth), so that no image sharing its memory takes it over while
+        // they run.
         step(g, name, "edges", palette)
+            .read(source, ImageAccess::FragmentSampled)
             .read(luma_blur, ImageAccess::FragmentSampled)
             .read(f.ids.depth, ImageAccess::FragmentSampled)
             .read(f.ids.normal_roughness, ImageAccess::FragmentSampled)
             .write(edges, ImageAccess::ColorAttachmentWrite)
-            .record(move |ctx| draw(ctx, &self.edges, &self.edges_pipeline, extent));
+            .record(move |ctx| draw(ctx, edges_image, &self.edges_pipeline, extent));
         let grid = cell_grid(extent, settings.cell.clamp(MIN_CELL, 64));
         step(g, name, "cells", palette)
+            .read(source, ImageAccess::FragmentSampled)
+            .read(f.ids.depth, ImageAccess::FragmentSampled)
             .read(edges, ImageAccess::FragmentSampled)
             .write(cells, ImageAccess::ColorAttachmentWrite)
-            .record(move |ctx| draw(ctx, &self.cells, &self.cells_pipeline, grid));
+            .record(move |ctx| draw(ctx, cells_image, &self.cells_pipeline, grid));
         step(g, name, "compose", palette)
             .read(cells, ImageAccess::FragmentSampled)
             .write(output_id, ImageAccess::ColorAttachmentWrite)
             .record(move |ctx| draw(ctx, output, &self.compose_pipeline, extent));
+        Ok(())
     }
 }
 

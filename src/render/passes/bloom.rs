@@ -5,13 +5,15 @@
 //! `mix(image, bloom, intensity)`. Each level is its own timed pass (`bloom/down0`, ...,
 //! `bloom/up0`, `bloom/mix`); the result is left in `hdr` for the tonemap.
 //!
-//! The images are this pass's own, made on the first frame that asks for bloom (a scene without
-//! it allocates nothing and records nothing) and made again after a resize.
+//! The chain's images are the frame's: the pass asks for them ([`BloomPass::images`]) on every
+//! frame with bloom, and the graph makes them with the targets, sharing memory with those not
+//! in use while bloom runs (a scene without bloom has none and records nothing). The pass keeps
+//! only the descriptor sets that read them, written again whenever they are made.
 
 use crate::render::frame_refs::FrameRefs;
 use crate::render::graph::{Graph, Queue, ResourceId};
 use crate::render::pass::{record_fullscreen, PassContext};
-use crate::render::targets::{Target, HDR_FORMAT};
+use crate::render::targets::{PassImage, Target, Targets, HDR_FORMAT};
 use crate::render::tonemap::{TonemapPass, TonemapStage};
 use crate::scene::PostEffect;
 use crate::shaders;
@@ -19,7 +21,7 @@ use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
-use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
+use crate::vk::{Device, Sampler, VkError, VkResult};
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
@@ -103,15 +105,31 @@ struct BloomPush {
     params1: Vec4,
 }
 
-/// The images and descriptor sets for one target size.
+/// The chain's images, in the order [`BloomPass::images`] asks for them: the composited image
+/// (sky and fog in, full size: bloom's input and the mix's base); each level m downsampled,
+/// m = 0 (half size) ..; level m summed with every level below it (the smallest has none: its
+/// sum is itself).
+#[derive(Clone, Copy)]
+struct Images<'t> {
+    scene: &'t Target,
+    down: &'t [Target],
+    up: &'t [Target],
+}
+
+impl<'t> Images<'t> {
+    /// The chain of `levels` among `targets`' pass images, if they hold it.
+    fn of(targets: &'t Targets, levels: usize) -> Option<Images<'t>> {
+        let all = targets.pass_images("bloom_scene", 2 * levels)?;
+        let (scene, rest) = all.split_first()?;
+        let (down, up) = rest.split_at(levels);
+        Some(Images { scene, down, up })
+    }
+}
+
+/// The descriptor sets that read one chain.
 struct Chain {
-    extent: vk::Extent2D,
-    /// The composited image (sky and fog in), full size: bloom's input and the mix's base.
-    scene: Target,
-    /// Level m downsampled, m = 0 (half size) ..
-    down: Vec<Target>,
-    /// Level m summed with every level below it; the smallest level has none (its sum is itself).
-    up: Vec<Target>,
+    /// Levels downsampled (`level_count` of the render size).
+    levels: usize,
     /// Set of `down[m]` (reading the level above), of `up[m]` (the level below) and of the mix.
     down_sets: Vec<vk::DescriptorSet>,
     up_sets: Vec<vk::DescriptorSet>,
@@ -126,7 +144,7 @@ pub struct BloomPass {
     layout: PipelineLayout,
     set_layout: DescriptorSetLayout,
     linear: Sampler,
-    /// `None` until a frame asks for bloom, and after a resize.
+    /// `None` while the targets hold no chain.
     chain: Option<Chain>,
     /// Karis' average on the first downsample (on unless turned off to compare).
     firefly_filter: bool,
@@ -178,19 +196,24 @@ impl BloomPass {
         self.firefly_filter = on;
     }
 
-    /// Drops the images of the old size (retired until the frames using them end); the next
-    /// frame with bloom makes them at the new size.
-    pub fn resize(&mut self) {
-        self.chain = None;
+    /// The images a frame with bloom asks for beside the targets, for a render size of `extent`.
+    pub fn images(extent: vk::Extent2D, out: &mut Vec<PassImage>) {
+        let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+        let image = |name, extent| PassImage { name, extent, format: HDR_FORMAT, usage };
+        let sizes = level_extents(extent);
+        out.push(image("bloom_scene", extent));
+        out.extend(sizes.iter().zip(DOWN_IMAGES).map(|(&size, name)| image(name, size)));
+        out.extend(sizes[..sizes.len() - 1].iter().zip(UP_IMAGES).map(|(&size, name)| image(name, size)));
     }
 
-    /// Forgets what the chain's images hold (see `Targets::forget_contents`).
-    pub fn forget_contents(&self) {
-        if let Some(c) = &self.chain {
-            for t in std::iter::once(&c.scene).chain(&c.down).chain(&c.up) {
-                t.forget_contents();
-            }
-        }
+    /// Points the sets at the chain `targets` hold, if any (the device is idle).
+    pub fn resize(&mut self, targets: &Targets) -> VkResult<()> {
+        let levels = level_count(targets.extent) as usize;
+        self.chain = match Images::of(targets, levels) {
+            Some(images) => Some(self.make_chain(&images)?),
+            None => None,
+        };
+        Ok(())
     }
 
     /// With bloom in the frame's post list, declares `post/bloom`: the composite half of the
@@ -204,50 +227,52 @@ impl BloomPass {
         tonemap: &'a TonemapPass,
     ) -> VkResult<TonemapStage> {
         let Some((intensity, radius)) = bloom_of(&f.scene.post) else { return Ok(TonemapStage::Full) };
-        if self.chain.as_ref().is_none_or(|c| c.extent != f.targets.extent) {
-            self.chain = Some(self.make_chain(f.targets.extent)?);
-        }
         let this: &'a BloomPass = self;
-        let Some(chain) = this.chain.as_ref() else { return Err(VkError::Internal("bloom chain missing".into())) };
-        let levels = chain.down.len();
+        let missing = || VkError::Internal("the frame's memory holds no bloom chain".into());
+        let chain = this.chain.as_ref().ok_or_else(missing)?;
+        let levels = chain.levels;
+        let Images { scene: scene_image, down: down_images, up: up_images } =
+            Images::of(f.targets, levels).ok_or_else(missing)?;
         let weight = 1.0 / levels as f32;
         let karis = if this.firefly_filter { 1.0 } else { 0.0 };
-        let scene = chain.scene.add_to(g, "bloom_scene");
-        let down: Vec<ResourceId> = chain.down.iter().zip(DOWN_IMAGES).map(|(t, name)| t.add_to(g, name)).collect();
-        let up: Vec<ResourceId> = chain.up.iter().zip(UP_IMAGES).map(|(t, name)| t.add_to(g, name)).collect();
-        tonemap.add(g, f, "post/bloom/composite", (&chain.scene, scene), TonemapStage::CompositeOnly);
+        let scene = scene_image.add_to(g, "bloom_scene");
+        let down: Vec<ResourceId> = down_images.iter().zip(DOWN_IMAGES).map(|(t, name)| t.add_to(g, name)).collect();
+        let up: Vec<ResourceId> = up_images.iter().zip(UP_IMAGES).map(|(t, name)| t.add_to(g, name)).collect();
+        tonemap.add(g, f, "post/bloom/composite", (scene_image, scene), TonemapStage::CompositeOnly);
         for (m, name) in DOWN_PASSES.into_iter().enumerate().take(levels) {
-            let (source, source_id) = if m == 0 { (&chain.scene, scene) } else { (&chain.down[m - 1], down[m - 1]) };
+            let (source, source_id) = if m == 0 { (scene_image, scene) } else { (&down_images[m - 1], down[m - 1]) };
             let push = BloomPush {
                 params0: texel(source).extend(0.0).extend(if m == 0 { karis } else { 0.0 }),
                 params1: Vec4::ZERO,
             };
+            let output = &down_images[m];
             g.pass(name, Queue::Graphics)
                 .read(source_id, ImageAccess::FragmentSampled)
                 .write(down[m], ImageAccess::ColorAttachmentWrite)
                 .record(move |ctx| {
-                    this.draw(ctx, &this.down, chain.down_sets[m], &chain.down[m], push);
+                    this.draw(ctx, &this.down, chain.down_sets[m], output, push);
                     Ok(())
                 });
         }
         for m in (0..levels - 1).rev() {
             let (below, below_id) =
-                if m + 1 == levels - 1 { (&chain.down[m + 1], down[m + 1]) } else { (&chain.up[m + 1], up[m + 1]) };
+                if m + 1 == levels - 1 { (&down_images[m + 1], down[m + 1]) } else { (&up_images[m + 1], up[m + 1]) };
             let push = BloomPush {
                 params0: texel(below).extend(radius).extend(0.0),
                 params1: Vec4::new(intensity, weight, 0.0, 0.0),
             };
+            let output = &up_images[m];
             g.pass(UP_PASSES[m], Queue::Graphics)
                 .read(below_id, ImageAccess::FragmentSampled)
                 .read(down[m], ImageAccess::FragmentSampled)
                 .write(up[m], ImageAccess::ColorAttachmentWrite)
                 .record(move |ctx| {
-                    this.draw(ctx, &this.up, chain.up_sets[m], &chain.up[m], push);
+                    this.draw(ctx, &this.up, chain.up_sets[m], output, push);
                     Ok(())
                 });
         }
         let push = BloomPush {
-            params0: texel(&chain.up[0]).extend(radius).extend(0.0),
+            params0: texel(&up_images[0]).extend(radius).extend(0.0),
             params1: Vec4::new(intensity, weight, 0.0, 0.0),
         };
         let hdr = &f.targets.hdr;
@@ -272,26 +297,11 @@ impl BloomPass {
         record_fullscreen(ctx, output.image.view, output.image.extent, pipeline.raw, layout, &[set]);
     }
 
-    fn make_chain(&self, extent: vk::Extent2D) -> VkResult<Chain> {
+    /// The sets that read `images`.
+    fn make_chain(&self, images: &Images) -> VkResult<Chain> {
         let device = &self.device;
-        let image = |name: &str, size| -> VkResult<Target> {
-            let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
-            let image = Image::new(device, &ImageDesc::new_2d(name, size, HDR_FORMAT, usage))?;
-            Ok(Target::around(image))
-        };
-        let sizes = level_extents(extent);
-        let levels = sizes.len();
-        let scene = image("bloom scene", extent)?;
-        let down = sizes
-            .iter()
-            .enumerate()
-            .map(|(m, &s)| image(&format!("bloom down{m}"), s))
-            .collect::<VkResult<Vec<_>>>()?;
-        let up = sizes[..levels - 1]
-            .iter()
-            .enumerate()
-            .map(|(m, &s)| image(&format!("bloom up{m}"), s))
-            .collect::<VkResult<Vec<_>>>()?;
+        let Images { scene, down, up } = *images;
+        let levels = down.len();
         let sets = 2 * levels as u32;
         let pool =
             DescriptorPool::new(device, "bloom", sets, &[(vk::DescriptorType::COMBINED_IMAGE_SAMPLER, 2 * sets)])?;
@@ -309,7 +319,7 @@ impl BloomPass {
             Ok(set)
         };
         let down_sets = (0..levels)
-            .map(|m| write(&format!("bloom down{m}"), if m == 0 { &scene } else { &down[m - 1] }, &scene))
+            .map(|m| write(&format!("bloom down{m}"), if m == 0 { scene } else { &down[m - 1] }, scene))
             .collect::<VkResult<Vec<_>>>()?;
         let up_sets = (0..levels - 1)
             .map(|m| {
@@ -317,8 +327,8 @@ impl BloomPass {
                 write(&format!("bloom up{m}"), below, &down[m])
             })
             .collect::<VkResult<Vec<_>>>()?;
-        let mix_set = write("bloom mix", &up[0], &scene)?;
-        Ok(Chain { extent, scene, down, up, down_sets, up_sets, mix_set, _pool: pool })
+        let mix_set = write("bloom mix", &up[0], scene)?;
+        Ok(Chain { levels, down_sets, up_sets, mix_set, _pool: pool })
     }
 }
 

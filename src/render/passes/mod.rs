@@ -28,7 +28,8 @@ pub(crate) mod taa;
 pub(crate) mod tonemap;
 pub(crate) mod transmission;
 
-use crate::render::bloom::BloomPass;
+use crate::render::ascii::AsciiPass;
+use crate::render::bloom::{bloom_of, BloomPass};
 use crate::render::debug::cull_fate::GpuFates;
 use crate::render::debug::DebugPass;
 use crate::render::deform::DeformPass;
@@ -56,7 +57,7 @@ use crate::render::shadow::ShadowPass;
 use crate::render::split::{SplitCompose, SplitStep};
 use crate::render::ssao::SsaoPass;
 use crate::render::taa::TaaPass;
-use crate::render::targets::Targets;
+use crate::render::targets::{PassImage, Targets};
 use crate::render::tonemap::TonemapPass;
 use crate::scene::PostEffect;
 use crate::vk::descriptor::DescriptorSetLayout;
@@ -107,6 +108,28 @@ pub struct Passes {
     pub last_graph: Option<GraphView>,
     /// What the last frame's graph left for the next: its lists' memory, its aliasing figures.
     graph_reuse: GraphReuse,
+    /// What the last frame asked of the passes with images in the frame's memory, and the
+    /// images it asked for (the list kept for the next frame's).
+    wants: ImageWants,
+    wanted: Vec<PassImage>,
+}
+
+/// What a frame asks of the passes whose images the graph makes with the targets.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ImageWants {
+    pub bloom: bool,
+    pub taa: bool,
+    pub ascii: bool,
+}
+
+impl ImageWants {
+    pub fn of(scene: &RenderScene) -> ImageWants {
+        ImageWants {
+            bloom: bloom_of(&scene.post).is_some(),
+            taa: scene.taa,
+            ascii: scene.post.iter().any(|e| matches!(e, PostEffect::Ascii(_))),
+        }
+    }
 }
 
 /// What a frame's graph cost on the CPU and planned.
@@ -239,6 +262,8 @@ impl Passes {
             describe_graph: false,
             last_graph: None,
             graph_reuse: GraphReuse::default(),
+            wants: ImageWants::default(),
+            wanted: Vec::new(),
         })
     }
 
@@ -275,8 +300,8 @@ impl Passes {
         self.forward.resize(device, targets)?;
         self.tonemap.resize(device, targets);
         self.taa.resize(device, targets);
-        self.bloom.resize();
-        self.post_chain.resize(device, targets)?;
+        self.bloom.resize(targets)?;
+        self.post_chain.resize(device, targets);
         self.present_draw.resize(targets);
         Ok(())
     }
@@ -284,10 +309,30 @@ impl Passes {
     /// Forgets what the passes believe their images hold, after a frame failed mid-recording.
     pub fn forget_contents(&mut self) {
         self.registry.iter_mut().for_each(|p| p.forget_contents());
-        self.bloom.forget_contents();
         self.taa.forget_contents();
-        self.post_chain.forget_contents();
         self.hud.forget_contents();
+    }
+
+    /// The images the passes ask for beside the targets, for `wants` at these sizes (the render
+    /// size, the output size): what `Targets` makes with its own.
+    pub fn pass_images(wants: ImageWants, extent: vk::Extent2D, output_extent: vk::Extent2D, out: &mut Vec<PassImage>) {
+        if wants.bloom {
+            BloomPass::images(extent, out);
+        }
+        if wants.taa && extent != output_extent {
+            TaaPass::images(extent, out);
+        }
+        if wants.ascii {
+            AsciiPass::images(output_extent, out);
+        }
+    }
+
+    /// The images the last frame's passes would ask for at these sizes (targets made for a new
+    /// size are made with them, so the next frame need not make them again).
+    pub fn pass_images_at(&self, extent: vk::Extent2D, output_extent: vk::Extent2D) -> Vec<PassImage> {
+        let mut images = Vec::new();
+        Passes::pass_images(self.wants, extent, output_extent, &mut images);
+        images
     }
 
     /// Records the frame: each pass declares what it reads and writes into the frame's graph,
@@ -308,6 +353,19 @@ impl Passes {
         self.deform.prepare(slot, scene, &gpu.meshes)?; // joint matrices and weights into the slot's buffer
         let culling = gpu_culled.then(|| self.gpu_cull.begin_frame(slot, scene.debug.bounds)).transpose()?;
         let mut f = f;
+        self.wants = ImageWants::of(scene);
+        let mut wanted = std::mem::take(&mut self.wanted);
+        wanted.clear();
+        Passes::pass_images(self.wants, f.targets.extent, f.targets.output_extent, &mut wanted);
+        if !f.targets.hold(&wanted) {
+            // A pass asks for images the frame's memory lacks (the first frame with bloom, TAA
+            // upscaling or ASCII), or no longer uses some: made with the targets while nothing
+            // of the frame is recorded. Rare, so the device is waited for.
+            device.wait_idle()?;
+            *f.targets = f.targets.remade_with(device, &wanted)?;
+            self.resize(device, f.targets)?;
+        }
+        self.wanted = wanted;
         let taa = self.taa.frame_state();
         loop {
             match self.declare_and_record(ctx, &mut f, culling, declaring)? {
@@ -366,6 +424,8 @@ impl Passes {
             describe_graph,
             last_graph,
             graph_reuse,
+            wants: _,
+            wanted: _,
         } = self;
         let registry: &PassRegistry = registry;
         let FrameInputs {

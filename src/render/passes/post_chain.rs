@@ -87,7 +87,7 @@ impl PostChain {
         // Passes where the mask is above 0: the marked pixels.
         let marked = desc("fxaa", shaders::POST_FXAA_FRAG).on_geometry(EDGE_MASK_FORMAT);
         let linear = Sampler::linear_clamp(device, "post linear")?;
-        let ascii = AsciiPass::new(device, cache, frame_layout, targets.output_extent, ascii_views(targets))?;
+        let ascii = AsciiPass::new(device, cache, frame_layout, targets, ascii_views(targets))?;
         let chain = PostChain {
             sharpen: pipeline("sharpen", shaders::POST_SHARPEN_FRAG)?,
             edges: pipeline("edges", shaders::POST_EDGES_FRAG)?,
@@ -112,17 +112,10 @@ impl PostChain {
         all
     }
 
-    /// Points the sets at the (new) targets and resizes the ASCII effect's own images. The
-    /// device must be idle.
-    pub fn resize(&mut self, device: &Device, t: &Targets) -> VkResult<()> {
-        self.ascii.resize(t.output_extent, ascii_views(t))?;
+    /// Points the sets at the (new) targets, the ASCII effect's too. The device must be idle.
+    pub fn resize(&mut self, device: &Device, t: &Targets) {
+        self.ascii.resize(t, ascii_views(t));
         self.write_sets(device, t);
-        Ok(())
-    }
-
-    /// Forgets what the effects' own images hold (see `Targets::forget_contents`).
-    pub fn forget_contents(&self) {
-        self.ascii.forget_contents();
     }
 
     fn write_sets(&self, device: &Device, t: &Targets) {
@@ -189,7 +182,7 @@ impl PostChain {
                 }
                 PostEffect::Fxaa => (&this.fxaa, PostPush { params0: Vec4::ZERO, params1: Vec4::ZERO }),
                 PostEffect::Ascii(settings) => {
-                    this.ascii.add(g, f, &name, settings, (src, index), dst);
+                    this.ascii.add(g, f, &name, settings, (src, index), dst)?;
                     continue;
                 }
                 PostEffect::Bloom { .. } => return Err(VkError::Internal("bloom is not an LDR effect".into())),

@@ -17,13 +17,13 @@
 use crate::render::frame_refs::FrameRefs;
 use crate::render::graph::{Graph, Lifetime, Queue, ResourceId};
 use crate::render::pass::{record_fullscreen_into, PassContext};
-use crate::render::targets::{Target, Targets, LDR_FORMAT};
+use crate::render::targets::{PassImage, Target, Targets, LDR_FORMAT};
 use crate::shaders;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
 use crate::vk::pipeline::{GraphicsPipelineDesc, Pipeline, PipelineLayout};
 use crate::vk::pipeline_cache::PipelineCache;
-use crate::vk::{Device, Image, ImageDesc, Sampler, VkResult};
+use crate::vk::{Device, Image, ImageDesc, Sampler, VkError, VkResult};
 use ash::vk;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
@@ -81,12 +81,9 @@ struct History {
     extent: vk::Extent2D,
 }
 
-/// `post/taa_neighbourhood`'s output at the render size: the mean and the deviation images.
-struct Neighbourhood {
-    mean: Target,
-    sigma: Target,
-    extent: vk::Extent2D,
-}
+/// The names of `post/taa_neighbourhood`'s output at the render size, the mean and the
+/// deviation images: the frame's, made with the targets ([`TaaPass::images`]).
+const NEIGHBOURHOOD_IMAGES: [&str; 2] = ["taa_neighbourhood_mean", "taa_neighbourhood_sigma"];
 
 pub struct TaaPass {
     /// At the native resolution (`post/taa.frag`).
@@ -102,10 +99,9 @@ pub struct TaaPass {
     linear: Sampler,
     nearest: Sampler,
     history: Option<History>,
-    /// Made at the first frame (1x1 at the native resolution, where it goes unread), and again
-    /// at an upscaled frame of another render size; kept at the native resolution, so the sets
-    /// always name a live image.
-    neighbourhood: Option<Neighbourhood>,
+    /// 1x1 stand-ins for the neighbourhood summary, which the sets name at the native
+    /// resolution (where it goes unread): lavapipe reads every descriptor of a bound set.
+    stand_in: [Target; 2],
     /// The history image the next frame writes.
     next: usize,
     /// Whether the image the next frame reads holds the frame before's result.
@@ -167,7 +163,7 @@ impl TaaPass {
             linear: Sampler::linear_clamp(device, "taa linear")?,
             nearest: Sampler::nearest_clamp(device, "taa nearest")?,
             history: None,
-            neighbourhood: None,
+            stand_in: make_stand_in(device)?,
             next: 0,
             valid: false,
             still: false,
@@ -215,20 +211,23 @@ impl TaaPass {
         if let Some(h) = &self.history {
             h.images.iter().chain(&h.motion).for_each(Target::forget_contents);
         }
-        if let Some(n) = &self.neighbourhood {
-            [&n.mean, &n.sigma].into_iter().for_each(Target::forget_contents);
-        }
         self.valid = false;
+    }
+
+    /// The images an upscaling frame asks for beside the targets, at the render size `extent`:
+    /// the neighbourhood summary.
+    pub fn images(extent: vk::Extent2D, out: &mut Vec<PassImage>) {
+        let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+        out.extend(NEIGHBOURHOOD_IMAGES.map(|name| PassImage { name, extent, format: NEIGHBOURHOOD_FORMAT, usage }));
     }
 
     /// Points the pass at new targets (the device is idle). At the same output size the history
     /// is kept (a new render scale reprojects into it as any frame does); at another it is freed,
     /// and made again at the next frame that asks for TAA.
-    /// The neighbourhood summary is made again at the next upscaled frame of another render size.
     pub fn resize(&mut self, device: &Device, targets: &Targets) {
         match self.history.take() {
             Some(history) if history.extent == targets.output_extent => {
-                self.write_sets(device, targets, &history, self.neighbourhood.as_ref());
+                self.write_sets(device, targets, &history);
                 self.history = Some(history);
             }
             _ => self.valid = false,
@@ -247,24 +246,13 @@ impl TaaPass {
         let render_extent = f.targets.taa_input.image.extent;
         let new_history = self.history.as_ref().is_none_or(|h| h.extent != extent);
         let upscale = render_extent != extent;
-        // Lavapipe reads every descriptor of a bound set, used or not, so the summary's bindings
-        // always name an image: at the native resolution, the last summary or a 1x1 stand-in.
-        let new_neighbourhood = match &self.neighbourhood {
-            None => true,
-            Some(n) => upscale && n.extent != render_extent,
-        };
         // Made at the first frame that asks for TAA and after a resize, when the device is idle
         // (no frame reads the sets): both sets are written once here.
         if new_history {
-            self.history = Some(make_history(f.device, extent)?);
+            let history = make_history(f.device, extent)?;
+            self.write_sets(f.device, f.targets, &history);
+            self.history = Some(history);
             self.valid = false;
-        }
-        if new_neighbourhood {
-            let size = if upscale { render_extent } else { vk::Extent2D { width: 1, height: 1 } };
-            self.neighbourhood = Some(make_neighbourhood(f.device, size)?);
-        }
-        if let (true, Some(history)) = (new_history || new_neighbourhood, &self.history) {
-            self.write_sets(f.device, f.targets, history, self.neighbourhood.as_ref());
         }
         let (write, read) = (self.next, 1 - self.next);
         self.next = read;
@@ -315,10 +303,14 @@ impl TaaPass {
         let (set, frame_set, target, motion) =
             (this.sets[write], f.set, &history.images[write], &history.motion[write]);
         // Upscaling: the summary of each texel's neighbourhood first, read in its place.
-        let (pipeline, neighbourhood_inputs) = match this.neighbourhood.as_ref().filter(|_| upscale) {
-            Some(neighbourhood) => {
-                let mean = neighbourhood.mean.add_as(g, "taa_neighbourhood_mean", Lifetime::Transient);
-                let sigma = neighbourhood.sigma.add_as(g, "taa_neighbourhood_sigma", Lifetime::Transient);
+        let summary = f.targets.pass_images(NEIGHBOURHOOD_IMAGES[0], 2).filter(|_| upscale);
+        if upscale && summary.is_none() {
+            return Err(VkError::Internal("the frame's memory holds no TAA neighbourhood summary".into()));
+        }
+        let (pipeline, neighbourhood_inputs) = match summary {
+            Some(summary) => {
+                let mean = summary[0].add_to(g, NEIGHBOURHOOD_IMAGES[0]);
+                let sigma = summary[1].add_to(g, NEIGHBOURHOOD_IMAGES[1]);
                 g.pass("post/taa_neighbourhood", Queue::Graphics)
                     .read(f.ids.taa_input, ImageAccess::FragmentSampled)
                     .read(f.ids.depth, ImageAccess::FragmentSampled)
@@ -326,7 +318,7 @@ impl TaaPass {
                     .write(mean, ImageAccess::ColorAttachmentWrite)
                     .write(sigma, ImageAccess::ColorAttachmentWrite)
                     .record(move |ctx: &mut PassContext| {
-                        let views = [neighbourhood.mean.image.view, neighbourhood.sigma.image.view];
+                        let views = [summary[0].image.view, summary[1].image.view];
                         let (pipeline, layout) = (this.neighbourhood_pipeline.raw, this.layout.raw);
                         record_fullscreen_into(ctx, &views, render_extent, pipeline, layout, &[frame_set, set]);
                         Ok(())
@@ -359,9 +351,10 @@ impl TaaPass {
 }
 
 impl TaaPass {
-    /// Writes both sets (the summary's bindings once it exists: `add` makes it before any frame
-    /// binds them).
-    fn write_sets(&self, device: &Device, t: &Targets, history: &History, neighbourhood: Option<&Neighbourhood>) {
+    /// Writes both sets: the summary's bindings name the targets' summary when upscaling, the
+    /// stand-ins otherwise.
+    fn write_sets(&self, device: &Device, t: &Targets, history: &History) {
+        let summary = t.pass_images(NEIGHBOURHOOD_IMAGES[0], 2).unwrap_or(&self.stand_in);
         for (write, set) in self.sets.iter().enumerate() {
             let mut writes = vec![
                 Write::SampledImage {
@@ -386,18 +379,16 @@ impl TaaPass {
                     sampler: self.nearest.raw,
                 },
             ];
-            if let Some(n) = neighbourhood {
-                writes.push(Write::SampledImage {
-                    binding: BINDING_NEIGHBOURHOOD_MEAN,
-                    view: n.mean.image.view,
-                    sampler: self.nearest.raw,
-                });
-                writes.push(Write::SampledImage {
-                    binding: BINDING_NEIGHBOURHOOD_SIGMA,
-                    view: n.sigma.image.view,
-                    sampler: self.nearest.raw,
-                });
-            }
+            writes.push(Write::SampledImage {
+                binding: BINDING_NEIGHBOURHOOD_MEAN,
+                view: summary[0].image.view,
+                sampler: self.nearest.raw,
+            });
+            writes.push(Write::SampledImage {
+                binding: BINDING_NEIGHBOURHOOD_SIGMA,
+                view: summary[1].image.view,
+                sampler: self.nearest.raw,
+            });
             update_set(device, *set, &writes);
         }
     }
@@ -418,10 +409,10 @@ fn make_history(device: &Arc<Device>, extent: vk::Extent2D) -> VkResult<History>
     })
 }
 
-fn make_neighbourhood(device: &Arc<Device>, extent: vk::Extent2D) -> VkResult<Neighbourhood> {
-    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
+fn make_stand_in(device: &Arc<Device>) -> VkResult<[Target; 2]> {
+    let (usage, extent) = (vk::ImageUsageFlags::SAMPLED, vk::Extent2D { width: 1, height: 1 });
     let image = |name: &str| -> VkResult<Target> {
         Ok(Target::around(Image::new(device, &ImageDesc::new_2d(name, extent, NEIGHBOURHOOD_FORMAT, usage))?))
     };
-    Ok(Neighbourhood { mean: image("taa neighbourhood mean")?, sigma: image("taa neighbourhood sigma")?, extent })
+    Ok([image("taa neighbourhood mean stand-in")?, image("taa neighbourhood sigma stand-in")?])
 }

@@ -40,6 +40,17 @@ pub const LDR_FORMAT: vk::Format = OUTPUT_FORMAT;
 pub const TARGET_NAMES: [&str; 8] =
     ["albedo_metallic", "normal_roughness", "emissive_ao", "velocity", "depth", "ao", "hdr", "output"];
 
+/// An image a pass asks the frame for beside the targets (the bloom chain, the ASCII effect's
+/// images, TAA's neighbourhood summary): made with them by the graph, and sharing their
+/// memory where the frame's lives allow. `name` is the image's resource in the frame's graph.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PassImage {
+    pub name: &'static str,
+    pub extent: vk::Extent2D,
+    pub format: vk::Format,
+    pub usage: vk::ImageUsageFlags,
+}
+
 pub struct Target {
     pub image: Image,
     /// How the image was last used (`Undefined`: its contents are not kept).
@@ -118,17 +129,24 @@ pub struct Targets {
     /// Targets read after the frame (`Renderer::keep_target`): exported, so none shares memory
     /// with a later pass's.
     pub kept: Vec<String>,
+    /// Whether images whose lives never overlap share memory (on unless turned off to compare:
+    /// `Renderer::set_memory_sharing`); off, each owns its own.
+    pub share_memory: bool,
+    /// What the passes asked for beside the targets, and the images made for it, in order.
+    pass_images: Vec<PassImage>,
+    pass_targets: Vec<Target>,
 }
 
 impl Targets {
     /// Targets rendering at `extent` into an output of `output_extent` (the same without
-    /// upscaling). `ao_half_res`: SSAO samples at half the resolution (its blur brings it back
-    /// to full).
+    /// upscaling), with the passes' own `pass_images`. `ao_half_res`: SSAO samples at half the
+    /// resolution (its blur brings it back to full).
     pub fn new(
         device: &Arc<Device>,
         extent: vk::Extent2D,
         output_extent: vk::Extent2D,
         ao_half_res: bool,
+        pass_images: &[PassImage],
         lives: Option<&FrameLives>,
     ) -> VkResult<Targets> {
         use vk::ImageUsageFlags as U;
@@ -159,6 +177,7 @@ impl Targets {
         .into_iter()
         // Every target can be read back.
         .map(|(name, extent, format, usage)| ImageDesc::new_2d(name, extent, format, usage | U::TRANSFER_SRC))
+        .chain(pass_images.iter().map(|p| ImageDesc::new_2d(p.name, p.extent, p.format, p.usage)))
         .collect();
         let (made, memory) = make_transients(device, &descs, lives)?;
         let mut made =
@@ -185,20 +204,46 @@ impl Targets {
             lives: lives.cloned(),
             memory,
             kept: Vec::new(),
+            share_memory: true,
+            pass_images: pass_images.to_vec(),
+            pass_targets: made.collect(),
         })
     }
 
     /// The same targets made again for `lives` (the device is idle): what they hold is lost.
     pub fn remade_for(&self, device: &Arc<Device>, lives: &FrameLives) -> VkResult<Targets> {
-        let mut targets = Targets::new(device, self.extent, self.output_extent, self.ao_half_res, Some(lives))?;
+        let lives = Some(lives).filter(|_| self.share_memory);
+        let mut targets =
+            Targets::new(device, self.extent, self.output_extent, self.ao_half_res, &self.pass_images, lives)?;
         targets.kept = self.kept.clone();
+        targets.share_memory = self.share_memory;
         Ok(targets)
+    }
+
+    /// The same targets with `pass_images` for the passes instead of the ones they hold (the
+    /// device is idle), each alone until a frame's lives are known.
+    pub fn remade_with(&self, device: &Arc<Device>, pass_images: &[PassImage]) -> VkResult<Targets> {
+        let mut targets = Targets::new(device, self.extent, self.output_extent, self.ao_half_res, pass_images, None)?;
+        targets.kept = self.kept.clone();
+        targets.share_memory = self.share_memory;
+        Ok(targets)
+    }
+
+    /// Whether they hold exactly the images the passes ask for.
+    pub fn hold(&self, pass_images: &[PassImage]) -> bool {
+        self.pass_images == pass_images
+    }
+
+    /// The `count` pass images from the one named `first` on, in the order they were asked for.
+    pub fn pass_images(&self, first: &str, count: usize) -> Option<&[Target]> {
+        let start = self.pass_images.iter().position(|p| p.name == first)?;
+        self.pass_targets.get(start..start + count)
     }
 
     /// Whether they were made without a frame's lives (each alone): the first frame makes them
     /// again to share memory.
     pub fn unplanned(&self) -> bool {
-        self.lives.is_none()
+        self.share_memory && self.lives.is_none()
     }
 
     /// Forgets what every target holds: after a frame whose commands were recorded but never
@@ -214,6 +259,9 @@ impl Targets {
             lives: _,
             memory: _,
             kept: _,
+            share_memory: _,
+            pass_images: _,
+            pass_targets,
             albedo_metallic,
             normal_roughness,
             emissive_ao,
@@ -243,7 +291,7 @@ impl Targets {
             edge_mask,
             output,
         ];
-        for target in all {
+        for target in all.into_iter().chain(pass_targets.iter_mut()) {
             target.forget_contents();
         }
     }
