@@ -146,13 +146,16 @@ fn the_passes_images_share_the_targets_memory_and_draw_as_with_nothing_shared() 
     let (mut apart, _) = demo(&gpu, &[]);
     apart.set_memory_sharing(false).unwrap();
     let memory = |r: &mut Renderer, scene: &RenderScene| r.render_and_wait(scene).unwrap().graph.target_memory;
+    // Both render every frame, so that their jitter and TAA's history stay in step.
     let plain = memory(&mut shared, &scene);
+    memory(&mut apart, &scene);
     assert!(plain.bound < plain.alone, "the demo's targets share memory: {plain:?}");
     let bloom = PostEffect::Bloom { intensity: 0.3, radius: 1.0 };
     let ascii = PostEffect::Ascii(AsciiSettings::default());
     let frames = [
         (vec![bloom], false, 1.0, "bloom"),
         (vec![ascii], false, 1.0, "ascii"),
+        (vec![], true, 1.0, "TAA"),
         (vec![bloom, ascii], true, 0.5, "bloom and ascii after TAA upscaling"),
         (vec![], true, 0.5, "TAA upscaling"),
         (vec![], false, 1.0, "the plain frame again"),
@@ -162,16 +165,8 @@ fn the_passes_images_share_the_targets_memory_and_draw_as_with_nothing_shared() 
         shared.set_render_scale(scale);
         apart.set_render_scale(scale);
         // The first frame of a new shape makes the images; the second starts from its last uses.
-        // With TAA the two renderers' frames differ (2-6 thousand of these 15 360 pixels, every
-        // frame; docs/performance.md, "Open"), so those frames are checked for validation and
-        // memory only.
         for frame in 0..2 {
-            if taa {
-                shared.render_and_wait(&scene).unwrap();
-                apart.render_and_wait(&scene).unwrap();
-            } else {
-                assert_same_frame(&mut shared, &mut apart, &scene, &format!("{what}, frame {frame}"));
-            }
+            assert_same_frame(&mut shared, &mut apart, &scene, &format!("{what}, frame {frame}"));
         }
         let (with, alone) = (memory(&mut shared, &scene), memory(&mut apart, &scene));
         println!("{what}: {} bytes sharing, {} alone", with.bound, with.alone);
