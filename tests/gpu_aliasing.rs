@@ -2,11 +2,12 @@
 //! never overlap share memory, and that changes no pixel; a frame of another shape (a debug
 //! view) makes the targets again for its own lives; a target whose memory a later pass reused
 //! is refused on read-back, until it is kept; the passes' own images (the bloom chain, the
-//! ASCII effect's, TAA's neighbourhood summary) share the targets' memory, and draw as they do
-//! with nothing shared.
+//! ASCII effect's, TAA's neighbourhood summary, Hi-Z's pyramid) share the targets' memory, and
+//! draw as they do with nothing shared.
 
 use piazza::render::debug::DebugView;
 use piazza::render::demo::{demo_scene_at, upload_demo_meshes};
+use piazza::render::gpu_cull::CullingMode;
 use piazza::render::targets::TARGET_NAMES;
 use piazza::render::{RenderScene, Renderer, RendererDesc};
 use piazza::scene::environment::AsciiSettings;
@@ -146,6 +147,9 @@ fn the_passes_images_share_the_targets_memory_and_draw_as_with_nothing_shared() 
     let (mut apart, _) = demo(&gpu, &[]);
     apart.set_memory_sharing(false).unwrap();
     let memory = |r: &mut Renderer, scene: &RenderScene| r.render_and_wait(scene).unwrap().graph.target_memory;
+    // The demo culls on the GPU with occlusion: every frame builds Hi-Z's pyramid, an image of
+    // several mips, each level a resource, in the frame's memory too.
+    assert_eq!((shared.culling_mode(), shared.occlusion()), (CullingMode::Gpu, true));
     // Both render every frame, so that their jitter and TAA's history stay in step.
     let plain = memory(&mut shared, &scene);
     memory(&mut apart, &scene);

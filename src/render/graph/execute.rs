@@ -163,12 +163,13 @@ fn record_barriers(ctx: &PassContext, resources: &[super::declare::Resource], tr
     for t in transitions {
         if t.hand_over {
             // The image before it in the memory is another image: an image barrier's scopes
-            // cover only its own, so the wait on that one's last use is a memory barrier.
-            let (from, to) = (stages_and_access(t.from), stages_and_access(t.to));
+            // cover only its own, so the wait on the block's uses since that one took it is a
+            // memory barrier.
+            let to = stages_and_access(t.to);
             memory.push(
                 vk::MemoryBarrier2::default()
-                    .src_stage_mask(from.0)
-                    .src_access_mask(from.1)
+                    .src_stage_mask(t.waits.stages)
+                    .src_access_mask(t.waits.access)
                     .dst_stage_mask(to.0)
                     .dst_access_mask(to.1),
             );
@@ -176,7 +177,12 @@ fn record_barriers(ctx: &PassContext, resources: &[super::declare::Resource], tr
         let ResourceId(r) = t.resource;
         match (resources[r as usize].handle, t.from, t.to) {
             (Handle::Image { raw, range, .. }, Access::Image(from), Access::Image(to)) => {
-                let barrier = image_barrier(raw, range, from, to);
+                let mut barrier = image_barrier(raw, range, from, to);
+                if t.hand_over {
+                    // Its layout transition writes the block too: it waits on the same uses (the
+                    // memory barrier beside it is not in its first scope).
+                    barrier = barrier.src_stage_mask(t.waits.stages).src_access_mask(t.waits.access);
+                }
                 images.push(if t.discard { barrier.old_layout(vk::ImageLayout::UNDEFINED) } else { barrier });
             }
             (Handle::Buffer { raw, .. }, Access::Buffer(from), Access::Buffer(to)) => {

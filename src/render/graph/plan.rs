@@ -4,12 +4,12 @@
 //! stages, access masks and layouts.
 
 use super::declare::{Access, Handle, Mode, PassDecl, Resource, ResourceId, State, Use};
-use super::transient::HeapUse;
+use super::transient::{BlockUses, HeapUse};
 
 /// One dependency to record before a pass: `resource` goes from `from` to `to`; `discard`: its
 /// old contents are not kept (old layout `UNDEFINED`); `hand_over`: `from` was another image's
 /// use of the memory `resource` shares (its first use in the frame), so the dependency is also
-/// a memory barrier.
+/// a memory barrier, waiting on `waits` (every use of the block since the image before took it).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Transition {
     pub resource: ResourceId,
@@ -17,6 +17,7 @@ pub struct Transition {
     pub to: Access,
     pub discard: bool,
     pub hand_over: bool,
+    pub waits: BlockUses,
 }
 
 /// Whether going from `from` to `to` needs a barrier: always, unless both only read with the
@@ -79,13 +80,20 @@ fn plan_uses(resources: &[Resource], uses: &[Use], used: &mut [bool], before: &m
         // image of its block of memory was used last.
         let hand_over = resource.alias.is_some() && !std::mem::replace(&mut used[r], true);
         let discard = u.mode == Mode::Discard || hand_over;
+        let mut waits = BlockUses::default();
         let from = match (&resource.state, u.access) {
             (State::Image(state), Access::Image(to)) => {
                 let own = state.replace(to);
                 let from = match (&resource.alias, resource.handle) {
                     (Some(slot), Handle::Image { raw, .. }) => {
-                        let last = slot.last_use.replace(HeapUse { access: to, image: raw });
+                        let last = slot.last_use.get();
+                        let since_hand_over = match hand_over {
+                            true => BlockUses::of(to),
+                            false => last.since_hand_over.and(BlockUses::of(to)),
+                        };
+                        slot.last_use.set(HeapUse { access: to, image: raw, since_hand_over });
                         if hand_over {
+                            waits = last.since_hand_over;
                             last.access
                         } else {
                             own
@@ -102,7 +110,7 @@ fn plan_uses(resources: &[Resource], uses: &[Use], used: &mut [bool], before: &m
         // A buffer not used since it was made has nothing to wait for.
         let Some(from) = from else { continue };
         if hand_over || needs_barrier(from, u.access) {
-            before.push(Transition { resource: u.resource, from, to: u.access, discard, hand_over });
+            before.push(Transition { resource: u.resource, from, to: u.access, discard, hand_over, waits });
         }
     }
 }

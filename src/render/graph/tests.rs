@@ -318,6 +318,12 @@ fn an_image_sharing_memory_starts_each_frame_after_the_last_use_of_its_block() {
     // never used: a hand-over, from UNDEFINED, with a memory barrier.
     let to_output = frame1[3].iter().find(|t| t.resource == output).unwrap();
     assert_eq!((to_output.from, to_output.discard, to_output.hand_over), (img(I::FragmentSampled), true, true));
+    // It waits on every use of the block since albedo took it (its write, then lighting's read),
+    // not only the last: a smaller image after a larger leaves part of the block reached only
+    // through the chain of waits.
+    use super::transient::BlockUses;
+    let albedo_uses = BlockUses::of(I::ColorAttachmentWrite).and(BlockUses::of(I::FragmentSampled));
+    assert_eq!(to_output.waits, albedo_uses);
     assert_eq!(slot.last_use.get().access, I::ColorAttachmentWrite);
     // The next frame's albedo follows the output's last use, not its own.
     let frame2 = plan(g.resources(), &d, &kept);

@@ -10,7 +10,7 @@
 //! ([`AliasSlot::last_use`]), with a memory barrier, since an image barrier's scopes cover
 //! only its own image.
 
-use super::declare::{Lifetime, PassDecl, Resource};
+use super::declare::{Handle, Lifetime, PassDecl, Resource};
 use crate::vk::barrier::ImageAccess;
 use crate::vk::{Device, Image, ImageDesc, SharedMemory, VkResult};
 use ash::vk;
@@ -35,6 +35,11 @@ pub struct FrameLives {
 impl FrameLives {
     pub fn get(&self, name: &str) -> Option<Life> {
         self.lives.get(name).copied()
+    }
+
+    /// From the first use of any of `names` to the last (the parts of one image).
+    pub fn spanning(&self, names: &[&str]) -> Option<Life> {
+        names.iter().filter_map(|n| self.get(n)).reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
     }
 }
 
@@ -69,11 +74,16 @@ pub(super) fn lives(resources: &[Resource], spans: &[Option<Life>]) -> FrameLive
 }
 
 /// Two images of one block that this frame uses at once, if any: the block's images must be
-/// made again from this frame's lives.
+/// made again from this frame's lives. Two parts of one image (its mips) may be.
 pub(super) fn overlapping(resources: &[Resource], spans: &[Option<Life>]) -> Option<(String, String)> {
     let aliased = || resources.iter().zip(spans).filter_map(|(r, span)| Some((r, r.alias.as_ref()?.heap, (*span)?)));
+    let raw = |r: &Resource| match r.handle {
+        Handle::Image { raw, .. } => Some(raw),
+        Handle::Buffer { .. } => None,
+    };
     for (i, (a, heap, life)) in aliased().enumerate() {
-        if let Some((b, _, _)) = aliased().skip(i + 1).find(|&(_, h, l)| h == heap && overlap(life, l)) {
+        let other = |&(b, h, l): &(&Resource, u32, Life)| h == heap && overlap(life, l) && raw(b) != raw(a);
+        if let Some((b, _, _)) = aliased().skip(i + 1).find(other) {
             return Some((a.name.to_string(), b.name.to_string()));
         }
     }
@@ -81,11 +91,35 @@ pub(super) fn overlapping(resources: &[Resource], spans: &[Option<Life>]) -> Opt
 }
 
 /// The last use of a block of shared memory, by any of its images: where the next image's
-/// first use waits.
+/// first use starts from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct HeapUse {
     pub access: ImageAccess,
     pub image: vk::Image,
+    /// Every use of the block since its image took it over, the first included: what the next
+    /// image's hand-over waits on. Its last use alone is not enough where images differ in size:
+    /// the part of the block only an earlier, larger image covered was last touched by that
+    /// image, and the chain of barriers since reaches it only through each hand-over's wait
+    /// including the one before's (found by synchronization validation: Hi-Z's pyramid, then
+    /// SSAO's output, then two bloom levels in one block).
+    pub since_hand_over: BlockUses,
+}
+
+/// Stages and accesses of a block's memory.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct BlockUses {
+    pub stages: vk::PipelineStageFlags2,
+    pub access: vk::AccessFlags2,
+}
+
+impl BlockUses {
+    pub fn of(access: ImageAccess) -> BlockUses {
+        BlockUses { stages: access.stages(), access: access.access() }
+    }
+
+    pub fn and(self, other: BlockUses) -> BlockUses {
+        BlockUses { stages: self.stages | other.stages, access: self.access | other.access }
+    }
 }
 
 /// Which block of shared memory an image is bound to, and that block's last use (one cell that
@@ -150,17 +184,18 @@ pub struct TransientMemory {
     pub alone: u64,
 }
 
-/// Makes `descs` for the frame, aliased as `lives` allow (each alone without lives: the first
-/// frame, before any was declared). Returns them in order, and the memory they take.
+/// Makes `descs` for the frame, aliased as their `lives` in it allow (`None` for one the frame
+/// does not use; each alone without lives: the first frame, before any was declared). Returns
+/// them in order, and the memory they take.
 pub fn make_transients(
     device: &Arc<Device>,
     descs: &[ImageDesc],
-    lives: Option<&FrameLives>,
+    lives: Option<&[Option<Life>]>,
 ) -> VkResult<(Vec<Transient>, TransientMemory)> {
     let unbound = descs.iter().map(|d| Image::unbound(device, d)).collect::<VkResult<Vec<_>>>()?;
     let requirements: Vec<_> = unbound.iter().map(|u| u.requirements).collect();
     let heaps = match lives {
-        Some(lives) => plan_heaps(&requirements, &descs.iter().map(|d| lives.get(d.name)).collect::<Vec<_>>()),
+        Some(lives) => plan_heaps(&requirements, lives),
         None => vec![None; descs.len()],
     };
     let count = heaps.iter().flatten().max().map_or(0, |&h| h + 1);

@@ -285,9 +285,9 @@ impl AsciiPass {
             vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_SRC;
         let [edges, cells, luma_blur] = SCREEN_IMAGES;
         out.extend([
-            PassImage { name: edges, extent, format: EDGES_FORMAT, usage },
-            PassImage { name: cells, extent: cell_grid(extent, MIN_CELL), format: CELLS_FORMAT, usage },
-            PassImage { name: luma_blur, extent, format: BLUR_FORMAT, usage },
+            PassImage::new(edges, extent, EDGES_FORMAT, usage),
+            PassImage::new(cells, cell_grid(extent, MIN_CELL), CELLS_FORMAT, usage),
+            PassImage::new(luma_blur, extent, BLUR_FORMAT, usage),
         ]);
     }
 

@@ -199,7 +199,7 @@ impl BloomPass {
     /// The images a frame with bloom asks for beside the targets, for a render size of `extent`.
     pub fn images(extent: vk::Extent2D, out: &mut Vec<PassImage>) {
         let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
-        let image = |name, extent| PassImage { name, extent, format: HDR_FORMAT, usage };
+        let image = |name, extent| PassImage::new(name, extent, HDR_FORMAT, usage);
         let sizes = level_extents(extent);
         out.push(image("bloom_scene", extent));
         out.extend(sizes.iter().zip(DOWN_IMAGES).map(|(&size, name)| image(name, size)));

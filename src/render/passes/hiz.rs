@@ -10,28 +10,30 @@
 //!
 //! In the frame's graph each level is a resource and each dispatch a pass (`hiz/level0`...),
 //! reading the level above as a storage image and writing its own; the late cull samples them
-//! all. The graph records the barriers between them.
+//! all. The graph records the barriers between them. The pyramid is the frame's, made with the
+//! targets ([`HiZ::images`]) and sharing their memory; this pass keeps its sets.
 
 use crate::render::frame_refs::FrameRefs;
-use crate::render::graph::{Graph, ImageState, Lifetime, Name, Queue, ResourceId};
+use crate::render::graph::{Graph, Name, Queue, ResourceId};
 use crate::render::pass::PassContext;
-use crate::render::targets::Targets;
+use crate::render::targets::{PassImage, Target, Targets};
 use crate::shaders;
 use crate::vk::barrier::ImageAccess;
 use crate::vk::compute::ComputePipeline;
 use crate::vk::descriptor::{update_set, DescriptorPool, DescriptorSetLayout, Write};
-use crate::vk::image::{ImageDesc, Sampler, SubView};
+use crate::vk::image::Sampler;
 use crate::vk::pipeline::PipelineLayout;
 use crate::vk::pipeline_cache::PipelineCache;
-use crate::vk::{Device, Image, VkResult};
+use crate::vk::{Device, VkError, VkResult};
 use ash::vk;
 use std::sync::Arc;
 
+/// The pyramid's name in the frame's graph and among the targets' pass images.
+const PYRAMID: &str = "hiz_pyramid";
 /// The pyramid's texel format: one float depth.
 pub const PYRAMID_FORMAT: vk::Format = vk::Format::R32_SFLOAT;
 /// Texels per workgroup side (`local_size` in glsl/cull/hiz.comp).
 const GROUP: u32 = 8;
-/// The build set's bindings: the depth target, the level above, the level written.
 /// Pass and resource names, one per level (no per-frame formatting): enough for a 32768-pixel
 /// screen, past Vulkan's largest image; a larger count would be named as it comes.
 const LEVEL_PASSES: [&str; 15] = [
@@ -74,6 +76,7 @@ fn level_name(table: &'static [&'static str], prefix: &str, m: usize) -> Name {
     table.get(m).map_or_else(|| format!("{prefix}{m}").into(), |&name| name.into())
 }
 
+/// The build set's bindings: the depth target, the level above, the level written.
 const BINDING_DEPTH: u32 = 0;
 const BINDING_SOURCE: u32 = 1;
 const BINDING_LEVEL: u32 = 2;
@@ -91,11 +94,8 @@ pub fn level_sizes(screen: vk::Extent2D) -> Vec<vk::Extent2D> {
     }
 }
 
-/// One screen size's pyramid, its views and sets (replaced together on resize).
+/// The sets that read one screen size's pyramid (replaced whenever the targets are made).
 struct Pyramid {
-    image: Image,
-    /// Per level, how it was last used.
-    states: Vec<ImageState>,
     levels: Vec<vk::Extent2D>,
     screen: vk::Extent2D,
     /// Per level, the set its dispatch binds.
@@ -112,12 +112,13 @@ pub struct HiZ {
     /// The late cull's set 1 (the pyramid, sampled), made here so the pyramid's owner writes it.
     pub read_layout: DescriptorSetLayout,
     sampler: Sampler,
-    pyramid: Pyramid,
+    /// `None` while the targets hold no pyramid (no frame culls by occlusion).
+    pyramid: Option<Pyramid>,
     device: Arc<Device>,
 }
 
 impl HiZ {
-    pub fn new(device: &Arc<Device>, cache: &PipelineCache, targets: &Targets) -> VkResult<HiZ> {
+    pub fn new(device: &Arc<Device>, cache: &PipelineCache) -> VkResult<HiZ> {
         use vk::DescriptorType as T;
         let compute = vk::ShaderStageFlags::COMPUTE;
         let build_layout = DescriptorSetLayout::new(
@@ -142,37 +143,55 @@ impl HiZ {
             .address_mode_w(vk::SamplerAddressMode::CLAMP_TO_EDGE)
             .max_lod(vk::LOD_CLAMP_NONE);
         let sampler = Sampler::new(device, "hiz", &info)?;
-        let pyramid = Pyramid::new(device, &build_layout, &read_layout, &sampler, targets)?;
-        Ok(HiZ { pipeline, layout, build_layout, read_layout, sampler, pyramid, device: device.clone() })
+        Ok(HiZ { pipeline, layout, build_layout, read_layout, sampler, pyramid: None, device: device.clone() })
     }
 
-    /// Replaces the pyramid with one for `targets`' size (the device is idle).
+    /// The image a frame that culls by occlusion asks for beside the targets, for a render size
+    /// of `extent`: the pyramid, each level a part.
+    pub fn images(extent: vk::Extent2D, out: &mut Vec<PassImage>) {
+        let levels = level_sizes(extent);
+        let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
+        // Vulkan's mips halve rounding down, the levels round up: a power-of-two image holds
+        // every level in its mip (each texel a level reaches lies inside the clamped screen).
+        let base =
+            vk::Extent2D { width: levels[0].width.next_power_of_two(), height: levels[0].height.next_power_of_two() };
+        out.push(PassImage {
+            mip_levels: levels.len() as u32,
+            parts: &LEVEL_IMAGES[..levels.len().min(LEVEL_IMAGES.len())],
+            ..PassImage::new(PYRAMID, base, PYRAMID_FORMAT, usage)
+        });
+    }
+
+    /// Points the sets at the pyramid `targets` hold, if any (the device is idle).
     pub fn resize(&mut self, targets: &Targets) -> VkResult<()> {
-        self.pyramid = Pyramid::new(&self.device, &self.build_layout, &self.read_layout, &self.sampler, targets)?;
+        self.pyramid = match targets.pass_images(PYRAMID, 1) {
+            Some([image]) => {
+                Some(Pyramid::new(&self.device, &self.build_layout, &self.read_layout, &self.sampler, targets, image)?)
+            }
+            _ => None,
+        };
         Ok(())
     }
 
-    /// The late cull's set 1, valid once [`HiZ::record`] has run this frame.
+    /// The late cull's set 1, valid once [`HiZ::record`] has run this frame (null without a
+    /// pyramid: no frame declares the late cull then).
     pub fn read_set(&self) -> vk::DescriptorSet {
-        self.pyramid.read_set
+        self.pyramid.as_ref().map_or(vk::DescriptorSet::null(), |p| p.read_set)
     }
 
     /// Levels of the pyramid, and the screen size it was built for.
     pub fn levels(&self) -> (u32, vk::Extent2D) {
-        (self.pyramid.levels.len() as u32, self.pyramid.screen)
+        self.pyramid.as_ref().map_or((0, vk::Extent2D::default()), |p| (p.levels.len() as u32, p.screen))
     }
 
     /// Declares the pyramid's build from the depth phase 1 of the G-buffer left: one pass per
     /// level. Returns the levels, which the late cull samples.
-    pub fn add<'a>(&'a self, g: &mut Graph<'a>, f: &FrameRefs<'a>) -> Vec<ResourceId> {
-        let p = &self.pyramid;
-        let levels: Vec<ResourceId> = (0..p.levels.len() as u32)
-            .map(|m| {
-                let range = vk::ImageSubresourceRange { base_mip_level: m, level_count: 1, ..p.image.full_range() };
-                let name = level_name(&LEVEL_IMAGES, "hiz_level", m as usize);
-                g.image_part(name, Lifetime::Transient, &p.image, range, &p.states[m as usize])
-            })
-            .collect();
+    pub fn add<'a>(&'a self, g: &mut Graph<'a>, f: &FrameRefs<'a>) -> VkResult<Vec<ResourceId>> {
+        let missing = || VkError::Internal("the frame's memory holds no Hi-Z pyramid".into());
+        let p = self.pyramid.as_ref().ok_or_else(missing)?;
+        let [image] = f.targets.pass_images(PYRAMID, 1).ok_or_else(missing)? else { return Err(missing()) };
+        let levels: Vec<ResourceId> =
+            (0..p.levels.len()).map(|m| image.add_mip(g, level_name(&LEVEL_IMAGES, "hiz_level", m), m)).collect();
         for m in 0..levels.len() {
             let mut pass = g.pass(level_name(&LEVEL_PASSES, "hiz/level", m), Queue::Compute).untimed();
             pass = if m == 0 {
@@ -186,17 +205,16 @@ impl HiZ {
                 pass.read(levels[m - 1], ImageAccess::ComputeStorage)
             };
             pass.write(levels[m], ImageAccess::ComputeStorage).record(move |ctx| {
-                self.record_level(ctx, m);
+                self.record_level(ctx, p, m);
                 Ok(())
             });
         }
-        levels
+        Ok(levels)
     }
 
     /// Records level `m`'s dispatch.
-    fn record_level(&self, ctx: &PassContext, m: usize) {
+    fn record_level(&self, ctx: &PassContext, p: &Pyramid, m: usize) {
         let (d, cmd) = (&ctx.device.raw, ctx.cmd);
-        let p = &self.pyramid;
         let size = p.levels[m];
         let source = if m == 0 { p.screen } else { p.levels[m - 1] };
         let push = [size.width, size.height, source.width, source.height, u32::from(m == 0), 0];
@@ -226,21 +244,16 @@ impl Pyramid {
         read_layout: &DescriptorSetLayout,
         sampler: &Sampler,
         targets: &Targets,
+        image: &Target,
     ) -> VkResult<Pyramid> {
         use vk::DescriptorType as T;
         let screen = targets.extent;
         let levels = level_sizes(screen);
         let n = levels.len() as u32;
-        let usage = vk::ImageUsageFlags::STORAGE | vk::ImageUsageFlags::SAMPLED;
-        // Vulkan's mips halve rounding down, the levels round up: a power-of-two image holds
-        // every level in its mip (each texel a level reaches lies inside the clamped screen).
-        let base =
-            vk::Extent2D { width: levels[0].width.next_power_of_two(), height: levels[0].height.next_power_of_two() };
-        let mut image = Image::new(
-            device,
-            &ImageDesc { mip_levels: n, ..ImageDesc::new_2d("hiz pyramid", base, PYRAMID_FORMAT, usage) },
-        )?;
-        let views = (0..n).map(|m| image.sub_view(SubView::Mip2d(m))).collect::<VkResult<Vec<_>>>()?;
+        let views: Vec<vk::ImageView> = image.mips.iter().map(|(view, _)| *view).collect();
+        if views.len() != levels.len() {
+            return Err(VkError::Internal(format!("the Hi-Z pyramid has {} mips for {n} levels", views.len())));
+        }
         let pool = DescriptorPool::new(
             device,
             "hiz",
@@ -268,9 +281,9 @@ impl Pyramid {
             build_sets.push(set);
         }
         let read_set = pool.allocate(read_layout, "hiz read")?;
-        update_set(device, read_set, &[Write::SampledImage { binding: 0, view: image.view, sampler: sampler.raw }]);
-        let states = (0..n).map(|_| ImageState::default()).collect();
-        Ok(Pyramid { image, states, levels, screen, build_sets, read_set, _pool: pool })
+        let view = image.image.view;
+        update_set(device, read_set, &[Write::SampledImage { binding: 0, view, sampler: sampler.raw }]);
+        Ok(Pyramid { levels, screen, build_sets, read_set, _pool: pool })
     }
 }
 

@@ -120,11 +120,14 @@ pub struct ImageWants {
     pub bloom: bool,
     pub taa: bool,
     pub ascii: bool,
+    /// GPU culling with occlusion: Hi-Z's pyramid.
+    pub occlusion: bool,
 }
 
 impl ImageWants {
-    pub fn of(scene: &RenderScene) -> ImageWants {
+    pub fn of(scene: &RenderScene, occlusion: bool) -> ImageWants {
         ImageWants {
+            occlusion,
             bloom: bloom_of(&scene.post).is_some(),
             taa: scene.taa,
             ascii: scene.post.iter().any(|e| matches!(e, PostEffect::Ascii(_))),
@@ -236,7 +239,7 @@ impl Passes {
         let mut forward =
             ForwardPass::new(device, frame_layout, material_layout, shadow_maps, targets, views.split_sum[0])?;
         forward.set_ibl(device, &views);
-        let hiz = HiZ::new(device, cache, targets)?;
+        let hiz = HiZ::new(device, cache)?;
         Ok(Passes {
             deform: DeformPass::new(device, cache, n)?,
             gpu_cull: GpuCull::new(device, cache, n, &hiz.read_layout)?,
@@ -325,6 +328,9 @@ impl Passes {
         if wants.ascii {
             AsciiPass::images(output_extent, out);
         }
+        if wants.occlusion {
+            HiZ::images(extent, out);
+        }
     }
 
     /// The images the last frame's passes would ask for at these sizes (targets made for a new
@@ -353,7 +359,7 @@ impl Passes {
         self.deform.prepare(slot, scene, &gpu.meshes)?; // joint matrices and weights into the slot's buffer
         let culling = gpu_culled.then(|| self.gpu_cull.begin_frame(slot, scene.debug.bounds)).transpose()?;
         let mut f = f;
-        self.wants = ImageWants::of(scene);
+        self.wants = ImageWants::of(scene, culling.is_some() && self.gpu_cull.occlusion());
         let mut wanted = std::mem::take(&mut self.wanted);
         wanted.clear();
         Passes::pass_images(self.wants, f.targets.extent, f.targets.output_extent, &mut wanted);
@@ -462,7 +468,7 @@ impl Passes {
         if let Some(cull) = cull.as_ref().filter(|_| gpu_cull.occlusion()) {
             // Occlusion culling's phase 2: the pyramid from phase 1's depth, then the newly visible.
             let hiz: &HiZ = hiz;
-            let pyramid = hiz.add(&mut g, &f);
+            let pyramid = hiz.add(&mut g, &f)?;
             gpu_cull.add_late(&mut g, cull, hiz, &pyramid);
             gbuffer.add(&mut g, &f, Phase::Late, culled, &pipelines, &counters);
         }

@@ -218,7 +218,7 @@ impl TaaPass {
     /// the neighbourhood summary.
     pub fn images(extent: vk::Extent2D, out: &mut Vec<PassImage>) {
         let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED;
-        out.extend(NEIGHBOURHOOD_IMAGES.map(|name| PassImage { name, extent, format: NEIGHBOURHOOD_FORMAT, usage }));
+        out.extend(NEIGHBOURHOOD_IMAGES.map(|name| PassImage::new(name, extent, NEIGHBOURHOOD_FORMAT, usage)));
     }
 
     /// Points the pass at new targets (the device is idle). At the same output size the history

@@ -7,6 +7,7 @@ use crate::render::graph::{
     make_transients, AliasSlot, FrameLives, Graph, ImageState, Lifetime, Name, ResourceId, TransientMemory,
 };
 use crate::vk::barrier::ImageAccess;
+use crate::vk::image::SubView;
 use crate::vk::{Device, Image, ImageDesc, VkError, VkResult};
 use ash::vk;
 use std::sync::Arc;
@@ -41,14 +42,25 @@ pub const TARGET_NAMES: [&str; 8] =
     ["albedo_metallic", "normal_roughness", "emissive_ao", "velocity", "depth", "ao", "hdr", "output"];
 
 /// An image a pass asks the frame for beside the targets (the bloom chain, the ASCII effect's
-/// images, TAA's neighbourhood summary): made with them by the graph, and sharing their
-/// memory where the frame's lives allow. `name` is the image's resource in the frame's graph.
+/// images, TAA's neighbourhood summary, Hi-Z's pyramid): made with them by the graph, and
+/// sharing their memory where the frame's lives allow. `name` is the image's resource in the
+/// frame's graph; an image of several mips whose levels are resources of their own (`parts`,
+/// each a [`Target::add_mip`]) lives from the first part's first use to the last's last.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PassImage {
     pub name: &'static str,
     pub extent: vk::Extent2D,
     pub format: vk::Format,
     pub usage: vk::ImageUsageFlags,
+    pub mip_levels: u32,
+    pub parts: &'static [&'static str],
+}
+
+impl PassImage {
+    /// A single-mip image, itself one resource.
+    pub fn new(name: &'static str, extent: vk::Extent2D, format: vk::Format, usage: vk::ImageUsageFlags) -> Self {
+        PassImage { name, extent, format, usage, mip_levels: 1, parts: &[] }
+    }
 }
 
 pub struct Target {
@@ -57,12 +69,25 @@ pub struct Target {
     pub state: ImageState,
     /// The memory it shares with other targets, if any.
     pub alias: Option<AliasSlot>,
+    /// For a pass image whose levels are resources of their own: each mip's view and how it
+    /// was last used.
+    pub mips: Vec<(vk::ImageView, ImageState)>,
 }
 
 impl Target {
     /// A target around `image`, nothing rendered into it yet.
     pub fn around(image: Image) -> Target {
-        Target { image, state: ImageState::default(), alias: None }
+        Target { image, state: ImageState::default(), alias: None, mips: Vec::new() }
+    }
+
+    /// Adds mip `m` to `graph` as the transient `name`, a part of the image with its own state.
+    pub fn add_mip(&self, graph: &mut Graph, name: impl Into<Name>, m: usize) -> ResourceId {
+        let range = vk::ImageSubresourceRange { base_mip_level: m as u32, level_count: 1, ..self.image.full_range() };
+        let id = graph.image_part(name, Lifetime::Transient, &self.image, range, &self.mips[m].1);
+        if let Some(slot) = &self.alias {
+            graph.set_alias(id, slot.clone());
+        }
+        id
     }
 
     /// How the image was last used.
@@ -73,6 +98,9 @@ impl Target {
     /// Forgets what it holds: its next use starts from `UNDEFINED`.
     pub fn forget_contents(&self) {
         self.state.set(ImageAccess::Undefined);
+        for (_, state) in &self.mips {
+            state.set(ImageAccess::Undefined);
+        }
         if let Some(slot) = &self.alias {
             slot.last_use.set(Default::default());
         }
@@ -156,33 +184,57 @@ impl Targets {
         } else {
             extent
         };
-        let descs: Vec<ImageDesc> = [
-            ("albedo_metallic", extent, ALBEDO_METALLIC_FORMAT, color),
-            ("normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color),
-            ("emissive_ao", extent, EMISSIVE_AO_FORMAT, color),
-            ("velocity", extent, VELOCITY_FORMAT, color),
-            ("depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED),
-            ("ao_raw", ao_extent, AO_RAW_FORMAT, color),
-            ("ao", extent, AO_FORMAT, color | U::TRANSFER_DST),
-            // TRANSFER_SRC: the transmission source copies it (render/passes/transmission.rs).
-            ("hdr", extent, HDR_FORMAT, color | U::TRANSFER_SRC),
-            ("taa_input", extent, LDR_FORMAT, color),
-            ("ldr_a", output_extent, LDR_FORMAT, color),
-            ("ldr_b", output_extent, LDR_FORMAT, color),
-            ("edge_mask", output_extent, EDGE_MASK_FORMAT, U::DEPTH_STENCIL_ATTACHMENT),
-            // Sampled by the present fallback (a draw where a blit is not allowed); TRANSFER_DST:
-            // the workbench's A/B split copies the other side's columns over it.
-            ("output", output_extent, OUTPUT_FORMAT, U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST),
-        ]
-        .into_iter()
-        // Every target can be read back.
-        .map(|(name, extent, format, usage)| ImageDesc::new_2d(name, extent, format, usage | U::TRANSFER_SRC))
-        .chain(pass_images.iter().map(|p| ImageDesc::new_2d(p.name, p.extent, p.format, p.usage)))
-        .collect();
-        let (made, memory) = make_transients(device, &descs, lives)?;
-        let mut made =
-            made.into_iter().map(|t| Target { image: t.image, state: ImageState::default(), alias: t.alias });
-        let mut next = || made.next().ok_or_else(|| VkError::Internal("a target was not made".into()));
+        let descs: Vec<ImageDesc> =
+            [
+                ("albedo_metallic", extent, ALBEDO_METALLIC_FORMAT, color),
+                ("normal_roughness", extent, NORMAL_ROUGHNESS_FORMAT, color),
+                ("emissive_ao", extent, EMISSIVE_AO_FORMAT, color),
+                ("velocity", extent, VELOCITY_FORMAT, color),
+                ("depth", extent, DEPTH_FORMAT, U::DEPTH_STENCIL_ATTACHMENT | U::SAMPLED),
+                ("ao_raw", ao_extent, AO_RAW_FORMAT, color),
+                ("ao", extent, AO_FORMAT, color | U::TRANSFER_DST),
+                // TRANSFER_SRC: the transmission source copies it (render/passes/transmission.rs).
+                ("hdr", extent, HDR_FORMAT, color | U::TRANSFER_SRC),
+                ("taa_input", extent, LDR_FORMAT, color),
+                ("ldr_a", output_extent, LDR_FORMAT, color),
+                ("ldr_b", output_extent, LDR_FORMAT, color),
+                ("edge_mask", output_extent, EDGE_MASK_FORMAT, U::DEPTH_STENCIL_ATTACHMENT),
+                // Sampled by the present fallback (a draw where a blit is not allowed); TRANSFER_DST:
+                // the workbench's A/B split copies the other side's columns over it.
+                ("output", output_extent, OUTPUT_FORMAT, U::COLOR_ATTACHMENT | U::SAMPLED | U::TRANSFER_DST),
+            ]
+            .into_iter()
+            // Every target can be read back.
+            .map(|(name, extent, format, usage)| ImageDesc::new_2d(name, extent, format, usage | U::TRANSFER_SRC))
+            .chain(pass_images.iter().map(|p| ImageDesc {
+                mip_levels: p.mip_levels,
+                ..ImageDesc::new_2d(p.name, p.extent, p.format, p.usage)
+            }))
+            .collect();
+        // Each image's life in the frame the targets are made for: a pass image of several parts
+        // lives while any of them does.
+        let frame_lives = lives.cloned();
+        let lives = lives.map(|lives| {
+            let targets = descs[..descs.len() - pass_images.len()].iter().map(|d| lives.get(d.name));
+            let parts = pass_images.iter().map(|p| match p.parts {
+                [] => lives.get(p.name),
+                parts => lives.spanning(parts),
+            });
+            targets.chain(parts).collect::<Vec<_>>()
+        });
+        let (made, memory) = make_transients(device, &descs, lives.as_deref())?;
+        let mut made = made.into_iter().zip(&descs).map(|(t, desc)| -> VkResult<Target> {
+            let mut image = t.image;
+            // Per-mip views (owned by the image) for an image whose levels are parts.
+            let mips = match desc.mip_levels {
+                1 => Vec::new(),
+                n => (0..n)
+                    .map(|m| Ok((image.sub_view(SubView::Mip2d(m))?, ImageState::default())))
+                    .collect::<VkResult<_>>()?,
+            };
+            Ok(Target { image, state: ImageState::default(), alias: t.alias, mips })
+        });
+        let mut next = || made.next().ok_or_else(|| VkError::Internal("a target was not made".into()))?;
         Ok(Targets {
             extent,
             output_extent,
@@ -201,12 +253,12 @@ impl Targets {
             output: next()?,
             ao_extent,
             ao_half_res,
-            lives: lives.cloned(),
+            lives: frame_lives,
             memory,
             kept: Vec::new(),
             share_memory: true,
             pass_images: pass_images.to_vec(),
-            pass_targets: made.collect(),
+            pass_targets: made.collect::<VkResult<_>>()?,
         })
     }
 
