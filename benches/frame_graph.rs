@@ -1,6 +1,6 @@
 //! The frame graph's own CPU work, hot, without a device: the demo's graph at 1280x720 (its
 //! shape read from `benches/data/demo_graph.json`, written by `piazza graph scenes/piazza.jsonc
-//! --size 1280x720 --json`: 22 passes over 29 resources, the targets in their blocks of shared
+//! --size 1280x720 --json`: 22 passes over 29 resources, the targets and Hi-Z's pyramid in their blocks of shared
 //! memory) declared pass by pass, then checked, culled and tested against its blocks
 //! (`Graph::transients_to_remake`, what every frame runs before recording). What `profile`
 //! reports as `declare_ms` adds the passes' own preparation and the frame's cold caches.
@@ -25,6 +25,8 @@ struct ResourceShape {
     image: bool,
     block: Option<u32>,
     exported: bool,
+    /// The image it is a mip of (Hi-Z's levels): the parts of one image share one handle.
+    part_of: Option<&'static str>,
 }
 
 /// A pass: its name, queue and uses (resource, reads, writes).
@@ -57,7 +59,8 @@ fn shape() -> Shape {
             let image = !r["name"].as_str().unwrap_or("").starts_with("cull_");
             let block = r["memory_block"].as_u64().map(|b| b as u32);
             let name = leak(r["name"].as_str().unwrap_or(""));
-            ResourceShape { name, lifetime, image, block, exported: r["exported"] == true }
+            let part_of = r["part_of"].as_str().map(leak);
+            ResourceShape { name, lifetime, image, block, exported: r["exported"] == true, part_of }
         })
         .collect();
     let name = |e: &Value| e.as_str().or_else(|| e["resource"].as_str()).unwrap_or("").to_string();
@@ -93,7 +96,8 @@ fn declare(shape: &Shape, blocks: &[AliasSlot]) -> Graph<'static> {
     for (i, r) in shape.resources.iter().enumerate() {
         let (name, lifetime) = (r.name, &r.lifetime);
         let id = if r.image {
-            let raw = vk::Image::from_raw(i as u64 + 1);
+            let first_part = r.part_of.and_then(|of| shape.resources.iter().position(|s| s.part_of == Some(of)));
+            let raw = vk::Image::from_raw(first_part.unwrap_or(i) as u64 + 1);
             let handle = Handle::Image { raw, range, format: vk::Format::R16G16B16A16_SFLOAT, extent };
             let state = State::Image(Rc::new(Cell::new(ImageAccess::Undefined)));
             let id = g.resource(name, *lifetime, handle, state);

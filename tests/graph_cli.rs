@@ -157,17 +157,23 @@ fn lives(json: &Value) -> std::collections::HashMap<String, Life> {
     lives
 }
 
+/// A resource of a block of shared memory: its name, its life, the image it is a part of.
+type BlockMember<'j> = (&'j str, Life, Option<&'j str>);
+
 #[test]
 fn transients_that_share_memory_are_never_in_use_at_once_in_any_shipped_scene() {
     let mut shared = 0;
     for scene in shipped_scenes() {
         let json: Value = serde_json::from_str(&graph(&scene, &["--json"])).unwrap();
         let lives = lives(&json);
-        let mut blocks: std::collections::BTreeMap<u64, Vec<(&str, Life)>> = Default::default();
+        // The parts of one image (`part_of`) may be in use at once.
+        let mut blocks: std::collections::BTreeMap<u64, Vec<BlockMember>> = Default::default();
         for r in json["resources"].as_array().unwrap() {
             let name = r["name"].as_str().unwrap();
             match (r["memory_block"].as_u64(), lives.get(name)) {
-                (Some(block), Some(&life)) => blocks.entry(block).or_default().push((name, life)),
+                (Some(block), Some(&life)) => {
+                    blocks.entry(block).or_default().push((name, life, r["part_of"].as_str()))
+                }
                 (Some(_), None) => {} // not used this frame: it may share with anything
                 (None, _) => {}
             }
@@ -176,10 +182,10 @@ fn transients_that_share_memory_are_never_in_use_at_once_in_any_shipped_scene() 
             }
         }
         for (block, members) in &blocks {
-            for (i, &(a, la)) in members.iter().enumerate() {
-                for &(b, lb) in &members[i + 1..] {
+            for (i, &(a, la, pa)) in members.iter().enumerate() {
+                for &(b, lb, pb) in &members[i + 1..] {
                     assert!(
-                        la.1 < lb.0 || lb.1 < la.0,
+                        la.1 < lb.0 || lb.1 < la.0 || (pa.is_some() && pa == pb),
                         "{}: {a} {la:?} and {b} {lb:?} share block {block}",
                         scene.display()
                     );

@@ -2,7 +2,6 @@
 //! The frame is still a list, read top to bottom; each entry now says what it reads and writes.
 
 use super::context::PassContext;
-use super::reuse::{relabel, GraphReuse};
 use super::transient::AliasSlot;
 use crate::vk::barrier::{BufferAccess, ImageAccess};
 pub use crate::vk::barrier::{BufferState, ImageState};
@@ -103,6 +102,8 @@ pub struct Resource {
     pub final_access: Option<Access>,
     /// The memory it shares with other transients, if any (`transient.rs`).
     pub alias: Option<AliasSlot>,
+    /// The image it is a part of (one mip of a chain whose levels are resources of their own).
+    pub part_of: Option<&'static str>,
 }
 
 /// How a pass uses a resource: the access fixes stages, access mask and layout (barrier.rs).
@@ -204,13 +205,6 @@ pub struct Graph<'a> {
 }
 
 impl<'a> Graph<'a> {
-    /// A graph in the lists the last frame's left in `reuse` ([`Graph::execute_reusing`] gives
-    /// them back), so that declaring a frame allocates none of them again.
-    pub fn reusing(reuse: &mut GraphReuse) -> Graph<'a> {
-        let resources = std::mem::take(&mut reuse.resources);
-        Graph { resources, passes: relabel(std::mem::take(&mut reuse.passes)) }
-    }
-
     /// Adds a resource. Adding the same one again (same name and handle: an effect listed twice)
     /// gives the id it already has.
     pub fn resource(&mut self, name: impl Into<Name>, lifetime: Lifetime, handle: Handle, state: State) -> ResourceId {
@@ -229,6 +223,7 @@ impl<'a> Graph<'a> {
             exported: false,
             final_access: None,
             alias: None,
+            part_of: None,
         });
         ResourceId(self.resources.len() as u32 - 1)
     }
@@ -267,18 +262,21 @@ impl<'a> Graph<'a> {
         self.resources[id.0 as usize].alias = Some(slot);
     }
 
-    /// Adds the part `range` of an image (one level of a mip chain) whose last use `state`
-    /// keeps; the parts of one image are separate resources, each with its own state.
+    /// Adds the part `range` of the image `of` (one level of a mip chain) whose last use
+    /// `state` keeps; the parts of one image are separate resources, each with its own state.
     pub fn image_part(
         &mut self,
-        name: impl Into<Name>,
+        (name, of): (impl Into<Name>, &'static str),
         lifetime: Lifetime,
         image: &crate::vk::Image,
         range: vk::ImageSubresourceRange,
         state: &ImageState,
     ) -> ResourceId {
         let (raw, format, extent) = (image.raw, image.format, image.extent);
-        self.resource(name, lifetime, Handle::Image { raw, range, format, extent }, State::Image(state.clone()))
+        let handle = Handle::Image { raw, range, format, extent };
+        let id = self.resource(name, lifetime, handle, State::Image(state.clone()));
+        self.resources[id.0 as usize].part_of = Some(of);
+        id
     }
 
     /// Adds a buffer (it keeps its own last use).

@@ -31,6 +31,8 @@ pub struct ResourceView {
     pub exported: bool,
     /// The block of memory it shares with other transients (their uses never overlap), if any.
     pub memory_block: Option<u32>,
+    /// The image it is one mip of, if it is (the parts of one image may be in use at once).
+    pub part_of: Option<&'static str>,
 }
 
 /// A frame's graph as data: what `piazza graph` prints and the workbench shows.
@@ -76,6 +78,7 @@ impl GraphView {
                 bytes: r.handle.bytes(),
                 exported: r.exported,
                 memory_block: r.alias.as_ref().map(|a| a.heap),
+                part_of: r.part_of,
             })
             .collect();
         GraphView { passes, resources }
@@ -107,6 +110,7 @@ impl GraphView {
                     "bytes": r.bytes,
                     "exported": r.exported,
                     "memory_block": r.memory_block,
+                    "part_of": r.part_of,
                 })
             })
             .collect();

@@ -5,7 +5,7 @@
 //! of the demo's 0.1 ms, measured with laps inside a declaration).
 
 use super::alias::AliasingFigures;
-use super::declare::{PassDecl, Record, Resource};
+use super::declare::{Graph, PassDecl, Record, Resource};
 
 /// A frame graph's lists, empty, with the room the last frame used.
 #[derive(Default)]
@@ -14,6 +14,15 @@ pub struct GraphReuse {
     /// Emptied: their record closures borrowed the last frame, whose lifetime this one outlives.
     pub(super) passes: Vec<(PassDecl, Record<'static>)>,
     pub(super) figures: AliasingFigures,
+}
+
+impl<'a> Graph<'a> {
+    /// A graph in the lists the last frame's left in `reuse` ([`Graph::execute_reusing`] gives
+    /// them back), so that declaring a frame allocates none of them again.
+    pub fn reusing(reuse: &mut GraphReuse) -> Graph<'a> {
+        let resources = std::mem::take(&mut reuse.resources);
+        Graph { resources, passes: relabel(std::mem::take(&mut reuse.passes)) }
+    }
 }
 
 /// `passes`, emptied, as a list for closures of another lifetime; the same memory wherever the

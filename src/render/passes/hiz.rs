@@ -190,8 +190,9 @@ impl HiZ {
         let missing = || VkError::Internal("the frame's memory holds no Hi-Z pyramid".into());
         let p = self.pyramid.as_ref().ok_or_else(missing)?;
         let [image] = f.targets.pass_images(PYRAMID, 1).ok_or_else(missing)? else { return Err(missing()) };
-        let levels: Vec<ResourceId> =
-            (0..p.levels.len()).map(|m| image.add_mip(g, level_name(&LEVEL_IMAGES, "hiz_level", m), m)).collect();
+        let levels: Vec<ResourceId> = (0..p.levels.len())
+            .map(|m| image.add_mip(g, (level_name(&LEVEL_IMAGES, "hiz_level", m), PYRAMID), m))
+            .collect();
         for m in 0..levels.len() {
             let mut pass = g.pass(level_name(&LEVEL_PASSES, "hiz/level", m), Queue::Compute).untimed();
             pass = if m == 0 {

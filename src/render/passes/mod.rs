@@ -343,8 +343,9 @@ impl Passes {
 
     /// Records the frame: each pass declares what it reads and writes into the frame's graph,
     /// in the order docs/architecture.md gives, and the graph records the barriers and the
-    /// passes. What the passes make for this frame (pipeline variants, the bloom chain, debug
-    /// geometry, buffers) is made before, so the declarations only borrow.
+    /// passes. What the passes make for this frame (pipeline variants, debug geometry, buffers,
+    /// and the images they ask the targets for: the bloom chain, ASCII's images, TAA's summary,
+    /// Hi-Z's pyramid) is made before, so the declarations only borrow.
     ///
     /// A frame may be declared more than once before it is recorded (a pass asked for the first
     /// time is made, or the targets are made again for the frame's lives), so a declaration must

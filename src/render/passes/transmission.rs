@@ -40,7 +40,7 @@ impl TransmissionSource {
             .level_count(1)
             .layer_count(1);
         let name = format!("transmission source mip {mip}");
-        g.image_part(name, Lifetime::Imported, &self.image, range, &self.states[mip as usize])
+        g.image_part((name, "transmission source"), Lifetime::Imported, &self.image, range, &self.states[mip as usize])
     }
 
     /// Every level as a graph resource, for a pass that samples the whole chain.

@@ -80,10 +80,11 @@ impl Target {
         Target { image, state: ImageState::default(), alias: None, mips: Vec::new() }
     }
 
-    /// Adds mip `m` to `graph` as the transient `name`, a part of the image with its own state.
-    pub fn add_mip(&self, graph: &mut Graph, name: impl Into<Name>, m: usize) -> ResourceId {
+    /// Adds mip `m` to `graph` as the transient `name`, a part of the image `of` with its own
+    /// state.
+    pub fn add_mip(&self, graph: &mut Graph, (name, of): (impl Into<Name>, &'static str), m: usize) -> ResourceId {
         let range = vk::ImageSubresourceRange { base_mip_level: m as u32, level_count: 1, ..self.image.full_range() };
-        let id = graph.image_part(name, Lifetime::Transient, &self.image, range, &self.mips[m].1);
+        let id = graph.image_part((name, of), Lifetime::Transient, &self.image, range, &self.mips[m].1);
         if let Some(slot) = &self.alias {
             graph.set_alias(id, slot.clone());
         }
