@@ -346,14 +346,11 @@ impl Renderer {
 
     fn recreate_targets(&mut self, extent: vk::Extent2D, output: vk::Extent2D, ao_half_res: bool) -> VkResult<()> {
         self.device.wait_idle()?;
-        // Shared as the last frame's passes allowed (the frame's shape does not change with its size).
-        // With the images the last frame's passes asked for, at the new sizes.
+        // Shared as the last frame's passes allowed (the frame's shape does not change with its
+        // size), with the images they asked for at the new sizes.
         let pass_images = self.passes.pass_images_at(extent, output);
-        let lives = self.targets.lives.as_ref().filter(|_| self.targets.share_memory);
-        let mut targets = Targets::new(&self.device, extent, output, ao_half_res, &pass_images, lives)?;
-        targets.kept = std::mem::take(&mut self.targets.kept);
-        targets.share_memory = self.targets.share_memory;
-        self.targets = targets;
+        let lives = self.targets.lives.as_ref();
+        self.targets = self.targets.remade(&self.device, (extent, output, ao_half_res), &pass_images, lives)?;
         self.ao_half_res = ao_half_res;
         self.passes.resize(&self.device, &self.targets)
     }

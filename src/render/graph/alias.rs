@@ -5,7 +5,7 @@
 //!
 //! The plan is over every transient of the frame; `aliased_bytes` is what the frame's transients
 //! take as they are bound (the targets and the passes' images made with them share memory as
-//! `transient.rs` planned them; Hi-Z's pyramid, a pass's own, still owns its). Sizes are
+//! `transient.rs` planned them; a transient made otherwise owns its own). Sizes are
 //! `Handle::bytes`'s estimates, so the three figures compare.
 
 use super::declare::{Lifetime, Resource};

@@ -109,9 +109,10 @@ pub struct Passes {
     /// What the last frame's graph left for the next: its lists' memory, its aliasing figures.
     graph_reuse: GraphReuse,
     /// What the last frame asked of the passes with images in the frame's memory, and the
-    /// images it asked for (the list kept for the next frame's).
+    /// images that came to at its sizes (listed again only when either changes).
     wants: ImageWants,
     wanted: Vec<PassImage>,
+    wanted_for: Option<(ImageWants, vk::Extent2D, vk::Extent2D)>,
 }
 
 /// What a frame asks of the passes whose images the graph makes with the targets.
@@ -267,6 +268,7 @@ impl Passes {
             graph_reuse: GraphReuse::default(),
             wants: ImageWants::default(),
             wanted: Vec::new(),
+            wanted_for: None,
         })
     }
 
@@ -361,18 +363,20 @@ impl Passes {
         let culling = gpu_culled.then(|| self.gpu_cull.begin_frame(slot, scene.debug.bounds)).transpose()?;
         let mut f = f;
         self.wants = ImageWants::of(scene, culling.is_some() && self.gpu_cull.occlusion());
-        let mut wanted = std::mem::take(&mut self.wanted);
-        wanted.clear();
-        Passes::pass_images(self.wants, f.targets.extent, f.targets.output_extent, &mut wanted);
-        if !f.targets.hold(&wanted) {
+        let wanted_for = Some((self.wants, f.targets.extent, f.targets.output_extent));
+        if self.wanted_for != wanted_for {
+            self.wanted.clear();
+            Passes::pass_images(self.wants, f.targets.extent, f.targets.output_extent, &mut self.wanted);
+            self.wanted_for = wanted_for;
+        }
+        if !f.targets.hold(&self.wanted) {
             // A pass asks for images the frame's memory lacks (the first frame with bloom, TAA
             // upscaling or ASCII), or no longer uses some: made with the targets while nothing
             // of the frame is recorded. Rare, so the device is waited for.
             device.wait_idle()?;
-            *f.targets = f.targets.remade_with(device, &wanted)?;
+            *f.targets = f.targets.remade_with(device, &self.wanted)?;
             self.resize(device, f.targets)?;
         }
-        self.wanted = wanted;
         let taa = self.taa.frame_state();
         loop {
             match self.declare_and_record(ctx, &mut f, culling, declaring)? {
@@ -433,6 +437,7 @@ impl Passes {
             graph_reuse,
             wants: _,
             wanted: _,
+            wanted_for: _,
         } = self;
         let registry: &PassRegistry = registry;
         let FrameInputs {

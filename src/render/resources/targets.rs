@@ -265,18 +265,28 @@ impl Targets {
 
     /// The same targets made again for `lives` (the device is idle): what they hold is lost.
     pub fn remade_for(&self, device: &Arc<Device>, lives: &FrameLives) -> VkResult<Targets> {
-        let lives = Some(lives).filter(|_| self.share_memory);
-        let mut targets =
-            Targets::new(device, self.extent, self.output_extent, self.ao_half_res, &self.pass_images, lives)?;
-        targets.kept = self.kept.clone();
-        targets.share_memory = self.share_memory;
-        Ok(targets)
+        let sizes = (self.extent, self.output_extent, self.ao_half_res);
+        self.remade(device, sizes, &self.pass_images, Some(lives))
     }
 
     /// The same targets with `pass_images` for the passes instead of the ones they hold (the
     /// device is idle), each alone until a frame's lives are known.
     pub fn remade_with(&self, device: &Arc<Device>, pass_images: &[PassImage]) -> VkResult<Targets> {
-        let mut targets = Targets::new(device, self.extent, self.output_extent, self.ao_half_res, pass_images, None)?;
+        self.remade(device, (self.extent, self.output_extent, self.ao_half_res), pass_images, None)
+    }
+
+    /// Targets at `(extent, output_extent, ao_half_res)` with `pass_images`, sharing memory as
+    /// `lives` allow, keeping what these keep and whether they share memory (the device is
+    /// idle).
+    pub fn remade(
+        &self,
+        device: &Arc<Device>,
+        (extent, output_extent, ao_half_res): (vk::Extent2D, vk::Extent2D, bool),
+        pass_images: &[PassImage],
+        lives: Option<&FrameLives>,
+    ) -> VkResult<Targets> {
+        let lives = lives.filter(|_| self.share_memory);
+        let mut targets = Targets::new(device, extent, output_extent, ao_half_res, pass_images, lives)?;
         targets.kept = self.kept.clone();
         targets.share_memory = self.share_memory;
         Ok(targets)
