@@ -308,11 +308,8 @@ impl AsciiPass {
         (source, source_set): (ResourceId, usize),
         (output, output_id): (&'a Target, ResourceId),
     ) -> VkResult<()> {
-        let images = f.targets.pass_images(SCREEN_IMAGES[0], 3);
-        let [edges_image, cells_image, luma_blur_image] =
-            images.ok_or_else(|| VkError::Internal("the frame's memory holds no ASCII images".into()))?
-        else {
-            unreachable!("three images asked for")
+        let Some([edges_image, cells_image, luma_blur_image]) = f.targets.pass_images(SCREEN_IMAGES[0], 3) else {
+            return Err(VkError::Internal("the frame's memory holds no ASCII images".into()));
         };
         let push = AsciiPush::new(&settings);
         let sets = [f.set, self.sets[source_set]];

@@ -189,7 +189,7 @@ impl HiZ {
     pub fn add<'a>(&'a self, g: &mut Graph<'a>, f: &FrameRefs<'a>) -> VkResult<Vec<ResourceId>> {
         let missing = || VkError::Internal("the frame's memory holds no Hi-Z pyramid".into());
         let p = self.pyramid.as_ref().ok_or_else(missing)?;
-        let [image] = f.targets.pass_images(PYRAMID, 1).ok_or_else(missing)? else { return Err(missing()) };
+        let Some([image]) = f.targets.pass_images(PYRAMID, 1) else { return Err(missing()) };
         let levels: Vec<ResourceId> = (0..p.levels.len())
             .map(|m| image.add_mip(g, (level_name(&LEVEL_IMAGES, "hiz_level", m), PYRAMID), m))
             .collect();
